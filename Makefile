@@ -1,0 +1,78 @@
+# expwave -- build, test and report.
+#
+#   make test     install what is missing (GSL, Python deps), build, run the
+#                 C tests of the core and the Python test suite
+#   make report   the main job: figures and summary for the default scene
+#   make ctest    the C tests alone (needs only GSL and a C compiler)
+#   make bench    benchmarks (speed against error), not part of make test
+#
+PYTHON ?= python3
+CC     ?= cc
+CSTD   := -std=c11
+CWARN  := -Wall -Wextra -Wno-unused-parameter
+COPT   ?= -O2 -fno-math-errno
+BUILD  := build
+
+CORE_SRC := $(wildcard csrc/*.c)
+CORE_HDR := $(wildcard csrc/*.h)
+PY_SRC   := $(wildcard csrc/py/*.c csrc/py/*.h)
+CTEST_SRC := $(wildcard csrc/tests/test_*.c)
+CTEST_BIN := $(patsubst csrc/tests/%.c,$(BUILD)/ctest/%,$(CTEST_SRC))
+
+export PIP_ROOT_USER_ACTION := ignore
+export PIP_DISABLE_PIP_VERSION_CHECK := 1
+
+.PHONY: all gsl deps ext ctest test report bench clean
+
+all: ext
+
+gsl:
+	@bash scripts/ensure_gsl.sh
+
+GSL_CFLAGS = $(shell gsl-config --cflags 2>/dev/null || pkg-config --cflags gsl)
+GSL_LIBS   = $(shell gsl-config --libs 2>/dev/null || pkg-config --libs gsl)
+
+# Python dependencies (and the package itself, editable): once per change
+# of the project metadata.
+$(BUILD)/.deps: pyproject.toml setup.py | gsl
+	@mkdir -p $(BUILD)
+	@echo "expwave: installing the package and its test dependencies with pip"
+	@$(PYTHON) -m pip install -q -e '.[test]' || { \
+	  echo "expwave: 'pip install -e .[test]' failed (see above)" >&2; exit 1; }
+	@touch $@
+deps: $(BUILD)/.deps
+
+# The extension, rebuilt in place whenever a C source changes.
+$(BUILD)/.ext: $(BUILD)/.deps $(CORE_SRC) $(CORE_HDR) $(PY_SRC) | gsl
+	@$(PYTHON) setup.py -q build_ext --inplace >/dev/null || { \
+	  echo "expwave: building the extension failed (see above)" >&2; exit 1; }
+	@touch $@
+ext: $(BUILD)/.ext
+
+# ---- C tests of the core (no Python involved) ---------------------------
+$(BUILD)/ctest/libew.a: $(CORE_SRC) $(CORE_HDR) | gsl
+	@mkdir -p $(BUILD)/ctest/obj
+	@for f in $(CORE_SRC); do \
+	  $(CC) $(CSTD) $(COPT) $(CWARN) $(GSL_CFLAGS) $(EW_EXTRA_CFLAGS) -Icsrc -c $$f \
+	    -o $(BUILD)/ctest/obj/$$(basename $$f .c).o || exit 1; done
+	@rm -f $@ && ar rcs $@ $(BUILD)/ctest/obj/*.o
+
+$(BUILD)/ctest/%: csrc/tests/%.c csrc/tests/ew_test.h $(BUILD)/ctest/libew.a
+	@$(CC) $(CSTD) $(COPT) $(CWARN) $(GSL_CFLAGS) $(EW_EXTRA_CFLAGS) -Icsrc $< \
+	  $(BUILD)/ctest/libew.a $(GSL_LIBS) $(EW_EXTRA_LDFLAGS) -lm -o $@
+
+ctest: $(CTEST_BIN)
+	@status=0; for t in $(CTEST_BIN); do $(CTEST_RUNNER) $$t || status=1; done; exit $$status
+
+# ---- Python -------------------------------------------------------------
+test: ext ctest
+	$(PYTHON) -m pytest -q -ra
+
+report: ext
+	$(PYTHON) -m expwave report
+
+bench: ext
+	$(PYTHON) benchmarks/run.py
+
+clean:
+	rm -rf $(BUILD) expwave/_core*.so *.egg-info

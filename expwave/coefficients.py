@@ -1,0 +1,191 @@
+"""Coefficient functions of the collision model.
+
+The paper takes alpha_t, C_0 and C_1 from earlier parts of its series. expwave
+derives them for a dilute gas of inelastic rough spheres from a
+two-temperature Maxwellian collision model with a first-order Chapman-Enskog
+step (the closure called ``"maxwell-ce"``). Everything downstream depends
+only on gamma (6) and delta (8d).
+
+Differences from the paper's text
+---------------------------------
+The closure reproduces the limits the paper states (alpha_t = 4/3 and
+gamma = 5/3 for smooth spheres, gamma = 4/3 and U_esc = 6 for elastic perfectly
+rough spheres), the monotonic e = 1 curve of Fig. 4 and the minima of k_E, k_M
+near beta = 0.2 of Fig. 5. It does *not* reproduce the statement of section 4
+that at e = 0.7 C_1 raises gamma as beta falls from 1: here gamma falls
+slightly instead (gamma = 1.214 at beta = 1, 1.170 at beta = 0.35).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Union
+
+import numpy as np
+
+from . import _core
+from ._validate import as_real_array, check_range, scalar_or_array
+
+__all__ = ["Coefficients", "coefficients", "beta_min", "KAPPA_SOLID_SPHERE"]
+
+#: Reduced moment of inertia 4 I / (m sigma^2) of a uniform solid sphere.
+KAPPA_SOLID_SPHERE = 0.4
+
+ArrayOrFloat = Union[float, np.ndarray]
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    """The closure at one or many (e, beta, kappa) points.
+
+    Attributes are Python floats (``valid``: bool) for scalar input and NumPy
+    arrays of the broadcast shape for array input.
+
+    e, beta, kappa
+        The inputs: normal restitution, roughness, reduced moment of inertia.
+    theta
+        theta_0 = T_r / T_t, the relaxed ratio of rotational to translational
+        temperature (0 for smooth spheres).
+    alpha_t
+        P = (1/2) n E alpha_t, (3): 4/3 for smooth spheres, 2/3 for elastic
+        perfectly rough spheres.
+    C0, C1
+        The coefficients of the sink (4).
+    gamma
+        Adiabatic exponent 1 + alpha_t (1 - C_1)/2, (6).
+    delta
+        Dissipation parameter -(1/2) C_0 (2/(gamma alpha_t))^(1/2), (8d).
+    U_esc
+        Escape velocity 2/(gamma - 1) in units of the initial sound speed, (13e).
+    relax_ratio
+        Relaxation rate of the energy partition over the cooling rate (inf
+        where the gas does not cool).
+    valid
+        True where the one-temperature hydrodynamics of the paper applies:
+        1 < gamma <= 5/3, 1 - C_1 > 0, delta >= 0 and relax_ratio >= relax_min.
+        Smooth spheres are always valid. Where ``valid`` is False the numbers
+        are still returned, but they may be meaningless (gamma < 1, say).
+    """
+
+    e: ArrayOrFloat
+    beta: ArrayOrFloat
+    kappa: ArrayOrFloat
+    theta: ArrayOrFloat
+    alpha_t: ArrayOrFloat
+    C0: ArrayOrFloat
+    C1: ArrayOrFloat
+    gamma: ArrayOrFloat
+    delta: ArrayOrFloat
+    U_esc: ArrayOrFloat
+    relax_ratio: ArrayOrFloat
+    valid: Union[bool, np.ndarray]
+
+    def as_dict(self) -> dict:
+        """The attributes as a dict (for tables and reports)."""
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+def _check_e(e):
+    check_range(e, "e", 0.0, 1.0, lo_open=True)
+
+
+def _check_kappa(kappa):
+    check_range(kappa, "kappa", 0.0, 2.0 / 3.0, lo_open=True)
+
+
+def _check_relax_min(relax_min):
+    check_range(relax_min, "relax_min", 0.0, np.inf, hi_open=True)
+
+
+def coefficients(e, beta, kappa=KAPPA_SOLID_SPHERE, relax_min=1.0) -> Coefficients:
+    """Closure coefficients of a dilute gas of inelastic rough spheres.
+
+    Parameters
+    ----------
+    e : float or array_like
+        Normal restitution coefficient, in (0, 1].
+    beta : float or array_like
+        Tangential restitution coefficient (roughness), in [-1, 1]:
+        -1 is perfectly smooth, +1 perfectly rough.
+    kappa : float or array_like, optional
+        Reduced moment of inertia 4 I / (m sigma^2), in (0, 2/3];
+        0.4 (default) for a uniform solid sphere.
+    relax_min : float or array_like, optional
+        Smallest ratio of relaxation rate to cooling rate that counts as
+        valid (default 1), in [0, inf).
+
+    The arguments broadcast against each other.
+
+    Returns
+    -------
+    Coefficients
+        Floats for scalar input, arrays of the broadcast shape otherwise.
+
+    Raises
+    ------
+    TypeError
+        For a non-real argument (str, None, complex, object arrays).
+    ValueError
+        For a value outside its range, NaN or inf; the message names the
+        parameter and the range. A closure outside its validity is *not* an
+        error: it comes back with ``valid`` False.
+
+    Examples
+    --------
+    >>> c = coefficients(0.9, -1.0)        # smooth spheres
+    >>> round(c.gamma, 12), round(c.delta, 12)
+    (1.666666666667, 0.173905334244)
+    """
+    arrs = [as_real_array(v, n) for v, n in
+            ((e, "e"), (beta, "beta"), (kappa, "kappa"), (relax_min, "relax_min"))]
+    _check_e(arrs[0])
+    check_range(arrs[1], "beta", -1.0, 1.0)
+    _check_kappa(arrs[2])
+    _check_relax_min(arrs[3])
+    try:
+        b = np.broadcast_arrays(*arrs)
+    except ValueError as exc:
+        raise ValueError(f"e, beta, kappa and relax_min do not broadcast: {exc}") from None
+    out = _core.closure(*b)
+    names = ("theta", "alpha_t", "C0", "C1", "gamma", "delta", "U_esc",
+             "relax_ratio", "valid")
+    fields = {n: scalar_or_array(v) for n, v in zip(names, out)}
+    return Coefficients(e=scalar_or_array(np.array(b[0])),
+                        beta=scalar_or_array(np.array(b[1])),
+                        kappa=scalar_or_array(np.array(b[2])), **fields)
+
+
+def beta_min(e, kappa=KAPPA_SOLID_SPHERE, relax_min=1.0):
+    """Smallest roughness beta for which the closure is valid.
+
+    The closure is valid on the whole interval [beta_min, 1]; the paper's
+    curves for e < 1 end there (Figs. 4, 5, 7). Smooth spheres (beta = -1)
+    form an isolated valid point for e < 1 and are not counted. At e = 1 every
+    beta is valid and the result is -1.
+
+    Found by walking down from beta = 1 to the first invalid closure and then
+    by Brent's method (GSL) on the validity margin, to about 1e-15.
+
+    Parameters
+    ----------
+    e : float or array_like
+        Normal restitution coefficient, in (0, 1].
+    kappa : float or array_like, optional
+        Reduced moment of inertia, in (0, 2/3] (default 0.4).
+    relax_min : float or array_like, optional
+        As in :func:`coefficients` (default 1).
+
+    Returns
+    -------
+    float or ndarray
+        NaN where no closure near beta = 1 is valid.
+    """
+    arrs = [as_real_array(v, n) for v, n in
+            ((e, "e"), (kappa, "kappa"), (relax_min, "relax_min"))]
+    _check_e(arrs[0])
+    _check_kappa(arrs[1])
+    _check_relax_min(arrs[2])
+    try:
+        b = np.broadcast_arrays(*arrs)
+    except ValueError as exc:
+        raise ValueError(f"e, kappa and relax_min do not broadcast: {exc}") from None
+    return scalar_or_array(_core.beta_min(*b))
