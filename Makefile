@@ -5,6 +5,10 @@
 #   make report   the main job: figures and summary for the default scene
 #   make ctest    the C tests alone (needs only GSL and a C compiler)
 #   make bench    benchmarks (speed against error), not part of make test
+#   make check-memory
+#                 the C tests under AddressSanitizer + UndefinedBehaviorSanitizer
+#                 and under valgrind, then the Python suite against an
+#                 ASan/UBSan build of the extension (check-memory-c: C part only)
 #
 PYTHON ?= python3
 CC     ?= cc
@@ -22,7 +26,7 @@ CTEST_BIN := $(patsubst csrc/tests/%.c,$(BUILD)/ctest/%,$(CTEST_SRC))
 export PIP_ROOT_USER_ACTION := ignore
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 
-.PHONY: all gsl deps ext ctest test report bench clean
+.PHONY: all gsl deps ext ctest test report bench clean check-memory check-memory-c
 
 all: ext
 
@@ -73,6 +77,32 @@ report: ext
 
 bench: ext
 	$(PYTHON) benchmarks/run.py
+
+# ---- memory safety ------------------------------------------------------
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g
+export UBSAN_OPTIONS := print_stacktrace=1:halt_on_error=1
+VALGRIND := valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect
+
+check-memory-c: gsl
+	@echo "expwave: C tests under AddressSanitizer and UndefinedBehaviorSanitizer"
+	@$(MAKE) --no-print-directory ctest BUILD=$(BUILD)/asan COPT="-O1" \
+	  EW_EXTRA_CFLAGS="$(SAN_FLAGS)" EW_EXTRA_LDFLAGS="$(SAN_FLAGS)" \
+	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
+	@command -v valgrind >/dev/null 2>&1 || { echo "expwave: valgrind not found; install it (apt-get install valgrind)" >&2; exit 1; }
+	@echo "expwave: C tests under valgrind"
+	@$(MAKE) --no-print-directory ctest BUILD=$(BUILD)/valgrind COPT="-O1 -g" CTEST_RUNNER="$(VALGRIND)"
+
+ASAN_LIB = $(shell $(CC) -print-file-name=libasan.so)
+check-memory: check-memory-c $(BUILD)/.deps
+	@echo "expwave: Python test suite against an ASan/UBSan build of the extension"
+	@rm -rf $(BUILD)/asan-py && mkdir -p $(BUILD)/asan-py/expwave
+	@EW_EXTRA_CFLAGS="$(SAN_FLAGS) -O1" EW_EXTRA_LDFLAGS="$(SAN_FLAGS)" \
+	  $(PYTHON) setup.py -q build_ext --build-lib $(BUILD)/asan-py \
+	  --build-temp $(BUILD)/asan-py/tmp >/dev/null
+	@cp expwave/*.py $(BUILD)/asan-py/expwave/
+	@cd $(BUILD)/asan-py && LD_PRELOAD=$(ASAN_LIB) \
+	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 EXPWAVE_SANITIZED=1 \
+	  $(PYTHON) -m pytest -q -x -p no:cacheprovider $(CURDIR)/tests
 
 clean:
 	rm -rf $(BUILD) expwave/_core*.so *.egg-info
