@@ -102,6 +102,129 @@ ew_status ew_beta_min(double e, double kappa, double relax_min,
 
 /* ---- analytic solution: see the section below (ew_analytic_*) ---------- */
 /* EW-ANALYTIC-BEGIN */
+/*
+ * The paper's closed-form results, in the variables (7): t >= 0, h >= 0,
+ * gamma in (1, 5/3], delta >= 0 (finite).  Internally x = delta h and
+ * tau - 1 = delta t (20) are exact double-double products.  Outside the
+ * domain, or for NaN input, the pointwise functions return NaN.  Ahead of
+ * the head, h >= H(t) (12), every function returns the undisturbed state
+ * (11) exactly: rho = 1, u = 0, P = (1 + delta t)^-2.  At t = +inf the
+ * composite functions return their limits (u -> U(x), rho, P -> 0).
+ * Relative accuracy: a few ulp against the formula in exact arithmetic,
+ * except next to the head, where the error grows like the conditioning
+ * 1/(1 - h/H) (the tests measure it in those units).
+ */
+
+/* H(t) = ln(1 + delta t)/delta, (12); t at delta = 0. */
+double ew_wave_head(double t, double delta);
+
+/* Composite velocity u_s, (42) with c = 1 (41b); u <= 0. */
+double ew_velocity(double t, double h, double gamma, double delta);
+
+/* Composite density rho_s, full form (43).  (43) is not positive
+   definite far from its matching regions: the formula is returned as is. */
+double ew_density(double t, double h, double gamma, double delta);
+
+/* Simplified density (45): rho_s = 1/(1 + U'(x)(tau - e^x)).  It drops the
+   tail term of (43), so at delta = 0 it is 1, not the classical density. */
+double ew_density_simple(double t, double h, double gamma, double delta);
+
+/* Pressure P_s = rho_s^gamma / S^2 with S of (46) and rho_s of (45); the
+   power gamma replaces the transcribed 2 of (47) (errata). */
+double ew_pressure(double t, double h, double gamma, double delta);
+
+/* Terminal velocity U(delta h), (41a) with c = 1; -U_esc at delta h = 0. */
+double ew_terminal_velocity(double h, double gamma, double delta);
+
+/* U(x) and its analytic derivative U'(x) (> 0), (41a), (44); x >= 0. */
+double ew_U(double x, double gamma);
+double ew_dU(double x, double gamma);
+
+/* Classical centred rarefaction (13), zeta = h/t; (1, 0, 1) for h >= t. */
+void ew_classical(double t, double h, double gamma,
+                  double *rho, double *u, double *P);
+
+/* Head expansion (35)-(36) to first order in eps = 1 - e^x/tau, c = 1,
+   with the corrected (36c): P = (1 + rho_H1 eps)^gamma tau^-2 (NaN where
+   1 + rho_H1 eps <= 0).  NaN for t = inf. */
+void ew_head(double t, double h, double gamma, double delta,
+             double *rho, double *u, double *P);
+
+/* Tail expansion (14)-(18) to first order, coefficients as printed, with
+   zeta = h/t (errata for (13d)).  NaN for t = inf. */
+void ew_tail(double t, double h, double gamma, double delta,
+             double *rho, double *u, double *P);
+
+/* Array forms of velocity, density, density_simple and pressure: n points;
+   input k of point i at args[k] + i*steps[k] (steps in bytes, as in a NumPy
+   ufunc inner loop), k = 0..3 for t, h, gamma, delta, and the output at
+   args[4] + i*steps[4].  Vectorised (AVX-512 where the CPU has it). */
+void ew_velocity_array(size_t n, char *const *args, const ptrdiff_t *steps);
+void ew_density_array(size_t n, char *const *args, const ptrdiff_t *steps);
+void ew_density_simple_array(size_t n, char *const *args, const ptrdiff_t *steps);
+void ew_pressure_array(size_t n, char *const *args, const ptrdiff_t *steps);
+
+/* Vector width in bits of the array forms on this CPU (512 or 0 = scalar). */
+int ew_analytic_simd(void);
+
+/* ---- characteristic curves (Fig. 3), scaled variables (delta = 1) ---- */
+
+/* tau on which the simplified density (45) equals C_rho in (0, 1]: (50),
+   tau = (1/C_rho - 1)/U'(x) + e^x.  NaN outside the domain. */
+double ew_density_curve(double C_rho, double x, double gamma);
+
+/* The classical lines (48): tau = 1 + x C_rho^(-(gamma+1)/2). */
+double ew_density_curve_classical(double C_rho, double x, double gamma);
+
+/* tau on which |u_s| of (42) equals C_u >= 0 (closed-form inversion:
+   eta^((gamma-1)/(gamma+1)) = 1 - C_u/|U(x)|); +inf at x = x_max(C_u) and
+   NaN for x > x_max, where |U(x)| < C_u (the curve has its asymptote). */
+double ew_velocity_curve(double C_u, double x, double gamma);
+
+/* The asymptote x_max of a velocity curve, |U(x_max)| = C_u, for C_u in
+   (0, U_esc): Brent's method (GSL) to 4 DBL_EPSILON relative.  EW_EDOM for
+   bad arguments; EW_EMAXITER / EW_EFAILED if the root finder fails. */
+ew_status ew_x_max(double C_u, double gamma, double *x_max);
+
+/* ---- integral quantities of the composite solution (section 4) ------- */
+
+/* Relative bound on the quadrature error estimate; a result above it is
+   returned with EW_ETOL. */
+#define EW_QUAD_RTOL 1e-10
+
+typedef struct {
+    double E_inf, E_err;   /* (1/2) int_0^inf U(x)^2 dx and its error, (52a) */
+    double M_inf, M_err;   /* int_0^inf |U(x)| dx and its error, (52b)       */
+    double h_m;            /* M_inf^2 / (2 E_inf), (56)                      */
+    double k_E, k_M;       /* E_inf / U_esc^2, M_inf / U_esc, (53)           */
+} ew_escape_result;
+
+/* The escape quantities of the composite terminal velocity (41) for
+   delta = 1 (divide E_inf, M_inf and h_m by delta otherwise).  They are
+   properties of the composite formula, not of the model (8): for an exact
+   solution M_inf = 1/(gamma delta).  GSL QAGIU. */
+ew_status ew_escape(double gamma, ew_escape_result *r);
+
+/* (1/2) int_0^H(t) u_s(t, h)^2 dh and int_0^H(t) |u_s| dh of the composite
+   velocity (42), in the units of (8) (velocities in a_0), with GSL's error
+   estimate; closed forms at delta = 0.  GSL QAGS. */
+ew_status ew_composite_energy(double t, double gamma, double delta,
+                              double *value, double *abserr);
+ew_status ew_composite_momentum(double t, double gamma, double delta,
+                                double *value, double *abserr);
+
+/* The bound that every exact solution of (8) obeys (same units):
+   KE(t) <= (1 - tau^-2) / (2 delta gamma (gamma - 1)); t/(gamma(gamma-1))
+   at delta = 0. */
+double ew_swept_energy(double t, double gamma, double delta);
+
+/* E_a of (58), (1 - tau^-2)/(2 delta), in units of the initial random
+   energy per unit of h; t at delta = 0. */
+double ew_approx_energy(double t, double delta);
+
+/* m a_0^2 / (2 E_0) of (59): gamma alpha_t / 4 (5/9 for smooth spheres).
+   The paper's E(t) of (59)-(60) is 2 * ew_energy_factor * KE. */
+double ew_energy_factor(double gamma, double alpha_t);
 /* EW-ANALYTIC-END */
 
 /* ---- finite-volume solver: see the section below (ew_solver_*) --------- */

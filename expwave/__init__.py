@@ -12,11 +12,24 @@ Parts
 -----
 coefficients, beta_min
     The collision closure: (e, beta, kappa) -> gamma, delta, ...
+velocity, density, density_simple, pressure, terminal_velocity, classical,
+head, tail, wave_head
+    The paper's analytic solution as NumPy ufuncs (module ``analytic``).
+density_curve, velocity_curve, x_max, escape, composite_energy, ...
+    Its characteristic curves and integral quantities.
 """
 from . import _core
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, beta_min, coefficients
+from . import analytic
+from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
+                       composite_energy, composite_momentum, density,
+                       density_curve, density_simple, energy_factor, escape,
+                       head, paper_energy, pressure, swept_energy, tail,
+                       terminal_velocity, velocity, velocity_curve, wave_head,
+                       x_max)
 
 __version__ = _core.version
 
 __all__ = ["__version__", "Coefficients", "coefficients", "beta_min",
            "KAPPA_SOLID_SPHERE"]
+__all__ += ["analytic"] + list(analytic.__all__)

@@ -1,9 +1,256 @@
-/* analytic_py.c -- ufuncs of the analytic solution (not yet bound). */
+/*
+ * analytic_py.c -- NumPy ufuncs over the analytic solution.
+ *
+ * Pointwise functions (public, expwave.<name> is the ufunc itself):
+ *   velocity, density, density_simple, pressure     (t, h, gamma, delta) -> 1
+ *   terminal_velocity                               (h, gamma, delta)   -> 1
+ *   classical                                       (t, h, gamma)       -> 3
+ *   head, tail                                      (t, h, gamma, delta) -> 3
+ *   wave_head                                       (t, delta)          -> 1
+ * Helpers that the Python layer wraps with validation (NaN out of domain):
+ *   U, dU (x, gamma); density_curve, density_curve_classical (C_rho, x,
+ *   gamma); velocity_curve (C_u, x, gamma); x_max (C_u, gamma) -> (x, status);
+ *   escape (gamma) -> (E, E_err, M, M_err, h_m, k_E, k_M, status);
+ *   composite_energy, composite_momentum (t, gamma, delta) -> (value, abserr,
+ *   status); swept_energy (t, gamma, delta); approx_energy (t, delta).
+ *
+ * Each ufunc has one float64 loop; NumPy casts other real dtypes safely and
+ * runs the loops without the GIL.
+ */
 #include "ew_py.h"
+
+#include <fenv.h>
+#include <math.h>
+
+#define LOOP_ARRAY(NAME, FN)                                                  \
+    static void NAME(char **args, const npy_intp *dims, const npy_intp *steps,\
+                     void *data)                                              \
+    {                                                                         \
+        ptrdiff_t st[5];                                                      \
+        int k;                                                                \
+        (void)data;                                                           \
+        for (k = 0; k < 5; k++)                                               \
+            st[k] = (ptrdiff_t)steps[k];                                      \
+        FN((size_t)dims[0], args, st);                                        \
+    }
+
+LOOP_ARRAY(velocity_loop, ew_velocity_array)
+LOOP_ARRAY(density_loop, ew_density_array)
+LOOP_ARRAY(density_simple_loop, ew_density_simple_array)
+LOOP_ARRAY(pressure_loop, ew_pressure_array)
+
+#define IN(k) (*(const double *)(args[k] + i * steps[k]))
+#define OUT(k) (*(double *)(args[k] + i * steps[k]))
+
+/* Scalar loops hold the floating-point flags raised by intermediate
+   results and raise FE_INVALID only for a NaN out of non-NaN input. */
+#define GUARD_BEGIN                                                           \
+    fenv_t env_;                                                              \
+    int dom_ = 0;                                                             \
+    feholdexcept(&env_)
+#define GUARD_CHECK(nin, out0)                                                \
+    do {                                                                      \
+        int k_, nanin_ = 0;                                                   \
+        for (k_ = 0; k_ < (nin); k_++)                                        \
+            nanin_ |= isnan(IN(k_));                                          \
+        if (!nanin_ && isnan(OUT(out0)))                                      \
+            dom_ = 1;                                                         \
+    } while (0)
+#define GUARD_END                                                             \
+    fesetenv(&env_);                                                          \
+    if (dom_)                                                                 \
+        feraiseexcept(FE_INVALID)
+
+#define SCALAR_LOOP_1(NAME, NIN, CALL)                                        \
+    static void NAME(char **args, const npy_intp *dims, const npy_intp *steps,\
+                     void *data)                                              \
+    {                                                                         \
+        npy_intp i;                                                           \
+        GUARD_BEGIN;                                                          \
+        (void)data;                                                           \
+        for (i = 0; i < dims[0]; i++) {                                       \
+            OUT(NIN) = CALL;                                                  \
+            GUARD_CHECK(NIN, NIN);                                            \
+        }                                                                     \
+        GUARD_END;                                                            \
+    }
+
+#define SCALAR_LOOP_3(NAME, NIN, CALL)                                        \
+    static void NAME(char **args, const npy_intp *dims, const npy_intp *steps,\
+                     void *data)                                              \
+    {                                                                         \
+        npy_intp i;                                                           \
+        GUARD_BEGIN;                                                          \
+        (void)data;                                                           \
+        for (i = 0; i < dims[0]; i++) {                                       \
+            double r, u, p;                                                   \
+            CALL;                                                             \
+            OUT(NIN) = r;                                                     \
+            OUT(NIN + 1) = u;                                                 \
+            OUT(NIN + 2) = p;                                                 \
+            GUARD_CHECK(NIN, NIN);                                            \
+        }                                                                     \
+        GUARD_END;                                                            \
+    }
+
+SCALAR_LOOP_1(terminal_loop, 3, ew_terminal_velocity(IN(0), IN(1), IN(2)))
+SCALAR_LOOP_1(wave_head_loop, 2, ew_wave_head(IN(0), IN(1)))
+SCALAR_LOOP_1(U_loop, 2, ew_U(IN(0), IN(1)))
+SCALAR_LOOP_1(dU_loop, 2, ew_dU(IN(0), IN(1)))
+SCALAR_LOOP_3(classical_loop, 3, ew_classical(IN(0), IN(1), IN(2), &r, &u, &p))
+SCALAR_LOOP_3(head_loop, 4, ew_head(IN(0), IN(1), IN(2), IN(3), &r, &u, &p))
+SCALAR_LOOP_3(tail_loop, 4, ew_tail(IN(0), IN(1), IN(2), IN(3), &r, &u, &p))
+
+SCALAR_LOOP_1(density_curve_loop, 3, ew_density_curve(IN(0), IN(1), IN(2)))
+SCALAR_LOOP_1(density_curve_classical_loop, 3,
+              ew_density_curve_classical(IN(0), IN(1), IN(2)))
+SCALAR_LOOP_1(velocity_curve_loop, 3, ew_velocity_curve(IN(0), IN(1), IN(2)))
+SCALAR_LOOP_1(swept_energy_loop, 3, ew_swept_energy(IN(0), IN(1), IN(2)))
+SCALAR_LOOP_1(approx_energy_loop, 2, ew_approx_energy(IN(0), IN(1)))
+
+#define STATUS(k) (*(int *)(args[k] + i * steps[k]))
+
+static void
+x_max_loop(char **args, const npy_intp *dims, const npy_intp *steps, void *data)
+{
+    npy_intp i;
+    GUARD_BEGIN;
+    (void)data;
+    for (i = 0; i < dims[0]; i++) {
+        double x;
+        STATUS(3) = (int)ew_x_max(IN(0), IN(1), &x);
+        OUT(2) = x;
+    }
+    GUARD_END;
+}
+
+static void
+escape_loop(char **args, const npy_intp *dims, const npy_intp *steps, void *data)
+{
+    npy_intp i;
+    GUARD_BEGIN;
+    (void)data;
+    for (i = 0; i < dims[0]; i++) {
+        ew_escape_result r;
+        STATUS(8) = (int)ew_escape(IN(0), &r);
+        OUT(1) = r.E_inf;
+        OUT(2) = r.E_err;
+        OUT(3) = r.M_inf;
+        OUT(4) = r.M_err;
+        OUT(5) = r.h_m;
+        OUT(6) = r.k_E;
+        OUT(7) = r.k_M;
+    }
+    GUARD_END;
+}
+
+#define QUAD_LOOP(NAME, FN)                                                   \
+    static void NAME(char **args, const npy_intp *dims, const npy_intp *steps,\
+                     void *data)                                              \
+    {                                                                         \
+        npy_intp i;                                                           \
+        GUARD_BEGIN;                                                          \
+        (void)data;                                                           \
+        for (i = 0; i < dims[0]; i++) {                                       \
+            double v, e;                                                      \
+            STATUS(5) = (int)FN(IN(0), IN(1), IN(2), &v, &e);                 \
+            OUT(3) = v;                                                       \
+            OUT(4) = e;                                                       \
+        }                                                                     \
+        GUARD_END;                                                            \
+    }
+
+QUAD_LOOP(composite_energy_loop, ew_composite_energy)
+QUAD_LOOP(composite_momentum_loop, ew_composite_momentum)
+
+static PyObject *
+py_simd(PyObject *self, PyObject *noarg)
+{
+    (void)self;
+    (void)noarg;
+    return PyLong_FromLong(ew_analytic_simd());
+}
+
+static PyMethodDef analytic_methods[] = {
+    {"analytic_simd", py_simd, METH_NOARGS,
+     "analytic_simd() -> int\n\nVector width in bits of the composite ufunc "
+     "loops on this CPU (512, or 0 for the portable loop)."},
+    {NULL, NULL, 0, NULL}
+};
+
+static const char T4[] = {NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE};
+static const char T3[] = {NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE};
+static const char T2[] = {NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE};
+static const char T3x3[] = {NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE,
+                            NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE};
+static const char T4x3[] = {NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE,
+                            NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE};
+
+static const char Txmax[] = {NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_INT};
+static const char Tescape[] = {NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE,
+                               NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE,
+                               NPY_INT};
+static const char Tquad[] = {NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE,
+                             NPY_DOUBLE, NPY_DOUBLE, NPY_INT};
 
 int
 ew_py_add_analytic(PyObject *m)
 {
-    (void)m;
+    PyMethodDef *def;
+
+    if (ew_py_add_ufunc(m, "velocity", velocity_loop, 4, 1, T4,
+            "velocity(t, h, gamma, delta) -> u_s, composite velocity (42)") < 0
+        || ew_py_add_ufunc(m, "density", density_loop, 4, 1, T4,
+            "density(t, h, gamma, delta) -> rho_s, composite density (43)") < 0
+        || ew_py_add_ufunc(m, "density_simple", density_simple_loop, 4, 1, T4,
+            "density_simple(t, h, gamma, delta) -> rho_s, simplified (45)") < 0
+        || ew_py_add_ufunc(m, "pressure", pressure_loop, 4, 1, T4,
+            "pressure(t, h, gamma, delta) -> P_s, (46)-(47) with rho^gamma") < 0
+        || ew_py_add_ufunc(m, "terminal_velocity", terminal_loop, 3, 1, T3,
+            "terminal_velocity(h, gamma, delta) -> U(delta h), (41)") < 0
+        || ew_py_add_ufunc(m, "wave_head", wave_head_loop, 2, 1, T2,
+            "wave_head(t, delta) -> H(t), (12)") < 0
+        || ew_py_add_ufunc(m, "classical", classical_loop, 3, 3, T3x3,
+            "classical(t, h, gamma) -> (rho, u, P), (13)") < 0
+        || ew_py_add_ufunc(m, "head", head_loop, 4, 3, T4x3,
+            "head(t, h, gamma, delta) -> (rho, u, P), (35)-(36)") < 0
+        || ew_py_add_ufunc(m, "tail", tail_loop, 4, 3, T4x3,
+            "tail(t, h, gamma, delta) -> (rho, u, P), (14)-(18)") < 0
+        || ew_py_add_ufunc(m, "U", U_loop, 2, 1, T2,
+            "U(x, gamma) -> U(x), (41a)") < 0
+        || ew_py_add_ufunc(m, "dU", dU_loop, 2, 1, T2,
+            "dU(x, gamma) -> U'(x), (44)") < 0
+        || ew_py_add_ufunc(m, "density_curve", density_curve_loop, 3, 1, T3,
+            "density_curve(C_rho, x, gamma) -> tau, (50)") < 0
+        || ew_py_add_ufunc(m, "density_curve_classical",
+            density_curve_classical_loop, 3, 1, T3,
+            "density_curve_classical(C_rho, x, gamma) -> tau, (48)") < 0
+        || ew_py_add_ufunc(m, "velocity_curve", velocity_curve_loop, 3, 1, T3,
+            "velocity_curve(C_u, x, gamma) -> tau, from (42)") < 0
+        || ew_py_add_ufunc(m, "swept_energy", swept_energy_loop, 3, 1, T3,
+            "swept_energy(t, gamma, delta) -> energy bound") < 0
+        || ew_py_add_ufunc(m, "approx_energy", approx_energy_loop, 2, 1, T2,
+            "approx_energy(t, delta) -> E_a, (58)") < 0
+        || ew_py_add_ufunc(m, "x_max", x_max_loop, 2, 2, Txmax,
+            "x_max(C_u, gamma) -> (x_max, status)") < 0
+        || ew_py_add_ufunc(m, "escape", escape_loop, 1, 8, Tescape,
+            "escape(gamma) -> (E_inf, E_err, M_inf, M_err, h_m, k_E, k_M, "
+            "status), (52)-(56)") < 0
+        || ew_py_add_ufunc(m, "composite_energy", composite_energy_loop, 3, 3,
+            Tquad, "composite_energy(t, gamma, delta) -> (value, abserr, "
+            "status)") < 0
+        || ew_py_add_ufunc(m, "composite_momentum", composite_momentum_loop, 3,
+            3, Tquad, "composite_momentum(t, gamma, delta) -> (value, abserr, "
+            "status)") < 0)
+        return -1;
+    for (def = analytic_methods; def->ml_name != NULL; def++) {
+        PyObject *f = PyCFunction_New(def, NULL);
+        if (f == NULL)
+            return -1;
+        if (PyModule_AddObject(m, def->ml_name, f) < 0) {
+            Py_DECREF(f);
+            return -1;
+        }
+    }
     return 0;
 }
