@@ -229,6 +229,145 @@ double ew_energy_factor(double gamma, double alpha_t);
 
 /* ---- finite-volume solver: see the section below (ew_solver_*) --------- */
 /* EW-SOLVER-BEGIN */
+/* ------------------------------------------------------------------------ */
+/* Lagrangian finite-volume solver of the model equations (8).              */
+/* ------------------------------------------------------------------------ */
+/*
+ * With p = P/gamma, V = 1/rho and e = p V/(gamma - 1) = P/(gamma (gamma-1) rho),
+ * (8a-c) are Lagrangian gas dynamics in the mass coordinate h with a sink:
+ *     V_t - u_h = 0,   u_t + p_h = 0,   (e + u^2/2)_t + (p u)_h = -S,
+ * sound speed a = sqrt(P/rho), Lagrangian sound speed (impedance)
+ * C = rho a = sqrt(rho P).  At fixed V the sink integrates in closed form,
+ * P(t + dt) = P(t) / (1 + delta C(t) dt)^2.  Boundary conditions (section 2.3):
+ * vacuum (P = 0) at h = 0, the undisturbed state (11) ahead of the head (12).
+ *
+ * Scheme (the files solver*.c, reconstruct.c, riemann.c say more): cell-
+ * centred Godunov in h; order 1 (donor cell) or 2 (MUSCL-Hancock with a
+ * limiter); Lagrangian acoustic Riemann solver with a two-rarefaction
+ * fallback (never a negative pressure); exact vacuum solution at h = 0;
+ * exact undisturbed pressure flux at the right end of the active region;
+ * exact sink by Strang splitting.  Only the cells the wave has reached plus
+ * `buffer` undisturbed cells are advanced.  Index convention: face i lies
+ * between cell i-1 and cell i; face 0 is the vacuum face.
+ */
+
+typedef enum {
+    EW_MESH_UNIFORM = 0,   /* equal cell masses                              */
+    EW_MESH_GRADED = 1     /* face h_i = H (i/N)^q, refined toward h = 0      */
+} ew_solver_mesh;
+
+typedef enum {
+    EW_LIMITER_MC = 0,     /* monotonised central (van Leer 1977)            */
+    EW_LIMITER_MINMOD = 1,
+    EW_LIMITER_VANLEER = 2 /* harmonic mean                                  */
+} ew_solver_limiter;
+
+typedef enum {
+    EW_RIEMANN_ACOUSTIC = 0,       /* acoustic, two-rarefaction when strong  */
+    EW_RIEMANN_TWO_RAREFACTION = 1 /* two-rarefaction everywhere             */
+} ew_solver_riemann;
+
+/* The state at one output time.  Arrays have n entries (the active cells,
+   from h = 0) and are valid only during the output callback. */
+typedef struct {
+    size_t index;          /* output number k                                */
+    double t;              /* exactly the requested output time              */
+    size_t n;              /* active cells                                   */
+    const double *h;       /* cell centres (mass coordinate)                 */
+    const double *dh;      /* cell masses                                    */
+    const double *rho, *u, *P;
+    const double *X;       /* Eulerian position of the cell centres          */
+    /* Integrals over the disturbed region 0 < h < head, velocities in a_0. */
+    double kinetic;        /* (1/2) sum u^2 dh                               */
+    double momentum;       /* sum |u| dh                                     */
+    double internal;       /* sum (e - e_inf) dh + head e_inf                */
+    double dissipated;     /* energy removed by the sink in 0 < h < head     */
+    double swept;          /* integral of e_inf d(head): energy swept in     */
+    double residual;       /* swept - (kinetic + internal + dissipated)      */
+    double vacuum_fix;     /* energy removed by keeping cell 0 isentropic
+                              (solver_boundary.c); residual - vacuum_fix is
+                              round-off                                    */
+    double head;           /* numerical head: the characteristic dh/dt = C
+                              from h = 0 traced through the computed state  */
+    double front;          /* X(0, t), the Eulerian vacuum front             */
+    size_t steps;          /* time steps so far                              */
+    size_t cell_updates;   /* sum over the steps of the active cells         */
+} ew_solver_frame;
+
+/* Monitor: called every `monitor_work` cell updates; nonzero stops the run
+   with EW_EINTR.  Output: called once per output time; nonzero stops the
+   run with EW_EINTR. */
+typedef int (*ew_solver_monitor_fn)(double t, size_t steps, void *ctx);
+typedef int (*ew_solver_output_fn)(const ew_solver_frame *frame, void *ctx);
+
+typedef struct {
+    double gamma;          /* (1, 5/3]                                       */
+    double delta;          /* [0, inf)                                       */
+    size_t cells;          /* N: cells in 0 < h < H(t_last), [1, EW_SOLVER_MAX_CELLS] */
+    int order;             /* 1 or 2                                         */
+    ew_solver_mesh mesh;
+    double grading;        /* q >= 1 of EW_MESH_GRADED                       */
+    double cfl;            /* (0, 1]; 1: steps synchronised with the head   */
+    ew_solver_limiter limiter;
+    ew_solver_riemann riemann;
+    double t0;             /* 0: start from the discontinuity at t = 0;
+                              > 0: start from the classical solution (13) at
+                              t0 (an approximation of order delta t0 when
+                              delta > 0); must not exceed the first output  */
+    size_t buffer;         /* undisturbed cells kept ahead of the wave, >= 3 */
+    size_t max_steps;      /* 0: no limit; else EW_EMAXITER beyond it         */
+    ew_solver_monitor_fn monitor;  void *monitor_ctx;
+    size_t monitor_work;   /* cell updates between monitor calls (> 0)       */
+    ew_solver_output_fn output;    void *output_ctx;
+} ew_solver_config;
+
+#define EW_SOLVER_MAX_CELLS ((size_t)1 << 26)
+
+/* Where and why a run failed (EW_ENONPHYS) and what it cost. */
+typedef struct {
+    size_t steps, cell_updates, cells_max;
+    double seconds;        /* wall time of the run                           */
+    double dt_min, dt_max; /* extreme time steps                             */
+    size_t fallbacks;      /* Riemann problems solved by the fallback        */
+    size_t repairs;        /* faces recomputed at first order because a cell
+                              would otherwise have become non-physical     */
+    /* failure (EW_ENONPHYS): the cell, its centre h, the time and state     */
+    const char *fail_what;
+    size_t fail_cell;
+    double fail_h, fail_t, fail_rho, fail_u, fail_P;
+} ew_solver_info;
+
+/* Defaults: order 2, graded mesh (q = 2.5), MC limiter, acoustic solver,
+   cfl 1 (head-synchronised steps), t0 = 0, buffer 8, cells 0 (must be
+   set), monitor_work 65536. */
+void ew_solver_config_init(ew_solver_config *c, double gamma, double delta);
+
+/* EW_SUCCESS or EW_EINVAL/EW_EDOM for a bad configuration or output times
+   (t finite, >= 0, strictly increasing, t[nt-1] > 0, nt >= 1). */
+ew_status ew_solver_validate(const ew_solver_config *c, const double *t,
+                             size_t nt);
+
+/* Bytes the workspace of a run will allocate at first (it may grow by
+   doubling if the disturbance spreads further than expected). */
+double ew_solver_workspace_bytes(const ew_solver_config *c, double t_last);
+
+typedef struct ew_solver_workspace ew_solver_workspace;
+
+/* Allocate a workspace for config c and output times t[0..nt-1] (copied).
+   *status: EW_SUCCESS, EW_EINVAL/EW_EDOM (bad input) or EW_ENOMEM. */
+ew_solver_workspace *ew_solver_alloc(const ew_solver_config *c,
+                                     const double *t, size_t nt,
+                                     ew_status *status);
+void ew_solver_free(ew_solver_workspace *w);
+
+/* Run from the initial state through all output times, calling the output
+   callback at each.  EW_SUCCESS, EW_ENONPHYS (info says where), EW_EINTR,
+   EW_EMAXITER, EW_ENOMEM.  A workspace runs once. */
+ew_status ew_solver_run(ew_solver_workspace *w, ew_solver_info *info);
+
+/* alloc + run + free. */
+ew_status ew_solver_solve(const ew_solver_config *c, const double *t,
+                          size_t nt, ew_solver_info *info);
 /* EW-SOLVER-END */
 
 #ifdef __cplusplus

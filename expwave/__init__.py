@@ -12,6 +12,8 @@ Parts
 -----
 coefficients, beta_min
     The collision closure: (e, beta, kappa) -> gamma, delta, ...
+simulate, Solution, load
+    The Lagrangian finite-volume solver of (8), the reference solution.
 velocity, density, density_simple, pressure, terminal_velocity, classical,
 head, tail, wave_head
     The paper's analytic solution as NumPy ufuncs (module ``analytic``).
@@ -20,6 +22,7 @@ density_curve, velocity_curve, x_max, escape, composite_energy, ...
 """
 from . import _core
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, beta_min, coefficients
+from .solver import Solution, load, simulate
 from . import analytic
 from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        composite_energy, composite_momentum, density,
@@ -32,4 +35,5 @@ __version__ = _core.version
 
 __all__ = ["__version__", "Coefficients", "coefficients", "beta_min",
            "KAPPA_SOLID_SPHERE"]
+__all__ += ["simulate", "Solution", "load"]
 __all__ += ["analytic"] + list(analytic.__all__)

@@ -1,0 +1,167 @@
+
+
+/*
+ * reconstruct.c -- face states for the Riemann problems.
+ *
+ * Interchangeable reconstructions with one signature (ew_sv_reconstruct_fn),
+ * chosen once per run by ew_sv_reconstruct_select:
+ *   order 1: donor cell, the face states are the cell values;
+ *   order 2: MUSCL-Hancock (van Leer 1984; Toro, "Riemann solvers and
+ *            numerical methods", section 14.4) in the Lagrangian primitive
+ *            variables (rho, u, P), with a limiter compiled into the loop
+ *            (MC, minmod or van Leer) so that no branch on the choice
+ *            remains in the loop.
+ *
+ * The pressure reconstructed is Pf, the pressure fed to the hydro step
+ * (solver_source.c).  Slopes are derivatives in h on the non-uniform grid
+ * (solver_mesh.c).  Cell 0 borders the vacuum and has no left neighbour:
+ * its slopes are zero, which costs nothing on the graded mesh where it
+ * holds a mass of H/N^2.5.
+ *
+ * Positivity.  The limited face values lie between the neighbouring cell
+ * values, so they are positive.  The Hancock half step uses the Lagrangian
+ * primitive equations
+ *     rho_t = -rho^2 u_h,  u_t = -(1/gamma) P_h,  P_t = -gamma rho P u_h,
+ * whose exact solution over dt/2 at the cell's compression x = (dt/2) rho u_h
+ * multiplies rho by 1/(1 + x) and P by (1 + x)^-gamma.  Both factors are
+ * replaced by the rational forms (1 + m(-x))/(1 + m(x)) and
+ * (1 + gamma m(-x))/(1 + gamma m(x)), m(x) = max(x, 0): equal to them to
+ * O(x^2) = O(dt^2), as the predictor needs, and positive for any x, so the
+ * predicted face states are positive without floors.  They are applied to
+ * the face values, which differs from the textbook additive predictor by
+ * O(dt dh) only.
+ */
+#include <math.h>
+
+#include "solver_internal.h"
+
+
+static inline double
+minmod2_impl(double a, double b)
+{
+    if (a * b <= 0.0)
+        return 0.0;
+    return (a > 0.0) ? fmin(a, b) : fmax(a, b);
+}
+
+static inline double
+minmod3_impl(double a, double b, double c)
+{
+    if (a > 0.0 && b > 0.0 && c > 0.0)
+        return fmin(a, fmin(b, c));
+    if (a < 0.0 && b < 0.0 && c < 0.0)
+        return fmax(a, fmax(b, c));
+    return 0.0;
+}
+
+/* Limited slope from the one-sided differences dL, dR of cell i. */
+static inline double
+limit_mc_impl(double dL, double dR, double wL, double wR, double bL, double bR)
+{
+    return minmod3_impl(wL * dL + wR * dR, bL * dL, bR * dR);
+}
+
+static inline double
+limit_minmod_impl(double dL, double dR, double wL, double wR, double bL,
+                  double bR)
+{
+    (void)wL; (void)wR; (void)bL; (void)bR;
+    return minmod2_impl(dL, dR);
+}
+
+static inline double
+limit_vanleer_impl(double dL, double dR, double wL, double wR, double bL,
+                   double bR)
+{
+    double hm;
+    (void)wL; (void)wR;
+    if (dL * dR <= 0.0)
+        return 0.0;
+    hm = 2.0 * dL * dR / (dL + dR);
+    /* keep the face values between the neighbours on a non-uniform grid */
+    return minmod3_impl(hm, bL * dL, bR * dR);
+}
+
+static void
+reconstruct_donor(ew_sv_state *s, const ew_sv_params *p, double dt)
+{
+    const size_t n = s->n;
+    size_t i;
+    (void)p; (void)dt;
+
+    for (i = 0; i < n; i++) {
+        s->rR[i] = s->rL[i + 1] = s->rho[i];
+        s->uR[i] = s->uL[i + 1] = s->u[i];
+        s->pR[i] = s->pL[i + 1] = s->Pf[i];
+        s->cR[i] = s->cL[i + 1] = s->C[i];
+    }
+}
+
+/* Step 1. limited slopes; Step 2. face values at t; Step 3. Hancock half
+   step (positive rational factors for rho and P). */
+#define EW_MUSCL_HANCOCK(NAME, LIMIT)                                         \
+static void                                                                   \
+NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
+{                                                                             \
+    const size_t n = s->n;                                                    \
+    const double hdt = 0.5 * dt, g = p->gamma, ig = p->igamma;                \
+    const double *restrict rho = s->rho, *restrict u = s->u;                  \
+    const double *restrict P = s->Pf, *restrict C = s->C;                     \
+    const double *restrict gL = s->gL, *restrict gR = s->gR;                  \
+    const double *restrict wL = s->wL, *restrict wR = s->wR;                  \
+    const double *restrict bL = s->bL, *restrict bR = s->bR;                  \
+    const double *restrict dh = s->dh;                                        \
+    double *restrict rL = s->rL, *restrict uL = s->uL, *restrict pL = s->pL;  \
+    double *restrict rR = s->rR, *restrict uR = s->uR, *restrict pR = s->pR;  \
+    double *restrict cL = s->cL, *restrict cR = s->cR;                        \
+    size_t i;                                                                 \
+                                                                              \
+    /* The cell next to the vacuum: zero slopes. */                           \
+    for (i = 0; i < n && i < 1; i++) {                                        \
+        rR[i] = rL[i + 1] = rho[i];                                           \
+        uR[i] = uL[i + 1] = u[i];                                             \
+        pR[i] = pL[i + 1] = P[i];                                             \
+        cR[i] = cL[i + 1] = C[i];                                             \
+    }                                                                         \
+    for (; i < n; i++) {                                                      \
+        const double sr = LIMIT((rho[i] - rho[i - 1]) * gL[i],                \
+                                (rho[i + 1] - rho[i]) * gR[i],                \
+                                wL[i], wR[i], bL[i], bR[i]);                  \
+        const double su = LIMIT((u[i] - u[i - 1]) * gL[i],                    \
+                                (u[i + 1] - u[i]) * gR[i],                    \
+                                wL[i], wR[i], bL[i], bR[i]);                  \
+        const double sp = LIMIT((P[i] - P[i - 1]) * gL[i],                    \
+                                (P[i + 1] - P[i]) * gR[i],                    \
+                                wL[i], wR[i], bL[i], bR[i]);                  \
+        const double half = 0.5 * dh[i];                                      \
+        const double x = hdt * rho[i] * su;                                   \
+        const double xp = fmax(x, 0.0), xm = fmax(-x, 0.0);                   \
+        const double fr = (1.0 + xm) / (1.0 + xp);                            \
+        const double fp = (1.0 + g * xm) / (1.0 + g * xp);                    \
+        const double du = -hdt * ig * sp;                                     \
+        rR[i] = (rho[i] - sr * half) * fr;                                    \
+        rL[i + 1] = (rho[i] + sr * half) * fr;                                \
+        uR[i] = u[i] - su * half + du;                                        \
+        uL[i + 1] = u[i] + su * half + du;                                    \
+        pR[i] = (P[i] - sp * half) * fp;                                      \
+        pL[i + 1] = (P[i] + sp * half) * fp;                                  \
+        cR[i] = cL[i + 1] = C[i];                                             \
+    }                                                                         \
+}
+
+EW_MUSCL_HANCOCK(reconstruct_muscl_mc, limit_mc_impl)
+EW_MUSCL_HANCOCK(reconstruct_muscl_minmod, limit_minmod_impl)
+EW_MUSCL_HANCOCK(reconstruct_muscl_vanleer, limit_vanleer_impl)
+
+ew_sv_reconstruct_fn
+ew_sv_reconstruct_select(int order, ew_solver_limiter limiter)
+{
+    if (order == 1)
+        return reconstruct_donor;
+    switch (limiter) {
+    case EW_LIMITER_MC:      return reconstruct_muscl_mc;
+    case EW_LIMITER_MINMOD:  return reconstruct_muscl_minmod;
+    case EW_LIMITER_VANLEER: return reconstruct_muscl_vanleer;
+    }
+    return NULL;
+}

@@ -1,0 +1,129 @@
+/*
+ * solver_boundary.c -- the two ends of the active region.
+ *
+ * Left, face 0 (h = 0): vacuum.  The exact solution of the Riemann problem
+ * between vacuum and the state R next to it is a rarefaction into vacuum:
+ * the face pressure is 0 and the face (the vacuum front) moves with the
+ * escape velocity of that state, u* = u_R - 2 a_R/(gamma - 1), a = sqrt(P/rho)
+ * (Toro, section 4.6).  No momentum or energy crosses it.
+ *
+ * Right, face n: the gas beyond the active region is undisturbed and known
+ * exactly, (11): rho = 1, u = 0, P = tau^-2.  Cell n is a ghost holding that
+ * state, with the flux pressure Pinf = 1/(tau_n tau_{n+1}), the exact time
+ * average of tau^-2 over the step (solver_source.c).  The face pressure is
+ * set to exactly Pinf/gamma, so that the momentum of the active region
+ * changes by exactly -(1/gamma) integral tau^-2 dt per step; the face
+ * velocity comes from the acoustic solver against the ghost (it vanishes to
+ * round-off while the cells next to the face are undisturbed).
+ *
+ * The cell next to the vacuum.  The first steps average the vacuum fan
+ * over cell 0, and the mass average of a fan has the variance of its
+ * velocity as internal energy: cell 0 would keep an entropy up to 10^3
+ * times that of the gas (the start-up error of a Lagrangian scheme at a
+ * free surface), its sound speed would drive the vacuum front far beyond
+ * the escape velocity, and its pressure would squeeze cell 1 until a
+ * second-order step makes e negative there.  The exact solution is
+ * isentropic along particle paths apart from the sink, so in the hydro step
+ * cell 0 keeps its entropy: after the conservative update its pressure is
+ * reset to K rho^gamma, K = P/rho^gamma before the step.  This is the one
+ * place where the scheme does not conserve energy; the energy it removes
+ * is returned to the driver, reported in the energy budget (`residual`),
+ * and is of the order of the mass of cell 0, H/N^q.
+ *
+ * The active region.  After every step the last `look` cells are examined;
+ * a cell counts as disturbed when it differs from (11) by more than a
+ * relative 1e-10 in V or e, or by more than 1e-10 a_inf in u.  The driver
+ * adds undisturbed cells so that `buffer` clean cells always separate the
+ * last disturbed cell from the ghost.  A second-order step moves
+ * information by at most two cells, so with buffer >= 3 no disturbance
+ * above that level ever reaches the ghost: the truncation costs a relative
+ * 1e-10 of the wave amplitude in the last cells, far below the
+ * discretisation error.
+ */
+#include <math.h>
+
+#include "solver_internal.h"
+
+#define EW_SV_CLEAN_TOL 1e-10
+
+void
+ew_sv_boundary_ghost(ew_sv_state *s, const ew_sv_params *p, double Pinf)
+{
+    const size_t n = s->n;
+    const double C = sqrt(Pinf);
+
+    s->V[n] = 1.0;
+    s->u[n] = 0.0;
+    s->e[n] = Pinf / p->ggm1;
+    s->rho[n] = 1.0;
+    s->P[n] = Pinf;
+    s->Pf[n] = Pinf;
+    s->C[n] = C;
+    s->rR[n] = 1.0;
+    s->uR[n] = 0.0;
+    s->pR[n] = Pinf;
+    s->cR[n] = C;
+}
+
+void
+ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
+{
+    const size_t n = s->n;
+
+    /* Face 0: rarefaction into vacuum. */
+    {
+        double a = sqrt(s->pR[0] / s->rR[0]);
+        s->us[0] = s->uR[0] - p->esc * a;
+        s->ps[0] = 0.0;
+        s->pu[0] = 0.0;
+    }
+    /* Face n: exact undisturbed pressure, acoustic velocity. */
+    {
+        double cl = s->cL[n], cr = s->cR[n];
+        double u = (cl * s->uL[n] - p->igamma * (Pinf - s->pL[n])) / (cl + cr);
+        s->us[n] = u;
+        s->ps[n] = Pinf * p->igamma;
+        s->pu[n] = s->ps[n] * u;
+    }
+}
+
+double
+ew_sv_boundary_vacuum_entropy(const ew_sv_state *s, const ew_sv_params *p)
+{
+    return s->P[0] * pow(s->V[0], p->gamma);
+}
+
+double
+ew_sv_boundary_vacuum_cell(ew_sv_state *s, const ew_sv_params *p, double K)
+{
+    const double V = s->Vn[0];
+    const double P = K * pow(V, -p->gamma);
+    const double e = P * V / p->ggm1;
+    const double removed = (s->en[0] - e) * s->dh[0];
+
+    if (!(V > 0.0 && V < HUGE_VAL))
+        return 0.0;         /* left for the physical check to report */
+    s->en[0] = e;
+    s->P[0] = P;
+    s->rho[0] = 1.0 / V;
+    s->C[0] = sqrt(P / V);
+    return removed;
+}
+
+size_t
+ew_sv_boundary_last_disturbed(const ew_sv_state *s, const ew_sv_params *p,
+                              size_t look, double t)
+{
+    const size_t n = s->n;
+    const double tau = 1.0 + p->delta * t;
+    const double einf = 1.0 / (tau * tau * p->ggm1);
+    const double tol = EW_SV_CLEAN_TOL;
+    size_t i, lo = (look < n) ? n - look : 0;
+
+    for (i = n; i-- > lo;) {
+        if (fabs(s->u[i]) * tau > tol || fabs(s->V[i] - 1.0) > tol
+            || fabs(s->e[i] - einf) > tol * einf)
+            return i;
+    }
+    return (size_t)-1;
+}

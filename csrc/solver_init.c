@@ -1,0 +1,100 @@
+/*
+ * solver_init.c -- initial states of the solver.
+ *
+ * The default start is the physical one: at t = 0 the gas is at rest,
+ * rho = 1, u = 0, P = 1 (11), and vacuum borders it at h = 0; only the
+ * `buffer` cells next to the vacuum are active.
+ *
+ * The alternative start (t0 > 0) takes the mass averages of V, u and
+ * E = e + u^2/2 over each cell of the classical centred rarefaction (13)
+ * at t0, in closed form (the integrands are powers of s = h/t0):
+ *     V = s^(-2/(g+1)),  u = -U (1 - s^k),  e = s^(2k)/(g (g-1)),
+ *     k = (g-1)/(g+1),  U = 2/(g-1),
+ * and e_i = <E> - <u>^2/2 (>= 0 by Jensen's inequality).  For delta > 0 (13)
+ * is not the solution at t0: its error is O(delta t0) in a region of mass
+ * t0, so the integrals carry an error of order delta t0^2 (the momentum
+ * is then t0/gamma instead of t0/(gamma tau0)).  Ahead of h = t0 the state
+ * is the undisturbed (11) at t0.
+ */
+#include <math.h>
+
+#include "solver_internal.h"
+
+void
+ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p, size_t i0,
+                       size_t i1, double t)
+{
+    const double P = ew_sv_Pinf(p->delta, t);
+    const double e = P / p->ggm1;
+    const double C = sqrt(P);
+    size_t i;
+
+    for (i = i0; i < i1; i++) {
+        s->V[i] = 1.0;
+        s->u[i] = 0.0;
+        s->e[i] = e;
+        s->rho[i] = 1.0;
+        s->P[i] = P;
+        s->C[i] = C;
+        s->Pf[i] = P;
+    }
+}
+
+/* integral over [a, b] (a, b in [0, t0]) of (h/t0)^m dh, m > -1 */
+static double
+power_integral_impl(double a, double b, double t0, double m)
+{
+    const double m1 = m + 1.0;
+    return t0 * (pow(b / t0, m1) - pow(a / t0, m1)) / m1;
+}
+
+size_t
+ew_sv_init_classical(ew_sv_state *s, const ew_sv_params *p, size_t n,
+                     double t0)
+{
+    const double g = p->gamma;
+    const double k = (g - 1.0) / (g + 1.0);
+    const double U = p->esc;
+    size_t i, fan = 0;
+
+    ew_sv_init_undisturbed(s, p, 0, n, t0);
+    for (i = 0; i < n; i++) {
+        double a = s->hf[i], b = s->hf[i + 1];
+        double m = b - a;
+        double bf, IV, Iu, IE;
+
+        if (a >= t0)
+            break;
+        fan++;
+        bf = fmin(b, t0);
+        /* Step 1. Integrals over the fan part [a, bf]. */
+        {
+            double Ik = power_integral_impl(a, bf, t0, k);
+            double I2k = power_integral_impl(a, bf, t0, 2.0 * k);
+            double Iv = power_integral_impl(a, bf, t0, -2.0 / (g + 1.0));
+            double w = bf - a;
+            IV = Iv;
+            Iu = -U * (w - Ik);
+            IE = 0.5 * U * U * (w - 2.0 * Ik + I2k) + I2k / p->ggm1;
+        }
+        /* Step 2. The undisturbed part [bf, b] of the head cell, at rest. */
+        if (b > bf) {
+            double w = b - bf;
+            IV += w;
+            IE += w * ew_sv_Pinf(p->delta, t0) / p->ggm1;
+        }
+        /* Step 3. Mass averages and the derived state. */
+        {
+            double V = IV / m, u = Iu / m, E = IE / m;
+            double e = E - 0.5 * u * u;
+            s->V[i] = V;
+            s->u[i] = u;
+            s->e[i] = e;
+            s->rho[i] = 1.0 / V;
+            s->P[i] = p->ggm1 * s->rho[i] * e;
+            s->C[i] = sqrt(s->rho[i] * s->P[i]);
+            s->Pf[i] = s->P[i];
+        }
+    }
+    return fan;
+}

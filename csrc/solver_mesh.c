@@ -1,0 +1,81 @@
+/*
+ * solver_mesh.c -- the mass grid of the solver and its fixed geometry.
+ *
+ * The mesh is designed for the disturbed region [0, H] at the last output
+ * time, H = H(t_last) of (12), with N cells:
+ *   uniform:  h_i = H i/N
+ *   graded:   h_i = H (i/N)^q
+ * Beyond H (the buffer ahead of the head) the size of the last cell
+ * repeats.  Being Lagrangian, the grid never moves in h.
+ *
+ * Why a power law and not a geometric progression: near the vacuum the
+ * solution behaves like a power of h, rho ~ h^(2/(gamma+1)) and
+ * u + U_esc ~ h^k with k = (gamma-1)/(gamma+1) (13), so u_h is infinite.
+ * On a uniform mesh a piecewise-linear representation of h^k has L1 error
+ * O(dh^(1+k)) (order 1.25 for gamma = 5/3, 1.14 for 4/3).  With h = H s^q
+ * the same function is (s^q)^k; its second derivative in s is integrable
+ * against the cell masses as soon as q (1 + k) > 2, which restores O(N^-2).
+ * q = 2 satisfies this for every gamma in (1, 5/3], since
+ * 2/(1 + k) = (gamma + 1)/gamma < 2.  A geometric progression of fixed
+ * ratio range is locally uniform near h = 0, so it only lowers the constant
+ * of the O(dh^(1+k)) error, not its order.  The cost of q = 2 is that the
+ * cells at the head are twice as large as uniform ones.
+ */
+#include <math.h>
+
+#include "solver_internal.h"
+
+double
+ew_sv_mesh_face(const ew_sv_params *p, size_t i)
+{
+    const double N = (double)p->N;
+    const double H = p->H_design;
+
+    if (i <= p->N) {
+        double s = (double)i / N;
+        if (i == p->N)
+            return H;
+        if (p->mesh == EW_MESH_GRADED)
+            return p->grading == 2.0 ? H * s * s : H * pow(s, p->grading);
+        return H * s;
+    }
+    /* Beyond the designed region: repeat the last cell. */
+    {
+        double last = H - ew_sv_mesh_face(p, p->N - 1);
+        return H + (double)(i - p->N) * last;
+    }
+}
+
+void
+ew_sv_mesh_fill(ew_sv_state *s, const ew_sv_params *p, size_t i0, size_t i1)
+{
+    size_t i;
+
+    /* Step 1. Faces and centres (and those of the two ghosts). */
+    for (i = i0; i <= i1 + 3; i++)
+        s->hf[i] = ew_sv_mesh_face(p, i);
+    for (i = i0; i < i1 + 2; i++) {
+        s->dh[i] = s->hf[i + 1] - s->hf[i];
+        s->idh[i] = 1.0 / s->dh[i];
+        s->h[i] = 0.5 * (s->hf[i] + s->hf[i + 1]);
+    }
+
+    /* Step 2. Slope geometry.  dL, dR are the one-sided differences over
+       the centre distances; the centred derivative
+       wL dL + wR dR, wL = DR/(DL + DR), wR = DL/(DL + DR), is exact for
+       quadratics on a non-uniform grid; bL, bR bound the slope so that the
+       face values stay between the neighbouring cell values (the
+       non-uniform form of the factor 2 of the MC limiter).  Cell 0 has no
+       left neighbour; its slope is zero (reconstruct.c). */
+    for (i = i0; i < i1 + 2; i++) {
+        double DL = (i > 0) ? s->h[i] - s->h[i - 1] : s->h[i];
+        double DR = s->hf[i + 2] - s->hf[i + 1];
+        DR = 0.5 * (s->dh[i] + DR);              /* h_{i+1} - h_i */
+        s->gL[i] = 1.0 / DL;
+        s->gR[i] = 1.0 / DR;
+        s->wL[i] = DR / (DL + DR);
+        s->wR[i] = DL / (DL + DR);
+        s->bL[i] = (i > 0) ? 1.0 + s->dh[i - 1] / s->dh[i] : 0.0;
+        s->bR[i] = 1.0 + (s->hf[i + 2] - s->hf[i + 1]) / s->dh[i];
+    }
+}

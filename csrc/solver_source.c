@@ -1,0 +1,72 @@
+/*
+ * solver_source.c -- the sink of (8c), integrated exactly.
+ *
+ * At fixed specific volume (8c) reads dP/dt = -2 delta rho^(1/2) P^(3/2),
+ * so P^(-1/2) grows linearly in time (verification.md):
+ *     P(t + tau) = (P^(-1/2) + delta sqrt(rho) tau)^(-2) = P q^2,
+ *     q = 1 / (1 + delta tau C),   C = sqrt(rho P).
+ * e = P/(gamma (gamma-1) rho) and C scale with q^2 and q: one division per
+ * cell and no square root.  The removed energy e (1 - q^2) is formed as
+ * e x (2 + x) q^2 with x = delta tau C, which has no cancellation when
+ * delta tau is tiny.
+ *
+ * The integrator (solver.c) applies this in Strang splitting,
+ * sink(dt/2) hydro(dt) sink(dt/2).  The hydro step is given, instead of the
+ * mid-step pressure P_m, the exact time average over the step of the
+ * sink-only evolution through P_m.  With M = P_m^(-1/2) and
+ * c = delta sqrt(rho) dt/2, P^(-1/2) runs from M - c to M + c, and
+ *     (1/dt) integral P dt = 1/((M - c)(M + c)) = P_m / (1 - y^2),
+ *     y = (delta dt/2) sqrt(rho P_m) < 1.
+ * This changes the scheme at O(dt^2) only (second order is kept) but makes
+ * the undisturbed gas feed the hydro step exactly 1/(tau_n tau_{n+1}), the
+ * time average of (11b) over the step, which is also the pressure of the
+ * right boundary flux.  The momentum budget d/dt integral u dh =
+ * -(1/gamma) tau^-2 is then integrated exactly and the undisturbed cells
+ * stay in equilibrium with that boundary.
+ */
+#include <string.h>
+
+#include "solver_internal.h"
+
+double
+ew_sv_sink(ew_sv_state *s, const ew_sv_params *p, double tau)
+{
+    const size_t n = s->n;
+    const double dt = p->delta * tau;
+    double *restrict e = s->e, *restrict P = s->P, *restrict C = s->C;
+    const double *restrict dh = s->dh;
+    double loss = 0.0;
+    size_t i;
+
+    if (dt == 0.0)
+        return 0.0;
+    for (i = 0; i < n; i++) {
+        double x = dt * C[i];
+        double q = 1.0 / (1.0 + x);
+        double q2 = q * q;
+        loss += e[i] * x * (2.0 + x) * q2 * dh[i];
+        e[i] *= q2;
+        P[i] *= q2;
+        C[i] *= q;
+    }
+    return loss;
+}
+
+void
+ew_sv_flux_pressure(ew_sv_state *s, const ew_sv_params *p, double dt)
+{
+    const size_t n = s->n;
+    const double a = 0.5 * p->delta * dt;
+    const double *restrict P = s->P, *restrict C = s->C;
+    double *restrict Pf = s->Pf;
+    size_t i;
+
+    if (a == 0.0) {
+        memcpy(Pf, P, n * sizeof *Pf);
+        return;
+    }
+    for (i = 0; i < n; i++) {
+        double y = a * C[i];
+        Pf[i] = P[i] / (1.0 - y * y);
+    }
+}

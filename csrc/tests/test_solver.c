@@ -1,0 +1,165 @@
+/* test_solver.c -- C tests of the finite-volume solver (exact properties). */
+#include <math.h>
+#include <stdio.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "expwave.h"
+#include "ew_test.h"
+
+typedef struct {
+    ew_test_state *t;
+    double gamma, delta;
+    size_t frames;
+    double l1_u;            /* L1 error of u against (13) at delta = 0 */
+    double last_t;
+} check_ctx;
+
+/* Exact mass average of u of (13) over [a, b] at time t. */
+static double
+classical_u_mean(double g, double t, double a, double b)
+{
+    double k = (g - 1.0) / (g + 1.0), U = 2.0 / (g - 1.0);
+    double aa = fmin(a, t), bb = fmin(b, t), w = bb - aa;
+    double Ik = t * (pow(bb / t, k + 1.0) - pow(aa / t, k + 1.0)) / (k + 1.0);
+    return -U * (w - Ik) / (b - a);
+}
+
+static int
+check_frame(const ew_solver_frame *f, void *vctx)
+{
+    check_ctx *c = vctx;
+    ew_test_state *t = c->t;
+    double tau = 1.0 + c->delta * f->t, a = 0.0, l1 = 0.0;
+    double M = f->t / (c->gamma * tau);     /* (1 - 1/tau)/(gamma delta) */
+    double sw = f->t * (2.0 + c->delta * f->t)
+                / (2.0 * tau * tau * c->gamma * (c->gamma - 1.0));
+    size_t i;
+    int positive = 1;
+
+    c->frames++;
+    c->last_t = f->t;
+    for (i = 0; i < f->n; i++) {
+        positive &= f->rho[i] > 0.0 && f->P[i] > 0.0 && isfinite(f->u[i]);
+        if (c->delta == 0.0)
+            l1 += fabs(f->u[i] - classical_u_mean(c->gamma, f->t, a, a + f->dh[i]))
+                  * f->dh[i];
+        a += f->dh[i];
+    }
+    c->l1_u = l1;
+    EW_CHECK(t, positive, "positive state at t = %g", f->t);
+    EW_CHECK_REL(t, f->momentum, M, 1e-12, "momentum exact");
+    EW_CHECK_REL(t, f->swept, sw, 1e-3, "swept energy");
+    EW_CHECK(t, f->kinetic <= f->swept, "energy bound at t = %g", f->t);
+    EW_CHECK(t, fabs(f->residual - f->vacuum_fix) <= 1e-12 * sw,
+             "budget closes: %g", f->residual - f->vacuum_fix);
+    return 0;
+}
+
+static void
+run_case(ew_test_state *t, double gamma, double delta, size_t cells,
+         const double *times, size_t nt, double *l1)
+{
+    ew_solver_config c;
+    ew_solver_info info;
+    check_ctx ctx = {t, gamma, delta, 0, 0.0, 0.0};
+    ew_status st;
+
+    ew_solver_config_init(&c, gamma, delta);
+    c.cells = cells;
+    c.output = check_frame;
+    c.output_ctx = &ctx;
+    st = ew_solver_solve(&c, times, nt, &info);
+    EW_CHECK(t, st == EW_SUCCESS, "run gamma=%g delta=%g: %s", gamma, delta,
+             ew_strerror(st));
+    EW_CHECK(t, ctx.frames == nt, "one frame per output");
+    EW_CHECK(t, ctx.last_t == times[nt - 1], "output exactly at t");
+    if (l1 != NULL)
+        *l1 = ctx.l1_u;
+}
+
+static void
+test_classical(ew_test_state *t)
+{
+    const double times[] = {1.0};
+    double e1, e2;
+    run_case(t, 5.0 / 3.0, 0.0, 200, times, 1, &e1);
+    run_case(t, 5.0 / 3.0, 0.0, 400, times, 1, &e2);
+    EW_CHECK(t, e2 < e1 / 3.2, "second order against (13): %g %g", e1, e2);
+    EW_CHECK(t, e2 < 1e-4, "L1 error of u %g", e2);
+}
+
+static void
+test_granular(ew_test_state *t)
+{
+    const double times[] = {0.5, 9.0, 99.0, 999.0};
+    run_case(t, 5.0 / 3.0, 1.0, 200, times, 4, NULL);
+    run_case(t, 4.0 / 3.0, 1.0, 200, times, 4, NULL);
+    run_case(t, 4.0 / 3.0, 1e-9, 100, times, 2, NULL);
+}
+
+static void
+test_bad_config(ew_test_state *t)
+{
+    ew_solver_config c;
+    const double ok[] = {1.0}, dec[] = {2.0, 1.0}, neg[] = {-1.0};
+    ew_status st;
+    ew_solver_workspace *w;
+
+    ew_solver_config_init(&c, 5.0 / 3.0, 1.0);
+    EW_CHECK(t, ew_solver_validate(&c, ok, 1) == EW_EINVAL, "cells = 0");
+    c.cells = 10;
+    EW_CHECK(t, ew_solver_validate(&c, ok, 1) == EW_SUCCESS, "valid");
+    EW_CHECK(t, ew_solver_validate(&c, dec, 2) == EW_EDOM, "decreasing t");
+    EW_CHECK(t, ew_solver_validate(&c, neg, 1) == EW_EDOM, "negative t");
+    EW_CHECK(t, ew_solver_validate(&c, ok, 0) == EW_EINVAL, "no t");
+    c.gamma = 1.0;
+    EW_CHECK(t, ew_solver_validate(&c, ok, 1) == EW_EDOM, "gamma = 1");
+    c.gamma = NAN;
+    EW_CHECK(t, ew_solver_validate(&c, ok, 1) == EW_EDOM, "gamma NaN");
+    c.gamma = 5.0 / 3.0;
+    c.cfl = 0.0;
+    EW_CHECK(t, ew_solver_validate(&c, ok, 1) == EW_EINVAL, "cfl = 0");
+    c.cfl = 1.0;
+    c.order = 3;
+    EW_CHECK(t, ew_solver_validate(&c, ok, 1) == EW_EINVAL, "order 3");
+    c.order = 2;
+    c.delta = -1.0;
+    w = ew_solver_alloc(&c, ok, 1, &st);
+    EW_CHECK(t, w == NULL && st == EW_EDOM, "alloc refuses delta < 0");
+    EW_CHECK(t, ew_solver_run(NULL, NULL) == EW_EINVAL, "run(NULL)");
+}
+
+static int
+stop_monitor(double tm, size_t steps, void *ctx)
+{
+    (void)tm; (void)steps; (void)ctx;
+    return 1;
+}
+
+static void
+test_interrupt(ew_test_state *t)
+{
+    ew_solver_config c;
+    const double times[] = {999.0};
+    ew_status st;
+
+    ew_solver_config_init(&c, 5.0 / 3.0, 1.0);
+    c.cells = 2000;
+    c.monitor = stop_monitor;
+    c.monitor_work = 1000;
+    st = ew_solver_solve(&c, times, 1, NULL);
+    EW_CHECK(t, st == EW_EINTR, "monitor stops the run: %s", ew_strerror(st));
+}
+
+int
+main(void)
+{
+    ew_test_state t = {"test_solver", 0, 0};
+    gsl_set_error_handler_off();
+    test_classical(&t);
+    test_granular(&t);
+    test_bad_config(&t);
+    test_interrupt(&t);
+    return ew_test_summary(&t);
+}

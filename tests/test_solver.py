@@ -1,0 +1,305 @@
+"""Verification of the finite-volume solver against exact properties of (8).
+
+References (verification.md): the classical centred rarefaction (13) at
+delta = 0, scale invariance in (tau, x), the energy bound and budget, the
+exact momentum, the undisturbed state (11) and head (12), the head
+expansion (35)-(36) to first order, delta -> 0 continuity, and convergence
+under refinement.  Nothing here uses the paper's composite solution.
+"""
+import math
+
+import numpy as np
+import pytest
+
+import expwave
+
+G53, G43 = 5.0 / 3.0, 4.0 / 3.0
+
+
+# ---------------------------------------------------------------- exact (13)
+def classical_means(g, t, hf):
+    """Exact mass averages over the cells [hf[i], hf[i+1]] of (13) at time t,
+    turned into (rho, u, P) the way the solver derives them from its
+    conserved V, u, E: rho = 1/<V>, P = g (g-1) (<E> - <u>^2/2) / <V>.
+    (13): rho = z^(2/(g+1)), u = -2/(g-1) (1 - z^((g-1)/(g+1))), P = rho^g,
+    z = h/t, undisturbed for h >= t."""
+    k = (g - 1) / (g + 1)
+    U = 2 / (g - 1)
+    a = np.minimum(hf[:-1], t)
+    b = np.minimum(hf[1:], t)
+    m = hf[1:] - hf[:-1]
+
+    def I(p):                              # integral of (h/t)^p over [a, b]
+        return t * ((b / t) ** (p + 1) - (a / t) ** (p + 1)) / (p + 1)
+
+    w = b - a
+    IV = I(-2 / (g + 1)) + (m - w)
+    Iu = -U * (w - I(k))
+    IE = 0.5 * U * U * (w - 2 * I(k) + I(2 * k)) + (I(2 * k) + m - w) / (g * (g - 1))
+    V, u, E = IV / m, Iu / m, IE / m
+    return 1 / V, u, g * (g - 1) * (E - 0.5 * u * u) / V
+
+
+def faces(sol, k):
+    return np.concatenate([[0.0], np.cumsum(sol.dh[k])])
+
+
+def l1_errors(sol, k=-1):
+    g = sol.gamma
+    t = sol.t[k]
+    r, u, P = classical_means(g, t, faces(sol, k))
+    dh = sol.dh[k]
+    return np.array([np.sum(np.abs(sol.rho[k] - r) * dh),
+                     np.sum(np.abs(sol.u[k] - u) * dh),
+                     np.sum(np.abs(sol.P[k] - P) * dh)])
+
+
+def orders(errs):
+    errs = np.asarray(errs)
+    return np.log2(errs[:-1] / errs[1:])
+
+
+# ------------------------------------------------------ delta = 0, order
+@pytest.mark.parametrize("g", [G53, G43])
+def test_classical_default_second_order(g):
+    """Default scheme (order 2, graded mesh): observed L1 order >= 1.8 for
+    rho and u (and P) between N = 400 and 800."""
+    errs = [l1_errors(expwave.simulate(g, 0.0, 1.0, cells=N)) for N in (200, 400, 800)]
+    p = orders(errs)
+    print("gamma", g, "L1", errs[-1], "orders rho/u/P", p)
+    assert np.all(p[-1] >= 1.8), p
+    assert np.all(errs[-1] < 2e-5)
+
+
+@pytest.mark.parametrize("order,mesh,lo", [(2, "uniform", 0.9), (1, "graded", 0.75),
+                                           (1, "uniform", 0.75)])
+def test_classical_other_schemes(order, mesh, lo):
+    """The other combinations converge, at the orders the README reports:
+    about 1 on the uniform mesh (the u_h singularity and the start-up),
+    0.8-0.95 at first order (the head kink)."""
+    errs = [l1_errors(expwave.simulate(G53, 0.0, 1.0, cells=N, order=order, mesh=mesh))
+            for N in (200, 400, 800)]
+    p = orders(errs)
+    print(order, mesh, errs[-1], p)
+    assert np.all(p >= lo), p
+
+
+def test_classical_front_and_positions():
+    """X(h, t) = X(0, t) + integral V dh; the undisturbed gas has not moved
+    (X = h ahead of the head), and the front moves at about -U_esc."""
+    s = expwave.simulate(G53, 0.0, 1.0, cells=800)
+    hf = faces(s, 0)
+    Xf = s.front[0] + np.concatenate([[0], np.cumsum(s.dh[0] / s.rho[0])])
+    assert Xf[-1] == pytest.approx(hf[-1], rel=1e-12)
+    np.testing.assert_allclose(s.X[0], 0.5 * (Xf[1:] + Xf[:-1]), rtol=0, atol=1e-12)
+    assert s.front[0] == pytest.approx(-3.0, rel=0.1)
+
+
+# ------------------------------------------------------ scale invariance
+def test_scale_invariance():
+    """delta = 1 and delta = 0.25 at the same tau give the same fields as
+    functions of x = delta h (the discrete scheme is invariant too, so the
+    agreement is at round-off)."""
+    taus = np.array([3.0, 30.0])
+    a = expwave.simulate(G53, 1.0, taus - 1, cells=300)
+    b = expwave.simulate(G53, 0.25, (taus - 1) / 0.25, cells=300)
+    for k in range(len(taus)):
+        np.testing.assert_allclose(a.x(k), b.x(k), rtol=1e-12)
+        for name in ("rho", "u", "P"):
+            np.testing.assert_allclose(getattr(a, name)[k], getattr(b, name)[k],
+                                       rtol=1e-9, atol=1e-12 * taus[k] ** -1)
+    np.testing.assert_allclose(a.kinetic, 0.25 * b.kinetic, rtol=1e-9)
+    np.testing.assert_allclose(a.momentum, 0.25 * b.momentum, rtol=1e-9)
+
+
+# ------------------------------------------------------ energy, momentum
+def swept_exact(g, d, t):
+    tau = 1 + d * t
+    # (1 - tau^-2)/(2 delta g (g-1)) without cancellation
+    return t * (2 + d * t) / (2 * tau * tau * g * (g - 1))
+
+
+def momentum_exact(g, d, t):
+    return t / (g * (1 + d * t))          # (1 - 1/tau)/(gamma delta)
+
+
+@pytest.mark.parametrize("g", [G53, G43])
+@pytest.mark.parametrize("d", [0.0, 0.3, 1.0])
+def test_energy_bound_budget_momentum(g, d):
+    t = np.array([0.5, 5.0, 50.0, 500.0])
+    s = expwave.simulate(g, d, t, cells=300)
+    sw = swept_exact(g, d, t)
+    assert np.all(s.kinetic <= s.swept)
+    assert np.all(s.kinetic <= sw)
+    np.testing.assert_allclose(s.swept, sw, rtol=1e-4)
+    # budget: residual = vacuum_fix + round-off; both tiny against swept
+    np.testing.assert_allclose(s.residual - s.vacuum_fix, 0, atol=1e-12 * sw.max())
+    # the isentropic vacuum cell removes at most its velocity variance,
+    # of order U_esc^2 times its mass (H/N^2.5)
+    assert np.all(np.abs(s.vacuum_fix) <= (2 / (g - 1)) ** 2 * s.dh[-1][0])
+    assert np.all(s.dissipated >= 0) and np.all(s.internal > 0)
+    # momentum exact to round-off
+    np.testing.assert_allclose(s.momentum, momentum_exact(g, d, t), rtol=1e-12)
+
+
+def test_undisturbed_state_and_head():
+    g, d = G53, 1.0
+    taus = np.array([10.0, 100.0, 1000.0])
+    s = expwave.simulate(g, d, taus - 1, cells=400)
+    for k, tau in enumerate(taus):
+        H = math.log(tau) / d
+        dh = s.dh[k][-1]
+        ahead = s.h[k] > H + 4 * dh
+        assert ahead.sum() >= 3
+        # the numerical precursor of the kink: below 1e-6 a_inf four cells ahead
+        assert np.all(np.abs(s.u[k][ahead]) * tau < 1e-6)
+        np.testing.assert_allclose(s.rho[k][ahead], 1.0, rtol=1e-6)
+        np.testing.assert_allclose(s.P[k][ahead], tau ** -2, rtol=1e-6)
+        assert abs(s.head[k] - H) <= 3 * dh, (s.head[k], H, dh)
+        behind = s.h[k] < H - 3 * dh
+        assert np.all(s.u[k][behind] < 0)
+
+
+def test_head_expansion_first_order():
+    """(35)-(36) with c = 1: rho = 1 + rho1 eps, u = rho1 eps/tau,
+    rho1 = [gamma (gamma+1) (1 - tau^(1/(2 gamma)))]^-1, eps = 1 - e^x/tau.
+    The deviation of the solver from it is O(eps^2): the relative deviation
+    falls in proportion to eps."""
+    g, d = G53, 1.0
+    taus = np.array([10.0, 100.0])
+    s = expwave.simulate(g, d, taus - 1, cells=1600)
+    for k, tau in enumerate(taus):
+        rho1 = 1.0 / (g * (g + 1) * (1 - tau ** (1 / (2 * g))))
+        eps = 1 - np.exp(s.x(k)) / tau
+        rel = {}
+        for lo, hi in ((0.05, 0.1), (0.1, 0.2)):
+            m = (eps > lo) & (eps < hi)
+            rr = (s.rho[k][m] - 1) / (rho1 * eps[m]) - 1
+            ru = s.u[k][m] / (rho1 * eps[m] / tau) - 1
+            rel[lo] = (np.mean(np.abs(rr)), np.mean(np.abs(ru)))
+        print(tau, rel)
+        assert rel[0.05][0] < 2 * 0.1 and rel[0.05][1] < 2 * 0.1
+        assert rel[0.05][0] < 0.75 * rel[0.1][0]
+        assert rel[0.05][1] < 0.75 * rel[0.1][1]
+
+
+def test_delta_to_zero_continuity():
+    """delta = 1e-9 against delta = 0 and (13): no 0/0, same accuracy.  (The
+    two runs may differ by one time step at the head, where the step is
+    synchronised with (12), so the fields agree to the discretisation
+    error, not to round-off.)"""
+    t = [0.3, 1.0]
+    a = expwave.simulate(G53, 0.0, t, cells=200)
+    b = expwave.simulate(G53, 1e-9, t, cells=200)
+    for k in range(2):
+        ea, eb = l1_errors(a, k), l1_errors(b, k)
+        np.testing.assert_allclose(eb, ea, rtol=0.2)
+        n = min(len(a.u[k]), len(b.u[k]))
+        for name in ("rho", "u", "P"):
+            np.testing.assert_allclose(getattr(b, name)[k][:n], getattr(a, name)[k][:n],
+                                       atol=2e-3)
+    np.testing.assert_allclose(b.kinetic, a.kinetic, rtol=1e-5)
+    np.testing.assert_allclose(b.momentum, momentum_exact(G53, 1e-9, np.array(t)),
+                               rtol=1e-12)
+    assert np.all(np.isfinite(b.swept)) and np.all(np.isfinite(b.dissipated))
+
+
+# ------------------------------------------------------ long runs
+def test_long_run_gamma_43():
+    tau = np.array([1e3, 1e6])
+    s = expwave.simulate(G43, 1.0, tau - 1)
+    for name in ("kinetic", "momentum", "internal", "dissipated", "swept"):
+        assert np.all(np.isfinite(getattr(s, name)))
+    assert np.all(s.kinetic <= s.swept)
+    np.testing.assert_allclose(s.momentum, momentum_exact(G43, 1.0, tau - 1), rtol=1e-12)
+    assert s.steps < 3 * s.cells
+    assert s.seconds < 1.0
+    for k in range(2):
+        assert np.all(np.isfinite(s.rho[k])) and np.all(s.rho[k] > 0) and np.all(s.P[k] > 0)
+
+
+@pytest.mark.xfail(raises=FloatingPointError, strict=True,
+                   reason="known limitation: with gamma = 5/3 the second-order scheme "
+                          "loses positivity next to the vacuum beyond tau ~ 2e3")
+def test_long_run_gamma_53():
+    expwave.simulate(G53, 1.0, 1e6 - 1)
+
+
+def test_nonphysical_error_says_where_and_when():
+    with pytest.raises(FloatingPointError, match=r"at h = .* \(cell \d+\), t = "):
+        expwave.simulate(G53, 1.0, 1e4 - 1)
+
+
+def test_long_run_first_order_gamma_53():
+    s = expwave.simulate(G53, 1.0, 1e6 - 1, order=1)
+    assert np.all(s.kinetic <= s.swept)
+    np.testing.assert_allclose(s.momentum, momentum_exact(G53, 1.0, 1e6 - 1), rtol=1e-12)
+
+
+# ------------------------------------------------------ convergence, delta > 0
+@pytest.mark.parametrize("g", [G53, G43])
+def test_richardson_kinetic(g):
+    """Kinetic energy at tau = 10, 100, 1000 (delta = 1) on N, 2N, 4N, 8N:
+    observed order and Richardson error of the default resolution."""
+    taus = np.array([10.0, 100.0, 1000.0])
+    Ns = (200, 400, 800, 1600)
+    K = np.array([expwave.simulate(g, 1.0, taus - 1, cells=N).kinetic for N in Ns])
+    dK = np.diff(K, axis=0)
+    p = np.log2(np.abs(dK[-2] / dK[-1]))
+    K_inf = K[-1] + dK[-1] / (2 ** p - 1)
+    err_default = np.abs(K[0] / K_inf - 1)
+    print("gamma", g, "K_inf", K_inf, "order", p, "err(200)", err_default)
+    assert np.all(p > 1.5)
+    assert np.all(err_default < 1e-3)
+
+
+# ------------------------------------------------------ API
+def test_outputs_exact_times_and_save_load(tmp_path):
+    t = [0.0, 0.1, 1.0 / 3.0, 2.0]
+    s = expwave.simulate(G53, 0.5, t, cells=50)
+    assert list(s.t) == t
+    assert s.n_cells[0] == 8 and s.kinetic[0] == 0.0
+    assert np.all(np.diff(s.steps_at) >= 0) and s.steps == s.steps_at[-1]
+    p = tmp_path / "run.npz"
+    s.save(p)
+    r = expwave.load(p)
+    assert r.params == s.params and r.steps == s.steps and r.info == s.info
+    for name in ("h", "dh", "rho", "u", "P", "X"):
+        for a, b in zip(getattr(s, name), getattr(r, name)):
+            assert a.dtype == b.dtype and np.array_equal(a, b)
+    for name in ("kinetic", "momentum", "internal", "dissipated", "swept", "residual",
+                 "vacuum_fix", "head", "front", "steps_at", "n_cells", "t"):
+        assert np.array_equal(getattr(s, name), getattr(r, name))
+
+
+def test_callback_progress_and_interrupt(capsys):
+    calls = []
+    expwave.simulate(G53, 1.0, 999.0, cells=4000, callback=lambda t, n: calls.append(t),
+                     progress=True)
+    assert calls and all(0 < c <= 999.0 for c in calls)
+    assert "expwave.simulate" in capsys.readouterr().err
+
+    def stop(t, n):
+        raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        expwave.simulate(G53, 1.0, 999.0, cells=4000, callback=stop)
+
+
+@pytest.mark.parametrize("kw,exc", [
+    (dict(gamma=1.0), ValueError), (dict(gamma=1.7), ValueError),
+    (dict(gamma=float("nan")), ValueError), (dict(delta=-1e-3), ValueError),
+    (dict(delta=float("inf")), ValueError), (dict(t=-1.0), ValueError),
+    (dict(t=[1.0, 0.5]), ValueError), (dict(t=[1.0, 1.0]), ValueError),
+    (dict(t=0.0), ValueError), (dict(t=float("nan")), ValueError),
+    (dict(t=[]), ValueError), (dict(cells=0), ValueError), (dict(cells=10**9), ValueError),
+    (dict(cells=2.5), TypeError), (dict(cfl=0.0), ValueError), (dict(cfl=1.5), ValueError),
+    (dict(cfl=float("nan")), ValueError), (dict(order=3), ValueError),
+    (dict(mesh="foo"), ValueError), (dict(gamma="a"), TypeError),
+    (dict(t=[1.0], t0=2.0), ValueError), (dict(callback=3), TypeError),
+    (dict(cells=5_000_000, t=np.linspace(1, 2, 1000)), MemoryError),
+])
+def test_bad_input(kw, exc):
+    args = dict(gamma=G53, delta=1.0, t=1.0)
+    args.update(kw)
+    with pytest.raises(exc):
+        expwave.simulate(**args)
