@@ -810,64 +810,96 @@ pick_block(int which, int fast)
     }
 }
 
-static void
-gather(double *dst, const char *src, ptrdiff_t step, size_t m)
+/* Pointer to the EW_BLK inputs of one block: the array itself when it is
+   contiguous and the block is full, else a copy in buf (a value repeated
+   along a zero stride is copied once, by the caller). */
+static const double *
+block_input(double *buf, const char *src, ptrdiff_t step, size_t m)
 {
     size_t i;
     if (step == (ptrdiff_t)sizeof(double)) {
-        memcpy(dst, src, m * sizeof(double));
-        return;
+        if (m == EW_BLK)
+            return (const double *)(const void *)src;
+        memcpy(buf, src, m * sizeof(double));
+    } else if (step != 0) {
+        for (i = 0; i < m; i++)
+            memcpy(buf + i, src + (ptrdiff_t)i * step, sizeof(double));
     }
-    for (i = 0; i < m; i++)
-        memcpy(dst + i, src + (ptrdiff_t)i * step, sizeof(double));
+    return buf;
+}
+
+static int
+overlaps(const char *a, size_t na, const char *b, size_t nb)
+{
+    return (uintptr_t)a < (uintptr_t)b + nb && (uintptr_t)b < (uintptr_t)a + na;
 }
 
 static void
 composite_array(int which, size_t n, char *const *args, const ptrdiff_t *steps)
 {
-    double T[EW_BLK], H[EW_BLK], G[EW_BLK], D[EW_BLK], O[EW_BLK];
+    double buf[4][EW_BLK], O[EW_BLK];
     int64_t bad[EW_BLK];
     const block_fn blk = pick_block(which, cpu_has_v4());
-    size_t start;
-    int domain_error = 0;
+    size_t start, i;
+    int k, domain_error = 0;
     fenv_t env;
 
     /* The fast loop evaluates the formulas on points it then rejects, which
        can raise spurious flags: hold them, and raise FE_INVALID at the end
        only if a NaN came out of non-NaN arguments (out of domain). */
     feholdexcept(&env);
+    for (k = 0; k < 4; k++) {             /* zero strides: fill once      */
+        if (steps[k] == 0 && n > 0) {
+            double v;
+            memcpy(&v, args[k], sizeof v);
+            for (i = 0; i < EW_BLK; i++)
+                buf[k][i] = v;
+        } else {
+            for (i = 0; i < EW_BLK; i++)  /* harmless padding             */
+                buf[k][i] = (k == 1) ? 0.5 : 1.0;
+        }
+    }
     for (start = 0; start < n; start += EW_BLK) {
         const size_t m = (n - start < EW_BLK) ? n - start : EW_BLK;
-        size_t i;
-        int uniform = 1;
+        const double *in[4];
+        double *o = O;
         char *op = args[4] + (ptrdiff_t)start * steps[4];
+        int uniform = 1;
 
-        gather(T, args[0] + (ptrdiff_t)start * steps[0], steps[0], m);
-        gather(H, args[1] + (ptrdiff_t)start * steps[1], steps[1], m);
-        gather(G, args[2] + (ptrdiff_t)start * steps[2], steps[2], m);
-        gather(D, args[3] + (ptrdiff_t)start * steps[3], steps[3], m);
-        for (i = m; i < EW_BLK; i++) {        /* harmless padding */
-            T[i] = 1.0;
-            H[i] = 0.5;
-            G[i] = G[0];
-            D[i] = 1.0;
-        }
+        for (k = 0; k < 4; k++)
+            in[k] = block_input(buf[k], args[k] + (ptrdiff_t)start * steps[k],
+                                steps[k], m);
+        if (m < EW_BLK && in[2] == buf[2])
+            for (i = m; i < EW_BLK; i++)
+                buf[2][i] = buf[2][0];
         if (steps[2] != 0)
             for (i = 1; i < m; i++)
-                uniform &= (G[i] == G[0]);
-        blk(T, H, G, D, O, bad, uniform);
+                uniform &= (in[2][i] == in[2][0]);
+        /* write straight into a full contiguous output block that does not
+           overlap the inputs of this block */
+        if (steps[4] == (ptrdiff_t)sizeof(double) && m == EW_BLK) {
+            int ov = 0;
+            for (k = 0; k < 4; k++)
+                ov |= overlaps(op, EW_BLK * sizeof(double),
+                               (const char *)in[k], EW_BLK * sizeof(double));
+            if (!ov)
+                o = (double *)(void *)op;
+        }
+        blk(in[0], in[1], in[2], in[3], o, bad, uniform);
         for (i = 0; i < m; i++)
             if (bad[i]) {
-                O[i] = composite_point(which, T[i], H[i], G[i], D[i]);
-                if (isnan(O[i]) && !isnan(T[i]) && !isnan(H[i])
-                    && !isnan(G[i]) && !isnan(D[i]))
+                o[i] = composite_point(which, in[0][i], in[1][i], in[2][i], in[3][i]);
+                if (isnan(o[i]) && !isnan(in[0][i]) && !isnan(in[1][i])
+                    && !isnan(in[2][i]) && !isnan(in[3][i]))
                     domain_error = 1;
             }
-        if (steps[4] == (ptrdiff_t)sizeof(double))
-            memcpy(op, O, m * sizeof(double));
-        else
-            for (i = 0; i < m; i++)
-                memcpy(op + (ptrdiff_t)i * steps[4], O + i, sizeof(double));
+        if (o == O) {
+            if (steps[4] == (ptrdiff_t)sizeof(double))
+                memcpy(op, O, m * sizeof(double));
+            else
+                for (i = 0; i < m; i++)
+                    memcpy(op + (ptrdiff_t)i * steps[4], O + i, sizeof(double));
+        }
     }
     fesetenv(&env);
     if (domain_error)

@@ -14,7 +14,8 @@
  * Accuracy (measured against mpmath in the tests of the analytic part):
  *   ew_exp_dd:  e^z and e^z - 1 within about 1 ulp for |z| < 1400
  *               (results beyond the double range saturate to 0, -1 or inf).
- *   ew_log_dd:  hi + lo within about 2^-62 |log v| for positive normal v.
+ *   ew_log_dd:  hi + lo within about 1e-17 + 2^-62 |log v| absolute for
+ *               positive normal v (relative 2^-62 near v = 1).
  *
  * Not for general use: no errno, no special values except as documented.
  */
@@ -102,7 +103,8 @@ ew_exp_dd(double zh, double zl, double *e, double *em1)
    give garbage: callers exclude them).
    Step 1. v = 2^k m with m in [sqrt(1/2), sqrt(2)), by integer arithmetic.
    Step 2. f = m - 1 (exact), s = f / (2 + f) to double-double (one division).
-   Step 3. log m = 2 atanh s = 2 s + s R(s^2), R to degree 11 in s^2.
+   Step 3. log m = 2 atanh s = 2 s + s R(s^2), R to degree 9 in s^2 (the
+           first omitted term is below 1e-17 absolute).
    Step 4. k ln2 + 2 s_hi by Fast2Sum, the small terms added to the tail. */
 EW_INLINE void
 ew_log_dd(double v, double *hi, double *lo)
@@ -119,9 +121,7 @@ ew_log_dd(double v, double *hi, double *lo)
     double sl = (fma(-s, d, f) - s * dl) * inv_d;
     double w = s * s, R, kd = (double)k, A, B, h, l, H;
 
-    R = 0x1.642c8590b2164p-4;
-    R = fma(R, w, 0x1.8618618618618p-4);
-    R = fma(R, w, 0x1.af286bca1af28p-4);
+    R = 0x1.af286bca1af28p-4;
     R = fma(R, w, 0x1.e1e1e1e1e1e1ep-4);
     R = fma(R, w, 0x1.1111111111111p-3);
     R = fma(R, w, 0x1.3b13b13b13b14p-3);
