@@ -121,8 +121,8 @@ double ew_wave_head(double t, double delta);
 /* Composite velocity u_s, (42) with c = 1 (41b); u <= 0. */
 double ew_velocity(double t, double h, double gamma, double delta);
 
-/* Composite density rho_s, full form (43).  (43) is not positive
-   definite far from its matching regions: the formula is returned as is. */
+/* Composite density rho_s, full form (43).  Evaluated as a sum of three
+   non-negative terms (1/rho_s >= 1), so that nothing cancels as gamma -> 1. */
 double ew_density(double t, double h, double gamma, double delta);
 
 /* Simplified density (45): rho_s = 1/(1 + U'(x)(tau - e^x)).  It drops the
