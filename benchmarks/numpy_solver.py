@@ -9,7 +9,8 @@ flux pressure, the same MUSCL-Hancock reconstruction (MC, minmod or van Leer
 limiter on the non-uniform grid, positive rational predictor, zero slope in
 the cell next to the vacuum), the same acoustic Riemann solver with the
 two-rarefaction fallback, the same vacuum and undisturbed boundary fluxes,
-the isentropic reset of the cell next to the vacuum, the a posteriori
+the isentropic reset of the cell next to the vacuum, the dual-energy
+switch (``dual_energy``; 0 turns it off, as in the C solver), the a posteriori
 first-order repair of non-physical cells, the head-synchronised time step
 and the growing active region.
 
@@ -70,8 +71,10 @@ class Solver:
 
     def __init__(self, gamma, delta, t_last, cells, order=2, mesh="graded",
                  cfl=1.0, t0=0.0, limiter="mc", riemann="acoustic",
-                 grading=2.5, buffer=8):
+                 grading=2.5, buffer=8, dual_energy=0.0):
         g = float(gamma)
+        self.eta = float(dual_energy)
+        self.entropy_cells = 0
         self.g, self.gm1, self.ig = g, g - 1.0, 1.0 / g
         self.ggm1 = g * (g - 1.0)
         self.esc = 2.0 / (g - 1.0)
@@ -310,6 +313,14 @@ class Solver:
         u0 = self.u[:n]
         Vi = self.V[:n] + k * (us[1:n + 1] - us[:n])
         ei = self.e[:n] + dE - du * (u0 + 0.5 * du)
+        if self.eta > 0.0:              # dual-energy switch (not in cell 0)
+            w = np.maximum(np.abs(us[:n] - u0), np.abs(us[1:n + 1] - u0))
+            sw = (ei < self.eta * w * w) & (Vi > 0) & (Vi < _INF)
+            sw[:1] = False
+            j = np.flatnonzero(sw)
+            if j.size:
+                ei[j] = self.e[j] * (self.V[j] / Vi[j]) ** self.gm1
+                self.entropy_cells += j.size
         r = 1.0 / Vi
         Pi = self.ggm1 * r * ei
         ui = u0 + du
@@ -327,6 +338,10 @@ class Solver:
         u0 = self.u[i]
         Vn = self.V[i] + k * (self.us[i + 1] - self.us[i])
         en = self.e[i] + dE - du * (u0 + 0.5 * du)
+        if i > 0 and self.eta > 0.0:
+            w = max(abs(self.us[i] - u0), abs(self.us[i + 1] - u0))
+            if en < self.eta * w * w and 0.0 < Vn < _INF:
+                en = self.e[i] * math.pow(self.V[i] / Vn, self.gm1)
         r = 1.0 / Vn
         Pn = self.ggm1 * r * en
         self.Vn[i], self.un[i], self.en[i] = Vn, u0 + du, en
@@ -475,9 +490,24 @@ class Solver:
 
 
 def simulate(gamma, delta, t, cells=200, order=2, mesh="graded", cfl=1.0,
-             t0=0.0, limiter="mc", riemann="acoustic", grading=2.5, buffer=8):
-    """Run the NumPy scheme; returns (list of output dicts, Solver)."""
+             t0=0.0, limiter="mc", riemann="acoustic", grading=2.5, buffer=8,
+             dual_energy=None):
+    """Run the NumPy scheme; returns (list of output dicts, Solver).
+
+    ``dual_energy=None`` takes the C solver's default (0 if the installed
+    solver has no such switch)."""
+    if dual_energy is None:
+        dual_energy = c_dual_energy_default()
     tt = [float(x) for x in np.atleast_1d(t)]
     s = Solver(gamma, delta, tt[-1], cells, order, mesh, cfl, t0, limiter,
-               riemann, grading, buffer)
+               riemann, grading, buffer, dual_energy)
     return s.run(tt), s
+
+
+def c_dual_energy_default():
+    """The default ``dual_energy`` of expwave.simulate (0.0 if it has none)."""
+    import inspect
+
+    import expwave
+    par = inspect.signature(expwave.simulate).parameters.get("dual_energy")
+    return 0.0 if par is None else float(par.default)
