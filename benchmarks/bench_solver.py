@@ -48,6 +48,21 @@ def cpu_model():
     return platform.processor() or "unknown CPU"
 
 
+def build_id():
+    """The commit of the measured code, and whether its C sources differ."""
+    try:
+        root = HERE.parent
+        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root,
+                              capture_output=True, text=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "csrc", "expwave"],
+                               cwd=root, capture_output=True, text=True).stdout.strip()
+        if not head:
+            return "expwave (no git)"
+        return f"expwave {head}" + (" + uncommitted changes in csrc/expwave" if dirty else "")
+    except OSError:
+        return "expwave (no git)"
+
+
 def cpu_time(f):
     t = time.process_time()
     f()
@@ -94,7 +109,7 @@ def main():
 
     date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
     out(f"expwave solver vs the same scheme in NumPy; {date}; {cpu_model()}, "
-        f"2 cores shared; numpy {np.__version__}")
+        f"2 cores shared; {build_id()}; numpy {np.__version__}")
     worst = agreement(out)
     out()
     out(f"Throughput (gamma = 5/3, delta = 1, tau = {TAU:g}; medians of interleaved runs, CPU time):")
@@ -129,7 +144,7 @@ def main():
     (res / "bench_solver.txt").write_text("\n".join(lines) + "\n")
     (res / "bench_solver.md").write_text(
         f"Solver throughput, C vs the same scheme in NumPy (`benchmarks/bench_solver.py`), "
-        f"{date}, {cpu_model()}, 2 cores shared; gamma = 5/3, delta = 1, tau = {TAU:g}, "
+        f"{date}, {cpu_model()}, 2 cores shared, {build_id()}; gamma = 5/3, delta = 1, tau = {TAU:g}, "
         f"graded mesh; CPU time, medians of the runs shown, interleaved. "
         f"The two agree to {worst:.0e} (same steps, same repairs).\n\n" + "\n".join(md) + "\n")
     return 0
