@@ -285,8 +285,10 @@ typedef struct {
     double swept;          /* integral of e_inf d(head): energy swept in     */
     double residual;       /* swept - (kinetic + internal + dissipated)      */
     double vacuum_fix;     /* energy removed by keeping cell 0 isentropic
-                              (solver_boundary.c); residual - vacuum_fix is
-                              round-off                                    */
+                              (solver_boundary.c)                           */
+    double entropy_fix;    /* energy removed by the dual-energy switch
+                              (solver_update.c); residual - vacuum_fix -
+                              entropy_fix is round-off                     */
     double head;           /* numerical head: the characteristic dh/dt = C
                               from h = 0 traced through the computed state  */
     double front;          /* X(0, t), the Eulerian vacuum front             */
@@ -310,6 +312,11 @@ typedef struct {
     double cfl;            /* (0, 1]; 1: steps synchronised with the head   */
     ew_solver_limiter limiter;
     ew_solver_riemann riemann;
+    double dual_energy;    /* eta in [0, 1]: a cell whose internal energy
+                              after the conservative update is below
+                              eta w^2 (w the largest speed of its faces
+                              relative to it) takes the isentropic value
+                              instead (solver_update.c); 0 disables        */
     double t0;             /* 0: start from the discontinuity at t = 0;
                               > 0: start from the classical solution (13) at
                               t0 (an approximation of order delta t0 when
@@ -331,6 +338,10 @@ typedef struct {
     size_t fallbacks;      /* Riemann problems solved by the fallback        */
     size_t repairs;        /* faces recomputed at first order because a cell
                               would otherwise have become non-physical     */
+    size_t vacuum_faces;   /* Riemann problems whose sides separate faster
+                              than their escape speeds: P* = 0 (riemann.c) */
+    size_t entropy_cells;  /* cell updates that took the isentropic internal
+                              energy (dual_energy)                         */
     /* failure (EW_ENONPHYS): the cell, its centre h, the time and state     */
     const char *fail_what;
     size_t fail_cell;
@@ -338,6 +349,7 @@ typedef struct {
 } ew_solver_info;
 
 /* Defaults: order 2, graded mesh (q = 2.5), MC limiter, acoustic solver,
+   dual_energy 1e-2,
    cfl 1 (head-synchronised steps), t0 = 0, buffer 8, cells 0 (must be
    set), monitor_work 65536. */
 void ew_solver_config_init(ew_solver_config *c, double gamma, double delta);

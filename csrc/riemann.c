@@ -16,9 +16,9 @@
  * Its error is second order in the jumps, which is all a second-order
  * scheme needs in smooth flow, at a few flops and one division per face.
  * It is a linearisation: in a strong rarefaction it underestimates P*, and
- * can make it negative.  So where the result moves P* from either side by
- * more than half of that side's pressure (in this problem only next to the
- * vacuum, where u_h is infinite), the face is solved instead by
+ * can make it negative.  So where the result lowers P* below half of
+ * either side's pressure (in this problem only next to the vacuum, where
+ * u_h is infinite), the face is solved instead by
  *
  * the two-rarefaction solver (Toro, section 9.4.1, eq. 9.36), exact when
  * both waves are rarefactions, which every wave of this flow is:
@@ -26,17 +26,48 @@
  *              / (a_L P_L^-z + a_R P_R^-z),   z = (gamma-1)/(2 gamma),
  *     u* = u_L + 2 a_L/(gamma-1) (1 - (P* / P_L)^z)       (averaged with the
  *          equivalent right-hand expression for symmetry),
- * with a = sqrt(P/rho).  It never gives a negative pressure.  A
- * non-positive numerator means that the two sides separate faster than
- * their escape speeds: vacuum would open inside the gas, which the
- * Lagrangian description cannot represent, and the face is reported as
- * cavitating (the run stops with EW_ENONPHYS).
+ * with a = sqrt(P/rho).  It never gives a negative pressure.
+ *
+ * Strong compression.  Where instead the acoustic P* exceeds 1.5 times
+ * either side's pressure, the face is solved by one impedance correction
+ * of the two-shock solver (Toro, section 9.4.2, in Lagrangian form): with
+ * the shock impedances W_K = C_K sqrt(1 + (gamma+1)/(2 gamma) (P0/P_K - 1)),
+ * P0 the acoustic P* (W_K = C_K for P0 <= P_K), the acoustic formulas are
+ * evaluated again with W in place of C.  The flow has no shocks; such
+ * faces appear only where a second-order reconstruction in the
+ * hypersonic, free-streaming tail (velocity difference across a cell
+ * 10^2-10^4 times the sound speed) extrapolates the two face velocities
+ * past each other.  There the two-rarefaction formula, whose P* grows like
+ * the 2 gamma/(gamma-1)-th power of the approach speed (the fifth power
+ * for gamma = 5/3) instead of its square, gave face pressures 10^8 times
+ * those of the cells and destroyed the tail (gamma = 5/3, N = 200,
+ * tau ~ 3e6); the acoustic and two-shock values grow linearly and
+ * quadratically and stay positive.  Weak waves (|P* - P_K| <= P_K/2 on
+ * both sides) are not affected.
+ *
+ * Vacuum generation.  A non-positive numerator means that the two sides
+ * separate faster than their escape speeds, u_R - u_L >= 2 (a_L + a_R)/
+ * (gamma - 1): the exact solution has a vacuum between the two fronts
+ * u_L + 2 a_L/(gamma-1) and u_R - 2 a_R/(gamma-1) (Toro, section 4.7), so
+ * P* = 0 and no momentum or energy crosses the face.  The face moves with
+ * the mean of the two fronts, the limit of the formula above as the
+ * numerator falls to 0 (the solver is continuous there); each cell then
+ * takes half of the vacuum gap into its volume, and the volume stays the
+ * sum of the face displacements.  It cannot happen where the flow is
+ * resolved (there |u_R - u_L| = O(dh) << a) but it must be allowed in the
+ * cold, free-streaming tail of a run with delta > 0, where the sound speed
+ * falls like tau^-((gamma-1)/2) while the velocity difference between two
+ * cells is frozen: at fixed N the tail always ends up hypersonic at the
+ * scale of a cell (gamma = 5/3, N = 200: between cells 0 and 1 from
+ * tau ~ 5e4).  These faces are counted (s->vacuum_faces).  Only a
+ * non-finite state is reported as an error.
  */
 #include <math.h>
 
 #include "solver_internal.h"
 
-/* Two-rarefaction solution of face i.  Returns 0, or -1 on cavitation. */
+/* Two-rarefaction solution of face i.  Returns 0, or -1 on a non-finite
+   state. */
 static inline int
 two_rarefaction_impl(ew_sv_state *s, const ew_sv_params *p, size_t i)
 {
@@ -46,8 +77,20 @@ two_rarefaction_impl(ew_sv_state *s, const ew_sv_params *p, size_t i)
     const double num = al + ar - 0.5 * p->gm1 * (ur - ul);
     double zl, zr, zs, Ps, us;
 
-    if (!(num > 0.0))
-        return -1;
+    if (!(num > 0.0)) {
+        /* Step 1. Vacuum between the fronts (see the top); NaN fails. */
+        if (!(num <= 0.0))
+            return -1;
+        us = 0.5 * ((ul + p->esc * al) + (ur - p->esc * ar));
+        if (!(fabs(us) < HUGE_VAL))
+            return -1;
+        s->us[i] = us;
+        s->ps[i] = 0.0;
+        s->pu[i] = 0.0;
+        s->vacuum_faces++;
+        return 0;
+    }
+    /* Step 2. Both waves rarefactions (9.36). */
     zl = pow(pl, p->z);
     zr = pow(pr, p->z);
     zs = num / (al / zl + ar / zr);
@@ -58,6 +101,28 @@ two_rarefaction_impl(ew_sv_state *s, const ew_sv_params *p, size_t i)
     s->ps[i] = Ps * p->igamma;
     s->pu[i] = s->ps[i] * us;
     return 0;
+}
+
+/* Two-shock correction of face i from the acoustic estimate P0 (> 0). */
+static inline void
+two_shock_impl(ew_sv_state *s, const ew_sv_params *p, size_t i, double P0)
+{
+    const double g = p->gamma, ig = p->igamma, b = 0.5 * (g + 1.0) * ig;
+    const double pl = s->pL[i], pr = s->pR[i], ul = s->uL[i], ur = s->uR[i];
+    const double wl = s->cL[i] * sqrt(1.0 + b * fmax(P0 / pl - 1.0, 0.0));
+    const double wr = s->cR[i] * sqrt(1.0 + b * fmax(P0 / pr - 1.0, 0.0));
+    const double inv = 1.0 / (wl + wr);
+    double Ps = (wr * pl + wl * pr - g * wl * wr * (ur - ul)) * inv;
+    double us = (wl * ul + wr * ur - ig * (pr - pl)) * inv;
+
+    if (!(Ps > 0.0)) {      /* keep the (positive) acoustic value */
+        const double cl = s->cL[i], cr = s->cR[i], ic = 1.0 / (cl + cr);
+        Ps = P0;
+        us = (cl * ul + cr * ur - ig * (pr - pl)) * ic;
+    }
+    s->us[i] = us;
+    s->ps[i] = Ps * ig;
+    s->pu[i] = s->ps[i] * us;
 }
 
 static size_t
@@ -77,8 +142,8 @@ riemann_acoustic(ew_sv_state *s, const ew_sv_params *p, size_t f0, size_t f1,
         const double Ps = (cr * pL[i] + cl * pR[i]
                            - g * cl * cr * (uR[i] - uL[i])) * inv;
         const double u = (cl * uL[i] + cr * uR[i] - ig * (pR[i] - pL[i])) * inv;
-        /* strong wave: |P* - P_side| > P_side / 2 on either side */
-        if (fabs(Ps - pL[i]) > 0.5 * pL[i] || fabs(Ps - pR[i]) > 0.5 * pR[i]) {
+        /* Step 1. strong rarefaction: P* < P_side / 2 on either side */
+        if (Ps < 0.5 * pL[i] || Ps < 0.5 * pR[i]) {
             fallbacks++;
             if (two_rarefaction_impl(s, p, i) != 0) {
                 *bad = i;
@@ -86,6 +151,13 @@ riemann_acoustic(ew_sv_state *s, const ew_sv_params *p, size_t f0, size_t f1,
             }
             continue;
         }
+        /* Step 2. strong compression: P* > 1.5 P_side on either side */
+        if (Ps > 1.5 * pL[i] || Ps > 1.5 * pR[i]) {
+            fallbacks++;
+            two_shock_impl(s, p, i, Ps);
+            continue;
+        }
+        /* Step 3. weak waves: the acoustic solution */
         us[i] = u;
         ps[i] = Ps * ig;
         pu[i] = ps[i] * u;

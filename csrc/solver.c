@@ -89,6 +89,7 @@ ew_solver_config_init(ew_solver_config *c, double gamma, double delta)
     c->cfl = 1.0;
     c->limiter = EW_LIMITER_MC;
     c->riemann = EW_RIEMANN_ACOUSTIC;
+    c->dual_energy = 1e-2;
     c->t0 = 0.0;
     c->buffer = 8;
     c->max_steps = 0;
@@ -128,6 +129,8 @@ ew_solver_validate(const ew_solver_config *c, const double *t, size_t nt)
     if (c->riemann != EW_RIEMANN_ACOUSTIC
         && c->riemann != EW_RIEMANN_TWO_RAREFACTION)
         return EW_EINVAL;
+    if (!(c->dual_energy >= 0.0 && c->dual_energy <= 1.0))
+        return EW_EINVAL;
     if (c->buffer < 3 || c->buffer > 4096 || c->monitor_work == 0)
         return EW_EINVAL;
     /* Output times: finite, >= t0 >= 0, strictly increasing, last > 0. */
@@ -158,14 +161,14 @@ head_time_impl(double delta, double h)
     return delta > 0.0 ? expm1(delta * h) / delta : h;
 }
 
-enum { EW_SV_NARRAYS = 32 };
+enum { EW_SV_NARRAYS = 33 };
 
 static void
 arrays_impl(ew_sv_state *s, double **a[EW_SV_NARRAYS])
 {
     double **list[EW_SV_NARRAYS] = {
         &s->hf, &s->h, &s->dh, &s->idh, &s->gL, &s->gR, &s->wL, &s->wR,
-        &s->bL, &s->bR, &s->V, &s->u, &s->e, &s->Vn, &s->un, &s->en, &s->rho, &s->P, &s->C, &s->Pf,
+        &s->bL, &s->bR, &s->V, &s->u, &s->e, &s->Vn, &s->un, &s->en, &s->rho, &s->P, &s->C, &s->Pf, &s->fix,
         &s->rL, &s->uL, &s->pL, &s->cL, &s->rR, &s->uR, &s->pR, &s->cR,
         &s->us, &s->ps, &s->pu, &s->work};
     memcpy(a, list, sizeof list);
@@ -264,6 +267,7 @@ ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
         p->iz = 1.0 / p->z;
         p->delta = c->delta;
         p->order = c->order;
+        p->eta = c->dual_energy;
         p->mesh = c->mesh;
         p->grading = c->grading;
         p->H_design = head_exact_impl(c->delta, t[nt - 1]);
@@ -305,6 +309,7 @@ typedef struct {
     double dissipated;     /* see the comment at the top                     */
     double swept_sum;      /* sum of head loss_inf                           */
     double vacuum_fix;     /* energy removed by the isentropic cell 0        */
+    double entropy_fix;    /* energy removed by the dual-energy switch       */
     size_t sync_face;      /* next face the exact head reaches (cfl = 1) */
     double kink_offset;    /* initial kink position minus H(t_start)     */
     size_t steps, cell_updates, work;
@@ -397,6 +402,7 @@ output_impl(ew_solver_workspace *w, run_state *r, size_t k)
     f.swept = H * einf + r->swept_sum;
     f.residual = f.swept - (f.kinetic + f.internal + f.dissipated);
     f.vacuum_fix = r->vacuum_fix;
+    f.entropy_fix = r->entropy_fix;
     /* numerical head: right face of the last cell that moves faster than
        1e-8 of the undisturbed sound speed a_inf = 1/tau */
     for (i = n; i-- > 0;)
@@ -531,8 +537,7 @@ ew_solver_run(ew_solver_workspace *w, ew_solver_info *info)
             {
                 size_t nf = w->riemann(s, p, 1, s->n, &bad);
                 if (nf == (size_t)-1) {
-                    fail_impl(w, info, "cavitation (vacuum opening inside the gas)",
-                              bad, r.t);
+                    fail_impl(w, info, "non-finite face state", bad, r.t);
                     st = EW_ENONPHYS;
                     goto done;
                 }
@@ -560,6 +565,11 @@ ew_solver_run(ew_solver_workspace *w, ew_solver_info *info)
                     st = EW_ENONPHYS;
                     goto done;
                 }
+            }
+            {
+                size_t m;
+                r.entropy_fix += ew_sv_update_entropy_fix(s, &m);
+                info->entropy_cells += m;
             }
             ew_sv_update_commit(s);
 
@@ -604,6 +614,7 @@ ew_solver_run(ew_solver_workspace *w, ew_solver_info *info)
     }
 
 done:
+    info->vacuum_faces = s->vacuum_faces;
     info->steps = r.steps;
     info->cell_updates = r.cell_updates;
     if (s->n > info->cells_max)

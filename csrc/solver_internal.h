@@ -42,6 +42,8 @@ typedef struct {
     double *rho, *P;   /* density, pressure P (p = P/gamma)                 */
     double *C;         /* Lagrangian sound speed sqrt(rho P)                */
     double *Pf;        /* pressure fed to the hydro step (solver_source.c)  */
+    double *fix;       /* e removed by the dual-energy switch in the last
+                          update, per unit mass (solver_update.c)           */
 
     /* Faces (cap + 2): states left (from cell i-1) and right (cell i).     */
     double *rL, *uL, *pL, *cL;
@@ -51,6 +53,8 @@ typedef struct {
     double *pu;        /* p* u*                                             */
 
     double *work;      /* per-cell scratch for outputs (X)                  */
+    size_t vacuum_faces; /* Riemann problems with vacuum between the fronts
+                            (riemann.c), over the run                       */
 } ew_sv_state;
 
 /* Constants of one run, shared by the parts. */
@@ -64,6 +68,7 @@ typedef struct {
     double iz;         /* 1/z                                               */
     double delta;
     int order;
+    double eta;        /* dual-energy threshold (solver_update.c)           */
     ew_solver_mesh mesh;
     double grading;
     double H_design;   /* H(t_last): the span of the designed mesh          */
@@ -108,8 +113,9 @@ ew_sv_reconstruct_fn ew_sv_reconstruct_select(int order,
 
 /* ---- riemann.c --------------------------------------------------------- */
 /* u*, p*, p* u* of faces [f0, f1).  Returns the number of faces solved by
-   the two-rarefaction fallback, or (size_t)-1 if a face cavitates (the
-   index goes to *bad). */
+   the two-rarefaction fallback, or (size_t)-1 if a face state is not
+   finite (the index goes to *bad).  Faces with vacuum between the two
+   fronts get P* = 0 and are counted in s->vacuum_faces. */
 typedef size_t (*ew_sv_riemann_fn)(ew_sv_state *s, const ew_sv_params *p,
                                    size_t f0, size_t f1, size_t *bad);
 ew_sv_riemann_fn ew_sv_riemann_select(ew_solver_riemann kind);
@@ -134,9 +140,12 @@ size_t ew_sv_boundary_last_disturbed(const ew_sv_state *s,
 
 /* ---- solver_update.c --------------------------------------------------- */
 /* Conservative update of cells [0, n) over dt from the face fluxes into
-   Vn, un, en, with rho, P, C of the new state.  Returns nonzero if a cell
-   became non-physical. */
+   Vn, un, en, with rho, P, C of the new state, and the dual-energy switch
+   (fix[i]).  Returns nonzero if a cell became non-physical. */
 int ew_sv_update(ew_sv_state *s, const ew_sv_params *p, double dt);
+/* sum over cells [0, n) of fix_i dh_i, and the number of cells with
+   fix_i != 0 (*cells) */
+double ew_sv_update_entropy_fix(const ew_sv_state *s, size_t *cells);
 /* A posteriori repair of non-physical cells: the faces of each such cell
    are solved again from first-order (donor cell) states and the cells
    next to them updated again, for up to `rounds` rounds.  Returns the

@@ -24,21 +24,75 @@
  * floor, and keeps the update conservative.  If a cell is still
  * non-physical after a few rounds, the run stops there; nothing is
  * clipped.
+ *
+ * Dual energy (Bryan et al., ApJ 1995, in Lagrangian form).  Written with
+ * c = u_old + du/2, the update of e is
+ *     e_i += -k [p*_{i+1} (u*_{i+1} - c) - p*_i (u*_i - c)]
+ *          = -p* dV  +  du (ubar* - c),   ubar* = (u*_i + u*_{i+1})/2,
+ * up to the difference of the two face pressures times that of the face
+ * velocities: the adiabatic work plus a term of the size of du times the
+ * speed w of the faces relative to the cell.  In the cold, free-streaming
+ * tail of a run with delta > 0 the velocity difference across a cell is
+ * far larger than the sound speed (w/a ~ 10-100 at tau ~ 1e3 next to the
+ * vacuum, growing like tau^((gamma-1)/2) since e ~ V^(1-gamma) there), the
+ * second term is as large as e itself, and a second-order step drives
+ * alternate cells hot and cold until one reaches e < 0 (gamma = 5/3,
+ * tau ~ 4e3, N = 200).  Where the flow is smooth and resolved, w is
+ * u_h dh/2 and e/w^2 = O(N^2).  So a cell with
+ *     e_cons < eta w^2,   w = max(|u*_i - u_old|, |u*_{i+1} - u_old|),
+ * takes the isentropic value e_S = e_old (V_old/V_new)^(gamma-1) of the
+ * hydro step instead (the entropy P V^gamma is carried by the particle;
+ * the sink is applied to it by the exact splitting of solver_source.c,
+ * at fixed V).  Every flow in this problem is shock-free, so the entropy
+ * form is the exact one there.  The energy e_cons - e_S this removes
+ * (negative when it adds) is kept per cell in fix[] and reported in the
+ * budget as `entropy_fix`.  eta = 0 switches the mechanism off.
  */
 #include <math.h>
 
 #include "solver_internal.h"
 
-/* Update of cell i into Vn, un, en, rho, P, C; returns 1 if physical. */
-static inline int
-update_cell_impl(ew_sv_state *restrict s, double ggm1, double dt, size_t i)
+/* The dual-energy switch (see the top): the internal energy of cell i
+   (i > 0) after the update, e_cons from the total energy; *fix receives
+   e_cons - e (0 unless switched). */
+static inline double
+dual_energy_impl(const ew_sv_params *p, double e_cons, double e_old,
+                 double V_old, double V_new, double u_old, double usL,
+                 double usR, double *fix)
 {
+    const double w = fmax(fabs(usL - u_old), fabs(usR - u_old));
+    double eS;
+
+    *fix = 0.0;
+    /* Step 1. Trust the total energy where e is not small against w^2
+       (and leave a non-positive V to the physical check). */
+    if (!(p->eta > 0.0 && e_cons < p->eta * w * w && V_new > 0.0
+          && V_new < HUGE_VAL))
+        return e_cons;
+    /* Step 2. Isentropic at fixed mass: P V^gamma constant, so
+       e V^(gamma-1) constant. */
+    eS = e_old * pow(V_old / V_new, p->gm1);
+    *fix = e_cons - eS;
+    return eS;
+}
+
+/* Update of cell i into Vn, un, en, rho, P, C, fix; returns 1 if
+   physical. */
+static inline int
+update_cell_impl(ew_sv_state *restrict s, const ew_sv_params *p, double dt,
+                 size_t i)
+{
+    const double ggm1 = p->ggm1;
     const double k = dt * s->idh[i];
     const double du = -k * (s->ps[i + 1] - s->ps[i]);
     const double dE = -k * (s->pu[i + 1] - s->pu[i]);
     const double u0 = s->u[i];
     const double Vn = s->V[i] + k * (s->us[i + 1] - s->us[i]);
-    const double en = s->e[i] + dE - du * (u0 + 0.5 * du);
+    const double ec = s->e[i] + dE - du * (u0 + 0.5 * du);
+    const double en = (i > 0) ? dual_energy_impl(p, ec, s->e[i], s->V[i], Vn,
+                                                 u0, s->us[i], s->us[i + 1],
+                                                 &s->fix[i])
+                              : ec;
     const double r = 1.0 / Vn;
     const double Pn = ggm1 * r * en;
     const double un = u0 + du;
@@ -64,16 +118,24 @@ ew_sv_update(ew_sv_state *s, const ew_sv_params *p, double dt)
     const double *restrict V = s->V, *restrict u = s->u, *restrict e = s->e;
     double *restrict Vn = s->Vn, *restrict un = s->un, *restrict en = s->en;
     double *restrict rho = s->rho, *restrict P = s->P, *restrict C = s->C;
+    double *restrict fix = s->fix;
     int bad = 0;
     size_t i;
 
+    /* Step 1. Conservative update (the header); Step 2. the dual-energy
+       switch (not in cell 0, which solver_boundary.c keeps isentropic);
+       Step 3. the derived state and the physical check. */
     for (i = 0; i < n; i++) {
         const double k = dt * idh[i];
         const double du = -k * (ps[i + 1] - ps[i]);
         const double dE = -k * (pu[i + 1] - pu[i]);
         const double u0 = u[i];
         const double Vi = V[i] + k * (us[i + 1] - us[i]);
-        const double ei = e[i] + dE - du * (u0 + 0.5 * du);
+        const double ec = e[i] + dE - du * (u0 + 0.5 * du);
+        const double ei = (i > 0) ? dual_energy_impl(p, ec, e[i], V[i], Vi,
+                                                     u0, us[i], us[i + 1],
+                                                     &fix[i])
+                                  : (fix[i] = 0.0, ec);
         const double r = 1.0 / Vi;
         const double Pi = ggm1 * r * ei;
         const double ui = u0 + du;
@@ -87,6 +149,23 @@ ew_sv_update(ew_sv_state *s, const ew_sv_params *p, double dt)
                  && fabs(ui) < HUGE_VAL);
     }
     return bad;
+}
+
+double
+ew_sv_update_entropy_fix(const ew_sv_state *s, size_t *cells)
+{
+    const size_t n = s->n;
+    double sum = 0.0;
+    size_t i, m = 0;
+
+    for (i = 1; i < n; i++) {
+        if (s->fix[i] != 0.0) {
+            sum += s->fix[i] * s->dh[i];
+            m++;
+        }
+    }
+    *cells = m;
+    return sum;
 }
 
 static int
@@ -152,7 +231,7 @@ ew_sv_update_repair(ew_sv_state *s, const ew_sv_params *p,
                 size_t j1 = (i + 2 < n) ? i + 2 : n;
                 size_t j;
                 for (j = j0; j < j1; j++)
-                    update_cell_impl(s, p->ggm1, dt, j);
+                    update_cell_impl(s, p, dt, j);
             }
         }
         if (!any)

@@ -32,7 +32,7 @@ import numpy as np
 from . import _core
 from ._validate import as_real_array, as_real_scalar, check_range
 
-__all__ = ["Solution", "simulate", "load", "DEFAULT_CELLS", "GRADING"]
+__all__ = ["Solution", "simulate", "load", "DEFAULT_CELLS", "GRADING", "DUAL_ENERGY"]
 
 #: Default resolution of the disturbed region at the last output time.
 #: Measured (delta = 1, order 2, graded mesh): the kinetic energy at
@@ -44,11 +44,16 @@ DEFAULT_CELLS = 200
 #: Exponent q of the graded mesh h_i = H (i/N)^q.
 GRADING = 2.5
 
+#: Threshold eta of the dual-energy switch: a cell whose internal energy
+#: after the conservative update is below eta w^2 (w the largest speed of
+#: its faces relative to it) is advanced isentropically instead (README).
+DUAL_ENERGY = 1e-2
+
 _MESHES = {"uniform": 0, "graded": 1}
 _MAX_CELLS = 10_000_000
 _FRAME_ARRAYS = ("h", "dh", "rho", "u", "P", "X")
 _FRAME_SCALARS = ("kinetic", "momentum", "internal", "dissipated", "swept",
-                  "residual", "vacuum_fix", "head", "front")
+                  "residual", "vacuum_fix", "entropy_fix", "head", "front")
 
 
 @dataclass
@@ -103,6 +108,7 @@ class Solution:
     swept: np.ndarray
     residual: np.ndarray
     vacuum_fix: np.ndarray
+    entropy_fix: np.ndarray
     head: np.ndarray
     front: np.ndarray
     steps_at: np.ndarray
@@ -168,7 +174,9 @@ def load(path) -> Solution:
         cuts = np.cumsum(lengths)[:-1]
         fields = {name: [a.copy() for a in np.split(z[name], cuts)]
                   if len(lengths) else [] for name in _FRAME_ARRAYS}
-        scalars = {name: z[name].copy() for name in
+        # files written before the dual-energy switch have no entropy_fix
+        scalars = {name: z[name].copy() if name in z.files
+                   else np.zeros(len(z["t"])) for name in
                    _FRAME_SCALARS + ("steps_at", "cell_updates_at", "n_cells")}
         return Solution(t=z["t"].copy(), **fields, **scalars,
                         steps=int(meta["steps"]), seconds=float(meta["seconds"]),
@@ -214,7 +222,7 @@ def _as_int(value, name: str, lo: int, hi: int) -> int:
 def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
              progress=False, callback=None, *, t0=0.0, limiter="mc",
              riemann="acoustic", grading=GRADING, buffer=8,
-             max_steps=0) -> Solution:
+             max_steps=0, dual_energy=DUAL_ENERGY) -> Solution:
     """Solve the model equations (8) from the initial discontinuity.
 
     The gas at rest (rho = 1, u = 0, P = 1) fills h > 0 at t = 0; vacuum
@@ -314,6 +322,8 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
     start = as_real_scalar(t0, "t0")
     check_range(np.asarray(start), "t0", 0.0, float(tt[0]))
     buf = _as_int(buffer, "buffer", 3, 4096)
+    eta = as_real_scalar(dual_energy, "dual_energy")
+    check_range(np.asarray(eta), "dual_energy", 0.0, 1.0)
     ms = _as_int(max_steps, "max_steps", 0, 2**62)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
@@ -340,7 +350,7 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
 
     try:
         frames, info = _core.solve(g, d, tt, N, order, _MESHES[mesh], q, c,
-                                   lim[limiter], rs[riemann], start, buf, ms,
+                                   lim[limiter], rs[riemann], eta, start, buf, ms,
                                    monitor, 0.05)
     finally:
         if bar is not None:
@@ -351,7 +361,7 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
 
     params = {"gamma": g, "delta": d, "cells": N, "order": order,
               "mesh": mesh, "cfl": c, "t0": start, "limiter": limiter,
-              "riemann": riemann, "grading": q, "buffer": buf,
+              "riemann": riemann, "dual_energy": eta, "grading": q, "buffer": buf,
               "max_steps": ms, "version": _core.version}
     return Solution(
         t=tt.copy(),

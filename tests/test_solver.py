@@ -132,8 +132,11 @@ def test_energy_bound_budget_momentum(g, d):
     assert np.all(s.kinetic <= s.swept)
     assert np.all(s.kinetic <= sw)
     np.testing.assert_allclose(s.swept, sw, rtol=1e-4)
-    # budget: residual = vacuum_fix + round-off; both tiny against swept
-    np.testing.assert_allclose(s.residual - s.vacuum_fix, 0, atol=1e-12 * sw.max())
+    # budget: residual = vacuum_fix + entropy_fix + round-off
+    np.testing.assert_allclose(s.residual - s.vacuum_fix - s.entropy_fix, 0,
+                               atol=1e-12 * sw.max())
+    # the dual-energy switch moves far less energy than the discretisation error
+    assert np.all(np.abs(s.entropy_fix) <= 1e-6 * sw.max())
     # the isentropic vacuum cell removes at most its velocity variance,
     # of order U_esc^2 times its mass (H/N^2.5)
     assert np.all(np.abs(s.vacuum_fix) <= (2 / (g - 1)) ** 2 * s.dh[-1][0])
@@ -218,22 +221,51 @@ def test_long_run_gamma_43():
         assert np.all(np.isfinite(s.rho[k])) and np.all(s.rho[k] > 0) and np.all(s.P[k] > 0)
 
 
-@pytest.mark.xfail(raises=FloatingPointError, strict=True,
-                   reason="known limitation: with gamma = 5/3 the second-order scheme "
-                          "loses positivity next to the vacuum beyond tau ~ 2e3")
+def check_long_run(s, g, tau):
+    """Finite and bounded fields, exact momentum, closed energy budget."""
+    t = tau - 1
+    sw = swept_exact(g, 1.0, t)
+    for k in range(len(t)):
+        assert np.all(np.isfinite(s.rho[k])) and np.all(np.isfinite(s.u[k]))
+        assert np.all(s.rho[k] > 0) and np.all(s.rho[k] <= 1 + 1e-12)
+        assert np.all(s.P[k] > 0) and np.all(np.isfinite(s.P[k]))
+        assert np.all(s.u[k] <= 1e-12)
+    assert np.all(s.kinetic <= s.swept)
+    np.testing.assert_allclose(s.momentum, momentum_exact(g, 1.0, t), rtol=1e-12)
+    np.testing.assert_allclose(s.residual - s.vacuum_fix - s.entropy_fix, 0,
+                               atol=1e-12 * sw.max())
+
+
 def test_long_run_gamma_53():
-    expwave.simulate(G53, 1.0, 1e6 - 1)
+    """The cold, hypersonic tail (cell Mach numbers up to 1e4) with the
+    default scheme: this failed at tau ~ 4e3 before the two-shock branch
+    and the dual-energy switch (README)."""
+    tau = np.array([1e3, 1e4, 1e5, 1e6])
+    s = expwave.simulate(G53, 1.0, tau - 1)
+    check_long_run(s, G53, tau)
+    assert s.steps < 3 * s.cells
+    assert s.seconds < 1.0
+    assert s.info["repairs"] == 0
+
+
+@pytest.mark.parametrize("mesh,order", [("uniform", 2), ("graded", 1), ("uniform", 1)])
+def test_long_run_other_schemes_gamma_53(mesh, order):
+    tau = np.array([1e3, 1e6])
+    check_long_run(expwave.simulate(G53, 1.0, tau - 1, mesh=mesh, order=order), G53, tau)
+
+
+@pytest.mark.parametrize("g", [1.1, 1.15, 1.2, 1.3, G43, 1.4, 1.5, G53])
+def test_long_run_gamma_sweep(g):
+    """Default scheme to tau = 1e8 at modest resolutions, log-spaced outputs."""
+    tau = np.logspace(1, 8, 15)
+    for N in (100, 200, 400):
+        check_long_run(expwave.simulate(g, 1.0, tau - 1, cells=N), g, tau)
 
 
 def test_nonphysical_error_says_where_and_when():
+    # an absurd delta: cell masses of 1e-200, where the scheme breaks down
     with pytest.raises(FloatingPointError, match=r"at h = .* \(cell \d+\), t = "):
-        expwave.simulate(G53, 1.0, 1e4 - 1)
-
-
-def test_long_run_first_order_gamma_53():
-    s = expwave.simulate(G53, 1.0, 1e6 - 1, order=1)
-    assert np.all(s.kinetic <= s.swept)
-    np.testing.assert_allclose(s.momentum, momentum_exact(G53, 1.0, 1e6 - 1), rtol=1e-12)
+        expwave.simulate(G53, 1e200, 1.0, cells=50)
 
 
 # ------------------------------------------------------ convergence, delta > 0
@@ -268,7 +300,7 @@ def test_outputs_exact_times_and_save_load(tmp_path):
         for a, b in zip(getattr(s, name), getattr(r, name)):
             assert a.dtype == b.dtype and np.array_equal(a, b)
     for name in ("kinetic", "momentum", "internal", "dissipated", "swept", "residual",
-                 "vacuum_fix", "head", "front", "steps_at", "n_cells", "t"):
+                 "vacuum_fix", "entropy_fix", "head", "front", "steps_at", "n_cells", "t"):
         assert np.array_equal(getattr(s, name), getattr(r, name))
 
 
@@ -294,6 +326,7 @@ def test_callback_progress_and_interrupt(capsys):
     (dict(t=[]), ValueError), (dict(cells=0), ValueError), (dict(cells=10**9), ValueError),
     (dict(cells=2.5), TypeError), (dict(cfl=0.0), ValueError), (dict(cfl=1.5), ValueError),
     (dict(cfl=float("nan")), ValueError), (dict(order=3), ValueError),
+    (dict(dual_energy=-0.1), ValueError), (dict(dual_energy=float("nan")), ValueError),
     (dict(mesh="foo"), ValueError), (dict(gamma="a"), TypeError),
     (dict(t=[1.0], t0=2.0), ValueError), (dict(callback=3), TypeError),
     (dict(cells=5_000_000, t=np.linspace(1, 2, 1000)), MemoryError),

@@ -2,7 +2,7 @@
  * solver_py.c -- binding of the finite-volume solver.
  *
  * _core.solve(gamma, delta, t, cells, order, mesh, grading, cfl, limiter,
- *             riemann, t0, buffer, max_steps, monitor, interval)
+ *             riemann, dual_energy, t0, buffer, max_steps, monitor, interval)
  *     -> (frames, info)
  *
  * frames is a list with one dict per output time (arrays h, dh, rho, u, P,
@@ -105,6 +105,7 @@ output_impl(const ew_solver_frame *f, void *vctx)
            || set_item_impl(d, "swept", PyFloat_FromDouble(f->swept)) < 0
            || set_item_impl(d, "residual", PyFloat_FromDouble(f->residual)) < 0
            || set_item_impl(d, "vacuum_fix", PyFloat_FromDouble(f->vacuum_fix)) < 0
+           || set_item_impl(d, "entropy_fix", PyFloat_FromDouble(f->entropy_fix)) < 0
            || set_item_impl(d, "head", PyFloat_FromDouble(f->head)) < 0
            || set_item_impl(d, "front", PyFloat_FromDouble(f->front)) < 0
            || set_item_impl(d, "steps", PyLong_FromSize_t(f->steps)) < 0
@@ -120,7 +121,7 @@ output_impl(const ew_solver_frame *f, void *vctx)
 static PyObject *
 info_dict_impl(const ew_solver_info *info)
 {
-    return Py_BuildValue("{s:n,s:n,s:n,s:d,s:d,s:d,s:n,s:n}",
+    return Py_BuildValue("{s:n,s:n,s:n,s:d,s:d,s:d,s:n,s:n,s:n,s:n}",
                          "steps", (Py_ssize_t)info->steps,
                          "cell_updates", (Py_ssize_t)info->cell_updates,
                          "cells_max", (Py_ssize_t)info->cells_max,
@@ -128,17 +129,20 @@ info_dict_impl(const ew_solver_info *info)
                          "dt_min", info->dt_min,
                          "dt_max", info->dt_max,
                          "fallbacks", (Py_ssize_t)info->fallbacks,
-                         "repairs", (Py_ssize_t)info->repairs);
+                         "repairs", (Py_ssize_t)info->repairs,
+                         "entropy_cells", (Py_ssize_t)info->entropy_cells,
+                         "vacuum_faces", (Py_ssize_t)info->vacuum_faces);
 }
 
 static PyObject *
 py_solve(PyObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"gamma", "delta", "t", "cells", "order", "mesh",
-                             "grading", "cfl", "limiter", "riemann", "t0",
+                             "grading", "cfl", "limiter", "riemann",
+                             "dual_energy", "t0",
                              "buffer", "max_steps", "monitor", "interval",
                              NULL};
-    double gamma, delta, grading, cfl, t0, interval;
+    double gamma, delta, grading, cfl, dual_energy, t0, interval;
     PyObject *t_obj, *monitor;
     Py_ssize_t cells, buffer, max_steps;
     int order, mesh, limiter, riemann;
@@ -150,10 +154,10 @@ py_solve(PyObject *self, PyObject *args, PyObject *kwds)
     run_ctx ctx;
     (void)self;
 
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddOniiddiidnnOd", kwlist,
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddOniiddiiddnnOd", kwlist,
                                      &gamma, &delta, &t_obj, &cells, &order,
                                      &mesh, &grading, &cfl, &limiter, &riemann,
-                                     &t0, &buffer, &max_steps, &monitor,
+                                     &dual_energy, &t0, &buffer, &max_steps, &monitor,
                                      &interval))
         return NULL;
     if (monitor != Py_None && !PyCallable_Check(monitor)) {
@@ -177,6 +181,7 @@ py_solve(PyObject *self, PyObject *args, PyObject *kwds)
     c.cfl = cfl;
     c.limiter = (ew_solver_limiter)limiter;
     c.riemann = (ew_solver_riemann)riemann;
+    c.dual_energy = dual_energy;
     c.t0 = t0;
     c.buffer = (size_t)buffer;
     c.max_steps = (size_t)max_steps;
@@ -246,7 +251,7 @@ static PyMethodDef solver_methods[] = {
     {"solve", (PyCFunction)(void (*)(void))py_solve,
      METH_VARARGS | METH_KEYWORDS,
      "solve(gamma, delta, t, cells, order, mesh, grading, cfl, limiter, "
-     "riemann, t0, buffer, max_steps, monitor, interval) -> (frames, info)\n\n"
+     "riemann, dual_energy, t0, buffer, max_steps, monitor, interval) -> (frames, info)\n\n"
      "Run the finite-volume solver (no validation: use expwave.simulate)."},
     {NULL, NULL, 0, NULL}
 };

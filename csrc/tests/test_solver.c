@@ -51,8 +51,8 @@ check_frame(const ew_solver_frame *f, void *vctx)
     EW_CHECK_REL(t, f->momentum, M, 1e-12, "momentum exact");
     EW_CHECK_REL(t, f->swept, sw, 1e-3, "swept energy");
     EW_CHECK(t, f->kinetic <= f->swept, "energy bound at t = %g", f->t);
-    EW_CHECK(t, fabs(f->residual - f->vacuum_fix) <= 1e-12 * sw,
-             "budget closes: %g", f->residual - f->vacuum_fix);
+    EW_CHECK(t, fabs(f->residual - f->vacuum_fix - f->entropy_fix) <= 1e-12 * sw,
+             "budget closes: %g", f->residual - f->vacuum_fix - f->entropy_fix);
     return 0;
 }
 
@@ -98,6 +98,15 @@ test_granular(ew_test_state *t)
     run_case(t, 4.0 / 3.0, 1e-9, 100, times, 2, NULL);
 }
 
+/* The cold, hypersonic tail of a long run (solver_update.c, riemann.c). */
+static void
+test_long_run(ew_test_state *t)
+{
+    const double times[] = {999.0, 99999.0, 999999.0};
+    run_case(t, 5.0 / 3.0, 1.0, 200, times, 3, NULL);
+    run_case(t, 1.1, 1.0, 100, times, 3, NULL);
+}
+
 static void
 test_bad_config(ew_test_state *t)
 {
@@ -124,6 +133,11 @@ test_bad_config(ew_test_state *t)
     c.order = 3;
     EW_CHECK(t, ew_solver_validate(&c, ok, 1) == EW_EINVAL, "order 3");
     c.order = 2;
+    c.dual_energy = -1.0;
+    EW_CHECK(t, ew_solver_validate(&c, ok, 1) == EW_EINVAL, "dual_energy < 0");
+    c.dual_energy = NAN;
+    EW_CHECK(t, ew_solver_validate(&c, ok, 1) == EW_EINVAL, "dual_energy NaN");
+    c.dual_energy = 1e-2;
     c.delta = -1.0;
     w = ew_solver_alloc(&c, ok, 1, &st);
     EW_CHECK(t, w == NULL && st == EW_EDOM, "alloc refuses delta < 0");
@@ -159,6 +173,7 @@ main(void)
     gsl_set_error_handler_off();
     test_classical(&t);
     test_granular(&t);
+    test_long_run(&t);
     test_bad_config(&t);
     test_interrupt(&t);
     return ew_test_summary(&t);
