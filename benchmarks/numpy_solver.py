@@ -8,7 +8,8 @@ sink(dt/2) hydro(dt) sink(dt/2) with the exact sink and the time-averaged
 flux pressure, the same MUSCL-Hancock reconstruction (MC, minmod or van Leer
 limiter on the non-uniform grid, positive rational predictor, zero slope in
 the cell next to the vacuum), the same acoustic Riemann solver with the
-two-rarefaction fallback, the same vacuum and undisturbed boundary fluxes,
+two-rarefaction fallback at strong rarefactions (P* = 0 where vacuum opens
+between the fronts) and the two-shock correction at strong compressions, the same vacuum and undisturbed boundary fluxes,
 the isentropic reset of the cell next to the vacuum, the dual-energy
 switch (``dual_energy``; 0 turns it off, as in the C solver), the a posteriori
 first-order repair of non-physical cells, the head-synchronised time step
@@ -75,6 +76,7 @@ class Solver:
         g = float(gamma)
         self.eta = float(dual_energy)
         self.entropy_cells = 0
+        self.vacuum_faces = 0
         self.g, self.gm1, self.ig = g, g - 1.0, 1.0 / g
         self.ggm1 = g * (g - 1.0)
         self.esc = 2.0 / (g - 1.0)
@@ -266,14 +268,43 @@ class Solver:
         rr, ur, pr = self.rR[f], self.uR[f], self.pR[f]
         al, ar = np.sqrt(pl / rl), np.sqrt(pr / rr)
         num = al + ar - 0.5 * self.gm1 * (ur - ul)
-        if not np.all(num > 0.0):
-            raise NonPhysical("cavitation (vacuum opening inside the gas)")
-        zl, zr = pl ** self.z, pr ** self.z
-        zs = num / (al / zl + ar / zr)
-        Ps = zs ** self.iz
-        us = 0.5 * ((ul + self.esc * al * (1.0 - zs / zl))
-                    + (ur - self.esc * ar * (1.0 - zs / zr)))
+        if np.isnan(num).any():
+            raise NonPhysical("non-finite face state")
+        vac = ~(num > 0.0)              # vacuum between the two fronts
+        with np.errstate(divide="ignore", invalid="ignore"):
+            zl, zr = pl ** self.z, pr ** self.z
+            zs = num / (al / zl + ar / zr)
+            Ps = zs ** self.iz
+            us = 0.5 * ((ul + self.esc * al * (1.0 - zs / zl))
+                        + (ur - self.esc * ar * (1.0 - zs / zr)))
         ps = Ps * self.ig
+        pu = ps * us
+        if vac.any():
+            self.vacuum_faces += int(vac.sum())
+            usv = 0.5 * ((ul + self.esc * al) + (ur - self.esc * ar))
+            if not np.all(np.abs(usv[vac]) < _INF):
+                raise NonPhysical("non-finite face state")
+            us = np.where(vac, usv, us)
+            ps = np.where(vac, 0.0, ps)
+            pu = np.where(vac, 0.0, pu)
+        self.us[f], self.ps[f], self.pu[f] = us, ps, pu
+
+    def _two_shock(self, f, P0):
+        g, ig = self.g, self.ig
+        b = 0.5 * (g + 1.0) * ig
+        pl, pr, ul, ur = self.pL[f], self.pR[f], self.uL[f], self.uR[f]
+        cl, cr = self.cL[f], self.cR[f]
+        wl = cl * np.sqrt(1.0 + b * np.maximum(P0 / pl - 1.0, 0.0))
+        wr = cr * np.sqrt(1.0 + b * np.maximum(P0 / pr - 1.0, 0.0))
+        inv = 1.0 / (wl + wr)
+        Ps = (wr * pl + wl * pr - g * wl * wr * (ur - ul)) * inv
+        us = (wl * ul + wr * ur - ig * (pr - pl)) * inv
+        keep = ~(Ps > 0.0)              # keep the (positive) acoustic value
+        if keep.any():
+            ic = 1.0 / (cl + cr)
+            Ps = np.where(keep, P0, Ps)
+            us = np.where(keep, (cl * ul + cr * ur - ig * (pr - pl)) * ic, us)
+        ps = Ps * ig
         self.us[f], self.ps[f], self.pu[f] = us, ps, ps * us
 
     def riemann(self, f0, f1):
@@ -289,11 +320,15 @@ class Solver:
         inv = 1.0 / (cl + cr)
         Ps = (cr * pL + cl * pR - g * cl * cr * (uR - uL)) * inv
         u = (cl * uL + cr * uR - ig * (pR - pL)) * inv
-        strong = (np.abs(Ps - pL) > 0.5 * pL) | (np.abs(Ps - pR) > 0.5 * pR)
+        rare = (Ps < 0.5 * pL) | (Ps < 0.5 * pR)
+        comp = ~rare & ((Ps > 1.5 * pL) | (Ps > 1.5 * pR))
         ps = Ps * ig
         self.us[f], self.ps[f], self.pu[f] = u, ps, ps * u
-        if strong.any():
-            self._two_rarefaction(np.flatnonzero(strong) + f0)
+        if rare.any():
+            self._two_rarefaction(np.flatnonzero(rare) + f0)
+        if comp.any():
+            j = np.flatnonzero(comp)
+            self._two_shock(j + f0, Ps[j])
 
     def boundary_fluxes(self, Pinf):
         n = self.n
