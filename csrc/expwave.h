@@ -244,7 +244,10 @@ double ew_energy_factor(double gamma, double alpha_t);
  * Scheme (the files solver*.c, reconstruct.c, riemann.c say more): cell-
  * centred Godunov in h; order 1 (donor cell) or 2 (MUSCL-Hancock with a
  * limiter); Lagrangian acoustic Riemann solver with a two-rarefaction
- * fallback (never a negative pressure); exact vacuum solution at h = 0;
+ * fallback for strong rarefactions (never a negative pressure), a two-shock
+ * correction for strong compressions and P* = 0 where the sides separate
+ * faster than their escape speeds; dual-energy switch in the cold,
+ * hypersonic tail (isentropic where e < eta w^2); exact vacuum solution at h = 0;
  * exact undisturbed pressure flux at the right end of the active region;
  * exact sink by Strang splitting.  Only the cells the wave has reached plus
  * `buffer` undisturbed cells are advanced.  Index convention: face i lies

@@ -10,7 +10,10 @@
  *   Step 2. Exact sink over dt/2 (solver_source.c).
  *   Step 3. Hydro over dt: flux pressures, ghost, reconstruction, Riemann
  *           problems, vacuum and undisturbed boundary fluxes, conservative
- *           update.  The head and the vacuum front are advanced here.
+ *           update with the dual-energy switch (solver_update.c), the
+ *           isentropic vacuum cell, and the first-order repair of cells
+ *           still non-physical.  The head and the vacuum front are
+ *           advanced here.
  *   Step 4. Exact sink over dt/2.
  *   Step 5. Grow the active region so that `buffer` undisturbed cells stay
  *           ahead of the last disturbed one (solver_boundary.c).
@@ -35,7 +38,9 @@
  * which the scheme keeps at zero up to round-off and the work of the
  * right face (zero while the cells next to it are undisturbed): `residual`
  * measures the discrete conservation of energy (together with the energy
- * removed by the isentropic vacuum cell, `vacuum_fix`).  `swept` differs
+ * removed by the isentropic vacuum cell, `vacuum_fix`, and by the
+ * dual-energy switch of solver_update.c, `entropy_fix`: residual -
+ * vacuum_fix - entropy_fix is round-off).  `swept` differs
  * from the exact (1 - tau^-2)/(2 delta gamma (gamma-1)) by the midpoint
  * quadrature of the substep sums only.  The reported `head` is the
  * numerical one: the right face of the last cell whose speed exceeds 1e-6

@@ -47,6 +47,13 @@
  * form is the exact one there.  The energy e_cons - e_S this removes
  * (negative when it adds) is kept per cell in fix[] and reported in the
  * budget as `entropy_fix`.  eta = 0 switches the mechanism off.
+ * Measured (delta = 1, gamma = 5/3): next to the vacuum at tau = 1e6 the
+ * total energy gave e_cons = -3e-4 where e_S = 2e-8; without the switch
+ * the first-order repair above hides this until tau ~ 4e3 (hundreds of
+ * repairs per run).  With eta = 1e-2 no repair is needed to tau = 1e8;
+ * entropy_fix at tau = 1e8 is -2.8e-6, -8e-9, -1.4e-11 for N = 200, 800,
+ * 3200, and the kinetic energy moves by at most 4e-6, 1.5e-8, 5e-11.  The
+ * switch never acts at delta = 0 (no cell switched at N = 1600).
  */
 #include <math.h>
 

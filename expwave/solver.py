@@ -8,8 +8,15 @@ Scheme (C core, ``csrc/solver*.c``; README "Solver")
 ----------------------------------------------------
 - Cell-centred Godunov scheme in the mass coordinate h, order 1 (donor
   cell) or 2 (MUSCL-Hancock, MC limiter), acoustic Riemann solver with a
-  two-rarefaction fallback (never a negative pressure), exact vacuum
-  solution at h = 0, exact undisturbed pressure flux at the right end.
+  two-rarefaction fallback for strong rarefactions (never a negative
+  pressure), a two-shock correction for strong compressions and P* = 0
+  where the two sides separate faster than their escape speeds, exact
+  vacuum solution at h = 0, exact undisturbed pressure flux at the right
+  end.
+- Dual energy: in the cold, hypersonic tail of long runs a cell whose
+  internal energy is below ``dual_energy * w^2`` (w the speed of its faces
+  relative to it) is advanced isentropically; the energy this moves is
+  ``entropy_fix``.
 - Exact sink at fixed volume, Strang splitting; the hydro step is fed the
   exact time average of the sink-only pressure, which makes the momentum
   budget exact.
@@ -81,7 +88,11 @@ class Solution:
     residual
         swept - (kinetic + internal + dissipated): round-off plus
         ``vacuum_fix`` (the energy removed by keeping the cell next to the
-        vacuum isentropic, of the order of its mass H/N^2.5).
+        vacuum isentropic, of the order of its mass H/N^2.5) plus
+        ``entropy_fix``.
+    entropy_fix
+        energy removed (negative: added) by the dual-energy switch; at
+        tau = 1e8 about -3e-6 (N = 200) to -1e-11 (N = 3200), gamma = 5/3.
     head
         numerical head: right end of the last cell that moves faster than
         1e-8 of the undisturbed sound speed.
@@ -266,7 +277,9 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
         kept for measurements). Must not exceed t[0].
     limiter : {"mc", "minmod", "vanleer"}, riemann : {"acoustic",
         "two-rarefaction"}, grading : float in [1, 8], buffer : int in
-        [3, 4096], max_steps : int >= 0 (0: no limit), keyword-only
+        [3, 4096], max_steps : int >= 0 (0: no limit), dual_energy : float
+        in [0, 1] (default :data:`DUAL_ENERGY`, 0 switches the isentropic
+        update of cold cells off), keyword-only
         Options of the scheme, for studies.
 
     Returns
