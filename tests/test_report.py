@@ -1,0 +1,58 @@
+"""The analyses and the report (quick mode: coarse solver runs)."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+import expwave
+from expwave.analyses import Study, terminal_from_series
+
+
+def test_terminal_extrapolation_of_a_known_series():
+    """A series E - A tau^-p with p = gamma - 1 is extrapolated to E."""
+    gamma = 4.0 / 3.0
+    tau = np.logspace(0.25, 8, 32)
+    ke = 0.5 - 0.2 * tau ** -(gamma - 1)
+    E, err, p = terminal_from_series(tau, ke, gamma)
+    assert abs(E - 0.5) < 1e-10 and err < 1e-10
+    assert p == pytest.approx(gamma - 1, rel=1e-9)
+    # a slower true exponent than gamma - 1: the error bar covers the truth
+    ke = 0.5 - 0.2 * tau ** -0.3
+    E, err, _ = terminal_from_series(tau, ke, gamma)
+    assert abs(E - 0.5) <= err + 1e-12
+
+
+def test_terminal_energy_is_bracketed_and_below_the_bound():
+    s = Study(cells=200, terminal_cells=400, terminal_tau=1e8)
+    for g in (4.0 / 3.0, 5.0 / 3.0):
+        T = s.terminal(g)
+        assert T.E_lower <= T.E_inf + T.E_err
+        assert T.E_inf - T.E_err <= T.E_upper
+        assert T.E_upper <= 1.0 / (2 * g * (g - 1)) + 1e-12      # the energy bound of (8)
+        assert T.M_solver == pytest.approx(1.0 / g, rel=1e-12)   # exact momentum
+        # the composite formula's E_inf is far above the model's
+        assert expwave.escape(g).E_inf > 3 * T.E_inf
+
+
+def test_report_quick(tmp_path):
+    from expwave.report import run_report
+    out = run_report(out=str(tmp_path), quick=True)
+    names = {os.path.basename(p) for p in out["files"]}
+    for n in ("fig3_characteristics.png", "fig4_escape_velocity.png", "fig5_escape_coefficients.png",
+              "fig6_escape_energy.png", "fig7_escape_mass.png", "fig8_energy.png",
+              "profiles.png", "composite_error.png", "energy_budget.png", "tail_expansion.png",
+              "summary.md"):
+        assert n in names
+        assert os.path.getsize(tmp_path / n) > 1000
+    text = (tmp_path / "summary.md").read_text()
+    for needle in ("1.38326", "1.87113", "3.07", "about 6", "about 12"):
+        assert needle in text
+    rows = {r[0]: r for r in out["rows"]}
+    assert rows["E_inf delta, smooth spheres (54a)"][2] == "1.38326"
+
+
+def test_cli_rejects_bad_scene(capsys):
+    from expwave.cli import main
+    assert main(["report", "--e", "1.5", "--out", os.devnull]) == 2
+    assert "e must be" in capsys.readouterr().err
