@@ -54,11 +54,13 @@ def build_id():
         root = HERE.parent
         head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root,
                               capture_output=True, text=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--", "csrc", "expwave"],
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "csrc", "setup.py",
+                                "expwave/solver.py", "expwave/analytic.py",
+                                "expwave/_validate.py"],
                                cwd=root, capture_output=True, text=True).stdout.strip()
         if not head:
             return "expwave (no git)"
-        return f"expwave {head}" + (" + uncommitted changes in csrc/expwave" if dirty else "")
+        return f"expwave {head}" + (" + uncommitted changes to the measured code" if dirty else "")
     except OSError:
         return "expwave (no git)"
 
