@@ -36,22 +36,28 @@
 #include "solver_internal.h"
 
 
+/* min and max as compare-and-select: inlined (fmin/fmax are libm calls
+   at -O2 on x86-64 because of their NaN rules, which no caller here
+   needs: a NaN state is reported by the physical check of the update). */
+static inline double min_impl(double a, double b) { return b < a ? b : a; }
+static inline double max_impl(double a, double b) { return b > a ? b : a; }
+
 static inline double
 minmod2_impl(double a, double b)
 {
     if (a * b <= 0.0)
         return 0.0;
-    return (a > 0.0) ? fmin(a, b) : fmax(a, b);
+    return (a > 0.0) ? min_impl(a, b) : max_impl(a, b);
 }
 
+/* all positive: the smallest; all negative: the largest; else 0 --
+   without branches. */
 static inline double
 minmod3_impl(double a, double b, double c)
 {
-    if (a > 0.0 && b > 0.0 && c > 0.0)
-        return fmin(a, fmin(b, c));
-    if (a < 0.0 && b < 0.0 && c < 0.0)
-        return fmax(a, fmax(b, c));
-    return 0.0;
+    const double lo = min_impl(a, min_impl(b, c));
+    const double hi = max_impl(a, max_impl(b, c));
+    return lo > 0.0 ? lo : (hi < 0.0 ? hi : 0.0);
 }
 
 /* Limited slope from the one-sided differences dL, dR of cell i. */
@@ -135,7 +141,7 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
                                 wL[i], wR[i], bL[i], bR[i]);                  \
         const double half = 0.5 * dh[i];                                      \
         const double x = hdt * rho[i] * su;                                   \
-        const double xp = fmax(x, 0.0), xm = fmax(-x, 0.0);                   \
+        const double xp = max_impl(x, 0.0), xm = max_impl(-x, 0.0);           \
         const double fr = (1.0 + xm) / (1.0 + xp);                            \
         const double fp = (1.0 + g * xm) / (1.0 + g * xp);                    \
         const double du = -hdt * ig * sp;                                     \

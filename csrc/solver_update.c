@@ -67,7 +67,8 @@ dual_energy_impl(const ew_sv_params *p, double e_cons, double e_old,
                  double V_old, double V_new, double u_old, double usL,
                  double usR, double *fix)
 {
-    const double w = fmax(fabs(usL - u_old), fabs(usR - u_old));
+    const double wl = fabs(usL - u_old), wr = fabs(usR - u_old);
+    const double w = wr > wl ? wr : wl;
     double eS;
 
     *fix = 0.0;
@@ -276,7 +277,9 @@ ew_sv_cfl_dt(const ew_sv_state *s, const ew_sv_params *p)
        C_mid dt <= dh is dt C (1/dh - delta/2) <= 1: the largest of
        C (1/dh - delta/2) gives the step, with no division in the loop.  A
        cell with dh >= 2/delta imposes no limit (C_mid dt < 2/delta). */
-    for (i = 0; i < n; i++)
-        m = fmax(m, C[i] * fmax(idh[i] - hd, 0.0));
+    for (i = 0; i < n; i++) {
+        const double a = idh[i] - hd, c = C[i] * (a > 0.0 ? a : 0.0);
+        m = c > m ? c : m;
+    }
     return m > 0.0 ? 1.0 / m : HUGE_VAL;
 }
