@@ -151,19 +151,24 @@ def summary_table(study, Fint, scene, kappa=0.4, tail=None):
     rows.append(("tau at which E = E_a, smooth (Fig. 8)", "7", _fmt(cross, digits=5),
                  f"none: E/E_a <= {ratio_max:.3f} for tau <= {fr.tau[-1]:.3g}",
                  "The composite energy crosses the bound; the model's never can."))
+    def direct(gamma):
+        """The terminal energy from its own runs (no interpolation)."""
+        T = study.terminal(float(gamma))
+        return T.E_inf, T.E_err
+
     for beta, paper, name in ((-1.0, "about 6", "smooth"), (1.0, "about 12", "rough, beta = 1")):
         c = coefficients(0.9, beta, kappa)
         e_c = an.escape(c.gamma)
-        E_s, E_err = Fint(c.gamma)
+        E_s, E_err = direct(c.gamma)
         hm_s = (1 / c.gamma) ** 2 / (2 * float(E_s)) / c.delta
         hm_c = e_c.h_m / c.delta
         rows.append((f"h_m at e = 0.9, {name} (Fig. 7)", paper, _fmt(hm_c, digits=4),
-                     _fmt(hm_s, hm_s * float(E_err) / float(E_s)),
+                     _fmt(hm_s, hm_s * float(E_err) / float(E_s), digits=6),
                      f"Monolayers that effectively escape, (56): the composite formula gives "
                      f"{hm_c:.2f}, the model {hm_s:.2f}, {100 * (1 - hm_s / hm_c):.0f} % fewer."))
     c_s, c_r = coefficients(0.9, -1.0, kappa), coefficients(0.9, 1.0, kappa)
-    Es_s, _ = Fint(c_s.gamma)
-    Es_r, _ = Fint(c_r.gamma)
+    Es_s, _ = direct(c_s.gamma)
+    Es_r, _ = direct(c_r.gamma)
     comp_ratio = (an.escape(c_r.gamma).h_m / c_r.delta) / (an.escape(c_s.gamma).h_m / c_s.delta)
     mod_ratio = ((1 / c_r.gamma) ** 2 / (2 * float(Es_r)) / c_r.delta) / \
                 ((1 / c_s.gamma) ** 2 / (2 * float(Es_s)) / c_s.delta)
@@ -190,10 +195,10 @@ def summary_table(study, Fint, scene, kappa=0.4, tail=None):
     sc = coefficients(scene["e"], scene["beta"], kappa)
     if sc.valid and sc.delta > 0 and 1.12 <= sc.gamma <= GAMMA_SMOOTH:
         e_c = an.escape(sc.gamma)
-        E_s, E_err = Fint(sc.gamma)
+        E_s, E_err = direct(sc.gamma)
         name = f"e = {scene['e']:g}, beta = {scene['beta']:g}"
         rows.append((f"E_inf for the scene ({name})", "-", _fmt(e_c.E_inf / sc.delta, digits=5),
-                     _fmt(float(E_s) / sc.delta, float(E_err) / sc.delta),
+                     _fmt(float(E_s) / sc.delta, float(E_err) / sc.delta, digits=7),
                      "(1/2) int u^2 dh, units of a_0^2 per unit h."))
         rows.append((f"M_inf for the scene ({name})", "-", _fmt(e_c.M_inf / sc.delta, digits=5),
                      _fmt(1 / (sc.gamma * sc.delta), digits=6), "Exact for (8): 1/(gamma delta)."))
