@@ -32,24 +32,13 @@ sys.path.insert(0, str(HERE))
 
 import expwave as ew  # noqa: E402
 from bench_solver import build_id, cpu_model  # noqa: E402
+from bench_work_precision import cpu_median  # noqa: E402
 
 TAUS = [10.0 ** k for k in range(1, 9)]
 GAMMAS = [(5.0 / 3.0, "5/3"), (4.0 / 3.0, "4/3")]
 CELLS = [50, 100, 200, 400, 800, 1600, 3200]
 
 
-def cpu_median(f, repeat):
-    t = time.process_time()
-    res = f()
-    first = time.process_time() - t
-    inner = max(1, int(0.01 / max(first, 1e-6)))
-    ts = []
-    for _ in range(repeat):
-        t = time.process_time()
-        for _ in range(inner):
-            f()
-        ts.append((time.process_time() - t) / inner)
-    return float(np.median(ts)), res
 
 
 def run(g, tau, cells, repeat=5):
