@@ -376,7 +376,9 @@ f_pressure(const ew_base *B, const ew_gc *K)
     ew_mul_dd(-K->g, 0.0, Lh, Ll, &zh, &zl);
     ew_exp_dd(zh, zl, &Eg, &Mg);                  /* Eg = rho^gamma */
     w = B->Em * Y / (Y - K->twog * Mq);
-    return Eg * w * w;
+    /* s = inf (rho_s underflows to 0, e.g. gamma -> 1 with tau ~ 1e300):
+       P = 0, where Dl above is inf - inf */
+    return (Dh == INFINITY) ? 0.0 : Eg * w * w;
 }
 
 /* ------------------------------------------------------------------------ */
