@@ -89,6 +89,8 @@ LOOP_ARRAY(pressure_loop, ew_pressure_array)
             OUT(NIN + 1) = u;                                                 \
             OUT(NIN + 2) = p;                                                 \
             GUARD_CHECK(NIN, NIN);                                            \
+            GUARD_CHECK(NIN, NIN + 1);                                        \
+            GUARD_CHECK(NIN, NIN + 2);                                        \
         }                                                                     \
         GUARD_END;                                                            \
     }
