@@ -10,6 +10,9 @@
  */
 #include "ew_py.h"
 
+#include <fenv.h>
+#include <math.h>
+
 static void
 closure_loop(char **args, const npy_intp *dims, const npy_intp *steps,
              void *data)
@@ -33,19 +36,32 @@ closure_loop(char **args, const npy_intp *dims, const npy_intp *steps,
     }
 }
 
+/* The root search evaluates the closure at points where it overflows or
+   divides by zero; those flags are held, and FE_INVALID is raised only
+   where a NaN comes out of non-NaN arguments (no valid closure), so that
+   NumPy warns for a NaN result and for nothing else. */
 static void
 beta_min_loop(char **args, const npy_intp *dims, const npy_intp *steps,
               void *data)
 {
     npy_intp i, n = dims[0];
+    fenv_t env;
+    int nan_out = 0;
     (void)data;
+    feholdexcept(&env);
     for (i = 0; i < n; i++) {
+        const double e = *(double *)(args[0] + i * steps[0]);
+        const double kappa = *(double *)(args[1] + i * steps[1]);
+        const double relax_min = *(double *)(args[2] + i * steps[2]);
         double b;
-        ew_beta_min(*(double *)(args[0] + i * steps[0]),
-                    *(double *)(args[1] + i * steps[1]),
-                    *(double *)(args[2] + i * steps[2]), &b);
+        ew_beta_min(e, kappa, relax_min, &b);
         *(double *)(args[3] + i * steps[3]) = b;
+        if (isnan(b) && !isnan(e) && !isnan(kappa) && !isnan(relax_min))
+            nan_out = 1;
     }
+    fesetenv(&env);
+    if (nan_out)
+        feraiseexcept(FE_INVALID);
 }
 
 int
