@@ -52,9 +52,13 @@ def check_range(arr: np.ndarray, name: str, lo: float, hi: float,
     """
     if arr.size == 0:
         return
-    bad = ~np.isfinite(arr)
-    bad |= (arr <= lo) if lo_open else (arr < lo)
-    bad |= (arr >= hi) if hi_open else (arr > hi)
+    try:
+        bad = ~np.isfinite(arr)
+        bad |= (arr <= lo) if lo_open else (arr < lo)
+        bad |= (arr >= hi) if hi_open else (arr > hi)
+    except MemoryError as exc:
+        raise MemoryError(f"{name}: an array of {arr.size} elements does not fit "
+                          f"in memory ({exc})") from None
     if np.any(bad):
         first = float(arr[bad].flat[0] if arr.ndim else arr[()])
         left = "(" if lo_open else "["
