@@ -286,11 +286,15 @@ def x_max(C_u, gamma):
     c = as_real_array(C_u, "C_u")
     g = _gamma(gamma)
     c, g = _broadcast(c, g, names=("C_u", "gamma"))
-    bad = ~(c > 0) | ~(c < 2.0 / (g - 1.0))
+    try:
+        bad = ~(c > 0) | ~(c < 2.0 / (g - 1.0))
+    except MemoryError as exc:
+        raise MemoryError(f"C_u: an array of {c.size} elements does not fit "
+                          f"in memory ({exc})") from None
     if np.any(bad):
         i = np.flatnonzero(bad.ravel())[0]
         raise ValueError(f"C_u must be in (0, U_esc = 2/(gamma - 1)) = (0, "
-                         f"{2.0 / (g.ravel()[i] - 1.0)!r}), got {c.ravel()[i]!r}")
+                         f"{float(2.0 / (g.ravel()[i] - 1.0))!r}), got {float(c.ravel()[i])!r}")
     xm, status = _core.x_max(c, g)
     _check_status(status, "x_max")
     return scalar_or_array(xm)
