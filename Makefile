@@ -92,7 +92,12 @@ check-memory-c: gsl
 	@echo "expwave: C tests under valgrind"
 	@$(MAKE) --no-print-directory ctest BUILD=$(BUILD)/valgrind COPT="-O1 -g" CTEST_RUNNER="$(VALGRIND)"
 
-ASAN_LIB = $(shell $(CC) -print-file-name=libasan.so)
+# libstdc++ is preloaded with the ASan runtime: without it ASan cannot
+# intercept __cxa_throw of C++ extensions loaded later (pyzmq in the notebook
+# kernels) and aborts with "CHECK failed ... real___cxa_throw". Huge
+# allocations must fail with MemoryError (allocator_may_return_null), as
+# they do without the sanitizer; no reports are suppressed.
+ASAN_LIB = $(shell $(CC) -print-file-name=libasan.so) $(shell $(CC) -print-file-name=libstdc++.so.6)
 check-memory: check-memory-c $(BUILD)/.deps
 	@echo "expwave: Python test suite against an ASan/UBSan build of the extension"
 	@rm -rf $(BUILD)/asan-py && mkdir -p $(BUILD)/asan-py/expwave
@@ -100,8 +105,9 @@ check-memory: check-memory-c $(BUILD)/.deps
 	  $(PYTHON) setup.py -q build_ext --build-lib $(BUILD)/asan-py \
 	  --build-temp $(BUILD)/asan-py/tmp >/dev/null
 	@cp expwave/*.py $(BUILD)/asan-py/expwave/
-	@cd $(BUILD)/asan-py && LD_PRELOAD=$(ASAN_LIB) \
-	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 EXPWAVE_SANITIZED=1 \
+	@cd $(BUILD)/asan-py && LD_PRELOAD="$(ASAN_LIB)" \
+	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:allocator_may_return_null=1 \
+	  EXPWAVE_SANITIZED=1 \
 	  $(PYTHON) -m pytest -q -x -p no:cacheprovider $(CURDIR)/tests
 
 clean:
