@@ -19,6 +19,10 @@ head, tail, wave_head
     The paper's analytic solution as NumPy ufuncs (module ``analytic``).
 density_curve, velocity_curve, x_max, escape, composite_energy, ...
     Its characteristic curves and integral quantities.
+
+Modules not imported here: ``expwave.analyses`` (the paper's formulas held
+against the solver), ``expwave.figures`` (the paper's Figs. 3-8 and more),
+``expwave.report`` (``python -m expwave report``, ``make report``).
 """
 from . import _core
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, beta_min, coefficients
