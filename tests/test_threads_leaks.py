@@ -267,7 +267,7 @@ def test_simulate_runs_in_parallel():
     assert both < 1.6 * single, f"2 threads {both:.3f} s, one run {single:.3f} s"
 
 
-_BIG_T = np.linspace(0.5, 50.0, 400_000)
+_BIG_T = np.linspace(0.5, 50.0, 3_000_000)
 
 
 def _ufunc_work():
