@@ -262,8 +262,11 @@ def test_simulate_runs_in_parallel():
     """Two concurrent runs take well under twice one run: the GIL is
     released. Best of three; the machine is shared, so the bound is loose
     (1.6x one run; serial execution would be 2x)."""
-    single, _ = _best(_sim_long)
-    both = min(_concurrently(_sim_long)[0] for _ in range(3))
+    for _ in range(4):          # the machine is shared: retry a noisy sample
+        single, _ = _best(_sim_long)
+        both = min(_concurrently(_sim_long)[0] for _ in range(3))
+        if both < 1.6 * single:
+            break
     assert both < 1.6 * single, f"2 threads {both:.3f} s, one run {single:.3f} s"
 
 
@@ -278,10 +281,13 @@ def _ufunc_work():
 @pytest.mark.skipif(SANITIZED, reason="timing")
 def test_ufunc_loops_run_without_the_gil():
     ref = _ufunc_work()
-    single, _ = _best(_ufunc_work)
-    both, results = min(_concurrently(_ufunc_work) for _ in range(3))
-    for r in results:
-        np.testing.assert_array_equal(r, ref)
+    for _ in range(4):          # the machine is shared: retry a noisy sample
+        single, _ = _best(_ufunc_work)
+        both, results = min(_concurrently(_ufunc_work) for _ in range(3))
+        for r in results:
+            np.testing.assert_array_equal(r, ref)
+        if both < 1.6 * single:
+            break
     assert both < 1.6 * single, f"2 threads {both:.3f} s, one call {single:.3f} s"
 
 
