@@ -58,6 +58,8 @@ DUAL_ENERGY = 1e-2
 
 _MESHES = {"uniform": 0, "graded": 1}
 _MAX_CELLS = 10_000_000
+#: Runs estimated to need more steps than this are refused (see simulate).
+_MAX_STEPS_ESTIMATE = 1e10
 _FRAME_ARRAYS = ("h", "dh", "rho", "u", "P", "X")
 _FRAME_SCALARS = ("kinetic", "momentum", "internal", "dissipated", "swept",
                   "residual", "vacuum_fix", "entropy_fix", "head", "front")
@@ -265,6 +267,9 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
         the head (12), which crosses one cell per step; this is both the
         cheapest and the most accurate choice (README). Below 1 the step is
         ``cfl`` times the acoustic limit (positivity is proven for <= 1/2).
+        A cfl so small that the run would need more than 1e10 steps (about
+        2 (cells + buffer) / cfl) is refused with ValueError unless
+        ``max_steps`` is set.
     progress : bool
         Show a progress bar on stderr.
     callback : callable, optional
@@ -314,6 +319,9 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
     if not tt[-1] > 0:
         raise ValueError("t: the last output time must be > 0")
     tt = np.ascontiguousarray(tt, dtype=np.float64)
+    if not math.isfinite(d * float(tt[-1])):
+        raise ValueError(f"delta * t must be finite (tau = 1 + delta t overflows): "
+                         f"delta = {d!r}, t = {float(tt[-1])!r}")
 
     N = DEFAULT_CELLS if cells is None else _as_int(cells, "cells", 1, _MAX_CELLS)
     order = _as_int(order, "order", 1, 2)
@@ -340,6 +348,16 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
     ms = _as_int(max_steps, "max_steps", 0, 2**62)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
+
+    # Steps: at cfl = 1 a run takes about 1.6 N steps (the head crosses one
+    # cell per step); a smaller cfl multiplies that. Refuse runs that could
+    # not end in any reasonable time rather than start them.
+    steps_est = 2.0 * (N + buf) / c
+    if ms == 0 and steps_est > _MAX_STEPS_ESTIMATE:
+        raise ValueError(f"cfl = {c!r} with cells = {N} would need about "
+                         f"{steps_est:.1e} time steps (more than "
+                         f"{_MAX_STEPS_ESTIMATE:.0e}); raise cfl, or set max_steps "
+                         f"to allow a long run")
 
     # Memory: the workspace (32 arrays of ~1.2 N doubles) plus the outputs
     # (6 arrays of about N doubles per output time).

@@ -72,12 +72,8 @@ def test_cfl_in_range(cfl):
     assert s is not None
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "simulate accepts any cfl in (0, 1]; cfl = 1e-300 asks for about 1e300 "
-    "steps and never ends (cfl = 1e-6 with 50 cells to t = 10: 4.7e7 steps, "
-    "80 s). Expected: a ValueError for a cfl too small to finish, or a step "
-    "budget."))
 def test_absurdly_small_cfl_does_not_hang():
+    """cfl = 1e-300 would need about 1e302 steps: refused at once."""
     code = """
         import expwave
         try:
@@ -212,11 +208,8 @@ def test_huge_delta_t(delta, t):
     _run_or_fpe(gamma=4 / 3, delta=delta, t=t, cells=20)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "simulate(delta = 1e300, t = 1e300): tau = 1 + delta t overflows to inf "
-    "but is accepted; the run stops with FloatingPointError at h = nan "
-    "(cell 0) instead of a ValueError saying that tau is not finite"))
 def test_tau_overflow_is_refused():
+    """delta = 1e300, t = 1e300: tau = 1 + delta t overflows; refused."""
     with pytest.raises(ValueError, match="delta|tau"):
         ew.simulate(4 / 3, 1e300, 1e300, cells=20)
 
