@@ -178,24 +178,42 @@ class Solution:
 
 
 def load(path) -> Solution:
-    """Load a :class:`Solution` written by :meth:`Solution.save`."""
-    with np.load(path, allow_pickle=False) as z:
-        meta = json.loads(str(z["meta"]))
-        if meta.get("format") != "expwave.Solution/1":
-            raise ValueError(f"{path}: not an expwave solution file")
-        lengths = z["lengths"]
-        cuts = np.cumsum(lengths)[:-1]
-        fields = {name: [a.copy() for a in np.split(z[name], cuts)]
-                  if len(lengths) else [] for name in _FRAME_ARRAYS}
-        # files written before the dual-energy switch have no entropy_fix
-        scalars = {name: z[name].copy() if name in z.files
-                   else np.zeros(len(z["t"])) for name in
-                   _FRAME_SCALARS + ("steps_at", "cell_updates_at", "n_cells")}
-        return Solution(t=z["t"].copy(), **fields, **scalars,
-                        steps=int(meta["steps"]), seconds=float(meta["seconds"]),
-                        cells=int(meta["cells"]),
-                        cell_updates=int(meta["cell_updates"]),
-                        info=meta["info"], params=meta["params"])
+    """Load a :class:`Solution` written by :meth:`Solution.save`.
+
+    Raises FileNotFoundError / OSError for a path that cannot be opened and
+    ValueError, naming the file, for anything that is not an intact
+    expwave solution archive (another .npz, a truncated file, a pickle).
+    """
+    import zipfile
+    import zlib
+    broken = (KeyError, zipfile.BadZipFile, EOFError, zlib.error, json.JSONDecodeError)
+    try:
+        z = np.load(path, allow_pickle=False)
+    except (zipfile.BadZipFile, EOFError) as exc:
+        raise ValueError(f"{path}: not a readable expwave solution file ({exc})") from None
+    if not isinstance(z, np.lib.npyio.NpzFile):
+        raise ValueError(f"{path}: not an expwave solution file (not an .npz archive)")
+    with z:
+        try:
+            meta = json.loads(str(z["meta"]))
+            if meta.get("format") != "expwave.Solution/1":
+                raise ValueError(f"{path}: not an expwave solution file")
+            lengths = z["lengths"]
+            cuts = np.cumsum(lengths)[:-1]
+            fields = {name: [a.copy() for a in np.split(z[name], cuts)]
+                      if len(lengths) else [] for name in _FRAME_ARRAYS}
+            # files written before the dual-energy switch have no entropy_fix
+            scalars = {name: z[name].copy() if name in z.files
+                       else np.zeros(len(z["t"])) for name in
+                       _FRAME_SCALARS + ("steps_at", "cell_updates_at", "n_cells")}
+            return Solution(t=z["t"].copy(), **fields, **scalars,
+                            steps=int(meta["steps"]), seconds=float(meta["seconds"]),
+                            cells=int(meta["cells"]),
+                            cell_updates=int(meta["cell_updates"]),
+                            info=meta["info"], params=meta["params"])
+        except broken as exc:
+            raise ValueError(f"{path}: not a readable expwave solution file "
+                             f"({type(exc).__name__}: {exc})") from None
 
 
 class _Progress:

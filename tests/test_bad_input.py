@@ -861,9 +861,6 @@ def _results() -> Dict[str, dict]:
 #: changed elsewhere): they must fail until the bug is fixed.
 #: Cases that expose a bug outside this file's reach: (reason, strict).
 KNOWN_BUGS = {
-    "load-path-truncated": (
-        "load() of a truncated .npz raises zipfile.BadZipFile, not a "
-        "ValueError or OSError naming the file", True),
 }
 
 
