@@ -15,8 +15,9 @@ built on the simplified density (45), which does not vanish at the vacuum
 edge, and at late times it has an interior minimum: of 3000 random
 (gamma, delta, t) about one in five has one, all with tau = 1 + delta t
 above about 85, the minimum at 5 to 35 % of ln tau (e.g. gamma = 1.34,
-tau = 1.6e6: P(0) = 9.5e-11, minimum 3.6e-13). So monotonicity of P is
-asserted only for tau <= 20, and 0 <= P <= 1 everywhere.
+tau = 1.6e6: P(0) = 9.5e-11, minimum 3.6e-13), and already at tau = 11
+for gamma = 1.1 (t = 1, delta = 10: P falls from 1.223e-3 at h = 0 before it
+rises to the head). So only 0 <= P <= 1 is asserted for P.
 """
 from __future__ import annotations
 
@@ -76,8 +77,9 @@ def test_undisturbed_ahead_of_the_head(t, g, d, beyond):
     assert float(ew.velocity(t, h, g, d)) == 0.0
     assert float(ew.density(t, h, g, d)) == 1.0
     assert float(ew.density_simple(t, h, g, d)) == 1.0
-    assert float(ew.pressure(t, h, g, d)) == P0 or math.isclose(
-        float(ew.pressure(t, h, g, d)), P0, rel_tol=4e-16)
+    # the core rounds (1 + delta t)^-2 from a double-double; P0 here is
+    # the naive expression, good to about 3 ulp
+    assert math.isclose(float(ew.pressure(t, h, g, d)), P0, rel_tol=1e-15, abs_tol=0.0)
     for fn in (ew.head, ew.tail):
         r = fn(t, h, g, d) if math.isfinite(d * t) else None
         if r is not None:
@@ -94,9 +96,9 @@ def test_monotone_in_h(t, g, d):
         assert np.all(np.isfinite(v))
         dv = np.diff(v)
         assert np.all(dv >= -4e-15 * np.max(np.abs(v))), (fn.__name__, t, g, d)
-    if d * t <= 19.0:
-        v = ew.pressure(t, h, g, d)
-        assert np.all(np.diff(v) >= -4e-15 * np.max(v)), ("pressure", t, g, d)
+    # the pressure is not monotone (module docstring): only its bounds
+    v = ew.pressure(t, h, g, d)
+    assert np.all((v >= 0.0) & (v <= 1.0))
 
 
 @SETTINGS
