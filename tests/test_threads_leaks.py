@@ -249,6 +249,32 @@ def _best(fn, repeat=3):
     return best, r
 
 
+_CONTROL = np.random.default_rng(0).random(2_000_000)
+
+
+def _control():
+    """NumPy's sort, which releases the GIL: what two threads can gain on
+    this machine right now."""
+    return np.sort(_CONTROL)
+
+
+def _assert_parallel(fn, what):
+    """Two concurrent calls of fn take < 1.6x one call. The machine is
+    shared: a noisy sample is retried, and if a GIL-free control does not
+    speed up either (no free second core), the test is skipped."""
+    for _ in range(4):
+        single, _ = _best(fn)
+        both = min(_concurrently(fn)[0] for _ in range(3))
+        if both < 1.6 * single:
+            return
+    c1, _ = _best(_control)
+    c2 = min(_concurrently(_control)[0] for _ in range(3))
+    if c2 >= 1.6 * c1:
+        pytest.skip(f"no free second core: the control took {c2 / c1:.2f}x")
+    pytest.fail(f"{what}: 2 threads {both:.3f} s, one call {single:.3f} s; "
+                f"control {c2 / c1:.2f}x")
+
+
 def test_simulate_threads_identical_to_serial():
     serial = _summary(_sim_long())
     _, results = _concurrently(_sim_long, 3)
@@ -262,12 +288,7 @@ def test_simulate_runs_in_parallel():
     """Two concurrent runs take well under twice one run: the GIL is
     released. Best of three; the machine is shared, so the bound is loose
     (1.6x one run; serial execution would be 2x)."""
-    for _ in range(4):          # the machine is shared: retry a noisy sample
-        single, _ = _best(_sim_long)
-        both = min(_concurrently(_sim_long)[0] for _ in range(3))
-        if both < 1.6 * single:
-            break
-    assert both < 1.6 * single, f"2 threads {both:.3f} s, one run {single:.3f} s"
+    _assert_parallel(_sim_long, "simulate")
 
 
 _BIG_T = np.linspace(0.5, 50.0, 3_000_000)
@@ -281,14 +302,10 @@ def _ufunc_work():
 @pytest.mark.skipif(SANITIZED, reason="timing")
 def test_ufunc_loops_run_without_the_gil():
     ref = _ufunc_work()
-    for _ in range(4):          # the machine is shared: retry a noisy sample
-        single, _ = _best(_ufunc_work)
-        both, results = min(_concurrently(_ufunc_work) for _ in range(3))
-        for r in results:
-            np.testing.assert_array_equal(r, ref)
-        if both < 1.6 * single:
-            break
-    assert both < 1.6 * single, f"2 threads {both:.3f} s, one call {single:.3f} s"
+    _, results = _concurrently(_ufunc_work)
+    for r in results:
+        np.testing.assert_array_equal(r, ref)
+    _assert_parallel(_ufunc_work, "density ufunc")
 
 
 def test_ufuncs_threads_agree_with_serial():
