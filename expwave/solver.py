@@ -341,7 +341,9 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
         raise ValueError(f"delta * t must be finite (tau = 1 + delta t overflows): "
                          f"delta = {d!r}, t = {float(tt[-1])!r}")
 
-    N = DEFAULT_CELLS if cells is None else _as_int(cells, "cells", 1, _MAX_CELLS)
+    # the range [1, _MAX_CELLS] is checked after the memory estimate, so that
+    # a request beyond the machine's memory is a MemoryError
+    N = DEFAULT_CELLS if cells is None else _as_int(cells, "cells", 1, 2 ** 62)
     order = _as_int(order, "order", 1, 2)
     if not isinstance(mesh, str) or mesh not in _MESHES:
         raise ValueError(f"mesh must be one of {sorted(_MESHES)}, got {mesh!r}")
@@ -367,16 +369,6 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
 
-    # Steps: at cfl = 1 a run takes about 1.6 N steps (the head crosses one
-    # cell per step); a smaller cfl multiplies that. Refuse runs that could
-    # not end in any reasonable time rather than start them.
-    steps_est = 2.0 * (N + buf) / c
-    if ms == 0 and steps_est > _MAX_STEPS_ESTIMATE:
-        raise ValueError(f"cfl = {c!r} with cells = {N} would need about "
-                         f"{steps_est:.1e} time steps (more than "
-                         f"{_MAX_STEPS_ESTIMATE:.0e}); raise cfl, or set max_steps "
-                         f"to allow a long run")
-
     # Memory: the workspace (32 arrays of ~1.2 N doubles) plus the outputs
     # (6 arrays of about N doubles per output time).
     n_est = 1.2 * N + buf + 64
@@ -388,6 +380,18 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
     if need > 0.8 * avail:
         raise MemoryError(f"simulate: about {need / 2**30:.1f} GiB needed for "
                           f"cells = {N} and {tt.size} output times")
+    if N > _MAX_CELLS:
+        raise ValueError(f"cells must be in [1, {_MAX_CELLS}], got {N}")
+
+    # Steps: at cfl = 1 a run takes about 1.6 N steps (the head crosses one
+    # cell per step); a smaller cfl multiplies that. Refuse runs that could
+    # not end in any reasonable time rather than start them.
+    steps_est = 2.0 * (N + buf) / c
+    if ms == 0 and steps_est > _MAX_STEPS_ESTIMATE:
+        raise ValueError(f"cfl = {c!r} with cells = {N} would need about "
+                         f"{steps_est:.1e} time steps (more than "
+                         f"{_MAX_STEPS_ESTIMATE:.0e}); raise cfl, or set max_steps "
+                         f"to allow a long run")
 
     bar = _Progress(float(tt[-1])) if progress else None
     if bar is not None and callback is not None:

@@ -644,7 +644,7 @@ def _simulate_cases():
     _sim_case("zero", "ValueError", cells=0)
     _sim_case("one", "value", cells=1)
     _sim_case("above-hi", "ValueError", cells=10_000_001)
-    _sim_case("1e13", "ValueError", cells=10 ** 13)
+    _sim_case("1e13", "MemoryError", name="cells", cells=10 ** 13)
     _sim_case("2**64", "ValueError", cells=2 ** 64)
     _sim_case("memory", "MemoryError", name="cells", cells=10 ** 7,
               t=lambda: np.linspace(1.0, 2.0, 5000))

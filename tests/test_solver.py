@@ -323,7 +323,7 @@ def test_callback_progress_and_interrupt(capsys):
     (dict(delta=float("inf")), ValueError), (dict(t=-1.0), ValueError),
     (dict(t=[1.0, 0.5]), ValueError), (dict(t=[1.0, 1.0]), ValueError),
     (dict(t=0.0), ValueError), (dict(t=float("nan")), ValueError),
-    (dict(t=[]), ValueError), (dict(cells=0), ValueError), (dict(cells=10**9), ValueError),
+    (dict(t=[]), ValueError), (dict(cells=0), ValueError), (dict(cells=10**9), MemoryError),
     (dict(cells=2.5), TypeError), (dict(cfl=0.0), ValueError), (dict(cfl=1.5), ValueError),
     (dict(cfl=float("nan")), ValueError), (dict(order=3), ValueError),
     (dict(dual_energy=-0.1), ValueError), (dict(dual_energy=float("nan")), ValueError),

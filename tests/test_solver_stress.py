@@ -101,13 +101,22 @@ def test_one_cell():
     np.testing.assert_allclose(s.momentum, (1 - 1 / tau) / (4 / 3), rtol=1e-12)
 
 
-@pytest.mark.parametrize("cells", [0, -1, 10_000_001, 10 ** 13, 2 ** 63, 2 ** 80])
+@pytest.mark.parametrize("cells", [0, -1, 10_000_001, 2 ** 63, 2 ** 80])
 def test_too_many_or_too_few_cells(cells):
-    """cells = 1e13 is refused at once by the validated range [1, 1e7]
-    (ValueError naming cells), before any allocation: no MemoryError is
-    needed and nothing is touched."""
+    """Outside the validated range [1, 1e7] (and within memory, or not an
+    int64): ValueError naming cells, at once, before any allocation."""
     t0 = time.perf_counter()
     with pytest.raises(ValueError, match="cells"):
+        ew.simulate(4 / 3, 1.0, 10.0, cells=cells)
+    assert time.perf_counter() - t0 < 0.5
+
+
+@pytest.mark.parametrize("cells", [10 ** 13, 2 ** 62])
+def test_cells_beyond_memory_is_memoryerror(cells):
+    """cells = 1e13 would need petabytes: MemoryError naming cells, at once,
+    without allocating (no crash, no swap storm)."""
+    t0 = time.perf_counter()
+    with pytest.raises(MemoryError, match="cells"):
         ew.simulate(4 / 3, 1.0, 10.0, cells=cells)
     assert time.perf_counter() - t0 < 0.5
 
