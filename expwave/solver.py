@@ -274,7 +274,8 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
         last output time, in [1, 1e7]. Default :data:`DEFAULT_CELLS` (200),
         which gives a relative error of at most about 3e-4 in the kinetic
         energy for gamma in [4/3, 5/3] and delta t up to 1e3; the momentum
-        is exact at every resolution.
+        is exact at every resolution. A request whose arrays would not fit
+        in memory raises MemoryError (checked before the range).
     order : {1, 2}
         1: donor cell; 2 (default): MUSCL-Hancock with the MC limiter.
     mesh : {"graded", "uniform"}
