@@ -87,6 +87,18 @@ def _solver_grid(sol, ks, name, x):
     return out
 
 
+def _finish_xtau(a, x_end, tau_end, classical_label, title):
+    """Legend entries, limits and labels of a panel in the (x, tau) plane."""
+    a.plot([], [], **SOLVER_STYLE, label="model (8), solver")
+    a.plot([], [], **CLASSICAL_STYLE, label=classical_label)
+    a.set_xlim(0, x_end)
+    a.set_ylim(1, tau_end)
+    a.set_xlabel(r"$x = \delta h$ (mass coordinate, scaled)")
+    a.set_ylabel(r"$\tau = 1 + \delta t$ (time, scaled)")
+    a.set_title(title)
+    a.legend(fontsize=7, loc="upper left")
+
+
 def fig3_characteristics(sol, gamma=5.0 / 3.0, levels=(1.0, 2.0 / 3.0, 1.0 / 3.0),
                          x_end=3.0, tau_end=31.0):
     """Fig. 3: curves of constant density (a) and speed (b) in the (x, tau) plane.
@@ -116,14 +128,8 @@ def fig3_characteristics(sol, gamma=5.0 / 3.0, levels=(1.0, 2.0 / 3.0, 1.0 / 3.0
         a.plot(x, an.density_curve(C, x, gamma, classical=True), **CLASSICAL_STYLE)
         a.contour(x, tau_s, rho_s, levels=[C], colors=["k"], linewidths=2.2, alpha=0.55)
         a.plot([], [], color=col, label=f"C_rho = {C:.3g}: composite (43); dash-dot (50)")
-    a.plot([], [], **SOLVER_STYLE, label="model (8), solver")
-    a.plot([], [], **CLASSICAL_STYLE, label="classical (48), e = 1")
-    a.set_xlim(0, x_end)
-    a.set_ylim(1, tau_end)
-    a.set_xlabel(r"$x = \delta h$ (mass coordinate, scaled)")
-    a.set_ylabel(r"$\tau = 1 + \delta t$ (time, scaled)")
-    a.set_title(r"(a) curves of constant density $\rho = C_\rho$")
-    a.legend(fontsize=7, loc="upper left")
+    _finish_xtau(a, x_end, tau_end, "classical (48), e = 1",
+                 r"(a) curves of constant density $\rho = C_\rho$")
 
     b = ax[0, 1]
     for i, C in enumerate(levels):
@@ -139,14 +145,8 @@ def fig3_characteristics(sol, gamma=5.0 / 3.0, levels=(1.0, 2.0 / 3.0, 1.0 / 3.0
         b.axvline(xm, color=col, lw=0.6, ls=":")
         b.plot(x, an.density_curve(C, x, gamma, classical=True), **CLASSICAL_STYLE)
         b.contour(x, tau_s, u_s, levels=[Cu], colors=["k"], linewidths=2.2, alpha=0.55)
-    b.plot([], [], **SOLVER_STYLE, label="model (8), solver")
-    b.plot([], [], **CLASSICAL_STYLE, label="classical (13c), e = 1")
-    b.set_xlim(0, x_end)
-    b.set_ylim(1, tau_end)
-    b.set_xlabel(r"$x = \delta h$ (mass coordinate, scaled)")
-    b.set_ylabel(r"$\tau = 1 + \delta t$ (time, scaled)")
-    b.set_title(r"(b) curves of constant speed $|u| = C_u$ (units of $a_0$)")
-    b.legend(fontsize=7, loc="upper left")
+    _finish_xtau(b, x_end, tau_end, "classical (13c), e = 1",
+                 r"(b) curves of constant speed $|u| = C_u$ (units of $a_0$)")
     fig.suptitle(f"Fig. 3: smooth spheres (gamma = {gamma:.4g}), any e; solver at delta = 1")
     return fig
 
