@@ -48,8 +48,7 @@ class Terminal:
         in the resolution, so exact up to the discretisation error): KE(tau)
         only grows (every cell expands, so the pressure work is positive),
         and it can at most gain the internal energy present at tau_max plus
-        what the head still sweeps in, (1 - tau^-2)/(2 gamma (gamma - 1))
-        - swept.
+        what the head still sweeps in, tau_max^-2 / (2 gamma (gamma - 1)).
     M_inf
         The exact terminal momentum 1/gamma of (8) (verification.md).
     M_solver
@@ -197,10 +196,12 @@ class Study:
         disc = abs(E_f - E_c) / 3.0
         E = E_f + (E_f - E_c) / 3.0
         err = math.hypot(disc, X_f)
-        swept_inf = 1.0 / (2.0 * g * (g - 1.0))
-        # bracket of the resolution-extrapolated solution at tau_max
+        # bracket of the resolution-extrapolated solution at tau_max; the
+        # energy the head still sweeps in after tau_max is exactly
+        # tau_max^-2 / (2 gamma (gamma - 1))
+        still_swept = tau[-1] ** -2.0 / (2.0 * g * (g - 1.0))
         lower = float(fine.kinetic[-1] + (fine.kinetic[-1] - coarse.kinetic[-1]) / 3.0)
-        upper = float(lower + fine.internal[-1] + (swept_inf - fine.swept[-1]))
+        upper = float(lower + fine.internal[-1] + still_swept)
         M_solver = float(fine.momentum[-1] / (1.0 - 1.0 / tau[-1]))
         t = Terminal(gamma=g, E_inf=E, E_err=err, E_lower=lower, E_upper=upper,
                      M_inf=1.0 / g, M_solver=M_solver, tau_max=float(tau[-1]),

@@ -296,6 +296,9 @@ def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
     summary, rows = summary_table(study, Fint, scene, kappa, tail)
     log.part(None)
     timing = "\n".join(f"| {name} | {sec:.2f} |" for name, sec in log.parts)
+    brackets = "\n".join(
+        f"| {T.gamma:.4g} | {T.E_lower:.9f} | {T.E_inf:.9f} ± {T.E_err:.1g} | {T.E_upper:.9f} |"
+        for T in (study.terminal(g) for g in (grid[0], 4.0 / 3.0, GAMMA_SMOOTH)))
     runs = "\n".join(f"- {m}" for m in study.log)
     text = f"""# expwave report
 
@@ -317,11 +320,14 @@ which uses the paper's unit (59).
 
 {summary}
 
-Bracket of the smooth-sphere terminal energy (delta = 1): the kinetic energy at
-tau = {study.terminal(GAMMA_SMOOTH).tau_max:.3g}, extrapolated in the resolution, is
-{study.terminal(GAMMA_SMOOTH).E_lower:.9f} (a lower bound, since KE only grows), and the
-same plus the internal energy left and the energy still to be swept in is
-{study.terminal(GAMMA_SMOOTH).E_upper:.9f} (an upper bound).
+Brackets of the terminal energy (delta = 1). The kinetic energy at tau_max,
+extrapolated in the resolution, is a lower bound (KE only grows: every cell
+expands); the same plus the internal energy left and the energy the head still
+sweeps in is an upper bound. The estimate must lie between them:
+
+| gamma | lower bound | estimate | upper bound |
+| --- | --- | --- | --- |
+{brackets}
 
 ## Solver runs (delta = 1, shared between figures)
 

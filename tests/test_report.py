@@ -27,6 +27,7 @@ def test_terminal_energy_is_bracketed_and_below_the_bound():
     s = Study(cells=200, terminal_cells=400, terminal_tau=1e8)
     for g in (4.0 / 3.0, 5.0 / 3.0):
         T = s.terminal(g)
+        assert T.E_lower <= T.E_upper
         assert T.E_lower <= T.E_inf + T.E_err
         assert T.E_inf - T.E_err <= T.E_upper
         assert T.E_upper <= 1.0 / (2 * g * (g - 1)) + 1e-12      # the energy bound of (8)
