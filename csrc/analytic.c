@@ -27,7 +27,8 @@
  * such as eta^(-2/(gamma+1)) keep their last bits when eta is 1e-300.
  *
  * Structure.  The four composite functions run in blocks of EW_BLK points:
- * one branch-free loop (vectorised by the compiler; an AVX-512 build of it
+ * one branch-free loop (three short ones for velocity; vectorised by the
+ * compiler; an AVX-512 build of it
  * is chosen at run time where the CPU has it) computes every point on the
  * assumption that it is an ordinary interior point, and flags those that
  * are not (out of domain, NaN, ahead of or within 2^-30 of the head, tiny
@@ -151,13 +152,14 @@ V_eval(double x, double b, double e1, double Em, double qbm, double Emb,
     return (x < 0.5) ? vs : vd;
 }
 
-/* Branch-free base for an ordinary interior point.  *ok = 0 if the point
+/* Branch-free base for an ordinary interior point, all but log eta:
+   eta = eh (1 + c) to double-double (c = el/eh).  *ok = 0 if the point
    needs the careful path (then the values are meaningless); *ahd = 1 if it
    lies clearly ahead of the head (the caller returns the undisturbed
    state). */
 EW_INLINE void
-base_fast(double t, double h, double d, const ew_gc *K, ew_base *B, int *ok,
-          int *ahd)
+base_fast_eta(double t, double h, double d, const ew_gc *K, ew_base *B,
+              double *eta, double *c, int *ok, int *ahd)
 {
     const double xh = d * h, xl = fma(d, h, -xh);
     const double th = d * t, tl = fma(d, t, -th);
@@ -185,8 +187,8 @@ base_fast(double t, double h, double d, const ew_gc *K, ew_base *B, int *ok,
     inv_e1 = dh * r;
     eh = e1 * inv_dh;
     el = fma(-eh, dh, e1) - eh * dl;       /* residual, = el_true * dh  */
-    ew_log_dd(eh, &B->Lh, &B->Ll);
-    B->Ll += el * inv_e1;                  /* el_true / eh              */
+    *eta = eh;
+    *c = el * inv_e1;
     {
         const int dom = (d > 0.0) & (d <= DBL_MAX) & (t >= 0.0) & (xh >= EW_XFAST)
                         & (th <= EW_TMFAST) & gamma_ok(K->g);
@@ -198,6 +200,17 @@ base_fast(double t, double h, double d, const ew_gc *K, ew_base *B, int *ok,
         *ok = dom & (inside | ahead);
         *ahd = dom & ahead;
     }
+}
+
+/* The same, with log eta = Lh + Ll. */
+EW_INLINE void
+base_fast(double t, double h, double d, const ew_gc *K, ew_base *B, int *ok,
+          int *ahd)
+{
+    double eh, c;
+    base_fast_eta(t, h, d, K, B, &eh, &c, ok, ahd);
+    ew_log_dd(eh, &B->Lh, &B->Ll);
+    B->Ll += c;                            /* el_true / eh              */
 }
 
 /* log v to double-double for any positive finite v. */
@@ -763,8 +776,54 @@ typedef void (*block_fn)(const double *T, const double *H, const double *G,
         }                                                                     \
     }
 
+/* Velocity with one gamma per block, in three passes over the block (the
+   base and eta; log eta; the power and the product): each is a short loop
+   whose iterations overlap in the processor, where the single loop is one
+   long chain of dependent operations per point.  Same operations and
+   roundings as base_fast and f_velocity, so the same results. */
+#define EW_DEFINE_VEL_BLOCK(NAME, ATTR)                                       \
+    EW_DEFINE_BLOCK(NAME##_mixed, ATTR, f_velocity)                           \
+    ATTR static void                                                          \
+    NAME(const double *restrict T, const double *restrict H,                  \
+         const double *restrict G, const double *restrict D,                  \
+         double *restrict out, int64_t *restrict bad, int uniform)            \
+    {                                                                         \
+        double P_eh[EW_BLK], P_c[EW_BLK], P_pre[EW_BLK], P_zl[EW_BLK];        \
+        int64_t P_ahd[EW_BLK];                                                \
+        ew_gc K;                                                              \
+        int i;                                                                \
+        if (!uniform) {                                                       \
+            NAME##_mixed(T, H, G, D, out, bad, uniform);                      \
+            return;                                                           \
+        }                                                                     \
+        gc_init(G[0], &K);                                                    \
+        for (i = 0; i < EW_BLK; i++) {                                        \
+            ew_base B;                                                        \
+            int ok, ahd;                                                      \
+            base_fast_eta(T[i], H[i], D[i], &K, &B, &P_eh[i], &P_c[i],        \
+                          &ok, &ahd);                                         \
+            P_pre[i] = (B.R * K.inv_gg1) * (B.Em * B.Emb);                    \
+            P_ahd[i] = ahd;                                                   \
+            bad[i] = !ok;                                                     \
+        }                                                                     \
+        for (i = 0; i < EW_BLK; i++) {                                        \
+            double Lh, Ll, zh, zl;                                            \
+            ew_log_dd(P_eh[i], &Lh, &Ll);                                     \
+            Ll += P_c[i];                                                     \
+            ew_mul_dd(K.ah, K.al, Lh, Ll, &zh, &zl);                          \
+            P_eh[i] = zh;                                                     \
+            P_zl[i] = zl;                                                     \
+        }                                                                     \
+        for (i = 0; i < EW_BLK; i++) {                                        \
+            double Ea, Ma, v;                                                 \
+            ew_exp_dd(P_eh[i], P_zl[i], &Ea, &Ma);                            \
+            v = P_pre[i] * Ma;                                                \
+            out[i] = P_ahd[i] ? 0.0 : v;                                      \
+        }                                                                     \
+    }
+
 #define EW_DEFINE_BLOCKS(SUFFIX, ATTR)                                        \
-    EW_DEFINE_BLOCK(vel_block_##SUFFIX, ATTR, f_velocity)                     \
+    EW_DEFINE_VEL_BLOCK(vel_block_##SUFFIX, ATTR)                             \
     EW_DEFINE_BLOCK(den_block_##SUFFIX, ATTR, f_density)                      \
     EW_DEFINE_BLOCK(dsi_block_##SUFFIX, ATTR, f_density_simple)               \
     EW_DEFINE_BLOCK(pre_block_##SUFFIX, ATTR, f_pressure)
