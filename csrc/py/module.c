@@ -6,6 +6,14 @@
 
 #include <gsl/gsl_errno.h>
 
+/* The compiler that built the extension (the stored reference runs are
+   bit-identical only on the build that made them). */
+#ifdef __VERSION__
+#define EW_PY_COMPILER __VERSION__
+#else
+#define EW_PY_COMPILER "unknown"
+#endif
+
 PyObject *
 ew_py_raise(ew_status status, const char *what)
 {
@@ -110,6 +118,7 @@ PyInit__core(void)
     if (m == NULL)
         return NULL;
     if (PyModule_AddStringConstant(m, "version", EW_VERSION) < 0
+        || PyModule_AddStringConstant(m, "compiler", EW_PY_COMPILER) < 0
         || ew_py_add_coefficients(m) < 0
         || ew_py_add_analytic(m) < 0
         || ew_py_add_solver(m) < 0) {
