@@ -12,13 +12,13 @@
 #
 PYTHON ?= python3
 CC     ?= cc
-CSTD   := -std=c11
-CWARN  := -Wall -Wextra -Wno-unused-parameter
-COPT   ?= -O2 -fno-math-errno
+include csrc/flags.mk
 BUILD  := build
 
-CORE_SRC := $(wildcard csrc/*.c)
-CORE_HDR := $(wildcard csrc/*.h)
+# Every csrc/<subsystem>/*.c is part of the core, except the binding and the
+# C tests: a new subsystem folder needs no edit here (setup.py globs the same).
+CORE_SRC := $(filter-out csrc/py/% csrc/tests/%,$(wildcard csrc/*/*.c))
+CORE_HDR := $(wildcard csrc/*.h csrc/*/*.h) csrc/flags.mk
 PY_SRC   := $(wildcard csrc/py/*.c csrc/py/*.h)
 CTEST_SRC := $(wildcard csrc/tests/test_*.c)
 CTEST_BIN := $(patsubst csrc/tests/%.c,$(BUILD)/ctest/%,$(CTEST_SRC))
@@ -56,9 +56,10 @@ ext: $(BUILD)/.ext
 # ---- C tests of the core (no Python involved) ---------------------------
 $(BUILD)/ctest/libew.a: $(CORE_SRC) $(CORE_HDR) | gsl
 	@mkdir -p $(BUILD)/ctest/obj
+	@rm -f $(BUILD)/ctest/obj/*.o
 	@for f in $(CORE_SRC); do \
 	  $(CC) $(CSTD) $(COPT) $(CWARN) $(GSL_CFLAGS) $(EW_EXTRA_CFLAGS) -Icsrc -c $$f \
-	    -o $(BUILD)/ctest/obj/$$(basename $$f .c).o || exit 1; done
+	    -o $(BUILD)/ctest/obj/$$(echo $${f#csrc/} | tr / _ | sed 's/\.c$$//').o || exit 1; done
 	@rm -f $@ && ar rcs $@ $(BUILD)/ctest/obj/*.o
 
 $(BUILD)/ctest/%: csrc/tests/%.c csrc/tests/ew_test.h $(BUILD)/ctest/libew.a

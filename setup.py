@@ -5,6 +5,7 @@ Without it the build stops with one line saying how to install it.
 """
 import glob
 import os
+import re
 import shlex
 import shutil
 import subprocess
@@ -42,19 +43,42 @@ class _NumpyInclude:
         return numpy.get_include()
 
 
+def core_flags(path="csrc/flags.mk"):
+    """CSTD, COPT, CWARN of csrc/flags.mk, the flags the Makefile uses too."""
+    flags = {}
+    with open(path) as f:
+        for line in f:
+            m = re.match(r"^(\w+)\s*[:?]?=\s*(.*?)\s*$", line)
+            if m:
+                flags[m.group(1)] = shlex.split(m.group(2))
+    return flags["CSTD"] + flags["COPT"] + flags["CWARN"]
+
+
+def version(path="csrc/expwave.h"):
+    """EW_VERSION of the public header: the one place the version is written."""
+    with open(path) as f:
+        return re.search(r'#define EW_VERSION "([^"]+)"', f.read()).group(1)
+
+
+def core_sources():
+    """Every csrc/<subsystem>/*.c except the binding and the C tests (the
+    Makefile's CORE_SRC), then the binding."""
+    core = [f for f in sorted(glob.glob("csrc/*/*.c"))
+            if f.split("/")[1] not in ("py", "tests")]
+    return core + sorted(glob.glob("csrc/py/*.c"))
+
+
 def extension():
     cflags, libs = gsl_flags()
     extra = shlex.split(os.environ.get("EW_EXTRA_CFLAGS", ""))
-    sources = sorted(glob.glob("csrc/*.c")) + sorted(glob.glob("csrc/py/*.c"))
     return Extension(
         "expwave._core",
-        sources=sources,
+        sources=core_sources(),
         include_dirs=["csrc", _NumpyInclude()],
-        extra_compile_args=cflags + ["-std=c11", "-O2", "-fno-math-errno",
-                                     "-Wall", "-Wextra", "-Wno-unused-parameter"] + extra,
+        extra_compile_args=cflags + core_flags() + extra,
         extra_link_args=libs + shlex.split(os.environ.get("EW_EXTRA_LDFLAGS", "")),
-        depends=sorted(glob.glob("csrc/*.h")) + sorted(glob.glob("csrc/py/*.h")),
+        depends=sorted(glob.glob("csrc/*.h") + glob.glob("csrc/*/*.h")) + ["csrc/flags.mk"],
     )
 
 
-setup(ext_modules=[extension()])
+setup(version=version(), ext_modules=[extension()])

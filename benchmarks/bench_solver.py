@@ -1,6 +1,6 @@
 """Solver throughput: the C solver against the same scheme in plain NumPy.
 
-``numpy_solver.py`` (this folder) is the scheme of ``csrc/solver*.c``
+``numpy_solver.py`` (this folder) is the scheme of ``csrc/solver/*.c``
 written again with whole-array NumPy operations.  This script first checks
 that the two agree to round-off on small runs of every variant (same steps,
 same repairs, largest difference in u and in the kinetic energy), then

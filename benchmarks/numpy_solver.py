@@ -1,7 +1,7 @@
 """The solver's scheme written again in plain NumPy, for the benchmarks.
 
-This is a straightforward transcription of ``csrc/solver*.c``,
-``csrc/reconstruct.c`` and ``csrc/riemann.c``: the same mesh (uniform or
+This is a straightforward transcription of ``csrc/solver/*.c``,
+``csrc/solver/reconstruct.c`` and ``csrc/solver/riemann.c``: the same mesh (uniform or
 graded h_i = H (i/N)^q, the last cell repeated beyond H), the same start
 (discontinuity, or cell averages of (13) at t0), the same Strang splitting
 sink(dt/2) hydro(dt) sink(dt/2) with the exact sink and the time-averaged
@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-_TOL = 1e-10                     # EW_SV_CLEAN_TOL of solver_boundary.c
+_TOL = 1e-10                     # EW_SV_CLEAN_TOL of solver/boundary.c
 _INF = math.inf
 
 
@@ -98,7 +98,7 @@ class Solver:
         self.steps = self.cell_updates = self.repairs = 0
         self.dissipated = 0.0
 
-    # -- geometry (solver_mesh.c) ------------------------------------------
+    # -- geometry (solver/mesh.c) ------------------------------------------
     def head_exact(self, t):
         d = self.delta
         return math.log1p(d * t) / d if d > 0 else t
@@ -162,7 +162,7 @@ class Solver:
         tau = 1.0 + self.delta * t
         return 1.0 / (tau * tau)
 
-    # -- start (solver_init.c) ---------------------------------------------
+    # -- start (solver/init.c) ---------------------------------------------
     def init_classical(self, t0):
         g, k, U = self.g, (self.g - 1.0) / (self.g + 1.0), self.esc
         n = self.n
@@ -438,7 +438,7 @@ class Solver:
         j = np.flatnonzero(dist)
         return lo + int(j[-1]) if j.size else -1
 
-    # -- the run (solver.c) --------------------------------------------------
+    # -- the run (solver/driver.c) --------------------------------------------------
     def run(self, t_out):
         out = []
         t = self.t0

@@ -241,7 +241,7 @@ double ew_energy_factor(double gamma, double alpha_t);
  * P(t + dt) = P(t) / (1 + delta C(t) dt)^2.  Boundary conditions (section 2.3):
  * vacuum (P = 0) at h = 0, the undisturbed state (11) ahead of the head (12).
  *
- * Scheme (the files solver*.c, reconstruct.c, riemann.c say more): cell-
+ * Scheme (the files solver*.c, solver/reconstruct.c, solver/riemann.c say more): cell-
  * centred Godunov in h; order 1 (donor cell) or 2 (MUSCL-Hancock with a
  * limiter); Lagrangian acoustic Riemann solver with a two-rarefaction
  * fallback for strong rarefactions (never a negative pressure), a two-shock
@@ -288,9 +288,9 @@ typedef struct {
     double swept;          /* integral of e_inf d(head): energy swept in     */
     double residual;       /* swept - (kinetic + internal + dissipated)      */
     double vacuum_fix;     /* energy removed by keeping cell 0 isentropic
-                              (solver_boundary.c)                           */
+                              (solver/boundary.c)                           */
     double entropy_fix;    /* energy removed by the dual-energy switch
-                              (solver_update.c); residual - vacuum_fix -
+                              (solver/update.c); residual - vacuum_fix -
                               entropy_fix is round-off                     */
     double head;           /* numerical head: the characteristic dh/dt = C
                               from h = 0 traced through the computed state  */
@@ -319,7 +319,7 @@ typedef struct {
                               after the conservative update is below
                               eta w^2 (w the largest speed of its faces
                               relative to it) takes the isentropic value
-                              instead (solver_update.c); 0 disables        */
+                              instead (solver/update.c); 0 disables        */
     double t0;             /* 0: start from the discontinuity at t = 0;
                               > 0: start from the classical solution (13) at
                               t0 (an approximation of order delta t0 when
@@ -342,7 +342,7 @@ typedef struct {
     size_t repairs;        /* faces recomputed at first order because a cell
                               would otherwise have become non-physical     */
     size_t vacuum_faces;   /* Riemann problems whose sides separate faster
-                              than their escape speeds: P* = 0 (riemann.c) */
+                              than their escape speeds: P* = 0 (solver/riemann.c) */
     size_t entropy_cells;  /* cell updates that took the isentropic internal
                               energy (dual_energy)                         */
     /* failure (EW_ENONPHYS): the cell, its centre h, the time and state     */

@@ -4,7 +4,7 @@ The solver is the project's reference: everything it claims is checked
 against exact properties of (8) (verification.md), never against the
 paper's composite solution.
 
-Scheme (C core, ``csrc/solver*.c``; README "Solver")
+Scheme (C core, ``csrc/solver/*.c``; README "Solver")
 ----------------------------------------------------
 - Cell-centred Godunov scheme in the mass coordinate h, order 1 (donor
   cell) or 2 (MUSCL-Hancock, MC limiter), acoustic Riemann solver with a

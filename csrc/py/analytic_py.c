@@ -17,7 +17,7 @@
  * Each ufunc has one float64 loop; NumPy casts other real dtypes safely and
  * runs the loops without the GIL.
  */
-#include "ew_py.h"
+#include "py/ew_py.h"
 
 #include <fenv.h>
 #include <math.h>

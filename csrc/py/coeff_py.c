@@ -8,7 +8,7 @@
  * Out-of-domain input gives NaN (valid = False); the Python layer
  * validates and raises before it calls these.
  */
-#include "ew_py.h"
+#include "py/ew_py.h"
 
 #include <fenv.h>
 #include <math.h>

@@ -22,7 +22,7 @@
 #include <numpy/arrayobject.h>
 #include <numpy/ufuncobject.h>
 
-#include "../expwave.h"
+#include "expwave.h"
 
 /* Set a Python exception for a failed status (ValueError for EW_EDOM and
    EW_EINVAL, MemoryError, KeyboardInterrupt for EW_EINTR when no other

@@ -2,7 +2,7 @@
  * module.c -- expwave._core: module definition and shared binding helpers.
  */
 #define EW_PY_MODULE_MAIN
-#include "ew_py.h"
+#include "py/ew_py.h"
 
 #include <gsl/gsl_errno.h>
 

@@ -17,7 +17,7 @@
  * exception from either stops the run and propagates.  The output callback
  * takes the GIL to copy each output into new arrays.
  */
-#include "ew_py.h"
+#include "py/ew_py.h"
 
 #include <stdio.h>
 #include <time.h>

@@ -98,7 +98,7 @@ test_granular(ew_test_state *t)
     run_case(t, 4.0 / 3.0, 1e-9, 100, times, 2, NULL);
 }
 
-/* The cold, hypersonic tail of a long run (solver_update.c, riemann.c). */
+/* The cold, hypersonic tail of a long run (solver/update.c, solver/riemann.c). */
 static void
 test_long_run(ew_test_state *t)
 {

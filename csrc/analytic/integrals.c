@@ -18,7 +18,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
-#include "expwave.h"
+#include "common/ew_internal.h"
 
 #define EW_QUAD_LIMIT 1000
 #define EW_QUAD_EPSREL 1e-13

@@ -7,7 +7,7 @@
  * The flux of face i (between cell i-1 = L and cell i = R) is
  * (-u*, p*, p* u*).  Each solver fills us[i], ps[i] = P* / gamma and pu[i]
  * for i in [f0, f1) from the face states (rL, uL, pL, cL) and
- * (rR, uR, pR, cR) of reconstruct.c; pL, pR are values of P.
+ * (rR, uR, pR, cR) of solver/reconstruct.c; pL, pR are values of P.
  *
  * Acoustic solver (Godunov's linearised Lagrangian solver, the Lagrangian
  * form of HLLC with impedances C_L, C_R):
@@ -64,7 +64,7 @@
  */
 #include <math.h>
 
-#include "solver_internal.h"
+#include "solver/solver_internal.h"
 
 /* Two-rarefaction solution of face i.  Returns 0, or -1 on a non-finite
    state. */

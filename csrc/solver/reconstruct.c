@@ -13,8 +13,8 @@
  *            remains in the loop.
  *
  * The pressure reconstructed is Pf, the pressure fed to the hydro step
- * (solver_source.c).  Slopes are derivatives in h on the non-uniform grid
- * (solver_mesh.c).  Cell 0 borders the vacuum and has no left neighbour:
+ * (solver/source.c).  Slopes are derivatives in h on the non-uniform grid
+ * (solver/mesh.c).  Cell 0 borders the vacuum and has no left neighbour:
  * its slopes are zero, which costs nothing on the graded mesh where it
  * holds a mass of H/N^2.5.
  *
@@ -33,7 +33,7 @@
  */
 #include <math.h>
 
-#include "solver_internal.h"
+#include "solver/solver_internal.h"
 
 
 /* min and max as compare-and-select: inlined (fmin/fmax are libm calls

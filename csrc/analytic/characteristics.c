@@ -17,7 +17,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 
-#include "expwave.h"
+#include "common/ew_internal.h"
 
 static int
 gamma_in_range(double g)

@@ -1,5 +1,5 @@
 /*
- * solver_source.c -- the sink of (8c), integrated exactly.
+ * source.c -- the sink of (8c), integrated exactly.
  *
  * At fixed specific volume (8c) reads dP/dt = -2 delta rho^(1/2) P^(3/2),
  * so P^(-1/2) grows linearly in time (verification.md):
@@ -10,7 +10,7 @@
  * e x (2 + x) q^2 with x = delta tau C, which has no cancellation when
  * delta tau is tiny.
  *
- * The integrator (solver.c) applies this in Strang splitting,
+ * The integrator (solver/driver.c) applies this in Strang splitting,
  * sink(dt/2) hydro(dt) sink(dt/2).  The hydro step is given, instead of the
  * mid-step pressure P_m, the exact time average over the step of the
  * sink-only evolution through P_m.  With M = P_m^(-1/2) and
@@ -26,7 +26,7 @@
  */
 #include <string.h>
 
-#include "solver_internal.h"
+#include "solver/solver_internal.h"
 
 double
 ew_sv_sink(ew_sv_state *s, const ew_sv_params *p, double tau)

@@ -19,7 +19,7 @@
 #include <gsl/gsl_math.h>
 #include <gsl/gsl_roots.h>
 
-#include "expwave.h"
+#include "common/ew_internal.h"
 
 /* (2/3)^(3/2) */
 #define EW_TWO_THIRDS_3_2 0.54433105395181735715

@@ -1,5 +1,5 @@
 /*
- * solver.c -- the finite-volume solver of (8): configuration, workspace,
+ * driver.c -- the finite-volume solver of (8): configuration, workspace,
  * time integrator and outputs.  The parts it drives are listed in
  * solver_internal.h; the scheme is summarised in expwave.h.
  *
@@ -7,16 +7,16 @@
  *   Step 1. dt from the CFL limit cfl * min dh/C on the active cells,
  *           clipped so that the step lands exactly on the next output time
  *           (a remainder between dt and 2 dt is split into two halves).
- *   Step 2. Exact sink over dt/2 (solver_source.c).
+ *   Step 2. Exact sink over dt/2 (solver/source.c).
  *   Step 3. Hydro over dt: flux pressures, ghost, reconstruction, Riemann
  *           problems, vacuum and undisturbed boundary fluxes, conservative
- *           update with the dual-energy switch (solver_update.c), the
+ *           update with the dual-energy switch (solver/update.c), the
  *           isentropic vacuum cell, and the first-order repair of cells
  *           still non-physical.  The head and the vacuum front are
  *           advanced here.
  *   Step 4. Exact sink over dt/2.
  *   Step 5. Grow the active region so that `buffer` undisturbed cells stay
- *           ahead of the last disturbed one (solver_boundary.c).
+ *           ahead of the last disturbed one (solver/boundary.c).
  *   Step 6. Every `monitor_work` cell updates, ask the monitor.
  * Order 1 uses the same splitting; the first-order error of the donor-cell
  * reconstruction dominates it.
@@ -39,7 +39,7 @@
  * right face (zero while the cells next to it are undisturbed): `residual`
  * measures the discrete conservation of energy (together with the energy
  * removed by the isentropic vacuum cell, `vacuum_fix`, and by the
- * dual-energy switch of solver_update.c, `entropy_fix`: residual -
+ * dual-energy switch of solver/update.c, `entropy_fix`: residual -
  * vacuum_fix - entropy_fix is round-off).  `swept` differs
  * from the exact (1 - tau^-2)/(2 delta gamma (gamma-1)) by the midpoint
  * quadrature of the substep sums only.  The reported `head` is the
@@ -64,7 +64,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "solver_internal.h"
+#include "solver/solver_internal.h"
 
 struct ew_solver_workspace {
     ew_solver_config cfg;

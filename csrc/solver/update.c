@@ -1,5 +1,5 @@
 /*
- * solver_update.c -- the conservative Lagrangian update and the CFL limit.
+ * update.c -- the conservative Lagrangian update and the CFL limit.
  *
  * For cell i between faces i and i+1, with k = dt/dh_i:
  *     V_i += k (u*_{i+1} - u*_i)
@@ -42,7 +42,7 @@
  *     e_cons < eta w^2,   w = max(|u*_i - u_old|, |u*_{i+1} - u_old|),
  * takes the isentropic value e_S = e_old (V_old/V_new)^(gamma-1) of the
  * hydro step instead (the entropy P V^gamma is carried by the particle;
- * the sink is applied to it by the exact splitting of solver_source.c,
+ * the sink is applied to it by the exact splitting of solver/source.c,
  * at fixed V).  Every flow in this problem is shock-free, so the entropy
  * form is the exact one there.  The energy e_cons - e_S this removes
  * (negative when it adds) is kept per cell in fix[] and reported in the
@@ -57,7 +57,7 @@
  */
 #include <math.h>
 
-#include "solver_internal.h"
+#include "solver/solver_internal.h"
 
 /* The dual-energy switch (see the top): the internal energy of cell i
    (i > 0) after the update, e_cons from the total energy; *fix receives
@@ -131,7 +131,7 @@ ew_sv_update(ew_sv_state *s, const ew_sv_params *p, double dt)
     size_t i;
 
     /* Step 1. Conservative update (the header); Step 2. the dual-energy
-       switch (not in cell 0, which solver_boundary.c keeps isentropic);
+       switch (not in cell 0, which solver/boundary.c keeps isentropic);
        Step 3. the derived state and the physical check. */
     for (i = 0; i < n; i++) {
         const double k = dt * idh[i];

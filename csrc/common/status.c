@@ -1,5 +1,5 @@
 /* status.c -- the status vocabulary of expwave. */
-#include "expwave.h"
+#include "common/ew_internal.h"
 
 const char *
 ew_strerror(ew_status status)

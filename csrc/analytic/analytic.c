@@ -43,8 +43,8 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "expwave.h"
-#include "ew_math.h"
+#include "common/ew_internal.h"
+#include "common/ew_math.h"
 
 #define EW_GMAX (5.0 / 3.0)
 #define EW_XTINY 0x1p-400     /* below: the x -> 0 limits are exact       */

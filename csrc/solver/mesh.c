@@ -1,5 +1,5 @@
 /*
- * solver_mesh.c -- the mass grid of the solver and its fixed geometry.
+ * mesh.c -- the mass grid of the solver and its fixed geometry.
  *
  * The mesh is designed for the disturbed region [0, H] at the last output
  * time, H = H(t_last) of (12), with N cells:
@@ -23,7 +23,7 @@
  */
 #include <math.h>
 
-#include "solver_internal.h"
+#include "solver/solver_internal.h"
 
 double
 ew_sv_mesh_face(const ew_sv_params *p, size_t i)

@@ -3,14 +3,14 @@
  *
  * Not installed and not part of the API.  The parts, one role per file
  * (after Clawpack and Athena++):
- *   solver_mesh.c      the mass grid (uniform, graded) and its geometry
- *   solver_init.c      the initial state (discontinuity, or (13) at t0)
- *   solver_source.c    the sink, integrated exactly at fixed volume
- *   reconstruct.c      face states: donor cell, MUSCL-Hancock + limiters
- *   riemann.c          interface velocity and pressure of interior faces
- *   solver_boundary.c  vacuum face, undisturbed ghost, the active region
- *   solver_update.c    conservative update, primitive recovery, CFL
- *   solver.c           configuration, workspace, time integrator, outputs
+ *   solver/mesh.c      the mass grid (uniform, graded) and its geometry
+ *   solver/init.c      the initial state (discontinuity, or (13) at t0)
+ *   solver/source.c    the sink, integrated exactly at fixed volume
+ *   solver/reconstruct.c      face states: donor cell, MUSCL-Hancock + limiters
+ *   solver/riemann.c          interface velocity and pressure of interior faces
+ *   solver/boundary.c  vacuum face, undisturbed ghost, the active region
+ *   solver/update.c    conservative update, primitive recovery, CFL
+ *   solver/driver.c           configuration, workspace, time integrator, outputs
  *
  * Storage is struct-of-arrays with room for `cap` cells plus two ghosts;
  * nothing is allocated inside the time loop.  Face i lies between cell
@@ -22,13 +22,13 @@
 
 #include <stddef.h>
 
-#include "expwave.h"
+#include "common/ew_internal.h"
 
 typedef struct {
     size_t n;          /* active cells                                      */
     size_t cap;        /* allocated cells (ghosts excluded)                 */
 
-    /* Geometry, fixed in time (solver_mesh.c); per cell unless noted.      */
+    /* Geometry, fixed in time (solver/mesh.c); per cell unless noted.      */
     double *hf;        /* faces: hf[i] = left face of cell i (cap + 2)      */
     double *h;         /* centres                                           */
     double *dh, *idh;  /* masses and their inverses                         */
@@ -41,9 +41,9 @@ typedef struct {
     double *Vn, *un, *en; /* the same after the hydro update (swapped in)   */
     double *rho, *P;   /* density, pressure P (p = P/gamma)                 */
     double *C;         /* Lagrangian sound speed sqrt(rho P)                */
-    double *Pf;        /* pressure fed to the hydro step (solver_source.c)  */
+    double *Pf;        /* pressure fed to the hydro step (solver/source.c)  */
     double *fix;       /* e removed by the dual-energy switch in the last
-                          update, per unit mass (solver_update.c)           */
+                          update, per unit mass (solver/update.c)           */
 
     /* Faces (cap + 2): states left (from cell i-1) and right (cell i).     */
     double *rL, *uL, *pL, *cL;
@@ -54,7 +54,7 @@ typedef struct {
 
     double *work;      /* per-cell scratch for outputs (X)                  */
     size_t vacuum_faces; /* Riemann problems with vacuum between the fronts
-                            (riemann.c), over the run                       */
+                            (solver/riemann.c), over the run                       */
 } ew_sv_state;
 
 /* Constants of one run, shared by the parts. */
@@ -68,7 +68,7 @@ typedef struct {
     double iz;         /* 1/z                                               */
     double delta;
     int order;
-    double eta;        /* dual-energy threshold (solver_update.c)           */
+    double eta;        /* dual-energy threshold (solver/update.c)           */
     ew_solver_mesh mesh;
     double grading;
     double H_design;   /* H(t_last): the span of the designed mesh          */
@@ -76,7 +76,7 @@ typedef struct {
     size_t buffer;
 } ew_sv_params;
 
-/* ---- solver_mesh.c ----------------------------------------------------- */
+/* ---- solver/mesh.c ----------------------------------------------------- */
 /* Face i of the mesh (i may exceed N: beyond H_design the last cell size
    repeats). */
 double ew_sv_mesh_face(const ew_sv_params *p, size_t i);
@@ -84,7 +84,7 @@ double ew_sv_mesh_face(const ew_sv_params *p, size_t i);
 void ew_sv_mesh_fill(ew_sv_state *s, const ew_sv_params *p, size_t i0,
                      size_t i1);
 
-/* ---- solver_init.c ----------------------------------------------------- */
+/* ---- solver/init.c ----------------------------------------------------- */
 /* Cells [i0, i1) to the undisturbed state (11) at time t. */
 void ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p,
                             size_t i0, size_t i1, double t);
@@ -94,7 +94,7 @@ void ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p,
 size_t ew_sv_init_classical(ew_sv_state *s, const ew_sv_params *p, size_t n,
                             double t0);
 
-/* ---- solver_source.c --------------------------------------------------- */
+/* ---- solver/source.c --------------------------------------------------- */
 /* Exact sink over time tau on cells [0, n): e, P and C updated.  Returns
    the energy removed, sum over cells of (e_before - e_after) dh. */
 double ew_sv_sink(ew_sv_state *s, const ew_sv_params *p, double tau);
@@ -102,7 +102,7 @@ double ew_sv_sink(ew_sv_state *s, const ew_sv_params *p, double tau);
    given the Strang mid-step state: Pf = P / (1 - (delta dt/2)^2 rho P). */
 void ew_sv_flux_pressure(ew_sv_state *s, const ew_sv_params *p, double dt);
 
-/* ---- reconstruct.c ----------------------------------------------------- */
+/* ---- solver/reconstruct.c ----------------------------------------------------- */
 /* Face states at t + dt/2 from cells [0, n) and the ghost n: the right
    state of face i and the left state of face i+1 from cell i.  Fills rL,
    uL, pL, cL of faces 1..n and rR, uR, pR, cR of faces 0..n-1. */
@@ -111,7 +111,7 @@ typedef void (*ew_sv_reconstruct_fn)(ew_sv_state *s, const ew_sv_params *p,
 ew_sv_reconstruct_fn ew_sv_reconstruct_select(int order,
                                               ew_solver_limiter limiter);
 
-/* ---- riemann.c --------------------------------------------------------- */
+/* ---- solver/riemann.c --------------------------------------------------------- */
 /* u*, p*, p* u* of faces [f0, f1).  Returns the number of faces solved by
    the two-rarefaction fallback, or (size_t)-1 if a face state is not
    finite (the index goes to *bad).  Faces with vacuum between the two
@@ -120,7 +120,7 @@ typedef size_t (*ew_sv_riemann_fn)(ew_sv_state *s, const ew_sv_params *p,
                                    size_t f0, size_t f1, size_t *bad);
 ew_sv_riemann_fn ew_sv_riemann_select(ew_solver_riemann kind);
 
-/* ---- solver_boundary.c ------------------------------------------------- */
+/* ---- solver/boundary.c ------------------------------------------------- */
 /* The ghost cell n: the undisturbed state with the flux pressure Pinf. */
 void ew_sv_boundary_ghost(ew_sv_state *s, const ew_sv_params *p, double Pinf);
 /* Fluxes of face 0 (vacuum) and face n (undisturbed, p* = Pinf/gamma). */
@@ -138,7 +138,7 @@ size_t ew_sv_boundary_last_disturbed(const ew_sv_state *s,
                                      const ew_sv_params *p, size_t look,
                                      double t);
 
-/* ---- solver_update.c --------------------------------------------------- */
+/* ---- solver/update.c --------------------------------------------------- */
 /* Conservative update of cells [0, n) over dt from the face fluxes into
    Vn, un, en, with rho, P, C of the new state, and the dual-energy switch
    (fix[i]).  Returns nonzero if a cell became non-physical. */

@@ -1,5 +1,5 @@
 /*
- * solver_boundary.c -- the two ends of the active region.
+ * boundary.c -- the two ends of the active region.
  *
  * Left, face 0 (h = 0): vacuum.  The exact solution of the Riemann problem
  * between vacuum and the state R next to it is a rarefaction into vacuum:
@@ -10,7 +10,7 @@
  * Right, face n: the gas beyond the active region is undisturbed and known
  * exactly, (11): rho = 1, u = 0, P = tau^-2.  Cell n is a ghost holding that
  * state, with the flux pressure Pinf = 1/(tau_n tau_{n+1}), the exact time
- * average of tau^-2 over the step (solver_source.c).  The face pressure is
+ * average of tau^-2 over the step (solver/source.c).  The face pressure is
  * set to exactly Pinf/gamma, so that the momentum of the active region
  * changes by exactly -(1/gamma) integral tau^-2 dt per step; the face
  * velocity comes from the acoustic solver against the ghost (it vanishes to
@@ -42,7 +42,7 @@
  */
 #include <math.h>
 
-#include "solver_internal.h"
+#include "solver/solver_internal.h"
 
 #define EW_SV_CLEAN_TOL 1e-10
 

@@ -1,5 +1,5 @@
 /*
- * solver_init.c -- initial states of the solver.
+ * init.c -- initial states of the solver.
  *
  * The default start is the physical one: at t = 0 the gas is at rest,
  * rho = 1, u = 0, P = 1 (11), and vacuum borders it at h = 0; only the
@@ -18,7 +18,7 @@
  */
 #include <math.h>
 
-#include "solver_internal.h"
+#include "solver/solver_internal.h"
 
 void
 ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p, size_t i0,
