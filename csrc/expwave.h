@@ -33,6 +33,9 @@ extern "C" {
 
 #define EW_VERSION "0.1.0"
 
+/* The adiabatic exponent of every function lies in (1, EW_GAMMA_MAX]. */
+#define EW_GAMMA_MAX (5.0 / 3.0)
+
 /* ------------------------------------------------------------------------ */
 /* Status codes: the one error vocabulary of the library.                    */
 /* ------------------------------------------------------------------------ */
@@ -254,21 +257,40 @@ double ew_energy_factor(double gamma, double alpha_t);
  * between cell i-1 and cell i; face 0 is the vacuum face.
  */
 
+/* Option enums.  The *_COUNT constants are not options: they bound the
+   valid values (the Python layer reads them and the names from the
+   binding). */
 typedef enum {
     EW_MESH_UNIFORM = 0,   /* equal cell masses                              */
-    EW_MESH_GRADED = 1     /* face h_i = H (i/N)^q, refined toward h = 0      */
+    EW_MESH_GRADED = 1,    /* face h_i = H (i/N)^q, refined toward h = 0      */
+    EW_MESH_COUNT
 } ew_solver_mesh;
 
 typedef enum {
     EW_LIMITER_MC = 0,     /* monotonised central (van Leer 1977)            */
     EW_LIMITER_MINMOD = 1,
-    EW_LIMITER_VANLEER = 2 /* harmonic mean                                  */
+    EW_LIMITER_VANLEER = 2,/* harmonic mean                                  */
+    EW_LIMITER_COUNT
 } ew_solver_limiter;
 
 typedef enum {
     EW_RIEMANN_ACOUSTIC = 0,       /* acoustic, two-rarefaction when strong  */
-    EW_RIEMANN_TWO_RAREFACTION = 1 /* two-rarefaction everywhere             */
+    EW_RIEMANN_TWO_RAREFACTION = 1,/* two-rarefaction everywhere             */
+    EW_RIEMANN_COUNT
 } ew_solver_riemann;
+
+/* Limits and defaults of ew_solver_config (ew_solver_validate,
+   ew_solver_config_init). */
+#define EW_SOLVER_MAX_CELLS ((size_t)1 << 26)   /* cells in [1, this]      */
+#define EW_SOLVER_GRADING_MIN 1.0               /* grading q in [min, max] */
+#define EW_SOLVER_GRADING_MAX 8.0
+#define EW_SOLVER_BUFFER_MIN 3                  /* buffer in [min, max]    */
+#define EW_SOLVER_BUFFER_MAX 4096
+#define EW_SOLVER_DEFAULT_GRADING 2.5
+#define EW_SOLVER_DEFAULT_DUAL_ENERGY 1e-2
+#define EW_SOLVER_DEFAULT_BUFFER 8
+/* Arrays of cap + 4 doubles that a workspace allocates. */
+#define EW_SOLVER_WORKSPACE_ARRAYS 33
 
 /* The state at one output time.  Arrays have n entries (the active cells,
    from h = 0) and are valid only during the output callback. */
@@ -331,8 +353,6 @@ typedef struct {
     ew_solver_output_fn output;    void *output_ctx;
 } ew_solver_config;
 
-#define EW_SOLVER_MAX_CELLS ((size_t)1 << 26)
-
 /* Where and why a run failed (EW_ENONPHYS) and what it cost. */
 typedef struct {
     size_t steps, cell_updates, cells_max;
@@ -351,10 +371,10 @@ typedef struct {
     double fail_h, fail_t, fail_rho, fail_u, fail_P;
 } ew_solver_info;
 
-/* Defaults: order 2, graded mesh (q = 2.5), MC limiter, acoustic solver,
-   dual_energy 1e-2,
-   cfl 1 (head-synchronised steps), t0 = 0, buffer 8, cells 0 (must be
-   set), monitor_work 65536. */
+/* Defaults: order 2, graded mesh (q = EW_SOLVER_DEFAULT_GRADING), MC
+   limiter, acoustic solver, dual_energy EW_SOLVER_DEFAULT_DUAL_ENERGY,
+   cfl 1 (head-synchronised steps), t0 = 0, buffer EW_SOLVER_DEFAULT_BUFFER,
+   cells 0 (must be set), monitor_work 65536. */
 void ew_solver_config_init(ew_solver_config *c, double gamma, double delta);
 
 /* EW_SUCCESS or EW_EINVAL/EW_EDOM for a bad configuration or output times
@@ -362,22 +382,47 @@ void ew_solver_config_init(ew_solver_config *c, double gamma, double delta);
 ew_status ew_solver_validate(const ew_solver_config *c, const double *t,
                              size_t nt);
 
-/* Bytes the workspace of a run will allocate at first (it may grow by
-   doubling if the disturbance spreads further than expected). */
-double ew_solver_workspace_bytes(const ew_solver_config *c, double t_last);
+/* Bytes the workspace for c allocates at first (EW_SOLVER_WORKSPACE_ARRAYS
+   arrays; it may grow by doubling if the disturbance spreads further than
+   expected), and in *cells (if not NULL) the cells it has room for. */
+double ew_solver_workspace_bytes(const ew_solver_config *c, size_t *cells);
 
 typedef struct ew_solver_workspace ew_solver_workspace;
 
-/* Allocate a workspace for config c and output times t[0..nt-1] (copied).
-   *status: EW_SUCCESS, EW_EINVAL/EW_EDOM (bad input) or EW_ENOMEM. */
+/* Allocate a workspace for config c and output times t[0..nt-1] (copied)
+   and set the initial state at t = c->t0.  The mesh is designed for
+   t[nt-1] (H = H(t[nt-1]) of (12)).  *status: EW_SUCCESS, EW_EINVAL/EW_EDOM
+   (bad input) or EW_ENOMEM. */
 ew_solver_workspace *ew_solver_alloc(const ew_solver_config *c,
                                      const double *t, size_t nt,
                                      ew_status *status);
 void ew_solver_free(ew_solver_workspace *w);
 
-/* Run from the initial state through all output times, calling the output
-   callback at each.  EW_SUCCESS, EW_ENONPHYS (info says where), EW_EINTR,
-   EW_EMAXITER, EW_ENOMEM.  A workspace runs once. */
+/* Advance the workspace from its current time to t1 (finite, >= the
+   current time; the last step lands exactly on t1).  It may be called any
+   number of times; t1 may exceed the last output time (the mesh beyond
+   H(t[nt-1]) repeats its last cell).  EW_SUCCESS, EW_EDOM (t1 before the
+   current time or not finite), EW_ENONPHYS (ew_solver_get_info says where),
+   EW_EMAXITER, EW_ENOMEM, EW_EINTR (the monitor asked to stop; the state is
+   that after a whole step and the workspace can be advanced again).  Any
+   other failure is final: later calls return it again. */
+ew_status ew_solver_advance(ew_solver_workspace *w, double t1);
+
+/* The current time of the workspace (NaN for NULL). */
+double ew_solver_time(const ew_solver_workspace *w);
+
+/* The state at the current time as a frame (index: frames taken from this
+   workspace so far).  The arrays point into the workspace and are valid
+   until the next advance or free.  EW_EINVAL for NULL. */
+ew_status ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f);
+
+/* Cost of the work so far, and the failure if any. */
+void ew_solver_get_info(const ew_solver_workspace *w, ew_solver_info *info);
+
+/* Advance through every output time not yet passed, calling the output
+   callback at each (frame index k of t[k]), then fill info.  EW_SUCCESS,
+   EW_ENONPHYS (info says where), EW_EINTR, EW_EMAXITER, EW_ENOMEM.  A second
+   call delivers nothing more and returns EW_SUCCESS. */
 ew_status ew_solver_run(ew_solver_workspace *w, ew_solver_info *info);
 
 /* alloc + run + free. */

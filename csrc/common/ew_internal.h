@@ -10,4 +10,18 @@
 
 #include "expwave.h"
 
+#if defined(__GNUC__)
+#define EW_INLINE static inline __attribute__((always_inline))
+#else
+#define EW_INLINE static inline
+#endif
+
+/* The domain of gamma, (1, 5/3] (the upper end: smooth spheres, (6)).
+   Branch-free, so that vectorised loops can use it; false for NaN. */
+EW_INLINE int
+ew_gamma_ok(double g)
+{
+    return (g > 1.0) & (g <= EW_GAMMA_MAX);
+}
+
 #endif /* EW_INTERNAL_H */

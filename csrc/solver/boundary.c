@@ -61,7 +61,7 @@ ew_sv_boundary_ghost(ew_sv_state *s, const ew_sv_params *p, double Pinf)
     s->C[n] = C;
     s->rR[n] = 1.0;
     s->uR[n] = 0.0;
-    s->pR[n] = Pinf;
+    s->PR[n] = Pinf;
     s->cR[n] = C;
 }
 
@@ -72,7 +72,7 @@ ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
 
     /* Face 0: rarefaction into vacuum. */
     {
-        double a = sqrt(s->pR[0] / s->rR[0]);
+        double a = sqrt(s->PR[0] / s->rR[0]);
         s->us[0] = s->uR[0] - p->esc * a;
         s->ps[0] = 0.0;
         s->pu[0] = 0.0;
@@ -80,7 +80,7 @@ ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
     /* Face n: exact undisturbed pressure, acoustic velocity. */
     {
         double cl = s->cL[n], cr = s->cR[n];
-        double u = (cl * s->uL[n] - p->igamma * (Pinf - s->pL[n])) / (cl + cr);
+        double u = (cl * s->uL[n] - p->igamma * (Pinf - s->PL[n])) / (cl + cr);
         s->us[n] = u;
         s->ps[n] = Pinf * p->igamma;
         s->pu[n] = s->ps[n] * u;

@@ -1,31 +1,26 @@
 /*
- * driver.c -- the finite-volume solver of (8): configuration, workspace,
- * time integrator and outputs.  The parts it drives are listed in
- * solver_internal.h; the scheme is summarised in expwave.h.
+ * driver.c -- the time integration of the finite-volume solver of (8).
  *
- * One step, from t to t1 = t + dt (Strang splitting, Strang 1968):
- *   Step 1. dt from the CFL limit cfl * min dh/C on the active cells,
- *           clipped so that the step lands exactly on the next output time
- *           (a remainder between dt and 2 dt is split into two halves).
- *   Step 2. Exact sink over dt/2 (solver/source.c).
- *   Step 3. Hydro over dt: flux pressures, ghost, reconstruction, Riemann
- *           problems, vacuum and undisturbed boundary fluxes, conservative
- *           update with the dual-energy switch (solver/update.c), the
- *           isentropic vacuum cell, and the first-order repair of cells
- *           still non-physical.  The head and the vacuum front are
- *           advanced here.
- *   Step 4. Exact sink over dt/2.
- *   Step 5. Grow the active region so that `buffer` undisturbed cells stay
- *           ahead of the last disturbed one (solver/boundary.c).
- *   Step 6. Every `monitor_work` cell updates, ask the monitor.
- * Order 1 uses the same splitting; the first-order error of the donor-cell
- * reconstruction dominates it.
+ * Layers, after GSL's odeiv2 (step / control / evolve / driver) and
+ * PyClaw's step (source half step, hyperbolic step, source half step):
+ *   step_size_impl    the step: CFL limit, head synchronisation, clipping
+ *                     to the target time ("control");
+ *   hydro_step_impl   flux pressures, ghost, reconstruction, Riemann
+ *                     problems, boundary fluxes, update, vacuum cell and
+ *                     the first-order repair;
+ *   strang_step_impl  sink(dt/2), hydro(dt), sink(dt/2) (Strang 1968);
+ *   ew_solver_advance  steps to a time, with the step limit and the
+ *                     monitor ("evolve");
+ *   ew_solver_run     advance to each output time and deliver a frame
+ *                     ("driver").
+ * The parts the steps call are listed in solver_internal.h; the scheme is
+ * summarised in expwave.h.
  *
- * Energy bookkeeping (verification.md, item 4).  The disturbed region is
- * 0 < h < H(t) of (12) (shifted by the kink offset for a start from (13)).
- * With e_inf(t) = tau^-2 / (gamma (gamma-1)) the internal energy of the
- * undisturbed gas, and `head` in these sums the exact H at the middle of
- * each sink substep,
+ * Energy bookkeeping (docs/verification.md, "Energy budget").  The
+ * disturbed region is 0 < h < H(t) of (12) (shifted by the kink offset for
+ * a start from (13)).  With e_inf(t) = tau^-2 / (gamma (gamma-1)) the
+ * internal energy of the undisturbed gas, and `head` in these sums the
+ * exact H at the middle of each sink substep,
  *   internal   = sum (e_i - e_inf) dh_i + head e_inf,
  *   dissipated = sum over sink substeps of
  *                [sum_i loss_i - loss_inf h_R + head loss_inf],
@@ -39,349 +34,248 @@
  * right face (zero while the cells next to it are undisturbed): `residual`
  * measures the discrete conservation of energy (together with the energy
  * removed by the isentropic vacuum cell, `vacuum_fix`, and by the
- * dual-energy switch of solver/update.c, `entropy_fix`: residual -
- * vacuum_fix - entropy_fix is round-off).  `swept` differs
- * from the exact (1 - tau^-2)/(2 delta gamma (gamma-1)) by the midpoint
- * quadrature of the substep sums only.  The reported `head` is the
- * numerical one: the right face of the last cell whose speed exceeds 1e-6
- * of the largest.
+ * dual-energy switch of update.c, `entropy_fix`: residual - vacuum_fix -
+ * entropy_fix is round-off).  `swept` differs from the exact
+ * (1 - tau^-2)/(2 delta gamma (gamma-1)) by the midpoint quadrature of the
+ * substep sums only.  The reported `head` is the numerical one: the right
+ * face of the last cell that moves faster than 1e-8 of the undisturbed
+ * sound speed a_inf = 1/tau.
  *
- * Time step.  dt = cfl * max over cells of the step with C_mid dt <= dh.
- * With cfl = 1 (the default) the step is moreover clipped at the time when
- * the exact head (12) reaches its next face, so the head crosses exactly
- * one cell per step.  The head is a weak discontinuity (u_h jumps), and a
- * second-order scheme that captures it smears it by its fourth-order
- * dissipation: measured L1 orders are then about 1.5 near the head at
- * cfl = 0.45 and fall with cfl.  At local Courant number 1 the upwind
- * update of the undisturbed side is exact and the head stays on the mesh
- * faces; the measured L1 order returns to 1.8-1.95 (README).  Behind the head
- * the Lagrangian sound speed is below the undisturbed one (the gas only
- * expands and cools) and cells grow with h, so the head cells bind the CFL
- * condition and the step stays stable.
+ * Time step.  dt = cfl * the largest step with C_mid dt <= dh in every
+ * active cell (the minimum over cells of dh/C_mid).  With cfl = 1 (the
+ * default) the step is moreover clipped at the time when the exact head
+ * (12) reaches its next face, so the head crosses exactly one cell per
+ * step.  The head is a weak discontinuity (u_h jumps), and a second-order
+ * scheme that captures it smears it by its fourth-order dissipation: the
+ * measured L1 orders are then about 1.5 near the head at cfl = 0.45 and
+ * fall with cfl.  At local Courant number 1 the upwind update of the
+ * undisturbed side is exact and the head stays on the mesh faces; the
+ * measured L1 order returns to 1.8-1.95 (docs/verification.md).  Behind
+ * the head the Lagrangian sound speed is below the undisturbed one (the
+ * gas only expands and cools) and cells grow with h, so the head cells
+ * bind the CFL condition and the step stays stable.  A step is also
+ * clipped to land exactly on the target time (a remainder between dt and
+ * 2 dt is split into two halves).  Order 1 uses the same splitting; the
+ * first-order error of the donor-cell reconstruction dominates it.
  */
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "solver/solver_internal.h"
 
-struct ew_solver_workspace {
-    ew_solver_config cfg;
-    ew_sv_params par;
-    ew_sv_state st;
-    double *t_out;
-    size_t n_out;
-    ew_sv_reconstruct_fn reconstruct;
-    ew_sv_riemann_fn riemann;
-    int used;
-};
-
 /* ------------------------------------------------------------------------ */
-/* Configuration                                                            */
+/* One step                                                                 */
 /* ------------------------------------------------------------------------ */
 
-void
-ew_solver_config_init(ew_solver_config *c, double gamma, double delta)
-{
-    memset(c, 0, sizeof *c);
-    c->gamma = gamma;
-    c->delta = delta;
-    c->cells = 0;
-    c->order = 2;
-    c->mesh = EW_MESH_GRADED;
-    c->grading = 2.5;
-    c->cfl = 1.0;
-    c->limiter = EW_LIMITER_MC;
-    c->riemann = EW_RIEMANN_ACOUSTIC;
-    c->dual_energy = 1e-2;
-    c->t0 = 0.0;
-    c->buffer = 8;
-    c->max_steps = 0;
-    c->monitor = NULL;
-    c->monitor_ctx = NULL;
-    c->monitor_work = 65536;
-    c->output = NULL;
-    c->output_ctx = NULL;
-}
-
-ew_status
-ew_solver_validate(const ew_solver_config *c, const double *t, size_t nt)
-{
-    size_t k;
-
-    if (c == NULL || t == NULL || nt == 0)
-        return EW_EINVAL;
-    /* Physics: comparisons are false for NaN. */
-    if (!(c->gamma > 1.0 && c->gamma <= 5.0 / 3.0))
-        return EW_EDOM;
-    if (!(c->delta >= 0.0 && c->delta < HUGE_VAL))
-        return EW_EDOM;
-    /* Numerics. */
-    if (c->cells < 1 || c->cells > EW_SOLVER_MAX_CELLS)
-        return EW_EINVAL;
-    if (c->order != 1 && c->order != 2)
-        return EW_EINVAL;
-    if (c->mesh != EW_MESH_UNIFORM && c->mesh != EW_MESH_GRADED)
-        return EW_EINVAL;
-    if (!(c->grading >= 1.0 && c->grading <= 8.0))
-        return EW_EINVAL;
-    if (!(c->cfl > 0.0 && c->cfl <= 1.0))
-        return EW_EINVAL;
-    if (c->limiter != EW_LIMITER_MC && c->limiter != EW_LIMITER_MINMOD
-        && c->limiter != EW_LIMITER_VANLEER)
-        return EW_EINVAL;
-    if (c->riemann != EW_RIEMANN_ACOUSTIC
-        && c->riemann != EW_RIEMANN_TWO_RAREFACTION)
-        return EW_EINVAL;
-    if (!(c->dual_energy >= 0.0 && c->dual_energy <= 1.0))
-        return EW_EINVAL;
-    if (c->buffer < 3 || c->buffer > 4096 || c->monitor_work == 0)
-        return EW_EINVAL;
-    /* Output times: finite, >= t0 >= 0, strictly increasing, last > 0. */
-    if (!(c->t0 >= 0.0 && c->t0 < HUGE_VAL))
-        return EW_EDOM;
-    for (k = 0; k < nt; k++) {
-        if (!(t[k] >= c->t0 && t[k] < HUGE_VAL))
-            return EW_EDOM;
-        if (k > 0 && !(t[k] > t[k - 1]))
-            return EW_EDOM;
-    }
-    if (!(t[nt - 1] > 0.0))
-        return EW_EDOM;
-    return EW_SUCCESS;
-}
-
-static double
-head_exact_impl(double delta, double t)
-{
-    /* H(t) = ln(1 + delta t)/delta (12); t at delta = 0, no 0/0. */
-    return delta > 0.0 ? log1p(delta * t) / delta : t;
-}
-
-/* The inverse of (12): the time at which the head reaches h. */
-static double
-head_time_impl(double delta, double h)
-{
-    return delta > 0.0 ? expm1(delta * h) / delta : h;
-}
-
-enum { EW_SV_NARRAYS = 33 };
-
-static void
-arrays_impl(ew_sv_state *s, double **a[EW_SV_NARRAYS])
-{
-    double **list[EW_SV_NARRAYS] = {
-        &s->hf, &s->h, &s->dh, &s->idh, &s->gL, &s->gR, &s->wL, &s->wR,
-        &s->bL, &s->bR, &s->V, &s->u, &s->e, &s->Vn, &s->un, &s->en, &s->rho, &s->P, &s->C, &s->Pf, &s->fix,
-        &s->rL, &s->uL, &s->pL, &s->cL, &s->rR, &s->uR, &s->pR, &s->cR,
-        &s->us, &s->ps, &s->pu, &s->work};
-    memcpy(a, list, sizeof list);
-}
-
-static size_t
-initial_cap_impl(const ew_solver_config *c)
-{
-    size_t extra = c->cells / 8;
-    if (extra < 64)
-        extra = 64;
-    return c->cells + c->buffer + extra;
-}
-
-double
-ew_solver_workspace_bytes(const ew_solver_config *c, double t_last)
-{
-    (void)t_last;
-    if (c == NULL)
-        return 0.0;
-    return (double)EW_SV_NARRAYS * ((double)initial_cap_impl(c) + 4.0)
-           * sizeof(double);
-}
-
-/* (Re)allocate every array for cap cells, keeping the contents. */
+/* The end t1 of the next step toward t_k (> r->t) and whether it lands on
+   the face the exact head reaches next.  EW_ENONPHYS if the CFL limit is
+   not positive. */
 static ew_status
-reserve_impl(ew_sv_state *s, size_t cap)
+step_size_impl(ew_solver_workspace *w, double t_k, double *t1, int *synced)
 {
-    double **a[EW_SV_NARRAYS];
-    size_t k, len = cap + 4;
+    const ew_sv_params *p = &w->par;
+    const ew_sv_state *s = &w->st;
+    ew_sv_run *r = &w->run;
+    double dt = w->cfg.cfl * ew_sv_cfl_dt(s, p), t_sync = 0.0;
+    int last = 0, sync = 0;
 
-    if (len > ((size_t)-1) / sizeof(double))
-        return EW_ENOMEM;
-    arrays_impl(s, a);
-    for (k = 0; k < EW_SV_NARRAYS; k++) {
-        double *p = realloc(*a[k], len * sizeof(double));
-        if (p == NULL)
-            return EW_ENOMEM;
-        *a[k] = p;
+    if (w->cfg.cfl == 1.0) {
+        double tf = ew_sv_head_time(p->delta,
+                                    s->hf[r->sync_face] - r->kink_offset);
+        while (tf <= r->t) {           /* reached by an unsynced step */
+            r->sync_face++;
+            tf = ew_sv_head_time(p->delta, s->hf[r->sync_face] - r->kink_offset);
+        }
+        if (tf - r->t <= dt) {
+            dt = tf - r->t;
+            t_sync = tf;
+            sync = 1;
+        }
     }
-    s->cap = cap;
+    if (!(dt > 0.0)) {
+        ew_sv_fail(w, "time step not positive", 0, r->t);
+        return EW_ENONPHYS;
+    }
+    if (dt >= t_k - r->t) {
+        last = 1;
+        sync = sync && (t_sync == t_k);
+    } else if (!sync && dt > 0.5 * (t_k - r->t)) {
+        dt = 0.5 * (t_k - r->t);
+    }
+    *t1 = last ? t_k : (sync ? t_sync : r->t + dt);
+    *synced = sync;
     return EW_SUCCESS;
 }
 
+/* Sink over tau from t_from, with the bookkeeping of the comment at the
+   top. */
 static void
-release_impl(ew_sv_state *s)
-{
-    double **a[EW_SV_NARRAYS];
-    size_t k;
-
-    arrays_impl(s, a);
-    for (k = 0; k < EW_SV_NARRAYS; k++) {
-        free(*a[k]);
-        *a[k] = NULL;
-    }
-}
-
-ew_solver_workspace *
-ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
-                ew_status *status)
-{
-    ew_solver_workspace *w;
-    ew_status st;
-    ew_status dummy;
-
-    if (status == NULL)
-        status = &dummy;
-    st = ew_solver_validate(c, t, nt);
-    if (st != EW_SUCCESS) {
-        *status = st;
-        return NULL;
-    }
-    w = calloc(1, sizeof *w);
-    if (w == NULL) {
-        *status = EW_ENOMEM;
-        return NULL;
-    }
-    w->cfg = *c;
-    w->t_out = malloc(nt * sizeof *w->t_out);
-    if (w->t_out == NULL) {
-        free(w);
-        *status = EW_ENOMEM;
-        return NULL;
-    }
-    memcpy(w->t_out, t, nt * sizeof *t);
-    w->n_out = nt;
-
-    {
-        ew_sv_params *p = &w->par;
-        p->gamma = c->gamma;
-        p->gm1 = c->gamma - 1.0;
-        p->igamma = 1.0 / c->gamma;
-        p->ggm1 = c->gamma * p->gm1;
-        p->esc = 2.0 / p->gm1;
-        p->z = p->gm1 / (2.0 * c->gamma);
-        p->iz = 1.0 / p->z;
-        p->delta = c->delta;
-        p->order = c->order;
-        p->eta = c->dual_energy;
-        p->mesh = c->mesh;
-        p->grading = c->grading;
-        p->H_design = head_exact_impl(c->delta, t[nt - 1]);
-        p->N = c->cells;
-        p->buffer = c->buffer;
-    }
-    w->reconstruct = ew_sv_reconstruct_select(c->order, c->limiter);
-    w->riemann = ew_sv_riemann_select(c->riemann);
-
-    st = reserve_impl(&w->st, initial_cap_impl(c));
-    if (st != EW_SUCCESS) {
-        ew_solver_free(w);
-        *status = st;
-        return NULL;
-    }
-    ew_sv_mesh_fill(&w->st, &w->par, 0, w->st.cap);
-    *status = EW_SUCCESS;
-    return w;
-}
-
-void
-ew_solver_free(ew_solver_workspace *w)
-{
-    if (w == NULL)
-        return;
-    release_impl(&w->st);
-    free(w->t_out);
-    free(w);
-}
-
-/* ------------------------------------------------------------------------ */
-/* The run                                                                  */
-/* ------------------------------------------------------------------------ */
-
-typedef struct {
-    double t;
-    double head;           /* exact head (12) at the last sink substep     */
-    double front;          /* X(0, t)                                      */
-    double dissipated;     /* see the comment at the top                     */
-    double swept_sum;      /* sum of head loss_inf                           */
-    double vacuum_fix;     /* energy removed by the isentropic cell 0        */
-    double entropy_fix;    /* energy removed by the dual-energy switch       */
-    size_t sync_face;      /* next face the exact head reaches (cfl = 1) */
-    double kink_offset;    /* initial kink position minus H(t_start)     */
-    size_t steps, cell_updates, work;
-} run_state;
-
-static double
-now_impl(void)
-{
-    struct timespec ts;
-    if (timespec_get(&ts, TIME_UTC) != TIME_UTC)
-        return 0.0;
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* Make room for n_new active cells (doubling, rare) and fill them with
-   the undisturbed state at t. */
-static ew_status
-grow_impl(ew_solver_workspace *w, size_t n_new, double t)
-{
-    ew_sv_state *s = &w->st;
-
-    if (n_new > s->cap) {
-        size_t old = s->cap, cap = 2 * s->cap;
-        ew_status st;
-        if (cap < n_new)
-            cap = n_new;
-        st = reserve_impl(s, cap);
-        if (st != EW_SUCCESS)
-            return st;
-        ew_sv_mesh_fill(s, &w->par, old, cap);
-    }
-    ew_sv_init_undisturbed(s, &w->par, s->n, n_new, t);
-    s->n = n_new;
-    return EW_SUCCESS;
-}
-
-/* Sink over tau with the bookkeeping of the comment at the top. */
-static void
-sink_impl(ew_solver_workspace *w, run_state *r, double t_from, double tau)
+sink_impl(ew_solver_workspace *w, double t_from, double tau)
 {
     const ew_sv_params *p = &w->par;
     ew_sv_state *s = &w->st;
+    ew_sv_run *r = &w->run;
     double L, hR, loss_inf;
 
     if (p->delta == 0.0)
         return;
     L = ew_sv_sink(s, p, tau);
     hR = s->hf[s->n];
-    r->head = head_exact_impl(p->delta, t_from + 0.5 * tau) + r->kink_offset;
+    r->head = ew_sv_head_exact(p->delta, t_from + 0.5 * tau) + r->kink_offset;
     loss_inf = (ew_sv_Pinf(p->delta, t_from)
                 - ew_sv_Pinf(p->delta, t_from + tau)) / p->ggm1;
     r->dissipated += L - loss_inf * hR + r->head * loss_inf;
     r->swept_sum += r->head * loss_inf;
 }
 
+/* Cells that the update left non-physical: repair at first order, or
+   fail. */
 static ew_status
-output_impl(ew_solver_workspace *w, run_state *r, size_t k)
+repair_impl(ew_solver_workspace *w, double dt, double Pinf, double t1)
+{
+    size_t faces = 0;
+    size_t bad = ew_sv_update_repair(&w->st, &w->par, w->riemann, dt, Pinf,
+                                     4, &faces);
+    w->info.repairs += faces;
+    if (bad == (size_t)-1)
+        return EW_SUCCESS;
+    ew_sv_update_commit(&w->st);
+    ew_sv_fail(w, "non-physical state (rho <= 0, P <= 0 or not finite)", bad,
+               t1);
+    return EW_ENONPHYS;
+}
+
+/* The hydro step over dt = t1 - t from the state after the first sink
+   half step. */
+static ew_status
+hydro_step_impl(ew_solver_workspace *w, double dt, double t1)
 {
     const ew_sv_params *p = &w->par;
     ew_sv_state *s = &w->st;
-    const size_t n = s->n;
-    const double einf = ew_sv_Pinf(p->delta, r->t) / p->ggm1;
-    const double H = head_exact_impl(p->delta, r->t) + r->kink_offset;
-    double K = 0.0, M = 0.0, I = 0.0, Xf = r->front, umax = 0.0;
-    ew_solver_frame f;
-    size_t i;
+    ew_sv_run *r = &w->run;
+    const double Pinf = ew_sv_Pinf_mean(p->delta, r->t, t1);
+    size_t bad, nf, cells;
+    double K0;
+    int update_bad;
 
+    ew_sv_flux_pressure(s, p, dt);
+    ew_sv_boundary_ghost(s, p, Pinf);
+    w->reconstruct(s, p, dt);
+    nf = w->riemann(s, p, 1, s->n, &bad);
+    if (nf == (size_t)-1) {
+        ew_sv_fail(w, "non-finite face state", bad, r->t);
+        return EW_ENONPHYS;
+    }
+    w->info.fallbacks += nf;
+    ew_sv_boundary_fluxes(s, p, Pinf);
+    r->front += dt * s->us[0];
+    K0 = ew_sv_boundary_vacuum_entropy(s, p);
+    update_bad = ew_sv_update(s, p, dt);
+    r->vacuum_fix += ew_sv_boundary_vacuum_cell(s, p, K0);
+    if (update_bad && repair_impl(w, dt, Pinf, t1) != EW_SUCCESS)
+        return EW_ENONPHYS;
+    r->entropy_fix += ew_sv_update_entropy_fix(s, &cells);
+    w->info.entropy_cells += cells;
+    ew_sv_update_commit(s);
+    return EW_SUCCESS;
+}
+
+/* One Strang step from r->t to t1 and the bookkeeping after it. */
+static ew_status
+strang_step_impl(ew_solver_workspace *w, double t1, int synced)
+{
+    ew_sv_run *r = &w->run;
+    const double dt = t1 - r->t;
+    ew_status st;
+
+    if (dt < w->info.dt_min)
+        w->info.dt_min = dt;
+    if (dt > w->info.dt_max)
+        w->info.dt_max = dt;
+    sink_impl(w, r->t, 0.5 * dt);
+    st = hydro_step_impl(w, dt, t1);
+    if (st != EW_SUCCESS)
+        return st;
+    sink_impl(w, r->t + 0.5 * dt, 0.5 * dt);
+    r->t = t1;
+    r->steps++;
+    if (synced)
+        r->sync_face++;
+    r->cell_updates += w->st.n;
+    r->work += w->st.n;
+    return ew_sv_active_track(w);
+}
+
+/* ------------------------------------------------------------------------ */
+/* Advance, frames, run                                                     */
+/* ------------------------------------------------------------------------ */
+
+/* Step limit and monitor after a step toward t_k. */
+static ew_status
+checks_impl(ew_solver_workspace *w, double t_k)
+{
+    const ew_solver_config *c = &w->cfg;
+    ew_sv_run *r = &w->run;
+
+    if (c->max_steps != 0 && r->steps >= c->max_steps && r->t < t_k)
+        return EW_EMAXITER;
+    if (c->monitor != NULL && r->work >= c->monitor_work) {
+        r->work = 0;
+        if (c->monitor(r->t, r->steps, c->monitor_ctx) != 0)
+            return EW_EINTR;
+    }
+    return EW_SUCCESS;
+}
+
+ew_status
+ew_solver_advance(ew_solver_workspace *w, double t1)
+{
+    double wall0;
+    ew_status st = EW_SUCCESS;
+
+    if (w == NULL)
+        return EW_EINVAL;
+    if (w->failed != EW_SUCCESS)
+        return w->failed;
+    if (!(t1 >= w->run.t && t1 < HUGE_VAL))
+        return EW_EDOM;
+    wall0 = ew_sv_now();
+    while (w->run.t < t1 && st == EW_SUCCESS) {
+        double t_next;
+        int synced;
+        st = step_size_impl(w, t1, &t_next, &synced);
+        if (st == EW_SUCCESS)
+            st = strang_step_impl(w, t_next, synced);
+        if (st == EW_SUCCESS)
+            st = checks_impl(w, t1);
+    }
+    if (st == EW_SUCCESS)
+        w->run.t = t1;
+    else if (st != EW_EINTR)
+        w->failed = st;     /* an interrupt leaves a consistent state */
+    if (!w->in_run)
+        w->info.seconds += ew_sv_now() - wall0;
+    return st;
+}
+
+ew_status
+ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
+{
+    const ew_sv_params *p;
+    ew_sv_state *s;
+    const ew_sv_run *r;
+    double einf, H, K = 0.0, M = 0.0, I = 0.0, Xf, umax = 0.0;
+    size_t i, n;
+
+    if (w == NULL || f == NULL)
+        return EW_EINVAL;
+    p = &w->par;
+    s = &w->st;
+    r = &w->run;
+    n = s->n;
+    einf = ew_sv_Pinf(p->delta, r->t) / p->ggm1;
+    H = ew_sv_head_exact(p->delta, r->t) + r->kink_offset;
+    Xf = r->front;
     for (i = 0; i < n; i++) {
         const double dh = s->dh[i], u = s->u[i], Vdh = s->V[i] * dh;
         K += 0.5 * u * u * dh;
@@ -391,242 +285,85 @@ output_impl(ew_solver_workspace *w, run_state *r, size_t k)
         s->work[i] = Xf + 0.5 * Vdh;
         Xf += Vdh;
     }
-    f.index = k;
-    f.t = r->t;
-    f.n = n;
-    f.h = s->h;
-    f.dh = s->dh;
-    f.rho = s->rho;
-    f.u = s->u;
-    f.P = s->P;
-    f.X = s->work;
-    f.kinetic = K;
-    f.momentum = M;
-    f.internal = I + H * einf;
-    f.dissipated = r->dissipated;
-    f.swept = H * einf + r->swept_sum;
-    f.residual = f.swept - (f.kinetic + f.internal + f.dissipated);
-    f.vacuum_fix = r->vacuum_fix;
-    f.entropy_fix = r->entropy_fix;
-    /* numerical head: right face of the last cell that moves faster than
-       1e-8 of the undisturbed sound speed a_inf = 1/tau */
+    f->index = w->frames++;
+    f->t = r->t;
+    f->n = n;
+    f->h = s->h;
+    f->dh = s->dh;
+    f->rho = s->rho;
+    f->u = s->u;
+    f->P = s->P;
+    f->X = s->work;
+    f->kinetic = K;
+    f->momentum = M;
+    f->internal = I + H * einf;
+    f->dissipated = r->dissipated;
+    f->swept = H * einf + r->swept_sum;
+    f->residual = f->swept - (f->kinetic + f->internal + f->dissipated);
+    f->vacuum_fix = r->vacuum_fix;
+    f->entropy_fix = r->entropy_fix;
+    /* numerical head: see the comment at the top */
     for (i = n; i-- > 0;)
         if (fabs(s->u[i]) * (1.0 + p->delta * r->t) > 1e-8)
             break;
-    f.head = (umax > 0.0 && i != (size_t)-1) ? s->hf[i + 1] : 0.0;
-    f.front = r->front;
-    f.steps = r->steps;
-    f.cell_updates = r->cell_updates;
-    if (w->cfg.output != NULL && w->cfg.output(&f, w->cfg.output_ctx) != 0)
-        return EW_EINTR;
+    f->head = (umax > 0.0 && i != (size_t)-1) ? s->hf[i + 1] : 0.0;
+    f->front = r->front;
+    f->steps = r->steps;
+    f->cell_updates = r->cell_updates;
     return EW_SUCCESS;
 }
 
-static void
-fail_impl(ew_solver_workspace *w, ew_solver_info *info, const char *what,
-          size_t cell, double t)
+void
+ew_solver_get_info(const ew_solver_workspace *w, ew_solver_info *info)
 {
-    const ew_sv_state *s = &w->st;
-    info->fail_what = what;
-    info->fail_cell = cell;
-    info->fail_h = s->h[cell];
-    info->fail_t = t;
-    info->fail_rho = s->rho[cell];
-    info->fail_u = s->u[cell];
-    info->fail_P = s->P[cell];
+    if (info == NULL)
+        return;
+    if (w == NULL) {
+        memset(info, 0, sizeof *info);
+        return;
+    }
+    *info = w->info;
+    info->vacuum_faces = w->st.vacuum_faces;
+    info->steps = w->run.steps;
+    info->cell_updates = w->run.cell_updates;
+    if (w->st.n > info->cells_max)
+        info->cells_max = w->st.n;
+    if (info->dt_min == HUGE_VAL)
+        info->dt_min = 0.0;
+}
+
+double
+ew_solver_time(const ew_solver_workspace *w)
+{
+    return w == NULL ? NAN : w->run.t;
 }
 
 ew_status
 ew_solver_run(ew_solver_workspace *w, ew_solver_info *info)
 {
-    ew_solver_info dummy;
-    ew_sv_state *s;
-    const ew_sv_params *p;
-    const ew_solver_config *c;
-    run_state r;
-    double t_wall0;
+    const double wall0 = ew_sv_now();
     ew_status st = EW_SUCCESS;
-    size_t k, bad;
 
-    if (info == NULL)
-        info = &dummy;
-    memset(info, 0, sizeof *info);
-    info->dt_min = HUGE_VAL;
-    if (w == NULL || w->used)
+    if (w == NULL) {
+        ew_solver_get_info(NULL, info);
         return EW_EINVAL;
-    w->used = 1;
-    s = &w->st;
-    p = &w->par;
-    c = &w->cfg;
-    t_wall0 = now_impl();
-    memset(&r, 0, sizeof r);
-
-    /* Step 0. The initial state. */
-    r.t = c->t0;
-    if (c->t0 == 0.0) {
-        s->n = 0;
-        st = grow_impl(w, p->buffer, 0.0);
-    } else {
-        size_t fan = 0;
-        while (ew_sv_mesh_face(p, fan) < c->t0)
-            fan++;
-        s->n = 0;
-        st = grow_impl(w, fan + p->buffer, c->t0);
-        if (st == EW_SUCCESS)
-            ew_sv_init_classical(s, p, s->n, c->t0);
-        r.head = c->t0;
-        r.front = -p->esc * c->t0;
     }
-    if (st != EW_SUCCESS)
-        goto done;
-    r.kink_offset = r.head - head_exact_impl(p->delta, r.t);
-    r.sync_face = 1;
-    while (s->hf[r.sync_face] <= r.head)
-        r.sync_face++;
-
-    for (k = 0; k < w->n_out; k++) {
-        const double t_k = w->t_out[k];
-
-        while (r.t < t_k) {
-            double dt, t1, Pinf, t_sync = 0.0;
-            int update_bad;
-            int last = 0, synced;
-
-            /* Step 1. Time step.  With cfl = 1 the step is also clipped
-               at the time the exact head (12) reaches its next face, so
-               that the head crosses one cell per step: see the comment at
-               the top. */
-            dt = c->cfl * ew_sv_cfl_dt(s, p);
-            synced = 0;
-            if (c->cfl == 1.0) {
-                double tf = head_time_impl(p->delta,
-                                           s->hf[r.sync_face] - r.kink_offset);
-                while (tf <= r.t) {        /* reached by an unsynced step */
-                    r.sync_face++;
-                    tf = head_time_impl(p->delta,
-                                        s->hf[r.sync_face] - r.kink_offset);
-                }
-                if (tf - r.t <= dt) {
-                    dt = tf - r.t;
-                    t_sync = tf;
-                    synced = 1;
-                }
-            }
-            if (!(dt > 0.0)) {
-                fail_impl(w, info, "time step not positive", 0, r.t);
-                st = EW_ENONPHYS;
-                goto done;
-            }
-            if (dt >= t_k - r.t) {
-                dt = t_k - r.t;
-                last = 1;
-                synced = synced && (t_sync == t_k);
-            } else if (!synced && dt > 0.5 * (t_k - r.t)) {
-                dt = 0.5 * (t_k - r.t);
-            }
-            t1 = last ? t_k : (synced ? t_sync : r.t + dt);
-            dt = t1 - r.t;          /* the step actually taken */
-            if (dt < info->dt_min)
-                info->dt_min = dt;
-            if (dt > info->dt_max)
-                info->dt_max = dt;
-
-            /* Step 2. Sink, first half. */
-            sink_impl(w, &r, r.t, 0.5 * dt);
-
-            /* Step 3. Hydro. */
-            Pinf = ew_sv_Pinf_mean(p->delta, r.t, t1);
-            ew_sv_flux_pressure(s, p, dt);
-            ew_sv_boundary_ghost(s, p, Pinf);
-            w->reconstruct(s, p, dt);
-            {
-                size_t nf = w->riemann(s, p, 1, s->n, &bad);
-                if (nf == (size_t)-1) {
-                    fail_impl(w, info, "non-finite face state", bad, r.t);
-                    st = EW_ENONPHYS;
-                    goto done;
-                }
-                info->fallbacks += nf;
-            }
-            ew_sv_boundary_fluxes(s, p, Pinf);
-            r.front += dt * s->us[0];
-            {
-                double K0 = ew_sv_boundary_vacuum_entropy(s, p);
-                int badu = ew_sv_update(s, p, dt);
-                r.vacuum_fix += ew_sv_boundary_vacuum_cell(s, p, K0);
-                if (badu && s->n > 0 && !(s->en[0] > 0.0))
-                    badu = 1;
-                update_bad = badu;
-            }
-            if (update_bad) {
-                size_t faces = 0;
-                bad = ew_sv_update_repair(s, p, w->riemann, dt, Pinf, 4,
-                                          &faces);
-                info->repairs += faces;
-                if (bad != (size_t)-1) {
-                    ew_sv_update_commit(s);
-                    fail_impl(w, info, "non-physical state (rho <= 0, P <= 0 or not finite)",
-                              bad, t1);
-                    st = EW_ENONPHYS;
-                    goto done;
-                }
-            }
-            {
-                size_t m;
-                r.entropy_fix += ew_sv_update_entropy_fix(s, &m);
-                info->entropy_cells += m;
-            }
-            ew_sv_update_commit(s);
-
-            /* Step 4. Sink, second half. */
-            sink_impl(w, &r, r.t + 0.5 * dt, 0.5 * dt);
-            r.t = t1;
-            r.steps++;
-            if (synced)
-                r.sync_face++;
-            r.cell_updates += s->n;
-            r.work += s->n;
-
-            /* Step 5. Keep `buffer` clean cells ahead of the disturbance. */
-            {
-                size_t j = ew_sv_boundary_last_disturbed(s, p, p->buffer, r.t);
-                if (j != (size_t)-1) {
-                    st = grow_impl(w, j + 1 + p->buffer, r.t);
-                    if (st != EW_SUCCESS)
-                        goto done;
-                }
-            }
-            if (s->n > info->cells_max)
-                info->cells_max = s->n;
-
-            /* Step 6. Monitor. */
-            if (c->max_steps != 0 && r.steps >= c->max_steps && r.t < t_k) {
-                st = EW_EMAXITER;
-                goto done;
-            }
-            if (c->monitor != NULL && r.work >= c->monitor_work) {
-                r.work = 0;
-                if (c->monitor(r.t, r.steps, c->monitor_ctx) != 0) {
-                    st = EW_EINTR;
-                    goto done;
-                }
-            }
-        }
-        r.t = t_k;
-        st = output_impl(w, &r, k);
+    w->in_run = 1;
+    for (; w->k_next < w->n_out && st == EW_SUCCESS; w->k_next++) {
+        ew_solver_frame f;
+        if (w->t_out[w->k_next] < w->run.t)
+            continue;                /* passed by an earlier advance */
+        st = ew_solver_advance(w, w->t_out[w->k_next]);
         if (st != EW_SUCCESS)
-            goto done;
+            break;
+        ew_solver_get_frame(w, &f);
+        f.index = w->k_next;
+        if (w->cfg.output != NULL && w->cfg.output(&f, w->cfg.output_ctx) != 0)
+            st = EW_EINTR;
     }
-
-done:
-    info->vacuum_faces = s->vacuum_faces;
-    info->steps = r.steps;
-    info->cell_updates = r.cell_updates;
-    if (s->n > info->cells_max)
-        info->cells_max = s->n;
-    if (info->dt_min == HUGE_VAL)
-        info->dt_min = 0.0;
-    info->seconds = now_impl() - t_wall0;
+    w->in_run = 0;
+    w->info.seconds += ew_sv_now() - wall0;
+    ew_solver_get_info(w, info);
     return st;
 }
 
@@ -636,8 +373,10 @@ ew_solver_solve(const ew_solver_config *c, const double *t, size_t nt,
 {
     ew_status st;
     ew_solver_workspace *w = ew_solver_alloc(c, t, nt, &st);
-    if (w == NULL)
+    if (w == NULL) {
+        ew_solver_get_info(NULL, info);
         return st;
+    }
     st = ew_solver_run(w, info);
     ew_solver_free(w);
     return st;

@@ -98,7 +98,7 @@ reconstruct_donor(ew_sv_state *s, const ew_sv_params *p, double dt)
     for (i = 0; i < n; i++) {
         s->rR[i] = s->rL[i + 1] = s->rho[i];
         s->uR[i] = s->uL[i + 1] = s->u[i];
-        s->pR[i] = s->pL[i + 1] = s->Pf[i];
+        s->PR[i] = s->PL[i + 1] = s->Pf[i];
         s->cR[i] = s->cL[i + 1] = s->C[i];
     }
 }
@@ -117,8 +117,8 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
     const double *restrict wL = s->wL, *restrict wR = s->wR;                  \
     const double *restrict bL = s->bL, *restrict bR = s->bR;                  \
     const double *restrict dh = s->dh;                                        \
-    double *restrict rL = s->rL, *restrict uL = s->uL, *restrict pL = s->pL;  \
-    double *restrict rR = s->rR, *restrict uR = s->uR, *restrict pR = s->pR;  \
+    double *restrict rL = s->rL, *restrict uL = s->uL, *restrict PL = s->PL;  \
+    double *restrict rR = s->rR, *restrict uR = s->uR, *restrict PR = s->PR;  \
     double *restrict cL = s->cL, *restrict cR = s->cR;                        \
     size_t i;                                                                 \
                                                                               \
@@ -126,7 +126,7 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
     for (i = 0; i < n && i < 1; i++) {                                        \
         rR[i] = rL[i + 1] = rho[i];                                           \
         uR[i] = uL[i + 1] = u[i];                                             \
-        pR[i] = pL[i + 1] = P[i];                                             \
+        PR[i] = PL[i + 1] = P[i];                                             \
         cR[i] = cL[i + 1] = C[i];                                             \
     }                                                                         \
     for (; i < n; i++) {                                                      \
@@ -149,8 +149,8 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
         rL[i + 1] = (rho[i] + sr * half) * fr;                                \
         uR[i] = u[i] - su * half + du;                                        \
         uL[i + 1] = u[i] + su * half + du;                                    \
-        pR[i] = (P[i] - sp * half) * fp;                                      \
-        pL[i + 1] = (P[i] + sp * half) * fp;                                  \
+        PR[i] = (P[i] - sp * half) * fp;                                      \
+        PL[i + 1] = (P[i] + sp * half) * fp;                                  \
         cR[i] = cL[i + 1] = C[i];                                             \
     }                                                                         \
 }
@@ -168,6 +168,7 @@ ew_sv_reconstruct_select(int order, ew_solver_limiter limiter)
     case EW_LIMITER_MC:      return reconstruct_muscl_mc;
     case EW_LIMITER_MINMOD:  return reconstruct_muscl_minmod;
     case EW_LIMITER_VANLEER: return reconstruct_muscl_vanleer;
+    case EW_LIMITER_COUNT:   break;      /* not an option (validated) */
     }
     return NULL;
 }

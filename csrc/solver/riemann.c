@@ -6,8 +6,8 @@
  * -C_L and +C_R (C = rho a = sqrt(rho P)) and the contact at h = const.
  * The flux of face i (between cell i-1 = L and cell i = R) is
  * (-u*, p*, p* u*).  Each solver fills us[i], ps[i] = P* / gamma and pu[i]
- * for i in [f0, f1) from the face states (rL, uL, pL, cL) and
- * (rR, uR, pR, cR) of solver/reconstruct.c; pL, pR are values of P.
+ * for i in [f0, f1) from the face states (rL, uL, PL, cL) and
+ * (rR, uR, PR, cR) of solver/reconstruct.c; PL, PR are values of P.
  *
  * Acoustic solver (Godunov's linearised Lagrangian solver, the Lagrangian
  * form of HLLC with impedances C_L, C_R):
@@ -71,9 +71,9 @@
 static inline int
 two_rarefaction_impl(ew_sv_state *s, const ew_sv_params *p, size_t i)
 {
-    const double rl = s->rL[i], ul = s->uL[i], pl = s->pL[i];
-    const double rr = s->rR[i], ur = s->uR[i], pr = s->pR[i];
-    const double al = sqrt(pl / rl), ar = sqrt(pr / rr);
+    const double rl = s->rL[i], ul = s->uL[i], Pl = s->PL[i];
+    const double rr = s->rR[i], ur = s->uR[i], Pr = s->PR[i];
+    const double al = sqrt(Pl / rl), ar = sqrt(Pr / rr);
     const double num = al + ar - 0.5 * p->gm1 * (ur - ul);
     double zl, zr, zs, Ps, us;
 
@@ -91,8 +91,8 @@ two_rarefaction_impl(ew_sv_state *s, const ew_sv_params *p, size_t i)
         return 0;
     }
     /* Step 2. Both waves rarefactions (9.36). */
-    zl = pow(pl, p->z);
-    zr = pow(pr, p->z);
+    zl = pow(Pl, p->z);
+    zr = pow(Pr, p->z);
     zs = num / (al / zl + ar / zr);
     Ps = pow(zs, p->iz);
     us = 0.5 * ((ul + p->esc * al * (1.0 - zs / zl))
@@ -108,17 +108,17 @@ static inline void
 two_shock_impl(ew_sv_state *s, const ew_sv_params *p, size_t i, double P0)
 {
     const double g = p->gamma, ig = p->igamma, b = 0.5 * (g + 1.0) * ig;
-    const double pl = s->pL[i], pr = s->pR[i], ul = s->uL[i], ur = s->uR[i];
-    const double wl = s->cL[i] * sqrt(1.0 + b * fmax(P0 / pl - 1.0, 0.0));
-    const double wr = s->cR[i] * sqrt(1.0 + b * fmax(P0 / pr - 1.0, 0.0));
+    const double Pl = s->PL[i], Pr = s->PR[i], ul = s->uL[i], ur = s->uR[i];
+    const double wl = s->cL[i] * sqrt(1.0 + b * fmax(P0 / Pl - 1.0, 0.0));
+    const double wr = s->cR[i] * sqrt(1.0 + b * fmax(P0 / Pr - 1.0, 0.0));
     const double inv = 1.0 / (wl + wr);
-    double Ps = (wr * pl + wl * pr - g * wl * wr * (ur - ul)) * inv;
-    double us = (wl * ul + wr * ur - ig * (pr - pl)) * inv;
+    double Ps = (wr * Pl + wl * Pr - g * wl * wr * (ur - ul)) * inv;
+    double us = (wl * ul + wr * ur - ig * (Pr - Pl)) * inv;
 
     if (!(Ps > 0.0)) {      /* keep the (positive) acoustic value */
         const double cl = s->cL[i], cr = s->cR[i], ic = 1.0 / (cl + cr);
         Ps = P0;
-        us = (cl * ul + cr * ur - ig * (pr - pl)) * ic;
+        us = (cl * ul + cr * ur - ig * (Pr - Pl)) * ic;
     }
     s->us[i] = us;
     s->ps[i] = Ps * ig;
@@ -130,8 +130,8 @@ riemann_acoustic(ew_sv_state *s, const ew_sv_params *p, size_t f0, size_t f1,
                  size_t *bad)
 {
     const double g = p->gamma, ig = p->igamma;
-    const double *restrict uL = s->uL, *restrict pL = s->pL;
-    const double *restrict uR = s->uR, *restrict pR = s->pR;
+    const double *restrict uL = s->uL, *restrict PL = s->PL;
+    const double *restrict uR = s->uR, *restrict PR = s->PR;
     const double *restrict cL = s->cL, *restrict cR = s->cR;
     double *restrict us = s->us, *restrict ps = s->ps, *restrict pu = s->pu;
     size_t i, fallbacks = 0;
@@ -139,11 +139,11 @@ riemann_acoustic(ew_sv_state *s, const ew_sv_params *p, size_t f0, size_t f1,
     for (i = f0; i < f1; i++) {
         const double cl = cL[i], cr = cR[i];
         const double inv = 1.0 / (cl + cr);
-        const double Ps = (cr * pL[i] + cl * pR[i]
+        const double Ps = (cr * PL[i] + cl * PR[i]
                            - g * cl * cr * (uR[i] - uL[i])) * inv;
-        const double u = (cl * uL[i] + cr * uR[i] - ig * (pR[i] - pL[i])) * inv;
+        const double u = (cl * uL[i] + cr * uR[i] - ig * (PR[i] - PL[i])) * inv;
         /* Step 1. strong rarefaction: P* < P_side / 2 on either side */
-        if (Ps < 0.5 * pL[i] || Ps < 0.5 * pR[i]) {
+        if (Ps < 0.5 * PL[i] || Ps < 0.5 * PR[i]) {
             fallbacks++;
             if (two_rarefaction_impl(s, p, i) != 0) {
                 *bad = i;
@@ -152,7 +152,7 @@ riemann_acoustic(ew_sv_state *s, const ew_sv_params *p, size_t f0, size_t f1,
             continue;
         }
         /* Step 2. strong compression: P* > 1.5 P_side on either side */
-        if (Ps > 1.5 * pL[i] || Ps > 1.5 * pR[i]) {
+        if (Ps > 1.5 * PL[i] || Ps > 1.5 * PR[i]) {
             fallbacks++;
             two_shock_impl(s, p, i, Ps);
             continue;
@@ -185,6 +185,7 @@ ew_sv_riemann_select(ew_solver_riemann kind)
     switch (kind) {
     case EW_RIEMANN_ACOUSTIC:         return riemann_acoustic;
     case EW_RIEMANN_TWO_RAREFACTION:  return riemann_two_rarefaction;
+    case EW_RIEMANN_COUNT:            break;  /* not an option (validated) */
     }
     return NULL;
 }

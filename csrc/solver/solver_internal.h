@@ -3,23 +3,36 @@
  *
  * Not installed and not part of the API.  The parts, one role per file
  * (after Clawpack and Athena++):
- *   solver/mesh.c      the mass grid (uniform, graded) and its geometry
- *   solver/init.c      the initial state (discontinuity, or (13) at t0)
- *   solver/source.c    the sink, integrated exactly at fixed volume
- *   solver/reconstruct.c      face states: donor cell, MUSCL-Hancock + limiters
- *   solver/riemann.c          interface velocity and pressure of interior faces
- *   solver/boundary.c  vacuum face, undisturbed ghost, the active region
- *   solver/update.c    conservative update, primitive recovery, CFL
- *   solver/driver.c           configuration, workspace, time integrator, outputs
+ *   mesh.c         the mass grid (uniform, graded) and its geometry
+ *   init.c         the initial state (discontinuity, or (13) at t0)
+ *   source.c       the sink, integrated exactly at fixed volume
+ *   reconstruct.c  face states: donor cell, MUSCL-Hancock + limiters
+ *   riemann.c      interface velocity and pressure of interior faces
+ *   boundary.c     vacuum face, undisturbed ghost, the clean-cell test
+ *   update.c       conservative update, primitive recovery, CFL limit
+ *   workspace.c    configuration, workspace, the mesh extent and the
+ *                  active region
+ *   driver.c       step size, Strang step, advance, run, frames
  *
  * Storage is struct-of-arrays with room for `cap` cells plus two ghosts;
- * nothing is allocated inside the time loop.  Face i lies between cell
- * i-1 and cell i: face 0 is the vacuum face, face n the right end of the
- * active region (cell n is the undisturbed ghost).
+ * nothing is allocated inside the time loop except when the active region
+ * outgrows `cap` (doubling, rare).  Face i lies between cell i-1 and cell
+ * i: face 0 is the vacuum face, face n the right end of the active region
+ * (cell n is the undisturbed ghost).
+ *
+ * Mesh extent and active cells.  All of it is in workspace.c: the mesh is
+ * fixed by (par.N, par.H_design, par.mesh, par.grading) through
+ * ew_sv_mesh_face (mesh.c), which is defined for every face index (beyond
+ * H_design the last cell size repeats); st.cap cells have storage and
+ * geometry, the first st.n of them are active, the rest is the state (11).
+ * Only ew_sv_active_init and ew_sv_active_track change n, cap or the
+ * geometry.  A mesh that grows with the head replaces those two functions
+ * (and ew_sv_mesh_face); the driver sees only st.n and the face arrays.
  */
 #ifndef EW_SOLVER_INTERNAL_H
 #define EW_SOLVER_INTERNAL_H
 
+#include <math.h>
 #include <stddef.h>
 
 #include "common/ew_internal.h"
@@ -46,8 +59,8 @@ typedef struct {
                           update, per unit mass (solver/update.c)           */
 
     /* Faces (cap + 2): states left (from cell i-1) and right (cell i).     */
-    double *rL, *uL, *pL, *cL;
-    double *rR, *uR, *pR, *cR;
+    double *rL, *uL, *PL, *cL;  /* PL, PR hold P; ps below is P/gamma */
+    double *rR, *uR, *PR, *cR;
     double *us;        /* interface velocity u*                             */
     double *ps;        /* interface pressure p* = P* / gamma                 */
     double *pu;        /* p* u*                                             */
@@ -105,7 +118,7 @@ void ew_sv_flux_pressure(ew_sv_state *s, const ew_sv_params *p, double dt);
 /* ---- solver/reconstruct.c ----------------------------------------------------- */
 /* Face states at t + dt/2 from cells [0, n) and the ghost n: the right
    state of face i and the left state of face i+1 from cell i.  Fills rL,
-   uL, pL, cL of faces 1..n and rR, uR, pR, cR of faces 0..n-1. */
+   uL, PL, cL of faces 1..n and rR, uR, PR, cR of faces 0..n-1. */
 typedef void (*ew_sv_reconstruct_fn)(ew_sv_state *s, const ew_sv_params *p,
                                      double dt);
 ew_sv_reconstruct_fn ew_sv_reconstruct_select(int order,
@@ -175,6 +188,69 @@ ew_sv_Pinf_mean(double delta, double t0, double t1)
 {
     /* (1/dt) integral of tau^-2 dt = 1/(tau0 tau1): no cancellation. */
     return 1.0 / ((1.0 + delta * t0) * (1.0 + delta * t1));
+}
+
+/* ---- the workspace (workspace.c, driver.c) ------------------------------ */
+
+/* The state of the time integration between steps (the "evolve" state of
+   GSL's odeiv2): time, exact head, budgets and counters.  The energy
+   bookkeeping is explained in driver.c. */
+typedef struct {
+    double t;
+    double head;           /* exact head (12) at the last sink substep      */
+    double front;          /* X(0, t)                                       */
+    double dissipated;     /* energy removed by the sink (driver.c)         */
+    double swept_sum;      /* sum of head loss_inf                          */
+    double vacuum_fix;     /* energy removed by the isentropic cell 0       */
+    double entropy_fix;    /* energy removed by the dual-energy switch      */
+    size_t sync_face;      /* next face the exact head reaches (cfl = 1)    */
+    double kink_offset;    /* initial kink position minus H(t_start)        */
+    size_t steps, cell_updates;
+    size_t work;           /* cell updates since the last monitor call      */
+} ew_sv_run;
+
+struct ew_solver_workspace {
+    ew_solver_config cfg;
+    ew_sv_params par;
+    ew_sv_state st;
+    ew_sv_run run;
+    ew_solver_info info;   /* cost and failure so far (dt_min HUGE_VAL
+                              before the first step)                         */
+    double *t_out;         /* output times of ew_solver_run                 */
+    size_t n_out;
+    size_t k_next;         /* first output time not yet delivered           */
+    size_t frames;         /* frames taken so far (ew_solver_frame.index)   */
+    ew_sv_reconstruct_fn reconstruct;
+    ew_sv_riemann_fn riemann;
+    ew_status failed;      /* sticky: a failed step ends the workspace      */
+    int in_run;            /* inside ew_solver_run (timing)                 */
+};
+
+/* The undisturbed state at t0 (discontinuity, t0 = 0) or (13) at t0 > 0 on
+   the first cells, and the run state at t0.  EW_ENOMEM. */
+ew_status ew_sv_active_init(ew_solver_workspace *w);
+/* After a step: keep `buffer` undisturbed cells ahead of the last disturbed
+   one (boundary.c says when a cell is disturbed), growing the storage if
+   needed.  EW_ENOMEM. */
+ew_status ew_sv_active_track(ew_solver_workspace *w);
+/* Record a failure (EW_ENONPHYS) of cell `cell` at time t in w->info. */
+void ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell,
+                double t);
+/* Wall-clock seconds (for the cost in ew_solver_info). */
+double ew_sv_now(void);
+
+/* H(t) of (12) and its inverse, the time at which the head reaches h. */
+static inline double
+ew_sv_head_exact(double delta, double t)
+{
+    /* t at delta = 0, no 0/0 */
+    return delta > 0.0 ? log1p(delta * t) / delta : t;
+}
+
+static inline double
+ew_sv_head_time(double delta, double h)
+{
+    return delta > 0.0 ? expm1(delta * h) / delta : h;
 }
 
 #endif /* EW_SOLVER_INTERNAL_H */

@@ -192,14 +192,14 @@ donor_face_impl(ew_sv_state *s, size_t f)
         double r = 1.0 / s->V[i];
         s->rL[f] = r;
         s->uL[f] = s->u[i];
-        s->pL[f] = s->Pf[i];
+        s->PL[f] = s->Pf[i];
         s->cL[f] = sqrt(r * s->Pf[i]);
     }
     if (f < s->n) {
         double r = 1.0 / s->V[f];
         s->rR[f] = r;
         s->uR[f] = s->u[f];
-        s->pR[f] = s->Pf[f];
+        s->PR[f] = s->Pf[f];
         s->cR[f] = sqrt(r * s->Pf[f]);
     }
 }

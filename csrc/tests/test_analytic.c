@@ -8,7 +8,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "expwave.h"
-#include "ew_test.h"
+#include "tests/ew_test.h"
 
 #define G53 (5.0 / 3.0)
 

@@ -5,7 +5,7 @@
 #include <gsl/gsl_math.h>
 
 #include "expwave.h"
-#include "ew_test.h"
+#include "tests/ew_test.h"
 
 static void
 test_limits(ew_test_state *t)

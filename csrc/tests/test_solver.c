@@ -5,7 +5,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "expwave.h"
-#include "ew_test.h"
+#include "tests/ew_test.h"
 
 typedef struct {
     ew_test_state *t;
@@ -166,6 +166,69 @@ test_interrupt(ew_test_state *t)
     EW_CHECK(t, st == EW_EINTR, "monitor stops the run: %s", ew_strerror(st));
 }
 
+/* Keeps the last frame delivered by ew_solver_run. */
+typedef struct {
+    double u_last, kinetic, t;
+    size_t n, steps;
+} last_frame;
+
+static int
+keep_frame(const ew_solver_frame *f, void *vctx)
+{
+    last_frame *k = vctx;
+    k->u_last = f->u[f->n / 2];
+    k->kinetic = f->kinetic;
+    k->t = f->t;
+    k->n = f->n;
+    k->steps = f->steps;
+    return 0;
+}
+
+/* ew_solver_advance in pieces gives the run of ew_solver_run bit for bit;
+   a workspace can be advanced again, also past its last output time; a
+   time before the current one is refused. */
+static void
+test_advance(ew_test_state *t)
+{
+    const double times[] = {3.0, 30.0};
+    ew_solver_config c;
+    ew_solver_workspace *w1, *w2;
+    ew_solver_frame f;
+    last_frame k = {0};
+    ew_status st;
+    size_t steps;
+
+    ew_solver_config_init(&c, 1.4, 0.5);
+    c.cells = 120;
+    c.output = keep_frame;
+    c.output_ctx = &k;
+    w1 = ew_solver_alloc(&c, times, 2, &st);
+    EW_CHECK(t, st == EW_SUCCESS && ew_solver_run(w1, NULL) == EW_SUCCESS,
+             "run");
+    c.output = NULL;
+    w2 = ew_solver_alloc(&c, times, 2, &st);
+    EW_CHECK(t, st == EW_SUCCESS && ew_solver_time(w2) == 0.0, "time 0");
+    EW_CHECK(t, ew_solver_advance(w2, 3.0) == EW_SUCCESS
+                && ew_solver_advance(w2, 3.0) == EW_SUCCESS
+                && ew_solver_advance(w2, 30.0) == EW_SUCCESS, "advance");
+    EW_CHECK(t, ew_solver_get_frame(w2, &f) == EW_SUCCESS && f.t == 30.0,
+             "frame at 30");
+    EW_CHECK(t, f.n == k.n && f.steps == k.steps && f.kinetic == k.kinetic
+                && f.u[f.n / 2] == k.u_last,
+             "advance in pieces = run (kinetic %.17g vs %.17g)", f.kinetic,
+             k.kinetic);
+    EW_CHECK(t, ew_solver_advance(w2, 10.0) == EW_EDOM, "backward refused");
+    EW_CHECK(t, ew_solver_advance(w2, NAN) == EW_EDOM, "NaN refused");
+    steps = f.steps;
+    EW_CHECK(t, ew_solver_advance(w2, 60.0) == EW_SUCCESS
+                && ew_solver_get_frame(w2, &f) == EW_SUCCESS
+                && f.t == 60.0 && f.steps > steps && f.kinetic > 0.0,
+             "advance past the last output time");
+    EW_CHECK(t, ew_solver_run(w1, NULL) == EW_SUCCESS, "second run: nothing");
+    ew_solver_free(w1);
+    ew_solver_free(w2);
+}
+
 int
 main(void)
 {
@@ -176,5 +239,6 @@ main(void)
     test_long_run(&t);
     test_bad_config(&t);
     test_interrupt(&t);
+    test_advance(&t);
     return ew_test_summary(&t);
 }

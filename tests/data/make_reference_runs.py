@@ -14,12 +14,10 @@ commit which quantities changed and by how many ulps.
 """
 import json
 import os
-import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
-import expwave  # noqa: E402
+import expwave
 
 #: (name, arguments of expwave.simulate).  Small enough to run in a few
 #: seconds together; they cover both orders, both meshes, every limiter and

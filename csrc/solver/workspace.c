@@ -1,0 +1,353 @@
+/*
+ * workspace.c -- configuration, the workspace, the mesh extent and the
+ * active region of the finite-volume solver.
+ *
+ * The settings (enums, limits, defaults) are those of expwave.h; the
+ * Python binding exports them, and the Python layer derives its checks
+ * and its memory estimate from them.  Everything that decides how many
+ * cells exist and how many are active is in this file
+ * (solver_internal.h, "Mesh extent and active cells").
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "solver/solver_internal.h"
+
+/* ------------------------------------------------------------------------ */
+/* Configuration                                                            */
+/* ------------------------------------------------------------------------ */
+
+void
+ew_solver_config_init(ew_solver_config *c, double gamma, double delta)
+{
+    memset(c, 0, sizeof *c);
+    c->gamma = gamma;
+    c->delta = delta;
+    c->cells = 0;
+    c->order = 2;
+    c->mesh = EW_MESH_GRADED;
+    c->grading = EW_SOLVER_DEFAULT_GRADING;
+    c->cfl = 1.0;
+    c->limiter = EW_LIMITER_MC;
+    c->riemann = EW_RIEMANN_ACOUSTIC;
+    c->dual_energy = EW_SOLVER_DEFAULT_DUAL_ENERGY;
+    c->t0 = 0.0;
+    c->buffer = EW_SOLVER_DEFAULT_BUFFER;
+    c->max_steps = 0;
+    c->monitor = NULL;
+    c->monitor_ctx = NULL;
+    c->monitor_work = 65536;
+    c->output = NULL;
+    c->output_ctx = NULL;
+}
+
+/* The options of the scheme (everything but the physics and the times). */
+static ew_status
+validate_numerics_impl(const ew_solver_config *c)
+{
+    if (c->cells < 1 || c->cells > EW_SOLVER_MAX_CELLS)
+        return EW_EINVAL;
+    if (c->order != 1 && c->order != 2)
+        return EW_EINVAL;
+    if ((unsigned)c->mesh >= EW_MESH_COUNT
+        || (unsigned)c->limiter >= EW_LIMITER_COUNT
+        || (unsigned)c->riemann >= EW_RIEMANN_COUNT)
+        return EW_EINVAL;
+    if (!(c->grading >= EW_SOLVER_GRADING_MIN
+          && c->grading <= EW_SOLVER_GRADING_MAX))
+        return EW_EINVAL;
+    if (!(c->cfl > 0.0 && c->cfl <= 1.0))
+        return EW_EINVAL;
+    if (!(c->dual_energy >= 0.0 && c->dual_energy <= 1.0))
+        return EW_EINVAL;
+    if (c->buffer < EW_SOLVER_BUFFER_MIN || c->buffer > EW_SOLVER_BUFFER_MAX
+        || c->monitor_work == 0)
+        return EW_EINVAL;
+    return EW_SUCCESS;
+}
+
+ew_status
+ew_solver_validate(const ew_solver_config *c, const double *t, size_t nt)
+{
+    ew_status st;
+    size_t k;
+
+    if (c == NULL || t == NULL || nt == 0)
+        return EW_EINVAL;
+    /* Physics: comparisons are false for NaN. */
+    if (!ew_gamma_ok(c->gamma) || !(c->delta >= 0.0 && c->delta < HUGE_VAL))
+        return EW_EDOM;
+    st = validate_numerics_impl(c);
+    if (st != EW_SUCCESS)
+        return st;
+    /* Output times: finite, >= t0 >= 0, strictly increasing, last > 0. */
+    if (!(c->t0 >= 0.0 && c->t0 < HUGE_VAL))
+        return EW_EDOM;
+    for (k = 0; k < nt; k++) {
+        if (!(t[k] >= c->t0 && t[k] < HUGE_VAL))
+            return EW_EDOM;
+        if (k > 0 && !(t[k] > t[k - 1]))
+            return EW_EDOM;
+    }
+    if (!(t[nt - 1] > 0.0))
+        return EW_EDOM;
+    return EW_SUCCESS;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Storage                                                                  */
+/* ------------------------------------------------------------------------ */
+
+static void
+arrays_impl(ew_sv_state *s, double **a[EW_SOLVER_WORKSPACE_ARRAYS])
+{
+    double **list[] = {
+        &s->hf, &s->h, &s->dh, &s->idh, &s->gL, &s->gR, &s->wL, &s->wR,
+        &s->bL, &s->bR, &s->V, &s->u, &s->e, &s->Vn, &s->un, &s->en,
+        &s->rho, &s->P, &s->C, &s->Pf, &s->fix,
+        &s->rL, &s->uL, &s->PL, &s->cL, &s->rR, &s->uR, &s->PR, &s->cR,
+        &s->us, &s->ps, &s->pu, &s->work};
+    /* the public count must be the length of this list */
+    typedef char count_check[sizeof list / sizeof list[0]
+                             == EW_SOLVER_WORKSPACE_ARRAYS ? 1 : -1];
+    (void)sizeof(count_check);
+    memcpy(a, list, sizeof list);
+}
+
+/* Cells allocated at first: N plus the buffer plus an eighth (at least
+   64) for the spread of the disturbance beyond H(t_last). */
+static size_t
+initial_cap_impl(const ew_solver_config *c)
+{
+    size_t extra = c->cells / 8;
+    if (extra < 64)
+        extra = 64;
+    return c->cells + c->buffer + extra;
+}
+
+double
+ew_solver_workspace_bytes(const ew_solver_config *c, size_t *cells)
+{
+    size_t cap;
+    if (c == NULL)
+        return 0.0;
+    cap = initial_cap_impl(c);
+    if (cells != NULL)
+        *cells = cap;
+    return (double)EW_SOLVER_WORKSPACE_ARRAYS * ((double)cap + 4.0)
+           * sizeof(double);
+}
+
+/* (Re)allocate every array for cap cells, keeping the contents. */
+static ew_status
+reserve_impl(ew_sv_state *s, size_t cap)
+{
+    double **a[EW_SOLVER_WORKSPACE_ARRAYS];
+    size_t k, len = cap + 4;
+
+    if (len > ((size_t)-1) / sizeof(double))
+        return EW_ENOMEM;
+    arrays_impl(s, a);
+    for (k = 0; k < EW_SOLVER_WORKSPACE_ARRAYS; k++) {
+        double *p = realloc(*a[k], len * sizeof(double));
+        if (p == NULL)
+            return EW_ENOMEM;
+        *a[k] = p;
+    }
+    s->cap = cap;
+    return EW_SUCCESS;
+}
+
+static void
+release_impl(ew_sv_state *s)
+{
+    double **a[EW_SOLVER_WORKSPACE_ARRAYS];
+    size_t k;
+
+    arrays_impl(s, a);
+    for (k = 0; k < EW_SOLVER_WORKSPACE_ARRAYS; k++) {
+        free(*a[k]);
+        *a[k] = NULL;
+    }
+}
+
+/* ------------------------------------------------------------------------ */
+/* Mesh extent and active region                                            */
+/* ------------------------------------------------------------------------ */
+
+/* Make room for n_new active cells (doubling, rare) and fill them with
+   the undisturbed state at t. */
+static ew_status
+grow_impl(ew_solver_workspace *w, size_t n_new, double t)
+{
+    ew_sv_state *s = &w->st;
+
+    if (n_new > s->cap) {
+        size_t old = s->cap, cap = 2 * s->cap;
+        ew_status st;
+        if (cap < n_new)
+            cap = n_new;
+        st = reserve_impl(s, cap);
+        if (st != EW_SUCCESS)
+            return st;
+        ew_sv_mesh_fill(s, &w->par, old, cap);
+    }
+    ew_sv_init_undisturbed(s, &w->par, s->n, n_new, t);
+    s->n = n_new;
+    return EW_SUCCESS;
+}
+
+ew_status
+ew_sv_active_init(ew_solver_workspace *w)
+{
+    const ew_sv_params *p = &w->par;
+    const double t0 = w->cfg.t0;
+    ew_sv_state *s = &w->st;
+    ew_sv_run *r = &w->run;
+    ew_status st;
+
+    memset(r, 0, sizeof *r);
+    r->t = t0;
+    s->n = 0;
+    if (t0 == 0.0) {
+        st = grow_impl(w, p->buffer, 0.0);
+    } else {
+        size_t fan = 0;
+        while (ew_sv_mesh_face(p, fan) < t0)
+            fan++;
+        st = grow_impl(w, fan + p->buffer, t0);
+        if (st == EW_SUCCESS)
+            ew_sv_init_classical(s, p, s->n, t0);
+        r->head = t0;
+        r->front = -p->esc * t0;
+    }
+    if (st != EW_SUCCESS)
+        return st;
+    r->kink_offset = r->head - ew_sv_head_exact(p->delta, r->t);
+    r->sync_face = 1;
+    while (s->hf[r->sync_face] <= r->head)
+        r->sync_face++;
+    return EW_SUCCESS;
+}
+
+ew_status
+ew_sv_active_track(ew_solver_workspace *w)
+{
+    const ew_sv_params *p = &w->par;
+    ew_sv_state *s = &w->st;
+    size_t j = ew_sv_boundary_last_disturbed(s, p, p->buffer, w->run.t);
+
+    if (j != (size_t)-1) {
+        ew_status st = grow_impl(w, j + 1 + p->buffer, w->run.t);
+        if (st != EW_SUCCESS)
+            return st;
+    }
+    if (s->n > w->info.cells_max)
+        w->info.cells_max = s->n;
+    return EW_SUCCESS;
+}
+
+/* ------------------------------------------------------------------------ */
+/* The workspace                                                            */
+/* ------------------------------------------------------------------------ */
+
+static void
+params_impl(ew_sv_params *p, const ew_solver_config *c, double t_last)
+{
+    p->gamma = c->gamma;
+    p->gm1 = c->gamma - 1.0;
+    p->igamma = 1.0 / c->gamma;
+    p->ggm1 = c->gamma * p->gm1;
+    p->esc = 2.0 / p->gm1;
+    p->z = p->gm1 / (2.0 * c->gamma);
+    p->iz = 1.0 / p->z;
+    p->delta = c->delta;
+    p->order = c->order;
+    p->eta = c->dual_energy;
+    p->mesh = c->mesh;
+    p->grading = c->grading;
+    p->H_design = ew_sv_head_exact(c->delta, t_last);
+    p->N = c->cells;
+    p->buffer = c->buffer;
+}
+
+static ew_solver_workspace *
+alloc_fail_impl(ew_solver_workspace *w, ew_status st, ew_status *status)
+{
+    ew_solver_free(w);
+    *status = st;
+    return NULL;
+}
+
+ew_solver_workspace *
+ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
+                ew_status *status)
+{
+    ew_solver_workspace *w;
+    ew_status st, dummy;
+
+    if (status == NULL)
+        status = &dummy;
+    st = ew_solver_validate(c, t, nt);
+    if (st != EW_SUCCESS)
+        return alloc_fail_impl(NULL, st, status);
+    w = calloc(1, sizeof *w);
+    if (w == NULL)
+        return alloc_fail_impl(NULL, EW_ENOMEM, status);
+    w->cfg = *c;
+    w->t_out = malloc(nt * sizeof *w->t_out);
+    if (w->t_out == NULL)
+        return alloc_fail_impl(w, EW_ENOMEM, status);
+    memcpy(w->t_out, t, nt * sizeof *t);
+    w->n_out = nt;
+    params_impl(&w->par, c, t[nt - 1]);
+    w->reconstruct = ew_sv_reconstruct_select(c->order, c->limiter);
+    w->riemann = ew_sv_riemann_select(c->riemann);
+    w->info.dt_min = HUGE_VAL;
+    w->failed = EW_SUCCESS;
+
+    st = reserve_impl(&w->st, initial_cap_impl(c));
+    if (st != EW_SUCCESS)
+        return alloc_fail_impl(w, st, status);
+    ew_sv_mesh_fill(&w->st, &w->par, 0, w->st.cap);
+    st = ew_sv_active_init(w);
+    if (st != EW_SUCCESS)
+        return alloc_fail_impl(w, st, status);
+    *status = EW_SUCCESS;
+    return w;
+}
+
+void
+ew_solver_free(ew_solver_workspace *w)
+{
+    if (w == NULL)
+        return;
+    release_impl(&w->st);
+    free(w->t_out);
+    free(w);
+}
+
+void
+ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell, double t)
+{
+    const ew_sv_state *s = &w->st;
+    ew_solver_info *info = &w->info;
+    info->fail_what = what;
+    info->fail_cell = cell;
+    info->fail_h = s->h[cell];
+    info->fail_t = t;
+    info->fail_rho = s->rho[cell];
+    info->fail_u = s->u[cell];
+    info->fail_P = s->P[cell];
+}
+
+double
+ew_sv_now(void)
+{
+    struct timespec ts;
+    if (timespec_get(&ts, TIME_UTC) != TIME_UTC)
+        return 0.0;
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
