@@ -281,7 +281,7 @@ typedef enum {
 
 /* Limits and defaults of ew_solver_config (ew_solver_validate,
    ew_solver_config_init). */
-#define EW_SOLVER_MAX_CELLS ((size_t)1 << 26)   /* cells in [1, this]      */
+#define EW_SOLVER_MAX_CELLS ((size_t)10000000) /* cells in [1, this] (1e7) */
 #define EW_SOLVER_GRADING_MIN 1.0               /* grading q in [min, max] */
 #define EW_SOLVER_GRADING_MAX 8.0
 #define EW_SOLVER_BUFFER_MIN 3                  /* buffer in [min, max]    */

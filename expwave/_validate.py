@@ -10,7 +10,13 @@ import numbers
 
 import numpy as np
 
-__all__ = ["as_real_array", "check_range", "scalar_or_array", "as_real_scalar"]
+from . import _core
+
+__all__ = ["as_real_array", "check_range", "scalar_or_array", "as_real_scalar",
+           "check_gamma", "broadcast", "GAMMA_MAX"]
+
+#: The adiabatic exponent lies in (1, GAMMA_MAX] (EW_GAMMA_MAX of the C core).
+GAMMA_MAX = _core.GAMMA_MAX
 
 
 def as_real_array(value, name: str) -> np.ndarray:
@@ -65,6 +71,22 @@ def check_range(arr: np.ndarray, name: str, lo: float, hi: float,
         right = ")" if hi_open else "]"
         interval = f"{left}{_fmt(lo)}, {_fmt(hi)}{right}"
         raise ValueError(f"{name} must be finite and in {interval}, got {first!r}")
+
+
+def check_gamma(gamma, name: str = "gamma") -> np.ndarray:
+    """gamma as a float64 array, checked to lie in (1, 5/3]."""
+    g = as_real_array(gamma, name)
+    check_range(g, name, 1.0, GAMMA_MAX, lo_open=True)
+    return g
+
+
+def broadcast(*arrs, names):
+    """np.broadcast_arrays, with a ValueError naming the arguments."""
+    try:
+        return np.broadcast_arrays(*arrs)
+    except ValueError as exc:
+        listed = ", ".join(names[:-1]) + " and " + names[-1] if len(names) > 1 else names[0]
+        raise ValueError(f"{listed} do not broadcast: {exc}") from None
 
 
 def _fmt(v: float) -> str:

@@ -25,7 +25,6 @@ from typing import Callable, Dict, Optional, Sequence, Tuple
 import numpy as np
 
 from . import analytic as an
-from .coefficients import coefficients
 from .solver import Solution, simulate
 
 __all__ = ["Study", "Terminal", "terminal_from_series", "field_error",
@@ -289,8 +288,3 @@ def tail_comparison(study: "Study", gamma: float = GAMMA_SMOOTH, times=(0.5, 2.0
         rows.append(out)
     return rows
 
-
-def closure_gamma_delta(e, beta, kappa=0.4):
-    """gamma and delta of the closure (arrays), with a check of validity."""
-    c = coefficients(e, beta, kappa)
-    return np.asarray(c.gamma), np.asarray(c.delta), np.asarray(c.valid)

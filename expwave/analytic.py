@@ -41,7 +41,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
-from ._validate import as_real_array, check_range, scalar_or_array
+from ._validate import (GAMMA_MAX, as_real_array, broadcast, check_gamma,
+                        check_range, scalar_or_array)
 
 __all__ = [
     "velocity", "density", "density_simple", "pressure", "terminal_velocity",
@@ -51,8 +52,6 @@ __all__ = [
     "swept_energy", "approx_energy", "energy_factor", "paper_energy",
     "ENERGY_FACTOR_SMOOTH",
 ]
-
-GAMMA_MAX = 5.0 / 3.0
 
 #: m a_0^2 / (2 E_0) of (59) for smooth spheres: gamma alpha_t / 4 = 5/9.
 ENERGY_FACTOR_SMOOTH = 5.0 / 9.0
@@ -168,26 +167,13 @@ for _name, _doc in _DOCS.items():
         pass
 
 
-def _gamma(gamma):
-    g = as_real_array(gamma, "gamma")
-    check_range(g, "gamma", 1.0, GAMMA_MAX, lo_open=True)
-    return g
-
-
-def _broadcast(*arrs, names):
-    try:
-        return np.broadcast_arrays(*arrs)
-    except ValueError as exc:
-        raise ValueError(f"{', '.join(names)} do not broadcast: {exc}") from None
 
 
 def _check_status(status, what):
+    """Raise the exception of the first failed status (module.c maps them)."""
     status = np.asarray(status)
     if np.any(status != 0):
-        code = int(status[status != 0].flat[0])
-        if code == 3:
-            raise MemoryError(f"{what}: out of memory")
-        raise RuntimeError(f"{what}: {_core.strerror(code)} (status {code})")
+        _core.raise_status(int(status[status != 0].flat[0]), what)
 
 
 # ---------------------------------------------------------------------------
@@ -228,8 +214,8 @@ def density_curve(C_rho, x, gamma, classical=False):
     check_range(c, "C_rho", 0.0, 1.0, lo_open=True)
     xa = as_real_array(x, "x")
     check_range(xa, "x", 0.0, np.inf, hi_open=True)
-    g = _gamma(gamma)
-    c, xa, g = _broadcast(c, xa, g, names=("C_rho", "x", "gamma"))
+    g = check_gamma(gamma)
+    c, xa, g = broadcast(c, xa, g, names=("C_rho", "x", "gamma"))
     f = _core.density_curve_classical if classical else _core.density_curve
     return scalar_or_array(f(c, xa, g))
 
@@ -259,8 +245,8 @@ def velocity_curve(C_u, x, gamma):
     check_range(c, "C_u", 0.0, np.inf, hi_open=True)
     xa = as_real_array(x, "x")
     check_range(xa, "x", 0.0, np.inf, hi_open=True)
-    g = _gamma(gamma)
-    c, xa, g = _broadcast(c, xa, g, names=("C_u", "x", "gamma"))
+    g = check_gamma(gamma)
+    c, xa, g = broadcast(c, xa, g, names=("C_u", "x", "gamma"))
     return scalar_or_array(_core.velocity_curve(c, xa, g))
 
 
@@ -284,8 +270,8 @@ def x_max(C_u, gamma):
         If the root finder fails.
     """
     c = as_real_array(C_u, "C_u")
-    g = _gamma(gamma)
-    c, g = _broadcast(c, g, names=("C_u", "gamma"))
+    g = check_gamma(gamma)
+    c, g = broadcast(c, g, names=("C_u", "gamma"))
     try:
         bad = ~(c > 0) | ~(c < 2.0 / (g - 1.0))
     except MemoryError as exc:
@@ -352,7 +338,7 @@ def escape(gamma) -> Escape:
     -------
     Escape
     """
-    g = _gamma(gamma)
+    g = check_gamma(gamma)
     E, Ee, M, Me, hm, kE, kM, status = _core.escape(g)
     _check_status(status, "escape")
     return Escape(gamma=scalar_or_array(np.array(g)), E_inf=scalar_or_array(E),
@@ -364,10 +350,10 @@ def escape(gamma) -> Escape:
 def _tgd(t, gamma, delta):
     ta = as_real_array(t, "t")
     check_range(ta, "t", 0.0, np.inf, hi_open=True)
-    g = _gamma(gamma)
+    g = check_gamma(gamma)
     d = as_real_array(delta, "delta")
     check_range(d, "delta", 0.0, np.inf, hi_open=True)
-    return _broadcast(ta, g, d, names=("t", "gamma", "delta"))
+    return broadcast(ta, g, d, names=("t", "gamma", "delta"))
 
 
 def composite_energy(t, gamma, delta, return_error=False):
@@ -437,7 +423,7 @@ def approx_energy(t, delta):
     check_range(ta, "t", 0.0, np.inf, hi_open=True)
     d = as_real_array(delta, "delta")
     check_range(d, "delta", 0.0, np.inf, hi_open=True)
-    ta, d = _broadcast(ta, d, names=("t", "delta"))
+    ta, d = broadcast(ta, d, names=("t", "delta"))
     return scalar_or_array(_core.approx_energy(ta, d))
 
 
@@ -446,11 +432,10 @@ def energy_factor(gamma, alpha_t):
 
     5/9 for smooth spheres (gamma = 5/3, alpha_t = 4/3), as in (60).
     """
-    g = _gamma(gamma)
+    g = check_gamma(gamma)
     a = as_real_array(alpha_t, "alpha_t")
     check_range(a, "alpha_t", 0.0, 4.0 / 3.0, lo_open=True)
-    g, a = _broadcast(g, a, names=("gamma", "alpha_t"))
-    return scalar_or_array(0.25 * g * a)
+    return scalar_or_array(_core.energy_factor(*broadcast(g, a, names=("gamma", "alpha_t"))))
 
 
 def paper_energy(t, gamma, delta, alpha_t):

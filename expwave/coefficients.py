@@ -23,7 +23,7 @@ from typing import Union
 import numpy as np
 
 from . import _core
-from ._validate import as_real_array, check_range, scalar_or_array
+from ._validate import as_real_array, broadcast, check_range, scalar_or_array
 
 __all__ = ["Coefficients", "coefficients", "beta_min", "KAPPA_SOLID_SPHERE"]
 
@@ -141,10 +141,7 @@ def coefficients(e, beta, kappa=KAPPA_SOLID_SPHERE, relax_min=1.0) -> Coefficien
     check_range(arrs[1], "beta", -1.0, 1.0)
     _check_kappa(arrs[2])
     _check_relax_min(arrs[3])
-    try:
-        b = np.broadcast_arrays(*arrs)
-    except ValueError as exc:
-        raise ValueError(f"e, beta, kappa and relax_min do not broadcast: {exc}") from None
+    b = broadcast(*arrs, names=("e", "beta", "kappa", "relax_min"))
     out = _core.closure(*b)
     names = ("theta", "alpha_t", "C0", "C1", "gamma", "delta", "U_esc",
              "relax_ratio", "valid")
@@ -184,8 +181,5 @@ def beta_min(e, kappa=KAPPA_SOLID_SPHERE, relax_min=1.0):
     _check_e(arrs[0])
     _check_kappa(arrs[1])
     _check_relax_min(arrs[2])
-    try:
-        b = np.broadcast_arrays(*arrs)
-    except ValueError as exc:
-        raise ValueError(f"e, kappa and relax_min do not broadcast: {exc}") from None
+    b = broadcast(*arrs, names=("e", "kappa", "relax_min"))
     return scalar_or_array(_core.beta_min(*b))

@@ -4,7 +4,7 @@ The solver is the project's reference: everything it claims is checked
 against exact properties of (8) (verification.md), never against the
 paper's composite solution.
 
-Scheme (C core, ``csrc/solver/*.c``; README "Solver")
+Scheme (C core, ``csrc/solver/``; README "Solver")
 ----------------------------------------------------
 - Cell-centred Godunov scheme in the mass coordinate h, order 1 (donor
   cell) or 2 (MUSCL-Hancock, MC limiter), acoustic Riemann solver with a
@@ -37,7 +37,7 @@ from typing import Callable, List, Optional, Sequence
 import numpy as np
 
 from . import _core
-from ._validate import as_real_array, as_real_scalar, check_range
+from ._validate import as_real_array, as_real_scalar, check_gamma, check_range
 
 __all__ = ["Solution", "simulate", "load", "DEFAULT_CELLS", "GRADING", "DUAL_ENERGY"]
 
@@ -48,18 +48,27 @@ __all__ = ["Solution", "simulate", "load", "DEFAULT_CELLS", "GRADING", "DUAL_ENE
 #: the momentum is exact.  So 200 gives "about 1e-3" with a margin of 4.
 DEFAULT_CELLS = 200
 
+# The settings of the scheme (option names, limits, defaults) are those of
+# the C core (expwave.h, ew_solver_config_init), exported by the binding.
+_DEFAULTS = _core.SOLVER_DEFAULTS
+
 #: Exponent q of the graded mesh h_i = H (i/N)^q.
-GRADING = 2.5
+GRADING = _DEFAULTS["grading"]
 
 #: Threshold eta of the dual-energy switch: a cell whose internal energy
 #: after the conservative update is below eta w^2 (w the largest speed of
 #: its faces relative to it) is advanced isentropically instead (README).
-DUAL_ENERGY = 1e-2
+DUAL_ENERGY = _DEFAULTS["dual_energy"]
 
-_MESHES = {"uniform": 0, "graded": 1}
-_MAX_CELLS = 10_000_000
-#: Runs estimated to need more steps than this are refused (see simulate).
+_OPTION_NAMES = {"mesh": _core.SOLVER_MESHES, "limiter": _core.SOLVER_LIMITERS,
+                 "riemann": _core.SOLVER_RIEMANN}
+_DEFAULT_NAME = {k: next(n for n, v in names.items() if v == _DEFAULTS[k])
+                 for k, names in _OPTION_NAMES.items()}
+#: Python's own resource limits (not settings of the scheme): output times
+#: per run, and runs estimated to need more steps are refused (simulate).
+_MAX_OUTPUTS = 1_000_000
 _MAX_STEPS_ESTIMATE = 1e10
+#: The arrays per output frame that the binding copies.
 _FRAME_ARRAYS = ("h", "dh", "rho", "u", "P", "X")
 _FRAME_SCALARS = ("kinetic", "momentum", "internal", "dissipated", "swept",
                   "residual", "vacuum_fix", "entropy_fix", "head", "front")
@@ -250,10 +259,164 @@ def _as_int(value, name: str, lo: int, hi: int) -> int:
     return value
 
 
-def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
-             progress=False, callback=None, *, t0=0.0, limiter="mc",
-             riemann="acoustic", grading=GRADING, buffer=8,
-             max_steps=0, dual_energy=DUAL_ENERGY) -> Solution:
+def _as_real(value, name: str, lo: float, hi: float, **open_ends) -> float:
+    x = as_real_scalar(value, name)
+    check_range(np.asarray(x), name, lo, hi, **open_ends)
+    return x
+
+
+def _as_name(value, name: str) -> str:
+    names = _OPTION_NAMES[name]
+    if not isinstance(value, str) or value not in names:
+        raise ValueError(f"{name} must be one of {sorted(names)}, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class _Options:
+    """The validated arguments of one run (simulate's parameters)."""
+
+    gamma: float
+    delta: float
+    t: np.ndarray
+    cells: int
+    order: int
+    mesh: str
+    cfl: float
+    t0: float
+    limiter: str
+    riemann: str
+    dual_energy: float
+    grading: float
+    buffer: int
+    max_steps: int
+
+    def core_kwargs(self) -> dict:
+        """The keyword arguments of _core.solve."""
+        kw = {k: getattr(self, k) for k in ("gamma", "delta", "t", "cells", "order",
+                                             "grading", "cfl", "dual_energy", "t0",
+                                             "buffer", "max_steps")}
+        kw.update({k: _OPTION_NAMES[k][getattr(self, k)] for k in _OPTION_NAMES})
+        return kw
+
+    def params(self) -> dict:
+        """Every input and option, as stored in Solution.params."""
+        p = {k: getattr(self, k) for k in ("gamma", "delta", "cells", "order", "mesh",
+                                           "cfl", "t0", "limiter", "riemann",
+                                           "dual_energy", "grading", "buffer",
+                                           "max_steps")}
+        p["version"] = _core.version
+        return p
+
+
+def _output_times(t, delta: float) -> np.ndarray:
+    tt = np.atleast_1d(as_real_array(t, "t"))
+    if tt.ndim != 1 or tt.size == 0:
+        raise ValueError(f"t must be a number or a non-empty 1-d sequence, "
+                         f"got shape {np.shape(t)}")
+    if tt.size > _MAX_OUTPUTS:
+        raise ValueError(f"t: at most {_MAX_OUTPUTS} output times, got {tt.size}")
+    check_range(tt, "t", 0.0, np.inf, hi_open=True)
+    if tt.size > 1 and not np.all(np.diff(tt) > 0):
+        raise ValueError("t must be strictly increasing")
+    if not tt[-1] > 0:
+        raise ValueError("t: the last output time must be > 0")
+    if not math.isfinite(delta * float(tt[-1])):
+        raise ValueError(f"delta * t must be finite (tau = 1 + delta t overflows): "
+                         f"delta = {delta!r}, t = {float(tt[-1])!r}")
+    return np.ascontiguousarray(tt, dtype=np.float64)
+
+
+def _parse_options(gamma, delta, t, cells, order, mesh, cfl, t0, limiter, riemann,
+                   grading, buffer, max_steps, dual_energy) -> _Options:
+    """Validate simulate's arguments (TypeError, ValueError naming each).
+
+    The range of cells is checked later, after the memory estimate
+    (_check_resources), so that a request beyond the machine's memory is
+    a MemoryError."""
+    g = float(check_gamma(as_real_scalar(gamma, "gamma")))
+    d = _as_real(delta, "delta", 0.0, np.inf, hi_open=True)
+    tt = _output_times(t, d)
+    q_lo, q_hi = _core.SOLVER_GRADING_RANGE
+    b_lo, b_hi = _core.SOLVER_BUFFER_RANGE
+    return _Options(
+        gamma=g, delta=d, t=tt,
+        cells=DEFAULT_CELLS if cells is None else _as_int(cells, "cells", 1, 2 ** 62),
+        order=_as_int(order, "order", 1, 2), mesh=_as_name(mesh, "mesh"),
+        cfl=_DEFAULTS["cfl"] if cfl is None else _as_real(cfl, "cfl", 0.0, 1.0,
+                                                          lo_open=True),
+        limiter=_as_name(limiter, "limiter"), riemann=_as_name(riemann, "riemann"),
+        grading=_as_real(grading, "grading", q_lo, q_hi),
+        t0=_as_real(t0, "t0", 0.0, float(tt[0])),
+        buffer=_as_int(buffer, "buffer", b_lo, b_hi),
+        dual_energy=_as_real(dual_energy, "dual_energy", 0.0, 1.0),
+        max_steps=_as_int(max_steps, "max_steps", 0, 2 ** 62))
+
+
+def _check_resources(o: _Options) -> None:
+    """MemoryError for a run whose arrays would not fit in memory; then the
+    range of cells; ValueError for a run that would need too many steps."""
+    # The workspace as the C core allocates it, plus the copies of the
+    # fields at each output time (at most the allocated cells each).
+    work, cap = _core.workspace_bytes(cells=o.cells, buffer=o.buffer)
+    need = work + 8.0 * len(_FRAME_ARRAYS) * cap * o.t.size
+    try:
+        avail = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        avail = math.inf
+    if need > 0.8 * avail:
+        raise MemoryError(f"simulate: about {need / 2**30:.1f} GiB needed for "
+                          f"cells = {o.cells} and {o.t.size} output times")
+    if o.cells > _core.SOLVER_MAX_CELLS:
+        raise ValueError(f"cells must be in [1, {_core.SOLVER_MAX_CELLS}], got {o.cells}")
+    # At cfl = 1 a run takes about 1.6 N steps (the head crosses one cell
+    # per step); a smaller cfl multiplies that.  Refuse runs that could not
+    # end in any reasonable time rather than start them.
+    steps_est = 2.0 * (o.cells + o.buffer) / o.cfl
+    if o.max_steps == 0 and steps_est > _MAX_STEPS_ESTIMATE:
+        raise ValueError(f"cfl = {o.cfl!r} with cells = {o.cells} would need about "
+                         f"{steps_est:.1e} time steps (more than "
+                         f"{_MAX_STEPS_ESTIMATE:.0e}); raise cfl, or set max_steps "
+                         f"to allow a long run")
+
+
+def _run(o: _Options, progress: bool, callback):
+    """The C run: (frames, info), with the progress bar and the callback."""
+    bar = _Progress(float(o.t[-1])) if progress else None
+    if bar is not None and callback is not None:
+        def monitor(tm, steps):
+            bar(tm, steps)
+            callback(tm, steps)
+    else:
+        monitor = bar if bar is not None else callback
+    try:
+        return _core.solve(**o.core_kwargs(), monitor=monitor, interval=0.05)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _solution(o: _Options, frames, info) -> Solution:
+    def col(name, dtype=np.float64):
+        return np.array([f[name] for f in frames], dtype=dtype)
+
+    return Solution(
+        t=o.t.copy(),
+        **{name: [f[name] for f in frames] for name in _FRAME_ARRAYS},
+        **{name: col(name) for name in _FRAME_SCALARS},
+        steps_at=col("steps", np.int64),
+        cell_updates_at=col("cell_updates", np.int64),
+        n_cells=np.array([len(f["h"]) for f in frames], dtype=np.int64),
+        steps=int(info["steps"]), seconds=float(info["seconds"]), cells=o.cells,
+        cell_updates=int(info["cell_updates"]), info=dict(info), params=o.params())
+
+
+def simulate(gamma, delta, t, cells=None, order=_DEFAULTS["order"],
+             mesh=_DEFAULT_NAME["mesh"], cfl=None, progress=False, callback=None, *,
+             t0=_DEFAULTS["t0"], limiter=_DEFAULT_NAME["limiter"],
+             riemann=_DEFAULT_NAME["riemann"], grading=GRADING,
+             buffer=_DEFAULTS["buffer"], max_steps=_DEFAULTS["max_steps"],
+             dual_energy=DUAL_ENERGY) -> Solution:
     """Solve the model equations (8) from the initial discontinuity.
 
     The gas at rest (rho = 1, u = 0, P = 1) fills h > 0 at t = 0; vacuum
@@ -322,107 +485,10 @@ def simulate(gamma, delta, t, cells=None, order=2, mesh="graded", cfl=None,
     KeyboardInterrupt
         On Ctrl-C, within about 0.1 s.
     """
-    g = as_real_scalar(gamma, "gamma")
-    check_range(np.asarray(g), "gamma", 1.0, 5.0 / 3.0, lo_open=True)
-    d = as_real_scalar(delta, "delta")
-    check_range(np.asarray(d), "delta", 0.0, np.inf, hi_open=True)
-    tt = np.atleast_1d(as_real_array(t, "t"))
-    if tt.ndim != 1 or tt.size == 0:
-        raise ValueError(f"t must be a number or a non-empty 1-d sequence, "
-                         f"got shape {np.shape(t)}")
-    if tt.size > 1_000_000:
-        raise ValueError(f"t: at most 1000000 output times, got {tt.size}")
-    check_range(tt, "t", 0.0, np.inf, hi_open=True)
-    if tt.size > 1 and not np.all(np.diff(tt) > 0):
-        raise ValueError("t must be strictly increasing")
-    if not tt[-1] > 0:
-        raise ValueError("t: the last output time must be > 0")
-    tt = np.ascontiguousarray(tt, dtype=np.float64)
-    if not math.isfinite(d * float(tt[-1])):
-        raise ValueError(f"delta * t must be finite (tau = 1 + delta t overflows): "
-                         f"delta = {d!r}, t = {float(tt[-1])!r}")
-
-    # the range [1, _MAX_CELLS] is checked after the memory estimate, so that
-    # a request beyond the machine's memory is a MemoryError
-    N = DEFAULT_CELLS if cells is None else _as_int(cells, "cells", 1, 2 ** 62)
-    order = _as_int(order, "order", 1, 2)
-    if not isinstance(mesh, str) or mesh not in _MESHES:
-        raise ValueError(f"mesh must be one of {sorted(_MESHES)}, got {mesh!r}")
-    if cfl is None:
-        c = 1.0
-    else:
-        c = as_real_scalar(cfl, "cfl")
-        check_range(np.asarray(c), "cfl", 0.0, 1.0, lo_open=True)
-    lim = {"mc": 0, "minmod": 1, "vanleer": 2}
-    if limiter not in lim:
-        raise ValueError(f"limiter must be one of {sorted(lim)}, got {limiter!r}")
-    rs = {"acoustic": 0, "two-rarefaction": 1}
-    if riemann not in rs:
-        raise ValueError(f"riemann must be one of {sorted(rs)}, got {riemann!r}")
-    q = as_real_scalar(grading, "grading")
-    check_range(np.asarray(q), "grading", 1.0, 8.0)
-    start = as_real_scalar(t0, "t0")
-    check_range(np.asarray(start), "t0", 0.0, float(tt[0]))
-    buf = _as_int(buffer, "buffer", 3, 4096)
-    eta = as_real_scalar(dual_energy, "dual_energy")
-    check_range(np.asarray(eta), "dual_energy", 0.0, 1.0)
-    ms = _as_int(max_steps, "max_steps", 0, 2**62)
+    o = _parse_options(gamma, delta, t, cells, order, mesh, cfl, t0, limiter, riemann,
+                       grading, buffer, max_steps, dual_energy)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
-
-    # Memory: the workspace (32 arrays of ~1.2 N doubles) plus the outputs
-    # (6 arrays of about N doubles per output time).
-    n_est = 1.2 * N + buf + 64
-    need = 8.0 * (32 * n_est + 6 * n_est * tt.size)
-    try:
-        avail = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-    except (ValueError, OSError, AttributeError):
-        avail = math.inf
-    if need > 0.8 * avail:
-        raise MemoryError(f"simulate: about {need / 2**30:.1f} GiB needed for "
-                          f"cells = {N} and {tt.size} output times")
-    if N > _MAX_CELLS:
-        raise ValueError(f"cells must be in [1, {_MAX_CELLS}], got {N}")
-
-    # Steps: at cfl = 1 a run takes about 1.6 N steps (the head crosses one
-    # cell per step); a smaller cfl multiplies that. Refuse runs that could
-    # not end in any reasonable time rather than start them.
-    steps_est = 2.0 * (N + buf) / c
-    if ms == 0 and steps_est > _MAX_STEPS_ESTIMATE:
-        raise ValueError(f"cfl = {c!r} with cells = {N} would need about "
-                         f"{steps_est:.1e} time steps (more than "
-                         f"{_MAX_STEPS_ESTIMATE:.0e}); raise cfl, or set max_steps "
-                         f"to allow a long run")
-
-    bar = _Progress(float(tt[-1])) if progress else None
-    if bar is not None and callback is not None:
-        def monitor(tm, steps):
-            bar(tm, steps)
-            callback(tm, steps)
-    else:
-        monitor = bar if bar is not None else callback
-
-    try:
-        frames, info = _core.solve(g, d, tt, N, order, _MESHES[mesh], q, c,
-                                   lim[limiter], rs[riemann], eta, start, buf, ms,
-                                   monitor, 0.05)
-    finally:
-        if bar is not None:
-            bar.close()
-
-    def col(name, dtype=np.float64):
-        return np.array([f[name] for f in frames], dtype=dtype)
-
-    params = {"gamma": g, "delta": d, "cells": N, "order": order,
-              "mesh": mesh, "cfl": c, "t0": start, "limiter": limiter,
-              "riemann": riemann, "dual_energy": eta, "grading": q, "buffer": buf,
-              "max_steps": ms, "version": _core.version}
-    return Solution(
-        t=tt.copy(),
-        **{name: [f[name] for f in frames] for name in _FRAME_ARRAYS},
-        **{name: col(name) for name in _FRAME_SCALARS},
-        steps_at=col("steps", np.int64),
-        cell_updates_at=col("cell_updates", np.int64),
-        n_cells=np.array([len(f["h"]) for f in frames], dtype=np.int64),
-        steps=int(info["steps"]), seconds=float(info["seconds"]), cells=N,
-        cell_updates=int(info["cell_updates"]), info=dict(info), params=params)
+    _check_resources(o)
+    frames, info = _run(o, progress, callback)
+    return _solution(o, frames, info)

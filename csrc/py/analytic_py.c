@@ -8,7 +8,7 @@
  *   head, tail                                      (t, h, gamma, delta) -> 3
  *   wave_head                                       (t, delta)          -> 1
  * Helpers that the Python layer wraps with validation (NaN out of domain):
- *   U, dU (x, gamma); density_curve, density_curve_classical (C_rho, x,
+ *   dU (x, gamma); energy_factor (gamma, alpha_t); density_curve, density_curve_classical (C_rho, x,
  *   gamma); velocity_curve (C_u, x, gamma); x_max (C_u, gamma) -> (x, status);
  *   escape (gamma) -> (E, E_err, M, M_err, h_m, k_E, k_M, status);
  *   composite_energy, composite_momentum (t, gamma, delta) -> (value, abserr,
@@ -97,7 +97,6 @@ LOOP_ARRAY(pressure_loop, ew_pressure_array)
 
 SCALAR_LOOP_1(terminal_loop, 3, ew_terminal_velocity(IN(0), IN(1), IN(2)))
 SCALAR_LOOP_1(wave_head_loop, 2, ew_wave_head(IN(0), IN(1)))
-SCALAR_LOOP_1(U_loop, 2, ew_U(IN(0), IN(1)))
 SCALAR_LOOP_1(dU_loop, 2, ew_dU(IN(0), IN(1)))
 SCALAR_LOOP_3(classical_loop, 3, ew_classical(IN(0), IN(1), IN(2), &r, &u, &p))
 SCALAR_LOOP_3(head_loop, 4, ew_head(IN(0), IN(1), IN(2), IN(3), &r, &u, &p))
@@ -109,6 +108,7 @@ SCALAR_LOOP_1(density_curve_classical_loop, 3,
 SCALAR_LOOP_1(velocity_curve_loop, 3, ew_velocity_curve(IN(0), IN(1), IN(2)))
 SCALAR_LOOP_1(swept_energy_loop, 3, ew_swept_energy(IN(0), IN(1), IN(2)))
 SCALAR_LOOP_1(approx_energy_loop, 2, ew_approx_energy(IN(0), IN(1)))
+SCALAR_LOOP_1(energy_factor_loop, 2, ew_energy_factor(IN(0), IN(1)))
 
 #define STATUS(k) (*(int *)(args[k] + i * steps[k]))
 
@@ -218,8 +218,6 @@ ew_py_add_analytic(PyObject *m)
             "head(t, h, gamma, delta) -> (rho, u, P), (35)-(36)") < 0
         || ew_py_add_ufunc(m, "tail", tail_loop, 4, 3, T4x3,
             "tail(t, h, gamma, delta) -> (rho, u, P), (14)-(18)") < 0
-        || ew_py_add_ufunc(m, "U", U_loop, 2, 1, T2,
-            "U(x, gamma) -> U(x), (41a)") < 0
         || ew_py_add_ufunc(m, "dU", dU_loop, 2, 1, T2,
             "dU(x, gamma) -> U'(x), (44)") < 0
         || ew_py_add_ufunc(m, "density_curve", density_curve_loop, 3, 1, T3,
@@ -233,6 +231,8 @@ ew_py_add_analytic(PyObject *m)
             "swept_energy(t, gamma, delta) -> energy bound") < 0
         || ew_py_add_ufunc(m, "approx_energy", approx_energy_loop, 2, 1, T2,
             "approx_energy(t, delta) -> E_a, (58)") < 0
+        || ew_py_add_ufunc(m, "energy_factor", energy_factor_loop, 2, 1, T2,
+            "energy_factor(gamma, alpha_t) -> gamma alpha_t / 4, (59)") < 0
         || ew_py_add_ufunc(m, "x_max", x_max_loop, 2, 2, Txmax,
             "x_max(C_u, gamma) -> (x_max, status)") < 0
         || ew_py_add_ufunc(m, "escape", escape_loop, 1, 8, Tescape,

@@ -24,11 +24,14 @@
 
 #include "expwave.h"
 
-/* Set a Python exception for a failed status (ValueError for EW_EDOM and
-   EW_EINVAL, MemoryError, KeyboardInterrupt for EW_EINTR when no other
-   exception is set, RuntimeError otherwise) and return NULL.  `what` names
-   the operation in the message. */
+/* Set the Python exception of a failed status and return NULL: ValueError
+   for EW_EDOM and EW_EINVAL, MemoryError, FloatingPointError for
+   EW_ENONPHYS, KeyboardInterrupt for EW_EINTR when no other exception is
+   set, RuntimeError otherwise (module.c holds the one mapping).  The
+   message is "what: detail", detail defaulting to ew_strerror(status). */
 PyObject *ew_py_raise(ew_status status, const char *what);
+PyObject *ew_py_raise_detail(ew_status status, const char *what,
+                             const char *detail);
 
 /* Create a ufunc with a single float64 loop and add it to module m.
    Returns 0 on success, -1 with an exception set. */

@@ -14,30 +14,44 @@
 #define EW_PY_COMPILER "unknown"
 #endif
 
+/* The one mapping from ew_status to Python exceptions. */
+static PyObject *
+exception_of_impl(ew_status status)
+{
+    switch (status) {
+    case EW_EDOM:
+    case EW_EINVAL:    return PyExc_ValueError;
+    case EW_ENOMEM:    return PyExc_MemoryError;
+    case EW_ENONPHYS:  return PyExc_FloatingPointError;
+    case EW_EINTR:     return PyExc_KeyboardInterrupt;
+    case EW_SUCCESS:   return PyExc_SystemError;
+    case EW_EMAXITER:
+    case EW_ETOL:
+    case EW_EFAILED:   return PyExc_RuntimeError;
+    }
+    return PyExc_RuntimeError;
+}
+
+PyObject *
+ew_py_raise_detail(ew_status status, const char *what, const char *detail)
+{
+    if (status == EW_EINTR && PyErr_Occurred())
+        return NULL;        /* the monitor's own exception (Ctrl-C) */
+    if (status == EW_EINTR)
+        PyErr_SetNone(PyExc_KeyboardInterrupt);
+    else if (status == EW_SUCCESS)
+        PyErr_Format(PyExc_SystemError, "%s: failure reported with success",
+                     what);
+    else
+        PyErr_Format(exception_of_impl(status), "%s: %s", what,
+                     detail != NULL ? detail : ew_strerror(status));
+    return NULL;
+}
+
 PyObject *
 ew_py_raise(ew_status status, const char *what)
 {
-    switch (status) {
-    case EW_SUCCESS:
-        PyErr_Format(PyExc_SystemError, "%s: failure reported with success",
-                     what);
-        break;
-    case EW_EDOM:
-    case EW_EINVAL:
-        PyErr_Format(PyExc_ValueError, "%s: %s", what, ew_strerror(status));
-        break;
-    case EW_ENOMEM:
-        PyErr_Format(PyExc_MemoryError, "%s: %s", what, ew_strerror(status));
-        break;
-    case EW_EINTR:
-        if (!PyErr_Occurred())
-            PyErr_SetNone(PyExc_KeyboardInterrupt);
-        break;
-    default:
-        PyErr_Format(PyExc_RuntimeError, "%s: %s", what, ew_strerror(status));
-        break;
-    }
-    return NULL;
+    return ew_py_raise_detail(status, what, NULL);
 }
 
 int
@@ -90,7 +104,26 @@ py_strerror(PyObject *self, PyObject *arg)
     return PyUnicode_FromString(ew_strerror((ew_status)code));
 }
 
+/* raise_status(code, what): raise the exception of a failed status (the
+   Python layer's status arrays); None for EW_SUCCESS. */
+static PyObject *
+py_raise_status(PyObject *self, PyObject *args)
+{
+    int code;
+    const char *what;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "is", &code, &what))
+        return NULL;
+    if (code == EW_SUCCESS)
+        Py_RETURN_NONE;
+    return ew_py_raise((ew_status)code, what);
+}
+
 static PyMethodDef core_methods[] = {
+    {"raise_status", py_raise_status, METH_VARARGS,
+     "raise_status(code, what) -> None\n\nRaise the exception of a failed "
+     "ew_status (ValueError, MemoryError, FloatingPointError, RuntimeError, "
+     "...); None for success."},
     {"strerror", py_strerror, METH_O,
      "strerror(code) -> str\n\nDescription of an ew_status code."},
     {NULL, NULL, 0, NULL}
@@ -119,6 +152,7 @@ PyInit__core(void)
         return NULL;
     if (PyModule_AddStringConstant(m, "version", EW_VERSION) < 0
         || PyModule_AddStringConstant(m, "compiler", EW_PY_COMPILER) < 0
+        || PyModule_AddObject(m, "GAMMA_MAX", PyFloat_FromDouble(EW_GAMMA_MAX)) < 0
         || ew_py_add_coefficients(m) < 0
         || ew_py_add_analytic(m) < 0
         || ew_py_add_solver(m) < 0) {

@@ -1,9 +1,14 @@
 /*
  * solver_py.c -- binding of the finite-volume solver.
  *
- * _core.solve(gamma, delta, t, cells, order, mesh, grading, cfl, limiter,
+ * _core.solve(gamma, delta, t, *, cells, order, mesh, grading, cfl, limiter,
  *             riemann, dual_energy, t0, buffer, max_steps, monitor, interval)
  *     -> (frames, info)
+ * The options are keyword-only; those not given take the defaults of
+ * ew_solver_config_init.  The settings (SOLVER_DEFAULTS, SOLVER_MESHES,
+ * SOLVER_LIMITERS, SOLVER_RIEMANN, SOLVER_MAX_CELLS, SOLVER_GRADING_RANGE,
+ * SOLVER_BUFFER_RANGE) and workspace_bytes(cells, buffer) are exported
+ * from expwave.h, so that the Python layer writes none of them again.
  *
  * frames is a list with one dict per output time (arrays h, dh, rho, u, P,
  * X and the scalar diagnostics of ew_solver_frame); info is a dict with
@@ -134,19 +139,87 @@ info_dict_impl(const ew_solver_info *info)
                          "vacuum_faces", (Py_ssize_t)info->vacuum_faces);
 }
 
-static PyObject *
-py_solve(PyObject *self, PyObject *args, PyObject *kwds)
+/* The keyword arguments of solve into a config (defaults: config_init),
+   the output times and the monitor.  0, or -1 with an exception set. */
+static int
+parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
+                 PyArrayObject **t_arr, PyObject **monitor, double *interval)
 {
     static char *kwlist[] = {"gamma", "delta", "t", "cells", "order", "mesh",
                              "grading", "cfl", "limiter", "riemann",
-                             "dual_energy", "t0",
-                             "buffer", "max_steps", "monitor", "interval",
-                             NULL};
-    double gamma, delta, grading, cfl, dual_energy, t0, interval;
-    PyObject *t_obj, *monitor;
-    Py_ssize_t cells, buffer, max_steps;
-    int order, mesh, limiter, riemann;
+                             "dual_energy", "t0", "buffer", "max_steps",
+                             "monitor", "interval", NULL};
+    double gamma, delta;
+    PyObject *t_obj;
+    Py_ssize_t cells = 0, buffer, max_steps = 0;
+    int mesh, limiter, riemann;
+    ew_solver_config d;
+
+    ew_solver_config_init(&d, NAN, NAN);
+    buffer = (Py_ssize_t)d.buffer;
+    mesh = (int)d.mesh;
+    limiter = (int)d.limiter;
+    riemann = (int)d.riemann;
+    *monitor = Py_None;
+    *interval = 0.05;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOd", kwlist,
+                                     &gamma, &delta, &t_obj, &cells, &d.order,
+                                     &mesh, &d.grading, &d.cfl, &limiter,
+                                     &riemann, &d.dual_energy, &d.t0, &buffer,
+                                     &max_steps, monitor, interval))
+        return -1;
+    if (*monitor != Py_None && !PyCallable_Check(*monitor)) {
+        PyErr_SetString(PyExc_TypeError, "solve: monitor must be callable or None");
+        return -1;
+    }
+    if (cells < 0 || buffer < 0 || max_steps < 0) {
+        PyErr_SetString(PyExc_ValueError, "solve: negative count");
+        return -1;
+    }
+    *t_arr = (PyArrayObject *)PyArray_FROMANY(t_obj, NPY_DOUBLE, 1, 1,
+                                              NPY_ARRAY_IN_ARRAY);
+    if (*t_arr == NULL)
+        return -1;
+    *c = d;
+    c->gamma = gamma;
+    c->delta = delta;
+    c->cells = (size_t)cells;
+    c->mesh = (ew_solver_mesh)mesh;
+    c->limiter = (ew_solver_limiter)limiter;
+    c->riemann = (ew_solver_riemann)riemann;
+    c->buffer = (size_t)buffer;
+    c->max_steps = (size_t)max_steps;
+    return 0;
+}
+
+/* The exception of a failed run: EW_ENONPHYS says where and when. */
+static PyObject *
+raise_run_impl(ew_status st, const ew_solver_info *info, size_t max_steps)
+{
+    char msg[512];
+
+    if (st == EW_ENONPHYS) {
+        snprintf(msg, sizeof msg,
+                 "%s at h = %.17g (cell %zu), t = %.17g "
+                 "(rho = %.6g, u = %.6g, P = %.6g)",
+                 info->fail_what ? info->fail_what : "non-physical state",
+                 info->fail_h, info->fail_cell, info->fail_t, info->fail_rho,
+                 info->fail_u, info->fail_P);
+        return ew_py_raise_detail(st, "simulate", msg);
+    }
+    if (st == EW_EMAXITER) {
+        snprintf(msg, sizeof msg, "stopped after max_steps = %zu steps",
+                 max_steps);
+        return ew_py_raise_detail(st, "simulate", msg);
+    }
+    return ew_py_raise(st, "simulate");
+}
+
+static PyObject *
+py_solve(PyObject *self, PyObject *args, PyObject *kwds)
+{
     PyArrayObject *t_arr;
+    PyObject *res, *d;
     ew_solver_config c;
     ew_solver_workspace *w;
     ew_solver_info info;
@@ -154,56 +227,23 @@ py_solve(PyObject *self, PyObject *args, PyObject *kwds)
     run_ctx ctx;
     (void)self;
 
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddOniiddiiddnnOd", kwlist,
-                                     &gamma, &delta, &t_obj, &cells, &order,
-                                     &mesh, &grading, &cfl, &limiter, &riemann,
-                                     &dual_energy, &t0, &buffer, &max_steps, &monitor,
-                                     &interval))
+    if (parse_solve_impl(args, kwds, &c, &t_arr, &ctx.monitor,
+                         &ctx.interval) < 0)
         return NULL;
-    if (monitor != Py_None && !PyCallable_Check(monitor)) {
-        PyErr_SetString(PyExc_TypeError, "solve: monitor must be callable or None");
-        return NULL;
-    }
-    if (cells < 0 || buffer < 0 || max_steps < 0) {
-        PyErr_SetString(PyExc_ValueError, "solve: negative count");
-        return NULL;
-    }
-    t_arr = (PyArrayObject *)PyArray_FROMANY(t_obj, NPY_DOUBLE, 1, 1,
-                                             NPY_ARRAY_IN_ARRAY);
-    if (t_arr == NULL)
-        return NULL;
-
-    ew_solver_config_init(&c, gamma, delta);
-    c.cells = (size_t)cells;
-    c.order = order;
-    c.mesh = (ew_solver_mesh)mesh;
-    c.grading = grading;
-    c.cfl = cfl;
-    c.limiter = (ew_solver_limiter)limiter;
-    c.riemann = (ew_solver_riemann)riemann;
-    c.dual_energy = dual_energy;
-    c.t0 = t0;
-    c.buffer = (size_t)buffer;
-    c.max_steps = (size_t)max_steps;
     c.monitor = monitor_impl;
     c.monitor_ctx = &ctx;
     c.monitor_work = 4096;
     c.output = output_impl;
     c.output_ctx = &ctx;
-
-    ctx.frames = PyList_New(0);
-    ctx.monitor = monitor;
-    ctx.interval = interval;
     ctx.last = monotonic_impl();
-    if (ctx.frames == NULL) {
-        Py_DECREF(t_arr);
-        return NULL;
-    }
-
-    w = ew_solver_alloc(&c, (const double *)PyArray_DATA(t_arr),
-                        (size_t)PyArray_DIM(t_arr, 0), &st);
+    ctx.frames = PyList_New(0);
+    w = (ctx.frames == NULL) ? NULL
+        : ew_solver_alloc(&c, (const double *)PyArray_DATA(t_arr),
+                          (size_t)PyArray_DIM(t_arr, 0), &st);
     Py_DECREF(t_arr);
     if (w == NULL) {
+        if (ctx.frames == NULL)
+            return NULL;
         Py_DECREF(ctx.frames);
         return ew_py_raise(st, "simulate: allocating the workspace");
     }
@@ -211,50 +251,124 @@ py_solve(PyObject *self, PyObject *args, PyObject *kwds)
     st = ew_solver_run(w, &info);
     Py_END_ALLOW_THREADS
     ew_solver_free(w);
-
     if (st != EW_SUCCESS) {
         Py_DECREF(ctx.frames);
-        if (st == EW_ENONPHYS) {
-            char msg[512];
-            snprintf(msg, sizeof msg,
-                     "simulate: %s at h = %.17g (cell %zu), t = %.17g "
-                     "(rho = %.6g, u = %.6g, P = %.6g)",
-                     info.fail_what ? info.fail_what : "non-physical state",
-                     info.fail_h, info.fail_cell, info.fail_t, info.fail_rho,
-                     info.fail_u, info.fail_P);
-            PyErr_SetString(PyExc_FloatingPointError, msg);
-            return NULL;
-        }
-        if (st == EW_EMAXITER) {
-            PyErr_Format(PyExc_RuntimeError,
-                         "simulate: stopped after max_steps = %zd steps",
-                         max_steps);
-            return NULL;
-        }
-        return ew_py_raise(st, "simulate");
+        return raise_run_impl(st, &info, c.max_steps);
     }
-    {
-        PyObject *d = info_dict_impl(&info);
-        PyObject *res;
-        if (d == NULL) {
-            Py_DECREF(ctx.frames);
-            return NULL;
-        }
-        res = PyTuple_Pack(2, ctx.frames, d);
-        Py_DECREF(ctx.frames);
-        Py_DECREF(d);
-        return res;
+    d = info_dict_impl(&info);
+    res = (d == NULL) ? NULL : PyTuple_Pack(2, ctx.frames, d);
+    Py_DECREF(ctx.frames);
+    Py_XDECREF(d);
+    return res;
+}
+
+/* workspace_bytes(cells, buffer) -> (bytes, cells allocated) */
+static PyObject *
+py_workspace_bytes(PyObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"cells", "buffer", NULL};
+    Py_ssize_t cells, buffer;
+    ew_solver_config c;
+    size_t cap = 0;
+    double bytes;
+    (void)self;
+
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "nn", kwlist, &cells, &buffer))
+        return NULL;
+    if (cells < 0 || buffer < 0) {
+        PyErr_SetString(PyExc_ValueError, "workspace_bytes: negative count");
+        return NULL;
     }
+    ew_solver_config_init(&c, NAN, NAN);
+    c.cells = (size_t)cells;
+    c.buffer = (size_t)buffer;
+    bytes = ew_solver_workspace_bytes(&c, &cap);
+    return Py_BuildValue("(dn)", bytes, (Py_ssize_t)cap);
 }
 
 static PyMethodDef solver_methods[] = {
     {"solve", (PyCFunction)(void (*)(void))py_solve,
      METH_VARARGS | METH_KEYWORDS,
-     "solve(gamma, delta, t, cells, order, mesh, grading, cfl, limiter, "
-     "riemann, dual_energy, t0, buffer, max_steps, monitor, interval) -> (frames, info)\n\n"
-     "Run the finite-volume solver (no validation: use expwave.simulate)."},
+     "solve(gamma, delta, t, *, cells, order, mesh, grading, cfl, limiter, "
+     "riemann, dual_energy, t0, buffer, max_steps, monitor, interval) -> "
+     "(frames, info)\n\n"
+     "Run the finite-volume solver (no validation: use expwave.simulate).\n"
+     "Options not given take the defaults of SOLVER_DEFAULTS."},
+    {"workspace_bytes", (PyCFunction)(void (*)(void))py_workspace_bytes,
+     METH_VARARGS | METH_KEYWORDS,
+     "workspace_bytes(cells, buffer) -> (bytes, cells allocated)\n\n"
+     "Memory the solver's workspace allocates at first."},
     {NULL, NULL, 0, NULL}
 };
+
+/* name -> value dict of an option enum */
+static int
+add_names_impl(PyObject *m, const char *attr, const char *const *names,
+               int count)
+{
+    PyObject *d = PyDict_New();
+    int k;
+
+    if (d == NULL)
+        return -1;
+    for (k = 0; k < count; k++) {
+        PyObject *v = PyLong_FromLong(k);
+        if (v == NULL || PyDict_SetItemString(d, names[k], v) < 0) {
+            Py_XDECREF(v);
+            Py_DECREF(d);
+            return -1;
+        }
+        Py_DECREF(v);
+    }
+    if (PyModule_AddObject(m, attr, d) < 0) {
+        Py_DECREF(d);
+        return -1;
+    }
+    return 0;
+}
+
+/* The settings of the solver, from expwave.h and ew_solver_config_init:
+   the Python layer derives its checks and defaults from them. */
+static int
+add_settings_impl(PyObject *m)
+{
+    static const char *const meshes[EW_MESH_COUNT] = {
+        [EW_MESH_UNIFORM] = "uniform", [EW_MESH_GRADED] = "graded"};
+    static const char *const limiters[EW_LIMITER_COUNT] = {
+        [EW_LIMITER_MC] = "mc", [EW_LIMITER_MINMOD] = "minmod",
+        [EW_LIMITER_VANLEER] = "vanleer"};
+    static const char *const riemanns[EW_RIEMANN_COUNT] = {
+        [EW_RIEMANN_ACOUSTIC] = "acoustic",
+        [EW_RIEMANN_TWO_RAREFACTION] = "two-rarefaction"};
+    ew_solver_config c;
+    PyObject *d;
+
+    ew_solver_config_init(&c, NAN, NAN);
+    d = Py_BuildValue("{s:i,s:i,s:d,s:d,s:i,s:i,s:d,s:d,s:n,s:n}",
+                      "order", c.order, "mesh", (int)c.mesh,
+                      "grading", c.grading, "cfl", c.cfl,
+                      "limiter", (int)c.limiter, "riemann", (int)c.riemann,
+                      "dual_energy", c.dual_energy, "t0", c.t0,
+                      "buffer", (Py_ssize_t)c.buffer,
+                      "max_steps", (Py_ssize_t)c.max_steps);
+    if (d == NULL || PyModule_AddObject(m, "SOLVER_DEFAULTS", d) < 0) {
+        Py_XDECREF(d);
+        return -1;
+    }
+    if (add_names_impl(m, "SOLVER_MESHES", meshes, EW_MESH_COUNT) < 0
+        || add_names_impl(m, "SOLVER_LIMITERS", limiters, EW_LIMITER_COUNT) < 0
+        || add_names_impl(m, "SOLVER_RIEMANN", riemanns, EW_RIEMANN_COUNT) < 0)
+        return -1;
+    return (PyModule_AddIntConstant(m, "SOLVER_MAX_CELLS",
+                                    (long)EW_SOLVER_MAX_CELLS) < 0
+            || PyModule_AddObject(m, "SOLVER_GRADING_RANGE",
+                                  Py_BuildValue("(dd)", EW_SOLVER_GRADING_MIN,
+                                                EW_SOLVER_GRADING_MAX)) < 0
+            || PyModule_AddObject(m, "SOLVER_BUFFER_RANGE",
+                                  Py_BuildValue("(ii)", EW_SOLVER_BUFFER_MIN,
+                                                EW_SOLVER_BUFFER_MAX)) < 0)
+           ? -1 : 0;
+}
 
 int
 ew_py_add_solver(PyObject *m)
@@ -269,8 +383,5 @@ ew_py_add_solver(PyObject *m)
             return -1;
         }
     }
-    if (PyModule_AddIntConstant(m, "SOLVER_MAX_CELLS",
-                                (long)EW_SOLVER_MAX_CELLS) < 0)
-        return -1;
-    return 0;
+    return add_settings_impl(m);
 }
