@@ -46,7 +46,6 @@
 #include "common/ew_internal.h"
 #include "common/ew_math.h"
 
-#define EW_GMAX (5.0 / 3.0)
 #define EW_XTINY 0x1p-400     /* below: the x -> 0 limits are exact       */
 #define EW_XFAST 0x1p-300     /* fast path: x >= this                     */
 #define EW_TMFAST 0x1p1000    /* fast path: tau - 1 <= this               */
@@ -67,20 +66,14 @@ typedef struct {
     double vs0, vd0;        /* V(0) = -(3 + c2)/2, -(1 + c2) */
 } ew_gc;
 
-EW_INLINE int
-gamma_ok(double g)
-{
-    return (g > 1.0) & (g <= EW_GMAX);
-}
-
 EW_INLINE void
 gc_init(double g, ew_gc *K)
 {
     const double gm1 = g - 1.0;            /* exact for g in [1/2, 2]   */
-    const double gp1 = g + 1.0;
-    const double gp1l = 1.0 - (gp1 - g);   /* Fast2Sum: g + 1 exactly   */
     const double twog = 2.0 * g;
+    double gp1, gp1l;                      /* g + 1 = gp1 + gp1l exactly */
 
+    ew_two_sum(g, 1.0, &gp1, &gp1l);
     K->g = g;
     K->gm1 = gm1;
     K->twog = twog;
@@ -116,17 +109,6 @@ bern_S(double z)
     p = fma(p, w, -0x1.6c16c16c16c17p-10);
     p = fma(p, w, 0x1.5555555555555p-4);
     return z * p;
-}
-
-/* (T + Tl)^-2 for T >= 1, |Tl| <= ulp(T): 1/T to double-double, then the
-   square with its rounding error, so that the result is within 1 ulp. */
-EW_INLINE double
-inv_square_dd(double T, double Tl)
-{
-    const double r = 1.0 / T;
-    const double rl = (fma(-T, r, 1.0) - Tl * r) * r;
-    const double p = r * r;
-    return p + (fma(r, r, -p) + 2.0 * r * rl);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -191,7 +173,7 @@ base_fast_eta(double t, double h, double d, const ew_gc *K, ew_base *B,
     *c = el * inv_e1;
     {
         const int dom = (d > 0.0) & (d <= DBL_MAX) & (t >= 0.0) & (xh >= EW_XFAST)
-                        & (th <= EW_TMFAST) & gamma_ok(K->g);
+                        & (th <= EW_TMFAST) & ew_gamma_ok(K->g);
         const int inside = (xh <= 709.0) & (B->gap > EW_HEADGAP * dh)
                            & (eh >= EW_ETAMIN);
         /* clearly ahead of the head: e^x - 1 > (tau - 1)(1 + 2^-30) */
@@ -251,11 +233,8 @@ log_ratio(double num, double den_h, double den_l, double *Lh, double *Ll)
         double ah, al, bh, bl, s, e;
         log_pos(num, &ah, &al);
         log_pos(den_h, &bh, &bl);
-        s = ah - bh;                          /* TwoSum(ah, -bh) */
-        {
-            const double bv = s - ah;
-            e = ((ah - (s - bv)) + (-bh - bv)) + (al - bl);
-        }
+        ew_two_sum(ah, -bh, &s, &e);
+        e += al - bl;
         *Lh = s + e;
         *Ll = e - (*Lh - s);
     }
@@ -377,11 +356,11 @@ EW_INLINE double
 f_pressure(const ew_base *B, const ew_gc *K)
 {
     const double s = f_s(B, K);
-    const double Dh = 1.0 + s, bb = Dh - 1.0;
-    const double Dl = (1.0 - (Dh - bb)) + (s - bb);
+    double Dh, Dl;
     const double Y = B->R * B->Emb * (-B->V);
     double Lh, Ll, zh, zl, Eq, Mq, Eg, Mg, w;
 
+    ew_two_sum(1.0, s, &Dh, &Dl);
     ew_log_dd(Dh, &Lh, &Ll);
     Ll += Dl / Dh;
     ew_mul_dd(-K->hgm1, 0.0, Lh, Ll, &zh, &zl);
@@ -401,36 +380,15 @@ f_pressure(const ew_base *B, const ew_gc *K)
 EW_INLINE int
 domain4(double t, double h, double g, double d)
 {
-    return (t >= 0.0) & (h >= 0.0) & gamma_ok(g) & (d >= 0.0) & (d <= DBL_MAX);
+    return (t >= 0.0) & (h >= 0.0) & ew_gamma_ok(g) & (d >= 0.0) & (d <= DBL_MAX);
 }
 
 double
 ew_wave_head(double t, double delta)
 {
-    double tm;
     if (!(t >= 0.0) || !(delta >= 0.0) || !(delta <= DBL_MAX))
         return NAN;
-    tm = delta * t;
-    if (tm < 0x1p-30) {
-        /* log1p(tm)/tm = 1 - tm/2 + tm^2/3 - ..., the rest below 2^-90 */
-        return t * (1.0 - tm * (0.5 - tm / 3.0));
-    }
-    return log1p(tm) / delta;
-}
-
-/* (1 + delta t)^-2 */
-static double
-undisturbed_P(double t, double d)
-{
-    const double T = 1.0 + d * t;
-    if (!(T <= 0x1p500))
-        return (T == INFINITY) ? 0.0 : 1.0 / T / T;
-    {
-        const double th = d * t, tl = fma(d, t, -th);
-        const double bb = T - 1.0;
-        const double Tl = ((1.0 - (T - bb)) + (th - bb)) + tl;
-        return inv_square_dd(T, Tl);
-    }
+    return ew_head_of(t, delta);
 }
 
 /* U(x) for x = xh + xl >= 0. */
@@ -453,7 +411,7 @@ ew_terminal_velocity(double h, double gamma, double delta)
 {
     ew_gc K;
     double xh;
-    if (!(h >= 0.0) || !gamma_ok(gamma) || !(delta >= 0.0) || !(delta <= DBL_MAX))
+    if (!(h >= 0.0) || !ew_gamma_ok(gamma) || !(delta >= 0.0) || !(delta <= DBL_MAX))
         return NAN;
     gc_init(gamma, &K);
     xh = delta * h;
@@ -473,7 +431,7 @@ ew_dU(double x, double gamma)
 {
     ew_gc K;
     ew_base B;
-    if (!(x >= 0.0) || !gamma_ok(gamma))
+    if (!(x >= 0.0) || !ew_gamma_ok(gamma))
         return NAN;
     if (x > 1400.0)
         return 0.0;
@@ -498,7 +456,7 @@ composite_point(int which, double t, double h, double g, double d)
         if (which == F_VEL)
             return 0.0;
         if (which == F_PRES)
-            return undisturbed_P(t, d);
+            return ew_undisturbed_pressure(t, d);
         return 1.0;
     }
     gc_init(g, &K);
@@ -581,7 +539,7 @@ ew_classical(double t, double h, double gamma, double *rho, double *u, double *P
     ew_gc K;
     double Lh, Ll, zh, zl, E, M;
 
-    if (!(t >= 0.0) || !(h >= 0.0) || !gamma_ok(gamma)) {
+    if (!(t >= 0.0) || !(h >= 0.0) || !ew_gamma_ok(gamma)) {
         *rho = *u = *P = NAN;
         return;
     }
@@ -610,7 +568,7 @@ ew_head(double t, double h, double gamma, double delta,
 {
     ew_gc K;
     ew_base B;
-    double th, tl, T, Tl, y, ratio, gt, r, Lh, Ll, zh, zl, E, M;
+    double th, tl, T, Tl, y, ratio, gt, r, rl, Lh, Ll, zh, zl, E, M;
 
     if (!domain4(t, h, gamma, delta) || t == INFINITY) {
         *rho = *u = *P = NAN;
@@ -619,7 +577,7 @@ ew_head(double t, double h, double gamma, double delta,
     if (h >= ew_wave_head(t, delta)) {
         *rho = 1.0;
         *u = 0.0;
-        *P = undisturbed_P(t, delta);
+        *P = ew_undisturbed_pressure(t, delta);
         return;
     }
     gc_init(gamma, &K);
@@ -629,11 +587,8 @@ ew_head(double t, double h, double gamma, double delta,
         *rho = *u = *P = NAN;
         return;
     }
-    T = 1.0 + th;
-    {
-        const double bb = T - 1.0;
-        Tl = ((1.0 - (T - bb)) + (th - bb)) + tl;
-    }
+    ew_two_sum(1.0, th, &T, &Tl);
+    Tl += tl;
     base_robust(t, h, delta, &K, &B);
     /* eps = (tau - e^x)/tau = gap / (e^-x tau);
        rho_H1 = 1/(gamma (gamma+1) (1 - tau^(1/(2 gamma))))   (35), c = 1
@@ -651,17 +606,15 @@ ew_head(double t, double h, double gamma, double delta,
         ratio = th / M;
     }
     y = -gt * ratio / (K.g * (gamma + 1.0) * B.Em * T);
-    r = 1.0 + y;
+    ew_two_sum(1.0, y, &r, &rl);
     *rho = r;                                             /* (36a) */
     *u = y / T;                                           /* (36b) */
     if (r > 0.0) {
-        const double bb = r - 1.0;
-        const double rl = (1.0 - (r - bb)) + (y - bb);
         log_pos(r, &Lh, &Ll);
         Ll += rl / r;
         ew_mul_dd(gamma, 0.0, Lh, Ll, &zh, &zl);
         ew_exp_dd(zh, zl, &E, &M);
-        *P = E * undisturbed_P(t, delta);                 /* (36c) corrected */
+        *P = E * ew_undisturbed_pressure(t, delta);       /* (36c) corrected */
     } else {
         *P = NAN;                      /* (1 + rho_H1 eps) <= 0: no power */
     }
@@ -681,7 +634,7 @@ ew_tail(double t, double h, double gamma, double delta,
     if (h >= ew_wave_head(t, delta)) {
         *rho = 1.0;
         *u = 0.0;
-        *P = undisturbed_P(t, delta);
+        *P = ew_undisturbed_pressure(t, delta);
         return;
     }
     gc_init(gamma, &K);
@@ -729,15 +682,8 @@ f_density_ahead(double t, double d)
 
 #define f_density_simple_ahead f_density_ahead
 
-/* (1 + delta t)^-2 with 1 + delta t to double-double; tau <= 2^1000+1. */
-EW_INLINE double
-f_pressure_ahead(double t, double d)
-{
-    const double th = d * t, tl = fma(d, t, -th);
-    const double T = 1.0 + th, bb = T - 1.0;
-    const double Tl = ((1.0 - (T - bb)) + (th - bb)) + tl;
-    return inv_square_dd(T, Tl);
-}
+/* tau^-2 for tau <= 2^1000 + 1, branch-free. */
+#define f_pressure_ahead ew_undisturbed_pressure_dd
 
 typedef void (*block_fn)(const double *T, const double *H, const double *G,
                          const double *D, double *out, int64_t *bad, int uniform);

@@ -14,23 +14,14 @@
 #include <float.h>
 #include <math.h>
 
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_roots.h>
-
 #include "common/ew_internal.h"
-
-static int
-gamma_in_range(double g)
-{
-    return g > 1.0 && g <= 5.0 / 3.0;
-}
 
 double
 ew_density_curve(double C_rho, double x, double gamma)
 {
     double dU;
     if (!(C_rho > 0.0 && C_rho <= 1.0) || !(x >= 0.0 && x < INFINITY)
-        || !gamma_in_range(gamma))
+        || !ew_gamma_ok(gamma))
         return NAN;
     dU = ew_dU(x, gamma);
     /* (1/C - 1) without cancellation: (1 - C)/C */
@@ -41,7 +32,7 @@ double
 ew_density_curve_classical(double C_rho, double x, double gamma)
 {
     if (!(C_rho > 0.0 && C_rho <= 1.0) || !(x >= 0.0 && x < INFINITY)
-        || !gamma_in_range(gamma))
+        || !ew_gamma_ok(gamma))
         return NAN;
     /* (48): C = (x/(tau - 1))^(2/(gamma+1)) */
     return 1.0 + x * exp(-0.5 * (gamma + 1.0) * log(C_rho));
@@ -51,7 +42,7 @@ double
 ew_velocity_curve(double C_u, double x, double gamma)
 {
     double U, r, eta, a;
-    if (!(C_u >= 0.0) || !(x >= 0.0 && x < INFINITY) || !gamma_in_range(gamma))
+    if (!(C_u >= 0.0) || !(x >= 0.0 && x < INFINITY) || !ew_gamma_ok(gamma))
         return NAN;
     U = -ew_U(x, gamma);                       /* |U(x)| */
     if (C_u > U)
@@ -92,20 +83,17 @@ ew_x_max(double C_u, double gamma, double *x_max)
 {
     const double U_esc = 2.0 / (gamma - 1.0);
     xmax_params p;
-    gsl_function F;
-    gsl_root_fsolver *s;
+    ew_bracket b;
     double lo = 0.0, hi = 1.0;
-    int status, iter = 0;
+    ew_status st;
 
     if (x_max == NULL)
         return EW_EINVAL;
     *x_max = NAN;
-    if (!gamma_in_range(gamma) || !(C_u > 0.0 && C_u < U_esc))
+    if (!ew_gamma_ok(gamma) || !(C_u > 0.0 && C_u < U_esc))
         return EW_EDOM;
     p.gamma = gamma;
     p.logC = log(C_u);
-    F.function = xmax_f;
-    F.params = &p;
     /* |U| falls monotonically from U_esc at x = 0 to 0: bracket by doubling. */
     while (xmax_f(hi, &p) > 0.0) {
         lo = hi;
@@ -113,28 +101,7 @@ ew_x_max(double C_u, double gamma, double *x_max)
         if (hi > 0x1p40)
             return EW_EDOM;        /* not reached for C_u > 0 (double) */
     }
-    s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    if (s == NULL)
-        return EW_ENOMEM;
-    status = gsl_root_fsolver_set(s, &F, lo, hi);
-    if (status != GSL_SUCCESS) {
-        gsl_root_fsolver_free(s);
-        return EW_EFAILED;
-    }
-    do {
-        iter++;
-        status = gsl_root_fsolver_iterate(s);
-        if (status != GSL_SUCCESS)
-            break;
-        lo = gsl_root_fsolver_x_lower(s);
-        hi = gsl_root_fsolver_x_upper(s);
-        status = gsl_root_test_interval(lo, hi, 0.0, 4.0 * DBL_EPSILON);
-    } while (status == GSL_CONTINUE && iter < 200);
-    *x_max = gsl_root_fsolver_root(s);
-    gsl_root_fsolver_free(s);
-    if (status == GSL_CONTINUE)
-        return EW_EMAXITER;
-    if (status != GSL_SUCCESS)
-        return EW_EFAILED;
-    return EW_SUCCESS;
+    st = ew_brent(xmax_f, &p, lo, hi, 4.0 * DBL_EPSILON, 200, &b);
+    *x_max = b.root;
+    return st;
 }

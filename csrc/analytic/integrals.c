@@ -23,33 +23,12 @@
 #define EW_QUAD_LIMIT 1000
 #define EW_QUAD_EPSREL 1e-13
 
-static int
-gamma_in_range(double g)
-{
-    return g > 1.0 && g <= 5.0 / 3.0;
-}
-
-static ew_status
-map_gsl(int status)
-{
-    switch (status) {
-    case GSL_SUCCESS: return EW_SUCCESS;
-    case GSL_EMAXITER: return EW_EMAXITER;
-    case GSL_EROUND:
-    case GSL_ETOL: return EW_ETOL;
-    case GSL_ENOMEM: return EW_ENOMEM;
-    case GSL_EDOM:
-    case GSL_EINVAL: return EW_EDOM;
-    default: return EW_EFAILED;
-    }
-}
-
 /* Accept a quadrature result: GSL's own status first, then our bound on
    the error estimate. */
 static ew_status
 accept(int gsl_status, double value, double abserr)
 {
-    ew_status st = map_gsl(gsl_status);
+    ew_status st = ew_from_gsl(gsl_status);
     if (st != EW_SUCCESS)
         return st;
     if (!isfinite(value) || !(abserr <= EW_QUAD_RTOL * fabs(value)))
@@ -84,7 +63,7 @@ ew_escape(double gamma, ew_escape_result *r)
         return EW_EINVAL;
     r->E_inf = r->M_inf = r->h_m = r->k_E = r->k_M = NAN;
     r->E_err = r->M_err = NAN;
-    if (!gamma_in_range(gamma))
+    if (!ew_gamma_ok(gamma))
         return EW_EDOM;
     w = gsl_integration_workspace_alloc(EW_QUAD_LIMIT);
     if (w == NULL)
@@ -135,7 +114,7 @@ composite_integral(double t, double gamma, double delta, int power,
     if (value == NULL || abserr == NULL)
         return EW_EINVAL;
     *value = *abserr = NAN;
-    if (!(t >= 0.0 && t < INFINITY) || !gamma_in_range(gamma)
+    if (!(t >= 0.0 && t < INFINITY) || !ew_gamma_ok(gamma)
         || !(delta >= 0.0 && delta < INFINITY))
         return EW_EDOM;
     H = ew_wave_head(t, delta);
@@ -198,7 +177,7 @@ one_minus_tau2_over_delta(double t, double delta)
 double
 ew_swept_energy(double t, double gamma, double delta)
 {
-    if (!(t >= 0.0) || !gamma_in_range(gamma) || !(delta >= 0.0 && delta < INFINITY))
+    if (!(t >= 0.0) || !ew_gamma_ok(gamma) || !(delta >= 0.0 && delta < INFINITY))
         return NAN;
     if (t == INFINITY)
         return (delta == 0.0) ? INFINITY

@@ -15,9 +15,7 @@
  */
 #include <math.h>
 
-#include <gsl/gsl_errno.h>
 #include <gsl/gsl_math.h>
-#include <gsl/gsl_roots.h>
 
 #include "common/ew_internal.h"
 
@@ -107,7 +105,7 @@ closure_impl(double e, double beta, double kappa, double relax_min,
     if (beta == -1.0)
         c->valid = 1;                    /* smooth: one temperature only */
     else
-        c->valid = (c->gamma > 1.0 && c->gamma <= 5.0 / 3.0)
+        c->valid = ew_gamma_ok(c->gamma)
                    && (1.0 - c->C1 > 0.0) && (c->delta >= 0.0)
                    && (c->relax_ratio >= relax_min);
 }
@@ -149,12 +147,24 @@ margin_impl(double beta, void *vp)
     double m;
 
     closure_impl(p->e, beta, p->kappa, p->relax_min, &c);
-    m = fmin(c.gamma - 1.0, 5.0 / 3.0 - c.gamma);
+    m = fmin(c.gamma - 1.0, EW_GAMMA_MAX - c.gamma);
     m = fmin(m, 1.0 - c.C1);
     m = fmin(m, c.delta);
     if (p->relax_min > 0.0)
         m = fmin(m, log(c.relax_ratio / p->relax_min));
     return m;
+}
+
+/* NaN margin at the lower end: bisect on validity alone. */
+static double
+bisect_valid_impl(const margin_params *p, double a, double b, int maxiter)
+{
+    int iter;
+    for (iter = 0; iter < maxiter && b - a > 4e-16; iter++) {
+        double mid = 0.5 * (a + b);
+        if (margin_impl(mid, (void *)p) >= 0.0) b = mid; else a = mid;
+    }
+    return b;
 }
 
 ew_status
@@ -201,52 +211,21 @@ ew_beta_min(double e, double kappa, double relax_min, double *beta_min)
         return EW_SUCCESS;
     }
 
-    /* Step 2. Brent's method on the margin in [lo, hi]. */
+    /* Step 2. Brent's method on the margin in [lo, hi]; the valid end of
+       the final bracket is reported, so that the closure at beta_min
+       itself is valid. */
+    if (!(margin_impl(lo, &p) < 0.0)) {
+        *beta_min = bisect_valid_impl(&p, lo, hi, MAXITER);
+        return EW_SUCCESS;
+    }
     {
-        gsl_function F;
-        gsl_root_fsolver *s;
-        int status = GSL_CONTINUE, iter = 0;
-        double root = NAN;
-
-        F.function = margin_impl;
-        F.params = &p;
-        if (!(margin_impl(lo, &p) < 0.0)) {
-            /* NaN at the lower end: bisect on validity alone */
-            double a = lo, b = hi;
-            for (iter = 0; iter < MAXITER && b - a > 4e-16; iter++) {
-                double mid = 0.5 * (a + b);
-                if (margin_impl(mid, &p) >= 0.0) b = mid; else a = mid;
-            }
-            *beta_min = b;
-            return EW_SUCCESS;
-        }
-        s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-        if (s == NULL)
-            return EW_ENOMEM;
-        if (gsl_root_fsolver_set(s, &F, lo, hi) != GSL_SUCCESS) {
-            gsl_root_fsolver_free(s);
-            return EW_EFAILED;
-        }
-        while (status == GSL_CONTINUE && iter < MAXITER) {
-            int st = gsl_root_fsolver_iterate(s);
-            iter++;
-            if (st != GSL_SUCCESS) {
-                gsl_root_fsolver_free(s);
-                return EW_EFAILED;
-            }
-            lo = gsl_root_fsolver_x_lower(s);
-            hi = gsl_root_fsolver_x_upper(s);
-            status = gsl_root_test_interval(lo, hi, 0.0, 4e-16);
-        }
-        gsl_root_fsolver_free(s);
-        if (status != GSL_SUCCESS)
-            return EW_EMAXITER;
-        /* Report the valid end of the final bracket, so that the closure
-           at beta_min itself is valid. */
-        root = (margin_impl(hi, &p) >= 0.0) ? hi : NAN;
-        if (isnan(root))
-            return EW_EFAILED;
-        *beta_min = root;
+        ew_bracket b;
+        ew_status st = ew_brent(margin_impl, &p, lo, hi, 4e-16, MAXITER, &b);
+        if (st == EW_SUCCESS && !(margin_impl(b.hi, &p) >= 0.0))
+            st = EW_EFAILED;
+        if (st != EW_SUCCESS)
+            return st;
+        *beta_min = b.hi;
     }
     return EW_SUCCESS;
 }

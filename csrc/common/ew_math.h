@@ -141,6 +141,37 @@ ew_log_dd(double v, double *hi, double *lo)
     *lo = l - (H - h);
 }
 
+/* a + b = s + e exactly (Knuth's TwoSum: no condition on |a|, |b|). */
+EW_INLINE void
+ew_two_sum(double a, double b, double *s, double *e)
+{
+    const double S = a + b, bv = S - a;
+    *s = S;
+    *e = (a - (S - bv)) + (b - bv);
+}
+
+/* tau = 1 + d t as a double-double T + Tl (the product d t to
+   double-double by fma, then TwoSum). */
+EW_INLINE void
+ew_tau_dd(double t, double d, double *T, double *Tl)
+{
+    const double th = d * t, tl = fma(d, t, -th);
+    double e;
+    ew_two_sum(1.0, th, T, &e);
+    *Tl = e + tl;
+}
+
+/* (T + Tl)^-2 for T >= 1, |Tl| <= ulp(T): 1/T to double-double, then the
+   square with its rounding error, so that the result is within 1 ulp. */
+EW_INLINE double
+ew_inv_square_dd(double T, double Tl)
+{
+    const double r = 1.0 / T;
+    const double rl = (fma(-T, r, 1.0) - Tl * r) * r;
+    const double p = r * r;
+    return p + (fma(r, r, -p) + 2.0 * r * rl);
+}
+
 /* p * (xh + xl) as a double-double, p = ph + pl. */
 EW_INLINE void
 ew_mul_dd(double ph, double pl, double xh, double xl, double *h, double *l)
