@@ -116,7 +116,7 @@ ew_sv_boundary_last_disturbed(const ew_sv_state *s, const ew_sv_params *p,
 {
     const size_t n = s->n;
     const double tau = 1.0 + p->delta * t;
-    const double einf = 1.0 / (tau * tau * p->ggm1);
+    const double einf = ew_undisturbed_pressure(t, p->delta) / p->ggm1;
     const double tol = EW_SV_CLEAN_TOL;
     size_t i, lo = (look < n) ? n - look : 0;
 

@@ -121,9 +121,9 @@ sink_impl(ew_solver_workspace *w, double t_from, double tau)
         return;
     L = ew_sv_sink(s, p, tau);
     hR = s->hf[s->n];
-    r->head = ew_sv_head_exact(p->delta, t_from + 0.5 * tau) + r->kink_offset;
-    loss_inf = (ew_sv_Pinf(p->delta, t_from)
-                - ew_sv_Pinf(p->delta, t_from + tau)) / p->ggm1;
+    r->head = ew_head_of(t_from + 0.5 * tau, p->delta) + r->kink_offset;
+    loss_inf = (ew_undisturbed_pressure(t_from, p->delta)
+                - ew_undisturbed_pressure(t_from + tau, p->delta)) / p->ggm1;
     r->dissipated += L - loss_inf * hR + r->head * loss_inf;
     r->swept_sum += r->head * loss_inf;
 }
@@ -273,8 +273,8 @@ ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
     s = &w->st;
     r = &w->run;
     n = s->n;
-    einf = ew_sv_Pinf(p->delta, r->t) / p->ggm1;
-    H = ew_sv_head_exact(p->delta, r->t) + r->kink_offset;
+    einf = ew_undisturbed_pressure(r->t, p->delta) / p->ggm1;
+    H = ew_head_of(r->t, p->delta) + r->kink_offset;
     Xf = r->front;
     for (i = 0; i < n; i++) {
         const double dh = s->dh[i], u = s->u[i], Vdh = s->V[i] * dh;

@@ -24,7 +24,7 @@ void
 ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p, size_t i0,
                        size_t i1, double t)
 {
-    const double P = ew_sv_Pinf(p->delta, t);
+    const double P = ew_undisturbed_pressure(t, p->delta);
     const double e = P / p->ggm1;
     const double C = sqrt(P);
     size_t i;
@@ -81,7 +81,7 @@ ew_sv_init_classical(ew_sv_state *s, const ew_sv_params *p, size_t n,
         if (b > bf) {
             double w = b - bf;
             IV += w;
-            IE += w * ew_sv_Pinf(p->delta, t0) / p->ggm1;
+            IE += w * ew_undisturbed_pressure(t0, p->delta) / p->ggm1;
         }
         /* Step 3. Mass averages and the derived state. */
         {

@@ -175,14 +175,8 @@ double ew_sv_cfl_dt(const ew_sv_state *s, const ew_sv_params *p);
 
 
 
-/* Exact undisturbed pressure (11b) at t, and its time average over [t0, t1]. */
-static inline double
-ew_sv_Pinf(double delta, double t)
-{
-    double tau = 1.0 + delta * t;
-    return 1.0 / (tau * tau);
-}
-
+/* The undisturbed pressure (11b) at t is ew_undisturbed_pressure
+   (common/ew_internal.h); its time average over [t0, t1]: */
 static inline double
 ew_sv_Pinf_mean(double delta, double t0, double t1)
 {
@@ -239,14 +233,8 @@ void ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell,
 /* Wall-clock seconds (for the cost in ew_solver_info). */
 double ew_sv_now(void);
 
-/* H(t) of (12) and its inverse, the time at which the head reaches h. */
-static inline double
-ew_sv_head_exact(double delta, double t)
-{
-    /* t at delta = 0, no 0/0 */
-    return delta > 0.0 ? log1p(delta * t) / delta : t;
-}
-
+/* H(t) of (12) is ew_head_of (common/ew_internal.h); its inverse, the time
+   at which the head reaches h: */
 static inline double
 ew_sv_head_time(double delta, double h)
 {

@@ -225,7 +225,7 @@ ew_sv_active_init(ew_solver_workspace *w)
     }
     if (st != EW_SUCCESS)
         return st;
-    r->kink_offset = r->head - ew_sv_head_exact(p->delta, r->t);
+    r->kink_offset = r->head - ew_head_of(r->t, p->delta);
     r->sync_face = 1;
     while (s->hf[r->sync_face] <= r->head)
         r->sync_face++;
@@ -268,7 +268,7 @@ params_impl(ew_sv_params *p, const ew_solver_config *c, double t_last)
     p->eta = c->dual_energy;
     p->mesh = c->mesh;
     p->grading = c->grading;
-    p->H_design = ew_sv_head_exact(c->delta, t_last);
+    p->H_design = ew_head_of(t_last, c->delta);
     p->N = c->cells;
     p->buffer = c->buffer;
 }
