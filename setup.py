@@ -57,4 +57,6 @@ def extension():
     )
 
 
-setup(ext_modules=[extension()])
+# The package list is here, not in pyproject.toml: [tool.setuptools] is
+# "beta" in setuptools < 68 and would warn on every build.
+setup(packages=["expwave"], ext_modules=[extension()])
