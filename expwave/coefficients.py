@@ -24,6 +24,7 @@ import numpy as np
 
 from . import _core
 from ._validate import as_real_array, check_range, scalar_or_array
+from .errors import _warn_invalid_closure
 
 __all__ = ["Coefficients", "coefficients", "beta_min", "KAPPA_SOLID_SPHERE"]
 
@@ -129,6 +130,13 @@ def coefficients(e, beta, kappa=KAPPA_SOLID_SPHERE, relax_min=1.0) -> Coefficien
         parameter and the range. A closure outside its validity is *not* an
         error: it comes back with ``valid`` False.
 
+    Warns
+    -----
+    ClosureWarning
+        When some point gives an invalid closure; the message says which
+        condition fails (gamma outside (1, 5/3], 1 - C_1 <= 0, delta < 0, or
+        the energy partition relaxing more slowly than the gas cools).
+
     Examples
     --------
     >>> c = coefficients(0.9, -1.0)        # smooth spheres
@@ -149,9 +157,11 @@ def coefficients(e, beta, kappa=KAPPA_SOLID_SPHERE, relax_min=1.0) -> Coefficien
     names = ("theta", "alpha_t", "C0", "C1", "gamma", "delta", "U_esc",
              "relax_ratio", "valid")
     fields = {n: scalar_or_array(v) for n, v in zip(names, out)}
-    return Coefficients(e=scalar_or_array(np.array(b[0])),
-                        beta=scalar_or_array(np.array(b[1])),
-                        kappa=scalar_or_array(np.array(b[2])), **fields)
+    c = Coefficients(e=scalar_or_array(np.array(b[0])),
+                     beta=scalar_or_array(np.array(b[1])),
+                     kappa=scalar_or_array(np.array(b[2])), **fields)
+    _warn_invalid_closure(c, b[3])
+    return c
 
 
 def beta_min(e, kappa=KAPPA_SOLID_SPHERE, relax_min=1.0):

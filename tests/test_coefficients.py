@@ -83,6 +83,7 @@ def test_sample_values(row):
         assert abs(g - want) <= max(1e-12 * abs(want), _printed_tol(text)), (name, g, text)
 
 
+@pytest.mark.filterwarnings("ignore::expwave.ClosureWarning")
 def test_sample_values_against_spec_formulas():
     """The C closure equals the spec's formulas evaluated in Python (rtol 1e-12)."""
     e = np.array([1.0, 0.95, 0.9, 0.8, 0.7, 0.5])[:, None]
@@ -109,6 +110,7 @@ def test_sample_values_against_spec_formulas():
     assert np.all(np.isinf(c.relax_ratio[~cooling]))
 
 
+@pytest.mark.filterwarnings("ignore::expwave.ClosureWarning")
 def test_broadcasting_and_types():
     c = expwave.coefficients(np.array([0.9, 1.0])[:, None], np.array([-1.0, 0.0, 1.0]))
     assert c.gamma.shape == (2, 3) and c.valid.dtype == bool
@@ -233,6 +235,7 @@ def test_beta_min_elastic_is_minus_one():
     assert expwave.beta_min(1.0) == -1.0
 
 
+@pytest.mark.filterwarnings("ignore::expwave.ClosureWarning")
 @pytest.mark.parametrize("e", [0.9, 0.8, 0.7])
 def test_beta_min_bounds_the_valid_region(e):
     b = expwave.beta_min(e)
@@ -258,7 +261,8 @@ def test_smooth_spheres_always_valid():
 
 
 def test_invalid_closure_is_returned_not_raised():
-    c = expwave.coefficients(0.8, -0.5)
+    with pytest.warns(expwave.ClosureWarning, match="gamma = 0.97"):
+        c = expwave.coefficients(0.8, -0.5)
     assert c.valid is False and c.gamma < 1     # meaningless, but returned
 
 

@@ -16,13 +16,164 @@
  *
  * Each ufunc has one float64 loop; NumPy casts other real dtypes safely and
  * runs the loops without the GIL.
+ *
+ * Out-of-domain input gives NaN and raises FE_INVALID (NumPy's "invalid
+ * value" convention).  Only when a loop ends with FE_INVALID set does it take
+ * the GIL and read the mode of expwave.errstate (a context variable of the
+ * Python module expwave.errors): "raise" turns the first out-of-domain
+ * element into a ValueError naming the argument and its domain, "ignore"
+ * clears the flag, "warn" (the default) leaves it to NumPy.  The fast path
+ * costs one fetestexcept per loop call.
  */
 #include "ew_py.h"
 
 #include <fenv.h>
 #include <math.h>
 
-#define LOOP_ARRAY(NAME, FN)                                                  \
+
+/* ------------------------------------------------------------------------ */
+/* Checked mode: which argument is out of its domain                         */
+/* ------------------------------------------------------------------------ */
+
+typedef struct {
+    const char *name;
+    double lo, hi;
+    int lo_open, hi_open;
+    const char *range;                 /* the domain as printed            */
+} arg_domain;
+
+typedef struct {
+    const char *ufunc;
+    int nin, nout;
+    arg_domain arg[4];
+    const char *otherwise;             /* NaN although every arg is valid  */
+} ufunc_domain;
+
+#define A_T   {"t", 0.0, INFINITY, 0, 0, "[0, inf]"}
+#define A_TF  {"t", 0.0, INFINITY, 0, 1, "[0, inf) (finite)"}
+#define A_H   {"h", 0.0, INFINITY, 0, 0, "[0, inf]"}
+#define A_G   {"gamma", 1.0, 5.0 / 3.0, 1, 0, "(1, 5/3]"}
+#define A_D   {"delta", 0.0, INFINITY, 0, 1, "[0, inf) (finite)"}
+#define NO_VALUE "the formula has no value there"
+
+static const ufunc_domain DOM_velocity = {"velocity", 4, 1, {A_T, A_H, A_G, A_D}, NO_VALUE};
+static const ufunc_domain DOM_density = {"density", 4, 1, {A_T, A_H, A_G, A_D}, NO_VALUE};
+static const ufunc_domain DOM_density_simple = {"density_simple", 4, 1, {A_T, A_H, A_G, A_D}, NO_VALUE};
+static const ufunc_domain DOM_pressure = {"pressure", 4, 1, {A_T, A_H, A_G, A_D}, NO_VALUE};
+static const ufunc_domain DOM_terminal = {"terminal_velocity", 3, 1, {A_H, A_G, A_D}, NO_VALUE};
+static const ufunc_domain DOM_wave_head = {"wave_head", 2, 1, {A_T, A_D}, NO_VALUE};
+static const ufunc_domain DOM_classical = {"classical", 3, 3, {A_T, A_H, A_G}, NO_VALUE};
+static const ufunc_domain DOM_head = {"head", 4, 3, {A_TF, A_H, A_G, A_D},
+    "the head expansion (35)-(36) has no pressure where 1 + rho_H1 eps <= 0 "
+    "(far behind the head) or where delta t overflows"};
+static const ufunc_domain DOM_tail = {"tail", 4, 3, {A_TF, A_H, A_G, A_D}, NO_VALUE};
+
+static int
+arg_ok(const arg_domain *a, double v)
+{
+    const int lo = a->lo_open ? (v > a->lo) : (v >= a->lo);
+    const int hi = a->hi_open ? (v < a->hi) : (v <= a->hi);
+    return lo && hi;
+}
+
+/* The mode of expwave.errstate for the calling context: 2 raise, 1 ignore,
+   0 warn (also when the Python module cannot be read).  GIL held. */
+static int
+errstate_mode(void)
+{
+    PyObject *mod, *var, *val = NULL;
+    int mode = 0;
+
+    mod = PyImport_ImportModule("expwave.errors");
+    if (mod == NULL) {
+        PyErr_Clear();
+        return 0;
+    }
+    var = PyObject_GetAttrString(mod, "_invalid");
+    Py_DECREF(mod);
+    if (var == NULL || PyContextVar_Get(var, NULL, &val) < 0 || val == NULL) {
+        Py_XDECREF(var);
+        PyErr_Clear();
+        return 0;
+    }
+    Py_DECREF(var);
+    if (PyUnicode_Check(val)) {
+        if (PyUnicode_CompareWithASCIIString(val, "raise") == 0)
+            mode = 2;
+        else if (PyUnicode_CompareWithASCIIString(val, "ignore") == 0)
+            mode = 1;
+    }
+    Py_DECREF(val);
+    return mode;
+}
+
+/* ValueError for the first element with a NaN out of non-NaN input. */
+static void
+raise_domain_error(const ufunc_domain *D, char **args, npy_intp n,
+                   const npy_intp *steps)
+{
+    npy_intp i;
+    int k;
+
+    for (i = 0; i < n; i++) {
+        double v[4];
+        int nanin = 0, nanout = 0;
+        for (k = 0; k < D->nin; k++) {
+            v[k] = *(const double *)(args[k] + i * steps[k]);
+            nanin |= isnan(v[k]);
+        }
+        for (k = 0; k < D->nout; k++)
+            nanout |= isnan(*(const double *)(args[D->nin + k]
+                                              + i * steps[D->nin + k]));
+        if (nanin || !nanout)
+            continue;
+        for (k = 0; k < D->nin; k++)
+            if (!arg_ok(&D->arg[k], v[k])) {
+                char *s = PyOS_double_to_string(v[k], 'r', 0, Py_DTSF_ADD_DOT_0, NULL);
+                PyErr_Format(PyExc_ValueError, "%s: %s must be in %s, got %s",
+                             D->ufunc, D->arg[k].name, D->arg[k].range,
+                             s ? s : "?");
+                PyMem_Free(s);
+                return;
+            }
+        {
+            char *s[4] = {NULL, NULL, NULL, NULL};
+            for (k = 0; k < D->nin; k++)
+                s[k] = PyOS_double_to_string(v[k], 'r', 0, Py_DTSF_ADD_DOT_0, NULL);
+            PyErr_Format(PyExc_ValueError, "%s(%s, %s%s%s%s%s): %s", D->ufunc,
+                         s[0] ? s[0] : "?", s[1] ? s[1] : "?",
+                         D->nin > 2 ? ", " : "", D->nin > 2 && s[2] ? s[2] : "",
+                         D->nin > 3 ? ", " : "", D->nin > 3 && s[3] ? s[3] : "",
+                         D->otherwise);
+            for (k = 0; k < D->nin; k++)
+                PyMem_Free(s[k]);
+            return;
+        }
+    }
+}
+
+/* Called at the end of every loop: nothing unless FE_INVALID is set. */
+static void
+check_domain(const ufunc_domain *D, char **args, npy_intp n, const npy_intp *steps)
+{
+    PyGILState_STATE gs;
+    fexcept_t flags;
+    int mode;
+
+    if (D == NULL || !fetestexcept(FE_INVALID))
+        return;
+    fegetexceptflag(&flags, FE_ALL_EXCEPT);
+    gs = PyGILState_Ensure();
+    mode = PyErr_Occurred() ? 0 : errstate_mode();
+    if (mode == 2)
+        raise_domain_error(D, args, n, steps);
+    PyGILState_Release(gs);
+    fesetexceptflag(&flags, FE_ALL_EXCEPT);
+    if (mode != 0)      /* ignored, or turned into the exception just set */
+        feclearexcept(FE_INVALID);
+}
+
+#define LOOP_ARRAY(NAME, FN, DOM)                                                  \
     static void NAME(char **args, const npy_intp *dims, const npy_intp *steps,\
                      void *data)                                              \
     {                                                                         \
@@ -32,12 +183,13 @@
         for (k = 0; k < 5; k++)                                               \
             st[k] = (ptrdiff_t)steps[k];                                      \
         FN((size_t)dims[0], args, st);                                        \
+        check_domain(DOM, args, dims[0], steps);                              \
     }
 
-LOOP_ARRAY(velocity_loop, ew_velocity_array)
-LOOP_ARRAY(density_loop, ew_density_array)
-LOOP_ARRAY(density_simple_loop, ew_density_simple_array)
-LOOP_ARRAY(pressure_loop, ew_pressure_array)
+LOOP_ARRAY(velocity_loop, ew_velocity_array, &DOM_velocity)
+LOOP_ARRAY(density_loop, ew_density_array, &DOM_density)
+LOOP_ARRAY(density_simple_loop, ew_density_simple_array, &DOM_density_simple)
+LOOP_ARRAY(pressure_loop, ew_pressure_array, &DOM_pressure)
 
 #define IN(k) (*(const double *)(args[k] + i * steps[k]))
 #define OUT(k) (*(double *)(args[k] + i * steps[k]))
@@ -61,7 +213,7 @@ LOOP_ARRAY(pressure_loop, ew_pressure_array)
     if (dom_)                                                                 \
         feraiseexcept(FE_INVALID)
 
-#define SCALAR_LOOP_1(NAME, NIN, CALL)                                        \
+#define SCALAR_LOOP_1(NAME, NIN, CALL, DOM)                                        \
     static void NAME(char **args, const npy_intp *dims, const npy_intp *steps,\
                      void *data)                                              \
     {                                                                         \
@@ -73,9 +225,10 @@ LOOP_ARRAY(pressure_loop, ew_pressure_array)
             GUARD_CHECK(NIN, NIN);                                            \
         }                                                                     \
         GUARD_END;                                                            \
+        check_domain(DOM, args, dims[0], steps);                              \
     }
 
-#define SCALAR_LOOP_3(NAME, NIN, CALL)                                        \
+#define SCALAR_LOOP_3(NAME, NIN, CALL, DOM)                                        \
     static void NAME(char **args, const npy_intp *dims, const npy_intp *steps,\
                      void *data)                                              \
     {                                                                         \
@@ -93,22 +246,26 @@ LOOP_ARRAY(pressure_loop, ew_pressure_array)
             GUARD_CHECK(NIN, NIN + 2);                                        \
         }                                                                     \
         GUARD_END;                                                            \
+        check_domain(DOM, args, dims[0], steps);                              \
     }
 
-SCALAR_LOOP_1(terminal_loop, 3, ew_terminal_velocity(IN(0), IN(1), IN(2)))
-SCALAR_LOOP_1(wave_head_loop, 2, ew_wave_head(IN(0), IN(1)))
-SCALAR_LOOP_1(U_loop, 2, ew_U(IN(0), IN(1)))
-SCALAR_LOOP_1(dU_loop, 2, ew_dU(IN(0), IN(1)))
-SCALAR_LOOP_3(classical_loop, 3, ew_classical(IN(0), IN(1), IN(2), &r, &u, &p))
-SCALAR_LOOP_3(head_loop, 4, ew_head(IN(0), IN(1), IN(2), IN(3), &r, &u, &p))
-SCALAR_LOOP_3(tail_loop, 4, ew_tail(IN(0), IN(1), IN(2), IN(3), &r, &u, &p))
+/* The private helpers are wrapped by validating Python functions. */
+#define NO_DOM ((const ufunc_domain *)NULL)
 
-SCALAR_LOOP_1(density_curve_loop, 3, ew_density_curve(IN(0), IN(1), IN(2)))
+SCALAR_LOOP_1(terminal_loop, 3, ew_terminal_velocity(IN(0), IN(1), IN(2)), &DOM_terminal)
+SCALAR_LOOP_1(wave_head_loop, 2, ew_wave_head(IN(0), IN(1)), &DOM_wave_head)
+SCALAR_LOOP_1(U_loop, 2, ew_U(IN(0), IN(1)), NO_DOM)
+SCALAR_LOOP_1(dU_loop, 2, ew_dU(IN(0), IN(1)), NO_DOM)
+SCALAR_LOOP_3(classical_loop, 3, ew_classical(IN(0), IN(1), IN(2), &r, &u, &p), &DOM_classical)
+SCALAR_LOOP_3(head_loop, 4, ew_head(IN(0), IN(1), IN(2), IN(3), &r, &u, &p), &DOM_head)
+SCALAR_LOOP_3(tail_loop, 4, ew_tail(IN(0), IN(1), IN(2), IN(3), &r, &u, &p), &DOM_tail)
+
+SCALAR_LOOP_1(density_curve_loop, 3, ew_density_curve(IN(0), IN(1), IN(2)), NO_DOM)
 SCALAR_LOOP_1(density_curve_classical_loop, 3,
-              ew_density_curve_classical(IN(0), IN(1), IN(2)))
-SCALAR_LOOP_1(velocity_curve_loop, 3, ew_velocity_curve(IN(0), IN(1), IN(2)))
-SCALAR_LOOP_1(swept_energy_loop, 3, ew_swept_energy(IN(0), IN(1), IN(2)))
-SCALAR_LOOP_1(approx_energy_loop, 2, ew_approx_energy(IN(0), IN(1)))
+              ew_density_curve_classical(IN(0), IN(1), IN(2)), NO_DOM)
+SCALAR_LOOP_1(velocity_curve_loop, 3, ew_velocity_curve(IN(0), IN(1), IN(2)), NO_DOM)
+SCALAR_LOOP_1(swept_energy_loop, 3, ew_swept_energy(IN(0), IN(1), IN(2)), NO_DOM)
+SCALAR_LOOP_1(approx_energy_loop, 2, ew_approx_energy(IN(0), IN(1)), NO_DOM)
 
 #define STATUS(k) (*(int *)(args[k] + i * steps[k]))
 
