@@ -1,8 +1,8 @@
 # expwave -- build, test and report.
 #
-#   make test     install what is missing (GSL, Python deps), build, run the
-#                 C tests of the core and the Python test suite
 #   make report   the main job: figures and summary for the default scene
+#   make test     the C tests of the core and the Python test suite
+#                 (both install what is missing: GSL, the Python packages)
 #   make ctest    the C tests alone (needs only GSL and a C compiler)
 #   make bench    benchmarks (speed against error), not part of make test
 #   make check-memory
@@ -10,7 +10,6 @@
 #                 and under valgrind, then the Python suite against an
 #                 ASan/UBSan build of the extension (check-memory-c: C part only)
 #
-PYTHON ?= python3
 CC     ?= cc
 CSTD   := -std=c11
 CWARN  := -Wall -Wextra -Wno-unused-parameter
@@ -26,7 +25,27 @@ CTEST_BIN := $(patsubst csrc/tests/%.c,$(BUILD)/ctest/%,$(CTEST_SRC))
 export PIP_ROOT_USER_ACTION := ignore
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 
-.PHONY: all gsl deps ext ctest test report bench clean check-memory check-memory-c
+# ---- the Python environment ---------------------------------------------
+# Inside an active virtual environment make uses it. Otherwise it creates
+# .venv in the checkout with the python3 on the PATH (BASE_PYTHON) and uses
+# it for everything: a system Python may refuse pip installs (PEP 668).
+# PYTHON=... on the command line uses that interpreter as it is.
+BASE_PYTHON ?= python3
+ifeq ($(origin PYTHON),undefined)
+ifdef VIRTUAL_ENV
+PYTHON := $(VIRTUAL_ENV)/bin/python
+ENV_DEP :=
+else
+PYTHON := .venv/bin/python
+ENV_DEP := .venv/bin/python
+endif
+endif
+# stamps of the installed requirements, one set per environment
+ENV_ID := $(shell printf '%s' "$(abspath $(PYTHON))" | cksum | cut -d' ' -f1)
+# make runs Python from the checkout: the package is not installed
+RUN_PY = PYTHONPATH="$(CURDIR)$${PYTHONPATH:+:$$PYTHONPATH}" $(PYTHON)
+
+.PHONY: all gsl deps ext ctest test report bench clean distclean check-memory check-memory-c
 
 all: ext
 
@@ -36,22 +55,36 @@ gsl:
 GSL_CFLAGS = $(shell gsl-config --cflags 2>/dev/null || pkg-config --cflags gsl)
 GSL_LIBS   = $(shell gsl-config --libs 2>/dev/null || pkg-config --libs gsl)
 
-# Python dependencies (and the package itself, editable): once per change
-# of the project metadata.
-$(BUILD)/.deps: pyproject.toml setup.py | gsl
-	@mkdir -p $(BUILD)
-	@echo "expwave: installing the package and its test dependencies with pip"
-	@$(PYTHON) -m pip install -q -e '.[test]' || { \
-	  echo "expwave: 'pip install -e .[test]' failed (see above)" >&2; exit 1; }
-	@touch $@
-deps: $(BUILD)/.deps
+.venv/bin/python:
+	@bash scripts/ensure_python.sh "$(BASE_PYTHON)"
+	@echo "expwave: no virtual environment is active: creating .venv in this checkout with $$(command -v $(BASE_PYTHON)); make uses it from now on"
+	@$(BASE_PYTHON) -m venv .venv || { rm -rf .venv; \
+	  echo "expwave: '$(BASE_PYTHON) -m venv .venv' failed (see above)" >&2; exit 1; }
 
-# The extension, rebuilt in place whenever a C source changes.
-$(BUILD)/.ext: $(BUILD)/.deps $(CORE_SRC) $(CORE_HDR) $(PY_SRC) | gsl
+# Python requirements from pyproject.toml, once per change of it: what the
+# report needs (build and runtime), and what the tests need on top.
+$(BUILD)/.deps-report-$(ENV_ID): pyproject.toml scripts/requirements.py | $(ENV_DEP) gsl
+	@mkdir -p $(BUILD)
+	@$(PYTHON) scripts/requirements.py report > $(BUILD)/requirements-report.txt
+	@echo "expwave: installing the report's Python packages (numpy, scipy, matplotlib) with pip"
+	@$(PYTHON) -m pip install -q -r $(BUILD)/requirements-report.txt || { \
+	  echo "expwave: pip install failed (see above)" >&2; exit 1; }
+	@touch $@
+$(BUILD)/.deps-test-$(ENV_ID): $(BUILD)/.deps-report-$(ENV_ID)
+	@$(PYTHON) scripts/requirements.py test > $(BUILD)/requirements-test.txt
+	@echo "expwave: installing the test suite's Python packages (pytest, mpmath, hypothesis, nbclient, ...) with pip"
+	@$(PYTHON) -m pip install -q -r $(BUILD)/requirements-test.txt || { \
+	  echo "expwave: pip install failed (see above)" >&2; exit 1; }
+	@touch $@
+deps: $(BUILD)/.deps-test-$(ENV_ID)
+
+# The extension, built once in place and again whenever a C source changes.
+$(BUILD)/.ext-$(ENV_ID): $(BUILD)/.deps-report-$(ENV_ID) $(CORE_SRC) $(CORE_HDR) $(PY_SRC) | gsl
+	@echo "expwave: building the extension expwave._core"
 	@$(PYTHON) setup.py -q build_ext --inplace >/dev/null || { \
 	  echo "expwave: building the extension failed (see above)" >&2; exit 1; }
 	@touch $@
-ext: $(BUILD)/.ext
+ext: $(BUILD)/.ext-$(ENV_ID)
 
 # ---- C tests of the core (no Python involved) ---------------------------
 $(BUILD)/ctest/libew.a: $(CORE_SRC) $(CORE_HDR) | gsl
@@ -69,14 +102,14 @@ ctest: $(CTEST_BIN)
 	@status=0; for t in $(CTEST_BIN); do $(CTEST_RUNNER) $$t || status=1; done; exit $$status
 
 # ---- Python -------------------------------------------------------------
-test: ext ctest
-	$(PYTHON) -m pytest -q -ra
+test: ext ctest $(BUILD)/.deps-test-$(ENV_ID)
+	@$(RUN_PY) -m pytest -q -ra
 
 report: ext
-	$(PYTHON) -m expwave report
+	@$(RUN_PY) -m expwave report
 
 bench: ext
-	$(PYTHON) benchmarks/run.py
+	@$(RUN_PY) benchmarks/run.py
 
 # ---- memory safety ------------------------------------------------------
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g
@@ -98,7 +131,7 @@ check-memory-c: gsl
 # allocations must fail with MemoryError (allocator_may_return_null), as
 # they do without the sanitizer; no reports are suppressed.
 ASAN_LIB = $(shell $(CC) -print-file-name=libasan.so) $(shell $(CC) -print-file-name=libstdc++.so.6)
-check-memory: check-memory-c $(BUILD)/.deps
+check-memory: check-memory-c $(BUILD)/.deps-test-$(ENV_ID)
 	@echo "expwave: Python test suite against an ASan/UBSan build of the extension"
 	@rm -rf $(BUILD)/asan-py && mkdir -p $(BUILD)/asan-py/expwave
 	@EW_EXTRA_CFLAGS="$(SAN_FLAGS) -O1" EW_EXTRA_LDFLAGS="$(SAN_FLAGS)" \
@@ -112,3 +145,7 @@ check-memory: check-memory-c $(BUILD)/.deps
 
 clean:
 	rm -rf $(BUILD) expwave/_core*.so *.egg-info
+
+# the environment make created (not an active one)
+distclean: clean
+	rm -rf .venv
