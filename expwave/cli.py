@@ -17,6 +17,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--kappa", type=float, default=0.4,
                    help="reduced moment of inertia, (0, 2/3] (default 0.4)")
     r.add_argument("--out", default="report", help="output folder (default report/)")
+    r.add_argument("--verbose", action="store_true",
+                   help="also print the closure and the whole summary table")
     return p
 
 
@@ -25,7 +27,8 @@ def main(argv=None) -> int:
     if args.command == "report":
         from .report import run_report
         try:
-            run_report(e=args.e, beta=args.beta, kappa=args.kappa, out=args.out)
+            run_report(e=args.e, beta=args.beta, kappa=args.kappa, out=args.out,
+                       verbose=args.verbose)
         except (ValueError, TypeError) as exc:
             print(f"expwave report: {exc}", file=sys.stderr)
             return 2

@@ -4,15 +4,19 @@
 default scene (smooth spheres, e = 0.9) and writes into ``report/``:
 
 - ``fig3_characteristics.png`` ... ``fig8_energy.png``: the paper's Figs. 3-8,
-  each with the model's true answer (the solver) overlaid where it differs;
-- ``profiles.png``, ``composite_error.png``, ``energy_budget.png``: beyond
-  the paper;
+  each with the model's answer (the solver) overlaid where it differs;
+- ``profiles.png``, ``composite_error.png``, ``energy_budget.png``,
+  ``tail_expansion.png``: beyond the paper;
 - ``summary.md``: every number the paper states beside the composite
-  formula's value and the model's (solver) value with its error.
+  formula's value and the model's (solver) value with its error, and a
+  caption for every figure.
 
-Solver runs are shared between figures (:class:`expwave.analyses.Study`) and
-use the scaled variables delta = 1, so that one run per gamma serves every
-closure with that gamma.
+The work is split in three layers: the ``_rows_*`` and ``_fig*_data``
+helpers compute, :func:`summary_rows` and :func:`figures` collect, and
+:func:`summary_table` / :func:`run_report` format and write. Solver runs are
+shared between figures (:class:`expwave.analyses.Study`) and use delta = 1,
+so that one run per gamma serves every closure with that gamma. Units: see
+``docs/units.md`` (energies in m a_0^2/sigma^2, h in monolayers).
 """
 from __future__ import annotations
 
@@ -21,6 +25,7 @@ import os
 import platform
 import sys
 import time
+from typing import NamedTuple
 
 import numpy as np
 
@@ -29,7 +34,8 @@ from . import figures as F
 from .analyses import GAMMA_SMOOTH, Study, tail_comparison
 from .coefficients import beta_min, coefficients
 
-__all__ = ["run_report", "coefficient_table", "summary_table", "DEFAULT_SCENE"]
+__all__ = ["run_report", "coefficient_table", "summary_rows", "summary_table",
+           "scene_numbers", "figures", "Row", "DEFAULT_SCENE"]
 
 DEFAULT_SCENE = {"e": 0.9, "beta": -1.0, "kappa": 0.4}
 
@@ -38,17 +44,36 @@ DEFAULT_SCENE = {"e": 0.9, "beta": -1.0, "kappa": 0.4}
 GAMMA_GRID = (1.12, 1.16, 1.20, 1.24, 1.28, 1.32, 1.36, 1.42, 1.48, 1.54, 1.60, 5.0 / 3.0)
 
 
+class Row(NamedTuple):
+    """One line of the summary table."""
+    quantity: str
+    paper: str
+    composite: str
+    model: str
+    meaning: str
+
+
 class _Log:
-    """Progress lines with the elapsed time, and per-part timings."""
+    """Progress lines with the elapsed time, per-part timings, and a progress
+    bar over the solver runs when the output is a terminal."""
 
     def __init__(self, stream=sys.stdout):
         self.t0 = time.perf_counter()
         self.stream = stream
         self.parts = []
         self._part = None
+        self._bar = None
+        try:
+            from tqdm import tqdm
+            self._bar = tqdm(desc="solver runs", unit=" run", leave=False, disable=None,
+                             file=sys.stderr)
+        except ImportError:
+            pass
 
     def __call__(self, msg):
-        print(f"[{time.perf_counter() - self.t0:7.1f} s] {msg}", file=self.stream, flush=True)
+        if self._bar is not None and not self._bar.disable:
+            self._bar.update(1)
+            self._bar.set_postfix_str(msg.split("(")[0].replace("solver: ", ""), refresh=False)
 
     def part(self, name):
         now = time.perf_counter()
@@ -56,7 +81,9 @@ class _Log:
             self.parts.append((self._part[0], now - self._part[1]))
         self._part = (name, now) if name else None
         if name:
-            self(name)
+            print(f"[{now - self.t0:6.1f} s] {name}", file=self.stream, flush=True)
+        elif self._bar is not None:
+            self._bar.close()
 
 
 def coefficient_table(e: float, beta: float, kappa: float) -> str:
@@ -81,6 +108,11 @@ def _fmt(v, err=None, digits=5):
     return f"{v:.{digits}g} ± {err:.1g}"
 
 
+def _h_m(gamma, E):
+    """h_m = M_inf^2 / (2 E_inf) with the exact M_inf = 1/gamma of (8), delta = 1."""
+    return (1.0 / np.asarray(gamma)) ** 2 / (2.0 * np.asarray(E))
+
+
 def _crossing_tau(gamma, alpha_t):
     """tau (delta = 1) where the composite E of (59) crosses E_a of (58)."""
     from scipy.optimize import brentq
@@ -95,8 +127,141 @@ def _crossing_tau(gamma, alpha_t):
     return brentq(f, grid[idx[0]], grid[idx[0] + 1], xtol=1e-12)
 
 
-def _curves(study, Fint, es, kappa):
-    """k_E, k_M, h_m against beta for each e: composite and solver."""
+# ---------------------------------------------------------------- numbers
+def scene_numbers(study: Study, e: float, beta: float, kappa: float) -> dict:
+    """E_inf, M_inf and h_m of one closure: the model's (solver) and the
+    composite formula's, in the units of (7) at the closure's delta.
+
+    Empty dict when the closure is invalid or delta = 0 (nothing stops the
+    expansion then: the three are infinite).
+    """
+    c = coefficients(e, beta, kappa)
+    if not c.valid or not c.delta > 0.0:
+        return {}
+    T, esc, d = study.terminal(float(c.gamma)), an.escape(c.gamma), c.delta
+    return {"gamma": c.gamma, "delta": d,
+            "E_model": T.E_inf / d, "E_err": T.E_err / d, "M_model": T.M_inf / d,
+            "h_m_model": T.h_m / d, "h_m_err": T.h_m / d * T.E_err / T.E_inf,
+            "E_comp": esc.E_inf / d, "M_comp": esc.M_inf / d, "h_m_comp": esc.h_m / d}
+
+
+def _rows_smooth(study: Study) -> list:
+    """The smooth-sphere numbers of section 4: (54), E/E_a, the crossing."""
+    T, esc, fac = study.terminal(GAMMA_SMOOTH), an.escape(GAMMA_SMOOTH), an.ENERGY_FACTOR_SMOOTH
+    fr = study.field_run(GAMMA_SMOOTH)
+    ratio_max = float(np.max(2 * fac * fr.kinetic / np.maximum(an.approx_energy(fr.t, 1.0), 1e-300)))
+    return [
+        Row("E_inf delta, smooth spheres (54a)", "1.38326", _fmt(esc.E_inf, digits=6),
+            _fmt(T.E_inf, T.E_err, digits=7),
+            f"The model's terminal energy is {esc.E_inf / T.E_inf:.2f} times smaller: "
+            "the composite value is a property of formula (41), not of (8)."),
+        Row("M_inf delta, smooth spheres (54b)", "1.87113", _fmt(esc.M_inf, digits=6),
+            f"{T.M_solver:.12f} (exact: 1/gamma = 0.6)",
+            "Every solution of (8) has M = (1 - 1/tau)/(gamma delta); the composite "
+            f"formula gains {esc.M_inf / 0.6:.2f} times the momentum the pressure can supply."),
+        Row("E_inf / E_a_inf, smooth (section 4)", "3.07", _fmt(2 * fac * esc.E_inf / 0.5, digits=4),
+            _fmt(2 * fac * T.E_inf / 0.5, 2 * fac * T.E_err / 0.5, digits=6),
+            "For smooth spheres E_a of (58) equals the energy bound of every solution of (8), "
+            "so the model's ratio is below 1; the composite's 3.07 breaks the bound."),
+        Row("tau at which E = E_a, smooth (Fig. 8)", "7",
+            _fmt(_crossing_tau(GAMMA_SMOOTH, 4.0 / 3.0), digits=5),
+            f"none: E/E_a <= {ratio_max:.3f} for tau <= {fr.tau[-1]:.3g}",
+            "The composite energy crosses the bound; the model's never can."),
+    ]
+
+
+def _rows_escaping_mass(study: Study, kappa: float) -> list:
+    """h_m at e = 0.9 for smooth and rough spheres (Fig. 7) and their ratio."""
+    rows, hm = [], {}
+    for beta, paper, name in ((-1.0, "about 6", "smooth"), (1.0, "about 12", "rough, beta = 1")):
+        n = scene_numbers(study, 0.9, beta, kappa)
+        hm[beta] = n
+        rows.append(Row(f"h_m at e = 0.9, {name} (Fig. 7)", paper, _fmt(n["h_m_comp"], digits=4),
+                        _fmt(n["h_m_model"], n["h_m_err"], digits=6),
+                        f"Monolayers that effectively escape, (56): the composite formula gives "
+                        f"{n['h_m_comp']:.2f}, the model {n['h_m_model']:.2f}, "
+                        f"{100 * (1 - n['h_m_model'] / n['h_m_comp']):.0f} % fewer."))
+    rows.append(Row("h_m rough / h_m smooth at e = 0.9", "about 2",
+                    _fmt(hm[1.0]["h_m_comp"] / hm[-1.0]["h_m_comp"], digits=3),
+                    _fmt(hm[1.0]["h_m_model"] / hm[-1.0]["h_m_model"], digits=3),
+                    "Rough particles keep more of their energy (part of it in rotation) and lose "
+                    "less; the model confirms the trend with a smaller factor."))
+    return rows
+
+
+def _rows_closure(Fint, kappa: float) -> list:
+    """Closure properties (Fig. 4) and the minimum of k_E at e = 1 (Fig. 5)."""
+    b = np.linspace(-0.95, 0.95, 381)
+    c1 = coefficients(1.0, b, kappa)
+    kE_c = np.asarray(an.escape(c1.gamma).k_E) / c1.delta
+    kE_s = Fint(c1.gamma)[0] / c1.delta / c1.U_esc ** 2
+    b_c, b_s = float(b[np.argmin(kE_c)]), float(b[np.argmin(kE_s)])
+    return [
+        Row("U_esc, smooth (Fig. 4)", "3", _fmt(coefficients(1.0, -1.0).U_esc, digits=6), "same",
+            "A closure property (13e): no solver involved."),
+        Row("U_esc, elastic rough (Fig. 4)", "6", _fmt(coefficients(1.0, 1.0).U_esc, digits=6), "same",
+            "A closure property (13e): no solver involved."),
+        Row("beta of the minimum of k_E at e = 1 (Fig. 5)", "about 0.2", _fmt(b_c, digits=2),
+            _fmt(b_s, digits=2),
+            "Where roughness dissipates most. The minimum of the model's k_E lies at larger "
+            "beta than the composite's: the composite overestimates E_inf most for small gamma."
+            if b_s > b_c + 0.05 else
+            "Where roughness dissipates most; model and composite agree on the place."),
+    ]
+
+
+def _rows_scene(study: Study, scene: dict) -> list:
+    """E_inf and M_inf of the report's scene."""
+    n = scene_numbers(study, scene["e"], scene["beta"], scene["kappa"])
+    if not n:
+        return []
+    name = f"e = {scene['e']:g}, beta = {scene['beta']:g}"
+    return [Row(f"E_inf for the scene ({name})", "-", _fmt(n["E_comp"], digits=5),
+                _fmt(n["E_model"], n["E_err"], digits=7),
+                "(1/2) int u^2 dh: energy per unit area in units of m a_0^2/sigma^2."),
+            Row(f"M_inf for the scene ({name})", "-", _fmt(n["M_comp"], digits=5),
+                _fmt(n["M_model"], digits=6),
+                "Exact for (8): 1/(gamma delta), momentum per unit area in m a_0/sigma^2.")]
+
+
+def _rows_tail_and_ratio(tail, Fint) -> list:
+    """The tail correction (17b) at one point, and E_inf composite / model."""
+    rows = []
+    if tail:
+        r = tail[0]
+        i = int(np.searchsorted(r["h"], 0.01))
+        coarse = np.interp(r["h"][i], r["h_coarse"], r["du_solver_coarse"])
+        rows.append(Row(f"tail correction (17b) at t = {r['t']:g}, h = {r['h'][i]:.3g}, delta = 1",
+                        "small, O(h delta ln t)", f"{r['du_tail'][i]:+.3g} (u_T - u_c)",
+                        f"{r['du_solver'][i]:+.3g} (u - u_c); half resolution {coarse:+.3g}",
+                        "The printed correction has the opposite sign to the model's deviation and "
+                        "is far smaller: near the tail the gas is slower than classical by a "
+                        "first-order amount in delta, not O(h)."))
+    ratios = "; ".join(f"{an.escape(g).E_inf / float(Fint(g)[0]):.3g} at gamma = {g:.4g}"
+                       for g in (1.2, 4.0 / 3.0, 1.5, GAMMA_SMOOTH))
+    rows.append(Row("E_inf composite / E_inf model", "-", "-", ratios,
+                    "The composite formula overestimates the terminal energy, more so the "
+                    "closer gamma is to 1."))
+    return rows
+
+
+def summary_rows(study: Study, Fint, scene: dict, kappa: float = 0.4, tail=None) -> list:
+    """Every row of the summary table (computed, not formatted)."""
+    return (_rows_smooth(study) + _rows_escaping_mass(study, kappa) + _rows_closure(Fint, kappa)
+            + _rows_scene(study, scene) + _rows_tail_and_ratio(tail, Fint))
+
+
+def summary_table(rows) -> str:
+    """The rows as a Markdown table."""
+    lines = ["| quantity | paper | composite formula (expwave) | model (8), solver | "
+             "what the difference means |", "| --- | --- | --- | --- | --- |"]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------- figures
+def _curves(Fint, es, kappa):
+    """k_E, k_M, h_m against beta for each e (composite and model), and at beta = -1."""
     curves, smooth = {}, {}
     for e in es:
         b = F.beta_grid(e, 120, kappa)
@@ -106,204 +271,128 @@ def _curves(study, Fint, es, kappa):
         g, d, U = np.asarray(c.gamma), np.asarray(c.delta), np.asarray(c.U_esc)
         esc = an.escape(g)
         E_s, E_err = Fint(g)
-        M_s = 1.0 / g                         # exact for (8)
-        curves[e] = {"beta": b,
-                     "kE_c": np.asarray(esc.k_E) / d, "kM_c": np.asarray(esc.k_M) / d,
+        curves[e] = {"beta": b, "kE_c": np.asarray(esc.k_E) / d, "kM_c": np.asarray(esc.k_M) / d,
                      "kE_s": E_s / d / U ** 2, "kE_s_err": E_err / d / U ** 2,
-                     "kM_s": M_s / d / U,
-                     "hm_c": np.asarray(esc.h_m) / d, "hm_s": M_s ** 2 / (2 * E_s) / d,
-                     "hm_s_err": M_s ** 2 / (2 * E_s) / d * E_err / E_s}
+                     "kM_s": 1.0 / g / d / U, "hm_c": np.asarray(esc.h_m) / d,
+                     "hm_s": _h_m(g, E_s) / d}
         if e < 1.0:
             cs = coefficients(e, -1.0, kappa)
-            es_ = an.escape(cs.gamma)
-            Es, Es_err = Fint(cs.gamma)
+            es_, Es = an.escape(cs.gamma), float(Fint(cs.gamma)[0])
             smooth[e] = {"kE_c": es_.k_E / cs.delta, "kM_c": es_.k_M / cs.delta,
-                         "kE_s": float(Es) / cs.delta / cs.U_esc ** 2,
+                         "kE_s": Es / cs.delta / cs.U_esc ** 2,
                          "kM_s": 1.0 / (cs.gamma * cs.delta * cs.U_esc),
-                         "hm_c": es_.h_m / cs.delta,
-                         "hm_s": (1 / cs.gamma) ** 2 / (2 * float(Es)) / cs.delta}
+                         "hm_c": es_.h_m / cs.delta, "hm_s": float(_h_m(cs.gamma, Es)) / cs.delta}
     return curves, smooth
 
 
-def summary_table(study, Fint, scene, kappa=0.4, tail=None):
-    """Rows: the paper's numbers, the composite formula's, the model's."""
-    rows = []
-    Ts = study.terminal(GAMMA_SMOOTH)
-    esc = an.escape(GAMMA_SMOOTH)
-    fac = an.ENERGY_FACTOR_SMOOTH
-    rows.append(("E_inf delta, smooth spheres (54a)", "1.38326", _fmt(esc.E_inf, digits=6),
-                 _fmt(Ts.E_inf, Ts.E_err, digits=7),
-                 f"The model's terminal energy is {esc.E_inf / Ts.E_inf:.2f} times smaller: "
-                 f"the composite value is a property of formula (41), not of (8)."))
-    rows.append(("M_inf delta, smooth spheres (54b)", "1.87113", _fmt(esc.M_inf, digits=6),
-                 f"{Ts.M_solver:.12f} (exact: 1/gamma = 0.6)",
-                 "Every solution of (8) has M = (1 - 1/tau)/(gamma delta); the composite "
-                 f"formula gains {esc.M_inf / 0.6:.2f} times the momentum the pressure can supply."))
-    ratio_c = 2 * fac * esc.E_inf / 0.5
-    ratio_s, ratio_err = 2 * fac * Ts.E_inf / 0.5, 2 * fac * Ts.E_err / 0.5
-    rows.append(("E_inf / E_a_inf, smooth (section 4)", "3.07", _fmt(ratio_c, digits=4),
-                 _fmt(ratio_s, ratio_err, digits=6),
-                 "For smooth spheres E_a of (58) equals the energy bound of every solution of (8), "
-                 "so the model's ratio is below 1; the composite's 3.07 breaks the bound."))
-    cross = _crossing_tau(GAMMA_SMOOTH, 4.0 / 3.0)
-    fr = study.field_run(GAMMA_SMOOTH)
-    ratio_max = float(np.max(2 * fac * fr.kinetic / np.maximum(an.approx_energy(fr.t, 1.0), 1e-300)))
-    rows.append(("tau at which E = E_a, smooth (Fig. 8)", "7", _fmt(cross, digits=5),
-                 f"none: E/E_a <= {ratio_max:.3f} for tau <= {fr.tau[-1]:.3g}",
-                 "The composite energy crosses the bound; the model's never can."))
-    def direct(gamma):
-        """The terminal energy from its own runs (no interpolation)."""
-        T = study.terminal(float(gamma))
-        return T.E_inf, T.E_err
+def _fig6_data(Fint, kappa, n=200):
+    """E_inf(e) for beta = -1, +1, and why the composite beta = +1 curve has a minimum.
 
-    for beta, paper, name in ((-1.0, "about 6", "smooth"), (1.0, "about 12", "rough, beta = 1")):
-        c = coefficients(0.9, beta, kappa)
-        e_c = an.escape(c.gamma)
-        E_s, E_err = direct(c.gamma)
-        hm_s = (1 / c.gamma) ** 2 / (2 * float(E_s)) / c.delta
-        hm_c = e_c.h_m / c.delta
-        rows.append((f"h_m at e = 0.9, {name} (Fig. 7)", paper, _fmt(hm_c, digits=4),
-                     _fmt(hm_s, hm_s * float(E_err) / float(E_s), digits=6),
-                     f"Monolayers that effectively escape, (56): the composite formula gives "
-                     f"{hm_c:.2f}, the model {hm_s:.2f}, {100 * (1 - hm_s / hm_c):.0f} % fewer."))
-    c_s, c_r = coefficients(0.9, -1.0, kappa), coefficients(0.9, 1.0, kappa)
-    Es_s, _ = direct(c_s.gamma)
-    Es_r, _ = direct(c_r.gamma)
-    comp_ratio = (an.escape(c_r.gamma).h_m / c_r.delta) / (an.escape(c_s.gamma).h_m / c_s.delta)
-    mod_ratio = ((1 / c_r.gamma) ** 2 / (2 * float(Es_r)) / c_r.delta) / \
-                ((1 / c_s.gamma) ** 2 / (2 * float(Es_s)) / c_s.delta)
-    rows.append(("h_m rough / h_m smooth at e = 0.9", "about 2", _fmt(comp_ratio, digits=3),
-                 _fmt(mod_ratio, digits=3),
-                 "Rough particles keep more of their energy (part of it in rotation) and lose less; "
-                 "the model confirms the trend with a smaller factor."))
-    rows.append(("U_esc, smooth (Fig. 4)", "3", _fmt(coefficients(1.0, -1.0).U_esc, digits=6), "same",
-                 "A closure property (13e): no solver involved."))
-    rows.append(("U_esc, elastic rough (Fig. 4)", "6", _fmt(coefficients(1.0, 1.0).U_esc, digits=6), "same",
-                 "A closure property (13e): no solver involved."))
-    b = np.linspace(-0.95, 0.95, 381)
-    c1 = coefficients(1.0, b, kappa)
-    kE_c = np.asarray(an.escape(c1.gamma).k_E) / c1.delta
-    E1, _ = Fint(c1.gamma)
-    kE_s = E1 / c1.delta / c1.U_esc ** 2
-    rows.append(("beta of the minimum of k_E at e = 1 (Fig. 5)", "about 0.2",
-                 _fmt(float(b[np.argmin(kE_c)]), digits=2), _fmt(float(b[np.argmin(kE_s)]), digits=2),
-                 "Where roughness dissipates most. The minimum of the model's k_E lies at larger "
-                 "beta than the composite's: the composite overestimates E_inf most for small gamma."
-                 if b[np.argmin(kE_s)] > b[np.argmin(kE_c)] + 0.05 else
-                 "Where roughness dissipates most; model and composite agree on the place."))
-    # the scene itself
-    sc = coefficients(scene["e"], scene["beta"], kappa)
-    if sc.valid and sc.delta > 0 and 1.12 <= sc.gamma <= GAMMA_SMOOTH:
-        e_c = an.escape(sc.gamma)
-        E_s, E_err = direct(sc.gamma)
-        name = f"e = {scene['e']:g}, beta = {scene['beta']:g}"
-        rows.append((f"E_inf for the scene ({name})", "-", _fmt(e_c.E_inf / sc.delta, digits=5),
-                     _fmt(float(E_s) / sc.delta, float(E_err) / sc.delta, digits=7),
-                     "(1/2) int u^2 dh, units of a_0^2 per unit h."))
-        rows.append((f"M_inf for the scene ({name})", "-", _fmt(e_c.M_inf / sc.delta, digits=5),
-                     _fmt(1 / (sc.gamma * sc.delta), digits=6), "Exact for (8): 1/(gamma delta)."))
-    if tail:
-        r = tail[0]
-        i = int(np.searchsorted(r["h"], 0.01))
-        rows.append((f"tail correction (17b) at t = {r['t']:g}, h = {r['h'][i]:.3g}, delta = 1",
-                     "small, O(h delta ln t)", f"{r['du_tail'][i]:+.3g} (u_T - u_c)",
-                     f"{r['du_solver'][i]:+.3g} (u - u_c); half resolution {np.interp(r['h'][i], r['h_coarse'], r['du_solver_coarse']):+.3g}",
-                     "The printed correction has the opposite sign to the model's deviation and is far "
-                     "smaller: near the tail the gas is slower than classical by a first-order amount in "
-                     "delta, not O(h)."))
-    ratios = []
-    for g in (1.2, 4.0 / 3.0, 1.5, GAMMA_SMOOTH):
-        E_s, E_err = Fint(g)
-        ratios.append(f"{an.escape(g).E_inf / float(E_s):.3g} at gamma = {g:.4g}")
-    rows.append(("E_inf composite / E_inf model", "-", "-", "; ".join(ratios),
-                 "The composite formula overestimates the terminal energy, more so the "
-                 "closer gamma is to 1."))
-    lines = ["| quantity | paper | composite formula (expwave) | model (8), solver | what the difference means |",
-             "| --- | --- | --- | --- | --- |"]
-    for r in rows:
-        lines.append("| " + " | ".join(r) + " |")
-    return "\n".join(lines), rows
-
-
-def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
-               out: str = "report", quick: bool = False) -> dict:
-    """Write the report for one scene into *out*; returns what it wrote.
-
-    Parameters
-    ----------
-    e, beta, kappa : float
-        The scene (validated as in :func:`expwave.coefficients`).
-    out : str
-        Output folder (created).
-    quick : bool
-        Coarser solver runs (for tests); the numbers are then less accurate.
+    E_inf = E(gamma(e)) / delta(e). As e falls, 1/delta falls, but gamma(e)
+    falls too and E(gamma) grows as gamma -> 1; the minimum is where the two
+    logarithmic slopes cancel. Returns (e grid, curves, analysis dict).
     """
-    import expwave
-    log = _Log()
-    scene = {"e": e, "beta": beta, "kappa": kappa}
-    log.part("closure")
-    table = coefficient_table(e, beta, kappa)     # validates the scene
-    sc = coefficients(e, beta, kappa)
-    os.makedirs(out, exist_ok=True)
-    print("Closure coefficients\n" + table, flush=True)
-    if quick:
-        study = Study(cells=200, terminal_cells=400, terminal_tau=1e8, progress=log)
-        grid = GAMMA_GRID[::2] + (GAMMA_GRID[-1],)
-    else:
-        study = Study(progress=log)
-        grid = GAMMA_GRID
-    written = []
-
-    log.part("solver: smooth-sphere field run")
-    fr = study.field_run(GAMMA_SMOOTH)
-    log.part("solver: terminal energies on the gamma grid")
-    _, Fint = study.terminal_curve(grid)
-
-    log.part("figures 3-8")
-    written.append(F.save(F.fig3_characteristics(fr), os.path.join(out, "fig3_characteristics.png")))
-    written.append(F.save(F.fig4_escape_velocity(kappa), os.path.join(out, "fig4_escape_velocity.png")))
-    curves, smooth = _curves(study, Fint, F.PAPER_E, kappa)
-    written.append(F.save(F.fig5_escape_coefficients(curves, smooth), os.path.join(out, "fig5_escape_coefficients.png")))
-    ee = np.linspace(0.05, 0.995, 80)
-    c6 = {}
-    for b6 in (-1.0, 1.0):
-        c = coefficients(ee, b6, kappa)
+    ee = np.linspace(0.05, 0.995, n)
+    curves = {}
+    for b in (-1.0, 1.0):
+        c = coefficients(ee, b, kappa)
         Es, Eerr = Fint(c.gamma)
-        c6[b6] = {"E_c": np.asarray(an.escape(c.gamma).E_inf) / c.delta, "E_s": Es / c.delta,
-                  "E_s_err": Eerr / c.delta}
-    written.append(F.save(F.fig6_escape_energy(ee, c6), os.path.join(out, "fig6_escape_energy.png")))
-    written.append(F.save(F.fig7_escape_mass(curves, smooth), os.path.join(out, "fig7_escape_mass.png")))
-    tau8 = fr.tau
-    E_comp = an.paper_energy(fr.t, GAMMA_SMOOTH, 1.0, 4.0 / 3.0)
-    E_a = an.approx_energy(fr.t, 1.0)
-    E_sol = 2 * an.ENERGY_FACTOR_SMOOTH * fr.kinetic
-    cross = _crossing_tau(GAMMA_SMOOTH, 4.0 / 3.0)
-    written.append(F.save(F.fig8_energy(tau8, E_comp, E_a, E_sol, cross), os.path.join(out, "fig8_energy.png")))
+        curves[b] = {"E_c": np.asarray(an.escape(c.gamma).E_inf) / c.delta, "E_s": Es / c.delta,
+                     "E_s_err": Eerr / c.delta, "gamma": np.asarray(c.gamma),
+                     "delta": np.asarray(c.delta)}
+    r = curves[1.0]
+    i, j = int(np.argmin(r["E_c"])), int(np.argmin(r["E_s"]))
+    dg = np.gradient(r["gamma"], ee)[i]
+    slope_c = np.gradient(np.log(np.asarray(an.escape(r["gamma"]).E_inf)), r["gamma"])[i]
+    slope_s = np.gradient(np.log(r["E_s"] * r["delta"]), r["gamma"])[i]
+    info = {"e_min": float(ee[i]), "E_min": float(r["E_c"][i]), "gamma": float(r["gamma"][i]),
+            "dgamma_de": float(dg), "dln_inv_delta_de": float(np.gradient(-np.log(r["delta"]), ee)[i]),
+            "dlnE_dgamma_comp": float(slope_c), "dlnE_dgamma_model": float(slope_s),
+            "interior_min": 0 < i < n - 1, "depth_comp": float(1.0 - r["E_c"][i] / r["E_c"][0]),
+            "e_min_model": float(ee[j]), "depth_model": float(1.0 - r["E_s"][j] / r["E_s"][0]),
+            "err_model": float(np.max(r["E_s_err"] / r["E_s"]))}
+    return ee, curves, info
 
-    log.part("beyond the paper: profiles, composite error, energy budget")
-    run = study.field_run(float(sc.gamma)) if (sc.valid and sc.gamma <= GAMMA_SMOOTH) else fr
-    ks = [int(np.argmin(np.abs(run.tau - t))) for t in (2.0, 5.0, 20.0, 100.0)]
-    fields = [study.composite_fields(run, k) for k in ks]
-    written.append(F.save(F.fig_profiles(run, ks, fields), os.path.join(out, "profiles.png")))
-    err_ks = list(range(1, len(run.t)))
-    err = study.composite_errors(run, err_ks)
-    written.append(F.save(F.fig_composite_error(err), os.path.join(out, "composite_error.png")))
-    written.append(F.save(F.fig_energy_budget(run), os.path.join(out, "energy_budget.png")))
+
+def _fig8_data(fr):
+    """Fig. 8 in one energy unit (m a_0^2/sigma^2): composite, E_a (= the bound), model."""
+    to_unit = 1.0 / (2.0 * an.ENERGY_FACTOR_SMOOTH)        # E_0 = m a_0^2 / (2 * 5/9)
+    E_comp = an.paper_energy(fr.t, GAMMA_SMOOTH, 1.0, 4.0 / 3.0) * to_unit
+    E_a = an.approx_energy(fr.t, 1.0) * to_unit
+    return fr.tau, E_comp, E_a, fr.kinetic, _crossing_tau(GAMMA_SMOOTH, 4.0 / 3.0)
+
+
+def _profile_run(study, sc):
+    """The run behind the profiles and errors: the scene's gamma (or 5/3)."""
+    g = float(sc.gamma) if (sc.valid and 1.0 < sc.gamma <= GAMMA_SMOOTH) else GAMMA_SMOOTH
+    return study.field_run(g), study.run(g, [2.0, 5.0, 20.0, 100.0])
+
+
+def figures(study: Study, Fint, sc, kappa: float = 0.4):
+    """Every figure of the report: a list of (file name, Figure, facts for the caption)."""
+    fr = study.field_run(GAMMA_SMOOTH)
+    curves, smooth = _curves(Fint, F.PAPER_E, kappa)
+    ee, c6, info6 = _fig6_data(Fint, kappa)
+    run, prof = _profile_run(study, sc)
+    ks = list(range(len(prof.t)))
     tail = tail_comparison(study)
-    written.append(F.save(F.fig_tail_expansion(tail), os.path.join(out, "tail_expansion.png")))
+    err = study.composite_errors(run, range(1, len(run.t)))
+    out = [("fig3_characteristics.png", F.fig3_characteristics(fr), {}),
+           ("fig4_escape_velocity.png", F.fig4_escape_velocity(kappa), {}),
+           ("fig5_escape_coefficients.png", F.fig5_escape_coefficients(curves, smooth, kappa), {}),
+           ("fig6_escape_energy.png", F.fig6_escape_energy(
+               ee, {b: c6[b] for b in (-1.0, 1.0)}, kappa,
+               (info6["e_min"], info6["E_min"]) if info6["interior_min"] else None), info6),
+           ("fig7_escape_mass.png", F.fig7_escape_mass(curves, smooth, kappa=kappa), {}),
+           ("fig8_energy.png", F.fig8_energy(*_fig8_data(fr)), {"run": fr}),
+           ("profiles.png", F.fig_profiles(prof, ks, [study.composite_fields(prof, k) for k in ks]), {}),
+           ("composite_error.png", F.fig_composite_error(err, run.gamma), {"err": err}),
+           ("energy_budget.png", F.fig_energy_budget(run), {"run": run}),
+           ("tail_expansion.png", F.fig_tail_expansion(tail), {"tail": tail})]
+    return out, tail
 
-    log.part("summary")
-    summary, rows = summary_table(study, Fint, scene, kappa, tail)
-    log.part(None)
-    timing = "\n".join(f"| {name} | {sec:.2f} |" for name, sec in log.parts)
+
+# ---------------------------------------------------------------- writing
+def _captions(facts: dict) -> dict:
+    """A caption per figure: what is plotted and what to conclude."""
+    from ._captions import captions
+    return captions(facts)
+
+
+def _terminal_summary(n: dict, scene: dict, out: str, nfig: int) -> str:
+    """The few lines make report prints at the end."""
+    head = (f"expwave report: e = {scene['e']:g}, beta = {scene['beta']:g}, "
+            f"kappa = {scene['kappa']:g}")
+    if not n:
+        return (head + ": the closure is invalid or delta = 0 (E_inf, M_inf, h_m are not finite)\n"
+                f"written: {out}/summary.md and {nfig} figures")
+    return "\n".join([
+        head + f" -> gamma = {n['gamma']:.6g}, delta = {n['delta']:.6g}",
+        f"  {'':26s} {'model (8), solver':>22s} {'composite formula':>18s}",
+        f"  {'E_inf (m a_0^2/sigma^2)':26s} {_fmt(n['E_model'], n['E_err'], 7):>22s} {n['E_comp']:>18.6g}",
+        f"  {'M_inf (m a_0/sigma^2)':26s} {_fmt(n['M_model'], digits=7) + ' (exact)':>22s} {n['M_comp']:>18.6g}",
+        f"  {'h_m (monolayers)':26s} {_fmt(n['h_m_model'], n['h_m_err'], 7):>22s} {n['h_m_comp']:>18.6g}",
+        f"written: {os.path.join(out, 'summary.md')} and {nfig} figures in {out}/"])
+
+
+def _summary_markdown(scene, sc, table, summary, captions, study, grid, log, names) -> str:
+    import expwave
     brackets = "\n".join(
         f"| {T.gamma:.4g} | {T.E_lower:.9f} | {T.E_inf:.9f} ± {T.E_err:.1g} | {T.E_upper:.9f} |"
         for T in (study.terminal(g) for g in (grid[0], 4.0 / 3.0, GAMMA_SMOOTH)))
+    figs = "\n\n".join(f"### {name}\n\n![{name}]({name})\n\n{captions.get(name, '')}" for name in names)
     runs = "\n".join(f"- {m}" for m in study.log)
-    text = f"""# expwave report
+    timing = "\n".join(f"| {name} | {sec:.2f} |" for name, sec in log.parts)
+    return f"""# expwave report
 
-Scene: e = {e:g}, beta = {beta:g}, kappa = {kappa:g} (gamma = {sc.gamma:.6g}, delta = {sc.delta:.6g}).
+Scene: e = {scene['e']:g}, beta = {scene['beta']:g}, kappa = {scene['kappa']:g} (gamma = {sc.gamma:.6g}, delta = {sc.delta:.6g}).
 expwave {expwave.__version__}, Python {platform.python_version()}, NumPy {np.__version__}.
+
+Units. The variables are those of (7). Energies are per unit area in units
+of m a_0^2/sigma^2, which is (1/2) int u^2 dh; momenta per unit area in
+units of m a_0/sigma^2, int |u| dh. The mass coordinate h counts
+*monolayers*: one unit of h is one particle per sigma^2 of area, as the paper
+counts (a close-packed layer holds 2/sqrt(3) = 1.155 of them).
 
 ## Closure
 
@@ -314,20 +403,24 @@ expwave {expwave.__version__}, Python {platform.python_version()}, NumPy {np.__v
 The composite column evaluates the paper's formulas (41)-(60) with expwave's
 quadrature (errors below 1e-10). The model column is the finite-volume solver
 of (8), the reference; its error estimate combines two resolutions and the
-extrapolation to tau = infinity (a rigorous bracket for the smooth-sphere value
-follows the table). Energies are (1/2) int u^2 dh in units of a_0^2, except the ratio to E_a,
-which uses the paper's unit (59).
+extrapolation to tau = infinity (a rigorous bracket follows the table).
+The ratio E_inf / E_a_inf is a pure number.
 
 {summary}
 
-Brackets of the terminal energy (delta = 1). The kinetic energy at tau_max,
-extrapolated in the resolution, is a lower bound (KE only grows: every cell
-expands); the same plus the internal energy left and the energy the head still
-sweeps in is an upper bound. The estimate must lie between them:
+Brackets of the terminal energy (delta = 1, m a_0^2/sigma^2). The kinetic
+energy at tau_max, extrapolated in the resolution, is a lower bound (KE only
+grows: every cell expands); the same plus the internal energy left and the
+energy the head still sweeps in is an upper bound. The estimate must lie
+between them:
 
 | gamma | lower bound | estimate | upper bound |
 | --- | --- | --- | --- |
 {brackets}
+
+## Figures
+
+{figs}
 
 ## Solver runs (delta = 1, shared between figures)
 
@@ -338,13 +431,57 @@ sweeps in is an upper bound. The estimate must lie between them:
 | part | seconds |
 | --- | --- |
 {timing}
-
-Figures: {", ".join(os.path.basename(p) for p in written)}.
 """
+
+
+def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
+               out: str = "report", quick: bool = False, verbose: bool = False) -> dict:
+    """Write the report for one scene into *out*; returns what it wrote.
+
+    Parameters
+    ----------
+    e, beta, kappa : float
+        The scene (validated as in :func:`expwave.coefficients`).
+    out : str
+        Output folder (created).
+    quick : bool
+        Coarser solver runs (for tests); the numbers are then less accurate.
+    verbose : bool
+        Also print the closure table and the whole summary table.
+
+    Returns
+    -------
+    dict with "files" (paths written), "rows" (:class:`Row` list), "study",
+    "scene" (:func:`scene_numbers` of the scene) and "captions".
+    """
+    log = _Log()
+    scene = {"e": e, "beta": beta, "kappa": kappa}
+    table = coefficient_table(e, beta, kappa)     # validates the scene
+    sc = coefficients(e, beta, kappa)
+    os.makedirs(out, exist_ok=True)
+    grid = GAMMA_GRID[::2] + (GAMMA_GRID[-1],) if quick else GAMMA_GRID
+    study = (Study(cells=200, terminal_cells=400, terminal_tau=1e8, progress=log) if quick
+             else Study(progress=log))
+    log.part("solver: field run and terminal energies on the gamma grid")
+    study.field_run(GAMMA_SMOOTH)
+    _, Fint = study.terminal_curve(grid)
+    log.part("figures")
+    figs, tail = figures(study, Fint, sc, kappa)
+    written = [F.save(fig, os.path.join(out, name)) for name, fig, _ in figs]
+    log.part("summary")
+    rows = summary_rows(study, Fint, scene, kappa, tail)
+    numbers = scene_numbers(study, e, beta, kappa)
+    facts = {name: f for name, _, f in figs}
+    facts.update(study=study, rows={r.quantity: r for r in rows})
+    captions = _captions(facts)
+    summary = summary_table(rows)
+    log.part(None)
     path = os.path.join(out, "summary.md")
     with open(path, "w") as f:
-        f.write(text)
+        f.write(_summary_markdown(scene, sc, table, summary, captions, study, grid, log,
+                                  [name for name, _, _ in figs]))
     written.append(path)
-    log(f"written: {path}")
-    print("\n" + summary, flush=True)
-    return {"files": written, "rows": rows, "study": study}
+    if verbose:
+        print("Closure coefficients\n" + table + "\n\n" + summary, flush=True)
+    print(_terminal_summary(numbers, scene, out, len(figs)), flush=True)
+    return {"files": written, "rows": rows, "study": study, "scene": numbers, "captions": captions}
