@@ -195,6 +195,7 @@ def test_repeated_calls_do_not_leak(fn, n):
     assert abs(refs) < 100
 
 
+@pytest.mark.filterwarnings("ignore::expwave.ClosureWarning")
 def test_closure_threads_agree_with_serial():
     e = np.linspace(0.5, 1.0, 20001)
     serial = expwave.coefficients(e, 0.3).gamma
