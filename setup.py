@@ -81,4 +81,6 @@ def extension():
     )
 
 
-setup(version=version(), ext_modules=[extension()])
+# The package list is here, not in pyproject.toml: [tool.setuptools] is
+# "beta" in setuptools < 68 and would warn on every build.
+setup(version=version(), packages=["expwave"], ext_modules=[extension()])
