@@ -17,6 +17,8 @@ simulate, Solution, load
 velocity, density, density_simple, pressure, terminal_velocity, classical,
 head, tail, wave_head
     The paper's analytic solution as NumPy ufuncs (module ``analytic``).
+Scene, SceneResult
+    A scene in SI units, answered by the cheapest model that meets rtol.
 density_curve, velocity_curve, x_max, escape, composite_energy, ...
     Its characteristic curves and integral quantities.
 
@@ -28,6 +30,7 @@ from . import _core
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, beta_min, coefficients
 from .solver import Solution, load, simulate
 from .errors import ClosureWarning, errstate, geterr
+from .errors import DensityWarning, GravityWarning, KnudsenWarning
 from . import analytic
 from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        composite_energy, composite_momentum, density,
@@ -43,3 +46,5 @@ __all__ = ["__version__", "Coefficients", "coefficients", "beta_min",
 __all__ += ["simulate", "Solution", "load"]
 __all__ += ["errstate", "geterr", "ClosureWarning"]
 __all__ += ["analytic"] + list(analytic.__all__)
+from .scene import Scene, SceneResult
+__all__ += ["Scene", "SceneResult", "GravityWarning", "KnudsenWarning", "DensityWarning"]

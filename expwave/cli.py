@@ -19,7 +19,51 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--out", default="report", help="output folder (default report/)")
     r.add_argument("--verbose", action="store_true",
                    help="also print the closure and the whole summary table")
+    s = sub.add_parser("scene", help="a scene in SI units: the closure, the scales, the "
+                                      "model chosen and the answer")
+    s.add_argument("--e", type=float, required=True, help="normal restitution, (0, 1]")
+    s.add_argument("--beta", type=float, default=-1.0, help="roughness, [-1, 1] (default -1)")
+    s.add_argument("--kappa", type=float, default=0.4, help="reduced moment of inertia (0.4)")
+    s.add_argument("--diameter", type=float, required=True, help="particle diameter, m")
+    s.add_argument("--particle-density", type=float, required=True, help="material density, kg/m^3")
+    s.add_argument("--solid-fraction", type=float, required=True, help="solid fraction, (0, 0.64)")
+    g = s.add_mutually_exclusive_group(required=True)
+    g.add_argument("--temperature", type=float, help="T_0 = P_0/rho_0, m^2/s^2")
+    g.add_argument("--sound-speed", type=float, help="a_0, m/s")
+    s.add_argument("--monolayers", type=float, help="finite layer: mass in monolayers")
+    s.add_argument("--layer-mass", type=float, help="finite layer: mass per area, kg/m^2")
+    s.add_argument("--thickness", type=float, help="finite layer: thickness, m")
+    s.add_argument("--bottom", default="wall", help="below a finite layer: wall or vacuum")
+    s.add_argument("--gravity", type=float, default=0.0, help="g, m/s^2 (default 0)")
+    s.add_argument("--t", type=float, nargs="+", required=True, help="output times, s")
+    s.add_argument("--rtol", type=float, default=1e-3, help="requested accuracy (1e-3)")
+    s.add_argument("--model", default="auto", help="auto, exact, table, composite, solver, dsmc")
     return p
+
+
+def _scene(args) -> int:
+    import warnings
+
+    from .scene import Scene
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            sc = Scene(args.e, args.beta, args.kappa, diameter=args.diameter,
+                       particle_density=args.particle_density,
+                       solid_fraction=args.solid_fraction, temperature=args.temperature,
+                       sound_speed=args.sound_speed, monolayers=args.monolayers,
+                       layer_mass=args.layer_mass, thickness=args.thickness,
+                       bottom=args.bottom, gravity=args.gravity)
+            print(sc.describe())
+            print()
+            res = sc.solve(args.t, rtol=args.rtol, model=args.model)
+        except (ValueError, TypeError, NotImplementedError) as exc:
+            print(f"expwave scene: {exc}", file=sys.stderr)
+            return 2
+    print(res.describe())
+    for w in caught:
+        print(f"warning ({w.category.__name__}): {w.message}")
+    return 0
 
 
 def main(argv=None) -> int:
@@ -32,4 +76,6 @@ def main(argv=None) -> int:
         except (ValueError, TypeError) as exc:
             print(f"expwave report: {exc}", file=sys.stderr)
             return 2
+    elif args.command == "scene":
+        return _scene(args)
     return 0

@@ -25,7 +25,8 @@ import warnings
 
 import numpy as np
 
-__all__ = ["errstate", "geterr", "ClosureWarning"]
+__all__ = ["errstate", "geterr", "ClosureWarning", "GravityWarning", "KnudsenWarning",
+           "DensityWarning"]
 
 _MODES = ("warn", "raise", "ignore")
 
@@ -83,6 +84,23 @@ class ClosureWarning(UserWarning):
     gives an invalid closure; the message says which condition fails. Filter
     it like any warning, e.g. ``warnings.simplefilter("ignore", ClosureWarning)``.
     """
+
+
+class GravityWarning(UserWarning):
+    """Gravity, which the paper neglects, would change a scene's answer by more
+    than the requested rtol (:meth:`expwave.Scene.solve`; docs/scenes.md)."""
+
+
+class KnudsenWarning(UserWarning):
+    """The hydrodynamic model's estimated error against the particle gas (from
+    the Knudsen number of the escaping layer) exceeds the requested rtol
+    (:meth:`expwave.Scene.solve`; docs/scenes.md)."""
+
+
+class DensityWarning(UserWarning):
+    """The dilute model neglects a density correction (Enskog factor g_0,
+    Carnahan-Starling) larger than a few percent at the scene's solid
+    fraction (:class:`expwave.Scene`; docs/scenes.md)."""
 
 
 def _closure_reasons(c, relax_min) -> list:

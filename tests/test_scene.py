@@ -1,0 +1,335 @@
+"""Scenes in SI units: conversions, warnings, the model choice, bad input."""
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import expwave
+from expwave import scene as sc
+from expwave.scene import Scene
+
+GLASS = dict(diameter=1e-3, particle_density=2500.0, solid_fraction=0.05, temperature=0.01)
+DILUTE = dict(diameter=1e-3, particle_density=2500.0, solid_fraction=1e-3, temperature=0.01)
+HAS_DSMC = sc._dsmc_function() is not None
+
+
+def quiet(*args, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return Scene(*args, **kw)
+
+
+def solve_quiet(s, *args, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return s.solve(*args, **kw)
+
+
+@pytest.fixture
+def no_dsmc(monkeypatch):
+    """Rules of the continuum models, whether or not this version has the DSMC."""
+    monkeypatch.setattr(sc, "_dsmc_function", lambda: None)
+
+
+# ------------------------------------------------------------------ units
+def test_scales_of_7_in_si():
+    s = quiet(0.9, **GLASS)
+    sigma, rp, nu = 1e-3, 2500.0, 0.05
+    m = rp * math.pi * sigma ** 3 / 6
+    assert s.particle_mass == pytest.approx(m, rel=1e-15)
+    assert s.sound_speed == pytest.approx(math.sqrt(5 / 3 * 0.01), rel=1e-15)
+    assert s.unit_mass == pytest.approx(m / sigma ** 2, rel=1e-15)
+    # the length m/(sigma^2 rho_0) = 1/(n sigma^2) = pi sigma/(6 nu)
+    assert s.unit_length == pytest.approx(math.pi * sigma / (6 * nu), rel=1e-14)
+    assert s.unit_length * s.number_density * sigma ** 2 == pytest.approx(1.0, rel=1e-14)
+    assert s.unit_time == pytest.approx(s.unit_length / s.sound_speed, rel=1e-15)
+    assert s.unit_energy == pytest.approx(m * s.sound_speed ** 2 / sigma ** 2, rel=1e-15)
+    assert s.unit_pressure == pytest.approx(rp * nu * 0.01, rel=1e-14)   # P_0 = rho_0 T_0
+    # hard-sphere mean free path 1/(sqrt 2 pi n sigma^2), and 0.225 units of h
+    lam = 1.0 / (math.sqrt(2) * math.pi * s.number_density * sigma ** 2)
+    assert s.mean_free_path == pytest.approx(lam, rel=1e-14)
+    assert s.mean_free_path * s.density / s.unit_mass == pytest.approx(0.2251, abs=1e-4)
+
+
+def test_units_round_trip():
+    s1 = quiet(0.9, **GLASS)
+    kw = dict(GLASS); kw.pop("temperature")
+    s2 = quiet(0.9, sound_speed=s1.sound_speed, **kw)
+    assert s2.temperature == pytest.approx(0.01, rel=1e-14)
+    for name in ("unit_mass", "unit_length", "unit_time", "unit_energy", "unit_momentum"):
+        assert getattr(s2, name) == pytest.approx(getattr(s1, name), rel=1e-14)
+    L = 7.5
+    by_h = quiet(0.9, **GLASS, monolayers=L)
+    by_mass = quiet(0.9, **GLASS, layer_mass=L * s1.unit_mass)
+    by_thickness = quiet(0.9, **GLASS, thickness=L * s1.unit_length)
+    assert by_mass.layer == pytest.approx(L, rel=1e-14)
+    assert by_thickness.layer == pytest.approx(L, rel=1e-14)
+    assert by_h.layer == L
+
+
+def test_si_answer_is_dimensionless_times_scale():
+    s = quiet(0.9, **GLASS)
+    r = solve_quiet(s, [0.05, 0.1, 0.3])
+    assert np.allclose(r.t_dimensionless * s.unit_time, r.t, rtol=1e-15)
+    for n, unit in (("kinetic", s.unit_energy), ("momentum", s.unit_momentum),
+                    ("internal", s.unit_energy), ("head", s.unit_mass), ("front", s.unit_length)):
+        assert np.allclose(r.si(n), getattr(r, n) * unit, rtol=1e-15)
+    df = r.to_pandas()
+    assert np.allclose(df["kinetic"].to_numpy(), r.kinetic * s.unit_energy, rtol=1e-15)
+    assert df.attrs["units"]["kinetic"] == "J/m^2"
+    ds = r.to_xarray()
+    assert ds["velocity"].attrs["units"] == "m/s" and ds["mass"].attrs["units"] == "kg/m^2"
+    assert np.allclose(ds["velocity"].values, r.u * s.sound_speed, rtol=1e-15)
+    assert np.allclose(ds["mass"].values, r.h * s.unit_mass, rtol=1e-15)
+    assert ds["kinetic"].values == pytest.approx(r.si("kinetic"), rel=1e-15)
+    # the front moves at the escape speed, X(0, t) = -2 a_0 t/(gamma - 1) (exact)
+    assert np.allclose(r.si("front"), -s.escape_speed * r.t, rtol=1e-14)
+    # the momentum of (8) is exactly (1 - 1/tau)/(gamma delta)
+    exact = (1 - 1 / r.tau) / (s.gamma * s.delta)
+    assert np.allclose(r.momentum, exact, rtol=1e-12)
+
+
+def test_scale_invariance_in_si():
+    """Twice the sound speed: the same dimensionless answer at the same
+    dimensionless times, energies four times as large at half the seconds."""
+    s1 = quiet(0.8, **DILUTE)
+    kw = dict(DILUTE); kw.pop("temperature")
+    s2 = quiet(0.8, sound_speed=2 * s1.sound_speed, **kw)
+    t = np.array([0.5, 2.0]) * s1.unit_time
+    r1 = solve_quiet(s1, t, rtol=1e-2)
+    r2 = solve_quiet(s2, t / 2, rtol=1e-2)
+    assert np.allclose(r2.t_dimensionless, r1.t_dimensionless, rtol=1e-14)
+    assert np.allclose(r2.kinetic, r1.kinetic, rtol=1e-12)
+    assert np.allclose(r2.si("kinetic"), 4 * r1.si("kinetic"), rtol=1e-12)
+
+
+def test_describe_and_repr():
+    s = quiet(0.9, **GLASS, monolayers=10)
+    text = s.describe()
+    for word in ("gamma, delta", "unit of h (monolayer)", "unit of t", "mean free path",
+                 "Enskog g_0", "Knudsen", "10 monolayers"):
+        assert word in text
+    assert "Scene(e=0.9" in repr(s) and "monolayers=10" in repr(s)
+    r = solve_quiet(s, 0.1)
+    assert "model:" in r.describe() and "decisions:" in r.describe()
+    assert "SceneResult(model=" in repr(r)
+
+
+# ------------------------------------------------------------------ warnings
+def test_density_warning():
+    with pytest.warns(expwave.DensityWarning, match="g_0 = 1.137"):
+        Scene(0.9, **GLASS)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", expwave.DensityWarning)
+        s = Scene(0.9, **DILUTE)           # g_0 - 1 = 0.25 %, pressure term 0.4 %
+    assert s.g0 == pytest.approx((1 - 0.0005) / 0.999 ** 3, rel=1e-14)
+
+
+def test_closure_warning():
+    with pytest.warns(expwave.ClosureWarning, match="relaxes more slowly"):
+        s = Scene(0.9, 0.0, **DILUTE)      # beta < beta_min(0.9) = 0.12
+    assert not s.valid and s.invalid_reasons
+    assert "no:" in s.describe()
+
+
+def test_gravity_warning():
+    s = quiet(0.9, **GLASS, gravity=9.81)
+    # the issue's example: g t exceeds the escape speed within 0.1 s
+    g = s.gravity_numbers(0.1)
+    assert g["g_t_over_a0"] > 2 / (s.gamma - 1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", expwave.KnudsenWarning)
+        with pytest.warns(expwave.GravityWarning, match="gravity would change the answer"):
+            s.solve(0.1)
+    s0 = quiet(0.9, **GLASS)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", expwave.GravityWarning)
+        warnings.simplefilter("ignore", expwave.KnudsenWarning)
+        s0.solve(0.1)
+
+
+def test_knudsen_warning(no_dsmc):
+    s = quiet(0.9, **DILUTE)
+    assert s.knudsen() == pytest.approx(0.0515, abs=5e-4)     # 0.225 / h_m
+    with pytest.warns(expwave.KnudsenWarning, match="hydrodynamics is not to be trusted"):
+        r = s.solve(1.0, rtol=1e-3)
+    assert r.hydro_error > 1e-3
+    # elastic spheres, late: Kn = 0.225/H(t) small enough for rtol = 5 %
+    e1 = quiet(1.0, **DILUTE)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", expwave.KnudsenWarning)
+        r = e1.solve(100 * e1.unit_time, rtol=0.05)
+    assert r.model == "exact"
+
+
+# ------------------------------------------------------------------ model choice
+def test_rule_exact_at_delta_zero(no_dsmc):
+    s = quiet(1.0, **DILUTE)
+    assert s.delta == 0.0
+    r = solve_quiet(s, [1.0, 3.0])
+    assert r.model == "exact" and "delta = 0" in r.reason
+    t = r.t_dimensionless
+    assert np.allclose(r.kinetic, 2 * t / (s.gamma * (3 * s.gamma - 1)), rtol=1e-15)
+    assert np.allclose(r.momentum, t / s.gamma, rtol=1e-15)
+
+
+def test_rule_composite_only_within_its_measured_error(no_dsmc):
+    s = quiet(0.9, **DILUTE)
+    rtol = 1e-2
+    t_ok = 0.9 * rtol / (sc.C_COMPOSITE * s.delta) * s.unit_time
+    r = solve_quiet(s, t_ok, rtol=rtol)
+    assert r.model == "composite"
+    # the error estimate bounds the true error against a converged solver run
+    ref = expwave.simulate(s.gamma, s.delta, r.t_dimensionless, cells=3200).kinetic
+    assert np.all(np.abs(r.kinetic - ref) <= r.kinetic_err)
+    assert r.error <= rtol
+    r2 = solve_quiet(s, 1.2 * rtol / (sc.C_COMPOSITE * s.delta) * s.unit_time, rtol=rtol)
+    assert r2.model == "solver"
+
+
+@pytest.mark.parametrize("e, rtol", [(0.9, 1e-3), (0.7, 1e-4), (0.95, 1e-2)])
+def test_rule_solver_meets_rtol_and_its_error_bounds_the_truth(no_dsmc, e, rtol):
+    s = quiet(e, **DILUTE)
+    td = np.array([0.5, 3.0, 20.0])
+    r = solve_quiet(s, td * s.unit_time, rtol=rtol)
+    assert r.model == "solver" and r.met
+    g, d = s.gamma, s.delta
+    fine = expwave.simulate(g, d, td, cells=3200).kinetic
+    half = expwave.simulate(g, d, td, cells=1600).kinetic
+    ref = fine + (fine - half) / 3
+    assert np.all(np.abs(r.kinetic - ref) <= r.kinetic_err)
+    assert np.all(np.abs(r.kinetic / ref - 1) <= rtol)
+
+
+def test_solver_error_bounds_exact_at_delta_zero():
+    s = quiet(1.0, **DILUTE)
+    r = solve_quiet(s, np.array([1.0, 4.0]) * s.unit_time, rtol=1e-3, model="solver")
+    exact = 2 * r.t_dimensionless / (s.gamma * (3 * s.gamma - 1))
+    assert np.all(np.abs(r.kinetic - exact) <= r.kinetic_err)
+    assert r.error <= 1e-3
+
+
+def test_forced_models_that_cannot_answer():
+    s = quiet(0.9, **DILUTE)
+    with pytest.raises(ValueError, match="no closed form is exact"):
+        solve_quiet(s, 0.1, model="exact")
+    with pytest.raises(ValueError, match="terminal quantities only"):
+        solve_quiet(s, 0.1, model="table")
+    if not HAS_DSMC:
+        with pytest.raises(ValueError, match="not available in this version"):
+            solve_quiet(s, 0.1, model="dsmc")
+
+
+def test_terminal_quantities():
+    s = quiet(0.9, **DILUTE)
+    T = s.terminal()
+    assert T["M_inf"] == pytest.approx(1 / (s.gamma * s.delta), rel=1e-15)
+    # E_inf delta = 0.2366767 for gamma = 5/3 (docs/verification.md S7)
+    assert T["E_inf"] * s.delta == pytest.approx(0.2366767, rel=1e-4)
+    assert abs(T["E_inf"] * s.delta - 0.2366767) <= T["E_inf_err"] * s.delta + 1e-7
+    assert T["h_m"] == pytest.approx(4.373, rel=1e-3)
+
+
+def test_finite_layer_before_and_after_the_wall(no_dsmc):
+    s = quiet(0.9, **DILUTE, monolayers=5.0)
+    assert s.t_bottom == pytest.approx(math.expm1(s.delta * 5.0) / s.delta, rel=1e-15)
+    half = quiet(0.9, **DILUTE)
+    t = 0.9 * s.t_bottom * s.unit_time
+    r = solve_quiet(s, t, rtol=1e-3)
+    assert any("half-space solution is exact" in d for d in r.decisions)
+    assert r.kinetic == pytest.approx(solve_quiet(half, t, rtol=1e-3).kinetic, rel=1e-15)
+    with pytest.raises(NotImplementedError, match="continuum model for finite layers is not "
+                                                  "available yet"):
+        solve_quiet(s, 1.1 * s.t_bottom * s.unit_time)
+    with pytest.raises(NotImplementedError, match="not available yet"):
+        solve_quiet(s, 1.1 * s.t_bottom * s.unit_time, model="solver")
+    free = quiet(0.9, **DILUTE, monolayers=5.0, bottom="vacuum")
+    assert free.t_bottom == pytest.approx(math.expm1(s.delta * 2.5) / s.delta, rel=1e-15)
+    t = 0.9 * free.t_bottom * s.unit_time
+    rf = solve_quiet(free, t, rtol=1e-3)
+    assert rf.kinetic == pytest.approx(2 * solve_quiet(half, t, rtol=1e-3).kinetic, rel=1e-15)
+
+
+@pytest.mark.skipif(not HAS_DSMC, reason="the particle simulation is not in this version")
+def test_rule_dsmc_for_layers_and_high_knudsen():
+    s = quiet(0.9, **DILUTE, monolayers=3.0)
+    r = solve_quiet(s, 2 * s.t_bottom * s.unit_time, replicas=2, seed=1)
+    assert r.model == "dsmc" and "not available yet" in r.reason
+    h = quiet(0.9, **DILUTE)
+    r = solve_quiet(h, 1.0 * h.unit_time, rtol=1e-3, replicas=2, seed=1)
+    assert r.model == "dsmc" and "hydrodynamic error estimate" in r.reason
+
+
+def test_no_dsmc_is_recorded(no_dsmc):
+    s = quiet(0.9, **DILUTE)
+    r = solve_quiet(s, 1.0, rtol=1e-3)
+    assert any("would be chosen" in d and "not available" in d for d in r.decisions)
+
+
+# ------------------------------------------------------------------ bad input
+BAD = [
+    (dict(diameter=0.0), ValueError, "diameter"),
+    (dict(diameter=-1e-3), ValueError, "diameter"),
+    (dict(diameter=math.nan), ValueError, "diameter"),
+    (dict(diameter="1 mm"), TypeError, "diameter"),
+    (dict(particle_density=0.0), ValueError, "particle_density"),
+    (dict(particle_density=math.inf), ValueError, "particle_density"),
+    (dict(solid_fraction=0.0), ValueError, "solid_fraction"),
+    (dict(solid_fraction=0.64), ValueError, "solid_fraction"),
+    (dict(solid_fraction=[0.1, 0.2]), TypeError, "solid_fraction"),
+    (dict(temperature=-1.0), ValueError, "temperature"),
+    (dict(temperature=None), ValueError, "exactly one of temperature"),
+    (dict(sound_speed=1.0), ValueError, "exactly one of temperature"),
+    (dict(monolayers=0.0), ValueError, "monolayers"),
+    (dict(layer_mass=-1.0), ValueError, "layer_mass"),
+    (dict(thickness=math.inf), ValueError, "thickness"),
+    (dict(monolayers=5.0, thickness=0.01), ValueError, "at most one of monolayers"),
+    (dict(bottom="floor", monolayers=5.0), ValueError, "bottom"),
+    (dict(bottom=None), TypeError, "bottom"),
+    (dict(bottom="vacuum"), ValueError, "needs a finite layer"),
+    (dict(gravity=-9.81), ValueError, "gravity"),
+]
+
+
+@pytest.mark.parametrize("change, exc, match", BAD)
+def test_bad_scene_input(change, exc, match):
+    kw = dict(DILUTE)
+    kw.update(change)
+    with pytest.raises(exc, match=match):
+        quiet(0.9, **kw)
+
+
+@pytest.mark.parametrize("args, exc, match", [
+    (dict(e=0.0), ValueError, "e must"), (dict(e=1.5), ValueError, "e must"),
+    (dict(beta=2.0), ValueError, "beta"), (dict(kappa=1.0), ValueError, "kappa"),
+    (dict(e=None), TypeError, "e must")])
+def test_bad_closure_input(args, exc, match):
+    a = dict(e=0.9, beta=-1.0, kappa=0.4)
+    a.update(args)
+    with pytest.raises(exc, match=match):
+        quiet(a["e"], a["beta"], a["kappa"], **DILUTE)
+
+
+@pytest.mark.parametrize("t, kw, exc, match", [
+    (0.0, {}, ValueError, "t must"), (-1.0, {}, ValueError, "t must"),
+    (math.inf, {}, ValueError, "t must"), ([0.2, 0.1], {}, ValueError, "increasing"),
+    ([], {}, ValueError, "at least one"), ("1 s", {}, TypeError, "t must"),
+    (0.1, dict(rtol=0.0), ValueError, "rtol"), (0.1, dict(rtol=1.0), ValueError, "rtol"),
+    (0.1, dict(model="best"), ValueError, "model"), (0.1, dict(model=1), TypeError, "model")])
+def test_bad_solve_input(t, kw, exc, match):
+    s = quiet(0.9, **DILUTE)
+    with pytest.raises(exc, match=match):
+        solve_quiet(s, t, **kw)
+
+
+def test_command_line(capsys):
+    from expwave.cli import main
+    rc = main(["scene", "--e", "0.9", "--diameter", "1e-3", "--particle-density", "2500",
+               "--solid-fraction", "0.05", "--temperature", "0.01", "--t", "0.1"])
+    out = capsys.readouterr().out
+    assert rc == 0
+    assert "unit of h (monolayer)" in out and "model:" in out and "J/m^2" in out
+    rc = main(["scene", "--e", "0.9", "--diameter", "-1", "--particle-density", "2500",
+               "--solid-fraction", "0.05", "--temperature", "0.01", "--t", "0.1"])
+    assert rc == 2 and "diameter" in capsys.readouterr().err
