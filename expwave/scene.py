@@ -55,12 +55,14 @@ SOLID_FRACTION_MAX = 0.64
 # tables and the commands (benchmarks/scene_thresholds.py).
 
 #: Composite formula: relative error of its kinetic energy against the model
-#: (8) is at most C_COMPOSITE (tau - 1) (measured maximum 0.528 over
+#: (8) is at most C_COMPOSITE (tau - 1) (measured maximum 0.531 over
 #: gamma in [1.01, 5/3], tau - 1 in [1e-4, 1]; rounded up).
 C_COMPOSITE = 0.55
 #: Solver: the relative KE error at N cells is at most C_SOLVER N^-P_SOLVER
-#: (measured over gamma in [1.01, 5/3] and tau in [1.01, 1e3]).
-C_SOLVER = 38.4
+#: (measured over gamma in [1.01, 5/3], tau in [1.01, 1e3], 25-800 cells:
+#: observed order 2.00 at the 10th percentile, median 2.06; C is set by
+#: gamma = 1.01, tau = 1e3, 25 cells).
+C_SOLVER = 46.1
 P_SOLVER = 2.0
 #: Resolution limits of the solver rule.
 SOLVER_MIN_CELLS = 50
