@@ -555,6 +555,9 @@ class Scene:
                                  "this version of expwave")
             data = self._dsmc(dsmc_f, td, replicas, seed, decisions)
         seconds = _time.perf_counter() - t0
+        if chosen != "dsmc":
+            data["head"] = np.asarray(self.wave_head(td), dtype=float)
+            data["front"] = -2.0 / (self.gamma - 1.0) * td
         if self.layer is not None and chosen != "dsmc" and self.bottom == "vacuum":
             for name in ("kinetic", "momentum", "internal", "dissipated", "swept"):
                 data[name] = 2.0 * data[name]
@@ -685,12 +688,29 @@ class Scene:
             v = np.asarray(getattr(s, n), dtype=float)
             se = np.asarray(getattr(s, n + "_err"), dtype=float)
             out[n], out[n + "_err"] = v, 2.0 * np.nan_to_num(se, nan=np.inf) + DSMC_BIAS * np.abs(v)
+        hb = np.asarray(s.h, dtype=float)
+        if self.layer is not None and self.bottom == "vacuum":
+            # the net momentum of a free layer vanishes by symmetry; what is
+            # wanted is the momentum toward the nearer vacuum, -int u dh over
+            # the half next to h = 0 plus int u dh over the other half
+            # (linear in the bin means, so unbiased)
+            dh = np.broadcast_to(np.asarray(s.dh, dtype=float), np.shape(s.u))
+            hh = np.broadcast_to(hb, np.shape(s.u))
+            sign = np.where(hh < 0.5 * self.layer, -1.0, 1.0)
+            u = np.asarray(s.u, dtype=float)
+            ue = np.nan_to_num(np.asarray(s.u_err, dtype=float), nan=np.inf)
+            out["momentum"] = np.sum(sign * u * dh, axis=-1)
+            out["momentum_err"] = (2.0 * np.sqrt(np.sum((ue * dh) ** 2, axis=-1))
+                                   + DSMC_BIAS * np.abs(out["momentum"]))
+            decisions.append("free layer: momentum toward the nearer vacuum, from the binned "
+                             "mean velocities (bins taken as independent for its error)")
+        out["head"] = np.full_like(td, np.nan)
+        out["front"] = np.asarray(s.front, dtype=float)
         nan = np.full_like(td, np.nan)
         out.update(internal=nan, internal_err=nan, swept=nan, swept_err=nan)
         decisions.append("particle simulation: internal and swept energy are not "
                          "comparable quantities there (NaN)")
-        out.update(h=np.asarray(s.h, dtype=float).ravel() if np.ndim(s.h) == 1 else
-                   np.asarray(s.h, dtype=float)[0],
+        out.update(h=hb.ravel() if hb.ndim == 1 else hb[0],
                    u=np.asarray(s.u, dtype=float), rho=np.asarray(s.rho, dtype=float),
                    P=np.asarray(s.P, dtype=float), cells=0)
         return out
@@ -706,7 +726,7 @@ _SI_UNITS = {"kinetic": ("unit_energy", "J/m^2"), "internal": ("unit_energy", "J
              "momentum": ("unit_momentum", "kg/(m s)"), "head": ("unit_mass", "kg/m^2"),
              "front": ("unit_length", "m")}
 _LONG = {"kinetic": "kinetic energy per area of the disturbed gas",
-         "momentum": "momentum per area toward the vacuum",
+         "momentum": "momentum per area toward the vacuum (the nearer one, for a free layer)",
          "internal": "internal energy per area of the disturbed gas",
          "dissipated": "energy per area removed by collisions",
          "swept": "energy per area swept in by the head",
@@ -723,12 +743,14 @@ class SceneResult:
     t, t_dimensionless, tau
         Output times in s, in the unit of (7), and tau = 1 + delta t.
     kinetic, momentum, internal, dissipated, swept (and ``<name>_err``)
-        Dimensionless integral quantities (units of docs/units.md) and their
+        Dimensionless integral quantities (units of docs/units.md; momentum
+        toward the vacuum, toward the nearer one for a free layer) and their
         error estimates against the model that answered (NaN where that model
         does not give the quantity). ``si(name)`` converts to SI.
     head, front
-        H(t) (units of h) and X(0, t) = -U_esc t (units of length): exact for
-        every solution of (8).
+        H(t) (units of h) and X(0, t) = -U_esc t (units of length), exact for
+        every solution of (8); from the particle simulation NaN and the
+        position of its leftmost particle.
     h, u, rho, P
         Profiles on one mass grid h (units of h), one row per time.
     terminal
@@ -759,6 +781,8 @@ class SceneResult:
     dissipated_err: np.ndarray
     swept: np.ndarray
     swept_err: np.ndarray
+    head: np.ndarray
+    front: np.ndarray
     h: np.ndarray
     u: np.ndarray
     rho: np.ndarray
@@ -774,14 +798,6 @@ class SceneResult:
     @property
     def tau(self) -> np.ndarray:
         return 1.0 + self.scene.delta * self.t_dimensionless
-
-    @property
-    def head(self) -> np.ndarray:
-        return np.asarray(self.scene.wave_head(self.t_dimensionless), dtype=float)
-
-    @property
-    def front(self) -> np.ndarray:
-        return -2.0 / (self.scene.gamma - 1.0) * self.t_dimensionless
 
     @property
     def error(self) -> float:

@@ -68,7 +68,7 @@ def test_units_round_trip():
     assert by_h.layer == L
 
 
-def test_si_answer_is_dimensionless_times_scale():
+def test_si_answer_is_dimensionless_times_scale(no_dsmc):
     s = quiet(0.9, **GLASS)
     r = solve_quiet(s, [0.05, 0.1, 0.3])
     assert np.allclose(r.t_dimensionless * s.unit_time, r.t, rtol=1e-15)
@@ -90,7 +90,7 @@ def test_si_answer_is_dimensionless_times_scale():
     assert np.allclose(r.momentum, exact, rtol=1e-12)
 
 
-def test_scale_invariance_in_si():
+def test_scale_invariance_in_si(no_dsmc):
     """Twice the sound speed: the same dimensionless answer at the same
     dimensionless times, energies four times as large at half the seconds."""
     s1 = quiet(0.8, **DILUTE)
@@ -104,7 +104,7 @@ def test_scale_invariance_in_si():
     assert np.allclose(r2.si("kinetic"), 4 * r1.si("kinetic"), rtol=1e-12)
 
 
-def test_describe_and_repr():
+def test_describe_and_repr(no_dsmc):
     s = quiet(0.9, **GLASS, monolayers=10)
     text = s.describe()
     for word in ("gamma, delta", "unit of h (monolayer)", "unit of t", "mean free path",
@@ -133,7 +133,7 @@ def test_closure_warning():
     assert "no:" in s.describe()
 
 
-def test_gravity_warning():
+def test_gravity_warning(no_dsmc):
     s = quiet(0.9, **GLASS, gravity=9.81)
     # the issue's example: g t exceeds the escape speed within 0.1 s
     g = s.gravity_numbers(0.1)
@@ -210,15 +210,14 @@ def test_solver_error_bounds_exact_at_delta_zero():
     assert r.error <= 1e-3
 
 
-def test_forced_models_that_cannot_answer():
+def test_forced_models_that_cannot_answer(no_dsmc):
     s = quiet(0.9, **DILUTE)
     with pytest.raises(ValueError, match="no closed form is exact"):
         solve_quiet(s, 0.1, model="exact")
     with pytest.raises(ValueError, match="terminal quantities only"):
         solve_quiet(s, 0.1, model="table")
-    if not HAS_DSMC:
-        with pytest.raises(ValueError, match="not available in this version"):
-            solve_quiet(s, 0.1, model="dsmc")
+    with pytest.raises(ValueError, match="not available in this version"):
+        solve_quiet(s, 0.1, model="dsmc")
 
 
 def test_terminal_quantities():
@@ -259,6 +258,14 @@ def test_rule_dsmc_for_layers_and_high_knudsen():
     h = quiet(0.9, **DILUTE)
     r = solve_quiet(h, 1.0 * h.unit_time, rtol=1e-3, replicas=2, seed=1)
     assert r.model == "dsmc" and "hydrodynamic error estimate" in r.reason
+    # a free layer before the heads meet: the momentum toward the nearer
+    # vacuum is twice the half space's (1 - 1/tau)/(gamma delta)
+    f = quiet(0.9, **DILUTE, monolayers=5.0, bottom="vacuum")
+    r = solve_quiet(f, 0.5 * f.t_bottom * f.unit_time, model="dsmc", replicas=4, seed=3)
+    tau = 1 + f.delta * r.t_dimensionless
+    exact = 2 * (1 - 1 / tau) / (f.gamma * f.delta)
+    assert np.all(np.abs(r.momentum - exact) <= 1.5 * r.momentum_err)
+    assert np.all(np.isnan(r.head)) and np.all(r.front < 0)
 
 
 def test_no_dsmc_is_recorded(no_dsmc):
