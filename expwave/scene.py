@@ -513,7 +513,7 @@ class Scene:
                                  "version: the model (8) answers")
             if self.delta == 0.0:
                 chosen, why = "exact", "delta = 0: the classical centred rarefaction (13) is exact"
-            elif C_COMPOSITE * (1.0 + self.delta * t_end - 1.0) <= rtol:
+            elif C_COMPOSITE * self.delta * t_end <= rtol:
                 chosen = "composite"
                 why = (f"composite error bound {C_COMPOSITE} (tau - 1) = "
                        f"{C_COMPOSITE * self.delta * t_end:.2g} <= rtol at the last time")
@@ -546,6 +546,10 @@ class Scene:
                              "(every result carries them in SceneResult.terminal), not the "
                              "state at finite times")
         elif chosen == "composite":
+            if self.delta * t_end > 1.0:
+                decisions.append(f"composite: tau - 1 = {self.delta * t_end:.3g} is beyond the "
+                                 "measured range (tau - 1 <= 1) of its error bound "
+                                 f"{C_COMPOSITE} (tau - 1); the estimate is an extrapolation")
             data = self._composite(td)
         elif chosen == "solver":
             data = self._solver(td, rtol, decisions)
