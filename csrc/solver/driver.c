@@ -133,10 +133,12 @@ sink_impl(ew_solver_workspace *w, double t_from, double tau)
 static ew_status
 repair_impl(ew_solver_workspace *w, double dt, double Pinf, double t1)
 {
+    ew_sv_rp_count count = {0, 0, 0};
     size_t faces = 0;
     size_t bad = ew_sv_update_repair(&w->st, &w->par, w->riemann, dt, Pinf,
-                                     4, &faces);
+                                     4, &faces, &count);
     w->info.repairs += faces;
+    w->info.vacuum_faces += count.vacuum;
     if (bad == (size_t)-1)
         return EW_SUCCESS;
     ew_sv_update_commit(&w->st);
@@ -154,19 +156,22 @@ hydro_step_impl(ew_solver_workspace *w, double dt, double t1)
     ew_sv_state *s = &w->st;
     ew_sv_run *r = &w->run;
     const double Pinf = ew_sv_Pinf_mean(p->delta, r->t, t1);
-    size_t bad, nf, cells;
+    const ew_sv_faces q = ew_sv_faces_of(s);
+    ew_sv_rp_count count = {0, 0, 0};
+    size_t cells;
     double K0;
     int update_bad;
 
     ew_sv_flux_pressure(s, p, dt);
     ew_sv_boundary_ghost(s, p, Pinf);
     w->reconstruct(s, p, dt);
-    nf = w->riemann(s, p, 1, s->n, &bad);
-    if (nf == (size_t)-1) {
-        ew_sv_fail(w, "non-finite face state", bad, r->t);
+    if (w->riemann(p, &q, 1, s->n, &count) != 0) {
+        w->info.vacuum_faces += count.vacuum;
+        ew_sv_fail(w, "non-finite face state", count.bad, r->t);
         return EW_ENONPHYS;
     }
-    w->info.fallbacks += nf;
+    w->info.fallbacks += count.fallbacks;
+    w->info.vacuum_faces += count.vacuum;
     ew_sv_boundary_fluxes(s, p, Pinf);
     r->front += dt * s->us[0];
     K0 = ew_sv_boundary_vacuum_entropy(s, p);
@@ -323,7 +328,6 @@ ew_solver_get_info(const ew_solver_workspace *w, ew_solver_info *info)
         return;
     }
     *info = w->info;
-    info->vacuum_faces = w->st.vacuum_faces;
     info->steps = w->run.steps;
     info->cell_updates = w->run.cell_updates;
     if (w->st.n > info->cells_max)

@@ -59,7 +59,7 @@
  * falls like tau^-((gamma-1)/2) while the velocity difference between two
  * cells is frozen: at fixed N the tail always ends up hypersonic at the
  * scale of a cell (gamma = 5/3, N = 200: between cells 0 and 1 from
- * tau ~ 5e4).  These faces are counted (s->vacuum_faces).  Only a
+ * tau ~ 5e4).  These faces are counted (ew_sv_rp_count.vacuum).  Only a
  * non-finite state is reported as an error.
  */
 #include <math.h>
@@ -69,10 +69,11 @@
 /* Two-rarefaction solution of face i.  Returns 0, or -1 on a non-finite
    state. */
 static inline int
-two_rarefaction_impl(ew_sv_state *s, const ew_sv_params *p, size_t i)
+two_rarefaction_impl(const ew_sv_params *p, const ew_sv_faces *q, size_t i,
+                     ew_sv_rp_count *n)
 {
-    const double rl = s->rL[i], ul = s->uL[i], Pl = s->PL[i];
-    const double rr = s->rR[i], ur = s->uR[i], Pr = s->PR[i];
+    const double rl = q->rL[i], ul = q->uL[i], Pl = q->PL[i];
+    const double rr = q->rR[i], ur = q->uR[i], Pr = q->PR[i];
     const double al = sqrt(Pl / rl), ar = sqrt(Pr / rr);
     const double num = al + ar - 0.5 * p->gm1 * (ur - ul);
     double zl, zr, zs, Ps, us;
@@ -84,10 +85,10 @@ two_rarefaction_impl(ew_sv_state *s, const ew_sv_params *p, size_t i)
         us = 0.5 * ((ul + p->esc * al) + (ur - p->esc * ar));
         if (!(fabs(us) < HUGE_VAL))
             return -1;
-        s->us[i] = us;
-        s->ps[i] = 0.0;
-        s->pu[i] = 0.0;
-        s->vacuum_faces++;
+        q->us[i] = us;
+        q->ps[i] = 0.0;
+        q->pu[i] = 0.0;
+        n->vacuum++;
         return 0;
     }
     /* Step 2. Both waves rarefactions (9.36). */
@@ -97,43 +98,44 @@ two_rarefaction_impl(ew_sv_state *s, const ew_sv_params *p, size_t i)
     Ps = pow(zs, p->iz);
     us = 0.5 * ((ul + p->esc * al * (1.0 - zs / zl))
                 + (ur - p->esc * ar * (1.0 - zs / zr)));
-    s->us[i] = us;
-    s->ps[i] = Ps * p->igamma;
-    s->pu[i] = s->ps[i] * us;
+    q->us[i] = us;
+    q->ps[i] = Ps * p->igamma;
+    q->pu[i] = q->ps[i] * us;
     return 0;
 }
 
 /* Two-shock correction of face i from the acoustic estimate P0 (> 0). */
 static inline void
-two_shock_impl(ew_sv_state *s, const ew_sv_params *p, size_t i, double P0)
+two_shock_impl(const ew_sv_params *p, const ew_sv_faces *q, size_t i,
+               double P0)
 {
     const double g = p->gamma, ig = p->igamma, b = 0.5 * (g + 1.0) * ig;
-    const double Pl = s->PL[i], Pr = s->PR[i], ul = s->uL[i], ur = s->uR[i];
-    const double wl = s->cL[i] * sqrt(1.0 + b * fmax(P0 / Pl - 1.0, 0.0));
-    const double wr = s->cR[i] * sqrt(1.0 + b * fmax(P0 / Pr - 1.0, 0.0));
+    const double Pl = q->PL[i], Pr = q->PR[i], ul = q->uL[i], ur = q->uR[i];
+    const double wl = q->cL[i] * sqrt(1.0 + b * fmax(P0 / Pl - 1.0, 0.0));
+    const double wr = q->cR[i] * sqrt(1.0 + b * fmax(P0 / Pr - 1.0, 0.0));
     const double inv = 1.0 / (wl + wr);
     double Ps = (wr * Pl + wl * Pr - g * wl * wr * (ur - ul)) * inv;
     double us = (wl * ul + wr * ur - ig * (Pr - Pl)) * inv;
 
     if (!(Ps > 0.0)) {      /* keep the (positive) acoustic value */
-        const double cl = s->cL[i], cr = s->cR[i], ic = 1.0 / (cl + cr);
+        const double cl = q->cL[i], cr = q->cR[i], ic = 1.0 / (cl + cr);
         Ps = P0;
         us = (cl * ul + cr * ur - ig * (Pr - Pl)) * ic;
     }
-    s->us[i] = us;
-    s->ps[i] = Ps * ig;
-    s->pu[i] = s->ps[i] * us;
+    q->us[i] = us;
+    q->ps[i] = Ps * ig;
+    q->pu[i] = q->ps[i] * us;
 }
 
-static size_t
-riemann_acoustic(ew_sv_state *s, const ew_sv_params *p, size_t f0, size_t f1,
-                 size_t *bad)
+static int
+riemann_acoustic(const ew_sv_params *p, const ew_sv_faces *q, size_t f0,
+                 size_t f1, ew_sv_rp_count *n)
 {
     const double g = p->gamma, ig = p->igamma;
-    const double *restrict uL = s->uL, *restrict PL = s->PL;
-    const double *restrict uR = s->uR, *restrict PR = s->PR;
-    const double *restrict cL = s->cL, *restrict cR = s->cR;
-    double *restrict us = s->us, *restrict ps = s->ps, *restrict pu = s->pu;
+    const double *restrict uL = q->uL, *restrict PL = q->PL;
+    const double *restrict uR = q->uR, *restrict PR = q->PR;
+    const double *restrict cL = q->cL, *restrict cR = q->cR;
+    double *restrict us = q->us, *restrict ps = q->ps, *restrict pu = q->pu;
     size_t i, fallbacks = 0;
 
     for (i = f0; i < f1; i++) {
@@ -145,16 +147,16 @@ riemann_acoustic(ew_sv_state *s, const ew_sv_params *p, size_t f0, size_t f1,
         /* Step 1. strong rarefaction: P* < P_side / 2 on either side */
         if (Ps < 0.5 * PL[i] || Ps < 0.5 * PR[i]) {
             fallbacks++;
-            if (two_rarefaction_impl(s, p, i) != 0) {
-                *bad = i;
-                return (size_t)-1;
+            if (two_rarefaction_impl(p, q, i, n) != 0) {
+                n->bad = i;
+                return -1;
             }
             continue;
         }
         /* Step 2. strong compression: P* > 1.5 P_side on either side */
         if (Ps > 1.5 * PL[i] || Ps > 1.5 * PR[i]) {
             fallbacks++;
-            two_shock_impl(s, p, i, Ps);
+            two_shock_impl(p, q, i, Ps);
             continue;
         }
         /* Step 3. weak waves: the acoustic solution */
@@ -162,21 +164,23 @@ riemann_acoustic(ew_sv_state *s, const ew_sv_params *p, size_t f0, size_t f1,
         ps[i] = Ps * ig;
         pu[i] = ps[i] * u;
     }
-    return fallbacks;
+    n->fallbacks += fallbacks;
+    return 0;
 }
 
-static size_t
-riemann_two_rarefaction(ew_sv_state *s, const ew_sv_params *p, size_t f0,
-                        size_t f1, size_t *bad)
+static int
+riemann_two_rarefaction(const ew_sv_params *p, const ew_sv_faces *q,
+                        size_t f0, size_t f1, ew_sv_rp_count *n)
 {
     size_t i;
     for (i = f0; i < f1; i++) {
-        if (two_rarefaction_impl(s, p, i) != 0) {
-            *bad = i;
-            return (size_t)-1;
+        n->fallbacks++;
+        if (two_rarefaction_impl(p, q, i, n) != 0) {
+            n->bad = i;
+            return -1;
         }
     }
-    return f1 - f0;
+    return 0;
 }
 
 ew_sv_riemann_fn

@@ -66,8 +66,6 @@ typedef struct {
     double *pu;        /* p* u*                                             */
 
     double *work;      /* per-cell scratch for outputs (X)                  */
-    size_t vacuum_faces; /* Riemann problems with vacuum between the fronts
-                            (solver/riemann.c), over the run                       */
 } ew_sv_state;
 
 /* Constants of one run, shared by the parts. */
@@ -89,7 +87,7 @@ typedef struct {
     size_t buffer;
 } ew_sv_params;
 
-/* ---- solver/mesh.c ----------------------------------------------------- */
+/* ---- mesh.c ----------------------------------------------------- */
 /* Face i of the mesh (i may exceed N: beyond H_design the last cell size
    repeats). */
 double ew_sv_mesh_face(const ew_sv_params *p, size_t i);
@@ -97,7 +95,7 @@ double ew_sv_mesh_face(const ew_sv_params *p, size_t i);
 void ew_sv_mesh_fill(ew_sv_state *s, const ew_sv_params *p, size_t i0,
                      size_t i1);
 
-/* ---- solver/init.c ----------------------------------------------------- */
+/* ---- init.c ----------------------------------------------------- */
 /* Cells [i0, i1) to the undisturbed state (11) at time t. */
 void ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p,
                             size_t i0, size_t i1, double t);
@@ -107,7 +105,7 @@ void ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p,
 size_t ew_sv_init_classical(ew_sv_state *s, const ew_sv_params *p, size_t n,
                             double t0);
 
-/* ---- solver/source.c --------------------------------------------------- */
+/* ---- source.c --------------------------------------------------- */
 /* Exact sink over time tau on cells [0, n): e, P and C updated.  Returns
    the energy removed, sum over cells of (e_before - e_after) dh. */
 double ew_sv_sink(ew_sv_state *s, const ew_sv_params *p, double tau);
@@ -115,7 +113,7 @@ double ew_sv_sink(ew_sv_state *s, const ew_sv_params *p, double tau);
    given the Strang mid-step state: Pf = P / (1 - (delta dt/2)^2 rho P). */
 void ew_sv_flux_pressure(ew_sv_state *s, const ew_sv_params *p, double dt);
 
-/* ---- solver/reconstruct.c ----------------------------------------------------- */
+/* ---- reconstruct.c ----------------------------------------------------- */
 /* Face states at t + dt/2 from cells [0, n) and the ghost n: the right
    state of face i and the left state of face i+1 from cell i.  Fills rL,
    uL, PL, cL of faces 1..n and rR, uR, PR, cR of faces 0..n-1. */
@@ -124,16 +122,39 @@ typedef void (*ew_sv_reconstruct_fn)(ew_sv_state *s, const ew_sv_params *p,
 ew_sv_reconstruct_fn ew_sv_reconstruct_select(int order,
                                               ew_solver_limiter limiter);
 
-/* ---- solver/riemann.c --------------------------------------------------------- */
-/* u*, p*, p* u* of faces [f0, f1).  Returns the number of faces solved by
-   the two-rarefaction fallback, or (size_t)-1 if a face state is not
-   finite (the index goes to *bad).  Faces with vacuum between the two
-   fronts get P* = 0 and are counted in s->vacuum_faces. */
-typedef size_t (*ew_sv_riemann_fn)(ew_sv_state *s, const ew_sv_params *p,
-                                   size_t f0, size_t f1, size_t *bad);
+/* ---- riemann.c -------------------------------------------------------- */
+/* The interface of a Riemann solver, after Clawpack's rp1: face states in,
+   fluxes and counts out; it does not see the rest of the solver state. */
+typedef struct {
+    const double *rL, *uL, *PL, *cL;   /* left states (from cell i-1)      */
+    const double *rR, *uR, *PR, *cR;   /* right states (from cell i)       */
+    double *us, *ps, *pu;              /* out: u*, p* = P* / gamma, p* u*  */
+} ew_sv_faces;
+
+typedef struct {
+    size_t fallbacks;  /* faces solved by the two-rarefaction or two-shock
+                          solver instead of the acoustic one (added to)     */
+    size_t vacuum;     /* faces with vacuum between the fronts, P* = 0
+                          (added to)                                       */
+    size_t bad;        /* the face whose state is not finite, on failure   */
+} ew_sv_rp_count;
+
+/* Fluxes of faces [f0, f1).  0, or -1 if a face state is not finite
+   (n->bad says which). */
+typedef int (*ew_sv_riemann_fn)(const ew_sv_params *p, const ew_sv_faces *q,
+                                size_t f0, size_t f1, ew_sv_rp_count *n);
 ew_sv_riemann_fn ew_sv_riemann_select(ew_solver_riemann kind);
 
-/* ---- solver/boundary.c ------------------------------------------------- */
+/* The face arrays of the state as a Riemann solver sees them. */
+static inline ew_sv_faces
+ew_sv_faces_of(ew_sv_state *s)
+{
+    ew_sv_faces q = {s->rL, s->uL, s->PL, s->cL, s->rR, s->uR, s->PR, s->cR,
+                     s->us, s->ps, s->pu};
+    return q;
+}
+
+/* ---- boundary.c ------------------------------------------------- */
 /* The ghost cell n: the undisturbed state with the flux pressure Pinf. */
 void ew_sv_boundary_ghost(ew_sv_state *s, const ew_sv_params *p, double Pinf);
 /* Fluxes of face 0 (vacuum) and face n (undisturbed, p* = Pinf/gamma). */
@@ -151,7 +172,7 @@ size_t ew_sv_boundary_last_disturbed(const ew_sv_state *s,
                                      const ew_sv_params *p, size_t look,
                                      double t);
 
-/* ---- solver/update.c --------------------------------------------------- */
+/* ---- update.c --------------------------------------------------- */
 /* Conservative update of cells [0, n) over dt from the face fluxes into
    Vn, un, en, with rho, P, C of the new state, and the dual-energy switch
    (fix[i]).  Returns nonzero if a cell became non-physical. */
@@ -163,10 +184,10 @@ double ew_sv_update_entropy_fix(const ew_sv_state *s, size_t *cells);
    are solved again from first-order (donor cell) states and the cells
    next to them updated again, for up to `rounds` rounds.  Returns the
    first cell that is still non-physical or (size_t)-1; *faces counts the
-   faces recomputed. */
+   faces recomputed, n->vacuum the vacuum faces among them. */
 size_t ew_sv_update_repair(ew_sv_state *s, const ew_sv_params *p,
                            ew_sv_riemann_fn riemann, double dt, double Pinf,
-                           int rounds, size_t *faces);
+                           int rounds, size_t *faces, ew_sv_rp_count *n);
 /* Swap the updated state in (V <-> Vn, u <-> un, e <-> en). */
 void ew_sv_update_commit(ew_sv_state *s);
 /* The largest dt with C_mid dt <= dh on cells [0, n), C_mid the Lagrangian

@@ -84,42 +84,85 @@ dual_energy_impl(const ew_sv_params *p, double e_cons, double e_old,
     return eS;
 }
 
-/* Update of cell i into Vn, un, en, rho, P, C, fix; returns 1 if
+/* A cell state is physical: V > 0, e > 0 (so P > 0), everything finite
+   (NaN fails every comparison). */
+static inline int
+physical_impl(double V, double e, double u)
+{
+    return V > 0.0 && V < HUGE_VAL && e > 0.0 && e < HUGE_VAL
+           && fabs(u) < HUGE_VAL;
+}
+
+/* The new state of one cell. */
+typedef struct {
+    double V, u, e, rho, P, C, fix;
+} cell_state;
+
+/* The update of one cell (the comment at the top) from its old state (V,
+   u0, e), k = dt/dh and the fluxes of its two faces: the one kernel of
+   ew_sv_update and of the repair.  first: cell 0, which boundary.c keeps
+   isentropic (no dual-energy switch).  Returns 1 if the new state is
    physical. */
 static inline int
-update_cell_impl(ew_sv_state *restrict s, const ew_sv_params *p, double dt,
-                 size_t i)
+update_cell_impl(const ew_sv_params *p, double k, double V, double u0,
+                 double e, const double us[2], const double ps[2],
+                 const double pu[2], int first, cell_state *c)
 {
-    const double ggm1 = p->ggm1;
-    const double k = dt * s->idh[i];
-    const double du = -k * (s->ps[i + 1] - s->ps[i]);
-    const double dE = -k * (s->pu[i + 1] - s->pu[i]);
-    const double u0 = s->u[i];
-    const double Vn = s->V[i] + k * (s->us[i + 1] - s->us[i]);
-    const double ec = s->e[i] + dE - du * (u0 + 0.5 * du);
-    const double en = (i > 0) ? dual_energy_impl(p, ec, s->e[i], s->V[i], Vn,
-                                                 u0, s->us[i], s->us[i + 1],
-                                                 &s->fix[i])
-                              : ec;
+    const double du = -k * (ps[1] - ps[0]);
+    const double dE = -k * (pu[1] - pu[0]);
+    const double Vn = V + k * (us[1] - us[0]);
+    const double ec = e + dE - du * (u0 + 0.5 * du);
+    double fix = 0.0;
+    const double en = first ? ec : dual_energy_impl(p, ec, e, V, Vn, u0, us[0],
+                                                    us[1], &fix);
     const double r = 1.0 / Vn;
-    const double Pn = ggm1 * r * en;
-    const double un = u0 + du;
-    s->Vn[i] = Vn;
-    s->un[i] = un;
-    s->en[i] = en;
-    s->rho[i] = r;
-    s->P[i] = Pn;
-    s->C[i] = sqrt(r * Pn);
-    /* NaN fails every comparison */
-    return Vn > 0.0 && Vn < HUGE_VAL && en > 0.0 && en < HUGE_VAL
-           && fabs(un) < HUGE_VAL;
+    const double Pn = p->ggm1 * r * en;
+    c->V = Vn;
+    c->u = u0 + du;
+    c->e = en;
+    c->rho = r;
+    c->P = Pn;
+    c->C = sqrt(r * Pn);
+    c->fix = fix;
+    return physical_impl(Vn, en, c->u);
+}
+
+/* Update cell i of s in place (Vn, un, en, rho, P, C, fix). */
+static inline int
+update_store_impl(double *restrict Vn, double *restrict un,
+                  double *restrict en, double *restrict rho,
+                  double *restrict P, double *restrict C,
+                  double *restrict fix, size_t i, int ok, const cell_state *c)
+{
+    Vn[i] = c->V;
+    un[i] = c->u;
+    en[i] = c->e;
+    rho[i] = c->rho;
+    P[i] = c->P;
+    C[i] = c->C;
+    fix[i] = c->fix;
+    return ok;
+}
+
+/* The update of cell i of s: loads, kernel, stores. */
+static inline int
+update_cell_at_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
+                    size_t i)
+{
+    cell_state c;
+    int ok = update_cell_impl(p, dt * s->idh[i], s->V[i], s->u[i], s->e[i],
+                              s->us + i, s->ps + i, s->pu + i, i == 0, &c);
+    return update_store_impl(s->Vn, s->un, s->en, s->rho, s->P, s->C, s->fix,
+                             i, ok, &c);
 }
 
 int
 ew_sv_update(ew_sv_state *s, const ew_sv_params *p, double dt)
 {
+    /* The same as update_cell_at_impl for every cell, with the arrays in
+       restrict locals: the pow of the dual-energy switch is an external
+       call, after which s->... would be loaded again. */
     const size_t n = s->n;
-    const double ggm1 = p->ggm1;
     const double *restrict idh = s->idh;
     const double *restrict us = s->us, *restrict ps = s->ps;
     const double *restrict pu = s->pu;
@@ -130,31 +173,11 @@ ew_sv_update(ew_sv_state *s, const ew_sv_params *p, double dt)
     int bad = 0;
     size_t i;
 
-    /* Step 1. Conservative update (the header); Step 2. the dual-energy
-       switch (not in cell 0, which solver/boundary.c keeps isentropic);
-       Step 3. the derived state and the physical check. */
     for (i = 0; i < n; i++) {
-        const double k = dt * idh[i];
-        const double du = -k * (ps[i + 1] - ps[i]);
-        const double dE = -k * (pu[i + 1] - pu[i]);
-        const double u0 = u[i];
-        const double Vi = V[i] + k * (us[i + 1] - us[i]);
-        const double ec = e[i] + dE - du * (u0 + 0.5 * du);
-        const double ei = (i > 0) ? dual_energy_impl(p, ec, e[i], V[i], Vi,
-                                                     u0, us[i], us[i + 1],
-                                                     &fix[i])
-                                  : (fix[i] = 0.0, ec);
-        const double r = 1.0 / Vi;
-        const double Pi = ggm1 * r * ei;
-        const double ui = u0 + du;
-        Vn[i] = Vi;
-        un[i] = ui;
-        en[i] = ei;
-        rho[i] = r;
-        P[i] = Pi;
-        C[i] = sqrt(r * Pi);
-        bad |= !(Vi > 0.0 && Vi < HUGE_VAL && ei > 0.0 && ei < HUGE_VAL
-                 && fabs(ui) < HUGE_VAL);
+        cell_state c;
+        int ok = update_cell_impl(p, dt * idh[i], V[i], u[i], e[i], us + i,
+                                  ps + i, pu + i, i == 0, &c);
+        bad |= !update_store_impl(Vn, un, en, rho, P, C, fix, i, ok, &c);
     }
     return bad;
 }
@@ -179,8 +202,7 @@ ew_sv_update_entropy_fix(const ew_sv_state *s, size_t *cells)
 static int
 cell_ok_impl(const ew_sv_state *s, size_t i)
 {
-    return s->Vn[i] > 0.0 && s->Vn[i] < HUGE_VAL && s->en[i] > 0.0
-           && s->en[i] < HUGE_VAL && fabs(s->un[i]) < HUGE_VAL;
+    return physical_impl(s->Vn[i], s->en[i], s->un[i]);
 }
 
 /* Donor-cell states of face f from the pre-update cells f-1 and f. */
@@ -207,9 +229,10 @@ donor_face_impl(ew_sv_state *s, size_t f)
 size_t
 ew_sv_update_repair(ew_sv_state *s, const ew_sv_params *p,
                     ew_sv_riemann_fn riemann, double dt, double Pinf,
-                    int rounds, size_t *faces)
+                    int rounds, size_t *faces, ew_sv_rp_count *count)
 {
     const size_t n = s->n;
+    const ew_sv_faces q = ew_sv_faces_of(s);
     size_t i, first = (size_t)-1;
     int round;
 
@@ -221,7 +244,7 @@ ew_sv_update_repair(ew_sv_state *s, const ew_sv_params *p,
     for (round = 0; round < rounds; round++) {
         int any = 0;
         for (i = 0; i < n; i++) {
-            size_t f, bad_face = 0;
+            size_t f;
             if (cell_ok_impl(s, i))
                 continue;
             any = 1;
@@ -229,8 +252,13 @@ ew_sv_update_repair(ew_sv_state *s, const ew_sv_params *p,
                 donor_face_impl(s, f);
                 if (f == 0 || f == n) {
                     ew_sv_boundary_fluxes(s, p, Pinf);
-                } else if (riemann(s, p, f, f + 1, &bad_face) == (size_t)-1) {
-                    return i;
+                } else {
+                    /* fallbacks of repaired faces are not counted */
+                    ew_sv_rp_count c = {0, 0, 0};
+                    int rc = riemann(p, &q, f, f + 1, &c);
+                    count->vacuum += c.vacuum;
+                    if (rc != 0)
+                        return i;
                 }
                 (*faces)++;
             }
@@ -239,7 +267,7 @@ ew_sv_update_repair(ew_sv_state *s, const ew_sv_params *p,
                 size_t j1 = (i + 2 < n) ? i + 2 : n;
                 size_t j;
                 for (j = j0; j < j1; j++)
-                    update_cell_impl(s, p, dt, j);
+                    update_cell_at_impl(s, p, dt, j);
             }
         }
         if (!any)
