@@ -103,8 +103,9 @@ ew_status ew_coefficients_compute(double e, double beta, double kappa,
 ew_status ew_beta_min(double e, double kappa, double relax_min,
                       double *beta_min);
 
-/* ---- analytic solution: see the section below (ew_analytic_*) ---------- */
-/* EW-ANALYTIC-BEGIN */
+/* ------------------------------------------------------------------------ */
+/* The paper's analytic solution (csrc/analytic/).                          */
+/* ------------------------------------------------------------------------ */
 /*
  * The paper's closed-form results, in the variables (7): t >= 0, h >= 0,
  * gamma in (1, 5/3], delta >= 0 (finite).  Internally x = delta h and
@@ -228,10 +229,7 @@ double ew_approx_energy(double t, double delta);
 /* m a_0^2 / (2 E_0) of (59): gamma alpha_t / 4 (5/9 for smooth spheres).
    The paper's E(t) of (59)-(60) is 2 * ew_energy_factor * KE. */
 double ew_energy_factor(double gamma, double alpha_t);
-/* EW-ANALYTIC-END */
 
-/* ---- finite-volume solver: see the section below (ew_solver_*) --------- */
-/* EW-SOLVER-BEGIN */
 /* ------------------------------------------------------------------------ */
 /* Lagrangian finite-volume solver of the model equations (8).              */
 /* ------------------------------------------------------------------------ */
@@ -428,7 +426,6 @@ ew_status ew_solver_run(ew_solver_workspace *w, ew_solver_info *info);
 /* alloc + run + free. */
 ew_status ew_solver_solve(const ew_solver_config *c, const double *t,
                           size_t nt, ew_solver_info *info);
-/* EW-SOLVER-END */
 
 #ifdef __cplusplus
 }

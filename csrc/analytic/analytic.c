@@ -40,6 +40,7 @@
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -782,13 +783,23 @@ EW_DEFINE_BLOCKS(generic, )
 EW_DEFINE_BLOCKS(v4, __attribute__((target("arch=x86-64-v4"))))
 #endif
 
+/* Whether the CPU runs the x86-64-v4 blocks.  The answer is asked of the
+   CPU once and kept (an atomic, so that threads calling at once agree
+   without a lock; each may ask, all get the same answer). */
 static int
 cpu_has_v4(void)
 {
 #ifdef EW_HAVE_V4
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")
-           && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw")
-           && __builtin_cpu_supports("avx512cd");
+    static _Atomic int cached = -1;
+    int v = atomic_load_explicit(&cached, memory_order_relaxed);
+    if (v < 0) {
+        v = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")
+            && __builtin_cpu_supports("avx512vl")
+            && __builtin_cpu_supports("avx512bw")
+            && __builtin_cpu_supports("avx512cd");
+        atomic_store_explicit(&cached, v, memory_order_relaxed);
+    }
+    return v;
 #else
     return 0;
 #endif

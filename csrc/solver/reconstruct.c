@@ -122,14 +122,14 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
     double *restrict cL = s->cL, *restrict cR = s->cR;                        \
     size_t i;                                                                 \
                                                                               \
+    if (n == 0)                                                               \
+        return;                                                               \
     /* The cell next to the vacuum: zero slopes. */                           \
-    for (i = 0; i < n && i < 1; i++) {                                        \
-        rR[i] = rL[i + 1] = rho[i];                                           \
-        uR[i] = uL[i + 1] = u[i];                                             \
-        PR[i] = PL[i + 1] = P[i];                                             \
-        cR[i] = cL[i + 1] = C[i];                                             \
-    }                                                                         \
-    for (; i < n; i++) {                                                      \
+    rR[0] = rL[1] = rho[0];                                                   \
+    uR[0] = uL[1] = u[0];                                                     \
+    PR[0] = PL[1] = P[0];                                                     \
+    cR[0] = cL[1] = C[0];                                                     \
+    for (i = 1; i < n; i++) {                                                 \
         const double sr = LIMIT((rho[i] - rho[i - 1]) * gL[i],                \
                                 (rho[i + 1] - rho[i]) * gR[i],                \
                                 wL[i], wR[i], bL[i], bR[i]);                  \
