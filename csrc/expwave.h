@@ -5,7 +5,7 @@
  * vacuum: Goldshtein, Shapiro & Gutfinger, "Mechanics of collisional motion
  * of granular materials. Part 4. Expansion wave", J. Fluid Mech. (1996).
  * Equation numbers in this header and in the sources refer to that paper;
- * corrections to its transcription are listed in the project's errata.
+ * corrections to its transcription are listed in docs/errata.md.
  *
  * Conventions
  *   - Every public name starts with ew_ (types, functions) or EW_ (macros,
@@ -56,7 +56,7 @@ const char *ew_strerror(ew_status status);
 
 /* ------------------------------------------------------------------------ */
 /* Coefficient functions of the collision model (closure "maxwell-ce").     */
-/* See spec/coefficients.md of the project for the derivation.              */
+/* The derivation is in docs/closure.md.                                    */
 /* ------------------------------------------------------------------------ */
 
 /* Parameter ranges. */
@@ -134,7 +134,7 @@ double ew_density(double t, double h, double gamma, double delta);
 double ew_density_simple(double t, double h, double gamma, double delta);
 
 /* Pressure P_s = rho_s^gamma / S^2 with S of (46) and rho_s of (45); the
-   power gamma replaces the transcribed 2 of (47) (errata). */
+   power gamma replaces the transcribed 2 of (47) (docs/errata.md, T6). */
 double ew_pressure(double t, double h, double gamma, double delta);
 
 /* Terminal velocity U(delta h), (41a) with c = 1; -U_esc at delta h = 0. */
@@ -155,7 +155,7 @@ void ew_head(double t, double h, double gamma, double delta,
              double *rho, double *u, double *P);
 
 /* Tail expansion (14)-(18) to first order, coefficients as printed, with
-   zeta = h/t (errata for (13d)).  NaN for t = inf. */
+   zeta = h/t (docs/errata.md, T2).  NaN for t = inf. */
 void ew_tail(double t, double h, double gamma, double delta,
              double *rho, double *u, double *P);
 

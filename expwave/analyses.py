@@ -6,7 +6,7 @@ answer of the model (8) comes from the finite-volume solver
 (:func:`expwave.simulate`), the project's reference.
 
 All solver runs here use the scaled variables of (20): delta = 1, so h = x and
-t = tau - 1. By scale invariance (verification.md, item 3) a run at delta = 1
+t = tau - 1. By scale invariance (docs/verification.md, "3. Scale invariance") a run at delta = 1
 gives every delta: fields are functions of (tau, x), and the energy,
 momentum and escaping mass scale as 1/delta. Every closure (e, beta) with the
 same gamma therefore shares one solver run, and the figures over e and beta
@@ -49,7 +49,8 @@ class Terminal:
         and it can at most gain the internal energy present at tau_max plus
         what the head still sweeps in, tau_max^-2 / (2 gamma (gamma - 1)).
     M_inf
-        The exact terminal momentum 1/gamma of (8) (verification.md).
+        The exact terminal momentum 1/gamma of (8) (docs/verification.md,
+        "5. Momentum, exactly").
     M_solver
         The solver's momentum at tau_max divided by (1 - 1/tau_max).
     tau_max, cells

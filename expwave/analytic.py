@@ -22,7 +22,7 @@ Conventions shared by all pointwise functions:
   against 50-digit mpmath in the tests), except next to the head, where the
   rounding of the inputs alone is amplified by 1/(1 - h/H).
 
-Corrections of the transcription (see the errata): the pressure uses
+Corrections of the transcription (docs/errata.md): the pressure uses
 rho_s^gamma in (47) (not rho_s^2), the head pressure (36c) is
 (1 + rho_H1 eps)^gamma tau^-2 (no 1/tau in the bracket), and zeta = h/t.
 
@@ -140,7 +140,7 @@ Tail expansion (14)-(18) to first order, coefficients as printed:
 
 with (18a-f) and zeta = h/t. Valid for delta h ln t << 1. As transcribed,
 the velocity correction (17b) has the opposite sign to the deviation of a
-converged numerical solution from (13) (see the errata); it is implemented
+converged numerical solution from (13) (docs/errata.md, C2); it is implemented
 as printed. NaN at t = inf.
 """ + _COMMON,
     "wave_head": """wave_head(t, delta, /, out=None, **kwargs)
@@ -227,7 +227,7 @@ def velocity_curve(C_u, x, gamma):
     eta^((gamma-1)/(gamma+1)) = 1 - C_u/|U(x)|, tau = 1 + (e^x - 1)/eta.
     The curve exists only for x < x_max(C_u), where |U(x)| > C_u; it goes
     to tau = inf at x = x_max (its asymptote, Fig. 3b) and the result is
-    NaN beyond. C_u is a speed (errata): the values of Fig. 3b are
+    NaN beyond. C_u is a speed (docs/errata.md): the values of Fig. 3b are
     C_u = U_esc (1 - C_rho^((gamma-1)/2)), (49).
 
     Parameters

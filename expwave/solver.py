@@ -1,7 +1,7 @@
 """Lagrangian finite-volume solver of the model equations (8).
 
 The solver is the project's reference: everything it claims is checked
-against exact properties of (8) (verification.md), never against the
+against exact properties of (8) (docs/verification.md), never against the
 paper's composite solution.
 
 Scheme (C core, ``csrc/solver/``; README "Solver")

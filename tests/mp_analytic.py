@@ -1,8 +1,8 @@
 """The analytic formulas of the paper in multiple precision (mpmath).
 
 Each function takes Python floats (the exact binary values of the double
-inputs), evaluates the formula as printed (with the corrections of the
-errata) at a working precision large enough that no step loses digits, and
+inputs), evaluates the formula as printed (with the corrections of
+docs/errata.md) at a working precision large enough that no step loses digits, and
 returns an mpf. Identities such as e^z - 1 = expm1(z) are used where they
 only change how mpmath evaluates, not what.
 """

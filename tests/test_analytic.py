@@ -335,7 +335,7 @@ def test_escape_values_of_the_paper():
     assert round(e.E_inf, 5) == 1.38326
     assert round(e.M_inf, 5) == 1.87113
     assert e.E_err < 1e-10 * e.E_inf and e.M_err < 1e-10 * e.M_inf
-    assert round(e.h_m, 4) == 1.2655                 # errata: h_m = 1.2655/delta
+    assert round(e.h_m, 4) == 1.2655                 # docs/errata.md, C3: h_m = 1.2655/delta
     assert e.k_E == pytest.approx(e.E_inf / 9, rel=1e-15)
     # against mpmath quadrature of (52)
     with mp.workdps(30):
@@ -374,7 +374,7 @@ def test_fig8_energy_ratio_and_crossing():
     t_cross = tau[i] - diff[i] * (tau[i + 1] - tau[i]) / (diff[i + 1] - diff[i])
     assert 6.5 < t_cross < 7.5
     # the same crossing is where the composite energy breaks the bound that
-    # every exact solution obeys (errata): KE <= swept energy for tau < 7
+    # every exact solution obeys (docs/errata.md, C1): KE <= swept energy for tau < 7
     ke = ew.composite_energy(tau - 1, g, d)
     sw = ew.swept_energy(tau - 1, g, d)
     np.testing.assert_array_equal(np.sign(ke - sw), np.sign(diff))

@@ -1,4 +1,4 @@
-"""Tests of the collision closure (spec: coefficients.md)."""
+"""Tests of the collision closure (docs/closure.md)."""
 import math
 
 import numpy as np
@@ -11,7 +11,7 @@ KAPPA = 0.4
 
 
 def rates(e, beta, kappa=KAPPA):
-    """A, B, C of the energy exchange, written directly from the spec."""
+    """A, B, C of the energy exchange, written directly from docs/closure.md."""
     eta_t = kappa * (1 + beta) / (2 * (1 + kappa))
     A = (1 - e * e) / 4 + eta_t * (1 - eta_t)
     B = eta_t ** 2 / kappa
@@ -53,7 +53,7 @@ def test_elastic_escape_velocity_monotonic_from_3_to_6():
     assert np.all(c.valid)
 
 
-# Sample values of the spec, kappa = 0.4: e, beta, theta_0, alpha_t, C_0, C_1, gamma, delta
+# Sample values of docs/closure.md, kappa = 0.4: e, beta, theta_0, alpha_t, C_0, C_1, gamma, delta
 SAMPLES = [
     ("1.0", "0.0", "0.4", "0.952380952381", "-0.665637745869", "-0.0512820512821",
      "1.50061050061", "0.393716487885"),
@@ -84,7 +84,7 @@ def test_sample_values(row):
 
 
 def test_sample_values_against_spec_formulas():
-    """The C closure equals the spec's formulas evaluated in Python (rtol 1e-12)."""
+    """The C closure equals the formulas of docs/closure.md evaluated in Python (rtol 1e-12)."""
     e = np.array([1.0, 0.95, 0.9, 0.8, 0.7, 0.5])[:, None]
     beta = np.linspace(-0.95, 1.0, 40)[None, :]
     c = expwave.coefficients(e, beta)

@@ -1,6 +1,6 @@
 """Verification of the finite-volume solver against exact properties of (8).
 
-References (verification.md): the classical centred rarefaction (13) at
+References (docs/verification.md, "Exact references and identities"): the classical centred rarefaction (13) at
 delta = 0, scale invariance in (tau, x), the energy bound and budget, the
 exact momentum, the undisturbed state (11) and head (12), the head
 expansion (35)-(36) to first order, delta -> 0 continuity, and convergence

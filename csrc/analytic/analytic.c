@@ -4,7 +4,7 @@
  *   velocity        composite u_s, (42)
  *   density         composite rho_s, full form (43)
  *   density_simple  simplified rho_s, (45)
- *   pressure        P_s of (46)-(47), with rho_s^gamma (errata: not rho_s^2)
+ *   pressure        P_s of (46)-(47), with rho_s^gamma (docs/errata.md, T6: not rho_s^2)
  *   terminal        U(x) of (41), c = 1
  *   classical       (13), delta = 0
  *   head            (35)-(36), corrected (36c): P = (1 + rho_H1 eps)^gamma tau^-2

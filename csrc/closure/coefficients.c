@@ -3,7 +3,7 @@
  *
  * Dilute gas of inelastic rough spheres, two-temperature Maxwellian
  * collision model with a first-order Chapman-Enskog step (the project's
- * spec/coefficients.md).  The paper uses the results through (3), (4),
+ * docs/closure.md).  The paper uses the results through (3), (4),
  * (6), (8d) and (13e).
  *
  * Every difference that vanishes in a limit of physical interest is

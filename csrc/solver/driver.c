@@ -46,11 +46,10 @@
  * default) the step is moreover clipped at the time when the exact head
  * (12) reaches its next face, so the head crosses exactly one cell per
  * step.  The head is a weak discontinuity (u_h jumps), and a second-order
- * scheme that captures it smears it by its fourth-order dissipation: the
- * measured L1 orders are then about 1.5 near the head at cfl = 0.45 and
- * fall with cfl.  At local Courant number 1 the upwind update of the
- * undisturbed side is exact and the head stays on the mesh faces; the
- * measured L1 order returns to 1.8-1.95 (docs/verification.md).  Behind
+ * scheme that captures it smears it by its fourth-order dissipation, which
+ * lowers the L1 order near the head.  At local Courant number 1 the upwind
+ * update of the undisturbed side is exact and the head stays on the mesh
+ * faces (measurements: docs/verification.md, "Measurement history").  Behind
  * the head the Lagrangian sound speed is below the undisturbed one (the
  * gas only expands and cools) and cells grow with h, so the head cells
  * bind the CFL condition and the step stays stable.  A step is also

@@ -39,10 +39,9 @@
  * 10^2-10^4 times the sound speed) extrapolates the two face velocities
  * past each other.  There the two-rarefaction formula, whose P* grows like
  * the 2 gamma/(gamma-1)-th power of the approach speed (the fifth power
- * for gamma = 5/3) instead of its square, gave face pressures 10^8 times
- * those of the cells and destroyed the tail (gamma = 5/3, N = 200,
- * tau ~ 3e6); the acoustic and two-shock values grow linearly and
- * quadratically and stay positive.  Weak waves (|P* - P_K| <= P_K/2 on
+ * for gamma = 5/3) instead of its square, gives face pressures far above
+ * those of the cells and destroys the tail; the acoustic and two-shock
+ * values grow linearly and quadratically and stay positive.  Weak waves (|P* - P_K| <= P_K/2 on
  * both sides) are not affected.
  *
  * Vacuum generation.  A non-positive numerator means that the two sides
@@ -58,9 +57,9 @@
  * cold, free-streaming tail of a run with delta > 0, where the sound speed
  * falls like tau^-((gamma-1)/2) while the velocity difference between two
  * cells is frozen: at fixed N the tail always ends up hypersonic at the
- * scale of a cell (gamma = 5/3, N = 200: between cells 0 and 1 from
- * tau ~ 5e4).  These faces are counted (ew_sv_rp_count.vacuum).  Only a
- * non-finite state is reported as an error.
+ * scale of a cell.  These faces are counted (ew_sv_rp_count.vacuum).  Only
+ * a non-finite state is reported as an error.
+ * Measurements: docs/verification.md, "Measurement history".
  */
 #include <math.h>
 

@@ -2,7 +2,7 @@
  * source.c -- the sink of (8c), integrated exactly.
  *
  * At fixed specific volume (8c) reads dP/dt = -2 delta rho^(1/2) P^(3/2),
- * so P^(-1/2) grows linearly in time (verification.md):
+ * so P^(-1/2) grows linearly in time (docs/verification.md, "The model"):
  *     P(t + tau) = (P^(-1/2) + delta sqrt(rho) tau)^(-2) = P q^2,
  *     q = 1 / (1 + delta tau C),   C = sqrt(rho P).
  * e = P/(gamma (gamma-1) rho) and C scale with q^2 and q: one division per

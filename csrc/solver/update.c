@@ -33,11 +33,10 @@
  * velocities: the adiabatic work plus a term of the size of du times the
  * speed w of the faces relative to the cell.  In the cold, free-streaming
  * tail of a run with delta > 0 the velocity difference across a cell is
- * far larger than the sound speed (w/a ~ 10-100 at tau ~ 1e3 next to the
- * vacuum, growing like tau^((gamma-1)/2) since e ~ V^(1-gamma) there), the
- * second term is as large as e itself, and a second-order step drives
- * alternate cells hot and cold until one reaches e < 0 (gamma = 5/3,
- * tau ~ 4e3, N = 200).  Where the flow is smooth and resolved, w is
+ * far larger than the sound speed (w/a grows like tau^((gamma-1)/2) next
+ * to the vacuum, since e ~ V^(1-gamma) there), the second term is as large
+ * as e itself, and a second-order step drives alternate cells hot and cold
+ * until one reaches e < 0.  Where the flow is smooth and resolved, w is
  * u_h dh/2 and e/w^2 = O(N^2).  So a cell with
  *     e_cons < eta w^2,   w = max(|u*_i - u_old|, |u*_{i+1} - u_old|),
  * takes the isentropic value e_S = e_old (V_old/V_new)^(gamma-1) of the
@@ -47,13 +46,7 @@
  * form is the exact one there.  The energy e_cons - e_S this removes
  * (negative when it adds) is kept per cell in fix[] and reported in the
  * budget as `entropy_fix`.  eta = 0 switches the mechanism off.
- * Measured (delta = 1, gamma = 5/3): next to the vacuum at tau = 1e6 the
- * total energy gave e_cons = -3e-4 where e_S = 2e-8; without the switch
- * the first-order repair above hides this until tau ~ 4e3 (hundreds of
- * repairs per run).  With eta = 1e-2 no repair is needed to tau = 1e8;
- * entropy_fix at tau = 1e8 is -2.8e-6, -8e-9, -1.4e-11 for N = 200, 800,
- * 3200, and the kinetic energy moves by at most 4e-6, 1.5e-8, 5e-11.  The
- * switch never acts at delta = 0 (no cell switched at N = 1600).
+ * Measurements: docs/verification.md, "Measurement history".
  */
 #include <math.h>
 

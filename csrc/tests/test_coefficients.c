@@ -38,7 +38,7 @@ test_limits(ew_test_state *t)
 static void
 test_samples(ew_test_state *t)
 {
-    /* e, beta, theta_0, alpha_t, C_0, C_1, gamma, delta (spec table). */
+    /* e, beta, theta_0, alpha_t, C_0, C_1, gamma, delta (docs/closure.md). */
     static const double tab[][8] = {
         {1.0, 0.0, 0.4, 0.952380952381, -0.665637745869, -0.0512820512821,
          1.50061050061, 0.393716487885},
