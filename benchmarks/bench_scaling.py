@@ -53,16 +53,8 @@ def run(g, tau, cells, repeat=5):
             "cpu": cost}
 
 
-def main():
-    date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
-    cond = f"{date}; {cpu_model()}, 2 cores shared; {build_id()}; CPU time, medians of 5 runs"
-    lines = ["# Scaling of the solver (`benchmarks/bench_scaling.py`)", "",
-             f"Measured {cond}; delta = 1, order 2, graded mesh.", ""]
-
-    def out(s=""):
-        print(s, flush=True)
-        lines.append(s)
-
+def tables_against_tau(out):
+    """Parts 1 and 2: the default run and the fixed cell size against tau_end."""
     results = {}
     for mode in ("default", "fixed"):
         if mode == "default":
@@ -87,6 +79,11 @@ def main():
                         f"{r['cell_updates']} | {r['cpu'] * 1e3:.2f} ms | {r['steps'] / L:.1f} | "
                         f"{r['cells_max'] / L:.1f} |")
             results[(mode, gname)] = rs
+    return results
+
+
+def table_against_cells(out):
+    """Part 3: the cost against cells at tau = 1000, gamma = 5/3."""
     out("\n## Against cells (gamma = 5/3, tau = 1000)\n")
     out("| cells | steps | steps / cells | cell updates | CPU | ns per cell update |")
     out("| ---: | ---: | ---: | ---: | ---: | ---: |")
@@ -103,7 +100,11 @@ def main():
     if len(ok) >= 2:
         p = np.polyfit(np.log([r["cells"] for r in ok]), np.log([r["cpu"] for r in ok]), 1)[0]
         out(f"\nFitted CPU ~ cells^{p:.2f} over cells = {ok[0]['cells']}...{ok[-1]['cells']}.")
+    return rc
 
+
+def plot(results, rc, cond, path):
+    """The three panels of results/scaling.png."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -140,13 +141,26 @@ def main():
     ax[2].legend(fontsize=8)
     fig.suptitle("expwave solver scaling: " + cond, fontsize=9)
     fig.tight_layout()
-    res = HERE / "results"
-    res.mkdir(exist_ok=True)
-    fig.savefig(res / "scaling.png", dpi=100)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+def main(res=HERE / "results"):
+    date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    cond = f"{date}; {cpu_model()}, 2 cores shared; {build_id()}; CPU time, medians of 5 runs"
+    lines = ["# Scaling of the solver (`benchmarks/bench_scaling.py`)", "",
+             f"Measured {cond}; delta = 1, order 2, graded mesh.", ""]
+
+    def out(s=""):
+        print(s, flush=True)
+        lines.append(s)
+
+    results = tables_against_tau(out)
+    rc = table_against_cells(out)
+    res.mkdir(exist_ok=True)
+    plot(results, rc, cond, res / "scaling.png")
     (res / "scaling.md").write_text("\n".join(lines) + "\n")
     return 0
-
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -439,8 +439,8 @@ class Solver:
         return lo + int(j[-1]) if j.size else -1
 
     # -- the run (solver/driver.c) --------------------------------------------------
-    def run(self, t_out):
-        out = []
+    def start(self):
+        """The initial state; returns (t, head, kink offset, sync face)."""
         t = self.t0
         head = 0.0
         if t > 0.0:
@@ -456,55 +456,76 @@ class Solver:
         sync = 1
         while self.hf[sync] <= head:
             sync += 1
-        g, delta = self.g, self.delta
+        return t, kink, sync
+
+    def step_size(self, t, t_k, kink, sync):
+        """Step 1: the end t1 of the step, whether it is synchronised with
+        the head, and the next sync face."""
+        dt = self.cfl * self.cfl_dt()
+        synced, t_sync = False, 0.0
+        if self.cfl == 1.0:
+            tf = self.head_time(self.hf[sync] - kink)
+            while tf <= t:
+                sync += 1
+                tf = self.head_time(self.hf[sync] - kink)
+            if tf - t <= dt:
+                dt, t_sync, synced = tf - t, tf, True
+        if not dt > 0.0:
+            raise NonPhysical(f"time step not positive at t = {t}")
+        last = False
+        if dt >= t_k - t:
+            dt, last = t_k - t, True
+            synced = synced and t_sync == t_k
+        elif not synced and dt > 0.5 * (t_k - t):
+            dt = 0.5 * (t_k - t)
+        return (t_k if last else (t_sync if synced else t + dt)), synced, sync
+
+    def hydro(self, t, t1):
+        """Step 3: the hydro step from the state after the first sink half."""
+        g, dt = self.g, t1 - t
+        Pinf = 1.0 / ((1.0 + self.delta * t) * (1.0 + self.delta * t1))
+        self.flux_pressure(dt)
+        self.ghost(Pinf)
+        self.reconstruct(dt)
+        self.riemann(1, self.n)
+        self.boundary_fluxes(Pinf)
+        K0 = self.P[0] * math.pow(self.V[0], g)
+        bad = self.update(dt)
+        V0 = self.Vn[0]
+        if 0.0 < V0 < _INF:     # isentropic cell next to the vacuum
+            P0 = K0 * math.pow(V0, -g)
+            self.en[0] = P0 * V0 / self.ggm1
+            self.P[0], self.rho[0] = P0, 1.0 / V0
+            self.C[0] = math.sqrt(P0 / V0)
+        if bad:
+            i = self.repair(dt, Pinf)
+            if i >= 0:
+                raise NonPhysical(f"non-physical state at cell {i}, t = {t1}")
+        self.V, self.Vn = self.Vn, self.V
+        self.u, self.un = self.un, self.u
+        self.e, self.en = self.en, self.e
+
+    def frame(self, t_k):
+        n = self.n
+        u, dh = self.u[:n].copy(), self.dh[:n].copy()
+        return {"t": t_k, "h": self.h[:n].copy(), "dh": dh, "u": u,
+                "rho": self.rho[:n].copy(), "P": self.P[:n].copy(),
+                "kinetic": float(np.sum(0.5 * u * u * dh)),
+                "momentum": float(np.sum(np.abs(u) * dh)),
+                "steps": self.steps, "cell_updates": self.cell_updates}
+
+    def run(self, t_out):
+        """The driver of the C solver (driver.c): Strang steps to each output
+        time, the active region kept `buffer` clean cells ahead."""
+        out = []
+        t, kink, sync = self.start()
         for t_k in t_out:
             while t < t_k:
-                # Step 1. time step, synchronised with the head at cfl = 1
-                dt = self.cfl * self.cfl_dt()
-                synced, t_sync = False, 0.0
-                if self.cfl == 1.0:
-                    tf = self.head_time(self.hf[sync] - kink)
-                    while tf <= t:
-                        sync += 1
-                        tf = self.head_time(self.hf[sync] - kink)
-                    if tf - t <= dt:
-                        dt, t_sync, synced = tf - t, tf, True
-                if not dt > 0.0:
-                    raise NonPhysical(f"time step not positive at t = {t}")
-                last = False
-                if dt >= t_k - t:
-                    dt, last = t_k - t, True
-                    synced = synced and t_sync == t_k
-                elif not synced and dt > 0.5 * (t_k - t):
-                    dt = 0.5 * (t_k - t)
-                t1 = t_k if last else (t_sync if synced else t + dt)
+                t1, synced, sync = self.step_size(t, t_k, kink, sync)
                 dt = t1 - t
-                # Step 2. sink, first half
-                self.sink(0.5 * dt)
-                # Step 3. hydro
-                Pinf = 1.0 / ((1.0 + delta * t) * (1.0 + delta * t1))
-                self.flux_pressure(dt)
-                self.ghost(Pinf)
-                self.reconstruct(dt)
-                self.riemann(1, self.n)
-                self.boundary_fluxes(Pinf)
-                K0 = self.P[0] * math.pow(self.V[0], g)
-                bad = self.update(dt)
-                V0 = self.Vn[0]
-                if 0.0 < V0 < _INF:     # isentropic cell next to the vacuum
-                    P0 = K0 * math.pow(V0, -g)
-                    self.en[0] = P0 * V0 / self.ggm1
-                    self.P[0], self.rho[0] = P0, 1.0 / V0
-                    self.C[0] = math.sqrt(P0 / V0)
-                if bad:
-                    i = self.repair(dt, Pinf)
-                    if i >= 0:
-                        raise NonPhysical(f"non-physical state at cell {i}, t = {t1}")
-                self.V, self.Vn = self.Vn, self.V
-                self.u, self.un = self.un, self.u
-                self.e, self.en = self.en, self.e
-                # Step 4. sink, second half
-                self.sink(0.5 * dt)
+                self.sink(0.5 * dt)                 # Step 2. sink, first half
+                self.hydro(t, t1)                   # Step 3. hydro
+                self.sink(0.5 * dt)                 # Step 4. sink, second half
                 t = t1
                 self.steps += 1
                 if synced:
@@ -514,15 +535,8 @@ class Solver:
                 j = self.last_disturbed(t)
                 if j >= 0:
                     self.grow(j + 1 + self.buffer, t)
-            n = self.n
-            u, dh = self.u[:n].copy(), self.dh[:n].copy()
-            out.append({"t": t_k, "h": self.h[:n].copy(), "dh": dh, "u": u,
-                        "rho": self.rho[:n].copy(), "P": self.P[:n].copy(),
-                        "kinetic": float(np.sum(0.5 * u * u * dh)),
-                        "momentum": float(np.sum(np.abs(u) * dh)),
-                        "steps": self.steps, "cell_updates": self.cell_updates})
+            out.append(self.frame(t_k))
         return out
-
 
 def simulate(gamma, delta, t, cells=200, order=2, mesh="graded", cfl=1.0,
              t0=0.0, limiter="mc", riemann="acoustic", grading=2.5, buffer=8,

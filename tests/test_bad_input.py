@@ -572,6 +572,8 @@ def _sim_case(label, expect, name=None, **override):
 
 
 def _simulate_cases():
+    # A table of cases, one line each, grouped by parameter: it reads best
+    # in one place, so it is longer than a function usually is.
     num = dict(nan=math.nan, pinf=INF, ninf=-INF, negative=-1.0)
     for k, v in num.items():
         _sim_case(k, "ValueError", gamma=v)
