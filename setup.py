@@ -71,11 +71,14 @@ def core_sources():
 def extension():
     cflags, libs = gsl_flags()
     extra = shlex.split(os.environ.get("EW_EXTRA_CFLAGS", ""))
+    flags = core_flags() + extra
     return Extension(
         "expwave._core",
         sources=core_sources(),
         include_dirs=["csrc", _NumpyInclude()],
-        extra_compile_args=cflags + core_flags() + extra,
+        # the flags that decide the rounding, for _core.build_flags
+        define_macros=[("EW_PY_BUILD_FLAGS", '"' + " ".join(flags).replace('"', "") + '"')],
+        extra_compile_args=cflags + flags,
         extra_link_args=libs + shlex.split(os.environ.get("EW_EXTRA_LDFLAGS", "")),
         depends=sorted(glob.glob("csrc/*.h") + glob.glob("csrc/*/*.h")) + ["csrc/flags.mk"],
     )

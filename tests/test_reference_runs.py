@@ -1,15 +1,21 @@
 """Stored solver runs (tests/data/reference_runs.npz) against fresh ones.
 
-On the build that made the archive (same compiler, C library and machine,
-recorded in it) every field, diagnostic and counter must be identical bit
-for bit: a refactoring of the solver must not change a single rounding.
-On another build the compiler may contract or reorder floating-point
-operations and the C library's pow/log1p/expm1 may differ by an ulp; the
-comparison then allows a relative difference of REL_OTHER_BUILD of each
-quantity's largest magnitude and equal integer counters except the
-Riemann fallbacks (a face next to a switching threshold may go either
-way).  That tolerance is an assumption about how far rounding differences
-grow over a few hundred steps, not a measured bound.
+On the build that made the archive (same compiler, compile flags, C
+library and machine, recorded in it) every field, diagnostic and counter
+must be identical bit for bit: a refactoring of the solver must not change
+a single rounding.  On another build the compiler may contract or reorder
+floating-point operations and the C library's pow/log1p/expm1 may differ by
+an ulp.  The comparison then allows a difference of REL_OTHER_BUILD times
+each quantity's largest magnitude over the run, the same integer counters
+except the Riemann fallbacks (a face next to a switching threshold may go
+either way), and dt_min, dt_max to REL_OTHER_BUILD relative.
+
+REL_OTHER_BUILD was set from a measurement: the same sources built with
+-mfma -mavx2 -ffp-contract=fast (fused multiply-adds everywhere, a typical
+difference between compilers) gave at most 3.3e-14 of the scale in the
+fields, 3.0e-14 in entropy_fix and 3.4e-11 in the residual (itself a
+round-off quantity), with every counter equal; 1e-9 leaves a margin of 30
+over the largest.
 """
 import json
 import os
@@ -26,7 +32,7 @@ sys.path.insert(0, os.path.join(HERE, "data"))
 import make_reference_runs as ref  # noqa: E402
 
 PATH = os.path.join(HERE, "data", "reference_runs.npz")
-REL_OTHER_BUILD = 1e-6
+REL_OTHER_BUILD = 1e-9
 
 
 @pytest.fixture(scope="module")
@@ -45,6 +51,7 @@ def fresh():
 def same_build(meta):
     b = meta["build"]
     return (b["compiler"] == expwave._core.compiler
+            and b.get("flags") == expwave._core.build_flags
             and b["libc"] == " ".join(platform.libc_ver())
             and b["machine"] == platform.machine())
 
@@ -73,9 +80,11 @@ def test_reference_run(name, stored, fresh):
                 f"{key}: differs from the stored run, largest difference "
                 f"{np.max(np.abs(a.astype(float) - b.astype(float)))}")
         elif q == "info":
-            keep = [i for i, c in enumerate(meta["counters"])
-                    if c not in ("fallbacks", "dt_min", "dt_max")]
+            names = meta["counters"]
+            keep = [i for i, c in enumerate(names) if c not in ("fallbacks", "dt_min", "dt_max")]
+            dts = [names.index("dt_min"), names.index("dt_max")]
             assert np.array_equal(a[keep], b[keep]), key
+            assert np.allclose(a[dts], b[dts], rtol=REL_OTHER_BUILD, atol=0), key
         else:
             scale = np.max(np.abs(b)) if b.size else 0.0
             assert np.allclose(a, b, rtol=0, atol=REL_OTHER_BUILD * scale), key

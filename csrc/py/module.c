@@ -6,12 +6,16 @@
 
 #include <gsl/gsl_errno.h>
 
-/* The compiler that built the extension (the stored reference runs are
-   bit-identical only on the build that made them). */
+/* The compiler and the flags that built the extension (the stored
+   reference runs are bit-identical only on the build that made them);
+   setup.py defines EW_PY_BUILD_FLAGS. */
 #ifdef __VERSION__
 #define EW_PY_COMPILER __VERSION__
 #else
 #define EW_PY_COMPILER "unknown"
+#endif
+#ifndef EW_PY_BUILD_FLAGS
+#define EW_PY_BUILD_FLAGS "unknown"
 #endif
 
 /* The one mapping from ew_status to Python exceptions. */
@@ -152,6 +156,7 @@ PyInit__core(void)
         return NULL;
     if (PyModule_AddStringConstant(m, "version", EW_VERSION) < 0
         || PyModule_AddStringConstant(m, "compiler", EW_PY_COMPILER) < 0
+        || PyModule_AddStringConstant(m, "build_flags", EW_PY_BUILD_FLAGS) < 0
         || PyModule_AddObject(m, "GAMMA_MAX", PyFloat_FromDouble(EW_GAMMA_MAX)) < 0
         || ew_py_add_coefficients(m) < 0
         || ew_py_add_analytic(m) < 0

@@ -49,7 +49,8 @@ COUNTERS = ("steps", "cell_updates", "cells_max", "fallbacks", "repairs",
 def build_id():
     """What the bit-identical comparison depends on."""
     import platform
-    return {"compiler": expwave._core.compiler, "libc": " ".join(platform.libc_ver()),
+    return {"compiler": expwave._core.compiler, "flags": expwave._core.build_flags,
+            "libc": " ".join(platform.libc_ver()),
             "machine": platform.machine(), "numpy": np.__version__}
 
 
