@@ -242,8 +242,7 @@ double ew_energy_factor(double gamma, double alpha_t);
  * P(t + dt) = P(t) / (1 + delta C(t) dt)^2.  Boundary conditions (section 2.3):
  * vacuum (P = 0) at h = 0, the undisturbed state (11) ahead of the head (12).
  *
- * Scheme (the files solver*.c, solver/reconstruct.c, solver/riemann.c say more): cell-
- * centred Godunov in h; order 1 (donor cell) or 2 (MUSCL-Hancock with a
+ * Scheme (the files of csrc/solver/ say more): cell-centred Godunov in h; order 1 (donor cell) or 2 (MUSCL-Hancock with a
  * limiter); Lagrangian acoustic Riemann solver with a two-rarefaction
  * fallback for strong rarefactions (never a negative pressure), a two-shock
  * correction for strong compressions and P* = 0 where the sides separate
