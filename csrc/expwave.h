@@ -5,7 +5,7 @@
  * vacuum: Goldshtein, Shapiro & Gutfinger, "Mechanics of collisional motion
  * of granular materials. Part 4. Expansion wave", J. Fluid Mech. (1996).
  * Equation numbers in this header and in the sources refer to that paper;
- * corrections to its transcription are listed in the project's errata.
+ * corrections to its transcription are listed in docs/errata.md.
  *
  * Conventions
  *   - Every public name starts with ew_ (types, functions) or EW_ (macros,
@@ -56,7 +56,7 @@ const char *ew_strerror(ew_status status);
 
 /* ------------------------------------------------------------------------ */
 /* Coefficient functions of the collision model (closure "maxwell-ce").     */
-/* See spec/coefficients.md of the project for the derivation.              */
+/* The derivation is in docs/closure.md.                                    */
 /* ------------------------------------------------------------------------ */
 
 /* Parameter ranges. */
@@ -103,8 +103,9 @@ ew_status ew_coefficients_compute(double e, double beta, double kappa,
 ew_status ew_beta_min(double e, double kappa, double relax_min,
                       double *beta_min);
 
-/* ---- analytic solution: see the section below (ew_analytic_*) ---------- */
-/* EW-ANALYTIC-BEGIN */
+/* ------------------------------------------------------------------------ */
+/* The paper's analytic solution (csrc/analytic/).                          */
+/* ------------------------------------------------------------------------ */
 /*
  * The paper's closed-form results, in the variables (7): t >= 0, h >= 0,
  * gamma in (1, 5/3], delta >= 0 (finite).  Internally x = delta h and
@@ -133,7 +134,7 @@ double ew_density(double t, double h, double gamma, double delta);
 double ew_density_simple(double t, double h, double gamma, double delta);
 
 /* Pressure P_s = rho_s^gamma / S^2 with S of (46) and rho_s of (45); the
-   power gamma replaces the transcribed 2 of (47) (errata). */
+   power gamma replaces the transcribed 2 of (47) (docs/errata.md, T6). */
 double ew_pressure(double t, double h, double gamma, double delta);
 
 /* Terminal velocity U(delta h), (41a) with c = 1; -U_esc at delta h = 0. */
@@ -154,7 +155,7 @@ void ew_head(double t, double h, double gamma, double delta,
              double *rho, double *u, double *P);
 
 /* Tail expansion (14)-(18) to first order, coefficients as printed, with
-   zeta = h/t (errata for (13d)).  NaN for t = inf. */
+   zeta = h/t (docs/errata.md, T2).  NaN for t = inf. */
 void ew_tail(double t, double h, double gamma, double delta,
              double *rho, double *u, double *P);
 
@@ -228,10 +229,7 @@ double ew_approx_energy(double t, double delta);
 /* m a_0^2 / (2 E_0) of (59): gamma alpha_t / 4 (5/9 for smooth spheres).
    The paper's E(t) of (59)-(60) is 2 * ew_energy_factor * KE. */
 double ew_energy_factor(double gamma, double alpha_t);
-/* EW-ANALYTIC-END */
 
-/* ---- finite-volume solver: see the section below (ew_solver_*) --------- */
-/* EW-SOLVER-BEGIN */
 /* ------------------------------------------------------------------------ */
 /* Lagrangian finite-volume solver of the model equations (8).              */
 /* ------------------------------------------------------------------------ */
@@ -244,8 +242,7 @@ double ew_energy_factor(double gamma, double alpha_t);
  * P(t + dt) = P(t) / (1 + delta C(t) dt)^2.  Boundary conditions (section 2.3):
  * vacuum (P = 0) at h = 0, the undisturbed state (11) ahead of the head (12).
  *
- * Scheme (the files solver*.c, solver/reconstruct.c, solver/riemann.c say more): cell-
- * centred Godunov in h; order 1 (donor cell) or 2 (MUSCL-Hancock with a
+ * Scheme (the files of csrc/solver/ say more): cell-centred Godunov in h; order 1 (donor cell) or 2 (MUSCL-Hancock with a
  * limiter); Lagrangian acoustic Riemann solver with a two-rarefaction
  * fallback for strong rarefactions (never a negative pressure), a two-shock
  * correction for strong compressions and P* = 0 where the sides separate
@@ -428,7 +425,6 @@ ew_status ew_solver_run(ew_solver_workspace *w, ew_solver_info *info);
 /* alloc + run + free. */
 ew_status ew_solver_solve(const ew_solver_config *c, const double *t,
                           size_t nt, ew_solver_info *info);
-/* EW-SOLVER-END */
 
 #ifdef __cplusplus
 }
