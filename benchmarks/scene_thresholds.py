@@ -27,7 +27,7 @@ import numpy as np
 
 import expwave
 
-GAMMAS = [1.05, 1.1, 1.2, 4.0 / 3.0, 1.5, 5.0 / 3.0]
+GAMMAS = [1.01, 1.05, 1.1, 1.2, 4.0 / 3.0, 1.5, 5.0 / 3.0]
 TAU_COMP = 1.0 + np.array([1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0])
 TAU_SOLV = np.array([1.01, 2.0, 10.0, 1e3])
 CELLS = [25, 50, 100, 200, 400, 800]
