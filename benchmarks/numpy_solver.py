@@ -515,8 +515,8 @@ class Solver:
                 "steps": self.steps, "cell_updates": self.cell_updates}
 
     def run(self, t_out):
-        """The driver of the C solver (driver.c): Strang steps to each output
-        time, the active region kept `buffer` clean cells ahead."""
+        """The driver of the C solver (csrc/solver/driver.c): Strang steps to
+        each output time, the active region kept `buffer` clean cells ahead."""
         out = []
         t, kink, sync = self.start()
         for t_k in t_out:

@@ -170,7 +170,7 @@ for _name, _doc in _DOCS.items():
 
 
 def _check_status(status, what):
-    """Raise the exception of the first failed status (module.c maps them)."""
+    """Raise the exception of the first failed status (csrc/py/module.c maps them)."""
     status = np.asarray(status)
     if np.any(status != 0):
         _core.raise_status(int(status[status != 0].flat[0]), what)

@@ -29,8 +29,8 @@ __all__ = ["errstate", "geterr", "ClosureWarning"]
 
 _MODES = ("warn", "raise", "ignore")
 
-#: read by the ufunc loops of expwave._core (analytic_py.c) when an argument
-#: is out of its domain
+#: read by the ufunc loops of expwave._core (csrc/py/analytic_py.c) when an
+#: argument is out of its domain
 _invalid = contextvars.ContextVar("expwave_invalid", default="warn")
 
 

@@ -57,7 +57,7 @@ GRADING = _DEFAULTS["grading"]
 
 #: Threshold eta of the dual-energy switch: a cell whose internal energy
 #: after the conservative update is below eta w^2 (w the largest speed of
-#: its faces relative to it) is advanced isentropically instead (README).
+#: its faces relative to it) is advanced isentropically instead (docs/verification.md, S5).
 DUAL_ENERGY = _DEFAULTS["dual_energy"]
 
 _OPTION_NAMES = {"mesh": _core.SOLVER_MESHES, "limiter": _core.SOLVER_LIMITERS,
@@ -447,7 +447,7 @@ def simulate(gamma, delta, t, cells=None, order=_DEFAULTS["order"],
     cfl : float, optional
         Courant number in (0, 1]. Default 1: the step is synchronised with
         the head (12), which crosses one cell per step; this is both the
-        cheapest and the most accurate choice (README). Below 1 the step is
+        cheapest and the most accurate choice (README, "Solver"). Below 1 the step is
         ``cfl`` times the acoustic limit (positivity is proven for <= 1/2).
         A cfl so small that the run would need more than 1e10 steps (about
         2 (cells + buffer) / cfl) is refused with ValueError unless

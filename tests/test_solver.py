@@ -74,9 +74,9 @@ def test_classical_default_second_order(g):
 @pytest.mark.parametrize("order,mesh,lo", [(2, "uniform", 0.9), (1, "graded", 0.75),
                                            (1, "uniform", 0.75)])
 def test_classical_other_schemes(order, mesh, lo):
-    """The other combinations converge, at the orders the README reports:
-    about 1 on the uniform mesh (the u_h singularity and the start-up),
-    0.8-0.95 at first order (the head kink)."""
+    """The other combinations converge, at the orders of docs/verification.md
+    (S6): about 1 on the uniform mesh (the u_h singularity and the start-up),
+    0.83-0.99 at first order (the head kink)."""
     errs = [l1_errors(expwave.simulate(G53, 0.0, 1.0, cells=N, order=order, mesh=mesh))
             for N in (200, 400, 800)]
     p = orders(errs)
@@ -239,7 +239,7 @@ def check_long_run(s, g, tau):
 def test_long_run_gamma_53():
     """The cold, hypersonic tail (cell Mach numbers up to 1e4) with the
     default scheme: this failed at tau ~ 4e3 before the two-shock branch
-    and the dual-energy switch (README)."""
+    and the dual-energy switch (docs/verification.md, S5)."""
     tau = np.array([1e3, 1e4, 1e5, 1e6])
     s = expwave.simulate(G53, 1.0, tau - 1)
     check_long_run(s, G53, tau)

@@ -16,9 +16,9 @@
  * The parts the steps call are listed in solver_internal.h; the scheme is
  * summarised in expwave.h.
  *
- * Energy bookkeeping (docs/verification.md, "Energy budget").  The
- * disturbed region is 0 < h < H(t) of (12) (shifted by the kink offset for
- * a start from (13)).  With e_inf(t) = tau^-2 / (gamma (gamma-1)) the
+ * Energy bookkeeping (docs/verification.md, "4. The energy budget and the
+ * energy bound").  The disturbed region is 0 < h < H(t) of (12) (shifted
+ * by the kink offset for a start from (13)).  With e_inf(t) = tau^-2 / (gamma (gamma-1)) the
  * internal energy of the undisturbed gas, and `head` in these sums the
  * exact H at the middle of each sink substep,
  *   internal   = sum (e_i - e_inf) dh_i + head e_inf,
