@@ -18,7 +18,11 @@ velocity, density, density_simple, pressure, terminal_velocity, classical,
 head, tail, wave_head
     The paper's analytic solution as NumPy ufuncs (module ``analytic``).
 density_curve, velocity_curve, x_max, escape, composite_energy, ...
-    Its characteristic curves and integral quantities.
+    Its characteristic curves and integral quantities (the composite
+    formula's, at delta = 1).
+terminal, terminal_history, Terminal, History
+    The model's own terminal quantities and energy history for any
+    (gamma, delta), from a shipped table of solver runs.
 
 Modules not imported here: ``expwave.analyses`` (the paper's formulas held
 against the solver), ``expwave.figures`` (the paper's Figs. 3-8 and more),
@@ -35,9 +39,12 @@ from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        terminal_velocity, velocity, velocity_curve, wave_head,
                        x_max)
 
+from .tables import History, Terminal, terminal, terminal_history
+
 __version__ = _core.version
 
 __all__ = ["__version__", "Coefficients", "coefficients", "beta_min",
            "KAPPA_SOLID_SPHERE"]
 __all__ += ["simulate", "Solution", "load"]
 __all__ += ["analytic"] + list(analytic.__all__)
+__all__ += ["terminal", "Terminal", "terminal_history", "History"]

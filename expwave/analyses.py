@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
 from typing import Callable, Dict, Optional, Sequence, Tuple
 
 import numpy as np
@@ -27,52 +26,12 @@ import numpy as np
 from . import analytic as an
 from .coefficients import coefficients
 from .solver import Solution, simulate
+from .tables import Terminal, _derived
 
 __all__ = ["Study", "Terminal", "terminal_from_series", "field_error",
            "tail_comparison", "GAMMA_SMOOTH"]
 
 GAMMA_SMOOTH = 5.0 / 3.0
-
-
-@dataclass(frozen=True)
-class Terminal:
-    """The terminal (tau -> inf) kinetic energy of the model (8), delta = 1.
-
-    E_inf
-        Best estimate of lim KE(tau), (1/2) int u^2 dh in units of a_0.
-    E_err
-        Its estimated error: discretisation (two resolutions) plus the
-        spread of the extrapolation in tau.
-    E_lower, E_upper
-        Bracket from the kinetic energy at tau_max (Richardson-extrapolated
-        in the resolution, so exact up to the discretisation error): KE(tau)
-        only grows (every cell expands, so the pressure work is positive),
-        and it can at most gain the internal energy present at tau_max plus
-        what the head still sweeps in, tau_max^-2 / (2 gamma (gamma - 1)).
-    M_inf
-        The exact terminal momentum 1/gamma of (8) (verification.md).
-    M_solver
-        The solver's momentum at tau_max divided by (1 - 1/tau_max).
-    tau_max, cells
-        The last output time and the finest resolution used.
-    """
-
-    gamma: float
-    E_inf: float
-    E_err: float
-    E_lower: float
-    E_upper: float
-    M_inf: float
-    M_solver: float
-    tau_max: float
-    cells: int
-    exponent: float
-    detail: dict = field(default_factory=dict, compare=False, repr=False)
-
-    @property
-    def h_m(self) -> float:
-        """Effective escaping mass M_inf^2 / (2 E_inf), (56), delta = 1."""
-        return self.M_inf ** 2 / (2.0 * self.E_inf)
 
 
 def terminal_from_series(tau: np.ndarray, ke: np.ndarray, gamma: float) -> Tuple[float, float, float]:
@@ -182,7 +141,14 @@ class Study:
         return np.logspace(0.25, math.log10(self.terminal_tau), n)
 
     def terminal(self, gamma: float) -> Terminal:
-        """Terminal kinetic energy of (8) at gamma (delta = 1), with its error."""
+        """Terminal kinetic energy of (8) at gamma (delta = 1), with its error.
+
+        From this study's own runs (resolutions terminal_cells and half of it,
+        outputs to terminal_tau), so that a report can be checked at its own
+        settings; :func:`expwave.terminal` gives the tabulated, more accurate
+        value. Returns an :class:`expwave.Terminal` at delta = 1 whose
+        ``solver`` dict holds M_solver, tau_max, cells and the exponent.
+        """
         g = float(gamma)
         if g in self._terminal:
             return self._terminal[g]
@@ -203,10 +169,10 @@ class Study:
         lower = float(fine.kinetic[-1] + (fine.kinetic[-1] - coarse.kinetic[-1]) / 3.0)
         upper = float(lower + fine.internal[-1] + still_swept)
         M_solver = float(fine.momentum[-1] / (1.0 - 1.0 / tau[-1]))
-        t = Terminal(gamma=g, E_inf=E, E_err=err, E_lower=lower, E_upper=upper,
-                     M_inf=1.0 / g, M_solver=M_solver, tau_max=float(tau[-1]),
-                     cells=self.terminal_cells, exponent=p,
-                     detail={"E_fine": E_f, "E_coarse": E_c, "extrap_err": X_f,
+        t = _derived(np.float64(g), np.float64(1.0), E, err, lower, upper, scalar=True,
+                     solver={"M_solver": M_solver, "tau_max": float(tau[-1]),
+                             "cells": self.terminal_cells, "exponent": p,
+                             "E_fine": E_f, "E_coarse": E_c, "extrap_err": X_f,
                              "KE_last": lower})
         self._terminal[g] = t
         return t
