@@ -45,7 +45,7 @@ def test_table_against_fresh_runs(g):
 
 
 @pytest.mark.verify
-@pytest.mark.parametrize("g", [1.007, 1.012, 1.03, 1.06, 1.12, 1.25, 1.45, 1.62])
+@pytest.mark.parametrize("g", [1.007, 1.012, 1.03, 1.065, 1.12, 1.25, 1.45, 1.62])
 def test_table_against_fresh_runs_full_resolution(g):
     assert _not_a_node(g)
     fresh = T.solve_terminal(g)
