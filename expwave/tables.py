@@ -30,8 +30,8 @@ mass) like tau^-(3 gamma - 1)/2. Hence, with sigma = gamma - 1,
     E_1 - L(tau) ~ A tau^-sigma,       U(tau) - E_1 ~ B tau^-(3/2) sigma,
 
 which the runs confirm: the local exponents of the increments of L and U
-fall toward sigma and 1.5 sigma from above (at gamma = 1.05, tau = 1e50:
-1.016 sigma and 1.51 sigma). If the local exponent of a series' increments
+fall toward sigma and 1.5 sigma from above (at gamma = 1.05, tau = 1e40:
+1.03 sigma and 1.62 sigma). If the local exponent of a series' increments
 keeps falling toward its asymptotic value, the remainder after the last
 output lies between the geometric sums with the current exponent and with
 the asymptotic one. The two series give two such intervals; E_1 lies in
@@ -338,9 +338,10 @@ def terminal(gamma, delta=None) -> Terminal:
     E_inf = E_1/delta, M_inf = 1/(gamma delta) (exact), h_m = M_inf^2/(2 E_inf)
     (56), k_E = E_inf/U_esc^2 and k_M = M_inf/U_esc (53). They are not the
     composite formula's (that is :func:`expwave.escape`, at delta = 1).
-    ``E_inf_err`` is the stated error bound, per point: below 1e-6 relative
-    for gamma >= 1.05 and growing toward gamma = GAMMA_LO = 1.005 (about 2 %
-    at gamma = 1.01, docs/terminal.md).
+    ``E_inf_err`` is the stated error bound, per point: at most 1e-6
+    relative for gamma >= 1.14, at most 3.4e-6 down to gamma = 1.056, and
+    growing toward gamma = GAMMA_LO = 1.005, where the extrapolation in tau
+    limits it (1e-3 at 1.02, 1.6 % at 1.01, 8 % at 1.005; docs/terminal.md).
 
     Parameters
     ----------
