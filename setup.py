@@ -86,4 +86,5 @@ def extension():
 
 # The package list is here, not in pyproject.toml: [tool.setuptools] is
 # "beta" in setuptools < 68 and would warn on every build.
-setup(version=version(), packages=["expwave"], ext_modules=[extension()])
+setup(version=version(), packages=["expwave"],
+      package_data={"expwave": ["data/*.npz"]}, ext_modules=[extension()])

@@ -20,7 +20,11 @@ head, tail, wave_head
 Scene, SceneResult
     A scene in SI units, answered by the cheapest model that meets rtol.
 density_curve, velocity_curve, x_max, escape, composite_energy, ...
-    Its characteristic curves and integral quantities.
+    Its characteristic curves and integral quantities (the composite
+    formula's, at delta = 1).
+terminal, terminal_history, Terminal, History
+    The model's own terminal quantities and energy history for any
+    (gamma, delta), from a shipped table of solver runs.
 
 Modules not imported here: ``expwave.analyses`` (the paper's formulas held
 against the solver), ``expwave.figures`` (the paper's Figs. 3-8 and more),
@@ -39,6 +43,8 @@ from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        terminal_velocity, velocity, velocity_curve, wave_head,
                        x_max)
 
+from .tables import History, Terminal, terminal, terminal_history
+
 __version__ = _core.version
 
 __all__ = ["__version__", "Coefficients", "coefficients", "beta_min",
@@ -48,3 +54,4 @@ __all__ += ["errstate", "geterr", "ClosureWarning"]
 __all__ += ["analytic"] + list(analytic.__all__)
 from .scene import Scene, SceneResult
 __all__ += ["Scene", "SceneResult", "GravityWarning", "KnudsenWarning", "DensityWarning"]
+__all__ += ["terminal", "Terminal", "terminal_history", "History"]

@@ -226,7 +226,11 @@ def test_terminal_quantities():
     assert T["M_inf"] == pytest.approx(1 / (s.gamma * s.delta), rel=1e-15)
     # E_inf delta = 0.2366767 for gamma = 5/3 (docs/verification.md S7)
     assert T["E_inf"] * s.delta == pytest.approx(0.2366767, rel=1e-4)
-    assert abs(T["E_inf"] * s.delta - 0.2366767) <= T["E_inf_err"] * s.delta + 1e-7
+    # the scene forwards the shipped table, not a value of its own
+    tab = expwave.terminal(s.gamma, s.delta)
+    assert T["source"].startswith("table")
+    assert T["E_inf"] == float(tab.E_inf) and T["E_inf_err"] == float(tab.E_inf_err)
+    assert T["h_m"] == float(tab.h_m)
     assert T["h_m"] == pytest.approx(4.373, rel=1e-3)
 
 
