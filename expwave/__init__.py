@@ -19,6 +19,9 @@ head, tail, wave_head
     The paper's analytic solution as NumPy ufuncs (module ``analytic``).
 density_curve, velocity_curve, x_max, escape, composite_energy, ...
     Its characteristic curves and integral quantities.
+sweep, ensemble, ensemble_stats, SweepError
+    A callable over a grid of parameters on threads, processes or Dask;
+    mean and standard error over seeded replicas (module ``sweep``).
 
 Modules not imported here: ``expwave.analyses`` (the paper's formulas held
 against the solver), ``expwave.figures`` (the paper's Figs. 3-8 and more),
@@ -34,6 +37,7 @@ from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        head, paper_energy, pressure, swept_energy, tail,
                        terminal_velocity, velocity, velocity_curve, wave_head,
                        x_max)
+from .sweep import SweepError, ensemble, ensemble_stats, sweep
 
 __version__ = _core.version
 
@@ -41,3 +45,4 @@ __all__ = ["__version__", "Coefficients", "coefficients", "beta_min",
            "KAPPA_SOLID_SPHERE"]
 __all__ += ["simulate", "Solution", "load"]
 __all__ += ["analytic"] + list(analytic.__all__)
+__all__ += ["sweep", "ensemble", "ensemble_stats", "SweepError"]

@@ -1,0 +1,826 @@
+"""Sweeps and ensembles: one callable over many parameter points.
+
+:func:`sweep` evaluates ``func(**point)`` at every point of a grid on any
+:class:`concurrent.futures.Executor` (a thread pool by default, a process
+pool, or a Dask cluster through ``Client.get_executor()``) and returns the
+results in grid order as an :class:`xarray.Dataset`.  :func:`ensemble` runs
+one stochastic callable with ``replicas`` independent seeds and returns the
+mean and the standard error of each of its outputs; :func:`ensemble_stats` is
+that reduction on its own, for results computed elsewhere.
+
+Seeds
+-----
+Task ``i`` (the position of its point in the flattened grid, C order) of a
+sweep seeded with ``seed`` receives ``seed=child_seed(seed, i)``
+(:mod:`expwave._seeds`): it depends on ``(seed, i)`` only, never on the
+worker, the executor or the order of completion, so a seeded sweep gives
+the same bits everywhere that runs the same build.
+
+Store
+-----
+``store="study.nc"`` keeps a netCDF file with every finished task, written
+as soon as the task ends; calling the same sweep again reads it and computes
+only the points that are not there yet.  Each task is written in place with
+the ``netCDF4`` library (xarray cannot write part of an existing netCDF
+variable); the file is an ordinary netCDF-4 file, ``xarray.open_dataset``
+reads it.  See ``docs/sweeps.md``.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import inspect
+import numbers
+import operator
+import os
+import pathlib
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from ._seeds import child_seed, resolve_seed
+
+__all__ = ["sweep", "ensemble", "ensemble_stats", "SweepError", "SweepList"]
+
+#: Value of the ``format`` attribute of a store; a store with another value
+#: is refused rather than guessed at.
+STORE_FORMAT = "expwave.sweep/1"
+
+_STATUS_MISSING, _STATUS_DONE, _STATUS_FAILED = 0, 1, 2
+_RESERVED = ("status", "error", "done", "point")
+_POLL = 0.2  # seconds between checks for Ctrl-C while waiting for tasks
+
+
+class SweepError(RuntimeError):
+    """A task of a sweep failed (``errors="raise"``).
+
+    Attributes
+    ----------
+    index : int
+        Task index of the failed point (flattened grid, C order).
+    point : dict
+        Its parameters.
+    partial : xarray.Dataset or SweepList
+        Every result completed before the sweep stopped (missing points NaN
+        or None), with a boolean variable ``done``.
+    missing : list of dict
+        The points without a result.
+
+    The original exception is the ``__cause__``.
+    """
+
+    def __init__(self, message, index, point):
+        super().__init__(message)
+        self.index = index
+        self.point = point
+        self.partial = None
+        self.missing = []
+
+
+class SweepList(list):
+    """Results of a sweep that are not numbers or fixed-shape arrays.
+
+    A list in grid order (flattened, C order); a point without a result
+    (failed or not computed) holds None.  ``points`` are the parameters of
+    each entry, ``errors`` the error text of each ("" where it succeeded),
+    ``done`` whether each has a result, ``seed`` the sweep's seed (None if
+    func takes no seed).
+    """
+
+    points: list
+    errors: list
+    done: list
+    seed: object
+
+
+# ---------------------------------------------------------------- the grid
+class _Grid:
+    """The points of a sweep: an outer product or an explicit list."""
+
+    def __init__(self, grid):
+        if isinstance(grid, Mapping):
+            self._init_product(grid)
+        elif isinstance(grid, Sequence) and not isinstance(grid, (str, bytes)):
+            self._init_points(grid)
+        else:
+            raise TypeError("grid must be a dict of 1-D arrays or a list of "
+                            f"parameter dicts, not {type(grid).__name__}")
+        self.size = int(np.prod(self.shape, dtype=np.int64))
+
+    @staticmethod
+    def _check_name(name, where):
+        if not isinstance(name, str) or not name.isidentifier():
+            raise TypeError(f"grid: {where} names must be identifiers "
+                            f"(keyword arguments of func), got {name!r}")
+        if name in _RESERVED:
+            raise ValueError(f"grid: {name!r} is reserved (the names "
+                             f"{', '.join(_RESERVED)} are used by the result)")
+
+    def _init_product(self, grid):
+        if not grid:
+            raise ValueError("grid must not be empty")
+        self.kind = "product"
+        self.dims = tuple(grid)
+        self.axes = []
+        for name, values in grid.items():
+            self._check_name(name, "parameter")
+            arr = np.asarray(values)
+            if arr.ndim != 1:
+                raise ValueError(f"grid[{name!r}] must be a 1-D array, got shape {arr.shape}")
+            if arr.size == 0:
+                raise ValueError(f"grid[{name!r}] must not be empty")
+            self.axes.append(arr)
+        self.shape = tuple(a.size for a in self.axes)
+        self.coords = {name: ((name,), arr) for name, arr in zip(self.dims, self.axes)}
+
+    def _init_points(self, grid):
+        if len(grid) == 0:
+            raise ValueError("grid must not be empty")
+        self.kind = "points"
+        self.dims = ("point",)
+        self.shape = (len(grid),)
+        self.points = []
+        for k, p in enumerate(grid):
+            if not isinstance(p, Mapping):
+                raise TypeError(f"grid[{k}] must be a dict of parameters, not {type(p).__name__}")
+            for name in p:
+                self._check_name(name, "parameter")
+            self.points.append(dict(p))
+        # one coordinate per parameter, if every point has the same scalar ones
+        self.coords = {}
+        keys = list(self.points[0])
+        if all(list(p) == keys for p in self.points):
+            for name in keys:
+                vals = [p[name] for p in self.points]
+                if all(isinstance(v, (numbers.Real, str, np.generic)) and
+                       np.ndim(v) == 0 for v in vals):
+                    arr = np.asarray(vals)
+                    if arr.dtype.kind in "biufU":
+                        self.coords[name] = (("point",), arr)
+
+    def index(self, i):
+        """Grid indices (a tuple) of task i."""
+        return tuple(int(j) for j in np.unravel_index(i, self.shape))
+
+    def point(self, i):
+        """The parameters of task i as a dict of plain Python values."""
+        if self.kind == "points":
+            return dict(self.points[i])
+        return {name: _plain(arr[j]) for name, arr, j in
+                zip(self.dims, self.axes, self.index(i))}
+
+
+def _plain(x):
+    return x.item() if isinstance(x, np.generic) else x
+
+
+def _takes_seed(func):
+    try:
+        params = inspect.signature(func).parameters
+    except (TypeError, ValueError):
+        return False
+    p = params.get("seed")
+    return p is not None and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)
+
+
+def _func_name(func):
+    name = getattr(func, "__qualname__", None) or getattr(func, "__name__", None)
+    if name is None and hasattr(func, "func"):  # functools.partial
+        return "partial(" + _func_name(func.func) + ")"
+    mod = getattr(func, "__module__", None)
+    return f"{mod}.{name}" if mod and name else (name or type(func).__name__)
+
+
+def _run_task(func, kwargs, index):
+    """What a worker runs for task ``index`` (module level: it pickles)."""
+    return func(**kwargs)
+
+
+def _fields(value):
+    """A result as {name: array} (numbers, fixed-shape arrays or a dict of
+    them), or None for anything else."""
+    if isinstance(value, Mapping):
+        if not value:
+            return None
+        items = value.items()
+    else:
+        items = [("result", value)]
+    out = {}
+    for name, v in items:
+        if not isinstance(name, str) or not name.isidentifier() or name in _RESERVED:
+            return None
+        if not isinstance(v, (numbers.Number, np.ndarray, np.generic, list, tuple)):
+            return None
+        try:
+            arr = np.asarray(v)
+        except (ValueError, TypeError):
+            return None
+        if arr.dtype.kind not in "biufc":
+            return None
+        out[name] = arr
+    return out
+
+
+def _error_text(exc):
+    return f"{type(exc).__name__}: {exc}"
+
+
+# ---------------------------------------------------------------- the store
+class _Store:
+    """A netCDF file holding the finished tasks of one sweep."""
+
+    def __init__(self, path, grid, seed, func_name):
+        try:
+            import netCDF4
+        except ImportError as exc:  # pragma: no cover - depends on the install
+            raise ImportError("sweep(store=...) needs the netCDF4 package "
+                              "(pip install netCDF4)") from exc
+        self._netCDF4 = netCDF4
+        self.path = str(path)
+        self.grid = grid
+        self.stored_seed = None
+        if os.path.exists(self.path):
+            self.nc = netCDF4.Dataset(self.path, "a")
+            try:
+                self._check(seed)
+            except BaseException:
+                self.nc.close()
+                raise
+        else:
+            self.nc = netCDF4.Dataset(self.path, "w", format="NETCDF4")
+            try:
+                self._create(seed, func_name)
+            except BaseException:
+                self.nc.close()
+                os.remove(self.path)
+                raise
+        self.nc.set_auto_mask(False)
+
+    def _create(self, seed, func_name):
+        nc, grid = self.nc, self.grid
+        for name, size in zip(grid.dims, grid.shape):
+            nc.createDimension(name, size)
+        for name, (dims, arr) in grid.coords.items():
+            if arr.dtype.kind == "U":
+                v = nc.createVariable(name, str, dims)
+                v[:] = arr.astype(object)
+            elif arr.dtype.kind in "biuf":
+                v = nc.createVariable(name, arr.dtype if arr.dtype.kind != "b" else "i1", dims)
+                v[:] = arr
+            else:
+                raise TypeError(f"store: the values of grid[{name!r}] ({arr.dtype}) "
+                                "cannot be written to netCDF; use numbers or strings")
+        st = nc.createVariable("status", "i1", grid.dims, fill_value=False)
+        st[:] = np.full(grid.shape, _STATUS_MISSING, dtype=np.int8)
+        st.flag_values = np.array([0, 1, 2], dtype="i1")
+        st.flag_meanings = "missing done failed"
+        nc.createVariable("error", str, grid.dims)
+        nc.format = STORE_FORMAT
+        nc.grid = grid.kind
+        nc.seed = "" if seed is None else str(seed)
+        nc.func = func_name
+        nc.tasks = grid.size
+        nc.sync()
+
+    def _check(self, seed):
+        nc, grid = self.nc, self.grid
+        where = f"store {self.path!r}"
+        if getattr(nc, "format", None) != STORE_FORMAT:
+            raise ValueError(f"{where} is not a sweep store (no format = {STORE_FORMAT!r})")
+        if nc.grid != grid.kind or tuple(nc.variables["status"].dimensions) != grid.dims \
+                or tuple(nc.variables["status"].shape) != grid.shape:
+            raise ValueError(f"{where} was written for a different grid "
+                             f"(dims {nc.variables['status'].dimensions}, shape "
+                             f"{nc.variables['status'].shape}; this sweep: {grid.dims}, {grid.shape})")
+        for name, (dims, arr) in grid.coords.items():
+            if name not in nc.variables:
+                raise ValueError(f"{where} has no coordinate {name!r}: a different grid")
+            old = np.asarray(nc.variables[name][:])
+            same = (list(old) == list(arr)) if arr.dtype.kind == "U" else \
+                np.array_equal(old, arr.astype(old.dtype))
+            if not same:
+                raise ValueError(f"{where} was written for different values of {name!r}")
+        stored = nc.seed
+        mine = "" if seed is None else str(seed)
+        if stored != mine and seed is not None:
+            raise ValueError(f"{where} was written with seed {stored or None}; "
+                             f"this sweep has seed {mine}")
+        self.stored_seed = int(stored) if stored else None
+
+    def template(self):
+        """{name: extra shape} of the result variables already in the store."""
+        out = {}
+        for name, v in self.nc.variables.items():
+            if name in ("status", "error") or name in self.grid.coords:
+                continue
+            out[name] = tuple(v.shape[len(self.grid.dims):])
+        return out
+
+    def status(self):
+        return np.asarray(self.nc.variables["status"][:]).reshape(-1).astype(np.int8)
+
+    def load(self, i):
+        idx = self.grid.index(i)
+        return {name: np.asarray(self.nc.variables[name][idx], dtype=np.float64)
+                for name in self.template()}
+
+    def error(self, i):
+        return str(self.nc.variables["error"][self.grid.index(i)] or "")
+
+    def add_variables(self, fields):
+        nc = self.nc
+        for name, arr in fields.items():
+            if arr.dtype.kind == "c":
+                raise TypeError(f"store: result {name!r} is complex, which netCDF cannot hold")
+            dims = []
+            for j, n in enumerate(arr.shape):
+                d = f"{name}_dim_{j}"
+                nc.createDimension(d, n)
+                dims.append(d)
+            nc.createVariable(name, "f8", self.grid.dims + tuple(dims), fill_value=np.nan)
+        nc.sync()
+
+    def write(self, i, fields):
+        idx = self.grid.index(i)
+        for name, arr in fields.items():
+            self.nc.variables[name][idx] = arr
+        self.nc.variables["status"][idx] = _STATUS_DONE
+        self.nc.variables["error"][idx] = ""
+        self.nc.sync()
+
+    def write_error(self, i, text):
+        idx = self.grid.index(i)
+        self.nc.variables["error"][idx] = text
+        self.nc.variables["status"][idx] = _STATUS_FAILED
+        self.nc.sync()
+
+    def close(self):
+        if self.nc.isopen():
+            self.nc.close()
+
+
+# ---------------------------------------------------------------- results
+class _Results:
+    """Results of the tasks as they arrive, and their assembly."""
+
+    def __init__(self, grid, store):
+        self.grid = grid
+        self.n = grid.size
+        self.values = [None] * self.n   # {name: array} while tabular
+        self.raw = [None] * self.n      # what func returned
+        self.errors = [""] * self.n
+        self.status = np.zeros(self.n, dtype=np.int8)
+        self.store = store
+        self.template = None          # {name: shape} while results are tabular
+        self.tabular = True
+        if store is not None:
+            tpl = store.template()
+            self.template = tpl or None
+            st = store.status()
+            for i in np.flatnonzero(st == _STATUS_DONE):
+                self.values[i] = self.raw[i] = store.load(int(i))
+                self.status[i] = _STATUS_DONE
+
+    def add(self, i, value):
+        fields = _fields(value) if self.tabular else None
+        if self.tabular:
+            if fields is None:
+                shape_ok = False
+            elif self.template is None:
+                shape_ok = True
+            else:
+                shape_ok = ({k: v.shape for k, v in fields.items()} == self.template)
+            if not shape_ok:
+                if self.store is not None:
+                    raise TypeError(
+                        f"sweep: the result at {self.grid.point(i)} is not like the others "
+                        f"({_describe(value)}; expected {self.template or 'numbers or arrays'}): "
+                        "a store needs numbers, fixed-shape arrays or dicts of those")
+                self.tabular = False
+                # from now on keep the raw values; convert what is tabular back
+            elif self.template is None:
+                self.template = {k: v.shape for k, v in fields.items()}
+                if self.store is not None:
+                    self.store.add_variables(fields)
+        if self.tabular:
+            if self.store is not None:
+                self.store.write(i, fields)
+                fields = {k: np.asarray(v, dtype=np.float64) for k, v in fields.items()}
+            self.values[i] = fields
+        self.raw[i] = value
+        self.status[i] = _STATUS_DONE
+
+    def fail(self, i, exc):
+        self.errors[i] = _error_text(exc)
+        self.status[i] = _STATUS_FAILED
+        self.values[i] = self.raw[i] = None
+        if self.store is not None:
+            self.store.write_error(i, self.errors[i])
+
+    def missing(self):
+        return [self.grid.point(int(i)) for i in np.flatnonzero(self.status != _STATUS_DONE)]
+
+    def assemble(self, *, seed, errors, func_name, partial=False):
+        done = self.status == _STATUS_DONE
+        if not self.tabular:
+            out = SweepList(self.raw[i] if done[i] else None for i in range(self.n))
+            out.points = [self.grid.point(i) for i in range(self.n)]
+            out.errors = list(self.errors)
+            out.done = [bool(d) for d in done]
+            out.seed = seed
+            return out
+        import xarray as xr
+        grid = self.grid
+        data = {}
+        for name, shape in (self.template or {}).items():
+            kinds = [self.values[i][name].dtype for i in np.flatnonzero(done)]
+            dtype = np.result_type(*kinds) if kinds else np.float64
+            if not done.all():
+                dtype = np.result_type(dtype, np.float64)
+            full = np.full(grid.shape + shape, np.nan if dtype.kind in "fc" else 0, dtype=dtype)
+            for i in np.flatnonzero(done):
+                full[grid.index(int(i))] = self.values[i][name]
+            dims = grid.dims + tuple(f"{name}_dim_{j}" for j in range(len(shape)))
+            data[name] = (dims, full)
+        if errors == "keep" or partial:
+            data["error"] = (grid.dims, np.array(self.errors, dtype=object).reshape(grid.shape))
+        if partial:
+            data["done"] = (grid.dims, done.reshape(grid.shape))
+        attrs = {"tasks": self.n, "failed": int(np.sum(self.status == _STATUS_FAILED)),
+                 "func": func_name}
+        if seed is not None:
+            attrs["seed"] = str(seed)
+        if partial:
+            attrs["missing"] = int(np.sum(~done))
+        return xr.Dataset(data, coords=dict(grid.coords), attrs=attrs)
+
+
+def _describe(value):
+    if isinstance(value, np.ndarray):
+        return f"array of shape {value.shape}"
+    return type(value).__name__
+
+
+# ---------------------------------------------------------------- sweep
+def sweep(func, grid, *, executor=None, progress=True, seed=None, store=None,
+          errors="raise", callback=None):
+    """Evaluate ``func(**point)`` at every point of a grid.
+
+    Parameters
+    ----------
+    func : callable
+        Called with the point's parameters as keyword arguments, e.g.
+        ``expwave.simulate`` or a function of a few of its arguments.  A
+        func with a ``seed`` keyword receives the task's seed there.  On
+        processes and on Dask it must pickle (a module-level function or a
+        ``functools.partial`` of one; Dask also pickles lambdas).
+    grid : dict of 1-D arrays, or list of dicts
+        A dict gives the outer product of its arrays; its keys become the
+        dimensions of the result, in order.  A list gives its points one by
+        one along a dimension ``point`` (with one coordinate per parameter
+        when every point has the same scalar parameters).  Task ``i`` is the
+        i-th point of the flattened grid (C order).
+    executor : None, "serial", concurrent.futures.Executor or dask Client
+        None (default): a thread pool with one thread per core (the C calls
+        release the GIL, so threads scale and nothing is pickled).
+        "serial": in the calling thread, one after the other.  Any
+        ``Executor`` (``ThreadPoolExecutor``, ``ProcessPoolExecutor``,
+        ``dask.distributed.Client(...).get_executor()``); a
+        ``dask.distributed.Client`` is used through its ``get_executor()``.
+        An executor passed in is not shut down.
+    progress : bool
+        One tqdm bar over the tasks (the notebook widget in Jupyter).
+    seed : int, optional
+        Root seed; task ``i`` receives ``seed=child_seed(seed, i)``.  None
+        draws fresh entropy, recorded in ``attrs["seed"]``.  Only for a func
+        that takes ``seed``.
+    store : path, optional
+        A netCDF file (``.nc``) receiving each finished task at once.  If it
+        exists, it must come from the same grid (and seed); only the points
+        it lacks (or that failed) are computed.  Results in a store are
+        float64.
+    errors : {"raise", "keep"}
+        "raise" (default): the first failing task stops the sweep with
+        :class:`SweepError` naming its point.  "keep": failed points get NaN
+        and their exception text in the variable ``error``.
+    callback : callable, optional
+        ``callback(index, point, value)`` in the calling thread after each
+        finished task.  An exception raised in it stops the sweep as Ctrl-C
+        does.
+
+    Returns
+    -------
+    xarray.Dataset
+        When every result is a number, a fixed-shape array or a dict of
+        those: one variable ``result`` (or one per key) over the grid
+        dimensions (array results add dimensions ``<name>_dim_<j>``), the
+        grid values as coordinates, attributes ``tasks``, ``failed``,
+        ``func`` and ``seed`` (a decimal string, present when func takes a
+        seed), and with ``errors="keep"`` the variable ``error``.
+    SweepList
+        Otherwise: a list of the results in task order.
+
+    Raises
+    ------
+    TypeError, ValueError
+        Bad arguments (named), a store from another grid or seed.
+    SweepError
+        A task failed with ``errors="raise"``.
+    KeyboardInterrupt
+        On Ctrl-C, after cancelling the pending tasks; ``exc.partial`` holds
+        the completed results (also in the store) and ``exc.missing`` the
+        points without a result.  Tasks already running on threads finish in
+        the background and are discarded.
+    """
+    if not callable(func):
+        raise TypeError(f"func must be callable, not {type(func).__name__}")
+    g = _Grid(grid)
+    if errors not in ("raise", "keep"):
+        raise ValueError(f"errors must be 'raise' or 'keep', got {errors!r}")
+    if callback is not None and not callable(callback):
+        raise TypeError("callback must be callable or None")
+    if store is not None:
+        if not isinstance(store, (str, os.PathLike)):
+            raise TypeError(f"store must be a path, not {type(store).__name__}")
+        if pathlib.Path(store).suffix != ".nc":
+            raise ValueError(f"store must be a netCDF file ending in .nc, got {str(store)!r}")
+    serial = isinstance(executor, str) and executor == "serial"
+    if not serial and executor is not None:
+        if isinstance(executor, str):
+            raise ValueError(f"executor must be None, 'serial' or an Executor, got {executor!r}")
+        if not isinstance(executor, cf.Executor) and hasattr(executor, "get_executor"):
+            executor = executor.get_executor()        # a dask.distributed.Client
+        if not callable(getattr(executor, "submit", None)):
+            raise TypeError("executor must be None, 'serial', a concurrent.futures.Executor "
+                            f"or a dask.distributed.Client, not {type(executor).__name__}")
+
+    grid_seeds = g.kind == "points" and any("seed" in p for p in g.points) or \
+        g.kind == "product" and "seed" in g.dims
+    takes_seed = _takes_seed(func) and not grid_seeds
+    if seed is not None and not takes_seed:
+        if grid_seeds:
+            raise ValueError("seed: the grid already gives each point a 'seed'")
+        raise TypeError(f"seed given, but func {_func_name(func)} takes no 'seed' keyword")
+    name = _func_name(func)
+    root = resolve_seed(seed) if (takes_seed and seed is not None) else None
+    st = None
+    if store is not None:
+        st = _Store(store, g, root, name)
+        if takes_seed and root is None:
+            root = st.stored_seed          # resuming a sweep seeded with fresh entropy
+    if takes_seed and root is None:
+        root = resolve_seed(None)
+        if st is not None:
+            st.nc.seed = str(root)
+            st.nc.sync()
+    try:
+        res = _Results(g, st)
+        return _execute(func, g, res, executor=executor, serial=serial,
+                        progress=progress, root=root, errors=errors,
+                        callback=callback, name=name)
+    finally:
+        if st is not None:
+            st.close()
+
+
+def _kwargs(g, i, root):
+    kw = g.point(i)
+    if root is not None:
+        kw["seed"] = child_seed(root, i)
+    return kw
+
+
+def _execute(func, g, res, *, executor, serial, progress, root, errors, callback, name):
+    from tqdm.auto import tqdm
+
+    todo = [int(i) for i in np.flatnonzero(res.status != _STATUS_DONE)]
+    bar = tqdm(total=g.size, initial=g.size - len(todo), disable=not progress,
+               desc="sweep", unit="task", dynamic_ncols=True)
+    own = None
+    futures = {}
+    failure = None        # (index, exception) of a failure with errors="raise"
+
+    def finished(i, value=None, exc=None):
+        nonlocal failure
+        if exc is not None:
+            res.fail(i, exc)
+            if errors == "raise" and failure is None:
+                failure = (i, exc)
+        else:
+            res.add(i, value)
+        bar.update(1)
+        failed = int(np.sum(res.status == _STATUS_FAILED))
+        if failed:
+            bar.set_postfix(failed=failed, refresh=False)
+        if exc is None and callback is not None:
+            callback(i, g.point(i), value)
+
+    try:
+        if serial:
+            for i in todo:
+                try:
+                    value = func(**_kwargs(g, i, root))
+                except Exception as exc:      # not KeyboardInterrupt
+                    finished(i, exc=exc)
+                else:
+                    finished(i, value)
+                if failure:
+                    break
+        else:
+            if executor is None:
+                try:
+                    workers = len(os.sched_getaffinity(0))
+                except AttributeError:  # pragma: no cover - not Linux
+                    workers = os.cpu_count() or 1
+                own = executor = cf.ThreadPoolExecutor(max_workers=max(1, workers),
+                                                       thread_name_prefix="expwave-sweep")
+            for i in todo:
+                futures[executor.submit(_run_task, func, _kwargs(g, i, root), i)] = i
+            pending = set(futures)
+            while pending and not failure:
+                done, pending = cf.wait(pending, timeout=_POLL, return_when=cf.FIRST_COMPLETED)
+                for fut in sorted(done, key=futures.get):
+                    _harvest(fut, futures[fut], finished)
+                    if failure:
+                        break
+        if failure:
+            raise _stop_on_failure(g, failure)
+    except BaseException as exc:
+        _cancel(futures, own)
+        # tasks that ended meanwhile are kept (no callback: we are stopping)
+        for fut, i in futures.items():
+            if res.status[i] == _STATUS_MISSING and fut.done() and not fut.cancelled():
+                try:
+                    value = fut.result(timeout=0)
+                except BaseException:
+                    continue
+                try:
+                    res.add(i, value)
+                except Exception:
+                    pass
+        bar.close()
+        try:
+            exc.partial = res.assemble(seed=root, errors=errors, func_name=name, partial=True)
+            exc.missing = res.missing()
+        except Exception:  # pragma: no cover - an exception that takes no attributes
+            pass
+        raise
+    if own is not None:
+        own.shutdown(wait=True)
+    bar.close()
+    return res.assemble(seed=root, errors=errors, func_name=name)
+
+
+def _harvest(fut, i, finished):
+    try:
+        value = fut.result()
+    except Exception as exc:      # including CancelledError (e.g. a closed cluster)
+        finished(i, exc=exc)
+    else:
+        finished(i, value)
+
+
+def _stop_on_failure(g, failure):
+    i, exc = failure
+    point = g.point(i)
+    err = SweepError(f"sweep: task {i} at {point} failed: {_error_text(exc)}", i, point)
+    err.__cause__ = exc
+    return err
+
+
+def _cancel(futures, own):
+    for fut in futures:
+        fut.cancel()
+    if own is not None:
+        own.shutdown(wait=False, cancel_futures=True)
+
+
+# ---------------------------------------------------------------- ensembles
+def ensemble(func, replicas, *, seed=None, executor=None, progress=False, kwargs=None):
+    """Mean and standard error of a stochastic func over independent replicas.
+
+    Replica ``r`` is ``func(**kwargs, seed=child_seed(seed, r))`` -- task r
+    of ``sweep(func, [kwargs] * replicas, seed=seed)``, so a replica's result
+    depends only on ``(seed, r)`` and the ensemble is bit-identical on every
+    executor.
+
+    Parameters
+    ----------
+    func : callable taking a ``seed`` keyword
+        Returns a number, a fixed-shape array or a dict of those.
+    replicas : int
+        Number of replicas, >= 1 (the standard error needs >= 2; with 1 it
+        is NaN).
+    seed : int, optional
+        Root seed (None: fresh entropy, recorded in ``attrs["seed"]``).
+    executor, progress
+        As for :func:`sweep`.
+    kwargs : dict, optional
+        Further keyword arguments of func, the same for every replica.
+
+    Returns
+    -------
+    xarray.Dataset
+        For each output ``x``: ``x`` (the mean over replicas) and ``x_sem``
+        (the standard error of the mean, sample standard deviation over
+        sqrt(replicas)); attributes ``replicas`` and ``seed``.
+    """
+    if isinstance(replicas, (bool, np.bool_)):
+        raise TypeError("replicas must be an integer >= 1, not bool")
+    try:
+        R = operator.index(replicas)
+    except TypeError:
+        raise TypeError(f"replicas must be an integer >= 1, not {type(replicas).__name__}") from None
+    if R < 1:
+        raise ValueError(f"replicas must be an integer >= 1, got {R}")
+    if not callable(func):
+        raise TypeError(f"func must be callable, not {type(func).__name__}")
+    if not _takes_seed(func):
+        raise TypeError(f"ensemble: func {_func_name(func)} must take a 'seed' keyword")
+    if kwargs is None:
+        kwargs = {}
+    if not isinstance(kwargs, Mapping):
+        raise TypeError(f"kwargs must be a dict, not {type(kwargs).__name__}")
+    if "seed" in kwargs:
+        raise ValueError("kwargs must not contain 'seed' (each replica gets its own)")
+    out = sweep(func, [dict(kwargs) for _ in range(R)], executor=executor,
+                progress=progress, seed=seed)
+    if isinstance(out, SweepList):
+        raise TypeError("ensemble: func must return numbers, fixed-shape arrays or a dict "
+                        "of those (got " + _describe(out[0]) + ")")
+    stats = ensemble_stats(out.drop_vars(list(out.coords)), dim="point")
+    stats.attrs["seed"] = out.attrs["seed"]
+    stats.attrs["func"] = out.attrs["func"]
+    return stats
+
+
+def ensemble_stats(results, dim="replica"):
+    """Mean and standard error over replicas.
+
+    Parameters
+    ----------
+    results : xarray.Dataset, or sequence of results
+        A Dataset with dimension ``dim`` (each numeric variable that has it
+        is reduced), or one result per replica (numbers, fixed-shape arrays
+        or dicts of those, all alike).
+    dim : str
+        The replica dimension of a Dataset.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``x`` (mean) and ``x_sem`` for each output ``x``; attribute
+        ``replicas``.  The standard error is sqrt(sum((x - mean)^2) /
+        (R (R - 1))), NaN for R = 1.  Sums run in replica order, so equal
+        inputs give equal bits.
+    """
+    import xarray as xr
+    if isinstance(results, xr.Dataset):
+        if dim not in results.dims:
+            raise ValueError(f"dim {dim!r} is not a dimension of the Dataset "
+                             f"(dims: {tuple(results.dims)})")
+        arrays = {name: (da.dims, da.values) for name, da in results.data_vars.items()
+                  if dim in da.dims and da.dtype.kind in "biufc"}
+        coords = {k: v for k, v in results.coords.items() if dim not in v.dims}
+        attrs = dict(results.attrs)
+    else:
+        if isinstance(results, (str, bytes, Mapping)) or not isinstance(results, Sequence):
+            raise TypeError("results must be an xarray.Dataset or a sequence of "
+                            "per-replica results")
+        if len(results) == 0:
+            raise ValueError("results must hold at least one replica")
+        per = [_fields(r) for r in results]
+        if any(p is None for p in per):
+            raise TypeError("each replica's result must be a number, a fixed-shape array "
+                            "or a dict of those")
+        shapes = {k: v.shape for k, v in per[0].items()}
+        for r, p in enumerate(per):
+            if {k: v.shape for k, v in p.items()} != shapes:
+                raise ValueError(f"results[{r}] differs in names or shapes from results[0] "
+                                 f"({ {k: v.shape for k, v in p.items()} } vs {shapes})")
+        dim = "replica"
+        arrays = {}
+        for name, shape in shapes.items():
+            dims = (dim,) + tuple(f"{name}_dim_{j}" for j in range(len(shape)))
+            arrays[name] = (dims, np.stack([p[name] for p in per]))
+        coords, attrs = {}, {}
+    data = {}
+    R = None
+    for name, (dims, values) in arrays.items():
+        ax = dims.index(dim)
+        x = np.moveaxis(np.asarray(values), ax, 0)
+        x = x.astype(np.result_type(x.dtype, np.float64), copy=False)
+        R = x.shape[0]
+        mean = np.add.reduce(x, axis=0) / R
+        if R > 1:
+            dev = np.abs(x - mean) ** 2
+            sem = np.sqrt(np.add.reduce(dev, axis=0) / (R * (R - 1.0)))
+        else:
+            sem = np.full(mean.shape, np.nan)
+        rest = tuple(d for d in dims if d != dim)
+        data[name] = (rest, mean)
+        data[name + "_sem"] = (rest, sem)
+    if R is None:
+        raise ValueError(f"no numeric variable has the dimension {dim!r}")
+    attrs = {k: v for k, v in attrs.items() if k in ("seed", "func")}
+    attrs["replicas"] = R
+    return xr.Dataset(data, coords=coords, attrs=attrs)
