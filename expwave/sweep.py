@@ -28,11 +28,13 @@ reads it.  See ``docs/sweeps.md``.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import functools
 import inspect
 import numbers
 import operator
 import os
 import pathlib
+import queue
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -193,6 +195,22 @@ def _func_name(func):
 def _run_task(func, kwargs, index):
     """What a worker runs for task ``index`` (module level: it pickles)."""
     return func(**kwargs)
+
+
+@functools.lru_cache(maxsize=16)
+def _unpickle_func(payload):
+    import cloudpickle
+    return cloudpickle.loads(payload)
+
+
+def _run_pickled_task(payload, kwargs, index):
+    """Task ``index`` with func pickled once by the caller (Dask): a worker
+    unpickles it once per sweep, not once per task."""
+    return _unpickle_func(payload)(**kwargs)
+
+
+def _is_dask_executor(executor):
+    return type(executor).__module__.startswith("distributed.")
 
 
 def _fields(value):
@@ -633,15 +651,26 @@ def _execute(func, g, res, *, executor, serial, progress, root, errors, callback
                     workers = os.cpu_count() or 1
                 own = executor = cf.ThreadPoolExecutor(max_workers=max(1, workers),
                                                        thread_name_prefix="expwave-sweep")
+            # each future reports itself on a queue when it ends: O(1) per
+            # task, where cf.wait over the pending set would cost O(pending)
+            ended = queue.SimpleQueue()
+            task, target = _run_task, func
+            if _is_dask_executor(executor):
+                # Dask would pickle (and hash) func again for every task
+                import cloudpickle
+                task, target = _run_pickled_task, cloudpickle.dumps(func)
             for i in todo:
-                futures[executor.submit(_run_task, func, _kwargs(g, i, root), i)] = i
-            pending = set(futures)
-            while pending and not failure:
-                done, pending = cf.wait(pending, timeout=_POLL, return_when=cf.FIRST_COMPLETED)
-                for fut in sorted(done, key=futures.get):
-                    _harvest(fut, futures[fut], finished)
-                    if failure:
-                        break
+                fut = executor.submit(task, target, _kwargs(g, i, root), i)
+                futures[fut] = i
+                fut.add_done_callback(ended.put)
+            remaining = len(futures)
+            while remaining and not failure:
+                try:
+                    fut = ended.get(timeout=_POLL)   # returns to Python for Ctrl-C
+                except queue.Empty:
+                    continue
+                remaining -= 1
+                _harvest(fut, futures[fut], finished)
         if failure:
             raise _stop_on_failure(g, failure)
     except BaseException as exc:
