@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import functools
+import itertools
 import inspect
 import numbers
 import operator
@@ -50,6 +51,7 @@ STORE_FORMAT = "expwave.sweep/1"
 _STATUS_MISSING, _STATUS_DONE, _STATUS_FAILED = 0, 1, 2
 _RESERVED = ("status", "error", "done", "point")
 _POLL = 0.2  # seconds between checks for Ctrl-C while waiting for tasks
+_CHUNK = 256  # tasks submitted between two looks at the finished ones
 
 
 class SweepError(RuntimeError):
@@ -416,6 +418,10 @@ class _Results:
                 self.tabular = False
                 # from now on keep the raw values; convert what is tabular back
             elif self.template is None:
+                clash = [k for k in fields if k in self.grid.coords or k in self.grid.dims]
+                if clash:
+                    raise ValueError(f"sweep: result {clash[0]!r} has the name of a grid "
+                                     "parameter; rename one of them")
                 self.template = {k: v.shape for k, v in fields.items()}
                 if self.store is not None:
                     self.store.add_variables(fields)
@@ -614,21 +620,21 @@ def _execute(func, g, res, *, executor, serial, progress, root, errors, callback
     bar = tqdm(total=g.size, initial=g.size - len(todo), disable=not progress,
                desc="sweep", unit="task", dynamic_ncols=True)
     own = None
-    futures = {}
+    futures = {}          # submitted and not yet handled: future -> task index
     failure = None        # (index, exception) of a failure with errors="raise"
+    n_failed = 0
 
     def finished(i, value=None, exc=None):
-        nonlocal failure
+        nonlocal failure, n_failed
         if exc is not None:
             res.fail(i, exc)
+            n_failed += 1
+            bar.set_postfix(failed=n_failed, refresh=False)
             if errors == "raise" and failure is None:
                 failure = (i, exc)
         else:
             res.add(i, value)
         bar.update(1)
-        failed = int(np.sum(res.status == _STATUS_FAILED))
-        if failed:
-            bar.set_postfix(failed=failed, refresh=False)
         if exc is None and callback is not None:
             callback(i, g.point(i), value)
 
@@ -651,33 +657,46 @@ def _execute(func, g, res, *, executor, serial, progress, root, errors, callback
                     workers = os.cpu_count() or 1
                 own = executor = cf.ThreadPoolExecutor(max_workers=max(1, workers),
                                                        thread_name_prefix="expwave-sweep")
-            # each future reports itself on a queue when it ends: O(1) per
-            # task, where cf.wait over the pending set would cost O(pending)
+            # each future puts itself on a queue when it ends: O(1) per task,
+            # where cf.wait over the pending set would cost O(pending)
             ended = queue.SimpleQueue()
             task, target = _run_task, func
             if _is_dask_executor(executor):
                 # Dask would pickle (and hash) func again for every task
                 import cloudpickle
                 task, target = _run_pickled_task, cloudpickle.dumps(func)
-            for i in todo:
-                fut = executor.submit(task, target, _kwargs(g, i, root), i)
-                futures[fut] = i
-                fut.add_done_callback(ended.put)
-            remaining = len(futures)
-            while remaining and not failure:
+            # submit in chunks and handle what has ended in between, so that
+            # results reach the store and the bar while a long grid is
+            # still being submitted (about 1 ms per task on Dask)
+            todo_left = iter(todo)
+            submitting = True
+            while not failure:
+                if submitting:
+                    chunk = list(itertools.islice(todo_left, _CHUNK))
+                    if not chunk:
+                        submitting = False
+                    else:
+                        for i in chunk:
+                            fut = executor.submit(task, target, _kwargs(g, i, root), i)
+                            futures[fut] = i
+                            fut.add_done_callback(ended.put)
+                if not submitting and not futures:
+                    break
                 try:
-                    fut = ended.get(timeout=_POLL)   # returns to Python for Ctrl-C
+                    # the timeout returns to Python, where Ctrl-C is raised
+                    fut = ended.get(timeout=_POLL) if not submitting else ended.get_nowait()
                 except queue.Empty:
                     continue
-                remaining -= 1
-                _harvest(fut, futures[fut], finished)
+                i = futures.pop(fut)
+                _harvest(fut, i, finished)
+                del fut
         if failure:
             raise _stop_on_failure(g, failure)
     except BaseException as exc:
         _cancel(futures, own)
         # tasks that ended meanwhile are kept (no callback: we are stopping)
         for fut, i in futures.items():
-            if res.status[i] == _STATUS_MISSING and fut.done() and not fut.cancelled():
+            if res.status[i] != _STATUS_DONE and fut.done() and not fut.cancelled():
                 try:
                     value = fut.result(timeout=0)
                 except BaseException:

@@ -162,6 +162,17 @@ def test_bad_arguments(kwargs, exc, match):
         sweep(func, grid, **args)
 
 
+def test_a_result_named_like_a_parameter_is_refused():
+    with pytest.raises(ValueError, match="result 'a' has the name of a grid parameter"):
+        sweep(lambda a: {"a": a}, {"a": [1, 2]}, progress=False)
+
+
+def test_long_grid_on_threads():
+    # more tasks than one submission chunk; results in order, bar and store fed throughout
+    ds = sweep(fails_at_two, {"a": np.arange(1000) + 3}, progress=False)
+    np.testing.assert_array_equal(ds.result.values, (np.arange(1000) + 3.0) ** 2)
+
+
 # ---------------------------------------------------------------- failures
 def test_errors_keep_stores_the_text_and_nan():
     ds = sweep(fails_at_two, {"a": [1, 2, 3]}, errors="keep", progress=False)
