@@ -217,7 +217,8 @@ def _is_dask_executor(executor):
 
 def _fields(value):
     """A result as {name: array} (numbers, fixed-shape arrays or a dict of
-    them), or None for anything else."""
+    them; an xarray.Dataset is a dict of its data variables), or None for
+    anything else."""
     if isinstance(value, Mapping):
         if not value:
             return None
@@ -228,11 +229,11 @@ def _fields(value):
     for name, v in items:
         if not isinstance(name, str) or not name.isidentifier() or name in _RESERVED:
             return None
-        if not isinstance(v, (numbers.Number, np.ndarray, np.generic, list, tuple)):
+        if v is None or isinstance(v, (str, bytes)):
             return None
         try:
             arr = np.asarray(v)
-        except (ValueError, TypeError):
+        except (ValueError, TypeError):      # ragged sequences and the like
             return None
         if arr.dtype.kind not in "biufc":
             return None
@@ -534,8 +535,8 @@ def sweep(func, grid, *, executor=None, progress=True, seed=None, store=None,
     Returns
     -------
     xarray.Dataset
-        When every result is a number, a fixed-shape array or a dict of
-        those: one variable ``result`` (or one per key) over the grid
+        When every result is a number, a fixed-shape array or a dict (or an
+        xarray.Dataset) of those: one variable ``result`` (or one per key) over the grid
         dimensions (array results add dimensions ``<name>_dim_<j>``), the
         grid values as coordinates, attributes ``tasks``, ``failed``,
         ``func`` and ``seed`` (a decimal string, present when func takes a

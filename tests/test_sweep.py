@@ -342,6 +342,18 @@ def test_ensemble_standard_error_matches_the_sampling_law():
     assert abs(ens["mean"].values - 1.5) < 4 * expected
 
 
+def point_ensemble(a, seed):
+    return ensemble(draw, 5, seed=seed, executor="serial", kwargs={"mu": a})
+
+
+def test_an_ensemble_at_every_point_of_a_sweep():
+    ds = sweep(point_ensemble, {"a": [0.0, 10.0]}, seed=4, progress=False)
+    assert ds["mean"].dims == ("a",) and ds["mean_sem"].dims == ("a",)
+    inner = ensemble(draw, 5, seed=child_seed(4, 1), kwargs={"mu": 10.0})
+    assert ds["mean"].values[1] == inner["mean"].values
+    assert ds["first_sem"].values[1].tolist() == inner["first_sem"].values.tolist()
+
+
 def test_ensemble_bad_input():
     with pytest.raises(TypeError, match="seed"):
         ensemble(fails_at_two, 3)
