@@ -82,7 +82,8 @@ def main():
         f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
         f"Python {platform.python_version()}, expwave {expwave.__version__}")
     say(f"load average at start (1, 5, 15 min): {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}")
-    say("wall-clock medians of interleaved repeats; ratio = time / plain loop of the same run")
+    say("wall-clock times (perf_counter), medians of repeats; each repeat runs every mode once, "
+        "in a rotated order")
 
     grid = {"run": np.arange(N_TASKS)}
     procs = cf.ProcessPoolExecutor(2)
@@ -103,47 +104,64 @@ def main():
     if client is not None:
         modes["sweep Dask 2x1"] = lambda f: expwave.sweep(f, grid, executor=client, progress=False)
 
-    def table(title, func, repeats):
+    def table(title, func, repeats, ratios=True, warm=True):
         say()
         say(title)
-        times = {m: [] for m in modes}
+        load = os.getloadavg()[0]
+        names = list(modes)
+        if warm:                             # imports, first-call costs
+            for m in names:
+                modes[m](func)
+        times = {m: [] for m in names}
+        ratio = {m: [] for m in names}
         results = {}
         for r in range(repeats):
-            for m, run in modes.items():
-                dt, out = _timed(lambda: run(func))
-                times[m].append(dt)
+            order = names[r % len(names):] + names[:r % len(names)]   # rotate the order
+            this = {}
+            for m in order:
+                dt, out = _timed(lambda: modes[m](func))
+                this[m] = dt
                 results[m] = out
+            for m in names:
+                times[m].append(this[m])
+                ratio[m].append(this[m] / this["plain loop"])
         if func is not noop:
-            _same([results[m] for m in modes])
-        base = statistics.median(times["plain loop"])
-        say(f"  {'mode':26s} {'median':>10s} {'per task':>10s} {'ratio':>7s}   (all repeats, s)")
-        for m in modes:
+            _same([results[m] for m in names])
+        say(f"  load average (1 min) before: {load:.2f}, after: {os.getloadavg()[0]:.2f}")
+        head = f"  {'mode':26s} {'median':>10s} {'per task':>10s}"
+        say(head + (f" {'ratio':>7s} {'ratio range':>13s} {'best':>6s}" if ratios else "")
+            + "   (all repeats, s)")
+        out = {}
+        for m in names:
             med = statistics.median(times[m])
-            say(f"  {m:26s} {med:9.4f}s {1e3 * med / N_TASKS:8.3f}ms {med / base:7.3f}   "
-                + " ".join(f"{t:.3f}" for t in times[m]))
-        return {m: statistics.median(times[m]) for m in modes}
+            line = f"  {m:26s} {med:9.4f}s {1e3 * med / N_TASKS:8.3f}ms"
+            if ratios:
+                rq = statistics.median(ratio[m])
+                out[m] = rq
+                best = min(times[m]) / min(times["plain loop"])
+                line += f" {rq:7.3f} {min(ratio[m]):6.2f}-{max(ratio[m]):<6.2f} {best:6.3f}"
+            else:
+                out[m] = med / N_TASKS
+            say(line + "   " + " ".join(f"{t:.3f}" for t in times[m]))
+        return out
 
+    say("ratio: median over repeats of (time of the mode / time of the plain loop in the same repeat);")
+    say("best: fastest repeat of the mode / fastest repeat of the plain loop (least disturbed by other jobs)")
     t_def = table(f"{N_TASKS} default solver runs (cells = 200, tau to 1000), results bit-identical "
-                  "across modes", solve, 7)
+                  "across modes", solve, 15)
     t_800 = table(f"{N_TASKS} solver runs at cells = 800 (results bit-identical across modes)",
-                  functools.partial(solve, cells=800), 3)
-    t_noop = table(f"{N_TASKS} no-op tasks (the cost of a task)", noop, 7)
+                  functools.partial(solve, cells=800), 3, warm=False)
+    t_noop = table(f"{N_TASKS} no-op tasks (the cost of a task; per task = median / {N_TASKS})",
+                   noop, 15, ratios=False)
 
     load1 = os.getloadavg()
     say()
     say(f"load average at end (1, 5, 15 min): {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}")
-    say("summary:")
-    say(f"  threads / plain loop: {t_def['sweep threads (default)'] / t_def['plain loop']:.2f} "
-        f"(default runs), {t_800['sweep threads (default)'] / t_800['plain loop']:.2f} (cells = 800)")
-    say(f"  processes / plain loop: {t_def['sweep 2 processes'] / t_def['plain loop']:.2f} "
-        f"(default runs), {t_800['sweep 2 processes'] / t_800['plain loop']:.2f} (cells = 800)")
-    if client is not None:
-        say(f"  Dask / plain loop: {t_def['sweep Dask 2x1'] / t_def['plain loop']:.2f} (default runs), "
-            f"{t_800['sweep Dask 2x1'] / t_800['plain loop']:.2f} (cells = 800)")
-        say(f"  Dask cost per no-op task: {1e3 * t_noop['sweep Dask 2x1'] / N_TASKS:.2f} ms "
-            f"(threads {1e3 * t_noop['sweep threads (default)'] / N_TASKS:.3f} ms, processes "
-            f"{1e3 * t_noop['sweep 2 processes'] / N_TASKS:.3f} ms)")
-    else:
+    say("summary (median ratios to the plain loop; cost of a no-op task):")
+    for m in [m for m in modes if m != "plain loop"]:
+        say(f"  {m:26s} {t_def[m]:.2f} (default runs), {t_800[m]:.2f} (cells = 800), "
+            f"{1e3 * t_noop[m]:.3f} ms per no-op task")
+    if client is None:
         say("  Dask: dask.distributed is not installed, not measured")
 
     procs.shutdown()

@@ -256,11 +256,16 @@ def test_ctrl_c_signal_on_threads_then_resume(tmp_path):
     grid = {"a": np.arange(300.0)}
     func = functools.partial(counted, pause=0.01)
     CALLS.clear()
-    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
+    # SIGINT to this process 0.2 s after the first task has ended: surely mid-sweep
+    timer = threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT))
+
+    def arm(i, point, value):
+        if not timer.is_alive() and not timer.finished.is_set():
+            timer.start()
+
     try:
         with pytest.raises(KeyboardInterrupt) as info:
-            sweep(func, grid, seed=5, store=store, progress=False)
+            sweep(func, grid, seed=5, store=store, progress=False, callback=arm)
     finally:
         timer.cancel()
     part = info.value.partial
