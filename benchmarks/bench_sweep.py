@@ -8,6 +8,9 @@
    cells = 800, where a run costs about ten times more.
 2. The cost per task of 200 no-op tasks on each executor.
 
+A bare 2-thread ``ThreadPoolExecutor.map`` over the same calls is the
+control: it shows how much of a second core the machine had to give.
+
 Wall-clock time (``time.perf_counter``: a parallel speed-up is a wall-clock
 quantity), medians of repeats whose modes are interleaved, ratios to the
 plain loop of the same run.  The load average is recorded with the numbers:
@@ -44,6 +47,12 @@ def noop(run):
 
 def _loop(func):
     return [func(i) for i in range(N_TASKS)]
+
+
+def _pool_map(func):
+    """The control: a bare 2-thread pool over the same calls, no sweep."""
+    with cf.ThreadPoolExecutor(2) as pool:
+        return list(pool.map(func, range(N_TASKS)))
 
 
 def _timed(fn):
@@ -98,6 +107,7 @@ def main():
     modes = {
         "plain loop": lambda f: _loop(f),
         "sweep serial": lambda f: expwave.sweep(f, grid, executor="serial", progress=False),
+        "bare thread pool (control)": lambda f: _pool_map(f),
         "sweep threads (default)": lambda f: expwave.sweep(f, grid, progress=False),
         "sweep 2 processes": lambda f: expwave.sweep(f, grid, executor=procs, progress=False),
     }
