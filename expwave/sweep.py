@@ -487,7 +487,7 @@ def _describe(value):
 
 # ---------------------------------------------------------------- sweep
 def sweep(func, grid, *, executor=None, progress=True, seed=None, store=None,
-          errors="raise", callback=None):
+          errors="raise", callback=None, task_seed=None):
     """Evaluate ``func(**point)`` at every point of a grid.
 
     Parameters
@@ -531,6 +531,11 @@ def sweep(func, grid, *, executor=None, progress=True, seed=None, store=None,
         ``callback(index, point, value)`` in the calling thread after each
         finished task.  An exception raised in it stops the sweep as Ctrl-C
         does.
+    task_seed : callable, optional
+        ``task_seed(seed, i)`` gives what task i receives as ``seed=``
+        (default :func:`expwave._seeds.child_seed`); e.g.
+        ``lambda s, i: child_state(s, i, 4)`` for a generator seeded with
+        four 64-bit words.  Called in the calling thread.
 
     Returns
     -------
@@ -563,6 +568,10 @@ def sweep(func, grid, *, executor=None, progress=True, seed=None, store=None,
         raise ValueError(f"errors must be 'raise' or 'keep', got {errors!r}")
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
+    if task_seed is None:
+        task_seed = child_seed
+    elif not callable(task_seed):
+        raise TypeError("task_seed must be callable or None")
     if store is not None:
         if not isinstance(store, (str, os.PathLike)):
             raise TypeError(f"store must be a path, not {type(store).__name__}")
@@ -600,21 +609,22 @@ def sweep(func, grid, *, executor=None, progress=True, seed=None, store=None,
     try:
         res = _Results(g, st)
         return _execute(func, g, res, executor=executor, serial=serial,
-                        progress=progress, root=root, errors=errors,
+                        progress=progress, root=root, errors=errors, task_seed=task_seed,
                         callback=callback, name=name)
     finally:
         if st is not None:
             st.close()
 
 
-def _kwargs(g, i, root):
+def _kwargs(g, i, root, task_seed):
     kw = g.point(i)
     if root is not None:
-        kw["seed"] = child_seed(root, i)
+        kw["seed"] = task_seed(root, i)
     return kw
 
 
-def _execute(func, g, res, *, executor, serial, progress, root, errors, callback, name):
+def _execute(func, g, res, *, executor, serial, progress, root, errors, callback, name,
+             task_seed):
     from tqdm.auto import tqdm
 
     todo = [int(i) for i in np.flatnonzero(res.status != _STATUS_DONE)]
@@ -643,7 +653,7 @@ def _execute(func, g, res, *, executor, serial, progress, root, errors, callback
         if serial:
             for i in todo:
                 try:
-                    value = func(**_kwargs(g, i, root))
+                    value = func(**_kwargs(g, i, root, task_seed))
                 except Exception as exc:      # not KeyboardInterrupt
                     finished(i, exc=exc)
                 else:
@@ -678,7 +688,7 @@ def _execute(func, g, res, *, executor, serial, progress, root, errors, callback
                         submitting = False
                     else:
                         for i in chunk:
-                            fut = executor.submit(task, target, _kwargs(g, i, root), i)
+                            fut = executor.submit(task, target, _kwargs(g, i, root, task_seed), i)
                             futures[fut] = i
                             fut.add_done_callback(ended.put)
                 if not submitting and not futures:
@@ -744,7 +754,8 @@ def _cancel(futures, own):
 
 
 # ---------------------------------------------------------------- ensembles
-def ensemble(func, replicas, *, seed=None, executor=None, progress=False, kwargs=None):
+def ensemble(func, replicas, *, seed=None, executor=None, progress=False, kwargs=None,
+             task_seed=None):
     """Mean and standard error of a stochastic func over independent replicas.
 
     Replica ``r`` is ``func(**kwargs, seed=child_seed(seed, r))`` -- task r
@@ -761,8 +772,9 @@ def ensemble(func, replicas, *, seed=None, executor=None, progress=False, kwargs
         is NaN).
     seed : int, optional
         Root seed (None: fresh entropy, recorded in ``attrs["seed"]``).
-    executor, progress
-        As for :func:`sweep`.
+    executor, progress, task_seed
+        As for :func:`sweep` (``task_seed(seed, r)`` replaces
+        ``child_seed(seed, r)``).
     kwargs : dict, optional
         Further keyword arguments of func, the same for every replica.
 
@@ -792,7 +804,7 @@ def ensemble(func, replicas, *, seed=None, executor=None, progress=False, kwargs
     if "seed" in kwargs:
         raise ValueError("kwargs must not contain 'seed' (each replica gets its own)")
     out = sweep(func, [dict(kwargs) for _ in range(R)], executor=executor,
-                progress=progress, seed=seed)
+                progress=progress, seed=seed, task_seed=task_seed)
     if isinstance(out, SweepList):
         raise TypeError("ensemble: func must return numbers, fixed-shape arrays or a dict "
                         "of those (got " + _describe(out[0]) + ")")

@@ -359,6 +359,21 @@ def test_an_ensemble_at_every_point_of_a_sweep():
     assert ds["first_sem"].values[1].tolist() == inner["first_sem"].values.tolist()
 
 
+def draw_words(seed):
+    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed.tolist())))
+    return rng.standard_normal(2)
+
+
+def test_task_seed_gives_each_replica_its_own_stream():
+    from expwave._seeds import child_state
+    words = lambda s, r: child_state(s, r, 4)
+    ens = ensemble(draw_words, 6, seed=8, task_seed=words)
+    per = np.array([draw_words(child_state(8, r, 4)) for r in range(6)])
+    np.testing.assert_array_equal(ens["result"].values, np.add.reduce(per, axis=0) / 6)
+    with pytest.raises(TypeError, match="task_seed"):
+        sweep(noisy, GRID, seed=1, task_seed=3, progress=False)
+
+
 def test_ensemble_bad_input():
     with pytest.raises(TypeError, match="seed"):
         ensemble(fails_at_two, 3)
