@@ -260,7 +260,10 @@ class _Store:
         self.grid = grid
         self.stored_seed = None
         if os.path.exists(self.path):
-            self.nc = netCDF4.Dataset(self.path, "a")
+            try:
+                self.nc = netCDF4.Dataset(self.path, "a")
+            except OSError as exc:
+                raise ValueError(f"store {self.path!r} is not a netCDF file ({exc})") from None
             try:
                 self._check(seed)
             except BaseException:

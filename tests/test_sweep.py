@@ -291,7 +291,9 @@ def test_store_refuses_another_grid_or_seed(tmp_path):
         sweep(noisy, {"a": GRID["a"]}, seed=1, store=store, progress=False)
     with pytest.raises(ValueError, match="seed 1"):
         sweep(noisy, GRID, seed=2, store=store, progress=False)
-    (tmp_path / "foreign.nc").write_bytes(b"")
+    (tmp_path / "foreign.nc").write_bytes(b"not netCDF")
+    with pytest.raises(ValueError, match="not a netCDF file"):
+        sweep(noisy, GRID, seed=1, store=tmp_path / "foreign.nc", progress=False)
     xr.Dataset({"q": ("a", [1.0])}).to_netcdf(tmp_path / "foreign2.nc")
     with pytest.raises(ValueError, match="not a sweep store"):
         sweep(noisy, GRID, seed=1, store=tmp_path / "foreign2.nc", progress=False)
