@@ -25,6 +25,9 @@ density_curve, velocity_curve, x_max, escape, composite_energy, ...
 terminal, terminal_history, Terminal, History
     The model's own terminal quantities and energy history for any
     (gamma, delta), from a shipped table of solver runs.
+sweep, ensemble, ensemble_stats, SweepError
+    A callable over a grid of parameters on threads, processes or Dask;
+    mean and standard error over seeded replicas (module ``sweep``).
 
 Modules not imported here: ``expwave.analyses`` (the paper's formulas held
 against the solver), ``expwave.figures`` (the paper's Figs. 3-8 and more),
@@ -42,6 +45,7 @@ from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        head, paper_energy, pressure, swept_energy, tail,
                        terminal_velocity, velocity, velocity_curve, wave_head,
                        x_max)
+from .sweep import SweepError, ensemble, ensemble_stats, sweep
 
 from .tables import History, Terminal, terminal, terminal_history
 
@@ -55,3 +59,4 @@ __all__ += ["analytic"] + list(analytic.__all__)
 from .scene import Scene, SceneResult
 __all__ += ["Scene", "SceneResult", "GravityWarning", "KnudsenWarning", "DensityWarning"]
 __all__ += ["terminal", "Terminal", "terminal_history", "History"]
+__all__ += ["sweep", "ensemble", "ensemble_stats", "SweepError"]
