@@ -25,7 +25,7 @@ import numpy as np
 
 from . import analytic as an
 from .solver import Solution, simulate
-from .tables import Terminal, _derived
+from .tables import Terminal, tau_grid, terminal_from_runs
 
 __all__ = ["Study", "Terminal", "terminal_from_series", "field_error",
            "tail_comparison", "GAMMA_SMOOTH"]
@@ -87,11 +87,11 @@ class Study:
     cells : int
         Resolution of the field runs (profiles, contours, errors, budget).
     terminal_cells : int
-        Finest resolution of the terminal-energy runs; each is checked
-        against a run at half the resolution.
+        Middle resolution of the terminal-energy runs, which run at half,
+        once and twice it (even, >= 4).
     terminal_tau : float
-        Last output of the terminal-energy runs (the solver's cost grows only
-        like ln tau, so this can be large).
+        Last output of the terminal-energy runs, in [1e4, 1e40] (the solver's
+        cost grows only like ln tau, so this can be large).
     progress : callable, optional
         ``progress(message)`` after every run, for a report's log.
     """
@@ -101,6 +101,10 @@ class Study:
         self.cells = int(cells)
         self.terminal_cells = int(terminal_cells)
         self.terminal_tau = float(terminal_tau)
+        if self.terminal_cells < 4 or self.terminal_cells % 2:
+            raise ValueError(f"terminal_cells must be an even integer >= 4, got {terminal_cells}")
+        if not 1e4 <= self.terminal_tau <= 1e40:
+            raise ValueError(f"terminal_tau must be in [1e4, 1e40], got {terminal_tau}")
         self.progress = progress
         self._runs: Dict[tuple, Solution] = {}
         self._terminal: Dict[float, Terminal] = {}
@@ -134,45 +138,34 @@ class Study:
         tau = 1.0 + np.concatenate([np.linspace(0.01, 30.0, 300), np.logspace(np.log10(31.0), 4.0, 60)])
         return self.run(gamma, tau, cells=cells)
 
+    def terminal_resolutions(self) -> Tuple[int, int, int]:
+        """Resolutions of the terminal-energy runs: terminal_cells/2, terminal_cells, 2 terminal_cells."""
+        n = self.terminal_cells
+        return (n // 2, n, 2 * n)
+
     def terminal_tau_grid(self) -> np.ndarray:
-        """Outputs of the terminal-energy runs: 4 per decade up to terminal_tau."""
-        n = int(round(4 * math.log10(self.terminal_tau))) + 1
-        return np.logspace(0.25, math.log10(self.terminal_tau), n)
+        """Outputs of the terminal-energy runs: :func:`expwave.tables.tau_grid` up to terminal_tau."""
+        return tau_grid(self.terminal_tau)
 
     def terminal(self, gamma: float) -> Terminal:
         """Terminal kinetic energy of (8) at gamma (delta = 1), with its error.
 
-        From this study's own runs (resolutions terminal_cells and half of it,
-        outputs to terminal_tau), so that a report can be checked at its own
-        settings; :func:`expwave.terminal` gives the tabulated, more accurate
-        value. Returns an :class:`expwave.Terminal` at delta = 1 whose
-        ``solver`` dict holds M_solver, tau_max, cells and the exponent.
+        The method of :func:`expwave.tables.solve_terminal` (three
+        resolutions, :meth:`terminal_resolutions`, outputs to terminal_tau,
+        extrapolated in N and in tau; its resolution error compares the
+        Richardson values of the two finer and the two coarser pairs), on
+        this study's memoised runs, so that a report can be checked at its
+        own settings. :func:`expwave.terminal` gives the tabulated value
+        (runs at 3200-12800 cells to tau up to 1e40). Returns an
+        :class:`expwave.Terminal` at delta = 1 whose ``solver`` dict holds
+        M_solver, tau_max, cells and the parts of the error.
         """
         g = float(gamma)
         if g in self._terminal:
             return self._terminal[g]
         tau = self.terminal_tau_grid()
-        fine = self.run(g, tau, cells=self.terminal_cells)
-        coarse = self.run(g, tau, cells=self.terminal_cells // 2)
-        E_f, X_f, p = terminal_from_series(tau, fine.kinetic, g)
-        E_c, X_c, _ = terminal_from_series(tau, coarse.kinetic, g)
-        # order-2 Richardson on the resolution; its correction is the
-        # discretisation error estimate
-        disc = abs(E_f - E_c) / 3.0
-        E = E_f + (E_f - E_c) / 3.0
-        err = math.hypot(disc, X_f)
-        # bracket of the resolution-extrapolated solution at tau_max; the
-        # energy the head still sweeps in after tau_max is exactly
-        # tau_max^-2 / (2 gamma (gamma - 1))
-        still_swept = tau[-1] ** -2.0 / (2.0 * g * (g - 1.0))
-        lower = float(fine.kinetic[-1] + (fine.kinetic[-1] - coarse.kinetic[-1]) / 3.0)
-        upper = float(lower + fine.internal[-1] + still_swept)
-        M_solver = float(fine.momentum[-1] / (1.0 - 1.0 / tau[-1]))
-        t = _derived(np.float64(g), np.float64(1.0), E, err, lower, upper, scalar=True,
-                     solver={"M_solver": M_solver, "tau_max": float(tau[-1]),
-                             "cells": self.terminal_cells, "exponent": p,
-                             "E_fine": E_f, "E_coarse": E_c, "extrap_err": X_f,
-                             "KE_last": lower})
+        runs = [self.run(g, tau, cells=n) for n in self.terminal_resolutions()]
+        t = terminal_from_runs(g, tau, runs)
         self._terminal[g] = t
         return t
 

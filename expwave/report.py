@@ -33,14 +33,16 @@ from . import analytic as an
 from . import figures as F
 from .analyses import GAMMA_SMOOTH, Study, tail_comparison
 from .coefficients import beta_min, coefficients
+from .tables import terminal
 
 __all__ = ["run_report", "coefficient_table", "summary_rows", "summary_table",
            "scene_numbers", "figures", "Row", "DEFAULT_SCENE"]
 
 DEFAULT_SCENE = {"e": 0.9, "beta": -1.0, "kappa": 0.4}
 
-#: gamma grid of the terminal-energy runs (Figs. 5-7 interpolate between
-#: them); it spans every valid closure of e in [0.05, 1] plotted here.
+#: gamma grid of the curves of Figs. 5-7 in earlier versions (which ran
+#: the solver at each node); the report now takes those curves from the
+#: shipped table and runs the solver only for the brackets at GAMMA_GRID[0].
 GAMMA_GRID = (1.12, 1.16, 1.20, 1.24, 1.28, 1.32, 1.36, 1.42, 1.48, 1.54, 1.60, 5.0 / 3.0)
 
 
@@ -98,6 +100,20 @@ def coefficient_table(e: float, beta: float, kappa: float) -> str:
         v = value if isinstance(value, bool) else f"{value:.12g}"
         lines.append(f"| {name} | {v} |")
     return "\n".join(lines)
+
+
+def table_curve(gamma):
+    """(E_1, error bound) of the model at gamma (delta = 1) from the shipped
+    table, :func:`expwave.terminal`: the curves of Figs. 5-7."""
+    T = terminal(gamma)
+    return np.asarray(T.E_inf, dtype=float), np.asarray(T.E_inf_err, dtype=float)
+
+
+#: Where the model's E_inf of each figure comes from (appended to its caption).
+TABLE_SOURCE = ("The model's E_inf on these curves comes from the shipped table "
+                "(expwave.terminal: runs at 3200, 6400 and 12800 cells to tau of up to 1e40, "
+                "extrapolated in resolution and in tau), not from this report's own runs; the "
+                "text above the summary table says which numbers come from fresh runs.")
 
 
 def _fmt(v, err=None, digits=5):
@@ -203,10 +219,11 @@ def _rows_closure(Fint, kappa: float) -> list:
             "A closure property (13e): no solver involved."),
         Row("beta of the minimum of k_E at e = 1 (Fig. 5)", "about 0.2", _fmt(b_c, digits=2),
             _fmt(b_s, digits=2),
-            "Where roughness dissipates most. The minimum of the model's k_E lies at larger "
+            ("Where roughness dissipates most. The minimum of the model's k_E lies at larger "
             "beta than the composite's: the composite overestimates E_inf most for small gamma."
             if b_s > b_c + 0.05 else
-            "Where roughness dissipates most; model and composite agree on the place."),
+            "Where roughness dissipates most; model and composite agree on the place.")
+        + " Model: E_inf from the shipped table (expwave.terminal)."),
     ]
 
 
@@ -241,7 +258,7 @@ def _rows_tail_and_ratio(tail, Fint) -> list:
                        for g in (1.2, 4.0 / 3.0, 1.5, GAMMA_SMOOTH))
     rows.append(Row("E_inf composite / E_inf model", "-", "-", ratios,
                     "The composite formula overestimates the terminal energy, more so the "
-                    "closer gamma is to 1."))
+                    "closer gamma is to 1. Model: E_inf from the shipped table (expwave.terminal)."))
     return rows
 
 
@@ -378,11 +395,14 @@ def _terminal_summary(n: dict, scene: dict, out: str, nfig: int) -> str:
 def _summary_markdown(scene, sc, table, summary, captions, study, grid, log, names) -> str:
     import expwave
     brackets = "\n".join(
-        f"| {T.gamma:.4g} | {T.E_lower:.9f} | {T.E_inf:.9f} ± {T.E_err:.1g} | {T.E_upper:.9f} |"
+        f"| {T.gamma:.4g} | {T.solver['KE_last']:.9f} | {T.E_inf:.9f} ± {T.E_err:.1g} | "
+        f"{T.solver['U_last']:.9f} |"
         for T in (study.terminal(g) for g in (grid[0], 4.0 / 3.0, GAMMA_SMOOTH)))
     figs = "\n\n".join(f"### {name}\n\n![{name}]({name})\n\n{captions.get(name, '')}" for name in names)
     runs = "\n".join(f"- {m}" for m in study.log)
     timing = "\n".join(f"| {name} | {sec:.2f} |" for name, sec in log.parts)
+    res = "/".join(str(n) for n in study.terminal_resolutions())
+    tau = study.terminal_tau
     return f"""# expwave report
 
 Scene: e = {scene['e']:g}, beta = {scene['beta']:g}, kappa = {scene['kappa']:g} (gamma = {sc.gamma:.6g}, delta = {sc.delta:.6g}).
@@ -402,17 +422,23 @@ counts (a close-packed layer holds 2/sqrt(3) = 1.155 of them).
 
 The composite column evaluates the paper's formulas (41)-(60) with expwave's
 quadrature (errors below 1e-10). The model column is the finite-volume solver
-of (8), the reference; its error estimate combines two resolutions and the
-extrapolation to tau = infinity (a rigorous bracket follows the table).
-The ratio E_inf / E_a_inf is a pure number.
+of (8), the reference. The rows on smooth spheres, on h_m at e = 0.9 and on
+the scene come from fresh runs of this report ({res} cells to tau =
+{tau:.3g}, extrapolated in resolution and in tau as `expwave.tables.solve_terminal`
+does; the error compares two Richardson pairs and adds the extrapolation in
+tau; a bracket follows the table). The rows on the minimum of k_E
+and on the ratio of E_inf composite / model, like Figs. 5-7, take the
+model's E_inf from the shipped table `expwave.terminal`. The ratio
+E_inf / E_a_inf is a pure number.
 
 {summary}
 
-Brackets of the terminal energy (delta = 1, m a_0^2/sigma^2). The kinetic
-energy at tau_max, extrapolated in the resolution, is a lower bound (KE only
-grows: every cell expands); the same plus the internal energy left and the
-energy the head still sweeps in is an upper bound. The estimate must lie
-between them:
+Brackets of the terminal energy (delta = 1, m a_0^2/sigma^2; fresh runs).
+The kinetic energy at tau_max, extrapolated in the resolution, is a lower
+bound (KE only grows: every cell expands); the same plus the internal energy
+left and the energy the head still sweeps in is an upper bound (both up to
+the resolution error, which the estimate's error includes). The estimate
+must lie between them:
 
 | gamma | lower bound | estimate | upper bound |
 | --- | --- | --- | --- |
@@ -462,9 +488,9 @@ def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
     grid = GAMMA_GRID[::2] + (GAMMA_GRID[-1],) if quick else GAMMA_GRID
     study = (Study(cells=200, terminal_cells=400, terminal_tau=1e8, progress=log) if quick
              else Study(progress=log))
-    log.part("solver: field run and terminal energies on the gamma grid")
+    log.part("solver: field run")
     study.field_run(GAMMA_SMOOTH)
-    _, Fint = study.terminal_curve(grid)
+    Fint = table_curve                            # Figs. 5-7: the shipped table
     log.part("figures")
     figs, tail = figures(study, Fint, sc, kappa)
     written = [F.save(fig, os.path.join(out, name)) for name, fig, _ in figs]
@@ -474,6 +500,8 @@ def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
     facts = {name: f for name, _, f in figs}
     facts.update(study=study, rows={r.quantity: r for r in rows})
     captions = _captions(facts)
+    for name in ("fig5_escape_coefficients.png", "fig6_escape_energy.png", "fig7_escape_mass.png"):
+        captions[name] = captions.get(name, "") + " " + TABLE_SOURCE
     summary = summary_table(rows)
     log.part(None)
     path = os.path.join(out, "summary.md")

@@ -52,7 +52,7 @@ import numpy as np
 from ._validate import as_real_array, check_range, scalar_or_array
 
 __all__ = ["Terminal", "terminal", "History", "terminal_history",
-           "solve_terminal", "extrapolate_terminal",
+           "solve_terminal", "terminal_from_runs", "extrapolate_terminal",
            "terminal_table", "TAU_MAX", "TERMINAL_CELLS", "GAMMA_LO", "GAMMA_HI"]
 
 #: Last output of the runs behind the table (delta = 1).
@@ -236,19 +236,42 @@ def solve_terminal(gamma: float, cells: Sequence[int] = TERMINAL_CELLS,
     """
     from .solver import simulate
     g = float(gamma)
+    cells = _check_cells(cells)
+    tau = tau_grid(tau_max_for(g) if tau_max is None else float(tau_max), per_decade)
+    runs = []
+    for n in cells:
+        sol = simulate(g, 1.0, tau - 1.0, cells=n)
+        runs.append(sol)
+        if progress:
+            progress(f"gamma = {g:.6g}, cells = {n}: {sol.steps} steps, {sol.seconds:.2f} s")
+    return terminal_from_runs(g, tau, runs)
+
+
+def _check_cells(cells) -> tuple:
     cells = tuple(int(n) for n in cells)
     if len(cells) != 3 or any(b != 2 * a for a, b in zip(cells, cells[1:])):
         raise ValueError(f"cells must be three resolutions, each twice the previous, got {cells}")
-    tau = tau_grid(tau_max_for(g) if tau_max is None else float(tau_max), per_decade)
+    return cells
+
+
+def terminal_from_runs(gamma: float, tau, runs) -> Terminal:
+    """E_1(gamma) (delta = 1) from three solver runs, as :func:`solve_terminal`.
+
+    ``runs`` are three :class:`~expwave.Solution` at delta = 1, resolutions
+    N, 2N, 4N, all with outputs at ``tau`` (evenly spaced in ln tau at the
+    end, as :func:`tau_grid`). For callers that hold the runs already
+    (:meth:`expwave.analyses.Study.terminal` memoises them).
+    """
+    g = float(gamma)
+    tau = np.asarray(tau, dtype=float)
+    cells = _check_cells([r.cells for r in runs])
+    for r in runs:
+        if r.gamma != g or r.delta != 1.0 or not np.allclose(r.tau, tau, rtol=1e-12):
+            raise ValueError("runs must be at this gamma, delta = 1 and outputs tau")
     rem = tau ** -2.0 / (2.0 * g * (g - 1.0))
-    L, U, M = [], [], None
-    for n in cells:
-        sol = simulate(g, 1.0, tau - 1.0, cells=n)
-        L.append(sol.kinetic)
-        U.append(sol.kinetic + sol.internal + rem)
-        M = float(sol.momentum[-1] / (1.0 - 1.0 / tau[-1]))
-        if progress:
-            progress(f"gamma = {g:.6g}, cells = {n}: {sol.steps} steps, {sol.seconds:.2f} s")
+    L = [r.kinetic for r in runs]
+    U = [r.kinetic + r.internal + rem for r in runs]
+    M = float(runs[-1].momentum[-1] / (1.0 - 1.0 / tau[-1]))
 
     def rich(X):
         a = X[1] + (X[1] - X[0]) / 3.0

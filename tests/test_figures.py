@@ -10,7 +10,7 @@ import pytest
 
 from expwave import coefficients, style
 from expwave.analyses import Study
-from expwave.report import GAMMA_GRID, figures
+from expwave.report import figures, table_curve
 
 matplotlib = pytest.importorskip("matplotlib")
 
@@ -18,8 +18,7 @@ matplotlib = pytest.importorskip("matplotlib")
 @pytest.fixture(scope="module")
 def rendered():
     study = Study(cells=200, terminal_cells=400, terminal_tau=1e8)
-    _, Fint = study.terminal_curve(GAMMA_GRID[::2] + (GAMMA_GRID[-1],))
-    figs, _ = figures(study, Fint, coefficients(0.9, -1.0))
+    figs, _ = figures(study, table_curve, coefficients(0.9, -1.0))
     yield figs
     import matplotlib.pyplot as plt
     for _, fig, _ in figs:

@@ -36,6 +36,29 @@ def test_terminal_energy_is_bracketed_and_below_the_bound():
         assert expwave.escape(g).E_inf > 3 * T.E_inf
 
 
+def test_study_terminal_is_solve_terminal():
+    """Study.terminal is the three-resolution method of solve_terminal at the
+    study's settings (memoised runs), and agrees with the shipped table."""
+    from expwave.tables import solve_terminal
+    s = Study(cells=200, terminal_cells=400, terminal_tau=1e8)
+    assert s.terminal_resolutions() == (200, 400, 800)
+    for g in (4.0 / 3.0, 5.0 / 3.0):
+        T = s.terminal(g)
+        R = solve_terminal(g, cells=(200, 400, 800), tau_max=1e8)
+        assert (T.E_inf, T.E_err, T.E_lower, T.E_upper) == (R.E_inf, R.E_err, R.E_lower, R.E_upper)
+        assert T.solver["cells"] == (200, 400, 800)
+        tab = expwave.terminal(g)
+        assert abs(T.E_inf - tab.E_inf) <= T.E_err + tab.E_inf_err
+    assert s.terminal(5.0 / 3.0) is s.terminal(5.0 / 3.0)      # computed once
+
+
+@pytest.mark.parametrize("kw", [{"terminal_cells": 401}, {"terminal_cells": 2},
+                                {"terminal_tau": 100.0}, {"terminal_tau": 1e50}])
+def test_study_rejects_bad_terminal_settings(kw):
+    with pytest.raises(ValueError, match=next(iter(kw))):
+        Study(**kw)
+
+
 def test_report_quick(tmp_path):
     from expwave.report import run_report
     out = run_report(out=str(tmp_path), quick=True)
@@ -51,6 +74,9 @@ def test_report_quick(tmp_path):
         assert needle in text
     rows = {r[0]: r for r in out["rows"]}
     assert rows["E_inf delta, smooth spheres (54a)"][2] == "1.38326"
+    # the source of every model number is stated: table for Figs. 5-7, fresh runs elsewhere
+    assert "shipped table" in out["captions"]["fig6_escape_energy.png"]
+    assert "200/400/800 cells" in text
 
 
 def test_cli_rejects_bad_scene(capsys):

@@ -224,8 +224,8 @@ def test_terminal_quantities():
     s = quiet(0.9, **DILUTE)
     T = s.terminal()
     assert T["M_inf"] == pytest.approx(1 / (s.gamma * s.delta), rel=1e-15)
-    # E_inf delta = 0.2366767 for gamma = 5/3 (docs/verification.md S7)
-    assert T["E_inf"] * s.delta == pytest.approx(0.2366767, rel=1e-4)
+    # E_inf delta = 0.2366766 for gamma = 5/3 (docs/verification.md S7)
+    assert T["E_inf"] * s.delta == pytest.approx(0.2366766, rel=1e-4)
     # the scene forwards the shipped table, not a value of its own
     tab = expwave.terminal(s.gamma, s.delta)
     assert T["source"].startswith("table")

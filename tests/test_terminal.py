@@ -75,10 +75,10 @@ def test_nodes_reproduced():
 
 
 def test_known_values_and_brackets():
-    # smooth spheres: the report's independent estimate 0.2366766 +- 2e-8
-    # (runs to 1e16 at 1600 and 3200 cells)
+    # smooth spheres: the report's independent estimate 0.23667658 +- 9e-8
+    # (Study.terminal: runs to 1e16 at 1600, 3200 and 6400 cells)
     t = expwave.terminal(5.0 / 3.0)
-    assert abs(t.E_inf - 0.2366766) <= 2e-8 + 1e-7 + t.E_inf_err
+    assert abs(t.E_inf - 0.23667658) <= 9e-8 + t.E_inf_err
     g = np.linspace(T.GAMMA_LO, 5.0 / 3.0, 301)
     r = expwave.terminal(g)
     assert np.all(np.isfinite(r.E_inf)) and np.all(r.E_inf_err > 0)
