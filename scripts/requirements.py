@@ -19,7 +19,9 @@ def _array(text, section, key):
     body = re.search(r"^\[" + re.escape(section) + r"\]\s*$(.*?)(?=^\[|\Z)", text, re.M | re.S)
     if not body:
         raise SystemExit(f"requirements.py: no [{section}] in pyproject.toml")
-    m = re.search(r"^" + re.escape(key) + r"\s*=\s*\[(.*?)\]", body.group(1), re.M | re.S)
+    # the array ends at a "]" that closes its line: a requirement's extras
+    # ("dask[distributed]") hold brackets of their own
+    m = re.search(r"^" + re.escape(key) + r"\s*=\s*\[(.*?)\]\s*$", body.group(1), re.M | re.S)
     if not m:
         raise SystemExit(f"requirements.py: no {key} in [{section}]")
     return re.findall(r'"([^"]+)"', m.group(1))
