@@ -67,7 +67,7 @@ GSL_LIBS   = $(shell gsl-config --libs 2>/dev/null || pkg-config --libs gsl)
 $(BUILD)/.deps-report-$(ENV_ID): pyproject.toml scripts/requirements.py | $(ENV_DEP) gsl
 	@mkdir -p $(BUILD)
 	@$(PYTHON) scripts/requirements.py report > $(BUILD)/requirements-report.txt
-	@echo "expwave: installing the report's Python packages (numpy, scipy, matplotlib, tqdm) with pip"
+	@echo "expwave: installing the runtime Python packages of pyproject.toml (numpy, scipy, matplotlib, xarray, ...) with pip"
 	@$(PYTHON) -m pip install -q -r $(BUILD)/requirements-report.txt || { \
 	  echo "expwave: pip install failed (see above)" >&2; exit 1; }
 	@touch $@
