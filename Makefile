@@ -17,8 +17,8 @@ CWARN  := -Wall -Wextra -Wno-unused-parameter
 COPT   ?= -O2 -fno-math-errno
 BUILD  := build
 
-CORE_SRC := $(wildcard csrc/*.c)
-CORE_HDR := $(wildcard csrc/*.h)
+CORE_SRC := $(wildcard csrc/*.c csrc/dsmc/*.c)
+CORE_HDR := $(wildcard csrc/*.h csrc/dsmc/*.h)
 PY_SRC   := $(wildcard csrc/py/*.c csrc/py/*.h)
 CTEST_SRC := $(wildcard csrc/tests/test_*.c)
 CTEST_BIN := $(patsubst csrc/tests/%.c,$(BUILD)/ctest/%,$(CTEST_SRC))

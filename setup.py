@@ -45,7 +45,7 @@ class _NumpyInclude:
 def extension():
     cflags, libs = gsl_flags()
     extra = shlex.split(os.environ.get("EW_EXTRA_CFLAGS", ""))
-    sources = sorted(glob.glob("csrc/*.c")) + sorted(glob.glob("csrc/py/*.c"))
+    sources = sorted(glob.glob("csrc/*.c")) + sorted(glob.glob("csrc/dsmc/*.c")) + sorted(glob.glob("csrc/py/*.c"))
     return Extension(
         "expwave._core",
         sources=sources,

@@ -1,0 +1,407 @@
+/*
+ * dsmc.c -- DSMC of the expansion of a column of granular gas into vacuum.
+ *
+ * Method (docs/dsmc.md):
+ *   - particles of mass w = mass/particles (units of h) on a line x, with
+ *     3-D velocities v and surface velocities W, structure of arrays, kept
+ *     sorted by x;
+ *   - each step: move dt/2, sort, collide in cells of Nc consecutive
+ *     particles (a random first-cell size so that cell edges do not stay
+ *     with particles), move dt/2 (the symmetric split removes the
+ *     first-order bias of collide-then-move);
+ *   - a cell's length runs between the midpoints to the neighbouring cells'
+ *     particles, which makes k (k - 1) w / length an unbiased estimate of
+ *     k times the density for Poisson-distributed positions;
+ *   - no-time-counter selection with the exact bound g_max = 2 max |v - vbar|
+ *     of the cell (no pair can exceed it, so the acceptance g/g_max is never
+ *     clipped) and stochastic rounding of the candidate number;
+ *   - impact normals with density (g.n) over the hemisphere (hard spheres);
+ *   - dt = dt_factor / (largest cell collision frequency pi rho <g>),
+ *     clipped to output times.
+ */
+#include "dsmc/dsmc_impl.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    const ew_dsmc_config *c;
+    ew_dsmc_rule rule;
+    ew_dsmc_rng rng;
+    size_t n, nbins;
+    double w, L;
+    int wall;
+    double *x, *vx, *vy, *vz, *wx, *wy, *wz;
+    double *bins;                  /* 9 arrays of nbins                   */
+    double t, dissipated, wall_impulse, p0;
+    size_t collisions, candidates, steps, last_monitor;
+    double nu_max;
+    double cpu0, t_sort, t_cells, t_collide, t_move;
+} dsmc_state;
+
+void
+ew_dsmc_config_init(ew_dsmc_config *c)
+{
+    memset(c, 0, sizeof *c);
+    c->e = 1.0;
+    c->beta = -1.0;
+    c->kappa = EW_KAPPA_SOLID_SPHERE;
+    c->T_tr0 = 0.6;
+    c->theta0 = 0.0;
+    c->particles = 1000;
+    c->mass = 10.0;
+    c->bottom = EW_DSMC_WALL;
+    c->cell_particles = 10;
+    c->bin_particles = 50;
+    c->dt_factor = 0.2;
+    c->seed[0] = 1;
+    c->monitor_work = 1u << 20;
+}
+
+static size_t
+nbins_impl(size_t n, size_t nb)
+{
+    size_t k = n / nb;
+    if (k == 0)
+        return 1;
+    /* a remainder of at least nb/2 particles makes a bin of its own */
+    if (n - k * nb >= (nb + 1) / 2)
+        k++;
+    return k;
+}
+
+size_t
+ew_dsmc_bytes(size_t particles, size_t bin_particles)
+{
+    size_t nb = bin_particles >= 2 ? nbins_impl(particles, bin_particles) : 1;
+    return 7 * particles * sizeof(double) + 9 * nb * sizeof(double)
+           + sizeof(dsmc_state);
+}
+
+/* Stream every particle by dt; specular wall at x = L. */
+static void
+move_impl(dsmc_state *s, double dt)
+{
+    size_t i, n = s->n;
+    double *x = s->x, *vx = s->vx, L = s->L, imp = 0.0;
+    if (!s->wall) {
+        for (i = 0; i < n; i++)
+            x[i] += vx[i] * dt;
+        return;
+    }
+    for (i = 0; i < n; i++) {
+        double xi = x[i] + vx[i] * dt;
+        if (xi > L) {
+            xi = 2.0 * L - xi;
+            imp += 2.0 * vx[i];
+            vx[i] = -vx[i];
+        }
+        x[i] = xi;
+    }
+    s->wall_impulse += s->w * imp;
+}
+
+static int
+cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Edges of the group [i0, i1) of sorted particles. */
+static void
+edges_impl(const dsmc_state *s, size_t i0, size_t i1, double *lo, double *hi)
+{
+    const double *x = s->x;
+    size_t n = s->n;
+    if (i0 > 0)
+        *lo = 0.5 * (x[i0 - 1] + x[i0]);
+    else
+        *lo = (n > 1) ? x[0] - 0.5 * (x[1] - x[0]) : x[0] - 0.5;
+    if (i1 < n)
+        *hi = 0.5 * (x[i1 - 1] + x[i1]);
+    else if (s->wall)
+        *hi = s->L;
+    else
+        *hi = (n > 1) ? x[n - 1] + 0.5 * (x[n - 1] - x[n - 2]) : x[n - 1] + 0.5;
+}
+
+/* One pass over the collision cells: statistics (largest collision
+   frequency) and, if dt > 0, the NTC collisions of the step. */
+static void
+cells_impl(dsmc_state *s, double dt)
+{
+    const size_t n = s->n, nc = s->c->cell_particles;
+    double *vx = s->vx, *vy = s->vy, *vz = s->vz;
+    double *wx = s->wx, *wy = s->wy, *wz = s->wz;
+    double nu_max = 0.0, lost = 0.0, tc = 0.0;
+    size_t i0 = 0, size, cand = 0, coll = 0;
+    const double w = s->w;
+    const int timers = s->c->timers;
+
+    size = (nc + 1) / 2 + (size_t)dsmc_below(&s->rng, nc);
+    while (i0 < n) {
+        size_t i1 = i0 + size, k, i, m, mc;
+        double lo, hi, len, mx = 0.0, my = 0.0, mz = 0.0, r2 = 0.0, ss = 0.0;
+        double gmax, nu, dens, M;
+        if (i1 > n || n - i1 < (nc + 1) / 2)
+            i1 = n;
+        k = i1 - i0;
+        size = nc;
+        if (k < 2) {
+            i0 = i1;
+            continue;
+        }
+        edges_impl(s, i0, i1, &lo, &hi);
+        len = hi - lo;
+        for (i = i0; i < i1; i++) {
+            mx += vx[i]; my += vy[i]; mz += vz[i];
+        }
+        mx /= (double)k; my /= (double)k; mz /= (double)k;
+        for (i = i0; i < i1; i++) {
+            double a = vx[i] - mx, b = vy[i] - my, c = vz[i] - mz;
+            double q = a * a + b * b + c * c;
+            ss += q;
+            if (q > r2)
+                r2 = q;
+        }
+        if (!(len > 0.0)) {
+            i0 = i1;
+            continue;
+        }
+        dens = (double)(k - 1) * w / len;
+        /* pi rho <g>, <g> = 4 sqrt(T/pi) for a Maxwellian */
+        nu = dens * 4.0 * sqrt(DSMC_PI * ss / (3.0 * (double)(k - 1)));
+        if (nu > nu_max)
+            nu_max = nu;
+        if (dt <= 0.0) {
+            i0 = i1;
+            continue;
+        }
+        gmax = 2.0 * sqrt(r2);
+        M = 0.5 * (double)k * (double)(k - 1) * w * DSMC_PI * gmax * dt / len;
+        mc = (size_t)M;
+        if (dsmc_uniform(&s->rng) < M - (double)mc)
+            mc++;
+        {
+            double t0 = timers ? dsmc_cpu_seconds() : 0.0;
+            for (m = 0; m < mc; m++) {
+                size_t a = i0 + (size_t)dsmc_below(&s->rng, k);
+                size_t b = i0 + (size_t)dsmc_below(&s->rng, k - 1);
+                double g[3], g2, u, nrm[3], inv;
+                if (b >= a)
+                    b++;
+                g[0] = vx[a] - vx[b];
+                g[1] = vy[a] - vy[b];
+                g[2] = vz[a] - vz[b];
+                g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+                u = dsmc_uniform(&s->rng) * gmax;
+                if (!(u * u < g2))
+                    continue;
+                inv = 1.0 / sqrt(g2);
+                g[0] *= inv; g[1] *= inv; g[2] *= inv;
+                dsmc_impact_normal(&s->rng, g, nrm);
+                lost += dsmc_collide_soa(&s->rule, nrm, vx, vy, vz, wx, wy, wz, a, b);
+                coll++;
+            }
+            cand += mc;
+            if (timers)
+                tc += dsmc_cpu_seconds() - t0;
+        }
+        i0 = i1;
+    }
+    s->nu_max = nu_max;
+    s->dissipated += w * lost;
+    s->collisions += coll;
+    s->candidates += cand;
+    s->t_collide += tc;
+}
+
+static int
+output_impl(dsmc_state *s, size_t index)
+{
+    const ew_dsmc_config *c = s->c;
+    const size_t n = s->n, nb = c->bin_particles, nbins = s->nbins;
+    double *h = s->bins, *dh = h + nbins, *X = dh + nbins, *rho = X + nbins;
+    double *u = rho + nbins, *Txx = u + nbins, *Ttr = Txx + nbins;
+    double *Trot = Ttr + nbins;
+    double ke = 0.0, ke_naive = 0.0, etot = 0.0, px = 0.0;
+    const double w = s->w, kap = c->kappa;
+    size_t b, i;
+    ew_dsmc_frame f;
+
+    for (b = 0; b < nbins; b++) {
+        size_t i0 = b * nb, i1 = (b + 1 == nbins) ? n : i0 + nb, k = i1 - i0;
+        double lo, hi, sx = 0, m[3] = {0, 0, 0}, q[3] = {0, 0, 0}, r = 0, mr[3] = {0, 0, 0};
+        double kk = (double)k, km1 = (double)(k > 1 ? k - 1 : 1);
+        edges_impl(s, i0, i1, &lo, &hi);
+        for (i = i0; i < i1; i++) {
+            sx += s->x[i];
+            m[0] += s->vx[i]; m[1] += s->vy[i]; m[2] += s->vz[i];
+            mr[0] += s->wx[i]; mr[1] += s->wy[i]; mr[2] += s->wz[i];
+        }
+        for (int d = 0; d < 3; d++) {
+            m[d] /= kk;
+            mr[d] /= kk;
+        }
+        for (i = i0; i < i1; i++) {
+            double a = s->vx[i] - m[0], bb = s->vy[i] - m[1], cc = s->vz[i] - m[2];
+            double d0 = s->wx[i] - mr[0], d1 = s->wy[i] - mr[1], d2 = s->wz[i] - mr[2];
+            q[0] += a * a; q[1] += bb * bb; q[2] += cc * cc;
+            r += d0 * d0 + d1 * d1 + d2 * d2;
+            etot += 0.5 * (s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i] + s->vz[i] * s->vz[i])
+                  + 0.5 * kap * (s->wx[i] * s->wx[i] + s->wy[i] * s->wy[i] + s->wz[i] * s->wz[i]);
+            px += s->vx[i];
+        }
+        h[b] = w * 0.5 * (double)(i0 + i1);
+        dh[b] = w * kk;
+        X[b] = sx / kk;
+        rho[b] = (hi > lo && k > 1) ? km1 * w / (hi - lo) : NAN;
+        u[b] = m[0];
+        Txx[b] = k > 1 ? q[0] / km1 : NAN;
+        Ttr[b] = k > 1 ? (q[0] + q[1] + q[2]) / (3.0 * km1) : NAN;
+        Trot[b] = k > 1 ? kap * r / (3.0 * km1) : NAN;
+        ke_naive += 0.5 * dh[b] * m[0] * m[0];
+        ke += 0.5 * dh[b] * (m[0] * m[0] - (k > 1 ? Txx[b] / kk : 0.0));
+    }
+    f.index = index;
+    f.t = s->t;
+    f.nbins = nbins;
+    f.h = h; f.dh = dh; f.X = X; f.rho = rho; f.u = u;
+    f.T_xx = Txx; f.T_tr = Ttr; f.T_rot = Trot;
+    f.kinetic = ke;
+    f.kinetic_naive = ke_naive;
+    f.momentum = -(w * px - s->p0);
+    f.kinetic_total = w * etot;
+    f.dissipated = s->dissipated;
+    f.wall_impulse = s->wall_impulse;
+    f.front = s->x[0];
+    f.collisions = s->collisions;
+    f.candidates = s->candidates;
+    f.steps = s->steps;
+    f.seconds = dsmc_cpu_seconds() - s->cpu0;
+    f.t_sort = s->t_sort;
+    f.t_cells = s->t_cells;
+    f.t_collide = s->t_collide;
+    f.t_move = s->t_move;
+    return c->output ? c->output(&f, c->output_ctx) : 0;
+}
+
+static ew_status
+check_impl(const ew_dsmc_config *c, const double *t, size_t nt)
+{
+    size_t k;
+    if (c == NULL || (nt > 0 && t == NULL))
+        return EW_EINVAL;
+    if (!(c->T_tr0 > 0.0 && c->T_tr0 < 1e300) || !(c->theta0 >= 0.0 && c->theta0 < 1e300)
+        || !(c->mass > 0.0 && c->mass < 1e300) || !(c->dt_factor > 0.0 && c->dt_factor <= 1.0))
+        return EW_EDOM;
+    if (c->particles < 2 || c->particles > ((size_t)1 << 32) - 1
+        || c->cell_particles < 2 || c->cell_particles > c->particles
+        || c->bin_particles < 2 || c->bin_particles > c->particles
+        || (c->bottom != EW_DSMC_WALL && c->bottom != EW_DSMC_VACUUM))
+        return EW_EINVAL;
+    for (k = 0; k < nt; k++)
+        if (!(t[k] >= 0.0 && t[k] < 1e300) || (k > 0 && !(t[k] > t[k - 1])))
+            return EW_EDOM;
+    return EW_SUCCESS;
+}
+
+ew_status
+ew_dsmc_run(const ew_dsmc_config *c, const double *t, size_t nt)
+{
+    dsmc_state s;
+    ew_status st;
+    size_t i, k, n;
+    double sdv, sdw, px = 0.0;
+    double *mem;
+
+    if ((st = check_impl(c, t, nt)) != EW_SUCCESS)
+        return st;
+    memset(&s, 0, sizeof s);
+    s.c = c;
+    if ((st = ew_dsmc_rule_init(&s.rule, c->e, c->beta, c->kappa)) != EW_SUCCESS)
+        return st;
+    if ((st = ew_dsmc_rng_seed(&s.rng, c->seed)) != EW_SUCCESS)
+        return st;
+    s.cpu0 = dsmc_cpu_seconds();
+    n = s.n = c->particles;
+    s.nbins = nbins_impl(n, c->bin_particles);
+    s.w = c->mass / (double)n;
+    s.L = c->mass;
+    s.wall = (c->bottom == EW_DSMC_WALL);
+    mem = malloc((7 * n + 9 * s.nbins) * sizeof(double));
+    if (mem == NULL)
+        return EW_ENOMEM;
+    s.x = mem; s.vx = s.x + n; s.vy = s.vx + n; s.vz = s.vy + n;
+    s.wx = s.vz + n; s.wy = s.wx + n; s.wz = s.wy + n;
+    s.bins = s.wz + n;
+
+    /* t = 0: uniform positions on [0, L] (density 1: x = h), Maxwellian
+       v at T_tr0 and W at T_rot = theta0 T_tr0 (T_rot = kappa <W_i^2>). */
+    for (i = 0; i < n; i++)
+        s.x[i] = s.L * dsmc_uniform(&s.rng);
+    qsort(s.x, n, sizeof(double), cmp_double);
+    sdv = sqrt(c->T_tr0);
+    sdw = sqrt(c->theta0 * c->T_tr0 / c->kappa);
+    for (i = 0; i < n; i++) {
+        s.vx[i] = sdv * dsmc_normal(&s.rng);
+        s.vy[i] = sdv * dsmc_normal(&s.rng);
+        s.vz[i] = sdv * dsmc_normal(&s.rng);
+        px += s.vx[i];
+    }
+    for (i = 0; i < n; i++) {
+        if (c->beta == -1.0 || sdw == 0.0) {
+            s.wx[i] = s.wy[i] = s.wz[i] = 0.0;
+        } else {
+            s.wx[i] = sdw * dsmc_normal(&s.rng);
+            s.wy[i] = sdw * dsmc_normal(&s.rng);
+            s.wz[i] = sdw * dsmc_normal(&s.rng);
+        }
+    }
+    s.p0 = s.w * px;
+    cells_impl(&s, 0.0);
+
+    st = EW_SUCCESS;
+    for (k = 0; k < nt && st == EW_SUCCESS; k++) {
+        while (s.t < t[k]) {
+            double dt = c->dt_factor / (s.nu_max > 0.0 ? s.nu_max : 1e-300);
+            double t0 = 0.0, t1 = 0.0;
+            int last = 0;
+            if (!(dt < t[k] - s.t) ) {
+                dt = t[k] - s.t;
+                last = 1;
+            }
+            if (c->timers) t0 = dsmc_cpu_seconds();
+            move_impl(&s, 0.5 * dt);
+            if (c->timers) { t1 = dsmc_cpu_seconds(); s.t_move += t1 - t0; t0 = t1; }
+            ew_dsmc_sort_(s.x, s.vx, s.vy, s.vz, s.wx, s.wy, s.wz, n);
+            if (c->timers) { t1 = dsmc_cpu_seconds(); s.t_sort += t1 - t0; t0 = t1; }
+            {
+                double tc0 = s.t_collide;
+                cells_impl(&s, dt);
+                if (c->timers) {
+                    t1 = dsmc_cpu_seconds();
+                    s.t_cells += (t1 - t0) - (s.t_collide - tc0);
+                    t0 = t1;
+                }
+            }
+            move_impl(&s, 0.5 * dt);
+            if (c->timers) { t1 = dsmc_cpu_seconds(); s.t_move += t1 - t0; }
+            s.t = last ? t[k] : s.t + dt;
+            s.steps++;
+            if (c->monitor && s.collisions - s.last_monitor >= c->monitor_work) {
+                s.last_monitor = s.collisions;
+                if (c->monitor(s.t, s.collisions, c->monitor_ctx)) {
+                    st = EW_EINTR;
+                    break;
+                }
+            }
+        }
+        ew_dsmc_sort_(s.x, s.vx, s.vy, s.vz, s.wx, s.wy, s.wz, n);
+        if (st == EW_SUCCESS && output_impl(&s, k))
+            st = EW_EINTR;
+    }
+    free(mem);
+    return st;
+}

@@ -1,0 +1,162 @@
+/*
+ * dsmc_impl.h -- private helpers of the DSMC subsystem (not installed).
+ *
+ * The random number generator and the collision of one pair are inlined
+ * into the hot loops; rng.c and collide.c hold their public versions.
+ */
+#ifndef EW_DSMC_IMPL_H
+#define EW_DSMC_IMPL_H
+
+#ifndef _POSIX_C_SOURCE
+#define _POSIX_C_SOURCE 200809L   /* clock_gettime */
+#endif
+
+#include <math.h>
+#include <stdint.h>
+#include <time.h>
+
+#include "dsmc/ew_dsmc.h"
+
+#define DSMC_PI 3.14159265358979323846
+
+static inline uint64_t
+dsmc_rotl(uint64_t x, int k)
+{
+    return (x << k) | (x >> (64 - k));
+}
+
+/* xoshiro256** 1.0 */
+static inline uint64_t
+dsmc_next(ew_dsmc_rng *r)
+{
+    uint64_t *s = r->s;
+    uint64_t result = dsmc_rotl(s[1] * 5, 7) * 9;
+    uint64_t t = s[1] << 17;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = dsmc_rotl(s[3], 45);
+    return result;
+}
+
+static inline double
+dsmc_uniform(ew_dsmc_rng *r)
+{
+    return (double)(dsmc_next(r) >> 11) * 0x1.0p-53;
+}
+
+/* Integer uniform on [0, n), n < 2^32, by Lemire's multiply-shift with
+   rejection (no modulo bias). */
+static inline uint64_t
+dsmc_below(ew_dsmc_rng *r, uint64_t n)
+{
+    uint32_t thr = (uint32_t)(-(uint32_t)n) % (uint32_t)n;
+    for (;;) {
+        uint64_t m = (dsmc_next(r) >> 32) * n;
+        if ((uint32_t)m >= thr)
+            return m >> 32;
+    }
+}
+
+static inline double
+dsmc_normal(ew_dsmc_rng *r)
+{
+    double a, b, s;
+    do {
+        a = 2.0 * dsmc_uniform(r) - 1.0;
+        b = 2.0 * dsmc_uniform(r) - 1.0;
+        s = a * a + b * b;
+    } while (s >= 1.0 || s == 0.0);
+    return a * sqrt(-2.0 * log(s) / s);
+}
+
+/* A unit vector n with density proportional to (g.n) on the hemisphere
+   g.n > 0, for the unit vector g: the direction of g + r, r uniform on
+   the unit sphere (the hard-sphere distribution of impact normals). */
+static inline void
+dsmc_impact_normal(ew_dsmc_rng *r, const double g[3], double n[3])
+{
+    double a, b, s, q, len;
+    do {
+        do {
+            a = 2.0 * dsmc_uniform(r) - 1.0;
+            b = 2.0 * dsmc_uniform(r) - 1.0;
+            s = a * a + b * b;
+        } while (s >= 1.0);
+        q = 2.0 * sqrt(1.0 - s);
+        n[0] = g[0] + a * q;
+        n[1] = g[1] + b * q;
+        n[2] = g[2] + 1.0 - 2.0 * s;
+        len = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    } while (len < 1e-20);
+    len = 1.0 / sqrt(len);
+    n[0] *= len;
+    n[1] *= len;
+    n[2] *= len;
+}
+
+/* The collision rule on pair (i, j) of structure-of-arrays storage, with
+   normal n from i to j.  Returns the energy lost per unit mass. */
+static inline double
+dsmc_collide_soa(const ew_dsmc_rule *rule, const double n[3],
+                 double *vx, double *vy, double *vz,
+                 double *wx, double *wy, double *wz, size_t i, size_t j)
+{
+    double g[3], gn, J[3], dW[3], e0, e1;
+    double k = rule->kappa;
+
+    g[0] = vx[i] - vx[j];
+    g[1] = vy[i] - vy[j];
+    g[2] = vz[i] - vz[j];
+    e0 = 0.5 * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]
+                + vx[j] * vx[j] + vy[j] * vy[j] + vz[j] * vz[j]);
+    if (!rule->smooth) {
+        /* contact-point velocity: + (W_i + W_j) x n */
+        double sx = wx[i] + wx[j], sy = wy[i] + wy[j], sz = wz[i] + wz[j];
+        g[0] += sy * n[2] - sz * n[1];
+        g[1] += sz * n[0] - sx * n[2];
+        g[2] += sx * n[1] - sy * n[0];
+        e0 += 0.5 * k * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]
+                         + wx[j] * wx[j] + wy[j] * wy[j] + wz[j] * wz[j]);
+    }
+    gn = g[0] * n[0] + g[1] * n[1] + g[2] * n[2];
+    /* J = -(eta_n g_n + eta_t g_t), g_t = g - g_n */
+    {
+        double cn = rule->eta_n - rule->eta_t;
+        J[0] = -(cn * gn * n[0] + rule->eta_t * g[0]);
+        J[1] = -(cn * gn * n[1] + rule->eta_t * g[1]);
+        J[2] = -(cn * gn * n[2] + rule->eta_t * g[2]);
+    }
+    vx[i] += J[0]; vy[i] += J[1]; vz[i] += J[2];
+    vx[j] -= J[0]; vy[j] -= J[1]; vz[j] -= J[2];
+    e1 = 0.5 * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]
+                + vx[j] * vx[j] + vy[j] * vy[j] + vz[j] * vz[j]);
+    if (!rule->smooth) {
+        double ik = 1.0 / k;
+        dW[0] = ik * (n[1] * J[2] - n[2] * J[1]);
+        dW[1] = ik * (n[2] * J[0] - n[0] * J[2]);
+        dW[2] = ik * (n[0] * J[1] - n[1] * J[0]);
+        wx[i] += dW[0]; wy[i] += dW[1]; wz[i] += dW[2];
+        wx[j] += dW[0]; wy[j] += dW[1]; wz[j] += dW[2];
+        e1 += 0.5 * k * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]
+                         + wx[j] * wx[j] + wy[j] * wy[j] + wz[j] * wz[j]);
+    }
+    return e0 - e1;
+}
+
+static inline double
+dsmc_cpu_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Sort particles [0, n) by x (insertion sort: the order changes little
+   between steps).  Returns the number of element moves. */
+size_t ew_dsmc_sort_(double *x, double *vx, double *vy, double *vz,
+                     double *wx, double *wy, double *wz, size_t n);
+
+#endif /* EW_DSMC_IMPL_H */

@@ -1,0 +1,278 @@
+/*
+ * test_dsmc.c -- C tests of the DSMC subsystem: the collision rule, the
+ * random numbers, and the conservation laws and reproducibility of runs.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dsmc/ew_dsmc.h"
+#include "ew_test.h"
+
+static void
+cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double
+dot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* contact-point relative velocity g = v1 - v2 + (W1 + W2) x n */
+static void
+contact(const double v1[3], const double v2[3], const double W1[3],
+        const double W2[3], const double n[3], double g[3])
+{
+    double s[3] = {W1[0] + W2[0], W1[1] + W2[1], W1[2] + W2[2]}, c[3];
+    cross(s, n, c);
+    for (int d = 0; d < 3; d++)
+        g[d] = v1[d] - v2[d] + c[d];
+}
+
+static void
+test_rule(ew_test_state *T)
+{
+    const double es[] = {1.0, 0.9, 0.5, 0.1}, bs[] = {-1.0, -0.3, 0.0, 0.5, 1.0};
+    ew_dsmc_rng rng;
+    uint64_t seed[4] = {1, 2, 3, 4};
+    double worst_p = 0, worst_L = 0, worst_E = 0, worst_g = 0, worst_el = 0;
+    ew_dsmc_rng_seed(&rng, seed);
+    for (size_t a = 0; a < sizeof es / sizeof *es; a++)
+        for (size_t b = 0; b < sizeof bs / sizeof *bs; b++)
+            for (int trial = 0; trial < 2000; trial++) {
+                ew_dsmc_rule r;
+                double v1[3], v2[3], W1[3], W2[3], n[3], g0[3], g1[3];
+                double p0[3], L0[6], E0, E1, lost, gn0, gn1, nn;
+                double kap = 0.4;
+                EW_CHECK(T, ew_dsmc_rule_init(&r, es[a], bs[b], kap) == EW_SUCCESS, "rule");
+                for (int d = 0; d < 3; d++) {
+                    v1[d] = ew_dsmc_rng_normal(&rng);
+                    v2[d] = ew_dsmc_rng_normal(&rng);
+                    W1[d] = bs[b] == -1.0 ? 0.0 : ew_dsmc_rng_normal(&rng);
+                    W2[d] = bs[b] == -1.0 ? 0.0 : ew_dsmc_rng_normal(&rng);
+                    n[d] = ew_dsmc_rng_normal(&rng);
+                }
+                nn = sqrt(dot(n, n));
+                for (int d = 0; d < 3; d++)
+                    n[d] /= nn;
+                {
+                    double dv[3] = {v1[0] - v2[0], v1[1] - v2[1], v1[2] - v2[2]};
+                    if (dot(dv, n) < 0)
+                        for (int d = 0; d < 3; d++)
+                            n[d] = -n[d];
+                }
+                contact(v1, v2, W1, W2, n, g0);
+                gn0 = dot(g0, n);
+                for (int d = 0; d < 3; d++)
+                    p0[d] = v1[d] + v2[d];
+                /* angular momentum of each particle about the contact point,
+                   per unit m sigma/2: kappa W + (r_i - r_c) x v with
+                   r_1 - r_c = -n, r_2 - r_c = +n (units sigma/2) */
+                {
+                    double c1[3], c2[3], mn[3] = {-n[0], -n[1], -n[2]};
+                    cross(mn, v1, c1);
+                    cross(n, v2, c2);
+                    for (int d = 0; d < 3; d++) {
+                        L0[d] = kap * W1[d] + c1[d];
+                        L0[3 + d] = kap * W2[d] + c2[d];
+                    }
+                }
+                E0 = 0.5 * (dot(v1, v1) + dot(v2, v2) + kap * (dot(W1, W1) + dot(W2, W2)));
+                lost = ew_dsmc_collide(&r, n, v1, v2, W1, W2);
+                E1 = 0.5 * (dot(v1, v1) + dot(v2, v2) + kap * (dot(W1, W1) + dot(W2, W2)));
+                contact(v1, v2, W1, W2, n, g1);
+                gn1 = dot(g1, n);
+                {
+                    double c1[3], c2[3], mn[3] = {-n[0], -n[1], -n[2]}, gt0[3], gt1[3];
+                    double want, gt2 = 0;
+                    cross(mn, v1, c1);
+                    cross(n, v2, c2);
+                    for (int d = 0; d < 3; d++) {
+                        worst_p = fmax(worst_p, fabs(v1[d] + v2[d] - p0[d]));
+                        worst_L = fmax(worst_L, fabs(kap * W1[d] + c1[d] - L0[d]));
+                        worst_L = fmax(worst_L, fabs(kap * W2[d] + c2[d] - L0[3 + d]));
+                        gt0[d] = g0[d] - gn0 * n[d];
+                        gt1[d] = g1[d] - gn1 * n[d];
+                        worst_g = fmax(worst_g, fabs(gt1[d] + bs[b] * gt0[d]));
+                        gt2 += gt0[d] * gt0[d];
+                    }
+                    worst_g = fmax(worst_g, fabs(gn1 + es[a] * gn0));
+                    /* energy lost: normal (1 - e^2) g_n^2 / 4 plus tangential
+                       kappa (1 - beta^2) g_t^2 / (4 (1 + kappa)) */
+                    want = 0.25 * (1 - es[a] * es[a]) * gn0 * gn0
+                           + kap * (1 - bs[b] * bs[b]) * gt2 / (4 * (1 + kap));
+                    worst_E = fmax(worst_E, fabs(lost - want) / fmax(E0, 1e-300));
+                    worst_el = fmax(worst_el, fabs(E0 - E1 - lost) / E0);
+                    if (es[a] == 1.0 && fabs(bs[b]) == 1.0)
+                        EW_CHECK(T, fabs(E1 - E0) <= 1e-14 * E0,
+                                 "e = 1, beta = %g: energy changed by %.3g", bs[b], E1 - E0);
+                }
+            }
+    EW_CHECK(T, worst_p <= 1e-14, "momentum changed by %.3g", worst_p);
+    EW_CHECK(T, worst_L <= 1e-14, "angular momentum about the contact point changed by %.3g", worst_L);
+    EW_CHECK(T, worst_g <= 1e-13, "g_n -> -e g_n, g_t -> -beta g_t violated by %.3g", worst_g);
+    EW_CHECK(T, worst_E <= 1e-13, "energy loss differs from the rule by %.3g", worst_E);
+    EW_CHECK(T, worst_el <= 1e-14, "returned loss differs from E0 - E1 by %.3g", worst_el);
+    {
+        ew_dsmc_rule r;
+        EW_CHECK(T, ew_dsmc_rule_init(&r, 0.0, 0.0, 0.4) == EW_EDOM, "e = 0");
+        EW_CHECK(T, ew_dsmc_rule_init(&r, 1.0, 1.5, 0.4) == EW_EDOM, "beta = 1.5");
+        EW_CHECK(T, ew_dsmc_rule_init(&r, 1.0, 0.0, 0.7) == EW_EDOM, "kappa = 0.7");
+        EW_CHECK(T, ew_dsmc_rule_init(&r, NAN, 0.0, 0.4) == EW_EDOM, "NaN");
+    }
+}
+
+static void
+test_rng(ew_test_state *T)
+{
+    /* xoshiro256** reference: state {1, 2, 3, 4} gives 11520, 0, 1509978240,
+       1215971899390074240 (Vigna's reference implementation) */
+    uint64_t seed[4] = {1, 2, 3, 4}, zero[4] = {0, 0, 0, 0};
+    const uint64_t want[4] = {11520u, 0u, 1509978240u, 1215971899390074240u};
+    ew_dsmc_rng r;
+    double s = 0, s2 = 0;
+    int n = 200000;
+    EW_CHECK(T, ew_dsmc_rng_seed(&r, zero) == EW_EDOM, "all-zero seed accepted");
+    ew_dsmc_rng_seed(&r, seed);
+    for (int k = 0; k < 4; k++) {
+        uint64_t x = ew_dsmc_rng_next(&r);
+        EW_CHECK(T, x == want[k], "xoshiro256** output %d: %llu", k, (unsigned long long)x);
+    }
+    for (int k = 0; k < n; k++) {
+        double z = ew_dsmc_rng_normal(&r);
+        s += z;
+        s2 += z * z;
+    }
+    EW_CHECK(T, fabs(s / n) < 5 / sqrt(n), "normal mean %.3g", s / n);
+    EW_CHECK(T, fabs(s2 / n - 1) < 5 * sqrt(2.0 / n), "normal variance %.5g", s2 / n);
+}
+
+typedef struct {
+    double ke_total0, first_total, last_total, last_diss, last_mom, last_wall;
+    double checksum;
+    size_t frames, collisions;
+} run_record;
+
+static int
+record_output(const ew_dsmc_frame *f, void *ctx)
+{
+    run_record *r = ctx;
+    if (r->frames == 0)
+        r->first_total = f->kinetic_total + f->dissipated;
+    r->last_total = f->kinetic_total + f->dissipated;
+    r->last_diss = f->dissipated;
+    r->last_mom = f->momentum;
+    r->last_wall = f->wall_impulse;
+    r->collisions = f->collisions;
+    for (size_t b = 0; b < f->nbins; b++)
+        r->checksum += f->u[b] * (double)(b + 1) + f->T_tr[b];
+    r->frames++;
+    return 0;
+}
+
+static void
+test_run(ew_test_state *T)
+{
+    const double t[] = {0.0, 1.0, 5.0};
+    ew_dsmc_config c;
+    run_record a, b, v;
+    ew_dsmc_config_init(&c);
+    c.e = 0.8;
+    c.beta = 0.5;
+    c.theta0 = 0.8;
+    c.particles = 4000;
+    c.mass = 20.0;
+    c.seed[0] = 42; c.seed[1] = 7;
+    c.output = record_output;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
+    c.output_ctx = &a;
+    EW_CHECK(T, ew_dsmc_run(&c, t, 3) == EW_SUCCESS, "run");
+    c.output_ctx = &b;
+    EW_CHECK(T, ew_dsmc_run(&c, t, 3) == EW_SUCCESS, "run again");
+    EW_CHECK(T, a.frames == 3, "frames %zu", a.frames);
+    EW_CHECK(T, a.checksum == b.checksum && a.collisions == b.collisions,
+             "same seed, different result");
+    EW_CHECK(T, a.collisions > 10000, "only %zu collisions", a.collisions);
+    EW_CHECK(T, a.last_diss > 0, "no dissipation");
+    EW_CHECK_REL(T, a.last_total, a.first_total, 1e-12, "energy budget E + dissipated");
+    EW_CHECK(T, fabs(a.last_mom - a.last_wall) <= 1e-12 * fabs(a.last_wall),
+             "momentum %.17g != wall impulse %.17g", a.last_mom, a.last_wall);
+    EW_CHECK(T, a.last_mom > 0, "the gas does not move toward the vacuum");
+    /* a finite layer free on both sides: no impulse, momentum stays 0 */
+    c.bottom = EW_DSMC_VACUUM;
+    memset(&v, 0, sizeof v);
+    c.output_ctx = &v;
+    EW_CHECK(T, ew_dsmc_run(&c, t, 3) == EW_SUCCESS, "vacuum run");
+    EW_CHECK(T, fabs(v.last_mom) < 1e-12 && v.last_wall == 0.0, "momentum %.3g", v.last_mom);
+    EW_CHECK_REL(T, v.last_total, v.first_total, 1e-12, "vacuum: energy budget");
+    /* bad configurations */
+    {
+        const double bad_t[] = {1.0, 0.5};
+        ew_dsmc_config d = c;
+        EW_CHECK(T, ew_dsmc_run(&c, bad_t, 2) == EW_EDOM, "decreasing times");
+        d.cell_particles = 1;
+        EW_CHECK(T, ew_dsmc_run(&d, t, 3) == EW_EINVAL, "Nc = 1");
+        d = c;
+        d.dt_factor = 0.0;
+        EW_CHECK(T, ew_dsmc_run(&d, t, 3) == EW_EDOM, "dt_factor = 0");
+        d = c;
+        d.mass = -1.0;
+        EW_CHECK(T, ew_dsmc_run(&d, t, 3) == EW_EDOM, "mass < 0");
+        d = c;
+        d.seed[0] = d.seed[1] = d.seed[2] = d.seed[3] = 0;
+        EW_CHECK(T, ew_dsmc_run(&d, t, 3) == EW_EDOM, "zero seed");
+    }
+}
+
+typedef struct {
+    double T[8], diss[8], maxwell[8];
+    int k;
+} hcs_record;
+
+static int
+hcs_output(const ew_dsmc_hcs_frame *f, void *ctx)
+{
+    hcs_record *r = ctx;
+    r->T[r->k] = f->T_tr + f->T_rot;
+    r->diss[r->k] = f->dissipated;
+    r->maxwell[r->k] = f->maxwell_loss;
+    r->k++;
+    return 0;
+}
+
+static void
+test_homogeneous(ew_test_state *T)
+{
+    /* e = 1, beta = 1 conserves energy: the temperature stays put */
+    const double t[] = {0.0, 2.0};
+    uint64_t seed[4] = {9, 9, 9, 9};
+    hcs_record r;
+    memset(&r, 0, sizeof r);
+    EW_CHECK(T, ew_dsmc_homogeneous(1.0, 1.0, 0.4, 0.6, 1.0, 20000, 0.2, seed, t, 2,
+                                    NULL, NULL, hcs_output, &r) == EW_SUCCESS, "hcs run");
+    EW_CHECK(T, fabs(r.diss[1]) < 1e-12, "e = 1, beta = 1 dissipated %.3g", r.diss[1]);
+    /* e = 0.7 smooth: the loss matches the Maxwellian rate to a few % */
+    memset(&r, 0, sizeof r);
+    EW_CHECK(T, ew_dsmc_homogeneous(0.7, -1.0, 0.4, 0.6, 0.0, 20000, 0.2, seed, t, 2,
+                                    NULL, NULL, hcs_output, &r) == EW_SUCCESS, "hcs run");
+    EW_CHECK(T, fabs(r.diss[1] / r.maxwell[1] - 1) < 0.03, "loss / Maxwellian loss = %.4f",
+             r.diss[1] / r.maxwell[1]);
+    EW_CHECK_REL(T, r.T[0] * 1.5 - r.diss[1], r.T[1] * 1.5, 1e-10, "hcs energy budget");
+}
+
+int
+main(void)
+{
+    ew_test_state T = {"test_dsmc", 0, 0};
+    test_rule(&T);
+    test_rng(&T);
+    test_run(&T);
+    test_homogeneous(&T);
+    return ew_test_summary(&T);
+}
