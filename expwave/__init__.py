@@ -14,6 +14,8 @@ coefficients, beta_min
     The collision closure: (e, beta, kappa) -> gamma, delta, ...
 simulate, Solution, load
     The Lagrangian finite-volume solver of (8), the reference solution.
+dsmc, dsmc_homogeneous, ParticleSolution, HomogeneousCooling
+    The particle simulation (DSMC) of the same gas, the test of the model.
 velocity, density, density_simple, pressure, terminal_velocity, classical,
 head, tail, wave_head
     The paper's analytic solution as NumPy ufuncs (module ``analytic``).
@@ -27,6 +29,7 @@ against the solver), ``expwave.figures`` (the paper's Figs. 3-8 and more),
 from . import _core
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, beta_min, coefficients
 from .solver import Solution, load, simulate
+from .dsmc import HomogeneousCooling, ParticleSolution, dsmc, dsmc_homogeneous
 from . import analytic
 from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        composite_energy, composite_momentum, density,
@@ -40,4 +43,5 @@ __version__ = _core.version
 __all__ = ["__version__", "Coefficients", "coefficients", "beta_min",
            "KAPPA_SOLID_SPHERE"]
 __all__ += ["simulate", "Solution", "load"]
+__all__ += ["dsmc", "dsmc_homogeneous", "ParticleSolution", "HomogeneousCooling"]
 __all__ += ["analytic"] + list(analytic.__all__)

@@ -178,7 +178,8 @@ class Solution:
 
 
 def load(path) -> Solution:
-    """Load a :class:`Solution` written by :meth:`Solution.save`.
+    """Load a :class:`Solution` written by :meth:`Solution.save` (or a
+    :class:`~expwave.ParticleSolution` written by its ``save``).
 
     Raises FileNotFoundError / OSError for a path that cannot be opened and
     ValueError, naming the file, for anything that is not an intact
@@ -196,6 +197,9 @@ def load(path) -> Solution:
     with z:
         try:
             meta = json.loads(str(z["meta"]))
+            if meta.get("format") == "expwave.ParticleSolution/1":
+                from .dsmc import _from_archive
+                return _from_archive(z, meta)
             if meta.get("format") != "expwave.Solution/1":
                 raise ValueError(f"{path}: not an expwave solution file")
             lengths = z["lengths"]

@@ -9,9 +9,11 @@
  *     particles (a random first-cell size so that cell edges do not stay
  *     with particles), move dt/2 (the symmetric split removes the
  *     first-order bias of collide-then-move);
- *   - a cell's length runs between the midpoints to the neighbouring cells'
- *     particles, which makes k (k - 1) w / length an unbiased estimate of
- *     k times the density for Poisson-distributed positions;
+ *   - the density of a cell of k particles is (k - 2) w / span, span the
+ *     distance from its first to its last particle: for Poisson-distributed
+ *     positions span is a sum of k - 1 exponential spacings and the
+ *     estimate is unbiased (k w / span, say, would overestimate the
+ *     collision rate by k/(k - 2), 67 % for 5-particle cells);
  *   - no-time-counter selection with the exact bound g_max = 2 max |v - vbar|
  *     of the cell (no pair can exceed it, so the acceptance g/g_max is never
  *     clipped) and stochastic rounding of the candidate number;
@@ -24,17 +26,31 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* steps between gathers of the velocities into the sorted order */
+#define DSMC_REORDER 8
+
+/* particles over which the step's collision frequency is measured */
+#define DSMC_BLOCK 256
+
+typedef struct {
+    size_t i0, k, m;               /* first particle, size, candidates    */
+    double gmax;
+} dsmc_cell;
+
 typedef struct {
     const ew_dsmc_config *c;
     ew_dsmc_rule rule;
     ew_dsmc_rng rng;
     size_t n, nbins;
     double w, L;
-    int wall;
-    double *x, *vx, *vy, *vz, *wx, *wy, *wz;
+    int wall, box;
+    dsmc_key *key;                 /* positions in sorted order + ids     */
+    double *vx, *vy, *vz, *wx, *wy, *wz;   /* velocities, by id           */
+    double *tmp;                   /* gather buffer                       */
     double *bins;                  /* 9 arrays of nbins                   */
+    dsmc_cell *cells;              /* cells with candidates this step     */
     double t, dissipated, wall_impulse, p0;
-    size_t collisions, candidates, steps, last_monitor;
+    size_t collisions, candidates, steps, last_monitor, moves;
     double nu_max;
     double cpu0, t_sort, t_cells, t_collide, t_move;
 } dsmc_state;
@@ -71,40 +87,66 @@ nbins_impl(size_t n, size_t nb)
 }
 
 size_t
-ew_dsmc_bytes(size_t particles, size_t bin_particles)
+ew_dsmc_bytes(size_t particles, size_t cell_particles, size_t bin_particles)
 {
     size_t nb = bin_particles >= 2 ? nbins_impl(particles, bin_particles) : 1;
-    return 7 * particles * sizeof(double) + 9 * nb * sizeof(double)
-           + sizeof(dsmc_state);
+    size_t ncell = particles / (cell_particles >= 2 ? cell_particles : 2) + 2;
+    return 7 * particles * sizeof(double) + particles * sizeof(dsmc_key)
+           + 9 * nb * sizeof(double) + ncell * sizeof(dsmc_cell) + sizeof(dsmc_state);
 }
 
-/* Stream every particle by dt; specular wall at x = L. */
+/* Stream every particle by dt; specular walls at x = L (and x = 0 for the
+   box). */
 static void
 move_impl(dsmc_state *s, double dt)
 {
     size_t i, n = s->n;
-    double *x = s->x, *vx = s->vx, L = s->L, imp = 0.0;
+    dsmc_key *key = s->key;
+    double *vx = s->vx, L = s->L, imp = 0.0;
     if (!s->wall) {
         for (i = 0; i < n; i++)
-            x[i] += vx[i] * dt;
+            key[i].x += vx[key[i].id] * dt;
         return;
     }
     for (i = 0; i < n; i++) {
-        double xi = x[i] + vx[i] * dt;
+        uint32_t q = key[i].id;
+        double xi = key[i].x + vx[q] * dt;
         if (xi > L) {
             xi = 2.0 * L - xi;
-            imp += 2.0 * vx[i];
-            vx[i] = -vx[i];
+            imp += 2.0 * vx[q];
+            vx[q] = -vx[q];
+        } else if (xi < 0.0 && s->box) {
+            xi = -xi;
+            imp += 2.0 * vx[q];
+            vx[q] = -vx[q];
         }
-        x[i] = xi;
+        key[i].x = xi;
     }
     s->wall_impulse += s->w * imp;
 }
 
-static int
-cmp_double(const void *a, const void *b)
+/* Put the velocity arrays in the sorted order (ids become 0..n-1). */
+static void
+reorder_impl(dsmc_state *s)
 {
-    double x = *(const double *)a, y = *(const double *)b;
+    double **arr[6] = {&s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz};
+    size_t i, n = s->n;
+    dsmc_key *key = s->key;
+    for (int a = 0; a < 6; a++) {
+        double *src = *arr[a], *dst = s->tmp;
+        for (i = 0; i < n; i++)
+            dst[i] = src[key[i].id];
+        *arr[a] = dst;
+        s->tmp = src;
+    }
+    for (i = 0; i < n; i++)
+        key[i].id = (uint32_t)i;
+}
+
+static int
+cmp_key(const void *a, const void *b)
+{
+    double x = ((const dsmc_key *)a)->x, y = ((const dsmc_key *)b)->x;
     return (x > y) - (x < y);
 }
 
@@ -112,109 +154,146 @@ cmp_double(const void *a, const void *b)
 static void
 edges_impl(const dsmc_state *s, size_t i0, size_t i1, double *lo, double *hi)
 {
-    const double *x = s->x;
+    const dsmc_key *x = s->key;
     size_t n = s->n;
     if (i0 > 0)
-        *lo = 0.5 * (x[i0 - 1] + x[i0]);
+        *lo = 0.5 * (x[i0 - 1].x + x[i0].x);
+    else if (s->box)
+        *lo = 0.0;
     else
-        *lo = (n > 1) ? x[0] - 0.5 * (x[1] - x[0]) : x[0] - 0.5;
+        *lo = (n > 1) ? x[0].x - 0.5 * (x[1].x - x[0].x) : x[0].x - 0.5;
     if (i1 < n)
-        *hi = 0.5 * (x[i1 - 1] + x[i1]);
+        *hi = 0.5 * (x[i1 - 1].x + x[i1].x);
     else if (s->wall)
         *hi = s->L;
     else
-        *hi = (n > 1) ? x[n - 1] + 0.5 * (x[n - 1] - x[n - 2]) : x[n - 1] + 0.5;
+        *hi = (n > 1) ? x[n - 1].x + 0.5 * (x[n - 1].x - x[n - 2].x) : x[n - 1].x + 0.5;
 }
 
-/* One pass over the collision cells: statistics (largest collision
-   frequency) and, if dt > 0, the NTC collisions of the step. */
-static void
+/* The cell pass: group the sorted particles into cells, measure each
+   cell (length, mean velocity, largest deviation, temperature), the
+   largest collision frequency, and the candidate number of the step. */
+static size_t
 cells_impl(dsmc_state *s, double dt)
 {
     const size_t n = s->n, nc = s->c->cell_particles;
-    double *vx = s->vx, *vy = s->vy, *vz = s->vz;
-    double *wx = s->wx, *wy = s->wy, *wz = s->wz;
-    double nu_max = 0.0, lost = 0.0, tc = 0.0;
-    size_t i0 = 0, size, cand = 0, coll = 0;
+    const double *vx = s->vx, *vy = s->vy, *vz = s->vz;
+    const dsmc_key *key = s->key;
+    double nu_max = 0.0, blen = 0.0, bss = 0.0;
+    size_t i0 = 0, size, ncell = 0, bk = 0;
     const double w = s->w;
-    const int timers = s->c->timers;
 
-    size = (nc + 1) / 2 + (size_t)dsmc_below(&s->rng, nc);
+    const size_t kmin = (nc + 1) / 2 > 3 ? (nc + 1) / 2 : 3;
+
+    size = kmin + (size_t)dsmc_below(&s->rng, nc);
     while (i0 < n) {
-        size_t i1 = i0 + size, k, i, m, mc;
+        size_t i1 = i0 + size, k, i, mc;
         double lo, hi, len, mx = 0.0, my = 0.0, mz = 0.0, r2 = 0.0, ss = 0.0;
-        double gmax, nu, dens, M;
-        if (i1 > n || n - i1 < (nc + 1) / 2)
+        double nu, dens, M;
+        if (i1 > n || n - i1 < kmin)
             i1 = n;
         k = i1 - i0;
         size = nc;
-        if (k < 2) {
+        if (k < 3) {
             i0 = i1;
             continue;
         }
         edges_impl(s, i0, i1, &lo, &hi);
         len = hi - lo;
         for (i = i0; i < i1; i++) {
-            mx += vx[i]; my += vy[i]; mz += vz[i];
+            uint32_t p = key[i].id;
+            mx += vx[p]; my += vy[p]; mz += vz[p];
         }
         mx /= (double)k; my /= (double)k; mz /= (double)k;
         for (i = i0; i < i1; i++) {
-            double a = vx[i] - mx, b = vy[i] - my, c = vz[i] - mz;
+            uint32_t p = key[i].id;
+            double a = vx[p] - mx, b = vy[p] - my, c = vz[p] - mz;
             double q = a * a + b * b + c * c;
             ss += q;
-            if (q > r2)
-                r2 = q;
+            r2 = q > r2 ? q : r2;
         }
         if (!(len > 0.0)) {
             i0 = i1;
             continue;
         }
-        dens = (double)(k - 1) * w / len;
-        /* pi rho <g>, <g> = 4 sqrt(T/pi) for a Maxwellian */
-        nu = dens * 4.0 * sqrt(DSMC_PI * ss / (3.0 * (double)(k - 1)));
-        if (nu > nu_max)
-            nu_max = nu;
-        if (dt <= 0.0) {
-            i0 = i1;
-            continue;
+        /* collision frequency pi rho <g>, <g> = 4 sqrt(T/pi) for a
+           Maxwellian, measured over blocks of at least DSMC_BLOCK
+           particles so that its maximum is not that of the noise */
+        blen += len;
+        bss += ss;
+        bk += k;
+        if (bk >= DSMC_BLOCK || i1 == n) {
+            dens = (double)bk * w / blen;
+            nu = dens * 4.0 * sqrt(DSMC_PI * bss / (3.0 * (double)(bk - 1)));
+            nu_max = nu > nu_max ? nu : nu_max;
+            blen = bss = 0.0;
+            bk = 0;
         }
-        gmax = 2.0 * sqrt(r2);
-        M = 0.5 * (double)k * (double)(k - 1) * w * DSMC_PI * gmax * dt / len;
-        mc = (size_t)M;
-        if (dsmc_uniform(&s->rng) < M - (double)mc)
-            mc++;
-        {
-            double t0 = timers ? dsmc_cpu_seconds() : 0.0;
-            for (m = 0; m < mc; m++) {
-                size_t a = i0 + (size_t)dsmc_below(&s->rng, k);
-                size_t b = i0 + (size_t)dsmc_below(&s->rng, k - 1);
-                double g[3], g2, u, nrm[3], inv;
-                if (b >= a)
-                    b++;
-                g[0] = vx[a] - vx[b];
-                g[1] = vy[a] - vy[b];
-                g[2] = vz[a] - vz[b];
-                g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-                u = dsmc_uniform(&s->rng) * gmax;
-                if (!(u * u < g2))
-                    continue;
-                inv = 1.0 / sqrt(g2);
-                g[0] *= inv; g[1] *= inv; g[2] *= inv;
-                dsmc_impact_normal(&s->rng, g, nrm);
-                lost += dsmc_collide_soa(&s->rule, nrm, vx, vy, vz, wx, wy, wz, a, b);
-                coll++;
+        if (dt > 0.0) {
+            double gmax = 2.0 * sqrt(r2);
+            /* (k - 2) w / span, span = x_last - x_first (k - 1 Poisson
+               spacings), is an unbiased estimate of the density; each of the
+               k particles collides at pi rho <g>, each collision counted once */
+            double span = key[i1 - 1].x - key[i0].x;
+            M = span > 0.0 ? 0.5 * (double)k * (double)(k - 2) * w * DSMC_PI * gmax * dt / span
+                           : 0.0;
+            mc = (size_t)M;
+            if (dsmc_uniform(&s->rng) < M - (double)mc)
+                mc++;
+            if (mc > 0) {
+                dsmc_cell *cl = &s->cells[ncell++];
+                cl->i0 = i0;
+                cl->k = k;
+                cl->m = mc;
+                cl->gmax = gmax;
             }
-            cand += mc;
-            if (timers)
-                tc += dsmc_cpu_seconds() - t0;
         }
         i0 = i1;
     }
     s->nu_max = nu_max;
-    s->dissipated += w * lost;
+    return ncell;
+}
+
+/* The collisions of the step in the cells the cell pass selected. */
+static void
+collide_impl(dsmc_state *s, size_t ncell)
+{
+    double *vx = s->vx, *vy = s->vy, *vz = s->vz;
+    double *wx = s->wx, *wy = s->wy, *wz = s->wz;
+    const dsmc_key *key = s->key;
+    double lost = 0.0;
+    size_t cand = 0, coll = 0, j;
+
+    for (j = 0; j < ncell; j++) {
+        const size_t i0 = s->cells[j].i0, k = s->cells[j].k, mc = s->cells[j].m;
+        const double gmax = s->cells[j].gmax;
+        size_t m;
+        for (m = 0; m < mc; m++) {
+            size_t a = (size_t)dsmc_below(&s->rng, k);
+            size_t b = (size_t)dsmc_below(&s->rng, k - 1);
+            double g[3], g2, u, nrm[3], inv;
+            if (b >= a)
+                b++;
+            a = key[i0 + a].id;
+            b = key[i0 + b].id;
+            g[0] = vx[a] - vx[b];
+            g[1] = vy[a] - vy[b];
+            g[2] = vz[a] - vz[b];
+            g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+            u = dsmc_uniform(&s->rng) * gmax;
+            if (!(u * u < g2))
+                continue;
+            inv = 1.0 / sqrt(g2);
+            g[0] *= inv; g[1] *= inv; g[2] *= inv;
+            dsmc_impact_normal(&s->rng, g, nrm);
+            lost += dsmc_collide_soa(&s->rule, nrm, vx, vy, vz, wx, wy, wz, a, b);
+            coll++;
+        }
+        cand += mc;
+    }
+    s->dissipated += s->w * lost;
     s->collisions += coll;
     s->candidates += cand;
-    s->t_collide += tc;
 }
 
 static int
@@ -230,13 +309,15 @@ output_impl(dsmc_state *s, size_t index)
     size_t b, i;
     ew_dsmc_frame f;
 
+    reorder_impl(s);               /* ids are now 0..n-1 */
+
     for (b = 0; b < nbins; b++) {
         size_t i0 = b * nb, i1 = (b + 1 == nbins) ? n : i0 + nb, k = i1 - i0;
         double lo, hi, sx = 0, m[3] = {0, 0, 0}, q[3] = {0, 0, 0}, r = 0, mr[3] = {0, 0, 0};
         double kk = (double)k, km1 = (double)(k > 1 ? k - 1 : 1);
         edges_impl(s, i0, i1, &lo, &hi);
         for (i = i0; i < i1; i++) {
-            sx += s->x[i];
+            sx += s->key[i].x;
             m[0] += s->vx[i]; m[1] += s->vy[i]; m[2] += s->vz[i];
             mr[0] += s->wx[i]; mr[1] += s->wy[i]; mr[2] += s->wz[i];
         }
@@ -275,10 +356,11 @@ output_impl(dsmc_state *s, size_t index)
     f.kinetic_total = w * etot;
     f.dissipated = s->dissipated;
     f.wall_impulse = s->wall_impulse;
-    f.front = s->x[0];
+    f.front = s->key[0].x;
     f.collisions = s->collisions;
     f.candidates = s->candidates;
     f.steps = s->steps;
+    f.sort_moves = s->moves;
     f.seconds = dsmc_cpu_seconds() - s->cpu0;
     f.t_sort = s->t_sort;
     f.t_cells = s->t_cells;
@@ -296,10 +378,11 @@ check_impl(const ew_dsmc_config *c, const double *t, size_t nt)
     if (!(c->T_tr0 > 0.0 && c->T_tr0 < 1e300) || !(c->theta0 >= 0.0 && c->theta0 < 1e300)
         || !(c->mass > 0.0 && c->mass < 1e300) || !(c->dt_factor > 0.0 && c->dt_factor <= 1.0))
         return EW_EDOM;
-    if (c->particles < 2 || c->particles > ((size_t)1 << 32) - 1
-        || c->cell_particles < 2 || c->cell_particles > c->particles
+    if (c->particles < 3 || c->particles > ((size_t)1 << 32) - 1
+        || c->cell_particles < 3 || c->cell_particles > c->particles
         || c->bin_particles < 2 || c->bin_particles > c->particles
-        || (c->bottom != EW_DSMC_WALL && c->bottom != EW_DSMC_VACUUM))
+        || (c->bottom != EW_DSMC_WALL && c->bottom != EW_DSMC_VACUUM
+            && c->bottom != EW_DSMC_BOX))
         return EW_EINVAL;
     for (k = 0; k < nt; k++)
         if (!(t[k] >= 0.0 && t[k] < 1e300) || (k > 0 && !(t[k] > t[k - 1])))
@@ -329,19 +412,31 @@ ew_dsmc_run(const ew_dsmc_config *c, const double *t, size_t nt)
     s.nbins = nbins_impl(n, c->bin_particles);
     s.w = c->mass / (double)n;
     s.L = c->mass;
-    s.wall = (c->bottom == EW_DSMC_WALL);
+    s.wall = (c->bottom == EW_DSMC_WALL || c->bottom == EW_DSMC_BOX);
+    s.box = (c->bottom == EW_DSMC_BOX);
     mem = malloc((7 * n + 9 * s.nbins) * sizeof(double));
-    if (mem == NULL)
+    s.key = malloc(n * sizeof(dsmc_key));
+    s.cells = malloc((n / c->cell_particles + 2) * sizeof(dsmc_cell));
+    if (mem == NULL || s.cells == NULL || s.key == NULL) {
+        free(mem);
+        free(s.cells);
+        free(s.key);
         return EW_ENOMEM;
-    s.x = mem; s.vx = s.x + n; s.vy = s.vx + n; s.vz = s.vy + n;
+    }
+    s.vx = mem; s.vy = s.vx + n; s.vz = s.vy + n;
     s.wx = s.vz + n; s.wy = s.wx + n; s.wz = s.wy + n;
-    s.bins = s.wz + n;
+    s.tmp = s.wz + n;
+    s.bins = s.tmp + n;
 
     /* t = 0: uniform positions on [0, L] (density 1: x = h), Maxwellian
        v at T_tr0 and W at T_rot = theta0 T_tr0 (T_rot = kappa <W_i^2>). */
     for (i = 0; i < n; i++)
-        s.x[i] = s.L * dsmc_uniform(&s.rng);
-    qsort(s.x, n, sizeof(double), cmp_double);
+        s.key[i].x = s.L * dsmc_uniform(&s.rng);
+    qsort(s.key, n, sizeof(dsmc_key), cmp_key);
+    for (i = 0; i < n; i++) {
+        s.key[i].id = (uint32_t)i;
+        s.key[i].pad = 0;
+    }
     sdv = sqrt(c->T_tr0);
     sdw = sqrt(c->theta0 * c->T_tr0 / c->kappa);
     for (i = 0; i < n; i++) {
@@ -367,6 +462,7 @@ ew_dsmc_run(const ew_dsmc_config *c, const double *t, size_t nt)
         while (s.t < t[k]) {
             double dt = c->dt_factor / (s.nu_max > 0.0 ? s.nu_max : 1e-300);
             double t0 = 0.0, t1 = 0.0;
+            size_t ncell;
             int last = 0;
             if (!(dt < t[k] - s.t) ) {
                 dt = t[k] - s.t;
@@ -375,17 +471,14 @@ ew_dsmc_run(const ew_dsmc_config *c, const double *t, size_t nt)
             if (c->timers) t0 = dsmc_cpu_seconds();
             move_impl(&s, 0.5 * dt);
             if (c->timers) { t1 = dsmc_cpu_seconds(); s.t_move += t1 - t0; t0 = t1; }
-            ew_dsmc_sort_(s.x, s.vx, s.vy, s.vz, s.wx, s.wy, s.wz, n);
+            s.moves += ew_dsmc_sort_keys_(s.key, n);
+            if (s.steps % DSMC_REORDER == DSMC_REORDER - 1)
+                reorder_impl(&s);
             if (c->timers) { t1 = dsmc_cpu_seconds(); s.t_sort += t1 - t0; t0 = t1; }
-            {
-                double tc0 = s.t_collide;
-                cells_impl(&s, dt);
-                if (c->timers) {
-                    t1 = dsmc_cpu_seconds();
-                    s.t_cells += (t1 - t0) - (s.t_collide - tc0);
-                    t0 = t1;
-                }
-            }
+            ncell = cells_impl(&s, dt);
+            if (c->timers) { t1 = dsmc_cpu_seconds(); s.t_cells += t1 - t0; t0 = t1; }
+            collide_impl(&s, ncell);
+            if (c->timers) { t1 = dsmc_cpu_seconds(); s.t_collide += t1 - t0; t0 = t1; }
             move_impl(&s, 0.5 * dt);
             if (c->timers) { t1 = dsmc_cpu_seconds(); s.t_move += t1 - t0; }
             s.t = last ? t[k] : s.t + dt;
@@ -398,10 +491,12 @@ ew_dsmc_run(const ew_dsmc_config *c, const double *t, size_t nt)
                 }
             }
         }
-        ew_dsmc_sort_(s.x, s.vx, s.vy, s.vz, s.wx, s.wy, s.wz, n);
+        ew_dsmc_sort_keys_(s.key, n);
         if (st == EW_SUCCESS && output_impl(&s, k))
             st = EW_EINTR;
     }
     free(mem);
+    free(s.cells);
+    free(s.key);
     return st;
 }

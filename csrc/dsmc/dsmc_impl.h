@@ -154,9 +154,17 @@ dsmc_cpu_seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Sort particles [0, n) by x (insertion sort: the order changes little
-   between steps).  Returns the number of element moves. */
-size_t ew_dsmc_sort_(double *x, double *vx, double *vy, double *vz,
-                     double *wx, double *wy, double *wz, size_t n);
+/* A particle's position and the index of its velocities: the sort moves
+   these 16 bytes only, and the velocity arrays are put in the sorted order
+   every few steps (dsmc.c). */
+typedef struct {
+    double x;
+    uint32_t id;
+    uint32_t pad;
+} dsmc_key;
+
+/* Sort keys [0, n) by x (insertion sort: the order changes little between
+   steps).  Returns the number of element moves. */
+size_t ew_dsmc_sort_keys_(dsmc_key *key, size_t n);
 
 #endif /* EW_DSMC_IMPL_H */

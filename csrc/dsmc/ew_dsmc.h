@@ -68,7 +68,9 @@ double ew_dsmc_collide(const ew_dsmc_rule *rule, const double n[3],
 /* ---- the expansion into vacuum ------------------------------------------ */
 typedef enum {
     EW_DSMC_WALL = 0,   /* specular wall at the end of the column       */
-    EW_DSMC_VACUUM = 1  /* a finite layer free on both sides            */
+    EW_DSMC_VACUUM = 1, /* a finite layer free on both sides            */
+    EW_DSMC_BOX = 2     /* walls at x = 0 and x = mass: no vacuum; the
+                           homogeneous cooling state in collision cells */
 } ew_dsmc_bottom;
 
 /* One output time.  Arrays have nbins entries (bins of bin_particles
@@ -91,11 +93,12 @@ typedef struct {
     double momentum;        /* -(sum w v_x - its initial value)           */
     double kinetic_total;   /* sum w ((1/2)|v|^2 + (1/2) kappa |W|^2)     */
     double dissipated;      /* energy lost in collisions so far           */
-    double wall_impulse;    /* momentum the wall has given (toward -x)    */
+    double wall_impulse;    /* momentum the walls have given (toward -x)  */
     double front;           /* position of the leftmost particle          */
     size_t collisions;      /* collisions so far                          */
     size_t candidates;      /* candidate pairs so far                     */
     size_t steps;           /* time steps so far                          */
+    size_t sort_moves;      /* element moves of the sort so far           */
     double seconds;         /* CPU time so far                            */
     double t_sort, t_cells, t_collide, t_move; /* CPU seconds by phase    */
 } ew_dsmc_frame;
@@ -110,7 +113,7 @@ typedef struct {
     size_t particles;       /* simulation particles                       */
     double mass;            /* column mass in units of h (> 0)            */
     ew_dsmc_bottom bottom;  /* what is at x = mass                        */
-    size_t cell_particles;  /* Nc: particles per collision cell (>= 2)    */
+    size_t cell_particles;  /* Nc: particles per collision cell (>= 3)    */
     size_t bin_particles;   /* particles per output bin (>= 2)            */
     double dt_factor;       /* step = dt_factor / largest cell collision
                                frequency (0, 1]                          */
@@ -131,8 +134,8 @@ void ew_dsmc_config_init(ew_dsmc_config *c);
    monitor or the output asked to stop. */
 ew_status ew_dsmc_run(const ew_dsmc_config *c, const double *t, size_t nt);
 
-/* Bytes of memory a run of n particles and the given bin size allocates. */
-size_t ew_dsmc_bytes(size_t particles, size_t bin_particles);
+/* Bytes of memory a run allocates (particles, cell list, output bins). */
+size_t ew_dsmc_bytes(size_t particles, size_t cell_particles, size_t bin_particles);
 
 /* ---- the homogeneous cooling state --------------------------------------- */
 typedef struct {

@@ -3,31 +3,28 @@
  *
  * After a streaming step of a fraction of a collision time each particle
  * has passed only a few neighbours, so insertion sort costs O(n + moves).
- * The seven arrays are moved together (structure of arrays).
+ * Only the (x, id) keys move; dsmc.c gathers the velocity arrays into the
+ * sorted order every few steps.
  */
 #include "dsmc/dsmc_impl.h"
 
 size_t
-ew_dsmc_sort_(double *x, double *vx, double *vy, double *vz,
-              double *wx, double *wy, double *wz, size_t n)
+ew_dsmc_sort_keys_(dsmc_key *key, size_t n)
 {
     size_t i, moves = 0;
 
     for (i = 1; i < n; i++) {
-        double xi, a, b, c, d, e, f;
+        dsmc_key ki;
         size_t j;
-        if (!(x[i] < x[i - 1]))
+        if (!(key[i].x < key[i - 1].x))
             continue;
-        xi = x[i]; a = vx[i]; b = vy[i]; c = vz[i]; d = wx[i]; e = wy[i]; f = wz[i];
+        ki = key[i];
         j = i;
         do {
-            x[j] = x[j - 1];
-            vx[j] = vx[j - 1]; vy[j] = vy[j - 1]; vz[j] = vz[j - 1];
-            wx[j] = wx[j - 1]; wy[j] = wy[j - 1]; wz[j] = wz[j - 1];
+            key[j] = key[j - 1];
             j--;
-        } while (j > 0 && xi < x[j - 1]);
-        x[j] = xi;
-        vx[j] = a; vy[j] = b; vz[j] = c; wx[j] = d; wy[j] = e; wz[j] = f;
+        } while (j > 0 && ki.x < key[j - 1].x);
+        key[j] = ki;
         moves += i - j;
     }
     return moves;

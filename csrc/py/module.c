@@ -3,6 +3,7 @@
  */
 #define EW_PY_MODULE_MAIN
 #include "ew_py.h"
+#include "dsmc_py.h"
 
 #include <gsl/gsl_errno.h>
 
@@ -112,7 +113,8 @@ PyInit__core(void)
     if (PyModule_AddStringConstant(m, "version", EW_VERSION) < 0
         || ew_py_add_coefficients(m) < 0
         || ew_py_add_analytic(m) < 0
-        || ew_py_add_solver(m) < 0) {
+        || ew_py_add_solver(m) < 0
+        || ew_py_add_dsmc(m) < 0) {
         Py_DECREF(m);
         return NULL;
     }

@@ -216,8 +216,8 @@ test_run(ew_test_state *T)
         const double bad_t[] = {1.0, 0.5};
         ew_dsmc_config d = c;
         EW_CHECK(T, ew_dsmc_run(&c, bad_t, 2) == EW_EDOM, "decreasing times");
-        d.cell_particles = 1;
-        EW_CHECK(T, ew_dsmc_run(&d, t, 3) == EW_EINVAL, "Nc = 1");
+        d.cell_particles = 2;
+        EW_CHECK(T, ew_dsmc_run(&d, t, 3) == EW_EINVAL, "Nc = 2");
         d = c;
         d.dt_factor = 0.0;
         EW_CHECK(T, ew_dsmc_run(&d, t, 3) == EW_EDOM, "dt_factor = 0");

@@ -1,0 +1,328 @@
+/*
+ * dsmc_py.c -- binding of the particle simulation (csrc/dsmc/).
+ *
+ * _core.dsmc_run(e, beta, kappa, T_tr0, theta0, particles, mass, bottom,
+ *                cell_particles, bin_particles, dt_factor, seed, t, timers,
+ *                monitor, interval) -> list of dicts, one per output time
+ * _core.dsmc_homogeneous(e, beta, kappa, T_tr0, theta0, particles,
+ *                dt_factor, seed, t, monitor, interval) -> dict of arrays
+ * _core.dsmc_bytes(particles, cell_particles, bin_particles) -> int
+ *
+ * seed is a sequence of four unsigned 64-bit integers.  One call is one
+ * replica; expwave.dsmc runs replicas on threads.  The GIL is released
+ * around the run.  At most once per `interval` seconds the C loop takes the
+ * GIL, checks for signals (Ctrl-C raises KeyboardInterrupt in the main
+ * thread) and calls monitor(t, collisions) if it is not None; an exception
+ * from either stops the run and propagates.  No validation beyond the
+ * core's: expwave.dsmc validates first.
+ */
+#include "dsmc_py.h"
+
+#include <time.h>
+
+#include "dsmc/ew_dsmc.h"
+
+typedef struct {
+    PyObject *frames;      /* list (dsmc_run) or dict of lists (homogeneous) */
+    PyObject *monitor;
+    double interval, last;
+} dsmc_ctx;
+
+static double
+dsmc_monotonic(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int
+dsmc_monitor(double t, size_t collisions, void *vctx)
+{
+    dsmc_ctx *ctx = vctx;
+    double now = dsmc_monotonic();
+    PyGILState_STATE g;
+    int stop = 0;
+
+    if (now - ctx->last < ctx->interval)
+        return 0;
+    ctx->last = now;
+    g = PyGILState_Ensure();
+    if (PyErr_CheckSignals() < 0) {
+        stop = 1;
+    } else if (ctx->monitor != Py_None) {
+        PyObject *r = PyObject_CallFunction(ctx->monitor, "dn", t,
+                                            (Py_ssize_t)collisions);
+        if (r == NULL)
+            stop = 1;
+        Py_XDECREF(r);
+    }
+    PyGILState_Release(g);
+    return stop;
+}
+
+static PyObject *
+dsmc_array(const double *x, size_t n)
+{
+    npy_intp dims[1] = {(npy_intp)n};
+    PyObject *a = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+    if (a != NULL && n > 0)
+        memcpy(PyArray_DATA((PyArrayObject *)a), x, n * sizeof(double));
+    return a;
+}
+
+static int
+dsmc_set(PyObject *d, const char *key, PyObject *v)
+{
+    int rc;
+    if (v == NULL)
+        return -1;
+    rc = PyDict_SetItemString(d, key, v);
+    Py_DECREF(v);
+    return rc;
+}
+
+static int
+dsmc_output(const ew_dsmc_frame *f, void *vctx)
+{
+    dsmc_ctx *ctx = vctx;
+    PyGILState_STATE g = PyGILState_Ensure();
+    PyObject *d = PyDict_New();
+    size_t n = f->nbins;
+    int bad = (d == NULL);
+
+    if (!bad)
+        bad = dsmc_set(d, "t", PyFloat_FromDouble(f->t)) < 0
+           || dsmc_set(d, "h", dsmc_array(f->h, n)) < 0
+           || dsmc_set(d, "dh", dsmc_array(f->dh, n)) < 0
+           || dsmc_set(d, "X", dsmc_array(f->X, n)) < 0
+           || dsmc_set(d, "rho", dsmc_array(f->rho, n)) < 0
+           || dsmc_set(d, "u", dsmc_array(f->u, n)) < 0
+           || dsmc_set(d, "T_xx", dsmc_array(f->T_xx, n)) < 0
+           || dsmc_set(d, "T_tr", dsmc_array(f->T_tr, n)) < 0
+           || dsmc_set(d, "T_rot", dsmc_array(f->T_rot, n)) < 0
+           || dsmc_set(d, "kinetic", PyFloat_FromDouble(f->kinetic)) < 0
+           || dsmc_set(d, "kinetic_naive", PyFloat_FromDouble(f->kinetic_naive)) < 0
+           || dsmc_set(d, "momentum", PyFloat_FromDouble(f->momentum)) < 0
+           || dsmc_set(d, "kinetic_total", PyFloat_FromDouble(f->kinetic_total)) < 0
+           || dsmc_set(d, "dissipated", PyFloat_FromDouble(f->dissipated)) < 0
+           || dsmc_set(d, "wall_impulse", PyFloat_FromDouble(f->wall_impulse)) < 0
+           || dsmc_set(d, "front", PyFloat_FromDouble(f->front)) < 0
+           || dsmc_set(d, "collisions", PyLong_FromSize_t(f->collisions)) < 0
+           || dsmc_set(d, "candidates", PyLong_FromSize_t(f->candidates)) < 0
+           || dsmc_set(d, "steps", PyLong_FromSize_t(f->steps)) < 0
+           || dsmc_set(d, "sort_moves", PyLong_FromSize_t(f->sort_moves)) < 0
+           || dsmc_set(d, "seconds", PyFloat_FromDouble(f->seconds)) < 0
+           || dsmc_set(d, "t_sort", PyFloat_FromDouble(f->t_sort)) < 0
+           || dsmc_set(d, "t_cells", PyFloat_FromDouble(f->t_cells)) < 0
+           || dsmc_set(d, "t_collide", PyFloat_FromDouble(f->t_collide)) < 0
+           || dsmc_set(d, "t_move", PyFloat_FromDouble(f->t_move)) < 0
+           || PyList_Append(ctx->frames, d) < 0;
+    Py_XDECREF(d);
+    PyGILState_Release(g);
+    return bad;
+}
+
+static int
+dsmc_seed(PyObject *obj, uint64_t seed[4])
+{
+    PyObject *seq = PySequence_Fast(obj, "dsmc: seed must be a sequence of 4 integers");
+    Py_ssize_t i;
+    if (seq == NULL)
+        return -1;
+    if (PySequence_Fast_GET_SIZE(seq) != 4) {
+        Py_DECREF(seq);
+        PyErr_SetString(PyExc_ValueError, "dsmc: seed must have 4 words");
+        return -1;
+    }
+    for (i = 0; i < 4; i++) {
+        unsigned long long v = PyLong_AsUnsignedLongLong(PySequence_Fast_GET_ITEM(seq, i));
+        if (v == (unsigned long long)-1 && PyErr_Occurred()) {
+            Py_DECREF(seq);
+            return -1;
+        }
+        seed[i] = (uint64_t)v;
+    }
+    Py_DECREF(seq);
+    return 0;
+}
+
+static PyObject *
+dsmc_raise(ew_status st, const char *what)
+{
+    if (st == EW_EINTR && PyErr_Occurred())
+        return NULL;
+    return ew_py_raise(st, what);
+}
+
+static PyObject *
+py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"e", "beta", "kappa", "T_tr0", "theta0", "particles",
+                             "mass", "bottom", "cell_particles", "bin_particles",
+                             "dt_factor", "seed", "t", "timers", "monitor",
+                             "interval", NULL};
+    ew_dsmc_config c;
+    Py_ssize_t particles, nc, nb;
+    int bottom, timers;
+    PyObject *seed_obj, *t_obj, *monitor;
+    PyArrayObject *t_arr;
+    dsmc_ctx ctx;
+    ew_status st;
+    (void)self;
+
+    ew_dsmc_config_init(&c);
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "dddddndinndOOpOd", kwlist,
+                                     &c.e, &c.beta, &c.kappa, &c.T_tr0, &c.theta0,
+                                     &particles, &c.mass, &bottom, &nc, &nb,
+                                     &c.dt_factor, &seed_obj, &t_obj, &timers,
+                                     &monitor, &ctx.interval))
+        return NULL;
+    if (particles < 0 || nc < 0 || nb < 0) {
+        PyErr_SetString(PyExc_ValueError, "dsmc: negative count");
+        return NULL;
+    }
+    if (monitor != Py_None && !PyCallable_Check(monitor)) {
+        PyErr_SetString(PyExc_TypeError, "dsmc: monitor must be callable or None");
+        return NULL;
+    }
+    if (dsmc_seed(seed_obj, c.seed) < 0)
+        return NULL;
+    c.particles = (size_t)particles;
+    c.cell_particles = (size_t)nc;
+    c.bin_particles = (size_t)nb;
+    c.bottom = (ew_dsmc_bottom)bottom;
+    c.timers = timers;
+    t_arr = (PyArrayObject *)PyArray_FROMANY(t_obj, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
+    if (t_arr == NULL)
+        return NULL;
+    ctx.frames = PyList_New(0);
+    if (ctx.frames == NULL) {
+        Py_DECREF(t_arr);
+        return NULL;
+    }
+    ctx.monitor = monitor;
+    ctx.last = dsmc_monotonic();
+    c.monitor = dsmc_monitor;
+    c.monitor_ctx = &ctx;
+    c.monitor_work = 1u << 16;
+    c.output = dsmc_output;
+    c.output_ctx = &ctx;
+    Py_BEGIN_ALLOW_THREADS
+    st = ew_dsmc_run(&c, (const double *)PyArray_DATA(t_arr), (size_t)PyArray_DIM(t_arr, 0));
+    Py_END_ALLOW_THREADS
+    Py_DECREF(t_arr);
+    if (st != EW_SUCCESS) {
+        Py_DECREF(ctx.frames);
+        return dsmc_raise(st, "dsmc");
+    }
+    return ctx.frames;
+}
+
+static int
+dsmc_hcs_output(const ew_dsmc_hcs_frame *f, void *vctx)
+{
+    dsmc_ctx *ctx = vctx;
+    PyGILState_STATE g = PyGILState_Ensure();
+    PyObject *row = Py_BuildValue("(dddddddn)", f->t, f->T_tr, f->T_rot, f->a2,
+                                  f->dissipated, f->maxwell_loss, 0.0,
+                                  (Py_ssize_t)f->collisions);
+    int bad = (row == NULL) || PyList_Append(ctx->frames, row) < 0;
+    Py_XDECREF(row);
+    PyGILState_Release(g);
+    return bad;
+}
+
+static PyObject *
+py_dsmc_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"e", "beta", "kappa", "T_tr0", "theta0", "particles",
+                             "dt_factor", "seed", "t", "monitor", "interval", NULL};
+    double e, beta, kappa, T0, theta0, dtf;
+    Py_ssize_t particles;
+    uint64_t seed[4];
+    PyObject *seed_obj, *t_obj, *monitor;
+    PyArrayObject *t_arr;
+    dsmc_ctx ctx;
+    ew_status st;
+    (void)self;
+
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "dddddndOOOd", kwlist, &e, &beta,
+                                     &kappa, &T0, &theta0, &particles, &dtf,
+                                     &seed_obj, &t_obj, &monitor, &ctx.interval))
+        return NULL;
+    if (particles < 0) {
+        PyErr_SetString(PyExc_ValueError, "dsmc_homogeneous: negative count");
+        return NULL;
+    }
+    if (monitor != Py_None && !PyCallable_Check(monitor)) {
+        PyErr_SetString(PyExc_TypeError, "dsmc_homogeneous: monitor must be callable or None");
+        return NULL;
+    }
+    if (dsmc_seed(seed_obj, seed) < 0)
+        return NULL;
+    t_arr = (PyArrayObject *)PyArray_FROMANY(t_obj, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
+    if (t_arr == NULL)
+        return NULL;
+    ctx.frames = PyList_New(0);
+    if (ctx.frames == NULL) {
+        Py_DECREF(t_arr);
+        return NULL;
+    }
+    ctx.monitor = monitor;
+    ctx.last = dsmc_monotonic();
+    Py_BEGIN_ALLOW_THREADS
+    st = ew_dsmc_homogeneous(e, beta, kappa, T0, theta0, (size_t)particles, dtf, seed,
+                             (const double *)PyArray_DATA(t_arr),
+                             (size_t)PyArray_DIM(t_arr, 0), dsmc_monitor, &ctx,
+                             dsmc_hcs_output, &ctx);
+    Py_END_ALLOW_THREADS
+    Py_DECREF(t_arr);
+    if (st != EW_SUCCESS) {
+        Py_DECREF(ctx.frames);
+        return dsmc_raise(st, "dsmc_homogeneous");
+    }
+    return ctx.frames;
+}
+
+static PyObject *
+py_dsmc_bytes(PyObject *self, PyObject *args)
+{
+    Py_ssize_t n, nc, nb;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "nnn", &n, &nc, &nb))
+        return NULL;
+    if (n < 0 || nc < 0 || nb < 0) {
+        PyErr_SetString(PyExc_ValueError, "dsmc_bytes: negative count");
+        return NULL;
+    }
+    return PyLong_FromSize_t(ew_dsmc_bytes((size_t)n, (size_t)nc, (size_t)nb));
+}
+
+static PyMethodDef dsmc_methods[] = {
+    {"dsmc_run", (PyCFunction)(void (*)(void))py_dsmc_run, METH_VARARGS | METH_KEYWORDS,
+     "dsmc_run(...) -> list of output dicts (no validation: use expwave.dsmc)."},
+    {"dsmc_homogeneous", (PyCFunction)(void (*)(void))py_dsmc_homogeneous,
+     METH_VARARGS | METH_KEYWORDS,
+     "dsmc_homogeneous(...) -> list of (t, T_tr, T_rot, a2, dissipated, "
+     "maxwell_loss, 0, collisions) (no validation: use expwave.dsmc_homogeneous)."},
+    {"dsmc_bytes", py_dsmc_bytes, METH_VARARGS,
+     "dsmc_bytes(particles, cell_particles, bin_particles) -> bytes a run allocates."},
+    {NULL, NULL, 0, NULL}
+};
+
+int
+ew_py_add_dsmc(PyObject *m)
+{
+    PyMethodDef *def;
+    for (def = dsmc_methods; def->ml_name != NULL; def++) {
+        PyObject *f = PyCFunction_NewEx(def, NULL, NULL);
+        if (f == NULL)
+            return -1;
+        if (PyModule_AddObject(m, def->ml_name, f) < 0) {
+            Py_DECREF(f);
+            return -1;
+        }
+    }
+    return 0;
+}

@@ -1,0 +1,13 @@
+/*
+ * dsmc_py.h -- binding of the DSMC subsystem (csrc/dsmc/).
+ */
+#ifndef EW_DSMC_PY_H
+#define EW_DSMC_PY_H
+
+#include "ew_py.h"
+
+/* Adds dsmc_run, dsmc_homogeneous and dsmc_bytes to module m; 0 on
+   success, -1 with an exception set. */
+int ew_py_add_dsmc(PyObject *m);
+
+#endif /* EW_DSMC_PY_H */

@@ -1,0 +1,684 @@
+"""Particle simulation (DSMC) of the expansion wave.
+
+Direct Simulation Monte Carlo (Bird's method) of the dilute gas of inelastic
+rough spheres that the closure and the model (8) describe, with the same
+collision rule and no hydrodynamic assumption: no Maxwellian, no
+two-temperature closure, heat conduction and viscosity included.  The C core
+is in ``csrc/dsmc/``; the method, the estimators and their verification are
+in ``docs/dsmc.md``.
+
+Units are those of the solver, (7): the mass coordinate h counts particles
+per sigma^2 of area from the vacuum side; velocities are in a_0, the initial
+sound speed of the closure's gamma (so the initial translational temperature,
+the variance of one velocity component, is 1/gamma); time in
+m/(sigma^2 rho_0 a_0).  Temperatures are in a_0^2 and pressures in P_0
+(P = gamma rho T).  In these units the hard-sphere mean free path is
+1/(sqrt(2) pi) = 0.225 units of h at any density.
+
+Every replica r of a run seeded with ``seed`` draws its random numbers from
+child r of ``numpy.random.SeedSequence(seed)`` (:mod:`expwave._seeds`), so
+its bits depend only on (seed, r): not on the number of threads, the order
+in which replicas finish, or the machine (for the same build of the core).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from typing import Callable, Optional
+
+import numpy as np
+
+from . import _core
+from ._seeds import child_state, resolve_seed
+from ._validate import as_real_array, as_real_scalar, check_range
+from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, coefficients
+
+__all__ = ["dsmc", "dsmc_homogeneous", "ParticleSolution", "HomogeneousCooling",
+           "MEAN_FREE_PATH", "a2_sonine", "DEFAULT_DENSITY", "DEFAULT_CELL",
+           "DEFAULT_BIN", "DEFAULT_DT_FACTOR"]
+
+#: Hard-sphere mean free path in units of h, 1/(sqrt(2) pi), at any density.
+MEAN_FREE_PATH = 1.0 / (math.sqrt(2.0) * math.pi)
+
+#: Default simulation particles per unit of h: with DEFAULT_CELL particles a
+#: collision cell holds 0.05 units of h, 0.22 mean free paths, everywhere
+#: (cells defined by particle counts follow the density).
+DEFAULT_DENSITY = 200
+#: Default particles per collision cell (Nc).
+DEFAULT_CELL = 10
+#: Default particles per output bin.
+DEFAULT_BIN = 50
+#: Default time step as a fraction of the shortest mean collision time.
+DEFAULT_DT_FACTOR = 0.2
+
+_FORMAT = "expwave.ParticleSolution/1"
+_PROFILES = ("rho", "u", "P", "P_xx", "T_tr", "T_rot", "X")
+_SCALARS = ("kinetic", "kinetic_naive", "momentum", "internal", "dissipated",
+            "front", "kinetic_total", "wall_impulse", "clustering",
+            "T_undisturbed")
+
+
+def a2_sonine(e):
+    """Fourth cumulant a_2 of the homogeneous cooling state of smooth spheres.
+
+    First Sonine approximation of van Noije & Ernst (1998) in d = 3:
+    a_2 = 16 (1 - e)(1 - 2 e^2) / (9 + 24 d - e (41 - 8 d) + 30 (1 - e) e^2).
+    Its cooling rate is the Maxwellian one times (1 + 3 a_2 / 16).
+    """
+    e = np.asarray(e, dtype=float)
+    d = 3.0
+    a2 = 16 * (1 - e) * (1 - 2 * e ** 2) / (9 + 24 * d - e * (41 - 8 * d) + 30 * (1 - e) * e ** 2)
+    return float(a2) if a2.ndim == 0 else a2
+
+
+# ---------------------------------------------------------------- results
+@dataclass
+class ParticleSolution:
+    """A DSMC run: replica-averaged profiles and diagnostics per output time.
+
+    Profiles (2-D arrays, one row per output time ``t[k]``, one column per
+    bin of ``bin_particles`` consecutive particles from the vacuum side,
+    averaged over replicas; ``<name>_err`` is the standard error over
+    replicas, NaN for one replica):
+
+    h, dh
+        Mass coordinate of the bin centres and bin masses (the same for every
+        replica and output).
+    rho
+        (n_b - 1) w / (bin length), an unbiased estimate of the density for
+        Poisson-distributed positions.
+    u
+        Mean x velocity (u < 0 toward the vacuum).
+    P, P_xx
+        gamma rho T_tr and gamma rho T_xx, in P_0.
+    T_tr, T_rot
+        Translational temperature (unbiased variance of the velocity about
+        the bin mean, per component) and rotational temperature
+        kappa <W_i^2> in a_0^2.
+    X
+        Mean position of the bin's particles.
+
+    Diagnostics (arrays over k, replica means, with ``<name>_err``):
+
+    kinetic
+        (1/2) int u^2 dh of the bulk velocity, from the binned mean
+        velocities with their noise bias removed: each bin contributes
+        (1/2) m_b (ubar^2 - s^2/n_b), s^2 the unbiased variance of v_x, so
+        the estimate does not depend on the bin size (tests).
+    kinetic_naive
+        (1/2) sum m_b ubar^2, biased upward by about sum m_b T/n_b.
+    momentum
+        Momentum of the gas toward the vacuum, -(sum w v_x - its initial
+        value): for the hydrodynamic model (1 - 1/tau)/(gamma delta).  With a
+        wall it equals ``wall_impulse`` to rounding.
+    internal
+        Random energy of the whole column, ``kinetic_total - kinetic``.
+    dissipated
+        Energy lost in collisions.
+    kinetic_total
+        sum w ((1/2)|v|^2 + (1/2) kappa |W|^2): every particle's kinetic
+        energy, translational and rotational; ``kinetic_total + dissipated``
+        is the initial energy to rounding.
+    front
+        Position of the leftmost particle (the fastest of the sample, not
+        the -U_esc t of the model).
+    clustering
+        N_b var(L_b)/mean(L_b)^2 over the bins of the undisturbed gas
+        (L_b the bin lengths): 1 for an ideal gas, much larger once the
+        homogeneous cooling state starts to cluster.  NaN when fewer than
+        8 undisturbed bins remain.
+    T_undisturbed
+        Mean T_tr of the undisturbed bins (those beyond 1.2 H(t) + 4 and
+        more than 2 from the end of the column).
+
+    Cost: ``collisions`` and ``seconds`` (collisions and CPU seconds in
+    each output interval, summed over replicas), ``profile`` (CPU seconds
+    by phase: move, sort, cells, collide, summed over the run and
+    replicas), ``samples`` (per-replica diagnostics, replicas x outputs).
+    Run: ``params`` (every input, the resolved seed and the column).
+    """
+
+    t: np.ndarray
+    h: np.ndarray
+    dh: np.ndarray
+    rho: np.ndarray
+    u: np.ndarray
+    P: np.ndarray
+    P_xx: np.ndarray
+    T_tr: np.ndarray
+    T_rot: np.ndarray
+    X: np.ndarray
+    kinetic: np.ndarray
+    kinetic_naive: np.ndarray
+    momentum: np.ndarray
+    internal: np.ndarray
+    dissipated: np.ndarray
+    front: np.ndarray
+    kinetic_total: np.ndarray
+    wall_impulse: np.ndarray
+    clustering: np.ndarray
+    T_undisturbed: np.ndarray
+    collisions: np.ndarray
+    seconds: np.ndarray
+    errors: dict = field(default_factory=dict)
+    samples: dict = field(default_factory=dict)
+    profile: dict = field(default_factory=dict)
+    params: dict = field(default_factory=dict)
+
+    def __getattr__(self, name):
+        # <name>_err for every profile and diagnostic
+        if name.endswith("_err") and name != "errors_err":
+            errors = self.__dict__.get("errors", {})
+            base = name[:-4]
+            if base in errors:
+                return errors[base]
+        raise AttributeError(name)
+
+    # -- convenience ---------------------------------------------------
+    @property
+    def gamma(self) -> float:
+        return self.params["gamma"]
+
+    @property
+    def delta(self) -> float:
+        return self.params["delta"]
+
+    @property
+    def replicas(self) -> int:
+        return self.params["replicas"]
+
+    @property
+    def tau(self) -> np.ndarray:
+        """1 + delta t, (20), with the closure's delta."""
+        return 1.0 + self.delta * self.t
+
+    def collisions_per_second(self) -> float:
+        s = float(np.sum(self.seconds))
+        return float(np.sum(self.collisions)) / s if s > 0 else math.inf
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    # -- persistence ---------------------------------------------------
+    def save(self, path) -> None:
+        """Save to ``.npz``; :func:`expwave.load` restores it bit for bit."""
+        data = {"t": self.t, "h": self.h, "dh": self.dh,
+                "collisions": self.collisions, "seconds": self.seconds}
+        for name in _PROFILES + _SCALARS:
+            data[name] = getattr(self, name)
+            data["err_" + name] = self.errors[name]
+        for name, arr in self.samples.items():
+            data["sample_" + name] = arr
+        meta = {"format": _FORMAT, "params": self.params, "profile": self.profile,
+                "samples": sorted(self.samples)}
+        data["meta"] = np.array(json.dumps(meta))
+        np.savez(path, **data)
+
+
+def _from_archive(z, meta) -> ParticleSolution:
+    """Rebuild a ParticleSolution from an open archive (used by load)."""
+    kw = {name: z[name].copy() for name in ("t", "h", "dh", "collisions", "seconds")
+          + _PROFILES + _SCALARS}
+    errors = {name: z["err_" + name].copy() for name in _PROFILES + _SCALARS}
+    samples = {name: z["sample_" + name].copy() for name in meta["samples"]}
+    return ParticleSolution(**kw, errors=errors, samples=samples,
+                            profile=meta["profile"], params=meta["params"])
+
+
+@dataclass
+class HomogeneousCooling:
+    """The homogeneous cooling state of a periodic box (density 1).
+
+    t, T_tr, T_rot, a2
+        Output times and replica means of the translational and rotational
+        temperatures (a_0^2, initially 1/gamma and theta_0/gamma) and of the
+        fourth cumulant a_2 = (3/5) <c^4>/<c^2>^2 - 1 of the translational
+        velocities; ``*_err`` their standard errors over replicas (NaN for
+        one replica).
+    loss_ratio
+        Energy lost in each output interval divided by the loss a
+        Maxwellian two-temperature gas at the same T_tr, T_rot would have
+        (closure): 1 + 3 a_2/16 in the cooling state of smooth spheres.
+    collisions
+        Collisions in each interval, summed over replicas.
+    """
+
+    t: np.ndarray
+    T_tr: np.ndarray
+    T_rot: np.ndarray
+    a2: np.ndarray
+    T_tr_err: np.ndarray
+    T_rot_err: np.ndarray
+    a2_err: np.ndarray
+    loss_ratio: np.ndarray
+    loss_ratio_err: np.ndarray
+    collisions: np.ndarray
+    samples: dict = field(default_factory=dict)
+    params: dict = field(default_factory=dict)
+
+    def cooling_rate(self, t_min: float = 0.0):
+        """The DSMC's own cooling rate delta' and its standard error.
+
+        Haff's law T = T_0 (1 + delta' t)^-2 for T_0 = 1/gamma makes
+        sqrt(T_0/T) linear in t with slope delta'.  Fitted by least squares
+        in each replica over the outputs with t >= t_min (after the
+        transient from the initial Maxwellian); the spread over replicas
+        gives the error (NaN for one replica).  For rough spheres T is
+        the total T_tr + T_rot scaled by its initial value.
+        """
+        T0 = self.params["T_tr0"] * (1.0 + self.params["theta0"])
+        sel = self.t >= t_min
+        rates = []
+        for Ttr, Trot in zip(self.samples["T_tr"], self.samples["T_rot"]):
+            y = np.sqrt(T0 / (Ttr[sel] + Trot[sel]))
+            rates.append(np.polyfit(self.t[sel], y, 1)[0])
+        rates = np.asarray(rates)
+        err = rates.std(ddof=1) / math.sqrt(len(rates)) if len(rates) > 1 else math.nan
+        return float(rates.mean()), float(err)
+
+
+# ---------------------------------------------------------------- helpers
+def _closure(e, beta, kappa):
+    if isinstance(e, Coefficients):
+        c = e
+        for name in ("e", "beta", "kappa"):
+            if np.ndim(getattr(c, name)) != 0:
+                raise ValueError("e: a Coefficients object must hold a single point")
+        return coefficients(float(c.e), float(c.beta), float(c.kappa))
+    e = as_real_scalar(e, "e")
+    beta = as_real_scalar(beta, "beta")
+    kappa = as_real_scalar(kappa, "kappa")
+    return coefficients(e, beta, kappa)
+
+
+def _as_count(value, name, lo, hi):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, (float, np.floating)) and float(value).is_integer():
+            value = int(value)
+        else:
+            raise TypeError(f"{name} must be an integer, not {type(value).__name__}")
+    value = int(value)
+    if not lo <= value <= hi:
+        raise ValueError(f"{name} must be in [{lo}, {hi}], got {value}")
+    return value
+
+
+def _times(t):
+    if t is None:
+        raise TypeError("t must be given: the output time(s), finite, >= 0, increasing")
+    tt = np.atleast_1d(as_real_array(t, "t"))
+    if tt.ndim != 1 or tt.size == 0:
+        raise ValueError("t must be a scalar or a non-empty 1-D sequence of times")
+    check_range(tt, "t", 0.0, np.inf, hi_open=True)
+    if np.any(np.diff(tt) <= 0):
+        raise ValueError("t must be strictly increasing")
+    return np.ascontiguousarray(tt)
+
+
+def _head(t, delta):
+    """H(t) = ln(1 + delta t)/delta, (12)."""
+    return np.log1p(delta * t) / delta if delta > 0 else np.asarray(t, dtype=float)
+
+
+class _Runner:
+    """Replicas on a thread pool, with progress, callback and Ctrl-C."""
+
+    def __init__(self, replicas, threads, t_end, progress, callback, label):
+        self.replicas = replicas
+        self.threads = threads
+        self.t_end = t_end
+        self.callback = callback
+        self.stop = threading.Event()
+        self.lock = threading.Lock()
+        self.done_t = [0.0] * replicas
+        self.bar = None
+        if progress:
+            from tqdm.auto import tqdm
+            self.bar = tqdm(total=replicas * t_end, desc=label, unit="t",
+                            bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} [{elapsed}<{remaining}]")
+
+    def monitor(self, r):
+        def mon(t, collisions):
+            if self.stop.is_set():
+                raise KeyboardInterrupt
+            with self.lock:
+                if self.bar is not None:
+                    self.bar.update(t - self.done_t[r])
+                self.done_t[r] = t
+            if self.callback is not None:
+                self.callback(r, t, collisions)
+        return mon
+
+    def run(self, job):
+        results = [None] * self.replicas
+        try:
+            if self.threads == 1 or self.replicas == 1:
+                for r in range(self.replicas):
+                    results[r] = job(r, self.monitor(r))
+                    self._finish(r)
+            else:
+                with ThreadPoolExecutor(max_workers=self.threads) as ex:
+                    futs = {ex.submit(job, r, self.monitor(r)): r for r in range(self.replicas)}
+                    try:
+                        pending = set(futs)
+                        while pending:
+                            done = {f for f in pending if f.done()}
+                            for f in done:
+                                results[futs[f]] = f.result()
+                                self._finish(futs[f])
+                            pending -= done
+                            if pending:
+                                time.sleep(0.02)
+                    except BaseException:
+                        self.stop.set()
+                        for f in futs:
+                            f.cancel()
+                        raise
+        finally:
+            if self.bar is not None:
+                self.bar.close()
+        return results
+
+    def _finish(self, r):
+        with self.lock:
+            if self.bar is not None:
+                self.bar.update(self.t_end - self.done_t[r])
+            self.done_t[r] = self.t_end
+
+
+def _mean_err(stack):
+    stack = np.asarray(stack, dtype=float)
+    mean = stack.mean(axis=0)
+    if stack.shape[0] > 1:
+        err = stack.std(axis=0, ddof=1) / math.sqrt(stack.shape[0])
+    else:
+        err = np.full_like(mean, np.nan)
+    return mean, err
+
+
+def _undisturbed(h, t, delta, mass, bottom):
+    """Bins that the expansion has not reached: beyond 1.2 H(t) + 4 from a
+    vacuum side and 2 from a wall."""
+    if bottom == "box":
+        return np.ones(h.shape, dtype=bool)
+    lo = 1.2 * _head(t, delta) + 4.0
+    hi = mass - 2.0 if bottom == "wall" else mass - lo
+    return (h > lo) & (h < hi)
+
+
+# ---------------------------------------------------------------- dsmc
+def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
+         cell_particles=None, seed=None, replicas=1, layer=None, bottom="wall",
+         progress=False, callback=None, bin_particles=None, dt_factor=None,
+         column=None, threads=None, timers=False) -> ParticleSolution:
+    """DSMC of the expansion of the gas at rest into vacuum.
+
+    At t = 0 the gas fills h > 0 at uniform density with Maxwellian
+    translational velocities at T_tr = 1/gamma (a_0 = 1) and rotational ones
+    at T_rot = theta_0 T_tr (closure); vacuum borders it at h = 0.
+
+    Parameters
+    ----------
+    e : float or Coefficients
+        Normal restitution in (0, 1], or a single-point
+        :class:`~expwave.Coefficients` (then beta and kappa are taken from it).
+    beta : float
+        Tangential restitution in [-1, 1] (-1 smooth, default).
+    kappa : float
+        Reduced moment of inertia in (0, 2/3] (0.4, solid spheres).
+    t : float or sequence of float
+        Output times, finite, >= 0, strictly increasing (required).
+    particles : int, keyword-only
+        Simulation particles per replica, in [100, 1e8].  Default
+        :data:`DEFAULT_DENSITY` (200) per unit of h of the column.
+    cell_particles : int, keyword-only
+        Particles per collision cell Nc, in [3, 1000] (default 10).
+    seed : int or None, keyword-only
+        Replica r uses child r of ``SeedSequence(seed)``; None draws fresh
+        entropy, recorded in ``params["seed"]``.
+    replicas : int, keyword-only
+        Independent replicas in [1, 10000]; the results are their means with
+        standard errors.
+    layer : float or None, keyword-only
+        Mass of a finite layer in units of h (> 0), or None for the
+        half-space: a column of mass ``column`` (default 1.2 H(t[-1]) + 10,
+        H the head (12)) closed by a specular wall, which the disturbance
+        does not reach (tests compare two lengths).
+    bottom : {"wall", "vacuum", "box"}, keyword-only
+        What is at the far side of a finite layer: a specular wall, or
+        vacuum (the layer expands both ways); "box" closes the layer with
+        walls at both ends (no vacuum: the homogeneous cooling state in the
+        collision cells, for tests).  The half-space needs "wall".
+    progress : bool, keyword-only
+        A tqdm progress bar (replica time summed over replicas).
+    callback : callable, keyword-only
+        ``callback(replica, t, collisions)`` from the running simulation,
+        about every 0.1 s of each replica; an exception stops the run and
+        propagates.
+    bin_particles : int, keyword-only
+        Particles per output bin, in [2, particles] (default 50).
+    dt_factor : float, keyword-only
+        Time step over the shortest mean collision time (measured over
+        blocks of 256 particles), in (0, 1] (default 0.2).
+    column : float, keyword-only
+        Mass of the half-space column (overrides the default).
+    threads : int, keyword-only
+        Worker threads for the replicas (default: the CPU count); the
+        result does not depend on it.
+    timers : bool, keyword-only
+        Time the phases of each step (``profile``).
+
+    Returns
+    -------
+    ParticleSolution
+
+    Raises
+    ------
+    TypeError, ValueError
+        For bad input, naming the parameter and its range.
+    MemoryError
+        If the particles would not fit in memory.
+    KeyboardInterrupt
+        On Ctrl-C (every replica stops within about 0.1 s).
+    """
+    c = _closure(e, beta, kappa)
+    if not (np.isfinite(c.gamma) and 1.0 < c.gamma <= 5.0 / 3.0 and np.isfinite(c.theta)):
+        raise ValueError(f"(e, beta, kappa) = ({c.e}, {c.beta}, {c.kappa}): the closure "
+                         f"gives gamma = {c.gamma}, theta_0 = {c.theta}; the initial state "
+                         "needs 1 < gamma <= 5/3 and a finite theta_0")
+    tt = _times(t)
+    replicas = _as_count(replicas, "replicas", 1, 10000)
+    if bottom not in ("wall", "vacuum", "box"):
+        raise ValueError(f"bottom must be 'wall', 'vacuum' or 'box', got {bottom!r}")
+    if layer is None:
+        if bottom != "wall":
+            raise ValueError(f"bottom={bottom!r} needs a finite layer (layer=...)")
+        if column is None:
+            mass = float(1.2 * _head(tt[-1], c.delta) + 10.0)
+        else:
+            mass = as_real_scalar(column, "column")
+            check_range(np.asarray(mass), "column", 0.0, 1e9, lo_open=True)
+    else:
+        if column is not None:
+            raise ValueError("column applies to the half-space only (layer=None)")
+        mass = as_real_scalar(layer, "layer")
+        check_range(np.asarray(mass), "layer", 0.0, 1e9, lo_open=True)
+    if particles is None:
+        particles = max(100, int(round(DEFAULT_DENSITY * mass)))
+    n = _as_count(particles, "particles", 100, 100_000_000)
+    nc = _as_count(DEFAULT_CELL if cell_particles is None else cell_particles,
+                   "cell_particles", 3, min(1000, n))
+    nb = _as_count(DEFAULT_BIN if bin_particles is None else bin_particles,
+                   "bin_particles", 2, n)
+    dtf = DEFAULT_DT_FACTOR if dt_factor is None else as_real_scalar(dt_factor, "dt_factor")
+    check_range(np.asarray(dtf), "dt_factor", 0.0, 1.0, lo_open=True)
+    if callback is not None and not callable(callback):
+        raise TypeError("callback must be callable or None")
+    if threads is None:
+        threads = os.cpu_count() or 1
+    threads = _as_count(threads, "threads", 1, 1024)
+    seed = resolve_seed(seed)
+    nbytes = _core.dsmc_bytes(n, nc, nb)
+    _check_memory(nbytes * min(threads, replicas), "particles")
+
+    g, theta0 = float(c.gamma), float(c.theta)
+    wall = bottom in ("wall", "box")
+    runner = _Runner(replicas, threads, float(tt[-1]), progress, callback, "expwave.dsmc")
+
+    def job(r, mon):
+        words = [int(x) for x in child_state(seed, r, 4)]
+        return _core.dsmc_run(float(c.e), float(c.beta), float(c.kappa), 1.0 / g, theta0,
+                              n, mass, {"wall": 0, "vacuum": 1, "box": 2}[bottom], nc, nb, dtf, words, tt,
+                              bool(timers), mon, 0.1)
+
+    runs = runner.run(job)
+    return _assemble(runs, tt, c, dict(
+        e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), gamma=g,
+        delta=float(c.delta), theta0=theta0, T_tr0=1.0 / g, particles=n,
+        cell_particles=nc, bin_particles=nb, dt_factor=dtf, seed=seed,
+        replicas=replicas, layer=None if layer is None else mass, column=mass,
+        bottom=bottom, weight=mass / n, bytes_per_particle=nbytes / n))
+
+
+def _check_memory(nbytes, name):
+    try:
+        import resource  # noqa: F401
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError, ImportError):
+        return
+    if nbytes > 0.8 * total:
+        raise MemoryError(f"{name}: the run needs {nbytes / 1e9:.3g} GB, more than "
+                          f"80 % of the {total / 1e9:.3g} GB of this machine")
+
+
+def _assemble(runs, tt, c, params) -> ParticleSolution:
+    g, kap = params["gamma"], params["kappa"]
+    nb, mass, bottom = params["bin_particles"], params["column"], params["bottom"]
+    first = runs[0][0]
+    h, dh = first["h"].copy(), first["dh"].copy()
+    prof = {name: [] for name in _PROFILES}
+    samp = {name: [] for name in _SCALARS}
+    coll, secs = [], []
+    totals = {"move": 0.0, "sort": 0.0, "cells": 0.0, "collide": 0.0, "total": 0.0}
+    for frames in runs:
+        rows = {name: [] for name in _PROFILES}
+        for name in _SCALARS:
+            samp[name].append([])
+        for k, f in enumerate(frames):
+            rows["rho"].append(f["rho"])
+            rows["u"].append(f["u"])
+            rows["P"].append(g * f["rho"] * f["T_tr"])
+            rows["P_xx"].append(g * f["rho"] * f["T_xx"])
+            rows["T_tr"].append(f["T_tr"])
+            rows["T_rot"].append(f["T_rot"])
+            rows["X"].append(f["X"])
+            und = _undisturbed(f["h"], tt[k], c.delta, mass, bottom)
+            if np.count_nonzero(und) >= 8:
+                L = 1.0 / f["rho"][und]
+                clus = nb * np.var(L, ddof=1) / np.mean(L) ** 2
+                Tund = float(np.mean(f["T_tr"][und]))
+            else:
+                clus = Tund = math.nan
+            vals = dict(kinetic=f["kinetic"], kinetic_naive=f["kinetic_naive"],
+                        momentum=f["momentum"], internal=f["kinetic_total"] - f["kinetic"],
+                        dissipated=f["dissipated"], front=f["front"],
+                        kinetic_total=f["kinetic_total"], wall_impulse=f["wall_impulse"],
+                        clustering=clus, T_undisturbed=Tund)
+            for name in _SCALARS:
+                samp[name][-1].append(vals[name])
+        for name in _PROFILES:
+            prof[name].append(np.array(rows[name]))
+        coll.append(np.diff([0] + [f["collisions"] for f in frames]))
+        secs.append(np.diff([0.0] + [f["seconds"] for f in frames]))
+        last = frames[-1]
+        totals["move"] += last["t_move"]
+        totals["sort"] += last["t_sort"]
+        totals["cells"] += last["t_cells"]
+        totals["collide"] += last["t_collide"]
+        totals["total"] += last["seconds"]
+    errors = {}
+    kw = {}
+    for name in _PROFILES:
+        kw[name], errors[name] = _mean_err(prof[name])
+    samples = {}
+    for name in _SCALARS:
+        samples[name] = np.array(samp[name], dtype=float)
+        kw[name], errors[name] = _mean_err(samples[name])
+    return ParticleSolution(t=tt.copy(), h=h, dh=dh, **kw,
+                            collisions=np.sum(coll, axis=0), seconds=np.sum(secs, axis=0),
+                            errors=errors, samples=samples, profile=totals, params=params)
+
+
+# ---------------------------------------------------------------- homogeneous
+def dsmc_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, particles=100_000,
+                     seed=None, *, replicas=1, dt_factor=None, threads=None,
+                     progress=False) -> HomogeneousCooling:
+    """DSMC of the homogeneous cooling state in a periodic box.
+
+    Starts from Maxwellian velocities at T_tr = 1/gamma and T_rot =
+    theta_0 T_tr (closure), at density 1, in the units of (7).
+
+    Parameters
+    ----------
+    e, beta, kappa
+        As for :func:`dsmc` (``e`` may be a Coefficients object).
+    t : float or sequence of float
+        Output times (required), finite, >= 0, strictly increasing.
+    particles : int
+        Simulation particles per replica, in [100, 1e8] (default 1e5).
+    seed : int or None
+        Replica r uses child r of ``SeedSequence(seed)``.
+    replicas, dt_factor, threads, progress : keyword-only
+        As for :func:`dsmc`.
+
+    Returns
+    -------
+    HomogeneousCooling
+    """
+    c = _closure(e, beta, kappa)
+    if not (np.isfinite(c.gamma) and c.gamma > 1.0 and np.isfinite(c.theta)):
+        raise ValueError(f"(e, beta, kappa) = ({c.e}, {c.beta}, {c.kappa}): the closure "
+                         f"gives gamma = {c.gamma}, theta_0 = {c.theta}")
+    tt = _times(t)
+    n = _as_count(particles, "particles", 100, 100_000_000)
+    replicas = _as_count(replicas, "replicas", 1, 10000)
+    dtf = DEFAULT_DT_FACTOR if dt_factor is None else as_real_scalar(dt_factor, "dt_factor")
+    check_range(np.asarray(dtf), "dt_factor", 0.0, 1.0, lo_open=True)
+    if threads is None:
+        threads = os.cpu_count() or 1
+    threads = _as_count(threads, "threads", 1, 1024)
+    seed = resolve_seed(seed)
+    _check_memory(48 * n * min(threads, replicas), "particles")
+    g, theta0 = float(c.gamma), float(c.theta)
+    runner = _Runner(replicas, threads, float(tt[-1]), progress, None, "expwave.dsmc_homogeneous")
+
+    def job(r, mon):
+        words = [int(x) for x in child_state(seed, r, 4)]
+        return _core.dsmc_homogeneous(float(c.e), float(c.beta), float(c.kappa), 1.0 / g,
+                                      theta0, n, dtf, words, tt, mon, 0.1)
+
+    runs = np.array(runner.run(job), dtype=float)      # replicas x outputs x 8
+    T_tr, T_rot, a2 = runs[:, :, 1], runs[:, :, 2], runs[:, :, 3]
+    diss, maxw = runs[:, :, 4], runs[:, :, 5]
+    ratio = np.diff(np.concatenate([np.zeros((len(runs), 1)), diss], axis=1), axis=1)
+    ref = np.diff(np.concatenate([np.zeros((len(runs), 1)), maxw], axis=1), axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = ratio / ref
+    m_tr, e_tr = _mean_err(T_tr)
+    m_rot, e_rot = _mean_err(T_rot)
+    m_a2, e_a2 = _mean_err(a2)
+    m_r, e_r = _mean_err(ratio)
+    coll = np.sum(np.diff(np.concatenate([np.zeros((len(runs), 1)), runs[:, :, 7]], axis=1),
+                          axis=1), axis=0)
+    return HomogeneousCooling(
+        t=tt.copy(), T_tr=m_tr, T_rot=m_rot, a2=m_a2, T_tr_err=e_tr, T_rot_err=e_rot,
+        a2_err=e_a2, loss_ratio=m_r, loss_ratio_err=e_r, collisions=coll,
+        samples={"T_tr": T_tr, "T_rot": T_rot, "a2": a2, "loss_ratio": ratio},
+        params=dict(e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), gamma=g,
+                    delta=float(c.delta), theta0=theta0, T_tr0=1.0 / g, particles=n,
+                    replicas=replicas, dt_factor=dtf, seed=seed))
