@@ -5,6 +5,7 @@
 #   make report   the main job: figures and summary for the default scene
 #   make ctest    the C tests alone (needs only GSL and a C compiler)
 #   make bench    benchmarks (speed against error), not part of make test
+#   make verify   the long verification (tests marked verify)
 #   make check-memory
 #                 the C tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #                 and under valgrind, then the Python suite against an
@@ -26,7 +27,7 @@ CTEST_BIN := $(patsubst csrc/tests/%.c,$(BUILD)/ctest/%,$(CTEST_SRC))
 export PIP_ROOT_USER_ACTION := ignore
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 
-.PHONY: all gsl deps ext ctest test report bench clean check-memory check-memory-c
+.PHONY: all gsl deps ext ctest test report bench verify clean check-memory check-memory-c
 
 all: ext
 
@@ -77,6 +78,9 @@ report: ext
 
 bench: ext
 	$(PYTHON) benchmarks/run.py
+
+verify: ext
+	$(PYTHON) -m pytest -q -m verify tests
 
 # ---- memory safety ------------------------------------------------------
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g

@@ -45,14 +45,19 @@ __all__ = ["dsmc", "dsmc_homogeneous", "ParticleSolution", "HomogeneousCooling",
 #: Hard-sphere mean free path in units of h, 1/(sqrt(2) pi), at any density.
 MEAN_FREE_PATH = 1.0 / (math.sqrt(2.0) * math.pi)
 
-#: Default simulation particles per unit of h: with DEFAULT_CELL particles a
-#: collision cell holds 0.05 units of h, 0.22 mean free paths, everywhere
-#: (cells defined by particle counts follow the density).
-DEFAULT_DENSITY = 200
+#: Default simulation particles per unit of h (90 per mean free path): a
+#: collision cell of DEFAULT_CELL particles holds 0.025 units of h, 0.11
+#: mean free paths, everywhere (cells defined by particle counts follow the
+#: density).  The finite particle number lowers the cooling rate of the
+#: undisturbed gas by about 0.35/(particles per unit of h) per cent... see
+#: docs/dsmc.md for the measured values.
+DEFAULT_DENSITY = 400
 #: Default particles per collision cell (Nc).
 DEFAULT_CELL = 10
-#: Default particles per output bin.
-DEFAULT_BIN = 50
+#: Default particles per output bin (0.0625 units of h at the default
+#: density): fine enough to resolve the velocity across the free-molecular
+#: front, whose smoothing by coarser bins lowers the bulk KE (docs/dsmc.md).
+DEFAULT_BIN = 25
 #: Default time step as a fraction of the shortest mean collision time.
 DEFAULT_DT_FACTOR = 0.2
 
@@ -435,7 +440,7 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
         Output times, finite, >= 0, strictly increasing (required).
     particles : int, keyword-only
         Simulation particles per replica, in [100, 1e8].  Default
-        :data:`DEFAULT_DENSITY` (200) per unit of h of the column.
+        :data:`DEFAULT_DENSITY` (400) per unit of h of the column.
     cell_particles : int, keyword-only
         Particles per collision cell Nc, in [3, 1000] (default 10).
     seed : int or None, keyword-only
@@ -461,7 +466,7 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
         about every 0.1 s of each replica; an exception stops the run and
         propagates.
     bin_particles : int, keyword-only
-        Particles per output bin, in [2, particles] (default 50).
+        Particles per output bin, in [2, particles] (default 25).
     dt_factor : float, keyword-only
         Time step over the shortest mean collision time (measured over
         blocks of 256 particles), in (0, 1] (default 0.2).

@@ -4,8 +4,8 @@
  * Without gradients the box is one collision cell at density 1 (units of
  * (7)): per step 0.5 N (N - 1) (1/N) pi g_max dt candidate pairs, accepted
  * with g/g_max, g_max = 2 max |v - vbar| (an exact bound).  Each step also
- * integrates the loss rate a Maxwellian two-temperature gas at the same
- * T_tr and T_rot would have (closure, docs/closure.md),
+ * integrates (trapezoidal rule) the loss rate a Maxwellian two-temperature
+ * gas at the same T_tr and T_rot would have (closure, docs/closure.md),
  *     -dE/dt = 8 sqrt(pi) sqrt(T_tr) ((A - B) T_tr + (C - B) T_rot)
  * per particle, so that the measured loss can be held against it.
  */
@@ -104,15 +104,15 @@ ew_dsmc_homogeneous(double e, double beta, double kappa, double T_tr0,
     for (k = 0; k < nt && st == EW_SUCCESS; k++) {
         while (now < t[k]) {
             double nu = 4.0 * sqrt(DSMC_PI * m.T_tr);   /* pi <g>, rho = 1 */
-            double dt = dt_factor / nu, M;
+            double dt = dt_factor / nu, M, rate0;
             size_t mc, c;
             int last = 0;
             if (!(dt < t[k] - now)) {
                 dt = t[k] - now;
                 last = 1;
             }
-            maxwell += dt * 8.0 * sqrt(DSMC_PI) * sqrt(m.T_tr)
-                       * ((A - B) * m.T_tr + (C - B) * m.T_rot);
+            rate0 = 8.0 * sqrt(DSMC_PI) * sqrt(m.T_tr)
+                    * ((A - B) * m.T_tr + (C - B) * m.T_rot);
             M = 0.5 * (double)(n - 1) * DSMC_PI * m.gmax * dt;
             mc = (size_t)M;
             if (dsmc_uniform(&rng) < M - (double)mc)
@@ -138,6 +138,9 @@ ew_dsmc_homogeneous(double e, double beta, double kappa, double T_tr0,
             }
             now = last ? t[k] : now + dt;
             moments_impl(n, vx, vy, vz, wx, wy, wz, kappa, &m);
+            /* trapezoidal rule over the step */
+            maxwell += 0.5 * dt * (rate0 + 8.0 * sqrt(DSMC_PI) * sqrt(m.T_tr)
+                                   * ((A - B) * m.T_tr + (C - B) * m.T_rot));
             since += mc;
             if (monitor && since >= (1u << 20)) {
                 since = 0;

@@ -1,0 +1,337 @@
+"""The particle simulation (DSMC): exact properties, estimators, physics.
+
+Fast tests run in ``make test``; the ``verify``-marked ones are the long
+versions (``make verify``).  Every statistical assertion compares with a
+multiple of a measured standard error, never with a tuned number.
+"""
+import math
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import expwave
+from expwave.dsmc import MEAN_FREE_PATH, a2_sonine
+
+SMOOTH = expwave.coefficients(0.9, -1.0)
+
+
+def _rate_fit(t, T, T0, t_min):
+    """delta' from sqrt(T0/T) = 1 + delta' t (Haff), per replica."""
+    sel = t >= t_min
+    return np.array([np.polyfit(t[sel], np.sqrt(T0 / row[sel]), 1)[0] for row in T])
+
+
+def _mean_se(x):
+    x = np.asarray(x, dtype=float)
+    return x.mean(), x.std(ddof=1) / math.sqrt(len(x))
+
+
+# ------------------------------------------------------------ exactness
+def test_reproducible_and_thread_independent():
+    kw = dict(t=[0.5, 2.0], seed=123, replicas=3, particles=2000)
+    a = expwave.dsmc(0.8, **kw, threads=1)
+    b = expwave.dsmc(0.8, **kw, threads=3)
+    for name in ("u", "rho", "T_tr", "kinetic", "momentum", "dissipated"):
+        assert np.array_equal(getattr(a, name), getattr(b, name), equal_nan=True), name
+    assert np.array_equal(a.collisions, b.collisions)
+    c = expwave.dsmc(0.8, **{**kw, "seed": 124}, threads=1)
+    assert not np.array_equal(a.u, c.u)
+    # replica r is child r of SeedSequence(seed): replica 1 of a 3-replica
+    # run is the same stream whatever the ensemble size
+    d = expwave.dsmc(0.8, **{**kw, "replicas": 2}, threads=2)
+    assert np.array_equal(d.samples["kinetic"], a.samples["kinetic"][:2])
+
+
+def test_seed_none_is_recorded():
+    a = expwave.dsmc(0.9, t=[0.5], particles=500, seed=None)
+    b = expwave.dsmc(0.9, t=[0.5], particles=500, seed=a.params["seed"])
+    assert np.array_equal(a.u, b.u)
+
+
+@pytest.mark.parametrize("beta", [-1.0, 0.5])
+def test_energy_and_momentum_budgets(beta):
+    s = expwave.dsmc(0.8, beta, t=[0.0, 1.0, 4.0], seed=5, particles=4000, column=12.0)
+    e0 = s.samples["kinetic_total"][:, 0]
+    total = s.samples["kinetic_total"] + s.samples["dissipated"]
+    assert np.allclose(total, e0[:, None], rtol=1e-12, atol=0)
+    assert np.all(s.dissipated[1:] > 0)
+    # the gas gains momentum only from the wall, to rounding
+    assert np.allclose(s.samples["momentum"], s.samples["wall_impulse"], rtol=1e-11, atol=1e-12)
+    assert s.momentum[0] == 0.0 and s.momentum[-1] > 0
+
+
+def test_elastic_energy_conserved():
+    for beta in (-1.0, 1.0):
+        s = expwave.dsmc(1.0, beta, t=[0.0, 2.0], seed=1, particles=2000)
+        assert np.all(s.samples["dissipated"] == 0) or np.max(np.abs(s.samples["dissipated"])) < 1e-12
+        assert np.allclose(s.samples["kinetic_total"][:, 1], s.samples["kinetic_total"][:, 0],
+                           rtol=1e-12)
+
+
+def test_vacuum_bottom_layer_keeps_zero_momentum():
+    s = expwave.dsmc(0.9, t=[0.0, 3.0], seed=2, layer=6.0, bottom="vacuum", particles=2400)
+    assert np.max(np.abs(s.samples["momentum"])) < 1e-12
+    assert np.all(s.samples["wall_impulse"] == 0)
+    # both sides expand: the first bins move to -x, the last to +x
+    assert s.u[1][0] < 0 < s.u[1][-1]
+
+
+# ------------------------------------------------------------ estimators
+def test_kinetic_energy_does_not_depend_on_bin_size():
+    """The binned KE has a noise bias sum m_b T/n_b; the corrected one not.
+
+    Binning does not change the particles (same seed), so the three runs
+    differ only in the estimator.  (Bins must still resolve the velocity
+    across the free-molecular front: 160-particle bins, 0.32 units of h
+    here, smooth it out of the bulk KE by a constant 0.018.)"""
+    runs = {nb: expwave.dsmc(0.9, t=[2.0, 8.0], seed=9, replicas=4, particles=8000,
+                             bin_particles=nb) for nb in (10, 20, 40)}
+    ke = {nb: r.samples["kinetic"] for nb, r in runs.items()}
+    naive = {nb: r.samples["kinetic_naive"] for nb, r in runs.items()}
+    bias10 = np.mean(naive[10] - ke[10], axis=0)
+    # the naive bias is what the variance predicts: sum m_b T_xx / (2 n_b)
+    r10 = runs[10]
+    predicted = np.sum(0.5 * r10.dh * r10.P_xx / (SMOOTH.gamma * r10.rho) / 10, axis=1)
+    assert np.allclose(bias10, predicted, rtol=0.1)
+    # naive estimates fall with the bin size; corrected ones agree far
+    # inside that bias (what remains is the smoothing of u over a bin)
+    assert np.all(np.mean(naive[10], 0) > np.mean(naive[40], 0) + 0.5 * bias10)
+    for nb in (20, 40):
+        diff = np.abs(np.mean(ke[nb] - ke[10], axis=0))
+        assert np.all(diff < 0.1 * bias10), (nb, diff, bias10)
+
+
+def test_cell_density_estimate_is_unbiased():
+    """Cooling of the homogeneous gas in a closed box of collision cells:
+    5- and 100-particle cells give the same rate (a k w/span density would
+    make 5-particle cells collide 5/3 as often)."""
+    t = np.linspace(0.0, 10.0, 6)
+    rates = {}
+    for nc in (5, 100):
+        s = expwave.dsmc(0.5, t=t, seed=31, replicas=6, layer=4.0, bottom="box",
+                         particles=3200, cell_particles=nc)
+        T = s.samples["kinetic_total"] / (1.5 * 4.0)
+        rates[nc] = _mean_se(_rate_fit(t, T, 1 / SMOOTH.gamma, 2.0))
+    (r5, e5), (r100, e100) = rates[5], rates[100]
+    assert abs(r5 - r100) < 4 * math.hypot(e5, e100), rates
+    delta = expwave.coefficients(0.5, -1.0).delta
+    assert abs(r5 / delta - 1) < 0.05
+
+
+# ------------------------------------------------------------ homogeneous cooling
+@pytest.fixture(scope="module")
+def hcs_05():
+    return expwave.dsmc_homogeneous(0.5, t=np.linspace(0.0, 8.0, 17), particles=100_000,
+                                    seed=11, replicas=4)
+
+
+def test_homogeneous_a2_and_cooling_rate_e05(hcs_05):
+    h = hcs_05
+    late = h.t >= 3.0
+    a2 = np.mean(h.samples["a2"][:, late], axis=1)
+    a2_m, a2_e = _mean_se(a2)
+    assert abs(a2_m - a2_sonine(0.5)) < 0.006          # 0.0525 (Sonine)
+    assert a2_m > 10 * a2_e                            # resolved, positive
+    rate, err = h.cooling_rate(t_min=3.0)
+    delta = expwave.coefficients(0.5, -1.0).delta
+    predicted = delta * (1 + 3 * a2_m / 16)
+    assert abs(rate - predicted) < 4 * err + 1e-3 * predicted
+    # and the Maxwellian rate alone is excluded (3 a_2/16 = 1 %)
+    assert abs(rate - delta) > 3 * err
+    ratio = np.mean(h.samples["loss_ratio"][:, late])
+    assert ratio == pytest.approx(1 + 3 * a2_m / 16, abs=0.003)
+
+
+def test_rough_spheres_relax_to_a_stationary_partition():
+    c = expwave.coefficients(0.9, 0.5)
+    h = expwave.dsmc_homogeneous(0.9, 0.5, t=np.linspace(0.0, 12.0, 13), particles=50_000,
+                                 seed=4, replicas=2)
+    ratio = h.samples["T_rot"] / h.samples["T_tr"]
+    late = ratio[:, h.t >= 4.0]
+    # stationary: no trend over the late outputs
+    slope = np.polyfit(h.t[h.t >= 4.0], late.mean(axis=0), 1)[0]
+    assert abs(slope) * 8 < 0.01 * c.theta
+    # close to the closure's Maxwellian value (the difference is reported
+    # in docs/dsmc.md)
+    assert abs(late.mean() / c.theta - 1) < 0.05
+
+
+# ------------------------------------------------------------ physics of the expansion
+def test_elastic_expansion_approaches_the_centred_rarefaction():
+    """e = 1: KE -> 0.3 t and u -> (13) inside the wave as it grows to many
+    mean free paths (the layer at the front stays a few mean free paths)."""
+    t = np.array([8.0, 20.0])
+    s = expwave.dsmc(1.0, t=t, seed=3, replicas=4, bin_particles=200)
+    ratio = s.kinetic / (0.3 * t)
+    err = s.kinetic_err / (0.3 * t)
+    # the relative deficit shrinks (paired over replicas)
+    d_m, d_e = _mean_se(s.samples["kinetic"][:, 1] / (0.3 * t[1])
+                        - s.samples["kinetic"][:, 0] / (0.3 * t[0]))
+    assert d_m > 2 * d_e
+    assert 0.9 < ratio[1] < 1 + 3 * err[1]
+    # the momentum is the impulse of the constant undisturbed pressure,
+    # t/gamma, as for (13)
+    assert np.all(np.abs(s.momentum - t / (5 / 3)) < 4 * s.momentum_err)
+    # the mean velocity inside the wave (noise averages out in the sum):
+    # slower than (13) by 2-3 % at t = 8 and 20, at every resolution
+    # (docs/dsmc.md)
+    dev = []
+    for k in range(2):
+        _, u_c, _ = expwave.classical(t[k], s.h, 5 / 3)
+        inner = (s.h > 0.25 * t[k]) & (s.h < 0.75 * t[k])
+        dev.append(np.sum((s.u[k] - u_c)[inner] * s.dh[inner])
+                   / np.sum(np.abs(u_c[inner]) * s.dh[inner]))
+    assert np.all(np.abs(dev) < 0.05), dev
+
+
+def test_column_length_does_not_matter():
+    tau = 6.0
+    t = [(tau - 1) / SMOOTH.delta]
+    a = expwave.dsmc(0.9, t=t, seed=8, replicas=4)
+    b = expwave.dsmc(0.9, t=t, seed=8, replicas=4, column=a.params["column"] + 15.0)
+    assert abs(a.kinetic[0] - b.kinetic[0]) < 4 * math.hypot(a.kinetic_err[0], b.kinetic_err[0])
+    assert abs(a.momentum[0] - b.momentum[0]) < 4 * math.hypot(a.momentum_err[0], b.momentum_err[0])
+
+
+def test_undisturbed_gas_follows_haff_and_no_clustering_early():
+    tau = np.array([2.0, 4.0])
+    s = expwave.dsmc(0.9, t=(tau - 1) / SMOOTH.delta, seed=6, replicas=2)
+    T_haff = tau ** -2 / SMOOTH.gamma
+    assert np.allclose(s.T_undisturbed, T_haff, rtol=0.03)
+    assert np.all(s.clustering < 1.5)
+
+
+# ------------------------------------------------------------ API
+def test_save_load_round_trip(tmp_path):
+    s = expwave.dsmc(0.9, t=[1.0, 2.0], seed=2, replicas=2, particles=1000)
+    path = tmp_path / "p.npz"
+    s.save(path)
+    r = expwave.load(path)
+    assert isinstance(r, expwave.ParticleSolution)
+    for name in ("t", "h", "u", "rho", "T_rot", "kinetic", "kinetic_err", "u_err",
+                 "collisions", "clustering"):
+        assert np.array_equal(getattr(r, name), getattr(s, name), equal_nan=True), name
+    assert r.params == s.params
+    assert np.array_equal(r.samples["kinetic"], s.samples["kinetic"])
+
+
+def test_coefficients_object_and_errors():
+    c = expwave.coefficients(0.9, 0.5)
+    s = expwave.dsmc(c, t=[0.5], seed=1, particles=500)
+    assert s.params["beta"] == 0.5 and s.params["theta0"] == c.theta
+    assert np.isnan(s.kinetic_err[0])
+
+
+@pytest.mark.parametrize("kw,exc,word", [
+    (dict(e=0.0), ValueError, "e"),
+    (dict(e=0.9, beta=2.0), ValueError, "beta"),
+    (dict(e=0.9, kappa=1.0), ValueError, "kappa"),
+    (dict(e="x"), TypeError, "e"),
+    (dict(e=0.9, t=None), TypeError, "t"),
+    (dict(e=0.9, t=[2.0, 1.0]), ValueError, "t"),
+    (dict(e=0.9, t=[-1.0]), ValueError, "t"),
+    (dict(e=0.9, t=[np.nan]), ValueError, "t"),
+    (dict(e=0.9, particles=10), ValueError, "particles"),
+    (dict(e=0.9, particles=1.5), TypeError, "particles"),
+    (dict(e=0.9, cell_particles=2), ValueError, "cell_particles"),
+    (dict(e=0.9, bin_particles=1), ValueError, "bin_particles"),
+    (dict(e=0.9, replicas=0), ValueError, "replicas"),
+    (dict(e=0.9, seed=-1), ValueError, "seed"),
+    (dict(e=0.9, seed=1.5), TypeError, "seed"),
+    (dict(e=0.9, dt_factor=0.0), ValueError, "dt_factor"),
+    (dict(e=0.9, dt_factor=2.0), ValueError, "dt_factor"),
+    (dict(e=0.9, bottom="floor"), ValueError, "bottom"),
+    (dict(e=0.9, bottom="vacuum"), ValueError, "layer"),
+    (dict(e=0.9, layer=-1.0), ValueError, "layer"),
+    (dict(e=0.9, layer=5.0, column=8.0), ValueError, "column"),
+    (dict(e=0.9, callback=3), TypeError, "callback"),
+    (dict(e=0.9, particles=10**12), ValueError, "particles"),
+])
+def test_bad_input(kw, exc, word):
+    kw = {"t": [1.0], "particles": 500, **kw}
+    with pytest.raises(exc, match=word):
+        expwave.dsmc(**kw)
+
+
+def test_homogeneous_bad_input():
+    with pytest.raises(ValueError, match="particles"):
+        expwave.dsmc_homogeneous(0.9, t=[1.0], particles=5)
+    with pytest.raises(TypeError, match="t"):
+        expwave.dsmc_homogeneous(0.9)
+    with pytest.raises(ValueError, match="e"):
+        expwave.dsmc_homogeneous(1.5, t=[1.0])
+
+
+def test_callback_exception_stops_every_replica():
+    calls = []
+
+    def cb(r, t, coll):
+        calls.append(r)
+        raise RuntimeError("stop here")
+    t0 = time.perf_counter()
+    with pytest.raises(RuntimeError, match="stop here"):
+        expwave.dsmc(0.9, t=[400.0], seed=1, replicas=2, particles=20000, callback=cb)
+    assert time.perf_counter() - t0 < 5.0
+    assert calls
+
+
+@pytest.mark.parametrize("replicas", [1, 2])
+def test_ctrl_c(replicas):
+    if threading.current_thread() is not threading.main_thread():
+        pytest.skip("signals need the main thread")
+    timer = threading.Timer(0.3, lambda: signal.raise_signal(signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            expwave.dsmc(0.9, t=[2000.0], seed=1, replicas=replicas, particles=40000)
+    finally:
+        timer.cancel()
+    assert time.perf_counter() - t0 < 3.0
+
+
+def test_progress_bar(capsys):
+    expwave.dsmc(0.9, t=[1.0], seed=1, particles=500, progress=True)
+    assert "expwave.dsmc" in capsys.readouterr().err
+
+
+def test_memory_per_particle():
+    from expwave import _core
+    n = 1_000_000
+    assert _core.dsmc_bytes(n, 10, 50) / n <= 100
+
+
+# ------------------------------------------------------------ long versions
+@pytest.mark.verify
+def test_verify_homogeneous_e09():
+    """e = 0.9: a_2 = -0.0146 and delta' = delta (1 - 0.27 %)."""
+    h = expwave.dsmc_homogeneous(0.9, t=np.linspace(0.0, 40.0, 41), particles=400_000,
+                                 seed=12, replicas=8)
+    late = h.t >= 10.0
+    a2_m, a2_e = _mean_se(np.mean(h.samples["a2"][:, late], axis=1))
+    assert abs(a2_m - a2_sonine(0.9)) < max(4 * a2_e, 0.002)
+    rate, err = h.cooling_rate(10.0)
+    pred = SMOOTH.delta * (1 + 3 * a2_m / 16)
+    assert abs(rate - pred) < 4 * err + 5e-4 * pred
+
+
+@pytest.mark.verify
+@pytest.mark.parametrize("option", [dict(dt_factor=0.1), dict(dt_factor=0.5),
+                                    dict(cell_particles=5), dict(cell_particles=40),
+                                    dict(particles=2.0)])
+def test_verify_independence(option):
+    """KE and momentum at tau = 10 (e = 0.9) against the defaults."""
+    tau = np.array([2.0, 10.0])
+    t = (tau - 1) / SMOOTH.delta
+    base = expwave.dsmc(0.9, t=t, seed=21, replicas=24)
+    opt = dict(option)
+    if "particles" in opt:
+        opt["particles"] = int(opt["particles"] * base.params["particles"])
+    s = expwave.dsmc(0.9, t=t, seed=22, replicas=24, **opt)
+    for name in ("kinetic", "momentum"):
+        a, b = getattr(base, name), getattr(s, name)
+        ea, eb = getattr(base, name + "_err"), getattr(s, name + "_err")
+        assert np.all(np.abs(a - b) < 4 * np.hypot(ea, eb)), (name, a, b, ea, eb)
