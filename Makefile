@@ -5,7 +5,8 @@
 #   make report   the main job: figures and summary for the default scene
 #   make ctest    the C tests alone (needs only GSL and a C compiler)
 #   make bench    benchmarks (speed against error), not part of make test
-#   make verify   the long verification (tests marked verify)
+#   make verify   the long verification (tests marked verify) and the long
+#                 particle study (benchmarks/results/particles_verify.md)
 #   make check-memory
 #                 the C tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #                 and under valgrind, then the Python suite against an
@@ -81,6 +82,7 @@ bench: ext
 
 verify: ext
 	$(PYTHON) -m pytest -q -m verify tests
+	$(PYTHON) -m expwave.report_particles --budget verify --out benchmarks/results/particles_verify
 
 # ---- memory safety ------------------------------------------------------
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g

@@ -53,10 +53,10 @@ SCENES_VERIFY = [
     (0.7, -1.0, (2.0, 10.0, 100.0, 1000.0), 32),
     (0.8, -1.0, (2.0, 10.0, 100.0, 1000.0), 24),
     (0.9, -1.0, (2.0, 10.0, 100.0, 1000.0), 16),
-    (0.95, -1.0, (2.0, 10.0, 100.0), 8),
-    (0.99, -1.0, (2.0, 10.0), 2),
+    (0.95, -1.0, (2.0, 10.0, 100.0, 1000.0), 8),
+    (0.99, -1.0, (2.0, 10.0, 100.0), 2),
     (0.9, 0.5, (2.0, 10.0, 100.0, 1000.0), 16),
-    (0.9, 1.0, (2.0, 10.0, 100.0), 8),
+    (0.9, 1.0, (2.0, 10.0, 100.0, 1000.0), 8),
 ]
 
 
@@ -175,6 +175,23 @@ def particle_study(out_dir, budget: str = "report", seed: int = 20261215,
     return md
 
 
+def main(argv=None):
+    """``python -m expwave.report_particles [--budget report|verify] [--out DIR]``"""
+    import argparse
+    p = argparse.ArgumentParser(prog="python -m expwave.report_particles",
+                                description="DSMC against the model (8) and the composite formula")
+    p.add_argument("--budget", choices=("report", "verify"), default="report")
+    p.add_argument("--out", default="report")
+    p.add_argument("--seed", type=int, default=20261215)
+    a = p.parse_args(argv)
+    print(particle_study(a.out, budget=a.budget, seed=a.seed, progress=print))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
+
+
 def _table(results, seconds, budget) -> str:
     lines = []
     lines.append("| e | beta | Kn | tau | KE DSMC | KE model (8) | KE model at delta' | KE composite |")
@@ -253,14 +270,14 @@ def _figures(results, out, plt):
         for j, r in enumerate(smooth):
             s, m, k = r["sol"], r["model_sol"], -1
             x = r["delta"] * s.h
-            keep = x < 1.5 * math.log(r["taus"][k])
+            keep = x < 2.0
             ax.plot(x[keep], s.u[k][keep], ".", ms=3, color=f"C{j}",
                     label=f"DSMC e = {r['e']:g}")
             ax.plot(r["delta"] * m.h[k], m.u[k], "-", color=f"C{j}", lw=1)
             uc = an.velocity(s.t[k], s.h[keep], r["gamma"], r["delta"])
             ax.plot(x[keep], uc, ":", color=f"C{j}", lw=1)
-        ax.set_xlim(0, None)
-        ax.set_xlabel("x = delta h  [monolayers x delta]")
+        ax.set_xlim(0, 2.0)
+        ax.set_xlabel("x = delta h  (h in monolayers)")
         ax.set_ylabel("u  [a_0]")
         ax.set_title(f"tau = {smooth[0]['taus'][-1]:g}: DSMC (dots), model (8) (lines), "
                      "composite (dotted)", fontsize=9)
