@@ -49,8 +49,9 @@ def cpu_model():
     return platform.processor() or "unknown"
 
 
-def c_run(t_end, mass, n, seed, timers=False):
-    s = ew.dsmc(0.9, t=[t_end], seed=seed, particles=n, column=mass, threads=1, timers=timers)
+def c_run(t_end, mass, n, seed, timers=False, dt_factor=None):
+    s = ew.dsmc(0.9, t=[t_end], seed=seed, particles=n, column=mass, threads=1, timers=timers,
+                dt_factor=dt_factor)
     return s
 
 
@@ -71,12 +72,15 @@ def main():
         f"Nc = 10, dt_factor = 0.2")
 
     # ---- C against NumPy, interleaved
-    c_rates, np_rates, c_cpu, np_cpu = [], [], [], []
+    c_rates, np_rates, c_cpu, np_cpu, c5_rates = [], [], [], [], []
     for rep in range(5):
         t0 = time.process_time()
         s = c_run(t_end, mass, n, seed=100 + rep)
         c_cpu.append(time.process_time() - t0)
         c_rates.append(s.collisions[0] / c_cpu[-1])
+        t0 = time.process_time()
+        s = c_run(t_end, mass, n, seed=100 + rep, dt_factor=0.5)
+        c5_rates.append(s.collisions[0] / (time.process_time() - t0))
         if rep < 3:
             t0 = time.process_time()
             coll, _ = nd.run(0.9, 1.0 / C09.gamma, n, mass, t_end, seed=100 + rep)
@@ -88,6 +92,9 @@ def main():
     out(f"  C core      {cr:.3g}  (runs: {', '.join(f'{r:.3g}' for r in c_rates)})")
     out(f"  NumPy       {npr:.3g}  (runs: {', '.join(f'{r:.3g}' for r in np_rates)})")
     out(f"  ratio C/NumPy per collision: {cr / npr:.1f}")
+    c5 = float(np.median(c5_rates))
+    out(f"  C core at dt_factor = 0.5 (same results within errors, make verify): {c5:.3g}, "
+        f"{c5 / cr:.2f}x the default")
     out("  goals: 1e7 per core, 30x NumPy")
 
     # ---- profile

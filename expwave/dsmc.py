@@ -266,6 +266,11 @@ class HomogeneousCooling:
     samples: dict = field(default_factory=dict)
     params: dict = field(default_factory=dict)
 
+    @property
+    def a_2(self) -> np.ndarray:
+        """The fourth cumulant (alias of ``a2``)."""
+        return self.a2
+
     def cooling_rate(self, t_min: float = 0.0):
         """The DSMC's own cooling rate delta' and its standard error.
 

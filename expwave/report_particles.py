@@ -230,6 +230,20 @@ def _table(results, seconds, budget) -> str:
             lines.append(f"| {r['e']:g} | {r['beta']:g} | {r['theta0']:.4f} | {r['theta_hcs']:.4f} | "
                          f"{ratio:.4f} |")
         lines.append("")
+    lines.append("Findings (computed from the numbers above):")
+    lines.append("")
+    for r in results:
+        k = len(r["taus"]) - 1
+        dev = r["KE"][k] / r["KE_model"][k] - 1.0
+        dev_err = r["KE_err"][k] / r["KE_model"][k]
+        shift = r["KE_model_p"][k] / r["KE_model"][k] - 1.0
+        lines.append(
+            f"- e = {r['e']:g}, beta = {r['beta']:g} (Kn = {r['kn']:.3f}): at tau = {r['taus'][k]:g} "
+            f"the particles' KE differs from the model (8) by {100 * dev:+.1f} ± {100 * dev_err:.1f} %; "
+            f"the model at the DSMC's own cooling rate moves by {100 * shift:+.2f} %. "
+            f"h_m = {_fmt(r['hm_dsmc'], r['hm_dsmc_err'], 3)} monolayers (model {r['hm_model']:.3g}, "
+            f"composite {r['hm_comp']:.3g}).")
+    lines.append("")
     cost = sum(r["seconds"] for r in results)
     coll = sum(r["collisions"] for r in results)
     lines.append(f"DSMC ({budget} budget): {len(results)} scenes, {coll:.3g} collisions, "

@@ -335,3 +335,12 @@ def test_verify_independence(option):
         a, b = getattr(base, name), getattr(s, name)
         ea, eb = getattr(base, name + "_err"), getattr(s, name + "_err")
         assert np.all(np.abs(a - b) < 4 * np.hypot(ea, eb)), (name, a, b, ea, eb)
+
+
+def test_particle_study_small(tmp_path):
+    """The report's study runs end to end on one small scene."""
+    from expwave.report_particles import particle_study
+    md = particle_study(tmp_path, scenes=[(0.5, -1.0, (2.0, 5.0), 2)])
+    assert "| 0.5 | -1 |" in md and "Findings" in md
+    for name in ("particles_energy.png", "particles_velocity.png"):
+        assert (tmp_path / name).stat().st_size > 1000
