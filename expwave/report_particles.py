@@ -305,16 +305,24 @@ def _figures(results, out, plt):
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
         for j, r in enumerate(rough):
             s = r["sol"]
-            for k, ls in zip(range(len(s.t)), ("-", "--", "-.", ":")):
+            for k, ls in zip(range(1, len(s.t)), ("-", "--", "-.", ":")):
+                # energy ratio over coarse bins of 8 fine bins (at least 0.05 in x)
                 x = r["delta"] * s.h
-                keep = x < 1.5 * math.log(r["taus"][k]) + 1
-                ratio = s.T_rot[k] / s.T_tr[k]
-                ax.plot(x[keep], ratio[keep], ls, color=f"C{j}", lw=1,
+                width = max(0.05, 8 * float(s.dh[0]) * r["delta"])
+                edges = np.arange(0.0, 1.3 * math.log(r["taus"][k]) + 0.5, width)
+                idx = np.digitize(x, edges)
+                xc, ratio = [], []
+                for b in np.unique(idx):
+                    sel = idx == b
+                    if b == 0 or b >= len(edges) or np.count_nonzero(sel) < 4:
+                        continue
+                    xc.append(float(np.mean(x[sel])))
+                    ratio.append(float(np.sum((s.T_rot[k] * s.dh)[sel]) / np.sum((s.T_tr[k] * s.dh)[sel])))
+                ax.plot(xc, ratio, ls, color=f"C{j}", lw=1,
                         label=f"beta = {r['beta']:g}, tau = {r['taus'][k]:g}")
             ax.axhline(r["theta0"], color=f"C{j}", lw=2, alpha=0.4)
         ax.set_xlabel("x = delta h")
-        ax.set_ylabel("T_rot / T_tr")
-        ax.set_yscale("log")
+        ax.set_ylabel("T_rot / T_tr  (sum over 8 bins)")
         ax.set_title("e = 0.9 rough spheres: DSMC across the wave; thick: closure theta_0",
                      fontsize=9)
         ax.legend(fontsize=7)
