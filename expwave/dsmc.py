@@ -557,9 +557,8 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
 
 def _check_memory(nbytes, name):
     try:
-        import resource  # noqa: F401
         total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    except (ValueError, OSError, AttributeError, ImportError):
+    except (ValueError, OSError, AttributeError):
         return
     if nbytes > 0.8 * total:
         raise MemoryError(f"{name}: the run needs {nbytes / 1e9:.3g} GB, more than "
@@ -672,7 +671,7 @@ def dsmc_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, particles=1
         return _core.dsmc_homogeneous(float(c.e), float(c.beta), float(c.kappa), 1.0 / g,
                                       theta0, n, dtf, words, tt, mon, 0.1)
 
-    runs = np.array(runner.run(job), dtype=float)      # replicas x outputs x 8
+    runs = np.array(runner.run(job), dtype=float)      # replicas x outputs x 7
     T_tr, T_rot, a2 = runs[:, :, 1], runs[:, :, 2], runs[:, :, 3]
     diss, maxw = runs[:, :, 4], runs[:, :, 5]
     ratio = np.diff(np.concatenate([np.zeros((len(runs), 1)), diss], axis=1), axis=1)
@@ -683,7 +682,7 @@ def dsmc_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, particles=1
     m_rot, e_rot = _mean_err(T_rot)
     m_a2, e_a2 = _mean_err(a2)
     m_r, e_r = _mean_err(ratio)
-    coll = np.sum(np.diff(np.concatenate([np.zeros((len(runs), 1)), runs[:, :, 7]], axis=1),
+    coll = np.sum(np.diff(np.concatenate([np.zeros((len(runs), 1)), runs[:, :, 6]], axis=1),
                           axis=1), axis=0)
     return HomogeneousCooling(
         t=tt.copy(), T_tr=m_tr, T_rot=m_rot, a2=m_a2, T_tr_err=e_tr, T_rot_err=e_rot,

@@ -5,7 +5,8 @@
  *                cell_particles, bin_particles, dt_factor, seed, t, timers,
  *                monitor, interval) -> list of dicts, one per output time
  * _core.dsmc_homogeneous(e, beta, kappa, T_tr0, theta0, particles,
- *                dt_factor, seed, t, monitor, interval) -> dict of arrays
+ *                dt_factor, seed, t, monitor, interval)
+ *     -> list of (t, T_tr, T_rot, a2, dissipated, maxwell_loss, collisions)
  * _core.dsmc_bytes(particles, cell_particles, bin_particles) -> int
  *
  * seed is a sequence of four unsigned 64-bit integers.  One call is one
@@ -224,8 +225,8 @@ dsmc_hcs_output(const ew_dsmc_hcs_frame *f, void *vctx)
 {
     dsmc_ctx *ctx = vctx;
     PyGILState_STATE g = PyGILState_Ensure();
-    PyObject *row = Py_BuildValue("(dddddddn)", f->t, f->T_tr, f->T_rot, f->a2,
-                                  f->dissipated, f->maxwell_loss, 0.0,
+    PyObject *row = Py_BuildValue("(ddddddn)", f->t, f->T_tr, f->T_rot, f->a2,
+                                  f->dissipated, f->maxwell_loss,
                                   (Py_ssize_t)f->collisions);
     int bad = (row == NULL) || PyList_Append(ctx->frames, row) < 0;
     Py_XDECREF(row);
@@ -305,7 +306,7 @@ static PyMethodDef dsmc_methods[] = {
     {"dsmc_homogeneous", (PyCFunction)(void (*)(void))py_dsmc_homogeneous,
      METH_VARARGS | METH_KEYWORDS,
      "dsmc_homogeneous(...) -> list of (t, T_tr, T_rot, a2, dissipated, "
-     "maxwell_loss, 0, collisions) (no validation: use expwave.dsmc_homogeneous)."},
+     "maxwell_loss, collisions) (no validation: use expwave.dsmc_homogeneous)."},
     {"dsmc_bytes", py_dsmc_bytes, METH_VARARGS,
      "dsmc_bytes(particles, cell_particles, bin_particles) -> bytes a run allocates."},
     {NULL, NULL, 0, NULL}

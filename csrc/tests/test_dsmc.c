@@ -40,7 +40,7 @@ test_rule(ew_test_state *T)
     const double es[] = {1.0, 0.9, 0.5, 0.1}, bs[] = {-1.0, -0.3, 0.0, 0.5, 1.0};
     ew_dsmc_rng rng;
     uint64_t seed[4] = {1, 2, 3, 4};
-    double worst_p = 0, worst_L = 0, worst_E = 0, worst_g = 0, worst_el = 0;
+    double worst_p = 0, worst_L = 0, worst_E = 0, worst_g = 0, worst_el = 0, worst_el1 = 0;
     ew_dsmc_rng_seed(&rng, seed);
     for (size_t a = 0; a < sizeof es / sizeof *es; a++)
         for (size_t b = 0; b < sizeof bs / sizeof *bs; b++)
@@ -49,7 +49,10 @@ test_rule(ew_test_state *T)
                 double v1[3], v2[3], W1[3], W2[3], n[3], g0[3], g1[3];
                 double p0[3], L0[6], E0, E1, lost, gn0, gn1, nn;
                 double kap = 0.4;
-                EW_CHECK(T, ew_dsmc_rule_init(&r, es[a], bs[b], kap) == EW_SUCCESS, "rule");
+                if (ew_dsmc_rule_init(&r, es[a], bs[b], kap) != EW_SUCCESS) {
+                    EW_CHECK(T, 0, "rule e = %g, beta = %g refused", es[a], bs[b]);
+                    continue;
+                }
                 for (int d = 0; d < 3; d++) {
                     v1[d] = ew_dsmc_rng_normal(&rng);
                     v2[d] = ew_dsmc_rng_normal(&rng);
@@ -109,8 +112,7 @@ test_rule(ew_test_state *T)
                     worst_E = fmax(worst_E, fabs(lost - want) / fmax(E0, 1e-300));
                     worst_el = fmax(worst_el, fabs(E0 - E1 - lost) / E0);
                     if (es[a] == 1.0 && fabs(bs[b]) == 1.0)
-                        EW_CHECK(T, fabs(E1 - E0) <= 1e-14 * E0,
-                                 "e = 1, beta = %g: energy changed by %.3g", bs[b], E1 - E0);
+                        worst_el1 = fmax(worst_el1, fabs(E1 - E0) / E0);
                 }
             }
     EW_CHECK(T, worst_p <= 1e-14, "momentum changed by %.3g", worst_p);
@@ -118,6 +120,7 @@ test_rule(ew_test_state *T)
     EW_CHECK(T, worst_g <= 1e-13, "g_n -> -e g_n, g_t -> -beta g_t violated by %.3g", worst_g);
     EW_CHECK(T, worst_E <= 1e-13, "energy loss differs from the rule by %.3g", worst_E);
     EW_CHECK(T, worst_el <= 1e-14, "returned loss differs from E0 - E1 by %.3g", worst_el);
+    EW_CHECK(T, worst_el1 <= 1e-14, "e = 1, beta = +-1: energy changed by %.3g", worst_el1);
     {
         ew_dsmc_rule r;
         EW_CHECK(T, ew_dsmc_rule_init(&r, 0.0, 0.0, 0.4) == EW_EDOM, "e = 0");
@@ -256,6 +259,7 @@ test_homogeneous(ew_test_state *T)
     memset(&r, 0, sizeof r);
     EW_CHECK(T, ew_dsmc_homogeneous(1.0, 1.0, 0.4, 0.6, 1.0, 20000, 0.2, seed, t, 2,
                                     NULL, NULL, hcs_output, &r) == EW_SUCCESS, "hcs run");
+    EW_CHECK_REL(T, r.T[1], r.T[0], 1e-12, "e = 1, beta = 1: temperature");
     EW_CHECK(T, fabs(r.diss[1]) < 1e-12, "e = 1, beta = 1 dissipated %.3g", r.diss[1]);
     /* e = 0.7 smooth: the loss matches the Maxwellian rate to a few % */
     memset(&r, 0, sizeof r);
