@@ -344,3 +344,40 @@ def test_particle_study_small(tmp_path):
     assert "| 0.5 | -1 |" in md and "Findings" in md
     for name in ("particles_energy.png", "particles_velocity.png"):
         assert (tmp_path / name).stat().st_size > 1000
+
+
+def test_gil_is_released():
+    """Python code runs in the main thread while a replica runs in another."""
+    done = threading.Event()
+    box = {}
+
+    def work():
+        box["s"] = expwave.dsmc(0.9, t=[300.0], seed=1, particles=20000, threads=1)
+        done.set()
+    th = threading.Thread(target=work)
+    th.start()
+    time.sleep(0.05)
+    count, t0 = 0, time.perf_counter()
+    while not done.is_set() and time.perf_counter() - t0 < 0.3:
+        count += 1
+    th.join()
+    if time.perf_counter() - t0 < 0.3 and count < 1000:
+        pytest.skip("the run ended too early to tell")
+    assert count > 10_000
+
+
+def test_no_leak_over_repeated_calls():
+    import resource
+
+    def rss():
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # kB
+
+    for _ in range(20):
+        expwave.dsmc(0.9, t=[0.5, 1.0], seed=1, particles=2000)
+    r0 = rss()
+    for _ in range(200):
+        expwave.dsmc(0.9, t=[0.5, 1.0], seed=1, particles=2000)
+        expwave.dsmc_homogeneous(0.9, t=[0.2], particles=2000, seed=1)
+        with pytest.raises(ValueError):
+            expwave.dsmc(0.9, t=[1.0, 0.5], particles=2000)
+    assert rss() - r0 < 4096
