@@ -92,8 +92,9 @@ def particle_study(out_dir, budget: str = "report", seed: int = 20261215,
     Parameters
     ----------
     out_dir : path
-        Where ``particles_energy.png``, ``particles_velocity.png`` and
-        ``particles_rotation.png`` go (created if missing).
+        Where ``particles_energy.png``, ``particles_terminal.png``,
+        ``particles_velocity.png`` and ``particles_rotation.png`` go
+        (created if missing).
     budget : {"report", "verify"}
         The scenes and replicas (:data:`SCENES_REPORT`, about a minute on 2
         cores, or :data:`SCENES_VERIFY`, tens of minutes).
@@ -275,6 +276,30 @@ def _figures(results, out, plt):
     axes.flat[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out / "particles_energy.png", dpi=110)
+    plt.close(fig)
+
+    # terminal quantities against the Knudsen number
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.6, 3.8))
+    for r in results:
+        mk = "o" if r["beta"] == -1.0 else "s"
+        lab = f"e = {r['e']:g}" + ("" if r["beta"] == -1.0 else f", beta = {r['beta']:g}")
+        a1.errorbar(r["kn"], r["E_dsmc"] / r["E_model"], yerr=r["E_dsmc_err"] / r["E_model"],
+                    fmt=mk, capsize=3, label=lab)
+        a2.errorbar(r["kn"], r["hm_dsmc"], yerr=r["hm_dsmc_err"], fmt=mk, capsize=3, color="k")
+        a2.plot(r["kn"], r["hm_model"], mk, mfc="none", color="C0")
+        a2.plot(r["kn"], r["hm_comp"], "x", color="C3")
+    a1.axhline(1.0, color="grey", lw=0.8)
+    a1.set_xscale("log")
+    a1.set_xlabel("Kn = 0.225 / h_m (model)")
+    a1.set_ylabel("E_inf DSMC / E_inf model (8)")
+    a1.legend(fontsize=7)
+    a2.set_xscale("log")
+    a2.set_yscale("log")
+    a2.set_xlabel("Kn = 0.225 / h_m (model)")
+    a2.set_ylabel("h_m  [monolayers]")
+    a2.set_title("DSMC (filled), model (open), composite (x)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "particles_terminal.png", dpi=110)
     plt.close(fig)
 
     # velocity profiles at the last output, against x = delta h
