@@ -185,7 +185,8 @@ def main(argv=None):
     p.add_argument("--out", default="report")
     p.add_argument("--seed", type=int, default=20261215)
     a = p.parse_args(argv)
-    print(particle_study(a.out, budget=a.budget, seed=a.seed, progress=print))
+    print(particle_study(a.out, budget=a.budget, seed=a.seed,
+                         progress=lambda msg: print(msg, flush=True)))
     return 0
 
 
