@@ -425,7 +425,7 @@ def _undisturbed(h, t, delta, mass, bottom):
 def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
          cell_particles=None, seed=None, replicas=1, layer=None, bottom="wall",
          progress=False, callback=None, bin_particles=None, dt_factor=None,
-         column=None, threads=None, timers=False) -> ParticleSolution:
+         column=None, threads=None, timers=False, max_collisions=None) -> ParticleSolution:
     """DSMC of the expansion of the gas at rest into vacuum.
 
     At t = 0 the gas fills h > 0 at uniform density with Maxwellian
@@ -482,6 +482,14 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
         result does not depend on it.
     timers : bool, keyword-only
         Time the phases of each step (``profile``).
+    max_collisions : int, keyword-only
+        Collisions allowed per replica; default 20 times those of a uniform
+        homogeneous cooling gas of the same particles over the run.  The
+        homogeneous cooling state of the undisturbed gas is unstable: late
+        in strongly inelastic runs it clusters, the clusters of point
+        particles collapse, and their collision frequency sets ever smaller
+        steps.  A run past the limit raises RuntimeError instead of
+        stalling.
 
     Returns
     -------
@@ -537,6 +545,14 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     _check_memory(nbytes * min(threads, replicas), "particles")
 
     g, theta0 = float(c.gamma), float(c.theta)
+    if max_collisions is None:
+        # a uniform gas at density 1 cooling by Haff's law: n/2 * nu0 * int dt/(1 + delta t)
+        nu0 = 4.0 * math.sqrt(math.pi / g)
+        span = math.log1p(c.delta * tt[-1]) / c.delta if c.delta > 0 else tt[-1]
+        max_collisions = int(20 * 0.5 * n * nu0 * span) + 1_000_000
+    else:
+        max_collisions = _as_count(max_collisions, "max_collisions", 1, 2 ** 62)
+    max_collisions = min(max_collisions, 2 ** 62)
     wall = bottom in ("wall", "box")
     runner = _Runner(replicas, threads, float(tt[-1]), progress, callback, "expwave.dsmc")
 
@@ -544,7 +560,7 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
         words = [int(x) for x in child_state(seed, r, 4)]
         return _core.dsmc_run(float(c.e), float(c.beta), float(c.kappa), 1.0 / g, theta0,
                               n, mass, {"wall": 0, "vacuum": 1, "box": 2}[bottom], nc, nb, dtf, words, tt,
-                              bool(timers), mon, 0.1)
+                              bool(timers), mon, 0.1, max_collisions)
 
     runs = runner.run(job)
     return _assemble(runs, tt, c, dict(

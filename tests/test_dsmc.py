@@ -293,6 +293,13 @@ def test_ctrl_c(replicas):
     assert time.perf_counter() - t0 < 3.0
 
 
+def test_max_collisions_stops_a_run():
+    with pytest.raises(RuntimeError, match="max_collisions"):
+        expwave.dsmc(0.5, t=[200.0], seed=1, particles=5000, max_collisions=1000)
+    with pytest.raises(ValueError, match="max_collisions"):
+        expwave.dsmc(0.5, t=[1.0], particles=500, max_collisions=0)
+
+
 def test_progress_bar(capsys):
     expwave.dsmc(0.9, t=[1.0], seed=1, particles=500, progress=True)
     assert "expwave.dsmc" in capsys.readouterr().err

@@ -483,6 +483,10 @@ ew_dsmc_run(const ew_dsmc_config *c, const double *t, size_t nt)
             if (c->timers) { t1 = dsmc_cpu_seconds(); s.t_move += t1 - t0; }
             s.t = last ? t[k] : s.t + dt;
             s.steps++;
+            if (c->max_collisions > 0 && s.collisions > c->max_collisions) {
+                st = EW_EMAXITER;
+                break;
+            }
             if (c->monitor && s.collisions - s.last_monitor >= c->monitor_work) {
                 s.last_monitor = s.collisions;
                 if (c->monitor(s.t, s.collisions, c->monitor_ctx)) {

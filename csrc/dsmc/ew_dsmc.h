@@ -118,7 +118,8 @@ typedef struct {
     double dt_factor;       /* step = dt_factor / largest cell collision
                                frequency (0, 1]                          */
     uint64_t seed[4];
-    int timers;             /* 1: time the phases (clock() per phase)     */
+    size_t max_collisions;  /* stop with EW_EMAXITER beyond this (0: none) */
+    int timers;             /* 1: time the phases (thread CPU clock)      */
     ew_dsmc_monitor_fn monitor;  void *monitor_ctx;
     size_t monitor_work;    /* collisions between monitor calls           */
     ew_dsmc_output_fn output;    void *output_ctx;
@@ -131,7 +132,8 @@ void ew_dsmc_config_init(ew_dsmc_config *c);
 /* Run from t = 0 (uniform density, Maxwellian velocities at T_tr0 and
    T_rot = theta0 T_tr0) to the increasing output times t[0..nt-1] >= 0.
    EW_EDOM/EW_EINVAL for bad configuration, EW_ENOMEM, EW_EINTR if the
-   monitor or the output asked to stop. */
+   monitor or the output asked to stop, EW_EMAXITER past max_collisions
+   (checked after each step). */
 ew_status ew_dsmc_run(const ew_dsmc_config *c, const double *t, size_t nt);
 
 /* Bytes of memory a run allocates (particles, cell list, output bins). */

@@ -3,7 +3,8 @@
  *
  * _core.dsmc_run(e, beta, kappa, T_tr0, theta0, particles, mass, bottom,
  *                cell_particles, bin_particles, dt_factor, seed, t, timers,
- *                monitor, interval) -> list of dicts, one per output time
+ *                monitor, interval[, max_collisions]) -> list of dicts, one per
+ *                output time (max_collisions 0: no limit)
  * _core.dsmc_homogeneous(e, beta, kappa, T_tr0, theta0, particles,
  *                dt_factor, seed, t, monitor, interval)
  *     -> list of (t, T_tr, T_rot, a2, dissipated, maxwell_loss, collisions)
@@ -162,9 +163,9 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
     static char *kwlist[] = {"e", "beta", "kappa", "T_tr0", "theta0", "particles",
                              "mass", "bottom", "cell_particles", "bin_particles",
                              "dt_factor", "seed", "t", "timers", "monitor",
-                             "interval", NULL};
+                             "interval", "max_collisions", NULL};
     ew_dsmc_config c;
-    Py_ssize_t particles, nc, nb;
+    Py_ssize_t particles, nc, nb, maxc = 0;
     int bottom, timers;
     PyObject *seed_obj, *t_obj, *monitor;
     PyArrayObject *t_arr;
@@ -173,13 +174,13 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
     (void)self;
 
     ew_dsmc_config_init(&c);
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "dddddndinndOOpOd", kwlist,
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "dddddndinndOOpOd|n", kwlist,
                                      &c.e, &c.beta, &c.kappa, &c.T_tr0, &c.theta0,
                                      &particles, &c.mass, &bottom, &nc, &nb,
                                      &c.dt_factor, &seed_obj, &t_obj, &timers,
-                                     &monitor, &ctx.interval))
+                                     &monitor, &ctx.interval, &maxc))
         return NULL;
-    if (particles < 0 || nc < 0 || nb < 0) {
+    if (particles < 0 || nc < 0 || nb < 0 || maxc < 0) {
         PyErr_SetString(PyExc_ValueError, "dsmc: negative count");
         return NULL;
     }
@@ -194,6 +195,7 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
     c.bin_particles = (size_t)nb;
     c.bottom = (ew_dsmc_bottom)bottom;
     c.timers = timers;
+    c.max_collisions = (size_t)maxc;
     t_arr = (PyArrayObject *)PyArray_FROMANY(t_obj, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
     if (t_arr == NULL)
         return NULL;
@@ -215,6 +217,14 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
     Py_DECREF(t_arr);
     if (st != EW_SUCCESS) {
         Py_DECREF(ctx.frames);
+        if (st == EW_EMAXITER) {
+            PyErr_Format(PyExc_RuntimeError,
+                         "dsmc: passed max_collisions = %zd; the undisturbed gas has "
+                         "probably clustered (its clusters of point particles collapse "
+                         "and set ever smaller steps): stop earlier, or raise "
+                         "max_collisions", maxc);
+            return NULL;
+        }
         return dsmc_raise(st, "dsmc");
     }
     return ctx.frames;
