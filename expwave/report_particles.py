@@ -47,19 +47,20 @@ SCENES_REPORT = [
     (0.9, 0.5, (2.0, 10.0, 100.0), 8),
     (0.9, 1.0, (2.0, 10.0, 100.0), 4),
 ]
-#: the long study of make verify.  tau stops at 100 where the undisturbed gas
-#: clusters strongly by tau of a few hundred (e <= 0.8, and beta = 0.5 with
-#: its large delta): clusters of point particles collapse, their collision
-#: frequency sets the step, and the run stalls (docs/dsmc.md).
+#: the long study of make verify: more scenes and replicas, tau up to 100.
+#: Beyond, the undisturbed gas of some replicas clusters: at e = 0.5 by tau of
+#: a few hundred, and one of 16 replicas at e = 0.9 before tau = 1000; the
+#: clusters of point particles collapse, their collision frequency sets the
+#: step, and the run would stall (docs/dsmc.md; max_collisions stops it).
 SCENES_VERIFY = [
     (0.5, -1.0, (2.0, 10.0, 100.0), 32),
     (0.7, -1.0, (2.0, 10.0, 100.0), 32),
     (0.8, -1.0, (2.0, 10.0, 100.0), 24),
-    (0.9, -1.0, (2.0, 10.0, 100.0, 1000.0), 16),
-    (0.95, -1.0, (2.0, 10.0, 100.0, 1000.0), 8),
+    (0.9, -1.0, (2.0, 10.0, 100.0), 24),
+    (0.95, -1.0, (2.0, 10.0, 100.0), 8),
     (0.99, -1.0, (2.0, 10.0, 100.0), 2),
-    (0.9, 0.5, (2.0, 10.0, 100.0), 16),
-    (0.9, 1.0, (2.0, 10.0, 100.0, 1000.0), 4),
+    (0.9, 0.5, (2.0, 10.0, 100.0), 24),
+    (0.9, 1.0, (2.0, 10.0, 100.0), 8),
 ]
 
 
