@@ -194,9 +194,6 @@ def main(argv=None):
     return 0
 
 
-if __name__ == "__main__":
-    raise SystemExit(main())
-
 
 def _table(results, seconds, budget) -> str:
     lines = []
@@ -359,3 +356,7 @@ def _figures(results, out, plt):
         fig.tight_layout()
         fig.savefig(out / "particles_rotation.png", dpi=110)
         plt.close(fig)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
