@@ -49,8 +49,8 @@ MEAN_FREE_PATH = 1.0 / (math.sqrt(2.0) * math.pi)
 #: collision cell of DEFAULT_CELL particles holds 0.025 units of h, 0.11
 #: mean free paths, everywhere (cells defined by particle counts follow the
 #: density).  The finite particle number lowers the cooling rate of the
-#: undisturbed gas by about 0.35/(particles per unit of h) per cent... see
-#: docs/dsmc.md for the measured values.
+#: undisturbed gas by about 4/(particles per unit of h), 1 % at this default
+#: (measured, docs/dsmc.md).
 DEFAULT_DENSITY = 400
 #: Default particles per collision cell (Nc).
 DEFAULT_CELL = 10
@@ -116,7 +116,7 @@ class ParticleSolution:
         (1/2) m_b (ubar^2 - s^2/n_b), s^2 the unbiased variance of v_x, so
         the estimate does not depend on the bin size (tests).
     kinetic_naive
-        (1/2) sum m_b ubar^2, biased upward by about sum m_b T/n_b.
+        (1/2) sum m_b ubar^2, biased upward by (1/2) sum m_b T_xx/n_b.
     momentum
         Momentum of the gas toward the vacuum, -(sum w v_x - its initial
         value): for the hydrodynamic model (1 - 1/tau)/(gamma delta).  With a
