@@ -6,6 +6,8 @@
 #   make ctest    the C tests alone (needs only GSL and a C compiler)
 #   make bench    benchmarks (speed against error), not part of make test
 #   make tables   rebuild expwave/data/terminal.npz from solver runs (about 10 min of CPU)
+#   make verify   the long verification (tests marked verify) and the long
+#                 particle study (benchmarks/results/particles_verify.md)
 #   make check-memory
 #                 the C tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #                 and under valgrind, then the Python suite against an
@@ -46,7 +48,7 @@ ENV_ID := $(shell printf '%s' "$(abspath $(PYTHON))" | cksum | cut -d' ' -f1)
 # make runs Python from the checkout: the package is not installed
 RUN_PY = PYTHONPATH="$(CURDIR)$${PYTHONPATH:+:$$PYTHONPATH}" $(PYTHON)
 
-.PHONY: all gsl deps ext ctest test report bench tables clean distclean check-memory check-memory-c
+.PHONY: all gsl deps ext ctest test report bench tables verify clean distclean check-memory check-memory-c
 
 all: ext
 
@@ -115,6 +117,10 @@ bench: ext
 
 tables: ext
 	@$(RUN_PY) scripts/build_tables.py
+
+verify: ext $(BUILD)/.deps-test-$(ENV_ID)
+	@$(RUN_PY) -m pytest -q -m verify tests
+	@$(RUN_PY) -m expwave.report_particles --budget verify --out benchmarks/results/particles_verify
 
 # ---- memory safety ------------------------------------------------------
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g

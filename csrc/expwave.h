@@ -430,4 +430,7 @@ ew_status ew_solver_solve(const ew_solver_config *c, const double *t,
 }
 #endif
 
+/* The particle simulation (DSMC) has its own public header, part of this API. */
+#include "dsmc/ew_dsmc.h"
+
 #endif /* EXPWAVE_H */

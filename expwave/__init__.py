@@ -14,6 +14,8 @@ coefficients, beta_min
     The collision closure: (e, beta, kappa) -> gamma, delta, ...
 simulate, Solution, load
     The Lagrangian finite-volume solver of (8), the reference solution.
+dsmc, dsmc_homogeneous, ParticleSolution, HomogeneousCooling
+    The particle simulation (DSMC) of the same gas, the test of the model.
 velocity, density, density_simple, pressure, terminal_velocity, classical,
 head, tail, wave_head
     The paper's analytic solution as NumPy ufuncs (module ``analytic``).
@@ -38,6 +40,7 @@ from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, beta_min, coefficien
 from .solver import Solution, load, simulate
 from .errors import ClosureWarning, errstate, geterr
 from .errors import DensityWarning, GravityWarning, KnudsenWarning
+from .dsmc import HomogeneousCooling, ParticleSolution, dsmc, dsmc_homogeneous
 from . import analytic
 from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        composite_energy, composite_momentum, density,
@@ -55,6 +58,7 @@ __all__ = ["__version__", "Coefficients", "coefficients", "beta_min",
            "KAPPA_SOLID_SPHERE"]
 __all__ += ["simulate", "Solution", "load"]
 __all__ += ["errstate", "geterr", "ClosureWarning"]
+__all__ += ["dsmc", "dsmc_homogeneous", "ParticleSolution", "HomogeneousCooling"]
 __all__ += ["analytic"] + list(analytic.__all__)
 from .scene import Scene, SceneResult
 __all__ += ["Scene", "SceneResult", "GravityWarning", "KnudsenWarning", "DensityWarning"]

@@ -3,6 +3,7 @@
  */
 #define EW_PY_MODULE_MAIN
 #include "py/ew_py.h"
+#include "py/dsmc_py.h"
 
 #include <gsl/gsl_errno.h>
 
@@ -160,7 +161,8 @@ PyInit__core(void)
         || PyModule_AddObject(m, "GAMMA_MAX", PyFloat_FromDouble(EW_GAMMA_MAX)) < 0
         || ew_py_add_coefficients(m) < 0
         || ew_py_add_analytic(m) < 0
-        || ew_py_add_solver(m) < 0) {
+        || ew_py_add_solver(m) < 0
+        || ew_py_add_dsmc(m) < 0) {
         Py_DECREF(m);
         return NULL;
     }
