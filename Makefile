@@ -122,9 +122,23 @@ check-memory-c: gsl
 	@$(MAKE) --no-print-directory ctest BUILD=$(BUILD)/asan COPT="-O1" \
 	  EW_EXTRA_CFLAGS="$(SAN_FLAGS)" EW_EXTRA_LDFLAGS="$(SAN_FLAGS)" \
 	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
+	@echo "expwave: every allocation failure of every C entry point (ASan, LeakSanitizer)"
+	@$(MAKE) --no-print-directory $(BUILD)/fault/test_alloc_fail
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 $(BUILD)/fault/test_alloc_fail
 	@command -v valgrind >/dev/null 2>&1 || { echo "expwave: valgrind not found; install it (apt-get install valgrind)" >&2; exit 1; }
 	@echo "expwave: C tests under valgrind"
 	@$(MAKE) --no-print-directory ctest BUILD=$(BUILD)/valgrind COPT="-O1 -g" CTEST_RUNNER="$(VALGRIND)"
+
+# Allocation-failure injection (csrc/tests/fault/ew_fault.h): the core and
+# GSL, linked statically, call malloc, calloc, realloc and free through the
+# wrappers of ew_fault.c, which fail the n-th call on request.
+FAULT_WRAP := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free
+FAULT_SRC  := $(wildcard csrc/tests/fault/*.c csrc/tests/fault/*.h)
+$(BUILD)/fault/test_alloc_fail: $(CORE_SRC) $(CORE_HDR) $(FAULT_SRC) csrc/tests/ew_test.h | gsl
+	@mkdir -p $(@D)
+	@$(CC) $(CSTD) -O1 $(CWARN) $(SAN_FLAGS) $(GSL_CFLAGS) -Icsrc $(CORE_SRC) \
+	  $(filter %.c,$(FAULT_SRC)) -Wl,-Bstatic $(filter-out -lm,$(GSL_LIBS)) \
+	  -Wl,-Bdynamic $(FAULT_WRAP) -lm -o $@
 
 # libstdc++ is preloaded with the ASan runtime: without it ASan cannot
 # intercept __cxa_throw of C++ extensions loaded later (pyzmq in the notebook

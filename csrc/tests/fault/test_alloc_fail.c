@@ -1,0 +1,312 @@
+/*
+ * test_alloc_fail.c -- every allocation failure of every public entry point.
+ *
+ * For each entry point that can allocate, the n-th allocation is failed
+ * for n = 1, 2, ... until a run makes no more than n - 1 allocations and
+ * succeeds.  Every run with a failed allocation must return EW_ENOMEM,
+ * hand back every block it took (the wrapped allocator's balance, and
+ * LeakSanitizer or valgrind at exit), and leave no partial output: results
+ * are NaN, a failed ew_solver_alloc returns NULL, a failed advance
+ * delivers no frame.  Built with -Wl,--wrap=malloc,calloc,realloc,free and
+ * static GSL, so GSL's internal allocations are failed too (ew_fault.h).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "expwave.h"
+#include "tests/ew_test.h"
+#include "tests/fault/ew_fault.h"
+
+/* One entry point under test: run it once; 0 for a well-formed outcome
+   (EW_SUCCESS with results, or EW_ENOMEM with NaN results), with *st set. */
+typedef struct {
+    const char *name;
+    int (*run)(void *ctx, ew_status *st);
+    void *ctx;
+    /* optional, called outside the counted window before and after run */
+    void (*setup)(void *ctx);
+    void (*teardown)(void *ctx);
+} entry;
+
+/* A run in which no allocation failed must succeed; one in which it did
+   must report EW_ENOMEM.  Both must leave the allocation balance where it
+   was.  Returns the allocations of the successful run. */
+static long
+sweep(ew_test_state *t, const entry *e)
+{
+    long n, max_n = 100000;
+    for (n = 1; n <= max_n; n++) {
+        ew_status st = EW_EFAILED;
+        long live0 = ew_fault_live(), calls;
+        int ok, fired;
+        if (e->setup != NULL)
+            e->setup(e->ctx);
+        ew_fault_arm(n);
+        ok = e->run(e->ctx, &st);
+        fired = ew_fault_fired();
+        calls = ew_fault_calls();
+        ew_fault_arm(0);
+        if (e->teardown != NULL)
+            e->teardown(e->ctx);
+        EW_CHECK(t, ew_fault_live() == live0,
+                 "%s, allocation %ld failed: %ld blocks not freed", e->name, n,
+                 ew_fault_live() - live0);
+        EW_CHECK(t, ok, "%s, allocation %ld failed: partial or wrong output",
+                 e->name, n);
+        if (!fired) {
+            EW_CHECK(t, st == EW_SUCCESS, "%s: %s without a failed allocation",
+                     e->name, ew_strerror(st));
+            return calls;
+        }
+        EW_CHECK(t, st == EW_ENOMEM, "%s, allocation %ld failed: status %s, "
+                 "not EW_ENOMEM", e->name, n, ew_strerror(st));
+        if (st != EW_ENOMEM)
+            return -1;
+    }
+    EW_CHECK(t, 0, "%s: still failing after %ld allocations", e->name, max_n);
+    return -1;
+}
+
+/* ---- closure and analytic entry points --------------------------------- */
+
+static int
+run_closure(void *ctx, ew_status *st)
+{
+    ew_coefficients c;
+    (void)ctx;
+    *st = ew_coefficients_compute(0.8, 0.5, 0.4, 1.0, &c);
+    return isfinite(c.gamma);
+}
+
+static int
+run_beta_min(void *ctx, ew_status *st)
+{
+    double b = 0.0;
+    (void)ctx;
+    *st = ew_beta_min(0.9, 0.4, 1.0, &b);
+    return (*st == EW_SUCCESS) ? (b > 0.0 && b < 1.0) : isnan(b);
+}
+
+static int
+run_x_max(void *ctx, ew_status *st)
+{
+    double x = 0.0;
+    (void)ctx;
+    *st = ew_x_max(1.0, 5.0 / 3.0, &x);
+    return (*st == EW_SUCCESS) ? (x > 0.0 && isfinite(x)) : isnan(x);
+}
+
+static int
+run_escape(void *ctx, ew_status *st)
+{
+    ew_escape_result r;
+    (void)ctx;
+    memset(&r, 0, sizeof r);
+    *st = ew_escape(1.4, &r);
+    if (*st == EW_SUCCESS)
+        return isfinite(r.E_inf) && isfinite(r.M_inf) && isfinite(r.h_m);
+    return isnan(r.E_inf) && isnan(r.M_inf) && isnan(r.h_m) && isnan(r.k_E)
+           && isnan(r.k_M) && isnan(r.E_err) && isnan(r.M_err);
+}
+
+static int
+run_composite(void *ctx, ew_status *st)
+{
+    double v = 0.0, err = 0.0;
+    const int energy = *(const int *)ctx;
+    *st = energy ? ew_composite_energy(3.0, 1.4, 0.5, &v, &err)
+                 : ew_composite_momentum(3.0, 1.4, 0.5, &v, &err);
+    return (*st == EW_SUCCESS) ? (v > 0.0 && isfinite(err))
+                               : (isnan(v) && isnan(err));
+}
+
+/* The pointwise kernels take no memory: a run with the first allocation
+   armed must make none. */
+static int
+run_kernels(void *ctx, ew_status *st)
+{
+    double r, u, P, sum = 0.0, x = 0.0;
+    double in_t[3] = {0.5, 2.0, 7.0}, in_h[3] = {0.1, 0.5, 1.0};
+    double in_g[3] = {1.4, 1.4, 1.4}, in_d[3] = {0.3, 0.3, 0.3}, out[3];
+    char *args[5] = {(char *)in_t, (char *)in_h, (char *)in_g, (char *)in_d,
+                     (char *)out};
+    const ptrdiff_t steps[5] = {8, 8, 8, 8, 8};
+    (void)ctx;
+    sum += ew_velocity(2.0, 0.5, 1.4, 0.3) + ew_density(2.0, 0.5, 1.4, 0.3)
+           + ew_density_simple(2.0, 0.5, 1.4, 0.3) + ew_pressure(2.0, 0.5, 1.4, 0.3)
+           + ew_terminal_velocity(0.5, 1.4, 0.3) + ew_U(0.5, 1.4) + ew_dU(0.5, 1.4)
+           + ew_wave_head(2.0, 0.3) + ew_density_curve(0.5, 0.5, 1.4)
+           + ew_density_curve_classical(0.5, 0.5, 1.4)
+           + ew_velocity_curve(1.0, 0.5, 1.4) + ew_swept_energy(2.0, 1.4, 0.3)
+           + ew_approx_energy(2.0, 0.3) + ew_energy_factor(1.4, 1.0);
+    ew_classical(2.0, 0.5, 1.4, &r, &u, &P);
+    sum += r + u + P;
+    ew_head(2.0, 0.5, 1.4, 0.3, &r, &u, &P);
+    sum += r + u + P;
+    ew_tail(2.0, 0.5, 1.4, 0.3, &r, &u, &P);
+    sum += r + u + P;
+    ew_velocity_array(3, args, steps);
+    x += out[0];
+    ew_density_array(3, args, steps);
+    x += out[0];
+    ew_density_simple_array(3, args, steps);
+    x += out[0];
+    ew_pressure_array(3, args, steps);
+    x += out[0];
+    *st = EW_SUCCESS;
+    return isfinite(sum) && isfinite(x);
+}
+
+/* ---- the solver --------------------------------------------------------- */
+
+typedef struct {
+    ew_solver_config cfg;
+    double t[3];
+    size_t nt;
+    size_t frames;          /* frames delivered by the last run */
+    double last_t;
+    ew_solver_workspace *w; /* the workspace of advance and run */
+} solver_ctx;
+
+static int
+count_frame(const ew_solver_frame *f, void *vctx)
+{
+    solver_ctx *c = vctx;
+    c->frames++;
+    c->last_t = f->t;
+    return 0;
+}
+
+static void
+solver_ctx_init(solver_ctx *c, double t0)
+{
+    memset(c, 0, sizeof *c);
+    ew_solver_config_init(&c->cfg, 1.4, 0.5);
+    c->cfg.cells = 40;
+    c->cfg.t0 = t0;
+    c->cfg.output = count_frame;
+    c->cfg.output_ctx = c;
+    c->t[0] = 0.5;
+    c->t[1] = 1.0;
+    c->t[2] = 2.0;
+    c->nt = 3;
+}
+
+static int
+run_solver_alloc(void *ctx, ew_status *st)
+{
+    solver_ctx *c = ctx;
+    ew_solver_workspace *w = ew_solver_alloc(&c->cfg, c->t, c->nt, st);
+    int ok = (*st == EW_SUCCESS) == (w != NULL);
+    ew_solver_free(w);
+    return ok;
+}
+
+static void
+solver_setup(void *ctx)
+{
+    solver_ctx *c = ctx;
+    ew_status st;
+    c->w = ew_solver_alloc(&c->cfg, c->t, c->nt, &st);
+    c->frames = 0;
+}
+
+static void
+solver_teardown(void *ctx)
+{
+    solver_ctx *c = ctx;
+    ew_solver_free(c->w);
+    c->w = NULL;
+}
+
+/* Advance a fresh workspace (set up outside the counted window) to 500 times
+   the design time: the active region outgrows the first allocation and the
+   arrays are reallocated.  After a failure the workspace keeps reporting
+   it and delivers no frame. */
+static int
+run_solver_advance(void *ctx, ew_status *st)
+{
+    solver_ctx *c = ctx;
+    ew_solver_frame f;
+    size_t n0;
+
+    if (c->w == NULL) {
+        *st = EW_EFAILED;
+        return 0;
+    }
+    n0 = (ew_solver_get_frame(c->w, &f) == EW_SUCCESS) ? f.n : 0;
+    *st = ew_solver_advance(c->w, 500.0 * c->t[c->nt - 1]);
+    if (*st == EW_SUCCESS)
+        return ew_solver_get_frame(c->w, &f) == EW_SUCCESS && f.n > n0
+               && ew_solver_time(c->w) == 500.0 * c->t[c->nt - 1];
+    return ew_solver_advance(c->w, 501.0 * c->t[c->nt - 1]) == *st
+           && c->frames == 0;
+}
+
+/* ew_solver_run on a fresh workspace: whole frames at the output times
+   before a failure, none after it. */
+static int
+run_solver_run(void *ctx, ew_status *st)
+{
+    solver_ctx *c = ctx;
+    ew_solver_info info;
+
+    if (c->w == NULL) {
+        *st = EW_EFAILED;
+        return 0;
+    }
+    *st = ew_solver_run(c->w, &info);
+    return (*st == EW_SUCCESS) ? c->frames == c->nt : c->frames < c->nt;
+}
+
+static int
+run_solver_solve(void *ctx, ew_status *st)
+{
+    solver_ctx *c = ctx;
+    ew_solver_info info;
+    c->frames = 0;
+    *st = ew_solver_solve(&c->cfg, c->t, c->nt, &info);
+    /* frames delivered before a failure are whole frames at output times */
+    return (*st == EW_SUCCESS) ? c->frames == c->nt : c->frames < c->nt;
+}
+
+int
+main(void)
+{
+    ew_test_state t = {"test_alloc_fail", 0, 0};
+    static const int energy = 1, momentum = 0;
+    solver_ctx sc0, sc1;
+    size_t k;
+    entry entries[11];
+    long calls;
+
+    gsl_set_error_handler_off();
+    solver_ctx_init(&sc0, 0.0);
+    solver_ctx_init(&sc1, 0.2);      /* start from the classical solution */
+    {
+        const entry list[] = {
+            {"ew_coefficients_compute", run_closure, NULL, NULL, NULL},
+            {"pointwise kernels", run_kernels, NULL, NULL, NULL},
+            {"ew_beta_min", run_beta_min, NULL, NULL, NULL},
+            {"ew_x_max", run_x_max, NULL, NULL, NULL},
+            {"ew_escape", run_escape, NULL, NULL, NULL},
+            {"ew_composite_energy", run_composite, (void *)&energy, NULL, NULL},
+            {"ew_composite_momentum", run_composite, (void *)&momentum, NULL, NULL},
+            {"ew_solver_alloc", run_solver_alloc, &sc1, NULL, NULL},
+            {"ew_solver_advance", run_solver_advance, &sc0, solver_setup, solver_teardown},
+            {"ew_solver_run", run_solver_run, &sc1, solver_setup, solver_teardown},
+            {"ew_solver_solve", run_solver_solve, &sc0, NULL, NULL},
+        };
+        memcpy(entries, list, sizeof list);
+    }
+    for (k = 0; k < sizeof entries / sizeof entries[0]; k++) {
+        calls = sweep(&t, &entries[k]);
+        printf("  %-24s %4ld allocations, each failed in turn\n",
+               entries[k].name, calls);
+    }
+    EW_CHECK(&t, ew_fault_live() == 0, "%ld blocks live at exit", ew_fault_live());
+    return ew_test_summary(&t);
+}
