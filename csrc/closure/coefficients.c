@@ -135,7 +135,8 @@ typedef struct {
     double e, kappa, relax_min;
 } margin_params;
 
-/* Validity margin: >= 0 exactly where the closure is valid (beta > -1).
+/* Validity margin: >= 0 exactly where the closure is valid (beta > -1),
+   NaN where the closure does not evaluate.
    A minimum of continuous functions, hence continuous wherever the closure
    is; the relax_ratio term is compared on a log scale so that an infinite
    ratio does not swamp the others. */
@@ -147,6 +148,10 @@ margin_impl(double beta, void *vp)
     double m;
 
     closure_impl(p->e, beta, p->kappa, p->relax_min, &c);
+    /* fmin ignores a NaN operand: a closure that does not evaluate (NaN,
+       e.g. overflow at tiny kappa) is not valid, so its margin is NaN */
+    if (isnan(c.gamma) || isnan(c.C1) || isnan(c.delta) || isnan(c.relax_ratio))
+        return NAN;
     m = fmin(c.gamma - 1.0, EW_GAMMA_MAX - c.gamma);
     m = fmin(m, 1.0 - c.C1);
     m = fmin(m, c.delta);

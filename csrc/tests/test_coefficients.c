@@ -74,6 +74,15 @@ test_domain(ew_test_state *t)
     EW_CHECK(t, ew_coefficients_compute(0.9, 0.0, 0.4, -1.0, &c) == EW_EDOM, "relax_min");
     EW_CHECK(t, ew_coefficients_compute(0.9, 0.0, 0.4, 1.0, NULL) == EW_EINVAL, "NULL");
     EW_CHECK(t, ew_beta_min(2.0, 0.4, 1.0, &b) == EW_EDOM && isnan(b), "beta_min EDOM");
+    {
+        /* the closure does not evaluate at kappa = 5e-324 (NaN, not valid):
+           the same answer as where no closure near beta = 1 is valid */
+        double b2;
+        ew_status s1 = ew_beta_min(0.9, 5e-324, 1.0, &b),
+                  s2 = ew_beta_min(0.9, 0.4, 1e300, &b2);
+        EW_CHECK(t, s1 == s2 && isnan(b) && isnan(b2),
+                 "beta_min at kappa = 5e-324: %s, %g", ew_strerror(s1), b);
+    }
 }
 
 static void
