@@ -98,10 +98,19 @@ ew_status ew_coefficients_compute(double e, double beta, double kappa,
    isolated smooth point beta = -1, valid for every e, is not counted
    unless the whole interval is valid).  Found by bracketing from beta = 1
    and Brent's method (GSL) on the validity margin.  -1 when every beta is
-   valid; EW_EDOM for bad arguments; EW_EFAILED with NaN if no beta near 1
-   is valid. */
+   valid; NaN with EW_SUCCESS when no beta near 1 is valid (the answer:
+   there is no valid range); EW_EDOM for bad arguments.  A failed root
+   search returns its status with NaN: EW_EMAXITER (not converged in
+   EW_BETA_MIN_MAXITER iterations), EW_ENOMEM (GSL's solver could not be
+   allocated) or EW_EFAILED (GSL's iteration failed). */
+#define EW_BETA_MIN_MAXITER 200
 ew_status ew_beta_min(double e, double kappa, double relax_min,
                       double *beta_min);
+
+/* The same with an iteration budget maxiter >= 1 (EW_EDOM below 1) for the
+   root search. */
+ew_status ew_beta_min_iter(double e, double kappa, double relax_min,
+                           int maxiter, double *beta_min);
 
 /* ------------------------------------------------------------------------ */
 /* The paper's analytic solution (csrc/analytic/).                          */

@@ -161,7 +161,7 @@ def coefficients(e, beta, kappa=KAPPA_SOLID_SPHERE, relax_min=1.0) -> Coefficien
     return c
 
 
-def beta_min(e, kappa=KAPPA_SOLID_SPHERE, relax_min=1.0):
+def beta_min(e, kappa=KAPPA_SOLID_SPHERE, relax_min=1.0, maxiter=None):
     """Smallest roughness beta for which the closure is valid.
 
     The closure is valid on the whole interval [beta_min, 1]; the paper's
@@ -181,15 +181,59 @@ def beta_min(e, kappa=KAPPA_SOLID_SPHERE, relax_min=1.0):
     relax_min : float or array_like, optional
         As in :func:`coefficients` (default 1).
 
+    maxiter : int, optional
+        Iteration budget of the root search, >= 1 (default
+        ``_core.BETA_MIN_MAXITER`` = 200; e = 0.9 needs 6).
+
     Returns
     -------
     float or ndarray
-        NaN where no closure near beta = 1 is valid.
+        NaN where no closure near beta = 1 is valid: then there is no valid
+        range, and NumPy's "invalid value" RuntimeWarning says so, as for
+        the ufuncs.
+
+    Raises
+    ------
+    RuntimeError
+        If the root search fails (it runs out of iterations, or a GSL
+        iteration fails): the message names the status and the point. A
+        failed search is never returned as NaN.
+    MemoryError
+        If GSL's root solver cannot be allocated.
     """
     arrs = [as_real_array(v, n) for v, n in
             ((e, "e"), (kappa, "kappa"), (relax_min, "relax_min"))]
     _check_e(arrs[0])
     _check_kappa(arrs[1])
     _check_relax_min(arrs[2])
+    if maxiter is None:
+        maxiter = _core.BETA_MIN_MAXITER
+    if isinstance(maxiter, (bool, np.bool_)) or not isinstance(maxiter, (int, np.integer)):
+        raise TypeError(f"maxiter must be an integer >= 1, got "
+                        f"{type(maxiter).__name__}")
+    if not 1 <= maxiter <= 10**9:
+        raise ValueError(f"maxiter must be in [1, 1e9], got {maxiter}")
     b = broadcast(*arrs, names=("e", "kappa", "relax_min"))
-    return scalar_or_array(_core.beta_min(*b))
+    value, status = _core.beta_min(*b, float(maxiter))
+    _raise_search_failure(status, b, maxiter)
+    return scalar_or_array(value)
+
+
+#: The GSL status behind each failure of the root search.
+_GSL_OF_STATUS = {"EW_EMAXITER": "GSL_EMAXITER", "EW_ENOMEM": "GSL_ENOMEM",
+                  "EW_EFAILED": "a GSL error from gsl_root_fsolver_iterate"}
+
+
+def _raise_search_failure(status, args, maxiter):
+    """RuntimeError (MemoryError for EW_ENOMEM) for the first failed point."""
+    status = np.asarray(status)
+    if not np.any(status != 0):
+        return
+    i = np.flatnonzero(status.ravel() != 0)[0]
+    code = int(status.ravel()[i])
+    name = _core.STATUS_NAMES[code]
+    e, k, r = (float(np.broadcast_to(a, status.shape).ravel()[i]) for a in args)
+    msg = (f"beta_min: the root search failed at e = {e!r}, kappa = {k!r}, "
+           f"relax_min = {r!r} (maxiter = {maxiter}): {name} "
+           f"({_GSL_OF_STATUS.get(name, name)}: {_core.strerror(code)})")
+    raise (MemoryError if name == "EW_ENOMEM" else RuntimeError)(msg)

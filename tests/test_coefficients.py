@@ -1,5 +1,6 @@
 """Tests of the collision closure (docs/closure.md)."""
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -305,3 +306,50 @@ def test_beta_min_bad_input():
 def test_shapes_that_do_not_broadcast():
     with pytest.raises(ValueError, match="broadcast"):
         expwave.coefficients(np.ones(2) * 0.9, np.zeros(3))
+
+
+# --- beta_min: NaN is an answer, a failed root search is an error --------
+
+def test_beta_min_no_valid_closure_is_nan_with_warning():
+    # relax_min = 1e300 cannot be met anywhere: there is no valid range
+    with pytest.warns(RuntimeWarning, match="invalid value"):
+        b = expwave.beta_min(0.9, relax_min=1e300)
+    assert np.isnan(b)
+
+
+def test_beta_min_failed_search_raises_naming_the_status():
+    with pytest.raises(RuntimeError, match=r"EW_EMAXITER \(GSL_EMAXITER") as info:
+        expwave.beta_min(0.9, maxiter=1)
+    assert "e = 0.9" in str(info.value) and "maxiter = 1" in str(info.value)
+    # one failing point of an array is enough; the NaN answer elsewhere
+    # does not hide it
+    with pytest.raises(RuntimeError, match="e = 0.8"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            expwave.beta_min(np.array([1.0, 0.8]), relax_min=[1e300, 1.0], maxiter=2)
+
+
+def test_beta_min_iteration_budget():
+    default = expwave.beta_min(0.9)
+    ok = [m for m in range(1, 20) if _converges(0.9, m)]
+    assert ok and ok[0] > 1
+    # every budget that converges gives the same root as the default one
+    for m in ok[:3]:
+        assert expwave.beta_min(0.9, maxiter=m) == default
+
+
+def _converges(e, maxiter):
+    try:
+        expwave.beta_min(e, maxiter=maxiter)
+    except RuntimeError:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("bad, exc", [(0, ValueError), (-3, ValueError),
+                                      (10**10, ValueError), (2.5, TypeError),
+                                      (True, TypeError), ("5", TypeError),
+                                      (1.0, TypeError)])
+def test_beta_min_maxiter_bad_input(bad, exc):
+    with pytest.raises(exc, match="^maxiter must be"):
+        expwave.beta_min(0.9, maxiter=bad)

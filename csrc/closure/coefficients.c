@@ -160,22 +160,36 @@ margin_impl(double beta, void *vp)
     return m;
 }
 
-/* NaN margin at the lower end: bisect on validity alone. */
-static double
-bisect_valid_impl(const margin_params *p, double a, double b, int maxiter)
+/* NaN margin at the lower end: bisect on validity alone, to the same
+   width as the Brent search; EW_EMAXITER if maxiter halvings do not get
+   there. */
+static ew_status
+bisect_valid_impl(const margin_params *p, double a, double b, int maxiter,
+                  double *beta)
 {
     int iter;
     for (iter = 0; iter < maxiter && b - a > 4e-16; iter++) {
         double mid = 0.5 * (a + b);
         if (margin_impl(mid, (void *)p) >= 0.0) b = mid; else a = mid;
     }
-    return b;
+    if (b - a > 4e-16)
+        return EW_EMAXITER;
+    *beta = b;
+    return EW_SUCCESS;
 }
 
 ew_status
 ew_beta_min(double e, double kappa, double relax_min, double *beta_min)
 {
-    enum { NSCAN = 400, MAXITER = 200 };
+    return ew_beta_min_iter(e, kappa, relax_min, EW_BETA_MIN_MAXITER,
+                            beta_min);
+}
+
+ew_status
+ew_beta_min_iter(double e, double kappa, double relax_min, int maxiter,
+                 double *beta_min)
+{
+    enum { NSCAN = 400 };
     margin_params p;
     double lo, hi, f_hi;
     int i, found = 0;
@@ -183,7 +197,7 @@ ew_beta_min(double e, double kappa, double relax_min, double *beta_min)
     if (beta_min == NULL)
         return EW_EINVAL;
     *beta_min = NAN;
-    if (!param_ok(e, 1.0, kappa, relax_min))
+    if (!param_ok(e, 1.0, kappa, relax_min) || maxiter < 1)
         return EW_EDOM;
 
     p.e = e;
@@ -194,7 +208,8 @@ ew_beta_min(double e, double kappa, double relax_min, double *beta_min)
     hi = 1.0;
     f_hi = margin_impl(hi, &p);
     if (!(f_hi >= 0.0))
-        return EW_EFAILED;               /* no valid closure near beta = 1 */
+        return EW_SUCCESS;               /* no valid closure near beta = 1:
+                                            the answer is NaN            */
     lo = hi;
     for (i = 1; i <= NSCAN; i++) {
         double b = 1.0 - 2.0 * i / NSCAN;
@@ -218,14 +233,12 @@ ew_beta_min(double e, double kappa, double relax_min, double *beta_min)
 
     /* Step 2. Brent's method on the margin in [lo, hi]; the valid end of
        the final bracket is reported, so that the closure at beta_min
-       itself is valid. */
-    if (!(margin_impl(lo, &p) < 0.0)) {
-        *beta_min = bisect_valid_impl(&p, lo, hi, MAXITER);
-        return EW_SUCCESS;
-    }
+       itself is valid.  A failed search leaves *beta_min NaN. */
+    if (!(margin_impl(lo, &p) < 0.0))
+        return bisect_valid_impl(&p, lo, hi, maxiter, beta_min);
     {
         ew_bracket b;
-        ew_status st = ew_brent(margin_impl, &p, lo, hi, 4e-16, MAXITER, &b);
+        ew_status st = ew_brent(margin_impl, &p, lo, hi, 4e-16, maxiter, &b);
         if (st == EW_SUCCESS && !(margin_impl(b.hi, &p) >= 0.0))
             st = EW_EFAILED;
         if (st != EW_SUCCESS)

@@ -3,7 +3,7 @@
  *
  * _core.closure(e, beta, kappa, relax_min) ->
  *     (theta, alpha_t, C0, C1, gamma, delta, U_esc, relax_ratio, valid)
- * _core.beta_min(e, kappa, relax_min) -> beta_min
+ * _core.beta_min(e, kappa, relax_min, maxiter) -> (beta_min, status)
  *
  * Out-of-domain input gives NaN (valid = False); the Python layer
  * validates and raises before it calls these.
@@ -38,8 +38,10 @@ closure_loop(char **args, const npy_intp *dims, const npy_intp *steps,
 
 /* The root search evaluates the closure at points where it overflows or
    divides by zero; those flags are held, and FE_INVALID is raised only
-   where a NaN comes out of non-NaN arguments (no valid closure), so that
-   NumPy warns for a NaN result and for nothing else. */
+   where the answer is NaN for non-NaN arguments (no valid closure near
+   beta = 1), so that NumPy warns for that documented NaN and for nothing
+   else.  A failed root search gives NaN and its status in the second
+   output; the Python layer raises for it (ufunc loops cannot). */
 static void
 beta_min_loop(char **args, const npy_intp *dims, const npy_intp *steps,
               void *data)
@@ -53,10 +55,13 @@ beta_min_loop(char **args, const npy_intp *dims, const npy_intp *steps,
         const double e = *(double *)(args[0] + i * steps[0]);
         const double kappa = *(double *)(args[1] + i * steps[1]);
         const double relax_min = *(double *)(args[2] + i * steps[2]);
+        const double m = *(double *)(args[3] + i * steps[3]);
+        const int maxiter = (m >= 1.0 && m <= 1e9) ? (int)m : 0;
         double b;
-        ew_beta_min(e, kappa, relax_min, &b);
-        *(double *)(args[3] + i * steps[3]) = b;
-        if (isnan(b) && !isnan(e) && !isnan(kappa) && !isnan(relax_min))
+        ew_status st = ew_beta_min_iter(e, kappa, relax_min, maxiter, &b);
+        *(double *)(args[4] + i * steps[4]) = b;
+        *(int *)(args[5] + i * steps[5]) = (int)st;
+        if (st == EW_SUCCESS && isnan(b))
             nan_out = 1;
     }
     fesetenv(&env);
@@ -72,14 +77,17 @@ ew_py_add_coefficients(PyObject *m)
         NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE,
         NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_BOOL};
     static const char beta_min_types[] = {
-        NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE};
+        NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_INT};
 
     if (ew_py_add_ufunc(m, "closure", closure_loop, 4, 9, closure_types,
             "closure(e, beta, kappa, relax_min) -> (theta, alpha_t, C0, C1, "
             "gamma, delta, U_esc, relax_ratio, valid)") < 0)
         return -1;
-    if (ew_py_add_ufunc(m, "beta_min", beta_min_loop, 3, 1, beta_min_types,
-            "beta_min(e, kappa, relax_min) -> smallest valid beta") < 0)
+    if (PyModule_AddIntConstant(m, "BETA_MIN_MAXITER", EW_BETA_MIN_MAXITER) < 0)
+        return -1;
+    if (ew_py_add_ufunc(m, "beta_min", beta_min_loop, 4, 2, beta_min_types,
+            "beta_min(e, kappa, relax_min, maxiter) -> (smallest valid beta, "
+            "status)") < 0)
         return -1;
     return 0;
 }

@@ -133,6 +133,20 @@ static PyMethodDef core_methods[] = {
     {NULL, NULL, 0, NULL}
 };
 
+/* STATUS_NAMES[code]: the enum constant's name, for messages. */
+static PyObject *
+status_names_impl(void)
+{
+    static const char *const names[] = {
+        "EW_SUCCESS", "EW_EDOM", "EW_EINVAL", "EW_ENOMEM", "EW_EMAXITER",
+        "EW_ETOL", "EW_ENONPHYS", "EW_EINTR", "EW_EFAILED"};
+    typedef char count_check[sizeof names / sizeof names[0]
+                             == (size_t)EW_EFAILED + 1 ? 1 : -1];
+    (void)sizeof(count_check);
+    return Py_BuildValue("(sssssssss)", names[0], names[1], names[2], names[3],
+                         names[4], names[5], names[6], names[7], names[8]);
+}
+
 static struct PyModuleDef core_module = {
     PyModuleDef_HEAD_INIT, "expwave._core",
     "Compiled core of expwave (C library wrapped for NumPy). Use the\n"
@@ -158,6 +172,7 @@ PyInit__core(void)
         || PyModule_AddStringConstant(m, "compiler", EW_PY_COMPILER) < 0
         || PyModule_AddStringConstant(m, "build_flags", EW_PY_BUILD_FLAGS) < 0
         || PyModule_AddObject(m, "GAMMA_MAX", PyFloat_FromDouble(EW_GAMMA_MAX)) < 0
+        || PyModule_AddObject(m, "STATUS_NAMES", status_names_impl()) < 0
         || ew_py_add_coefficients(m) < 0
         || ew_py_add_analytic(m) < 0
         || ew_py_add_solver(m) < 0) {

@@ -108,6 +108,31 @@ test_beta_min(ew_test_state *t)
     }
 }
 
+/* The two ways of getting NaN: no valid closure near beta = 1 is an answer
+   (EW_SUCCESS), a root search out of iterations is a failure. */
+static void
+test_beta_min_nan(ew_test_state *t)
+{
+    double b = 0.0, want;
+    int k, need = 0;
+
+    EW_CHECK(t, ew_beta_min(0.9, 0.4, 1e300, &b) == EW_SUCCESS && isnan(b),
+             "relax_min = 1e300: no valid closure, EW_SUCCESS with NaN, got %g", b);
+    b = 0.0;
+    EW_CHECK(t, ew_beta_min_iter(0.9, 0.4, 1.0, 1, &b) == EW_EMAXITER && isnan(b),
+             "one iteration: EW_EMAXITER with NaN, got %g", b);
+    EW_CHECK(t, ew_beta_min_iter(0.9, 0.4, 1.0, 0, &b) == EW_EDOM && isnan(b),
+             "maxiter = 0: EW_EDOM");
+    /* the smallest budget that converges gives the default's answer */
+    ew_beta_min(0.9, 0.4, 1.0, &want);
+    for (k = 1; k <= EW_BETA_MIN_MAXITER && !need; k++)
+        if (ew_beta_min_iter(0.9, 0.4, 1.0, k, &b) == EW_SUCCESS)
+            need = k;
+    EW_CHECK(t, need > 1 && b == want, "budget %d gives %.17g, default %.17g",
+             need, b, want);
+    printf("beta_min(e=0.9): the root search converges in %d iterations\n", need);
+}
+
 int
 main(void)
 {
@@ -117,5 +142,6 @@ main(void)
     test_samples(&t);
     test_domain(&t);
     test_beta_min(&t);
+    test_beta_min_nan(&t);
     return ew_test_summary(&t);
 }
