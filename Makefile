@@ -7,8 +7,10 @@
 #   make bench    benchmarks (speed against error), not part of make test
 #   make check-memory
 #                 the C tests under AddressSanitizer + UndefinedBehaviorSanitizer
-#                 and under valgrind, then the Python suite against an
-#                 ASan/UBSan build of the extension (check-memory-c: C part only)
+#                 and under valgrind, every allocation failure of every C entry
+#                 point, the same through Python (a fault-injection build of
+#                 the extension), then the Python suite against an ASan/UBSan
+#                 build of the extension (check-memory-c: C part only)
 #
 CC     ?= cc
 include csrc/flags.mk
@@ -147,6 +149,13 @@ $(BUILD)/fault/test_alloc_fail: $(CORE_SRC) $(CORE_HDR) $(FAULT_SRC) csrc/tests/
 # they do without the sanitizer; no reports are suppressed.
 ASAN_LIB = $(shell $(CC) -print-file-name=libasan.so) $(shell $(CC) -print-file-name=libstdc++.so.6)
 check-memory: check-memory-c $(BUILD)/.deps-test-$(ENV_ID)
+	@echo "expwave: every allocation failure through Python (EW_FAULT_INJECTION build)"
+	@rm -rf $(BUILD)/fault-py && mkdir -p $(BUILD)/fault-py/expwave
+	@EW_FAULT_INJECTION=1 $(PYTHON) setup.py -q build_ext --build-lib $(BUILD)/fault-py \
+	  --build-temp $(BUILD)/fault-py/tmp >/dev/null
+	@cp expwave/*.py $(BUILD)/fault-py/expwave/
+	@EXPWAVE_FAULT_BUILD="$(CURDIR)/$(BUILD)/fault-py" $(RUN_PY) -m pytest -q \
+	  -p no:cacheprovider tests/test_fault_injection.py
 	@echo "expwave: Python test suite against an ASan/UBSan build of the extension"
 	@rm -rf $(BUILD)/asan-py && mkdir -p $(BUILD)/asan-py/expwave
 	@EW_EXTRA_CFLAGS="$(SAN_FLAGS) -O1" EW_EXTRA_LDFLAGS="$(SAN_FLAGS)" \

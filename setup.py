@@ -68,18 +68,34 @@ def core_sources():
     return core + sorted(glob.glob("csrc/py/*.c"))
 
 
+# EW_FAULT_INJECTION=1 builds the test extension whose allocations can be
+# failed one at a time (csrc/tests/fault/ew_fault.h; make check-memory).
+FAULT_LINK = ["-Wl,--wrap=" + f for f in ("malloc", "calloc", "realloc", "free",
+              "gsl_integration_workspace_alloc", "gsl_root_fsolver_alloc")]
+
+
+def fault_injection():
+    return os.environ.get("EW_FAULT_INJECTION", "") == "1"
+
+
 def extension():
     cflags, libs = gsl_flags()
     extra = shlex.split(os.environ.get("EW_EXTRA_CFLAGS", ""))
+    link = shlex.split(os.environ.get("EW_EXTRA_LDFLAGS", ""))
+    sources = core_sources()
+    if fault_injection():
+        extra += ["-DEW_FAULT_INJECTION", "-DEW_FAULT_WRAP_GSL"]
+        link += FAULT_LINK
+        sources.append("csrc/tests/fault/ew_fault.c")
     flags = core_flags() + extra
     return Extension(
         "expwave._core",
-        sources=core_sources(),
+        sources=sources,
         include_dirs=["csrc", _NumpyInclude()],
         # the flags that decide the rounding, for _core.build_flags
         define_macros=[("EW_PY_BUILD_FLAGS", '"' + " ".join(flags).replace('"', "") + '"')],
         extra_compile_args=cflags + flags,
-        extra_link_args=libs + shlex.split(os.environ.get("EW_EXTRA_LDFLAGS", "")),
+        extra_link_args=libs + link,
         depends=sorted(glob.glob("csrc/*.h") + glob.glob("csrc/*/*.h")) + ["csrc/flags.mk"],
     )
 

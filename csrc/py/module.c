@@ -123,7 +123,40 @@ py_raise_status(PyObject *self, PyObject *args)
     return ew_py_raise((ew_status)code, what);
 }
 
+#ifdef EW_FAULT_INJECTION
+/* The test build's allocator (csrc/tests/fault/ew_fault.h). */
+#include "tests/fault/ew_fault.h"
+
+static PyObject *
+py_fault_arm(PyObject *self, PyObject *arg)
+{
+    long n = PyLong_AsLong(arg);
+    (void)self;
+    if (n == -1 && PyErr_Occurred())
+        return NULL;
+    ew_fault_arm(n);
+    Py_RETURN_NONE;
+}
+
+static PyObject *
+py_fault_state(PyObject *self, PyObject *noarg)
+{
+    (void)self;
+    (void)noarg;
+    return Py_BuildValue("(lil)", ew_fault_calls(), ew_fault_fired(),
+                         ew_fault_live());
+}
+#endif
+
 static PyMethodDef core_methods[] = {
+#ifdef EW_FAULT_INJECTION
+    {"_fault_arm", py_fault_arm, METH_O,
+     "_fault_arm(n) -> None\n\nFail the n-th allocation of the core from now "
+     "on (0 disarms). Only in the EW_FAULT_INJECTION test build."},
+    {"_fault_state", py_fault_state, METH_NOARGS,
+     "_fault_state() -> (calls, fired, live)\n\nAllocations since the last "
+     "_fault_arm, whether the armed one failed, blocks not yet freed."},
+#endif
     {"raise_status", py_raise_status, METH_VARARGS,
      "raise_status(code, what) -> None\n\nRaise the exception of a failed "
      "ew_status (ValueError, MemoryError, FloatingPointError, RuntimeError, "

@@ -1,0 +1,85 @@
+"""Allocation failures through Python: MemoryError, nothing kept.
+
+The extension is rebuilt with EW_FAULT_INJECTION=1 (setup.py), which routes
+the core's malloc, calloc, realloc and free, and GSL's workspace and solver
+allocators, through the counting wrappers of csrc/tests/fault/ew_fault.c.
+``tests/fault_sweep.py`` then fails every allocation of every allocating
+public function in turn, in a subprocess that imports that build. ``make
+check-memory`` builds it once and passes it in EXPWAVE_FAULT_BUILD;
+otherwise the test builds it in a temporary directory (a few seconds).
+The C-level sweep of every entry point is csrc/tests/fault/test_alloc_fail.c.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+pytestmark = pytest.mark.skipif(
+    bool(os.environ.get("EXPWAVE_SANITIZED")),
+    reason="the fault-injection build is not sanitized; make check-memory runs it on its own")
+
+
+def _clean_env():
+    env = dict(os.environ)
+    env.pop("LD_PRELOAD", None)
+    env.pop("PYTHONPATH", None)
+    return env
+
+
+@pytest.fixture(scope="module")
+def fault_build(tmp_path_factory):
+    given = os.environ.get("EXPWAVE_FAULT_BUILD")
+    if given:
+        return Path(given)
+    out = tmp_path_factory.mktemp("fault")
+    env = _clean_env()
+    env["EW_FAULT_INJECTION"] = "1"
+    proc = subprocess.run(
+        [sys.executable, "setup.py", "-q", "build_ext", "--build-lib", str(out),
+         "--build-temp", str(out / "tmp")],
+        cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    for f in (ROOT / "expwave").glob("*.py"):
+        shutil.copy(f, out / "expwave" / f.name)
+    return out
+
+
+@pytest.fixture(scope="module")
+def sweep(fault_build):
+    env = _clean_env()
+    env["PYTHONPATH"] = str(fault_build)
+    proc = subprocess.run([sys.executable, str(ROOT / "tests" / "fault_sweep.py")],
+                          cwd=fault_build, env=env, capture_output=True, text=True,
+                          timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return json.loads(proc.stdout)
+
+
+def test_the_build_is_the_fault_injection_build(sweep):
+    # the wrappers took: each allocating function made allocations
+    allocs = {k: v["allocations"] for k, v in sweep["entries"].items()}
+    for name in ("beta_min", "x_max", "escape", "composite_energy",
+                 "composite_momentum", "simulate"):
+        assert allocs[name] > 0, allocs
+    assert allocs["coefficients"] == 0
+
+
+def test_every_failed_allocation_raises_memoryerror_and_frees(sweep):
+    problems = {k: v["problems"] for k, v in sweep["entries"].items() if v["problems"]}
+    assert not problems
+    assert sweep["live_blocks"] == 0
+
+
+def test_no_reference_leaks_on_the_error_paths(sweep):
+    assert sweep["arg_refcount_growth"] == [0, 0]
+    assert sweep["gc_objects_growth"] <= 0
+    # one leaked float is 24 bytes, a kept exception with its traceback
+    # hundreds: measured about 2 bytes per failing call (dict and free-list
+    # growth that levels off)
+    assert sweep["traced_bytes_per_failing_call"] < 8.0, sweep
