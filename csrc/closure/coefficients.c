@@ -160,6 +160,16 @@ margin_impl(double beta, void *vp)
     return m;
 }
 
+/* The closure's own verdict at beta: the margin's ">= 0" cannot say it at
+   the boundary, where gamma > 1 and 1 - C_1 > 0 are strict. */
+static int
+valid_impl(const margin_params *p, double beta)
+{
+    ew_coefficients c;
+    closure_impl(p->e, beta, p->kappa, p->relax_min, &c);
+    return c.valid;
+}
+
 /* NaN margin at the lower end: bisect on validity alone, to the same
    width as the Brent search; EW_EMAXITER if maxiter halvings do not get
    there. */
@@ -170,7 +180,7 @@ bisect_valid_impl(const margin_params *p, double a, double b, int maxiter,
     int iter;
     for (iter = 0; iter < maxiter && b - a > 4e-16; iter++) {
         double mid = 0.5 * (a + b);
-        if (margin_impl(mid, (void *)p) >= 0.0) b = mid; else a = mid;
+        if (valid_impl(p, mid)) b = mid; else a = mid;
     }
     if (b - a > 4e-16)
         return EW_EMAXITER;
@@ -239,7 +249,11 @@ ew_beta_min_iter(double e, double kappa, double relax_min, int maxiter,
     {
         ew_bracket b;
         ew_status st = ew_brent(margin_impl, &p, lo, hi, 4e-16, maxiter, &b);
-        if (st == EW_SUCCESS && !(margin_impl(b.hi, &p) >= 0.0))
+        /* where the margin is 0 at b.hi (gamma rounds to 1) the closure is
+           not valid yet: step up to the first valid double, a few ulp */
+        for (i = 0; st == EW_SUCCESS && !valid_impl(&p, b.hi) && i < 16; i++)
+            b.hi = nextafter(b.hi, 1.0);
+        if (st == EW_SUCCESS && !valid_impl(&p, b.hi))
             st = EW_EFAILED;
         if (st != EW_SUCCESS)
             return st;

@@ -108,6 +108,24 @@ test_beta_min(ew_test_state *t)
     }
 }
 
+/* Found by the fuzzer (csrc/tests/fuzz/corpus/closure/): gamma - 1 and
+   1 - C_1 vanish together at the boundary, and the root's valid end had
+   gamma = 1 exactly, a zero margin but an invalid closure. */
+static void
+test_beta_min_boundary(ew_test_state *t)
+{
+    const double e = 0x1.b8c01c61b8c02p-5, kappa = 0x1.54f3ab9eaa49p-1,
+                 relax = 0x1.4ae000014aep-1;
+    double b;
+    ew_coefficients c;
+    EW_CHECK(t, ew_beta_min(e, kappa, relax, &b) == EW_SUCCESS, "status");
+    ew_coefficients_compute(e, b, kappa, relax, &c);
+    EW_CHECK(t, c.valid && c.gamma > 1.0, "valid at beta_min = %.17g: gamma %.17g",
+             b, c.gamma);
+    ew_coefficients_compute(e, nextafter(b, -1.0), kappa, relax, &c);
+    EW_CHECK(t, !c.valid, "invalid one ulp below beta_min = %.17g", b);
+}
+
 /* The two ways of getting NaN: no valid closure near beta = 1 is an answer
    (EW_SUCCESS), a root search out of iterations is a failure. */
 static void
@@ -143,5 +161,6 @@ main(void)
     test_domain(&t);
     test_beta_min(&t);
     test_beta_min_nan(&t);
+    test_beta_min_boundary(&t);
     return ew_test_summary(&t);
 }
