@@ -191,38 +191,67 @@ def load(path) -> Solution:
 
     Raises FileNotFoundError / OSError for a path that cannot be opened and
     ValueError, naming the file, for anything that is not an intact
-    expwave solution archive (another .npz, a truncated file, a pickle).
+    expwave solution archive (another .npz, a truncated or corrupted file,
+    inconsistent arrays, a pickle). No pickle is ever loaded.
     """
+    import pickle
     import zipfile
     import zlib
-    broken = (KeyError, zipfile.BadZipFile, EOFError, zlib.error, json.JSONDecodeError)
+    broken = (KeyError, IndexError, TypeError, AttributeError, ValueError,
+              OverflowError, OSError, zipfile.BadZipFile, EOFError, zlib.error,
+              pickle.UnpicklingError)
+    with open(path, "rb"):
+        pass                    # OSError here: the path cannot be opened
     try:
-        z = np.load(path, allow_pickle=False)
-    except (zipfile.BadZipFile, EOFError) as exc:
-        raise ValueError(f"{path}: not a readable expwave solution file ({exc})") from None
+        return _load_archive(path)
+    except _NotASolution as exc:
+        raise ValueError(f"{path}: not an expwave solution file ({exc})") from None
+    except broken as exc:
+        raise ValueError(f"{path}: not a readable expwave solution file "
+                         f"({type(exc).__name__}: {exc})") from None
+
+
+class _NotASolution(Exception):
+    """A readable archive that is not an intact expwave solution."""
+
+
+def _load_archive(path) -> Solution:
+    z = np.load(path, allow_pickle=False)
     if not isinstance(z, np.lib.npyio.NpzFile):
-        raise ValueError(f"{path}: not an expwave solution file (not an .npz archive)")
+        raise _NotASolution("not an .npz archive")
     with z:
-        try:
-            meta = json.loads(str(z["meta"]))
-            if meta.get("format") != "expwave.Solution/1":
-                raise ValueError(f"{path}: not an expwave solution file")
-            lengths = z["lengths"]
-            cuts = np.cumsum(lengths)[:-1]
-            fields = {name: [a.copy() for a in np.split(z[name], cuts)]
-                      if len(lengths) else [] for name in _FRAME_ARRAYS}
+        meta = json.loads(str(z["meta"][()]))
+        if not isinstance(meta, dict) or meta.get("format") != "expwave.Solution/1":
+            raise _NotASolution("no expwave.Solution/1 metadata")
+        if not (isinstance(meta.get("info"), dict) and isinstance(meta.get("params"), dict)):
+            raise _NotASolution("info and params must be dictionaries")
+        t = z["t"]
+        lengths = z["lengths"]
+        if t.ndim != 1 or t.dtype.kind != "f":
+            raise _NotASolution("t must be a 1-d float array")
+        n = len(t)
+        if lengths.shape != (n,) or lengths.dtype.kind not in "iu" or np.any(lengths < 0):
+            raise _NotASolution("lengths must hold one count >= 0 per output time")
+        total = int(lengths.sum())
+        cuts = np.cumsum(lengths)[:-1]
+        fields = {}
+        for name in _FRAME_ARRAYS:
+            a = z[name]
+            if a.shape != (total,) or a.dtype.kind != "f":
+                raise _NotASolution(f"{name} must be a float array of {total} values")
+            fields[name] = [b.copy() for b in np.split(a, cuts)] if n else []
+        scalars = {}
+        for name in _FRAME_SCALARS + ("steps_at", "cell_updates_at", "n_cells"):
             # files written before the dual-energy switch have no entropy_fix
-            scalars = {name: z[name].copy() if name in z.files
-                       else np.zeros(len(z["t"])) for name in
-                       _FRAME_SCALARS + ("steps_at", "cell_updates_at", "n_cells")}
-            return Solution(t=z["t"].copy(), **fields, **scalars,
-                            steps=int(meta["steps"]), seconds=float(meta["seconds"]),
-                            cells=int(meta["cells"]),
-                            cell_updates=int(meta["cell_updates"]),
-                            info=meta["info"], params=meta["params"])
-        except broken as exc:
-            raise ValueError(f"{path}: not a readable expwave solution file "
-                             f"({type(exc).__name__}: {exc})") from None
+            a = z[name] if name in z.files else np.zeros(n)
+            if a.shape != (n,) or a.dtype.kind not in "fiu":
+                raise _NotASolution(f"{name} must hold one real number per output time")
+            scalars[name] = a.copy()
+        return Solution(t=t.copy(), **fields, **scalars,
+                        steps=int(meta["steps"]), seconds=float(meta["seconds"]),
+                        cells=int(meta["cells"]),
+                        cell_updates=int(meta["cell_updates"]),
+                        info=meta["info"], params=meta["params"])
 
 
 class _Progress:

@@ -1,0 +1,163 @@
+"""load() of corrupted, truncated and hostile .npz files (hypothesis).
+
+The rule: load() returns a Solution whose arrays are consistent (one frame
+per output time, the frame arrays of equal lengths), or raises ValueError
+whose message names the file, or OSError for a path that cannot be opened.
+Nothing else escapes, and no pickle is ever loaded (allow_pickle=False):
+an archive member holding a pickle whose loading would leave a marker file
+leaves none.
+"""
+import io
+import json
+import os
+import pickle
+import zipfile
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import expwave
+from expwave.solver import _FRAME_ARRAYS, _FRAME_SCALARS
+
+SETTINGS = settings(max_examples=150, deadline=None,
+                    suppress_health_check=[HealthCheck.function_scoped_fixture])
+
+
+@pytest.fixture(scope="module")
+def good_bytes(tmp_path_factory):
+    sol = expwave.simulate(1.4, 0.5, [0.5, 1.0, 2.0], cells=12)
+    path = tmp_path_factory.mktemp("npz") / "good.npz"
+    sol.save(path)
+    return path.read_bytes()
+
+
+def _members(data: bytes) -> dict:
+    """name -> raw .npy bytes of an archive."""
+    with zipfile.ZipFile(io.BytesIO(data)) as z:
+        return {n: z.read(n) for n in z.namelist()}
+
+
+def _archive(members: dict) -> bytes:
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w") as z:
+        for name, raw in members.items():
+            z.writestr(name, raw)
+    return buf.getvalue()
+
+
+def _npy(arr) -> bytes:
+    buf = io.BytesIO()
+    np.save(buf, arr, allow_pickle=True)
+    return buf.getvalue()
+
+
+def _check(path):
+    """load() under the rule; returns 'ok' or the exception type's name."""
+    try:
+        sol = expwave.load(path)
+    except ValueError as exc:
+        assert str(path) in str(exc), f"ValueError does not name the file: {exc}"
+        return "ValueError"
+    except OSError:
+        return "OSError"
+    n = len(sol.t)
+    assert sol.t.ndim == 1
+    for name in _FRAME_ARRAYS:
+        frames = getattr(sol, name)
+        assert len(frames) == n, name
+        for k in range(n):
+            assert frames[k].shape == sol.h[k].shape, name
+    for name in _FRAME_SCALARS:
+        assert np.shape(getattr(sol, name)) == (n,), name
+    return "ok"
+
+
+def test_the_intact_file_loads(good_bytes, tmp_path):
+    p = tmp_path / "x.npz"
+    p.write_bytes(good_bytes)
+    assert _check(p) == "ok"
+
+
+@SETTINGS
+@given(cut=st.integers(min_value=0, max_value=10 ** 6))
+def test_truncated(good_bytes, tmp_path, cut):
+    p = tmp_path / "cut.npz"
+    p.write_bytes(good_bytes[:cut % len(good_bytes)])
+    assert _check(p) == "ValueError"
+
+
+@SETTINGS
+@given(flips=st.lists(st.tuples(st.integers(min_value=0), st.integers(1, 255)),
+                      min_size=1, max_size=8))
+def test_corrupted_bytes(good_bytes, tmp_path, flips):
+    data = bytearray(good_bytes)
+    for pos, x in flips:
+        data[pos % len(data)] ^= x
+    p = tmp_path / "flip.npz"
+    p.write_bytes(bytes(data))
+    _check(p)
+
+
+# hostile archives: well-formed zip files of well-formed .npy members whose
+# contents are wrong
+_META = {"steps": 1, "seconds": 0.0, "cells": 12, "cell_updates": 1, "info": {},
+         "params": {"gamma": 1.4, "delta": 0.5}, "format": "expwave.Solution/1"}
+_json_values = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=5),
+    lambda c: st.lists(c, max_size=3) | st.dictionaries(st.text(max_size=5), c, max_size=3),
+    max_leaves=6)
+_arrays = st.one_of(
+    st.lists(st.floats(), max_size=6).map(lambda v: np.array(v, dtype=np.float64)),
+    st.lists(st.integers(-5, 50), max_size=6).map(lambda v: np.array(v, dtype=np.int64)),
+    st.just(np.zeros((2, 2))), st.just(np.array("text")), st.just(np.array(3.5)),
+    st.just(np.array([1 + 2j])), st.just(np.zeros(0)),
+    st.just(np.array([object()], dtype=object)))
+
+
+@SETTINGS
+@given(replace=st.dictionaries(
+           st.sampled_from(["t", "lengths", "meta"] + list(_FRAME_ARRAYS)
+                           + list(_FRAME_SCALARS)), _arrays, max_size=4),
+       drop=st.sets(st.sampled_from(["t", "lengths", "meta", "h", "kinetic"]), max_size=2),
+       meta_edit=st.dictionaries(st.sampled_from(sorted(_META)), _json_values, max_size=3),
+       meta_whole=st.one_of(st.none(), _json_values))
+def test_hostile_members(good_bytes, tmp_path, replace, drop, meta_edit, meta_whole):
+    members = _members(good_bytes)
+    meta = dict(_META, **meta_edit)
+    members["meta.npy"] = _npy(np.array(json.dumps(meta if meta_whole is None
+                                                   else meta_whole)))
+    for name, arr in replace.items():
+        members[name + ".npy"] = _npy(arr)
+    for name in drop:
+        members.pop(name + ".npy", None)
+    p = tmp_path / "hostile.npz"
+    p.write_bytes(_archive(members))
+    _check(p)
+
+
+class _Marker:
+    """Unpickling it creates the file named by its argument."""
+
+    def __init__(self, path):
+        self.path = path
+
+    def __reduce__(self):
+        return (open, (self.path, "w"))
+
+
+@pytest.mark.parametrize("member", ["meta", "t", "lengths", "h", "kinetic"])
+def test_a_pickle_is_never_loaded(good_bytes, tmp_path, member):
+    marker = tmp_path / "unpickled"
+    members = _members(good_bytes)
+    members[member + ".npy"] = _npy(np.array([_Marker(str(marker))], dtype=object))
+    p = tmp_path / "pickle.npz"
+    p.write_bytes(_archive(members))
+    assert _check(p) == "ValueError"
+    assert not marker.exists()
+    # a whole-file pickle too
+    q = tmp_path / "whole.pkl"
+    q.write_bytes(pickle.dumps(_Marker(str(marker))))
+    assert _check(q) == "ValueError"
+    assert not marker.exists()
