@@ -68,6 +68,28 @@ validate_numerics_impl(const ew_solver_config *c)
     return EW_SUCCESS;
 }
 
+static void params_impl(ew_sv_params *p, const ew_solver_config *c,
+                        double t_last);
+
+/* The classical fan of a start at t0 > 0 covers 0 < h < t0 (13), and the
+   mesh beyond H(t_last) repeats its last cell: the fan must fit in
+   EW_SOLVER_MAX_CELLS cells (when delta t0 >> 1 it does not, and merely
+   counting its cells would not end). */
+static int
+fan_fits_impl(const ew_solver_config *c, double t_last)
+{
+    ew_sv_params p;
+    double last;
+
+    if (c->t0 == 0.0)
+        return 1;
+    params_impl(&p, c, t_last);
+    if (c->t0 <= p.H_design)
+        return 1;
+    last = p.H_design - ew_sv_mesh_face(&p, p.N - 1);
+    return (c->t0 - p.H_design) / last <= (double)EW_SOLVER_MAX_CELLS;
+}
+
 ew_status
 ew_solver_validate(const ew_solver_config *c, const double *t, size_t nt)
 {
@@ -92,6 +114,8 @@ ew_solver_validate(const ew_solver_config *c, const double *t, size_t nt)
             return EW_EDOM;
     }
     if (!(t[nt - 1] > 0.0))
+        return EW_EDOM;
+    if (!fan_fits_impl(c, t[nt - 1]))
         return EW_EDOM;
     return EW_SUCCESS;
 }

@@ -229,6 +229,32 @@ test_advance(ew_test_state *t)
     ew_solver_free(w2);
 }
 
+/* Found by the fuzzer (csrc/tests/fuzz/corpus/solver/): a start from the
+   classical solution at t0 = 1e98 with delta = 1.3 puts the fan's 1e98
+   units of mass on a mesh designed for H(t_last) = 170; alloc counted its
+   cells for minutes.  Now the configuration is refused at once. */
+static void
+test_fan_beyond_the_mesh(ew_test_state *t)
+{
+    ew_solver_config c;
+    ew_status st;
+    double tt[1] = {0x1.454ab54c55454p+326};
+    ew_solver_workspace *w;
+
+    ew_solver_config_init(&c, 0x1.3838386ee2e2ep+0, 0x1.5151515151515p+0);
+    c.cells = 16;
+    c.t0 = 0x1.aaf20df5dadcfp+324;
+    EW_CHECK(t, ew_solver_validate(&c, tt, 1) == EW_EDOM, "t0 = 1e98 refused");
+    w = ew_solver_alloc(&c, tt, 1, &st);
+    EW_CHECK(t, w == NULL && st == EW_EDOM, "alloc refuses t0 = 1e98: %s",
+             ew_strerror(st));
+    /* a fan that fits beyond H(t_last) is still accepted: t0 = 10, H = 2.2 */
+    tt[0] = 20.0;
+    c.delta = 1.3;
+    c.t0 = 10.0;
+    EW_CHECK(t, ew_solver_validate(&c, tt, 1) == EW_SUCCESS, "t0 = 10 accepted");
+}
+
 int
 main(void)
 {
@@ -240,5 +266,6 @@ main(void)
     test_bad_config(&t);
     test_interrupt(&t);
     test_advance(&t);
+    test_fan_beyond_the_mesh(&t);
     return ew_test_summary(&t);
 }
