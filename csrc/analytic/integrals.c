@@ -89,15 +89,19 @@ ew_escape(double gamma, ew_escape_result *r)
 }
 
 typedef struct {
-    double t, gamma, delta;
+    double t, gamma, delta, H;
     int power;
 } us_params;
 
+/* The integrand in s = h/H(t) over 0 < s < 1: the interval and the values
+   are O(1) whatever t and delta are, whereas over 0 < h < H the interval
+   may be subnormal (delta = 1e305), where GSL's error estimate underflowed
+   to a negative number.  QAGS is otherwise invariant under the scaling. */
 static double
-us_integrand(double h, void *vp)
+us_integrand(double s, void *vp)
 {
     const us_params *p = vp;
-    const double u = ew_velocity(p->t, h, p->gamma, p->delta);
+    const double u = ew_velocity(p->t, s * p->H, p->gamma, p->delta);
     return (p->power == 2) ? 0.5 * u * u : -u;
 }
 
@@ -141,11 +145,14 @@ composite_integral(double t, double gamma, double delta, int power,
     p.gamma = gamma;
     p.delta = delta;
     p.power = power;
+    p.H = H;
     F.function = us_integrand;
     F.params = &p;
-    s = gsl_integration_qags(&F, 0.0, H, 0.0, EW_QUAD_EPSREL, EW_QUAD_LIMIT, w,
+    s = gsl_integration_qags(&F, 0.0, 1.0, 0.0, EW_QUAD_EPSREL, EW_QUAD_LIMIT, w,
                              value, abserr);
     gsl_integration_workspace_free(w);
+    *value *= H;
+    *abserr *= H;
     return accept(s, *value, *abserr);
 }
 

@@ -176,6 +176,27 @@ test_integrals(ew_test_state *t)
     EW_CHECK(t, ew_approx_energy(2.0, 0.0) == 2.0, "E_a(delta = 0)");
 }
 
+/* Found by the fuzzer (csrc/tests/fuzz/corpus/closure/): at delta = 8e304
+   the disturbed region H(t) is 7e-303 wide and GSL's error estimate
+   underflowed to -2.4e-320.  The scale invariance of (8) in delta,
+   M(t; delta) = M(delta t; 1)/delta, is exact for the composite formula. */
+static void
+test_integrals_tiny_region(ew_test_state *t)
+{
+    const double tt = 0x1.a363135e49834p-220, g = 0x1.7a7a7a7a7a7a8p+0,
+                 d = 0x1.d00000e98p+1012;
+    double v, err, v1, err1;
+    int k;
+    for (k = 0; k < 2; k++) {
+        ew_status (*f)(double, double, double, double *, double *) =
+            k ? ew_composite_energy : ew_composite_momentum;
+        EW_CHECK(t, f(tt, g, d, &v, &err) == EW_SUCCESS && err >= 0.0,
+                 "integral %d at delta = 8e304: %g +- %g", k, v, err);
+        f(tt * d, g, 1.0, &v1, &err1);
+        EW_CHECK_REL(t, v, v1 / d, 1e-13, "scale invariance in delta");
+    }
+}
+
 int
 main(void)
 {
@@ -185,5 +206,6 @@ main(void)
     test_arrays(&t);
     test_curves(&t);
     test_integrals(&t);
+    test_integrals_tiny_region(&t);
     return ew_test_summary(&t);
 }
