@@ -8,6 +8,7 @@
  * cells exist and how many are active is in this file
  * (solver_internal.h, "Mesh extent and active cells").
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -90,6 +91,17 @@ fan_fits_impl(const ew_solver_config *c, double t_last)
     return (c->t0 - p.H_design) / last <= (double)EW_SOLVER_MAX_CELLS;
 }
 
+/* The first face H(t_last) (1/N)^q of the mesh must be a normal number:
+   for a tiny t_last (1e-314) the faces underflow to 0 and cells of zero
+   mass would be returned as a successful run. */
+static int
+mesh_resolved_impl(const ew_solver_config *c, double t_last)
+{
+    ew_sv_params p;
+    params_impl(&p, c, t_last);
+    return ew_sv_mesh_face(&p, 1) >= DBL_MIN;
+}
+
 ew_status
 ew_solver_validate(const ew_solver_config *c, const double *t, size_t nt)
 {
@@ -115,7 +127,7 @@ ew_solver_validate(const ew_solver_config *c, const double *t, size_t nt)
     }
     if (!(t[nt - 1] > 0.0))
         return EW_EDOM;
-    if (!fan_fits_impl(c, t[nt - 1]))
+    if (!fan_fits_impl(c, t[nt - 1]) || !mesh_resolved_impl(c, t[nt - 1]))
         return EW_EDOM;
     return EW_SUCCESS;
 }

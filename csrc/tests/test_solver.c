@@ -253,6 +253,18 @@ test_fan_beyond_the_mesh(ew_test_state *t)
     c.delta = 1.3;
     c.t0 = 10.0;
     EW_CHECK(t, ew_solver_validate(&c, tt, 1) == EW_SUCCESS, "t0 = 10 accepted");
+
+    /* Found by the fuzzer: t_last = 1.4e-314 (subnormal) makes a mesh whose
+       first faces underflow to 0, and the run "succeeded" with cells of
+       zero mass.  Refused; a tiny normal design time still works. */
+    ew_solver_config_init(&c, 1.28, 0.73);
+    c.cells = 48;
+    c.grading = 5.7;
+    tt[0] = 0x0.0000000545456p-1022;
+    EW_CHECK(t, ew_solver_validate(&c, tt, 1) == EW_EDOM, "t = 1.4e-314 refused");
+    tt[0] = 1e-200;
+    st = ew_solver_solve(&c, tt, 1, NULL);
+    EW_CHECK(t, st == EW_SUCCESS, "t = 1e-200: %s", ew_strerror(st));
 }
 
 int
