@@ -5,6 +5,7 @@
 #                 (both install what is missing: GSL, the Python packages)
 #   make ctest    the C tests alone (needs only GSL and a C compiler)
 #   make bench    benchmarks (speed against error), not part of make test
+#   make fuzz     libFuzzer on each C fuzz target for FUZZ_TIME (60) seconds
 #   make check-memory
 #                 the C tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #                 and under valgrind, every allocation failure of every C entry
@@ -47,7 +48,7 @@ ENV_ID := $(shell printf '%s' "$(abspath $(PYTHON))" | cksum | cut -d' ' -f1)
 # make runs Python from the checkout: the package is not installed
 RUN_PY = PYTHONPATH="$(CURDIR)$${PYTHONPATH:+:$$PYTHONPATH}" $(PYTHON)
 
-.PHONY: all gsl deps ext ctest test report bench clean distclean check-memory check-memory-c
+.PHONY: all gsl deps ext ctest test report bench clean distclean check-memory check-memory-c fuzz
 
 all: ext
 
@@ -101,8 +102,47 @@ $(BUILD)/ctest/%: csrc/tests/%.c csrc/tests/ew_test.h $(BUILD)/ctest/libew.a
 	@$(CC) $(CSTD) $(COPT) $(CWARN) $(GSL_CFLAGS) $(EW_EXTRA_CFLAGS) -Icsrc $< \
 	  $(BUILD)/ctest/libew.a $(GSL_LIBS) $(EW_EXTRA_LDFLAGS) -lm -o $@
 
-ctest: $(CTEST_BIN)
-	@status=0; for t in $(CTEST_BIN); do $(CTEST_RUNNER) $$t || status=1; done; exit $$status
+# The fuzz targets (csrc/tests/fuzz/fuzz_<name>.c) replay their corpus
+# (csrc/tests/fuzz/corpus/<name>/) through a plain main(), fuzz_main.c.
+FUZZ_TARGETS := $(patsubst csrc/tests/fuzz/fuzz_%.c,%,$(filter-out \
+                  csrc/tests/fuzz/fuzz_main.c,$(wildcard csrc/tests/fuzz/fuzz_*.c)))
+FUZZ_REG_BIN := $(patsubst %,$(BUILD)/ctest/fuzz_%,$(FUZZ_TARGETS))
+
+$(BUILD)/ctest/fuzz_%: csrc/tests/fuzz/fuzz_%.c csrc/tests/fuzz/fuzz_main.c \
+                       csrc/tests/fuzz/fuzz.h $(BUILD)/ctest/libew.a
+	@$(CC) $(CSTD) $(COPT) $(CWARN) $(GSL_CFLAGS) $(EW_EXTRA_CFLAGS) -Icsrc $< \
+	  csrc/tests/fuzz/fuzz_main.c $(BUILD)/ctest/libew.a $(GSL_LIBS) \
+	  $(EW_EXTRA_LDFLAGS) -lm -o $@
+
+ctest: $(CTEST_BIN) $(FUZZ_REG_BIN)
+	@status=0; for t in $(CTEST_BIN); do $(CTEST_RUNNER) $$t || status=1; done; \
+	for f in $(FUZZ_TARGETS); do \
+	  $(CTEST_RUNNER) $(BUILD)/ctest/fuzz_$$f csrc/tests/fuzz/corpus/$$f || status=1; done; \
+	exit $$status
+
+# ---- fuzzing (libFuzzer; not part of make test) ---------------------------
+# Each target runs FUZZ_TIME seconds under ASan and UBSan, starting from the
+# corpus of the repository; new inputs go to $(BUILD)/fuzz/corpus/<name>,
+# a crash to $(BUILD)/fuzz/<name>-crash-* (docs/hardening.md says what to
+# do with them).
+FUZZ_TIME ?= 60
+FUZZ_CC   ?= clang
+FUZZ_FLAGS := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+
+fuzz: gsl
+	@command -v $(FUZZ_CC) >/dev/null 2>&1 || { echo "expwave: make fuzz needs clang with libFuzzer (apt-get install clang)" >&2; exit 1; }
+	@mkdir -p $(BUILD)/fuzz
+	@for f in $(FUZZ_TARGETS); do \
+	  $(FUZZ_CC) $(CSTD) $(FUZZ_FLAGS) $(GSL_CFLAGS) -Icsrc $(CORE_SRC) \
+	    csrc/tests/fuzz/fuzz_$$f.c $(GSL_LIBS) -lm -o $(BUILD)/fuzz/fuzz_$$f || exit 1; done
+	@for f in $(FUZZ_TARGETS); do mkdir -p $(BUILD)/fuzz/corpus/$$f; \
+	  echo "expwave: fuzzing $$f for $(FUZZ_TIME) s"; \
+	  $(BUILD)/fuzz/fuzz_$$f -max_total_time=$(FUZZ_TIME) -timeout=10 -rss_limit_mb=2048 \
+	    -print_final_stats=1 -artifact_prefix=$(BUILD)/fuzz/$$f- \
+	    $(BUILD)/fuzz/corpus/$$f csrc/tests/fuzz/corpus/$$f 2>$(BUILD)/fuzz/$$f.log \
+	    || { tail -40 $(BUILD)/fuzz/$$f.log; exit 1; }; \
+	  grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb|#[0-9]+ +DONE)" $(BUILD)/fuzz/$$f.log; \
+	done
 
 # ---- Python -------------------------------------------------------------
 test: ext ctest $(BUILD)/.deps-test-$(ENV_ID)

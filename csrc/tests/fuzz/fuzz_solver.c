@@ -1,0 +1,181 @@
+/*
+ * fuzz_solver.c -- the finite-volume solver from fuzzed configurations.
+ *
+ * The input sets every field of ew_solver_config (enum values and limits
+ * included, one time in eight as raw bits or out-of-range integers), the
+ * output times, and what is done with the workspace (run, advance beyond
+ * the design time, a monitor that interrupts).  The work is bounded
+ * (at most 48 cells, max_steps at most 4000), so that an input runs in
+ * milliseconds.
+ *
+ * Properties: ew_solver_validate and ew_solver_alloc agree; a workspace
+ * exists exactly when alloc succeeds; a successful run delivers every
+ * output time in order, each frame with rho > 0, P > 0, finite u and
+ * increasing h; a failed run is one of the documented statuses; a later
+ * call after a final failure repeats it.
+ */
+#include "expwave.h"
+#include "tests/fuzz/fuzz.h"
+
+typedef struct {
+    const double *t;
+    size_t nt, frames, bad;
+    double last_t;
+    unsigned stop_after;       /* monitor calls before it interrupts; 0: never */
+    unsigned monitor_calls;
+} run_ctx;
+
+static int
+on_frame(const ew_solver_frame *f, void *vctx)
+{
+    run_ctx *c = vctx;
+    size_t i;
+    if (f->index != c->frames || f->t != c->t[c->frames] || f->n == 0)
+        c->bad++;
+    for (i = 0; i < f->n; i++) {
+        if (!(f->rho[i] > 0.0 && f->P[i] > 0.0 && isfinite(f->rho[i])
+              && isfinite(f->P[i]) && isfinite(f->u[i])))
+            c->bad++;
+        if (i > 0 && !(f->h[i] > f->h[i - 1]))
+            c->bad++;
+    }
+    if (!(f->kinetic >= 0.0 && isfinite(f->kinetic)))
+        c->bad++;
+    c->frames++;
+    c->last_t = f->t;
+    return 0;
+}
+
+static int
+on_monitor(double t, size_t steps, void *vctx)
+{
+    run_ctx *c = vctx;
+    (void)t;
+    (void)steps;
+    c->monitor_calls++;
+    return c->stop_after != 0 && c->monitor_calls >= c->stop_after;
+}
+
+int
+LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    fz_input in = {data, size};
+    ew_solver_config c;
+    double t[4];
+    size_t nt, k;
+    unsigned raw, mode;
+    run_ctx rc;
+    ew_status vst, ast, st;
+    ew_solver_workspace *w;
+    ew_solver_info info;
+
+    fz_setup();
+
+    ew_solver_config_init(&c, fz_param(&in, 1.0, 5.0 / 3.0), fz_param(&in, 0.0, 4.0));
+    raw = fz_u8(&in);
+    /* the out-of-range integers are out of range only: a valid huge
+       cells or buffer would allocate gigabytes or run for seconds */
+    c.cells = (raw % 8 == 0) ? ((fz_u8(&in) & 1) ? 0
+                                : EW_SOLVER_MAX_CELLS + 1 + (size_t)fz_bits(&in, 4))
+                             : 1 + fz_u8(&in) % 48;
+    c.order = (raw % 8 == 1) ? (int)fz_bits(&in, 4) : 1 + (int)(fz_u8(&in) % 2);
+    c.mesh = (ew_solver_mesh)((raw % 8 == 2) ? (int)fz_bits(&in, 4)
+                                             : (int)(fz_u8(&in) % EW_MESH_COUNT));
+    c.limiter = (ew_solver_limiter)((raw % 8 == 3) ? (int)fz_bits(&in, 4)
+                                    : (int)(fz_u8(&in) % EW_LIMITER_COUNT));
+    c.riemann = (ew_solver_riemann)((raw % 8 == 4) ? (int)fz_bits(&in, 4)
+                                    : (int)(fz_u8(&in) % EW_RIEMANN_COUNT));
+    c.buffer = (raw % 8 == 5) ? ((fz_u8(&in) & 1) ? fz_u8(&in) % EW_SOLVER_BUFFER_MIN
+                                 : EW_SOLVER_BUFFER_MAX + 1 + (size_t)fz_bits(&in, 8))
+                              : EW_SOLVER_BUFFER_MIN + fz_u8(&in) % 10;
+    c.grading = fz_param(&in, EW_SOLVER_GRADING_MIN, EW_SOLVER_GRADING_MAX);
+    c.cfl = fz_param(&in, 0.05, 1.0);
+    c.dual_energy = fz_param(&in, 0.0, 1.0);
+    c.max_steps = 1 + fz_u16(&in) % 4000;
+    c.monitor_work = 1 + fz_u16(&in);
+    nt = 1 + fz_u8(&in) % 4;
+    for (k = 0; k < nt; k++)
+        t[k] = ((k ? t[k - 1] : 0.0) + fz_param(&in, 0.0, 30.0));
+    c.t0 = (fz_u8(&in) % 4 == 0) ? fz_param(&in, 0.0, t[0]) : 0.0;
+    mode = fz_u8(&in);
+
+    memset(&rc, 0, sizeof rc);
+    rc.t = t;
+    rc.nt = nt;
+    rc.stop_after = (mode & 4) ? 1 + fz_u8(&in) % 4 : 0;
+    c.output = on_frame;
+    c.output_ctx = &rc;
+    c.monitor = on_monitor;
+    c.monitor_ctx = &rc;
+
+#ifdef FZ_VERBOSE
+    fprintf(stderr, "gamma %a delta %a cells %zu order %d mesh %d limiter %d "
+            "riemann %d buffer %zu grading %a cfl %a dual %a max_steps %zu "
+            "monitor_work %zu t0 %a mode %u stop %u t", c.gamma, c.delta, c.cells,
+            c.order, (int)c.mesh, (int)c.limiter, (int)c.riemann, c.buffer,
+            c.grading, c.cfl, c.dual_energy, c.max_steps, c.monitor_work, c.t0,
+            mode, rc.stop_after);
+    for (k = 0; k < nt; k++)
+        fprintf(stderr, " %a", t[k]);
+    fputc('\n', stderr);
+#endif
+    vst = ew_solver_validate(&c, t, nt);
+    if (vst == EW_SUCCESS && c.t0 > 0.0) {
+        /* a valid start whose classical fan spreads over many cells of the
+           mesh beyond H(t_last) (last cell >= H/N) is valid but not quick */
+        const double H = ew_wave_head(t[nt - 1], c.delta);
+        if (c.t0 > H && (c.t0 - H) / H * (double)c.cells > 4096.0)
+            return 0;
+    }
+    w = ew_solver_alloc(&c, t, nt, &ast);
+    FZ_ASSERT((w != NULL) == (ast == EW_SUCCESS), "alloc: %d with %p", (int)ast,
+              (void *)w);
+    FZ_ASSERT(vst == EW_SUCCESS ? (ast == EW_SUCCESS || ast == EW_ENOMEM)
+                                : ast == vst,
+              "validate %d, alloc %d", (int)vst, (int)ast);
+    if (w == NULL)
+        return 0;
+
+    if (mode & 1) {
+        /* run through the outputs, then beyond the design time */
+        st = ew_solver_run(w, &info);
+        if (st == EW_SUCCESS)
+            FZ_ASSERT(rc.frames == nt && rc.bad == 0, "run: %zu of %zu frames, "
+                      "%zu bad values", rc.frames, nt, rc.bad);
+        FZ_ASSERT(st == EW_SUCCESS || st == EW_ENONPHYS || st == EW_EINTR
+                  || st == EW_EMAXITER || st == EW_ENOMEM, "run: status %d", (int)st);
+        if (st == EW_SUCCESS && (mode & 2)) {
+            ew_solver_frame f;
+            st = ew_solver_advance(w, 3.0 * t[nt - 1]);
+            if (st == EW_SUCCESS) {
+                FZ_ASSERT(ew_solver_get_frame(w, &f) == EW_SUCCESS
+                          && f.t == 3.0 * t[nt - 1], "frame after advance");
+                for (k = 0; k < f.n; k++)
+                    FZ_ASSERT(f.rho[k] > 0.0 && f.P[k] > 0.0 && isfinite(f.u[k]),
+                              "cell %zu after advance: rho=%a P=%a u=%a", k,
+                              f.rho[k], f.P[k], f.u[k]);
+            }
+        }
+    } else {
+        /* advance in uneven pieces; a final failure must repeat */
+        double t1 = c.t0;
+        for (k = 0; k < 3; k++) {
+            t1 += fz_in(&in, 0.0, t[nt - 1]);
+            st = ew_solver_advance(w, t1);
+            if (st == EW_SUCCESS) {
+                FZ_ASSERT(ew_solver_time(w) == t1, "time %a after advance to %a",
+                          ew_solver_time(w), t1);
+                continue;
+            }
+            if (st != EW_EINTR) {
+                FZ_ASSERT(ew_solver_advance(w, t1 + 1.0) == st,
+                          "failure %d did not repeat", (int)st);
+                break;
+            }
+            rc.stop_after = 0;         /* interrupted: may go on */
+        }
+        ew_solver_get_info(w, &info);
+    }
+    ew_solver_free(w);
+    return 0;
+}
