@@ -5,6 +5,7 @@
 #                 (both install what is missing: GSL, the Python packages)
 #   make ctest    the C tests alone (needs only GSL and a C compiler)
 #   make bench    benchmarks (speed against error), not part of make test
+#   make tables   rebuild expwave/data/terminal.npz from solver runs (about 10 min of CPU)
 #   make fuzz     libFuzzer on each C fuzz target for FUZZ_TIME (60) seconds
 #   make check-memory
 #                 the C tests under AddressSanitizer + UndefinedBehaviorSanitizer
@@ -48,7 +49,7 @@ ENV_ID := $(shell printf '%s' "$(abspath $(PYTHON))" | cksum | cut -d' ' -f1)
 # make runs Python from the checkout: the package is not installed
 RUN_PY = PYTHONPATH="$(CURDIR)$${PYTHONPATH:+:$$PYTHONPATH}" $(PYTHON)
 
-.PHONY: all gsl deps ext ctest test report bench clean distclean check-memory check-memory-c fuzz
+.PHONY: all gsl deps ext ctest test report bench tables clean distclean check-memory check-memory-c fuzz
 
 all: ext
 
@@ -154,6 +155,9 @@ report: ext
 bench: ext
 	@$(RUN_PY) benchmarks/run.py
 
+tables: ext
+	@$(RUN_PY) scripts/build_tables.py
+
 # ---- memory safety ------------------------------------------------------
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g
 export UBSAN_OPTIONS := print_stacktrace=1:halt_on_error=1
@@ -201,7 +205,7 @@ check-memory: check-memory-c $(BUILD)/.deps-test-$(ENV_ID)
 	@EW_EXTRA_CFLAGS="$(SAN_FLAGS) -O1" EW_EXTRA_LDFLAGS="$(SAN_FLAGS)" \
 	  $(PYTHON) setup.py -q build_ext --build-lib $(BUILD)/asan-py \
 	  --build-temp $(BUILD)/asan-py/tmp >/dev/null
-	@cp expwave/*.py $(BUILD)/asan-py/expwave/
+	@cp expwave/*.py $(BUILD)/asan-py/expwave/ && cp -r expwave/data $(BUILD)/asan-py/expwave/
 	@cd $(BUILD)/asan-py && LD_PRELOAD="$(ASAN_LIB)" \
 	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:allocator_may_return_null=1 \
 	  EXPWAVE_SANITIZED=1 \
