@@ -192,14 +192,17 @@ def load(path) -> Solution:
     Raises FileNotFoundError / OSError for a path that cannot be opened and
     ValueError, naming the file, for anything that is not an intact
     expwave solution archive (another .npz, a truncated or corrupted file,
-    inconsistent arrays, a pickle). No pickle is ever loaded.
+    inconsistent arrays, a pickle). No pickle is ever loaded. A member
+    that does not fit in memory raises MemoryError.
     """
     import pickle
     import zipfile
     import zlib
+    # zipfile raises NotImplementedError and RuntimeError for corrupted
+    # headers (an unknown compression method, encryption flags)
     broken = (KeyError, IndexError, TypeError, AttributeError, ValueError,
               OverflowError, OSError, zipfile.BadZipFile, EOFError, zlib.error,
-              pickle.UnpicklingError)
+              pickle.UnpicklingError, NotImplementedError, RuntimeError)
     with open(path, "rb"):
         pass                    # OSError here: the path cannot be opened
     try:
@@ -398,6 +401,7 @@ def _check_resources(o: _Options) -> None:
                           f"cells = {o.cells} and {o.t.size} output times")
     if o.cells > _core.SOLVER_MAX_CELLS:
         raise ValueError(f"cells must be in [1, {_core.SOLVER_MAX_CELLS}], got {o.cells}")
+    _check_mesh(o)
     # At cfl = 1 a run takes about 1.6 N steps (the head crosses one cell
     # per step); a smaller cfl multiplies that.  Refuse runs that could not
     # end in any reasonable time rather than start them.
@@ -407,6 +411,25 @@ def _check_resources(o: _Options) -> None:
                          f"{steps_est:.1e} time steps (more than "
                          f"{_MAX_STEPS_ESTIMATE:.0e}); raise cfl, or set max_steps "
                          f"to allow a long run")
+
+
+def _check_mesh(o: _Options) -> None:
+    """The two limits of ew_solver_validate that depend on the mesh, with
+    messages that name the parameter (docs/hardening.md): the first face
+    H (1/N)^q must be a normal number, and the classical fan of a start at
+    t0 (0 < h < t0) must fit in SOLVER_MAX_CELLS cells of the mesh, whose
+    last cell repeats beyond H = H(t[-1])."""
+    H = float(_core.wave_head(float(o.t[-1]), o.delta))
+    q = o.grading if o.mesh == "graded" else 1.0
+    if not H * (1.0 / o.cells) ** q >= sys.float_info.min:
+        raise ValueError(f"t: the last output time {float(o.t[-1])!r} is too small for "
+                         f"cells = {o.cells} (the mesh's first cell underflows)")
+    if o.t0 > H:
+        last = H - H * ((o.cells - 1) / o.cells) ** q
+        if not (o.t0 - H) / last <= _core.SOLVER_MAX_CELLS:
+            raise ValueError(f"t0 = {o.t0!r}: the classical fan of the start does not fit "
+                             f"in {_core.SOLVER_MAX_CELLS} cells of the mesh designed "
+                             f"for H(t[-1]) = {H!r}; choose a smaller t0")
 
 
 def _run(o: _Options, progress: bool, callback):

@@ -6,10 +6,10 @@ is described in csrc/tests/fault/ew_fault.h). For each public function that
 reaches an allocating entry point of the core, allocation n = 1, 2, ... is
 failed until a call succeeds without a failure. Every failing call must
 raise MemoryError, and the core must have freed every block it took.
-Then the whole sweep is repeated: the number of live objects tracked by the
-garbage collector, the reference counts of the arguments and the memory
-traced by tracemalloc must not grow (no reference leaks on the error
-paths). Prints one JSON object.
+Then the whole sweep is repeated, and the growth of the objects tracked by
+the garbage collector and of the memory traced by tracemalloc is measured
+per failing call, with the reference counts of the arguments (no
+reference leaks on the error paths). Prints one JSON object.
 """
 import gc
 import json
@@ -105,7 +105,8 @@ def main(repeats=30):
     # reference leaked on an error path grows it by >= 24 bytes per call
     slope = (_traced() - traced_mid) / ((repeats - mid) * failing)
     out = {"entries": first, "repeats": repeats, "failing_calls_per_sweep": failing,
-           "gc_objects_growth": len(gc.get_objects()) - n_obj,
+           "gc_objects_per_failing_call": (len(gc.get_objects()) - n_obj)
+           / (repeats * failing),
            "traced_bytes_per_failing_call": slope,
            "arg_refcount_growth": [c - r for c, r in
                                    zip([sys.getrefcount(a) for a in args], refs0)],

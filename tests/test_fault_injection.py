@@ -78,7 +78,9 @@ def test_every_failed_allocation_raises_memoryerror_and_frees(sweep):
 
 def test_no_reference_leaks_on_the_error_paths(sweep):
     assert sweep["arg_refcount_growth"] == [0, 0]
-    assert sweep["gc_objects_growth"] <= 0
+    # a leaked object per failing call would be 1; measured between -0.0002
+    # and +0.002 (a few objects over the 2460 failing calls of 30 sweeps)
+    assert sweep["gc_objects_per_failing_call"] < 0.01, sweep
     # one leaked float is 24 bytes, a kept exception with its traceback
     # hundreds: measured about 2 bytes per failing call (dict and free-list
     # growth that levels off)

@@ -2,7 +2,8 @@
 
 The rule: load() returns a Solution whose arrays are consistent (one frame
 per output time, the frame arrays of equal lengths), or raises ValueError
-whose message names the file, or OSError for a path that cannot be opened.
+whose message names the file, or OSError for a path that cannot be opened
+(or MemoryError for a member too large for memory).
 Nothing else escapes, and no pickle is ever loaded (allow_pickle=False):
 an archive member holding a pickle whose loading would leave a marker file
 leaves none.
@@ -21,7 +22,7 @@ from hypothesis import strategies as st
 import expwave
 from expwave.solver import _FRAME_ARRAYS, _FRAME_SCALARS
 
-SETTINGS = settings(max_examples=150, deadline=None,
+SETTINGS = settings(max_examples=300, deadline=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
@@ -62,6 +63,8 @@ def _check(path):
         return "ValueError"
     except OSError:
         return "OSError"
+    except MemoryError:         # a corrupted header may claim a huge array
+        return "MemoryError"
     n = len(sol.t)
     assert sol.t.ndim == 1
     for name in _FRAME_ARRAYS:
