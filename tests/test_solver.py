@@ -336,3 +336,15 @@ def test_bad_input(kw, exc):
     args.update(kw)
     with pytest.raises(exc):
         expwave.simulate(**args)
+
+
+def test_mesh_limits_are_valueerrors_naming_the_parameter():
+    # found by fuzzing the C core (docs/hardening.md): a design time so
+    # small that the mesh's first face underflows, and a start at t0 whose
+    # classical fan would need more than SOLVER_MAX_CELLS cells
+    with pytest.raises(ValueError, match=r"^t: the last output time"):
+        expwave.simulate(1.28, 0.73, [1.4e-314], cells=48)
+    with pytest.raises(ValueError, match=r"^t0 = 1e\+98"):
+        expwave.simulate(1.22, 1.32, [4.3e98], cells=16, t0=1e98)
+    sol = expwave.simulate(1.28, 0.73, [1e-200], cells=48)
+    assert np.all(sol.rho[0] > 0) and np.all(np.diff(sol.h[0]) > 0)
