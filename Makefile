@@ -8,10 +8,13 @@
 #   make tables   rebuild expwave/data/terminal.npz from solver runs (about 10 min of CPU)
 #   make verify   the long verification (tests marked verify) and the long
 #                 particle study (benchmarks/results/particles_verify.md)
+#   make fuzz     libFuzzer on each C fuzz target for FUZZ_TIME (60) seconds
 #   make check-memory
 #                 the C tests under AddressSanitizer + UndefinedBehaviorSanitizer
-#                 and under valgrind, then the Python suite against an
-#                 ASan/UBSan build of the extension (check-memory-c: C part only)
+#                 and under valgrind, every allocation failure of every C entry
+#                 point, the same through Python (a fault-injection build of
+#                 the extension), then the Python suite against an ASan/UBSan
+#                 build of the extension (check-memory-c: C part only)
 #
 CC     ?= cc
 include csrc/flags.mk
@@ -48,7 +51,7 @@ ENV_ID := $(shell printf '%s' "$(abspath $(PYTHON))" | cksum | cut -d' ' -f1)
 # make runs Python from the checkout: the package is not installed
 RUN_PY = PYTHONPATH="$(CURDIR)$${PYTHONPATH:+:$$PYTHONPATH}" $(PYTHON)
 
-.PHONY: all gsl deps ext ctest test report bench tables verify clean distclean check-memory check-memory-c
+.PHONY: all gsl deps ext ctest test report bench tables verify clean distclean check-memory check-memory-c fuzz
 
 all: ext
 
@@ -102,8 +105,47 @@ $(BUILD)/ctest/%: csrc/tests/%.c csrc/tests/ew_test.h $(BUILD)/ctest/libew.a
 	@$(CC) $(CSTD) $(COPT) $(CWARN) $(GSL_CFLAGS) $(EW_EXTRA_CFLAGS) -Icsrc $< \
 	  $(BUILD)/ctest/libew.a $(GSL_LIBS) $(EW_EXTRA_LDFLAGS) -lm -o $@
 
-ctest: $(CTEST_BIN)
-	@status=0; for t in $(CTEST_BIN); do $(CTEST_RUNNER) $$t || status=1; done; exit $$status
+# The fuzz targets (csrc/tests/fuzz/fuzz_<name>.c) replay their corpus
+# (csrc/tests/fuzz/corpus/<name>/) through a plain main(), fuzz_main.c.
+FUZZ_TARGETS := $(patsubst csrc/tests/fuzz/fuzz_%.c,%,$(filter-out \
+                  csrc/tests/fuzz/fuzz_main.c,$(wildcard csrc/tests/fuzz/fuzz_*.c)))
+FUZZ_REG_BIN := $(patsubst %,$(BUILD)/ctest/fuzz_%,$(FUZZ_TARGETS))
+
+$(BUILD)/ctest/fuzz_%: csrc/tests/fuzz/fuzz_%.c csrc/tests/fuzz/fuzz_main.c \
+                       csrc/tests/fuzz/fuzz.h $(BUILD)/ctest/libew.a
+	@$(CC) $(CSTD) $(COPT) $(CWARN) $(GSL_CFLAGS) $(EW_EXTRA_CFLAGS) -Icsrc $< \
+	  csrc/tests/fuzz/fuzz_main.c $(BUILD)/ctest/libew.a $(GSL_LIBS) \
+	  $(EW_EXTRA_LDFLAGS) -lm -o $@
+
+ctest: $(CTEST_BIN) $(FUZZ_REG_BIN)
+	@status=0; for t in $(CTEST_BIN); do $(CTEST_RUNNER) $$t || status=1; done; \
+	for f in $(FUZZ_TARGETS); do \
+	  $(CTEST_RUNNER) $(BUILD)/ctest/fuzz_$$f csrc/tests/fuzz/corpus/$$f || status=1; done; \
+	exit $$status
+
+# ---- fuzzing (libFuzzer; not part of make test) ---------------------------
+# Each target runs FUZZ_TIME seconds under ASan and UBSan, starting from the
+# corpus of the repository; new inputs go to $(BUILD)/fuzz/corpus/<name>,
+# a crash to $(BUILD)/fuzz/<name>-crash-* (docs/hardening.md says what to
+# do with them).
+FUZZ_TIME ?= 60
+FUZZ_CC   ?= clang
+FUZZ_FLAGS := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+
+fuzz: gsl
+	@command -v $(FUZZ_CC) >/dev/null 2>&1 || { echo "expwave: make fuzz needs clang with libFuzzer (apt-get install clang)" >&2; exit 1; }
+	@mkdir -p $(BUILD)/fuzz
+	@for f in $(FUZZ_TARGETS); do \
+	  $(FUZZ_CC) $(CSTD) $(FUZZ_FLAGS) $(GSL_CFLAGS) -Icsrc $(CORE_SRC) \
+	    csrc/tests/fuzz/fuzz_$$f.c $(GSL_LIBS) -lm -o $(BUILD)/fuzz/fuzz_$$f || exit 1; done
+	@for f in $(FUZZ_TARGETS); do mkdir -p $(BUILD)/fuzz/corpus/$$f; \
+	  echo "expwave: fuzzing $$f for $(FUZZ_TIME) s"; \
+	  $(BUILD)/fuzz/fuzz_$$f -max_total_time=$(FUZZ_TIME) -timeout=10 -rss_limit_mb=2048 \
+	    -print_final_stats=1 -artifact_prefix=$(BUILD)/fuzz/$$f- \
+	    $(BUILD)/fuzz/corpus/$$f csrc/tests/fuzz/corpus/$$f 2>$(BUILD)/fuzz/$$f.log \
+	    || { tail -40 $(BUILD)/fuzz/$$f.log; exit 1; }; \
+	  grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb|#[0-9]+ +DONE)" $(BUILD)/fuzz/$$f.log; \
+	done
 
 # ---- Python -------------------------------------------------------------
 test: ext ctest $(BUILD)/.deps-test-$(ENV_ID)
@@ -132,9 +174,23 @@ check-memory-c: gsl
 	@$(MAKE) --no-print-directory ctest BUILD=$(BUILD)/asan COPT="-O1" \
 	  EW_EXTRA_CFLAGS="$(SAN_FLAGS)" EW_EXTRA_LDFLAGS="$(SAN_FLAGS)" \
 	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
+	@echo "expwave: every allocation failure of every C entry point (ASan, LeakSanitizer)"
+	@$(MAKE) --no-print-directory $(BUILD)/fault/test_alloc_fail
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 $(BUILD)/fault/test_alloc_fail
 	@command -v valgrind >/dev/null 2>&1 || { echo "expwave: valgrind not found; install it (apt-get install valgrind)" >&2; exit 1; }
 	@echo "expwave: C tests under valgrind"
 	@$(MAKE) --no-print-directory ctest BUILD=$(BUILD)/valgrind COPT="-O1 -g" CTEST_RUNNER="$(VALGRIND)"
+
+# Allocation-failure injection (csrc/tests/fault/ew_fault.h): the core and
+# GSL, linked statically, call malloc, calloc, realloc and free through the
+# wrappers of ew_fault.c, which fail the n-th call on request.
+FAULT_WRAP := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free
+FAULT_SRC  := $(wildcard csrc/tests/fault/*.c csrc/tests/fault/*.h)
+$(BUILD)/fault/test_alloc_fail: $(CORE_SRC) $(CORE_HDR) $(FAULT_SRC) csrc/tests/ew_test.h | gsl
+	@mkdir -p $(@D)
+	@$(CC) $(CSTD) -O1 $(CWARN) $(SAN_FLAGS) $(GSL_CFLAGS) -Icsrc $(CORE_SRC) \
+	  $(filter %.c,$(FAULT_SRC)) -Wl,-Bstatic $(filter-out -lm,$(GSL_LIBS)) \
+	  -Wl,-Bdynamic $(FAULT_WRAP) -lm -o $@
 
 # libstdc++ is preloaded with the ASan runtime: without it ASan cannot
 # intercept __cxa_throw of C++ extensions loaded later (pyzmq in the notebook
@@ -143,6 +199,13 @@ check-memory-c: gsl
 # they do without the sanitizer; no reports are suppressed.
 ASAN_LIB = $(shell $(CC) -print-file-name=libasan.so) $(shell $(CC) -print-file-name=libstdc++.so.6)
 check-memory: check-memory-c $(BUILD)/.deps-test-$(ENV_ID)
+	@echo "expwave: every allocation failure through Python (EW_FAULT_INJECTION build)"
+	@rm -rf $(BUILD)/fault-py && mkdir -p $(BUILD)/fault-py/expwave
+	@EW_FAULT_INJECTION=1 $(PYTHON) setup.py -q build_ext --build-lib $(BUILD)/fault-py \
+	  --build-temp $(BUILD)/fault-py/tmp >/dev/null
+	@cp expwave/*.py $(BUILD)/fault-py/expwave/
+	@EXPWAVE_FAULT_BUILD="$(CURDIR)/$(BUILD)/fault-py" $(RUN_PY) -m pytest -q \
+	  -p no:cacheprovider tests/test_fault_injection.py
 	@echo "expwave: Python test suite against an ASan/UBSan build of the extension"
 	@rm -rf $(BUILD)/asan-py && mkdir -p $(BUILD)/asan-py/expwave
 	@EW_EXTRA_CFLAGS="$(SAN_FLAGS) -O1" EW_EXTRA_LDFLAGS="$(SAN_FLAGS)" \

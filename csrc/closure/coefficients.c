@@ -135,7 +135,8 @@ typedef struct {
     double e, kappa, relax_min;
 } margin_params;
 
-/* Validity margin: >= 0 exactly where the closure is valid (beta > -1).
+/* Validity margin: >= 0 exactly where the closure is valid (beta > -1),
+   NaN where the closure does not evaluate.
    A minimum of continuous functions, hence continuous wherever the closure
    is; the relax_ratio term is compared on a log scale so that an infinite
    ratio does not swamp the others. */
@@ -147,6 +148,10 @@ margin_impl(double beta, void *vp)
     double m;
 
     closure_impl(p->e, beta, p->kappa, p->relax_min, &c);
+    /* fmin ignores a NaN operand: a closure that does not evaluate (NaN,
+       e.g. overflow at tiny kappa) is not valid, so its margin is NaN */
+    if (isnan(c.gamma) || isnan(c.C1) || isnan(c.delta) || isnan(c.relax_ratio))
+        return NAN;
     m = fmin(c.gamma - 1.0, EW_GAMMA_MAX - c.gamma);
     m = fmin(m, 1.0 - c.C1);
     m = fmin(m, c.delta);
@@ -155,22 +160,46 @@ margin_impl(double beta, void *vp)
     return m;
 }
 
-/* NaN margin at the lower end: bisect on validity alone. */
-static double
-bisect_valid_impl(const margin_params *p, double a, double b, int maxiter)
+/* The closure's own verdict at beta: the margin's ">= 0" cannot say it at
+   the boundary, where gamma > 1 and 1 - C_1 > 0 are strict. */
+static int
+valid_impl(const margin_params *p, double beta)
+{
+    ew_coefficients c;
+    closure_impl(p->e, beta, p->kappa, p->relax_min, &c);
+    return c.valid;
+}
+
+/* NaN margin at the lower end: bisect on validity alone, to the same
+   width as the Brent search; EW_EMAXITER if maxiter halvings do not get
+   there. */
+static ew_status
+bisect_valid_impl(const margin_params *p, double a, double b, int maxiter,
+                  double *beta)
 {
     int iter;
     for (iter = 0; iter < maxiter && b - a > 4e-16; iter++) {
         double mid = 0.5 * (a + b);
-        if (margin_impl(mid, (void *)p) >= 0.0) b = mid; else a = mid;
+        if (valid_impl(p, mid)) b = mid; else a = mid;
     }
-    return b;
+    if (b - a > 4e-16)
+        return EW_EMAXITER;
+    *beta = b;
+    return EW_SUCCESS;
 }
 
 ew_status
 ew_beta_min(double e, double kappa, double relax_min, double *beta_min)
 {
-    enum { NSCAN = 400, MAXITER = 200 };
+    return ew_beta_min_iter(e, kappa, relax_min, EW_BETA_MIN_MAXITER,
+                            beta_min);
+}
+
+ew_status
+ew_beta_min_iter(double e, double kappa, double relax_min, int maxiter,
+                 double *beta_min)
+{
+    enum { NSCAN = 400 };
     margin_params p;
     double lo, hi, f_hi;
     int i, found = 0;
@@ -178,7 +207,7 @@ ew_beta_min(double e, double kappa, double relax_min, double *beta_min)
     if (beta_min == NULL)
         return EW_EINVAL;
     *beta_min = NAN;
-    if (!param_ok(e, 1.0, kappa, relax_min))
+    if (!param_ok(e, 1.0, kappa, relax_min) || maxiter < 1)
         return EW_EDOM;
 
     p.e = e;
@@ -189,7 +218,8 @@ ew_beta_min(double e, double kappa, double relax_min, double *beta_min)
     hi = 1.0;
     f_hi = margin_impl(hi, &p);
     if (!(f_hi >= 0.0))
-        return EW_EFAILED;               /* no valid closure near beta = 1 */
+        return EW_SUCCESS;               /* no valid closure near beta = 1:
+                                            the answer is NaN            */
     lo = hi;
     for (i = 1; i <= NSCAN; i++) {
         double b = 1.0 - 2.0 * i / NSCAN;
@@ -213,15 +243,17 @@ ew_beta_min(double e, double kappa, double relax_min, double *beta_min)
 
     /* Step 2. Brent's method on the margin in [lo, hi]; the valid end of
        the final bracket is reported, so that the closure at beta_min
-       itself is valid. */
-    if (!(margin_impl(lo, &p) < 0.0)) {
-        *beta_min = bisect_valid_impl(&p, lo, hi, MAXITER);
-        return EW_SUCCESS;
-    }
+       itself is valid.  A failed search leaves *beta_min NaN. */
+    if (!(margin_impl(lo, &p) < 0.0))
+        return bisect_valid_impl(&p, lo, hi, maxiter, beta_min);
     {
         ew_bracket b;
-        ew_status st = ew_brent(margin_impl, &p, lo, hi, 4e-16, MAXITER, &b);
-        if (st == EW_SUCCESS && !(margin_impl(b.hi, &p) >= 0.0))
+        ew_status st = ew_brent(margin_impl, &p, lo, hi, 4e-16, maxiter, &b);
+        /* where the margin is 0 at b.hi (gamma rounds to 1) the closure is
+           not valid yet: step up to the first valid double, a few ulp */
+        for (i = 0; st == EW_SUCCESS && !valid_impl(&p, b.hi) && i < 16; i++)
+            b.hi = nextafter(b.hi, 1.0);
+        if (st == EW_SUCCESS && !valid_impl(&p, b.hi))
             st = EW_EFAILED;
         if (st != EW_SUCCESS)
             return st;

@@ -124,7 +124,40 @@ py_raise_status(PyObject *self, PyObject *args)
     return ew_py_raise((ew_status)code, what);
 }
 
+#ifdef EW_FAULT_INJECTION
+/* The test build's allocator (csrc/tests/fault/ew_fault.h). */
+#include "tests/fault/ew_fault.h"
+
+static PyObject *
+py_fault_arm(PyObject *self, PyObject *arg)
+{
+    long n = PyLong_AsLong(arg);
+    (void)self;
+    if (n == -1 && PyErr_Occurred())
+        return NULL;
+    ew_fault_arm(n);
+    Py_RETURN_NONE;
+}
+
+static PyObject *
+py_fault_state(PyObject *self, PyObject *noarg)
+{
+    (void)self;
+    (void)noarg;
+    return Py_BuildValue("(lil)", ew_fault_calls(), ew_fault_fired(),
+                         ew_fault_live());
+}
+#endif
+
 static PyMethodDef core_methods[] = {
+#ifdef EW_FAULT_INJECTION
+    {"_fault_arm", py_fault_arm, METH_O,
+     "_fault_arm(n) -> None\n\nFail the n-th allocation of the core from now "
+     "on (0 disarms). Only in the EW_FAULT_INJECTION test build."},
+    {"_fault_state", py_fault_state, METH_NOARGS,
+     "_fault_state() -> (calls, fired, live)\n\nAllocations since the last "
+     "_fault_arm, whether the armed one failed, blocks not yet freed."},
+#endif
     {"raise_status", py_raise_status, METH_VARARGS,
      "raise_status(code, what) -> None\n\nRaise the exception of a failed "
      "ew_status (ValueError, MemoryError, FloatingPointError, RuntimeError, "
@@ -133,6 +166,20 @@ static PyMethodDef core_methods[] = {
      "strerror(code) -> str\n\nDescription of an ew_status code."},
     {NULL, NULL, 0, NULL}
 };
+
+/* STATUS_NAMES[code]: the enum constant's name, for messages. */
+static PyObject *
+status_names_impl(void)
+{
+    static const char *const names[] = {
+        "EW_SUCCESS", "EW_EDOM", "EW_EINVAL", "EW_ENOMEM", "EW_EMAXITER",
+        "EW_ETOL", "EW_ENONPHYS", "EW_EINTR", "EW_EFAILED"};
+    typedef char count_check[sizeof names / sizeof names[0]
+                             == (size_t)EW_EFAILED + 1 ? 1 : -1];
+    (void)sizeof(count_check);
+    return Py_BuildValue("(sssssssss)", names[0], names[1], names[2], names[3],
+                         names[4], names[5], names[6], names[7], names[8]);
+}
 
 static struct PyModuleDef core_module = {
     PyModuleDef_HEAD_INIT, "expwave._core",
@@ -159,6 +206,7 @@ PyInit__core(void)
         || PyModule_AddStringConstant(m, "compiler", EW_PY_COMPILER) < 0
         || PyModule_AddStringConstant(m, "build_flags", EW_PY_BUILD_FLAGS) < 0
         || PyModule_AddObject(m, "GAMMA_MAX", PyFloat_FromDouble(EW_GAMMA_MAX)) < 0
+        || PyModule_AddObject(m, "STATUS_NAMES", status_names_impl()) < 0
         || ew_py_add_coefficients(m) < 0
         || ew_py_add_analytic(m) < 0
         || ew_py_add_solver(m) < 0

@@ -74,6 +74,15 @@ test_domain(ew_test_state *t)
     EW_CHECK(t, ew_coefficients_compute(0.9, 0.0, 0.4, -1.0, &c) == EW_EDOM, "relax_min");
     EW_CHECK(t, ew_coefficients_compute(0.9, 0.0, 0.4, 1.0, NULL) == EW_EINVAL, "NULL");
     EW_CHECK(t, ew_beta_min(2.0, 0.4, 1.0, &b) == EW_EDOM && isnan(b), "beta_min EDOM");
+    {
+        /* the closure does not evaluate at kappa = 5e-324 (NaN, not valid):
+           the same answer as where no closure near beta = 1 is valid */
+        double b2;
+        ew_status s1 = ew_beta_min(0.9, 5e-324, 1.0, &b),
+                  s2 = ew_beta_min(0.9, 0.4, 1e300, &b2);
+        EW_CHECK(t, s1 == s2 && isnan(b) && isnan(b2),
+                 "beta_min at kappa = 5e-324: %s, %g", ew_strerror(s1), b);
+    }
 }
 
 static void
@@ -99,6 +108,49 @@ test_beta_min(ew_test_state *t)
     }
 }
 
+/* Found by the fuzzer (csrc/tests/fuzz/corpus/closure/): gamma - 1 and
+   1 - C_1 vanish together at the boundary, and the root's valid end had
+   gamma = 1 exactly, a zero margin but an invalid closure. */
+static void
+test_beta_min_boundary(ew_test_state *t)
+{
+    const double e = 0x1.b8c01c61b8c02p-5, kappa = 0x1.54f3ab9eaa49p-1,
+                 relax = 0x1.4ae000014aep-1;
+    double b;
+    ew_coefficients c;
+    EW_CHECK(t, ew_beta_min(e, kappa, relax, &b) == EW_SUCCESS, "status");
+    ew_coefficients_compute(e, b, kappa, relax, &c);
+    EW_CHECK(t, c.valid && c.gamma > 1.0, "valid at beta_min = %.17g: gamma %.17g",
+             b, c.gamma);
+    ew_coefficients_compute(e, nextafter(b, -1.0), kappa, relax, &c);
+    EW_CHECK(t, !c.valid, "invalid one ulp below beta_min = %.17g", b);
+}
+
+/* The two ways of getting NaN: no valid closure near beta = 1 is an answer
+   (EW_SUCCESS), a root search out of iterations is a failure. */
+static void
+test_beta_min_nan(ew_test_state *t)
+{
+    double b = 0.0, want;
+    int k, need = 0;
+
+    EW_CHECK(t, ew_beta_min(0.9, 0.4, 1e300, &b) == EW_SUCCESS && isnan(b),
+             "relax_min = 1e300: no valid closure, EW_SUCCESS with NaN, got %g", b);
+    b = 0.0;
+    EW_CHECK(t, ew_beta_min_iter(0.9, 0.4, 1.0, 1, &b) == EW_EMAXITER && isnan(b),
+             "one iteration: EW_EMAXITER with NaN, got %g", b);
+    EW_CHECK(t, ew_beta_min_iter(0.9, 0.4, 1.0, 0, &b) == EW_EDOM && isnan(b),
+             "maxiter = 0: EW_EDOM");
+    /* the smallest budget that converges gives the default's answer */
+    ew_beta_min(0.9, 0.4, 1.0, &want);
+    for (k = 1; k <= EW_BETA_MIN_MAXITER && !need; k++)
+        if (ew_beta_min_iter(0.9, 0.4, 1.0, k, &b) == EW_SUCCESS)
+            need = k;
+    EW_CHECK(t, need > 1 && b == want, "budget %d gives %.17g, default %.17g",
+             need, b, want);
+    printf("beta_min(e=0.9): the root search converges in %d iterations\n", need);
+}
+
 int
 main(void)
 {
@@ -108,5 +160,7 @@ main(void)
     test_samples(&t);
     test_domain(&t);
     test_beta_min(&t);
+    test_beta_min_nan(&t);
+    test_beta_min_boundary(&t);
     return ew_test_summary(&t);
 }
