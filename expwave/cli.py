@@ -19,6 +19,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--out", default="report", help="output folder (default report/)")
     r.add_argument("--verbose", action="store_true",
                    help="also print the closure and the whole summary table")
+    r.add_argument("--no-particles", action="store_true",
+                   help="leave out the particle simulation's part (about a minute)")
     s = sub.add_parser("scene", help="a scene in SI units: the closure, the scales, the "
                                       "model chosen and the answer")
     s.add_argument("--e", type=float, required=True, help="normal restitution, (0, 1]")
@@ -72,7 +74,7 @@ def main(argv=None) -> int:
         from .report import run_report
         try:
             run_report(e=args.e, beta=args.beta, kappa=args.kappa, out=args.out,
-                       verbose=args.verbose)
+                       verbose=args.verbose, particles=not args.no_particles)
         except (ValueError, TypeError) as exc:
             print(f"expwave report: {exc}", file=sys.stderr)
             return 2

@@ -25,7 +25,7 @@ import os
 import platform
 import sys
 import time
-from typing import NamedTuple
+from typing import NamedTuple, Optional
 
 import numpy as np
 
@@ -460,8 +460,28 @@ must lie between them:
 """
 
 
+def _particle_part(out: str, summary_path: str, log) -> list:
+    """The particles' answer (DSMC against the model and the composite
+    formula), appended to the summary; returns the files it wrote."""
+    from .report_particles import particle_study
+    log.part("particle simulation (DSMC) against the model")
+    before = set(os.listdir(out))
+    md = particle_study(out, budget="report")
+    log.part(None)
+    new = sorted(set(os.listdir(out)) - before)
+    with open(summary_path, "a") as f:
+        f.write("\n## The particle simulation against the model\n\n"
+                "DSMC of the same dilute gas of inelastic rough spheres "
+                "(docs/dsmc.md) against the model (8), run with the closure's "
+                "delta and with the particles' own cooling rate, and the "
+                "composite formula.\n\n" + md)
+        f.writelines(f"\n![{n}]({n})\n" for n in new if n.endswith(".png"))
+    return [os.path.join(out, n) for n in new]
+
+
 def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
-               out: str = "report", quick: bool = False, verbose: bool = False) -> dict:
+               out: str = "report", quick: bool = False, verbose: bool = False,
+               particles: Optional[bool] = None) -> dict:
     """Write the report for one scene into *out*; returns what it wrote.
 
     Parameters
@@ -474,6 +494,11 @@ def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
         Coarser solver runs (for tests); the numbers are then less accurate.
     verbose : bool
         Also print the closure table and the whole summary table.
+    particles : bool, optional
+        Run the particle simulation's part (``particle_study`` of
+        :mod:`expwave.report_particles` at its report budget, about a minute
+        on 2 cores) and append its table and figures to the summary.
+        Default: all but quick reports.
 
     Returns
     -------
@@ -509,7 +534,10 @@ def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
         f.write(_summary_markdown(scene, sc, table, summary, captions, study, grid, log,
                                   [name for name, _, _ in figs]))
     written.append(path)
+    if particles if particles is not None else not quick:
+        written += _particle_part(out, path, log)
     if verbose:
         print("Closure coefficients\n" + table + "\n\n" + summary, flush=True)
-    print(_terminal_summary(numbers, scene, out, len(figs)), flush=True)
+    nfig = sum(1 for w in written if w.endswith(".png"))
+    print(_terminal_summary(numbers, scene, out, nfig), flush=True)
     return {"files": written, "rows": rows, "study": study, "scene": numbers, "captions": captions}
