@@ -14,9 +14,18 @@
  *
  * The pressure reconstructed is Pf, the pressure fed to the hydro step
  * (solver_source.c).  Slopes are derivatives in h on the non-uniform grid
- * (solver_mesh.c).  Cell 0 borders the vacuum and has no left neighbour:
- * its slopes are zero, which costs nothing on the graded mesh where it
- * holds a mass of H/N^2.5.
+ * (solver_mesh.c).  Cell 0 borders the vacuum and has no left neighbour.
+ * Until the fan covers it, its slopes are zero.  After that it is given
+ * the profile the exact solution has at a vacuum edge, for every delta:
+ * the leading term of the tail solution (14), (16) is (13) in h/t, so
+ * V ~ h^(-2/(gamma+1)), u + U ~ h^((gamma-1)/(gamma+1)) with U = 2/(gamma-1)
+ * the exact front velocity, and P ~ h^(2 gamma/(gamma+1)).  A linear or
+ * constant representation of these powers over [0, h_1] is wrong by an
+ * O(1) factor at face 1 at every resolution (the graded mesh shows cell 0
+ * the same self-similar piece of the profile at every N), and the strong
+ * rarefaction this puts at face 1 heats cell 1 step after step: its
+ * entropy grew 10-100 fold and pushed cell 0 beyond the escape speed
+ * (docs/solver.md).
  *
  * Positivity.  The limited face values lie between the neighbouring cell
  * values, so they are positive.  The Hancock half step uses the Lagrangian
@@ -88,6 +97,41 @@ limit_vanleer_impl(double dL, double dR, double wL, double wR, double bL,
     return minmod3_impl(hm, bL * dL, bR * dR);
 }
 
+/* The right face state of cell 0 from the vacuum-edge profile (see the
+   top), at t + dt/2.  With beta = 2/(gamma+1), k = (gamma-1)/(gamma+1),
+   U = 2/(gamma-1) and b = hf[1], the profile
+       V = A h^-beta,   u = -U + B h^k,   P = K' h^(beta gamma)
+   has the cell's mean V, mean u and mean internal energy (e = P V/(g(g-1))
+   pointwise, so P V ~ h^(2k)); at h = b this gives
+       rho_b = rho / (1 - beta),   u_b = -U + (1 + k)(u + U),
+       P_b = (1 + 2k) P / (1 - beta),
+   with rho = 1/<V>, P = g(g-1) <e>/<V> the cell values (P is the flux
+   pressure Pf, which carries the sink's time average).  The half step uses
+   the profile's derivatives at b, u_h = k (u_b + U)/b and
+   P_h = beta gamma P_b/b, in the positive rational form of the other
+   cells. */
+static inline void
+vacuum_edge_impl(ew_sv_state *restrict s, const ew_sv_params *p, double hdt)
+{
+    const double g = p->gamma, U = p->esc;
+    const double beta = 2.0 / (g + 1.0), k = p->gm1 / (g + 1.0);
+    const double b = s->hf[1];
+    double r = s->rho[0] / (1.0 - beta);
+    double u = -U + (1.0 + k) * (s->u[0] + U);
+    double P = (1.0 + 2.0 * k) * s->Pf[0] / (1.0 - beta);
+    const double uh = k * (u + U) / b, Ph = beta * g * P / b;
+    const double x = hdt * r * uh;
+    const double xp = max_impl(x, 0.0), xm = max_impl(-x, 0.0);
+
+    r *= (1.0 + xm) / (1.0 + xp);
+    P *= (1.0 + g * xm) / (1.0 + g * xp);
+    u -= hdt * p->igamma * Ph;
+    s->rL[1] = r;
+    s->uL[1] = u;
+    s->pL[1] = P;
+    s->cL[1] = sqrt(r * P);
+}
+
 static void
 reconstruct_donor(ew_sv_state *s, const ew_sv_params *p, double dt)
 {
@@ -122,12 +166,15 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
     double *restrict cL = s->cL, *restrict cR = s->cR;                        \
     size_t i;                                                                 \
                                                                               \
-    /* The cell next to the vacuum: zero slopes. */                           \
+    /* The cell next to the vacuum: zero slopes, then the vacuum-edge     \
+       profile once the fan covers the cell. */                              \
     for (i = 0; i < n && i < 1; i++) {                                        \
         rR[i] = rL[i + 1] = rho[i];                                           \
         uR[i] = uL[i + 1] = u[i];                                             \
         pR[i] = pL[i + 1] = P[i];                                             \
         cR[i] = cL[i + 1] = C[i];                                             \
+        if (s->edge && n > 1)                                                 \
+            vacuum_edge_impl(s, p, hdt);                                      \
     }                                                                         \
     for (; i < n; i++) {                                                      \
         const double sr = LIMIT((rho[i] - rho[i - 1]) * gL[i],                \

@@ -155,15 +155,29 @@ ew_solver_validate(const ew_solver_config *c, const double *t, size_t nt)
 static double
 head_exact_impl(double delta, double t)
 {
-    /* H(t) = ln(1 + delta t)/delta (12); t at delta = 0, no 0/0. */
-    return delta > 0.0 ? log1p(delta * t) / delta : t;
+    /* H(t) = ln(1 + delta t)/delta (12); t at delta = 0, no 0/0.  For
+       x = delta t < 1e-4 the series t (1 - x/2 + x^2/3 - x^3/4) (relative
+       error below 2e-17): log1p(x)/delta loses every digit when delta is
+       subnormal (delta t is then rounded to a multiple of 2^-1074). */
+    const double x = delta * t;
+    if (!(delta > 0.0))
+        return t;
+    if (x < 1e-4)
+        return t * (1.0 - x * (0.5 - x * (1.0 / 3.0 - 0.25 * x)));
+    return log1p(x) / delta;
 }
 
-/* The inverse of (12): the time at which the head reaches h. */
+/* The inverse of (12): the time at which the head reaches h (the series
+   h (1 + y/2 + y^2/6 + y^3/24) for y = delta h < 1e-4, as above). */
 static double
 head_time_impl(double delta, double h)
 {
-    return delta > 0.0 ? expm1(delta * h) / delta : h;
+    const double y = delta * h;
+    if (!(delta > 0.0))
+        return h;
+    if (y < 1e-4)
+        return h * (1.0 + y * (0.5 + y * (1.0 / 6.0 + y / 24.0)));
+    return expm1(y) / delta;
 }
 
 enum { EW_SV_NARRAYS = 33 };
@@ -531,7 +545,12 @@ ew_solver_run(ew_solver_workspace *w, ew_solver_info *info)
             if (dt > info->dt_max)
                 info->dt_max = dt;
 
-            /* Step 2. Sink, first half. */
+            /* Step 2. Sink, first half (and whether the fan covers cell 0,
+               for the vacuum edge of reconstruct.c; the margin makes the
+               step that lands the head on face 1 count in every scaling
+               of delta). */
+            s->edge = head_exact_impl(p->delta, r.t) + r.kink_offset
+                      >= s->hf[1] * (1.0 - 1e-9);
             sink_impl(w, &r, r.t, 0.5 * dt);
 
             /* Step 3. Hydro. */

@@ -7,6 +7,19 @@
  * escape velocity of that state, u* = u_R - 2 a_R/(gamma - 1), a = sqrt(P/rho)
  * (Toro, section 4.6).  No momentum or energy crosses it.
  *
+ * The front.  The gas particle at h = 0 feels no pressure gradient, since
+ * P vanishes there faster than linearly in h for every delta
+ * (P ~ h^(2 gamma/(gamma+1)), the leading term of the tail solution (14),
+ * (16)): it keeps the velocity it took when the wall was removed, and the
+ * front moves at exactly u = -2/(gamma - 1) for all t and delta
+ * (docs/solver.md).  With the second-order scheme, once the exact head has
+ * passed face 1 this law is the velocity of face 0, and cell 0 is
+ * reconstructed with the vacuum-edge profile that ends in it
+ * (reconstruct.c).  The vacuum Riemann solution of the cell average, used
+ * before, made the front 2-4 % too fast at every resolution: it takes the
+ * cell's velocity, and that velocity carried an error that the graded mesh
+ * reproduces at every N (docs/solver.md).
+ *
  * Right, face n: the gas beyond the active region is undisturbed and known
  * exactly, (11): rho = 1, u = 0, P = tau^-2.  Cell n is a ghost holding that
  * state, with the flux pressure Pinf = 1/(tau_n tau_{n+1}), the exact time
@@ -70,10 +83,17 @@ ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
 {
     const size_t n = s->n;
 
-    /* Face 0: rarefaction into vacuum. */
+    /* Face 0: rarefaction into vacuum.  Once the fan covers cell 0 the
+       face is the particle h = 0, which keeps the escape velocity it took
+       at t = 0+ (see the top); before that, the vacuum Riemann solution of
+       the cell's state. */
     {
-        double a = sqrt(s->pR[0] / s->rR[0]);
-        s->us[0] = s->uR[0] - p->esc * a;
+        if (s->edge && p->order == 2) {
+            s->us[0] = -p->esc;
+        } else {
+            double a = sqrt(s->pR[0] / s->rR[0]);
+            s->us[0] = s->uR[0] - p->esc * a;
+        }
         s->ps[0] = 0.0;
         s->pu[0] = 0.0;
     }

@@ -55,6 +55,10 @@ typedef struct {
     double *work;      /* per-cell scratch for outputs (X)                  */
     size_t vacuum_faces; /* Riemann problems with vacuum between the fronts
                             (riemann.c), over the run                       */
+    int edge;          /* nonzero once the exact head has passed face 1:
+                          cell 0 then holds the vacuum-edge profile
+                          (reconstruct.c) and face 0 moves with the exact
+                          front law u = -2/(gamma - 1) (solver_boundary.c) */
 } ew_sv_state;
 
 /* Constants of one run, shared by the parts. */
