@@ -3,32 +3,45 @@
  *
  * Not installed and not part of the API.  The parts, one role per file
  * (after Clawpack and Athena++):
- *   solver_mesh.c      the mass grid (uniform, graded) and its geometry
- *   solver_init.c      the initial state (discontinuity, or (13) at t0)
- *   solver_source.c    the sink, integrated exactly at fixed volume
- *   reconstruct.c      face states: donor cell, MUSCL-Hancock + limiters
- *   riemann.c          interface velocity and pressure of interior faces
- *   solver_boundary.c  vacuum face, undisturbed ghost, the active region
- *   solver_update.c    conservative update, primitive recovery, CFL
- *   solver.c           configuration, workspace, time integrator, outputs
+ *   mesh.c         the mass grid (uniform, graded) and its geometry
+ *   init.c         the initial state (discontinuity, or (13) at t0)
+ *   source.c       the sink, integrated exactly at fixed volume
+ *   reconstruct.c  face states: donor cell, MUSCL-Hancock + limiters
+ *   riemann.c      interface velocity and pressure of interior faces
+ *   boundary.c     vacuum face, undisturbed ghost, the clean-cell test
+ *   update.c       conservative update, primitive recovery, CFL limit
+ *   workspace.c    configuration, workspace, the mesh extent and the
+ *                  active region
+ *   driver.c       step size, Strang step, advance, run, frames
  *
  * Storage is struct-of-arrays with room for `cap` cells plus two ghosts;
- * nothing is allocated inside the time loop.  Face i lies between cell
- * i-1 and cell i: face 0 is the vacuum face, face n the right end of the
- * active region (cell n is the undisturbed ghost).
+ * nothing is allocated inside the time loop except when the active region
+ * outgrows `cap` (doubling, rare).  Face i lies between cell i-1 and cell
+ * i: face 0 is the vacuum face, face n the right end of the active region
+ * (cell n is the undisturbed ghost).
+ *
+ * Mesh extent and active cells.  All of it is in workspace.c: the mesh is
+ * fixed by (par.N, par.H_design, par.mesh, par.grading) through
+ * ew_sv_mesh_face (mesh.c), which is defined for every face index (beyond
+ * H_design the last cell size repeats); st.cap cells have storage and
+ * geometry, the first st.n of them are active, the rest is the state (11).
+ * Only ew_sv_active_init and ew_sv_active_track change n, cap or the
+ * geometry.  A mesh that grows with the head replaces those two functions
+ * (and ew_sv_mesh_face); the driver sees only st.n and the face arrays.
  */
 #ifndef EW_SOLVER_INTERNAL_H
 #define EW_SOLVER_INTERNAL_H
 
+#include <math.h>
 #include <stddef.h>
 
-#include "expwave.h"
+#include "common/ew_internal.h"
 
 typedef struct {
     size_t n;          /* active cells                                      */
     size_t cap;        /* allocated cells (ghosts excluded)                 */
 
-    /* Geometry, fixed in time (solver_mesh.c); per cell unless noted.      */
+    /* Geometry, fixed in time (solver/mesh.c); per cell unless noted.      */
     double *hf;        /* faces: hf[i] = left face of cell i (cap + 2)      */
     double *h;         /* centres                                           */
     double *dh, *idh;  /* masses and their inverses                         */
@@ -41,24 +54,24 @@ typedef struct {
     double *Vn, *un, *en; /* the same after the hydro update (swapped in)   */
     double *rho, *P;   /* density, pressure P (p = P/gamma)                 */
     double *C;         /* Lagrangian sound speed sqrt(rho P)                */
-    double *Pf;        /* pressure fed to the hydro step (solver_source.c)  */
+    double *Pf;        /* pressure fed to the hydro step (solver/source.c)  */
     double *fix;       /* e removed by the dual-energy switch in the last
-                          update, per unit mass (solver_update.c)           */
+                          update, per unit mass (solver/update.c)           */
 
     /* Faces (cap + 2): states left (from cell i-1) and right (cell i).     */
-    double *rL, *uL, *pL, *cL;
-    double *rR, *uR, *pR, *cR;
+    double *rL, *uL, *PL, *cL;  /* PL, PR hold P; ps below is P/gamma */
+    double *rR, *uR, *PR, *cR;
     double *us;        /* interface velocity u*                             */
     double *ps;        /* interface pressure p* = P* / gamma                 */
     double *pu;        /* p* u*                                             */
 
     double *work;      /* per-cell scratch for outputs (X)                  */
     size_t vacuum_faces; /* Riemann problems with vacuum between the fronts
-                            (riemann.c), over the run                       */
+                            (solver/riemann.c), over the run                       */
     int edge;          /* nonzero once the exact head has passed face 1:
                           cell 0 then holds the vacuum-edge profile
-                          (reconstruct.c) and face 0 moves with the exact
-                          front law u = -2/(gamma - 1) (solver_boundary.c) */
+                          (solver/reconstruct.c) and face 0 moves with the exact
+                          front law u = -2/(gamma - 1) (solver/boundary.c) */
 } ew_sv_state;
 
 /* Constants of one run, shared by the parts. */
@@ -72,7 +85,7 @@ typedef struct {
     double iz;         /* 1/z                                               */
     double delta;
     int order;
-    double eta;        /* dual-energy threshold (solver_update.c)           */
+    double eta;        /* dual-energy threshold (solver/update.c)           */
     ew_solver_mesh mesh;
     double grading;
     double H_design;   /* H(t_last): the span of the designed mesh          */
@@ -80,7 +93,7 @@ typedef struct {
     size_t buffer;
 } ew_sv_params;
 
-/* ---- solver_mesh.c ----------------------------------------------------- */
+/* ---- solver/mesh.c ----------------------------------------------------- */
 /* Face i of the mesh (i may exceed N: beyond H_design the last cell size
    repeats). */
 double ew_sv_mesh_face(const ew_sv_params *p, size_t i);
@@ -88,7 +101,7 @@ double ew_sv_mesh_face(const ew_sv_params *p, size_t i);
 void ew_sv_mesh_fill(ew_sv_state *s, const ew_sv_params *p, size_t i0,
                      size_t i1);
 
-/* ---- solver_init.c ----------------------------------------------------- */
+/* ---- solver/init.c ----------------------------------------------------- */
 /* Cells [i0, i1) to the undisturbed state (11) at time t. */
 void ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p,
                             size_t i0, size_t i1, double t);
@@ -98,7 +111,7 @@ void ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p,
 size_t ew_sv_init_classical(ew_sv_state *s, const ew_sv_params *p, size_t n,
                             double t0);
 
-/* ---- solver_source.c --------------------------------------------------- */
+/* ---- solver/source.c --------------------------------------------------- */
 /* Exact sink over time tau on cells [0, n): e, P and C updated.  Returns
    the energy removed, sum over cells of (e_before - e_after) dh. */
 double ew_sv_sink(ew_sv_state *s, const ew_sv_params *p, double tau);
@@ -106,16 +119,16 @@ double ew_sv_sink(ew_sv_state *s, const ew_sv_params *p, double tau);
    given the Strang mid-step state: Pf = P / (1 - (delta dt/2)^2 rho P). */
 void ew_sv_flux_pressure(ew_sv_state *s, const ew_sv_params *p, double dt);
 
-/* ---- reconstruct.c ----------------------------------------------------- */
+/* ---- solver/reconstruct.c ----------------------------------------------------- */
 /* Face states at t + dt/2 from cells [0, n) and the ghost n: the right
    state of face i and the left state of face i+1 from cell i.  Fills rL,
-   uL, pL, cL of faces 1..n and rR, uR, pR, cR of faces 0..n-1. */
+   uL, PL, cL of faces 1..n and rR, uR, PR, cR of faces 0..n-1. */
 typedef void (*ew_sv_reconstruct_fn)(ew_sv_state *s, const ew_sv_params *p,
                                      double dt);
 ew_sv_reconstruct_fn ew_sv_reconstruct_select(int order,
                                               ew_solver_limiter limiter);
 
-/* ---- riemann.c --------------------------------------------------------- */
+/* ---- solver/riemann.c --------------------------------------------------------- */
 /* u*, p*, p* u* of faces [f0, f1).  Returns the number of faces solved by
    the two-rarefaction fallback, or (size_t)-1 if a face state is not
    finite (the index goes to *bad).  Faces with vacuum between the two
@@ -124,7 +137,7 @@ typedef size_t (*ew_sv_riemann_fn)(ew_sv_state *s, const ew_sv_params *p,
                                    size_t f0, size_t f1, size_t *bad);
 ew_sv_riemann_fn ew_sv_riemann_select(ew_solver_riemann kind);
 
-/* ---- solver_boundary.c ------------------------------------------------- */
+/* ---- solver/boundary.c ------------------------------------------------- */
 /* The ghost cell n: the undisturbed state with the flux pressure Pinf. */
 void ew_sv_boundary_ghost(ew_sv_state *s, const ew_sv_params *p, double Pinf);
 /* Fluxes of face 0 (vacuum) and face n (undisturbed, p* = Pinf/gamma). */
@@ -142,7 +155,7 @@ size_t ew_sv_boundary_last_disturbed(const ew_sv_state *s,
                                      const ew_sv_params *p, size_t look,
                                      double t);
 
-/* ---- solver_update.c --------------------------------------------------- */
+/* ---- solver/update.c --------------------------------------------------- */
 /* Conservative update of cells [0, n) over dt from the face fluxes into
    Vn, un, en, with rho, P, C of the new state, and the dual-energy switch
    (fix[i]).  Returns nonzero if a cell became non-physical. */
@@ -166,19 +179,77 @@ double ew_sv_cfl_dt(const ew_sv_state *s, const ew_sv_params *p);
 
 
 
-/* Exact undisturbed pressure (11b) at t, and its time average over [t0, t1]. */
-static inline double
-ew_sv_Pinf(double delta, double t)
-{
-    double tau = 1.0 + delta * t;
-    return 1.0 / (tau * tau);
-}
-
+/* The undisturbed pressure (11b) at t is ew_undisturbed_pressure
+   (common/ew_internal.h); its time average over [t0, t1]: */
 static inline double
 ew_sv_Pinf_mean(double delta, double t0, double t1)
 {
     /* (1/dt) integral of tau^-2 dt = 1/(tau0 tau1): no cancellation. */
     return 1.0 / ((1.0 + delta * t0) * (1.0 + delta * t1));
+}
+
+/* ---- the workspace (workspace.c, driver.c) ------------------------------ */
+
+/* The state of the time integration between steps (the "evolve" state of
+   GSL's odeiv2): time, exact head, budgets and counters.  The energy
+   bookkeeping is explained in driver.c. */
+typedef struct {
+    double t;
+    double head;           /* exact head (12) at the last sink substep      */
+    double front;          /* X(0, t)                                       */
+    double dissipated;     /* energy removed by the sink (driver.c)         */
+    double swept_sum;      /* sum of head loss_inf                          */
+    double vacuum_fix;     /* energy removed by the isentropic cell 0       */
+    double entropy_fix;    /* energy removed by the dual-energy switch      */
+    size_t sync_face;      /* next face the exact head reaches (cfl = 1)    */
+    double kink_offset;    /* initial kink position minus H(t_start)        */
+    size_t steps, cell_updates;
+    size_t work;           /* cell updates since the last monitor call      */
+} ew_sv_run;
+
+struct ew_solver_workspace {
+    ew_solver_config cfg;
+    ew_sv_params par;
+    ew_sv_state st;
+    ew_sv_run run;
+    ew_solver_info info;   /* cost and failure so far (dt_min HUGE_VAL
+                              before the first step)                         */
+    double *t_out;         /* output times of ew_solver_run                 */
+    size_t n_out;
+    size_t k_next;         /* first output time not yet delivered           */
+    size_t frames;         /* frames taken so far (ew_solver_frame.index)   */
+    ew_sv_reconstruct_fn reconstruct;
+    ew_sv_riemann_fn riemann;
+    ew_status failed;      /* sticky: a failed step ends the workspace      */
+    int in_run;            /* inside ew_solver_run (timing)                 */
+};
+
+/* The undisturbed state at t0 (discontinuity, t0 = 0) or (13) at t0 > 0 on
+   the first cells, and the run state at t0.  EW_ENOMEM. */
+ew_status ew_sv_active_init(ew_solver_workspace *w);
+/* After a step: keep `buffer` undisturbed cells ahead of the last disturbed
+   one (boundary.c says when a cell is disturbed), growing the storage if
+   needed.  EW_ENOMEM. */
+ew_status ew_sv_active_track(ew_solver_workspace *w);
+/* Record a failure (EW_ENONPHYS) of cell `cell` at time t in w->info. */
+void ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell,
+                double t);
+/* Wall-clock seconds (for the cost in ew_solver_info). */
+double ew_sv_now(void);
+
+/* H(t) of (12) is ew_head_of (common/ew_internal.h); its inverse, the time
+   at which the head reaches h (for y = delta h < 2^-30 the series
+   h (1 + y/2 + y^2/6): expm1(y)/delta loses every digit when delta is
+   subnormal, delta h being rounded to a multiple of 2^-1074): */
+static inline double
+ew_sv_head_time(double delta, double h)
+{
+    const double y = delta * h;
+    if (!(delta > 0.0))
+        return h;
+    if (y < 0x1p-30)
+        return h * (1.0 + y * (0.5 + y / 6.0));
+    return expm1(y) / delta;
 }
 
 #endif /* EW_SOLVER_INTERNAL_H */

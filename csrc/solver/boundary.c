@@ -1,5 +1,5 @@
 /*
- * solver_boundary.c -- the two ends of the active region.
+ * boundary.c -- the two ends of the active region.
  *
  * Left, face 0 (h = 0): vacuum.  The exact solution of the Riemann problem
  * between vacuum and the state R next to it is a rarefaction into vacuum:
@@ -23,7 +23,7 @@
  * Right, face n: the gas beyond the active region is undisturbed and known
  * exactly, (11): rho = 1, u = 0, P = tau^-2.  Cell n is a ghost holding that
  * state, with the flux pressure Pinf = 1/(tau_n tau_{n+1}), the exact time
- * average of tau^-2 over the step (solver_source.c).  The face pressure is
+ * average of tau^-2 over the step (solver/source.c).  The face pressure is
  * set to exactly Pinf/gamma, so that the momentum of the active region
  * changes by exactly -(1/gamma) integral tau^-2 dt per step; the face
  * velocity comes from the acoustic solver against the ghost (it vanishes to
@@ -55,7 +55,7 @@
  */
 #include <math.h>
 
-#include "solver_internal.h"
+#include "solver/solver_internal.h"
 
 #define EW_SV_CLEAN_TOL 1e-10
 
@@ -74,7 +74,7 @@ ew_sv_boundary_ghost(ew_sv_state *s, const ew_sv_params *p, double Pinf)
     s->C[n] = C;
     s->rR[n] = 1.0;
     s->uR[n] = 0.0;
-    s->pR[n] = Pinf;
+    s->PR[n] = Pinf;
     s->cR[n] = C;
 }
 
@@ -91,7 +91,7 @@ ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
         if (s->edge && p->order == 2) {
             s->us[0] = -p->esc;
         } else {
-            double a = sqrt(s->pR[0] / s->rR[0]);
+            double a = sqrt(s->PR[0] / s->rR[0]);
             s->us[0] = s->uR[0] - p->esc * a;
         }
         s->ps[0] = 0.0;
@@ -100,7 +100,7 @@ ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
     /* Face n: exact undisturbed pressure, acoustic velocity. */
     {
         double cl = s->cL[n], cr = s->cR[n];
-        double u = (cl * s->uL[n] - p->igamma * (Pinf - s->pL[n])) / (cl + cr);
+        double u = (cl * s->uL[n] - p->igamma * (Pinf - s->PL[n])) / (cl + cr);
         s->us[n] = u;
         s->ps[n] = Pinf * p->igamma;
         s->pu[n] = s->ps[n] * u;
@@ -136,7 +136,7 @@ ew_sv_boundary_last_disturbed(const ew_sv_state *s, const ew_sv_params *p,
 {
     const size_t n = s->n;
     const double tau = 1.0 + p->delta * t;
-    const double einf = 1.0 / (tau * tau * p->ggm1);
+    const double einf = ew_undisturbed_pressure(t, p->delta) / p->ggm1;
     const double tol = EW_SV_CLEAN_TOL;
     size_t i, lo = (look < n) ? n - look : 0;
 

@@ -1,0 +1,388 @@
+/*
+ * driver.c -- the time integration of the finite-volume solver of (8).
+ *
+ * Layers, after GSL's odeiv2 (step / control / evolve / driver) and
+ * PyClaw's step (source half step, hyperbolic step, source half step):
+ *   step_size_impl    the step: CFL limit, head synchronisation, clipping
+ *                     to the target time ("control");
+ *   hydro_step_impl   flux pressures, ghost, reconstruction, Riemann
+ *                     problems, boundary fluxes, update, vacuum cell and
+ *                     the first-order repair;
+ *   strang_step_impl  sink(dt/2), hydro(dt), sink(dt/2) (Strang 1968);
+ *   ew_solver_advance  steps to a time, with the step limit and the
+ *                     monitor ("evolve");
+ *   ew_solver_run     advance to each output time and deliver a frame
+ *                     ("driver").
+ * The parts the steps call are listed in solver_internal.h; the scheme is
+ * summarised in expwave.h.
+ *
+ * Energy bookkeeping (docs/verification.md, "Energy budget").  The
+ * disturbed region is 0 < h < H(t) of (12) (shifted by the kink offset for
+ * a start from (13)).  With e_inf(t) = tau^-2 / (gamma (gamma-1)) the
+ * internal energy of the undisturbed gas, and `head` in these sums the
+ * exact H at the middle of each sink substep,
+ *   internal   = sum (e_i - e_inf) dh_i + head e_inf,
+ *   dissipated = sum over sink substeps of
+ *                [sum_i loss_i - loss_inf h_R + head loss_inf],
+ *   swept      = head e_inf + sum over sink substeps of head loss_inf
+ *              = integral of e_inf d(head)  (by parts),
+ * where loss_inf = e_inf(before) - e_inf(after) per unit mass and h_R is the
+ * mass of the active region: the gas between the head and h_R is counted
+ * as undisturbed.  kinetic + internal + dissipated - swept then equals
+ * sum (E_i - e_inf) dh_i plus the substep sums of (loss_i - loss_inf) dh_i,
+ * which the scheme keeps at zero up to round-off and the work of the
+ * right face (zero while the cells next to it are undisturbed): `residual`
+ * measures the discrete conservation of energy (together with the energy
+ * removed by the isentropic vacuum cell, `vacuum_fix`, and by the
+ * dual-energy switch of update.c, `entropy_fix`: residual - vacuum_fix -
+ * entropy_fix is round-off).  `swept` differs from the exact
+ * (1 - tau^-2)/(2 delta gamma (gamma-1)) by the midpoint quadrature of the
+ * substep sums only.  The reported `head` is the numerical one: the right
+ * face of the last cell that moves faster than 1e-8 of the undisturbed
+ * sound speed a_inf = 1/tau.
+ *
+ * Time step.  dt = cfl * the largest step with C_mid dt <= dh in every
+ * active cell (the minimum over cells of dh/C_mid).  With cfl = 1 (the
+ * default) the step is moreover clipped at the time when the exact head
+ * (12) reaches its next face, so the head crosses exactly one cell per
+ * step.  The head is a weak discontinuity (u_h jumps), and a second-order
+ * scheme that captures it smears it by its fourth-order dissipation: the
+ * measured L1 orders are then about 1.5 near the head at cfl = 0.45 and
+ * fall with cfl.  At local Courant number 1 the upwind update of the
+ * undisturbed side is exact and the head stays on the mesh faces; the
+ * measured L1 order returns to 1.8-1.95 (docs/verification.md).  Behind
+ * the head the Lagrangian sound speed is below the undisturbed one (the
+ * gas only expands and cools) and cells grow with h, so the head cells
+ * bind the CFL condition and the step stays stable.  A step is also
+ * clipped to land exactly on the target time (a remainder between dt and
+ * 2 dt is split into two halves).  Order 1 uses the same splitting; the
+ * first-order error of the donor-cell reconstruction dominates it.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "solver/solver_internal.h"
+
+/* ------------------------------------------------------------------------ */
+/* One step                                                                 */
+/* ------------------------------------------------------------------------ */
+
+/* The end t1 of the next step toward t_k (> r->t) and whether it lands on
+   the face the exact head reaches next.  EW_ENONPHYS if the CFL limit is
+   not positive. */
+static ew_status
+step_size_impl(ew_solver_workspace *w, double t_k, double *t1, int *synced)
+{
+    const ew_sv_params *p = &w->par;
+    const ew_sv_state *s = &w->st;
+    ew_sv_run *r = &w->run;
+    double dt = w->cfg.cfl * ew_sv_cfl_dt(s, p), t_sync = 0.0;
+    int last = 0, sync = 0;
+
+    if (w->cfg.cfl == 1.0) {
+        double tf = ew_sv_head_time(p->delta,
+                                    s->hf[r->sync_face] - r->kink_offset);
+        while (tf <= r->t) {           /* reached by an unsynced step */
+            r->sync_face++;
+            tf = ew_sv_head_time(p->delta, s->hf[r->sync_face] - r->kink_offset);
+        }
+        if (tf - r->t <= dt) {
+            dt = tf - r->t;
+            t_sync = tf;
+            sync = 1;
+        }
+    }
+    if (!(dt > 0.0)) {
+        ew_sv_fail(w, "time step not positive", 0, r->t);
+        return EW_ENONPHYS;
+    }
+    if (dt >= t_k - r->t) {
+        last = 1;
+        sync = sync && (t_sync == t_k);
+    } else if (!sync && dt > 0.5 * (t_k - r->t)) {
+        dt = 0.5 * (t_k - r->t);
+    }
+    *t1 = last ? t_k : (sync ? t_sync : r->t + dt);
+    *synced = sync;
+    return EW_SUCCESS;
+}
+
+/* Sink over tau from t_from, with the bookkeeping of the comment at the
+   top. */
+static void
+sink_impl(ew_solver_workspace *w, double t_from, double tau)
+{
+    const ew_sv_params *p = &w->par;
+    ew_sv_state *s = &w->st;
+    ew_sv_run *r = &w->run;
+    double L, hR, loss_inf;
+
+    if (p->delta == 0.0)
+        return;
+    L = ew_sv_sink(s, p, tau);
+    hR = s->hf[s->n];
+    r->head = ew_head_of(t_from + 0.5 * tau, p->delta) + r->kink_offset;
+    loss_inf = (ew_undisturbed_pressure(t_from, p->delta)
+                - ew_undisturbed_pressure(t_from + tau, p->delta)) / p->ggm1;
+    r->dissipated += L - loss_inf * hR + r->head * loss_inf;
+    r->swept_sum += r->head * loss_inf;
+}
+
+/* Cells that the update left non-physical: repair at first order, or
+   fail. */
+static ew_status
+repair_impl(ew_solver_workspace *w, double dt, double Pinf, double t1)
+{
+    size_t faces = 0;
+    size_t bad = ew_sv_update_repair(&w->st, &w->par, w->riemann, dt, Pinf,
+                                     4, &faces);
+    w->info.repairs += faces;
+    if (bad == (size_t)-1)
+        return EW_SUCCESS;
+    ew_sv_update_commit(&w->st);
+    ew_sv_fail(w, "non-physical state (rho <= 0, P <= 0 or not finite)", bad,
+               t1);
+    return EW_ENONPHYS;
+}
+
+/* The hydro step over dt = t1 - t from the state after the first sink
+   half step. */
+static ew_status
+hydro_step_impl(ew_solver_workspace *w, double dt, double t1)
+{
+    const ew_sv_params *p = &w->par;
+    ew_sv_state *s = &w->st;
+    ew_sv_run *r = &w->run;
+    const double Pinf = ew_sv_Pinf_mean(p->delta, r->t, t1);
+    size_t bad, nf, cells;
+    double K0;
+    int update_bad;
+
+    ew_sv_flux_pressure(s, p, dt);
+    ew_sv_boundary_ghost(s, p, Pinf);
+    w->reconstruct(s, p, dt);
+    nf = w->riemann(s, p, 1, s->n, &bad);
+    if (nf == (size_t)-1) {
+        ew_sv_fail(w, "non-finite face state", bad, r->t);
+        return EW_ENONPHYS;
+    }
+    w->info.fallbacks += nf;
+    ew_sv_boundary_fluxes(s, p, Pinf);
+    r->front += dt * s->us[0];
+    K0 = ew_sv_boundary_vacuum_entropy(s, p);
+    update_bad = ew_sv_update(s, p, dt);
+    r->vacuum_fix += ew_sv_boundary_vacuum_cell(s, p, K0);
+    if (update_bad && repair_impl(w, dt, Pinf, t1) != EW_SUCCESS)
+        return EW_ENONPHYS;
+    r->entropy_fix += ew_sv_update_entropy_fix(s, &cells);
+    w->info.entropy_cells += cells;
+    ew_sv_update_commit(s);
+    return EW_SUCCESS;
+}
+
+/* One Strang step from r->t to t1 and the bookkeeping after it. */
+static ew_status
+strang_step_impl(ew_solver_workspace *w, double t1, int synced)
+{
+    ew_sv_run *r = &w->run;
+    const double dt = t1 - r->t;
+    ew_status st;
+
+    if (dt < w->info.dt_min)
+        w->info.dt_min = dt;
+    if (dt > w->info.dt_max)
+        w->info.dt_max = dt;
+    /* whether the fan covers cell 0 (the vacuum edge of reconstruct.c and
+       boundary.c); the margin makes the step that lands the head on face 1
+       count in every scaling of delta */
+    w->st.edge = ew_head_of(r->t, w->par.delta) + r->kink_offset
+                 >= w->st.hf[1] * (1.0 - 1e-9);
+    sink_impl(w, r->t, 0.5 * dt);
+    st = hydro_step_impl(w, dt, t1);
+    if (st != EW_SUCCESS)
+        return st;
+    sink_impl(w, r->t + 0.5 * dt, 0.5 * dt);
+    r->t = t1;
+    r->steps++;
+    if (synced)
+        r->sync_face++;
+    r->cell_updates += w->st.n;
+    r->work += w->st.n;
+    return ew_sv_active_track(w);
+}
+
+/* ------------------------------------------------------------------------ */
+/* Advance, frames, run                                                     */
+/* ------------------------------------------------------------------------ */
+
+/* Step limit and monitor after a step toward t_k. */
+static ew_status
+checks_impl(ew_solver_workspace *w, double t_k)
+{
+    const ew_solver_config *c = &w->cfg;
+    ew_sv_run *r = &w->run;
+
+    if (c->max_steps != 0 && r->steps >= c->max_steps && r->t < t_k)
+        return EW_EMAXITER;
+    if (c->monitor != NULL && r->work >= c->monitor_work) {
+        r->work = 0;
+        if (c->monitor(r->t, r->steps, c->monitor_ctx) != 0)
+            return EW_EINTR;
+    }
+    return EW_SUCCESS;
+}
+
+ew_status
+ew_solver_advance(ew_solver_workspace *w, double t1)
+{
+    double wall0;
+    ew_status st = EW_SUCCESS;
+
+    if (w == NULL)
+        return EW_EINVAL;
+    if (w->failed != EW_SUCCESS)
+        return w->failed;
+    if (!(t1 >= w->run.t && t1 < HUGE_VAL))
+        return EW_EDOM;
+    wall0 = ew_sv_now();
+    while (w->run.t < t1 && st == EW_SUCCESS) {
+        double t_next;
+        int synced;
+        st = step_size_impl(w, t1, &t_next, &synced);
+        if (st == EW_SUCCESS)
+            st = strang_step_impl(w, t_next, synced);
+        if (st == EW_SUCCESS)
+            st = checks_impl(w, t1);
+    }
+    if (st == EW_SUCCESS)
+        w->run.t = t1;
+    else if (st != EW_EINTR)
+        w->failed = st;     /* an interrupt leaves a consistent state */
+    if (!w->in_run)
+        w->info.seconds += ew_sv_now() - wall0;
+    return st;
+}
+
+ew_status
+ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
+{
+    const ew_sv_params *p;
+    ew_sv_state *s;
+    const ew_sv_run *r;
+    double einf, H, K = 0.0, M = 0.0, I = 0.0, Xf, umax = 0.0;
+    size_t i, n;
+
+    if (w == NULL || f == NULL)
+        return EW_EINVAL;
+    p = &w->par;
+    s = &w->st;
+    r = &w->run;
+    n = s->n;
+    einf = ew_undisturbed_pressure(r->t, p->delta) / p->ggm1;
+    H = ew_head_of(r->t, p->delta) + r->kink_offset;
+    Xf = r->front;
+    for (i = 0; i < n; i++) {
+        const double dh = s->dh[i], u = s->u[i], Vdh = s->V[i] * dh;
+        K += 0.5 * u * u * dh;
+        M += fabs(u) * dh;
+        umax = fmax(umax, fabs(u));
+        I += (s->e[i] - einf) * dh;
+        s->work[i] = Xf + 0.5 * Vdh;
+        Xf += Vdh;
+    }
+    f->index = w->frames++;
+    f->t = r->t;
+    f->n = n;
+    f->h = s->h;
+    f->dh = s->dh;
+    f->rho = s->rho;
+    f->u = s->u;
+    f->P = s->P;
+    f->X = s->work;
+    f->kinetic = K;
+    f->momentum = M;
+    f->internal = I + H * einf;
+    f->dissipated = r->dissipated;
+    f->swept = H * einf + r->swept_sum;
+    f->residual = f->swept - (f->kinetic + f->internal + f->dissipated);
+    f->vacuum_fix = r->vacuum_fix;
+    f->entropy_fix = r->entropy_fix;
+    /* numerical head: see the comment at the top */
+    for (i = n; i-- > 0;)
+        if (fabs(s->u[i]) * (1.0 + p->delta * r->t) > 1e-8)
+            break;
+    f->head = (umax > 0.0 && i != (size_t)-1) ? s->hf[i + 1] : 0.0;
+    f->front = r->front;
+    f->steps = r->steps;
+    f->cell_updates = r->cell_updates;
+    return EW_SUCCESS;
+}
+
+void
+ew_solver_get_info(const ew_solver_workspace *w, ew_solver_info *info)
+{
+    if (info == NULL)
+        return;
+    if (w == NULL) {
+        memset(info, 0, sizeof *info);
+        return;
+    }
+    *info = w->info;
+    info->vacuum_faces = w->st.vacuum_faces;
+    info->steps = w->run.steps;
+    info->cell_updates = w->run.cell_updates;
+    if (w->st.n > info->cells_max)
+        info->cells_max = w->st.n;
+    if (info->dt_min == HUGE_VAL)
+        info->dt_min = 0.0;
+}
+
+double
+ew_solver_time(const ew_solver_workspace *w)
+{
+    return w == NULL ? NAN : w->run.t;
+}
+
+ew_status
+ew_solver_run(ew_solver_workspace *w, ew_solver_info *info)
+{
+    const double wall0 = ew_sv_now();
+    ew_status st = EW_SUCCESS;
+
+    if (w == NULL) {
+        ew_solver_get_info(NULL, info);
+        return EW_EINVAL;
+    }
+    w->in_run = 1;
+    for (; w->k_next < w->n_out && st == EW_SUCCESS; w->k_next++) {
+        ew_solver_frame f;
+        if (w->t_out[w->k_next] < w->run.t)
+            continue;                /* passed by an earlier advance */
+        st = ew_solver_advance(w, w->t_out[w->k_next]);
+        if (st != EW_SUCCESS)
+            break;
+        ew_solver_get_frame(w, &f);
+        f.index = w->k_next;
+        if (w->cfg.output != NULL && w->cfg.output(&f, w->cfg.output_ctx) != 0)
+            st = EW_EINTR;
+    }
+    w->in_run = 0;
+    w->info.seconds += ew_sv_now() - wall0;
+    ew_solver_get_info(w, info);
+    return st;
+}
+
+ew_status
+ew_solver_solve(const ew_solver_config *c, const double *t, size_t nt,
+                ew_solver_info *info)
+{
+    ew_status st;
+    ew_solver_workspace *w = ew_solver_alloc(c, t, nt, &st);
+    if (w == NULL) {
+        ew_solver_get_info(NULL, info);
+        return st;
+    }
+    st = ew_solver_run(w, info);
+    ew_solver_free(w);
+    return st;
+}
