@@ -6,10 +6,12 @@ graded h_i = H (i/N)^q, the last cell repeated beyond H), the same start
 (discontinuity, or cell averages of (13) at t0), the same Strang splitting
 sink(dt/2) hydro(dt) sink(dt/2) with the exact sink and the time-averaged
 flux pressure, the same MUSCL-Hancock reconstruction (MC, minmod or van Leer
-limiter on the non-uniform grid, positive rational predictor, zero slope in
-the cell next to the vacuum), the same acoustic Riemann solver with the
+limiter on the non-uniform grid, positive rational predictor, in the cell
+next to the vacuum zero slopes until the fan covers it and the vacuum-edge
+profile after that), the same acoustic Riemann solver with the
 two-rarefaction fallback at strong rarefactions (P* = 0 where vacuum opens
-between the fronts) and the two-shock correction at strong compressions, the same vacuum and undisturbed boundary fluxes,
+between the fronts) and the two-shock correction at strong compressions, the same vacuum (the exact front law once the fan covers cell 0) and
+undisturbed boundary fluxes,
 the isentropic reset of the cell next to the vacuum, the dual-energy
 switch (``dual_energy``; 0 turns it off, as in the C solver), the a posteriori
 first-order repair of non-physical cells, the head-synchronised time step
@@ -95,17 +97,28 @@ class Solver:
             setattr(self, name, np.zeros(self.cap + 4))
         self._mesh(self.cap)
         self.n = 0
+        self.edge = False
         self.steps = self.cell_updates = self.repairs = 0
         self.dissipated = 0.0
 
     # -- geometry (solver/mesh.c) ------------------------------------------
     def head_exact(self, t):
         d = self.delta
-        return math.log1p(d * t) / d if d > 0 else t
+        x = d * t
+        if not d > 0:
+            return t
+        if x < 2.0 ** -30:              # ew_head_of: the series
+            return t * (1.0 - x * (0.5 - x / 3.0))
+        return math.log1p(x) / d
 
     def head_time(self, h):
         d = self.delta
-        return math.expm1(d * h) / d if d > 0 else h
+        y = d * h
+        if not d > 0:
+            return h
+        if y < 2.0 ** -30:              # ew_sv_head_time: the series
+            return h * (1.0 + y * (0.5 + y / 6.0))
+        return math.expm1(y) / d
 
     def face(self, i):
         N, H = self.N, self.H
@@ -237,6 +250,8 @@ class Solver:
             cR[0] = cL[1] = C[0]
         if n < 2:
             return
+        if self.edge:                   # the vacuum-edge profile of cell 0
+            self._vacuum_edge(0.5 * dt)
         c, lo, hi = slice(1, n), slice(0, n - 1), slice(2, n + 1)
         f1 = slice(2, n + 1)
         gL, gR, wL, wR = self.gL[c], self.gR[c], self.wL[c], self.wR[c]
@@ -330,10 +345,29 @@ class Solver:
             j = np.flatnonzero(comp)
             self._two_shock(j + f0, Ps[j])
 
+    def _vacuum_edge(self, hdt):
+        g, U = self.g, self.esc
+        beta, k = 2.0 / (g + 1.0), self.gm1 / (g + 1.0)
+        b = self.hf[1]
+        r = self.rho[0] / (1.0 - beta)
+        u = -U + (1.0 + k) * (self.u[0] + U)
+        P = (1.0 + 2.0 * k) * self.Pf[0] / (1.0 - beta)
+        uh, Ph = k * (u + U) / b, beta * g * P / b
+        x = hdt * r * uh
+        xp, xm = max(x, 0.0), max(-x, 0.0)
+        r *= (1.0 + xm) / (1.0 + xp)
+        P *= (1.0 + g * xm) / (1.0 + g * xp)
+        u -= hdt * self.ig * Ph
+        self.rL[1], self.uL[1], self.pL[1] = r, u, P
+        self.cL[1] = math.sqrt(r * P)
+
     def boundary_fluxes(self, Pinf):
         n = self.n
-        a = math.sqrt(self.pR[0] / self.rR[0])
-        self.us[0], self.ps[0], self.pu[0] = self.uR[0] - self.esc * a, 0.0, 0.0
+        if self.edge and self.order == 2:   # the exact front law
+            us0 = -self.esc
+        else:
+            us0 = self.uR[0] - self.esc * math.sqrt(self.pR[0] / self.rR[0])
+        self.us[0], self.ps[0], self.pu[0] = us0, 0.0, 0.0
         cl, cr = self.cL[n], self.cR[n]
         u = (cl * self.uL[n] - self.ig * (Pinf - self.pL[n])) / (cl + cr)
         self.us[n], self.ps[n] = u, Pinf * self.ig
@@ -479,7 +513,8 @@ class Solver:
                     dt = 0.5 * (t_k - t)
                 t1 = t_k if last else (t_sync if synced else t + dt)
                 dt = t1 - t
-                # Step 2. sink, first half
+                # Step 2. sink, first half (and whether the fan covers cell 0)
+                self.edge = self.head_exact(t) + kink >= self.hf[1] * (1.0 - 1e-9)
                 self.sink(0.5 * dt)
                 # Step 3. hydro
                 Pinf = 1.0 / ((1.0 + delta * t) * (1.0 + delta * t1))
