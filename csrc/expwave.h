@@ -289,6 +289,12 @@ typedef enum {
 #define EW_SOLVER_DEFAULT_GRADING 2.5
 #define EW_SOLVER_DEFAULT_DUAL_ENERGY 1e-2
 #define EW_SOLVER_DEFAULT_BUFFER 8
+/* For delta > 0 the mesh is designed (graded) for the disturbed region at
+   min(tau_last, EW_SOLVER_GRADED_TAU); beyond it the head meets cells of
+   the mass of the last designed cell, added as it advances, so that the
+   resolution per unit of ln tau does not depend on the last output time
+   (solver/mesh.c). */
+#define EW_SOLVER_GRADED_TAU 10.0
 /* Arrays of cap + 4 doubles that a workspace allocates. */
 #define EW_SOLVER_WORKSPACE_ARRAYS 33
 
@@ -330,7 +336,9 @@ typedef int (*ew_solver_output_fn)(const ew_solver_frame *frame, void *ctx);
 typedef struct {
     double gamma;          /* (1, 5/3]                                       */
     double delta;          /* [0, inf)                                       */
-    size_t cells;          /* N: cells in 0 < h < H(t_last), [1, EW_SOLVER_MAX_CELLS] */
+    size_t cells;          /* N: cells in 0 < h < H(min(t_last, t_g)), t_g the
+                              time of tau = EW_SOLVER_GRADED_TAU (any t_last
+                              at delta = 0), [1, EW_SOLVER_MAX_CELLS] */
     int order;             /* 1 or 2                                         */
     ew_solver_mesh mesh;
     double grading;        /* q >= 1 of EW_MESH_GRADED                       */

@@ -27,7 +27,7 @@ against the solver), ``expwave.figures`` (the paper's Figs. 3-8 and more),
 from . import _core
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, beta_min, coefficients
 from .solver import Solution, load, simulate
-from .errors import ClosureWarning, errstate, geterr
+from .errors import AccuracyWarning, ClosureWarning, errstate, geterr
 from . import analytic
 from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        composite_energy, composite_momentum, density,
@@ -41,5 +41,5 @@ __version__ = _core.version
 __all__ = ["__version__", "Coefficients", "coefficients", "beta_min",
            "KAPPA_SOLID_SPHERE"]
 __all__ += ["simulate", "Solution", "load"]
-__all__ += ["errstate", "geterr", "ClosureWarning"]
+__all__ += ["errstate", "geterr", "ClosureWarning", "AccuracyWarning"]
 __all__ += ["analytic"] + list(analytic.__all__)

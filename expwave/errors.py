@@ -25,7 +25,7 @@ import warnings
 
 import numpy as np
 
-__all__ = ["errstate", "geterr", "ClosureWarning"]
+__all__ = ["errstate", "geterr", "ClosureWarning", "AccuracyWarning"]
 
 _MODES = ("warn", "raise", "ignore")
 
@@ -128,3 +128,9 @@ def _warn_invalid_closure(c, relax_min, stacklevel=3) -> None:
     warnings.warn(f"the closure is invalid{where}{first}: {reasons or 'see Coefficients.valid'}. "
                   "The numbers are returned but the paper's one-temperature hydrodynamics "
                   "does not apply there.", ClosureWarning, stacklevel=stacklevel)
+
+
+class AccuracyWarning(UserWarning):
+    """A solver run whose resolution cannot give the accuracy a user would
+    assume (``simulate`` with fewer than 12 cells: the kinetic energy is
+    then off by up to 14 %, measured, against under 6 % at 12 cells)."""

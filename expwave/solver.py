@@ -31,12 +31,15 @@ import math
 import os
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable, List, Optional, Sequence
+
+import warnings
 
 import numpy as np
 
 from . import _core
+from .errors import AccuracyWarning
 from ._validate import as_real_array, as_real_scalar, check_gamma, check_range
 
 __all__ = ["Solution", "simulate", "load", "DEFAULT_CELLS", "GRADING", "DUAL_ENERGY"]
@@ -70,6 +73,7 @@ _MAX_OUTPUTS = 1_000_000
 _MAX_STEPS_ESTIMATE = 1e10
 #: The arrays per output frame that the binding copies.
 _FRAME_ARRAYS = ("h", "dh", "rho", "u", "P", "X")
+_ERR_NAMES = ("kinetic_err", "momentum_err", "u_l1_err")
 _FRAME_SCALARS = ("kinetic", "momentum", "internal", "dissipated", "swept",
                   "residual", "vacuum_fix", "entropy_fix", "head", "front")
 
@@ -114,6 +118,41 @@ class Solution:
 
     Run: ``steps``, ``seconds`` (wall time of the C run), ``cells`` (the
     resolution N), ``cell_updates``, and ``params`` (every input and option).
+
+    Error estimates, arrays over k, with ``rtol`` (else None):
+    ``kinetic_err``, ``momentum_err`` (absolute) and ``u_l1_err`` (of the
+    L1 norm of u over the mass, sum |u| dh, absolute): the differences from
+    a run at half the resolution, which bound the error where it falls at
+    least like 1/N (simulate).
+
+    ``info`` (counters of the run):
+
+    steps, cell_updates, seconds
+        as above.
+    cells_max
+        the most active cells at any time.
+    dt_min, dt_max
+        the shortest and longest time step.
+    fallbacks
+        faces solved by the two-rarefaction or two-shock branch of the
+        Riemann solver instead of the acoustic one.
+    repairs
+        faces recomputed at first order by the a-posteriori repair of
+        cells that a second-order step made non-physical.
+    entropy_cells
+        cell updates in which the dual-energy switch took the isentropic
+        internal energy.
+    vacuum_faces
+        Riemann problems whose sides separated faster than their escape
+        speeds (P* = 0, vacuum between the fronts).
+    terminal
+        only for delta > 0 and an output beyond tau = TAU_TERMINAL (1e90):
+        ``{"t", "tau", "kinetic_to_come"}``, the time the run stopped at
+        (later outputs carry its state) and the estimated change of the
+        kinetic energy still to come after it.
+    rtol
+        only with ``rtol``: ``{"rtol", "cells", "runs"}``, the resolution
+        chosen and the cells of every run made to choose it.
     """
 
     t: np.ndarray
@@ -142,6 +181,23 @@ class Solution:
     cell_updates: int
     info: dict = field(default_factory=dict)
     params: dict = field(default_factory=dict)
+    kinetic_err: Optional[np.ndarray] = None
+    momentum_err: Optional[np.ndarray] = None
+    u_l1_err: Optional[np.ndarray] = None
+
+    def __repr__(self) -> str:
+        t = self.t
+        times = (f"[{t[0]:.4g}]" if len(t) == 1 else
+                 f"[{t[0]:.4g} ... {t[-1]:.4g}] ({len(t)} times)")
+        last = (f", KE={self.kinetic[-1]:.8g}, momentum={self.momentum[-1]:.8g}"
+                if len(t) else "")
+        err = (f", kinetic_err={self.kinetic_err[-1]:.2g}"
+               if self.kinetic_err is not None and len(t) else "")
+        return (f"Solution(gamma={self.gamma:.6g}, delta={self.delta:.6g}, t={times}, "
+                f"cells={self.cells}, steps={self.steps}, seconds={self.seconds:.3g}"
+                f"{last}{err})")
+
+    __str__ = __repr__
 
     # -- convenience ---------------------------------------------------
     @property
@@ -178,6 +234,9 @@ class Solution:
                           else np.zeros(0, dtype=np.float64))
         for name in _FRAME_SCALARS + ("steps_at", "cell_updates_at", "n_cells"):
             data[name] = getattr(self, name)
+        for name in _ERR_NAMES:
+            if getattr(self, name) is not None:
+                data[name] = getattr(self, name)
         meta = {"steps": self.steps, "seconds": self.seconds,
                 "cells": self.cells, "cell_updates": self.cell_updates,
                 "info": self.info, "params": self.params,
@@ -215,7 +274,8 @@ def load(path) -> Solution:
             scalars = {name: z[name].copy() if name in z.files
                        else np.zeros(len(z["t"])) for name in
                        _FRAME_SCALARS + ("steps_at", "cell_updates_at", "n_cells")}
-            return Solution(t=z["t"].copy(), **fields, **scalars,
+            errs = {name: z[name].copy() for name in _ERR_NAMES if name in z.files}
+            return Solution(t=z["t"].copy(), **fields, **scalars, **errs,
                             steps=int(meta["steps"]), seconds=float(meta["seconds"]),
                             cells=int(meta["cells"]),
                             cell_updates=int(meta["cell_updates"]),
@@ -226,28 +286,57 @@ def load(path) -> Solution:
 
 
 class _Progress:
-    """A one-line text progress bar on stderr."""
+    """A tqdm bar over the work of a run: the mesh cells the head has crossed
+    (one step each at cfl = 1, and the cost of a run grows with them), not
+    t, which for delta > 0 would race ahead of the work (it grows like
+    ln tau)."""
 
-    def __init__(self, t_end: float, stream=None):
-        self.t_end = t_end
-        self.stream = stream or sys.stderr
-        self.t_start = time.perf_counter()
+    def __init__(self, o: "_Options"):
+        from tqdm.auto import tqdm
+        self.o = o
+        self.total = max(1, int(math.ceil(_head_cells(o, float(o.t[-1])))))
+        self.bar = tqdm(total=self.total, desc="expwave.simulate", unit="cell",
+                        leave=True)
+        self.done = 0
 
     def __call__(self, t: float, steps: int) -> None:
-        frac = min(1.0, t / self.t_end) if self.t_end > 0 else 1.0
-        n = int(30 * frac)
-        self.stream.write(f"\rexpwave.simulate [{'#' * n}{'.' * (30 - n)}] "
-                          f"{100 * frac:5.1f}%  t = {t:.4g}  steps = {steps}  "
-                          f"{time.perf_counter() - self.t_start:.1f} s")
-        self.stream.flush()
+        now = min(self.total, int(_head_cells(self.o, t)))
+        if now > self.done:
+            self.bar.update(now - self.done)
+            self.done = now
+        self.bar.set_postfix_str(f"t = {t:.4g}, steps = {steps}", refresh=False)
 
-    def close(self) -> None:
-        self(self.t_end, 0)
-        self.stream.write("\n")
-        self.stream.flush()
+    def close(self, steps=None) -> None:
+        if self.done < self.total:
+            self.bar.update(self.total - self.done)
+        if steps is not None:
+            self.bar.set_postfix_str(f"t = {float(self.o.t[-1]):.4g}, steps = {steps}",
+                                     refresh=False)
+        self.bar.close()
 
 
-def _as_int(value, name: str, lo: int, hi: int) -> int:
+def _design_head(delta: float, t_last: float) -> float:
+    """The span of the designed mesh (solver/mesh.c, ew_sv_design_head)."""
+    H = float(_core.wave_head(t_last, delta)) if delta > 0 else t_last
+    if delta > 0:
+        H = min(H, math.log(_core.SOLVER_GRADED_TAU) / delta)
+    return H
+
+
+def _head_cells(o: "_Options", t: float) -> float:
+    """Index of the mesh face the exact head (12) has reached at t: the
+    cells of the active region, and the steps at cfl = 1."""
+    N, d = o.cells, o.delta
+    Hd = _design_head(d, float(o.t[-1]))
+    H = (math.log1p(d * t) / d if d > 0 else t) if t > 0 else 0.0
+    q = o.grading if o.mesh == "graded" else 1.0
+    if H <= Hd:
+        return N * (H / Hd) ** (1.0 / q)
+    last = Hd if N == 1 else -Hd * math.expm1(q * math.log1p(-1.0 / N))  # H - h_(N-1)
+    return N + (H - Hd) / last
+
+
+def _as_int(value, name: str, lo: int, hi: int, shown_hi=None) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         if isinstance(value, (float, np.floating)) and float(value).is_integer():
             value = int(value)
@@ -255,7 +344,8 @@ def _as_int(value, name: str, lo: int, hi: int) -> int:
             raise TypeError(f"{name} must be an integer, not {type(value).__name__}")
     value = int(value)
     if not lo <= value <= hi:
-        raise ValueError(f"{name} must be in [{lo}, {hi}], got {value}")
+        raise ValueError(f"{name} must be in [{lo}, {hi if shown_hi is None else shown_hi}], "
+                         f"got {value}")
     return value
 
 
@@ -341,7 +431,8 @@ def _parse_options(gamma, delta, t, cells, order, mesh, cfl, t0, limiter, rieman
     b_lo, b_hi = _core.SOLVER_BUFFER_RANGE
     return _Options(
         gamma=g, delta=d, t=tt,
-        cells=DEFAULT_CELLS if cells is None else _as_int(cells, "cells", 1, 2 ** 62),
+        cells=DEFAULT_CELLS if cells is None else _as_int(cells, "cells", 1, 2 ** 62,
+                                                          _core.SOLVER_MAX_CELLS),
         order=_as_int(order, "order", 1, 2), mesh=_as_name(mesh, "mesh"),
         cfl=_DEFAULTS["cfl"] if cfl is None else _as_real(cfl, "cfl", 0.0, 1.0,
                                                           lo_open=True),
@@ -358,7 +449,8 @@ def _check_resources(o: _Options) -> None:
     range of cells; ValueError for a run that would need too many steps."""
     # The workspace as the C core allocates it, plus the copies of the
     # fields at each output time (at most the allocated cells each).
-    work, cap = _core.workspace_bytes(cells=o.cells, buffer=o.buffer)
+    n_eff = int(min(_head_cells(o, float(o.t[-1])), 2.0 ** 62)) + 1
+    work, cap = _core.workspace_bytes(cells=max(o.cells, n_eff), buffer=o.buffer)
     need = work + 8.0 * len(_FRAME_ARRAYS) * cap * o.t.size
     try:
         avail = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
@@ -372,7 +464,7 @@ def _check_resources(o: _Options) -> None:
     # At cfl = 1 a run takes about 1.6 N steps (the head crosses one cell
     # per step); a smaller cfl multiplies that.  Refuse runs that could not
     # end in any reasonable time rather than start them.
-    steps_est = 2.0 * (o.cells + o.buffer) / o.cfl
+    steps_est = 2.0 * (max(o.cells, n_eff) + o.buffer) / o.cfl
     if o.max_steps == 0 and steps_est > _MAX_STEPS_ESTIMATE:
         raise ValueError(f"cfl = {o.cfl!r} with cells = {o.cells} would need about "
                          f"{steps_est:.1e} time steps (more than "
@@ -382,18 +474,65 @@ def _check_resources(o: _Options) -> None:
 
 def _run(o: _Options, progress: bool, callback):
     """The C run: (frames, info), with the progress bar and the callback."""
-    bar = _Progress(float(o.t[-1])) if progress else None
+    bar = _Progress(o) if progress else None
     if bar is not None and callback is not None:
         def monitor(tm, steps):
             bar(tm, steps)
             callback(tm, steps)
     else:
         monitor = bar if bar is not None else callback
+    info = None
     try:
-        return _core.solve(**o.core_kwargs(), monitor=monitor, interval=0.05)
+        frames, info = _core.solve(**o.core_kwargs(), monitor=monitor, interval=0.05)
+        return frames, info
     finally:
         if bar is not None:
-            bar.close()
+            bar.close(None if info is None else int(info["steps"]))
+
+
+#: For delta > 0 the run stops at tau = TAU_TERMINAL: beyond it products of
+#: the state (C P ~ tau^-3 next to the head, and the same order in the
+#: cold tail) leave the range of doubles (measured: the run breaks near
+#: tau = 1e108).  Later output times get the values at TAU_TERMINAL, once
+#: the kinetic energy is shown to have converged there (_terminal).
+TAU_TERMINAL = 1e90
+#: ... to this relative change still to come (estimated from the last
+#: decades, KE = E_inf - A tau^-(gamma-1)).
+_TERMINAL_RTOL = 1e-6
+
+
+def _terminal_split(o: _Options):
+    """(options of the run that is integrated, index map of the requested
+    outputs onto its frames, t_cap or None)."""
+    if not (o.delta > 0 and 1.0 + o.delta * float(o.t[-1]) > TAU_TERMINAL):
+        return o, None, None
+    t_cap = (TAU_TERMINAL - 1.0) / o.delta
+    t_dec = (TAU_TERMINAL / 1e10 - 1.0) / o.delta   # for the convergence estimate
+    run_t = np.unique(np.concatenate([np.minimum(o.t, t_cap), [t_dec, t_cap]]))
+    run_t = run_t[run_t >= o.t0]
+    if run_t[0] == 0.0:
+        run_t = run_t[1:]
+    idx = np.searchsorted(run_t, np.minimum(o.t, t_cap))
+    return replace(o, t=np.ascontiguousarray(run_t)), idx, t_cap
+
+
+def _terminal_check(o: _Options, run: _Options, frames, t_cap: float) -> dict:
+    """The kinetic energy still to come after t_cap, from its change over the
+    last 10 decades of tau and the exponent gamma - 1 of its approach
+    (README, "Kinetic energy at late times"); ValueError if it exceeds
+    _TERMINAL_RTOL."""
+    k_cap = int(np.searchsorted(run.t, t_cap))
+    k_dec = k_cap - 1 if run.t[k_cap - 1] < t_cap else k_cap
+    K1, K0 = frames[k_cap]["kinetic"], frames[k_dec]["kinetic"]
+    r = 10.0 ** (-10.0 * (o.gamma - 1.0))
+    remaining = abs(K1 - K0) * r / (1.0 - r) if r < 1.0 else math.inf
+    if not remaining <= _TERMINAL_RTOL * abs(K1):
+        raise ValueError(
+            f"t = {float(o.t[-1])!r}: tau = 1 + delta t beyond {TAU_TERMINAL:.0e} cannot be "
+            f"integrated (the state underflows) and the kinetic energy at gamma = {o.gamma!r} "
+            f"is still changing there (about {remaining / abs(K1):.1e} relative still to "
+            f"come); t must be at most {t_cap!r}")
+    return {"t": t_cap, "tau": TAU_TERMINAL, "kinetic_to_come": remaining}
 
 
 def _solution(o: _Options, frames, info) -> Solution:
@@ -411,12 +550,12 @@ def _solution(o: _Options, frames, info) -> Solution:
         cell_updates=int(info["cell_updates"]), info=dict(info), params=o.params())
 
 
-def simulate(gamma, delta, t, cells=None, order=_DEFAULTS["order"],
+def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
              mesh=_DEFAULT_NAME["mesh"], cfl=None, progress=False, callback=None, *,
              t0=_DEFAULTS["t0"], limiter=_DEFAULT_NAME["limiter"],
              riemann=_DEFAULT_NAME["riemann"], grading=GRADING,
              buffer=_DEFAULTS["buffer"], max_steps=_DEFAULTS["max_steps"],
-             dual_energy=DUAL_ENERGY) -> Solution:
+             dual_energy=DUAL_ENERGY, rtol=None) -> Solution:
     """Solve the model equations (8) from the initial discontinuity.
 
     The gas at rest (rho = 1, u = 0, P = 1) fills h > 0 at t = 0; vacuum
@@ -485,10 +624,127 @@ def simulate(gamma, delta, t, cells=None, order=_DEFAULTS["order"],
     KeyboardInterrupt
         On Ctrl-C, within about 0.1 s.
     """
+    gamma, delta, t = _physics_arguments(gamma, delta, t)
+    if rtol is not None:
+        if cells is not None:
+            raise ValueError("simulate: give cells or rtol, not both")
+        tol = _as_real(rtol, "rtol", _RTOL_RANGE[0], _RTOL_RANGE[1])
     o = _parse_options(gamma, delta, t, cells, order, mesh, cfl, t0, limiter, riemann,
                        grading, buffer, max_steps, dual_energy)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
-    _check_resources(o)
-    frames, info = _run(o, progress, callback)
+    if rtol is not None:
+        return _simulate_rtol(o, tol, progress, callback)
+    return _simulate_options(o, progress, callback)
+
+
+#: rtol in [1e-9, 0.1]
+_RTOL_RANGE = (1e-9, 0.1)
+#: The first resolution tried by rtol, and the largest it may choose.
+_RTOL_FIRST_CELLS = 64
+_RTOL_MAX_CELLS = 200_000
+
+
+def _u_l1_distance(a: dict, b: dict) -> float:
+    """sum |u_a - u_b| dh with a remapped conservatively onto the cells of b
+    (the overlap of their active regions; beyond it both are at rest)."""
+    fa = np.concatenate([[0.0], np.cumsum(a["dh"])])
+    fb = np.concatenate([[0.0], np.cumsum(b["dh"])])
+    Fa = np.concatenate([[0.0], np.cumsum(a["u"] * a["dh"])])
+    top = min(fa[-1], fb[-1])
+    fb = fb[fb <= top]
+    ua = np.diff(np.interp(fb, fa, Fa)) / np.diff(fb)
+    return float(np.sum(np.abs(ua - b["u"][:len(fb) - 1]) * np.diff(fb)))
+
+
+def _rtol_estimates(fine: Solution, coarse: Solution):
+    """kinetic_err, momentum_err, u_l1_err per output time and the largest
+    ratio of an estimate to rtol times its quantity."""
+    kin = np.abs(fine.kinetic - coarse.kinetic)
+    mom = np.abs(fine.momentum - coarse.momentum)
+    ul1 = np.array([_u_l1_distance({"dh": fine.dh[k], "u": fine.u[k]},
+                                   {"dh": coarse.dh[k], "u": coarse.u[k]})
+                    for k in range(len(fine.t))])
+    norm = np.array([np.sum(np.abs(u) * dh) for u, dh in zip(fine.u, fine.dh)])
+    return kin, mom, ul1, norm
+
+
+def _simulate_rtol(o: _Options, rtol: float, progress: bool, callback) -> Solution:
+    """Resolution from the error: runs at N and N/2 give the estimates
+    (their differences, which bound the error of the N run wherever it
+    falls at least like 1/N; measured orders 1.8-3); N grows by the error
+    model e ~ N^-2 with a margin of 1.2 until every estimate at every
+    output time is within rtol of its quantity."""
+    N, runs = _RTOL_FIRST_CELLS, []
+    while True:
+        fine = _simulate_options(replace(o, cells=N), progress, callback)
+        coarse = _simulate_options(replace(o, cells=N // 2), False, callback)
+        runs += [N, N // 2]
+        kin, mom, ul1, norm = _rtol_estimates(fine, coarse)
+        live = fine.kinetic > 0
+        ratio = max([0.0] + [float(np.max(e[live] / (rtol * q[live])))
+                             for e, q in ((kin, fine.kinetic), (mom, fine.momentum),
+                                          (ul1, norm)) if np.any(live)])
+        if ratio <= 1.0:
+            break
+        N_new = int(math.ceil(1.2 * N * ratio ** (1.0 / 2.0) / 2.0)) * 2
+        N_new = max(N_new, N + 2)
+        if N_new > _RTOL_MAX_CELLS:
+            raise ValueError(f"rtol = {rtol!r}: the estimated error at cells = {N} is "
+                             f"{ratio:.2g} rtol; reaching rtol would need more than "
+                             f"{_RTOL_MAX_CELLS} cells")
+        N = N_new
+    fine.kinetic_err, fine.momentum_err, fine.u_l1_err = kin, mom, ul1
+    fine.info = dict(fine.info, rtol={"rtol": rtol, "cells": N, "runs": runs})
+    fine.params = dict(fine.params, rtol=rtol)
+    return fine
+
+
+def _simulate_options(o: _Options, progress: bool, callback) -> Solution:
+    """One run with validated options."""
+    run, idx, t_cap = _terminal_split(o)
+    _check_resources(run)
+    if o.cells < _MIN_ACCURATE_CELLS:
+        warnings.warn(f"simulate: cells = {o.cells} cannot give 10 % accuracy (the kinetic "
+                      f"energy is off by up to 80 % at 1 cell, 14 % at 8; use at least "
+                      f"{_MIN_ACCURATE_CELLS})", AccuracyWarning, stacklevel=4)
+    frames, info = _run(run, progress, callback)
+    info = dict(info)
+    if idx is not None:
+        info["terminal"] = _terminal_check(o, run, frames, t_cap)
+        frames = [_terminal_frame(frames[j], float(tk), o, t_cap)
+                  for j, tk in zip(idx, o.t)]
     return _solution(o, frames, info)
+
+
+#: Below this many cells the kinetic energy is off by more than 10 % in some
+#: case (measured, gamma in {1.1, 4/3, 5/3}, delta t up to 1e6: 14 % at 8
+#: cells, at most 5.6 % at 12); simulate warns with AccuracyWarning.
+_MIN_ACCURATE_CELLS = 12
+
+
+def _terminal_frame(f: dict, tk: float, o: _Options, t_cap: float) -> dict:
+    """The frame of an output time tk > t_cap: the state at t_cap (fields,
+    head, front and positions belong to t_cap; the integrals have
+    converged, _terminal_check)."""
+    return f
+
+
+def _physics_arguments(gamma, delta, t):
+    """simulate(c, t) with c a Coefficients: gamma and delta from it."""
+    from .coefficients import Coefficients
+    if isinstance(gamma, Coefficients):
+        c = gamma
+        if t is None:
+            t, delta = delta, None
+        if delta is not None:
+            raise TypeError("simulate: give either a Coefficients (which carries delta) "
+                            "or gamma and delta, not both")
+        if np.ndim(c.gamma) != 0:
+            raise ValueError("simulate: the Coefficients must be scalar (one closure), "
+                             f"got gamma of shape {np.shape(c.gamma)}")
+        gamma, delta = c.gamma, c.delta
+    if delta is None or t is None:
+        raise TypeError("simulate: delta and t are required (or pass a Coefficients "
+                        "and t)")
+    return gamma, delta, t

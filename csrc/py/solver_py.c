@@ -7,6 +7,7 @@
  * The options are keyword-only; those not given take the defaults of
  * ew_solver_config_init.  The settings (SOLVER_DEFAULTS, SOLVER_MESHES,
  * SOLVER_LIMITERS, SOLVER_RIEMANN, SOLVER_MAX_CELLS, SOLVER_GRADING_RANGE,
+ * SOLVER_GRADED_TAU,
  * SOLVER_BUFFER_RANGE) and workspace_bytes(cells, buffer) are exported
  * from expwave.h, so that the Python layer writes none of them again.
  *
@@ -366,7 +367,9 @@ add_settings_impl(PyObject *m)
                                                 EW_SOLVER_GRADING_MAX)) < 0
             || PyModule_AddObject(m, "SOLVER_BUFFER_RANGE",
                                   Py_BuildValue("(ii)", EW_SOLVER_BUFFER_MIN,
-                                                EW_SOLVER_BUFFER_MAX)) < 0)
+                                                EW_SOLVER_BUFFER_MAX)) < 0
+            || PyModule_AddObject(m, "SOLVER_GRADED_TAU",
+                                  PyFloat_FromDouble(EW_SOLVER_GRADED_TAU)) < 0)
            ? -1 : 0;
 }
 

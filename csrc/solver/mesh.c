@@ -1,12 +1,23 @@
 /*
  * mesh.c -- the mass grid of the solver and its fixed geometry.
  *
- * The mesh is designed for the disturbed region [0, H] at the last output
- * time, H = H(t_last) of (12), with N cells:
+ * The mesh is designed for the disturbed region [0, H] with N cells:
  *   uniform:  h_i = H i/N
  *   graded:   h_i = H (i/N)^q
- * Beyond H (the buffer ahead of the head) the size of the last cell
- * repeats.  Being Lagrangian, the grid never moves in h.
+ * with H = H(t_last) of (12), but for delta > 0 at most H at
+ * tau = EW_SOLVER_GRADED_TAU (10), ln(10)/delta.  Beyond H the mass of the
+ * last cell repeats: the active region grows into these cells as the head
+ * advances.  So for delta > 0 the resolution is a property of the flow,
+ * about N/(q ln 10) cells per unit of x = delta h = ln tau where the head
+ * has passed after tau = 10 (35 for N = 200), whatever the last output
+ * time: a later end time adds cells instead of coarsening the whole run
+ * (it did: KE at tau = 1e3 in a run to 1e40 at N = 200 was 0.235848
+ * against 0.236124 converged).  It also keeps every cell lighter than
+ * 2/delta, which the time average of the sink pressure (solver/source.c)
+ * needs: at N = 200 a mesh designed for t = 1e300 had cells of mass 2.4
+ * near h = 80 and broke there at t = 1.9e33.  At delta = 0 the flow is
+ * self-similar and the mesh spans H(t_last).  Being Lagrangian, the grid
+ * never moves in h.
  *
  * Why a power law and not a geometric progression: near the vacuum the
  * solution behaves like a power of h, rho ~ h^(2/(gamma+1)) and

@@ -237,6 +237,16 @@ void ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell,
 /* Wall-clock seconds (for the cost in ew_solver_info). */
 double ew_sv_now(void);
 
+/* The span of the designed mesh (solver/mesh.c): H(t_last), but for
+   delta > 0 at most H at tau = EW_SOLVER_GRADED_TAU, ln(tau_g)/delta. */
+static inline double
+ew_sv_design_head(double delta, double t_last)
+{
+    const double Hg = log(EW_SOLVER_GRADED_TAU) / delta;
+    const double H = ew_head_of(t_last, delta);
+    return (delta > 0.0 && H > Hg) ? Hg : H;
+}
+
 /* H(t) of (12) is ew_head_of (common/ew_internal.h); its inverse, the time
    at which the head reaches h (for y = delta h < 2^-30 the series
    h (1 + y/2 + y^2/6): expm1(y)/delta loses every digit when delta is

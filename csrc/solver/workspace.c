@@ -269,7 +269,7 @@ params_impl(ew_sv_params *p, const ew_solver_config *c, double t_last)
     p->eta = c->dual_energy;
     p->mesh = c->mesh;
     p->grading = c->grading;
-    p->H_design = ew_head_of(t_last, c->delta);
+    p->H_design = ew_sv_design_head(c->delta, t_last);
     p->N = c->cells;
     p->buffer = c->buffer;
 }
