@@ -42,13 +42,14 @@ from . import _core
 from .errors import AccuracyWarning
 from ._validate import as_real_array, as_real_scalar, check_gamma, check_range
 
-__all__ = ["Solution", "simulate", "load", "DEFAULT_CELLS", "GRADING", "DUAL_ENERGY"]
+__all__ = ["Solution", "simulate", "load", "DEFAULT_CELLS", "GRADING", "DUAL_ENERGY",
+           "TAU_TERMINAL"]
 
-#: Default resolution of the disturbed region at the last output time.
+#: Default resolution of the designed region (simulate, ``cells``).
 #: Measured (delta = 1, order 2, graded mesh): the kinetic energy at
-#: tau = 10, 100, 1000 differs from its converged value by at most 7e-5
-#: (gamma = 5/3) and 2.6e-4 (gamma = 4/3) relative, with cells = 200;
-#: the momentum is exact.  So 200 gives "about 1e-3" with a margin of 4.
+#: tau = 10, 100, 1000 differs from its converged value by about 1e-5
+#: (gamma = 5/3) and 7e-5 (gamma = 4/3) relative with cells = 200; the
+#: momentum is exact.
 DEFAULT_CELLS = 200
 
 # The settings of the scheme (option names, limits, defaults) are those of
@@ -563,21 +564,45 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
 
     Parameters
     ----------
-    gamma : float
-        Adiabatic exponent, in (1, 5/3].
+    gamma : float or Coefficients
+        Adiabatic exponent, in (1, 5/3]; or a scalar :class:`Coefficients`
+        (``simulate(c, t)``), which gives gamma and delta.
     delta : float
         Dissipation parameter (8d), in [0, inf). 0 gives the classical
-        centred rarefaction (13).
+        centred rarefaction (13). Not given with a Coefficients.
     t : float or sequence of float
         Output time(s): finite, >= 0, strictly increasing, last one > 0.
         Every output is exactly at its time (the last step is clipped).
+        Any finite t: for delta > 0 the run stops at tau = 1 + delta t =
+        :data:`TAU_TERMINAL` (1e90; beyond it the state would underflow),
+        and later outputs carry the state there, where every integral has
+        converged (``info["terminal"]`` says where and how much kinetic
+        energy is still to come; ValueError if that is more than 1e-6 of
+        it, as for gamma below about 1.07).
     cells : int, optional
-        Resolution N: cells in the disturbed region 0 < h < H(t[-1]) at the
-        last output time, in [1, 1e7]. Default :data:`DEFAULT_CELLS` (200),
-        which gives a relative error of at most about 3e-4 in the kinetic
-        energy for gamma in [4/3, 5/3] and delta t up to 1e3; the momentum
-        is exact at every resolution. A request whose arrays would not fit
-        in memory raises MemoryError (checked before the range).
+        Resolution N, in [1, 1e7]: cells of the designed (graded) region
+        0 < h < H(min(t[-1], t_10)), t_10 = 9/delta the time of tau = 10
+        (any t[-1] at delta = 0).  Beyond it the head meets cells of the
+        mass of the last designed one, added as it advances: about
+        N/(2.5 ln 10) = 0.17 N cells per unit of ln tau, so the error at a
+        time does not depend on later output times.  Default
+        :data:`DEFAULT_CELLS` (200): relative errors of the kinetic energy
+        of 1e-5 (gamma = 5/3) to 7e-5 (4/3) at tau = 10 ... 1e3 and about
+        1e-5 to tau = 1e8; the momentum is exact at every resolution. Fewer
+        than 12 cells warn with :class:`AccuracyWarning`. A request whose
+        arrays would not fit in memory raises MemoryError (checked before
+        the range). Not given with ``rtol``.
+    rtol : float, optional, keyword-only
+        Relative tolerance in [1e-9, 0.1] instead of ``cells``: the run is
+        repeated at N and N/2 cells, N chosen from the error model
+        e ~ N^-2 (starting at 64), until at every output time the
+        differences of the kinetic energy, of the momentum and of the
+        field u (in L1 over the mass, the N/2 run remapped) are within
+        rtol of the kinetic energy, the momentum and sum |u| dh.  They are
+        returned as ``kinetic_err``, ``momentum_err`` and ``u_l1_err``;
+        they bound the error of the returned (N) run wherever it falls at
+        least like 1/N (measured: true error 0.33-0.44 of the estimate at
+        delta = 0).  Cost: about 1.25 runs at the N chosen.
     order : {1, 2}
         1: donor cell; 2 (default): MUSCL-Hancock with the MC limiter.
     mesh : {"graded", "uniform"}
@@ -592,7 +617,8 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         2 (cells + buffer) / cfl) is refused with ValueError unless
         ``max_steps`` is set.
     progress : bool
-        Show a progress bar on stderr.
+        Show a tqdm progress bar (terminal or Jupyter) over the work: the
+        mesh cells the head has crossed, one step each.
     callback : callable, optional
         ``callback(t, steps)``, called about every 0.05 s of wall time from
         the running solver. An exception raised in it stops the run and
