@@ -495,7 +495,7 @@ def _run(o: _Options, progress: bool, callback):
 #: the state (C P ~ tau^-3 next to the head, and the same order in the
 #: cold tail) leave the range of doubles (measured: the run breaks near
 #: tau = 1e108).  Later output times get the values at TAU_TERMINAL, once
-#: the kinetic energy is shown to have converged there (_terminal).
+#: the kinetic energy is shown to have converged there (_terminal_check).
 TAU_TERMINAL = 1e90
 #: ... to this relative change still to come (estimated from the last
 #: decades, KE = E_inf - A tau^-(gamma-1)).

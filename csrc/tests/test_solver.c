@@ -53,6 +53,12 @@ check_frame(const ew_solver_frame *f, void *vctx)
     EW_CHECK(t, f->kinetic <= f->swept, "energy bound at t = %g", f->t);
     EW_CHECK(t, fabs(f->residual - f->vacuum_fix - f->entropy_fix) <= 1e-12 * sw,
              "budget closes: %g", f->residual - f->vacuum_fix - f->entropy_fix);
+    /* the front moves at the escape speed for every delta (solver/boundary.c);
+       before the fan covers cell 0 (the first steps, t < h_1) it follows the
+       vacuum Riemann solution, which leaves 1.7e-11 relative at t = 0.5 */
+    EW_CHECK_REL(t, f->front, -2.0 / (c->gamma - 1.0) * f->t, 1e-10,
+                 "front = -U t");
+    EW_CHECK(t, f->n > 0 && f->X[0] - f->front > 0.0, "cell 0 behind the front");
     return 0;
 }
 
