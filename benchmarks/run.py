@@ -13,11 +13,19 @@ import sys
 import time
 
 HERE = pathlib.Path(__file__).resolve().parent
+#: Benchmarks that need software beyond the project's dependencies; they skip
+#: with a message when it is missing, a failure does not fail the run, and
+#: ``--no-optional`` leaves them out.
+OPTIONAL = {"bench_pyclaw"}
 
 
 def main(argv=None):
     only = set(argv or sys.argv[1:])
+    skip_optional = "--no-optional" in only
+    only.discard("--no-optional")
     scripts = sorted(p for p in HERE.glob("bench_*.py") if not only or p.stem in only)
+    if skip_optional:
+        scripts = [p for p in scripts if p.stem not in OPTIONAL]
     if not scripts:
         print("no benchmarks found", file=sys.stderr)
         return 1
@@ -30,7 +38,9 @@ def main(argv=None):
         t0 = time.perf_counter()
         rc = subprocess.call([sys.executable, str(path)], cwd=HERE, env=env)
         print(f"--- {path.name}: exit {rc}, {time.perf_counter() - t0:.1f} s wall", flush=True)
-        if rc:
+        if rc and path.stem in OPTIONAL:
+            print(f"--- {path.name} is optional: its failure is not counted", flush=True)
+        elif rc:
             failed.append(path.name)
     if failed:
         print("failed: " + ", ".join(failed), file=sys.stderr)
