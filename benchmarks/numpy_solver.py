@@ -2,7 +2,8 @@
 
 This is a straightforward transcription of ``csrc/solver/*.c``,
 ``csrc/solver/reconstruct.c`` and ``csrc/solver/riemann.c``: the same mesh (uniform or
-graded h_i = H (i/N)^q, the last cell repeated beyond H), the same start
+graded h_i = H (i/N)^q with H at the last output or, for delta > 0, at
+tau = 10 if that is earlier, the last cell repeated beyond H), the same start
 (discontinuity, or cell averages of (13) at t0), the same Strang splitting
 sink(dt/2) hydro(dt) sink(dt/2) with the exact sink and the time-averaged
 flux pressure, the same MUSCL-Hancock reconstruction (MC, minmod or van Leer
@@ -91,7 +92,10 @@ class Solver:
         self.limit = _LIMITERS[limiter]
         self.two_rarefaction_only = riemann == "two-rarefaction"
         self.N, self.buffer = int(cells), int(buffer)
+        # the designed span (solver/mesh.c): for delta > 0 at most H at tau = 10
         self.H = self.head_exact(t_last)
+        if self.delta > 0:
+            self.H = min(self.H, math.log(10.0) / self.delta)
         self.cap = self.N + self.buffer + max(self.N // 8, 64)
         for name in _STATE:
             setattr(self, name, np.zeros(self.cap + 4))
