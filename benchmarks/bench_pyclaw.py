@@ -220,8 +220,8 @@ def check_same_problem(lines):
                  f"{np.max(np.abs(rho[ahead] - 1)):.1e}, max|u| = {np.max(np.abs(u[ahead])):.1e}, "
                  f"max|P tau^2 - 1| = {np.max(np.abs(G * p[ahead] * tau ** 2 - 1)):.1e}")
     s = expwave.simulate(G, 1.0, 9.0)
-    a = s.h[-1] > H + 0.5
-    lines.append(f"  expwave, same: max|rho - 1| = {np.max(np.abs(s.rho[-1][a] - 1)):.1e}, "
+    a = s.h[-1] > H + 2.0 * s.dh[-1][-1]      # its active region ends 8 cells ahead
+    lines.append(f"  expwave, h > H + 2 cells: max|rho - 1| = {np.max(np.abs(s.rho[-1][a] - 1)):.1e}, "
                  f"max|u| = {np.max(np.abs(s.u[-1][a])):.1e}, "
                  f"max|P tau^2 - 1| = {np.max(np.abs(s.P[-1][a] * tau ** 2 - 1)):.1e}")
     Ke = 2.0 * 9.0 / (G * (3.0 * G - 1.0))

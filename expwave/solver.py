@@ -673,13 +673,21 @@ _RTOL_MAX_CELLS = 200_000
 
 def _u_l1_distance(a: dict, b: dict) -> float:
     """sum |u_a - u_b| dh with a remapped conservatively onto the cells of b
-    (the overlap of their active regions; beyond it both are at rest)."""
+    (the overlap of their active regions; beyond it both are at rest).
+
+    The remap integrates a's u over b's cells through its cumulative
+    integral F(h) = int_0^h u dh', exact at a's faces and interpolated
+    monotonically (PCHIP) between them: a piecewise-constant remap (linear
+    F) would add a first-order error where the faces of the two meshes do
+    not coincide (measured: 1-2e-6 relative in L1(u) at 1500-10000 cells
+    against 25600, where nested meshes give 1.9e-8 to 1.5e-6)."""
+    from scipy.interpolate import PchipInterpolator
     fa = np.concatenate([[0.0], np.cumsum(a["dh"])])
     fb = np.concatenate([[0.0], np.cumsum(b["dh"])])
     Fa = np.concatenate([[0.0], np.cumsum(a["u"] * a["dh"])])
     top = min(fa[-1], fb[-1])
     fb = fb[fb <= top]
-    ua = np.diff(np.interp(fb, fa, Fa)) / np.diff(fb)
+    ua = np.diff(PchipInterpolator(fa, Fa)(fb)) / np.diff(fb)
     return float(np.sum(np.abs(ua - b["u"][:len(fb) - 1]) * np.diff(fb)))
 
 
