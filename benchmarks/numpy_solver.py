@@ -518,7 +518,8 @@ class Solver:
                 t1 = t_k if last else (t_sync if synced else t + dt)
                 dt = t1 - t
                 # Step 2. sink, first half (and whether the fan covers cell 0)
-                self.edge = self.head_exact(t) + kink >= self.hf[1] * (1.0 - 1e-9)
+                self.edge = (self.order == 2 and self.limit is _limit_mc
+                             and self.head_exact(t) + kink >= self.hf[1] * (1.0 - 1e-9))
                 self.sink(0.5 * dt)
                 # Step 3. hydro
                 Pinf = 1.0 / ((1.0 + delta * t) * (1.0 + delta * t1))

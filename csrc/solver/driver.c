@@ -194,9 +194,14 @@ strang_step_impl(ew_solver_workspace *w, double t1, int synced)
         w->info.dt_max = dt;
     /* whether the fan covers cell 0 (the vacuum edge of reconstruct.c and
        boundary.c); the margin makes the step that lands the head on face 1
-       count in every scaling of delta */
-    w->st.edge = ew_head_of(r->t, w->par.delta) + r->kink_offset
-                 >= w->st.hf[1] * (1.0 - 1e-9);
+       count in every scaling of delta.  Only with the default MC limiter:
+       with minmod and van Leer the edge profile met a flatter face state
+       of cell 1, which heated (entropy 25 times exact, gamma = 5/3,
+       tau = 1e3, 100 cells) and with minmod cut the steps to 1/20
+       (docs/solver.md). */
+    w->st.edge = w->cfg.order == 2 && w->cfg.limiter == EW_LIMITER_MC
+                 && ew_head_of(r->t, w->par.delta) + r->kink_offset
+                    >= w->st.hf[1] * (1.0 - 1e-9);
     sink_impl(w, r->t, 0.5 * dt);
     st = hydro_step_impl(w, dt, t1);
     if (st != EW_SUCCESS)
