@@ -598,7 +598,9 @@ def _simulate_cases():
     _sim_case("zero", "value", delta=0.0)
     _sim_case("denormal", "value", delta=5e-324)
     _sim_case("tiny-negative", "ValueError", delta=-5e-324)
-    _sim_case("huge", "FloatingPointError", name="delta", delta=1e300)
+    # delta = 1e300 (cells of mass 1e-300) and t = 1e300 run since the mesh
+    # grows with the head and the run stops at tau = 1e90 (docs/solver.md)
+    _sim_case("huge", "value", name="delta", delta=1e300)
     # t
     _sim_case("zero", "ValueError", t=0.0)
     _sim_case("zero-first", "value", t=[0.0, 1.0])
@@ -609,7 +611,7 @@ def _simulate_cases():
     _sim_case("too-many", "ValueError", t=lambda: np.linspace(1, 2, 1_000_001))
     _sim_case("huge-array", "ValueError",
               t=lambda: np.broadcast_to(1.0, (HUGE_LEN,)))
-    _sim_case("huge", "FloatingPointError", name="t", t=1e300)
+    _sim_case("huge", "value", name="t", t=1e300)
     _sim_case("0-d", "value", t=lambda: np.array(2.0), _ref=dict(t=2.0))
     _sim_case("integer", "value", t=2, _ref=dict(t=2.0))
     _sim_case("int-array", "value", t=lambda: np.array([1, 2], np.int16),
