@@ -313,7 +313,7 @@ def test_outputs_exact_times_and_save_load(tmp_path):
 
 def test_callback_progress_and_interrupt(capsys):
     calls = []
-    expwave.simulate(G53, 1.0, 999.0, cells=4000, callback=lambda t, n: calls.append(t),
+    expwave.simulate(G53, 1.0, 999.0, cells=2000, callback=lambda t, n: calls.append(t),
                      progress=True)
     assert calls and all(0 < c <= 999.0 for c in calls)
     assert "expwave.simulate" in capsys.readouterr().err
@@ -321,7 +321,7 @@ def test_callback_progress_and_interrupt(capsys):
     def stop(t, n):
         raise KeyboardInterrupt
     with pytest.raises(KeyboardInterrupt):
-        expwave.simulate(G53, 1.0, 999.0, cells=4000, callback=stop)
+        expwave.simulate(G53, 1.0, 999.0, cells=2000, callback=stop)
 
 
 @pytest.mark.parametrize("kw,exc", [

@@ -218,7 +218,8 @@ def test_closure_threads_agree_with_serial():
 # ---------------------------------------------------------------------------
 
 def _sim_long():
-    return ew.simulate(4 / 3, 1.0, [10.0, 1000.0], cells=4000)
+    # about 3600 active cells at tau = 1e3 (the mesh grows with the head)
+    return ew.simulate(4 / 3, 1.0, [10.0, 1000.0], cells=2000)
 
 
 def _summary(s):
