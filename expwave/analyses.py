@@ -137,7 +137,10 @@ class Study:
         ``progress(message)`` after every run, for a report's log.
     """
 
-    def __init__(self, cells: int = 800, terminal_cells: int = 3200,
+    # terminal_cells = 800: with the mesh growing with the head (139 cells
+    # per unit of ln tau beyond tau = 10) a run to 1e16 has about 5600
+    # cells; 3200 would give 22400 cells and 83 s per run
+    def __init__(self, cells: int = 800, terminal_cells: int = 800,
                  terminal_tau: float = 1e16, progress: Optional[Callable[[str], None]] = None):
         self.cells = int(cells)
         self.terminal_cells = int(terminal_cells)
