@@ -17,8 +17,17 @@ simulate, Solution, load
 velocity, density, density_simple, pressure, terminal_velocity, classical,
 head, tail, wave_head
     The paper's analytic solution as NumPy ufuncs (module ``analytic``).
+Scene, SceneResult
+    A scene in SI units, answered by the cheapest model that meets rtol.
 density_curve, velocity_curve, x_max, escape, composite_energy, ...
-    Its characteristic curves and integral quantities.
+    Its characteristic curves and integral quantities (the composite
+    formula's, at delta = 1).
+terminal, terminal_history, Terminal, History
+    The model's own terminal quantities and energy history for any
+    (gamma, delta), from a shipped table of solver runs.
+sweep, ensemble, ensemble_stats, SweepError
+    A callable over a grid of parameters on threads, processes or Dask;
+    mean and standard error over seeded replicas (module ``sweep``).
 
 Modules not imported here: ``expwave.analyses`` (the paper's formulas held
 against the solver), ``expwave.figures`` (the paper's Figs. 3-8 and more),
@@ -28,6 +37,7 @@ from . import _core
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, beta_min, coefficients
 from .solver import Solution, load, simulate
 from .errors import AccuracyWarning, ClosureWarning, errstate, geterr
+from .errors import DensityWarning, GravityWarning, KnudsenWarning
 from . import analytic
 from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        composite_energy, composite_momentum, density,
@@ -35,6 +45,9 @@ from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        head, paper_energy, pressure, swept_energy, tail,
                        terminal_velocity, velocity, velocity_curve, wave_head,
                        x_max)
+from .sweep import SweepError, ensemble, ensemble_stats, sweep
+
+from .tables import History, Terminal, terminal, terminal_history
 
 __version__ = _core.version
 
@@ -43,3 +56,7 @@ __all__ = ["__version__", "Coefficients", "coefficients", "beta_min",
 __all__ += ["simulate", "Solution", "load"]
 __all__ += ["errstate", "geterr", "ClosureWarning", "AccuracyWarning"]
 __all__ += ["analytic"] + list(analytic.__all__)
+from .scene import Scene, SceneResult
+__all__ += ["Scene", "SceneResult", "GravityWarning", "KnudsenWarning", "DensityWarning"]
+__all__ += ["terminal", "Terminal", "terminal_history", "History"]
+__all__ += ["sweep", "ensemble", "ensemble_stats", "SweepError"]
