@@ -38,7 +38,7 @@ against the solver), ``expwave.figures`` (the paper's Figs. 3-8 and more),
 from . import _core
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, beta_min, coefficients
 from .solver import Solution, load, simulate
-from .errors import ClosureWarning, errstate, geterr
+from .errors import AccuracyWarning, ClosureWarning, errstate, geterr
 from .errors import DensityWarning, GravityWarning, KnudsenWarning
 from .dsmc import HomogeneousCooling, ParticleSolution, dsmc, dsmc_homogeneous
 from . import analytic
@@ -57,7 +57,7 @@ __version__ = _core.version
 __all__ = ["__version__", "Coefficients", "coefficients", "beta_min",
            "KAPPA_SOLID_SPHERE"]
 __all__ += ["simulate", "Solution", "load"]
-__all__ += ["errstate", "geterr", "ClosureWarning"]
+__all__ += ["errstate", "geterr", "ClosureWarning", "AccuracyWarning"]
 __all__ += ["dsmc", "dsmc_homogeneous", "ParticleSolution", "HomogeneousCooling"]
 __all__ += ["analytic"] + list(analytic.__all__)
 from .scene import Scene, SceneResult

@@ -66,6 +66,10 @@ typedef struct {
     double *pu;        /* p* u*                                             */
 
     double *work;      /* per-cell scratch for outputs (X)                  */
+    int edge;          /* nonzero once the exact head has passed face 1:
+                          cell 0 then holds the vacuum-edge profile
+                          (solver/reconstruct.c) and face 0 moves with the exact
+                          front law u = -2/(gamma - 1) (solver/boundary.c) */
 } ew_sv_state;
 
 /* Constants of one run, shared by the parts. */
@@ -254,12 +258,29 @@ void ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell,
 /* Wall-clock seconds (for the cost in ew_solver_info). */
 double ew_sv_now(void);
 
+/* The span of the designed mesh (solver/mesh.c): H(t_last), but for
+   delta > 0 at most H at tau = EW_SOLVER_GRADED_TAU, ln(tau_g)/delta. */
+static inline double
+ew_sv_design_head(double delta, double t_last)
+{
+    const double Hg = log(EW_SOLVER_GRADED_TAU) / delta;
+    const double H = ew_head_of(t_last, delta);
+    return (delta > 0.0 && H > Hg) ? Hg : H;
+}
+
 /* H(t) of (12) is ew_head_of (common/ew_internal.h); its inverse, the time
-   at which the head reaches h: */
+   at which the head reaches h (for y = delta h < 2^-30 the series
+   h (1 + y/2 + y^2/6): expm1(y)/delta loses every digit when delta is
+   subnormal, delta h being rounded to a multiple of 2^-1074): */
 static inline double
 ew_sv_head_time(double delta, double h)
 {
-    return delta > 0.0 ? expm1(delta * h) / delta : h;
+    const double y = delta * h;
+    if (!(delta > 0.0))
+        return h;
+    if (y < 0x1p-30)
+        return h * (1.0 + y * (0.5 + y / 6.0));
+    return expm1(y) / delta;
 }
 
 #endif /* EW_SOLVER_INTERNAL_H */

@@ -247,6 +247,7 @@ ew_sv_active_init(ew_solver_workspace *w)
     memset(r, 0, sizeof *r);
     r->t = t0;
     s->n = 0;
+    s->edge = 0;
     if (t0 == 0.0) {
         st = grow_impl(w, p->buffer, 0.0);
     } else {
@@ -304,7 +305,7 @@ params_impl(ew_sv_params *p, const ew_solver_config *c, double t_last)
     p->eta = c->dual_energy;
     p->mesh = c->mesh;
     p->grading = c->grading;
-    p->H_design = ew_head_of(t_last, c->delta);
+    p->H_design = ew_sv_design_head(c->delta, t_last);
     p->N = c->cells;
     p->buffer = c->buffer;
 }
