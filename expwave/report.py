@@ -466,7 +466,7 @@ def _particle_part(out: str, summary_path: str, log) -> list:
     from .report_particles import particle_study
     log.part("particle simulation (DSMC) against the model")
     before = set(os.listdir(out))
-    md = particle_study(out, budget="report")
+    md, captions = particle_study(out, budget="report", with_captions=True)
     log.part(None)
     new = sorted(set(os.listdir(out)) - before)
     with open(summary_path, "a") as f:
@@ -475,7 +475,8 @@ def _particle_part(out: str, summary_path: str, log) -> list:
                 "(docs/dsmc.md) against the model (8), run with the closure's "
                 "delta and with the particles' own cooling rate, and the "
                 "composite formula.\n\n" + md)
-        f.writelines(f"\n![{n}]({n})\n" for n in new if n.endswith(".png"))
+        for n in captions:
+            f.write(f"\n![{n}]({n})\n\n{captions[n]}\n")
     return [os.path.join(out, n) for n in new]
 
 

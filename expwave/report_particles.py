@@ -32,6 +32,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from . import analytic as an
+from . import style
 from .analyses import Study
 from .coefficients import coefficients
 from .dsmc import MEAN_FREE_PATH, a2_sonine, dsmc, dsmc_homogeneous
@@ -90,7 +91,7 @@ def _fmt(v, e=None, digits=3):
 
 def particle_study(out_dir, budget: str = "report", seed: int = 20261215,
                    progress: Optional[Callable[[str], None]] = None,
-                   scenes=None) -> str:
+                   scenes=None, with_captions: bool = False):
     """Run the DSMC study, write its figures into ``out_dir``, return markdown.
 
     Parameters
@@ -108,21 +109,35 @@ def particle_study(out_dir, budget: str = "report", seed: int = 20261215,
         ``progress(message)`` after each run.
     scenes : list, optional
         (e, beta, taus, replicas) tuples replacing the budget's scenes.
+    with_captions : bool
+        Return ``(markdown, captions)``, captions a {file name: caption}
+        dict of the figures written, instead of the markdown alone.
     """
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     if budget not in ("report", "verify"):
         raise ValueError(f"budget must be 'report' or 'verify', got {budget!r}")
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     if scenes is None:
         scenes = SCENES_REPORT if budget == "report" else SCENES_VERIFY
+    t_start = time.perf_counter()
+    results = _run(scenes, seed, progress)
+    captions = {}
+    for name, fig, caption in _figures(results):
+        style.save(fig, str(out / name), dpi=110)
+        captions[name] = caption
+    md = _table(results, time.perf_counter() - t_start, budget)
+    if budget == "verify":
+        here = pathlib.Path(__file__).resolve().parent.parent / "benchmarks" / "results"
+        if here.is_dir():
+            (here / "particles_verify.md").write_text(md)
+    return (md, captions) if with_captions else md
+
+
+def _run(scenes, seed, progress=None) -> list:
+    """The DSMC, model and composite numbers of every scene (a list of dicts)."""
     say = progress or (lambda msg: None)
     study = Study(cells=400, terminal_cells=1600, terminal_tau=1e12)
     results = []
-    t_start = time.perf_counter()
     for i, (e, beta, taus, replicas) in enumerate(scenes):
         c = coefficients(e, beta)
         g, d = float(c.gamma), float(c.delta)
@@ -170,14 +185,7 @@ def particle_study(out_dir, budget: str = "report", seed: int = 20261215,
         results.append(res)
         say(f"dsmc: e={e} beta={beta} tau_max={taus[-1]:g} replicas={replicas} "
             f"particles={s.params['particles']} collisions={res['collisions']:.3g} ({dt_dsmc:.1f} s)")
-
-    _figures(results, out, plt)
-    md = _table(results, time.perf_counter() - t_start, budget)
-    if budget == "verify":
-        here = pathlib.Path(__file__).resolve().parent.parent / "benchmarks" / "results"
-        if here.is_dir():
-            (here / "particles_verify.md").write_text(md)
-    return md
+    return results
 
 
 def main(argv=None):
@@ -256,106 +264,222 @@ def _table(results, seconds, budget) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _figures(results, out, plt):
-    # energy against tau
+def _scene_label(r) -> str:
+    return f"e = {r['e']:g}, beta = {r['beta']:g}"
+
+
+def _delta_prime_handle():
+    from matplotlib.lines import Line2D
+    st = style.method_style("model")
+    return Line2D([], [], color="0.35", ls=DPRIME_LS, lw=st["lw"])
+
+
+#: line style of the model (8) run at the DSMC's own cooling rate delta'
+DPRIME_LS = "--"
+DPRIME_NAME = "model (8) at the DSMC's delta'"
+TAU_LABEL = r"$\tau = 1 + \delta t$ (dimensionless)"
+TAU_MARKERS = ("o", "s", "^", "D", "v")
+
+
+def _segment(ax, x, y, method, color, ls=None):
+    """A short horizontal segment at y around x (log x axis): a single value."""
+    kw = {} if ls is None else {"ls": ls}
+    style.line(ax, [x / 1.15, x * 1.15], [y, y], method, color=color, **kw)
+
+
+def _figures(results) -> list:
+    """The four figures as (file name, Figure, caption); colour per scene."""
+    for i, r in enumerate(results):
+        r["color"] = style.series(i)
+    colors = {_scene_label(r): r["color"] for r in results}
+    figs = [("particles_energy.png",) + _fig_energy(results, colors),
+            ("particles_terminal.png",) + _fig_terminal(results, colors)]
+    smooth = [r for r in results if r["beta"] == -1.0]
+    if smooth:
+        figs.append(("particles_velocity.png",) + _fig_velocity(smooth))
+    rough = [r for r in results if r["beta"] != -1.0]
+    if rough:
+        figs.append(("particles_rotation.png",) + _fig_rotation(rough))
+    return figs
+
+
+def _fig_energy(results, colors):
+    from matplotlib.lines import Line2D
     n = len(results)
     cols = min(3, n)
     rows = int(math.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.4 * rows), squeeze=False)
-    for ax, r in zip(axes.flat, results):
-        taus = r["taus"]
-        ax.errorbar(taus, r["KE"], yerr=r["KE_err"], fmt="o", color="k", label="DSMC", capsize=3)
-        ax.plot(taus, r["KE_model"], "s-", color="C0", label="model (8)")
-        ax.plot(taus, r["KE_model_p"], "^--", color="C2", label="model at delta'")
-        ax.plot(taus, r["KE_comp"], "x:", color="C3", label="composite")
-        ax.axhline(r["E_model"], color="C0", lw=0.6)
-        ax.set_xscale("log")
-        ax.set_xlabel("tau = 1 + delta t")
-        ax.set_ylabel("KE  [m a_0^2 / sigma^2]")
-        ax.set_title(f"e = {r['e']:g}, beta = {r['beta']:g}, Kn = {r['kn']:.3f}", fontsize=9)
-    for ax in list(axes.flat)[n:]:
-        ax.axis("off")
-    axes.flat[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "particles_energy.png", dpi=110)
-    plt.close(fig)
+    fig, axes = style.figure(ncols=cols, nrows=rows, width=4.2, height=3.4)
+    for a, r in zip(axes.flat, results):
+        taus, col = r["taus"], r["color"]
+        style.line(a, taus, r["KE_model"], "model", color=col)
+        style.line(a, taus, r["KE_model_p"], "model", color=col, ls=DPRIME_LS)
+        style.line(a, taus, r["KE_comp"], "composite", color=col)
+        style.line(a, [taus[0], taus[-1]], [r["E_model"]] * 2, "bound", color=col, lw=0.8)
+        style.particles(a, taus, r["KE"], r["KE_err"], color=col, zorder=3)
+        a.set_xscale("log")
+        a.set_xlabel(TAU_LABEL)
+        a.set_ylabel("kinetic energy KE " + style.ENERGY_LABEL)
+        a.set_title(_scene_label(r) + f", Kn = {r['kn']:.3f}", fontsize=9)
+    for a in list(axes.flat)[n:]:
+        a.axis("off")
+    style.panel_letters(axes.flat[:n])
+    style.legend(fig, colors=colors, methods=("particles", "model"),
+                 extra=[(_delta_prime_handle(), DPRIME_NAME),
+                        (Line2D([], [], color="0.35", ls=":", lw=2.0), "composite formula"),
+                        (Line2D([], [], color="0.35", ls="-.", lw=0.8),
+                         "E_inf of the model (8)")],
+                 loc="outside lower center", ncol=4)
+    worst = max(results, key=lambda r: abs(r["KE"][-1] / r["KE_model"][-1] - 1.0))
+    dev = [100 * (r["KE"][-1] / r["KE_model"][-1] - 1.0) for r in results]
+    dev_err = [100 * r["KE_err"][-1] / r["KE_model"][-1] for r in results]
+    within = sum(abs(d) <= 2 * e for d, e in zip(dev, dev_err))
+    shift = [100 * (r["KE_model_p"][-1] / r["KE_model"][-1] - 1.0) for r in results]
+    comp = [100 * (r["KE_comp"][-1] / r["KE_model"][-1] - 1.0) for r in results]
+    cap = (
+        "Kinetic energy of the bulk motion per unit area, KE = (1/2) int u^2 dh in "
+        "m a_0^2/sigma^2, against tau = 1 + delta t, one panel per scene (e, beta). Markers with "
+        "error bars: DSMC (replica mean, one standard error); solid: the model (8) with the "
+        "closure's delta; dashed: the model (8) with the cooling rate delta' measured in the "
+        "DSMC's homogeneous cooling state; dotted: the composite formula; dash-dot: E_inf of the "
+        "model. Lines join the output times "
+        f"({', '.join(f'{t:g}' for t in results[0]['taus'])}). At tau = {results[-1]['taus'][-1]:g} "
+        f"the DSMC differs from the model (8) by {min(dev):+.1f} % to {max(dev):+.1f} % "
+        f"(largest at e = {worst['e']:g}, beta = {worst['beta']:g}); {within} of {len(results)} "
+        "scenes agree within two standard errors. Running the model at delta' moves it by "
+        f"{min(shift):+.2f} % to {max(shift):+.2f} %, and the composite formula lies "
+        f"{min(comp):+.1f} % to {max(comp):+.1f} % from the model.")
+    return fig, cap
 
-    # terminal quantities against the Knudsen number
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.6, 3.8))
+
+def _fig_terminal(results, colors):
+    fig, axes = style.figure(ncols=2, width=4.8, height=3.8)
+    a1, a2 = axes[0, 0], axes[0, 1]
+    kn = np.array([r["kn"] for r in results])
+    span = np.array([kn.min() / 1.6, kn.max() * 1.6])
+    style.line(a1, span, [1.0, 1.0], "model", color="0.35", lw=1.0)
+    style.line(a2, span, MEAN_FREE_PATH / span, "model", color="0.35", lw=1.0)
     for r in results:
-        mk = "o" if r["beta"] == -1.0 else "s"
-        lab = f"e = {r['e']:g}" + ("" if r["beta"] == -1.0 else f", beta = {r['beta']:g}")
-        a1.errorbar(r["kn"], r["E_dsmc"] / r["E_model"], yerr=r["E_dsmc_err"] / r["E_model"],
-                    fmt=mk, capsize=3, label=lab)
-        a2.errorbar(r["kn"], r["hm_dsmc"], yerr=r["hm_dsmc_err"], fmt=mk, capsize=3, color="k")
-        a2.plot(r["kn"], r["hm_model"], mk, mfc="none", color="C0")
-        a2.plot(r["kn"], r["hm_comp"], "x", color="C3")
-    a1.axhline(1.0, color="grey", lw=0.8)
-    a1.set_xscale("log")
-    a1.set_xlabel("Kn = 0.225 / h_m (model)")
-    a1.set_ylabel("E_inf DSMC / E_inf model (8)")
-    a1.legend(fontsize=7)
-    a2.set_xscale("log")
+        col = r["color"]
+        _segment(a1, r["kn"], r["E_comp"] / r["E_model"], "composite", col)
+        _segment(a1, r["kn"], r["delta"] / r["dprime"], "model", col, ls=DPRIME_LS)
+        style.particles(a1, r["kn"], r["E_dsmc"] / r["E_model"],
+                        r["E_dsmc_err"] / r["E_model"], color=col, zorder=3)
+        _segment(a2, r["kn"], r["hm_comp"], "composite", col)
+        style.particles(a2, r["kn"], r["hm_dsmc"], r["hm_dsmc_err"], color=col, zorder=3)
+    for a in (a1, a2):
+        a.set_xscale("log")
+        a.set_xlabel(r"Knudsen number Kn = 0.225 / $h_m$(model) (dimensionless)")
+    a1.set_yscale("log")
     a2.set_yscale("log")
-    a2.set_xlabel("Kn = 0.225 / h_m (model)")
-    a2.set_ylabel("h_m  [monolayers]")
-    a2.set_title("DSMC (filled), model (open), composite (x)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(out / "particles_terminal.png", dpi=110)
-    plt.close(fig)
+    a1.set_ylabel(r"$E_\infty$ / $E_\infty$ of the model (8) (dimensionless)")
+    a2.set_ylabel(r"$h_m = M_\infty^2/(2E_\infty)$ (monolayers)")
+    style.panel_letters(axes)
+    style.legend(fig, colors=colors, methods=("particles", "model"),
+                 extra=[(_delta_prime_handle(), DPRIME_NAME + " (a)"),
+                        (style.line(a1, [], [], "composite", color="0.35"),
+                         "composite formula")],
+                 loc="outside lower center", ncol=4)
+    ratio = [r["E_dsmc"] / r["E_model"] for r in results]
+    pull = [(r["E_dsmc"] - r["E_model"]) / r["E_dsmc_err"] for r in results]
+    hm = [(r["hm_dsmc"] / r["hm_model"] - 1.0) * 100 for r in results]
+    cap = (
+        "Terminal quantities against the Knudsen number Kn = 0.225/h_m(model), one colour per "
+        "scene. (a) The terminal kinetic energy E_inf of the DSMC (markers, one standard error; "
+        "the DSMC's KE at the last output plus the model's remaining gain, half of that gain "
+        "added to the error) over that of the model (8) (solid line at 1); short dashed segments: "
+        "the model run at the DSMC's delta' (ratio delta/delta'); dotted segments: the composite "
+        f"formula. The DSMC ratio runs from {min(ratio):.3f} to {max(ratio):.3f}, "
+        f"{min(pull):+.1f} to {max(pull):+.1f} standard errors from the model. (b) h_m = "
+        "M_inf^2/(2 E_inf), (56), in monolayers; the solid line is the model's h_m = 0.225/Kn "
+        f"(the definition of Kn). The DSMC's h_m is {min(hm):+.1f} % to {max(hm):+.1f} % off "
+        "the model's.")
+    return fig, cap
 
-    # velocity profiles at the last output, against x = delta h
-    smooth = [r for r in results if r["beta"] == -1.0]
-    if smooth:
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
-        for j, r in enumerate(smooth):
-            s, m, k = r["sol"], r["model_sol"], -1
-            x = r["delta"] * s.h
-            keep = x < 2.0
-            ax.plot(x[keep], s.u[k][keep], ".", ms=3, color=f"C{j}",
-                    label=f"DSMC e = {r['e']:g}")
-            ax.plot(r["delta"] * m.h[k], m.u[k], "-", color=f"C{j}", lw=1)
-            uc = an.velocity(s.t[k], s.h[keep], r["gamma"], r["delta"])
-            ax.plot(x[keep], uc, ":", color=f"C{j}", lw=1)
-        ax.set_xlim(0, 2.0)
-        ax.set_xlabel("x = delta h  (h in monolayers)")
-        ax.set_ylabel("u  [a_0]")
-        ax.set_title(f"tau = {smooth[0]['taus'][-1]:g}: DSMC (dots), model (8) (lines), "
-                     "composite (dotted)", fontsize=9)
-        ax.legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(out / "particles_velocity.png", dpi=110)
-        plt.close(fig)
 
-    rough = [r for r in results if r["beta"] != -1.0]
-    if rough:
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
-        for j, r in enumerate(rough):
-            s = r["sol"]
-            for k, ls in zip(range(1, len(s.t)), ("-", "--", "-.", ":")):
-                # energy ratio over coarse bins of 8 fine bins (at least 0.05 in x)
-                x = r["delta"] * s.h
-                width = max(0.05, 8 * float(s.dh[0]) * r["delta"])
-                edges = np.arange(0.0, 1.3 * math.log(r["taus"][k]) + 0.5, width)
-                idx = np.digitize(x, edges)
-                xc, ratio = [], []
-                for b in np.unique(idx):
-                    sel = idx == b
-                    if b == 0 or b >= len(edges) or np.count_nonzero(sel) < 4:
-                        continue
-                    xc.append(float(np.mean(x[sel])))
-                    ratio.append(float(np.sum((s.T_rot[k] * s.dh)[sel]) / np.sum((s.T_tr[k] * s.dh)[sel])))
-                ax.plot(xc, ratio, ls, color=f"C{j}", lw=1,
-                        label=f"beta = {r['beta']:g}, tau = {r['taus'][k]:g}")
-            ax.axhline(r["theta0"], color=f"C{j}", lw=2, alpha=0.4)
-        ax.set_xlabel("x = delta h")
-        ax.set_ylabel("T_rot / T_tr  (sum over 8 bins)")
-        ax.set_title("e = 0.9 rough spheres: DSMC across the wave; thick: closure theta_0",
-                     fontsize=9)
-        ax.legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(out / "particles_rotation.png", dpi=110)
-        plt.close(fig)
+def _fig_velocity(smooth):
+    fig, axes = style.figure(width=6.4, height=4.2)
+    a = axes[0, 0]
+    colors, dev = {}, []
+    for r in smooth:
+        s, m, k, col = r["sol"], r["model_sol"], -1, r["color"]
+        x = r["delta"] * s.h
+        keep = x < 2.0
+        style.line(a, r["delta"] * m.h[k], m.u[k], "model", color=col, lw=1.2)
+        uc = an.velocity(s.t[k], s.h[keep], r["gamma"], r["delta"])
+        style.line(a, x[keep], uc, "composite", color=col, lw=1.4)
+        uerr = s.u_err[k][keep]
+        style.particles(a, x[keep], s.u[k][keep],
+                        uerr if np.all(np.isfinite(uerr)) else None, color=col,
+                        ms=2.5, elinewidth=0.5, capsize=0, zorder=3)
+        colors[_scene_label(r)] = col
+        um = np.interp(s.h[keep], m.h[k], m.u[k])
+        gap = np.abs(s.u[k][keep] - um)
+        j = int(np.argmax(gap))
+        dev.append((float(gap[j]), float(x[keep][j])))
+    a.set_xlim(0, 2.0)
+    a.set_xlabel(r"$x = \delta h$ (dimensionless; h in monolayers)")
+    a.set_ylabel(r"velocity u (units of $a_0$)")
+    a.set_title(f"tau = {smooth[0]['taus'][-1]:g}", fontsize=9)
+    style.legend(a, colors=colors, methods=("particles", "model", "composite"))
+    cap = (
+        f"Velocity profiles u (in a_0) at tau = {smooth[0]['taus'][-1]:g} against x = delta h for "
+        "the smooth-sphere scenes, one colour per scene: DSMC bins (markers, one standard error "
+        "over replicas), the model (8) (solid) and the composite formula (dotted), for x < 2. "
+        "The largest gap between the DSMC bins and the model over x < 2 is "
+        + ", ".join(f"{d:.3f} a_0 at x = {xd:.2f} for e = {r['e']:g}"
+                    for (d, xd), r in zip(dev, smooth)) + " (x = 0 is the vacuum side).")
+    return fig, cap
+
+
+def _fig_rotation(rough):
+    from matplotlib.lines import Line2D
+    fig, axes = style.figure(width=6.4, height=4.2)
+    a = axes[0, 0]
+    colors, extra, means = {}, [], []
+    nt = max(len(r["sol"].t) for r in rough)
+    for r in rough:
+        s, col = r["sol"], r["color"]
+        x = r["delta"] * s.h
+        width = max(0.05, 8 * float(s.dh[0]) * r["delta"])
+        for k in range(1, len(s.t)):
+            # energy ratio over coarse bins of 8 fine bins (at least 0.05 in x)
+            edges = np.arange(0.0, 1.3 * math.log(r["taus"][k]) + 0.5, width)
+            idx = np.digitize(x, edges)
+            xc, ratio = [], []
+            for b in np.unique(idx):
+                sel = idx == b
+                if b == 0 or b >= len(edges) or np.count_nonzero(sel) < 4:
+                    continue
+                xc.append(float(np.mean(x[sel])))
+                ratio.append(float(np.sum((s.T_rot[k] * s.dh)[sel]) / np.sum((s.T_tr[k] * s.dh)[sel])))
+            style.particles(a, xc, ratio, None, color=col, ms=3.0,
+                            marker=TAU_MARKERS[(k - 1) % len(TAU_MARKERS)], mfc="none")
+            if k == len(s.t) - 1 and ratio:
+                means.append((r, float(np.median(ratio))))
+        style.line(a, [0.0, x.max() if x.size else 1.0], [r["theta0"]] * 2, "model", color=col,
+                   lw=1.2)
+        colors[_scene_label(r)] = col
+    taus = rough[0]["taus"]
+    for k in range(1, nt):
+        extra.append((Line2D([], [], color="0.35", ls="none", mfc="none",
+                             marker=TAU_MARKERS[(k - 1) % len(TAU_MARKERS)], ms=4),
+                      f"DSMC at tau = {taus[k]:g}" if k < len(taus) else f"DSMC, output {k}"))
+    xmax = max(1.3 * math.log(r["taus"][-1]) + 0.5 for r in rough)
+    a.set_xlim(0.0, xmax)
+    a.set_xlabel(r"$x = \delta h$ (dimensionless; h in monolayers)")
+    a.set_ylabel(r"$T_{rot}/T_{tr}$, ratio of bin sums (dimensionless)")
+    a.set_title("rough spheres across the wave", fontsize=9)
+    style.legend(a, colors=colors, extra=[(Line2D([], [], color="0.35", lw=1.2),
+                                          "closure theta_0 (assumed by the model (8))")] + extra)
+    cap = (
+        "Ratio of rotational to translational temperature T_rot/T_tr across the wave for the "
+        "rough-sphere scenes (one colour per scene), summed over groups of 8 DSMC bins (at least "
+        "0.05 in x = delta h), at the output times (marker shape); no error bars (ratio of "
+        "replica means). The solid line is the closure's theta_0, which the model (8) takes as "
+        "fixed. Median of the ratio at the last output against theta_0: "
+        + "; ".join(f"beta = {r['beta']:g}: {m:.4f} against {r['theta0']:.4f} "
+                    f"({100 * (m / r['theta0'] - 1):+.1f} %)" for r, m in means) + ".")
+    return fig, cap
 
 
 if __name__ == "__main__":

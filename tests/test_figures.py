@@ -61,6 +61,10 @@ def test_every_figure_is_there(rendered):
 @pytest.mark.parametrize("i", range(10))
 def test_figure_mechanics(rendered, i, tmp_path):
     name, fig, _ = rendered[i]
+    _check(fig, name, tmp_path)
+
+
+def _check(fig, name, tmp_path):
     axes = _data_axes(fig)
     assert axes, name
     for a in axes:
@@ -76,6 +80,32 @@ def test_figure_mechanics(rendered, i, tmp_path):
     path = style.save(fig, str(tmp_path / name))
     with open(path, "rb") as f:
         assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def rendered_particles():
+    """The particle study's figures from two cheap scenes (one smooth, one rough)."""
+    from expwave import report_particles as rp
+    results = rp._run([(0.5, -1.0, (2.0, 5.0), 2), (0.9, 0.5, (2.0, 5.0), 2)], seed=7)
+    figs = rp._figures(results)
+    yield figs
+    import matplotlib.pyplot as plt
+    for _, fig, _ in figs:
+        plt.close(fig)
+
+
+def test_every_particle_figure_is_there(rendered_particles):
+    names = [n for n, _, _ in rendered_particles]
+    assert names == ["particles_energy.png", "particles_terminal.png",
+                     "particles_velocity.png", "particles_rotation.png"]
+    for name, _, caption in rendered_particles:
+        assert len(caption) > 200 and "nan" not in caption, name
+
+
+@pytest.mark.parametrize("i", range(4))
+def test_particle_figure_mechanics(rendered_particles, i, tmp_path):
+    name, fig, _ = rendered_particles[i]
+    _check(fig, name, tmp_path)
 
 
 def test_the_floor_check_catches_a_floor():
