@@ -366,8 +366,12 @@ def _fig_terminal(results, colors):
                         r["E_dsmc_err"] / r["E_model"], color=col, zorder=3)
         _segment(a2, r["kn"], r["hm_comp"], "composite", col)
         style.particles(a2, r["kn"], r["hm_dsmc"], r["hm_dsmc_err"], color=col, zorder=3)
+    ticks = [v for v in (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0)
+             if span[0] <= v <= span[1]]
     for a in (a1, a2):
         a.set_xscale("log")
+        a.set_xticks(ticks, [f"{v:g}" for v in ticks])
+        a.set_xticks([], minor=True)
         a.set_xlabel(r"Knudsen number Kn = 0.225 / $h_m$(model) (dimensionless)")
     a1.set_yscale("log")
     a2.set_yscale("log")
@@ -427,7 +431,9 @@ def _fig_velocity(smooth):
         "over replicas), the model (8) (solid) and the composite formula (dotted), for x < 2. "
         "The largest gap between the DSMC bins and the model over x < 2 is "
         + ", ".join(f"{d:.3f} a_0 at x = {xd:.2f} for e = {r['e']:g}"
-                    for (d, xd), r in zip(dev, smooth)) + " (x = 0 is the vacuum side).")
+                    for (d, xd), r in zip(dev, smooth)) + " (x = 0 is the vacuum side). In x and "
+        "tau the model and the composite formula depend on gamma alone, so their curves for "
+        "scenes of the same gamma lie on top of each other.")
     return fig, cap
 
 
