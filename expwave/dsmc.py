@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import json
 import math
+import operator
 import os
 import threading
 import time
@@ -35,6 +36,7 @@ import numpy as np
 
 from . import _core
 from ._seeds import child_state, resolve_seed
+from ._stats import mean_sem
 from ._validate import as_real_array, as_real_scalar, check_range
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, coefficients
 
@@ -401,16 +403,6 @@ class _Runner:
             self.done_t[r] = self.t_end
 
 
-def _mean_err(stack):
-    stack = np.asarray(stack, dtype=float)
-    mean = stack.mean(axis=0)
-    if stack.shape[0] > 1:
-        err = stack.std(axis=0, ddof=1) / math.sqrt(stack.shape[0])
-    else:
-        err = np.full_like(mean, np.nan)
-    return mean, err
-
-
 def _undisturbed(h, t, delta, mass, bottom):
     """Bins that the expansion has not reached: beyond 1.2 H(t) + 4 from a
     vacuum side and 2 from a wall."""
@@ -422,6 +414,39 @@ def _undisturbed(h, t, delta, mass, bottom):
 
 
 # ---------------------------------------------------------------- dsmc
+def _replica_states(seed, replicas):
+    """The seed to record and the four state words of each replica.
+
+    An integer (or None) seed gives replica r child r of
+    ``SeedSequence(seed)``; four words (what ``child_state(s, r, 4)`` gives,
+    e.g. the ``seed=`` an ensemble hands a replica through ``task_seed``)
+    are the state of a single replica, used as they are.
+    """
+    if isinstance(seed, (np.ndarray, list, tuple)):
+        bad = TypeError("seed must be None, a non-negative integer or four 64-bit integer "
+                        f"state words, got {type(seed).__name__} {seed!r}")
+        if isinstance(seed, np.ndarray):
+            if seed.shape != (4,) or seed.dtype.kind not in "iu":
+                raise bad
+            words = [int(w) for w in seed]
+        else:
+            if len(seed) != 4 or any(isinstance(w, (bool, np.bool_)) for w in seed):
+                raise bad
+            try:
+                words = [operator.index(w) for w in seed]
+            except TypeError:
+                raise bad from None
+        if not all(0 <= w < 2 ** 64 for w in words) or not any(words):
+            raise ValueError(f"seed: four state words must lie in [0, 2**64) and not all "
+                             f"be zero, got {words}")
+        if replicas != 1:
+            raise ValueError(f"seed: four state words seed one replica, got replicas={replicas} "
+                             "(pass an integer seed for several)")
+        return words, [words]
+    seed = resolve_seed(seed)
+    return seed, [[int(x) for x in child_state(seed, r, 4)] for r in range(replicas)]
+
+
 def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
          cell_particles=None, seed=None, replicas=1, layer=None, bottom="wall",
          progress=False, callback=None, bin_particles=None, dt_factor=None,
@@ -450,7 +475,11 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
         Particles per collision cell Nc, in [3, 1000] (default 10).
     seed : int or None, keyword-only
         Replica r uses child r of ``SeedSequence(seed)``; None draws fresh
-        entropy, recorded in ``params["seed"]``.
+        entropy, recorded in ``params["seed"]``.  Four 64-bit state words
+        (``child_state(s, r, 4)``, as an :func:`expwave.ensemble` with
+        ``task_seed`` passes them) seed a single replica directly, so
+        ``ensemble`` over one-replica runs reproduces ``replicas=R`` bit for
+        bit (docs/sweeps.md).
     replicas : int, keyword-only
         Independent replicas in [1, 10000]; the results are their means with
         standard errors.
@@ -540,7 +569,7 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     if threads is None:
         threads = os.cpu_count() or 1
     threads = _as_count(threads, "threads", 1, 1024)
-    seed = resolve_seed(seed)
+    seed, states = _replica_states(seed, replicas)
     nbytes = _core.dsmc_bytes(n, nc, nb)
     _check_memory(nbytes * min(threads, replicas), "particles")
 
@@ -557,7 +586,7 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     runner = _Runner(replicas, threads, float(tt[-1]), progress, callback, "expwave.dsmc")
 
     def job(r, mon):
-        words = [int(x) for x in child_state(seed, r, 4)]
+        words = states[r]
         return _core.dsmc_run(float(c.e), float(c.beta), float(c.kappa), 1.0 / g, theta0,
                               n, mass, {"wall": 0, "vacuum": 1, "box": 2}[bottom], nc, nb, dtf, words, tt,
                               bool(timers), mon, 0.1, max_collisions)
@@ -629,11 +658,11 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
     errors = {}
     kw = {}
     for name in _PROFILES:
-        kw[name], errors[name] = _mean_err(prof[name])
+        kw[name], errors[name] = mean_sem(prof[name])
     samples = {}
     for name in _SCALARS:
         samples[name] = np.array(samp[name], dtype=float)
-        kw[name], errors[name] = _mean_err(samples[name])
+        kw[name], errors[name] = mean_sem(samples[name])
     return ParticleSolution(t=tt.copy(), h=h, dh=dh, **kw,
                             collisions=np.sum(coll, axis=0), seconds=np.sum(secs, axis=0),
                             errors=errors, samples=samples, profile=totals, params=params)
@@ -656,8 +685,9 @@ def dsmc_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, particles=1
         Output times (required), finite, >= 0, strictly increasing.
     particles : int
         Simulation particles per replica, in [100, 1e8] (default 1e5).
-    seed : int or None
-        Replica r uses child r of ``SeedSequence(seed)``.
+    seed : int, None or four state words
+        Replica r uses child r of ``SeedSequence(seed)``; four words seed a
+        single replica, as for :func:`dsmc`.
     replicas, dt_factor, threads, progress : keyword-only
         As for :func:`dsmc`.
 
@@ -677,13 +707,13 @@ def dsmc_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, particles=1
     if threads is None:
         threads = os.cpu_count() or 1
     threads = _as_count(threads, "threads", 1, 1024)
-    seed = resolve_seed(seed)
+    seed, states = _replica_states(seed, replicas)
     _check_memory(48 * n * min(threads, replicas), "particles")
     g, theta0 = float(c.gamma), float(c.theta)
     runner = _Runner(replicas, threads, float(tt[-1]), progress, None, "expwave.dsmc_homogeneous")
 
     def job(r, mon):
-        words = [int(x) for x in child_state(seed, r, 4)]
+        words = states[r]
         return _core.dsmc_homogeneous(float(c.e), float(c.beta), float(c.kappa), 1.0 / g,
                                       theta0, n, dtf, words, tt, mon, 0.1)
 
@@ -694,10 +724,10 @@ def dsmc_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, particles=1
     ref = np.diff(np.concatenate([np.zeros((len(runs), 1)), maxw], axis=1), axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
         ratio = ratio / ref
-    m_tr, e_tr = _mean_err(T_tr)
-    m_rot, e_rot = _mean_err(T_rot)
-    m_a2, e_a2 = _mean_err(a2)
-    m_r, e_r = _mean_err(ratio)
+    m_tr, e_tr = mean_sem(T_tr)
+    m_rot, e_rot = mean_sem(T_rot)
+    m_a2, e_a2 = mean_sem(a2)
+    m_r, e_r = mean_sem(ratio)
     coll = np.sum(np.diff(np.concatenate([np.zeros((len(runs), 1)), runs[:, :, 6]], axis=1),
                           axis=1), axis=0)
     return HomogeneousCooling(

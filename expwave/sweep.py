@@ -41,6 +41,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from ._seeds import child_seed, resolve_seed
+from ._stats import mean_sem
 
 __all__ = ["sweep", "ensemble", "ensemble_stats", "SweepError", "SweepList"]
 
@@ -835,7 +836,9 @@ def ensemble_stats(results, dim="replica"):
         ``x`` (mean) and ``x_sem`` for each output ``x``; attribute
         ``replicas``.  The standard error is sqrt(sum((x - mean)^2) /
         (R (R - 1))), NaN for R = 1.  Sums run in replica order, so equal
-        inputs give equal bits.
+        inputs give equal bits; the particle simulations' ``replicas=``
+        reduce with the same code, so an ensemble of one-replica runs
+        equals their ``replicas=R`` run bit for bit (docs/sweeps.md).
     """
     import xarray as xr
     if isinstance(results, xr.Dataset):
@@ -872,14 +875,8 @@ def ensemble_stats(results, dim="replica"):
     for name, (dims, values) in arrays.items():
         ax = dims.index(dim)
         x = np.moveaxis(np.asarray(values), ax, 0)
-        x = x.astype(np.result_type(x.dtype, np.float64), copy=False)
         R = x.shape[0]
-        mean = np.add.reduce(x, axis=0) / R
-        if R > 1:
-            dev = np.abs(x - mean) ** 2
-            sem = np.sqrt(np.add.reduce(dev, axis=0) / (R * (R - 1.0)))
-        else:
-            sem = np.full(mean.shape, np.nan)
+        mean, sem = mean_sem(x)
         rest = tuple(d for d in dims if d != dim)
         data[name] = (rest, mean)
         data[name + "_sem"] = (rest, sem)

@@ -388,3 +388,92 @@ def test_no_leak_over_repeated_calls():
         with pytest.raises(ValueError):
             expwave.dsmc(0.9, t=[1.0, 0.5], particles=2000)
     assert rss() - r0 < 4096
+
+
+# ------------------------------------------------------------ ensembles
+_ONE_REPLICA = dict(t=[0.5, 1.5], particles=1500, threads=1)
+_FIELDS = ("rho", "u", "P", "T_tr", "T_rot", "kinetic", "momentum", "dissipated",
+           "front", "clustering", "T_undisturbed")
+
+
+def _one_replica(seed):
+    """One replica of a cheap scene, for expwave.ensemble."""
+    s = expwave.dsmc(0.8, 0.5, seed=seed, **_ONE_REPLICA)
+    return {name: getattr(s, name) for name in _FIELDS}
+
+
+def test_state_words_seed_one_replica():
+    from expwave._seeds import child_state
+    many = expwave.dsmc(0.8, 0.5, seed=31, replicas=3, **_ONE_REPLICA)
+    for r in range(3):
+        one = expwave.dsmc(0.8, 0.5, seed=child_state(31, r, 4), **_ONE_REPLICA)
+        for name in ("kinetic", "front", "momentum"):
+            assert np.array_equal(one.samples[name][0], many.samples[name][r]), (r, name)
+        assert one.params["seed"] == [int(w) for w in child_state(31, r, 4)]
+    hom = expwave.dsmc_homogeneous(0.9, t=[0.5], particles=500, seed=7, replicas=2)
+    one = expwave.dsmc_homogeneous(0.9, t=[0.5], particles=500, seed=child_state(7, 1, 4))
+    assert np.array_equal(one.samples["T_tr"][0], hom.samples["T_tr"][1])
+
+
+@pytest.mark.parametrize("seed, exc", [
+    ([1, 2, 3], TypeError), (np.ones((2, 2), dtype=np.uint64), TypeError),
+    ([1.0, 2.0, 3.0, 4.0], TypeError), (np.array([True] * 4), TypeError),
+    ([1, 2, 3, -4], ValueError), ([0, 0, 0, 0], ValueError), ([1, 2, 3, 2 ** 64], ValueError),
+])
+def test_state_words_bad_input(seed, exc):
+    with pytest.raises(exc, match="seed"):
+        expwave.dsmc(0.9, t=[0.5], particles=200, seed=seed)
+
+
+def test_state_words_need_one_replica():
+    with pytest.raises(ValueError, match="replicas=2"):
+        expwave.dsmc(0.9, t=[0.5], particles=200, seed=[1, 2, 3, 4], replicas=2)
+    with pytest.raises(ValueError, match="replicas=2"):
+        expwave.dsmc_homogeneous(0.9, t=[0.5], particles=200, seed=[1, 2, 3, 4], replicas=2)
+
+
+def _words(s, r):
+    from expwave._seeds import child_state
+    return child_state(s, r, 4)
+
+
+def _check_ensemble_is_replicas(executor):
+    # R = 5: sqrt(S/(R-1))/sqrt(R) and sqrt(S/(R(R-1))) differ in the last bits
+    # here (not for R = 4), so a second reduction would fail the test
+    R, seed = 5, 2024
+    ref = expwave.dsmc(0.8, 0.5, seed=seed, replicas=R, **_ONE_REPLICA)
+    ens = expwave.ensemble(_one_replica, R, seed=seed, task_seed=_words, executor=executor)
+    assert ens.attrs["replicas"] == R
+    for name in _FIELDS:
+        assert np.array_equal(ens[name].values, getattr(ref, name), equal_nan=True), name
+        assert np.array_equal(ens[name + "_sem"].values, ref.errors[name], equal_nan=True), name
+    assert np.all(np.isfinite(ref.errors["kinetic"])) and np.all(ref.errors["kinetic"] > 0)
+
+
+@pytest.mark.parametrize("executor", ["serial", "threads", "processes"])
+def test_ensemble_of_one_replica_runs_is_replicas(executor):
+    import concurrent.futures as cf
+    import multiprocessing
+    if executor == "serial":
+        _check_ensemble_is_replicas("serial")
+    elif executor == "threads":
+        with cf.ThreadPoolExecutor(2) as pool:
+            _check_ensemble_is_replicas(pool)
+    else:
+        with cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+            _check_ensemble_is_replicas(pool)
+
+
+def test_ensemble_of_one_replica_runs_on_dask():
+    distributed = pytest.importorskip(
+        "distributed", reason="dask.distributed is not installed (pip install 'dask[distributed]')")
+    import logging
+    import os
+    import sys
+    import cloudpickle
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
+            distributed.Client(cluster) as client:
+        _check_ensemble_is_replicas(client.get_executor())
+        assert os.getpid() not in set(client.run(os.getpid).values())
