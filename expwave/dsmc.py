@@ -22,6 +22,7 @@ in which replicas finish, or the machine (for the same build of the core).
 """
 from __future__ import annotations
 
+import functools
 import json
 import math
 import operator
@@ -447,10 +448,16 @@ def _replica_states(seed, replicas):
     return seed, [[int(x) for x in child_state(seed, r, 4)] for r in range(replicas)]
 
 
+def _replica_frames(seed, head, tail):
+    """One replica on an executor's worker (module level, so that it pickles)."""
+    return _core.dsmc_run(*head, seed, *tail)
+
+
 def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
          cell_particles=None, seed=None, replicas=1, layer=None, bottom="wall",
          progress=False, callback=None, bin_particles=None, dt_factor=None,
-         column=None, threads=None, timers=False, max_collisions=None) -> ParticleSolution:
+         column=None, threads=None, timers=False, max_collisions=None,
+         executor=None) -> ParticleSolution:
     """DSMC of the expansion of the gas at rest into vacuum.
 
     At t = 0 the gas fills h > 0 at uniform density with Maxwellian
@@ -509,6 +516,13 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     threads : int, keyword-only
         Worker threads for the replicas (default: the CPU count); the
         result does not depend on it.
+    executor : None, "serial", concurrent.futures.Executor or dask Client, keyword-only
+        None (default): the replicas run on ``threads`` threads of this
+        process, with ``callback`` and a progress bar over replica time.
+        Otherwise each replica is a task of :func:`expwave.sweep` on that
+        executor (a process pool, ``Client(...).get_executor()``): the
+        same bits for the same build, a progress bar over replicas, Ctrl-C
+        cancels the replicas not yet started; ``callback`` is refused.
     timers : bool, keyword-only
         Time the phases of each step (``profile``).
     max_collisions : int, keyword-only
@@ -583,15 +597,25 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
         max_collisions = _as_count(max_collisions, "max_collisions", 1, 2 ** 62)
     max_collisions = min(max_collisions, 2 ** 62)
     wall = bottom in ("wall", "box")
-    runner = _Runner(replicas, threads, float(tt[-1]), progress, callback, "expwave.dsmc")
+    head = (float(c.e), float(c.beta), float(c.kappa), 1.0 / g, theta0, n, mass,
+            {"wall": 0, "vacuum": 1, "box": 2}[bottom], nc, nb, dtf)
+    if executor is None:
+        runner = _Runner(replicas, threads, float(tt[-1]), progress, callback, "expwave.dsmc")
 
-    def job(r, mon):
-        words = states[r]
-        return _core.dsmc_run(float(c.e), float(c.beta), float(c.kappa), 1.0 / g, theta0,
-                              n, mass, {"wall": 0, "vacuum": 1, "box": 2}[bottom], nc, nb, dtf, words, tt,
-                              bool(timers), mon, 0.1, max_collisions)
+        def job(r, mon):
+            return _core.dsmc_run(*head, states[r], tt, bool(timers), mon, 0.1, max_collisions)
 
-    runs = runner.run(job)
+        runs = runner.run(job)
+    else:
+        if callback is not None:
+            raise ValueError("callback runs in the calling process and cannot follow replicas "
+                             "on an executor: pass executor=None to use it")
+        from .sweep import sweep
+        # the replicas' states are already derived from seed: task r gets states[r]
+        task = functools.partial(_replica_frames, head=head,
+                                 tail=(tt, bool(timers), None, 0.1, max_collisions))
+        runs = list(sweep(task, [{}] * replicas, executor=executor, progress=progress,
+                          seed=0, task_seed=lambda _root, r: states[r]))
     return _assemble(runs, tt, c, dict(
         e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), gamma=g,
         delta=float(c.delta), theta0=theta0, T_tr0=1.0 / g, particles=n,

@@ -477,3 +477,24 @@ def test_ensemble_of_one_replica_runs_on_dask():
             distributed.Client(cluster) as client:
         _check_ensemble_is_replicas(client.get_executor())
         assert os.getpid() not in set(client.run(os.getpid).values())
+
+
+def test_replicas_on_an_executor_are_the_same_bits():
+    import concurrent.futures as cf
+    import multiprocessing
+    kw = dict(seed=77, replicas=3, **_ONE_REPLICA)
+    ref = expwave.dsmc(0.8, 0.5, **kw)
+    with cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        runs = [expwave.dsmc(0.8, 0.5, executor=pool, **kw),
+                expwave.dsmc(0.8, 0.5, executor=pool, **{**kw, "replicas": 1,
+                                                         "seed": _words(77, 2)})]
+    runs.append(expwave.dsmc(0.8, 0.5, executor="serial", **kw))
+    for s in runs[::2]:
+        for name in _FIELDS:
+            assert np.array_equal(getattr(s, name), getattr(ref, name), equal_nan=True), name
+            assert np.array_equal(s.errors[name], ref.errors[name], equal_nan=True), name
+        assert np.array_equal(s.collisions, ref.collisions)
+        assert s.params == ref.params
+    assert np.array_equal(runs[1].samples["kinetic"][0], ref.samples["kinetic"][2])
+    with pytest.raises(ValueError, match="callback"):
+        expwave.dsmc(0.9, t=[0.5], particles=200, executor="serial", callback=lambda *a: None)
