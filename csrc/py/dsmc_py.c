@@ -24,101 +24,41 @@
 
 #include "dsmc/ew_dsmc.h"
 
-typedef struct {
-    PyObject *frames;      /* list (dsmc_run) or dict of lists (homogeneous) */
-    PyObject *monitor;
-    double interval, last;
-} dsmc_ctx;
-
-static double
-dsmc_monotonic(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int
-dsmc_monitor(double t, size_t collisions, void *vctx)
-{
-    dsmc_ctx *ctx = vctx;
-    double now = dsmc_monotonic();
-    PyGILState_STATE g;
-    int stop = 0;
-
-    if (now - ctx->last < ctx->interval)
-        return 0;
-    ctx->last = now;
-    g = PyGILState_Ensure();
-    if (PyErr_CheckSignals() < 0) {
-        stop = 1;
-    } else if (ctx->monitor != Py_None) {
-        PyObject *r = PyObject_CallFunction(ctx->monitor, "dn", t,
-                                            (Py_ssize_t)collisions);
-        if (r == NULL)
-            stop = 1;
-        Py_XDECREF(r);
-    }
-    PyGILState_Release(g);
-    return stop;
-}
-
-static PyObject *
-dsmc_array(const double *x, size_t n)
-{
-    npy_intp dims[1] = {(npy_intp)n};
-    PyObject *a = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
-    if (a != NULL && n > 0)
-        memcpy(PyArray_DATA((PyArrayObject *)a), x, n * sizeof(double));
-    return a;
-}
-
-static int
-dsmc_set(PyObject *d, const char *key, PyObject *v)
-{
-    int rc;
-    if (v == NULL)
-        return -1;
-    rc = PyDict_SetItemString(d, key, v);
-    Py_DECREF(v);
-    return rc;
-}
-
 static int
 dsmc_output(const ew_dsmc_frame *f, void *vctx)
 {
-    dsmc_ctx *ctx = vctx;
+    ew_py_run_ctx *ctx = vctx;
     PyGILState_STATE g = PyGILState_Ensure();
     PyObject *d = PyDict_New();
     size_t n = f->nbins;
     int bad = (d == NULL);
 
     if (!bad)
-        bad = dsmc_set(d, "t", PyFloat_FromDouble(f->t)) < 0
-           || dsmc_set(d, "h", dsmc_array(f->h, n)) < 0
-           || dsmc_set(d, "dh", dsmc_array(f->dh, n)) < 0
-           || dsmc_set(d, "X", dsmc_array(f->X, n)) < 0
-           || dsmc_set(d, "rho", dsmc_array(f->rho, n)) < 0
-           || dsmc_set(d, "u", dsmc_array(f->u, n)) < 0
-           || dsmc_set(d, "T_xx", dsmc_array(f->T_xx, n)) < 0
-           || dsmc_set(d, "T_tr", dsmc_array(f->T_tr, n)) < 0
-           || dsmc_set(d, "T_rot", dsmc_array(f->T_rot, n)) < 0
-           || dsmc_set(d, "kinetic", PyFloat_FromDouble(f->kinetic)) < 0
-           || dsmc_set(d, "kinetic_naive", PyFloat_FromDouble(f->kinetic_naive)) < 0
-           || dsmc_set(d, "momentum", PyFloat_FromDouble(f->momentum)) < 0
-           || dsmc_set(d, "kinetic_total", PyFloat_FromDouble(f->kinetic_total)) < 0
-           || dsmc_set(d, "dissipated", PyFloat_FromDouble(f->dissipated)) < 0
-           || dsmc_set(d, "wall_impulse", PyFloat_FromDouble(f->wall_impulse)) < 0
-           || dsmc_set(d, "front", PyFloat_FromDouble(f->front)) < 0
-           || dsmc_set(d, "collisions", PyLong_FromSize_t(f->collisions)) < 0
-           || dsmc_set(d, "candidates", PyLong_FromSize_t(f->candidates)) < 0
-           || dsmc_set(d, "steps", PyLong_FromSize_t(f->steps)) < 0
-           || dsmc_set(d, "sort_moves", PyLong_FromSize_t(f->sort_moves)) < 0
-           || dsmc_set(d, "seconds", PyFloat_FromDouble(f->seconds)) < 0
-           || dsmc_set(d, "t_sort", PyFloat_FromDouble(f->t_sort)) < 0
-           || dsmc_set(d, "t_cells", PyFloat_FromDouble(f->t_cells)) < 0
-           || dsmc_set(d, "t_collide", PyFloat_FromDouble(f->t_collide)) < 0
-           || dsmc_set(d, "t_move", PyFloat_FromDouble(f->t_move)) < 0
+        bad = ew_py_set_item(d, "t", PyFloat_FromDouble(f->t)) < 0
+           || ew_py_set_item(d, "h", ew_py_copy_array(f->h, n)) < 0
+           || ew_py_set_item(d, "dh", ew_py_copy_array(f->dh, n)) < 0
+           || ew_py_set_item(d, "X", ew_py_copy_array(f->X, n)) < 0
+           || ew_py_set_item(d, "rho", ew_py_copy_array(f->rho, n)) < 0
+           || ew_py_set_item(d, "u", ew_py_copy_array(f->u, n)) < 0
+           || ew_py_set_item(d, "T_xx", ew_py_copy_array(f->T_xx, n)) < 0
+           || ew_py_set_item(d, "T_tr", ew_py_copy_array(f->T_tr, n)) < 0
+           || ew_py_set_item(d, "T_rot", ew_py_copy_array(f->T_rot, n)) < 0
+           || ew_py_set_item(d, "kinetic", PyFloat_FromDouble(f->kinetic)) < 0
+           || ew_py_set_item(d, "kinetic_naive", PyFloat_FromDouble(f->kinetic_naive)) < 0
+           || ew_py_set_item(d, "momentum", PyFloat_FromDouble(f->momentum)) < 0
+           || ew_py_set_item(d, "kinetic_total", PyFloat_FromDouble(f->kinetic_total)) < 0
+           || ew_py_set_item(d, "dissipated", PyFloat_FromDouble(f->dissipated)) < 0
+           || ew_py_set_item(d, "wall_impulse", PyFloat_FromDouble(f->wall_impulse)) < 0
+           || ew_py_set_item(d, "front", PyFloat_FromDouble(f->front)) < 0
+           || ew_py_set_item(d, "collisions", PyLong_FromSize_t(f->collisions)) < 0
+           || ew_py_set_item(d, "candidates", PyLong_FromSize_t(f->candidates)) < 0
+           || ew_py_set_item(d, "steps", PyLong_FromSize_t(f->steps)) < 0
+           || ew_py_set_item(d, "sort_moves", PyLong_FromSize_t(f->sort_moves)) < 0
+           || ew_py_set_item(d, "seconds", PyFloat_FromDouble(f->seconds)) < 0
+           || ew_py_set_item(d, "t_sort", PyFloat_FromDouble(f->t_sort)) < 0
+           || ew_py_set_item(d, "t_cells", PyFloat_FromDouble(f->t_cells)) < 0
+           || ew_py_set_item(d, "t_collide", PyFloat_FromDouble(f->t_collide)) < 0
+           || ew_py_set_item(d, "t_move", PyFloat_FromDouble(f->t_move)) < 0
            || PyList_Append(ctx->frames, d) < 0;
     Py_XDECREF(d);
     PyGILState_Release(g);
@@ -169,7 +109,7 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
     int bottom, timers;
     PyObject *seed_obj, *t_obj, *monitor;
     PyArrayObject *t_arr;
-    dsmc_ctx ctx;
+    ew_py_run_ctx ctx;
     ew_status st;
     (void)self;
 
@@ -205,8 +145,8 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
         return NULL;
     }
     ctx.monitor = monitor;
-    ctx.last = dsmc_monotonic();
-    c.monitor = dsmc_monitor;
+    ctx.last = ew_py_monotonic();
+    c.monitor = ew_py_monitor;
     c.monitor_ctx = &ctx;
     c.monitor_work = 1u << 16;
     c.output = dsmc_output;
@@ -233,7 +173,7 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
 static int
 dsmc_hcs_output(const ew_dsmc_hcs_frame *f, void *vctx)
 {
-    dsmc_ctx *ctx = vctx;
+    ew_py_run_ctx *ctx = vctx;
     PyGILState_STATE g = PyGILState_Ensure();
     PyObject *row = Py_BuildValue("(ddddddn)", f->t, f->T_tr, f->T_rot, f->a2,
                                   f->dissipated, f->maxwell_loss,
@@ -254,7 +194,7 @@ py_dsmc_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
     uint64_t seed[4];
     PyObject *seed_obj, *t_obj, *monitor;
     PyArrayObject *t_arr;
-    dsmc_ctx ctx;
+    ew_py_run_ctx ctx;
     ew_status st;
     (void)self;
 
@@ -281,11 +221,11 @@ py_dsmc_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
         return NULL;
     }
     ctx.monitor = monitor;
-    ctx.last = dsmc_monotonic();
+    ctx.last = ew_py_monotonic();
     Py_BEGIN_ALLOW_THREADS
     st = ew_dsmc_homogeneous(e, beta, kappa, T0, theta0, (size_t)particles, dtf, seed,
                              (const double *)PyArray_DATA(t_arr),
-                             (size_t)PyArray_DIM(t_arr, 0), dsmc_monitor, &ctx,
+                             (size_t)PyArray_DIM(t_arr, 0), ew_py_monitor, &ctx,
                              dsmc_hcs_output, &ctx);
     Py_END_ALLOW_THREADS
     Py_DECREF(t_arr);

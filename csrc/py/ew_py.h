@@ -38,6 +38,25 @@ PyObject *ew_py_raise_detail(ew_status status, const char *what,
 int ew_py_add_ufunc(PyObject *m, const char *name, PyUFuncGenericFunction loop,
                     int nin, int nout, const char *types, const char *doc);
 
+/* The context of a long C loop run without the GIL (run_py.c): the frames
+   collected so far (a list, or a dict of lists), the user's monitor (callable or None), and how often
+   (seconds) ew_py_monitor takes the GIL to check for Ctrl-C and call it. */
+typedef struct {
+    PyObject *frames;
+    PyObject *monitor;
+    double interval, last;
+} ew_py_run_ctx;
+
+/* Seconds of CLOCK_MONOTONIC. */
+double ew_py_monotonic(void);
+/* The loop's monitor (vctx an ew_py_run_ctx): nonzero to stop, with the
+   Python exception (KeyboardInterrupt or the monitor's own) set. */
+int ew_py_monitor(double t, size_t count, void *vctx);
+/* A new float64 array holding a copy of x[0..n); NULL with an exception. */
+PyObject *ew_py_copy_array(const double *x, size_t n);
+/* d[key] = v, stealing v; -1 (with an exception) for v == NULL or failure. */
+int ew_py_set_item(PyObject *d, const char *key, PyObject *v);
+
 /* Registration of each part; 0 on success, -1 with an exception set. */
 int ew_py_add_coefficients(PyObject *m);
 int ew_py_add_analytic(PyObject *m);

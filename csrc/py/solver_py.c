@@ -28,94 +28,34 @@
 #include <stdio.h>
 #include <time.h>
 
-typedef struct {
-    PyObject *frames;      /* list */
-    PyObject *monitor;     /* callable or None */
-    double interval, last;
-} run_ctx;
-
-static double
-monotonic_impl(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int
-monitor_impl(double t, size_t steps, void *vctx)
-{
-    run_ctx *ctx = vctx;
-    double now = monotonic_impl();
-    PyGILState_STATE g;
-    int stop = 0;
-
-    if (now - ctx->last < ctx->interval)
-        return 0;
-    ctx->last = now;
-    g = PyGILState_Ensure();
-    if (PyErr_CheckSignals() < 0) {
-        stop = 1;
-    } else if (ctx->monitor != Py_None) {
-        PyObject *r = PyObject_CallFunction(ctx->monitor, "dn", t,
-                                            (Py_ssize_t)steps);
-        if (r == NULL)
-            stop = 1;
-        Py_XDECREF(r);
-    }
-    PyGILState_Release(g);
-    return stop;
-}
-
-static PyObject *
-copy_array_impl(const double *x, size_t n)
-{
-    npy_intp dims[1] = {(npy_intp)n};
-    PyObject *a = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
-    if (a != NULL && n > 0)
-        memcpy(PyArray_DATA((PyArrayObject *)a), x, n * sizeof(double));
-    return a;
-}
-
-static int
-set_item_impl(PyObject *d, const char *key, PyObject *v)
-{
-    int rc;
-    if (v == NULL)
-        return -1;
-    rc = PyDict_SetItemString(d, key, v);
-    Py_DECREF(v);
-    return rc;
-}
-
 static int
 output_impl(const ew_solver_frame *f, void *vctx)
 {
-    run_ctx *ctx = vctx;
+    ew_py_run_ctx *ctx = vctx;
     PyGILState_STATE g = PyGILState_Ensure();
     PyObject *d = PyDict_New();
     int bad = (d == NULL);
 
     if (!bad) {
-        bad = set_item_impl(d, "t", PyFloat_FromDouble(f->t)) < 0
-           || set_item_impl(d, "h", copy_array_impl(f->h, f->n)) < 0
-           || set_item_impl(d, "dh", copy_array_impl(f->dh, f->n)) < 0
-           || set_item_impl(d, "rho", copy_array_impl(f->rho, f->n)) < 0
-           || set_item_impl(d, "u", copy_array_impl(f->u, f->n)) < 0
-           || set_item_impl(d, "P", copy_array_impl(f->P, f->n)) < 0
-           || set_item_impl(d, "X", copy_array_impl(f->X, f->n)) < 0
-           || set_item_impl(d, "kinetic", PyFloat_FromDouble(f->kinetic)) < 0
-           || set_item_impl(d, "momentum", PyFloat_FromDouble(f->momentum)) < 0
-           || set_item_impl(d, "internal", PyFloat_FromDouble(f->internal)) < 0
-           || set_item_impl(d, "dissipated", PyFloat_FromDouble(f->dissipated)) < 0
-           || set_item_impl(d, "swept", PyFloat_FromDouble(f->swept)) < 0
-           || set_item_impl(d, "residual", PyFloat_FromDouble(f->residual)) < 0
-           || set_item_impl(d, "vacuum_fix", PyFloat_FromDouble(f->vacuum_fix)) < 0
-           || set_item_impl(d, "entropy_fix", PyFloat_FromDouble(f->entropy_fix)) < 0
-           || set_item_impl(d, "head", PyFloat_FromDouble(f->head)) < 0
-           || set_item_impl(d, "front", PyFloat_FromDouble(f->front)) < 0
-           || set_item_impl(d, "steps", PyLong_FromSize_t(f->steps)) < 0
-           || set_item_impl(d, "cell_updates",
+        bad = ew_py_set_item(d, "t", PyFloat_FromDouble(f->t)) < 0
+           || ew_py_set_item(d, "h", ew_py_copy_array(f->h, f->n)) < 0
+           || ew_py_set_item(d, "dh", ew_py_copy_array(f->dh, f->n)) < 0
+           || ew_py_set_item(d, "rho", ew_py_copy_array(f->rho, f->n)) < 0
+           || ew_py_set_item(d, "u", ew_py_copy_array(f->u, f->n)) < 0
+           || ew_py_set_item(d, "P", ew_py_copy_array(f->P, f->n)) < 0
+           || ew_py_set_item(d, "X", ew_py_copy_array(f->X, f->n)) < 0
+           || ew_py_set_item(d, "kinetic", PyFloat_FromDouble(f->kinetic)) < 0
+           || ew_py_set_item(d, "momentum", PyFloat_FromDouble(f->momentum)) < 0
+           || ew_py_set_item(d, "internal", PyFloat_FromDouble(f->internal)) < 0
+           || ew_py_set_item(d, "dissipated", PyFloat_FromDouble(f->dissipated)) < 0
+           || ew_py_set_item(d, "swept", PyFloat_FromDouble(f->swept)) < 0
+           || ew_py_set_item(d, "residual", PyFloat_FromDouble(f->residual)) < 0
+           || ew_py_set_item(d, "vacuum_fix", PyFloat_FromDouble(f->vacuum_fix)) < 0
+           || ew_py_set_item(d, "entropy_fix", PyFloat_FromDouble(f->entropy_fix)) < 0
+           || ew_py_set_item(d, "head", PyFloat_FromDouble(f->head)) < 0
+           || ew_py_set_item(d, "front", PyFloat_FromDouble(f->front)) < 0
+           || ew_py_set_item(d, "steps", PyLong_FromSize_t(f->steps)) < 0
+           || ew_py_set_item(d, "cell_updates",
                             PyLong_FromSize_t(f->cell_updates)) < 0
            || PyList_Append(ctx->frames, d) < 0;
     }
@@ -225,18 +165,18 @@ py_solve(PyObject *self, PyObject *args, PyObject *kwds)
     ew_solver_workspace *w;
     ew_solver_info info;
     ew_status st;
-    run_ctx ctx;
+    ew_py_run_ctx ctx;
     (void)self;
 
     if (parse_solve_impl(args, kwds, &c, &t_arr, &ctx.monitor,
                          &ctx.interval) < 0)
         return NULL;
-    c.monitor = monitor_impl;
+    c.monitor = ew_py_monitor;
     c.monitor_ctx = &ctx;
     c.monitor_work = 4096;
     c.output = output_impl;
     c.output_ctx = &ctx;
-    ctx.last = monotonic_impl();
+    ctx.last = ew_py_monotonic();
     ctx.frames = PyList_New(0);
     w = (ctx.frames == NULL) ? NULL
         : ew_solver_alloc(&c, (const double *)PyArray_DATA(t_arr),
