@@ -279,9 +279,17 @@ typedef enum {
     EW_RIEMANN_COUNT
 } ew_solver_riemann;
 
+/* The bottom of a finite layer (ew_solver_config.layer > 0) at h = L. */
+typedef enum {
+    EW_BOTTOM_WALL = 0,    /* reflecting wall: u = 0 (the vessel's bottom)   */
+    EW_BOTTOM_VACUUM = 1,  /* vacuum: a free layer (solver/boundary.c)       */
+    EW_BOTTOM_COUNT
+} ew_solver_bottom;
+
 /* Limits and defaults of ew_solver_config (ew_solver_validate,
    ew_solver_config_init). */
 #define EW_SOLVER_MAX_CELLS ((size_t)10000000) /* cells in [1, this] (1e7) */
+#define EW_SOLVER_MAX_LAYER 1e6                 /* layer in [0, this]      */
 #define EW_SOLVER_GRADING_MIN 1.0               /* grading q in [min, max] */
 #define EW_SOLVER_GRADING_MAX 8.0
 #define EW_SOLVER_BUFFER_MIN 3                  /* buffer in [min, max]    */
@@ -323,6 +331,11 @@ typedef struct {
     double head;           /* numerical head: the characteristic dh/dt = C
                               from h = 0 traced through the computed state  */
     double front;          /* X(0, t), the Eulerian vacuum front             */
+    double wall_impulse;   /* integral of p* dt (p = P/gamma) at the right
+                              face: the wall at h = L of a finite layer, the
+                              undisturbed gas (11) beyond the active region
+                              of the half space; -sum u dh equals it
+                              (momentum balance, (8a))                     */
     size_t steps;          /* time steps so far                              */
     size_t cell_updates;   /* sum over the steps of the active cells         */
 } ew_solver_frame;
@@ -355,6 +368,10 @@ typedef struct {
                               t0 (an approximation of order delta t0 when
                               delta > 0); must not exceed the first output  */
     size_t buffer;         /* undisturbed cells kept ahead of the wave, >= 3 */
+    double layer;          /* 0: the half space h > 0; > 0: a finite layer of
+                              mass L = layer in 0 < h < L, whose frames
+                              cover [0, L] (solver/mesh.c, boundary.c)      */
+    ew_solver_bottom bottom; /* what lies at h = L of a finite layer        */
     size_t max_steps;      /* 0: no limit; else EW_EMAXITER beyond it         */
     ew_solver_monitor_fn monitor;  void *monitor_ctx;
     size_t monitor_work;   /* cell updates between monitor calls (> 0)       */

@@ -114,6 +114,8 @@ output_impl(const ew_solver_frame *f, void *vctx)
            || set_item_impl(d, "entropy_fix", PyFloat_FromDouble(f->entropy_fix)) < 0
            || set_item_impl(d, "head", PyFloat_FromDouble(f->head)) < 0
            || set_item_impl(d, "front", PyFloat_FromDouble(f->front)) < 0
+           || set_item_impl(d, "wall_impulse",
+                            PyFloat_FromDouble(f->wall_impulse)) < 0
            || set_item_impl(d, "steps", PyLong_FromSize_t(f->steps)) < 0
            || set_item_impl(d, "cell_updates",
                             PyLong_FromSize_t(f->cell_updates)) < 0
@@ -149,11 +151,11 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     static char *kwlist[] = {"gamma", "delta", "t", "cells", "order", "mesh",
                              "grading", "cfl", "limiter", "riemann",
                              "dual_energy", "t0", "buffer", "max_steps",
-                             "monitor", "interval", NULL};
+                             "monitor", "interval", "layer", "bottom", NULL};
     double gamma, delta;
     PyObject *t_obj;
     Py_ssize_t cells = 0, buffer, max_steps = 0;
-    int mesh, limiter, riemann;
+    int mesh, limiter, riemann, bottom;
     ew_solver_config d;
 
     ew_solver_config_init(&d, NAN, NAN);
@@ -161,13 +163,15 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     mesh = (int)d.mesh;
     limiter = (int)d.limiter;
     riemann = (int)d.riemann;
+    bottom = (int)d.bottom;
     *monitor = Py_None;
     *interval = 0.05;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOd", kwlist,
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddi", kwlist,
                                      &gamma, &delta, &t_obj, &cells, &d.order,
                                      &mesh, &d.grading, &d.cfl, &limiter,
                                      &riemann, &d.dual_energy, &d.t0, &buffer,
-                                     &max_steps, monitor, interval))
+                                     &max_steps, monitor, interval, &d.layer,
+                                     &bottom))
         return -1;
     if (*monitor != Py_None && !PyCallable_Check(*monitor)) {
         PyErr_SetString(PyExc_TypeError, "solve: monitor must be callable or None");
@@ -188,6 +192,7 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     c->mesh = (ew_solver_mesh)mesh;
     c->limiter = (ew_solver_limiter)limiter;
     c->riemann = (ew_solver_riemann)riemann;
+    c->bottom = (ew_solver_bottom)bottom;
     c->buffer = (size_t)buffer;
     c->max_steps = (size_t)max_steps;
     return 0;
@@ -338,6 +343,8 @@ add_settings_impl(PyObject *m)
     static const char *const limiters[EW_LIMITER_COUNT] = {
         [EW_LIMITER_MC] = "mc", [EW_LIMITER_MINMOD] = "minmod",
         [EW_LIMITER_VANLEER] = "vanleer"};
+    static const char *const bottoms[EW_BOTTOM_COUNT] = {
+        [EW_BOTTOM_WALL] = "wall", [EW_BOTTOM_VACUUM] = "vacuum"};
     static const char *const riemanns[EW_RIEMANN_COUNT] = {
         [EW_RIEMANN_ACOUSTIC] = "acoustic",
         [EW_RIEMANN_TWO_RAREFACTION] = "two-rarefaction"};
@@ -358,7 +365,8 @@ add_settings_impl(PyObject *m)
     }
     if (add_names_impl(m, "SOLVER_MESHES", meshes, EW_MESH_COUNT) < 0
         || add_names_impl(m, "SOLVER_LIMITERS", limiters, EW_LIMITER_COUNT) < 0
-        || add_names_impl(m, "SOLVER_RIEMANN", riemanns, EW_RIEMANN_COUNT) < 0)
+        || add_names_impl(m, "SOLVER_RIEMANN", riemanns, EW_RIEMANN_COUNT) < 0
+        || add_names_impl(m, "SOLVER_BOTTOMS", bottoms, EW_BOTTOM_COUNT) < 0)
         return -1;
     return (PyModule_AddIntConstant(m, "SOLVER_MAX_CELLS",
                                     (long)EW_SOLVER_MAX_CELLS) < 0
@@ -368,6 +376,8 @@ add_settings_impl(PyObject *m)
             || PyModule_AddObject(m, "SOLVER_BUFFER_RANGE",
                                   Py_BuildValue("(ii)", EW_SOLVER_BUFFER_MIN,
                                                 EW_SOLVER_BUFFER_MAX)) < 0
+            || PyModule_AddObject(m, "SOLVER_MAX_LAYER",
+                                  PyFloat_FromDouble(EW_SOLVER_MAX_LAYER)) < 0
             || PyModule_AddObject(m, "SOLVER_GRADED_TAU",
                                   PyFloat_FromDouble(EW_SOLVER_GRADED_TAU)) < 0)
            ? -1 : 0;

@@ -29,6 +29,25 @@
  * velocity comes from the acoustic solver against the ghost (it vanishes to
  * round-off while the cells next to the face are undisturbed).
  *
+ * The bottom of a finite layer (ew_sv_at_bottom: the active region has
+ * reached h = L).  A wall reflects: the ghost is the mirror image of the
+ * last cell (same V, e, P, opposite u; the mesh mirrors too, mesh.c), so
+ * the last cell's slopes see a symmetric neighbour, and face n is the
+ * Riemann problem between the face state and its mirror image, whose
+ * exact solution has u* = 0: a rarefaction when the gas moves away from
+ * the wall (u_L < 0, the only case in this problem),
+ *     P* = P_L (1 + (gamma-1) u_L/(2 a_L))^(2 gamma/(gamma-1)), a = sqrt(P/rho),
+ * and P* = 0 if the bracket is not positive (the gas leaves the wall
+ * faster than it can follow); the acoustic P* = P_L + gamma C_L u_L of a
+ * weak compression otherwise.  No energy crosses the wall (u* = 0), and the
+ * impulse p* dt it delivers is summed (wall_impulse): the momentum balance
+ * -sum u dh = wall_impulse then holds to rounding.  Until the head reaches
+ * the wall the gas next to it is undisturbed and P* is (11b) to rounding.
+ * A vacuum bottom (a free layer solved directly, without the symmetry the
+ * Python layer uses) is the mirror of face 0 without its vacuum-edge
+ * profile: P* = 0 and u* = u_L + 2 a_L/(gamma - 1), the ghost a copy of the
+ * last cell (zero slopes there).
+ *
  * The cell next to the vacuum.  The first steps average the vacuum fan
  * over cell 0, and the mass average of a fan has the variance of its
  * velocity as internal energy: cell 0 would keep an entropy up to 10^3
@@ -65,6 +84,21 @@ ew_sv_boundary_ghost(ew_sv_state *s, const ew_sv_params *p, double Pinf)
     const size_t n = s->n;
     const double C = sqrt(Pinf);
 
+    if (ew_sv_at_bottom(s, p) && n > 0) {
+        const double sign = (p->bottom == EW_BOTTOM_WALL) ? -1.0 : 1.0;
+        s->V[n] = s->V[n - 1];
+        s->u[n] = sign * s->u[n - 1];
+        s->e[n] = s->e[n - 1];
+        s->rho[n] = s->rho[n - 1];
+        s->P[n] = s->P[n - 1];
+        s->Pf[n] = s->Pf[n - 1];
+        s->C[n] = s->C[n - 1];
+        s->rR[n] = s->rho[n];
+        s->uR[n] = s->u[n];
+        s->PR[n] = s->Pf[n];
+        s->cR[n] = s->C[n];
+        return;
+    }
     s->V[n] = 1.0;
     s->u[n] = 0.0;
     s->e[n] = Pinf / p->ggm1;
@@ -96,6 +130,27 @@ ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
         }
         s->ps[0] = 0.0;
         s->pu[0] = 0.0;
+    }
+    /* Face n of a finite layer: the wall or the vacuum (see the top). */
+    if (ew_sv_at_bottom(s, p)) {
+        const double rl = s->rL[n], ul = s->uL[n], Pl = s->PL[n];
+        const double al = sqrt(Pl / rl);
+        if (p->bottom == EW_BOTTOM_VACUUM) {
+            s->us[n] = ul + p->esc * al;
+            s->ps[n] = 0.0;
+        } else {
+            double Ps;
+            if (ul < 0.0) {
+                const double b = 1.0 + 0.5 * p->gm1 * ul / al;
+                Ps = (b > 0.0) ? Pl * pow(b, 2.0 * p->gamma / p->gm1) : 0.0;
+            } else {
+                Ps = Pl + p->gamma * s->cL[n] * ul;
+            }
+            s->us[n] = 0.0;
+            s->ps[n] = Ps * p->igamma;
+        }
+        s->pu[n] = s->ps[n] * s->us[n];
+        return;
     }
     /* Face n: exact undisturbed pressure, acoustic velocity. */
     {

@@ -79,14 +79,15 @@ step_size_impl(ew_solver_workspace *w, double t_k, double *t1, int *synced)
     double dt = w->cfg.cfl * ew_sv_cfl_dt(s, p), t_sync = 0.0;
     int last = 0, sync = 0;
 
-    if (w->cfg.cfl == 1.0) {
+    /* (the head of a finite layer stops at its bottom, face NL) */
+    if (w->cfg.cfl == 1.0 && (p->NL == 0 || r->sync_face <= p->NL)) {
         double tf = ew_sv_head_time(p->delta,
                                     s->hf[r->sync_face] - r->kink_offset);
-        while (tf <= r->t) {           /* reached by an unsynced step */
-            r->sync_face++;
+        while (tf <= r->t && (p->NL == 0 || r->sync_face < p->NL)) {
+            r->sync_face++;            /* reached by an unsynced step */
             tf = ew_sv_head_time(p->delta, s->hf[r->sync_face] - r->kink_offset);
         }
-        if (tf - r->t <= dt) {
+        if (tf > r->t && tf - r->t <= dt) {
             dt = tf - r->t;
             t_sync = tf;
             sync = 1;
@@ -122,6 +123,8 @@ sink_impl(ew_solver_workspace *w, double t_from, double tau)
     L = ew_sv_sink(s, p, tau);
     hR = s->hf[s->n];
     r->head = ew_head_of(t_from + 0.5 * tau, p->delta) + r->kink_offset;
+    if (p->NL != 0 && r->head > p->L)
+        r->head = p->L;          /* all of a finite layer is disturbed */
     loss_inf = (ew_undisturbed_pressure(t_from, p->delta)
                 - ew_undisturbed_pressure(t_from + tau, p->delta)) / p->ggm1;
     r->dissipated += L - loss_inf * hR + r->head * loss_inf;
@@ -175,6 +178,7 @@ hydro_step_impl(ew_solver_workspace *w, double dt, double t1)
     if (update_bad && repair_impl(w, dt, Pinf, t1) != EW_SUCCESS)
         return EW_ENONPHYS;
     r->entropy_fix += ew_sv_update_entropy_fix(s, &cells);
+    r->wall_impulse += dt * s->ps[s->n];
     w->info.entropy_cells += cells;
     ew_sv_update_commit(s);
     return EW_SUCCESS;
@@ -277,9 +281,16 @@ ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
     p = &w->par;
     s = &w->st;
     r = &w->run;
-    n = s->n;
+    /* A finite layer is shown whole: the cells the wave has not reached
+       yet are in the state (11) at t (grow_impl sets it again when they
+       become active). */
+    if (p->NL != 0 && s->n < p->NL)
+        ew_sv_init_undisturbed(s, p, s->n, p->NL, r->t);
+    n = (p->NL != 0) ? p->NL : s->n;
     einf = ew_undisturbed_pressure(r->t, p->delta) / p->ggm1;
     H = ew_head_of(r->t, p->delta) + r->kink_offset;
+    if (p->NL != 0 && H > p->L)
+        H = p->L;
     Xf = r->front;
     for (i = 0; i < n; i++) {
         const double dh = s->dh[i], u = s->u[i], Vdh = s->V[i] * dh;
@@ -313,6 +324,7 @@ ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
             break;
     f->head = (umax > 0.0 && i != (size_t)-1) ? s->hf[i + 1] : 0.0;
     f->front = r->front;
+    f->wall_impulse = r->wall_impulse;
     f->steps = r->steps;
     f->cell_updates = r->cell_updates;
     return EW_SUCCESS;

@@ -36,8 +36,9 @@
 
 #include "solver/solver_internal.h"
 
-double
-ew_sv_mesh_face(const ew_sv_params *p, size_t i)
+/* Face i of the half-space mesh. */
+static double
+half_space_face_impl(const ew_sv_params *p, size_t i)
 {
     const double N = (double)p->N;
     const double H = p->H_design;
@@ -52,9 +53,53 @@ ew_sv_mesh_face(const ew_sv_params *p, size_t i)
     }
     /* Beyond the designed region: repeat the last cell. */
     {
-        double last = H - ew_sv_mesh_face(p, p->N - 1);
+        double last = H - half_space_face_impl(p, p->N - 1);
         return H + (double)(i - p->N) * last;
     }
+}
+
+/* A finite layer of mass L.  Its faces below h = L are those of the half
+   space (so that until the head reaches the bottom the two runs share
+   their mesh, and their solutions agree to rounding), face NL is L
+   exactly, and the faces beyond L mirror those below it: the ghost cell
+   of a wall is the mirror image of the last cell, in geometry as in
+   state (solver/boundary.c). */
+double
+ew_sv_mesh_face(const ew_sv_params *p, size_t i)
+{
+    const size_t NL = p->NL;
+
+    if (NL == 0 || i < NL)
+        return half_space_face_impl(p, i);
+    if (i == NL)
+        return p->L;
+    if (i <= 2 * NL)
+        return 2.0 * p->L - half_space_face_impl(p, 2 * NL - i);
+    return 2.0 * p->L
+           + (double)(i - 2 * NL) * (p->L - half_space_face_impl(p, NL - 1));
+}
+
+/* The cells of a finite layer (workspace.c): the designed mesh covers
+   [0, min(H_design, L)]; beyond it whole cells of the last designed mass,
+   the last one stretched or shrunk by at most half a cell to end at L. */
+size_t
+ew_sv_mesh_layer_cells(ew_sv_params *p)
+{
+    double last, m;
+
+    if (!(p->L > 0.0))
+        return 0;
+    if (p->L <= p->H_design) {
+        p->H_design = p->L;
+        return p->N;
+    }
+    last = p->H_design - half_space_face_impl(p, p->N - 1);
+    m = floor((p->L - p->H_design) / last + 0.5);
+    if (m < 1.0) {
+        p->H_design = p->L;           /* less than half a cell beyond */
+        return p->N;
+    }
+    return p->N + (size_t)m;
 }
 
 void

@@ -91,12 +91,18 @@ typedef struct {
     double H_design;   /* H(t_last): the span of the designed mesh          */
     size_t N;          /* cells in [0, H_design]                            */
     size_t buffer;
+    double L;          /* mass of a finite layer; 0 for the half space      */
+    size_t NL;         /* cells in [0, L] (face NL is h = L); 0: half space */
+    ew_solver_bottom bottom;
 } ew_sv_params;
 
 /* ---- solver/mesh.c ----------------------------------------------------- */
 /* Face i of the mesh (i may exceed N: beyond H_design the last cell size
    repeats). */
 double ew_sv_mesh_face(const ew_sv_params *p, size_t i);
+/* The number NL of cells in [0, L] of a finite layer (0 for the half
+   space); sets H_design = L when L does not exceed it. */
+size_t ew_sv_mesh_layer_cells(ew_sv_params *p);
 /* Fill the geometry of cells [i0, i1 + 2) (faces up to i1 + 3). */
 void ew_sv_mesh_fill(ew_sv_state *s, const ew_sv_params *p, size_t i0,
                      size_t i1);
@@ -138,6 +144,13 @@ typedef size_t (*ew_sv_riemann_fn)(ew_sv_state *s, const ew_sv_params *p,
 ew_sv_riemann_fn ew_sv_riemann_select(ew_solver_riemann kind);
 
 /* ---- solver/boundary.c ------------------------------------------------- */
+/* Nonzero when face n is the bottom of a finite layer (the active region
+   covers the whole layer). */
+static inline int
+ew_sv_at_bottom(const ew_sv_state *s, const ew_sv_params *p)
+{
+    return p->NL != 0 && s->n == p->NL;
+}
 /* The ghost cell n: the undisturbed state with the flux pressure Pinf. */
 void ew_sv_boundary_ghost(ew_sv_state *s, const ew_sv_params *p, double Pinf);
 /* Fluxes of face 0 (vacuum) and face n (undisturbed, p* = Pinf/gamma). */
@@ -201,6 +214,7 @@ typedef struct {
     double swept_sum;      /* sum of head loss_inf                          */
     double vacuum_fix;     /* energy removed by the isentropic cell 0       */
     double entropy_fix;    /* energy removed by the dual-energy switch      */
+    double wall_impulse;   /* integral of p* dt at the right face           */
     size_t sync_face;      /* next face the exact head reaches (cfl = 1)    */
     double kink_offset;    /* initial kink position minus H(t_start)        */
     size_t steps, cell_updates;

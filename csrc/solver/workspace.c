@@ -35,6 +35,8 @@ ew_solver_config_init(ew_solver_config *c, double gamma, double delta)
     c->dual_energy = EW_SOLVER_DEFAULT_DUAL_ENERGY;
     c->t0 = 0.0;
     c->buffer = EW_SOLVER_DEFAULT_BUFFER;
+    c->layer = 0.0;
+    c->bottom = EW_BOTTOM_WALL;
     c->max_steps = 0;
     c->monitor = NULL;
     c->monitor_ctx = NULL;
@@ -78,6 +80,9 @@ ew_solver_validate(const ew_solver_config *c, const double *t, size_t nt)
         return EW_EINVAL;
     /* Physics: comparisons are false for NaN. */
     if (!ew_gamma_ok(c->gamma) || !(c->delta >= 0.0 && c->delta < HUGE_VAL))
+        return EW_EDOM;
+    if (!(c->layer >= 0.0 && c->layer <= EW_SOLVER_MAX_LAYER)
+        || (unsigned)c->bottom >= EW_BOTTOM_COUNT)
         return EW_EDOM;
     st = validate_numerics_impl(c);
     if (st != EW_SUCCESS)
@@ -178,11 +183,16 @@ release_impl(ew_sv_state *s)
 /* ------------------------------------------------------------------------ */
 
 /* Make room for n_new active cells (doubling, rare) and fill them with
-   the undisturbed state at t. */
+   the undisturbed state at t.  A finite layer has at most NL. */
 static ew_status
 grow_impl(ew_solver_workspace *w, size_t n_new, double t)
 {
     ew_sv_state *s = &w->st;
+
+    if (w->par.NL != 0 && n_new > w->par.NL)
+        n_new = w->par.NL;
+    if (n_new <= s->n)
+        return EW_SUCCESS;
 
     if (n_new > s->cap) {
         size_t old = s->cap, cap = 2 * s->cap;
@@ -272,6 +282,9 @@ params_impl(ew_sv_params *p, const ew_solver_config *c, double t_last)
     p->H_design = ew_sv_design_head(c->delta, t_last);
     p->N = c->cells;
     p->buffer = c->buffer;
+    p->L = c->layer;
+    p->bottom = c->bottom;
+    p->NL = ew_sv_mesh_layer_cells(p);
 }
 
 static ew_solver_workspace *
@@ -309,7 +322,8 @@ ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
     w->info.dt_min = HUGE_VAL;
     w->failed = EW_SUCCESS;
 
-    st = reserve_impl(&w->st, initial_cap_impl(c));
+    st = reserve_impl(&w->st, initial_cap_impl(c) > w->par.NL
+                                  ? initial_cap_impl(c) : w->par.NL + 1);
     if (st != EW_SUCCESS)
         return alloc_fail_impl(w, st, status);
     ew_sv_mesh_fill(&w->st, &w->par, 0, w->st.cap);
