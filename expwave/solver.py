@@ -76,7 +76,10 @@ _MAX_STEPS_ESTIMATE = 1e10
 _FRAME_ARRAYS = ("h", "dh", "rho", "u", "P", "X")
 _ERR_NAMES = ("kinetic_err", "momentum_err", "u_l1_err")
 _FRAME_SCALARS = ("kinetic", "momentum", "internal", "dissipated", "swept",
-                  "residual", "vacuum_fix", "entropy_fix", "head", "front")
+                  "residual", "vacuum_fix", "entropy_fix", "head", "front",
+                  "wall_impulse", "escaped_momentum")
+#: Bottoms of a finite layer (simulate's ``bottom``).
+BOTTOMS = tuple(_core.SOLVER_BOTTOMS)
 
 
 @dataclass
@@ -114,6 +117,18 @@ class Solution:
         1e-8 of the undisturbed sound speed.
     front
         X(0, t), the vacuum front.
+    wall_impulse
+        (1/gamma) int P* dt at the right end: the wall at h = L of a finite
+        layer with ``bottom="wall"``, the undisturbed gas beyond the active
+        region of the half space (there exactly the momentum), 0 for a free
+        layer.  -sum u dh equals it to rounding (momentum balance).
+    escaped_momentum, escaped_energy, escaped_mass
+        what leaves the layer (``docs/scenes.md``): the momentum toward the
+        vacuum, M (the wall impulse; for a free layer twice the impulse its
+        midplane delivers to each half), the kinetic energy E, and
+        h_m = M^2/(2 E), the mass that carries both moving at one speed
+        (monolayers; at most L).  In the half space they are the momentum,
+        the kinetic energy and (56).
     steps_at, cell_updates_at, n_cells
         time steps, cell updates so far, and active cells at t[k].
 
@@ -185,6 +200,8 @@ class Solution:
     kinetic_err: Optional[np.ndarray] = None
     momentum_err: Optional[np.ndarray] = None
     u_l1_err: Optional[np.ndarray] = None
+    wall_impulse: Optional[np.ndarray] = None
+    escaped_momentum: Optional[np.ndarray] = None
 
     def __repr__(self) -> str:
         t = self.t
@@ -213,6 +230,23 @@ class Solution:
     def tau(self) -> np.ndarray:
         """1 + delta t, (20)."""
         return 1.0 + self.delta * self.t
+
+    @property
+    def layer(self) -> Optional[float]:
+        """The mass L of a finite layer, None for the half space."""
+        return self.params.get("layer")
+
+    @property
+    def escaped_energy(self) -> np.ndarray:
+        """Kinetic energy of the layer: what it carries away."""
+        return self.kinetic
+
+    @property
+    def escaped_mass(self) -> np.ndarray:
+        """h_m = M^2/(2 E) from escaped_momentum and the kinetic energy."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(self.kinetic > 0,
+                            self.escaped_momentum ** 2 / (2.0 * self.kinetic), 0.0)
 
     def x(self, k: int) -> np.ndarray:
         """delta h of the cell centres at output k, (20)."""
@@ -275,6 +309,11 @@ def load(path) -> Solution:
             scalars = {name: z[name].copy() if name in z.files
                        else np.zeros(len(z["t"])) for name in
                        _FRAME_SCALARS + ("steps_at", "cell_updates_at", "n_cells")}
+            # files written before finite layers: the half space, where the
+            # impulse at the right end is the momentum
+            for name in ("wall_impulse", "escaped_momentum"):
+                if name not in z.files:
+                    scalars[name] = scalars["momentum"].copy()
             errs = {name: z[name].copy() for name in _ERR_NAMES if name in z.files}
             return Solution(t=z["t"].copy(), **fields, **scalars, **errs,
                             steps=int(meta["steps"]), seconds=float(meta["seconds"]),
@@ -381,6 +420,13 @@ class _Options:
     grading: float
     buffer: int
     max_steps: int
+    layer: float = 0.0          # 0: the half space
+    bottom: str = "wall"
+    mirror: bool = True         # a free layer as a mirrored wall layer of L/2
+
+    @property
+    def mirrored(self) -> bool:
+        return self.layer > 0 and self.bottom == "vacuum" and self.mirror
 
     def core_kwargs(self) -> dict:
         """The keyword arguments of _core.solve."""
@@ -388,6 +434,8 @@ class _Options:
                                              "grading", "cfl", "dual_energy", "t0",
                                              "buffer", "max_steps")}
         kw.update({k: _OPTION_NAMES[k][getattr(self, k)] for k in _OPTION_NAMES})
+        kw["layer"] = 0.5 * self.layer if self.mirrored else self.layer
+        kw["bottom"] = _core.SOLVER_BOTTOMS["wall" if self.mirrored else self.bottom]
         return kw
 
     def params(self) -> dict:
@@ -396,6 +444,8 @@ class _Options:
                                            "cfl", "t0", "limiter", "riemann",
                                            "dual_energy", "grading", "buffer",
                                            "max_steps")}
+        if self.layer > 0:
+            p.update(layer=self.layer, bottom=self.bottom)
         p["version"] = _core.version
         return p
 
@@ -556,7 +606,7 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
              t0=_DEFAULTS["t0"], limiter=_DEFAULT_NAME["limiter"],
              riemann=_DEFAULT_NAME["riemann"], grading=GRADING,
              buffer=_DEFAULTS["buffer"], max_steps=_DEFAULTS["max_steps"],
-             dual_energy=DUAL_ENERGY, rtol=None) -> Solution:
+             dual_energy=DUAL_ENERGY, rtol=None, layer=None, bottom="wall") -> Solution:
     """Solve the model equations (8) from the initial discontinuity.
 
     The gas at rest (rho = 1, u = 0, P = 1) fills h > 0 at t = 0; vacuum
@@ -603,6 +653,20 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         they bound the error of the returned (N) run wherever it falls at
         least like 1/N (measured: true error 0.33-0.44 of the estimate at
         delta = 0).  Cost: about 1.25 runs at the N chosen.
+    layer : float, optional, keyword-only
+        None (default): the half space h > 0 of the paper.  A mass L in
+        (0, 1e6] (units of h, monolayers): a finite layer 0 < h < L, with
+        vacuum at h = 0 and ``bottom`` at h = L; the fields then cover
+        [0, L] at every output time (``docs/solver.md``, "Finite layers").
+        The mesh is that of the half space below L (so until the head
+        reaches the bottom at t = (e^(delta L) - 1)/delta the run equals the
+        half-space one, to rounding) and ends at L.
+    bottom : {"wall", "vacuum"}, keyword-only
+        What lies at h = L: "wall" (default), a reflecting wall (the layer
+        on a vessel's bottom); "vacuum", a free layer, two rarefactions that
+        meet in the middle, solved by its symmetry as a wall layer of mass
+        L/2 mirrored about h = L/2 (so graded toward both vacuum edges;
+        ``cells`` counts the cells of one half).  Only with ``layer``.
     order : {1, 2}
         1: donor cell; 2 (default): MUSCL-Hancock with the MC limiter.
     mesh : {"graded", "uniform"}
@@ -657,6 +721,7 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         tol = _as_real(rtol, "rtol", _RTOL_RANGE[0], _RTOL_RANGE[1])
     o = _parse_options(gamma, delta, t, cells, order, mesh, cfl, t0, limiter, riemann,
                        grading, buffer, max_steps, dual_energy)
+    o = _layer_arguments(layer, bottom, o)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     if rtol is not None:
@@ -748,7 +813,56 @@ def _simulate_options(o: _Options, progress: bool, callback) -> Solution:
         info["terminal"] = _terminal_check(o, run, frames, t_cap)
         frames = [_terminal_frame(frames[j], float(tk), o, t_cap)
                   for j, tk in zip(idx, o.t)]
+    frames = [_layer_frame(f, o) for f in frames]
     return _solution(o, frames, info)
+
+
+def _layer_frame(f: dict, o: _Options) -> dict:
+    """escaped_momentum of a frame; a free layer solved as a wall layer of
+    mass L/2 (symmetric about L/2, where u = 0) mirrored onto [0, L]:
+    profiles reflected (u odd, X about L/2), integrals doubled."""
+    f = dict(f, escaped_momentum=f["wall_impulse"])
+    if not o.mirrored:
+        return f
+    L = o.layer
+    g = dict(f)
+    g["h"] = np.concatenate([f["h"], L - f["h"][::-1]])
+    g["X"] = np.concatenate([f["X"], L - f["X"][::-1]])
+    g["u"] = np.concatenate([f["u"], -f["u"][::-1]])
+    for name in ("dh", "rho", "P"):
+        g[name] = np.concatenate([f[name], f[name][::-1]])
+    for name in ("kinetic", "momentum", "internal", "dissipated", "swept", "residual",
+                 "vacuum_fix", "entropy_fix", "escaped_momentum"):
+        g[name] = 2.0 * f[name]
+    g["wall_impulse"] = 0.0
+    g["cell_updates"] = 2 * f["cell_updates"]
+    return g
+
+
+def _layer_arguments(layer, bottom, o: _Options) -> _Options:
+    """layer (None or a mass in (0, SOLVER_MAX_LAYER]) and bottom."""
+    if layer is None:
+        if not (isinstance(bottom, str) and bottom == "wall"):
+            raise ValueError(f"bottom = {bottom!r} needs a finite layer (layer=L); the "
+                             "half space (layer=None) has no bottom")
+        return o
+    L = _as_real(layer, "layer", 0.0, _core.SOLVER_MAX_LAYER, lo_open=True)
+    if not isinstance(bottom, str) or bottom not in BOTTOMS:
+        raise ValueError(f"bottom must be one of {list(BOTTOMS)}, got {bottom!r}")
+    if o.t0 != 0.0:
+        raise ValueError("t0 must be 0 for a finite layer (the start from (13) is a "
+                         "study of the half space)")
+    o = replace(o, layer=L, bottom=bottom)
+    Hd = _design_head(o.delta, float(o.t[-1]))
+    half = 0.5 * L if o.mirrored else L
+    q = o.grading if o.mesh == "graded" else 1.0
+    last = Hd if o.cells == 1 else -Hd * math.expm1(q * math.log1p(-1.0 / o.cells))
+    cells = o.cells + max(0.0, (half - Hd) / last)
+    if cells > _core.SOLVER_MAX_CELLS:
+        raise ValueError(f"layer = {L!r} would need about {cells:.2g} cells at cells = "
+                         f"{o.cells} (at most {_core.SOLVER_MAX_CELLS}); take a smaller "
+                         f"layer or fewer cells")
+    return o
 
 
 #: Below this many cells the kinetic energy is off by more than 10 % in some
