@@ -223,7 +223,9 @@ ew_sv_active_init(ew_solver_workspace *w)
     s->n = 0;
     s->edge = 0;
     if (t0 == 0.0) {
-        st = grow_impl(w, p->buffer, 0.0);
+        /* a vacuum bottom starts a second rarefaction at h = L at once */
+        st = grow_impl(w, (p->NL != 0 && p->bottom == EW_BOTTOM_VACUUM)
+                              ? p->NL : p->buffer, 0.0);
     } else {
         size_t fan = 0;
         while (ew_sv_mesh_face(p, fan) < t0)
