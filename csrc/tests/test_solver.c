@@ -235,6 +235,55 @@ test_advance(ew_test_state *t)
     ew_solver_free(w2);
 }
 
+/* A finite layer on a wall: the frame covers [0, L], the wall impulse
+   before the head arrives is (1 - 1/tau)/(gamma delta), the momentum
+   balance -sum u dh = wall impulse holds to rounding after the
+   reflection, the discrete energy budget closes, and a bad layer or bottom
+   is refused. */
+static void
+test_layer(ew_test_state *t)
+{
+    const double g = 5.0 / 3.0, d = 1.0, L = 4.0;
+    const double tw = expm1(d * L) / d, times[] = {0.5 * tw, 5.0 * tw};
+    ew_solver_config c;
+    ew_solver_workspace *w;
+    ew_solver_frame f;
+    ew_status st;
+    double mass = 0.0, net = 0.0;
+    size_t i;
+
+    ew_solver_config_init(&c, g, d);
+    c.cells = 80;
+    c.layer = L;
+    c.bottom = EW_BOTTOM_WALL;
+    w = ew_solver_alloc(&c, times, 2, &st);
+    EW_CHECK(t, st == EW_SUCCESS && ew_solver_advance(w, times[0]) == EW_SUCCESS
+                && ew_solver_get_frame(w, &f) == EW_SUCCESS, "layer run");
+    for (i = 0; i < f.n; i++)
+        mass += f.dh[i];
+    EW_CHECK_REL(t, mass, L, 1e-14, "layer mass");
+    EW_CHECK_REL(t, f.wall_impulse,
+                 (1.0 - 1.0 / (1.0 + d * times[0])) / (g * d), 1e-13,
+                 "wall impulse before t_w");
+    EW_CHECK(t, ew_solver_advance(w, times[1]) == EW_SUCCESS
+                && ew_solver_get_frame(w, &f) == EW_SUCCESS, "after t_w");
+    for (i = 0; i < f.n; i++)
+        net -= f.u[i] * f.dh[i];
+    EW_CHECK_REL(t, net, f.wall_impulse, 1e-13, "momentum balance");
+    EW_CHECK(t, f.head == L, "head at the wall: %.17g", f.head);
+    EW_CHECK(t, fabs(f.residual - f.vacuum_fix - f.entropy_fix) < 1e-13,
+             "energy budget: %.3g",
+             f.residual - f.vacuum_fix - f.entropy_fix);
+    ew_solver_free(w);
+    c.layer = -1.0;
+    EW_CHECK(t, ew_solver_validate(&c, times, 2) == EW_EDOM, "layer < 0");
+    c.layer = NAN;
+    EW_CHECK(t, ew_solver_validate(&c, times, 2) == EW_EDOM, "layer NaN");
+    c.layer = L;
+    c.bottom = EW_BOTTOM_COUNT;
+    EW_CHECK(t, ew_solver_validate(&c, times, 2) == EW_EDOM, "bad bottom");
+}
+
 int
 main(void)
 {
@@ -246,5 +295,6 @@ main(void)
     test_bad_config(&t);
     test_interrupt(&t);
     test_advance(&t);
+    test_layer(&t);
     return ew_test_summary(&t);
 }
