@@ -547,6 +547,18 @@ def _run(o: _Options, progress: bool, callback):
 #: tau = 1e108).  Later output times get the values at TAU_TERMINAL, once
 #: the kinetic energy is shown to have converged there (_terminal_check).
 TAU_TERMINAL = 1e90
+#: A finite layer stops earlier, at tau = 1e16: once the whole layer
+#: streams away, runs to later times break next to the vacuum (measured at
+#: the default scene: tau = 3e20 for L = 1 and 10, 1e36 for L = 100, with
+#: the density of cells next to the vacuum turning negative), while by tau = 1e16 its
+#: kinetic energy has converged to about 1e-9 (docs/solver.md, "Finite
+#: layers").  The change still to come is estimated from the last two
+#: decades, whose ratio is measured rather than assumed.
+TAU_TERMINAL_LAYER = 1e16
+
+
+def _tau_cap(o) -> float:
+    return TAU_TERMINAL_LAYER if o.layer > 0 else TAU_TERMINAL
 #: ... to this relative change still to come (estimated from the last
 #: decades, KE = E_inf - A tau^-(gamma-1)).
 _TERMINAL_RTOL = 1e-6
@@ -555,11 +567,15 @@ _TERMINAL_RTOL = 1e-6
 def _terminal_split(o: _Options):
     """(options of the run that is integrated, index map of the requested
     outputs onto its frames, t_cap or None)."""
-    if not (o.delta > 0 and 1.0 + o.delta * float(o.t[-1]) > TAU_TERMINAL):
+    cap = _tau_cap(o)
+    if not (o.delta > 0 and 1.0 + o.delta * float(o.t[-1]) > cap):
         return o, None, None
-    t_cap = (TAU_TERMINAL - 1.0) / o.delta
-    t_dec = (TAU_TERMINAL / 1e10 - 1.0) / o.delta   # for the convergence estimate
-    run_t = np.unique(np.concatenate([np.minimum(o.t, t_cap), [t_dec, t_cap]]))
+    t_cap = (cap - 1.0) / o.delta
+    # for the convergence estimate: 10 decades before (the half space), or
+    # one and two decades before (a finite layer)
+    t_dec = ([(cap / 100 - 1.0) / o.delta, (cap / 10 - 1.0) / o.delta] if o.layer > 0
+             else [(cap / 1e10 - 1.0) / o.delta])
+    run_t = np.unique(np.concatenate([np.minimum(o.t, t_cap), t_dec, [t_cap]]))
     run_t = run_t[run_t >= o.t0]
     if run_t[0] == 0.0:
         run_t = run_t[1:]
@@ -576,14 +592,17 @@ def _terminal_check(o: _Options, run: _Options, frames, t_cap: float) -> dict:
     k_dec = k_cap - 1 if run.t[k_cap - 1] < t_cap else k_cap
     K1, K0 = frames[k_cap]["kinetic"], frames[k_dec]["kinetic"]
     r = 10.0 ** (-10.0 * (o.gamma - 1.0))
+    if o.layer > 0:     # the ratio of the last two decades, measured
+        Km = frames[k_dec - 1]["kinetic"]
+        r = abs(K1 - K0) / abs(K0 - Km) if K0 != Km else 0.0
     remaining = abs(K1 - K0) * r / (1.0 - r) if r < 1.0 else math.inf
     if not remaining <= _TERMINAL_RTOL * abs(K1):
         raise ValueError(
-            f"t = {float(o.t[-1])!r}: tau = 1 + delta t beyond {TAU_TERMINAL:.0e} cannot be "
+            f"t = {float(o.t[-1])!r}: tau = 1 + delta t beyond {_tau_cap(o):.0e} cannot be "
             f"integrated (the state underflows) and the kinetic energy at gamma = {o.gamma!r} "
             f"is still changing there (about {remaining / abs(K1):.1e} relative still to "
             f"come); t must be at most {t_cap!r}")
-    return {"t": t_cap, "tau": TAU_TERMINAL, "kinetic_to_come": remaining}
+    return {"t": t_cap, "tau": _tau_cap(o), "kinetic_to_come": remaining}
 
 
 def _solution(o: _Options, frames, info) -> Solution:
@@ -774,7 +793,9 @@ def _simulate_rtol(o: _Options, rtol: float, progress: bool, callback) -> Soluti
     falls at least like 1/N; measured orders 1.8-3); N grows by the error
     model e ~ N^-2 with a margin of 1.2 until every estimate at every
     output time is within rtol of its quantity."""
-    N, runs = _RTOL_FIRST_CELLS, []
+    # (a finite layer starts finer: at 32 cells its run to the terminal
+    # regime may be refused, the kinetic energy still changing at 1e16)
+    N, runs = (_RTOL_FIRST_CELLS if o.layer == 0 else 2 * _RTOL_FIRST_CELLS), []
     while True:
         fine = _simulate_options(replace(o, cells=N), progress, callback)
         coarse = _simulate_options(replace(o, cells=N // 2), False, callback)

@@ -256,3 +256,24 @@ def test_bottom_without_layer_and_t0():
         expwave.simulate(G, D, [1.0], bottom="vacuum")
     with pytest.raises(ValueError, match="t0"):
         expwave.simulate(G, D, [1.0], layer=3.0, t0=0.5)
+
+
+def test_delta_zero_layer_ends_with_all_its_energy_kinetic():
+    # without a sink a finite layer turns all of its initial internal
+    # energy L/(gamma (gamma-1)) into kinetic energy as it streams away
+    Lx = 2.0
+    s = expwave.simulate(G, 0.0, [10.0, 1e9], cells=100, layer=Lx)
+    total = Lx / (G * (G - 1))
+    assert s.kinetic[0] < 0.9 * total
+    assert s.kinetic[1] == pytest.approx(total, rel=1e-5)
+    assert abs(s.residual[1] - s.vacuum_fix[1] - s.entropy_fix[1]) < 1e-13 * total
+
+
+def test_terminal_run_of_a_layer():
+    # any end time: a layer stops at tau = TAU_TERMINAL_LAYER with the kinetic
+    # energy still to come estimated from its last two decades
+    s = expwave.simulate(G, D, [1e300], cells=100, layer=L, bottom="vacuum")
+    term = s.info["terminal"]
+    assert term["tau"] == S.TAU_TERMINAL_LAYER
+    assert term["kinetic_to_come"] < 1e-6 * s.kinetic[0]
+    assert 0 < s.escaped_mass[0] <= L

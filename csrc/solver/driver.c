@@ -79,6 +79,14 @@ step_size_impl(ew_solver_workspace *w, double t_k, double *t1, int *synced)
     double dt = w->cfg.cfl * ew_sv_cfl_dt(s, p), t_sync = 0.0;
     int last = 0, sync = 0;
 
+    /* Once the head of a finite layer has reached its bottom no gas is at
+       rest any more, and the cold expansion needs the volume limit too. */
+    if (p->NL != 0 && r->sync_face > p->NL) {
+        double dv = ew_sv_volume_dt(s);
+        if (dv < dt)
+            dt = dv;
+    }
+
     /* (the head of a finite layer stops at its bottom, face NL) */
     if (w->cfg.cfl == 1.0 && (p->NL == 0 || r->sync_face <= p->NL)) {
         double tf = ew_sv_head_time(p->delta,

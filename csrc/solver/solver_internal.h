@@ -189,6 +189,9 @@ void ew_sv_update_commit(ew_sv_state *s);
 /* The largest dt with C_mid dt <= dh on cells [0, n), C_mid the Lagrangian
    sound speed after the first half of the sink (HUGE_VAL if none limits). */
 double ew_sv_cfl_dt(const ew_sv_state *s, const ew_sv_params *p);
+/* The largest dt that changes no cell volume by more than about half
+   (finite layers after the reflection; HUGE_VAL if none limits). */
+double ew_sv_volume_dt(const ew_sv_state *s);
 
 
 

@@ -283,3 +283,24 @@ ew_sv_cfl_dt(const ew_sv_state *s, const ew_sv_params *p)
     }
     return m > 0.0 ? 1.0 / m : HUGE_VAL;
 }
+
+double
+ew_sv_volume_dt(const ew_sv_state *s)
+{
+    const size_t n = s->n;
+    double m = 0.0;
+    size_t i;
+
+    /* A cell's volume V dh changes by dt (u*_{i+1} - u*_i) in a step; with
+       w the larger velocity difference to its neighbours, dt <= V dh/(2 w)
+       keeps the change below about half the volume.  In the free,
+       cold expansion of a finite layer the sound speed no longer limits dt
+       (V dh/w grows like t there, so this gives dt <= t/2). */
+    for (i = 0; i < n; i++) {
+        const double dl = (i > 0) ? fabs(s->u[i] - s->u[i - 1]) : 0.0;
+        const double dr = (i + 1 < n) ? fabs(s->u[i + 1] - s->u[i]) : 0.0;
+        const double w = (dl > dr ? dl : dr) / (s->V[i] * s->dh[i]);
+        m = w > m ? w : m;
+    }
+    return m > 0.0 ? 0.5 / m : HUGE_VAL;
+}
