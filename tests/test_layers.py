@@ -277,3 +277,19 @@ def test_terminal_run_of_a_layer():
     assert term["tau"] == S.TAU_TERMINAL_LAYER
     assert term["kinetic_to_come"] < 1e-6 * s.kinetic[0]
     assert 0 < s.escaped_mass[0] <= L
+
+
+def test_report_layers(tmp_path):
+    from expwave import report_layers as R
+    c = expwave.coefficients(e=0.9, beta=-1.0)
+    w = R.layer_escape(c, 2.0, "wall", cells=60)
+    f = R.layer_escape(c, 4.0, "vacuum", cells=60)
+    assert 0 < w["mass_fraction"] <= 1 and 0 < w["energy_fraction"] < 1
+    assert f["h_m"] == pytest.approx(2 * w["h_m"], rel=1e-12)
+    assert f["mass_fraction"] == pytest.approx(w["mass_fraction"], rel=1e-12)
+    assert w["E_err"] > 0 and w["M_err"] > 0
+    text = R.format_table([R.layer_escape(c, None, cells=60), w, f])
+    assert "half space" in text and "vacuum" in text
+    png = tmp_path / "layers.png"
+    rows = R.figure_escape_vs_layer(c, png, layers=(1.0, 3.0), cells=40)
+    assert png.stat().st_size > 10_000 and len(rows) == 5

@@ -1,0 +1,164 @@
+"""What leaves a finite layer: escaped momentum, energy and mass against L.
+
+A layer of mass L (monolayers, units of h) with vacuum at h = 0 and a wall
+or vacuum at h = L is run by the solver to the terminal regime
+(``simulate(..., layer=L, bottom=..., t=1e300)``, which stops at
+tau = 1e16 with the kinetic energy still to come estimated). What escapes
+is defined as in ``docs/scenes.md`` (section 4) and ``docs/solver.md``
+("Finite layers"): the terminal momentum M toward the vacuum (the wall's
+impulse; for a free layer twice the impulse its midplane gives each half),
+the terminal kinetic energy E, and the escaped mass h_m = M^2/(2 E), which
+is at most L.
+
+Error estimates: each quantity at 2N cells, with the difference from the
+run at N cells (which bounds the error of the 2N run wherever the error
+falls at least like 1/N; measured orders 2.7-3.1 of KE after the reflection) plus,
+for E, the kinetic energy still to come after tau = 1e16.  The error of h_m
+follows from those of M and E to first order.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .solver import simulate
+
+#: Cells per half-space design region of the two runs behind each value.
+CELLS = 200
+#: The layers of the figure: 1 to 100 monolayers.
+FIGURE_LAYERS = tuple(float(x) for x in np.round(np.geomspace(1.0, 100.0, 21), 4))
+#: The layers of the summary table.
+TABLE_LAYERS = (5.0, 10.0, 20.0)
+
+
+def _terminal(c, layer, bottom, cells):
+    kw = {} if layer is None else {"layer": layer, "bottom": bottom}
+    s = simulate(c, [1e300], cells=cells, **kw)
+    to_come = s.info.get("terminal", {}).get("kinetic_to_come", 0.0)
+    return (float(s.escaped_momentum[0]), float(s.kinetic[0]), float(to_come),
+            float(s.seconds))
+
+
+def layer_escape(c, layer=None, bottom="wall", cells=CELLS) -> dict:
+    """Terminal escaped momentum, energy and mass of one layer (None: the
+    half space) of the closure ``c`` (a scalar :class:`Coefficients`), with
+    error estimates (``*_err``, absolute) and the fractions of the layer.
+
+    Returns a dict with ``L``, ``bottom``, ``M``, ``E``, ``h_m`` and their
+    ``_err``, ``mass_fraction`` = h_m/L, ``energy_fraction`` = E over the
+    layer's initial internal energy L/(gamma (gamma-1)), ``momentum_per_mass``
+    = M/L, and ``seconds`` (both runs)."""
+    M2, E2, tail2, s2 = _terminal(c, layer, bottom, 2 * cells)
+    M1, E1, _, s1 = _terminal(c, layer, bottom, cells)
+    M_err = abs(M2 - M1)
+    E_err = abs(E2 - E1) + tail2
+    h = M2 * M2 / (2.0 * E2)
+    h_err = h * (2.0 * M_err / M2 + E_err / E2)
+    g = float(c.gamma)
+    out = {"L": layer, "bottom": None if layer is None else bottom,
+           "M": M2, "M_err": M_err, "E": E2, "E_err": E_err, "h_m": h, "h_m_err": h_err,
+           "seconds": s1 + s2}
+    if layer is not None:
+        e0 = layer / (g * (g - 1.0))
+        out.update(mass_fraction=h / layer, mass_fraction_err=h_err / layer,
+                   energy_fraction=E2 / e0, energy_fraction_err=E_err / e0,
+                   momentum_per_mass=M2 / layer, momentum_per_mass_err=M_err / layer)
+    return out
+
+
+def layer_table(c, layers=TABLE_LAYERS, bottoms=("wall", "vacuum"), cells=CELLS):
+    """layer_escape for every (L, bottom) and the half space (first row)."""
+    rows = [layer_escape(c, None, cells=cells)]
+    for b in bottoms:
+        for L in layers:
+            rows.append(layer_escape(c, float(L), b, cells=cells))
+    return rows
+
+
+def format_table(rows) -> str:
+    """A plain-text table of layer_table's rows."""
+    head = (f"{'layer':>10} {'bottom':>7} {'M_inf':>22} {'E_inf':>22} {'h_m':>22} "
+            f"{'h_m/L':>10} {'E/E_0':>10}")
+    lines = [head]
+    for r in rows:
+        L = "half space" if r["L"] is None else f"{r['L']:g}"
+        fr = "" if r["L"] is None else f"{r['mass_fraction']:10.6f} {r['energy_fraction']:10.6f}"
+        lines.append(f"{L:>10} {str(r['bottom'] or '-'):>7} "
+                     f"{r['M']:.8f} +- {r['M_err']:.1e} {r['E']:.8f} +- {r['E_err']:.1e} "
+                     f"{r['h_m']:.8f} +- {r['h_m_err']:.1e} {fr}")
+    return "\n".join(lines)
+
+
+def figure_escape_vs_layer(c, path, layers=FIGURE_LAYERS, cells=CELLS // 2,
+                           progress=False):
+    """Escaped mass h_m and energy E against the layer's mass L, for a wall
+    and a free (vacuum) bottom, next to the half-space values; saved as a
+    PNG at ``path``.  Returns the rows (layer_escape dicts) it plotted."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    items = [(b, L) for b in ("wall", "vacuum") for L in layers]
+    if progress:
+        from tqdm.auto import tqdm
+        items = tqdm(items, desc="layers", unit="run")
+    rows = [layer_escape(c, L, b, cells=cells) for b, L in items]
+    half = layer_escape(c, None, cells=cells)
+    g = float(c.gamma)
+    Ls = np.asarray(layers, dtype=float)
+
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10.5, 4.2), constrained_layout=True)
+    styles = {"wall": ("C0", "o", "wall at h = L"),
+              "vacuum": ("C1", "s", "free layer (vacuum at h = L)")}
+    for b, (col, mk, lab) in styles.items():
+        rs = [r for r in rows if r["bottom"] == b]
+        ax1.plot(Ls, [r["h_m"] for r in rs], color=col, marker=mk, ms=3.5, label=lab)
+        ax2.plot(Ls, [r["E"] for r in rs], color=col, marker=mk, ms=3.5, label=lab)
+    ax1.axhline(half["h_m"], color="k", ls="--", lw=1,
+                label=f"half space, h_m = {half['h_m']:.4f}")
+    ax1.axhline(2 * half["h_m"], color="k", ls="-.", lw=1, label="twice the half space")
+    ax1.plot(Ls, Ls, color="0.6", ls=":", lw=1, label="h_m = L (whole layer)")
+    ax2.axhline(half["E"], color="k", ls="--", lw=1,
+                label=f"half space, E_inf = {half['E']:.4f}")
+    ax2.axhline(2 * half["E"], color="k", ls="-.", lw=1, label="twice the half space")
+    ax2.plot(Ls, Ls / (g * (g - 1.0)), color="0.6", ls=":", lw=1,
+             label="initial internal energy L/(gamma (gamma-1))")
+    for ax in (ax1, ax2):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("layer mass L (monolayers, units of m/sigma^2)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7.5)
+    ax1.set_ylabel("escaped mass h_m = M^2/(2E) (monolayers)")
+    ax2.set_ylabel("escaped energy E_inf (units of m a_0^2/sigma^2)")
+    ax1.set_title(f"escaped mass, gamma = {g:.4g}, delta = {float(c.delta):.4g}", fontsize=9)
+    ax2.set_title("escaped (terminal kinetic) energy", fontsize=9)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return rows + [half]
+
+
+def _main(argv=None):    # pragma: no cover - a command for the numbers in docs
+    import argparse
+    import time
+    from .coefficients import coefficients
+    ap = argparse.ArgumentParser(description="escaped fractions of finite layers")
+    ap.add_argument("--e", type=float, default=0.9)
+    ap.add_argument("--beta", type=float, default=-1.0)
+    ap.add_argument("--kappa", type=float, default=0.4)
+    ap.add_argument("--cells", type=int, default=CELLS)
+    ap.add_argument("--figure", default=None)
+    a = ap.parse_args(argv)
+    c = coefficients(e=a.e, beta=a.beta, kappa=a.kappa)
+    t0 = time.perf_counter()
+    print(format_table(layer_table(c, cells=a.cells)))
+    print(f"({time.perf_counter() - t0:.2f} s)")
+    if a.figure:
+        t0 = time.perf_counter()
+        figure_escape_vs_layer(c, a.figure)
+        print(f"figure {a.figure} ({time.perf_counter() - t0:.2f} s)")
+
+
+if __name__ == "__main__":    # pragma: no cover
+    _main()
