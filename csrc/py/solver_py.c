@@ -2,12 +2,13 @@
  * solver_py.c -- binding of the finite-volume solver.
  *
  * _core.solve(gamma, delta, t, *, cells, order, mesh, grading, cfl, limiter,
- *             riemann, dual_energy, t0, buffer, max_steps, monitor, interval)
+ *             riemann, dual_energy, t0, buffer, max_steps, monitor, interval,
+ *             layer, bottom)
  *     -> (frames, info)
  * The options are keyword-only; those not given take the defaults of
  * ew_solver_config_init.  The settings (SOLVER_DEFAULTS, SOLVER_MESHES,
  * SOLVER_LIMITERS, SOLVER_RIEMANN, SOLVER_MAX_CELLS, SOLVER_GRADING_RANGE,
- * SOLVER_GRADED_TAU,
+ * SOLVER_GRADED_TAU, SOLVER_BOTTOMS, SOLVER_MAX_LAYER,
  * SOLVER_BUFFER_RANGE) and workspace_bytes(cells, buffer) are exported
  * from expwave.h, so that the Python layer writes none of them again.
  *
