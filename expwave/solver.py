@@ -568,13 +568,21 @@ def _terminal_split(o: _Options):
     """(options of the run that is integrated, index map of the requested
     outputs onto its frames, t_cap or None)."""
     cap = _tau_cap(o)
-    if not (o.delta > 0 and 1.0 + o.delta * float(o.t[-1]) > cap):
+    if o.layer > 0 and o.delta == 0:
+        # a finite layer is not self-similar at delta = 0 either: it stops
+        # at t = 1e16 (measured: runs stall beyond t = 1e100, where the
+        # pressure of its cold cells underflows)
+        if not float(o.t[-1]) > cap:
+            return o, None, None
+        t_cap, t_dec = cap, [cap / 100, cap / 10]
+    elif not (o.delta > 0 and 1.0 + o.delta * float(o.t[-1]) > cap):
         return o, None, None
-    t_cap = (cap - 1.0) / o.delta
-    # for the convergence estimate: 10 decades before (the half space), or
-    # one and two decades before (a finite layer)
-    t_dec = ([(cap / 100 - 1.0) / o.delta, (cap / 10 - 1.0) / o.delta] if o.layer > 0
-             else [(cap / 1e10 - 1.0) / o.delta])
+    else:
+        t_cap = (cap - 1.0) / o.delta
+        # for the convergence estimate: 10 decades before (the half space),
+        # or one and two decades before (a finite layer)
+        t_dec = ([(cap / 100 - 1.0) / o.delta, (cap / 10 - 1.0) / o.delta] if o.layer > 0
+                 else [(cap / 1e10 - 1.0) / o.delta])
     run_t = np.unique(np.concatenate([np.minimum(o.t, t_cap), t_dec, [t_cap]]))
     run_t = run_t[run_t >= o.t0]
     if run_t[0] == 0.0:
@@ -598,7 +606,8 @@ def _terminal_check(o: _Options, run: _Options, frames, t_cap: float) -> dict:
     remaining = abs(K1 - K0) * r / (1.0 - r) if r < 1.0 else math.inf
     if not remaining <= _TERMINAL_RTOL * abs(K1):
         raise ValueError(
-            f"t = {float(o.t[-1])!r}: tau = 1 + delta t beyond {_tau_cap(o):.0e} cannot be "
+            f"t = {float(o.t[-1])!r}: tau = 1 + delta t (t at delta = 0) beyond "
+            f"{_tau_cap(o):.0e} cannot be "
             f"integrated (the state underflows) and the kinetic energy at gamma = {o.gamma!r} "
             f"is still changing there (about {remaining / abs(K1):.1e} relative still to "
             f"come); t must be at most {t_cap!r}")

@@ -293,3 +293,12 @@ def test_report_layers(tmp_path):
     png = tmp_path / "layers.png"
     rows = R.figure_escape_vs_layer(c, png, layers=(1.0, 3.0), cells=40)
     assert png.stat().st_size > 10_000 and len(rows) == 5
+
+
+def test_delta_zero_layer_to_any_end_time():
+    s = expwave.simulate(G, 0.0, [1e300], cells=60, layer=3.0, bottom="vacuum")
+    assert s.info["terminal"]["tau"] == S.TAU_TERMINAL_LAYER
+    total = 3.0 / (G * (G - 1))
+    assert s.kinetic[0] + s.vacuum_fix[0] + s.entropy_fix[0] == pytest.approx(total, rel=1e-9)
+    with pytest.raises(ValueError, match="still changing"):
+        expwave.simulate(1.1, 0.0, [1e300], cells=60, layer=3.0)
