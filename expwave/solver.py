@@ -211,8 +211,10 @@ class Solution:
                 if len(t) else "")
         err = (f", kinetic_err={self.kinetic_err[-1]:.2g}"
                if self.kinetic_err is not None and len(t) else "")
+        layer = ("" if self.params.get("layer") is None else
+                 f"layer={self.params['layer']:.6g} ({self.params['bottom']}), ")
         return (f"Solution(gamma={self.gamma:.6g}, delta={self.delta:.6g}, t={times}, "
-                f"cells={self.cells}, steps={self.steps}, seconds={self.seconds:.3g}"
+                f"{layer}cells={self.cells}, steps={self.steps}, seconds={self.seconds:.3g}"
                 f"{last}{err})")
 
     __str__ = __repr__
@@ -369,6 +371,8 @@ def _head_cells(o: "_Options", t: float) -> float:
     N, d = o.cells, o.delta
     Hd = _design_head(d, float(o.t[-1]))
     H = (math.log1p(d * t) / d if d > 0 else t) if t > 0 else 0.0
+    if o.layer > 0:     # the head stops at the bottom (the middle of a free layer)
+        H = min(H, 0.5 * o.layer if o.mirrored else o.layer)
     q = o.grading if o.mesh == "graded" else 1.0
     if H <= Hd:
         return N * (H / Hd) ** (1.0 / q)
