@@ -90,6 +90,40 @@ def format_table(rows) -> str:
     return "\n".join(lines)
 
 
+def summary_rows(c, layer=None, bottom="wall", cells=CELLS) -> list:
+    """Rows (quantity, paper, composite formula, model, meaning) for the
+    report's summary table: the scene's h_m in the half space, and for a
+    finite layer its escaped momentum, energy, mass and fractions.  The
+    tuples have the field order of ``expwave.report.Row``."""
+    from . import analytic as an
+    half = layer_escape(c, None, cells=cells)
+    g, d = float(c.gamma), float(c.delta)
+    rows = [("h_m for the scene (half space, (56))", "-",
+             f"{float(an.escape(g).h_m) / d:.5g}",
+             f"{half['h_m']:.7g} +- {half['h_m_err']:.1g}",
+             "M_inf^2/(2 E_inf) in monolayers: the mass that, moving at one speed, "
+             "carries the terminal momentum and energy.")]
+    if layer is None:
+        return rows
+    r = layer_escape(c, float(layer), bottom, cells=cells)
+    name = f"{layer:g}-monolayer layer, bottom {bottom}"
+    rows += [
+        (f"escaped momentum M_inf, {name}", "-", "-",
+         f"{r['M']:.7g} +- {r['M_err']:.1g}",
+         "The wall's impulse (a free layer: twice its midplane's), m a_0/sigma^2; "
+         f"half space {half['M']:.7g}."),
+        (f"escaped energy E_inf, {name}", "-", "-",
+         f"{r['E']:.7g} +- {r['E_err']:.1g}",
+         f"Terminal kinetic energy, m a_0^2/sigma^2: {100 * r['energy_fraction']:.2f} % of "
+         f"the layer's initial energy; half space {half['E']:.7g}."),
+        (f"escaped mass h_m, {name}", "-", "-",
+         f"{r['h_m']:.7g} +- {r['h_m_err']:.1g}",
+         f"M^2/(2E): {100 * r['mass_fraction']:.2f} % of the layer escapes "
+         f"(half space: h_m = {half['h_m']:.5g}); docs/solver.md, Finite layers."),
+    ]
+    return rows
+
+
 def figure_escape_vs_layer(c, path, layers=FIGURE_LAYERS, cells=CELLS // 2,
                            progress=False):
     """Escaped mass h_m and energy E against the layer's mass L, for a wall

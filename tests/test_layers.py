@@ -302,3 +302,12 @@ def test_delta_zero_layer_to_any_end_time():
     assert s.kinetic[0] + s.vacuum_fix[0] + s.entropy_fix[0] == pytest.approx(total, rel=1e-9)
     with pytest.raises(ValueError, match="still changing"):
         expwave.simulate(1.1, 0.0, [1e300], cells=60, layer=3.0)
+
+
+def test_report_layer_rows():
+    from expwave import report_layers as R
+    c = expwave.coefficients(e=0.9, beta=-1.0)
+    rows = R.summary_rows(c, 3.0, "wall", cells=60)
+    assert len(rows) == 4 and all(len(r) == 5 for r in rows)
+    assert rows[0][0].startswith("h_m for the scene")
+    assert len(R.summary_rows(c, cells=60)) == 1
