@@ -12,7 +12,9 @@ is at most L.
 
 Error estimates: each quantity at 2N cells, with the difference from the
 run at N cells (which bounds the error of the 2N run wherever the error
-falls at least like 1/N; measured orders 2.7-3.1 of KE after the reflection) plus,
+falls at least like 1/N; the terminal h_m converges at order 1.7-1.9, and
+the difference is 2.4-3.8 times the true error of the finer run, measured
+against 1600 cells in docs/solver.md) plus,
 for E, the kinetic energy still to come after tau = 1e16.  The error of h_m
 follows from those of M and E to first order.
 """
