@@ -307,7 +307,8 @@ typedef enum {
 #define EW_SOLVER_WORKSPACE_ARRAYS 33
 
 /* The state at one output time.  Arrays have n entries (the active cells,
-   from h = 0) and are valid only during the output callback. */
+   from h = 0; every cell of a finite layer) and are valid only during the
+   output callback. */
 typedef struct {
     size_t index;          /* output number k                                */
     double t;              /* exactly the requested output time              */

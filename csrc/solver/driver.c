@@ -81,7 +81,7 @@ step_size_impl(ew_solver_workspace *w, double t_k, double *t1, int *synced)
 
     /* Once the head of a finite layer has reached its bottom no gas is at
        rest any more, and the cold expansion needs the volume limit too. */
-    if (p->NL != 0 && r->sync_face > p->NL) {
+    if (p->NL != 0 && r->t >= p->t_bottom) {
         double dv = ew_sv_volume_dt(s);
         if (dv < dt)
             dt = dv;

@@ -93,6 +93,7 @@ typedef struct {
     size_t buffer;
     double L;          /* mass of a finite layer; 0 for the half space      */
     size_t NL;         /* cells in [0, L] (face NL is h = L); 0: half space */
+    double t_bottom;   /* when the exact head (12) reaches h = L              */
     ew_solver_bottom bottom;
 } ew_sv_params;
 

@@ -287,6 +287,7 @@ params_impl(ew_sv_params *p, const ew_solver_config *c, double t_last)
     p->L = c->layer;
     p->bottom = c->bottom;
     p->NL = ew_sv_mesh_layer_cells(p);
+    p->t_bottom = (p->NL != 0) ? ew_sv_head_time(p->delta, p->L) : HUGE_VAL;
 }
 
 static ew_solver_workspace *
