@@ -5,6 +5,7 @@
 #                 (both install what is missing: GSL, the Python packages)
 #   make ctest    the C tests alone (needs only GSL and a C compiler)
 #   make bench    benchmarks (speed against error), not part of make test
+#   make tables   rebuild expwave/data/terminal.npz from solver runs (about 10 min of CPU)
 #   make check-memory
 #                 the C tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #                 and under valgrind, then the Python suite against an
@@ -45,7 +46,7 @@ ENV_ID := $(shell printf '%s' "$(abspath $(PYTHON))" | cksum | cut -d' ' -f1)
 # make runs Python from the checkout: the package is not installed
 RUN_PY = PYTHONPATH="$(CURDIR)$${PYTHONPATH:+:$$PYTHONPATH}" $(PYTHON)
 
-.PHONY: all gsl deps ext ctest test report bench clean distclean check-memory check-memory-c
+.PHONY: all gsl deps ext ctest test report bench tables clean distclean check-memory check-memory-c
 
 all: ext
 
@@ -66,7 +67,7 @@ GSL_LIBS   = $(shell gsl-config --libs 2>/dev/null || pkg-config --libs gsl)
 $(BUILD)/.deps-report-$(ENV_ID): pyproject.toml scripts/requirements.py | $(ENV_DEP) gsl
 	@mkdir -p $(BUILD)
 	@$(PYTHON) scripts/requirements.py report > $(BUILD)/requirements-report.txt
-	@echo "expwave: installing the report's Python packages (numpy, scipy, matplotlib, tqdm) with pip"
+	@echo "expwave: installing the runtime Python packages of pyproject.toml (numpy, scipy, matplotlib, xarray, ...) with pip"
 	@$(PYTHON) -m pip install -q -r $(BUILD)/requirements-report.txt || { \
 	  echo "expwave: pip install failed (see above)" >&2; exit 1; }
 	@touch $@
@@ -112,6 +113,9 @@ report: ext
 bench: ext
 	@$(RUN_PY) benchmarks/run.py
 
+tables: ext
+	@$(RUN_PY) scripts/build_tables.py
+
 # ---- memory safety ------------------------------------------------------
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g
 export UBSAN_OPTIONS := print_stacktrace=1:halt_on_error=1
@@ -138,7 +142,7 @@ check-memory: check-memory-c $(BUILD)/.deps-test-$(ENV_ID)
 	@EW_EXTRA_CFLAGS="$(SAN_FLAGS) -O1" EW_EXTRA_LDFLAGS="$(SAN_FLAGS)" \
 	  $(PYTHON) setup.py -q build_ext --build-lib $(BUILD)/asan-py \
 	  --build-temp $(BUILD)/asan-py/tmp >/dev/null
-	@cp expwave/*.py $(BUILD)/asan-py/expwave/
+	@cp expwave/*.py $(BUILD)/asan-py/expwave/ && cp -r expwave/data $(BUILD)/asan-py/expwave/
 	@cd $(BUILD)/asan-py && LD_PRELOAD="$(ASAN_LIB)" \
 	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:allocator_may_return_null=1 \
 	  EXPWAVE_SANITIZED=1 \

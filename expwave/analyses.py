@@ -6,7 +6,7 @@ answer of the model (8) comes from the finite-volume solver
 (:func:`expwave.simulate`), the project's reference.
 
 All solver runs here use the scaled variables of (20): delta = 1, so h = x and
-t = tau - 1. By scale invariance (verification.md, item 3) a run at delta = 1
+t = tau - 1. By scale invariance (docs/verification.md, "3. Scale invariance") a run at delta = 1
 gives every delta: fields are functions of (tau, x), and the energy,
 momentum and escaping mass scale as 1/delta. Every closure (e, beta) with the
 same gamma therefore shares one solver run, and the figures over e and beta
@@ -19,59 +19,18 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
 from typing import Callable, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
 from . import analytic as an
 from .solver import Solution, simulate
+from .tables import Terminal, tau_grid, terminal_from_runs
 
 __all__ = ["Study", "Terminal", "terminal_from_series", "field_error",
            "tail_comparison", "GAMMA_SMOOTH"]
 
 GAMMA_SMOOTH = 5.0 / 3.0
-
-
-@dataclass(frozen=True)
-class Terminal:
-    """The terminal (tau -> inf) kinetic energy of the model (8), delta = 1.
-
-    E_inf
-        Best estimate of lim KE(tau), (1/2) int u^2 dh in units of a_0.
-    E_err
-        Its estimated error: discretisation (two resolutions) plus the
-        spread of the extrapolation in tau.
-    E_lower, E_upper
-        Bracket from the kinetic energy at tau_max (Richardson-extrapolated
-        in the resolution, so exact up to the discretisation error): KE(tau)
-        only grows (every cell expands, so the pressure work is positive),
-        and it can at most gain the internal energy present at tau_max plus
-        what the head still sweeps in, tau_max^-2 / (2 gamma (gamma - 1)).
-    M_inf
-        The exact terminal momentum 1/gamma of (8) (verification.md).
-    M_solver
-        The solver's momentum at tau_max divided by (1 - 1/tau_max).
-    tau_max, cells
-        The last output time and the finest resolution used.
-    """
-
-    gamma: float
-    E_inf: float
-    E_err: float
-    E_lower: float
-    E_upper: float
-    M_inf: float
-    M_solver: float
-    tau_max: float
-    cells: int
-    exponent: float
-    detail: dict = field(default_factory=dict, compare=False, repr=False)
-
-    @property
-    def h_m(self) -> float:
-        """Effective escaping mass M_inf^2 / (2 E_inf), (56), delta = 1."""
-        return self.M_inf ** 2 / (2.0 * self.E_inf)
 
 
 def terminal_from_series(tau: np.ndarray, ke: np.ndarray, gamma: float) -> Tuple[float, float, float]:
@@ -128,11 +87,11 @@ class Study:
     cells : int
         Resolution of the field runs (profiles, contours, errors, budget).
     terminal_cells : int
-        Finest resolution of the terminal-energy runs; each is checked
-        against a run at half the resolution.
+        Middle resolution of the terminal-energy runs, which run at half,
+        once and twice it (even, >= 4).
     terminal_tau : float
-        Last output of the terminal-energy runs (the solver's cost grows only
-        like ln tau, so this can be large).
+        Last output of the terminal-energy runs, in [1e4, 1e40] (the solver's
+        cost grows only like ln tau, so this can be large).
     progress : callable, optional
         ``progress(message)`` after every run, for a report's log.
     """
@@ -145,6 +104,10 @@ class Study:
         self.cells = int(cells)
         self.terminal_cells = int(terminal_cells)
         self.terminal_tau = float(terminal_tau)
+        if self.terminal_cells < 4 or self.terminal_cells % 2:
+            raise ValueError(f"terminal_cells must be an even integer >= 4, got {terminal_cells}")
+        if not 1e4 <= self.terminal_tau <= 1e40:
+            raise ValueError(f"terminal_tau must be in [1e4, 1e40], got {terminal_tau}")
         self.progress = progress
         self._runs: Dict[tuple, Solution] = {}
         self._terminal: Dict[float, Terminal] = {}
@@ -178,38 +141,34 @@ class Study:
         tau = 1.0 + np.concatenate([np.linspace(0.01, 30.0, 300), np.logspace(np.log10(31.0), 4.0, 60)])
         return self.run(gamma, tau, cells=cells)
 
+    def terminal_resolutions(self) -> Tuple[int, int, int]:
+        """Resolutions of the terminal-energy runs: terminal_cells/2, terminal_cells, 2 terminal_cells."""
+        n = self.terminal_cells
+        return (n // 2, n, 2 * n)
+
     def terminal_tau_grid(self) -> np.ndarray:
-        """Outputs of the terminal-energy runs: 4 per decade up to terminal_tau."""
-        n = int(round(4 * math.log10(self.terminal_tau))) + 1
-        return np.logspace(0.25, math.log10(self.terminal_tau), n)
+        """Outputs of the terminal-energy runs: :func:`expwave.tables.tau_grid` up to terminal_tau."""
+        return tau_grid(self.terminal_tau)
 
     def terminal(self, gamma: float) -> Terminal:
-        """Terminal kinetic energy of (8) at gamma (delta = 1), with its error."""
+        """Terminal kinetic energy of (8) at gamma (delta = 1), with its error.
+
+        The method of :func:`expwave.tables.solve_terminal` (three
+        resolutions, :meth:`terminal_resolutions`, outputs to terminal_tau,
+        extrapolated in N and in tau; its resolution error compares the
+        Richardson values of the two finer and the two coarser pairs), on
+        this study's memoised runs, so that a report can be checked at its
+        own settings. :func:`expwave.terminal` gives the tabulated value
+        (runs at 3200-12800 cells to tau up to 1e40). Returns an
+        :class:`expwave.Terminal` at delta = 1 whose ``solver`` dict holds
+        M_solver, tau_max, cells and the parts of the error.
+        """
         g = float(gamma)
         if g in self._terminal:
             return self._terminal[g]
         tau = self.terminal_tau_grid()
-        fine = self.run(g, tau, cells=self.terminal_cells)
-        coarse = self.run(g, tau, cells=self.terminal_cells // 2)
-        E_f, X_f, p = terminal_from_series(tau, fine.kinetic, g)
-        E_c, X_c, _ = terminal_from_series(tau, coarse.kinetic, g)
-        # order-2 Richardson on the resolution; its correction is the
-        # discretisation error estimate
-        disc = abs(E_f - E_c) / 3.0
-        E = E_f + (E_f - E_c) / 3.0
-        err = math.hypot(disc, X_f)
-        # bracket of the resolution-extrapolated solution at tau_max; the
-        # energy the head still sweeps in after tau_max is exactly
-        # tau_max^-2 / (2 gamma (gamma - 1))
-        still_swept = tau[-1] ** -2.0 / (2.0 * g * (g - 1.0))
-        lower = float(fine.kinetic[-1] + (fine.kinetic[-1] - coarse.kinetic[-1]) / 3.0)
-        upper = float(lower + fine.internal[-1] + still_swept)
-        M_solver = float(fine.momentum[-1] / (1.0 - 1.0 / tau[-1]))
-        t = Terminal(gamma=g, E_inf=E, E_err=err, E_lower=lower, E_upper=upper,
-                     M_inf=1.0 / g, M_solver=M_solver, tau_max=float(tau[-1]),
-                     cells=self.terminal_cells, exponent=p,
-                     detail={"E_fine": E_f, "E_coarse": E_c, "extrap_err": X_f,
-                             "KE_last": lower})
+        runs = [self.run(g, tau, cells=n) for n in self.terminal_resolutions()]
+        t = terminal_from_runs(g, tau, runs)
         self._terminal[g] = t
         return t
 
