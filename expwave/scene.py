@@ -489,19 +489,13 @@ class Scene:
         chosen, why = None, ""
         if model != "auto":
             chosen, why = model, "asked for"
-        elif self.layer is not None and not before_bottom:
-            if dsmc_f is None:
-                raise NotImplementedError(
-                    "the continuum model for finite layers is not available yet (the "
-                    "half-space solution is exact only until t = "
-                    f"{self.t_bottom * self.unit_time:.4g} s, when the head reaches the "
-                    f"{'wall' if self.bottom == 'wall' else 'middle of the layer'}), and "
-                    "the particle simulation is not available in this version")
-            chosen = "dsmc"
+        elif (self.layer is not None and not before_bottom
+              and not (eps_h > rtol and dsmc_f is not None)):
+            chosen = "solver"
             why = ("finite layer past the time the head reaches the "
                    f"{'wall' if self.bottom == 'wall' else 'middle'} "
-                   f"({self.t_bottom * self.unit_time:.4g} s): the continuum model for finite "
-                   "layers is not available yet; the particle simulation answers")
+                   f"({self.t_bottom * self.unit_time:.4g} s): the solver of (8) with "
+                   f"layer={self.layer:.6g}, bottom={self.bottom!r}")
         elif eps_h > rtol and dsmc_f is not None:
             chosen = "dsmc"
             why = (f"hydrodynamic error estimate {eps_h:.2g} > rtol = {rtol:g}: the particle "
@@ -523,12 +517,13 @@ class Scene:
                        f"{C_COMPOSITE * self.delta * t_end:.2g} > rtol = {rtol:g}")
         decisions.append(f"model: {chosen} ({why})")
 
-        if chosen != "dsmc" and self.layer is not None:
-            if not before_bottom:
-                raise NotImplementedError(
-                    f"model={chosen!r}: the continuum model for finite layers is not available "
-                    f"yet; it is exact only until t = {self.t_bottom * self.unit_time:.4g} s "
-                    "(the head reaching the bottom); use model='dsmc' or earlier times")
+        if chosen not in ("dsmc", "solver") and self.layer is not None and not before_bottom:
+            raise ValueError(
+                f"model={chosen!r} is the half space's and holds for a finite layer only "
+                f"until t = {self.t_bottom * self.unit_time:.4g} s (the head reaching the "
+                "bottom); use model='solver' (or 'dsmc') for later times")
+        layer_solver = chosen == "solver" and self.layer is not None and not before_bottom
+        if chosen != "dsmc" and self.layer is not None and before_bottom:
             decisions.append(
                 "finite layer, all times before the head reaches the "
                 f"{'wall' if self.bottom == 'wall' else 'middle'} "
@@ -552,7 +547,7 @@ class Scene:
                                  f"{C_COMPOSITE} (tau - 1); the estimate is an extrapolation")
             data = self._composite(td)
         elif chosen == "solver":
-            data = self._solver(td, rtol, decisions)
+            data = self._solver(td, rtol, decisions, layer=layer_solver)
         else:
             if dsmc_f is None:
                 raise ValueError("model='dsmc': the particle simulation is not available in "
@@ -561,8 +556,12 @@ class Scene:
         seconds = _time.perf_counter() - t0
         if chosen != "dsmc":
             data["head"] = np.asarray(self.wave_head(td), dtype=float)
+            if layer_solver:     # the head stops at the bottom (a free layer: the middle)
+                data["head"] = np.minimum(data["head"], self.layer if self.bottom == "wall"
+                                          else 0.5 * self.layer)
             data["front"] = -2.0 / (self.gamma - 1.0) * td
-        if self.layer is not None and chosen != "dsmc" and self.bottom == "vacuum":
+        if (self.layer is not None and chosen != "dsmc" and self.bottom == "vacuum"
+                and not layer_solver):     # (the layer solver gives the whole layer)
             for name in ("kinetic", "momentum", "internal", "dissipated", "swept"):
                 data[name] = 2.0 * data[name]
                 data[name + "_err"] = 2.0 * data[name + "_err"]
@@ -632,11 +631,12 @@ class Scene:
                     internal=nan, internal_err=nan, dissipated=nan, dissipated_err=nan,
                     swept=swept, swept_err=np.zeros_like(td), h=h, u=u, rho=rho, P=P, cells=0)
 
-    def _solver(self, td, rtol, decisions):
+    def _solver(self, td, rtol, decisions, layer=False):
         g, d = self.gamma, self.delta
+        kw = {"layer": self.layer, "bottom": self.bottom} if layer else {}
         names = ("kinetic", "momentum", "internal", "dissipated", "swept")
         if _simulate_has_rtol():
-            sol = simulate(g, d, td, rtol=rtol)
+            sol = simulate(g, d, td, rtol=rtol, **kw)
             decisions.append(f"solver: simulate(rtol={rtol:g}) chose {sol.cells} cells")
             out = {n: np.asarray(getattr(sol, n), dtype=float) for n in names}
             for n in names:
@@ -649,8 +649,8 @@ class Scene:
             decisions.append(f"solver: {n} cells from the measured convergence "
                              f"(relative KE error <= {C_SOLVER} N^-{P_SOLVER:g})")
             while True:
-                sol = simulate(g, d, td, cells=n)
-                half = simulate(g, d, td, cells=n // 2)
+                sol = simulate(g, d, td, cells=n, **kw)
+                half = simulate(g, d, td, cells=n // 2, **kw)
                 out = {m: np.asarray(getattr(sol, m), dtype=float) for m in names}
                 for m in names:
                     # the difference from the run at N/2 (about 3 times the

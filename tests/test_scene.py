@@ -242,11 +242,19 @@ def test_finite_layer_before_and_after_the_wall(no_dsmc):
     r = solve_quiet(s, t, rtol=1e-3)
     assert any("half-space solution is exact" in d for d in r.decisions)
     assert r.kinetic == pytest.approx(solve_quiet(half, t, rtol=1e-3).kinetic, rel=1e-15)
-    with pytest.raises(NotImplementedError, match="continuum model for finite layers is not "
-                                                  "available yet"):
-        solve_quiet(s, 1.1 * s.t_bottom * s.unit_time)
-    with pytest.raises(NotImplementedError, match="not available yet"):
-        solve_quiet(s, 1.1 * s.t_bottom * s.unit_time, model="solver")
+    # after t_w the solver of the finite layer answers (tests/test_layers.py)
+    t2 = 1.1 * s.t_bottom * s.unit_time
+    r2 = solve_quiet(s, t2, rtol=1e-3)
+    assert r2.model == "solver" and "layer=5" in r2.reason
+    direct = expwave.simulate(s.gamma, s.delta, [t2 / s.unit_time], rtol=1e-3, layer=5.0)
+    assert r2.kinetic[0] == pytest.approx(direct.kinetic[0], rel=1e-15)
+    assert r2.kinetic[0] < solve_quiet(half, t2, rtol=1e-3).kinetic[0]
+    assert r2.head[0] == 5.0
+    for model in ("composite", "exact"):
+        with pytest.raises(ValueError, match="model='solver'"):
+            solve_quiet(s, t2, model=model)
+    rv = solve_quiet(quiet(0.9, **DILUTE, monolayers=10.0, bottom="vacuum"), t2, rtol=1e-3)
+    assert rv.kinetic[0] == pytest.approx(2 * direct.kinetic[0], rel=2e-3)
     free = quiet(0.9, **DILUTE, monolayers=5.0, bottom="vacuum")
     assert free.t_bottom == pytest.approx(math.expm1(s.delta * 2.5) / s.delta, rel=1e-15)
     t = 0.9 * free.t_bottom * s.unit_time
@@ -258,7 +266,7 @@ def test_finite_layer_before_and_after_the_wall(no_dsmc):
 def test_rule_dsmc_for_layers_and_high_knudsen():
     s = quiet(0.9, **DILUTE, monolayers=3.0)
     r = solve_quiet(s, 2 * s.t_bottom * s.unit_time, replicas=2, seed=1)
-    assert r.model == "dsmc" and "not available yet" in r.reason
+    assert r.model == "dsmc" and "hydrodynamic error estimate" in r.reason
     h = quiet(0.9, **DILUTE)
     r = solve_quiet(h, 1.0 * h.unit_time, rtol=1e-3, replicas=2, seed=1)
     assert r.model == "dsmc" and "hydrodynamic error estimate" in r.reason
