@@ -19,6 +19,19 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--out", default="report", help="output folder (default report/)")
     r.add_argument("--verbose", action="store_true",
                    help="also print the closure and the whole summary table")
+    # the options of `scene`, optional here: the SI scene is described in the
+    # summary, and a finite layer (--monolayers, ...) gets its escape rows
+    r.add_argument("--diameter", type=float, help="particle diameter, m")
+    r.add_argument("--particle-density", type=float, help="material density, kg/m^3")
+    r.add_argument("--solid-fraction", type=float, help="solid fraction, (0, 0.64)")
+    rg = r.add_mutually_exclusive_group()
+    rg.add_argument("--temperature", type=float, help="T_0 = P_0/rho_0, m^2/s^2")
+    rg.add_argument("--sound-speed", type=float, help="a_0, m/s")
+    r.add_argument("--monolayers", type=float, help="finite layer: mass in monolayers")
+    r.add_argument("--layer-mass", type=float, help="finite layer: mass per area, kg/m^2")
+    r.add_argument("--thickness", type=float, help="finite layer: thickness, m")
+    r.add_argument("--bottom", default="wall", help="below a finite layer: wall or vacuum")
+    r.add_argument("--gravity", type=float, default=0.0, help="g, m/s^2 (default 0)")
     s = sub.add_parser("scene", help="a scene in SI units: the closure, the scales, the "
                                       "model chosen and the answer")
     s.add_argument("--e", type=float, required=True, help="normal restitution, (0, 1]")
@@ -66,13 +79,42 @@ def _scene(args) -> int:
     return 0
 
 
+def _report_scene(args):
+    """(Scene or None, layer in monolayers or None) from report's options."""
+    si = (args.diameter, args.particle_density, args.solid_fraction)
+    thermal = args.temperature is not None or args.sound_speed is not None
+    if all(v is None for v in si) and not thermal:
+        if args.layer_mass is not None or args.thickness is not None:
+            raise ValueError("--layer-mass and --thickness need the SI scene (--diameter, "
+                             "--particle-density, --solid-fraction and --temperature or "
+                             "--sound-speed); --monolayers does not")
+        if args.monolayers is None and args.bottom != "wall":
+            raise ValueError("--bottom needs a finite layer (--monolayers)")
+        return None, args.monolayers
+    if any(v is None for v in si) or not thermal:
+        raise ValueError("a scene in SI units needs --diameter, --particle-density, "
+                         "--solid-fraction and one of --temperature, --sound-speed")
+    import warnings
+    from .scene import Scene
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sc = Scene(args.e, args.beta, args.kappa, diameter=args.diameter,
+                   particle_density=args.particle_density, solid_fraction=args.solid_fraction,
+                   temperature=args.temperature, sound_speed=args.sound_speed,
+                   monolayers=args.monolayers, layer_mass=args.layer_mass,
+                   thickness=args.thickness, bottom=args.bottom, gravity=args.gravity)
+    return sc, sc.layer
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "report":
         from .report import run_report
         try:
+            scene, layer = _report_scene(args)
             run_report(e=args.e, beta=args.beta, kappa=args.kappa, out=args.out,
-                       verbose=args.verbose)
+                       verbose=args.verbose, layer=layer, bottom=args.bottom,
+                       scene_si=scene)
         except (ValueError, TypeError) as exc:
             print(f"expwave report: {exc}", file=sys.stderr)
             return 2

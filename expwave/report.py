@@ -238,7 +238,11 @@ def _rows_scene(study: Study, scene: dict) -> list:
                 "(1/2) int u^2 dh: energy per unit area in units of m a_0^2/sigma^2."),
             Row(f"M_inf for the scene ({name})", "-", _fmt(n["M_comp"], digits=5),
                 _fmt(n["M_model"], digits=6),
-                "Exact for (8): 1/(gamma delta), momentum per unit area in m a_0/sigma^2.")]
+                "Exact for (8): 1/(gamma delta), momentum per unit area in m a_0/sigma^2."),
+            Row(f"h_m for the scene ({name})", "-", _fmt(n["h_m_comp"], digits=5),
+                _fmt(n["h_m_model"], n["h_m_err"], digits=7),
+                "M_inf^2/(2 E_inf) (56), in monolayers: the mass that, moving at one speed, "
+                "carries the terminal momentum and energy.")]
 
 
 def _rows_tail_and_ratio(tail, Fint) -> list:
@@ -460,8 +464,44 @@ must lie between them:
 """
 
 
+def _layer_section(path, out, sc, layer, bottom, scene_si, layers, quick) -> list:
+    """Append the scene in SI and the finite layers to summary.md; returns
+    the figure written (if any)."""
+    from . import report_layers as RL
+    written, parts = [], []
+    if scene_si is not None:
+        parts.append("## The scene in SI units\n\n```\n" + scene_si.describe() + "\n```\n")
+    if float(sc.delta) > 0 and (layers or layer is not None):
+        cells = 60 if quick else RL.CELLS
+        Ls = tuple(RL.TABLE_LAYERS) + (() if layer is None or bottom != "wall"
+                                       or float(layer) in RL.TABLE_LAYERS else (float(layer),))
+        rows = RL.layer_table(sc, layers=Ls, cells=cells)
+        if layer is not None and bottom == "vacuum":
+            rows.append(RL.layer_escape(sc, float(layer), "vacuum", cells=cells))
+        text = ["## Finite layers: what escapes\n",
+                "Terminal escaped momentum M_inf (the wall's impulse), energy E_inf and mass "
+                "h_m = M_inf^2/(2 E_inf) of layers on a wall and free layers of this closure, "
+                "from the solver of the finite layer (docs/solver.md, \"Finite layers\"; "
+                f"runs at {cells} and {2 * cells} cells, the difference plus the kinetic energy "
+                "still to come as the error):\n", "```", RL.format_table(rows), "```\n"]
+        if layers:
+            name = "layers_escape.png"
+            RL.figure_escape_vs_layer(sc, os.path.join(out, name),
+                                      layers=RL.FIGURE_LAYERS[::4] if quick else RL.FIGURE_LAYERS,
+                                      cells=cells if quick else RL.CELLS // 2)
+            written.append(os.path.join(out, name))
+            text.append(f"![{name}]({name})\n\nEscaped mass and energy against the layer's "
+                        "mass L, wall and free bottom, beside the half space's values.\n")
+        parts.append("\n".join(text))
+    if parts:
+        with open(path, "a") as f:
+            f.write("\n" + "\n".join(parts))
+    return written
+
+
 def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
-               out: str = "report", quick: bool = False, verbose: bool = False) -> dict:
+               out: str = "report", quick: bool = False, verbose: bool = False,
+               layer=None, bottom: str = "wall", scene_si=None, layers: bool = True) -> dict:
     """Write the report for one scene into *out*; returns what it wrote.
 
     Parameters
@@ -474,6 +514,15 @@ def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
         Coarser solver runs (for tests); the numbers are then less accurate.
     verbose : bool
         Also print the closure table and the whole summary table.
+    layer, bottom : float or None, str
+        A finite layer of the scene (monolayers) and its bottom: its escape
+        rows are added to the section on finite layers.
+    scene_si : expwave.Scene, optional
+        The scene in SI units (``python -m expwave report --diameter ...``):
+        its description goes into the summary.
+    layers : bool
+        Write the section on finite layers (``expwave.report_layers``: the
+        table for 5, 10, 20 monolayers and ``layers_escape.png``).
 
     Returns
     -------
@@ -509,6 +558,10 @@ def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
         f.write(_summary_markdown(scene, sc, table, summary, captions, study, grid, log,
                                   [name for name, _, _ in figs]))
     written.append(path)
+    if layers or scene_si is not None or layer is not None:
+        log.part("finite layers")
+        written += _layer_section(path, out, sc, layer, bottom, scene_si, layers, quick)
+        log.part(None)
     if verbose:
         print("Closure coefficients\n" + table + "\n\n" + summary, flush=True)
     print(_terminal_summary(numbers, scene, out, len(figs)), flush=True)

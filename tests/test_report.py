@@ -83,3 +83,27 @@ def test_cli_rejects_bad_scene(capsys):
     from expwave.cli import main
     assert main(["report", "--e", "1.5", "--out", os.devnull]) == 2
     assert "e must be" in capsys.readouterr().err
+
+
+def test_report_scene_options_and_layers(tmp_path):
+    from expwave.cli import _parser, _report_scene
+    from expwave.report import run_report
+    args = _parser().parse_args(
+        ["report", "--monolayers", "8", "--bottom", "vacuum", "--diameter", "1e-3",
+         "--particle-density", "2500", "--solid-fraction", "0.05", "--temperature", "0.01"])
+    scene, layer = _report_scene(args)
+    assert layer == 8.0 and scene.bottom == "vacuum"
+    run_report(out=str(tmp_path), quick=True, layer=layer, bottom="vacuum", scene_si=scene)
+    text = (tmp_path / "summary.md").read_text()
+    assert "h_m for the scene (e = 0.9, beta = -1)" in text
+    assert "## The scene in SI units" in text and "## Finite layers: what escapes" in text
+    assert "         8  vacuum" in text
+    assert os.path.getsize(tmp_path / "layers_escape.png") > 10_000
+
+
+def test_cli_report_scene_options_incomplete(capsys):
+    from expwave.cli import main
+    assert main(["report", "--diameter", "1e-3", "--out", os.devnull]) == 2
+    assert "needs --diameter" in capsys.readouterr().err
+    assert main(["report", "--bottom", "vacuum", "--out", os.devnull]) == 2
+    assert "--bottom needs a finite layer" in capsys.readouterr().err
