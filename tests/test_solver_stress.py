@@ -93,7 +93,8 @@ def test_absurdly_small_cfl_does_not_hang():
 # ---------------------------------------------------------------------------
 
 def test_one_cell():
-    s = ew.simulate(4 / 3, 1.0, [1.0, 10.0], cells=1)
+    with pytest.warns(ew.AccuracyWarning, match="cells = 1"):
+        s = ew.simulate(4 / 3, 1.0, [1.0, 10.0], cells=1)
     _physical(s)
     assert s.cells == 1
     # the momentum of (8) is exact at any resolution
