@@ -46,7 +46,7 @@ ENV_ID := $(shell printf '%s' "$(abspath $(PYTHON))" | cksum | cut -d' ' -f1)
 # make runs Python from the checkout: the package is not installed
 RUN_PY = PYTHONPATH="$(CURDIR)$${PYTHONPATH:+:$$PYTHONPATH}" $(PYTHON)
 
-.PHONY: all gsl deps ext ctest test report bench tables clean distclean check-memory check-memory-c
+.PHONY: all gsl deps ext ctest test report bench soak tables clean distclean check-memory check-memory-c
 
 all: ext
 
@@ -112,6 +112,10 @@ report: ext
 
 bench: ext
 	@$(RUN_PY) benchmarks/run.py
+
+# random valid scenes against the invariants (benchmarks/results/soak.md)
+soak: ext
+	@$(RUN_PY) benchmarks/soak.py
 
 tables: ext
 	@$(RUN_PY) scripts/build_tables.py
