@@ -71,6 +71,12 @@ CELLS_RANGE = (16, 128)
 P_SMOOTH = 0.1          # probability of the smooth point beta = -1
 P_ELASTIC = 0.05        # probability of e = 1
 
+#: round-off level for identities the scheme satisfies exactly (the table
+#: counts the runs above it)
+ROUND_OFF = 1e-12
+#: the invariants that are identities of the scheme (exact up to rounding)
+EXACT = ("momentum", "wall", "free_net", "front_speed")
+
 #: name, description, applies to ("half", "layer" or "all")
 INVARIANTS = [
     ("momentum", "M = (1 - 1/tau)/(gamma delta), half space", "half"),
@@ -146,7 +152,9 @@ def check(p: dict) -> dict:
         out["front_speed"] = max(speeds, default=math.nan)
         out["energy"] = max(0.0, max((k - w) / w for k, w in zip(s.kinetic, s.swept)))
         if p["layer"] is None:
-            exact_m = tt / g if d == 0 else (1.0 - 1.0 / (1.0 + d * tt)) / (g * d)
+            # (1 - 1/tau)/(gamma delta) written without the cancellation of
+            # 1 - 1/tau at small delta t (it cost 1e-9 at delta t = 6e-8)
+            exact_m = tt / (g * (1.0 + d * tt))
             out["momentum"] = max(_rel(m, x) for m, x in zip(s.momentum, exact_m))
             dk = np.diff(s.kinetic)
             out["ke_monotone"] = max(0.0, float(np.max(-dk / s.kinetic[1:])))
@@ -229,15 +237,17 @@ def table(records, seed: int, wall_seconds: float, jobs: int) -> str:
         f"max {max(secs):.2g}; wall time of the soak {wall_seconds:.0f} s "
         f"on {jobs} process(es) (shared machine).",
         "",
-        "| invariant | runs checked | worst relative violation | run (index) | its parameters |",
-        "| --- | ---: | ---: | ---: | --- |",
+        f"| invariant | runs checked | runs above {ROUND_OFF:g} | worst relative violation "
+        "| run (index) | its parameters |",
+        "| --- | ---: | ---: | ---: | ---: | --- |",
     ]
     for name, desc, _ in INVARIANTS:
         (v, idx), n = s["worst"][name]
         if not v > 0:                       # no violation: no run to name
             idx = None
         par = _params(by_index[idx]) if idx is not None else ""
-        lines.append(f"| {desc} | {n} | {v:.3g} | {idx if idx is not None else ''} | {par} |")
+        above = sum(r["failure"] is None and r[name] > ROUND_OFF for r in records)
+        lines.append(f"| {desc} | {n} | {above} | {v:.3g} | {idx if idx is not None else ''} | {par} |")
     no_table = sum(r["kind"] == "half" and r["failure"] is None and math.isnan(r["table"])
                    for r in records)
     lines += ["", f"Half-space runs with no table value (gamma below GAMMA_LO = "
@@ -250,6 +260,14 @@ def table(records, seed: int, wall_seconds: float, jobs: int) -> str:
             lines.append(f"| {r['index']} | {_params(r)} | {r['failure'][:200]} |")
     else:
         lines.append("No failures.")
+    exact = [n for n, _, _ in INVARIANTS if n in EXACT]
+    off = [(r[n], n, r) for r in records for n in exact
+           if r["failure"] is None and r[n] > ROUND_OFF]
+    if off:
+        lines += ["", f"## Exact identities above {ROUND_OFF:g}", "",
+                  "| invariant | violation | index | parameters |", "| --- | ---: | ---: | --- |"]
+        for v, n, r in sorted(off, key=lambda x: (x[1], -x[0])):
+            lines.append(f"| {n} | {v:.3g} | {r['index']} | {_params(r)} |")
     warn = {}
     for r in records:
         for w in r["warnings"]:
