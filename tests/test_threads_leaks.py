@@ -260,21 +260,32 @@ def _control():
     return np.sort(_CONTROL)
 
 
+def _ratio(fn):
+    """Best of three concurrent pairs of fn over the best single call."""
+    single, _ = _best(fn)
+    return min(_concurrently(fn)[0] for _ in range(3)) / single
+
+
 def _assert_parallel(fn, what):
     """Two concurrent calls of fn take < 1.6x one call. The machine is
-    shared: a noisy sample is retried, and if a GIL-free control does not
-    speed up either (no free second core), the test is skipped."""
-    for _ in range(4):
-        single, _ = _best(fn)
-        both = min(_concurrently(fn)[0] for _ in range(3))
-        if both < 1.6 * single:
+    shared, so each sample of fn is taken right after a sample of a GIL-free
+    control: the test passes as soon as fn runs in parallel, fails only when
+    in the same moment the control ran in parallel (< 1.3x) and fn clearly
+    did not (> 1.85x; serial execution is 2x), and is skipped when the
+    machine never had a free second core to tell."""
+    samples = []
+    for _ in range(6):
+        c = _ratio(_control)
+        r = _ratio(fn)
+        if r < 1.6:
             return
-    c1, _ = _best(_control)
-    c2 = min(_concurrently(_control)[0] for _ in range(3))
-    if c2 >= 1.6 * c1:
-        pytest.skip(f"no free second core: the control took {c2 / c1:.2f}x")
-    pytest.fail(f"{what}: 2 threads {both:.3f} s, one call {single:.3f} s; "
-                f"control {c2 / c1:.2f}x")
+        samples.append((c, r))
+    clear = [(c, r) for c, r in samples if c < 1.3 and r > 1.85]
+    if clear:
+        pytest.fail(f"{what}: two threads took {clear[0][1]:.2f}x one call while a "
+                    f"GIL-free control took {clear[0][0]:.2f}x")
+    pytest.skip("no moment with a free second core: (control, "
+                f"{what}) ratios " + ", ".join(f"({c:.2f}, {r:.2f})" for c, r in samples))
 
 
 def test_simulate_threads_identical_to_serial():
