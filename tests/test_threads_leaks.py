@@ -261,8 +261,10 @@ def _control():
 
 
 def _ratio(fn):
-    """Best of three concurrent pairs of fn over the best single call."""
-    single, _ = _best(fn)
+    """Best of three concurrent pairs of fn over the best of five single
+    calls (a single call slowed by the machine's load would make a serial
+    fn look parallel)."""
+    single, _ = _best(fn, repeat=5)
     return min(_concurrently(fn)[0] for _ in range(3)) / single
 
 
