@@ -273,14 +273,73 @@ run_solver_solve(void *ctx, ew_status *st)
     return (*st == EW_SUCCESS) ? c->frames == c->nt : c->frames < c->nt;
 }
 
+/* ---- particle simulation ------------------------------------------------ */
+/* Every block of a run is taken before the first step: a failed run
+   delivers no frame at all. */
+typedef struct {
+    ew_dsmc_bottom bottom;
+    size_t frames;
+} dsmc_ctx;
+
+static int
+dsmc_count_frame(const ew_dsmc_frame *f, void *ctx)
+{
+    (void)f;
+    ((dsmc_ctx *)ctx)->frames++;
+    return 0;
+}
+
+static int
+hcs_count_frame(const ew_dsmc_hcs_frame *f, void *ctx)
+{
+    (void)f;
+    ((dsmc_ctx *)ctx)->frames++;
+    return 0;
+}
+
+static int
+run_dsmc_run(void *ctx, ew_status *st)
+{
+    dsmc_ctx *d = ctx;
+    ew_dsmc_config c;
+    static const double t[2] = {0.0, 0.5};
+
+    ew_dsmc_config_init(&c);
+    c.e = 0.9;
+    c.beta = 0.5;
+    c.kappa = 0.4;
+    c.particles = 200;
+    c.mass = 4.0;
+    c.bottom = d->bottom;
+    c.output = dsmc_count_frame;
+    c.output_ctx = d;
+    d->frames = 0;
+    *st = ew_dsmc_run(&c, t, 2);
+    return (*st == EW_SUCCESS) ? d->frames == 2 : d->frames == 0;
+}
+
+static int
+run_dsmc_homogeneous(void *ctx, ew_status *st)
+{
+    dsmc_ctx *d = ctx;
+    static const uint64_t seed[4] = {1, 2, 3, 4};
+    static const double t[2] = {0.0, 0.5};
+
+    d->frames = 0;
+    *st = ew_dsmc_homogeneous(0.9, 0.5, 0.4, 1.0, 0.5, 200, 0.2, seed, t, 2,
+                              NULL, NULL, hcs_count_frame, d);
+    return (*st == EW_SUCCESS) ? d->frames == 2 : d->frames == 0;
+}
+
 int
 main(void)
 {
     ew_test_state t = {"test_alloc_fail", 0, 0};
     static const int energy = 1, momentum = 0;
     solver_ctx sc0, sc1;
+    dsmc_ctx dw = {EW_DSMC_WALL, 0}, dv = {EW_DSMC_VACUUM, 0}, db = {EW_DSMC_BOX, 0};
     size_t k;
-    entry entries[11];
+    entry entries[15];
     long calls;
 
     gsl_set_error_handler_off();
@@ -299,6 +358,10 @@ main(void)
             {"ew_solver_advance", run_solver_advance, &sc0, solver_setup, solver_teardown},
             {"ew_solver_run", run_solver_run, &sc1, solver_setup, solver_teardown},
             {"ew_solver_solve", run_solver_solve, &sc0, NULL, NULL},
+            {"ew_dsmc_run (wall)", run_dsmc_run, &dw, NULL, NULL},
+            {"ew_dsmc_run (vacuum)", run_dsmc_run, &dv, NULL, NULL},
+            {"ew_dsmc_run (box)", run_dsmc_run, &db, NULL, NULL},
+            {"ew_dsmc_homogeneous", run_dsmc_homogeneous, &dw, NULL, NULL},
         };
         memcpy(entries, list, sizeof list);
     }
