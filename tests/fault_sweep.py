@@ -34,6 +34,11 @@ CALLS = {
     "simulate": lambda: expwave.simulate(1.4, 0.5, T, cells=40),
     "simulate (t0 > 0)": lambda: expwave.simulate(1.4, 0.5, T, cells=40, t0=0.2)
     if "t0" in expwave.simulate.__code__.co_varnames else expwave.simulate(1.4, 0.5, T, cells=40),
+    "dsmc": lambda: expwave.dsmc(0.9, 0.5, 0.4, T[:2], particles=200, seed=1),
+    "dsmc (layer, vacuum)": lambda: expwave.dsmc(0.9, 0.5, 0.4, T[:2], particles=200,
+                                                 seed=1, layer=4.0, bottom="vacuum"),
+    "dsmc_homogeneous": lambda: expwave.dsmc_homogeneous(0.9, 0.5, 0.4, T[:2],
+                                                         particles=200, seed=1),
 }
 
 
