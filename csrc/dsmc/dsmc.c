@@ -80,8 +80,10 @@ nbins_impl(size_t n, size_t nb)
     size_t k = n / nb;
     if (k == 0)
         return 1;
-    /* a remainder of at least nb/2 particles makes a bin of its own */
-    if (n - k * nb >= (nb + 1) / 2)
+    /* a remainder of at least nb/2 particles, and of at least 2 (the
+       unbiased density and temperatures of a bin need two), makes a bin
+       of its own; a smaller one joins the last bin */
+    if (n - k * nb >= 2 && n - k * nb >= (nb + 1) / 2)
         k++;
     return k;
 }

@@ -270,6 +270,43 @@ test_homogeneous(ew_test_state *T)
     EW_CHECK_REL(T, r.T[0] * 1.5 - r.diss[1], r.T[1] * 1.5, 1e-10, "hcs energy budget");
 }
 
+/* Every bin holds at least two particles, so that its unbiased density
+   and temperatures are defined: an odd count with bins of two once left
+   a bin of one particle with NaN in it. */
+static int
+check_bins(const ew_dsmc_frame *f, void *ctx)
+{
+    size_t *bad = ctx, b;
+    for (b = 0; b < f->nbins; b++)
+        if (!(isfinite(f->rho[b]) && f->rho[b] > 0.0 && isfinite(f->T_tr[b])
+              && isfinite(f->T_rot[b]) && isfinite(f->T_xx[b])))
+            (*bad)++;
+    return 0;
+}
+
+static void
+test_small_bins(ew_test_state *T)
+{
+    const double t[] = {0.0, 0.5};
+    const size_t n[] = {41, 7, 5, 3}, nb[] = {2, 2, 4, 2};
+    size_t k;
+    for (k = 0; k < sizeof n / sizeof n[0]; k++) {
+        ew_dsmc_config c;
+        size_t bad = 0;
+        ew_dsmc_config_init(&c);
+        c.particles = n[k];
+        c.cell_particles = 3;
+        c.bin_particles = nb[k];
+        c.mass = 4.0;
+        c.bottom = EW_DSMC_VACUUM;
+        c.output = check_bins;
+        c.output_ctx = &bad;
+        EW_CHECK(T, ew_dsmc_run(&c, t, 2) == EW_SUCCESS, "run, %zu particles", n[k]);
+        EW_CHECK(T, bad == 0, "%zu particles in bins of %zu: %zu bins not finite",
+                 n[k], nb[k], bad);
+    }
+}
+
 int
 main(void)
 {
@@ -277,6 +314,7 @@ main(void)
     test_rule(&T);
     test_rng(&T);
     test_run(&T);
+    test_small_bins(&T);
     test_homogeneous(&T);
     return ew_test_summary(&T);
 }
