@@ -1,0 +1,171 @@
+/*
+ * fuzz_dsmc.c -- the particle simulation from fuzzed configurations.
+ *
+ * The input sets every field of ew_dsmc_config (the bottom and the counts
+ * one time in eight out of range, the reals one time in eight as raw
+ * bits), the output times, and a monitor that may interrupt; or, one input
+ * in four, the arguments of ew_dsmc_homogeneous.  The work is bounded: at
+ * most 64 particles, t at most 4 per output, dt_factor at least 1/64, and
+ * the monitor stops a run beyond 20000 collisions; temperatures above
+ * 1e6, kappa below 1e-3 and mass below 1e-6 (subnormals) are skipped: they
+ * overflow to NaN (docs/hardening.md).
+ *
+ * Properties: an invalid configuration gives EW_EDOM or EW_EINVAL and no
+ * frame; a run delivers frames in order at the output times, with finite
+ * bins (rho > 0, temperatures >= 0) and non-decreasing counters; it ends
+ * with success, EW_EINTR (the monitor) or EW_EMAXITER (max_collisions),
+ * and with success only after every frame.
+ */
+#include "expwave.h"
+#include "tests/fuzz/fuzz.h"
+
+#define FZ_MAX_COLLISIONS 20000u
+
+typedef struct {
+    const double *t;
+    size_t nt, frames, bad, last_collisions;
+    unsigned stop_after, monitor_calls;
+} dsmc_run_ctx;
+
+static int
+on_monitor(double t, size_t collisions, void *vctx)
+{
+    dsmc_run_ctx *c = vctx;
+    (void)t;
+    c->monitor_calls++;
+    if (collisions > FZ_MAX_COLLISIONS)
+        return 1;
+    return c->stop_after != 0 && c->monitor_calls >= c->stop_after;
+}
+
+static int
+on_frame(const ew_dsmc_frame *f, void *vctx)
+{
+    dsmc_run_ctx *c = vctx;
+    size_t i;
+    if (f->index != c->frames || f->t != c->t[c->frames] || f->nbins == 0
+        || f->collisions < c->last_collisions)
+        c->bad++;
+    for (i = 0; i < f->nbins; i++)
+        if (!(f->rho[i] > 0.0 && isfinite(f->rho[i]) && isfinite(f->u[i])
+              && isfinite(f->X[i]) && f->T_tr[i] >= 0.0 && isfinite(f->T_tr[i])
+              && f->T_rot[i] >= 0.0 && isfinite(f->T_rot[i]) && f->dh[i] > 0.0))
+            c->bad++;
+    if (!(isfinite(f->kinetic_total) && f->kinetic_total >= 0.0
+          && isfinite(f->momentum) && isfinite(f->front)))
+        c->bad++;
+    c->last_collisions = f->collisions;
+    c->frames++;
+    return 0;
+}
+
+static int
+on_hcs_frame(const ew_dsmc_hcs_frame *f, void *vctx)
+{
+    dsmc_run_ctx *c = vctx;
+    if (f->index != c->frames || f->t != c->t[c->frames]
+        || f->collisions < c->last_collisions
+        || !(f->T_tr >= 0.0 && isfinite(f->T_tr) && f->T_rot >= 0.0
+             && isfinite(f->T_rot) && isfinite(f->dissipated)))
+        c->bad++;
+    c->last_collisions = f->collisions;
+    c->frames++;
+    return 0;
+}
+
+/* A count mostly in [lo, hi], one time in eight anything in 16 bits. */
+static size_t
+fz_count(fz_input *in, size_t lo, size_t hi)
+{
+    return (fz_u8(in) % 8 == 0) ? (size_t)fz_u16(in)
+                                : lo + (size_t)fz_u8(in) % (hi - lo + 1);
+}
+
+int
+LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    fz_input in = {data, size};
+    ew_dsmc_config c;
+    double t[3];
+    size_t nt, k;
+    unsigned mode;
+    dsmc_run_ctx rc;
+    ew_status st;
+
+    fz_setup();
+    ew_dsmc_config_init(&c);
+    mode = fz_u8(&in);
+    c.e = fz_param(&in, 0.0, 1.0);
+    c.beta = fz_param(&in, -1.0, 1.0);
+    c.kappa = fz_param(&in, 0.05, 2.0 / 3.0);
+    c.T_tr0 = fz_param(&in, 1e-3, 3.0);
+    c.theta0 = fz_param(&in, 0.0, 3.0);
+    c.particles = fz_count(&in, 2, 64);
+    c.mass = fz_param(&in, 0.5, 20.0);
+    {
+        unsigned b = fz_u8(&in);
+        c.bottom = (ew_dsmc_bottom)((b % 8 == 0) ? (int)fz_bits(&in, 4) : (int)(b % 3));
+    }
+    c.cell_particles = fz_count(&in, 2, 16);
+    c.bin_particles = fz_count(&in, 1, 16);
+    c.dt_factor = fz_param(&in, 1.0 / 64.0, 1.0);
+    for (k = 0; k < 4; k++)
+        c.seed[k] = fz_bits(&in, 8);
+    c.max_collisions = (fz_u8(&in) % 4 == 0) ? (size_t)fz_u16(&in) : 0;
+    c.monitor_work = 1 + fz_u8(&in);
+    nt = fz_u8(&in) % 4;
+    for (k = 0; k < nt; k++)
+        t[k] = (k ? t[k - 1] : 0.0) + fz_param(&in, 0.0, 4.0);
+
+    /* bounded work only: valid but slow inputs are skipped */
+    if (c.particles > 64 || !(c.dt_factor >= 1.0 / 64.0))
+        return 0;
+    /* temperatures near the top of the accepted range (T_tr0 < 1e300) and
+       tiny kappa (W ~ sqrt(T_rot/kappa)) overflow the speeds to inf and the
+       bins to NaN (docs/hardening.md, open): left out here */
+    if (c.T_tr0 > 1e6 || c.theta0 > 1e6 || (c.kappa > 0.0 && c.kappa < 1e-3)
+        || (c.mass > 0.0 && c.mass < 1e-6))
+        return 0;
+    for (k = 0; k < nt; k++)
+        if (t[k] > 4.0 * (double)(k + 1))
+            return 0;
+
+    memset(&rc, 0, sizeof rc);
+    rc.t = t;
+    rc.nt = nt;
+    rc.stop_after = (mode & 2) ? 1 + fz_u8(&in) % 8 : 0;
+
+#ifdef FZ_VERBOSE
+    fprintf(stderr, "mode %u e %a beta %a kappa %a T %a theta %a n %zu mass %a "
+            "bottom %d nc %zu nb %zu dtf %a maxc %zu mw %zu nt %zu\n", mode, c.e,
+            c.beta, c.kappa, c.T_tr0, c.theta0, c.particles, c.mass, (int)c.bottom,
+            c.cell_particles, c.bin_particles, c.dt_factor, c.max_collisions,
+            c.monitor_work, nt);
+#endif
+    if (mode % 4 == 1) {
+        st = ew_dsmc_homogeneous(c.e, c.beta, c.kappa, c.T_tr0, c.theta0, c.particles,
+                                 c.dt_factor, c.seed, t, nt, on_monitor, &rc,
+                                 on_hcs_frame, &rc);
+        FZ_ASSERT(rc.bad == 0, "homogeneous: %zu bad frames", rc.bad);
+        FZ_ASSERT(st == EW_SUCCESS || st == EW_EINTR || st == EW_EDOM
+                  || st == EW_EINVAL, "homogeneous: status %d", (int)st);
+        FZ_ASSERT(st != EW_SUCCESS || rc.frames == nt, "homogeneous: %zu of %zu "
+                  "frames", rc.frames, nt);
+        FZ_ASSERT(!(st == EW_EDOM || st == EW_EINVAL) || rc.frames == 0,
+                  "homogeneous: frames before a validation error");
+        return 0;
+    }
+    c.monitor = on_monitor;
+    c.monitor_ctx = &rc;
+    c.output = on_frame;
+    c.output_ctx = &rc;
+    st = ew_dsmc_run(&c, t, nt);
+    FZ_ASSERT(rc.bad == 0, "run: %zu bad values", rc.bad);
+    FZ_ASSERT(st == EW_SUCCESS || st == EW_EINTR || st == EW_EMAXITER
+              || st == EW_EDOM || st == EW_EINVAL, "run: status %d", (int)st);
+    FZ_ASSERT(st != EW_SUCCESS || rc.frames == nt, "run: %zu of %zu frames",
+              rc.frames, nt);
+    FZ_ASSERT(!(st == EW_EDOM || st == EW_EINVAL) || rc.frames == 0,
+              "run: frames before a validation error");
+    return 0;
+}
