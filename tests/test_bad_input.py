@@ -696,6 +696,70 @@ def _simulate_cases():
 _simulate_cases()
 
 
+# --- the particle simulation --------------------------------------------------
+
+def _kw_case(fname, fn, base, label, expect, name=None, **override):
+    """fn(**base updated by override); expect 'value' (no exception, finite
+    numbers) or an exception name whose message names `name`."""
+    param = name or next(iter(override), "*")
+
+    def run():
+        kw = dict(base, **override)
+        r, exc, rw = _call(fn, (), kw)
+        got = _classify(r, exc, rw) if exc is not None else "value"
+        if expect != "value":
+            if got != expect:
+                return False, got, f"expected {expect}, got {got} {exc!r}"
+            if param != "*" and param not in str(exc):
+                return False, got, f"message does not name {param!r}: {exc}"
+            return True, got, ""
+        if exc is not None:
+            return False, got, f"raised {exc!r}"
+        return True, got, ""
+
+    _add(Case(f"{fname}-{param}-{label}", fname, param, label, run, expect))
+
+
+DSMC_BASE = dict(e=0.9, beta=0.5, kappa=0.4, t=[0.5], particles=100, seed=1)
+HCS_BASE = dict(e=0.9, beta=0.5, kappa=0.4, t=[0.5], particles=100, seed=1)
+
+
+def _dsmc_cases():
+    for fname, fn, base in (("dsmc", ew.dsmc, DSMC_BASE),
+                            ("dsmc_homogeneous", ew.dsmc_homogeneous, HCS_BASE)):
+        _kw_case(fname, fn, base, "valid", "value", name="*")
+        for k, v in dict(nan=math.nan, pinf=INF, ninf=-INF).items():
+            for p in ("e", "beta", "kappa", "t"):
+                _kw_case(fname, fn, base, k, "ValueError", **{p: v})
+        _kw_case(fname, fn, base, "above-1", "ValueError", e=1.5)
+        _kw_case(fname, fn, base, "below-minus-1", "ValueError", beta=-1.5)
+        _kw_case(fname, fn, base, "zero", "ValueError", kappa=0.0)
+        _kw_case(fname, fn, base, "above-2/3", "ValueError", kappa=0.7)
+        _kw_case(fname, fn, base, "negative", "ValueError", t=[-1.0])
+        _kw_case(fname, fn, base, "decreasing", "ValueError", t=[1.0, 0.5])
+        _kw_case(fname, fn, base, "string", "TypeError", particles="100")
+        _kw_case(fname, fn, base, "float", "TypeError", particles=100.5)
+        _kw_case(fname, fn, base, "one", "ValueError", particles=1)
+        _kw_case(fname, fn, base, "negative", "ValueError", particles=-5)
+        _kw_case(fname, fn, base, "nan", "ValueError", dt_factor=math.nan)
+        _kw_case(fname, fn, base, "zero", "ValueError", dt_factor=0.0)
+        _kw_case(fname, fn, base, "above-1", "ValueError", dt_factor=1.5)
+        _kw_case(fname, fn, base, "zero", "ValueError", replicas=0)
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "unknown", "ValueError", bottom="floor")
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "vacuum-half-space", "ValueError",
+             name="bottom", bottom="vacuum")
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "zero", "ValueError", layer=0.0)
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "nan", "ValueError", layer=math.nan)
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "negative", "ValueError", layer=-1.0)
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "one", "ValueError", bin_particles=1)
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "odd-count-bins-of-2", "value", name="bin_particles",
+             particles=101, bin_particles=2, layer=4.0, bottom="vacuum")
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "two", "ValueError", cell_particles=2)
+
+
+_dsmc_cases()
+
+
 # --- Solution.save and load ---------------------------------------------------
 
 def _io_cases():
