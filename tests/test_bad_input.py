@@ -760,6 +760,35 @@ def _dsmc_cases():
 _dsmc_cases()
 
 
+# --- scenes and the terminal table -------------------------------------------
+
+SCENE_BASE = dict(e=0.9, diameter=1e-3, particle_density=2500.0, solid_fraction=0.05,
+                  temperature=0.01)
+
+
+def _scene_cases():
+    f, S, B = "Scene", ew.Scene, SCENE_BASE
+    _kw_case(f, S, B, "valid", "value", name="*")
+    for p in ("diameter", "particle_density", "solid_fraction", "temperature"):
+        for k, v in dict(nan=math.nan, pinf=INF, ninf=-INF, zero=0.0, negative=-1.0).items():
+            _kw_case(f, S, B, k, "ValueError", **{p: v})
+        _kw_case(f, S, B, "string", "TypeError", **{p: "1"})
+    _kw_case(f, S, B, "at-0.64", "ValueError", solid_fraction=0.64)
+    _kw_case(f, S, B, "above-0.64", "ValueError", solid_fraction=0.7)
+    _kw_case(f, S, B, "one", "ValueError", solid_fraction=1.0)
+    _kw_case(f, S, B, "both", "ValueError", name="sound_speed", sound_speed=1.0)
+    _kw_case(f, S, dict(B, temperature=None), "neither", "ValueError", name="temperature")
+    _kw_case(f, S, B, "zero", "ValueError", layer_mass=0.0)
+    _kw_case(f, S, B, "zero", "ValueError", monolayers=0.0)
+    _kw_case(f, S, B, "zero", "ValueError", thickness=0.0)
+    _kw_case(f, S, B, "unknown", "ValueError", bottom="floor")
+    _kw_case(f, S, B, "nan", "ValueError", e=math.nan)
+    _kw_case(f, S, B, "string", "TypeError", e="0.9")
+
+
+_scene_cases()
+
+
 # --- Solution.save and load ---------------------------------------------------
 
 def _io_cases():
