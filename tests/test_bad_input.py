@@ -699,15 +699,16 @@ _simulate_cases()
 # --- the particle simulation --------------------------------------------------
 
 def _kw_case(fname, fn, base, label, expect, name=None, **override):
-    """fn(**base updated by override); expect 'value' (no exception, finite
-    numbers) or an exception name whose message names `name`."""
+    """fn(**base updated by override); expect 'value' (no exception), 'nan'
+    (no exception, the results NaN: the ufunc-like tables outside their
+    domain) or an exception name whose message names `name`."""
     param = name or next(iter(override), "*")
 
     def run():
         kw = dict(base, **override)
         r, exc, rw = _call(fn, (), kw)
         got = _classify(r, exc, rw) if exc is not None else "value"
-        if expect != "value":
+        if expect not in ("value", "nan"):
             if got != expect:
                 return False, got, f"expected {expect}, got {got} {exc!r}"
             if param != "*" and param not in str(exc):
@@ -715,6 +716,12 @@ def _kw_case(fname, fn, base, label, expect, name=None, **override):
             return True, got, ""
         if exc is not None:
             return False, got, f"raised {exc!r}"
+        if expect == "nan":
+            res = [getattr(r, k) for k in ("E_inf", "M_inf", "kinetic", "momentum")
+                   if hasattr(r, k)]
+            if not res or not all(np.all(np.isnan(x)) for x in res):
+                return False, "value", f"not NaN: {r!r}"[:300]
+            return True, "nan", ""
         return True, got, ""
 
     _add(Case(f"{fname}-{param}-{label}", fname, param, label, run, expect))
@@ -787,6 +794,39 @@ def _scene_cases():
 
 
 _scene_cases()
+
+
+def _scene_solve(**kw):
+    return ew.Scene(**SCENE_BASE).solve(**kw)
+
+
+def _more_cases():
+    f, B = "Scene.solve", dict(t=[0.05])
+    for k, v in dict(nan=math.nan, pinf=INF, ninf=-INF, negative=-1.0).items():
+        _kw_case(f, _scene_solve, B, k, "ValueError", t=v)
+        _kw_case(f, _scene_solve, B, k, "ValueError", rtol=v)
+    _kw_case(f, _scene_solve, B, "zero", "ValueError", rtol=0.0)
+    _kw_case(f, _scene_solve, B, "one", "ValueError", rtol=1.0)
+    _kw_case(f, _scene_solve, B, "string", "TypeError", t="0.05")
+    _kw_case(f, _scene_solve, B, "unknown", "ValueError", model="nonsense")
+    _kw_case(f, _scene_solve, B, "number", "TypeError", model=3)
+    for f, fn, b in (("terminal", ew.terminal, dict(gamma=1.4)),
+                     ("terminal_history", ew.terminal_history, dict(t=[1.0, 10.0], gamma=1.4))):
+        for k, v in dict(nan=math.nan, pinf=INF, one=1.0, above=1.7).items():
+            _kw_case(f, fn, b, k, "nan", gamma=v)
+        _kw_case(f, fn, b, "string", "TypeError", gamma="1.4")
+    _kw_case("terminal_history", ew.terminal_history, dict(t=[1.0, 10.0], gamma=1.4),
+             "negative", "ValueError", t=[-1.0])
+    sb = dict(SIM_BASE)
+    sb.pop("cells")
+    for k, v in dict(nan=math.nan, pinf=INF, zero=0.0, negative=-1e-3, one=1.0).items():
+        _kw_case("simulate", ew.simulate, sb, "rtol-" + k, "ValueError", rtol=v)
+    _kw_case("simulate", ew.simulate, sb, "rtol-with-cells", "ValueError", name="rtol",
+             rtol=1e-3, cells=16)
+    _kw_case("simulate", ew.simulate, sb, "rtol-string", "TypeError", rtol="1e-3")
+
+
+_more_cases()
 
 
 # --- Solution.save and load ---------------------------------------------------
