@@ -829,6 +829,37 @@ def _more_cases():
 _more_cases()
 
 
+def _sq(x):
+    return {"y": x * x}
+
+
+def _sweep_cases():
+    f, B = "sweep", dict(func=_sq, grid={"x": [1.0, 2.0]}, progress=False)
+    _kw_case(f, ew.sweep, B, "valid", "value", name="*")
+    _kw_case(f, ew.sweep, B, "empty-axis", "ValueError", name="grid", grid={"x": []})
+    _kw_case(f, ew.sweep, B, "empty", "ValueError", name="grid", grid={})
+    _kw_case(f, ew.sweep, B, "number", "TypeError", name="grid", grid=3)
+    _kw_case(f, ew.sweep, B, "reserved-name", "ValueError", name="status",
+             grid={"status": [1.0]})
+    _kw_case(f, ew.sweep, B, "not-callable", "TypeError", name="func", func=3)
+    _kw_case(f, ew.sweep, B, "string", "ValueError", executor="threads")
+    _kw_case(f, ew.sweep, B, "unknown", "ValueError", errors="ignore-all")
+    _kw_case(f, ew.sweep, B, "number", "TypeError", store=3)
+    # the parent directories of store are created: an unwritable place is
+    # the operating system's error (it does not name store)
+    _kw_case(f, ew.sweep, B, "unwritable-dir", "OSError", name="*",
+             store="/nonexistent-dir/x/sweep.nc")
+    f, B = "ensemble", dict(func=lambda seed: {"y": 1.0}, replicas=2)
+    _kw_case(f, ew.ensemble, B, "zero", "ValueError", replicas=0)
+    _kw_case(f, ew.ensemble, B, "negative", "ValueError", replicas=-1)
+    _kw_case(f, ew.ensemble, B, "float", "TypeError", replicas=2.5)
+    _kw_case(f, ew.ensemble, B, "not-callable", "TypeError", name="func", func=3)
+    _kw_case(f, ew.ensemble, B, "string", "ValueError", executor="threads")
+
+
+_sweep_cases()
+
+
 # --- Solution.save and load ---------------------------------------------------
 
 def _io_cases():
