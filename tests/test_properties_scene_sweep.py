@@ -1,0 +1,86 @@
+"""Property-based tests (hypothesis) of Scene inputs in SI and of sweep grids."""
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import expwave as ew
+
+SETTINGS = settings(max_examples=40, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow])
+
+
+def _close(a, b, rel=1e-12):
+    return math.isclose(a, b, rel_tol=rel, abs_tol=0.0)
+
+
+def _log_uniform(lo, hi):
+    return st.floats(math.log10(lo), math.log10(hi)).map(lambda x: 10.0 ** x)
+
+
+scenes = st.fixed_dictionaries(dict(
+    e=st.floats(0.5, 1.0),
+    diameter=_log_uniform(1e-6, 1e-1),
+    particle_density=_log_uniform(100.0, 2e4),
+    solid_fraction=st.floats(1e-4, 0.6),
+    temperature=_log_uniform(1e-8, 1e2),
+))
+
+
+@SETTINGS
+@given(scenes)
+def test_scene_si_is_consistent(kw):
+    s = ew.Scene(**kw)
+    d, rho_p, nu = kw["diameter"], kw["particle_density"], kw["solid_fraction"]
+    assert _close(s.particle_mass, rho_p * math.pi * d ** 3 / 6.0)
+    # the temperature and the sound speed describe the same scene
+    s2 = ew.Scene(**dict(kw, temperature=None, sound_speed=s.sound_speed))
+    assert _close(s2.temperature, s.temperature, 1e-10)
+    assert _close(s.unit_velocity, s.unit_length / s.unit_time, 1e-12)
+    for name in ("sound_speed", "unit_length", "unit_time", "unit_mass",
+                 "mean_free_path", "number_density"):
+        v = getattr(s, name)
+        assert math.isfinite(v) and v > 0.0, (name, v)
+
+
+@SETTINGS
+@given(scenes, st.floats(1e-3, 1e3))
+def test_scene_scales_with_temperature(kw, factor):
+    # lengths do not depend on the temperature; times scale as T^-1/2
+    a = ew.Scene(**kw)
+    b = ew.Scene(**dict(kw, temperature=kw["temperature"] * factor))
+    assert _close(b.unit_length, a.unit_length, 1e-12)
+    assert _close(b.unit_time, a.unit_time / math.sqrt(factor), 1e-10)
+
+
+@SETTINGS
+@given(scenes, st.sampled_from(["diameter", "particle_density", "temperature"]),
+       st.sampled_from([0.0, -1.0, math.nan, math.inf]))
+def test_scene_rejects_bad_si_values(kw, name, bad):
+    with pytest.raises(ValueError, match=name):
+        ew.Scene(**dict(kw, **{name: bad}))
+
+
+axes = st.dictionaries(st.sampled_from(["a", "b", "c"]),
+                       st.lists(st.floats(-1e3, 1e3), min_size=1, max_size=3, unique=True),
+                       min_size=1, max_size=3)
+
+
+def _f(**kw):
+    return {"y": sum((i + 1) * v for i, (_, v) in enumerate(sorted(kw.items())))}
+
+
+@settings(max_examples=25, deadline=None)
+@given(axes)
+def test_sweep_grid_order_and_shape(grid):
+    ds = ew.sweep(_f, grid, progress=False)
+    names = list(grid)
+    assert ds["y"].dims == tuple(names)
+    assert ds["y"].shape == tuple(len(grid[n]) for n in names)
+    for idx in np.ndindex(*ds["y"].shape):
+        point = {n: grid[n][i] for n, i in zip(names, idx)}
+        assert ds["y"].values[idx] == _f(**point)["y"]
+    assert ds.attrs["tasks"] == int(np.prod(ds["y"].shape))
+    assert ds.attrs["failed"] == 0
