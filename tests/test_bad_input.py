@@ -696,6 +696,170 @@ def _simulate_cases():
 _simulate_cases()
 
 
+# --- the particle simulation --------------------------------------------------
+
+def _kw_case(fname, fn, base, label, expect, name=None, **override):
+    """fn(**base updated by override); expect 'value' (no exception), 'nan'
+    (no exception, the results NaN: the ufunc-like tables outside their
+    domain) or an exception name whose message names `name`."""
+    param = name or next(iter(override), "*")
+
+    def run():
+        kw = dict(base, **override)
+        r, exc, rw = _call(fn, (), kw)
+        got = _classify(r, exc, rw) if exc is not None else "value"
+        if expect not in ("value", "nan"):
+            if got != expect:
+                return False, got, f"expected {expect}, got {got} {exc!r}"
+            if param != "*" and param not in str(exc):
+                return False, got, f"message does not name {param!r}: {exc}"
+            return True, got, ""
+        if exc is not None:
+            return False, got, f"raised {exc!r}"
+        if expect == "nan":
+            res = [getattr(r, k) for k in ("E_inf", "M_inf", "kinetic", "momentum")
+                   if hasattr(r, k)]
+            if not res or not all(np.all(np.isnan(x)) for x in res):
+                return False, "value", f"not NaN: {r!r}"[:300]
+            return True, "nan", ""
+        return True, got, ""
+
+    _add(Case(f"{fname}-{param}-{label}", fname, param, label, run, expect))
+
+
+DSMC_BASE = dict(e=0.9, beta=0.5, kappa=0.4, t=[0.5], particles=100, seed=1)
+HCS_BASE = dict(e=0.9, beta=0.5, kappa=0.4, t=[0.5], particles=100, seed=1)
+
+
+def _dsmc_cases():
+    for fname, fn, base in (("dsmc", ew.dsmc, DSMC_BASE),
+                            ("dsmc_homogeneous", ew.dsmc_homogeneous, HCS_BASE)):
+        _kw_case(fname, fn, base, "valid", "value", name="*")
+        for k, v in dict(nan=math.nan, pinf=INF, ninf=-INF).items():
+            for p in ("e", "beta", "kappa", "t"):
+                _kw_case(fname, fn, base, k, "ValueError", **{p: v})
+        _kw_case(fname, fn, base, "above-1", "ValueError", e=1.5)
+        _kw_case(fname, fn, base, "below-minus-1", "ValueError", beta=-1.5)
+        _kw_case(fname, fn, base, "zero", "ValueError", kappa=0.0)
+        _kw_case(fname, fn, base, "above-2/3", "ValueError", kappa=0.7)
+        _kw_case(fname, fn, base, "negative", "ValueError", t=[-1.0])
+        _kw_case(fname, fn, base, "decreasing", "ValueError", t=[1.0, 0.5])
+        _kw_case(fname, fn, base, "string", "TypeError", particles="100")
+        _kw_case(fname, fn, base, "float", "TypeError", particles=100.5)
+        _kw_case(fname, fn, base, "one", "ValueError", particles=1)
+        _kw_case(fname, fn, base, "negative", "ValueError", particles=-5)
+        _kw_case(fname, fn, base, "nan", "ValueError", dt_factor=math.nan)
+        _kw_case(fname, fn, base, "zero", "ValueError", dt_factor=0.0)
+        _kw_case(fname, fn, base, "above-1", "ValueError", dt_factor=1.5)
+        _kw_case(fname, fn, base, "zero", "ValueError", replicas=0)
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "unknown", "ValueError", bottom="floor")
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "vacuum-half-space", "ValueError",
+             name="bottom", bottom="vacuum")
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "zero", "ValueError", layer=0.0)
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "nan", "ValueError", layer=math.nan)
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "negative", "ValueError", layer=-1.0)
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "one", "ValueError", bin_particles=1)
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "odd-count-bins-of-2", "value", name="bin_particles",
+             particles=101, bin_particles=2, layer=4.0, bottom="vacuum")
+    _kw_case("dsmc", ew.dsmc, DSMC_BASE, "two", "ValueError", cell_particles=2)
+
+
+_dsmc_cases()
+
+
+# --- scenes and the terminal table -------------------------------------------
+
+SCENE_BASE = dict(e=0.9, diameter=1e-3, particle_density=2500.0, solid_fraction=0.05,
+                  temperature=0.01)
+
+
+def _scene_cases():
+    f, S, B = "Scene", ew.Scene, SCENE_BASE
+    _kw_case(f, S, B, "valid", "value", name="*")
+    for p in ("diameter", "particle_density", "solid_fraction", "temperature"):
+        for k, v in dict(nan=math.nan, pinf=INF, ninf=-INF, zero=0.0, negative=-1.0).items():
+            _kw_case(f, S, B, k, "ValueError", **{p: v})
+        _kw_case(f, S, B, "string", "TypeError", **{p: "1"})
+    _kw_case(f, S, B, "at-0.64", "ValueError", solid_fraction=0.64)
+    _kw_case(f, S, B, "above-0.64", "ValueError", solid_fraction=0.7)
+    _kw_case(f, S, B, "one", "ValueError", solid_fraction=1.0)
+    _kw_case(f, S, B, "both", "ValueError", name="sound_speed", sound_speed=1.0)
+    _kw_case(f, S, dict(B, temperature=None), "neither", "ValueError", name="temperature")
+    _kw_case(f, S, B, "zero", "ValueError", layer_mass=0.0)
+    _kw_case(f, S, B, "zero", "ValueError", monolayers=0.0)
+    _kw_case(f, S, B, "zero", "ValueError", thickness=0.0)
+    _kw_case(f, S, B, "unknown", "ValueError", bottom="floor")
+    _kw_case(f, S, B, "nan", "ValueError", e=math.nan)
+    _kw_case(f, S, B, "string", "TypeError", e="0.9")
+
+
+_scene_cases()
+
+
+def _scene_solve(**kw):
+    return ew.Scene(**SCENE_BASE).solve(**kw)
+
+
+def _more_cases():
+    f, B = "Scene.solve", dict(t=[0.05])
+    for k, v in dict(nan=math.nan, pinf=INF, ninf=-INF, negative=-1.0).items():
+        _kw_case(f, _scene_solve, B, k, "ValueError", t=v)
+        _kw_case(f, _scene_solve, B, k, "ValueError", rtol=v)
+    _kw_case(f, _scene_solve, B, "zero", "ValueError", rtol=0.0)
+    _kw_case(f, _scene_solve, B, "one", "ValueError", rtol=1.0)
+    _kw_case(f, _scene_solve, B, "string", "TypeError", t="0.05")
+    _kw_case(f, _scene_solve, B, "unknown", "ValueError", model="nonsense")
+    _kw_case(f, _scene_solve, B, "number", "TypeError", model=3)
+    for f, fn, b in (("terminal", ew.terminal, dict(gamma=1.4)),
+                     ("terminal_history", ew.terminal_history, dict(t=[1.0, 10.0], gamma=1.4))):
+        for k, v in dict(nan=math.nan, pinf=INF, one=1.0, above=1.7).items():
+            _kw_case(f, fn, b, k, "nan", gamma=v)
+        _kw_case(f, fn, b, "string", "TypeError", gamma="1.4")
+    _kw_case("terminal_history", ew.terminal_history, dict(t=[1.0, 10.0], gamma=1.4),
+             "negative", "ValueError", t=[-1.0])
+    sb = dict(SIM_BASE)
+    sb.pop("cells")
+    for k, v in dict(nan=math.nan, pinf=INF, zero=0.0, negative=-1e-3, one=1.0).items():
+        _kw_case("simulate", ew.simulate, sb, "rtol-" + k, "ValueError", rtol=v)
+    _kw_case("simulate", ew.simulate, sb, "rtol-with-cells", "ValueError", name="rtol",
+             rtol=1e-3, cells=16)
+    _kw_case("simulate", ew.simulate, sb, "rtol-string", "TypeError", rtol="1e-3")
+
+
+_more_cases()
+
+
+def _sq(x):
+    return {"y": x * x}
+
+
+def _sweep_cases():
+    f, B = "sweep", dict(func=_sq, grid={"x": [1.0, 2.0]}, progress=False)
+    _kw_case(f, ew.sweep, B, "valid", "value", name="*")
+    _kw_case(f, ew.sweep, B, "empty-axis", "ValueError", name="grid", grid={"x": []})
+    _kw_case(f, ew.sweep, B, "empty", "ValueError", name="grid", grid={})
+    _kw_case(f, ew.sweep, B, "number", "TypeError", name="grid", grid=3)
+    _kw_case(f, ew.sweep, B, "reserved-name", "ValueError", name="status",
+             grid={"status": [1.0]})
+    _kw_case(f, ew.sweep, B, "not-callable", "TypeError", name="func", func=3)
+    _kw_case(f, ew.sweep, B, "string", "ValueError", executor="threads")
+    _kw_case(f, ew.sweep, B, "unknown", "ValueError", errors="ignore-all")
+    _kw_case(f, ew.sweep, B, "number", "TypeError", store=3)
+    # the parent directories of store are created: an unwritable place is
+    # the operating system's error (it does not name store)
+    _kw_case(f, ew.sweep, B, "unwritable-dir", "OSError", name="*",
+             store="/nonexistent-dir/x/sweep.nc")
+    f, B = "ensemble", dict(func=lambda seed: {"y": 1.0}, replicas=2)
+    _kw_case(f, ew.ensemble, B, "zero", "ValueError", replicas=0)
+    _kw_case(f, ew.ensemble, B, "negative", "ValueError", replicas=-1)
+    _kw_case(f, ew.ensemble, B, "float", "TypeError", replicas=2.5)
+    _kw_case(f, ew.ensemble, B, "not-callable", "TypeError", name="func", func=3)
+    _kw_case(f, ew.ensemble, B, "string", "ValueError", executor="threads")
+
+
+_sweep_cases()
+
+
 # --- Solution.save and load ---------------------------------------------------
 
 def _io_cases():
