@@ -568,7 +568,7 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
         if column is not None:
             raise ValueError("column applies to the half-space only (layer=None)")
         mass = as_real_scalar(layer, "layer")
-        check_range(np.asarray(mass), "layer", 0.0, 1e9, lo_open=True)
+        check_range(np.asarray(mass), "layer", 1e-100, 1e9)
     if particles is None:
         particles = max(100, int(round(DEFAULT_DENSITY * mass)))
     n = _as_count(particles, "particles", 100, 100_000_000)

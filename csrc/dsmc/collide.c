@@ -17,7 +17,7 @@ ew_dsmc_rule_init(ew_dsmc_rule *rule, double e, double beta, double kappa)
     if (rule == NULL)
         return EW_EINVAL;
     if (!(e > 0.0 && e <= 1.0) || !(beta >= -1.0 && beta <= 1.0)
-        || !(kappa > 0.0 && kappa <= EW_KAPPA_MAX))
+        || !(kappa >= EW_DSMC_KAPPA_MIN && kappa <= EW_KAPPA_MAX))
         return EW_EDOM;
     rule->e = e;
     rule->beta = beta;

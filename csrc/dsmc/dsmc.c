@@ -377,8 +377,12 @@ check_impl(const ew_dsmc_config *c, const double *t, size_t nt)
     size_t k;
     if (c == NULL || (nt > 0 && t == NULL))
         return EW_EINVAL;
-    if (!(c->T_tr0 > 0.0 && c->T_tr0 < 1e300) || !(c->theta0 >= 0.0 && c->theta0 < 1e300)
-        || !(c->mass > 0.0 && c->mass < 1e300) || !(c->dt_factor > 0.0 && c->dt_factor <= 1.0))
+    /* Bounds at which no speed, square or sum over 2^32 particles can
+       overflow and no bin mass can underflow (docs/hardening.md, 8-10). */
+    if (!(c->T_tr0 >= EW_DSMC_SCALE_MIN && c->T_tr0 <= EW_DSMC_SCALE_MAX)
+        || !(c->theta0 >= 0.0 && c->theta0 <= EW_DSMC_SCALE_MAX)
+        || !(c->mass >= EW_DSMC_SCALE_MIN && c->mass <= EW_DSMC_SCALE_MAX)
+        || !(c->dt_factor > 0.0 && c->dt_factor <= 1.0))
         return EW_EDOM;
     if (c->particles < 3 || c->particles > ((size_t)1 << 32) - 1
         || c->cell_particles < 3 || c->cell_particles > c->particles

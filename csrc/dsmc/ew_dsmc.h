@@ -52,8 +52,16 @@ typedef struct {
     int smooth;         /* beta == -1: rotation is left untouched        */
 } ew_dsmc_rule;
 
+/* The accepted range of the initial temperatures and the column mass,
+   [EW_DSMC_SCALE_MIN, EW_DSMC_SCALE_MAX] (theta0 from 0), and the smallest
+   kappa: with them no speed, square or sum over 2^32 particles overflows
+   (spins go like sqrt(T_rot / kappa)) and no bin mass underflows. */
+#define EW_DSMC_SCALE_MIN 1e-100
+#define EW_DSMC_SCALE_MAX 1e100
+#define EW_DSMC_KAPPA_MIN 1e-10
+
 /* EW_EDOM for e outside (0, 1], beta outside [-1, 1], kappa outside
-   (0, 2/3] or NaN. */
+   [EW_DSMC_KAPPA_MIN, 2/3] or NaN. */
 ew_status ew_dsmc_rule_init(ew_dsmc_rule *rule, double e, double beta,
                             double kappa);
 

@@ -66,7 +66,8 @@ ew_dsmc_homogeneous(double e, double beta, double kappa, double T_tr0,
         return st;
     if ((st = ew_dsmc_rng_seed(&rng, seed)) != EW_SUCCESS)
         return st;
-    if (!(T_tr0 > 0.0 && T_tr0 < 1e300) || !(theta0 >= 0.0 && theta0 < 1e300)
+    if (!(T_tr0 >= EW_DSMC_SCALE_MIN && T_tr0 <= EW_DSMC_SCALE_MAX)
+        || !(theta0 >= 0.0 && theta0 <= EW_DSMC_SCALE_MAX)
         || !(dt_factor > 0.0 && dt_factor <= 1.0))
         return EW_EDOM;
     if (n < 2 || n > ((size_t)1 << 32) - 1)

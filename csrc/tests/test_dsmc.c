@@ -307,6 +307,42 @@ test_small_bins(ew_test_state *T)
     }
 }
 
+/* Found by the fuzzer (docs/hardening.md, 8-10): temperatures near 1e300
+   overflowed the speeds (the run never ended), a subnormal kappa made the
+   spins infinite and a subnormal column mass the densities NaN.  Each is
+   now refused, and the edges of the accepted ranges still run. */
+static void
+test_scale_limits(ew_test_state *T)
+{
+    const double t[] = {0.01};
+    ew_dsmc_config c;
+    ew_dsmc_rule r;
+    const uint64_t seed[4] = {1, 2, 3, 4};
+
+    ew_dsmc_config_init(&c);
+    c.particles = 60;
+    c.T_tr0 = 1e299;
+    EW_CHECK(T, ew_dsmc_run(&c, t, 1) == EW_EDOM, "T_tr0 = 1e299 refused");
+    c.T_tr0 = 0.6;
+    c.theta0 = 1e299;
+    EW_CHECK(T, ew_dsmc_run(&c, t, 1) == EW_EDOM, "theta0 = 1e299 refused");
+    c.theta0 = 0.0;
+    c.mass = 1e-313;
+    EW_CHECK(T, ew_dsmc_run(&c, t, 1) == EW_EDOM, "mass = 1e-313 refused");
+    c.mass = EW_DSMC_SCALE_MIN;
+    EW_CHECK(T, ew_dsmc_run(&c, t, 1) == EW_SUCCESS, "mass = 1e-100 runs");
+    c.mass = 10.0;
+    c.e = 0.9;
+    c.beta = 0.5;
+    c.kappa = 1e-320;
+    EW_CHECK(T, ew_dsmc_run(&c, t, 1) == EW_EDOM, "kappa = 1e-320 refused");
+    EW_CHECK(T, ew_dsmc_rule_init(&r, 0.9, 0.5, 1e-11) == EW_EDOM, "rule: kappa = 1e-11");
+    EW_CHECK(T, ew_dsmc_rule_init(&r, 0.9, 0.5, EW_DSMC_KAPPA_MIN) == EW_SUCCESS,
+             "rule: kappa = 1e-10");
+    EW_CHECK(T, ew_dsmc_homogeneous(0.9, -1.0, 0.4, 1e299, 0.0, 60, 0.2, seed, t, 1,
+                                    NULL, NULL, NULL, NULL) == EW_EDOM, "homogeneous: T_tr0 = 1e299 refused");
+}
+
 int
 main(void)
 {
@@ -315,6 +351,7 @@ main(void)
     test_rng(&T);
     test_run(&T);
     test_small_bins(&T);
+    test_scale_limits(&T);
     test_homogeneous(&T);
     return ew_test_summary(&T);
 }
