@@ -216,7 +216,7 @@ check-memory: check-memory-c $(BUILD)/.deps-test-$(ENV_ID)
 	  $(PYTHON) setup.py -q build_ext --build-lib $(BUILD)/asan-py \
 	  --build-temp $(BUILD)/asan-py/tmp >/dev/null
 	@cp expwave/*.py $(BUILD)/asan-py/expwave/ && cp -r expwave/data $(BUILD)/asan-py/expwave/
-	@cd $(BUILD)/asan-py && LD_PRELOAD="$(ASAN_LIB)" \
+	@cd $(BUILD)/asan-py && PYTHONPATH="$(CURDIR)/$(BUILD)/asan-py" LD_PRELOAD="$(ASAN_LIB)" \
 	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:allocator_may_return_null=1 \
 	  EXPWAVE_SANITIZED=1 \
 	  $(PYTHON) -m pytest -q -x -p no:cacheprovider $(CURDIR)/tests
