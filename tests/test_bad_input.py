@@ -957,7 +957,10 @@ for line in sys.stdin:
 class _Worker:
     def __init__(self):
         env = dict(os.environ)
-        path = [str(Path(__file__).parent)] + [p if p else os.getcwd() for p in sys.path]
+        # the worker imports the same build of expwave as this process (make
+        # check-memory runs the suite against a sanitized copy of the package)
+        path = ([str(Path(ew.__file__).resolve().parent.parent), str(Path(__file__).parent)]
+                + [p if p else os.getcwd() for p in sys.path])
         self.p = subprocess.Popen(
             [sys.executable, "-c", _WORKER, json.dumps(path),
              os.environ.get("EXPWAVE_SANITIZED", "")],
