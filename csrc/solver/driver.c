@@ -87,10 +87,14 @@ step_size_impl(ew_solver_workspace *w, double t_k, double *t1, int *synced)
     }
 
     /* (the head of a finite layer stops at its bottom, face NL) */
-    if (w->cfg.cfl == 1.0 && (p->NL == 0 || r->sync_face <= p->NL)) {
+    /* (and the faces end at hf[cap + 1]: a head past every allocated face
+       of the half space has no face left to synchronise with) */
+    if (w->cfg.cfl == 1.0 && (p->NL == 0 || r->sync_face <= p->NL)
+        && r->sync_face <= s->cap + 1) {
         double tf = ew_sv_head_time(p->delta,
                                     s->hf[r->sync_face] - r->kink_offset);
-        while (tf <= r->t && (p->NL == 0 || r->sync_face < p->NL)) {
+        while (tf <= r->t && (p->NL == 0 || r->sync_face < p->NL)
+               && r->sync_face <= s->cap) {
             r->sync_face++;            /* reached by an unsynced step */
             tf = ew_sv_head_time(p->delta, s->hf[r->sync_face] - r->kink_offset);
         }
