@@ -325,7 +325,7 @@ typedef struct {
     const double *X;       /* Eulerian position of the cell centres          */
     /* Integrals over the disturbed region 0 < h < head, velocities in a_0. */
     double kinetic;        /* (1/2) sum u^2 dh                               */
-    double momentum;       /* sum |u| dh                                     */
+    double momentum;       /* -sum u dh (sum |u| dh for a vacuum bottom)    */
     double internal;       /* sum (e - e_inf) dh + head e_inf                */
     double dissipated;     /* energy removed by the sink in 0 < h < head     */
     double swept;          /* integral of e_inf d(head): energy swept in     */

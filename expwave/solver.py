@@ -97,7 +97,11 @@ class Solution:
     kinetic
         (1/2) sum u^2 dh.
     momentum
-        sum |u| dh; exactly (1 - 1/tau)/(gamma delta) for (8).
+        -sum u dh, the momentum toward the vacuum (the paper's integral of
+        |u|, since u <= 0); exactly (1 - 1/tau)/(gamma delta) for (8), to
+        rounding. (The C core's direct solution of a free layer, with two
+        opposite streams, reports sum |u| dh; ``simulate`` solves a free
+        layer through its symmetry.)
     internal
         sum of P/(gamma (gamma-1) rho) dh.
     dissipated

@@ -22,21 +22,18 @@ SEED = 20261215
 # of about 500 over the 2e-15 measured.
 ROUND_OFF = 1e-12
 TOL = {
-    "wall": 1e-8,              # the wall impulse balances the momentum (as "momentum" below)
+    "wall": ROUND_OFF,         # the wall impulse balances the momentum -sum u dh
     "free_net": ROUND_OFF,     # the free layer is mirrored: u is odd
     "front_speed": ROUND_OFF,  # the front face moves at exactly -U
     "energy": 0.0,             # KE <= swept with no slack
     "ke_monotone": 0.0,        # every step adds kinetic energy in the half space
     "table": 0.0,              # the table's value lies inside its own bracket
-    # The momentum identity is exact in the scheme and the wall impulse equals
-    # it to round-off in most runs, but some coarse runs (16-30 cells) miss
-    # it at one output by up to 2.6e-10 here (run 181: gamma = 1.0104,
-    # cells = 27, tau = 3.6e8; -sum u dh is off, wall_impulse is exact) and
-    # 3.2e-9 in the full soak (benchmarks/results/soak.md lists every run
-    # above 1e-12).  1e-8 bounds that known defect and still fails for a lost
-    # flux or cell, which costs 1e-6 and more; test_momentum_at_round_off
-    # below is the round-off version, expected to fail until it is fixed.
-    "momentum": 1e-8,
+    # -sum u dh = (1 - 1/tau)/(gamma delta) in the half space.  The solver's
+    # momentum was sum |u| dh until it missed this by up to 2.6e-10 in run
+    # 181 (gamma = 1.0104, cells = 27, tau = 3.6e8): coarse runs carry an
+    # odd-even ripple of u of about 1e-10 ahead of the head, with u > 0 in
+    # every other cell (docs/solver.md).
+    "momentum": ROUND_OFF,
 }
 
 
@@ -77,8 +74,13 @@ def test_invariant(records, name):
     assert worst <= TOL[name], f"{name}: {worst:.3g} in run {index} (seed {SEED})"
 
 
-@pytest.mark.xfail(strict=True, reason="-sum u dh misses the exact momentum by up to "
-                   "2.6e-10 at one output of coarse runs (run 181 of this seed)")
-def test_momentum_at_round_off(records):
-    worst = max(r["momentum"] for r in records if not math.isnan(r["momentum"]))
-    assert worst <= ROUND_OFF
+def test_momentum_of_the_coarse_run_with_the_ripple():
+    """Run 181 of this seed, where sum |u| dh missed the identity by 2.6e-10."""
+    import numpy as np
+    import expwave as ew
+    g, d = 1.0103654498698311, 0.557558823835705
+    s = ew.simulate(g, d, [1e8, 653239831.2678473], cells=27)
+    assert np.any(s.u[0] > 0)                  # the ripple is there
+    tau = 1.0 + d * np.asarray(s.t)
+    exact = (1.0 - 1.0 / tau) / (g * d)
+    assert np.max(np.abs(s.momentum / exact - 1.0)) <= ROUND_OFF

@@ -296,6 +296,7 @@ ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
     const ew_sv_run *r;
     double einf, H, K = 0.0, M = 0.0, I = 0.0, Xf, umax = 0.0;
     size_t i, n;
+    int two_streams;
 
     if (w == NULL || f == NULL)
         return EW_EINVAL;
@@ -313,10 +314,18 @@ ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
     if (p->NL != 0 && H > p->L)
         H = p->L;
     Xf = r->front;
+    /* The momentum toward the vacuum at h = 0 is -sum u dh: the quantity
+       of the balance (8a), conserved by the update to rounding.  The exact
+       u is <= 0 in the half space and a wall layer, where it equals the
+       paper's integral of |u|; sum |u| dh would add twice the weak
+       odd-even ripple of u ahead of the head of coarse runs (about 1e-10,
+       docs/solver.md).  A free layer solved directly has two streams, and
+       its momentum is sum |u| dh. */
+    two_streams = p->NL != 0 && p->bottom == EW_BOTTOM_VACUUM;
     for (i = 0; i < n; i++) {
         const double dh = s->dh[i], u = s->u[i], Vdh = s->V[i] * dh;
         K += 0.5 * u * u * dh;
-        M += fabs(u) * dh;
+        M += (two_streams ? fabs(u) : -u) * dh;
         umax = fmax(umax, fabs(u));
         I += (s->e[i] - einf) * dh;
         s->work[i] = Xf + 0.5 * Vdh;
