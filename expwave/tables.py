@@ -53,12 +53,20 @@ from ._validate import as_real_array, check_range, scalar_or_array
 
 __all__ = ["Terminal", "terminal", "History", "terminal_history",
            "solve_terminal", "terminal_from_runs", "extrapolate_terminal",
-           "terminal_table", "TAU_MAX", "TERMINAL_CELLS", "GAMMA_LO", "GAMMA_HI"]
+           "terminal_table", "terminal_cells", "TAU_MAX", "TERMINAL_CELLS", "GAMMA_LO", "GAMMA_HI"]
 
 #: Last output of the runs behind the table (delta = 1).
 TAU_MAX = 1e40
-#: Resolutions of the runs behind the table (Richardson in N from the three).
-TERMINAL_CELLS = (3200, 6400, 12800)
+#: Resolutions of the runs behind the table (Richardson in N from the three)
+#: from gamma = COARSE_BELOW up. The mesh follows the head (about 0.17 N
+#: cells per unit of ln tau), so a run to 1e40 holds about 15 N cells and
+#: its cost grows like N^2: 3200 cells to 1e40 take about 100 s of CPU.
+TERMINAL_CELLS = (800, 1600, 3200)
+#: Below this gamma the extrapolation in tau leaves an error of 1e-5 and
+#: more, 10 times the resolution error of (400, 800, 1600), and the runs
+#: use those (TERMINAL_CELLS_COARSE), a quarter of the cost.
+COARSE_BELOW = 1.06
+TERMINAL_CELLS_COARSE = (400, 800, 1600)
 #: Outputs per decade of tau.
 PER_DECADE = 4
 #: Smallest gamma of the table: below it the runs to TAU_MAX leave E_1
@@ -219,12 +227,19 @@ def extrapolate_terminal(tau, L, U, gamma, noise=0.0):
     return 0.5 * (lo + hi), 0.5 * (hi - lo), lo, hi, info
 
 
-def solve_terminal(gamma: float, cells: Sequence[int] = TERMINAL_CELLS,
+def terminal_cells(gamma: float) -> tuple:
+    """The resolutions of the table's runs at gamma (TERMINAL_CELLS, or
+    TERMINAL_CELLS_COARSE below COARSE_BELOW)."""
+    return TERMINAL_CELLS_COARSE if float(gamma) < COARSE_BELOW else TERMINAL_CELLS
+
+
+def solve_terminal(gamma: float, cells: Optional[Sequence[int]] = None,
                    tau_max: Optional[float] = None, per_decade: int = PER_DECADE,
                    progress: Optional[Callable[[str], None]] = None) -> Terminal:
     """E_1(gamma) (delta = 1) from fresh solver runs, with its error.
 
-    Three runs at resolutions ``cells`` (each twice the previous) with outputs
+    Three runs at resolutions ``cells`` (each twice the previous; default
+    :func:`terminal_cells`, those of the table) with outputs
     :func:`tau_grid` up to ``tau_max`` (default :func:`tau_max_for`); the series L = KE and U = KE + IE + still swept are
     Richardson-extrapolated in N (order 2, from the two finest) and then in
     tau by :func:`extrapolate_terminal`. The error is the tau extrapolation's
@@ -236,7 +251,7 @@ def solve_terminal(gamma: float, cells: Sequence[int] = TERMINAL_CELLS,
     """
     from .solver import simulate
     g = float(gamma)
-    cells = _check_cells(cells)
+    cells = _check_cells(terminal_cells(g) if cells is None else cells)
     tau = tau_grid(tau_max_for(g) if tau_max is None else float(tau_max), per_decade)
     runs = []
     for n in cells:

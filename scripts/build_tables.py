@@ -84,7 +84,8 @@ def _solve(job):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=os.path.join(os.path.dirname(HERE), "expwave", "data", "terminal.npz"))
-    ap.add_argument("--cells", type=int, nargs=3, default=list(T.TERMINAL_CELLS))
+    ap.add_argument("--cells", type=int, nargs=3, default=None,
+                    help="the three resolutions at every gamma (default: tables.terminal_cells)")
     ap.add_argument("--nodes", type=int, default=NODES, help="Lobatto nodes per panel")
     ap.add_argument("--jobs", type=int, default=1, help="solver processes in parallel")
     ap.add_argument("--cache", default=os.path.join(os.path.dirname(HERE), "build", "terminal-cache"),
@@ -110,7 +111,11 @@ def main(argv=None):
     bar = tqdm(total=len(todo), desc="terminal table", unit="gamma") if tqdm else None
     if args.cache:
         os.makedirs(args.cache, exist_ok=True)
-    work = [(g, tuple(args.cells), args.cache) for g in todo]
+    def cells_at(g):
+        return tuple(args.cells) if args.cells else T.terminal_cells(g)
+    work = [(g, cells_at(g), args.cache) for g in todo]
+    # the slowest first, so that the two processes end together
+    work.sort(key=lambda w: -(w[1][-1] ** 2) * math.log(T.tau_max_for(w[0])) ** 2)
     if args.jobs > 1:
         from multiprocessing import Pool
         pool = Pool(args.jobs)
@@ -159,7 +164,10 @@ def main(argv=None):
     chk_E = np.array([r.E_inf for r in chk])
     chk_err = np.array([r.E_inf_err for r in chk])
 
-    meta = {"format": "expwave.terminal/1", "cells": list(args.cells), "nodes_per_panel": n,
+    cells_meta = (list(args.cells) if args.cells else
+                  {"cells": list(T.TERMINAL_CELLS), "below": T.COARSE_BELOW,
+                   "cells_below": list(T.TERMINAL_CELLS_COARSE)})
+    meta = {"format": "expwave.terminal/1", "cells": cells_meta, "nodes_per_panel": n,
             "jobs": args.jobs,
             "panels": [list(p) for p in PANELS], "per_decade": T.PER_DECADE,
             "tau_max_rule": "10^(8/(gamma-1)) clipped to [1e12, 1e40]",
