@@ -229,11 +229,44 @@ class ParticleSolution:
 
 
 def _from_archive(z, meta) -> ParticleSolution:
-    """Rebuild a ParticleSolution from an open archive (used by load)."""
-    kw = {name: z[name].copy() for name in ("t", "h", "dh", "collisions", "seconds")
-          + _PROFILES + _SCALARS}
-    errors = {name: z["err_" + name].copy() for name in _PROFILES + _SCALARS}
-    samples = {name: z["sample_" + name].copy() for name in meta["samples"]}
+    """Rebuild a ParticleSolution from an open archive (used by load).
+
+    Every array is checked for the shape and kind that ``save`` writes, so
+    that a damaged or hostile file raises instead of giving a solution
+    whose fields disagree (load turns the exception into ValueError).
+    """
+    from .solver import _NotASolution
+
+    def get(name, shape, kinds="f"):
+        if name not in z.files:
+            raise _NotASolution(f"{name} is missing")
+        a = z[name]
+        if a.shape != shape or a.dtype.kind not in kinds:
+            raise _NotASolution(f"{name} must be an array of shape {shape}")
+        return a.copy()
+
+    if not (isinstance(meta.get("params"), dict) and isinstance(meta.get("profile"), dict)
+            and isinstance(meta.get("samples"), list)):
+        raise _NotASolution("params and profile must be dictionaries, samples a list")
+    t, h = z["t"], z["h"]
+    if t.ndim != 1 or t.dtype.kind != "f" or h.ndim != 1 or h.dtype.kind != "f":
+        raise _NotASolution("t and h must be 1-d float arrays")
+    n, m = len(t), len(h)
+    kw = {"t": t.copy(), "h": h.copy(), "dh": get("dh", (m,)),
+          "collisions": get("collisions", (n,), "iuf"), "seconds": get("seconds", (n,))}
+    errors = {}
+    for names, shape in ((_PROFILES, (n, m)), (_SCALARS, (n,))):
+        for name in names:
+            kw[name] = get(name, shape)
+            errors[name] = get("err_" + name, shape)
+    samples = {}
+    for name in meta["samples"]:
+        if name not in _PROFILES + _SCALARS:
+            raise _NotASolution(f"unknown sample {name!r}")
+        a = z["sample_" + name] if "sample_" + name in z.files else None
+        if a is None or a.ndim < 2 or a.shape[1:] != kw[name].shape or a.dtype.kind != "f":
+            raise _NotASolution(f"sample_{name} must be replicas x {kw[name].shape} floats")
+        samples[name] = a.copy()
     return ParticleSolution(**kw, errors=errors, samples=samples,
                             profile=meta["profile"], params=meta["params"])
 

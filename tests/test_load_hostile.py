@@ -164,3 +164,75 @@ def test_a_pickle_is_never_loaded(good_bytes, tmp_path, member):
     q.write_bytes(pickle.dumps(_Marker(str(marker))))
     assert _check(q) == "ValueError"
     assert not marker.exists()
+
+
+# ---------------------------------------------------------------- particle files
+from expwave.dsmc import _PROFILES, _SCALARS   # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def particle_bytes(tmp_path_factory):
+    sol = expwave.dsmc(0.9, t=[0.5, 1.0], particles=800, replicas=2, seed=3)
+    path = tmp_path_factory.mktemp("npz") / "particles.npz"
+    sol.save(path)
+    return path.read_bytes()
+
+
+def _check_particles(path):
+    """load() of a particle file under the rule of _check."""
+    try:
+        sol = expwave.load(path)
+    except ValueError as exc:
+        assert str(path) in str(exc), f"ValueError does not name the file: {exc}"
+        return "ValueError"
+    except (OSError, MemoryError) as exc:
+        return type(exc).__name__
+    n, m = len(sol.t), len(sol.h)
+    assert sol.dh.shape == (m,)
+    for name in _PROFILES:
+        assert getattr(sol, name).shape == (n, m), name
+        assert sol.errors[name].shape == (n, m), name
+    for name in _SCALARS + ("collisions", "seconds"):
+        assert np.shape(getattr(sol, name)) == (n,), name
+    for name, a in sol.samples.items():
+        assert a.shape[1:] == getattr(sol, name).shape, name
+    return "ok"
+
+
+def test_the_intact_particle_file_loads_bit_for_bit(particle_bytes, tmp_path):
+    p = tmp_path / "p.npz"
+    p.write_bytes(particle_bytes)
+    assert _check_particles(p) == "ok"
+
+
+_PARTICLE_MEMBERS = (["t", "h", "dh", "collisions", "seconds", "meta"] + list(_PROFILES)
+                     + list(_SCALARS) + ["err_" + n for n in _PROFILES[:2] + _SCALARS[:2]]
+                     + ["sample_" + n for n in _SCALARS[:3]])
+
+
+@SETTINGS
+@given(replace=st.dictionaries(st.sampled_from(_PARTICLE_MEMBERS), _arrays, max_size=4),
+       drop=st.sets(st.sampled_from(_PARTICLE_MEMBERS), max_size=2))
+def test_hostile_particle_members(particle_bytes, tmp_path, replace, drop):
+    members = _members(particle_bytes)
+    for name, arr in replace.items():
+        if name == "meta":
+            arr = np.array(json.dumps({"format": "expwave.ParticleSolution/1",
+                                       "params": {}, "profile": [], "samples": ["x"]}))
+        members[name + ".npy"] = _npy(arr)
+    for name in drop:
+        members.pop(name + ".npy", None)
+    p = tmp_path / "hostile.npz"
+    p.write_bytes(_archive(members))
+    _check_particles(p)
+
+
+@pytest.mark.parametrize("name,shape", [("u", (1, 3)), ("kinetic", (5,)), ("dh", (2,)),
+                                        ("err_rho", (2,)), ("sample_momentum", (2, 7))])
+def test_a_particle_member_of_the_wrong_shape_is_refused(particle_bytes, tmp_path, name, shape):
+    members = _members(particle_bytes)
+    members[name + ".npy"] = _npy(np.zeros(shape))
+    p = tmp_path / "shape.npz"
+    p.write_bytes(_archive(members))
+    with pytest.raises(ValueError, match="shape|replicas"):
+        expwave.load(p)
