@@ -54,17 +54,34 @@ def _npy(arr) -> bytes:
     return buf.getvalue()
 
 
-def _check(path):
-    """load() under the rule; returns 'ok' or the exception type's name."""
+def _load(path):
+    """(solution, None) from load(), or (None, the exception's name) for the
+    exceptions the rule allows."""
     try:
-        sol = expwave.load(path)
+        return expwave.load(path), None
     except ValueError as exc:
         assert str(path) in str(exc), f"ValueError does not name the file: {exc}"
-        return "ValueError"
-    except OSError:
-        return "OSError"
-    except MemoryError:         # a corrupted header may claim a huge array
-        return "MemoryError"
+        return None, "ValueError"
+    except (OSError, MemoryError) as exc:   # MemoryError: a header may claim a huge array
+        return None, type(exc).__name__
+
+
+def _edited(tmp_path, members, replace, drop):
+    """The archive of members with some replaced and some dropped."""
+    for name, arr in replace.items():
+        members[name + ".npy"] = _npy(arr)
+    for name in drop:
+        members.pop(name + ".npy", None)
+    p = tmp_path / "hostile.npz"
+    p.write_bytes(_archive(members))
+    return p
+
+
+def _check(path):
+    """load() under the rule; returns 'ok' or the exception type's name."""
+    sol, err = _load(path)
+    if err:
+        return err
     n = len(sol.t)
     assert sol.t.ndim == 1
     for name in _FRAME_ARRAYS:
@@ -131,13 +148,7 @@ def test_hostile_members(good_bytes, tmp_path, replace, drop, meta_edit, meta_wh
     meta = dict(_META, **meta_edit)
     members["meta.npy"] = _npy(np.array(json.dumps(meta if meta_whole is None
                                                    else meta_whole)))
-    for name, arr in replace.items():
-        members[name + ".npy"] = _npy(arr)
-    for name in drop:
-        members.pop(name + ".npy", None)
-    p = tmp_path / "hostile.npz"
-    p.write_bytes(_archive(members))
-    _check(p)
+    _check(_edited(tmp_path, members, replace, drop))
 
 
 class _Marker:
@@ -180,13 +191,9 @@ def particle_bytes(tmp_path_factory):
 
 def _check_particles(path):
     """load() of a particle file under the rule of _check."""
-    try:
-        sol = expwave.load(path)
-    except ValueError as exc:
-        assert str(path) in str(exc), f"ValueError does not name the file: {exc}"
-        return "ValueError"
-    except (OSError, MemoryError) as exc:
-        return type(exc).__name__
+    sol, err = _load(path)
+    if err:
+        return err
     n, m = len(sol.t), len(sol.h)
     assert sol.dh.shape == (m,)
     for name in _PROFILES:
@@ -214,17 +221,10 @@ _PARTICLE_MEMBERS = (["t", "h", "dh", "collisions", "seconds", "meta"] + list(_P
 @given(replace=st.dictionaries(st.sampled_from(_PARTICLE_MEMBERS), _arrays, max_size=4),
        drop=st.sets(st.sampled_from(_PARTICLE_MEMBERS), max_size=2))
 def test_hostile_particle_members(particle_bytes, tmp_path, replace, drop):
-    members = _members(particle_bytes)
-    for name, arr in replace.items():
-        if name == "meta":
-            arr = np.array(json.dumps({"format": "expwave.ParticleSolution/1",
-                                       "params": {}, "profile": [], "samples": ["x"]}))
-        members[name + ".npy"] = _npy(arr)
-    for name in drop:
-        members.pop(name + ".npy", None)
-    p = tmp_path / "hostile.npz"
-    p.write_bytes(_archive(members))
-    _check_particles(p)
+    if "meta" in replace:       # metadata of the right format with wrong contents
+        replace["meta"] = np.array(json.dumps({"format": "expwave.ParticleSolution/1",
+                                               "params": {}, "profile": [], "samples": ["x"]}))
+    _check_particles(_edited(tmp_path, _members(particle_bytes), replace, drop))
 
 
 @pytest.mark.parametrize("name,shape", [("u", (1, 3)), ("kinetic", (5,)), ("dh", (2,)),
