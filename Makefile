@@ -14,7 +14,8 @@
 #                 and under valgrind, every allocation failure of every C entry
 #                 point, the same through Python (a fault-injection build of
 #                 the extension), then the Python suite against an ASan/UBSan
-#                 build of the extension (check-memory-c: C part only)
+#                 build of the extension (check-memory-c: the C part,
+#                 check-memory-py: the Python part)
 #
 CC     ?= cc
 include csrc/flags.mk
@@ -51,7 +52,7 @@ ENV_ID := $(shell printf '%s' "$(abspath $(PYTHON))" | cksum | cut -d' ' -f1)
 # make runs Python from the checkout: the package is not installed
 RUN_PY = PYTHONPATH="$(CURDIR)$${PYTHONPATH:+:$$PYTHONPATH}" $(PYTHON)
 
-.PHONY: all gsl deps ext ctest test report bench soak tables verify clean distclean check-memory check-memory-c fuzz
+.PHONY: all gsl deps ext ctest test report bench soak tables verify clean distclean check-memory check-memory-c check-memory-py fuzz
 
 all: ext
 
@@ -201,8 +202,15 @@ $(BUILD)/fault/test_alloc_fail: $(CORE_SRC) $(CORE_HDR) $(FAULT_SRC) csrc/tests/
 # kernels) and aborts with "CHECK failed ... real___cxa_throw". Huge
 # allocations must fail with MemoryError (allocator_may_return_null), as
 # they do without the sanitizer; no reports are suppressed.
+# The suite runs in a copy of the checkout whose package holds the
+# sanitized extension, so that every path a test or a worker process derives
+# from its own location (the repository root, tests/, benchmarks/) leads to
+# the sanitized build and never to the checkout's own.
+ASAN_TREE := expwave tests notebooks benchmarks scripts docs pyproject.toml README.md
 ASAN_LIB = $(shell $(CC) -print-file-name=libasan.so) $(shell $(CC) -print-file-name=libstdc++.so.6)
-check-memory: check-memory-c $(BUILD)/.deps-test-$(ENV_ID)
+check-memory: check-memory-c check-memory-py
+
+check-memory-py: $(BUILD)/.deps-test-$(ENV_ID)
 	@echo "expwave: every allocation failure through Python (EW_FAULT_INJECTION build)"
 	@rm -rf $(BUILD)/fault-py && mkdir -p $(BUILD)/fault-py/expwave
 	@EW_FAULT_INJECTION=1 $(PYTHON) setup.py -q build_ext --build-lib $(BUILD)/fault-py \
@@ -211,15 +219,15 @@ check-memory: check-memory-c $(BUILD)/.deps-test-$(ENV_ID)
 	@EXPWAVE_FAULT_BUILD="$(CURDIR)/$(BUILD)/fault-py" $(RUN_PY) -m pytest -q \
 	  -p no:cacheprovider tests/test_fault_injection.py
 	@echo "expwave: Python test suite against an ASan/UBSan build of the extension"
-	@rm -rf $(BUILD)/asan-py && mkdir -p $(BUILD)/asan-py/expwave
+	@rm -rf $(BUILD)/asan-py && mkdir -p $(BUILD)/asan-py
+	@cp -r $(ASAN_TREE) $(BUILD)/asan-py/ && rm -f $(BUILD)/asan-py/expwave/_core*.so
 	@EW_EXTRA_CFLAGS="$(SAN_FLAGS) -O1" EW_EXTRA_LDFLAGS="$(SAN_FLAGS)" \
 	  $(PYTHON) setup.py -q build_ext --build-lib $(BUILD)/asan-py \
 	  --build-temp $(BUILD)/asan-py/tmp >/dev/null
-	@cp expwave/*.py $(BUILD)/asan-py/expwave/ && cp -r expwave/data $(BUILD)/asan-py/expwave/
 	@cd $(BUILD)/asan-py && PYTHONPATH="$(CURDIR)/$(BUILD)/asan-py" LD_PRELOAD="$(ASAN_LIB)" \
 	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:allocator_may_return_null=1 \
 	  EXPWAVE_SANITIZED=1 \
-	  $(PYTHON) -m pytest -q -x -p no:cacheprovider $(CURDIR)/tests
+	  $(PYTHON) -m pytest -q -x -p no:cacheprovider tests
 
 clean:
 	rm -rf $(BUILD) expwave/_core*.so *.egg-info

@@ -187,11 +187,16 @@ LEAK_CASES += [
                          ids=[c[0] for c in LEAK_CASES])
 def test_repeated_calls_do_not_leak(fn, n):
     if SANITIZED:
-        n = max(1, n // 50)
+        # Under ASan (make check-memory, detect_leaks=0 for the interpreter)
+        # RSS and malloc are not measured and a release build has no total
+        # refcount: the calls are there for the sanitizer to watch, and a
+        # few of each path suffice.
+        rss, refs, mal = _flat(fn, max(1, n // 1000), warm=2)
+        assert abs(refs) < 100
+        return
     rss, refs, mal = _flat(fn, n)
-    if not SANITIZED:
-        assert rss < 2048, f"RSS grew by {rss} KiB over {n} calls"
-        assert mal < 1024, f"malloc grew by {mal} KiB over {n} calls"
+    assert rss < 2048, f"RSS grew by {rss} KiB over {n} calls"
+    assert mal < 1024, f"malloc grew by {mal} KiB over {n} calls"
     assert abs(refs) < 100
 
 
