@@ -639,16 +639,25 @@ def _execute(func, g, res, *, executor, serial, progress, root, errors, callback
     failure = None        # (index, exception) of a failure with errors="raise"
     n_failed = 0
 
+    # the result being recorded: Ctrl-C can arrive between the store's
+    # write and the in-memory bookkeeping, and the handler below then
+    # records it again, so that the store and exc.partial agree
+    recording = []
+
     def finished(i, value=None, exc=None):
         nonlocal failure, n_failed
         if exc is not None:
+            recording[:] = [(i, None, exc)]
             res.fail(i, exc)
+            recording.clear()
             n_failed += 1
             bar.set_postfix(failed=n_failed, refresh=False)
             if errors == "raise" and failure is None:
                 failure = (i, exc)
         else:
+            recording[:] = [(i, value, None)]
             res.add(i, value)
+            recording.clear()
         bar.update(1)
         if exc is None and callback is not None:
             callback(i, g.point(i), value)
@@ -709,6 +718,14 @@ def _execute(func, g, res, *, executor, serial, progress, root, errors, callback
             raise _stop_on_failure(g, failure)
     except BaseException as exc:
         _cancel(futures, own)
+        for i, value, err in recording:      # interrupted while recording it
+            try:
+                if err is not None:
+                    res.fail(i, err)
+                else:
+                    res.add(i, value)
+            except Exception:
+                pass
         # tasks that ended meanwhile are kept (no callback: we are stopping)
         for fut, i in futures.items():
             if res.status[i] != _STATUS_DONE and fut.done() and not fut.cancelled():

@@ -282,6 +282,34 @@ def test_ctrl_c_signal_on_threads_then_resume(tmp_path):
     np.testing.assert_array_equal(ds.result.values, _expected_counted(grid["a"], 5))
 
 
+@pytest.mark.parametrize("executor", ["serial", None])
+def test_ctrl_c_between_the_store_and_the_bookkeeping(tmp_path, monkeypatch, executor):
+    """Ctrl-C right after a result reached the store, before the sweep had
+    recorded it in memory: the partial result and the store still agree."""
+    sweep_module = sys.modules["expwave.sweep"]
+    store = tmp_path / "race.nc"
+    grid = {"a": np.arange(20.0)}
+    write = sweep_module._Store.write
+    state = {"writes": 0}
+
+    def write_then_interrupt(self, i, fields):
+        write(self, i, fields)
+        state["writes"] += 1
+        if state["writes"] == 5:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(sweep_module._Store, "write", write_then_interrupt)
+    with pytest.raises(KeyboardInterrupt) as info:
+        sweep(counted, grid, seed=5, store=store, progress=False, executor=executor)
+    monkeypatch.setattr(sweep_module._Store, "write", write)
+    part = info.value.partial
+    assert int(part.done.sum()) >= 5
+    with xr.open_dataset(store) as on_disk:
+        np.testing.assert_array_equal(on_disk.status.values == 1, part.done.values)
+    ds = sweep(counted, grid, seed=5, store=store, progress=False)
+    np.testing.assert_array_equal(ds.result.values, _expected_counted(grid["a"], 5))
+
+
 def test_store_refuses_another_grid_or_seed(tmp_path):
     store = tmp_path / "s.nc"
     sweep(noisy, GRID, seed=1, store=store, progress=False)
