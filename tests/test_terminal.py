@@ -34,7 +34,8 @@ def _not_a_node(g):
 @pytest.mark.parametrize("g", [1.075, 1.35, 1.55])
 def test_table_against_fresh_runs(g):
     assert _not_a_node(g)
-    fresh = T.solve_terminal(g, cells=(800, 1600, 3200))
+    # a quarter of the cost of the table's own resolutions (800-3200 cells)
+    fresh = T.solve_terminal(g, cells=T.TERMINAL_CELLS_COARSE)
     tab = expwave.terminal(g)
     # the fresh estimate is itself accurate enough for the check to bite
     assert fresh.E_inf_err / fresh.E_inf < 2e-5
