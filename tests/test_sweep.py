@@ -256,18 +256,18 @@ def test_ctrl_c_signal_on_threads_then_resume(tmp_path):
     grid = {"a": np.arange(300.0)}
     func = functools.partial(counted, pause=0.01)
     CALLS.clear()
-    # SIGINT to this process 0.2 s after the first task has ended: surely mid-sweep
-    timer = threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT))
+    # a real SIGINT to this process once 20 results have been recorded: mid-
+    # sweep whatever the load (a timer could fire after the last result on
+    # a loaded machine, where the main thread falls behind the workers)
+    seen = []
 
     def arm(i, point, value):
-        if not timer.is_alive() and not timer.finished.is_set():
-            timer.start()
+        seen.append(i)
+        if len(seen) == 20:
+            os.kill(os.getpid(), signal.SIGINT)
 
-    try:
-        with pytest.raises(KeyboardInterrupt) as info:
-            sweep(func, grid, seed=5, store=store, progress=False, callback=arm)
-    finally:
-        timer.cancel()
+    with pytest.raises(KeyboardInterrupt) as info:
+        sweep(func, grid, seed=5, store=store, progress=False, callback=arm)
     part = info.value.partial
     n_done = int(part.done.sum())
     assert 0 < n_done < 300
