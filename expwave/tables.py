@@ -62,11 +62,14 @@ TAU_MAX = 1e40
 #: cells per unit of ln tau), so a run to 1e40 holds about 15 N cells and
 #: its cost grows like N^2: 3200 cells to 1e40 take about 100 s of CPU.
 TERMINAL_CELLS = (800, 1600, 3200)
-#: Below this gamma the extrapolation in tau leaves an error of 1e-5 and
-#: more, 10 times the resolution error of (400, 800, 1600), and the runs
-#: use those (TERMINAL_CELLS_COARSE), a quarter of the cost.
+#: Below COARSE_BELOW the extrapolation in tau leaves a larger error than
+#: the resolution error of (400, 800, 1600), and the runs use those
+#: (TERMINAL_CELLS_COARSE, a quarter of the cost); below COARSEST_BELOW,
+#: where that error is 1e-2 and more, (200, 400, 800).
 COARSE_BELOW = 1.06
 TERMINAL_CELLS_COARSE = (400, 800, 1600)
+COARSEST_BELOW = 1.02
+TERMINAL_CELLS_COARSEST = (200, 400, 800)
 #: Outputs per decade of tau.
 PER_DECADE = 4
 #: Smallest gamma of the table: below it the runs to TAU_MAX leave E_1
@@ -228,9 +231,13 @@ def extrapolate_terminal(tau, L, U, gamma, noise=0.0):
 
 
 def terminal_cells(gamma: float) -> tuple:
-    """The resolutions of the table's runs at gamma (TERMINAL_CELLS, or
-    TERMINAL_CELLS_COARSE below COARSE_BELOW)."""
-    return TERMINAL_CELLS_COARSE if float(gamma) < COARSE_BELOW else TERMINAL_CELLS
+    """The resolutions of the table's runs at gamma: TERMINAL_CELLS, below
+    COARSE_BELOW TERMINAL_CELLS_COARSE, below COARSEST_BELOW
+    TERMINAL_CELLS_COARSEST."""
+    g = float(gamma)
+    if g < COARSEST_BELOW:
+        return TERMINAL_CELLS_COARSEST
+    return TERMINAL_CELLS_COARSE if g < COARSE_BELOW else TERMINAL_CELLS
 
 
 def solve_terminal(gamma: float, cells: Optional[Sequence[int]] = None,

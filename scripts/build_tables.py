@@ -166,7 +166,9 @@ def main(argv=None):
 
     cells_meta = (list(args.cells) if args.cells else
                   {"cells": list(T.TERMINAL_CELLS), "below": T.COARSE_BELOW,
-                   "cells_below": list(T.TERMINAL_CELLS_COARSE)})
+                   "cells_below": list(T.TERMINAL_CELLS_COARSE),
+                   "coarsest_below": T.COARSEST_BELOW,
+                   "cells_coarsest": list(T.TERMINAL_CELLS_COARSEST)})
     meta = {"format": "expwave.terminal/1", "cells": cells_meta, "nodes_per_panel": n,
             "jobs": args.jobs,
             "panels": [list(p) for p in PANELS], "per_decade": T.PER_DECADE,
