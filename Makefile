@@ -5,7 +5,8 @@
 #                 (both install what is missing: GSL, the Python packages)
 #   make ctest    the C tests alone (needs only GSL and a C compiler)
 #   make bench    benchmarks (speed against error), not part of make test
-#   make tables   rebuild expwave/data/terminal.npz from solver runs (about 10 min of CPU)
+#   make tables   rebuild expwave/data/terminal.npz from solver runs (about 2 hours with 2 processes;
+#                 resumes an interrupted build)
 #   make verify   the long verification (tests marked verify) and the long
 #                 particle study (benchmarks/results/particles_verify.md)
 #   make fuzz     libFuzzer on each C fuzz target for FUZZ_TIME (60) seconds
