@@ -60,7 +60,7 @@ TAU_MAX = 1e40
 #: Resolutions of the runs behind the table (Richardson in N from the three)
 #: from gamma = COARSE_BELOW up. The mesh follows the head (about 0.17 N
 #: cells per unit of ln tau), so a run to 1e40 holds about 15 N cells and
-#: its cost grows like N^2: 3200 cells to 1e40 take about 100 s of CPU.
+#: its cost grows like N^2: 3200 cells to 1e40 take about 2 min of CPU.
 TERMINAL_CELLS = (800, 1600, 3200)
 #: Below COARSE_BELOW the extrapolation in tau leaves a larger error than
 #: the resolution error of (400, 800, 1600), and the runs use those
