@@ -126,7 +126,7 @@ class Study:
                tuple(sorted(options.items())))
         if key not in self._runs:
             t0 = time.perf_counter()
-            sol = simulate(gamma, 1.0, tau - 1.0, cells=cells, **options)
+            sol = simulate(gamma, 1.0, tau - 1.0, cells=cells, **{"progress": False, **options})
             dt = time.perf_counter() - t0
             self.seconds += dt
             msg = (f"solver: gamma={gamma:.6g} cells={cells} tau_max={tau[-1]:.3g} "

@@ -71,7 +71,7 @@ def _terminal(c, layer, bottom, cells):
     """(M, E, E still to come, seconds) of one run to the solver's cap."""
     kw = {} if layer is None else {"layer": layer, "bottom": bottom}
     cap = TAU_HALF_SPACE if layer is None else TAU_TERMINAL_LAYER
-    s = simulate(c, _end_times(float(c.delta), cap), cells=cells, **kw)
+    s = simulate(c, _end_times(float(c.delta), cap), cells=cells, progress=False, **kw)
     return (float(s.escaped_momentum[-1]), float(s.kinetic[-1]),
             float(_to_come(s.kinetic, float(c.gamma))), float(s.seconds))
 
