@@ -286,9 +286,19 @@ class HomogeneousCooling:
     loss_ratio
         Energy lost in each output interval divided by the loss a
         Maxwellian two-temperature gas at the same T_tr, T_rot would have
-        (closure): 1 + 3 a_2/16 in the cooling state of smooth spheres.
+        (closure; times g_0 in the Enskog box): 1 + 3 a_2/16 in the cooling
+        state of smooth spheres.
     collisions
         Collisions in each interval, summed over replicas.
+    pressure, pressure_err
+        The pressure in units of P_0 (P = gamma rho T), kinetic n T_tr plus
+        collisional (virial, from each collision's momentum transfer over
+        the contact distance), averaged over each output interval (NaN for
+        an output at t = 0), and its standard error over replicas.
+    Z, Z_err
+        The compressibility P/(n T_tr) of each interval: 1 in the dilute
+        box, 1 + 2 (1 + e) phi g_0 (:func:`expwave.dense_eos`) in theory in
+        the Enskog box.
     """
 
     t: np.ndarray
@@ -301,6 +311,10 @@ class HomogeneousCooling:
     loss_ratio: np.ndarray
     loss_ratio_err: np.ndarray
     collisions: np.ndarray
+    pressure: np.ndarray
+    pressure_err: np.ndarray
+    Z: np.ndarray
+    Z_err: np.ndarray
     samples: dict = field(default_factory=dict)
     params: dict = field(default_factory=dict)
 
@@ -309,7 +323,8 @@ class HomogeneousCooling:
         span = f"t=[{self.t[0]:.4g} ... {self.t[-1]:.4g}]" if n else "t=[]"
         last = f", T_tr={self.T_tr[-1]:.6g}, a2={self.a2[-1]:.3g}" if n else ""
         return (f"HomogeneousCooling(gamma={p.get('gamma', math.nan):.6g}, "
-                f"delta={p.get('delta', math.nan):.6g}, {n} outputs, {span}, "
+                f"delta={p.get('delta', math.nan):.6g}, "
+                f"phi={p.get('solid_fraction', 0.0):.4g}, {n} outputs, {span}, "
                 f"particles={p.get('particles')}, replicas={p.get('replicas')}{last})")
 
     __str__ = __repr__
@@ -318,6 +333,19 @@ class HomogeneousCooling:
     def a_2(self) -> np.ndarray:
         """The fourth cumulant (alias of ``a2``)."""
         return self.a2
+
+    def compressibility(self, t_min: float = 0.0):
+        """The measured compressibility Z = P/(n T_tr) and its standard error.
+
+        In each replica the collisional impulse over the outputs with
+        t >= t_min (their intervals) over the kinetic one, plus 1; the
+        spread over replicas gives the error (NaN for one replica).
+        """
+        sel = (self.t >= t_min) & (self.t > 0.0)
+        kin = np.sum(self.samples["kinetic_impulse"][:, sel], axis=1)
+        vir = np.sum(self.samples["virial_impulse"][:, sel], axis=1)
+        m, e = mean_sem(1.0 + vir / kin)
+        return float(m), float(e)
 
     def cooling_rate(self, t_min: float = 0.0):
         """The DSMC's own cooling rate delta' and its standard error.
@@ -791,11 +819,16 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
 def dsmc_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None,
                      particles=_DEFAULTS["hcs_particles"], seed=None, *, replicas=1,
                      dt_factor=None, threads=None, progress=False, theta0=None,
-                     memory=None) -> HomogeneousCooling:
+                     memory=None, solid_fraction=None) -> HomogeneousCooling:
     """DSMC of the homogeneous cooling state in a periodic box.
 
     Starts from Maxwellian velocities at T_tr = 1/gamma and T_rot =
-    theta0 T_tr, at density 1, in the units of (7).
+    theta0 T_tr, at density 1, in the units of (7).  With ``solid_fraction``
+    phi > 0 it is the Enskog box: the collision rate is g_0(phi)
+    (Carnahan-Starling) times the dilute one and each collision adds its
+    momentum transfer times the contact distance sigma = 6 phi/pi (units of
+    (7)) to the collisional pressure (``pressure``, ``Z``; docs/dsmc.md,
+    "The dense box").
 
     Parameters
     ----------
@@ -817,6 +850,10 @@ def dsmc_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None,
         do not exchange rotational energy and take only 0.
     replicas, dt_factor, threads, progress, memory : keyword-only
         As for :func:`dsmc` (the budget counts the replicas' particles).
+        ``dt_factor`` is the step over the dilute collision time.
+    solid_fraction : float or None, keyword-only
+        phi in [0, 0.64) (``_core.DSMC_LIMITS["solid_fraction"]``, half
+        open); None or 0 (default): the dilute box, bit for bit.
 
     Returns
     -------
@@ -831,6 +868,7 @@ def dsmc_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None,
     replicas = as_count(replicas, "replicas", *_LIMITS["replicas"])
     dtf = _dt_factor(dt_factor)
     theta0 = _theta0(theta0, c)
+    phi = _solid_fraction(solid_fraction)
     threads = _threads(threads)
     seed, states = _replica_states(seed, replicas)
     _check_memory(_core.dsmc_bytes(n, homogeneous=True) * min(threads, replicas), 0,
@@ -840,13 +878,24 @@ def dsmc_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None,
 
     def job(r, mon):
         return _core.dsmc_homogeneous(float(c.e), float(c.beta), float(c.kappa), 1.0 / g,
-                                      theta0, n, dtf, states[r], tt, mon, 0.1)
+                                      theta0, n, dtf, states[r], tt, mon, 0.1, phi)
 
-    runs = np.array(runner.run(job), dtype=float)      # replicas x outputs x 7
+    runs = np.array(runner.run(job), dtype=float)      # replicas x outputs x 9
     return _cooling(runs, tt, dict(
         e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), gamma=g,
         delta=float(c.delta), theta0=theta0, T_tr0=1.0 / g, particles=n,
-        replicas=replicas, dt_factor=dtf, seed=seed))
+        replicas=replicas, dt_factor=dtf, seed=seed, solid_fraction=phi,
+        g0=float(_core.g0(phi, float(_core.G0_FORMS["carnahan-starling"])))))
+
+
+def _solid_fraction(phi):
+    """The Enskog box's solid fraction: None is 0 (dilute); [0, phi_max)."""
+    if phi is None:
+        return 0.0
+    p = as_real_scalar(phi, "solid_fraction")
+    lo, hi = _LIMITS["solid_fraction"]
+    check_range(np.asarray(p), "solid_fraction", lo, hi, hi_open=True)
+    return float(p)
 
 
 def _theta0(theta0, c):
@@ -875,8 +924,27 @@ def _cooling(runs, tt, params) -> HomogeneousCooling:
     m_r, e_r = mean_sem(ratio)
     coll = np.sum(np.diff(np.concatenate([np.zeros((len(runs), 1)), runs[:, :, 6]], axis=1),
                           axis=1), axis=0)
+    kin, vir, P, Z = _pressure(runs, tt, params["gamma"])
+    m_P, e_P = mean_sem(P)
+    m_Z, e_Z = mean_sem(Z)
     return HomogeneousCooling(
         t=tt.copy(), T_tr=m_tr, T_rot=m_rot, a2=m_a2, T_tr_err=e_tr, T_rot_err=e_rot,
         a2_err=e_a2, loss_ratio=m_r, loss_ratio_err=e_r, collisions=coll,
-        samples={"T_tr": T_tr, "T_rot": T_rot, "a2": a2, "loss_ratio": ratio},
+        pressure=m_P, pressure_err=e_P, Z=m_Z, Z_err=e_Z,
+        samples={"T_tr": T_tr, "T_rot": T_rot, "a2": a2, "loss_ratio": ratio,
+                 "kinetic_impulse": kin, "virial_impulse": vir, "pressure": P, "Z": Z},
         params=params)
+
+
+def _pressure(runs, tt, gamma):
+    """Per replica and output interval: the kinetic and collisional
+    impulses (units of rho_0 a_0^2 times time), the mean pressure in P_0
+    and the compressibility; NaN for an interval of zero length."""
+    zero = np.zeros((len(runs), 1))
+    kin = np.diff(np.concatenate([zero, runs[:, :, 7]], axis=1), axis=1)
+    vir = np.diff(np.concatenate([zero, runs[:, :, 8]], axis=1), axis=1)
+    dt = np.diff(np.concatenate([[0.0], tt]))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        P = np.where(dt > 0, gamma * (kin + vir) / dt, np.nan)
+        Z = np.where(kin > 0, 1.0 + vir / kin, np.nan)
+    return kin, vir, P, Z

@@ -207,6 +207,8 @@ struct ew_dsmc_workspace {
     dsmc_moments m;                /* at the current time                 */
     double lost, maxwell;          /* per unit mass, summed over the run  */
     double AmB, CmB;               /* closure: A - B and C - B            */
+    double g0, sigma;              /* Enskog: g_0(phi), contact distance  */
+    double kin_imp, vir_imp;       /* int n T_tr dt, int P_c dt           */
     ew_status failed;              /* a final failure of advance          */
 };
 

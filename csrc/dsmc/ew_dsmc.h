@@ -156,8 +156,14 @@ typedef struct {
     double a2;              /* (3/5) <c^4>/<c^2>^2 - 1, c = v - vbar        */
     double dissipated;      /* energy lost per particle so far              */
     double maxwell_loss;    /* int of the Maxwellian loss rate at the
-                               current T_tr, T_rot, per particle            */
+                               current T_tr, T_rot, per particle (times
+                               g_0 in the Enskog box)                       */
     size_t collisions;
+    double kinetic_impulse; /* int_0^t n T_tr dt: the kinetic pressure's
+                               time integral (trapezoidal rule per step)    */
+    double virial_impulse;  /* int_0^t P_c dt: the collisional (virial)
+                               pressure's, summed collision by collision;
+                               0 in the dilute box                          */
 } ew_dsmc_hcs_frame;
 
 typedef int (*ew_dsmc_monitor_fn)(double t, size_t collisions, void *ctx);
@@ -165,9 +171,9 @@ typedef int (*ew_dsmc_output_fn)(const ew_dsmc_frame *frame, void *ctx);
 typedef int (*ew_dsmc_hcs_output_fn)(const ew_dsmc_hcs_frame *frame, void *ctx);
 
 /* The homogeneous box reads the collision rule, T_tr0, theta0, particles,
-   dt_factor, seed, max_collisions, the monitor and hcs_output; the column
-   (mass, bottom, cell and bin particles, timers, output) is the
-   expansion's. */
+   dt_factor, seed, max_collisions, the monitor, hcs_output and
+   solid_fraction; the column (mass, bottom, cell and bin particles,
+   timers, output) is the expansion's. */
 typedef struct {
     double e, beta, kappa;  /* collision rule                             */
     double T_tr0;           /* initial translational temperature (a_0^2)  */
@@ -189,12 +195,17 @@ typedef struct {
     size_t monitor_work;    /* collisions between monitor calls           */
     ew_dsmc_output_fn output;    void *output_ctx;
     ew_dsmc_hcs_output_fn hcs_output;  void *hcs_output_ctx;
+    double solid_fraction;  /* phi in [0, EW_SOLID_FRACTION_MAX): the
+                               Enskog box (collision rate times g_0(phi),
+                               Carnahan-Starling; contact distance
+                               sigma = 6 phi/pi); 0, the default, is the
+                               dilute box.  The expansion takes only 0.    */
 } ew_dsmc_config;
 
 /* Defaults: smooth e = 1, T_tr0 = 3/5, theta0 = 0, 1000 particles over a
    column of mass 10, wall, Nc = EW_DSMC_CELL, EW_DSMC_BIN per bin,
    dt_factor EW_DSMC_DT_FACTOR, no gravity, seed 1, a monitor call every 2^20
-   collisions. */
+   collisions, solid fraction 0 (dilute). */
 void ew_dsmc_config_init(ew_dsmc_config *c);
 
 /* ---- the workspace: allocate once, advance again and again -------------- */

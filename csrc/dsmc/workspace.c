@@ -56,7 +56,9 @@ check_impl(const ew_dsmc_config *c, int homogeneous)
         || !(c->dt_factor > 0.0 && c->dt_factor <= 1.0)
         || (!homogeneous && !(c->mass >= EW_DSMC_SCALE_MIN && c->mass <= EW_DSMC_SCALE_MAX))
         || (!homogeneous && !(c->gravity >= 0.0 && c->gravity <= EW_DSMC_GRAVITY_MAX))
-        || (!homogeneous && c->bottom == EW_DSMC_BOX && c->gravity != 0.0))
+        || (!homogeneous && c->bottom == EW_DSMC_BOX && c->gravity != 0.0)
+        || !(c->solid_fraction >= 0.0 && c->solid_fraction < EW_SOLID_FRACTION_MAX)
+        || (!homogeneous && c->solid_fraction != 0.0))
         return EW_EDOM;
     if (c->particles < (homogeneous ? 2u : 3u) || c->particles > ((size_t)1 << 32) - 1)
         return EW_EINVAL;

@@ -7,8 +7,10 @@
  *                one per output time (max_collisions 0: no limit; gravity
  *                0 by default)
  * _core.dsmc_homogeneous(e, beta, kappa, T_tr0, theta0, particles,
- *                dt_factor, seed, t, monitor, interval)
- *     -> list of (t, T_tr, T_rot, a2, dissipated, maxwell_loss, collisions)
+ *                dt_factor, seed, t, monitor, interval[, solid_fraction])
+ *     -> list of (t, T_tr, T_rot, a2, dissipated, maxwell_loss, collisions,
+ *                 kinetic_impulse, virial_impulse) (solid_fraction 0, the
+ *                 dilute box, by default)
  * _core.dsmc_bytes(particles[, cell_particles, bin_particles, homogeneous])
  *     -> bytes of one replica's workspace
  * _core.dsmc_frame_bytes(particles, bin_particles) -> bytes of one frame
@@ -171,9 +173,10 @@ dsmc_hcs_output(const ew_dsmc_hcs_frame *f, void *vctx)
 {
     ew_py_run_ctx *ctx = vctx;
     PyGILState_STATE g = PyGILState_Ensure();
-    PyObject *row = Py_BuildValue("(ddddddn)", f->t, f->T_tr, f->T_rot, f->a2,
+    PyObject *row = Py_BuildValue("(ddddddndd)", f->t, f->T_tr, f->T_rot, f->a2,
                                   f->dissipated, f->maxwell_loss,
-                                  (Py_ssize_t)f->collisions);
+                                  (Py_ssize_t)f->collisions, f->kinetic_impulse,
+                                  f->virial_impulse);
     int bad = (row == NULL) || PyList_Append(ctx->frames, row) < 0;
     Py_XDECREF(row);
     PyGILState_Release(g);
@@ -184,7 +187,8 @@ static PyObject *
 py_dsmc_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"e", "beta", "kappa", "T_tr0", "theta0", "particles",
-                             "dt_factor", "seed", "t", "monitor", "interval", NULL};
+                             "dt_factor", "seed", "t", "monitor", "interval",
+                             "solid_fraction", NULL};
     ew_dsmc_config c;
     Py_ssize_t particles;
     PyObject *seed_obj, *t_obj, *monitor;
@@ -194,10 +198,10 @@ py_dsmc_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
     (void)self;
 
     ew_dsmc_config_init(&c);
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "dddddndOOOd", kwlist, &c.e, &c.beta,
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "dddddndOOOd|d", kwlist, &c.e, &c.beta,
                                      &c.kappa, &c.T_tr0, &c.theta0, &particles,
                                      &c.dt_factor, &seed_obj, &t_obj, &monitor,
-                                     &ctx.interval))
+                                     &ctx.interval, &c.solid_fraction))
         return NULL;
     if (particles < 0) {
         PyErr_SetString(PyExc_ValueError, "dsmc_homogeneous: negative count");
@@ -275,7 +279,8 @@ static PyMethodDef dsmc_methods[] = {
     {"dsmc_homogeneous", (PyCFunction)(void (*)(void))py_dsmc_homogeneous,
      METH_VARARGS | METH_KEYWORDS,
      "dsmc_homogeneous(...) -> list of (t, T_tr, T_rot, a2, dissipated, "
-     "maxwell_loss, collisions) (no validation: use expwave.dsmc_homogeneous)."},
+     "maxwell_loss, collisions, kinetic_impulse, virial_impulse) (no validation: "
+     "use expwave.dsmc_homogeneous)."},
     {"dsmc_bytes", (PyCFunction)(void (*)(void))py_dsmc_bytes, METH_VARARGS | METH_KEYWORDS,
      "dsmc_bytes(particles, cell_particles=DSMC_DEFAULTS['cell_particles'], "
      "bin_particles=DSMC_DEFAULTS['bin_particles'], homogeneous=False) -> bytes "
@@ -309,7 +314,7 @@ add_settings_impl(PyObject *m)
         Py_XDECREF(d);
         return -1;
     }
-    d = Py_BuildValue("{s:(nn),s:(nn),s:n,s:(nn),s:(dd),s:(dd),s:d,s:(dd)}",
+    d = Py_BuildValue("{s:(nn),s:(nn),s:n,s:(nn),s:(dd),s:(dd),s:d,s:(dd),s:(dd)}",
                       "particles", (Py_ssize_t)EW_DSMC_PARTICLES_MIN,
                       (Py_ssize_t)EW_DSMC_PARTICLES_MAX,
                       "cell_particles", (Py_ssize_t)EW_DSMC_CELL_MIN,
@@ -319,7 +324,8 @@ add_settings_impl(PyObject *m)
                       "mass", EW_DSMC_SCALE_MIN, EW_DSMC_MASS_MAX,
                       "scale", EW_DSMC_SCALE_MIN, EW_DSMC_SCALE_MAX,
                       "kappa_min", EW_DSMC_KAPPA_MIN,
-                      "gravity", 0.0, EW_DSMC_GRAVITY_MAX);
+                      "gravity", 0.0, EW_DSMC_GRAVITY_MAX,
+                      "solid_fraction", 0.0, EW_SOLID_FRACTION_MAX);
     if (d == NULL || PyModule_AddObject(m, "DSMC_LIMITS", d) < 0) {
         Py_XDECREF(d);
         return -1;

@@ -237,7 +237,7 @@ test_run(ew_test_state *T)
 }
 
 typedef struct {
-    double T[8], diss[8], maxwell[8];
+    double T[8], diss[8], maxwell[8], kin[8], vir[8];
     int k;
 } hcs_record;
 
@@ -248,6 +248,8 @@ hcs_output(const ew_dsmc_hcs_frame *f, void *ctx)
     r->T[r->k] = f->T_tr + f->T_rot;
     r->diss[r->k] = f->dissipated;
     r->maxwell[r->k] = f->maxwell_loss;
+    r->kin[r->k] = f->kinetic_impulse;
+    r->vir[r->k] = f->virial_impulse;
     r->k++;
     return 0;
 }
@@ -285,6 +287,35 @@ test_homogeneous(ew_test_state *T)
     EW_CHECK(T, fabs(r.diss[1] / r.maxwell[1] - 1) < 0.03, "loss / Maxwellian loss = %.4f",
              r.diss[1] / r.maxwell[1]);
     EW_CHECK_REL(T, r.T[0] * 1.5 - r.diss[1], r.T[1] * 1.5, 1e-10, "hcs energy budget");
+}
+
+/* The Enskog box: its solid fraction's range, the expansion refusing one,
+   no virial in the dilute box and the Enskog pressure of elastic spheres,
+   Z = 1 + 4 phi g_0 (Carnahan-Starling), from the collisions' virial. */
+static void
+test_enskog(ew_test_state *T)
+{
+    const double t[] = {0.0, 2.0}, bad[] = {-0.1, EW_SOLID_FRACTION_MAX, NAN};
+    const double phi = 0.2, z = 1.0 + 4.0 * phi * ew_g0(phi, EW_G0_CARNAHAN_STARLING);
+    ew_dsmc_config c;
+    hcs_record r;
+    size_t k;
+    for (k = 0; k < 3; k++) {
+        hcs_config(&c, 0.9, -1.0, 0.0, 200, &r);
+        c.solid_fraction = bad[k];
+        EW_CHECK(T, ew_dsmc_homogeneous(&c, t, 2) == EW_EDOM, "phi = %g refused", bad[k]);
+    }
+    ew_dsmc_config_init(&c);
+    c.solid_fraction = 0.1;
+    EW_CHECK(T, ew_dsmc_run(&c, t, 2) == EW_EDOM, "expansion: phi = 0.1 refused");
+    hcs_config(&c, 0.9, -1.0, 0.0, 2000, &r);
+    EW_CHECK(T, ew_dsmc_homogeneous(&c, t, 2) == EW_SUCCESS, "dilute hcs run");
+    EW_CHECK(T, r.vir[1] == 0.0 && r.kin[1] > 0.0, "dilute: virial %g", r.vir[1]);
+    hcs_config(&c, 1.0, -1.0, 0.0, 20000, &r);
+    c.solid_fraction = phi;
+    EW_CHECK(T, ew_dsmc_homogeneous(&c, t, 2) == EW_SUCCESS, "Enskog hcs run");
+    EW_CHECK_REL(T, r.T[1], r.T[0], 1e-12, "Enskog, e = 1: temperature");
+    EW_CHECK_REL(T, 1.0 + r.vir[1] / r.kin[1], z, 0.01, "Enskog, e = 1: Z");
 }
 
 /* Every bin holds at least two particles, so that its unbiased density
@@ -607,6 +638,7 @@ main(void)
     test_small_bins(&T);
     test_scale_limits(&T);
     test_homogeneous(&T);
+    test_enskog(&T);
     test_advance(&T);
     test_advance_homogeneous(&T);
     test_fall(&T);
