@@ -160,7 +160,8 @@ typedef struct {
                                g_0 in the Enskog box)                       */
     size_t collisions;
     double kinetic_impulse; /* int_0^t n T_tr dt: the kinetic pressure's
-                               time integral (trapezoidal rule per step)    */
+                               time integral (dt sqrt(T_0 T_1) per step,
+                               exact for Haff's law; homogeneous.c)        */
     double virial_impulse;  /* int_0^t P_c dt: the collisional (virial)
                                pressure's, summed collision by collision;
                                0 in the dilute box                          */

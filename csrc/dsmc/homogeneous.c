@@ -123,8 +123,15 @@ ew_dsmc_hcs_init_(ew_dsmc_workspace *w)
 }
 
 /* One step: the candidates of the whole box at density 1 (times g_0),
-   their collisions and virial, the new moments and the trapezoidal rule
-   for the Maxwellian loss and the kinetic pressure n T_tr over the step. */
+   their collisions and virial, the new moments, the trapezoidal rule for
+   the Maxwellian loss and dt sqrt(T_0 T_1) for the kinetic pressure n T_tr
+   over the step.  The candidates of a step stand for times spread evenly
+   over it, and each accepted one (rate ~ sqrt(T)) removes energy ~ T, so
+   that T follows Haff's shape T_0/(1 + a s)^2 along them, whose mean over
+   the step is sqrt(T_0 T_1) exactly: the virial sums the same collisions,
+   and their ratio stays exact at steps over which T falls by 30 % (where
+   the trapezoidal rule was 1 % high, e = 0.64, phi = 0.54, 1.5 collisions
+   per particle a step). */
 void
 ew_dsmc_hcs_step_(ew_dsmc_workspace *w, double dt)
 {
@@ -138,7 +145,7 @@ ew_dsmc_hcs_step_(ew_dsmc_workspace *w, double dt)
     w->vir_imp += w->sigma * w->rule.eta_n * gn / (3.0 * (double)n);
     moments_impl(w);
     w->maxwell += 0.5 * dt * (rate0 + maxwell_rate_impl(w));
-    w->kin_imp += 0.5 * dt * (T0 + w->m.T_tr);
+    w->kin_imp += dt * sqrt(T0 * w->m.T_tr);
 }
 
 void
