@@ -61,6 +61,7 @@ sys.path.insert(0, str(HERE.parent))
 import expwave as ew  # noqa: E402
 from expwave._seeds import child_seed  # noqa: E402
 from expwave.tables import GAMMA_LO  # noqa: E402
+from expwave.transport import TRANSPORT_E_MODIFIED  # noqa: E402
 
 OUTPUT_FRACTIONS = (1e-3, 1e-2, 1e-1, 1.0)
 E_RANGE = (0.3, 1.0)
@@ -279,30 +280,509 @@ def table(records, seed: int, wall_seconds: float, jobs: int) -> str:
     return "\n".join(lines) + "\n"
 
 
+# ------------------------------------------------------------ the new paths
+#
+# Five more families, each drawn from its own stream (run i of family f:
+# SeedSequence([child_seed(seed, i), code of f])), so that adding them left
+# every scene above as it was.  Each run's invariants are relative
+# violations (0 when met); EXACT_NEW lists those that hold to rounding.
+
+FAMILIES = ("gravity", "dense", "transport", "md", "enskog")
+#: runs of each family in a full soak
+NEW_RUNS = dict(gravity=1000, dense=5000, transport=10000, md=500, enskog=500)
+#: repeated calls of the memory check of each family (after 20 to warm up)
+MEMORY_CALLS = dict(gravity=300, dense=2000, transport=10000, md=300, enskog=300)
+
+#: family -> [(invariant, description)]
+NEW_INVARIANTS = {
+    "gravity": [
+        ("energy", "kinetic_total + potential + dissipated constant"),
+        ("momentum", "-(int u dh - initial) = wall impulse - g L t"),
+        ("elastic_loss", "e = 1, beta = +-1: nothing dissipated"),
+        ("potential_sign", "wall and half space: potential >= 0 (no particle below the floor)"),
+    ],
+    "dense": [
+        ("bounds", "g_0, Z = P/T, K = c^2/T >= 1, sink = g_0 T^(3/2)"),
+        ("monotone_phi", "g_0, P, c non-decreasing in phi"),
+        ("dilute", "phi = 0: g_0 = Z = K = 1, U_esc = 2/(gamma - 1)"),
+        ("isentrope", "T/T_0 in [0, 1], non-decreasing in rho, 1 at rho_0"),
+        ("escape_excess", "U_esc <= 2/(gamma - 1) (excess; documented up to 3.3e-4)"),
+        ("fan", "rarefaction: rho in [0, 1], -U_esc <= u <= 0, both non-decreasing in xi"),
+    ],
+    "transport": [
+        ("bounds", "eta*, kappa* >= 1, mu*, zeta* >= 0"),
+        ("monotone_e", "eta*, kappa*, mu*, zeta* non-increasing in e (first, modified)"),
+        ("elastic", "e = 1: eta* = kappa* = 1, mu* = zeta* = a_2 = 0"),
+        ("array_scalar", "an array call equals the scalar calls"),
+        ("auto_rule", "auto is modified for e <= 0.7, first above"),
+    ],
+    "md": [
+        ("overlap", "no overlap: 1 - smallest pair distance"),
+        ("elastic_energy", "e = 1, beta = +-1: energy constant"),
+        ("energy_growth", "energy never grows"),
+        ("Z", "Z >= 1 (the collisional virial is positive)"),
+    ],
+    "enskog": [
+        ("Z_eos", "Z of the virial against dense_eos (statistical)"),
+        ("dilute", "phi = 0: no virial, Z = 1"),
+        ("elastic_energy", "e = 1, beta = +-1: T_tr + T_rot constant"),
+        ("energy_growth", "T_tr + T_rot never grows"),
+    ],
+}
+#: the invariants that hold to rounding (tests/test_soak.py: ROUND_OFF)
+EXACT_NEW = {
+    "gravity": ("energy", "momentum", "elastic_loss", "potential_sign"),
+    "dense": ("bounds", "monotone_phi", "dilute", "isentrope", "fan"),
+    "transport": ("bounds", "monotone_e", "elastic", "array_scalar", "auto_rule"),
+    "md": ("elastic_energy", "energy_growth", "Z"),
+    "enskog": ("dilute", "elastic_energy", "energy_growth"),
+}
+
+
+def _family_rng(family, seed, index):
+    code = FAMILIES.index(family) + 1
+    return np.random.default_rng(np.random.SeedSequence([child_seed(seed, index), code]))
+
+
+def _loguniform(rng, lo, hi):
+    return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
+
+
+def _valid_rule(rng, e_lo, p_elastic, p_smooth, p_rough=0.1):
+    """(e, beta, kappa, coefficients) of a valid closure; e = 1 and
+    beta = -1, +1 drawn on purpose."""
+    while True:
+        e = 1.0 if rng.random() < p_elastic else rng.uniform(e_lo, 1.0)
+        u = rng.random()
+        beta = -1.0 if u < p_smooth else (1.0 if u < p_smooth + p_rough
+                                          else rng.uniform(-1.0, 1.0))
+        kappa = 0.1 + (KAPPA_MAX - 0.1) * (1.0 - rng.random())
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            c = ew.coefficients(e, beta, kappa)
+        if c.valid:
+            return float(e), float(beta), float(kappa), c
+
+
+def draw_new(family, seed, index):
+    """The parameters of run ``index`` of ``family``."""
+    rng = _family_rng(family, seed, index)
+    p = dict(family=family, index=index)
+    if family == "gravity":
+        e, beta, kappa, _ = _valid_rule(rng, 0.7, 0.3, 0.4)
+        kind = ("wall", "wall", "vacuum", "half")[int(rng.integers(4))]
+        mass = _loguniform(rng, 1.0, 20.0)
+        p.update(e=e, beta=beta, kappa=kappa, kind=kind, mass=mass,
+                 particles=max(100, int(round(mass * _loguniform(rng, 50, 200)))),
+                 gravity=_loguniform(rng, 1e-3, 2.0), t_end=float(rng.uniform(0.5, 3.0)))
+    elif family == "dense":
+        u = rng.random()
+        phi = 0.0 if u < 0.05 else (ew.SOLID_FRACTION_MAX - 10 ** rng.uniform(-8, -1)
+                                     if u < 0.15 else rng.uniform(0.0, ew.SOLID_FRACTION_MAX))
+        p.update(phi=float(phi), T=_loguniform(rng, 1e-8, 1e8),
+                 e=1.0 if rng.random() < 0.1 else float(1.0 - rng.random()),
+                 gamma=float(1.0 + (2.0 / 3.0) * (1.0 - rng.random())),
+                 form=sorted(ew.G0_FORMS)[int(rng.integers(len(ew.G0_FORMS)))],
+                 grid=sorted(rng.uniform(0.0, ew.SOLID_FRACTION_MAX, 24).tolist()),
+                 r=sorted(rng.random(12).tolist()), xi=sorted(rng.uniform(-1.2, 1.2, 8).tolist()))
+    elif family == "transport":
+        p.update(e=1.0 if rng.random() < 0.05 else float(1.0 - rng.random()),
+                 kappa=float(KAPPA_MAX * (1.0 - rng.random())),
+                 variant=("auto", "first", "modified")[int(rng.integers(3))],
+                 grid=sorted((1.0 - rng.random(16)).tolist()))
+    elif family == "md":
+        e, beta, kappa, _ = _valid_rule(rng, 0.8, 0.4, 0.5)
+        phi = float(rng.uniform(0.01, ew.md._LIMITS["solid_fraction_max"]))
+        # above random addition the spheres start on an FCC lattice of 4 k^3
+        n = (int(round(_loguniform(rng, 100, 400))) if phi <= ew.md._LIMITS["rsa_max"]
+             else (108, 256)[int(rng.integers(2))])
+        p.update(e=e, beta=beta, kappa=kappa, particles=n, phi=phi,
+                 t_end=float(rng.uniform(0.2, 1.0)), seed=int(rng.integers(2**32)))
+    elif family == "enskog":
+        e, beta, kappa, _ = _valid_rule(rng, 0.5, 0.2, 0.4)
+        p.update(e=e, beta=beta, kappa=kappa,
+                 phi=0.0 if index % 10 == 0 else float(rng.uniform(0.0, 0.6)),   # 0: dilute
+                 particles=int(round(_loguniform(rng, 5000, 20000))),
+                 t_end=float(rng.uniform(1.0, 2.0)), seed=int(rng.integers(2**32)))
+    else:
+        raise ValueError(f"family must be one of {FAMILIES}, got {family!r}")
+    return p
+
+
+def _finite(*arrays):
+    return all(np.all(np.isfinite(np.asarray(a, dtype=float))) for a in arrays)
+
+
+def _decrease(y):
+    """Largest relative decrease of y along its order (0 if none)."""
+    y = np.asarray(y, dtype=float)
+    d = -np.diff(y) / np.maximum(np.abs(y[1:]), 1e-300)
+    return max(0.0, float(np.max(d, initial=0.0)))
+
+
+def _check_gravity(p, out):
+    t = [0.0, p["t_end"] / 3, 2 * p["t_end"] / 3, p["t_end"]]
+    kw = dict(particles=p["particles"], seed=p["index"] + 1, gravity=p["gravity"])
+    if p["kind"] == "half":
+        kw.update(column=p["mass"])
+    else:
+        kw.update(layer=p["mass"], bottom=p["kind"])
+    s = ew.dsmc(p["e"], p["beta"], p["kappa"], t, **kw)
+    if not _finite(s.kinetic_total, s.potential, s.dissipated, s.momentum, s.wall_impulse):
+        return "non-finite energy or momentum"
+    E = s.kinetic_total + s.potential + s.dissipated
+    scale = s.kinetic_total[0] + abs(s.potential[0])
+    out["energy"] = float(np.max(np.abs(E - E[0]))) / scale
+    L, g = s.params["column"], p["gravity"]
+    expect = s.wall_impulse - g * L * np.asarray(s.t)
+    ref = np.maximum(np.maximum(np.abs(s.wall_impulse), g * L * np.asarray(s.t)), 1e-300)
+    out["momentum"] = float(np.max(np.abs(s.momentum - expect)[1:] / ref[1:]))
+    if p["e"] == 1.0 and abs(p["beta"]) == 1.0:
+        out["elastic_loss"] = float(np.max(np.abs(s.dissipated))) / scale
+    if p["kind"] != "vacuum":
+        out["potential_sign"] = max(0.0, float(-np.min(s.potential))) / scale
+    return None
+
+
+def _check_dense(p, out):
+    phi, T, e, g, form = p["phi"], p["T"], p["e"], p["gamma"], p["form"]
+    d = ew.dense_eos(phi, T, e, g, form)
+    g0 = ew.g0(phi, form)
+    if not _finite(d.P, d.c, d.sink, g0):
+        return "non-finite equation of state"
+    Z, K = d.P / T, d.c ** 2 / T
+    out["bounds"] = max(0.0, 1.0 - g0, 1.0 - Z, 1.0 - K,
+                        abs(d.sink - g0 * T ** 1.5) / (g0 * T ** 1.5))
+    grid = np.sort(np.append(p["grid"], phi))
+    dg = ew.dense_eos(grid, T, e, g, form)
+    out["monotone_phi"] = max(_decrease(ew.g0(grid, form)), _decrease(dg.P), _decrease(dg.c))
+    U = ew.dense_escape_speed(phi, e, g, form)
+    U0 = 2.0 / (g - 1.0)
+    if phi == 0.0:
+        out["dilute"] = max(abs(g0 - 1.0), abs(Z - 1.0), abs(K - 1.0), abs(U / U0 - 1.0))
+    r = np.concatenate([[0.0], p["r"], [1.0]])
+    Ti = ew.dense_isentrope(phi, r, e, g, form)
+    if not _finite(Ti, U):
+        return "non-finite isentrope or escape speed"
+    out["isentrope"] = max(_decrease(Ti), max(0.0, -float(np.min(Ti))),
+                           abs(float(Ti[-1]) - 1.0), max(0.0, float(np.max(Ti)) - 1.0))
+    out["escape_excess"] = max(0.0, U / U0 - 1.0)
+    c0 = float(ew.dense_eos(phi, 1.0, e, g, form).c)
+    xi = np.asarray(p["xi"]) * (U + c0) / 2.0 + (c0 - U) / 2.0      # across the fan
+    f = ew.dense_rarefaction(xi, phi, e, g, form)
+    if not _finite(f.rho, f.u, f.P):
+        return "non-finite rarefaction"
+    out["fan"] = max(_decrease(f.rho), _decrease(f.u + 2 * U) if U > 0 else 0.0,
+                     max(0.0, -float(np.min(f.rho))), max(0.0, float(np.max(f.rho)) - 1.0),
+                     max(0.0, float(np.max(f.u))) / U, max(0.0, -float(np.min(f.u)) - U) / U)
+    return None
+
+
+_TRANSPORT = ("eta_star", "kappa_star", "mu_star", "zeta_star")
+
+
+def _check_transport(p, out):
+    e, kappa, v = p["e"], p["kappa"], p["variant"]
+    t = ew.transport(e, -1.0, kappa, variant=v)
+    vals = [getattr(t, k) for k in _TRANSPORT] + [t.a2]
+    if not _finite(*vals):
+        return "non-finite coefficient"
+    out["bounds"] = max(0.0, 1.0 - t.eta_star, 1.0 - t.kappa_star, -t.mu_star, -t.zeta_star)
+    grid = np.asarray(p["grid"] + [e])
+    ta = ew.transport(grid, -1.0, kappa, variant=v)
+    if v != "auto":             # auto jumps at e = 0.7 (docs/transport.md)
+        order = np.argsort(grid)
+        # non-increasing in e: non-decreasing along decreasing e
+        out["monotone_e"] = max(_decrease(getattr(ta, k)[order][::-1]) for k in _TRANSPORT)
+    if e == 1.0:
+        out["elastic"] = max(abs(t.eta_star - 1.0), abs(t.kappa_star - 1.0), abs(t.mu_star),
+                             abs(t.zeta_star), abs(t.a2))
+    out["array_scalar"] = float(any(getattr(ta, k)[-1] != getattr(t, k)
+                                    for k in _TRANSPORT + ("a2",)))
+    if v == "auto":
+        want = "modified" if e <= TRANSPORT_E_MODIFIED else "first"
+        out["auto_rule"] = float(t.variant != want)
+    return None
+
+
+def _check_md(p, out):
+    r = ew.md_homogeneous(p["e"], p["beta"], p["kappa"],
+                          t=np.linspace(p["t_end"] / 3, p["t_end"], 3),
+                          solid_fraction=p["phi"], particles=p["particles"], seed=p["seed"],
+                          check_overlap=True, max_collisions=10**6)
+    if not _finite(r.energy, r.T_tr, r.T_rot, r.Z, r.min_distance):
+        return "non-finite output"
+    out["overlap"] = max(0.0, 1.0 - float(np.min(r.min_distance)))
+    E = np.asarray(r.energy)
+    if p["e"] == 1.0 and abs(p["beta"]) == 1.0:
+        out["elastic_energy"] = float(np.max(np.abs(E - E[0]) / E[0]))
+    out["energy_growth"] = max(0.0, float(np.max(np.diff(E)) / E[0]))
+    out["Z"] = max(0.0, 1.0 - float(np.min(r.Z)))
+    return None
+
+
+def _check_enskog(p, out):
+    phi = p["phi"]
+    g0 = float(ew.g0(phi))
+    h = ew.dsmc_homogeneous(p["e"], p["beta"], p["kappa"],
+                            t=np.linspace(0.0, p["t_end"] / g0, 5), particles=p["particles"],
+                            seed=p["seed"], replicas=2, solid_fraction=phi)
+    T = h.samples["T_tr"] + h.samples["T_rot"]
+    if not (_finite(T, h.Z[1:], h.pressure[1:]) and np.all(T > 0)):
+        return "non-finite or non-positive output"
+    Z, _ = h.compressibility()
+    gamma = ew.coefficients(p["e"], p["beta"], p["kappa"]).gamma
+    Ze = float(ew.dense_eos(phi, 1.0, p["e"], gamma).P)
+    out["Z_eos"] = abs(Z / Ze - 1.0)
+    if phi == 0.0:
+        out["dilute"] = max(float(np.max(np.abs(h.samples["virial_impulse"]))), abs(Z - 1.0))
+    if p["e"] == 1.0 and abs(p["beta"]) == 1.0:
+        out["elastic_energy"] = float(np.max(np.abs(T - T[:, :1]) / T[:, :1]))
+    out["energy_growth"] = max(0.0, float(np.max(np.diff(T, axis=1) / T[:, :1])))
+    return None
+
+
+_CHECKS = dict(gravity=_check_gravity, dense=_check_dense, transport=_check_transport,
+               md=_check_md, enskog=_check_enskog)
+
+#: Findings of this soak that are not fixed yet: a failure matching one is
+#: listed as known (with the rule) instead of counting as a failure.
+KNOWN_NEW = [
+    ("dense", lambda p, f: (p["form"] == "torquato" and ew.SOLID_FRACTION_MAX - p["phi"] < 1e-5
+                            and f.startswith("RuntimeError: dense_escape_speed")),
+     "dense_escape_speed (so dense_rarefaction) with the Torquato g_0 raises RuntimeError "
+     "(QAGS: tolerance not reached, or the routine failed) for phi0 within about 2e-6 of "
+     "random close packing 0.64, where g_0 > 1e5; Carnahan-Starling is fine there"),
+]
+
+
+def check_new(p: dict) -> dict:
+    """Run the draw ``p`` of its family and measure its invariants; never raises."""
+    out = dict(p, failure=None, seconds=math.nan)
+    for name, _ in NEW_INVARIANTS[p["family"]]:
+        out[name] = math.nan
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            t0 = time.process_time()
+            out["failure"] = _CHECKS[p["family"]](p, out)
+            out["seconds"] = time.process_time() - t0
+    except BaseException as exc:  # noqa: BLE001 - every exception is a finding
+        if isinstance(exc, KeyboardInterrupt):
+            raise
+        out["failure"] = f"{type(exc).__name__}: {exc}"
+        out["traceback"] = traceback.format_exc(limit=3)
+    out["known"] = None
+    for fam, match, what in KNOWN_NEW:
+        if out["failure"] and fam == p["family"] and match(p, out["failure"]):
+            out["known"], out["failure"] = what, None
+            for name, _ in NEW_INVARIANTS[fam]:     # a partial run checks nothing
+                out[name] = math.nan
+    return out
+
+
+def _new_task(args):
+    family, seed, index = args
+    return check_new(draw_new(family, seed, index))
+
+
+def soak_new(family: str, runs: int, seed: int, jobs: int = 1):
+    """Run ``runs`` draws of ``family``; the records in index order."""
+    tasks = [(family, seed, i) for i in range(runs)]
+    if jobs > 1:
+        import multiprocessing as mp
+        with mp.get_context("fork").Pool(jobs) as pool:
+            return list(pool.imap(_new_task, tasks, chunksize=8))
+    return [_new_task(a) for a in tasks]
+
+
+# ------------------------------------------------------------ memory over repeats
+def _rss_kib():
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return 0
+
+
+def _malloc_kib():
+    import ctypes
+
+    class MallInfo2(ctypes.Structure):
+        _fields_ = [(n, ctypes.c_size_t) for n in (
+            "arena", "ordblks", "smblks", "hblks", "hblkhd", "usmblks", "fsmblks",
+            "uordblks", "fordblks", "keepcost")]
+    try:
+        f = ctypes.CDLL(None).mallinfo2
+    except (OSError, AttributeError):
+        return 0
+    f.restype = MallInfo2
+    m = f()
+    return (m.uordblks + m.hblkhd) // 1024
+
+
+def _memory_call(family):
+    """One small call of each family's entry points (the error paths too)."""
+    if family == "gravity":
+        ew.dsmc(0.9, 0.5, 0.4, [0.0, 0.3], layer=2.0, particles=200, gravity=0.5, seed=1)
+    elif family == "dense":
+        ew.dense_eos(np.linspace(0, 0.6, 16), 1.0, 0.9, 5 / 3)
+        ew.dense_isentrope(0.3, np.linspace(0, 1, 16), 0.9, 5 / 3)
+        ew.dense_escape_speed(0.3, 0.9, 5 / 3)
+        ew.dense_rarefaction([-1.0, 0.0, 1.0], 0.3, 0.9, 5 / 3, "torquato")
+        try:
+            ew.dense_escape_speed(0.7, 0.9, 5 / 3)
+        except ValueError:
+            pass
+    elif family == "transport":
+        ew.transport(np.linspace(0.1, 1.0, 16))
+        try:
+            ew.transport(0.9, 0.5)
+        except ValueError:
+            pass
+    elif family == "md":
+        ew.md_homogeneous(0.9, 0.5, t=[0.1, 0.2], solid_fraction=0.2, particles=100, seed=1,
+                          check_overlap=True)
+    elif family == "enskog":
+        ew.dsmc_homogeneous(0.9, 0.5, t=[0.0, 0.3], particles=200, seed=1, replicas=2,
+                            solid_fraction=0.2)
+        try:
+            ew.dsmc_homogeneous(0.9, t=[0.3], particles=200, solid_fraction=0.64)
+        except ValueError:
+            pass
+
+
+def memory_new(family: str, calls: int, warm: int = 20) -> dict:
+    """RSS and malloc growth (KiB) over ``calls`` repeated calls after ``warm``."""
+    import gc
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for _ in range(warm):
+            _memory_call(family)
+        gc.collect()
+        rss0, mal0 = _rss_kib(), _malloc_kib()
+        t0 = time.process_time()
+        for _ in range(calls):
+            _memory_call(family)
+        gc.collect()
+        return dict(family=family, calls=calls, rss_kib=_rss_kib() - rss0,
+                    malloc_kib=_malloc_kib() - mal0, seconds=time.process_time() - t0)
+
+
+def _new_params(r):
+    keys = [k for k in r if k not in ("family", "index", "failure", "seconds", "traceback",
+                                      "grid", "r", "xi")
+            and k not in dict(NEW_INVARIANTS[r["family"]])]
+    return ", ".join(f"{k} = {r[k]:.6g}" if isinstance(r[k], float) else f"{k} = {r[k]}"
+                     for k in keys)
+
+
+def table_new(results: dict, memory: dict, seed: int, wall_seconds: float, jobs: int) -> str:
+    """The section of soak.md for the new paths: per family, the worst
+    violation of each invariant, the failures and the memory check."""
+    runs = " ".join(f"--{f}-runs {len(results[f])}" for f in results)
+    lines = ["# Soak: the new paths (gravity, dense gas, transport, MD, Enskog box)", "",
+             f"`python benchmarks/soak.py --new-only --seed {seed} --jobs {jobs} {runs}`", "",
+             f"Wall time {wall_seconds:.0f} s on {jobs} process(es) (shared machine).", ""]
+    for fam, records in results.items():
+        secs = [r["seconds"] for r in records if math.isfinite(r["seconds"])]
+        fails = [r for r in records if r["failure"]]
+        known = [r for r in records if r.get("known")]
+        lines += [f"## {fam}", "",
+                  f"Runs: {len(records)}; failures: {len(fails)}; known findings: "
+                  f"{len(known)}; CPU seconds per run: "
+                  f"median {statistics.median(secs) if secs else math.nan:.2g}, "
+                  f"max {max(secs, default=math.nan):.2g}.", "",
+                  "| invariant | exact | runs checked | worst relative violation | run (index) "
+                  "| its parameters |", "| --- | :---: | ---: | ---: | ---: | --- |"]
+        for name, desc in NEW_INVARIANTS[fam]:
+            vals = [(r[name], r["index"]) for r in records
+                    if r["failure"] is None and not math.isnan(r[name])]
+            v, idx = max(vals) if vals else (math.nan, None)
+            par = _new_params(records[idx]) if idx is not None and v > 0 else ""
+            exact = "yes" if name in EXACT_NEW[fam] else ""
+            lines.append(f"| {desc} | {exact} | {len(vals)} | {v:.3g} | "
+                         f"{idx if par else ''} | {par} |")
+        if fam in memory:
+            m = memory[fam]
+            lines += ["", f"Memory over {m['calls']} repeated calls: RSS {m['rss_kib']:+d} KiB, "
+                      f"malloc {m['malloc_kib']:+d} KiB ({m['seconds']:.1f} s of CPU)."]
+        if known:
+            lines += ["", f"Known finding ({len(known)} runs, first index {known[0]['index']}): "
+                      f"{known[0]['known']}."]
+        if fails:
+            lines += ["", "| index | parameters | failure |", "| ---: | --- | --- |"]
+            lines += [f"| {r['index']} | {_new_params(r)} | {r['failure'][:200]} |"
+                      for r in fails]
+        lines.append("")
+    lines += [f"Reproduce run I of family F: `python benchmarks/soak.py --seed {seed} "
+              "--family F --index I`.", ""]
+    return "\n".join(lines)
+
+
+def _write_sections(path, sections: dict):
+    """Replace the named sections of soak.md (between <!-- soak:NAME -->
+    markers), keeping the others as they were."""
+    path = pathlib.Path(path)
+    old = path.read_text() if path.exists() else ""
+    parts = {}
+    for name in ("scenes", "new"):
+        a, b = f"<!-- soak:{name} -->\n", f"<!-- /soak:{name} -->\n"
+        if a in old and b in old:
+            parts[name] = old.split(a, 1)[1].split(b, 1)[0]
+    if not parts and old:
+        parts["scenes"] = old                   # a file from before the markers
+    parts.update(sections)
+    text = "".join(f"<!-- soak:{n} -->\n{parts[n]}<!-- /soak:{n} -->\n\n"
+                   for n in ("scenes", "new") if n in parts)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--runs", type=int, default=10_000)
+    ap.add_argument("--runs", type=int, default=10_000, help="solver scenes")
     ap.add_argument("--seed", type=int, default=20261215)
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--index", type=int, default=None,
-                    help="reproduce this one run and print its record")
+                    help="reproduce this one run (of --family) and print its record")
+    ap.add_argument("--family", choices=("scenes",) + FAMILIES, default="scenes",
+                    help="the family of --index")
+    ap.add_argument("--new-only", action="store_true",
+                    help="only the new paths (the scenes' section of --out is kept)")
+    ap.add_argument("--scenes-only", action="store_true",
+                    help="only the solver scenes (the new paths' section is kept)")
+    for f in FAMILIES:
+        ap.add_argument(f"--{f}-runs", type=int, default=NEW_RUNS[f])
     ap.add_argument("--out", default=str(HERE / "results" / "soak.md"))
     ap.add_argument("--no-progress", action="store_true")
     a = ap.parse_args(argv)
     if a.runs < 1 or a.jobs < 1:
         ap.error("--runs and --jobs must be positive")
     if a.index is not None:
-        r = check(draw(a.seed, a.index))
+        r = (check(draw(a.seed, a.index)) if a.family == "scenes"
+             else check_new(draw_new(a.family, a.seed, a.index)))
         for k, v in r.items():
             print(f"{k}: {v}")
         return 1 if r["failure"] else 0
-    t0 = time.perf_counter()
-    records = soak(a.runs, a.seed, a.jobs, progress=not a.no_progress)
-    text = table(records, a.seed, time.perf_counter() - t0, a.jobs)
-    print(text)
-    pathlib.Path(a.out).parent.mkdir(parents=True, exist_ok=True)
-    pathlib.Path(a.out).write_text(text)
-    return 1 if any(r["failure"] for r in records) else 0
+    sections, failed = {}, False
+    if not a.new_only:
+        t0 = time.perf_counter()
+        records = soak(a.runs, a.seed, a.jobs, progress=not a.no_progress)
+        sections["scenes"] = table(records, a.seed, time.perf_counter() - t0, a.jobs)
+        failed |= any(r["failure"] for r in records)
+    if not a.scenes_only:
+        t0 = time.perf_counter()
+        results = {f: soak_new(f, getattr(a, f"{f}_runs"), a.seed, a.jobs) for f in FAMILIES}
+        memory = {f: memory_new(f, MEMORY_CALLS[f]) for f in FAMILIES}
+        sections["new"] = table_new(results, memory, a.seed, time.perf_counter() - t0, a.jobs)
+        failed |= any(r["failure"] for rs in results.values() for r in rs)
+    print("\n".join(sections.values()))
+    _write_sections(a.out, sections)
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":

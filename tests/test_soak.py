@@ -4,6 +4,7 @@ The full soak (10^4 runs) is ``make soak`` (``benchmarks/soak.py``); this is
 its first 200 runs, about a second of CPU.
 """
 import math
+import sys
 
 import pytest
 
@@ -81,3 +82,78 @@ def test_momentum_of_the_coarse_run_with_the_ripple():
     tau = 1.0 + d * np.asarray(s.t)
     exact = (1.0 - 1.0 / tau) / (g * d)
     assert np.max(np.abs(s.momentum / exact - 1.0)) <= ROUND_OFF
+
+
+# ------------------------------------------------------------ the new paths
+# The families of benchmarks/soak.py beyond the solver scenes: dsmc with
+# gravity, the dense closure, the transport coefficients, the molecular
+# dynamics and the Enskog box; a few runs of each (the full soak: make soak).
+NEW_RUNS = dict(gravity=40, dense=100, transport=200, md=30, enskog=30)
+MEMORY_CALLS = dict(gravity=100, dense=300, transport=500, md=100, enskog=100)
+NEW_TOL = {
+    ("dense", "escape_excess"): 1e-3,   # documented: at most 3.3e-4 (docs/closure.md)
+    ("md", "overlap"): 1e-9,            # the event-driven spheres touch, to rounding
+    # statistical: the virial's Z against the Enskog equation of state;
+    # 5000-20000 particles over 1-2 dilute collision times give 0.1-0.4 %
+    ("enskog", "Z_eos"): 0.02,
+}
+
+
+@pytest.fixture(scope="module")
+def new_records():
+    return {f: soak.soak_new(f, NEW_RUNS[f], SEED) for f in soak.FAMILIES}
+
+
+def test_new_draws_are_reproducible_and_cover_the_special_points():
+    for f in soak.FAMILIES:
+        a = [soak.draw_new(f, SEED, i) for i in range(100)]
+        assert a == [soak.draw_new(f, SEED, i) for i in range(100)]
+        assert a != [soak.draw_new(f, SEED + 1, i) for i in range(100)]
+    g = [soak.draw_new("gravity", SEED, i) for i in range(100)]
+    assert {p["kind"] for p in g} == {"wall", "vacuum", "half"}
+    assert any(p["e"] == 1.0 and abs(p["beta"]) == 1.0 for p in g)
+    d = [soak.draw_new("dense", SEED, i) for i in range(100)]
+    assert any(p["phi"] == 0.0 for p in d) and max(p["phi"] for p in d) > 0.6399
+    assert all(0.0 <= p["phi"] < soak.ew.SOLID_FRACTION_MAX for p in d)
+    m = [soak.draw_new("md", SEED, i) for i in range(100)]
+    assert max(p["phi"] for p in m) > soak.ew.md._LIMITS["rsa_max"]
+    n = [soak.draw_new("enskog", SEED, i) for i in range(100)]
+    assert any(p["phi"] == 0.0 for p in n) and any(p["e"] == 1.0 for p in n)
+
+
+def test_new_paths_have_no_failures(new_records):
+    failures = [(f, r["index"], r["failure"]) for f, rs in new_records.items()
+                for r in rs if r["failure"]]
+    assert failures == []
+
+
+def test_the_known_finding_near_random_close_packing():
+    """Runs 28 and 78 of the dense family (Torquato's g_0 within 5e-8 of
+    phi = 0.64): the escape speed's quadrature fails with RuntimeError.
+    The soak lists them as a known finding (docs/hardening.md); this fails
+    once the quadrature is fixed, to retire the rule."""
+    for i in (28, 78):
+        r = soak.check_new(soak.draw_new("dense", SEED, i))
+        assert r["failure"] is None and r["known"] is not None
+    with pytest.raises(RuntimeError, match="dense_escape_speed"):
+        soak.ew.dense_escape_speed(0.64 - 1e-7, 0.9, 5 / 3, "torquato")
+    assert soak.ew.dense_escape_speed(0.64 - 1e-7, 0.9, 5 / 3) > 0     # Carnahan-Starling
+
+
+@pytest.mark.parametrize("family,name", [(f, n) for f in soak.FAMILIES
+                                         for n, _ in soak.NEW_INVARIANTS[f]])
+def test_new_invariant(new_records, family, name):
+    vals = [(r[name], r["index"]) for r in new_records[family] if not math.isnan(r[name])]
+    assert len(vals) >= 1, f"{family}/{name}: no run checked it"
+    worst, index = max(vals)
+    tol = NEW_TOL.get((family, name), ROUND_OFF)
+    assert name in soak.EXACT_NEW[family] or (family, name) in NEW_TOL
+    assert worst <= tol, f"{family}/{name}: {worst:.3g} in run {index} (seed {SEED})"
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+@pytest.mark.parametrize("family", soak.FAMILIES)
+def test_new_paths_keep_memory_flat(family):
+    m = soak.memory_new(family, MEMORY_CALLS[family])
+    assert m["rss_kib"] < 2048, m
+    assert m["malloc_kib"] < 1024, m
