@@ -4,7 +4,7 @@
  * The input sets every field of ew_dsmc_config (the bottom and the counts
  * one time in eight out of range, the reals one time in eight as raw
  * bits), the output times, and a monitor that may interrupt; or, one input
- * in four, the homogeneous box.  One input in two drives the workspace
+ * in four, the homogeneous box (with a solid fraction, read last).  One input in two drives the workspace
  * (ew_dsmc_alloc, ew_dsmc_advance to each output, resumed once after an
  * interrupt, ew_dsmc_get_frame) instead of ew_dsmc_run.  The work is bounded: at
  * most 64 particles, t at most 4 per output, dt_factor at least 1/64, and
@@ -70,7 +70,9 @@ on_hcs_frame(const ew_dsmc_hcs_frame *f, void *vctx)
     if (f->index != c->frames || f->t != c->t[c->frames]
         || f->collisions < c->last_collisions
         || !(f->T_tr >= 0.0 && isfinite(f->T_tr) && f->T_rot >= 0.0
-             && isfinite(f->T_rot) && isfinite(f->dissipated)))
+             && isfinite(f->T_rot) && isfinite(f->dissipated)
+             && f->kinetic_impulse >= 0.0 && isfinite(f->kinetic_impulse)
+             && f->virial_impulse >= 0.0 && isfinite(f->virial_impulse)))
         c->bad++;
     c->last_collisions = f->collisions;
     c->frames++;
@@ -194,6 +196,12 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     c.monitor = on_monitor;
     c.monitor_ctx = &rc;
     if (mode % 4 == 1) {
+        /* the Enskog box's solid fraction, read last (0 for older inputs);
+           [0, 0.64) is valid, 0.64 up EW_EDOM */
+        c.solid_fraction = fz_param(&in, 0.0, 0.7);
+        FZ_ASSERT((c.solid_fraction >= 0.0 && c.solid_fraction < EW_SOLID_FRACTION_MAX)
+                  || ew_dsmc_homogeneous(&c, t, nt) == EW_EDOM,
+                  "homogeneous: solid fraction %a accepted", c.solid_fraction);
         c.hcs_output = on_hcs_frame;
         c.hcs_output_ctx = &rc;
         st = (mode & 4) ? drive_impl(&c, t, nt, 1, &rc) : ew_dsmc_homogeneous(&c, t, nt);
