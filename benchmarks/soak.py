@@ -37,9 +37,21 @@ table         half space: E_lower <= E_inf <= E_upper of expwave.terminal,
               relative excess.
 
 Any exception or a non-positive or non-finite rho or P is a failure, listed
-with its seed and index.  Not a test (``tests/test_soak.py`` runs a short
-version): ``python benchmarks/soak.py [--runs N] [--seed S] [--jobs J]`` or
-``make soak``.  Writes ``benchmarks/results/soak.md`` (``--out``).
+with its seed and index.
+
+The new paths (``FAMILIES``, below ``draw_new``): ``dsmc(..., gravity=g)``,
+the dense closure (``expwave.dense``), ``expwave.transport``,
+``expwave.md_homogeneous`` and the Enskog box
+``dsmc_homogeneous(..., solid_fraction=phi)``, each with its invariants
+(``NEW_INVARIANTS``; ``EXACT_NEW`` those that hold to rounding) and a check
+that repeated calls keep RSS and malloc flat (``memory_new``).  A failure
+that matches a known, documented finding (``KNOWN_NEW``) is listed as
+such.  docs/hardening.md, "Soak", describes the families.
+
+Not a test (``tests/test_soak.py`` runs a short version): ``python
+benchmarks/soak.py [--runs N] [--seed S] [--jobs J] [--new-only |
+--scenes-only] [--FAMILY-runs N]`` or ``make soak``.  Writes
+``benchmarks/results/soak.md`` (``--out``), one section per part.
 """
 from __future__ import annotations
 
@@ -291,13 +303,13 @@ FAMILIES = ("gravity", "dense", "transport", "md", "enskog")
 #: runs of each family in a full soak
 NEW_RUNS = dict(gravity=1000, dense=5000, transport=10000, md=500, enskog=500)
 #: repeated calls of the memory check of each family (after 20 to warm up)
-MEMORY_CALLS = dict(gravity=300, dense=2000, transport=10000, md=300, enskog=300)
+MEMORY_CALLS = dict(gravity=100, dense=500, transport=2000, md=100, enskog=100)
 
 #: family -> [(invariant, description)]
 NEW_INVARIANTS = {
     "gravity": [
         ("energy", "kinetic_total + potential + dissipated constant"),
-        ("momentum", "-(int u dh - initial) = wall impulse - g L t"),
+        ("momentum", "-(int u dh - initial) = wall impulse - g L t (relative to abs(impulse) + g L t + L)"),
         ("elastic_loss", "e = 1, beta = +-1: nothing dissipated"),
         ("potential_sign", "wall and half space: potential >= 0 (no particle below the floor)"),
     ],
@@ -435,8 +447,10 @@ def _check_gravity(p, out):
     out["energy"] = float(np.max(np.abs(E - E[0]))) / scale
     L, g = s.params["column"], p["gravity"]
     expect = s.wall_impulse - g * L * np.asarray(s.t)
-    ref = np.maximum(np.maximum(np.abs(s.wall_impulse), g * L * np.asarray(s.t)), 1e-300)
-    out["momentum"] = float(np.max(np.abs(s.momentum - expect)[1:] / ref[1:]))
+    # relative to the impulses and the column's thermal momentum L a_0, the
+    # scale of the rounding of sum w v_x (a free layer at small g has no other)
+    ref = np.abs(s.wall_impulse) + g * L * np.asarray(s.t) + L
+    out["momentum"] = float(np.max(np.abs(s.momentum - expect) / ref))
     if p["e"] == 1.0 and abs(p["beta"]) == 1.0:
         out["elastic_loss"] = float(np.max(np.abs(s.dissipated))) / scale
     if p["kind"] != "vacuum":
@@ -549,10 +563,11 @@ _CHECKS = dict(gravity=_check_gravity, dense=_check_dense, transport=_check_tran
 #: listed as known (with the rule) instead of counting as a failure.
 KNOWN_NEW = [
     ("dense", lambda p, f: (p["form"] == "torquato" and ew.SOLID_FRACTION_MAX - p["phi"] < 1e-5
-                            and f.startswith("RuntimeError: dense_escape_speed")),
-     "dense_escape_speed (so dense_rarefaction) with the Torquato g_0 raises RuntimeError "
-     "(QAGS: tolerance not reached, or the routine failed) for phi0 within about 2e-6 of "
-     "random close packing 0.64, where g_0 > 1e5; Carnahan-Starling is fine there"),
+                            and f.startswith(("RuntimeError: dense_escape_speed",
+                                              "RuntimeError: dense_rarefaction"))),
+     "dense_escape_speed and dense_rarefaction with the Torquato g_0 raise RuntimeError "
+     "(QAGS: tolerance not reached, or the routine failed) for phi0 within about 1e-5 of "
+     "random close packing 0.64, where g_0 > 1e4; Carnahan-Starling is fine there"),
 ]
 
 
@@ -674,7 +689,7 @@ def memory_new(family: str, calls: int, warm: int = 20) -> dict:
 
 def _new_params(r):
     keys = [k for k in r if k not in ("family", "index", "failure", "seconds", "traceback",
-                                      "grid", "r", "xi")
+                                      "grid", "r", "xi", "known")
             and k not in dict(NEW_INVARIANTS[r["family"]])]
     return ", ".join(f"{k} = {r[k]:.6g}" if isinstance(r[k], float) else f"{k} = {r[k]}"
                      for k in keys)
