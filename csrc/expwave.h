@@ -113,6 +113,38 @@ ew_status ew_beta_min(double e, double kappa, double relax_min,
 ew_status ew_beta_min_iter(double e, double kappa, double relax_min,
                            int maxiter, double *beta_min);
 
+/* The homogeneous cooling state beyond the Maxwellian: the leading Sonine
+   (cumulant) approximation of rough spheres, linear in the cumulants a20
+   (translational), a02 (rotational) and a11 (their correlation) of the
+   distribution (R1) of docs/closure.md, "The rough homogeneous cooling
+   state beyond the Maxwellian" (Santos, Kremer & dos Santos 2011; Vega
+   Reyes, Santos & Kremer 2014).  Rates in the units of ew_coefficients.z. */
+#define EW_ROUGH_HCS_MAXITER 200   /* bracket steps and bisections          */
+typedef struct {
+    /* inputs */
+    double e, beta, kappa;
+    /* the Sonine state */
+    double theta;         /* T_rot / T_tr                                    */
+    double a20, a02, a11; /* cumulants: <v^4>, <w^4>, <v^2 w^2> over their
+                             Maxwellian values, minus 1                      */
+    double z;             /* reduced cooling rate -d ln T / (G sqrt(T_tr) dt)*/
+    /* the Maxwellian (closure) state, for comparison */
+    double theta_maxwell; /* theta_0                                         */
+    double z_maxwell;     /* ew_coefficients.z                               */
+    double zeta_ratio;    /* delta'/delta: Sonine over Maxwellian cooling at
+                             equal total energy; NaN where z_maxwell = 0     */
+} ew_rough_hcs;
+
+/* The Sonine state at (e, beta, kappa).  EW_EDOM (results NaN) for
+   arguments outside the closure's ranges (e in (0, 1], beta in [-1, 1],
+   kappa in (0, 2/3]) or NaN; EW_EINVAL for h = NULL.  beta = -1 (smooth)
+   gives theta = 0, van Noije & Ernst's a20 and a02 = a11 = NaN (no spin).
+   EW_EMAXITER (no bracket of theta in EW_ROUGH_HCS_MAXITER halvings or
+   doublings of theta_0) or EW_EFAILED (a singular cumulant system) leave
+   the results NaN. */
+ew_status ew_rough_hcs_compute(double e, double beta, double kappa,
+                               ew_rough_hcs *h);
+
 /* ------------------------------------------------------------------------ */
 /* Transport: Navier-Stokes coefficients of the dilute gas (docs/transport.md) */
 /* ------------------------------------------------------------------------ */

@@ -68,6 +68,7 @@ int ew_py_add_coefficients(PyObject *m);
 int ew_py_add_analytic(PyObject *m);
 int ew_py_add_solver(PyObject *m);
 int ew_py_add_transport(PyObject *m);
+int ew_py_add_rough(PyObject *m);
 int ew_py_add_dense(PyObject *m);
 
 /* The mode of expwave.errstate: 2 raise, 1 ignore, 0 warn (analytic_py.c).

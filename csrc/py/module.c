@@ -253,6 +253,7 @@ PyInit__core(void)
         || PyModule_AddObject(m, "STATUS_NAMES", status_names_impl()) < 0
         || ew_py_add_coefficients(m) < 0
         || ew_py_add_transport(m) < 0
+        || ew_py_add_rough(m) < 0
         || ew_py_add_dense(m) < 0
         || ew_py_add_analytic(m) < 0
         || ew_py_add_solver(m) < 0
