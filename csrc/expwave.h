@@ -120,6 +120,9 @@ ew_status ew_beta_min_iter(double e, double kappa, double relax_min,
    state beyond the Maxwellian" (Santos, Kremer & dos Santos 2011; Vega
    Reyes, Santos & Kremer 2014).  Rates in the units of ew_coefficients.z. */
 #define EW_ROUGH_HCS_MAXITER 200   /* bracket steps and bisections          */
+/* The linearisation drops every product a_i a_j: the state is reported as
+   valid where no |a| exceeds this. */
+#define EW_ROUGH_HCS_CUMULANT_MAX 0.5
 typedef struct {
     /* inputs */
     double e, beta, kappa;
@@ -133,6 +136,8 @@ typedef struct {
     double z_maxwell;     /* ew_coefficients.z                               */
     double zeta_ratio;    /* delta'/delta: Sonine over Maxwellian cooling at
                              equal total energy; NaN where z_maxwell = 0     */
+    int valid;            /* 1 if |a20|, |a02|, |a11| (those defined) are all
+                             <= EW_ROUGH_HCS_CUMULANT_MAX                    */
 } ew_rough_hcs;
 
 /* The Sonine state at (e, beta, kappa).  EW_EDOM (results NaN) for

@@ -27,6 +27,9 @@ dense_escape_speed, dense_rarefaction
 transport, Transport
     Navier-Stokes transport coefficients of the dilute gas of smooth
     inelastic hard spheres (module ``transport``).
+rough_hcs, RoughHCS
+    The homogeneous cooling state of rough spheres in the leading Sonine
+    (cumulant) approximation (module ``rough``).
 velocity, density, density_simple, pressure, terminal_velocity, classical,
 head, tail, wave_head
     The paper's analytic solution as NumPy ufuncs (module ``analytic``).
@@ -70,6 +73,7 @@ from .sweep import SweepError, ensemble, ensemble_stats, sweep
 
 from .tables import History, Terminal, terminal, terminal_history
 from .transport import Transport, transport
+from .rough import ROUGH_HCS_CUMULANT_MAX, RoughHCS, rough_hcs
 
 __version__ = _core.version
 
@@ -85,3 +89,4 @@ __all__ += ["Scene", "SceneResult", "GravityWarning", "KnudsenWarning", "Density
 __all__ += ["terminal", "Terminal", "terminal_history", "History"]
 __all__ += ["sweep", "ensemble", "ensemble_stats", "SweepError"]
 __all__ += ["transport", "Transport", "md_homogeneous", "MDHomogeneous"]
+__all__ += ["rough_hcs", "RoughHCS", "ROUGH_HCS_CUMULANT_MAX"]

@@ -144,13 +144,14 @@ det3_impl(const double M[3][3])
      <v^4>:     R_V4   = 10 R_V2 (1 + a20)
      <O^4>:     R_W4   = 10 s R_W2 (1 + a02)
      <v^2 O^2>: R_V2W2 = 3 (s R_V2 + R_W2) (1 + a11)
-   with R = P_M + sum_k a_k P_k and the products a_k a_j dropped.
-   Solved by Cramer's rule; 0 on success, -1 if singular. */
-static int
-cumulants_impl(const double P[RH_NMOM][RH_NPART], double s, double a[3])
+   with R = P_M + sum_k a_k P_k and the products a_k a_j dropped:
+   M a = r.  Cramer's rule gives a[k] = N_k / D; returns D, and the
+   numerators in N (so that no pole of a is ever formed). */
+static double
+cumulants_impl(const double P[RH_NMOM][RH_NPART], double s, double N[3])
 {
     const int part[3] = {RH_A20, RH_A02, RH_A11};
-    double M[3][3], r[3], D;
+    double M[3][3], r[3];
     int i, k;
 
     for (k = 0; k < 3; k++) {
@@ -165,9 +166,6 @@ cumulants_impl(const double P[RH_NMOM][RH_NPART], double s, double a[3])
     r[0] = 10.0 * P[RH_V2][RH_M] - P[RH_V4][RH_M];
     r[1] = 10.0 * s * P[RH_W2][RH_M] - P[RH_W4][RH_M];
     r[2] = 3.0 * (s * P[RH_V2][RH_M] + P[RH_W2][RH_M]) - P[RH_V2W2][RH_M];
-    D = det3_impl((const double (*)[3])M);
-    if (!(D != 0.0) || !isfinite(D))
-        return -1;
     for (k = 0; k < 3; k++) {
         double Mk[3][3];
         for (i = 0; i < 3; i++) {
@@ -176,63 +174,100 @@ cumulants_impl(const double P[RH_NMOM][RH_NPART], double s, double a[3])
             Mk[i][2] = M[i][2];
             Mk[i][k] = r[i];
         }
-        a[k] = det3_impl((const double (*)[3])Mk) / D;
+        N[k] = det3_impl((const double (*)[3])Mk);
     }
-    return 0;
+    return det3_impl((const double (*)[3])M);
 }
 
 typedef struct {
     double n, t, l, kappa;
 } rh_params;
 
-/* The energy-partition condition (R3a) s R_V2 - R_W2 at theta, with the
-   cumulants of that theta; its sign says on which side of the root theta
-   lies (negative: below).  NaN if the cumulant system is singular. */
+/* The energy-partition condition (R3a), s R_V2 - R_W2 at theta with the
+   cumulants of that theta, times the determinant D of the cumulant system:
+   D (s R_V2 - R_W2) = s (D P_V2 + P_V2 . N) - (D P_W2 + P_W2 . N) is a
+   polynomial in theta, so a pole of the cumulants is never taken for a
+   change of sign.  The cumulants go to a[] (NaN where D = 0). */
 static double
 partition_impl(const rh_params *p, double theta, double a[3])
 {
-    double P[RH_NMOM][RH_NPART];
+    double P[RH_NMOM][RH_NPART], N[3], fv, fw;
     const double s = theta / p->kappa;
-
-    rates_impl(p->n, p->t, p->l, s, P);
-    if (cumulants_impl((const double (*)[RH_NPART])P, s, a) != 0)
-        return NAN;
-    return s * rate_at_impl((const double (*)[RH_NPART])P, RH_V2, a)
-           - rate_at_impl((const double (*)[RH_NPART])P, RH_W2, a);
-}
-
-/* Bracket the root of (R3a) about theta_0 by halving and doubling, then
-   bisect it to the last bits.  EW_EMAXITER without a bracket,
-   EW_EFAILED if the cumulant system turns singular on the way. */
-static ew_status
-theta_impl(const rh_params *p, double theta0, double *theta, double a[3])
-{
-    double lo = 0.5 * theta0, hi = 2.0 * theta0, flo, fhi;
     int k;
 
-    flo = partition_impl(p, lo, a);
-    for (k = 0; k < EW_ROUGH_HCS_MAXITER && flo > 0.0; k++)
-        flo = partition_impl(p, lo *= 0.5, a);
-    fhi = partition_impl(p, hi, a);
-    for (k = 0; k < EW_ROUGH_HCS_MAXITER && fhi < 0.0; k++)
-        fhi = partition_impl(p, hi *= 2.0, a);
-    if (isnan(flo) || isnan(fhi))
-        return EW_EFAILED;
-    if (flo > 0.0 || fhi < 0.0)
-        return EW_EMAXITER;
+    rates_impl(p->n, p->t, p->l, s, P);
+    {
+        const double D = cumulants_impl((const double (*)[RH_NPART])P, s, N);
+        fv = D * P[RH_V2][RH_M] + N[0] * P[RH_V2][RH_A20]
+             + N[1] * P[RH_V2][RH_A02] + N[2] * P[RH_V2][RH_A11];
+        fw = D * P[RH_W2][RH_M] + N[0] * P[RH_W2][RH_A20]
+             + N[1] * P[RH_W2][RH_A02] + N[2] * P[RH_W2][RH_A11];
+        for (k = 0; k < 3; k++)
+            a[k] = (D != 0.0) ? N[k] / D : NAN;
+    }
+    return s * fv - fw;
+}
+
+/* Bisect the bracket [lo, hi] of (R3a) (flo: the sign at lo) to the last
+   bits. */
+static double
+bisect_impl(const rh_params *p, double lo, double hi, double flo, double a[3])
+{
+    int k;
+
     for (k = 0; k < EW_ROUGH_HCS_MAXITER && hi - lo > 2.0 * DBL_EPSILON * hi;
          k++) {
         const double mid = 0.5 * (lo + hi);
         const double fm = partition_impl(p, mid, a);
-        if (isnan(fm))
-            return EW_EFAILED;
-        if (fm < 0.0)
-            lo = mid;
+        if (fm == 0.0)
+            return mid;
+        if ((fm < 0.0) == (flo < 0.0))
+            lo = mid, flo = fm;
         else
             hi = mid;
     }
-    *theta = 0.5 * (lo + hi);
-    return isnan(partition_impl(p, *theta, a)) ? EW_EFAILED : EW_SUCCESS;
+    return 0.5 * (lo + hi);
+}
+
+/* The root of (R3a) nearest theta_0: steps of a factor EW_RH_STEP outward
+   on both sides of theta_0, the first change of sign found (the
+   polynomial has other roots far from theta_0, which are not the cooling
+   state), then bisection.  EW_EMAXITER without a change of sign within
+   EW_ROUGH_HCS_MAXITER steps (a factor 2^25 either side), EW_EFAILED if
+   the cumulant system is singular at the root. */
+#define EW_RH_STEP 1.0905077326652577     /* 2^(1/8) */
+static ew_status
+theta_impl(const rh_params *p, double theta0, double *theta, double a[3])
+{
+    double lo = theta0, hi = theta0;
+    const double f0 = partition_impl(p, theta0, a);
+    double flo = f0, fhi = f0;
+    int k;
+
+    if (f0 == 0.0) {
+        *theta = theta0;
+    } else {
+        for (k = 0; k < EW_ROUGH_HCS_MAXITER; k++) {
+            const double fu = partition_impl(p, hi * EW_RH_STEP, a);
+            const double fd = partition_impl(p, lo / EW_RH_STEP, a);
+            if (!(fu * fhi > 0.0)) {
+                lo = hi, flo = fhi, hi *= EW_RH_STEP;
+                break;
+            }
+            if (!(fd * flo > 0.0)) {
+                hi = lo, lo /= EW_RH_STEP, flo = fd;
+                break;
+            }
+            hi *= EW_RH_STEP, fhi = fu;
+            lo /= EW_RH_STEP, flo = fd;
+        }
+        if (k == EW_ROUGH_HCS_MAXITER || isnan(flo))
+            return EW_EMAXITER;
+        *theta = bisect_impl(p, lo, hi, flo, a);
+    }
+    partition_impl(p, *theta, a);
+    return (isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]))
+           ? EW_SUCCESS : EW_EFAILED;
 }
 
 static void
@@ -240,6 +275,7 @@ fill_nan_impl(ew_rough_hcs *h)
 {
     h->theta = h->a20 = h->a02 = h->a11 = h->z = NAN;
     h->theta_maxwell = h->z_maxwell = h->zeta_ratio = NAN;
+    h->valid = 0;
 }
 
 /* Smooth spheres: rotation decouples; the <v^4> condition alone gives
@@ -296,6 +332,9 @@ ew_rough_hcs_compute(double e, double beta, double kappa, ew_rough_hcs *h)
         /* z = -R_V2/4: (R5), the units of ew_coefficients.z */
         h->z = -0.25 * rate_at_impl((const double (*)[RH_NPART])P, RH_V2, a);
     }
+    h->valid = fabs(h->a20) <= EW_ROUGH_HCS_CUMULANT_MAX
+               && (beta == -1.0 || (fabs(h->a02) <= EW_ROUGH_HCS_CUMULANT_MAX
+                                    && fabs(h->a11) <= EW_ROUGH_HCS_CUMULANT_MAX));
     /* delta'/delta at equal total energy (R6) */
     h->zeta_ratio = (c.z > 0.0)
         ? (h->z / c.z) * sqrt((1.0 + c.theta) / (1.0 + h->theta)) : NAN;

@@ -3,7 +3,8 @@
  * spheres (csrc/closure/rough_hcs.c).
  *
  * _core.rough_hcs(e, beta, kappa) ->
- *     (theta, a20, a02, a11, z, theta_maxwell, z_maxwell, zeta_ratio, status)
+ *     (theta, a20, a02, a11, z, theta_maxwell, z_maxwell, zeta_ratio, valid,
+ *      status)
  *
  * Out-of-domain input gives NaN and its status; the Python layer validates
  * and raises before it calls this.
@@ -30,7 +31,8 @@ rough_hcs_loop(char **args, const npy_intp *dims, const npy_intp *steps,
                                      r.zeta_ratio};
         for (k = 0; k < RH_NOUT; k++)
             *(double *)(args[3 + k] + i * steps[3 + k]) = out[k];
-        *(int *)(args[3 + RH_NOUT] + i * steps[3 + RH_NOUT]) = (int)st;
+        *(int *)(args[3 + RH_NOUT] + i * steps[3 + RH_NOUT]) = r.valid;
+        *(int *)(args[4 + RH_NOUT] + i * steps[4 + RH_NOUT]) = (int)st;
     }
 }
 
@@ -40,9 +42,17 @@ ew_py_add_rough(PyObject *m)
     static const char types[] = {
         NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE,
         NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE,
-        NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_INT};
+        NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_INT, NPY_INT};
+    PyObject *v;
 
-    return ew_py_add_ufunc(m, "rough_hcs", rough_hcs_loop, 3, RH_NOUT + 1,
+    if (ew_py_add_ufunc(m, "rough_hcs", rough_hcs_loop, 3, RH_NOUT + 2,
         types, "rough_hcs(e, beta, kappa) -> (theta, a20, a02, a11, z, "
-        "theta_maxwell, z_maxwell, zeta_ratio, status)");
+        "theta_maxwell, z_maxwell, zeta_ratio, valid, status)") < 0)
+        return -1;
+    v = PyFloat_FromDouble(EW_ROUGH_HCS_CUMULANT_MAX);
+    if (v == NULL || PyModule_AddObject(m, "ROUGH_HCS_CUMULANT_MAX", v) < 0) {
+        Py_XDECREF(v);
+        return -1;
+    }
+    return 0;
 }
