@@ -82,6 +82,15 @@ run_closure(void *ctx, ew_status *st)
 }
 
 static int
+run_rough_hcs(void *ctx, ew_status *st)
+{
+    ew_rough_hcs h;
+    (void)ctx;
+    *st = ew_rough_hcs_compute(0.9, 0.5, 0.4, &h);
+    return isfinite(h.theta) && h.valid;
+}
+
+static int
 run_beta_min(void *ctx, ew_status *st)
 {
     double b = 0.0;
@@ -506,6 +515,7 @@ main(void)
         {"ew_coefficients_compute", run_closure, NULL, NULL, NULL},
         {"pointwise kernels", run_kernels, NULL, NULL, NULL},
         {"ew_beta_min", run_beta_min, NULL, NULL, NULL},
+        {"ew_rough_hcs_compute", run_rough_hcs, NULL, NULL, NULL},
         {"ew_x_max", run_x_max, NULL, NULL, NULL},
         {"ew_escape", run_escape, NULL, NULL, NULL},
         {"ew_composite_energy", run_composite, (void *)&energy, NULL, NULL},
