@@ -138,3 +138,30 @@ def test_particles_side_with_sonine_at_e085_beta0():
     s = expwave.rough_hcs(0.85, 0.0, 0.4)
     assert err < 0.003
     assert abs(th - s.theta) < 0.3 * abs(th - s.theta_maxwell)
+
+
+@pytest.mark.verify
+@pytest.mark.parametrize("case", CASES)
+def test_particles_against_sonine(case):
+    # 16 replicas of 1e5 (docs/dsmc.md, "Against the Sonine theory": the
+    # error of T_rot/T_tr is about 0.07 %, of delta'/delta 0.05 %).  Where the
+    # Sonine and Maxwellian states differ by more than 1 %, the theory
+    # accounts for at least 65 % of the particles' departure from the
+    # Maxwellian in both numbers; at (0.7, 0.9) it agrees within 0.2 %; its
+    # a20 is the particles' within 0.0015 everywhere
+    e, beta, kappa = case
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", expwave.ClosureWarning)
+        h = expwave.dsmc_homogeneous(e, beta, kappa, t=np.arange(0.0, 20.001, 0.5),
+                                     particles=100000, replicas=16, seed=41)
+    sel = h.t >= 8
+    theta = (h.samples["T_rot"][:, sel] / h.samples["T_tr"][:, sel]).mean(axis=1).mean()
+    a20 = h.samples["a2"][:, sel].mean()
+    d = h.cooling_rate(t_min=8)[0] / h.params["delta"]
+    s = expwave.rough_hcs(*case)
+    assert abs(a20 - s.a20) < 0.0015
+    if abs(s.theta / s.theta_maxwell - 1) > 0.01:
+        assert abs(theta - s.theta) < 0.35 * abs(theta - s.theta_maxwell)
+        assert abs(d - s.zeta_ratio) < 0.35 * abs(d - 1)
+    else:
+        assert abs(theta / s.theta - 1) < 0.002 and abs(d - s.zeta_ratio) < 0.002
