@@ -119,7 +119,7 @@ ew_status ew_beta_min_iter(double e, double kappa, double relax_min,
    distribution (R1) of docs/closure.md, "The rough homogeneous cooling
    state beyond the Maxwellian" (Santos, Kremer & dos Santos 2011; Vega
    Reyes, Santos & Kremer 2014).  Rates in the units of ew_coefficients.z. */
-#define EW_ROUGH_HCS_MAXITER 200   /* bracket steps and bisections          */
+#define EW_ROUGH_HCS_MAXITER 200   /* search steps, and bisections          */
 /* The linearisation drops every product a_i a_j: the state is reported as
    valid where no |a| exceeds this. */
 #define EW_ROUGH_HCS_CUMULANT_MAX 0.5
@@ -144,9 +144,10 @@ typedef struct {
    arguments outside the closure's ranges (e in (0, 1], beta in [-1, 1],
    kappa in (0, 2/3]) or NaN; EW_EINVAL for h = NULL.  beta = -1 (smooth)
    gives theta = 0, van Noije & Ernst's a20 and a02 = a11 = NaN (no spin).
-   EW_EMAXITER (no bracket of theta in EW_ROUGH_HCS_MAXITER halvings or
-   doublings of theta_0) or EW_EFAILED (a singular cumulant system) leave
-   the results NaN. */
+   theta is the root nearest theta_0, searched outward in steps of 2^(1/8);
+   EW_EMAXITER (no root within EW_ROUGH_HCS_MAXITER steps either side) or
+   EW_EFAILED (a singular cumulant system at the root) leave the results
+   NaN. */
 ew_status ew_rough_hcs_compute(double e, double beta, double kappa,
                                ew_rough_hcs *h);
 
