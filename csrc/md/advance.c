@@ -5,8 +5,8 @@
 #include "md/md_impl.h"
 
 /* Move i along its straight path to time t. */
-static void
-sync_impl(ew_md_workspace *w, uint32_t i, double t)
+void
+md_sync(ew_md_workspace *w, uint32_t i, double t)
 {
     md_position(w, i, t, w->p[i].r);
     w->p[i].tp = t;
@@ -22,8 +22,8 @@ collide_impl(ew_md_workspace *w, uint32_t i, uint32_t j, double t)
     double k0, k1;
     const ew_dsmc_rule *rule = &w->rule;
     int k;
-    sync_impl(w, i, t);
-    sync_impl(w, j, t);
+    md_sync(w, i, t);
+    md_sync(w, j, t);
     for (k = 0; k < 3; k++)
         dr[k] = w->p[j].r[k] - w->p[i].r[k];
     md_image(w, dr);
@@ -41,7 +41,7 @@ collide_impl(ew_md_workspace *w, uint32_t i, uint32_t j, double t)
     }
     k0 = vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]
          + vj[0] * vj[0] + vj[1] * vj[1] + vj[2] * vj[2];
-    ew_dsmc_collide(rule, nrm, vi, vj, &w->W[3 * i], &w->W[3 * j]);
+    w->dissipated += ew_dsmc_collide(rule, nrm, vi, vj, &w->W[3 * i], &w->W[3 * j]);
     k1 = vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]
          + vj[0] * vj[0] + vj[1] * vj[1] + vj[2] * vj[2];
     w->Kint += w->K * (t - w->t_last);
@@ -58,28 +58,39 @@ collide_impl(ew_md_workspace *w, uint32_t i, uint32_t j, double t)
 }
 
 /* i crosses face f of its cell at time t: it joins the neighbour cell,
-   its position shifted by the period when it leaves the box. */
-static void
+   its position shifted by the period when it leaves the box; in the
+   column's x the grid grows first when i leaves it (EW_ENOMEM if it
+   cannot). */
+static ew_status
 cross_impl(ew_md_workspace *w, uint32_t i, int f, double t)
 {
-    uint32_t nc = w->nc, cell = w->p[i].cell, k[3];
+    uint32_t k[3], n[3];
     int d = f / 2;
-    sync_impl(w, i, t);
-    k[0] = cell % nc;
-    k[1] = (cell / nc) % nc;
-    k[2] = cell / (nc * nc);
+    md_sync(w, i, t);
+    if (w->column && d == 0) {
+        md_cell_coords(w, w->p[i].cell, k);
+        if ((f & 1) ? k[0] + 1 == w->nx : k[0] == 0) {
+            ew_status st = md_grow(w, f & 1);
+            if (st != EW_SUCCESS)
+                return st;
+        }
+    }
+    md_cell_coords(w, w->p[i].cell, k);
+    n[0] = w->nx;
+    n[1] = n[2] = w->ny;
     if (f & 1) {
-        if (++k[d] == nc) {
+        if (++k[d] == n[d]) {
             k[d] = 0;
-            w->p[i].r[d] -= w->L;
+            w->p[i].r[d] -= w->Ly;
         }
     } else if (k[d]-- == 0) {
-        k[d] = nc - 1;
-        w->p[i].r[d] += w->L;
+        k[d] = n[d] - 1;
+        w->p[i].r[d] += w->Ly;
     }
     md_cell_remove(w, i);
-    md_cell_insert(w, i, (k[2] * nc + k[1]) * nc + k[0]);
+    md_cell_insert(w, i, (k[2] * w->ny + k[1]) * w->nx + k[0]);
     md_predict_crossed(w, i, f, t);
+    return EW_SUCCESS;
 }
 
 /* Every event up to internal time t1 (an infinite t1: until max_coll);
@@ -98,16 +109,21 @@ md_run(ew_md_workspace *w, double t1, size_t max_coll)
             return EW_EMAXITER;
         w->t = te;
         w->events++;
-        if (p < 0)
-            cross_impl(w, i, -1 - p, te);
-        else if (w->ncoll[p] != w->pcount[i])
+        if (p <= -1 - MD_WALL_HIGH) {
+            md_wall(w, i, -1 - p, te);
+        } else if (p < 0) {
+            ew_status st = cross_impl(w, i, -1 - p, te);
+            if (st != EW_SUCCESS)
+                return st;
+        } else if (w->ncoll[p] != w->pcount[i])
             md_predict(w, i, te);          /* the partner has collided */
         else
             collide_impl(w, i, (uint32_t)p, te);
         if (++w->since_monitor >= w->c.monitor_work) {
             w->since_monitor = 0;
             if (w->c.monitor != NULL
-                && w->c.monitor(w->t - w->t_origin, w->collisions, w->c.monitor_ctx))
+                && w->c.monitor((w->t - w->t_origin) * w->tscale, w->collisions,
+                                w->c.monitor_ctx))
                 return EW_EINTR;
         }
     }
@@ -121,18 +137,18 @@ ew_md_advance(ew_md_workspace *w, double t1)
     if (w == NULL || !w->ready)
         return EW_EINVAL;
     if (w->final)
-        return EW_EMAXITER;
-    ti = t1 + w->t_origin;
+        return (ew_status)w->final;
+    ti = t1 / w->tscale + w->t_origin;
     if (!(isfinite(t1) && ti >= w->t && isfinite(ti)))
         return EW_EDOM;
     st = md_run(w, ti, w->c.max_collisions);
-    if (st == EW_EMAXITER)
-        w->final = 1;
+    if (st == EW_EMAXITER || st == EW_ENOMEM)
+        w->final = (int)st;
     if (st == EW_SUCCESS) {
         w->t = ti;
         w->t_user = t1;      /* exactly, not (t1 + t_origin) - t_origin */
     } else {
-        w->t_user = w->t - w->t_origin;
+        w->t_user = (w->t - w->t_origin) * w->tscale;
     }
     return st;
 }
@@ -176,8 +192,8 @@ ew_md_get_frame(ew_md_workspace *w, ew_md_frame *f)
     f->c4 = s4 / n;
     f->a2 = 0.6 * f->c4 / (f->c2 * f->c2) - 1.0;
     f->interval = dt;
-    f->pressure = dt > 0.0 ? (n / V) * Tm + w->virial / (3.0 * V * dt) : NAN;
-    f->Z = dt > 0.0 ? f->pressure / ((n / V) * Tm) : NAN;
+    f->pressure = dt > 0.0 && !w->column ? (n / V) * Tm + w->virial / (3.0 * V * dt) : NAN;
+    f->Z = dt > 0.0 && !w->column ? f->pressure / ((n / V) * Tm) : NAN;
     f->box = w->L;
     w->virial = 0.0;
     w->Kint = 0.0;
@@ -185,33 +201,59 @@ ew_md_get_frame(ew_md_workspace *w, ew_md_frame *f)
     return EW_SUCCESS;
 }
 
-ew_status
-ew_md_min_distance(const ew_md_workspace *w, double *dmin)
+/* The smallest squared distance from i (at x, time t) to a particle q > i
+   of the cells listed, or of all particles for cells == NULL. */
+static double
+nearest_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
+             const uint32_t *cells, int ncell, double best)
 {
-    uint32_t i, m, cells[27];
+    int m;
+    uint32_t q;
+    for (m = 0; m < (cells == NULL ? 1 : ncell); m++) {
+        q = cells == NULL ? i + 1 : w->head[cells[m]];
+        for (; q != MD_NONE && q < w->n; q = cells == NULL ? q + 1 : w->p[q].next) {
+            double y[3], d2;
+            if (q <= i)
+                continue;
+            md_position(w, q, w->t, y);
+            y[0] -= x[0]; y[1] -= x[1]; y[2] -= x[2];
+            md_image(w, y);
+            d2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+            if (d2 < best)
+                best = d2;
+        }
+    }
+    return best;
+}
+
+static ew_status
+min_distance_impl(const ew_md_workspace *w, double *dmin, int all)
+{
+    uint32_t i, cells[27];
     double best;
     if (w == NULL || dmin == NULL || !w->ready)
         return EW_EINVAL;
-    best = w->cell * w->cell;
+    best = w->cx < w->cy ? w->cx * w->cx : w->cy * w->cy;
     for (i = 0; i < w->n; i++) {
         double x[3];
         md_position(w, i, w->t, x);
-        md_neighbours(w, w->p[i].cell, cells);
-        for (m = 0; m < 27; m++) {
-            uint32_t q = w->head[cells[m]];
-            for (; q != MD_NONE; q = w->p[q].next) {
-                double y[3], d2;
-                if (q <= i)
-                    continue;
-                md_position(w, q, w->t, y);
-                y[0] -= x[0]; y[1] -= x[1]; y[2] -= x[2];
-                md_image(w, y);
-                d2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
-                if (d2 < best)
-                    best = d2;
-            }
-        }
+        if (all)
+            best = nearest_impl(w, i, x, NULL, 0, best);
+        else
+            best = nearest_impl(w, i, x, cells, md_neighbours(w, w->p[i].cell, cells), best);
     }
     *dmin = sqrt(best);
     return EW_SUCCESS;
+}
+
+ew_status
+ew_md_min_distance(const ew_md_workspace *w, double *dmin)
+{
+    return min_distance_impl(w, dmin, 0);
+}
+
+ew_status
+ew_md_min_distance_all(const ew_md_workspace *w, double *dmin)
+{
+    return min_distance_impl(w, dmin, 1);
 }

@@ -75,15 +75,22 @@ md_heap_update(ew_md_workspace *w, uint32_t i, double t)
 }
 
 /* ---- cells ---------------------------------------------------------------- */
+void
+md_cell_coords(const ew_md_workspace *w, uint32_t cell, uint32_t k[3])
+{
+    k[0] = cell % w->nx;
+    k[1] = (cell / w->nx) % w->ny;
+    k[2] = cell / (w->nx * w->ny);
+}
+
 uint32_t
 md_cell_of(const ew_md_workspace *w, const double x[3])
 {
-    uint32_t k[3], d;
-    for (d = 0; d < 3; d++) {
-        double q = floor(x[d] / w->cell);
-        k[d] = q < 0.0 ? 0u : (q >= (double)w->nc ? w->nc - 1 : (uint32_t)q);
-    }
-    return (k[2] * w->nc + k[1]) * w->nc + k[0];
+    double q[3] = {floor((x[0] - w->xlo) / w->cx), floor(x[1] / w->cy), floor(x[2] / w->cy)};
+    uint32_t k[3], d, n[3] = {w->nx, w->ny, w->ny};
+    for (d = 0; d < 3; d++)
+        k[d] = q[d] < 0.0 ? 0u : (q[d] >= (double)n[d] ? n[d] - 1 : (uint32_t)q[d]);
+    return (k[2] * w->ny + k[1]) * w->nx + k[0];
 }
 
 void
@@ -114,13 +121,14 @@ md_position(const ew_md_workspace *w, uint32_t i, double t, double x[3])
 }
 
 /* The nearest image of a displacement between two particles of the box
-   (|d| < L: positions stay within round-off of [0, L)). */
+   (|d| < L: positions stay within round-off of [0, L)); in the column
+   only y and z are periodic. */
 void
 md_image(const ew_md_workspace *w, double d[3])
 {
-    double L = w->L, h = 0.5 * w->L;
+    double L = w->Ly, h = 0.5 * w->Ly;
     int k;
-    for (k = 0; k < 3; k++) {
+    for (k = w->column; k < 3; k++) {
         if (d[k] > h)
             d[k] -= L;
         else if (d[k] < -h)
@@ -128,29 +136,31 @@ md_image(const ew_md_workspace *w, double d[3])
     }
 }
 
-/* The 27 cells around cell (itself included), periodic; nc >= 3 makes
-   them distinct. */
-void
+/* The cells around cell (itself included): 27 in the box (periodic;
+   nx = ny >= 3 makes them distinct), 18 or 27 in the column, whose x
+   layers end at the grid's edges.  Returns their number. */
+int
 md_neighbours(const ew_md_workspace *w, uint32_t cell, uint32_t out[27])
 {
-    uint32_t nc = w->nc, n2 = nc * nc, x = cell % nc, y = (cell / nc) % nc, z = cell / n2;
-    uint32_t xs[3], ys[3], zs[3], d, b, m = 0;
-    xs[0] = x == 0 ? nc - 1 : x - 1;
-    xs[1] = x;
-    xs[2] = x + 1 == nc ? 0 : x + 1;
-    ys[0] = (y == 0 ? nc - 1 : y - 1) * nc;
-    ys[1] = y * nc;
-    ys[2] = (y + 1 == nc ? 0 : y + 1) * nc;
-    zs[0] = (z == 0 ? nc - 1 : z - 1) * n2;
-    zs[1] = z * n2;
-    zs[2] = (z + 1 == nc ? 0 : z + 1) * n2;
+    uint32_t nx = w->nx, ny = w->ny, n2 = nx * ny, k[3], xs[3], ys[3], zs[3];
+    int a, b, d, nxs = 0, m = 0;
+    md_cell_coords(w, cell, k);
+    if (!w->column || k[0] > 0)
+        xs[nxs++] = k[0] == 0 ? nx - 1 : k[0] - 1;
+    xs[nxs++] = k[0];
+    if (!w->column || k[0] + 1 < nx)
+        xs[nxs++] = k[0] + 1 == nx ? 0 : k[0] + 1;
+    ys[0] = (k[1] == 0 ? ny - 1 : k[1] - 1) * nx;
+    ys[1] = k[1] * nx;
+    ys[2] = (k[1] + 1 == ny ? 0 : k[1] + 1) * nx;
+    zs[0] = (k[2] == 0 ? ny - 1 : k[2] - 1) * n2;
+    zs[1] = k[2] * n2;
+    zs[2] = (k[2] + 1 == ny ? 0 : k[2] + 1) * n2;
     for (d = 0; d < 3; d++)
-        for (b = 0; b < 3; b++, m += 3) {
-            uint32_t row = zs[d] + ys[b];
-            out[m] = row + xs[0];
-            out[m + 1] = row + xs[1];
-            out[m + 2] = row + xs[2];
-        }
+        for (b = 0; b < 3; b++)
+            for (a = 0; a < nxs; a++)
+                out[m++] = zs[d] + ys[b] + xs[a];
+    return m;
 }
 
 /* Time from now until |dr + dv t| = 1 for the relative position dr and
@@ -181,31 +191,46 @@ md_pair_time(const double dr[3], const double dv[3])
     return pair_time_impl(dr, dv);
 }
 
-/* The time until i, at x with cell coordinates k, leaves its cell, and
-   through which face (2 d for -d, 2 d + 1 for +d). */
+/* The time until i, at x, leaves its cell, and through which face (2 d
+   for -d, 2 d + 1 for +d, or a wall of the column: MD_WALL_HIGH at x = L,
+   always with a wall and while equilibrating, MD_WALL_LOW at x = 0 while
+   equilibrating, when the grid still starts there). */
 static double
 exit_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
                int *face)
 {
-    uint32_t cell = w->p[i].cell, k[3], d;
-    double best = INFINITY;
-    k[0] = cell % w->nc;
-    k[1] = (cell / w->nc) % w->nc;
-    k[2] = cell / (w->nc * w->nc);
+    uint32_t k[3], d;
+    double best = INFINITY, lo[3], side[3] = {w->cx, w->cy, w->cy};
+    md_cell_coords(w, w->p[i].cell, k);
+    lo[0] = w->xlo + (double)k[0] * w->cx;
+    lo[1] = (double)k[1] * w->cy;
+    lo[2] = (double)k[2] * w->cy;
     *face = 0;
     for (d = 0; d < 3; d++) {
         double u = w->p[i].v[d], s;
+        int f = (int)(2 * d) + (u > 0.0);
         if (u > 0.0)
-            s = ((double)(k[d] + 1) * w->cell - x[d]) / u;
+            s = (d == 0 ? w->xlo + (double)(k[0] + 1) * w->cx : (double)(k[d] + 1) * side[d])
+                - x[d];
         else if (u < 0.0)
-            s = ((double)k[d] * w->cell - x[d]) / u;
+            s = lo[d] - x[d];
         else
             continue;
+        if (d == 0 && w->column) {
+            if (u > 0.0 && k[0] + 1 == w->nx && (w->wall || w->equilibrating)) {
+                s = w->L - x[0];
+                f = MD_WALL_HIGH;
+            } else if (u < 0.0 && k[0] == 0 && w->equilibrating) {
+                s = -x[0];
+                f = MD_WALL_LOW;
+            }
+        }
+        s /= u;
         if (s < 0.0)
             s = 0.0;
         if (s < best) {
             best = s;
-            *face = (int)(2 * d) + (u > 0.0);
+            *face = f;
         }
     }
     return best;
@@ -274,54 +299,93 @@ store_impl(ew_md_workspace *w, uint32_t i, double when, uint32_t j)
     }
 }
 
-/* Predict i's next collision against all 27 cells around it from time t
+/* The earliest collision of i at x with any particle (brute force, for
+   the tests of the cell list). */
+static double
+brute_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3], double t,
+                uint32_t *j)
+{
+    const md_particle *p = w->p;
+    double best = INFINITY;
+    uint32_t q;
+    *j = MD_NONE;
+    for (q = 0; q < w->n; q++) {
+        double dt = t - p[q].tp, dr[3], dv[3], s;
+        int d;
+        if (q == i)
+            continue;
+        for (d = 0; d < 3; d++) {
+            dr[d] = p[q].r[d] + p[q].v[d] * dt - x[d];
+            dv[d] = p[q].v[d] - p[i].v[d];
+        }
+        md_image(w, dr);
+        s = pair_time_impl(dr, dv);
+        if (s < best) {
+            best = s;
+            *j = q;
+        }
+    }
+    return best;
+}
+
+/* Predict i's next collision against all cells around it from time t
    (its position is extrapolated from its own time) and schedule. */
 void
 md_predict(ew_md_workspace *w, uint32_t i, double t)
 {
     double x[3], tc;
     uint32_t j, cells[27];
+    int nn;
     md_position(w, i, t, x);
-    md_neighbours(w, w->p[i].cell, cells);
-    tc = collision_time_impl(w, i, x, t, cells, 27, &j);
+    if (w->c.brute) {
+        tc = brute_time_impl(w, i, x, t, &j);
+    } else {
+        nn = md_neighbours(w, w->p[i].cell, cells);
+        tc = collision_time_impl(w, i, x, t, cells, nn, &j);
+    }
     store_impl(w, i, t + tc, j);
     schedule_impl(w, i, t, x);
 }
 
 /* After i crossed face f into its new cell at time t: unless its stored
    collision has lost its partner (who collided since), only the 9 cells
-   that have just become adjacent can hold an earlier one -- also when
-   none was found: a neighbour that collided since predicted against i
-   itself, and keeps that collision in its own event -- else predict
-   against all 27. */
+   that have just become adjacent (fewer at the x ends of the column's
+   grid) can hold an earlier one -- also when none was found: a neighbour
+   that collided since predicted against i itself, and keeps that
+   collision in its own event -- else predict against all of them. */
 void
 md_predict_crossed(ew_md_workspace *w, uint32_t i, int f, double t)
 {
-    uint32_t nc = w->nc, cell = w->p[i].cell, k[3], c[3][3], cells[9], j, a, b, m = 0;
-    int d = f / 2, e1 = (d + 1) % 3, e2 = (d + 2) % 3, dd;
+    uint32_t nx = w->nx, cell = w->p[i].cell, k[3], c[3][3], cells[9], j, a, b, m = 0;
+    uint32_t n[3] = {w->nx, w->ny, w->ny};
+    int d = f / 2, e1 = (d + 1) % 3, e2 = (d + 2) % 3, dd, ok[3][3];
     double x[3], tc;
-    if (w->cpart[i] >= 0 && w->ncoll[w->cpart[i]] != w->pcount[i]) {
+    if (w->c.brute || (w->cpart[i] >= 0 && w->ncoll[w->cpart[i]] != w->pcount[i])) {
         md_predict(w, i, t);
         return;
     }
-    k[0] = cell % nc;
-    k[1] = (cell / nc) % nc;
-    k[2] = cell / (nc * nc);
+    md_cell_coords(w, cell, k);
     for (dd = 0; dd < 3; dd++) {
-        c[dd][0] = k[dd] == 0 ? nc - 1 : k[dd] - 1;
+        int open = w->column && dd == 0;
+        c[dd][0] = k[dd] == 0 ? n[dd] - 1 : k[dd] - 1;
         c[dd][1] = k[dd];
-        c[dd][2] = k[dd] + 1 == nc ? 0 : k[dd] + 1;
+        c[dd][2] = k[dd] + 1 == n[dd] ? 0 : k[dd] + 1;
+        ok[dd][0] = !open || k[dd] > 0;
+        ok[dd][1] = 1;
+        ok[dd][2] = !open || k[dd] + 1 < n[dd];
     }
     for (b = 0; b < 3; b++)
         for (a = 0; a < 3; a++) {
-            uint32_t q[3];
-            q[d] = c[d][(f & 1) ? 2 : 0];
+            uint32_t q[3], s = (f & 1) ? 2 : 0;
+            if (!ok[d][s] || !ok[e1][a] || !ok[e2][b])
+                continue;
+            q[d] = c[d][s];
             q[e1] = c[e1][a];
             q[e2] = c[e2][b];
-            cells[m++] = (q[2] * nc + q[1]) * nc + q[0];
+            cells[m++] = (q[2] * w->ny + q[1]) * nx + q[0];
         }
     md_position(w, i, t, x);
-    tc = collision_time_impl(w, i, x, t, cells, 9, &j);
+    tc = collision_time_impl(w, i, x, t, cells, (int)m, &j);
     if (j != MD_NONE && t + tc < w->ctime[i])
         store_impl(w, i, t + tc, j);
     schedule_impl(w, i, t, x);

@@ -1,6 +1,7 @@
 /*
  * ew_md.h -- event-driven molecular dynamics of inelastic rough hard
- * spheres in a periodic cubic box (the homogeneous state).
+ * spheres in a periodic cubic box (the homogeneous state) or in a column
+ * open to vacuum (the expansion wave).
  *
  * Units: the sphere diameter sigma = 1 and mass m = 1; temperatures are
  * the variance of one velocity component, T_tr = (1/3) <|v|^2> (the mean
@@ -48,6 +49,23 @@ extern "C" {
 #define EW_MD_SCALE_MAX 1e100
 #define EW_MD_RSA_TRIES 1000          /* insertion attempts per particle     */
 
+/* The column: side of the square cross-section in sigma (the default gives
+   400 particles per unit of h, the DSMC's EW_DSMC_DENSITY), its range
+   (3 cells of at least sigma; the upper end keeps the cell count of one
+   layer within 32 bits), and particles per output bin (EW_DSMC_BIN). */
+#define EW_MD_WIDTH 20.0
+#define EW_MD_WIDTH_MIN 3.0
+#define EW_MD_WIDTH_MAX 1000.0
+#define EW_MD_BIN 25
+#define EW_MD_BIN_MIN 2
+
+typedef enum {
+    EW_MD_BOX = 0,            /* periodic cube of side L                 */
+    EW_MD_WALL = 1,           /* column, specular wall at x = column     */
+    EW_MD_VACUUM = 2,         /* column, vacuum on both sides            */
+    EW_MD_GEOMETRY_COUNT
+} ew_md_geometry;
+
 typedef int (*ew_md_monitor_fn)(double t, size_t collisions, void *ctx);
 
 typedef struct {
@@ -62,14 +80,24 @@ typedef struct {
     size_t max_collisions;   /* EW_EMAXITER beyond this after t = 0 (0: none) */
     ew_md_monitor_fn monitor; void *monitor_ctx;
     size_t monitor_work;     /* events between monitor calls                */
+    /* the column (geometry EW_MD_WALL or EW_MD_VACUUM) */
+    ew_md_geometry geometry;
+    double width;            /* side W of the cross-section, sigma          */
+    size_t bin_particles;    /* particles per output bin                    */
+    double t_end;            /* last output time, units of (7): ew_md_bytes
+                                counts the grid the front needs by then     */
+    int brute;               /* 1: predict against every particle (tests)   */
 } ew_md_config;
 
 /* Defaults: smooth elastic (e = 1, beta = -1, kappa = 0.4), phi = 0.1,
    EW_MD_PARTICLES, T_tr0 = 1, theta0 = 1, t_c = 0, EW_MD_EQUILIBRATE, seed
-   1, no collision limit, a monitor call every 2^20 events. */
+   1, no collision limit, a monitor call every 2^20 events; the box, and
+   for a column EW_MD_WIDTH, EW_MD_BIN, t_end = 0, no brute force. */
 void ew_md_config_init(ew_md_config *c);
 
-/* EW_SUCCESS, EW_EINVAL (NULL, counts) or EW_EDOM (a real out of range). */
+/* EW_SUCCESS, EW_EINVAL (NULL, counts, geometry) or EW_EDOM (a real out of
+   range; for a column also phi above EW_MD_RSA_MAX, a column shorter
+   than sigma or t_end outside [0, 1e300]). */
 ew_status ew_md_config_check(const ew_md_config *c);
 
 /* ---- the workspace --------------------------------------------------------- */
@@ -80,7 +108,9 @@ typedef struct ew_md_workspace ew_md_workspace;
 ew_md_workspace *ew_md_alloc(const ew_md_config *c, ew_status *status);
 void ew_md_free(ew_md_workspace *w);
 
-/* Bytes ew_md_alloc allocates for c (counts clamped to the limits). */
+/* Bytes ew_md_alloc allocates for c (counts clamped to the limits); for a
+   column also the cells the grid grows to while the front, at eight
+   thermal speeds sqrt(T_tr0), moves away until t_end. */
 size_t ew_md_bytes(const ew_md_config *c);
 
 /* The initial state: positions by random sequential addition (phi <=
@@ -96,7 +126,8 @@ ew_status ew_md_init(ew_md_workspace *w);
 /* Process every event up to t1 (>= the current time, finite) and stop the
    clock at t1.  EW_SUCCESS, EW_EINVAL (NULL, not initialised), EW_EDOM (t1),
    EW_EINTR (the monitor asked to stop; can be resumed), EW_EMAXITER (past
-   max_collisions; final). */
+   max_collisions; final), EW_ENOMEM (the column's grid could not grow;
+   final).  For a column t1 is in the units of (7) (below). */
 ew_status ew_md_advance(ew_md_workspace *w, double t1);
 
 typedef struct {
@@ -122,8 +153,53 @@ typedef struct {
 ew_status ew_md_get_frame(ew_md_workspace *w, ew_md_frame *f);
 
 /* The smallest centre distance (units of sigma) over pairs in neighbouring
-   cells at the current time (at least the cell side if there is none). */
+   cells at the current time (at least the cell side if there is none);
+   the same over every pair, O(N^2), for tests. */
 ew_status ew_md_min_distance(const ew_md_workspace *w, double *d);
+ew_status ew_md_min_distance_all(const ew_md_workspace *w, double *d);
+
+/* ---- the column -------------------------------------------------------- *
+ * N spheres in a column periodic in y and z (square cross-section of side
+ * W = width) fill 0 <= x <= X_c, X_c = N (pi/6) / (phi W^2), at solid
+ * fraction phi: random sequential addition (phi <= EW_MD_RSA_MAX),
+ * Maxwellian velocities and rotations as in the box.  Vacuum is at x < 0;
+ * at x = X_c a specular wall reflects the centres (EW_MD_WALL: its surface
+ * is sigma/2 beyond), or vacuum (EW_MD_VACUUM).  The equilibrating
+ * collisions run between walls at x = 0 and X_c; then the mean velocity is
+ * removed, the temperatures are restored exactly, and the clock starts
+ * with vacuum at x < 0 (and beyond X_c for EW_MD_VACUUM).  The cell grid grows by layers whenever a particle leaves it,
+ * so every particle is always in a cell and no pair is missed.
+ *
+ * Units of the column are those of (7) in ew_md_advance and the column
+ * frame: lengths in 1/(n_0 sigma^2), so sigma = n_0 sigma^3 = 6 phi/pi,
+ * velocities in the caller's unit of sqrt(T_tr0) (a_0 when T_tr0 =
+ * 1/gamma), times in the length over that velocity, the mass coordinate h
+ * in particles per sigma^2 of cross-section. */
+typedef struct {
+    size_t index;            /* frames taken so far                          */
+    double t;                /* the output time                              */
+    size_t nbins;
+    const double *h, *dh;    /* bins of bin_particles particles sorted in x,
+                                from the vacuum side, as ew_dsmc_frame: mass
+                                coordinate of the centre, mass              */
+    const double *X;         /* mean position                                */
+    const double *rho;       /* (n_b - 1) w / length: unbiased density       */
+    const double *u;         /* mean x velocity                              */
+    const double *T_xx, *T_tr, *T_rot; /* unbiased variances, kappa <W_i^2>  */
+    double kinetic;          /* (1/2) sum m_b (ubar^2 - s_x^2/n_b)           */
+    double kinetic_naive;    /* (1/2) sum m_b ubar^2                         */
+    double momentum;         /* -(sum w v_x - its value at t = 0)            */
+    double kinetic_total;    /* sum w ((1/2)|v|^2 + (1/2) kappa |W|^2)       */
+    double dissipated;       /* energy lost in collisions since t = 0        */
+    double wall_impulse;     /* momentum the wall gave (toward -x)           */
+    double front;            /* position of the leftmost particle            */
+    size_t collisions, elastic, events;  /* since t = 0, as ew_md_frame     */
+    double grid_low;         /* low x edge of the cell grid                  */
+} ew_md_column_frame;
+
+/* The column's state now; the arrays point into the workspace, valid
+   until the next call.  EW_EINVAL (NULL, not initialised, the box). */
+ew_status ew_md_get_column_frame(ew_md_workspace *w, ew_md_column_frame *f);
 
 #ifdef __cplusplus
 }

@@ -6,7 +6,9 @@
  *   events.c     the heap, the cell list, the prediction of one particle's
  *                next event;
  *   advance.c    processing of events (collision, cell crossing, stale
- *                event), ew_md_advance, the frame and the overlap check.
+ *                event), ew_md_advance, the frame and the overlap check;
+ *   column.c     the column: its geometry, the growth of its grid, the
+ *                wall events, its initial state and its frame.
  *
  * Storage is by particle i in [0, N): p[i] holds the position r valid
  * at the particle's own time tp (lazy update: r(t) = r + v (t - tp)),
@@ -16,7 +18,11 @@
  * particle i is (its time in the heap, partner[i], pcount[i]): a
  * collision with partner >= 0, valid while ncoll[partner] == pcount[i],
  * or (partner = -1 - face) the crossing of face 0..5 (-x, +x, -y, +y,
- * -z, +z) of its cell.  The earliest collision found (ctime[i], cpart[i]
+ * -z, +z) of its cell, or the hit of the wall at x = X_c (face
+ * MD_WALL_HIGH) or, while equilibrating, x = 0 (MD_WALL_LOW).
+ *
+ * Cells: nx along x (the box: periodic; the column: from x = xlo, grown
+ * at either end), ny along y and z (periodic), index (kz ny + ky) nx + kx.  The earliest collision found (ctime[i], cpart[i]
  * or -1, pcount[i]) is kept while a crossing comes first, so that a
  * crossing searches only the newly adjacent cells.  hk[] is the 4-ary
  * heap of the N events (time, particle), hpos[i] the place of i's in it.
@@ -34,6 +40,9 @@
 #define MD_CELLS_MAX 6.0          /* cells per particle at most           */
 #define MD_ARITY 4                /* children of a heap node              */
 #define MD_LINE 64                /* bytes of a cache line                */
+#define MD_WALL_HIGH 6            /* event faces of the column's walls    */
+#define MD_WALL_LOW 7
+#define MD_GROW_MIN 16            /* layers added to the grid at least    */
 
 /* What a prediction reads of a neighbour, in one 64-byte line (the
    array is aligned to 64 bytes): the cell and the next particle of the
@@ -51,12 +60,23 @@ typedef struct {
     uint32_t id;
 } md_hnode;
 
+/* A particle's x and index, sorted for the column's frame. */
+typedef struct {
+    double x;
+    uint32_t id, pad;
+} md_key;
+
 struct ew_md_workspace {
     ew_md_config c;
     ew_dsmc_rule rule, elastic;   /* the configured rule; e = 1 smooth   */
     ew_dsmc_rng rng;
-    uint32_t n, nc;               /* particles, cells per side            */
-    double L, cell;               /* box side, cell side                  */
+    uint32_t n, nc;               /* particles, cells per side (box)      */
+    double L, cell;               /* box side (column: X_c), cell side    */
+    uint32_t nx, ny;              /* cells along x, along y and z         */
+    double cx, cy, xlo, Ly;       /* cell sides, grid's low x, period y z */
+    int column, wall;             /* a column; its wall at x = L          */
+    double tscale;                /* user time per internal time: 1 for
+                                     the box, sigma in (7) for a column   */
     md_particle *p;
     void *pmem;                   /* the allocation p is aligned within   */
     double *W, *tlast;
@@ -73,6 +93,11 @@ struct ew_md_workspace {
     size_t collisions, elastic_collisions, events, frames, since_monitor;
     /* pressure: since the last frame */
     double virial, K, Kint, t_last, t_frame;
+    /* the column: bookkeeping since t = 0 and the frame's storage */
+    double dissipated, wall_impulse, p0;
+    md_key *key;
+    double *bins;                 /* 8 arrays of nbins                    */
+    size_t nbins;
 };
 
 /* events.c */
@@ -83,12 +108,22 @@ void md_cell_insert(ew_md_workspace *w, uint32_t i, uint32_t cell);
 void md_cell_remove(ew_md_workspace *w, uint32_t i);
 void md_position(const ew_md_workspace *w, uint32_t i, double t, double x[3]);
 void md_image(const ew_md_workspace *w, double d[3]);
-void md_neighbours(const ew_md_workspace *w, uint32_t cell, uint32_t out[27]);
+int md_neighbours(const ew_md_workspace *w, uint32_t cell, uint32_t out[27]);
+void md_cell_coords(const ew_md_workspace *w, uint32_t cell, uint32_t k[3]);
 double md_pair_time(const double dr[3], const double dv[3]);
 void md_predict(ew_md_workspace *w, uint32_t i, double t);
 void md_predict_crossed(ew_md_workspace *w, uint32_t i, int face, double t);
 
 /* advance.c */
 ew_status md_run(ew_md_workspace *w, double t1, size_t max_coll);
+void md_sync(ew_md_workspace *w, uint32_t i, double t);
+
+/* column.c */
+void md_column_geometry(const ew_md_config *c, double *L, uint32_t *nx, uint32_t *ny);
+size_t md_column_extra_bytes(const ew_md_config *c);
+ew_status md_column_alloc(ew_md_workspace *w);
+void md_column_start(ew_md_workspace *w);
+ew_status md_grow(ew_md_workspace *w, int high);
+void md_wall(ew_md_workspace *w, uint32_t i, int face, double t);
 
 #endif /* EW_MD_IMPL_H */

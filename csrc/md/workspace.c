@@ -22,6 +22,27 @@ ew_md_config_init(ew_md_config *c)
     c->equilibrate = EW_MD_EQUILIBRATE;
     c->seed[0] = 1;
     c->monitor_work = (size_t)1 << 20;
+    c->geometry = EW_MD_BOX;
+    c->width = EW_MD_WIDTH;
+    c->bin_particles = EW_MD_BIN;
+}
+
+/* The column's own checks: its width, bins, t_end, phi within random
+   addition, a length of at least sigma and a grid within 32-bit cells. */
+static ew_status
+column_check_impl(const ew_md_config *c)
+{
+    double L;
+    uint32_t nx, ny;
+    if (c->bin_particles < EW_MD_BIN_MIN || c->bin_particles > c->particles)
+        return EW_EINVAL;
+    if (!(c->width >= EW_MD_WIDTH_MIN && c->width <= EW_MD_WIDTH_MAX)
+        || !(c->phi <= EW_MD_RSA_MAX) || !(c->t_end >= 0.0 && c->t_end <= 1e300))
+        return EW_EDOM;
+    md_column_geometry(c, &L, &nx, &ny);
+    if (!(L >= 1.0) || (double)nx * ny * ny > 2147483648.0)
+        return EW_EDOM;
+    return EW_SUCCESS;
 }
 
 ew_status
@@ -31,7 +52,8 @@ ew_md_config_check(const ew_md_config *c)
     if (c == NULL)
         return EW_EINVAL;
     if (c->particles < EW_MD_PARTICLES_MIN || c->particles > EW_MD_PARTICLES_MAX
-        || c->equilibrate > EW_MD_EQUILIBRATE_MAX || c->monitor_work == 0)
+        || c->equilibrate > EW_MD_EQUILIBRATE_MAX || c->monitor_work == 0
+        || (unsigned)c->geometry >= EW_MD_GEOMETRY_COUNT)
         return EW_EINVAL;
     if ((c->seed[0] | c->seed[1] | c->seed[2] | c->seed[3]) == 0)
         return EW_EDOM;
@@ -40,6 +62,11 @@ ew_md_config_check(const ew_md_config *c)
         || !(c->theta0 >= 0.0 && c->theta0 <= EW_MD_SCALE_MAX)
         || !(c->t_c >= 0.0 && c->t_c <= EW_MD_TC_MAX))
         return EW_EDOM;
+    if (c->geometry != EW_MD_BOX) {
+        ew_status st = column_check_impl(c);
+        if (st != EW_SUCCESS)
+            return st;
+    }
     return ew_dsmc_rule_init(&rule, c->e, c->beta, c->kappa);
 }
 
@@ -59,25 +86,59 @@ geometry_impl(const ew_md_config *c, double *L, uint32_t *nc)
     *nc = (uint32_t)m;
 }
 
+/* The workspace's geometry, box or column. */
+static void
+geometry_impl_all(ew_md_workspace *w)
+{
+    const ew_md_config *c = &w->c;
+    if (c->geometry == EW_MD_BOX) {
+        geometry_impl(c, &w->L, &w->nc);
+        w->cell = w->L / (double)w->nc;
+        w->nx = w->ny = w->nc;
+        w->cx = w->cy = w->cell;
+        w->Ly = w->L;
+        w->tscale = 1.0;
+    } else {
+        md_column_geometry(c, &w->L, &w->nx, &w->ny);
+        w->cx = w->L / (double)w->nx;
+        w->cy = c->width / (double)w->ny;
+        w->Ly = c->width;
+        w->cell = w->cx < w->cy ? w->cx : w->cy;
+        w->column = 1;
+        w->wall = c->geometry == EW_MD_WALL;
+        w->tscale = 6.0 * c->phi / MD_PI;       /* sigma in units of (7) */
+    }
+    w->xlo = 0.0;
+}
+
 size_t
 ew_md_bytes(const ew_md_config *c)
 {
     ew_md_config k = *c;
     double L;
     uint32_t nc;
-    size_t n;
+    size_t n, base;
     if (k.particles < EW_MD_PARTICLES_MIN)
         k.particles = EW_MD_PARTICLES_MIN;
     if (k.particles > EW_MD_PARTICLES_MAX)
         k.particles = EW_MD_PARTICLES_MAX;
     if (!(k.phi > 0.0 && k.phi <= EW_MD_PHI_MAX))
         k.phi = EW_MD_PHI_MAX;
-    geometry_impl(&k, &L, &nc);
     n = k.particles;
-    return sizeof(ew_md_workspace) + 2 * MD_LINE
+    base = sizeof(ew_md_workspace) + 2 * MD_LINE
            + n * (sizeof(md_particle) + sizeof(md_hnode) + 5 * sizeof(double)
-                  + 2 * sizeof(uint64_t) + 2 * sizeof(int32_t) + sizeof(uint32_t))
-           + (size_t)nc * nc * nc * sizeof(uint32_t);
+                  + 2 * sizeof(uint64_t) + 2 * sizeof(int32_t) + sizeof(uint32_t));
+    if (k.geometry != EW_MD_BOX) {
+        if (!(k.width >= EW_MD_WIDTH_MIN && k.width <= EW_MD_WIDTH_MAX))
+            k.width = EW_MD_WIDTH_MIN;
+        if (!(k.t_end >= 0.0 && k.t_end <= 1e300))
+            k.t_end = 1e300;
+        if (!(k.T_tr0 >= EW_MD_SCALE_MIN && k.T_tr0 <= EW_MD_SCALE_MAX))
+            k.T_tr0 = EW_MD_SCALE_MAX;
+        return base + md_column_extra_bytes(&k);
+    }
+    geometry_impl(&k, &L, &nc);
+    return base + (size_t)nc * nc * nc * sizeof(uint32_t);
 }
 
 void
@@ -93,6 +154,8 @@ ew_md_free(ew_md_workspace *w)
     free(w->hmem);
     free(w->hpos);
     free(w->head);
+    free(w->key);
+    free(w->bins);
     free(w);
 }
 
@@ -115,8 +178,7 @@ ew_md_alloc(const ew_md_config *c, ew_status *status)
     w->c = *c;
     n = c->particles;
     w->n = (uint32_t)n;
-    geometry_impl(c, &w->L, &w->nc);
-    w->cell = w->L / (double)w->nc;
+    geometry_impl_all(w);
     w->pmem = malloc(n * sizeof(md_particle) + MD_LINE);
     w->W = malloc(3 * n * sizeof(double));
     w->ctime = malloc(2 * n * sizeof(double));
@@ -124,8 +186,8 @@ ew_md_alloc(const ew_md_config *c, ew_status *status)
     w->partner = malloc(2 * n * sizeof(int32_t));
     w->hmem = malloc(n * sizeof(md_hnode) + MD_LINE);
     w->hpos = malloc(n * sizeof(uint32_t));
-    w->head = malloc((size_t)w->nc * w->nc * w->nc * sizeof(uint32_t));
-    if (w->pmem == NULL || w->W == NULL || w->ctime == NULL || w->ncoll == NULL || w->partner == NULL
+    w->head = malloc((size_t)w->nx * w->ny * w->ny * sizeof(uint32_t));
+    if ((w->column && md_column_alloc(w) != EW_SUCCESS) || w->pmem == NULL || w->W == NULL || w->ctime == NULL || w->ncoll == NULL || w->partner == NULL
         || w->hmem == NULL || w->hpos == NULL || w->head == NULL) {
         ew_md_free(w);
         if (status != NULL)
@@ -153,9 +215,9 @@ ew_md_alloc(const ew_md_config *c, ew_status *status)
 static int
 overlaps_impl(const ew_md_workspace *w, const double x[3])
 {
-    uint32_t cells[27], m;
-    md_neighbours(w, md_cell_of(w, x), cells);
-    for (m = 0; m < 27; m++) {
+    uint32_t cells[27];
+    int m, nn = md_neighbours(w, md_cell_of(w, x), cells);
+    for (m = 0; m < nn; m++) {
         uint32_t q = w->head[cells[m]];
         for (; q != MD_NONE; q = w->p[q].next) {
             double d[3] = {w->p[q].r[0] - x[0], w->p[q].r[1] - x[1],
@@ -181,8 +243,8 @@ place_random_impl(ew_md_workspace *w)
             if (tries++ == EW_MD_RSA_TRIES * (size_t)w->n)
                 return EW_EFAILED;
             x[0] = w->L * ew_dsmc_rng_uniform(&w->rng);
-            x[1] = w->L * ew_dsmc_rng_uniform(&w->rng);
-            x[2] = w->L * ew_dsmc_rng_uniform(&w->rng);
+            x[1] = w->Ly * ew_dsmc_rng_uniform(&w->rng);
+            x[2] = w->Ly * ew_dsmc_rng_uniform(&w->rng);
         } while (overlaps_impl(w, x));
         md_cell_insert(w, i, md_cell_of(w, x));
     }
@@ -224,7 +286,7 @@ place_lattice_impl(ew_md_workspace *w)
 static void
 renumber_impl(ew_md_workspace *w)
 {
-    uint32_t ncells = w->nc * w->nc * w->nc, c, i, k = 0;
+    uint32_t ncells = w->nx * w->ny * w->ny, c, i, k = 0;
     int d;
     for (c = 0; c < ncells; c++)
         for (i = w->head[c]; i != MD_NONE; i = w->p[i].next, k++)
@@ -284,7 +346,12 @@ ew_md_init(ew_md_workspace *w)
     uint32_t i, ncells;
     if (w == NULL)
         return EW_EINVAL;
-    ncells = w->nc * w->nc * w->nc;
+    if (w->column) {             /* a grid grown by an earlier run shrinks */
+        double L;
+        md_column_geometry(&w->c, &L, &w->nx, &w->ny);
+        w->xlo = 0.0;
+    }
+    ncells = w->nx * w->ny * w->ny;
     for (i = 0; i < ncells; i++)
         w->head[i] = MD_NONE;
     w->t = 0.0;
@@ -301,6 +368,7 @@ ew_md_init(ew_md_workspace *w)
         w->K += 0.5 * (w->p[i].v[0] * w->p[i].v[0] + w->p[i].v[1] * w->p[i].v[1]
                        + w->p[i].v[2] * w->p[i].v[2]);
     }
+    w->equilibrating = w->c.equilibrate > 0;    /* the column's walls at 0 */
     md_heap_build(w);
     for (i = 0; i < w->n; i++)
         md_predict(w, i, 0.0);
@@ -308,16 +376,18 @@ ew_md_init(ew_md_workspace *w)
     w->ready = 1;
     w->final = 0;
     if (w->c.equilibrate > 0) {
-        w->equilibrating = 1;
         st = md_run(w, INFINITY, w->c.equilibrate * (size_t)w->n);
-        w->equilibrating = 0;
         if (st != EW_SUCCESS && st != EW_EMAXITER) {
+            w->equilibrating = 0;
             w->ready = 0;
             return st;
         }
-        for (i = 0; i < w->n; i++)
-            w->tlast[i] = -INFINITY;
-        restart_impl(w);
     }
+    if (w->column)
+        md_column_start(w);
+    w->equilibrating = 0;
+    for (i = 0; i < w->n; i++)
+        w->tlast[i] = -INFINITY;
+    restart_impl(w);
     return EW_SUCCESS;
 }

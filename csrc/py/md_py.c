@@ -5,7 +5,16 @@
  *                  equilibrate, seed, t, max_collisions, check, monitor,
  *                  interval) -> dict of arrays, one entry per output time
  *   md_bytes(particles, phi) -> bytes of the workspace
- *   MD_DEFAULTS, MD_LIMITS   the settings of ew_md.h
+ *   md_column(e, beta, kappa, phi, particles, width, geometry, T_tr0,
+ *             theta0, t_c, equilibrate, seed, t, bin_particles, brute,
+ *             check, max_collisions, monitor, interval)
+ *       -> list of frame dicts, one per output time, with the keys of
+ *          _core.dsmc_run's frames (units of (7)) plus elastic, events,
+ *          min_distance (check 1: over neighbour cells, 2: over every
+ *          pair; NaN for 0) and grid_low
+ *   md_column_bytes(particles, phi, width, geometry, t_end, T_tr0,
+ *                   bin_particles) -> bytes of the column's workspace
+ *   MD_DEFAULTS, MD_LIMITS, MD_BOTTOMS   the settings of ew_md.h
  *
  * No validation here beyond what keeps the C call safe: expwave.md checks
  * the arguments.  The GIL is released around ew_md_init and every
@@ -13,6 +22,8 @@
  * seconds to check for Ctrl-C and call monitor(t, collisions).
  */
 #include "py/ew_py.h"
+
+#include <time.h>
 
 int ew_py_add_md(PyObject *m);
 
@@ -186,12 +197,197 @@ py_md_bytes(PyObject *self, PyObject *args)
     return PyLong_FromSize_t(ew_md_bytes(&c));
 }
 
+/* ---- the column ------------------------------------------------------- */
+static double
+md_cpu_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The frame as a dict appended to ctx->frames (takes the GIL); nonzero
+   with an exception on failure. */
+static int
+md_column_output_impl(const ew_md_column_frame *f, double dmin, double seconds,
+                      ew_py_run_ctx *ctx)
+{
+    PyGILState_STATE g = PyGILState_Ensure();
+    PyObject *d = PyDict_New();
+    size_t n = f->nbins;
+    int bad = (d == NULL);
+    if (!bad)
+        bad = ew_py_set_item(d, "t", PyFloat_FromDouble(f->t)) < 0
+           || ew_py_set_item(d, "h", ew_py_copy_array(f->h, n)) < 0
+           || ew_py_set_item(d, "dh", ew_py_copy_array(f->dh, n)) < 0
+           || ew_py_set_item(d, "X", ew_py_copy_array(f->X, n)) < 0
+           || ew_py_set_item(d, "rho", ew_py_copy_array(f->rho, n)) < 0
+           || ew_py_set_item(d, "u", ew_py_copy_array(f->u, n)) < 0
+           || ew_py_set_item(d, "T_xx", ew_py_copy_array(f->T_xx, n)) < 0
+           || ew_py_set_item(d, "T_tr", ew_py_copy_array(f->T_tr, n)) < 0
+           || ew_py_set_item(d, "T_rot", ew_py_copy_array(f->T_rot, n)) < 0
+           || ew_py_set_item(d, "kinetic", PyFloat_FromDouble(f->kinetic)) < 0
+           || ew_py_set_item(d, "kinetic_naive", PyFloat_FromDouble(f->kinetic_naive)) < 0
+           || ew_py_set_item(d, "momentum", PyFloat_FromDouble(f->momentum)) < 0
+           || ew_py_set_item(d, "kinetic_total", PyFloat_FromDouble(f->kinetic_total)) < 0
+           || ew_py_set_item(d, "dissipated", PyFloat_FromDouble(f->dissipated)) < 0
+           || ew_py_set_item(d, "wall_impulse", PyFloat_FromDouble(f->wall_impulse)) < 0
+           || ew_py_set_item(d, "front", PyFloat_FromDouble(f->front)) < 0
+           || ew_py_set_item(d, "potential", PyFloat_FromDouble(0.0)) < 0
+           || ew_py_set_item(d, "collisions", PyLong_FromSize_t(f->collisions)) < 0
+           || ew_py_set_item(d, "elastic", PyLong_FromSize_t(f->elastic)) < 0
+           || ew_py_set_item(d, "events", PyLong_FromSize_t(f->events)) < 0
+           || ew_py_set_item(d, "min_distance", PyFloat_FromDouble(dmin)) < 0
+           || ew_py_set_item(d, "grid_low", PyFloat_FromDouble(f->grid_low)) < 0
+           || ew_py_set_item(d, "seconds", PyFloat_FromDouble(seconds)) < 0
+           || ew_py_set_item(d, "t_sort", PyFloat_FromDouble(0.0)) < 0
+           || ew_py_set_item(d, "t_cells", PyFloat_FromDouble(0.0)) < 0
+           || ew_py_set_item(d, "t_collide", PyFloat_FromDouble(0.0)) < 0
+           || ew_py_set_item(d, "t_move", PyFloat_FromDouble(seconds)) < 0
+           || PyList_Append(ctx->frames, d) < 0;
+    Py_XDECREF(d);
+    PyGILState_Release(g);
+    return bad;
+}
+
+/* alloc, init, then advance to each t[k] and output its frame; without
+   the GIL (the output takes it). */
+static ew_status
+md_column_run_impl(const ew_md_config *c, const double *t, size_t nt, int check,
+                   ew_py_run_ctx *ctx)
+{
+    ew_status st;
+    ew_md_column_frame f;
+    double cpu0 = md_cpu_seconds();
+    ew_md_workspace *w = ew_md_alloc(c, &st);
+    size_t k;
+    if (w == NULL)
+        return st;
+    st = ew_md_init(w);
+    for (k = 0; k < nt && st == EW_SUCCESS; k++) {
+        double dmin = NAN;
+        st = ew_md_advance(w, t[k]);
+        if (st == EW_SUCCESS)
+            st = ew_md_get_column_frame(w, &f);
+        if (st == EW_SUCCESS && check)
+            st = check == 2 ? ew_md_min_distance_all(w, &dmin) : ew_md_min_distance(w, &dmin);
+        if (st == EW_SUCCESS && md_column_output_impl(&f, dmin, md_cpu_seconds() - cpu0, ctx))
+            st = EW_EINTR;
+    }
+    ew_md_free(w);
+    return st;
+}
+
+static PyObject *
+md_column_raise_impl(ew_status st, Py_ssize_t maxc)
+{
+    if (st == EW_EINTR && PyErr_Occurred())
+        return NULL;
+    if (st == EW_EMAXITER)
+        return PyErr_Format(PyExc_RuntimeError, "md_column: passed max_collisions = %zd "
+                            "(inelastic collapse? raise t_c)", maxc);
+    if (st == EW_EFAILED)
+        return ew_py_raise_detail(st, "md_column", "random sequential addition jammed "
+                                  "(solid_fraction too high for this column)");
+    return ew_py_raise(st, "md_column");
+}
+
+static PyObject *
+py_md_column(PyObject *self, PyObject *args, PyObject *kwds)
+{
+    static char *kwlist[] = {"e", "beta", "kappa", "phi", "particles", "width", "geometry",
+                             "T_tr0", "theta0", "t_c", "equilibrate", "seed", "t",
+                             "bin_particles", "brute", "check", "max_collisions",
+                             "monitor", "interval", NULL};
+    ew_md_config c;
+    Py_ssize_t n, eq, nb, maxc;
+    int geometry, brute, check;
+    PyObject *seed_obj, *t_obj, *monitor;
+    PyArrayObject *t_arr;
+    ew_py_run_ctx ctx;
+    ew_status st;
+    size_t nt;
+    (void)self;
+    ew_md_config_init(&c);
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddddndidddnOOnpinOd", kwlist, &c.e,
+                                     &c.beta, &c.kappa, &c.phi, &n, &c.width, &geometry,
+                                     &c.T_tr0, &c.theta0, &c.t_c, &eq, &seed_obj, &t_obj,
+                                     &nb, &brute, &check, &maxc, &monitor, &ctx.interval))
+        return NULL;
+    if (n < 0 || eq < 0 || nb < 0 || maxc < 0 || geometry <= EW_MD_BOX
+        || geometry >= EW_MD_GEOMETRY_COUNT) {
+        PyErr_SetString(PyExc_ValueError, "md_column: negative count or unknown geometry");
+        return NULL;
+    }
+    if (monitor != Py_None && !PyCallable_Check(monitor)) {
+        PyErr_SetString(PyExc_TypeError, "md_column: monitor must be callable or None");
+        return NULL;
+    }
+    if (ew_py_seed_words(seed_obj, c.seed, "md_column") < 0)
+        return NULL;
+    c.particles = (size_t)n;
+    c.equilibrate = (size_t)eq;
+    c.bin_particles = (size_t)nb;
+    c.max_collisions = (size_t)maxc;
+    c.geometry = (ew_md_geometry)geometry;
+    c.brute = brute;
+    t_arr = (PyArrayObject *)PyArray_FROMANY(t_obj, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
+    if (t_arr == NULL)
+        return NULL;
+    nt = (size_t)PyArray_DIM(t_arr, 0);
+    c.t_end = nt > 0 ? ((const double *)PyArray_DATA(t_arr))[nt - 1] : 0.0;
+    ctx.frames = PyList_New(0);
+    if (ctx.frames == NULL) {
+        Py_DECREF(t_arr);
+        return NULL;
+    }
+    ctx.monitor = monitor;
+    ctx.last = ew_py_monotonic();
+    c.monitor = ew_py_monitor;
+    c.monitor_ctx = &ctx;
+    c.monitor_work = 1u << 16;
+    Py_BEGIN_ALLOW_THREADS
+    st = md_column_run_impl(&c, (const double *)PyArray_DATA(t_arr), nt, check, &ctx);
+    Py_END_ALLOW_THREADS
+    Py_DECREF(t_arr);
+    if (st == EW_SUCCESS)
+        return ctx.frames;
+    Py_DECREF(ctx.frames);
+    return md_column_raise_impl(st, maxc);
+}
+
+static PyObject *
+py_md_column_bytes(PyObject *self, PyObject *args)
+{
+    Py_ssize_t n, nb;
+    int geometry;
+    ew_md_config c;
+    (void)self;
+    ew_md_config_init(&c);
+    if (!PyArg_ParseTuple(args, "nddiddn", &n, &c.phi, &c.width, &geometry, &c.t_end,
+                          &c.T_tr0, &nb))
+        return NULL;
+    if (n < 0 || nb < 0 || geometry <= EW_MD_BOX || geometry >= EW_MD_GEOMETRY_COUNT) {
+        PyErr_SetString(PyExc_ValueError, "md_column_bytes: negative count or unknown geometry");
+        return NULL;
+    }
+    c.particles = (size_t)n;
+    c.bin_particles = (size_t)nb;
+    c.geometry = (ew_md_geometry)geometry;
+    return PyLong_FromSize_t(ew_md_bytes(&c));
+}
+
 static PyMethodDef md_methods[] = {
     {"md_homogeneous", (PyCFunction)(void (*)(void))py_md_homogeneous,
      METH_VARARGS | METH_KEYWORDS,
      "md_homogeneous(...) -> dict of arrays (no validation: use expwave.md_homogeneous)."},
     {"md_bytes", py_md_bytes, METH_VARARGS,
      "md_bytes(particles, phi) -> bytes the workspace allocates."},
+    {"md_column", (PyCFunction)(void (*)(void))py_md_column, METH_VARARGS | METH_KEYWORDS,
+     "md_column(...) -> list of frame dicts (no validation: use expwave.md)."},
+    {"md_column_bytes", py_md_column_bytes, METH_VARARGS,
+     "md_column_bytes(particles, phi, width, geometry, t_end, T_tr0, bin_particles) "
+     "-> bytes the column's workspace allocates, its grown grid included."},
     {NULL, NULL, 0, NULL}
 };
 
@@ -202,15 +398,16 @@ add_settings_impl(PyObject *m)
     ew_md_config c;
     PyObject *d;
     ew_md_config_init(&c);
-    d = Py_BuildValue("{s:n,s:d,s:d,s:d,s:d,s:n}",
+    d = Py_BuildValue("{s:n,s:d,s:d,s:d,s:d,s:n,s:d,s:n}",
                       "particles", (Py_ssize_t)c.particles, "T_tr0", c.T_tr0,
                       "theta0", c.theta0, "t_c", c.t_c, "solid_fraction", c.phi,
-                      "equilibrate", (Py_ssize_t)c.equilibrate);
+                      "equilibrate", (Py_ssize_t)c.equilibrate, "width", c.width,
+                      "bin_particles", (Py_ssize_t)c.bin_particles);
     if (d == NULL || PyModule_AddObject(m, "MD_DEFAULTS", d) < 0) {
         Py_XDECREF(d);
         return -1;
     }
-    d = Py_BuildValue("{s:(nn),s:d,s:d,s:n,s:d,s:(dd),s:d,s:d}",
+    d = Py_BuildValue("{s:(nn),s:d,s:d,s:n,s:d,s:(dd),s:d,s:d,s:(dd),s:n}",
                       "particles", (Py_ssize_t)EW_MD_PARTICLES_MIN,
                       (Py_ssize_t)EW_MD_PARTICLES_MAX,
                       "solid_fraction_max", EW_MD_PHI_MAX,
@@ -218,8 +415,15 @@ add_settings_impl(PyObject *m)
                       "equilibrate_max", (Py_ssize_t)EW_MD_EQUILIBRATE_MAX,
                       "t_c_max", EW_MD_TC_MAX,
                       "scale", EW_MD_SCALE_MIN, EW_MD_SCALE_MAX,
-                      "kappa_min", EW_DSMC_KAPPA_MIN, "kappa_max", EW_KAPPA_MAX);
+                      "kappa_min", EW_DSMC_KAPPA_MIN, "kappa_max", EW_KAPPA_MAX,
+                      "width", EW_MD_WIDTH_MIN, EW_MD_WIDTH_MAX,
+                      "bin_particles_min", (Py_ssize_t)EW_MD_BIN_MIN);
     if (d == NULL || PyModule_AddObject(m, "MD_LIMITS", d) < 0) {
+        Py_XDECREF(d);
+        return -1;
+    }
+    d = Py_BuildValue("{s:i,s:i}", "wall", (int)EW_MD_WALL, "vacuum", (int)EW_MD_VACUUM);
+    if (d == NULL || PyModule_AddObject(m, "MD_BOTTOMS", d) < 0) {
         Py_XDECREF(d);
         return -1;
     }
