@@ -16,10 +16,10 @@ simulate, Solution, load
     The Lagrangian finite-volume solver of (8), the reference solution.
 dsmc, dsmc_homogeneous, ParticleSolution, HomogeneousCooling
     The particle simulation (DSMC) of the same gas, the test of the model.
-md_homogeneous, MDHomogeneous
-    Event-driven molecular dynamics of inelastic rough hard spheres in a
-    periodic box (module ``md``): the particles without the Boltzmann
-    assumptions.
+md, MDSolution, md_homogeneous, MDHomogeneous
+    Event-driven molecular dynamics of inelastic rough hard spheres: the
+    expanding column and the periodic box (module ``md``), the particles
+    without the Boltzmann assumptions.
 coefficients(..., solid_fraction=), g0, dense_eos, dense_isentrope,
 dense_escape_speed, dense_rarefaction
     The dense (Enskog) gas: contact value, equation of state, sound speed,
@@ -58,7 +58,7 @@ from .solver import Solution, simulate
 from .errors import AccuracyWarning, ClosureWarning, errstate, geterr
 from .errors import DensityWarning, GravityWarning, KnudsenWarning
 from .dsmc import HomogeneousCooling, ParticleSolution, dsmc, dsmc_homogeneous
-from .md import MDHomogeneous, md_homogeneous
+from .md import MDHomogeneous, MDSolution, md, md_homogeneous
 from . import analytic
 from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
                        composite_energy, composite_momentum, density,
@@ -84,4 +84,4 @@ from .scene import Scene, SceneResult
 __all__ += ["Scene", "SceneResult", "GravityWarning", "KnudsenWarning", "DensityWarning"]
 __all__ += ["terminal", "Terminal", "terminal_history", "History"]
 __all__ += ["sweep", "ensemble", "ensemble_stats", "SweepError"]
-__all__ += ["transport", "Transport", "md_homogeneous", "MDHomogeneous"]
+__all__ += ["transport", "Transport", "md_homogeneous", "MDHomogeneous", "md", "MDSolution"]

@@ -1,34 +1,42 @@
 """Event-driven molecular dynamics of inelastic rough hard spheres.
 
-The homogeneous state of a dense or dilute granular gas in a periodic cubic
-box, with the collision rule of the closure and the particle simulation
+The expansion of a column of spheres into vacuum (:func:`md`, the particle
+dynamics the paper's section 5 asks for) and the homogeneous state of a
+dense or dilute granular gas in a periodic cubic box
+(:func:`md_homogeneous`), with the collision rule of the closure and the particle simulation
 (``docs/closure.md``: normal restitution e, tangential restitution beta,
 reduced moment of inertia kappa) and no assumption on the velocity
 distribution or the pair structure: unlike the DSMC, positions are exact and
 the gas may be dense.  The C core is in ``csrc/md/``; the method (event
 queue, prediction, TC model) and its checks are in ``docs/md.md``.
 
-Units: the sphere diameter sigma = 1, the mass m = 1 and the initial
-translational temperature T_tr0 (the variance of one velocity component),
-so time is in sigma sqrt(m / T_tr0) and pressure in T_tr0 / sigma^3.  Every
-default and limit here comes from the core (``_core.MD_DEFAULTS``,
-``_core.MD_LIMITS``).
+Units of :func:`md_homogeneous`: the sphere diameter sigma = 1, the mass
+m = 1 and the initial translational temperature T_tr0 (the variance of one
+velocity component), so time is in sigma sqrt(m / T_tr0) and pressure in
+T_tr0 / sigma^3.  :func:`md` answers in the units of (7), as
+:func:`expwave.dsmc`.  Every default and limit here comes from the core
+(``_core.MD_DEFAULTS``, ``_core.MD_LIMITS``, ``_core.MD_BOTTOMS``).
 """
 from __future__ import annotations
 
 import math
 import operator
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 import numpy as np
 
 from . import _core
+from .dsmc import ParticleSolution
+from .dsmc import _Runner, _assemble as _particles_assemble, _check_memory, _closure, _column, _head
+from .dsmc import _max_collisions, _replica_states, _threads
 from ._seeds import child_state, resolve_seed
-from ._validate import as_real_array, as_real_scalar, check_memory, check_range
+from ._validate import as_choice, as_count, as_real_array, as_real_scalar, check_memory
+from ._validate import check_range, output_times
 from .coefficients import KAPPA_SOLID_SPHERE, coefficients
 from .errors import ClosureWarning
 
-__all__ = ["md_homogeneous", "MDHomogeneous", "DEFAULT_PARTICLES", "DEFAULT_T_C"]
+__all__ = ["md", "MDSolution", "md_homogeneous", "MDHomogeneous", "DEFAULT_PARTICLES",
+           "DEFAULT_T_C", "DEFAULT_WIDTH"]
 
 _DEFAULTS = _core.MD_DEFAULTS
 _LIMITS = _core.MD_LIMITS
@@ -37,6 +45,12 @@ _LIMITS = _core.MD_LIMITS
 DEFAULT_PARTICLES = _DEFAULTS["particles"]
 #: Default TC-model time t_c (0: off).
 DEFAULT_T_C = _DEFAULTS["t_c"]
+#: Default side of the column's cross-section in sigma: 400 particles per
+#: unit of h, the DSMC's default density.
+DEFAULT_WIDTH = _DEFAULTS["width"]
+_BOTTOMS = _core.MD_BOTTOMS
+#: Particles per output bin of the column (the DSMC's default).
+_BIN = _DEFAULTS["bin_particles"]
 
 
 @dataclass
@@ -259,3 +273,235 @@ def _assemble(r, n, params) -> MDHomogeneous:
         pressure_mean=p_mean, pressure_sem=p_sem, Z_mean=z_mean, Z_sem=z_sem,
         box=r["box"], density=n / r["box"] ** 3, seconds=r["seconds"], params=params,
         **ints)
+
+
+# ---------------------------------------------------------------- the column
+@dataclass(repr=False)
+class MDSolution(ParticleSolution, format="expwave.MDSolution/1"):
+    """A molecular-dynamics run of the column: a :class:`ParticleSolution`
+    (the same profiles, diagnostics and ``<name>_err`` over replicas, in
+    the units of (7)) with the counters of the event-driven method.
+
+    collisions, seconds
+        Collisions and CPU seconds in each output interval, summed over
+        replicas (as the DSMC's).
+    events
+        Events in each output interval (collisions, cell crossings, wall
+        hits, stale predictions), summed over replicas.
+    elastic
+        Collisions the TC model made elastic in each interval (0 with
+        ``t_c = 0``, the default).
+    min_distance
+        The smallest centre distance at each output over the replicas, in
+        sigma (``check_overlap=True``; NaN otherwise).
+    """
+
+    events: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    elastic: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    min_distance: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def events_per_second(self) -> float:
+        s = float(np.sum(self.seconds))
+        return float(np.sum(self.events)) / s if s > 0 else math.inf
+
+    def _archive_members(self):
+        data, meta = super()._archive_members()
+        data.update(events=self.events, elastic=self.elastic, min_distance=self.min_distance)
+        return data, meta
+
+    @classmethod
+    def _from_archive(cls, z, meta) -> "MDSolution":
+        run = super()._from_archive(z, meta)
+        n = len(run.t)
+        run.events = z.get("events", (n,), "iuf")
+        run.elastic = z.get("elastic", (n,), "iuf")
+        run.min_distance = z.get("min_distance", (n,))
+        return run
+
+
+def _md_geometry(tt, c, particles, width, column, layer, bottom):
+    """(particles, width, mass of the column in units of h): two of
+    particles, width and the mass given (or defaulted) fix the third."""
+    wlo, whi = _LIMITS["width"]
+    plo, phi = _LIMITS["particles"]
+    if width is not None:
+        width = as_real_scalar(width, "width")
+        check_range(np.asarray(width), "width", wlo, whi)
+    if particles is not None:
+        particles = as_count(particles, "particles", plo, phi)
+    if particles is not None and width is not None:
+        if column is not None or layer is not None:
+            raise ValueError("particles, width and column (or layer) are linked by "
+                             "particles = column * width**2: give at most two of them")
+        mass = particles / width ** 2
+        if bottom != "wall":
+            raise ValueError(f"bottom={bottom!r} needs a finite layer (layer=...)")
+        return particles, width, mass
+    mass = _column(tt, c, layer, bottom, column)
+    if particles is None:
+        width = DEFAULT_WIDTH if width is None else width
+        n = int(round(mass * width ** 2))
+        if not plo <= n <= phi:
+            raise ValueError(f"particles = column * width**2 = {mass:.6g} * {width:.6g}**2 "
+                             f"= {n} must be in [{plo}, {phi}]: change width or the column")
+        return n, width, mass
+    width = math.sqrt(particles / mass)
+    if not wlo <= width <= whi:
+        raise ValueError(f"width = sqrt(particles / column) = sqrt({particles} / {mass:.6g}) "
+                         f"= {width:.6g} must be in [{wlo}, {whi}]: change particles or "
+                         "the column")
+    return particles, width, mass
+
+
+def _check_half_space(tt, c, layer, mass):
+    """The half space is a column whose bottom the head has not reached by
+    t[-1]: ValueError unless mass >= 1.2 H(t[-1]) + 6, the DSMC's
+    undisturbed region (beyond 1.2 H + 4) and 2 more."""
+    if layer is not None:
+        return
+    need = 1.2 * float(_head(tt[-1], c.delta)) + 6.0
+    if mass < need:
+        raise ValueError(f"column = {mass:.6g} (units of h) is too short for the half space "
+                         f"up to t = {tt[-1]:.6g}: the head reaches its bottom; it must be "
+                         f">= 1.2 H(t) + 6 = {need:.6g} (or give layer= for a finite layer)")
+
+
+def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, particles=None,
+       width=None, column=None, seed=None, replicas=1, threads=None, layer=None,
+       bottom="wall", progress=False, callback=None, equilibrate=None,
+       check_overlap=False, memory=None) -> MDSolution:
+    """Molecular dynamics of the expansion of a column of spheres into vacuum.
+
+    N inelastic rough hard spheres (the closure's collision rule, exactly
+    the DSMC's) fill a column periodic in y and z, of square cross-section
+    ``width`` x ``width`` (sigma^2), at solid fraction ``solid_fraction``
+    with vacuum at x < 0: non-overlapping random positions (random
+    sequential addition), Maxwellian velocities at T_tr = 1/gamma and
+    rotations at theta_0 T_tr, uniform in x, relaxed by ``equilibrate``
+    elastic collisions per particle between walls at both ends, after which the mean velocity is removed, the
+    temperatures restored and the wall at x = 0 removed at t = 0.
+
+    The answer is in the units of (7), as :func:`expwave.dsmc`'s: the
+    length is 1/(n_0 sigma^2), so sigma itself is n_0 sigma^3 =
+    6 phi_0/pi; velocities in a_0; time in that length over a_0; the mass
+    coordinate h counts particles per sigma^2 of cross-section from the
+    vacuum side, and the density of the gas at rest is 1.
+
+    The inputs are linked: particles = column x width^2 (column, or layer,
+    a mass in units of h).  Give at most two; the third is derived:
+
+    * neither particles nor width: width = :data:`DEFAULT_WIDTH` (20 sigma,
+      400 particles per unit of h), particles derived;
+    * particles only: width = sqrt(particles / column) derived;
+    * particles and width: the column (particles / width^2) derived.
+
+    The column's mass is ``layer`` for a finite layer, else ``column``,
+    by default 1.2 H(t[-1]) + 10 (H the head (12)), as the DSMC's: the half
+    space is a column closed by a specular wall that the head does not
+    reach by the last output time (a column shorter than 1.2 H(t[-1]) + 6
+    is refused).  The wall reflects the centres at x = column (its surface
+    is sigma/2 beyond).
+
+    Parameters
+    ----------
+    e, beta, kappa
+        The collision rule, as for :func:`expwave.dsmc` (``e`` may be a
+        Coefficients object).
+    t : float or sequence of float
+        Output times (required), finite, >= 0, strictly increasing.
+    solid_fraction : float, keyword-only
+        phi_0 in (0, ``MD_LIMITS['rsa_max']``] (random sequential
+        addition).
+    particles : int, keyword-only
+        N per replica, in ``MD_LIMITS['particles']``.
+    width : float, keyword-only
+        Side of the cross-section in sigma, in ``MD_LIMITS['width']``.
+    column, layer, bottom : keyword-only
+        As for :func:`expwave.dsmc`: the half space's column mass, or a
+        finite layer's mass with ``bottom`` "wall" or "vacuum".
+    seed, replicas, threads, progress, callback : keyword-only
+        As for :func:`expwave.dsmc` (replica r uses child r of
+        ``SeedSequence(seed)``; the result does not depend on threads).
+    equilibrate : int, keyword-only
+        Elastic collisions per particle before t = 0, in
+        [0, ``MD_LIMITS['equilibrate_max']``] (default
+        ``MD_DEFAULTS['equilibrate']``, 10).
+    check_overlap : bool, keyword-only
+        Measure the smallest pair distance at each output
+        (``min_distance``).
+    memory : float or None, keyword-only
+        Memory budget in bytes, as for :func:`expwave.dsmc`; the estimate
+        includes the cell grid that the front makes grow.
+
+    Returns
+    -------
+    MDSolution
+        A :class:`ParticleSolution` with ``events``, ``elastic`` and
+        ``min_distance``; ``params`` records particles, width and column.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For bad input, naming the parameter and its range.
+    MemoryError
+        If the run would not fit its memory budget.
+    KeyboardInterrupt
+        On Ctrl-C (every replica stops within about 0.1 s).
+    """
+    c = _closure(e, beta, kappa)
+    if not (np.isfinite(c.gamma) and 1.0 < c.gamma <= 5.0 / 3.0 and np.isfinite(c.theta)):
+        raise ValueError(f"(e, beta, kappa) = ({c.e}, {c.beta}, {c.kappa}): the closure "
+                         f"gives gamma = {c.gamma}, theta_0 = {c.theta}; the initial state "
+                         "needs 1 < gamma <= 5/3 and a finite theta_0")
+    tt = output_times(t)
+    phi = as_real_scalar(solid_fraction, "solid_fraction")
+    check_range(np.asarray(phi), "solid_fraction", 0.0, _LIMITS["rsa_max"], lo_open=True)
+    bottom = as_choice(bottom, "bottom", _BOTTOMS)
+    replicas = as_count(replicas, "replicas", *_core.DSMC_LIMITS["replicas"])
+    n, width, mass = _md_geometry(tt, c, particles, width, column, layer, bottom)
+    _check_half_space(tt, c, layer, mass)
+    eq = as_count(_DEFAULTS["equilibrate"] if equilibrate is None else equilibrate,
+                  "equilibrate", 0, _LIMITS["equilibrate_max"])
+    if callback is not None and not callable(callback):
+        raise TypeError("callback must be callable or None")
+    threads = _threads(threads)
+    seed, states = _replica_states(seed, replicas)
+    g, theta0 = float(c.gamma), float(c.theta)
+    geom = _BOTTOMS[bottom]
+    nbytes = _core.md_column_bytes(n, phi, width, geom, float(tt[-1]), 1.0 / g, _BIN)
+    _check_memory(nbytes * min(threads, replicas),
+                        replicas * len(tt) * 3 * _core.dsmc_frame_bytes(n, _BIN),
+                        f"particles={n}, replicas={replicas}, threads={threads}, "
+                        f"{len(tt)} output times", memory)
+    maxc = _max_collisions(None, n, c, tt)
+    runner = _Runner(replicas, threads, float(tt[-1]), progress, callback, "expwave.md")
+
+    def job(r, mon):
+        return _core.md_column(
+            e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), phi=phi, particles=n,
+            width=width, geometry=geom, T_tr0=1.0 / g, theta0=theta0, t_c=DEFAULT_T_C,
+            equilibrate=eq, seed=states[r], t=tt, bin_particles=_BIN,
+            brute=False, check=1 if check_overlap else 0, max_collisions=maxc, monitor=mon,
+            interval=0.1)
+
+    runs = runner.run(job)
+    params = dict(e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), gamma=g,
+                  delta=float(c.delta), theta0=theta0, T_tr0=1.0 / g, particles=n,
+                  width=width, solid_fraction=phi, bin_particles=_BIN, equilibrate=eq, seed=seed,
+                  replicas=replicas, layer=None if layer is None else mass, column=mass,
+                  bottom=bottom, weight=1.0 / width ** 2, bytes_per_particle=nbytes / n)
+    return _md_assemble(runs, tt, c, params)
+
+
+def _md_assemble(runs, tt, c, params) -> MDSolution:
+    """The DSMC's means and errors over replicas, and the counters."""
+    ps = _particles_assemble(runs, tt, c, params)
+    kw = {f.name: getattr(ps, f.name) for f in fields(ParticleSolution)}
+
+    def per_interval(key):
+        return np.sum([np.diff([0] + [int(f[key]) for f in frames]) for frames in runs],
+                      axis=0).astype(np.int64)
+
+    dmin = np.min([[f["min_distance"] for f in frames] for frames in runs], axis=0)
+    return MDSolution(**kw, events=per_interval("events"), elastic=per_interval("elastic"),
+                      min_distance=np.asarray(dmin, dtype=float))

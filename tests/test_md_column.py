@@ -1,0 +1,180 @@
+"""Molecular dynamics of the expanding column (expwave.md).
+
+What could fail: energy and momentum bookkeeping at e = 1 (drift below
+1e-12), no overlap, no missed collision (the cell grid that grows with the
+front against a search over all pairs, with the same trajectories to
+rounding), the units of (7) (density 1 and T_tr = 1/gamma at t = 0), the
+nearly dilute expansion against the DSMC, the half space's undisturbed
+bottom, save/load, Ctrl-C, progress, the released GIL, the memory estimate
+and bad input.  Longer comparisons are marked verify (docs/md.md).
+"""
+import numpy as np
+import pytest
+
+import expwave
+from expwave import _core
+from expwave.md import MDSolution, md
+from helpers import MIN_PROGRESS, interrupted, progress_during
+
+
+def _frames(brute, geometry, check=2, t=(0.3, 0.6, 1.0, 1.5)):
+    """One replica through the binding: 600 spheres at phi = 0.1, without
+    equilibration, so that the trajectories start the same."""
+    return _core.md_column(e=0.9, beta=0.5, kappa=0.4, phi=0.1, particles=600, width=6.0,
+                           geometry=geometry, T_tr0=0.6, theta0=0.5, t_c=0.0, equilibrate=0,
+                           seed=[3, 1, 4, 1], t=np.asarray(t), bin_particles=25,
+                           brute=brute, check=check, max_collisions=0, monitor=None,
+                           interval=0.2)
+
+
+@pytest.mark.parametrize("beta", [-1.0, 1.0])
+def test_energy_conserved_no_overlap(beta):
+    # e = 1, smooth or perfectly rough: no energy is lost, and the walls
+    # alone change the momentum
+    r = md(1.0, beta, t=[2.0, 5.0, 10.0], solid_fraction=0.1, particles=1200, width=6.0,
+           seed=4, equilibrate=2, check_overlap=True)
+    e0 = r.kinetic_total[0]
+    assert np.sum(r.collisions) > 30000
+    assert np.max(np.abs(r.kinetic_total - e0)) / e0 < 1e-12
+    assert np.all(np.abs(r.dissipated) < 1e-12 * e0)
+    assert np.allclose(r.momentum, r.wall_impulse, rtol=1e-12, atol=1e-13)
+    assert np.all(r.min_distance > 1 - 1e-10)
+    # the initial state in the units of (7): T_tr + T_rot at T_0 (1 + theta)
+    n, w = r.params["particles"], r.params["width"]
+    theta = r.params["theta0"] if beta > -1 else 0.0
+    assert e0 == pytest.approx(n / w ** 2 * 1.5 * r.params["T_tr0"] * (1 + theta), rel=0.02)
+
+
+@pytest.mark.parametrize("geometry", [1, 2])
+def test_no_missed_collision_against_brute_force(geometry):
+    """The cell search (and the grid it grows at the front, at both ends
+    without a wall) against a search over every pair: the same collisions
+    and positions to rounding, and no overlap between any two spheres."""
+    cells, brute = _frames(0, geometry), _frames(1, geometry)
+    # the front has left the initial grid (x >= 0), which grew to hold it
+    assert cells[-1]["grid_low"] < cells[-1]["front"] < -1.0
+    for a, b in zip(cells, brute):
+        assert a["collisions"] == b["collisions"] > 0
+        assert np.max(np.abs(a["X"] - b["X"])) < 1e-6
+        assert a["min_distance"] > 1 - 1e-9 and b["min_distance"] > 1 - 1e-9
+        assert a["kinetic_total"] == pytest.approx(b["kinetic_total"], rel=1e-9)
+
+
+def test_initial_state_in_units_of_7():
+    f = _frames(0, 1, check=0, t=(0.0,))[0]
+    core = slice(2, -2)                  # the edge bins take their ends from the walls
+    assert np.mean(f["rho"][core]) == pytest.approx(1.0, abs=0.03)
+    assert np.mean(f["T_tr"][core]) == pytest.approx(0.6, rel=0.03)
+    assert f["h"][-1] + f["dh"][-1] / 2 == pytest.approx(600 / 36)
+    assert f["momentum"] == 0.0 and f["collisions"] == 0
+
+
+def test_dilute_expansion_against_dsmc():
+    """phi0 = 0.01 against the dilute DSMC: KE(t) and the undisturbed
+    temperature.  The dense gas differs by construction: its collision rate
+    is g_0 = 1.026 times the dilute one and its collisional pressure adds
+    2 (1 + e) phi g_0 = 3.9 %, so the tolerance is 3 combined standard
+    errors plus 5 % (docs/md.md has the long comparison)."""
+    t = [0.5, 1.0, 2.0]
+    r = md(0.9, t=t, solid_fraction=0.01, width=12.0, seed=3, replicas=4, equilibrate=1)
+    d = expwave.dsmc(0.9, t=t, seed=3, replicas=8)
+    for name in ("kinetic", "T_undisturbed"):
+        a, b = getattr(r, name), getattr(d, name)
+        err = np.sqrt(getattr(r, name + "_err") ** 2 + getattr(d, name + "_err") ** 2)
+        assert np.all(np.abs(a - b) < 3 * err + 0.05 * np.abs(b)), (name, a, b, err)
+    # the head has not reached the bottom: the bins near it are at rest
+    near = r.h > r.params["column"] - 2.0
+    assert abs(np.mean(r.u[-1][near])) < 4 * np.sqrt(np.mean(r.T_tr[-1][near])
+                                                        / np.count_nonzero(near) / 4 / 25)
+
+
+def test_save_load_and_fields(tmp_path):
+    r = md(0.9, 0.5, t=[0.2, 0.4], solid_fraction=0.05, particles=500, seed=1,
+           replicas=2, equilibrate=1)
+    assert isinstance(r, expwave.ParticleSolution)
+    assert r.u.shape == (2, len(r.h)) and r.u_err.shape == r.u.shape
+    assert np.all(r.events > r.collisions) and np.all(r.elastic == 0)
+    assert r.params["column"] == pytest.approx(500 / r.params["width"] ** 2)
+    r.save(tmp_path / "run")
+    q = expwave.load(tmp_path / "run")
+    assert type(q) is MDSolution
+    for name in ("u", "rho", "kinetic", "events", "collisions", "kinetic_err"):
+        assert np.array_equal(getattr(q, name), getattr(r, name), equal_nan=True), name
+    assert q.params == r.params
+
+
+def test_same_seed_same_bits_any_threads():
+    kw = dict(t=[0.3], solid_fraction=0.05, particles=400, seed=9, replicas=2, equilibrate=1)
+    a, b = md(0.9, threads=1, **kw), md(0.9, threads=2, **kw)
+    assert np.array_equal(a.u, b.u, equal_nan=True) and np.array_equal(a.events, b.events)
+
+
+@pytest.mark.usefixtures("main_thread")
+def test_ctrl_c():
+    r = interrupted(lambda cb: md(0.9, t=[300.0], solid_fraction=0.05, particles=20000,
+                                  column=400.0, seed=1, equilibrate=0, callback=cb),
+                    after=2)
+    assert r["raised"] and r["sent"] is not None, r
+    assert r["handled"] - r["sent"] <= 1, r
+
+
+def test_progress_and_gil(capsys):
+    md(0.9, t=[0.2], solid_fraction=0.05, particles=300, seed=1, equilibrate=0,
+       progress=True)
+    assert "expwave.md" in capsys.readouterr().err
+    s, progress = progress_during(
+        lambda: md(0.9, t=[2.0], solid_fraction=0.05, particles=4000, seed=1,
+                   equilibrate=0, threads=1))
+    assert s.collisions[0] > 0
+    assert progress >= MIN_PROGRESS, progress
+
+
+def test_memory_estimate():
+    n = 100000
+    b = _core.md_column_bytes(n, 0.1, 20.0, 1, 0.0, 0.6, 25)
+    assert b / n <= 200
+    # the grid the front needs grows with the last output time
+    assert _core.md_column_bytes(n, 0.1, 20.0, 1, 1e4, 0.6, 25) > b
+    with pytest.raises(MemoryError, match="particles=4000"):
+        md(0.9, t=[1.0], solid_fraction=0.1, particles=4000, memory=1e5)
+
+
+@pytest.mark.parametrize("kw, exc, match", [
+    (dict(solid_fraction=0.0), ValueError, "solid_fraction"),
+    (dict(solid_fraction=0.35), ValueError, "solid_fraction"),
+    (dict(solid_fraction="a"), TypeError, "solid_fraction"),
+    (dict(width=2.0), ValueError, "width"),
+    (dict(width=2000.0), ValueError, "width"),
+    (dict(particles=50), ValueError, "particles"),
+    (dict(particles=1.5), TypeError, "particles"),
+    (dict(particles=1000, width=10.0, column=20.0), ValueError, "at most two"),
+    (dict(particles=100, column=100.0), ValueError, "width"),
+    (dict(width=1000.0, column=200.0), ValueError, "particles"),
+    (dict(column=5.0), ValueError, "column"),
+    (dict(bottom="box", layer=5.0), ValueError, "bottom"),
+    (dict(bottom="vacuum"), ValueError, "layer"),
+    (dict(replicas=0), ValueError, "replicas"),
+    (dict(threads=0), ValueError, "threads"),
+    (dict(equilibrate=-1), ValueError, "equilibrate"),
+    (dict(callback=3), TypeError, "callback"),
+    (dict(t=[2.0, 1.0]), ValueError, "t"),
+])
+def test_bad_input(kw, exc, match):
+    args = dict(t=[1.0], solid_fraction=0.1, particles=None)
+    args.update(kw)
+    with pytest.raises(exc, match=match):
+        md(0.9, **args)
+
+
+def test_bad_rule_and_required_solid_fraction():
+    with pytest.raises(ValueError, match="e must be"):
+        md(1.5, t=[1.0], solid_fraction=0.1)
+    with pytest.raises(TypeError, match="solid_fraction"):
+        md(0.9, t=[1.0])
+
+
+def test_defaults_come_from_c():
+    assert expwave.md is md and "md" in expwave.__all__ and "MDSolution" in expwave.__all__
+    assert _core.MD_DEFAULTS["width"] ** 2 == _core.DSMC_DEFAULTS["density"]
+    assert _core.MD_DEFAULTS["bin_particles"] == _core.DSMC_DEFAULTS["bin_particles"]
+    assert set(_core.MD_BOTTOMS) == {"wall", "vacuum"}
