@@ -16,6 +16,14 @@ benchmarks/md_profile.c, built once per version of the core to compare
 versions alternate, so they see the same load), median of reps runs:
 
     PYTHONPATH=. nice python benchmarks/bench_md.py --driver old/md_profile new/md_profile
+
+With ``--column [reps]`` it times the expanding column (expwave.md, e = 0.9
+smooth, the default width of 20 sigma, no equilibration) at N = 1e4 and
+1e5 and phi0 = 0.01 and 0.1: collisions per CPU second of the core's
+thread in the second output interval (from t_1, about 0.3 collisions per
+particle, to t_2, about 3 more), which leaves out the placement; the
+median of reps runs (different seeds), with the ratio to N = 1e4 of the
+same phi in the same run of this script.
 """
 import os
 import subprocess
@@ -95,8 +103,33 @@ def drivers(binaries, reps=3, sizes=(1000, 10000, 100000), phis=(0.1, 0.3), per=
             print(f"| {n} | {phi} | {rates} | {ev / coll:.2f} | {byt:.0f} |", flush=True)
 
 
+def column(reps=3, sizes=(10000, 100000), phis=(0.01, 0.1)):
+    """Collisions per CPU second of the column in its second interval."""
+    from expwave.md import md
+    print("| N | phi0 | collisions | events/collision | collisions/s (median) "
+          "| cost/collision vs N=1e4 | bytes/particle |")
+    print("|---|---|---|---|---|---|---|")
+    for phi in phis:
+        base = None
+        for n in sizes:
+            column = n / 400.0
+            t1, t2 = 0.05, 0.6       # ~5.5 g0 collisions per particle per unit of t
+            rates, coll, ev = [], 0, 0
+            for k in range(reps):
+                r = md(0.9, t=[t1, t2], solid_fraction=phi, particles=n, column=column,
+                       seed=k + 1, equilibrate=0, threads=1)
+                coll, ev = int(r.collisions[1]), int(r.events[1])
+                rates.append(coll / float(r.seconds[1]))
+            rate = float(np.median(rates))
+            base = rate if base is None else base
+            print(f"| {n} | {phi} | {coll} | {ev / coll:.2f} | {rate:.3g} | {base / rate:.2f} "
+                  f"| {r.params['bytes_per_particle']:.0f} |", flush=True)
+
+
 if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "--driver":
         drivers(sys.argv[2:])
+    elif len(sys.argv) > 1 and sys.argv[1] == "--column":
+        column(int(sys.argv[2]) if len(sys.argv) > 2 else 3)
     else:
         main(int(sys.argv[1]) if len(sys.argv) > 1 else 3)

@@ -479,12 +479,51 @@ run_md_alloc(void *ctx, ew_status *st)
     return ok;
 }
 
+/* The column (ctx: its ew_md_geometry): ew_md_alloc, init and an advance
+   long enough for the front to leave the initial grid, whose growth
+   allocates; the failure of any allocation is EW_ENOMEM from alloc or
+   advance, and a successful run has grown the grid. */
+static int
+run_md_column(void *ctx, ew_status *st)
+{
+    ew_md_config c;
+    ew_md_workspace *w;
+    ew_md_column_frame f;
+    double d;
+    int ok;
+    md_config(&c);
+    c.geometry = *(const ew_md_geometry *)ctx;
+    c.phi = 0.05;
+    c.width = 5.0;
+    c.particles = 300;
+    w = ew_md_alloc(&c, st);
+    if (w == NULL)
+        return *st != EW_SUCCESS;
+    *st = ew_md_init(w);
+    if (*st == EW_SUCCESS)
+        *st = ew_md_advance(w, 1.0);
+    ok = *st == EW_ENOMEM
+         || (*st == EW_SUCCESS && ew_md_get_column_frame(w, &f) == EW_SUCCESS && f.t == 1.0
+             && f.grid_low < 0.0 && f.nbins > 0 && ew_md_min_distance_all(w, &d) == EW_SUCCESS
+             && d >= 1.0 - 1e-10);
+    ew_md_free(w);
+    return ok;
+}
+
 static void
 md_sweep_impl(ew_test_state *t)
 {
-    const entry e = {"ew_md_alloc/init/advance", run_md_alloc, NULL, NULL, NULL};
-    long calls = sweep(t, &e);
-    printf("  %-24s %4ld allocations, each failed in turn\n", e.name, calls);
+    static const ew_md_geometry wall = EW_MD_WALL, vacuum = EW_MD_VACUUM;
+    const entry es[] = {
+        {"ew_md_alloc/init/advance", run_md_alloc, NULL, NULL, NULL},
+        {"ew_md column (wall)", run_md_column, (void *)&wall, NULL, NULL},
+        {"ew_md column (vacuum)", run_md_column, (void *)&vacuum, NULL, NULL},
+    };
+    size_t k;
+    for (k = 0; k < sizeof es / sizeof es[0]; k++) {
+        long calls = sweep(t, &es[k]);
+        printf("  %-24s %4ld allocations, each failed in turn\n", es[k].name, calls);
+    }
 }
 
 int

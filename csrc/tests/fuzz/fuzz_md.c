@@ -8,6 +8,12 @@
  * The work is bounded: at most 300 particles, t at most 2 per output, and
  * the monitor stops a run beyond 20000 collisions.
  *
+ * The bytes after these choose the geometry (the box when the input ends
+ * there, so the older corpus still drives the box), the column's width,
+ * bins and t_end; a column's frames are checked too: the bins hold every
+ * particle, momentum equals the wall's impulse and no pair overlaps (over
+ * every pair, ew_md_min_distance_all).
+ *
  * Properties: an invalid configuration gives EW_EDOM or EW_EINVAL from
  * ew_md_alloc and no workspace; ew_md_init succeeds or reports EW_EDOM
  * (a lattice that does not fit), EW_EFAILED (random addition jammed) or
@@ -42,9 +48,32 @@ fz_md_count(fz_input *in, size_t lo, size_t hi)
                                 : lo + (size_t)fz_u16(in) % (hi - lo + 1);
 }
 
+/* The column's frame at the output time: bins that hold the whole
+   column, momentum from the wall alone, no overlap over every pair. */
+static void
+column_frame_impl(ew_md_workspace *w, const ew_md_config *c, double t)
+{
+    ew_md_column_frame f;
+    double mass = 0.0, d, wt = 1.0 / (c->width * c->width);
+    size_t b;
+    FZ_ASSERT(ew_md_get_column_frame(w, &f) == EW_SUCCESS && f.t == t, "column frame");
+    for (b = 0; b < f.nbins; b++)
+        mass += f.dh[b];
+    FZ_ASSERT(fabs(mass - wt * (double)c->particles) <= 1e-9 * mass, "bins: %g", mass);
+    FZ_ASSERT(c->geometry != EW_MD_WALL
+              || fabs(f.momentum - f.wall_impulse) <= 1e-9 * (1.0 + fabs(f.wall_impulse)),
+              "momentum %g, wall %g", f.momentum, f.wall_impulse);
+    FZ_ASSERT(c->geometry != EW_MD_VACUUM || fabs(f.momentum) <= 1e-9 * (1.0 + f.kinetic_total),
+              "momentum %g without a wall", f.momentum);
+    FZ_ASSERT(f.grid_low <= f.front && isfinite(f.kinetic_total), "grid %g, front %g",
+              f.grid_low, f.front);
+    FZ_ASSERT(ew_md_min_distance_all(w, &d) == EW_SUCCESS && d > 1.0 - 1e-9, "overlap: %.17g", d);
+}
+
 /* Advance to each output (an interrupt resumed once) and check its frame. */
 static void
-drive_impl(ew_md_workspace *w, const double *t, size_t nt, md_fz_ctx *mc)
+drive_impl(ew_md_workspace *w, const ew_md_config *c, const double *t, size_t nt,
+           md_fz_ctx *mc)
 {
     ew_md_frame f, prev;
     size_t k;
@@ -69,6 +98,8 @@ drive_impl(ew_md_workspace *w, const double *t, size_t nt, md_fz_ctx *mc)
                   "T_tr %g T_rot %g energy %g -> %g", f.T_tr, f.T_rot, prev.energy, f.energy);
         FZ_ASSERT(ew_md_min_distance(w, &d) == EW_SUCCESS && d > 1.0 - 1e-9,
                   "overlap: %.17g", d);
+        if (c->geometry != EW_MD_BOX)
+            column_frame_impl(w, c, t[k]);
         prev = f;
     }
 }
@@ -106,6 +137,12 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     nt = fz_u8(&in) % 4;
     for (k = 0; k < nt; k++)
         t[k] = (k ? t[k - 1] : 0.0) + fz_param(&in, 0.0, 2.0);
+    c.geometry = (ew_md_geometry)(fz_u8(&in) % 4);   /* 3: invalid */
+    if (c.geometry != EW_MD_BOX) {
+        c.width = fz_param(&in, 2.0, 8.0);
+        c.bin_particles = fz_md_count(&in, 1, 40);
+        c.t_end = fz_param(&in, 0.0, 6.0);
+    }
 
     /* bounded work only */
     if (c.particles > 300 || c.equilibrate > 3)
@@ -127,7 +164,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (st == EW_SUCCESS) {
         mc.stop_after = stop_after;   /* interrupts of the run, not of init */
         mc.calls = 0;
-        drive_impl(w, t, nt, &mc);
+        drive_impl(w, &c, t, nt, &mc);
     }
     else
         FZ_ASSERT(ew_md_advance(w, 1.0) == EW_EINVAL, "advance after a failed init");
