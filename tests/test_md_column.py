@@ -178,3 +178,39 @@ def test_defaults_come_from_c():
     assert _core.MD_DEFAULTS["width"] ** 2 == _core.DSMC_DEFAULTS["density"]
     assert _core.MD_DEFAULTS["bin_particles"] == _core.DSMC_DEFAULTS["bin_particles"]
     assert set(_core.MD_BOTTOMS) == {"wall", "vacuum"}
+
+
+def _ratio(a, b, name):
+    """a/b of a diagnostic and its standard error from both runs' errors."""
+    x, y = getattr(a, name), getattr(b, name)
+    ex, ey = getattr(a, name + "_err"), getattr(b, name + "_err")
+    return x / y, np.abs(x / y) * np.sqrt((ex / x) ** 2 + (ey / y) ** 2)
+
+
+@pytest.mark.verify
+def test_dilute_expansion_long_against_dsmc():
+    """phi0 = 0.01, e = 0.9 smooth, to t = 8 (tau = 2.4): KE, momentum and
+    the undisturbed temperature of 16 MD replicas (width 20, 6400 spheres)
+    against 32 DSMC replicas, within 3 errors plus the 5 % that the dense
+    gas may differ by (docs/md.md quotes the ratios)."""
+    t = [1.0, 2.0, 4.0, 8.0]
+    r = md(0.9, t=t, solid_fraction=0.01, seed=21, replicas=16, equilibrate=1)
+    d = expwave.dsmc(0.9, t=t, seed=21, replicas=32)
+    for name in ("kinetic", "momentum", "T_undisturbed"):
+        q, e = _ratio(r, d, name)
+        print(name, "MD/DSMC", np.round(q, 4).tolist(), "+-", np.round(e, 4).tolist())
+        assert np.all(np.abs(q - 1) < 3 * e + 0.05), (name, q, e)
+
+
+@pytest.mark.verify
+def test_width_below_errors():
+    """The cross-section: KE and momentum at width 10 and the default 20
+    agree within 3 combined errors (the same mass per area, the same
+    column)."""
+    t = [1.0, 2.0, 4.0]
+    a = md(0.9, t=t, solid_fraction=0.01, seed=5, replicas=32, width=10.0, equilibrate=1)
+    b = md(0.9, t=t, solid_fraction=0.01, seed=6, replicas=8, equilibrate=1)
+    for name in ("kinetic", "momentum"):
+        q, e = _ratio(a, b, name)
+        print(name, "width 10/20", np.round(q, 4).tolist(), "+-", np.round(e, 4).tolist())
+        assert np.all(np.abs(q - 1) < 3 * e), (name, q, e)
