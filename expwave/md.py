@@ -378,8 +378,9 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
     with vacuum at x < 0: non-overlapping random positions (random
     sequential addition), Maxwellian velocities at T_tr = 1/gamma and
     rotations at theta_0 T_tr, uniform in x, relaxed by ``equilibrate``
-    elastic collisions per particle between walls at both ends, after which the mean velocity is removed, the
-    temperatures restored and the wall at x = 0 removed at t = 0.
+    elastic collisions per particle between walls at both ends, after
+    which the mean velocity is removed, the temperatures restored and the
+    wall at x = 0 removed at t = 0.
 
     The answer is in the units of (7), as :func:`expwave.dsmc`'s: the
     length is 1/(n_0 sigma^2), so sigma itself is n_0 sigma^3 =
@@ -487,7 +488,8 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
     runs = runner.run(job)
     params = dict(e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), gamma=g,
                   delta=float(c.delta), theta0=theta0, T_tr0=1.0 / g, particles=n,
-                  width=width, solid_fraction=phi, bin_particles=_BIN, equilibrate=eq, seed=seed,
+                  width=width, solid_fraction=phi, bin_particles=_BIN, equilibrate=eq,
+                  seed=seed,
                   replicas=replicas, layer=None if layer is None else mass, column=mass,
                   bottom=bottom, weight=1.0 / width ** 2, bytes_per_particle=nbytes / n)
     return _md_assemble(runs, tt, c, params)

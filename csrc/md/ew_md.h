@@ -167,8 +167,9 @@ ew_status ew_md_min_distance_all(const ew_md_workspace *w, double *d);
  * is sigma/2 beyond), or vacuum (EW_MD_VACUUM).  The equilibrating
  * collisions run between walls at x = 0 and X_c; then the mean velocity is
  * removed, the temperatures are restored exactly, and the clock starts
- * with vacuum at x < 0 (and beyond X_c for EW_MD_VACUUM).  The cell grid grows by layers whenever a particle leaves it,
- * so every particle is always in a cell and no pair is missed.
+ * with vacuum at x < 0 (and beyond X_c for EW_MD_VACUUM).  The cell grid
+ * grows by layers whenever a particle leaves it, so every particle is
+ * always in the cell of its position and no pair is missed.
  *
  * Units of the column are those of (7) in ew_md_advance and the column
  * frame: lengths in 1/(n_0 sigma^2), so sigma = n_0 sigma^3 = 6 phi/pi,

@@ -22,9 +22,11 @@
  * MD_WALL_HIGH) or, while equilibrating, x = 0 (MD_WALL_LOW).
  *
  * Cells: nx along x (the box: periodic; the column: from x = xlo, grown
- * at either end), ny along y and z (periodic), index (kz ny + ky) nx + kx.  The earliest collision found (ctime[i], cpart[i]
- * or -1, pcount[i]) is kept while a crossing comes first, so that a
- * crossing searches only the newly adjacent cells.  hk[] is the 4-ary
+ * at either end), ny along y and z (periodic), index (kz ny + ky) nx + kx.
+ *
+ * The earliest collision found (ctime[i], cpart[i] or -1, pcount[i]) is
+ * kept while a crossing comes first, so that a crossing searches only the
+ * newly adjacent cells.  hk[] is the 4-ary
  * heap of the N events (time, particle), hpos[i] the place of i's in it.
  */
 #ifndef EW_MD_IMPL_H

@@ -187,8 +187,9 @@ ew_md_alloc(const ew_md_config *c, ew_status *status)
     w->hmem = malloc(n * sizeof(md_hnode) + MD_LINE);
     w->hpos = malloc(n * sizeof(uint32_t));
     w->head = malloc((size_t)w->nx * w->ny * w->ny * sizeof(uint32_t));
-    if ((w->column && md_column_alloc(w) != EW_SUCCESS) || w->pmem == NULL || w->W == NULL || w->ctime == NULL || w->ncoll == NULL || w->partner == NULL
-        || w->hmem == NULL || w->hpos == NULL || w->head == NULL) {
+    if ((w->column && md_column_alloc(w) != EW_SUCCESS) || w->pmem == NULL || w->W == NULL
+        || w->ctime == NULL || w->ncoll == NULL || w->partner == NULL || w->hmem == NULL
+        || w->hpos == NULL || w->head == NULL) {
         ew_md_free(w);
         if (status != NULL)
             *status = EW_ENOMEM;

@@ -1,7 +1,8 @@
 /*
  * test_md.c -- C tests of the molecular dynamics: the pair prediction,
  * configuration checks, conservation, no overlap, reproducibility of
- * interrupted and piecewise runs, the TC model and the collision limit.
+ * interrupted and piecewise runs, the TC model and the collision limit;
+ * the column's checks, conservation and the invariant of its grid.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -270,6 +271,89 @@ test_layout_and_heap(ew_test_state *T)
     ew_md_free(w);
 }
 
+/* Every particle is in the cell of its position at the current time
+   (the invariant that lets the neighbour search see every pair). */
+static int
+cells_consistent_impl(const ew_md_workspace *w)
+{
+    uint32_t i, k[3];
+    for (i = 0; i < w->n; i++) {
+        double x[3], lo[3], side[3] = {w->cx, w->cy, w->cy};
+        int d;
+        md_position(w, i, w->t, x);
+        md_cell_coords(w, w->p[i].cell, k);
+        lo[0] = w->xlo + (double)k[0] * w->cx;
+        lo[1] = (double)k[1] * w->cy;
+        lo[2] = (double)k[2] * w->cy;
+        for (d = 0; d < 3; d++)
+            if (!(x[d] >= lo[d] - 1e-9 && x[d] <= lo[d] + side[d] + 1e-9))
+                return 0;
+    }
+    return 1;
+}
+
+static void
+test_column(ew_test_state *T)
+{
+    ew_md_config c;
+    ew_md_workspace *w, *w2;
+    ew_md_column_frame f, f2;
+    ew_md_frame g;
+    ew_status st;
+    double d, e0;
+    int geo;
+    ew_md_config_init(&c);
+    c.geometry = EW_MD_WALL;
+    c.width = 2.5;
+    EW_CHECK(T, ew_md_config_check(&c) == EW_EDOM, "width 2.5 accepted");
+    c.width = 6.0;
+    c.bin_particles = 1;
+    EW_CHECK(T, ew_md_config_check(&c) == EW_EINVAL, "one particle per bin accepted");
+    c.bin_particles = EW_MD_BIN;
+    c.phi = 0.35;
+    EW_CHECK(T, ew_md_config_check(&c) == EW_EDOM, "phi above random addition accepted");
+    c.phi = 0.1;
+    c.geometry = EW_MD_GEOMETRY_COUNT;
+    EW_CHECK(T, ew_md_config_check(&c) == EW_EINVAL, "unknown geometry accepted");
+    for (geo = EW_MD_WALL; geo <= EW_MD_VACUUM; geo++) {
+        c.geometry = (ew_md_geometry)geo;
+        c.particles = 800;
+        c.T_tr0 = 0.6;
+        w = ew_md_alloc(&c, &st);
+        w2 = ew_md_alloc(&c, &st);
+        EW_CHECK(T, w != NULL && w2 != NULL && ew_md_init(w) == EW_SUCCESS
+                 && ew_md_init(w2) == EW_SUCCESS, "column init");
+        if (w == NULL || w2 == NULL)
+            return;
+        EW_CHECK(T, ew_md_get_column_frame(w, &f) == EW_SUCCESS && f.momentum == 0.0, "t = 0");
+        e0 = f.kinetic_total;
+        /* piecewise or in one go: the same bits; the grid grows meanwhile */
+        EW_CHECK(T, ew_md_advance(w, 1.0) == EW_SUCCESS && ew_md_advance(w, 3.0) == EW_SUCCESS
+                 && ew_md_advance(w2, 3.0) == EW_SUCCESS, "advance");
+        ew_md_get_column_frame(w, &f);
+        ew_md_get_column_frame(w2, &f2);
+        EW_CHECK(T, f.collisions == f2.collisions && f.kinetic_total == f2.kinetic_total
+                 && f.front == f2.front, "piecewise differs");
+        EW_CHECK(T, fabs(f.kinetic_total - e0) < 1e-12 * e0, "energy %.17g -> %.17g", e0,
+                 f.kinetic_total);
+        EW_CHECK(T, geo != EW_MD_WALL || fabs(f.momentum - f.wall_impulse) < 1e-12,
+                 "momentum %g, wall %g", f.momentum, f.wall_impulse);
+        EW_CHECK(T, f.grid_low < f.front && f.front < 0.0, "grid %g, front %g", f.grid_low,
+                 f.front);
+        EW_CHECK(T, cells_consistent_impl(w), "a particle outside its cell");
+        EW_CHECK(T, ew_md_min_distance_all(w, &d) == EW_SUCCESS && d > 1.0 - 1e-10,
+                 "overlap %.17g", d);
+        EW_CHECK(T, ew_md_get_frame(w, &g) == EW_SUCCESS && isnan(g.pressure), "box frame");
+        ew_md_free(w);
+        ew_md_free(w2);
+    }
+    ew_md_config_init(&c);
+    w = ew_md_alloc(&c, &st);
+    EW_CHECK(T, w != NULL && ew_md_init(w) == EW_SUCCESS
+             && ew_md_get_column_frame(w, &f) == EW_EINVAL, "column frame of the box");
+    ew_md_free(w);
+}
+
 int
 main(void)
 {
@@ -280,5 +364,6 @@ main(void)
     test_reproducible(&T);
     test_tc_and_limit(&T);
     test_layout_and_heap(&T);
+    test_column(&T);
     return ew_test_summary(&T);
 }
