@@ -128,7 +128,9 @@ def test_reproducible_and_params():
 
 
 def test_settings_from_core():
-    assert expwave.md.DEFAULT_PARTICLES == _core.MD_DEFAULTS["particles"]
+    from expwave.md import DEFAULT_PARTICLES, DEFAULT_WIDTH
+    assert DEFAULT_PARTICLES == _core.MD_DEFAULTS["particles"]
+    assert DEFAULT_WIDTH == _core.MD_DEFAULTS["width"]
     lo, hi = _core.MD_LIMITS["particles"]
     assert 0 < lo < hi
     assert _core.md_bytes(100000, 0.3) < 200 * 100000

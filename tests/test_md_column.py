@@ -214,3 +214,19 @@ def test_width_below_errors():
         q, e = _ratio(a, b, name)
         print(name, "width 10/20", np.round(q, 4).tolist(), "+-", np.round(e, 4).tolist())
         assert np.all(np.abs(q - 1) < 3 * e), (name, q, e)
+
+
+@pytest.mark.verify
+def test_energy_conserved_over_a_million_collisions():
+    """e = 1 on the column: relative energy drift below 1e-12 over more
+    than 1e6 collisions (20000 spheres, phi0 = 0.1), momentum from the wall
+    alone, no overlap."""
+    r = md(1.0, t=[0.0, 5.0, 10.0, 16.0], solid_fraction=0.1, particles=20000, width=10.0,
+           seed=8, equilibrate=1, check_overlap=True)
+    e0 = r.kinetic_total[0]
+    print("collisions", int(np.sum(r.collisions)), "drift",
+          float(np.max(np.abs(r.kinetic_total - e0)) / e0))
+    assert np.sum(r.collisions) > 1_000_000
+    assert np.max(np.abs(r.kinetic_total - e0)) / e0 < 1e-12
+    assert np.allclose(r.momentum, r.wall_impulse, rtol=1e-12, atol=1e-12)
+    assert np.all(r.min_distance > 1 - 1e-10)
