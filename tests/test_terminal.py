@@ -31,7 +31,13 @@ def _not_a_node(g):
     return np.min(np.abs(known - g)) > 1e-3 * (g - 1.0)
 
 
-@pytest.mark.parametrize("g", [1.075, 1.35, 1.55])
+#: The slow-converging gammas (more cells, longer runs) are checked in
+#: ``make verify``; the fast suite keeps one.
+FRESH_GAMMAS = [pytest.param(1.075, marks=pytest.mark.verify),
+                pytest.param(1.35, marks=pytest.mark.verify), 1.55]
+
+
+@pytest.mark.parametrize("g", FRESH_GAMMAS)
 def test_table_against_fresh_runs(g):
     assert _not_a_node(g)
     # a quarter of the cost of the table's own resolutions (800-3200 cells)
@@ -183,7 +189,7 @@ def _fresh_history(g, t, cells=(400, 800, 1600)):
     return out
 
 
-@pytest.mark.parametrize("g", [1.075, 1.35, 1.55])
+@pytest.mark.parametrize("g", FRESH_GAMMAS)
 def test_history_against_fresh_runs(g):
     assert _not_a_node(g)
     t = np.array([0.004, 0.03, 0.2, 1.35, 7.0, 60.0, 500.0])       # not on the table's grid
