@@ -79,7 +79,7 @@ _SCALARS = ("kinetic", "kinetic_naive", "momentum", "internal", "dissipated",
             "front", "kinetic_total", "wall_impulse", "clustering",
             "T_undisturbed")
 #: Diagnostics that archives written before them lack: loaded as zeros.
-_OPTIONAL = ("potential",)
+_OPTIONAL = ("potential", "injected")
 
 
 def a2_sonine(e):
@@ -160,6 +160,15 @@ class ParticleSolution(Run, format=_FORMAT):
         the layer's initial bottom, for the half space the column's end).
         0 without gravity.  With e = 1 (delta = 0) ``kinetic_total +
         potential`` is constant (docs/dsmc.md, "Gravity").
+    injected
+        Energy the vibrating floor (``bottom="plate"``) has given the gas
+        since t = 0: the sum of the kinetic-energy changes of the plate's
+        contacts (and the plate's work on particles riding it); 0 for the
+        other bottoms.  ``kinetic_total + potential + dissipated -
+        injected`` is constant (docs/dsmc.md, "A vibrating floor");
+        ``wall_impulse`` includes the plate's impulse.  For plate runs
+        ``samples`` also holds the per-replica ``potential`` and
+        ``injected``, and :meth:`period_averages` averages over periods.
     clustering
         N_b var(L_b)/mean(L_b)^2 over the bins of the undisturbed gas
         (L_b the bin lengths): 1 for an ideal gas, much larger once the
@@ -199,6 +208,7 @@ class ParticleSolution(Run, format=_FORMAT):
     clustering: np.ndarray
     T_undisturbed: np.ndarray
     potential: np.ndarray
+    injected: np.ndarray
     collisions: np.ndarray
     seconds: np.ndarray
     errors: dict = field(default_factory=dict)
@@ -266,7 +276,7 @@ class ParticleSolution(Run, format=_FORMAT):
             errors[name] = z.get("err_" + name, (n,), default=np.zeros(n))
         samples = {}
         for name in meta["samples"]:
-            if name not in _PROFILES + _SCALARS:
+            if name not in _PROFILES + _SCALARS + _OPTIONAL:
                 raise NotAnArchive(f"unknown sample {name!r}")
             samples[name] = z.get("sample_" + name, (None,) + kw[name].shape)
         return cls(**kw, errors=errors, samples=samples,
@@ -478,7 +488,8 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
          cell_particles=None, seed=None, replicas=1, layer=None, bottom="wall",
          progress=False, callback=None, bin_particles=None, dt_factor=None,
          column=None, threads=None, timers=False, max_collisions=None,
-         executor=None, memory=None, gravity=0.0) -> ParticleSolution:
+         executor=None, memory=None, gravity=0.0, plate=None,
+         wall_restitution=None) -> ParticleSolution:
     """DSMC of the expansion of the gas at rest into vacuum.
 
     At t = 0 the gas fills h > 0 at uniform density with Maxwellian
@@ -566,6 +577,21 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
         floor; the bottom "box" takes only 0.  Without a floor
         (``bottom="vacuum"``) it moves the whole gas into a freely falling
         frame.  See ``potential`` and docs/dsmc.md, "Gravity".
+    plate : (amplitude, frequency) or None, keyword-only
+        The vibrating floor of ``bottom="plate"`` (required there, refused
+        elsewhere): the floor is at x = layer + amplitude sin(2 pi
+        frequency t), in the units of (7); amplitude in
+        ``_core.DSMC_LIMITS["plate_amplitude"]`` ([0, 1e6]), frequency > 0
+        and at most ``_core.DSMC_LIMITS["plate_frequency"][1]``.  Needs a
+        finite layer and gravity > 0.  Each contact is found from the
+        particle's parabola and the plate's sinusoid (docs/dsmc.md, "A
+        vibrating floor"); amplitude 0 with ``wall_restitution=1`` is
+        ``bottom="wall"`` bit for bit.  The drive's acceleration is
+        Gamma = amplitude (2 pi frequency)^2 / gravity.
+    wall_restitution : float or None, keyword-only
+        Restitution of the plate's contacts, in its own frame, in [0, 1]
+        (default ``_core.DSMC_DEFAULTS["wall_restitution"]``, 1: elastic);
+        only for ``bottom="plate"``.
     memory : float or None, keyword-only
         Memory budget of the run in bytes: the workspaces of the replicas
         running at once (``min(threads, replicas)``, each
@@ -599,6 +625,7 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     mass = _column(tt, c, layer, bottom, column)
     n, nc, nb, dtf = _counts(mass, particles, cell_particles, bin_particles, dt_factor)
     grav = _gravity(gravity, bottom)
+    amp, freq, rest = _plate(plate, wall_restitution, bottom, layer, grav)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     threads = _threads(threads)
@@ -612,14 +639,15 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     g, theta0 = float(c.gamma), float(c.theta)
     head = (float(c.e), float(c.beta), float(c.kappa), 1.0 / g, theta0, n, mass,
             _core.DSMC_BOTTOMS[bottom], nc, nb, dtf)
-    tail = (tt, bool(timers), None, 0.1, max_collisions, grav)
+    tail = (tt, bool(timers), None, 0.1, max_collisions, grav, amp, freq, rest)
     runs = _run_replicas(head, tail, states, executor, threads, progress, callback)
     return _assemble(runs, tt, c, dict(
         e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), gamma=g,
         delta=float(c.delta), theta0=theta0, T_tr0=1.0 / g, particles=n,
         cell_particles=nc, bin_particles=nb, dt_factor=dtf, seed=seed,
         replicas=replicas, layer=None if layer is None else mass, column=mass,
-        bottom=bottom, weight=mass / n, bytes_per_particle=nbytes / n, gravity=grav))
+        bottom=bottom, weight=mass / n, bytes_per_particle=nbytes / n, gravity=grav,
+        plate=(amp, freq) if bottom == "plate" else None, wall_restitution=rest))
 
 
 def _column(tt, c, layer, bottom, column):
@@ -666,6 +694,33 @@ def _gravity(gravity, bottom):
     if bottom == "box" and g != 0.0:
         raise ValueError(f"gravity must be 0 for bottom='box' (walls at both ends), got {g!r}")
     return g
+
+
+def _plate(plate, wall_restitution, bottom, layer, gravity):
+    """(amplitude, frequency, restitution) of the vibrating floor, checked
+    (ranges from _core.DSMC_LIMITS); (0, 0, 1) for the other bottoms."""
+    rest = _DEFAULTS["wall_restitution"]
+    if wall_restitution is not None:
+        rest = as_real_scalar(wall_restitution, "wall_restitution")
+        check_range(np.asarray(rest), "wall_restitution", *_LIMITS["wall_restitution"])
+    if bottom != "plate":
+        if plate is not None or rest != _DEFAULTS["wall_restitution"]:
+            raise ValueError(f"plate and wall_restitution apply to bottom='plate' only, "
+                             f"got bottom={bottom!r}")
+        return 0.0, 0.0, rest
+    if layer is None:
+        raise ValueError("bottom='plate' needs a finite layer (layer=...)")
+    if not gravity > 0.0:
+        raise ValueError(f"bottom='plate' needs gravity > 0, got gravity={gravity!r}")
+    if not isinstance(plate, (tuple, list, np.ndarray)) or len(plate) != 2:
+        raise TypeError(f"plate must be (amplitude, frequency) for bottom='plate', "
+                        f"got {plate!r}")
+    amp = as_real_scalar(plate[0], "plate amplitude")
+    check_range(np.asarray(amp), "plate amplitude", *_LIMITS["plate_amplitude"])
+    freq = as_real_scalar(plate[1], "plate frequency")
+    check_range(np.asarray(freq), "plate frequency", *_LIMITS["plate_frequency"],
+                lo_open=True)
+    return amp, freq, rest
 
 
 def _dt_factor(dt_factor):
@@ -732,13 +787,14 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
     h, dh = first["h"].copy(), first["dh"].copy()
     prof = {name: [] for name in _PROFILES}
     samp = {name: [] for name in _SCALARS}
-    coll, secs, pot = [], [], []
+    coll, secs, pot, inj = [], [], [], []
     totals = {"move": 0.0, "sort": 0.0, "cells": 0.0, "collide": 0.0, "total": 0.0}
     for frames in runs:
         rows = {name: [] for name in _PROFILES}
         for name in _SCALARS:
             samp[name].append([])
         pot.append([])
+        inj.append([])
         for k, f in enumerate(frames):
             rows["rho"].append(f["rho"])
             rows["u"].append(f["u"])
@@ -762,6 +818,7 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
             for name in _SCALARS:
                 samp[name][-1].append(vals[name])
             pot[-1].append(f["potential"])
+            inj[-1].append(f["injected"])
         for name in _PROFILES:
             prof[name].append(np.array(rows[name]))
         coll.append(np.diff([0] + [f["collisions"] for f in frames]))
@@ -780,8 +837,13 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
     for name in _SCALARS:
         samples[name] = np.array(samp[name], dtype=float)
         kw[name], errors[name] = mean_sem(samples[name])
-    # not among the samples: the stored reference runs list those
-    kw["potential"], errors["potential"] = mean_sem(np.array(pot, dtype=float))
+    # not among the samples (the stored reference runs list those), but for
+    # the plate, whose period averages need them
+    for name, rows in (("potential", pot), ("injected", inj)):
+        arr = np.array(rows, dtype=float)
+        kw[name], errors[name] = mean_sem(arr)
+        if bottom == "plate":
+            samples[name] = arr
     return ParticleSolution(t=tt.copy(), h=h, dh=dh, **kw,
                             collisions=np.sum(coll, axis=0), seconds=np.sum(secs, axis=0),
                             errors=errors, samples=samples, profile=totals, params=params)

@@ -101,6 +101,10 @@ move_gravity_impl(ew_dsmc_workspace *s, double dt)
     size_t i, n = s->n;
     dsmc_key *key = s->key;
     double *vx = s->vx, g = s->c.gravity, L = s->L, imp = 0.0;
+    if (s->plate) {                /* the vibrating floor */
+        ew_dsmc_plate_move_(s, dt);
+        return;
+    }
     for (i = 0; i < n; i++) {
         uint32_t q = key[i].id;
         double x1 = key[i].x + dt * (vx[q] + 0.5 * g * dt);   /* ew_dsmc_fall_'s */
@@ -508,4 +512,5 @@ ew_dsmc_expansion_frame_(ew_dsmc_workspace *s, ew_dsmc_frame *f)
     f->t_cells = s->t_cells;
     f->t_collide = s->t_collide;
     f->t_move = s->t_move;
+    f->injected = s->injected;
 }

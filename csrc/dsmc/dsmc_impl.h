@@ -208,6 +208,11 @@ struct ew_dsmc_workspace {
     double lost, maxwell;          /* per unit mass, summed over the run  */
     double AmB, CmB;               /* closure: A - B and C - B            */
     ew_status failed;              /* a final failure of advance          */
+    /* the vibrating floor (plate.c) */
+    int plate;                     /* the moves go through plate.c        */
+    size_t plate_mark;             /* steps + 1 after a step's first move */
+    double injected;               /* energy the plate has given          */
+    ew_status plate_status;        /* a failure of a plate move           */
 };
 
 /* The initialisation calls the monitor every DSMC_POLL_MASK + 1 particles
@@ -241,6 +246,10 @@ size_t ew_dsmc_pairs_(ew_dsmc_workspace *w, const dsmc_key *key, size_t i0,
    speed v_L).  Returns the momentum per unit mass the wall gave it
    (toward -x). */
 double ew_dsmc_fall_(double *x, double *v, double g, double dt, double L, int wall);
+
+/* Every particle's flight of dt on the vibrating floor (plate.c); a failure
+   of a flight is kept in plate_status, which ends the advance. */
+void ew_dsmc_plate_move_(ew_dsmc_workspace *s, double dt);
 
 /* The expansion: initial positions, then (after the velocities) the
    initial momentum and cell pass; one step of dt; the frame. */

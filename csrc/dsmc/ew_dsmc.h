@@ -112,6 +112,7 @@ typedef enum {
     EW_DSMC_VACUUM = 1, /* a finite layer free on both sides            */
     EW_DSMC_BOX = 2,    /* walls at x = 0 and x = mass: no vacuum; the
                            homogeneous cooling state in collision cells */
+    EW_DSMC_PLATE = 3,  /* a vibrating floor at L + A sin(omega t) (plate.c) */
     EW_DSMC_BOTTOM_COUNT
 } ew_dsmc_bottom;
 
@@ -146,6 +147,8 @@ typedef struct {
     size_t sort_moves;      /* element moves of the sort so far           */
     double seconds;         /* CPU time so far                            */
     double t_sort, t_cells, t_collide, t_move; /* CPU seconds by phase    */
+    double injected;        /* energy the plate has given the gas (sum of
+                               the kinetic-energy changes of its contacts) */
 } ew_dsmc_frame;
 
 /* One output time of the homogeneous box. */
@@ -189,6 +192,11 @@ typedef struct {
     size_t monitor_work;    /* collisions between monitor calls           */
     ew_dsmc_output_fn output;    void *output_ctx;
     ew_dsmc_hcs_output_fn hcs_output;  void *hcs_output_ctx;
+    /* the vibrating floor (bottom EW_DSMC_PLATE, gravity > 0): amplitude A
+       in [0, EW_DSMC_PLATE_MAX], frequency in (0, EW_DSMC_PLATE_MAX]
+       (omega = 2 pi frequency), the plate's restitution in [0, 1] (in the
+       plate's frame; 1: elastic); other bottoms ignore them */
+    double plate_amplitude, plate_frequency, wall_restitution;
 } ew_dsmc_config;
 
 /* Defaults: smooth e = 1, T_tr0 = 3/5, theta0 = 0, 1000 particles over a
@@ -246,6 +254,50 @@ ew_status ew_dsmc_homogeneous(const ew_dsmc_config *c, const double *t, size_t n
 size_t ew_dsmc_bytes(const ew_dsmc_config *c);
 size_t ew_dsmc_homogeneous_bytes(const ew_dsmc_config *c);
 size_t ew_dsmc_frame_bytes(const ew_dsmc_config *c);
+
+/* ---- the vibrating floor (plate.c) --------------------------------------- */
+/* The plate X_p(t) = L + A sin(omega t) under gravity g toward +x (the
+   plate is at the large-x end of the column).  A particle at x0 with x
+   velocity v0 at time t0 flies on x(s) = x0 + v0 s + g s^2/2; its contacts
+   are the roots of f(s) = x(s) - X_p(t0 + s).  Largest amplitude and
+   frequency: A omega^4 stays far from overflow. */
+#define EW_DSMC_PLATE_MAX 1e6
+/* contacts of one particle within one move, and safe steps of one root
+   search, beyond which the move fails with EW_EMAXITER */
+#define EW_DSMC_PLATE_BOUNCES 100000
+#define EW_DSMC_PLATE_ITER 1000
+
+typedef struct {
+    double L, A, omega, g, e;   /* mean position, amplitude, 2 pi f, gravity,
+                                   restitution in the plate's frame */
+} ew_dsmc_plate;
+
+/* EW_EDOM unless L finite, A in [0, EW_DSMC_PLATE_MAX], frequency in
+   (0, EW_DSMC_PLATE_MAX], g in (0, EW_DSMC_GRAVITY_MAX], e in [0, 1]. */
+ew_status ew_dsmc_plate_init(ew_dsmc_plate *p, double L, double A, double frequency,
+                             double g, double e);
+
+/* The first contact s in [0, dt] of the flight (x0, v0) from t0 with the
+   plate: *s = INFINITY if there is none.  For x0 below the plate
+   (f(0) < 0) the first root of f in (0, dt]; for a particle on the plate
+   (|f(0)| within rounding) 0 if it moves into it (f'(0) > 0), otherwise
+   the first root after it has left.  Safe steps from below, each bounded by
+   |f''| <= g + A omega^2, so that no earlier root is passed (docs/dsmc.md,
+   "A vibrating floor").  EW_EDOM for a non-finite start, dt < 0 or an
+   invalid plate; EW_EMAXITER past EW_DSMC_PLATE_ITER steps. */
+ew_status ew_dsmc_plate_root(const ew_dsmc_plate *p, double t0, double x0, double v0,
+                             double dt, double *s);
+
+/* The whole flight of dt from t0: parabola, contacts with the plate
+   (reflected in its frame with restitution e), rides on it (a particle at
+   rest on the plate while g - X_p'' > 0), then the parabola again.  *x, *v
+   updated; *impulse (momentum per unit mass given toward -x) and *injected
+   (the change of (1/2) v^2 - g x over the contacts and rides) are added
+   to.  EW_EMAXITER past EW_DSMC_PLATE_BOUNCES contacts; EW_EDOM as above.
+   A run whose flight fails stops: ew_dsmc_advance returns EW_EFAILED
+   (final). */
+ew_status ew_dsmc_plate_flight(const ew_dsmc_plate *p, double t0, double dt, double *x,
+                               double *v, double *impulse, double *injected);
 
 #ifdef __cplusplus
 }

@@ -39,6 +39,7 @@ ew_dsmc_config_init(ew_dsmc_config *c)
     c->dt_factor = EW_DSMC_DT_FACTOR;
     c->seed[0] = 1;
     c->monitor_work = 1u << 20;
+    c->wall_restitution = 1.0;
 }
 
 /* The configuration of either kind: EW_EINVAL for NULL or counts out of
@@ -58,13 +59,19 @@ check_impl(const ew_dsmc_config *c, int homogeneous)
         || (!homogeneous && !(c->gravity >= 0.0 && c->gravity <= EW_DSMC_GRAVITY_MAX))
         || (!homogeneous && c->bottom == EW_DSMC_BOX && c->gravity != 0.0))
         return EW_EDOM;
+    if (!homogeneous && c->bottom == EW_DSMC_PLATE) {     /* plate.c */
+        ew_dsmc_plate p;
+        if (ew_dsmc_plate_init(&p, c->mass, c->plate_amplitude, c->plate_frequency,
+                               c->gravity, c->wall_restitution) != EW_SUCCESS)
+            return EW_EDOM;
+    }
     if (c->particles < (homogeneous ? 2u : 3u) || c->particles > ((size_t)1 << 32) - 1)
         return EW_EINVAL;
     if (!homogeneous
         && (c->cell_particles < 3 || c->cell_particles > c->particles
             || c->bin_particles < 2 || c->bin_particles > c->particles
             || (c->bottom != EW_DSMC_WALL && c->bottom != EW_DSMC_VACUUM
-                && c->bottom != EW_DSMC_BOX)))
+                && c->bottom != EW_DSMC_BOX && c->bottom != EW_DSMC_PLATE)))
         return EW_EINVAL;
     return EW_SUCCESS;
 }
@@ -233,6 +240,11 @@ init_impl(ew_dsmc_workspace *w)
     w->w = w->c.mass / (double)n;
     w->L = w->c.mass;
     w->wall = (w->c.bottom == EW_DSMC_WALL || w->c.bottom == EW_DSMC_BOX);
+    /* a plate of zero amplitude is the wall; elastic, it moves as the wall */
+    if (w->c.bottom == EW_DSMC_PLATE) {
+        w->wall = (w->c.plate_amplitude == 0.0);
+        w->plate = !(w->wall && w->c.wall_restitution == 1.0);
+    }
     w->box = (w->c.bottom == EW_DSMC_BOX);
     if ((st = ew_dsmc_positions_(w)) != EW_SUCCESS
         || (st = maxwellian_impl(w)) != EW_SUCCESS)
@@ -290,6 +302,8 @@ static ew_status
 checks_impl(ew_dsmc_workspace *w)
 {
     const ew_dsmc_config *c = &w->c;
+    if (w->plate_status != EW_SUCCESS)
+        return w->plate_status;
     if (c->max_collisions > 0 && w->collisions > c->max_collisions)
         return EW_EMAXITER;
     if (c->monitor && w->collisions - w->last_monitor >= c->monitor_work) {

@@ -3,9 +3,12 @@
  *
  * _core.dsmc_run(e, beta, kappa, T_tr0, theta0, particles, mass, bottom,
  *                cell_particles, bin_particles, dt_factor, seed, t, timers,
- *                monitor, interval[, max_collisions, gravity]) -> list of dicts,
- *                one per output time (max_collisions 0: no limit; gravity
- *                0 by default)
+ *                monitor, interval[, max_collisions, gravity, plate_amplitude,
+ *                plate_frequency, wall_restitution]) -> list of dicts, one
+ *                per output time (max_collisions 0: no limit; gravity 0, the
+ *                plate's restitution 1 by default)
+ * _core.dsmc_plate_root(L, amplitude, frequency, g, t0, x0, v0, dt) -> the
+ *                first contact of a flight with the plate (inf: none)
  * _core.dsmc_homogeneous(e, beta, kappa, T_tr0, theta0, particles,
  *                dt_factor, seed, t, monitor, interval)
  *     -> list of (t, T_tr, T_rot, a2, dissipated, maxwell_loss, collisions)
@@ -56,6 +59,7 @@ dsmc_output(const ew_dsmc_frame *f, void *vctx)
            || ew_py_set_item(d, "wall_impulse", PyFloat_FromDouble(f->wall_impulse)) < 0
            || ew_py_set_item(d, "front", PyFloat_FromDouble(f->front)) < 0
            || ew_py_set_item(d, "potential", PyFloat_FromDouble(f->potential)) < 0
+           || ew_py_set_item(d, "injected", PyFloat_FromDouble(f->injected)) < 0
            || ew_py_set_item(d, "collisions", PyLong_FromSize_t(f->collisions)) < 0
            || ew_py_set_item(d, "candidates", PyLong_FromSize_t(f->candidates)) < 0
            || ew_py_set_item(d, "steps", PyLong_FromSize_t(f->steps)) < 0
@@ -109,7 +113,9 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
     static char *kwlist[] = {"e", "beta", "kappa", "T_tr0", "theta0", "particles",
                              "mass", "bottom", "cell_particles", "bin_particles",
                              "dt_factor", "seed", "t", "timers", "monitor",
-                             "interval", "max_collisions", "gravity", NULL};
+                             "interval", "max_collisions", "gravity",
+                             "plate_amplitude", "plate_frequency", "wall_restitution",
+                             NULL};
     ew_dsmc_config c;
     Py_ssize_t particles, nc, nb, maxc = 0;
     int bottom, timers;
@@ -120,11 +126,13 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
     (void)self;
 
     ew_dsmc_config_init(&c);
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "dddddndinndOOpOd|nd", kwlist,
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "dddddndinndOOpOd|ndddd", kwlist,
                                      &c.e, &c.beta, &c.kappa, &c.T_tr0, &c.theta0,
                                      &particles, &c.mass, &bottom, &nc, &nb,
                                      &c.dt_factor, &seed_obj, &t_obj, &timers,
-                                     &monitor, &ctx.interval, &maxc, &c.gravity))
+                                     &monitor, &ctx.interval, &maxc, &c.gravity,
+                                     &c.plate_amplitude, &c.plate_frequency,
+                                     &c.wall_restitution))
         return NULL;
     if (particles < 0 || nc < 0 || nb < 0 || maxc < 0) {
         PyErr_SetString(PyExc_ValueError, "dsmc: negative count");
@@ -159,6 +167,13 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
                          "probably clustered (its clusters of point particles collapse "
                          "and set ever smaller steps): stop earlier, or raise "
                          "max_collisions", maxc);
+            return NULL;
+        }
+        if (st == EW_EFAILED) {
+            PyErr_Format(PyExc_RuntimeError,
+                         "dsmc: a particle's flight on the plate passed %d contacts or a "
+                         "contact search %d safe steps within one move",
+                         EW_DSMC_PLATE_BOUNCES, EW_DSMC_PLATE_ITER);
             return NULL;
         }
         return dsmc_raise(st, "dsmc");
@@ -269,6 +284,24 @@ py_dsmc_frame_bytes(PyObject *self, PyObject *args)
     return PyLong_FromSize_t(ew_dsmc_frame_bytes(&c));
 }
 
+/* dsmc_plate_root(L, amplitude, frequency, g, t0, x0, v0, dt) */
+static PyObject *
+py_dsmc_plate_root(PyObject *self, PyObject *args)
+{
+    double L, A, f, g, t0, x0, v0, dt, s;
+    ew_dsmc_plate p;
+    ew_status st;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "dddddddd", &L, &A, &f, &g, &t0, &x0, &v0, &dt))
+        return NULL;
+    st = ew_dsmc_plate_init(&p, L, A, f, g, 1.0);
+    if (st == EW_SUCCESS)
+        st = ew_dsmc_plate_root(&p, t0, x0, v0, dt, &s);
+    if (st != EW_SUCCESS)
+        return ew_py_raise(st, "dsmc_plate_root");
+    return PyFloat_FromDouble(s);
+}
+
 static PyMethodDef dsmc_methods[] = {
     {"dsmc_run", (PyCFunction)(void (*)(void))py_dsmc_run, METH_VARARGS | METH_KEYWORDS,
      "dsmc_run(...) -> list of output dicts (no validation: use expwave.dsmc)."},
@@ -283,6 +316,10 @@ static PyMethodDef dsmc_methods[] = {
     {"dsmc_frame_bytes", py_dsmc_frame_bytes, METH_VARARGS,
      "dsmc_frame_bytes(particles, bin_particles) -> bytes of the arrays of one output "
      "frame of the expansion."},
+    {"dsmc_plate_root", py_dsmc_plate_root, METH_VARARGS,
+     "dsmc_plate_root(L, amplitude, frequency, g, t0, x0, v0, dt) -> the first s in "
+     "[0, dt] at which x0 + v0 s + g s^2/2 meets the plate L + amplitude "
+     "sin(2 pi frequency (t0 + s)), inf if none (csrc/dsmc/plate.c)."},
     {NULL, NULL, 0, NULL}
 };
 
@@ -292,24 +329,27 @@ static int
 add_settings_impl(PyObject *m)
 {
     static const char *const bottoms[EW_DSMC_BOTTOM_COUNT] = {
-        [EW_DSMC_WALL] = "wall", [EW_DSMC_VACUUM] = "vacuum", [EW_DSMC_BOX] = "box"};
+        [EW_DSMC_WALL] = "wall", [EW_DSMC_VACUUM] = "vacuum", [EW_DSMC_BOX] = "box",
+        [EW_DSMC_PLATE] = "plate"};
     ew_dsmc_config c;
     PyObject *d, *names;
     int k;
 
     ew_dsmc_config_init(&c);
-    d = Py_BuildValue("{s:n,s:n,s:n,s:d,s:n,s:n}",
+    d = Py_BuildValue("{s:n,s:n,s:n,s:d,s:n,s:n,s:d}",
                       "density", (Py_ssize_t)EW_DSMC_DENSITY,
                       "cell_particles", (Py_ssize_t)c.cell_particles,
                       "bin_particles", (Py_ssize_t)c.bin_particles,
                       "dt_factor", c.dt_factor,
                       "hcs_particles", (Py_ssize_t)EW_DSMC_HCS_PARTICLES,
-                      "block", (Py_ssize_t)EW_DSMC_BLOCK);
+                      "block", (Py_ssize_t)EW_DSMC_BLOCK,
+                      "wall_restitution", c.wall_restitution);
     if (d == NULL || PyModule_AddObject(m, "DSMC_DEFAULTS", d) < 0) {
         Py_XDECREF(d);
         return -1;
     }
-    d = Py_BuildValue("{s:(nn),s:(nn),s:n,s:(nn),s:(dd),s:(dd),s:d,s:(dd)}",
+    d = Py_BuildValue("{s:(nn),s:(nn),s:n,s:(nn),s:(dd),s:(dd),s:d,s:(dd),s:(dd),s:(dd),"
+                      "s:(dd),s:n,s:n}",
                       "particles", (Py_ssize_t)EW_DSMC_PARTICLES_MIN,
                       (Py_ssize_t)EW_DSMC_PARTICLES_MAX,
                       "cell_particles", (Py_ssize_t)EW_DSMC_CELL_MIN,
@@ -319,7 +359,12 @@ add_settings_impl(PyObject *m)
                       "mass", EW_DSMC_SCALE_MIN, EW_DSMC_MASS_MAX,
                       "scale", EW_DSMC_SCALE_MIN, EW_DSMC_SCALE_MAX,
                       "kappa_min", EW_DSMC_KAPPA_MIN,
-                      "gravity", 0.0, EW_DSMC_GRAVITY_MAX);
+                      "gravity", 0.0, EW_DSMC_GRAVITY_MAX,
+                      "plate_amplitude", 0.0, EW_DSMC_PLATE_MAX,
+                      "plate_frequency", 0.0, EW_DSMC_PLATE_MAX,
+                      "wall_restitution", 0.0, 1.0,
+                      "plate_bounces", (Py_ssize_t)EW_DSMC_PLATE_BOUNCES,
+                      "plate_iterations", (Py_ssize_t)EW_DSMC_PLATE_ITER);
     if (d == NULL || PyModule_AddObject(m, "DSMC_LIMITS", d) < 0) {
         Py_XDECREF(d);
         return -1;
