@@ -234,6 +234,56 @@ class ParticleSolution(Run, format=_FORMAT):
         s = float(np.sum(self.seconds))
         return float(np.sum(self.collisions)) / s if s > 0 else math.inf
 
+    def period_averages(self, periods: int = 5, height: float = 1.0,
+                        rho_max: Optional[float] = None) -> dict:
+        """Averages over the last ``periods`` drive periods of a plate run.
+
+        The window is [t[-1] - periods/frequency, t[-1]]; it must start at
+        an output time (to 1e-9 of a period), and the outputs in it should
+        resolve a period (docs/dsmc.md uses 20 per period).  Heights are
+        above the plate's mean position x = L (``params["column"]``).
+        Time averages are trapezoidal over the outputs in the window; an
+        ``*_err`` is the standard error over replicas (NaN for one).
+
+        Returns a dict:
+
+        ``z_cm``, ``z_cm_err``
+            Centre-of-mass height, ``potential / (gravity * L)``.
+        ``z_cm_periods``
+            Its mean in each of the periods (oldest first).
+        ``repeat``
+            {1: r1, 2: r2}: rms over the window of z_cm(t + m/f) - z_cm(t)
+            (linear interpolation between outputs): a state periodic with
+            the drive's period has r1 at its noise level; r2 much below r1
+            is a state of period two.
+        ``mass_above``
+            Mean mass higher than ``height`` (from the bins' mean
+            positions X, interpolated).
+        ``h``, ``height``, ``T_tr``, ``rho_peak``
+            Per bin (mass shell): its mass coordinate, mean height, mean
+            translational temperature, and largest density in the window.
+        ``fluidized``
+            With ``rho_max``: the mass of the shells whose density stays
+            below rho_max (units of (7)) throughout the window; else None.
+        ``injected``, ``dissipated`` (and ``*_err``)
+            Energy the plate gave and the collisions dissipated per period.
+        """
+        if self.params.get("bottom") != "plate":
+            raise ValueError("period_averages needs a run with bottom='plate'")
+        k = as_count(periods, "periods", 1, 10 ** 9)
+        z = as_real_scalar(height, "height")
+        span = k / self.params["plate"][1]
+        start = float(self.t[-1]) - span
+        i0 = int(np.argmin(np.abs(self.t - start)))
+        if not abs(self.t[i0] - start) <= 1e-9 * span / k:
+            raise ValueError(f"periods: the window of {k} periods starts at t = {start!r}, "
+                             "which is not an output time (give outputs on a grid of the "
+                             "period that reaches back that far)")
+        out = {"periods": k, "window": (float(self.t[i0]), float(self.t[-1]))}
+        out.update(_period_heights(self, i0, z, rho_max))
+        out.update(_period_energies(self, i0, k))
+        return out
+
     def _repr_sizes(self) -> str:
         p = self.params
         last = (f", KE={self.kinetic[-1]:.6g} +- {self.errors['kinetic'][-1]:.2g}"
@@ -433,6 +483,51 @@ class _Runner:
             if self.bar is not None:
                 self.bar.update(self.t_end - self.done_t[r])
             self.done_t[r] = self.t_end
+
+
+def _period_heights(sol, i0, z, rho_max):
+    """The window's centre-of-mass height, its repetition, the mass above
+    z and the shells' profiles (ParticleSolution.period_averages)."""
+    t, L = sol.t[i0:], sol.params["column"]
+    zc = sol.samples["potential"][:, i0:] / (sol.params["gravity"] * L)
+    per = 1.0 / sol.params["plate"][1]
+    w = _trapezoid_weights(t)
+    z_cm, z_err = mean_sem(zc @ w)
+    zm = np.mean(zc, axis=0)
+    edges = t[0] + per * np.arange(int(round((t[-1] - t[0]) / per)) + 1)
+    periods = [np.interp(s, t, zm) @ _trapezoid_weights(s)
+               for s in (np.linspace(a, a + per, 201) for a in edges[:-1])]
+    repeat = {}
+    for m in (1, 2):
+        sel = t + m * per <= t[-1] * (1 + 1e-12)
+        d = np.interp(t[sel] + m * per, t, zm) - zm[sel]
+        repeat[m] = float(np.sqrt(np.mean(d ** 2))) if d.size else math.nan
+    hgt = L - sol.X[i0:]
+    above = [float(np.interp(z, hh[::-1], sol.h[::-1], left=L, right=0.0)) for hh in hgt]
+    peak = np.nanmax(sol.rho[i0:], axis=0)
+    return {"z_cm": float(z_cm), "z_cm_err": float(z_err), "z_cm_periods": np.array(periods),
+            "repeat": repeat, "mass_above": float(np.dot(w, above)), "h": sol.h.copy(),
+            "height": w @ hgt, "T_tr": w @ sol.T_tr[i0:], "rho_peak": peak,
+            "fluidized": None if rho_max is None else float(np.sum(sol.dh[peak < rho_max]))}
+
+
+def _trapezoid_weights(t):
+    """Weights w with w @ y the trapezoidal mean of y(t) over [t[0], t[-1]]."""
+    d = np.diff(t)
+    w = np.zeros(len(t))
+    w[:-1] += 0.5 * d
+    w[1:] += 0.5 * d
+    return w / (t[-1] - t[0])
+
+
+def _period_energies(sol, i0, k):
+    """Energy injected by the plate and dissipated, per period, with their
+    errors over replicas."""
+    out = {}
+    for name in ("injected", "dissipated"):
+        s = sol.samples[name]
+        out[name], out[name + "_err"] = (float(v) for v in mean_sem((s[:, -1] - s[:, i0]) / k))
+    return out
 
 
 def _undisturbed(h, t, delta, mass, bottom):

@@ -21,7 +21,9 @@
  *     for f'' < 0 and d = 2 |f'''|/(A omega^4) for f'' <= 0 > f''';
  *   - contact: the relative velocity u = v - V_p becomes -e u (in the
  *     plate's frame); a particle that cannot leave (its safe step is below
- *     the rounding while g - X_p'' > 0) rides on the plate until
+ *     the rounding of time, or its hop u^2/(2 f'') in the plate's frame
+ *     below 64 times that of the positions, while f'' = g - X_p'' > 0:
+ *     the end of an inelastic collapse onto the plate) rides on it until
  *     g - X_p'' = 0, sin(omega t) = -1/Gamma (Gamma = A omega^2/g > 1),
  *     and lifts off there with d = 2 |cos(omega t)|/omega;
  *   - the plate's impulse (toward -x) is the particle's loss of momentum
@@ -160,8 +162,12 @@ root_impl(const plate_search *q, double dt, double *s, int *pressed)
         return EW_SUCCESS;
     }
     {
+        /* pressed: no certified step, or a hop in the plate's frame (with
+           relative acceleration f'' > 0) no higher than the rounding */
+        const ew_dsmc_plate *p = q->p;
         double d = leave_step_impl(q, df);
-        if (d <= q->eps) {
+        double d2 = p->g + p->A * p->omega * p->omega * sin(p->omega * q->t0);
+        if (d <= q->eps || (d2 > 0.0 && df * df <= 128.0 * d2 * tol)) {
             *pressed = 1;
             *s = 0.0;
             return EW_SUCCESS;

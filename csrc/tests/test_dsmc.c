@@ -597,6 +597,122 @@ test_gravity(ew_test_state *T)
     EW_CHECK(T, ew_dsmc_run(&d, t, 3) == EW_EDOM, "gravity in the box");
 }
 
+/* ---- the vibrating floor (plate.c) ---- */
+static double
+plate_f(const ew_dsmc_plate *p, double t0, double x0, double v0, double s)
+{
+    return x0 + v0 * s + 0.5 * p->g * s * s - (p->L + p->A * sin(p->omega * (t0 + s)));
+}
+
+/* One random flight: the root against a scan of 20000 samples (never
+   later than the scan's first crossing, f = 0 there), and the flight's
+   balances: (1/2) v^2 - g x changes by injected, v by g dt - impulse, and
+   the particle ends on the gas side of the plate. */
+static void
+check_plate_flight(ew_test_state *T, ew_dsmc_rng *r, int i)
+{
+    ew_dsmc_plate p;
+    double L = 5.0, A = (i % 10 == 0) ? 0.0 : ew_dsmc_rng_uniform(r);
+    double f = 0.05 + 3.0 * ew_dsmc_rng_uniform(r), g = 0.1 + 3.0 * ew_dsmc_rng_uniform(r);
+    double t0 = 100.0 * ew_dsmc_rng_uniform(r), dt = 3.0 * ew_dsmc_rng_uniform(r);
+    double e = (i % 3 == 0) ? ew_dsmc_rng_uniform(r) : 1.0;
+    double x0, v0 = 2.0 * ew_dsmc_rng_normal(r), s, first = INFINITY, x, v, imp = 0.0, inj = 0.0;
+    int k, n = 20000;
+    ew_dsmc_plate_init(&p, L, A, f, g, e);
+    x0 = p.L + p.A * sin(p.omega * t0) - ((i % 7 == 0) ? 0.0 : -log(1e-300 + ew_dsmc_rng_uniform(r)));
+    EW_CHECK(T, ew_dsmc_plate_root(&p, t0, x0, v0, dt, &s) == EW_SUCCESS, "root status");
+    for (k = 1; k <= n && first == INFINITY; k++)
+        if (plate_f(&p, t0, x0, v0, dt * k / n) >= 0.0)
+            first = dt * k / n;
+    EW_CHECK(T, s <= first + 1e-12 * (1.0 + dt), "root %.17g after the scan's %.17g", s, first);
+    if (isfinite(s))
+        EW_CHECK(T, fabs(plate_f(&p, t0, x0, v0, s)) <= 1e-10 * L, "f(root) = %g",
+                 plate_f(&p, t0, x0, v0, s));
+    x = x0;
+    v = v0;
+    EW_CHECK(T, ew_dsmc_plate_flight(&p, t0, dt, &x, &v, &imp, &inj) == EW_SUCCESS,
+             "flight status (case %d)", i);
+    EW_CHECK(T, fabs((0.5 * v * v - g * x) - (0.5 * v0 * v0 - g * x0) - inj)
+                    <= 1e-11 * (1.0 + 0.5 * v0 * v0 + g * L + fabs(inj)),
+             "energy: change %.17g, injected %.17g", (0.5 * v * v - g * x) - (0.5 * v0 * v0 - g * x0), inj);
+    EW_CHECK(T, fabs(v - v0 - (g * dt - imp)) <= 1e-11 * (1.0 + fabs(v0) + g * dt + fabs(imp)),
+             "momentum: %.17g against %.17g", v - v0, g * dt - imp);
+    EW_CHECK(T, x <= p.L + p.A * sin(p.omega * (t0 + dt)) + 1e-12 * L, "below the plate");
+    EW_CHECK(T, e < 1.0 || A > 0.0 || fabs(inj) <= 1e-12 * (1.0 + 0.5 * v0 * v0 + g * L),
+             "a still elastic plate gives no energy: %g", inj);
+}
+
+/* The plate: random flights, the still plate as ew_dsmc_fall_, a sticking
+   particle, the lift-off at sin(omega t) = -1/Gamma, and the checks. */
+static void
+test_plate(ew_test_state *T)
+{
+    ew_dsmc_rng r;
+    const uint64_t words[4] = {9, 10, 11, 12};
+    ew_dsmc_plate p;
+    ew_dsmc_config c;
+    double x, v, imp, inj, xf, vf, impf, t_off, Gam;
+    const double tt[] = {1.0};
+    int i;
+    ew_dsmc_rng_seed(&r, words);
+    for (i = 0; i < 600; i++)
+        check_plate_flight(T, &r, i);
+    /* still and elastic: the wall's closed form, many hops per step */
+    ew_dsmc_plate_init(&p, 3.0, 0.0, 1.0, 1.0, 1.0);
+    for (i = 0; i < 200; i++) {
+        double x0 = 3.0 - 2.0 * ew_dsmc_rng_uniform(&r), v0 = ew_dsmc_rng_normal(&r);
+        double dt = 10.0 * ew_dsmc_rng_uniform(&r);
+        x = xf = x0; v = vf = v0; imp = inj = 0.0;
+        ew_dsmc_plate_flight(&p, 2.0, dt, &x, &v, &imp, &inj);
+        impf = ew_dsmc_fall_(&xf, &vf, 1.0, dt, 3.0, 1);
+        EW_CHECK(T, fabs(x - xf) <= 1e-9 && fabs(v - vf) <= 1e-9 && fabs(imp - impf) <= 1e-9,
+                 "still plate: x %.17g/%.17g v %.17g/%.17g", x, xf, v, vf);
+    }
+    /* e = 0 on a still plate: dropped from height 2, it stays */
+    ew_dsmc_plate_init(&p, 3.0, 0.0, 1.0, 1.0, 0.0);
+    x = 1.0; v = 0.0; imp = inj = 0.0;
+    EW_CHECK(T, ew_dsmc_plate_flight(&p, 0.0, 5.0, &x, &v, &imp, &inj) == EW_SUCCESS
+                && x == 3.0 && v == 0.0, "sticks: x %g v %g", x, v);
+    EW_CHECK_REL(T, imp, 5.0, 1e-12, "the floor carries it (impulse g t)");
+    EW_CHECK_REL(T, inj, -2.0, 1e-12, "it loses (1/2) v_L^2 = g h");
+    /* at rest on a plate at Gamma = 4: rides until sin(omega t) = -1/Gamma */
+    ew_dsmc_plate_init(&p, 3.0, 4.0 / (4.0 * DSMC_PI * DSMC_PI), 1.0, 1.0, 0.0);
+    Gam = p.A * p.omega * p.omega / p.g;
+    t_off = (DSMC_PI + asin(1.0 / Gam)) / p.omega;
+    x = 3.0; v = p.A * p.omega;
+    imp = inj = 0.0;
+    ew_dsmc_plate_flight(&p, 0.0, t_off - 1e-6, &x, &v, &imp, &inj);
+    EW_CHECK(T, x == p.L + p.A * sin(p.omega * (t_off - 1e-6)), "riding before the lift-off");
+    ew_dsmc_plate_flight(&p, t_off - 1e-6, 0.05, &x, &v, &imp, &inj);
+    EW_CHECK(T, x < p.L + p.A * sin(p.omega * (t_off - 1e-6 + 0.05)) - 1e-6,
+             "free after the lift-off: x %.17g", x);
+    /* configuration checks */
+    ew_dsmc_config_init(&c);
+    c.bottom = EW_DSMC_PLATE;
+    c.particles = 200;
+    c.mass = 2.0;
+    c.plate_amplitude = 0.1;
+    c.plate_frequency = 1.0;
+    EW_CHECK(T, c.wall_restitution == 1.0, "default restitution");
+    EW_CHECK(T, ew_dsmc_run(&c, tt, 1) == EW_EDOM, "plate without gravity");
+    c.gravity = 1.0;
+    EW_CHECK(T, ew_dsmc_run(&c, tt, 1) == EW_SUCCESS, "plate run");
+    c.plate_amplitude = -0.1;
+    EW_CHECK(T, ew_dsmc_run(&c, tt, 1) == EW_EDOM, "amplitude < 0");
+    c.plate_amplitude = 0.1;
+    c.plate_frequency = 0.0;
+    EW_CHECK(T, ew_dsmc_run(&c, tt, 1) == EW_EDOM, "frequency 0");
+    c.plate_frequency = NAN;
+    EW_CHECK(T, ew_dsmc_run(&c, tt, 1) == EW_EDOM, "frequency NaN");
+    c.plate_frequency = 1.0;
+    c.wall_restitution = 1.5;
+    EW_CHECK(T, ew_dsmc_run(&c, tt, 1) == EW_EDOM, "restitution > 1");
+    EW_CHECK(T, ew_dsmc_plate_init(NULL, 1, 0, 1, 1, 1) == EW_EINVAL
+                && ew_dsmc_plate_root(&p, 0.0, NAN, 0.0, 1.0, &x) == EW_EDOM
+                && ew_dsmc_plate_flight(&p, 0.0, -1.0, &x, &v, &imp, &inj) == EW_EDOM,
+             "bad arguments");
+}
+
 int
 main(void)
 {
@@ -611,5 +727,6 @@ main(void)
     test_advance_homogeneous(&T);
     test_fall(&T);
     test_gravity(&T);
+    test_plate(&T);
     return ew_test_summary(&T);
 }
