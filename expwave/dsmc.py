@@ -261,7 +261,9 @@ class ParticleSolution(Run, format=_FORMAT):
             positions X, interpolated).
         ``h``, ``height``, ``T_tr``, ``rho_peak``
             Per bin (mass shell): its mass coordinate, mean height, mean
-            translational temperature, and largest density in the window.
+            translational temperature, and largest density in the window
+            (inf where the bin's particles all rode the plate at once: its
+            length, and its ``rho``, is then NaN).
         ``fluidized``
             With ``rho_max``: the mass of the shells whose density stays
             below rho_max (units of (7)) throughout the window; else None.
@@ -504,7 +506,9 @@ def _period_heights(sol, i0, z, rho_max):
         repeat[m] = float(np.sqrt(np.mean(d ** 2))) if d.size else math.nan
     hgt = L - sol.X[i0:]
     above = [float(np.interp(z, hh[::-1], sol.h[::-1], left=L, right=0.0)) for hh in hgt]
-    peak = np.nanmax(sol.rho[i0:], axis=0)
+    # a bin whose particles all ride the plate has no length (rho NaN):
+    # infinitely dense for point particles
+    peak = np.max(np.nan_to_num(sol.rho[i0:], nan=np.inf), axis=0)
     return {"z_cm": float(z_cm), "z_cm_err": float(z_err), "z_cm_periods": np.array(periods),
             "repeat": repeat, "mass_above": float(np.dot(w, above)), "h": sol.h.copy(),
             "height": w @ hgt, "T_tr": w @ sol.T_tr[i0:], "rho_peak": peak,

@@ -17,6 +17,13 @@
  * bins (rho > 0, temperatures >= 0) and non-decreasing counters; it ends
  * with success, EW_EINTR (the monitor) or EW_EMAXITER (max_collisions),
  * and with success only after every frame.
+ *
+ * Last in the input, so that older inputs run as before: one input in four
+ * puts the layer on the vibrating floor (amplitude, frequency and
+ * restitution fuzzed), and every input drives one contact search and one
+ * flight of plate.c directly: a status of their vocabulary, a contact in
+ * [0, dt] with f = 0 there, and a flight whose energy and momentum changes
+ * are the ones it reports.
  */
 #include "expwave.h"
 #include "tests/fuzz/fuzz.h"
@@ -28,6 +35,7 @@ typedef struct {
     size_t nt, frames, bad, last_collisions;
     unsigned stop_after, monitor_calls;
     double gravity;
+    int plate;
 } dsmc_run_ctx;
 
 static int
@@ -49,14 +57,18 @@ on_frame(const ew_dsmc_frame *f, void *vctx)
     if (f->index != c->frames || f->t != c->t[c->frames] || f->nbins == 0
         || f->collisions < c->last_collisions)
         c->bad++;
+    /* on the plate a bin whose particles all ride it has no length: its
+       density is NaN (infinite for point particles) */
     for (i = 0; i < f->nbins; i++)
-        if (!(f->rho[i] > 0.0 && isfinite(f->rho[i]) && isfinite(f->u[i])
+        if (!(((f->rho[i] > 0.0 && isfinite(f->rho[i])) || (c->plate && isnan(f->rho[i])))
+              && isfinite(f->u[i])
               && isfinite(f->X[i]) && f->T_tr[i] >= 0.0 && isfinite(f->T_tr[i])
               && f->T_rot[i] >= 0.0 && isfinite(f->T_rot[i]) && f->dh[i] > 0.0))
             c->bad++;
     if (!(isfinite(f->kinetic_total) && f->kinetic_total >= 0.0
           && isfinite(f->momentum) && isfinite(f->front) && isfinite(f->potential)
-          && (c->gravity != 0.0 || f->potential == 0.0)))
+          && (c->gravity != 0.0 || f->potential == 0.0)
+          && isfinite(f->injected) && (c->plate || f->injected == 0.0)))
         c->bad++;
     c->last_collisions = f->collisions;
     c->frames++;
@@ -113,6 +125,47 @@ drive_impl(const ew_dsmc_config *c, const double *t, size_t nt, int hom,
     }
     ew_dsmc_free(w);
     return st;
+}
+
+/* One contact search and one flight on a fuzzed plate (plate.c). */
+static void
+plate_direct_impl(fz_input *in)
+{
+    ew_dsmc_plate p;
+    double L = fz_param(in, 0.5, 20.0), A = fz_param(in, 0.0, 2.0);
+    double f = fz_param(in, 0.01, 4.0), g = fz_param(in, 0.01, 4.0);
+    double e = fz_param(in, 0.0, 1.0), t0 = fz_param(in, 0.0, 1e3);
+    double gap = fz_param(in, 0.0, 3.0), v0 = fz_param(in, -5.0, 5.0);
+    double dt = fz_param(in, 0.0, 4.0), x0, s, x, v, imp = 0.0, inj = 0.0, scale;
+    ew_status st = ew_dsmc_plate_init(&p, L, A, f, g, e);
+    if (st != EW_SUCCESS) {
+        FZ_ASSERT(st == EW_EDOM, "plate_init: status %d", (int)st);
+        return;
+    }
+    /* bounded work: a step of at most 64 drive periods */
+    if (!(fabs(v0) <= 1e3 && gap >= 0.0 && gap <= 1e3 && t0 >= 0.0 && t0 <= 1e6
+          && dt <= 64.0 / f))
+        return;
+    x0 = p.L + p.A * sin(p.omega * t0) - gap;
+    st = ew_dsmc_plate_root(&p, t0, x0, v0, dt, &s);
+    FZ_ASSERT(st == EW_SUCCESS || st == EW_EMAXITER || st == EW_EDOM, "root: status %d", (int)st);
+    scale = 1.0 + fabs(L) + A + fabs(x0) + fabs(v0) * dt + g * dt * dt;
+    if (st == EW_SUCCESS && isfinite(s)) {
+        double r = x0 + v0 * s + 0.5 * g * s * s - (p.L + p.A * sin(p.omega * (t0 + s)));
+        FZ_ASSERT(s >= 0.0 && s <= dt && fabs(r) <= 1e-8 * scale, "root %g, f = %g", s, r);
+    }
+    x = x0;
+    v = v0;
+    st = ew_dsmc_plate_flight(&p, t0, dt, &x, &v, &imp, &inj);
+    FZ_ASSERT(st == EW_SUCCESS || st == EW_EMAXITER || st == EW_EDOM, "flight: status %d", (int)st);
+    if (st == EW_SUCCESS) {
+        double de = (0.5 * v * v - g * x) - (0.5 * v0 * v0 - g * x0) - inj;
+        double e2 = 1.0 + 0.5 * v0 * v0 + g * scale + fabs(inj) + 0.5 * v * v;
+        FZ_ASSERT(fabs(de) <= 1e-9 * e2, "flight: energy off by %g", de);
+        FZ_ASSERT(fabs(v - v0 - g * dt + imp) <= 1e-9 * (1.0 + fabs(v0) + fabs(v) + g * dt + fabs(imp)),
+                  "flight: momentum");
+        FZ_ASSERT(x <= p.L + p.A * sin(p.omega * (t0 + dt)) + 1e-9 * scale, "flight: below the plate");
+    }
 }
 
 /* A count mostly in [lo, hi], one time in eight anything in 16 bits. */
@@ -183,6 +236,14 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (c.gravity > 2.0)
         return 0;
     rc.gravity = c.gravity;
+    if (fz_u8(&in) % 4 == 1) {
+        c.bottom = EW_DSMC_PLATE;
+        c.plate_amplitude = fz_param(&in, 0.0, 1.0);
+        c.plate_frequency = fz_param(&in, 0.05, 4.0);
+        c.wall_restitution = fz_param(&in, 0.0, 1.0);
+        rc.plate = 1;
+    }
+    plate_direct_impl(&in);
 
 #ifdef FZ_VERBOSE
     fprintf(stderr, "mode %u e %a beta %a kappa %a T %a theta %a n %zu mass %a "
