@@ -11,7 +11,8 @@
  *   dsmc.c         the step and the frame of the expansion;
  *   homogeneous.c  the step and the frame of the homogeneous box;
  *   collide.c      the collision rule and the pair selection both use;
- *   sort.c, rng.c  the ordering by position and the random numbers.
+ *   sort.c, rng.c  the ordering by position and the random numbers;
+ *   plate.c        the flights on the vibrating floor (bottom "plate").
  */
 #ifndef EW_DSMC_IMPL_H
 #define EW_DSMC_IMPL_H
