@@ -259,9 +259,9 @@ class ParticleSolution(Run, format=_FORMAT):
         ``mass_above``
             Mean mass higher than ``height`` (from the bins' mean
             positions X, interpolated).
-        ``h``, ``height``, ``T_tr``, ``rho_peak``
+        ``h``, ``height``, ``T_tr``, ``rho_peak``, ``rho_mean``
             Per bin (mass shell): its mass coordinate, mean height, mean
-            translational temperature, and largest density in the window
+            translational temperature, largest and mean density in the window
             (inf where the bin's particles all rode the plate at once: its
             length, and its ``rho``, is then NaN).
         ``fluidized``
@@ -512,6 +512,7 @@ def _period_heights(sol, i0, z, rho_max):
     return {"z_cm": float(z_cm), "z_cm_err": float(z_err), "z_cm_periods": np.array(periods),
             "repeat": repeat, "mass_above": float(np.dot(w, above)), "h": sol.h.copy(),
             "height": w @ hgt, "T_tr": w @ sol.T_tr[i0:], "rho_peak": peak,
+            "rho_mean": w @ np.nan_to_num(sol.rho[i0:], nan=np.inf),
             "fluidized": None if rho_max is None else float(np.sum(sol.dh[peak < rho_max]))}
 
 

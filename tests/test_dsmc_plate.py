@@ -170,6 +170,7 @@ def test_period_averages_agree_with_the_diagnostics(driven):
     assert 0.0 < p["mass_above"] < driven.params["column"]
     assert p["mass_above"] > driven.period_averages(periods=5, height=1.0)["mass_above"]
     assert 0.0 <= p["fluidized"] <= driven.params["column"]
+    assert np.all(p["rho_mean"] <= p["rho_peak"])
     assert np.all(np.diff(p["height"]) < 0)          # from the top to the plate
     assert set(p["repeat"]) == {1, 2} and p["repeat"][1] >= 0.0
 
