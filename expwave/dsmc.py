@@ -252,10 +252,10 @@ class ParticleSolution(Run, format=_FORMAT):
         ``z_cm_periods``
             Its mean in each of the periods (oldest first).
         ``repeat``
-            {1: r1, 2: r2}: rms over the window of z_cm(t + m/f) - z_cm(t)
-            (linear interpolation between outputs): a state periodic with
-            the drive's period has r1 at its noise level; r2 much below r1
-            is a state of period two.
+            {1: r1, 2: r2, 3: r3}: rms over the window of z_cm(t + m/f) -
+            z_cm(t) (linear interpolation between outputs): a state periodic
+            with the drive's period has r1 at its noise level; r2 (r3) much
+            below r1 is a state of period two (three).
         ``mass_above``
             Mean mass higher than ``height`` (from the bins' mean
             positions X, interpolated).
@@ -500,7 +500,7 @@ def _period_heights(sol, i0, z, rho_max):
     periods = [np.interp(s, t, zm) @ _trapezoid_weights(s)
                for s in (np.linspace(a, a + per, 201) for a in edges[:-1])]
     repeat = {}
-    for m in (1, 2):
+    for m in (1, 2, 3):
         sel = t + m * per <= t[-1] * (1 + 1e-12)
         d = np.interp(t[sel] + m * per, t, zm) - zm[sel]
         repeat[m] = float(np.sqrt(np.mean(d ** 2))) if d.size else math.nan

@@ -172,7 +172,7 @@ def test_period_averages_agree_with_the_diagnostics(driven):
     assert 0.0 <= p["fluidized"] <= driven.params["column"]
     assert np.all(p["rho_mean"] <= p["rho_peak"])
     assert np.all(np.diff(p["height"]) < 0)          # from the top to the plate
-    assert set(p["repeat"]) == {1, 2} and p["repeat"][1] >= 0.0
+    assert set(p["repeat"]) == {1, 2, 3} and p["repeat"][1] >= 0.0
 
 
 def test_period_averages_refuse_a_window_off_the_outputs(driven, elastic):
