@@ -347,6 +347,11 @@ dsmc_config(ew_dsmc_config *c, ew_dsmc_bottom bottom)
     c->mass = 4.0;
     c->bottom = bottom;
     c->seed[0] = 1; c->seed[1] = 2; c->seed[2] = 3; c->seed[3] = 4;
+    if (bottom == EW_DSMC_PLATE) {      /* the vibrating floor, Gamma = 4 */
+        c->gravity = 1.0;
+        c->plate_amplitude = 0.1;
+        c->plate_frequency = 1.0;
+    }
 }
 
 static int
@@ -495,6 +500,7 @@ main(void)
     solver_ctx sc0, sc1;
     dsmc_ctx dw = {EW_DSMC_WALL, 0, 0}, dv = {EW_DSMC_VACUUM, 0, 0};
     dsmc_ctx db = {EW_DSMC_BOX, 0, 0}, dh = {EW_DSMC_WALL, 1, 0};
+    dsmc_ctx dp = {EW_DSMC_PLATE, 0, 0};
     dsmc_ws_ctx ws = {NULL};
     size_t k;
     long calls;
@@ -520,6 +526,7 @@ main(void)
         {"ew_dsmc_run (wall)", run_dsmc_run, &dw, NULL, NULL},
         {"ew_dsmc_run (vacuum)", run_dsmc_run, &dv, NULL, NULL},
         {"ew_dsmc_run (box)", run_dsmc_run, &db, NULL, NULL},
+        {"ew_dsmc_run (plate)", run_dsmc_run, &dp, NULL, NULL},
         {"ew_dsmc_homogeneous", run_dsmc_homogeneous, &dw, NULL, NULL},
         {"ew_dsmc_alloc (box)", run_dsmc_alloc, &db, NULL, NULL},
         {"ew_dsmc_homogeneous_alloc", run_dsmc_alloc, &dh, NULL, NULL},
