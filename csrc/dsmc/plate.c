@@ -13,8 +13,9 @@
  *     no root lies closer than the positive root d of that quadratic.
  *     Stepping by d (taken without cancellation) never passes the first
  *     root; near a simple root d is a Newton step with an O(f^2)
- *     correction, so the steps converge quadratically from below, and
- *     they stop when d is below the rounding of the time;
+ *     correction, so the steps converge quadratically from below (toward
+ *     a graze, a double root, linearly), and they stop when d is below
+ *     the rounding of the time;
  *   - leaving the plate: from a contact (f = 0) with f'(0) = -u < 0 the
  *     same bound gives d = 2u/M; with u = 0 the higher terms, |f'''| <=
  *     A omega^3 and |f''''| <= A omega^4, give d = 1.5 |f''|/(A omega^3)
