@@ -629,11 +629,12 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
         half-space: a column of mass ``column`` (default 1.2 H(t[-1]) + 10,
         H the head (12)) closed by a specular wall, which the disturbance
         does not reach (tests compare two lengths).
-    bottom : {"wall", "vacuum", "box"}, keyword-only
+    bottom : {"wall", "vacuum", "box", "plate"}, keyword-only
         What is at the far side of a finite layer: a specular wall, or
         vacuum (the layer expands both ways); "box" closes the layer with
         walls at both ends (no vacuum: the homogeneous cooling state in the
-        collision cells, for tests).  The half-space needs "wall".
+        collision cells, for tests); "plate" a vibrating floor (``plate``,
+        ``wall_restitution``, gravity > 0).  The half-space needs "wall".
     progress : bool, keyword-only
         A tqdm progress bar (replica time summed over replicas).
     callback : callable, keyword-only
