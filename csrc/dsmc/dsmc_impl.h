@@ -11,7 +11,8 @@
  *   dsmc.c         the step and the frame of the expansion;
  *   homogeneous.c  the step and the frame of the homogeneous box;
  *   collide.c      the collision rule and the pair selection both use;
- *   sort.c, rng.c  the ordering by position and the random numbers.
+ *   sort.c, rng.c  the ordering by position and the random numbers;
+ *   plate.c        the flights on the vibrating floor (bottom "plate").
  */
 #ifndef EW_DSMC_IMPL_H
 #define EW_DSMC_IMPL_H
@@ -210,6 +211,11 @@ struct ew_dsmc_workspace {
     double g0, sigma;              /* Enskog: g_0(phi), contact distance  */
     double kin_imp, vir_imp;       /* int n T_tr dt, int P_c dt           */
     ew_status failed;              /* a final failure of advance          */
+    /* the vibrating floor (plate.c) */
+    int plate;                     /* the moves go through plate.c        */
+    size_t plate_mark;             /* steps + 1 after a step's first move */
+    double injected;               /* energy the plate has given          */
+    ew_status plate_status;        /* a failure of a plate move           */
 };
 
 /* The initialisation calls the monitor every DSMC_POLL_MASK + 1 particles
@@ -243,6 +249,10 @@ size_t ew_dsmc_pairs_(ew_dsmc_workspace *w, const dsmc_key *key, size_t i0,
    speed v_L).  Returns the momentum per unit mass the wall gave it
    (toward -x). */
 double ew_dsmc_fall_(double *x, double *v, double g, double dt, double L, int wall);
+
+/* Every particle's flight of dt on the vibrating floor (plate.c); a failure
+   of a flight is kept in plate_status, which ends the advance. */
+void ew_dsmc_plate_move_(ew_dsmc_workspace *s, double dt);
 
 /* The expansion: initial positions, then (after the velocities) the
    initial momentum and cell pass; one step of dt; the frame. */
