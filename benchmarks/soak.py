@@ -74,6 +74,7 @@ import expwave as ew  # noqa: E402
 from expwave._seeds import child_seed  # noqa: E402
 from expwave.tables import GAMMA_LO  # noqa: E402
 from expwave.transport import TRANSPORT_E_MODIFIED  # noqa: E402
+from expwave.md import _LIMITS as MD_LIMITS  # noqa: E402  (expwave.md is the function)
 
 OUTPUT_FRACTIONS = (1e-3, 1e-2, 1e-1, 1.0)
 E_RANGE = (0.3, 1.0)
@@ -404,9 +405,9 @@ def draw_new(family, seed, index):
                  grid=sorted((1.0 - rng.random(16)).tolist()))
     elif family == "md":
         e, beta, kappa, _ = _valid_rule(rng, 0.8, 0.4, 0.5)
-        phi = float(rng.uniform(0.01, ew.md._LIMITS["solid_fraction_max"]))
+        phi = float(rng.uniform(0.01, MD_LIMITS["solid_fraction_max"]))
         # above random addition the spheres start on an FCC lattice of 4 k^3
-        n = (int(round(_loguniform(rng, 100, 400))) if phi <= ew.md._LIMITS["rsa_max"]
+        n = (int(round(_loguniform(rng, 100, 400))) if phi <= MD_LIMITS["rsa_max"]
              else (108, 256)[int(rng.integers(2))])
         p.update(e=e, beta=beta, kappa=kappa, particles=n, phi=phi,
                  t_end=float(rng.uniform(0.2, 1.0)), seed=int(rng.integers(2**32)))

@@ -116,7 +116,7 @@ def test_new_draws_are_reproducible_and_cover_the_special_points():
     assert any(p["phi"] == 0.0 for p in d) and max(p["phi"] for p in d) > 0.6399
     assert all(0.0 <= p["phi"] < soak.ew.SOLID_FRACTION_MAX for p in d)
     m = [soak.draw_new("md", SEED, i) for i in range(100)]
-    assert max(p["phi"] for p in m) > soak.ew.md._LIMITS["rsa_max"]
+    assert max(p["phi"] for p in m) > soak.MD_LIMITS["rsa_max"]
     n = [soak.draw_new("enskog", SEED, i) for i in range(100)]
     assert any(p["phi"] == 0.0 for p in n) and any(p["e"] == 1.0 for p in n)
 

@@ -234,6 +234,7 @@ md_column_output_impl(const ew_md_column_frame *f, double dmin, double seconds,
            || ew_py_set_item(d, "wall_impulse", PyFloat_FromDouble(f->wall_impulse)) < 0
            || ew_py_set_item(d, "front", PyFloat_FromDouble(f->front)) < 0
            || ew_py_set_item(d, "potential", PyFloat_FromDouble(0.0)) < 0
+           || ew_py_set_item(d, "injected", PyFloat_FromDouble(0.0)) < 0   /* no plate */
            || ew_py_set_item(d, "collisions", PyLong_FromSize_t(f->collisions)) < 0
            || ew_py_set_item(d, "elastic", PyLong_FromSize_t(f->elastic)) < 0
            || ew_py_set_item(d, "events", PyLong_FromSize_t(f->events)) < 0
