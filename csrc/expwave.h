@@ -419,6 +419,17 @@ typedef enum {
     EW_BOTTOM_COUNT
 } ew_solver_bottom;
 
+/* The initial state of a finite layer (ew_solver_config.initial).  The
+   hydrostatic states have P = gamma g h (P_h = gamma g: the weight of the
+   mass above, whatever the temperature) and the layer's mass L
+   (solver/gravity.c); they need gravity > 0 and a wall at h = L. */
+typedef enum {
+    EW_INITIAL_UNIFORM = 0,     /* rho = 1, u = 0, P = 1 (the paper's)        */
+    EW_INITIAL_HYDROSTATIC = 1, /* isothermal, T = P/rho = 1                  */
+    EW_INITIAL_ISENTROPIC = 2,  /* P/rho^gamma constant, T = 1 at the floor   */
+    EW_INITIAL_COUNT
+} ew_solver_initial;
+
 /* Limits and defaults of ew_solver_config (ew_solver_validate,
    ew_solver_config_init). */
 #define EW_SOLVER_MAX_CELLS ((size_t)10000000) /* cells in [1, this] (1e7) */
@@ -430,6 +441,8 @@ typedef enum {
 #define EW_SOLVER_DEFAULT_GRADING 2.5
 #define EW_SOLVER_DEFAULT_DUAL_ENERGY 1e-2
 #define EW_SOLVER_DEFAULT_BUFFER 8
+/* gravity in [0, this], units of (7): a_0 / (m/(sigma^2 rho_0 a_0)) */
+#define EW_SOLVER_GRAVITY_MAX 1e6
 /* For delta > 0 the mesh is designed (graded) for the disturbed region at
    min(tau_last, EW_SOLVER_GRADED_TAU); beyond it the head meets cells of
    the mass of the last designed cell, added as it advances, so that the
@@ -479,6 +492,14 @@ typedef struct {
                               (momentum balance, (8a))                     */
     size_t steps;          /* time steps so far                              */
     size_t cell_updates;   /* sum over the steps of the active cells         */
+    /* Gravity (solver/gravity.c; 0 without it).  With gravity > 0 the
+       integrals cover the whole layer, swept is its initial internal energy
+       and residual = initial energy - (kinetic + internal + potential +
+       dissipated), the potential counted from its initial value.          */
+    double potential;      /* g sum (x_floor - X) dh: potential energy per
+                              area above the floor, x_floor the position of
+                              h = L at t = 0                                */
+    double top;            /* x_floor - front: the height of the top         */
 } ew_solver_frame;
 
 /* Monitor: called every `monitor_work` cell updates; nonzero stops the run
@@ -517,6 +538,13 @@ typedef struct {
     ew_solver_monitor_fn monitor;  void *monitor_ctx;
     size_t monitor_work;   /* cell updates between monitor calls (> 0)       */
     ew_solver_output_fn output;    void *output_ctx;
+    double gravity;        /* g in [0, EW_SOLVER_GRAVITY_MAX], units of (7),
+                              from the vacuum into the gas (toward h = L):
+                              u_t + p_h = g.  > 0 only for a finite layer;
+                              with a wall the scheme is well balanced
+                              (solver/gravity.c)                           */
+    ew_solver_initial initial; /* EW_INITIAL_UNIFORM (default); the
+                              hydrostatic ones need gravity > 0 and a wall  */
 } ew_solver_config;
 
 /* Where and why a run failed (EW_ENONPHYS) and what it cost. */
@@ -551,7 +579,8 @@ ew_status ew_solver_validate(const ew_solver_config *c, const double *t,
 /* As ew_solver_validate; in *field (if not NULL) the name of what failed:
    a member of ew_solver_config ("gamma", "delta", "cells", "order",
    "mesh", "limiter", "riemann", "grading", "cfl", "dual_energy", "buffer",
-   "monitor_work", "layer", "bottom", "t0") or "t" for the output times
+   "monitor_work", "layer", "bottom", "t0", "gravity", "initial") or "t"
+   for the output times
    ("t0" also when the classical fan of the start does not fit in
    EW_SOLVER_MAX_CELLS cells; "t" when t[nt-1] is so small that the first
    face of the mesh underflows; "layer" when a finite layer would need more

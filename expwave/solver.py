@@ -37,12 +37,13 @@ import warnings
 import numpy as np
 
 from . import _core
-from .errors import AccuracyWarning
+from .errors import AccuracyWarning, DensityWarning
 from ._archive import NotAnArchive, Run, load
 from ._validate import (as_choice, as_count, as_real, as_real_array, as_real_scalar,
                         check_gamma, check_range)
 
 __all__ = ["Solution", "simulate", "load", "head_time", "terminal_remainder", "DEFAULT_CELLS", "GRADING",
+           "INITIALS", "GRAVITY_RANGE",
            "DUAL_ENERGY", "TAU_TERMINAL", "RTOL_RANGE", "RTOL_MAX_CELL_UPDATES",
            "PROGRESS_CELL_UPDATES"]
 
@@ -78,9 +79,15 @@ _FRAME_ARRAYS = ("h", "dh", "rho", "u", "P", "X")
 _ERR_NAMES = ("kinetic_err", "momentum_err", "u_l1_err")
 _FRAME_SCALARS = ("kinetic", "momentum", "internal", "dissipated", "swept",
                   "residual", "vacuum_fix", "entropy_fix", "head", "front",
-                  "wall_impulse", "escaped_momentum")
+                  "wall_impulse", "escaped_momentum", "potential", "top")
 #: Bottoms of a finite layer (simulate's ``bottom``).
 BOTTOMS = tuple(_core.SOLVER_BOTTOMS)
+#: Initial states of a finite layer (simulate's ``initial``; the core's
+#: EW_INITIAL_*): "uniform" (the paper's), "hydrostatic" (isothermal, in
+#: gravity), "isentropic" (hydrostatic, P/rho^gamma constant).
+INITIALS = tuple(_core.SOLVER_INITIALS)
+#: The range of ``gravity`` (the core's [0, EW_SOLVER_GRAVITY_MAX]).
+GRAVITY_RANGE = tuple(_core.SOLVER_GRAVITY_RANGE)
 
 _RUN_COUNTS = ("steps_at", "cell_updates_at", "n_cells")
 
@@ -154,6 +161,15 @@ class Solution(Run, format="expwave.Solution/1"):
         h_m = M^2/(2 E), the mass that carries both moving at one speed
         (monolayers; at most L).  In the half space they are the momentum,
         the kinetic energy and (56).
+    potential, top
+        gravity: g sum (x_floor - X) dh, the potential energy per area above
+        the floor (x_floor the position of h = L at t = 0; for
+        ``bottom="vacuum"`` the layer's initial bottom), 0 without gravity;
+        and x_floor - front, the height of the top (0 for the half space).
+        With gravity the integrals cover the whole layer, ``swept`` is its
+        initial internal energy and ``residual`` = initial energy -
+        (kinetic + internal + potential + dissipated).  ``rho_max`` gives
+        the largest density per output time.
     steps_at, cell_updates_at, n_cells
         time steps, cell updates so far, and active cells at t[k].
 
@@ -227,6 +243,13 @@ class Solution(Run, format="expwave.Solution/1"):
     u_l1_err: Optional[np.ndarray] = None
     wall_impulse: Optional[np.ndarray] = None
     escaped_momentum: Optional[np.ndarray] = None
+    potential: Optional[np.ndarray] = None
+    top: Optional[np.ndarray] = None
+
+    @property
+    def rho_max(self) -> np.ndarray:
+        """The largest density (units of rho_0) at each output time."""
+        return np.array([np.max(r) if len(r) else 0.0 for r in self.rho])
 
     def _repr_sizes(self) -> str:
         last = (f", KE={self.kinetic[-1]:.8g}, momentum={self.momentum[-1]:.8g}"
@@ -303,7 +326,8 @@ class Solution(Run, format="expwave.Solution/1"):
         scalars = {}
         for name in _FRAME_SCALARS + _RUN_COUNTS:
             late = {"entropy_fix": np.zeros(n), "wall_impulse": scalars.get("momentum"),
-                    "escaped_momentum": scalars.get("momentum")}.get(name)
+                    "escaped_momentum": scalars.get("momentum"),
+                    "potential": np.zeros(n), "top": np.zeros(n)}.get(name)
             scalars[name] = z.get(name, (n,), "fiu",
                                   default=None if late is None else late.copy())
         errs = {name: z.get(name, (n,)) for name in _ERR_NAMES if name in z}
@@ -383,10 +407,14 @@ class _Options:
     layer: float = 0.0          # 0: the half space
     bottom: str = "wall"
     mirror: bool = True         # a free layer as a mirrored wall layer of L/2
+    gravity: float = 0.0
+    initial: str = "uniform"
 
     @property
     def mirrored(self) -> bool:
-        return self.layer > 0 and self.bottom == "vacuum" and self.mirror
+        # (gravity breaks the symmetry of a free layer)
+        return (self.layer > 0 and self.bottom == "vacuum" and self.mirror
+                and self.gravity == 0.0)
 
     def core_kwargs(self) -> dict:
         """The keyword arguments of _core.solve."""
@@ -396,6 +424,8 @@ class _Options:
         kw.update({k: _OPTION_NAMES[k][getattr(self, k)] for k in _OPTION_NAMES})
         kw["layer"] = 0.5 * self.layer if self.mirrored else self.layer
         kw["bottom"] = _core.SOLVER_BOTTOMS["wall" if self.mirrored else self.bottom]
+        if self.gravity > 0 or self.initial != "uniform":
+            kw.update(gravity=self.gravity, initial=_core.SOLVER_INITIALS[self.initial])
         return kw
 
     def params(self) -> dict:
@@ -406,6 +436,8 @@ class _Options:
                                            "max_steps")}
         if self.layer > 0:
             p.update(layer=self.layer, bottom=self.bottom)
+        if self.gravity > 0 or self.initial != "uniform":
+            p.update(gravity=self.gravity, initial=self.initial)
         p["version"] = _core.version
         return p
 
@@ -557,6 +589,10 @@ def _terminal_split(o: _Options):
     """(options of the run that is integrated, index map of the requested
     outputs onto its frames, t_cap or None)."""
     cap = _tau_cap(o)
+    if o.gravity > 0:
+        # a layer in gravity falls back and collapses: no terminal state to
+        # extrapolate to, every output time is integrated
+        return o, None, None
     if o.layer > 0 and o.delta == 0:
         # a finite layer is not self-similar at delta = 0 either: it stops
         # at t = 1e16 (measured: runs stall beyond t = 1e100, where the
@@ -642,7 +678,8 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
              riemann=_DEFAULT_NAME["riemann"], grading=GRADING,
              buffer=_DEFAULTS["buffer"], max_steps=_DEFAULTS["max_steps"],
              dual_energy=DUAL_ENERGY, rtol=None, layer=None, bottom="wall",
-             max_cell_updates=None) -> Solution:
+             max_cell_updates=None, gravity=0.0, initial="uniform",
+             solid_fraction=None) -> Solution:
     """Solve the model equations (8) from the initial discontinuity.
 
     The gas at rest (rho = 1, u = 0, P = 1) fills h > 0 at t = 0; vacuum
@@ -714,6 +751,27 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         meet in the middle, solved by its symmetry as a wall layer of mass
         L/2 mirrored about h = L/2 (so graded toward both vacuum edges;
         ``cells`` counts the cells of one half).  Only with ``layer``.
+    gravity : float, keyword-only
+        g in [0, 1e6] (:data:`GRAVITY_RANGE`), units of (7) (those of
+        ``dsmc(..., gravity=)``), pointing from the vacuum into the gas,
+        toward h = L: u_t + (1/gamma) P_h = g, and with u < 0 toward the
+        vacuum d/dt int u dh = g L - F_wall.  0 (default): the run without
+        gravity, bit for bit.  > 0 needs ``layer``: on a wall the scheme is
+        well balanced (every hydrostatic state at delta = 0 stays at rest to
+        rounding); with ``bottom="vacuum"`` the layer falls freely, solved
+        directly (not by its symmetry).  The whole layer is disturbed from
+        t = 0 and the integrals cover it (``docs/solver.md``, "Gravity").
+    initial : {"uniform", "hydrostatic", "isentropic"}, keyword-only
+        The initial state of a layer: "uniform" (default, rho = P = 1);
+        "hydrostatic", the isothermal layer (T = 1) with P = gamma g h;
+        "isentropic", P = gamma g h with P/rho^gamma constant and T = 1 at
+        the floor.  The hydrostatic states need gravity > 0 and a wall.
+    solid_fraction : float, optional, keyword-only
+        The solid fraction phi of the gas at rho = 1, in (0, 0.64): the
+        output times whose largest density reaches random close packing
+        (rho phi >= 0.64, which the dilute model does not prevent, for
+        example near a floor in gravity) are listed in
+        ``info["close_packed"]`` and a :class:`DensityWarning` is issued.
     order : {1, 2}
         1: donor cell; 2 (default): MUSCL-Hancock with the MC limiter.
     mesh : {"graded", "uniform"}
@@ -769,11 +827,15 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
     o = _parse_options(gamma, delta, t, cells, order, mesh, cfl, t0, limiter, riemann,
                        grading, buffer, max_steps, dual_energy)
     o = _layer_arguments(layer, bottom, o)
+    o = _gravity_arguments(gravity, initial, o)
+    phi = _solid_fraction_argument(solid_fraction)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     if tol is not None:
-        return _simulate_rtol(o, tol, progress, callback, budget)
-    return _simulate_options(o, progress, callback, budget)
+        sol = _simulate_rtol(o, tol, progress, callback, budget)
+    else:
+        sol = _simulate_options(o, progress, callback, budget)
+    return _flag_packing(sol, phi)
 
 
 def _rtol_argument(rtol, cells) -> Optional[float]:
@@ -934,6 +996,7 @@ def _layer_frame(f: dict, o: _Options) -> dict:
     f = dict(f, escaped_momentum=f["wall_impulse"])
     if not o.mirrored:
         return f
+    f["top"] += 0.5 * o.layer      # above the whole layer's bottom
     L = o.layer
     g = dict(f)
     g["h"] = np.concatenate([f["h"], L - f["h"][::-1]])
@@ -964,6 +1027,55 @@ def _layer_arguments(layer, bottom, o: _Options) -> _Options:
                          "study of the half space)")
     # (its cells within SOLVER_MAX_CELLS: _check_mesh, with the core)
     return replace(o, layer=L, bottom=bottom)
+
+
+def _gravity_arguments(gravity, initial, o: _Options) -> _Options:
+    """gravity (a number in GRAVITY_RANGE, > 0 only for a finite layer) and
+    initial (one of INITIALS; the hydrostatic ones need gravity on a wall)."""
+    g = as_real(gravity, "gravity", GRAVITY_RANGE[0], GRAVITY_RANGE[1])
+    init = as_choice(initial, "initial", INITIALS)
+    if g > 0 and o.layer == 0:
+        raise ValueError(f"gravity = {g!r} needs a finite layer (layer=L): in the half "
+                         "space gravity only moves the whole gas into a freely falling "
+                         "frame (x + g t^2/2, u + g t of the gravity = 0 solution), and "
+                         "there is no floor to hold it; a free layer in free fall is "
+                         "layer=L, bottom='vacuum'")
+    if init != "uniform" and not (g > 0 and o.bottom == "wall" and o.layer > 0):
+        raise ValueError(f"initial = {init!r} is a hydrostatic layer: it needs gravity > 0 "
+                         f"and a floor (layer=L, bottom='wall'), got gravity = {g!r}, "
+                         f"layer = {o.layer or None!r}, bottom = {o.bottom!r}")
+    return replace(o, gravity=g, initial=init)
+
+
+def _solid_fraction_argument(phi) -> Optional[float]:
+    """None, or the solid fraction of the undisturbed gas in
+    (0, SOLID_FRACTION_MAX)."""
+    if phi is None:
+        return None
+    return as_real(phi, "solid_fraction", 0.0, _core.SOLID_FRACTION_MAX,
+                   lo_open=True, hi_open=True)
+
+
+def _flag_packing(sol: Solution, phi: Optional[float]) -> Solution:
+    """With the solid fraction phi of the gas at rho = 1: the output times
+    whose largest density exceeds random close packing, rho phi >=
+    SOLID_FRACTION_MAX, in ``info["close_packed"]``, and a DensityWarning."""
+    if phi is None:
+        return sol
+    limit = _core.SOLID_FRACTION_MAX / phi
+    over = sol.rho_max >= limit
+    sol.info["close_packed"] = {"solid_fraction": phi, "rho_limit": limit,
+                                "t": sol.t[over].tolist()}
+    if np.any(over):
+        k = int(np.argmax(over))
+        warnings.warn(f"simulate: the density exceeds random close packing "
+                      f"({_core.SOLID_FRACTION_MAX:.4g}, rho = {limit:.4g} at solid_fraction "
+                      f"= {phi!r}) at {int(np.count_nonzero(over))} of {len(sol.t)} output "
+                      f"times, first t = {float(sol.t[k])!r} (rho = {sol.rho_max[k]:.4g}): "
+                      f"the dilute model has compressed the gas beyond what spheres "
+                      f"can; the answer is outside the model there", DensityWarning,
+                      stacklevel=3)
+    return sol
 
 
 #: Below this many cells the kinetic energy is off by more than 10 % in some

@@ -3,12 +3,13 @@
  *
  * _core.solve(gamma, delta, t, *, cells, order, mesh, grading, cfl, limiter,
  *             riemann, dual_energy, t0, buffer, max_steps, monitor, interval,
- *             layer, bottom)
+ *             layer, bottom, gravity, initial)
  *     -> (frames, info)
  * The options are keyword-only; those not given take the defaults of
  * ew_solver_config_init.  The settings (SOLVER_DEFAULTS, SOLVER_MESHES,
  * SOLVER_LIMITERS, SOLVER_RIEMANN, SOLVER_MAX_CELLS, SOLVER_GRADING_RANGE,
- * SOLVER_GRADED_TAU, SOLVER_BOTTOMS, SOLVER_MAX_LAYER,
+ * SOLVER_GRADED_TAU, SOLVER_BOTTOMS, SOLVER_MAX_LAYER, SOLVER_INITIALS,
+ * SOLVER_GRAVITY_RANGE,
  * SOLVER_BUFFER_RANGE, SOLVER_RTOL_RANGE, SOLVER_RTOL_CELL_UPDATES),
  * workspace_bytes(cells, buffer) and the geometry of a run
  * (solver_check, solver_geometry, solver_head_cells, solver_cell_updates)
@@ -63,6 +64,8 @@ output_impl(const ew_solver_frame *f, void *vctx)
            || ew_py_set_item(d, "steps", PyLong_FromSize_t(f->steps)) < 0
            || ew_py_set_item(d, "cell_updates",
                             PyLong_FromSize_t(f->cell_updates)) < 0
+           || ew_py_set_item(d, "potential", PyFloat_FromDouble(f->potential)) < 0
+           || ew_py_set_item(d, "top", PyFloat_FromDouble(f->top)) < 0
            || PyList_Append(ctx->frames, d) < 0;
     }
     Py_XDECREF(d);
@@ -95,11 +98,12 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     static char *kwlist[] = {"gamma", "delta", "t", "cells", "order", "mesh",
                              "grading", "cfl", "limiter", "riemann",
                              "dual_energy", "t0", "buffer", "max_steps",
-                             "monitor", "interval", "layer", "bottom", NULL};
+                             "monitor", "interval", "layer", "bottom",
+                             "gravity", "initial", NULL};
     double gamma, delta;
     PyObject *t_obj;
     Py_ssize_t cells = 0, buffer, max_steps = 0;
-    int mesh, limiter, riemann, bottom;
+    int mesh, limiter, riemann, bottom, initial;
     ew_solver_config d;
 
     ew_solver_config_init(&d, NAN, NAN);
@@ -108,14 +112,15 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     limiter = (int)d.limiter;
     riemann = (int)d.riemann;
     bottom = (int)d.bottom;
+    initial = (int)d.initial;
     *monitor = Py_None;
     *interval = 0.05;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddi", kwlist,
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddidi", kwlist,
                                      &gamma, &delta, &t_obj, &cells, &d.order,
                                      &mesh, &d.grading, &d.cfl, &limiter,
                                      &riemann, &d.dual_energy, &d.t0, &buffer,
                                      &max_steps, monitor, interval, &d.layer,
-                                     &bottom))
+                                     &bottom, &d.gravity, &initial))
         return -1;
     if (*monitor != Py_None && !PyCallable_Check(*monitor)) {
         PyErr_SetString(PyExc_TypeError, "solve: monitor must be callable or None");
@@ -137,6 +142,7 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     c->limiter = (ew_solver_limiter)limiter;
     c->riemann = (ew_solver_riemann)riemann;
     c->bottom = (ew_solver_bottom)bottom;
+    c->initial = (ew_solver_initial)initial;
     c->buffer = (size_t)buffer;
     c->max_steps = (size_t)max_steps;
     return 0;
@@ -430,6 +436,10 @@ add_settings_impl(PyObject *m)
         [EW_LIMITER_VANLEER] = "vanleer"};
     static const char *const bottoms[EW_BOTTOM_COUNT] = {
         [EW_BOTTOM_WALL] = "wall", [EW_BOTTOM_VACUUM] = "vacuum"};
+    static const char *const initials[EW_INITIAL_COUNT] = {
+        [EW_INITIAL_UNIFORM] = "uniform",
+        [EW_INITIAL_HYDROSTATIC] = "hydrostatic",
+        [EW_INITIAL_ISENTROPIC] = "isentropic"};
     static const char *const riemanns[EW_RIEMANN_COUNT] = {
         [EW_RIEMANN_ACOUSTIC] = "acoustic",
         [EW_RIEMANN_TWO_RAREFACTION] = "two-rarefaction"};
@@ -437,13 +447,14 @@ add_settings_impl(PyObject *m)
     PyObject *d;
 
     ew_solver_config_init(&c, NAN, NAN);
-    d = Py_BuildValue("{s:i,s:i,s:d,s:d,s:i,s:i,s:d,s:d,s:n,s:n}",
+    d = Py_BuildValue("{s:i,s:i,s:d,s:d,s:i,s:i,s:d,s:d,s:n,s:n,s:d,s:i}",
                       "order", c.order, "mesh", (int)c.mesh,
                       "grading", c.grading, "cfl", c.cfl,
                       "limiter", (int)c.limiter, "riemann", (int)c.riemann,
                       "dual_energy", c.dual_energy, "t0", c.t0,
                       "buffer", (Py_ssize_t)c.buffer,
-                      "max_steps", (Py_ssize_t)c.max_steps);
+                      "max_steps", (Py_ssize_t)c.max_steps,
+                      "gravity", c.gravity, "initial", (int)c.initial);
     if (d == NULL || PyModule_AddObject(m, "SOLVER_DEFAULTS", d) < 0) {
         Py_XDECREF(d);
         return -1;
@@ -451,7 +462,8 @@ add_settings_impl(PyObject *m)
     if (add_names_impl(m, "SOLVER_MESHES", meshes, EW_MESH_COUNT) < 0
         || add_names_impl(m, "SOLVER_LIMITERS", limiters, EW_LIMITER_COUNT) < 0
         || add_names_impl(m, "SOLVER_RIEMANN", riemanns, EW_RIEMANN_COUNT) < 0
-        || add_names_impl(m, "SOLVER_BOTTOMS", bottoms, EW_BOTTOM_COUNT) < 0)
+        || add_names_impl(m, "SOLVER_BOTTOMS", bottoms, EW_BOTTOM_COUNT) < 0
+        || add_names_impl(m, "SOLVER_INITIALS", initials, EW_INITIAL_COUNT) < 0)
         return -1;
     return (PyModule_AddIntConstant(m, "SOLVER_MAX_CELLS",
                                     (long)EW_SOLVER_MAX_CELLS) < 0
@@ -463,6 +475,9 @@ add_settings_impl(PyObject *m)
                                                 EW_SOLVER_BUFFER_MAX)) < 0
             || PyModule_AddObject(m, "SOLVER_MAX_LAYER",
                                   PyFloat_FromDouble(EW_SOLVER_MAX_LAYER)) < 0
+            || PyModule_AddObject(m, "SOLVER_GRAVITY_RANGE",
+                                  Py_BuildValue("(dd)", 0.0,
+                                                EW_SOLVER_GRAVITY_MAX)) < 0
             || PyModule_AddObject(m, "SOLVER_GRADED_TAU",
                                   PyFloat_FromDouble(EW_SOLVER_GRADED_TAU)) < 0
             || PyModule_AddObject(m, "SOLVER_RTOL_RANGE",

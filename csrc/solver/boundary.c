@@ -123,7 +123,7 @@ ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
        the cell's state. */
     {
         if (s->edge && p->order == 2) {
-            s->us[0] = -p->esc;
+            s->us[0] = s->uf_mid;      /* -esc, -esc + g t with gravity */
         } else {
             double a = sqrt(s->PR[0] / s->rR[0]);
             s->us[0] = s->uR[0] - p->esc * a;

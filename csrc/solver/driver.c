@@ -214,7 +214,9 @@ hydro_step_impl(ew_solver_workspace *w, double dt, double t1)
 
     /* (Pf was set by the first sink half step, sink_impl) */
     ew_sv_boundary_ghost(s, p, Pinf);
+    ew_sv_gravity_ghost(s, p);
     w->reconstruct(s, p, dt);
+    ew_sv_gravity_faces(s, p, dt);
     if (w->riemann(p, &q, 1, s->n, &count) != 0) {
         w->info.vacuum_faces += count.vacuum;
         ew_sv_fail(w, "non-finite face state", count.bad, r->t);
@@ -262,6 +264,7 @@ strang_step_impl(ew_solver_workspace *w, double t1, int synced)
     w->st.edge = w->cfg.order == 2 && w->cfg.limiter == EW_LIMITER_MC
                  && ew_head_of(r->t, w->par.delta) + r->kink_offset
                     >= w->st.hf[1] * (1.0 - 1e-9);
+    ew_sv_gravity_step(w, dt);     /* the front law; gravity may end the edge */
     sink_impl(w, r->t, 0.5 * dt, dt);
     st = hydro_step_impl(w, dt, t1);
     if (st != EW_SUCCESS)
@@ -397,6 +400,7 @@ ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
     f->wall_impulse = r->wall_impulse;
     f->steps = r->steps;
     f->cell_updates = r->cell_updates;
+    ew_sv_gravity_frame(w, f);
     return EW_SUCCESS;
 }
 

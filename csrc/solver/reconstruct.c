@@ -113,13 +113,14 @@ limit_vanleer_impl(double dL, double dR, double wL, double wR, double bL,
 static inline void
 vacuum_edge_impl(ew_sv_state *restrict s, const ew_sv_params *p, double hdt)
 {
-    const double g = p->gamma, U = p->esc;
+    const double g = p->gamma;
     const double beta = 2.0 / (g + 1.0), k = p->gm1 / (g + 1.0);
     const double b = s->hf[1];
     double r = s->rho[0] / (1.0 - beta);
-    double u = -U + (1.0 + k) * (s->u[0] + U);
+    /* (the front law is s->uf_t = -U, or -U + g t with gravity) */
+    double u = s->uf_t + (1.0 + k) * (s->u[0] - s->uf_t);
     double P = (1.0 + 2.0 * k) * s->Pf[0] / (1.0 - beta);
-    const double uh = k * (u + U) / b, Ph = beta * g * P / b;
+    const double uh = k * (u - s->uf_t) / b, Ph = beta * g * P / b;
     const double x = hdt * r * uh;
     const double xp = max_impl(x, 0.0), xm = max_impl(-x, 0.0);
 
@@ -155,6 +156,7 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
 {                                                                             \
     const size_t n = s->n;                                                    \
     const double hdt = 0.5 * dt, g = p->gamma, ig = p->igamma;                \
+    const double G = p->G, gf = p->gfree;                                     \
     const double *restrict rho = s->rho, *restrict u = s->u;                  \
     const double *restrict P = s->Pf, *restrict C = s->C;                     \
     const double *restrict gL = s->gL, *restrict gR = s->gR;                  \
@@ -183,15 +185,16 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
         const double su = LIMIT((u[i] - u[i - 1]) * gL[i],                    \
                                 (u[i + 1] - u[i]) * gR[i],                    \
                                 wL[i], wR[i], bL[i], bR[i]);                  \
-        const double sp = LIMIT((P[i] - P[i - 1]) * gL[i],                    \
-                                (P[i + 1] - P[i]) * gR[i],                    \
-                                wL[i], wR[i], bL[i], bR[i]);                  \
         const double half = 0.5 * dh[i];                                      \
+        /* (P - G h limited: well balanced with gravity, gravity.c) */        \
+        const double sp = ew_sv_gravity_slope(                                \
+            LIMIT((P[i] - P[i - 1]) * gL[i] - G, (P[i + 1] - P[i]) * gR[i] - G,\
+                  wL[i], wR[i], bL[i], bR[i]), G, P[i], half);                \
         const double x = hdt * rho[i] * su;                                   \
         const double xp = max_impl(x, 0.0), xm = max_impl(-x, 0.0);           \
         const double fr = (1.0 + xm) / (1.0 + xp);                            \
         const double fp = (1.0 + g * xm) / (1.0 + g * xp);                    \
-        const double du = -hdt * ig * sp;                                     \
+        const double du = -hdt * ig * (sp - G) + hdt * gf;                    \
         rR[i] = (rho[i] - sr * half) * fr;                                    \
         rL[i + 1] = (rho[i] + sr * half) * fr;                                \
         uR[i] = u[i] - su * half + du;                                        \

@@ -13,6 +13,8 @@
  *   workspace.c    configuration, workspace, the mesh extent and the
  *                  active region
  *   driver.c       step size, Strang step, advance, run, frames
+ *   gravity.c      gravity: checks, hydrostatic states, the hydrostatic
+ *                  face pressures, the top, the potential energy
  *
  * Storage is struct-of-arrays with room for `cap` cells plus two ghosts;
  * nothing is allocated inside the time loop except when the active region
@@ -70,6 +72,8 @@ typedef struct {
                           cell 0 then holds the vacuum-edge profile
                           (solver/reconstruct.c) and face 0 moves with the exact
                           front law u = -2/(gamma - 1) (solver/boundary.c) */
+    double uf_t, uf_mid; /* velocity of that front law at t and at t + dt/2:
+                          -2/(gamma - 1) + g t (solver/gravity.c)          */
 } ew_sv_state;
 
 /* Constants of one run, shared by the parts. */
@@ -93,12 +97,41 @@ typedef struct {
     size_t NL;         /* cells in [0, L] (face NL is h = L); 0: half space */
     double t_bottom;   /* when the exact head (12) reaches h = L              */
     ew_solver_bottom bottom;
+    /* gravity (solver/gravity.c): all 0 without it */
+    int grav_on;       /* gravity > 0 or a hydrostatic start                */
+    double grav;       /* g                                                 */
+    double G;          /* gamma g with a wall (the hydrostatic slope P_h of
+                          the well-balanced reconstruction), else 0        */
+    double gfree;      /* g without a wall (Hancock's half step), else 0    */
+    ew_solver_initial initial;
 } ew_sv_params;
 
 /* The parameters of a run of c to t_last (workspace.c); c must be valid
    but for the layer's cell count (then p->NL > EW_SOLVER_MAX_CELLS). */
 void ew_sv_params_init(ew_sv_params *p, const ew_solver_config *c,
                        double t_last);
+
+/* ---- gravity.c -------------------------------------------------- */
+/* The name of the config field that the gravity options make invalid, or
+   NULL. */
+const char *ew_sv_gravity_check(const ew_solver_config *c);
+/* The gravity members of p, after the rest of ew_sv_params_init: with
+   gravity the whole layer is disturbed from t = 0 (t_bottom = 0) and the
+   designed mesh spans it. */
+void ew_sv_gravity_params(ew_sv_params *p, const ew_solver_config *c);
+/* The total slope of P in cell i from the limited slope s of P - G h:
+   s + G, bounded by P/half so that both face values stay positive (the
+   MUSCL reconstruction, reconstruct.c; G = 0: s itself). */
+static inline double
+ew_sv_gravity_slope(double s, double G, double P, double half)
+{
+    double m, t;
+    if (G == 0.0)
+        return s;
+    t = s + G;
+    m = 0.999 * P / half;
+    return t > m ? m : (t < -m ? -m : t);
+}
 
 /* ---- mesh.c ----------------------------------------------------- */
 /* Face i of the mesh (i may exceed N: beyond H_design the last cell size
@@ -270,6 +303,11 @@ typedef struct {
     double cfl_m;          /* ew_sv_cfl_max of cells [0, cfl_n) after the last
                               sink half step (0 cells: none; driver.c)      */
     size_t cfl_n;
+    /* gravity (solver/gravity.c) */
+    double x_floor;        /* position of h = L at t0 (front at 0)          */
+    double energy0;        /* internal + potential at t0                    */
+    double internal0, potential0;
+    int edge_off;          /* the top is no longer a free vacuum edge       */
 } ew_sv_run;
 
 struct ew_solver_workspace {
@@ -296,6 +334,20 @@ ew_status ew_sv_active_init(ew_solver_workspace *w);
    one (boundary.c says when a cell is disturbed), growing the storage if
    needed.  EW_ENOMEM. */
 ew_status ew_sv_active_track(ew_solver_workspace *w);
+/* Gravity's parts of the workspace (solver/gravity.c), no-ops without it:
+   the start (after the initial state: the hydrostatic state, the whole
+   layer disturbed, x_floor, energy0); the front law and the vacuum edge
+   of a step from r->t over dt (every run); the ghost of the wall; the face
+   states after the reconstruction; a donor face of the repair; the
+   gravity diagnostics of a frame. */
+void ew_sv_gravity_start(ew_solver_workspace *w);
+void ew_sv_gravity_step(ew_solver_workspace *w, double dt);
+void ew_sv_gravity_ghost(ew_sv_state *s, const ew_sv_params *p);
+void ew_sv_gravity_faces(ew_sv_state *s, const ew_sv_params *p, double dt);
+void ew_sv_gravity_donor_face(ew_sv_state *s, const ew_sv_params *p,
+                              size_t f);
+void ew_sv_gravity_frame(const ew_solver_workspace *w, ew_solver_frame *f);
+
 /* Record a failure (EW_ENONPHYS) of cell `cell` at time t in w->info. */
 void ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell,
                 double t);

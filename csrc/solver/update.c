@@ -94,15 +94,21 @@ typedef struct {
 /* The update of one cell (the comment at the top) from its old state (V,
    u0, e), k = dt/dh and the fluxes of its two faces: the one kernel of
    ew_sv_update and of the repair.  first: cell 0, which boundary.c keeps
-   isentropic (no dual-energy switch).  Returns 1 if the new state is
-   physical. */
+   isentropic (no dual-energy switch).  gdt = g dt: gravity adds g dt to u
+   and its work g dt (u*_i + u*_{i+1})/2 to E, the work on the faces'
+   mean displacement, which is what the potential energy of the cell loses
+   (solver/gravity.c).  Returns 1 if the new state is physical. */
 static inline int
 update_cell_impl(const ew_sv_params *p, double k, double V, double u0,
                  double e, const double us[2], const double ps[2],
-                 const double pu[2], int first, cell_state *c)
+                 const double pu[2], int first, double gdt, cell_state *c)
 {
-    const double du = -k * (ps[1] - ps[0]);
-    const double dE = -k * (pu[1] - pu[0]);
+    double du = -k * (ps[1] - ps[0]);
+    double dE = -k * (pu[1] - pu[0]);
+    if (gdt != 0.0) {
+        du += gdt;
+        dE += gdt * 0.5 * (us[0] + us[1]);
+    }
     const double Vn = V + k * (us[1] - us[0]);
     const double ec = e + dE - du * (u0 + 0.5 * du);
     double fix = 0.0;
@@ -144,7 +150,8 @@ update_cell_at_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
 {
     cell_state c;
     int ok = update_cell_impl(p, dt * s->idh[i], s->V[i], s->u[i], s->e[i],
-                              s->us + i, s->ps + i, s->pu + i, i == 0, &c);
+                              s->us + i, s->ps + i, s->pu + i, i == 0,
+                              p->grav * dt, &c);
     return update_store_impl(s->Vn, s->un, s->en, s->rho, s->P, s->C, s->fix,
                              i, ok, &c);
 }
@@ -166,6 +173,7 @@ ew_sv_update(ew_sv_state *s, const ew_sv_params *p, double dt,
     double *restrict Vn = s->Vn, *restrict un = s->un, *restrict en = s->en;
     double *restrict rho = s->rho, *restrict P = s->P, *restrict C = s->C;
     double *restrict fix = s->fix;
+    const double gdt = p->grav * dt;
     double sum = 0.0;
     size_t i, m = 0;
     int bad = 0;
@@ -173,7 +181,7 @@ ew_sv_update(ew_sv_state *s, const ew_sv_params *p, double dt,
     for (i = 0; i < n; i++) {
         cell_state c;
         int ok = update_cell_impl(p, dt * idh[i], V[i], u[i], e[i], us + i,
-                                  ps + i, pu + i, i == 0, &c);
+                                  ps + i, pu + i, i == 0, gdt, &c);
         bad |= !update_store_impl(Vn, un, en, rho, P, C, fix, i, ok, &c);
         if (c.fix != 0.0) {
             sum += c.fix * dh[i];
@@ -253,6 +261,7 @@ ew_sv_update_repair(ew_sv_state *s, const ew_sv_params *p,
             any = 1;
             for (f = i; f <= i + 1; f++) {
                 donor_face_impl(s, f);
+                ew_sv_gravity_donor_face(s, p, f);
                 if (f == 0 || f == n) {
                     ew_sv_boundary_fluxes(s, p, Pinf);
                 } else {

@@ -44,6 +44,8 @@ ew_solver_config_init(ew_solver_config *c, double gamma, double delta)
     c->monitor_work = 65536;
     c->output = NULL;
     c->output_ctx = NULL;
+    c->gravity = 0.0;
+    c->initial = EW_INITIAL_UNIFORM;
 }
 
 /* The options of the scheme (everything but the physics and the times);
@@ -129,6 +131,8 @@ validate_physics_impl(const ew_solver_config *c, const char **field)
         *field = "layer";
     else if ((unsigned)c->bottom >= EW_BOTTOM_COUNT)
         *field = "bottom";
+    else
+        *field = ew_sv_gravity_check(c);
     return (*field == NULL) ? EW_SUCCESS : EW_EDOM;
 }
 
@@ -312,7 +316,9 @@ ew_sv_active_init(ew_solver_workspace *w)
     s->edge = 0;
     if (t0 == 0.0) {
         /* a vacuum bottom starts a second rarefaction at h = L at once */
-        st = grow_impl(w, (p->NL != 0 && p->bottom == EW_BOTTOM_VACUUM)
+        /* (and gravity disturbs all of it at once, solver/gravity.c) */
+        st = grow_impl(w, (p->NL != 0 && (p->bottom == EW_BOTTOM_VACUUM
+                                          || p->grav_on))
                               ? p->NL : p->buffer, 0.0);
     } else {
         size_t fan = 0;
@@ -326,6 +332,7 @@ ew_sv_active_init(ew_solver_workspace *w)
     }
     if (st != EW_SUCCESS)
         return st;
+    ew_sv_gravity_start(w);
     r->kink_offset = r->head - ew_head_of(r->t, p->delta);
     r->sync_face = 1;
     while (s->hf[r->sync_face] <= r->head)
@@ -376,6 +383,7 @@ ew_sv_params_init(ew_sv_params *p, const ew_solver_config *c, double t_last)
     p->bottom = c->bottom;
     p->NL = ew_sv_mesh_layer_cells(p);
     p->t_bottom = (p->NL != 0) ? ew_sv_head_time(p->delta, p->L) : HUGE_VAL;
+    ew_sv_gravity_params(p, c);
 }
 
 static ew_solver_workspace *

@@ -1,0 +1,280 @@
+/*
+ * gravity.c -- a finite layer in a uniform gravity g.
+ *
+ * The equations.  g points from the vacuum into the gas (toward h = L),
+ * in the units of (7), a_0 / (m/(sigma^2 rho_0 a_0)).  In the mass
+ * coordinate the momentum equation (8b) gains the body force per unit
+ * mass, and the total energy its work:
+ *     u_t + p_h = g,   (e + u^2/2)_t + (p u)_h = g u - S,   p = P/gamma,
+ * so that with u < 0 toward the vacuum, d/dt int u dh = g L - p(L), the
+ * wall force F_wall = p(L) (docs/solver.md, "Gravity").  With the
+ * Eulerian position x (dx/dt = u) the potential energy per area above the
+ * floor is g int (x_floor - x) dh, and kinetic + internal + potential +
+ * dissipated energy is conserved.
+ *
+ * Hydrostatic states.  u = 0 needs p_h = g: p = g h + p(0), linear in h
+ * whatever the temperature profile, and p(0) = 0 at a vacuum top.  The
+ * initial states EW_INITIAL_HYDROSTATIC (T = P/rho = 1, the isothermal
+ * layer, whose top has no finite height: dx = dh/rho = dh/(gamma g h))
+ * and EW_INITIAL_ISENTROPIC (P/rho^gamma constant, T = 1 at the floor; a
+ * finite top, where T -> 0) take P_i = gamma g h_i in cell i, exact as a
+ * mass average of a linear function, and V_i = 1/rho(h_i) at the cell's
+ * centre of mass (the mass average of V of the isothermal layer diverges
+ * in cell 0).
+ *
+ * Well balanced.  The face pressures come from the reconstruction of the
+ * deviation P - G h, G = gamma g, instead of P: its slopes are the
+ * differences of P less G (in the mass coordinate the hydrostatic slope
+ * is the constant G), limited as before, and G is added back
+ * (ew_sv_gravity_slope, reconstruct.c).  A hydrostatic state has zero
+ * deviation slopes, so both sides of every face see p* = g h_face, u* = 0,
+ * and the update
+ *     u_i += -(dt/dh_i)(p*_{i+1} - p*_i) + g dt = g dt - g dt
+ * leaves it at rest to rounding.  This is the hydrostatic reconstruction
+ * of well-balanced Godunov schemes (LeVeque, J. Comput. Phys. 146, 1998;
+ * Kaeppeli & Mishra, J. Comput. Phys. 259, 2014), which in the mass
+ * coordinate needs no local equilibrium profile: the equilibrium pressure
+ * is linear in h for every equation of state and temperature.  The Hancock
+ * half step of u uses the total slope with the force,
+ * -(1/gamma)(sp - G) dt/2.  The total slope is bounded so that both face
+ * values stay positive (a cell lighter than the weight of its own half).
+ * Cell 0 and the donor cell (order 1, the repair) take the hydrostatic
+ * faces P_i -+ G (distance from the centre to the face); the top face is
+ * floored at 0 (vacuum), and a top face pressure below 1e-10 of the
+ * cell's is taken as 0: it is the rounding of P_0 - G h_0 of a hydrostatic
+ * top, whose vacuum speed 2 a/(gamma - 1) would grow like its square root.
+ * At the wall the ghost continues the deviation symmetrically,
+ * P_ghost = P_{n-1} + G dh_{n-1}.  Without a wall (bottom = vacuum) no
+ * hydrostatic state exists and the reconstruction is the usual one (G = 0);
+ * the force enters the Hancock half step of every face as g dt/2.
+ *
+ * The source.  Per cell the momentum gains g dt (exact: the force is
+ * constant), and the energy the work g dt (u*_i + u*_{i+1})/2 on the mean
+ * displacement of its faces (update.c).  The faces move with u*, so the
+ * potential energy g sum dh (x_floor - X_i), X_i the mid-point of cell i,
+ * loses exactly that work, and kinetic + internal + potential is conserved
+ * to rounding at delta = 0 apart from the reported vacuum_fix and
+ * entropy_fix.  In a freely falling frame (no wall) the scheme is the
+ * g = 0 scheme with every velocity shifted by g t: u* and the Hancock
+ * face states carry g (t + dt/2), the front law too.
+ *
+ * The top.  The vacuum-edge profile of cell 0 and the exact front law
+ * (boundary.c, reconstruct.c) hold while the top is a free rarefaction
+ * edge: P ~ h^(2 gamma/(gamma+1)) has no gradient at h = 0, so the top
+ * particle falls freely, u = -2/(gamma - 1) + g t.  The profile then lives
+ * in the falling frame (s->uf_t).  Once cell 0 no longer moves away from
+ * the top (u_0 <= the front law: the top falls onto the gas below) the
+ * edge is switched off for good, and face 0 takes the vacuum Riemann
+ * solution of cell 0's hydrostatic top state; a hydrostatic start never
+ * uses the edge.
+ *
+ * The whole layer is disturbed at t = 0 (gravity acts on all of it): all
+ * its cells are active, the mesh is designed over [0, L], and the
+ * integrals cover the layer.
+ */
+#include <math.h>
+
+#include "solver/solver_internal.h"
+
+#define EW_SV_TOP_TOL 1e-10
+
+const char *
+ew_sv_gravity_check(const ew_solver_config *c)
+{
+    if (!(c->gravity >= 0.0 && c->gravity <= EW_SOLVER_GRAVITY_MAX))
+        return "gravity";
+    if ((unsigned)c->initial >= EW_INITIAL_COUNT)
+        return "initial";
+    /* a half space in gravity has no state to start from (its pressure
+       would grow without bound); a hydrostatic state needs the floor */
+    if (c->gravity > 0.0 && (c->layer == 0.0 || c->t0 != 0.0))
+        return "gravity";
+    if (c->initial != EW_INITIAL_UNIFORM
+        && !(c->gravity > 0.0 && c->bottom == EW_BOTTOM_WALL))
+        return "initial";
+    return NULL;
+}
+
+void
+ew_sv_gravity_params(ew_sv_params *p, const ew_solver_config *c)
+{
+    const int wall = c->bottom == EW_BOTTOM_WALL;
+
+    p->grav_on = c->gravity > 0.0 && c->layer > 0.0;
+    p->grav = p->grav_on ? c->gravity : 0.0;
+    p->G = (p->grav_on && wall) ? c->gamma * c->gravity : 0.0;
+    p->gfree = (p->grav_on && !wall) ? c->gravity : 0.0;
+    p->initial = c->initial;
+    if (!p->grav_on)
+        return;
+    p->H_design = p->L;
+    p->NL = ew_sv_mesh_layer_cells(p);
+    p->t_bottom = 0.0;
+}
+
+/* The hydrostatic state (see the top) in cells [0, NL). */
+static void
+hydrostatic_impl(ew_sv_state *s, const ew_sv_params *p)
+{
+    const double PL = p->G * p->L;
+    size_t i;
+
+    for (i = 0; i < p->NL; i++) {
+        const double P = p->G * s->h[i];
+        const double rho = (p->initial == EW_INITIAL_HYDROSTATIC)
+                           ? P : PL * pow(P / PL, p->igamma);
+        s->V[i] = 1.0 / rho;
+        s->u[i] = 0.0;
+        s->e[i] = P / (p->ggm1 * rho);
+        s->rho[i] = rho;
+        s->P[i] = P;
+        s->C[i] = sqrt(rho * P);
+        s->Pf[i] = P;
+    }
+}
+
+/* g sum over cells of (x_floor - X_i) dh_i, X the cell mid-points from the
+   front at xf. */
+static double
+potential_impl(const ew_sv_state *s, const ew_sv_params *p, double xf,
+               double x_floor)
+{
+    double sum = 0.0;
+    size_t i;
+
+    for (i = 0; i < p->NL; i++) {
+        const double Vdh = s->V[i] * s->dh[i];
+        sum += (x_floor - (xf + 0.5 * Vdh)) * s->dh[i];
+        xf += Vdh;
+    }
+    return p->grav * sum;
+}
+
+void
+ew_sv_gravity_start(ew_solver_workspace *w)
+{
+    const ew_sv_params *p = &w->par;
+    ew_sv_state *s = &w->st;
+    ew_sv_run *r = &w->run;
+    double x = 0.0, I = 0.0;
+    size_t i;
+
+    r->x_floor = p->L;            /* a uniform layer, front at 0 */
+    if (!p->grav_on)
+        return;
+    if (p->initial != EW_INITIAL_UNIFORM)
+        hydrostatic_impl(s, p);
+    for (i = 0; i < p->NL; i++) {
+        x += s->V[i] * s->dh[i];
+        I += s->e[i] * s->dh[i];
+    }
+    r->x_floor = x;
+    r->head = p->L;               /* all of it is disturbed: no head sync */
+    r->internal0 = I;
+    r->potential0 = potential_impl(s, p, 0.0, x);
+    r->energy0 = I + r->potential0;
+    r->edge_off = p->initial != EW_INITIAL_UNIFORM;
+}
+
+void
+ew_sv_gravity_step(ew_solver_workspace *w, double dt)
+{
+    const ew_sv_params *p = &w->par;
+    ew_sv_state *s = &w->st;
+    ew_sv_run *r = &w->run;
+
+    if (!p->grav_on) {
+        s->uf_t = s->uf_mid = -p->esc;
+        return;
+    }
+    s->uf_t = -p->esc + p->grav * r->t;
+    s->uf_mid = -p->esc + p->grav * (r->t + 0.5 * dt);
+    /* the edge needs the fan over cell 0 (the driver's test counts the
+       whole layer as disturbed) and a top that still leaves the gas */
+    s->edge = s->edge && !r->edge_off
+              && ew_head_of(r->t, p->delta) >= s->hf[1] * (1.0 - 1e-9);
+    if (s->edge && !(s->u[0] - s->uf_t > 0.0)) {
+        r->edge_off = 1;
+        s->edge = 0;
+    }
+}
+
+void
+ew_sv_gravity_ghost(ew_sv_state *s, const ew_sv_params *p)
+{
+    const size_t n = s->n;
+
+    if (p->G == 0.0 || !ew_sv_at_bottom(s, p) || n == 0)
+        return;
+    s->P[n] = s->P[n - 1] + p->G * s->dh[n - 1];
+    s->Pf[n] = s->Pf[n - 1] + p->G * s->dh[n - 1];
+    s->PR[n] = s->Pf[n];
+}
+
+/* A hydrostatic face pressure below the centre: floored at vacuum, and
+   the rounding of a hydrostatic top taken as vacuum (see the top). */
+static inline double
+face_below_impl(double P, double drop)
+{
+    const double v = P - drop;
+    return v > EW_SV_TOP_TOL * P ? v : 0.0;
+}
+
+/* Hydrostatic donor faces of cell i: PR[i], PL[i+1]. */
+static inline void
+donor_cell_impl(ew_sv_state *s, const ew_sv_params *p, size_t i)
+{
+    s->PR[i] = face_below_impl(s->Pf[i], p->G * (s->h[i] - s->hf[i]));
+    s->PL[i + 1] = s->Pf[i] + p->G * (s->hf[i + 1] - s->h[i]);
+}
+
+void
+ew_sv_gravity_faces(ew_sv_state *s, const ew_sv_params *p, double dt)
+{
+    const double hdt = 0.5 * dt;
+    const size_t n = s->n;
+    size_t i, last;
+
+    if (!p->grav_on || n == 0)
+        return;
+    if (s->edge && p->order == 2) {
+        /* the profile's face state of cell 0 falls with the gas */
+        s->uL[1] += hdt * p->grav;
+        return;
+    }
+    /* cell 0 at order 2 (zero slopes), every cell at order 1 */
+    last = (p->order == 1) ? n : 1;
+    for (i = 0; i < last; i++) {
+        if (p->G != 0.0)
+            donor_cell_impl(s, p, i);
+        s->uR[i] += hdt * p->gfree;
+        s->uL[i + 1] += hdt * p->gfree;
+    }
+}
+
+void
+ew_sv_gravity_donor_face(ew_sv_state *s, const ew_sv_params *p, size_t f)
+{
+    if (p->G == 0.0)
+        return;
+    if (f > 0)
+        s->PL[f] += p->G * (s->hf[f] - s->h[f - 1]);
+    if (f < s->n)
+        s->PR[f] = face_below_impl(s->PR[f], p->G * (s->h[f] - s->hf[f]));
+}
+
+void
+ew_sv_gravity_frame(const ew_solver_workspace *w, ew_solver_frame *f)
+{
+    const ew_sv_params *p = &w->par;
+    const ew_sv_run *r = &w->run;
+
+    f->potential = 0.0;
+    f->top = (p->NL != 0) ? r->x_floor - r->front : 0.0;
+    if (!p->grav_on)
+        return;
+    f->potential = potential_impl(&w->st, p, r->front, r->x_floor);
+    f->swept = r->internal0;
+    f->residual = r->energy0 - (f->kinetic + f->internal + f->potential
+                                + f->dissipated);
+}
