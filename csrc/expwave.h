@@ -492,10 +492,11 @@ typedef struct {
                               (momentum balance, (8a))                     */
     size_t steps;          /* time steps so far                              */
     size_t cell_updates;   /* sum over the steps of the active cells         */
-    /* Gravity (solver/gravity.c; 0 without it).  With gravity > 0 the
-       integrals cover the whole layer, swept is its initial internal energy
-       and residual = initial energy - (kinetic + internal + potential +
-       dissipated), the potential counted from its initial value.          */
+    /* Gravity (solver/gravity.c; 0 without it).  With gravity > 0,
+       residual = swept - (kinetic + internal + dissipated) - (potential -
+       its value at t = 0); on a wall the whole layer is disturbed from
+       t = 0, the integrals cover it and swept is its initial internal
+       energy (a free layer keeps the g = 0 head and bookkeeping).         */
     double potential;      /* g sum (x_floor - X) dh: potential energy per
                               area above the floor, x_floor the position of
                               h = L at t = 0                                */

@@ -239,6 +239,7 @@ hydro_step_impl(ew_solver_workspace *w, double dt, double t1)
     r->wall_impulse += dt * s->ps[s->n];
     w->info.entropy_cells += cells;
     ew_sv_update_commit(s);
+    ew_sv_gravity_moved(w, dt);
     return EW_SUCCESS;
 }
 

@@ -49,14 +49,22 @@
  * the force enters the Hancock half step of every face as g dt/2.
  *
  * The source.  Per cell the momentum gains g dt (exact: the force is
- * constant), and the energy the work g dt (u*_i + u*_{i+1})/2 on the mean
- * displacement of its faces (update.c).  The faces move with u*, so the
- * potential energy g sum dh (x_floor - X_i), X_i the mid-point of cell i,
- * loses exactly that work, and kinetic + internal + potential is conserved
- * to rounding at delta = 0 apart from the reported vacuum_fix and
- * entropy_fix.  In a freely falling frame (no wall) the scheme is the
- * g = 0 scheme with every velocity shifted by g t: u* and the Hancock
- * face states carry g (t + dt/2), the front law too.
+ * constant) and the total energy the work g dt (u_old + u_new)/2
+ * (update.c), which changes only the kinetic energy: the internal energy
+ * is updated as the hydro step would with every velocity at mid-step.
+ * The potential energy is g sum dh_i (x_floor - xi_i), xi_i the centre of
+ * mass of cell i, which moves with the cell's velocity; so
+ * sum dh_i xi_i, the layer's centre of mass times L, advances by dt times
+ * the mean of the momentum sum u dh before and after the step (trapezoid,
+ * ew_sv_gravity_moved), and the potential loses exactly the work the
+ * source gives: kinetic + internal + potential is conserved to rounding
+ * at delta = 0 apart from the reported vacuum_fix and entropy_fix.  (At
+ * t0 xi_i is the mid-point of the cell; the mid-points X of the output
+ * differ from the centres of mass by the scheme's truncation.)  In a
+ * freely falling frame (no wall) the scheme is the g = 0 scheme with every
+ * velocity shifted by g t, to rounding: the Hancock face states and u*
+ * carry g (t + dt/2), the front law and the dual-energy switch too, and
+ * the free layer keeps the g = 0 mesh, head synchronisation and steps.
  *
  * The top.  The vacuum-edge profile of cell 0 and the exact front law
  * (boundary.c, reconstruct.c) hold while the top is a free rarefaction
@@ -105,8 +113,8 @@ ew_sv_gravity_params(ew_sv_params *p, const ew_solver_config *c)
     p->G = (p->grav_on && wall) ? c->gamma * c->gravity : 0.0;
     p->gfree = (p->grav_on && !wall) ? c->gravity : 0.0;
     p->initial = c->initial;
-    if (!p->grav_on)
-        return;
+    if (!p->grav_on || !wall)
+        return;     /* free fall: the g = 0 mesh, head and steps */
     p->H_design = p->L;
     p->NL = ew_sv_mesh_layer_cells(p);
     p->t_bottom = 0.0;
@@ -133,21 +141,11 @@ hydrostatic_impl(ew_sv_state *s, const ew_sv_params *p)
     }
 }
 
-/* g sum over cells of (x_floor - X_i) dh_i, X the cell mid-points from the
-   front at xf. */
+/* g sum dh_i (x_floor - xi_i) from com = sum dh_i xi_i */
 static double
-potential_impl(const ew_sv_state *s, const ew_sv_params *p, double xf,
-               double x_floor)
+potential_impl(const ew_sv_params *p, const ew_sv_run *r)
 {
-    double sum = 0.0;
-    size_t i;
-
-    for (i = 0; i < p->NL; i++) {
-        const double Vdh = s->V[i] * s->dh[i];
-        sum += (x_floor - (xf + 0.5 * Vdh)) * s->dh[i];
-        xf += Vdh;
-    }
-    return p->grav * sum;
+    return p->grav * (r->x_floor * p->L - r->com);
 }
 
 void
@@ -156,7 +154,7 @@ ew_sv_gravity_start(ew_solver_workspace *w)
     const ew_sv_params *p = &w->par;
     ew_sv_state *s = &w->st;
     ew_sv_run *r = &w->run;
-    double x = 0.0, I = 0.0;
+    double x = 0.0, I = 0.0, com = 0.0;
     size_t i;
 
     r->x_floor = p->L;            /* a uniform layer, front at 0 */
@@ -165,14 +163,17 @@ ew_sv_gravity_start(ew_solver_workspace *w)
     if (p->initial != EW_INITIAL_UNIFORM)
         hydrostatic_impl(s, p);
     for (i = 0; i < p->NL; i++) {
-        x += s->V[i] * s->dh[i];
+        const double Vdh = s->V[i] * s->dh[i];
+        com += (x + 0.5 * Vdh) * s->dh[i];
+        x += Vdh;
         I += s->e[i] * s->dh[i];
     }
     r->x_floor = x;
-    r->head = p->L;               /* all of it is disturbed: no head sync */
+    r->com = com;
+    if (p->bottom == EW_BOTTOM_WALL)
+        r->head = p->L;           /* all of it is disturbed: no head sync */
     r->internal0 = I;
-    r->potential0 = potential_impl(s, p, 0.0, x);
-    r->energy0 = I + r->potential0;
+    r->potential0 = potential_impl(p, r);
     r->edge_off = p->initial != EW_INITIAL_UNIFORM;
 }
 
@@ -264,6 +265,20 @@ ew_sv_gravity_donor_face(ew_sv_state *s, const ew_sv_params *p, size_t f)
 }
 
 void
+ew_sv_gravity_moved(ew_solver_workspace *w, double dt)
+{
+    const ew_sv_state *s = &w->st;
+    double m = 0.0;
+    size_t i;
+
+    if (!w->par.grav_on)
+        return;
+    for (i = 0; i < s->n; i++)
+        m += (s->un[i] + s->u[i]) * s->dh[i];
+    w->run.com += 0.5 * dt * m;
+}
+
+void
 ew_sv_gravity_frame(const ew_solver_workspace *w, ew_solver_frame *f)
 {
     const ew_sv_params *p = &w->par;
@@ -273,8 +288,9 @@ ew_sv_gravity_frame(const ew_solver_workspace *w, ew_solver_frame *f)
     f->top = (p->NL != 0) ? r->x_floor - r->front : 0.0;
     if (!p->grav_on)
         return;
-    f->potential = potential_impl(&w->st, p, r->front, r->x_floor);
-    f->swept = r->internal0;
-    f->residual = r->energy0 - (f->kinetic + f->internal + f->potential
-                                + f->dissipated);
+    f->potential = potential_impl(p, r);
+    if (p->bottom == EW_BOTTOM_WALL)
+        f->swept = r->internal0;  /* nothing is swept: all of it is disturbed */
+    f->residual = f->swept - (f->kinetic + f->internal + f->dissipated)
+                  - (f->potential - r->potential0);
 }

@@ -305,8 +305,8 @@ typedef struct {
     size_t cfl_n;
     /* gravity (solver/gravity.c) */
     double x_floor;        /* position of h = L at t0 (front at 0)          */
-    double energy0;        /* internal + potential at t0                    */
-    double internal0, potential0;
+    double internal0, potential0; /* sum e dh and potential at t0       */
+    double com;            /* sum over cells of dh times the centre of mass */
     int edge_off;          /* the top is no longer a free vacuum edge       */
 } ew_sv_run;
 
@@ -336,7 +336,7 @@ ew_status ew_sv_active_init(ew_solver_workspace *w);
 ew_status ew_sv_active_track(ew_solver_workspace *w);
 /* Gravity's parts of the workspace (solver/gravity.c), no-ops without it:
    the start (after the initial state: the hydrostatic state, the whole
-   layer disturbed, x_floor, energy0); the front law and the vacuum edge
+   layer disturbed, x_floor, the initial energies); the front law and the vacuum edge
    of a step from r->t over dt (every run); the ghost of the wall; the face
    states after the reconstruction; a donor face of the repair; the
    gravity diagnostics of a frame. */
@@ -346,6 +346,8 @@ void ew_sv_gravity_ghost(ew_sv_state *s, const ew_sv_params *p);
 void ew_sv_gravity_faces(ew_sv_state *s, const ew_sv_params *p, double dt);
 void ew_sv_gravity_donor_face(ew_sv_state *s, const ew_sv_params *p,
                               size_t f);
+/* after the update of a step over dt (u new, un old): the centre of mass */
+void ew_sv_gravity_moved(ew_solver_workspace *w, double dt);
 void ew_sv_gravity_frame(const ew_solver_workspace *w, ew_solver_frame *f);
 
 /* Record a failure (EW_ENONPHYS) of cell `cell` at time t in w->info. */

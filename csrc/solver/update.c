@@ -95,9 +95,9 @@ typedef struct {
    u0, e), k = dt/dh and the fluxes of its two faces: the one kernel of
    ew_sv_update and of the repair.  first: cell 0, which boundary.c keeps
    isentropic (no dual-energy switch).  gdt = g dt: gravity adds g dt to u
-   and its work g dt (u*_i + u*_{i+1})/2 to E, the work on the faces'
-   mean displacement, which is what the potential energy of the cell loses
-   (solver/gravity.c).  Returns 1 if the new state is physical. */
+   and its work g dt (u_old + u_new)/2 to E, which leaves e as the hydro
+   step with the velocities at mid-step makes it (solver/gravity.c).
+   Returns 1 if the new state is physical. */
 static inline int
 update_cell_impl(const ew_sv_params *p, double k, double V, double u0,
                  double e, const double us[2], const double ps[2],
@@ -107,12 +107,14 @@ update_cell_impl(const ew_sv_params *p, double k, double V, double u0,
     double dE = -k * (pu[1] - pu[0]);
     if (gdt != 0.0) {
         du += gdt;
-        dE += gdt * 0.5 * (us[0] + us[1]);
+        dE += gdt * (u0 + 0.5 * du);
     }
     const double Vn = V + k * (us[1] - us[0]);
     const double ec = e + dE - du * (u0 + 0.5 * du);
     double fix = 0.0;
-    const double en = first ? ec : dual_energy_impl(p, ec, e, V, Vn, u0, us[0],
+    /* (the faces' speed relative to the cell at mid-step: u0 + g dt/2) */
+    const double en = first ? ec : dual_energy_impl(p, ec, e, V, Vn,
+                                                    u0 + 0.5 * gdt, us[0],
                                                     us[1], &fix);
     const double r = 1.0 / Vn;
     const double Pn = p->ggm1 * r * en;
