@@ -443,6 +443,11 @@ typedef enum {
 #define EW_SOLVER_DEFAULT_BUFFER 8
 /* gravity in [0, this], units of (7): a_0 / (m/(sigma^2 rho_0 a_0)) */
 #define EW_SOLVER_GRAVITY_MAX 1e6
+/* A layer in gravity whose largest density exceeds this (units of rho_0)
+   has collapsed: the dilute model's inelastic collapse at the floor, where
+   the density diverges in a finite time (solver/gravity.c).  The run stops
+   there; later output times carry its state (ew_solver_frame.collapse). */
+#define EW_SOLVER_COLLAPSE_DENSITY 1e6
 /* For delta > 0 the mesh is designed (graded) for the disturbed region at
    min(tau_last, EW_SOLVER_GRADED_TAU); beyond it the head meets cells of
    the mass of the last designed cell, added as it advances, so that the
@@ -501,6 +506,9 @@ typedef struct {
                               area above the floor, x_floor the position of
                               h = L at t = 0                                */
     double top;            /* x_floor - front: the height of the top         */
+    double collapse;       /* 0, or the time at which the layer collapsed
+                              (EW_SOLVER_COLLAPSE_DENSITY): the state is
+                              that of this time                             */
 } ew_solver_frame;
 
 /* Monitor: called every `monitor_work` cell updates; nonzero stops the run

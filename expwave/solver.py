@@ -986,7 +986,25 @@ def _simulate_options(o: _Options, progress, callback, budget: float = math.inf)
         frames = [_terminal_frame(frames[j], float(tk), o, t_cap)
                   for j, tk in zip(idx, o.t)]
     frames = [_layer_frame(f, o) for f in frames]
+    _collapse_info(frames, info)
     return _solution(o, frames, info)
+
+
+def _collapse_info(frames, info: dict) -> None:
+    """info["collapse"] and a DensityWarning when a layer in gravity has
+    collapsed (the core stops where its largest density exceeds
+    SOLVER_COLLAPSE_DENSITY; later outputs carry that state)."""
+    t_c = max([f.get("collapse", 0.0) for f in frames] + [0.0])
+    if not t_c > 0:
+        return
+    later = sum(1 for f in frames if f["t"] > t_c)
+    info["collapse"] = {"t": t_c, "rho_limit": _core.SOLVER_COLLAPSE_DENSITY,
+                        "outputs_after": later}
+    warnings.warn(f"simulate: the layer collapsed at t = {t_c!r}: its density at the "
+                  f"floor exceeds {_core.SOLVER_COLLAPSE_DENSITY:.0e} rho_0 (the dilute "
+                  f"model's inelastic collapse, a divergence in finite time); the run "
+                  f"stopped there and the {later} later output time(s) carry its state",
+                  DensityWarning, stacklevel=4)
 
 
 def _layer_frame(f: dict, o: _Options) -> dict:

@@ -66,6 +66,7 @@ output_impl(const ew_solver_frame *f, void *vctx)
                             PyLong_FromSize_t(f->cell_updates)) < 0
            || ew_py_set_item(d, "potential", PyFloat_FromDouble(f->potential)) < 0
            || ew_py_set_item(d, "top", PyFloat_FromDouble(f->top)) < 0
+           || ew_py_set_item(d, "collapse", PyFloat_FromDouble(f->collapse)) < 0
            || PyList_Append(ctx->frames, d) < 0;
     }
     Py_XDECREF(d);
@@ -475,6 +476,8 @@ add_settings_impl(PyObject *m)
                                                 EW_SOLVER_BUFFER_MAX)) < 0
             || PyModule_AddObject(m, "SOLVER_MAX_LAYER",
                                   PyFloat_FromDouble(EW_SOLVER_MAX_LAYER)) < 0
+            || PyModule_AddObject(m, "SOLVER_COLLAPSE_DENSITY",
+                                  PyFloat_FromDouble(EW_SOLVER_COLLAPSE_DENSITY)) < 0
             || PyModule_AddObject(m, "SOLVER_GRAVITY_RANGE",
                                   Py_BuildValue("(dd)", 0.0,
                                                 EW_SOLVER_GRAVITY_MAX)) < 0

@@ -317,6 +317,8 @@ ew_solver_advance(ew_solver_workspace *w, double t1)
     while (w->run.t < t1 && st == EW_SUCCESS) {
         double t_next;
         int synced;
+        if (w->run.t_collapse < HUGE_VAL)
+            break;      /* the state stays that of the collapse (gravity.c) */
         st = step_size_impl(w, t1, &t_next, &synced);
         if (st == EW_SUCCESS)
             st = strang_step_impl(w, t_next, synced);

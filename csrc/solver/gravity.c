@@ -158,6 +158,7 @@ ew_sv_gravity_start(ew_solver_workspace *w)
     size_t i;
 
     r->x_floor = p->L;            /* a uniform layer, front at 0 */
+    r->t_collapse = HUGE_VAL;
     if (!p->grav_on)
         return;
     if (p->initial != EW_INITIAL_UNIFORM)
@@ -268,14 +269,21 @@ void
 ew_sv_gravity_moved(ew_solver_workspace *w, double dt)
 {
     const ew_sv_state *s = &w->st;
-    double m = 0.0;
+    ew_sv_run *r = &w->run;
+    double m = 0.0, rmax = 0.0;
     size_t i;
 
     if (!w->par.grav_on)
         return;
-    for (i = 0; i < s->n; i++)
+    for (i = 0; i < s->n; i++) {
         m += (s->un[i] + s->u[i]) * s->dh[i];
-    w->run.com += 0.5 * dt * m;
+        rmax = s->rho[i] > rmax ? s->rho[i] : rmax;
+    }
+    r->com += 0.5 * dt * m;
+    r->rho_max = rmax;
+    /* (r->t is still the start of the step) */
+    if (rmax > EW_SOLVER_COLLAPSE_DENSITY)
+        r->t_collapse = r->t + dt;
 }
 
 void
@@ -285,6 +293,7 @@ ew_sv_gravity_frame(const ew_solver_workspace *w, ew_solver_frame *f)
     const ew_sv_run *r = &w->run;
 
     f->potential = 0.0;
+    f->collapse = (r->t_collapse < HUGE_VAL) ? r->t_collapse : 0.0;
     f->top = (p->NL != 0) ? r->x_floor - r->front : 0.0;
     if (!p->grav_on)
         return;

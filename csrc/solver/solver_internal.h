@@ -307,6 +307,9 @@ typedef struct {
     double x_floor;        /* position of h = L at t0 (front at 0)          */
     double internal0, potential0; /* sum e dh and potential at t0       */
     double com;            /* sum over cells of dh times the centre of mass */
+    double rho_max;        /* the largest density after the last step       */
+    double t_collapse;     /* HUGE_VAL, or when rho_max exceeded
+                              EW_SOLVER_COLLAPSE_DENSITY                    */
     int edge_off;          /* the top is no longer a free vacuum edge       */
 } ew_sv_run;
 
@@ -346,7 +349,8 @@ void ew_sv_gravity_ghost(ew_sv_state *s, const ew_sv_params *p);
 void ew_sv_gravity_faces(ew_sv_state *s, const ew_sv_params *p, double dt);
 void ew_sv_gravity_donor_face(ew_sv_state *s, const ew_sv_params *p,
                               size_t f);
-/* after the update of a step over dt (u new, un old): the centre of mass */
+/* after the update of a step over dt (u new, un old): the centre of mass,
+   the largest density and the collapse */
 void ew_sv_gravity_moved(ew_solver_workspace *w, double dt);
 void ew_sv_gravity_frame(const ew_solver_workspace *w, ew_solver_frame *f);
 
