@@ -2,7 +2,8 @@
  * fuzz_solver.c -- the finite-volume solver from fuzzed configurations.
  *
  * The input sets every field of ew_solver_config (enum values and limits
- * included, one time in eight as raw bits or out-of-range integers), the
+ * included, one time in eight as raw bits or out-of-range integers; the
+ * layer, its bottom, gravity and the initial state one time in four), the
  * output times, and what is done with the workspace (run, advance beyond
  * the design time, a monitor that interrupts).  The work is bounded
  * (at most 48 cells, max_steps at most 4000), so that an input runs in
@@ -140,6 +141,15 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     rc.t = t;
     rc.nt = nt;
     rc.stop_after = (mode & 4) ? 1 + fz_u8(&in) % 4 : 0;
+    /* a layer in gravity (one input in four; read last, so that the
+       inputs of before keep their meaning): L, the bottom, g (one in
+       eight raw), the initial state (one value beyond the enum) */
+    if (fz_u8(&in) % 4 == 1) {
+        c.layer = fz_param(&in, 0.0, 20.0);
+        c.bottom = (ew_solver_bottom)(fz_u8(&in) % EW_BOTTOM_COUNT);
+        c.gravity = (fz_u8(&in) % 8 == 0) ? fz_raw(&in) : fz_param(&in, 0.0, 3.0);
+        c.initial = (ew_solver_initial)(fz_u8(&in) % (EW_INITIAL_COUNT + 1));
+    }
     c.output = on_frame;
     c.output_ctx = &rc;
     c.monitor = on_monitor;
