@@ -23,6 +23,10 @@ Scheme (C core, ``csrc/solver/``; README "Solver")
 - Only the cells the wave has reached plus a buffer are advanced.
 - Graded mesh h_i = H (i/N)^2.5 by default; time step at Courant number 1,
   synchronised with the head (12).
+- Gravity (finite layers, ``gravity=``, ``initial=``): well balanced by the
+  reconstruction of P - gamma g h, a source that conserves kinetic +
+  internal + potential energy, the exact free fall without a floor, and a
+  stop at the dilute model's inelastic collapse (docs/solver.md, "Gravity").
 """
 from __future__ import annotations
 
