@@ -217,3 +217,14 @@ def test_core_names_the_gravity_fields():
                               initial=len(ew.solver.INITIALS)) == "initial"
     assert _core.solver_check(GAMMA, 0.0, t, cells=16, layer=2.0, gravity=1.0,
                               initial=1) is None
+
+
+def test_shell_heights_of_the_report():
+    """expwave.report.gravity.shell_heights: the height above the floor of
+    a mass shell h of a uniform layer starts at L - h and the shell falls."""
+    from expwave.report.gravity import shell_heights
+    s = ew.simulate(GAMMA, 0.0, [1e-3, 2.0], layer=10.0, cells=32, gravity=0.5)
+    y = shell_heights(s, [2.0, 5.0, 8.0])
+    assert np.allclose(y[0], [8.0, 5.0, 2.0], atol=1e-2)
+    assert np.all(y[1] < y[0])
+    assert np.all(s.top > y.max(axis=1))
