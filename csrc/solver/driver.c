@@ -214,7 +214,9 @@ hydro_step_impl(ew_solver_workspace *w, double dt, double t1)
 
     /* (Pf was set by the first sink half step, sink_impl) */
     ew_sv_boundary_ghost(s, p, Pinf);
+    ew_sv_gravity_ghost(s, p);
     w->reconstruct(s, p, dt);
+    ew_sv_gravity_faces(s, p, dt);
     if (w->riemann(p, &q, 1, s->n, &count) != 0) {
         w->info.vacuum_faces += count.vacuum;
         ew_sv_fail(w, "non-finite face state", count.bad, r->t);
@@ -237,6 +239,7 @@ hydro_step_impl(ew_solver_workspace *w, double dt, double t1)
     r->wall_impulse += dt * s->ps[s->n];
     w->info.entropy_cells += cells;
     ew_sv_update_commit(s);
+    ew_sv_gravity_moved(w, dt);
     return EW_SUCCESS;
 }
 
@@ -262,6 +265,7 @@ strang_step_impl(ew_solver_workspace *w, double t1, int synced)
     w->st.edge = w->cfg.order == 2 && w->cfg.limiter == EW_LIMITER_MC
                  && ew_head_of(r->t, w->par.delta) + r->kink_offset
                     >= w->st.hf[1] * (1.0 - 1e-9);
+    ew_sv_gravity_step(w, dt);     /* the front law; gravity may end the edge */
     sink_impl(w, r->t, 0.5 * dt, dt);
     st = hydro_step_impl(w, dt, t1);
     if (st != EW_SUCCESS)
@@ -313,6 +317,8 @@ ew_solver_advance(ew_solver_workspace *w, double t1)
     while (w->run.t < t1 && st == EW_SUCCESS) {
         double t_next;
         int synced;
+        if (w->run.t_collapse < HUGE_VAL)
+            break;      /* the state stays that of the collapse (gravity.c) */
         st = step_size_impl(w, t1, &t_next, &synced);
         if (st == EW_SUCCESS)
             st = strang_step_impl(w, t_next, synced);
@@ -397,6 +403,7 @@ ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
     f->wall_impulse = r->wall_impulse;
     f->steps = r->steps;
     f->cell_updates = r->cell_updates;
+    ew_sv_gravity_frame(w, f);
     return EW_SUCCESS;
 }
 
