@@ -114,6 +114,96 @@ ew_status ew_beta_min_iter(double e, double kappa, double relax_min,
                            int maxiter, double *beta_min);
 
 /* ------------------------------------------------------------------------ */
+/* Two temperatures: the exchange system of the same collision rule         */
+/* (csrc/closure/rotation.c; docs/closure.md, "Two temperatures").          */
+/* ------------------------------------------------------------------------ */
+
+/* Temperatures are energies per unit mass per degree of freedom in units
+   of a_0^2 (the velocity unit of (7) squared): the undisturbed gas has
+   T_tr = 1/gamma; in the solver's variables T_tr = P/(gamma rho).  At
+   density rho the homogeneous gas obeys (docs/closure.md, section 2)
+
+     dT_tr/dt  = G rho sqrt(T_tr) (M_tt T_tr + M_tr T_rot),
+     dT_rot/dt = G rho sqrt(T_tr) (M_rt T_tr + M_rr T_rot),
+     G = (16/3) sqrt(pi),                                             (R1)
+
+   linear in (T_tr, T_rot) in the collision variable ds = G rho sqrt(T_tr)
+   dt.  M has the eigenvector (1, theta_0) with eigenvalue -z (the cooling
+   mode; theta_0 and z of the closure) and a second one with eigenvalue
+   -(z + R) (the relaxation mode: T_rot/T_tr - theta_0 decays as
+   exp(-R s) near theta_0), R = relax S, S the closure's relaxation rate
+   of theta.  relax = 1 is the collision rule itself, M = [[-A, B],
+   [B, -C]].  relax < 1 scales the relaxation eigenvalue of that symmetric
+   M with its eigenvectors kept; relax > 1 adds to M the energy-conserving
+   exchange (relax - 1) S/(1 + theta_0) (theta_0 T_tr - T_rot) (-1, 1), so
+   that relax -> inf is the locked model (8): an instant, energy-conserving
+   partition at theta_0 (docs/closure.md, "Two temperatures").  For every
+   relax the off-diagonal of M is >= 0 and no column sum is > 0: no
+   temperature becomes negative and no energy is created.  Smooth spheres
+   (beta = -1): T_rot is constant (M_tr = M_rt = M_rr = 0, R = -z) and relax
+   has no effect.  At theta = theta_0 the gas cools as dT_tr/dt =
+   -2 sqrt(gamma) delta rho T_tr^(3/2), Haff's law with the closure's delta
+   of (8d): G z = 2 sqrt(gamma) delta (R2). */
+#define EW_ROTATION_G (16.0 / 3.0 * 1.77245385090551602729) /* (16/3) sqrt(pi) */
+#define EW_ROTATION_RELAX_MAX 1e100        /* relax lies in (0, this]     */
+
+typedef struct {
+    /* inputs */
+    double e, beta, kappa;
+    double relax;       /* factor of the relaxation rate, (0, RELAX_MAX]     */
+    /* the closure's rates per collision (ew_coefficients) and delta, gamma  */
+    double A, B, C, S, gamma, delta;
+    /* the exchange system in s (R1)                                         */
+    double theta;       /* theta_0: the cooling mode is (1, theta_0)         */
+    double z;           /* cooling rate in s: eigenvalue -z                  */
+    double R;           /* relaxation rate in s: eigenvalue -(z + R)         */
+    double M_tt, M_tr, M_rt, M_rr;   /* the matrix of (R1)                   */
+    /* exp(s M) = exp(-z s) [I - (1 - exp(-R s)) Q], Q the projector on the
+       relaxation mode along the cooling mode:
+       Q = [[pi_t, -k_tr], [-k_rt, pi_r]], pi_t + pi_r = 1, all four >= 0,
+       and the column sums of Q, d_t = pi_t - k_rt, d_r = pi_r - k_tr        */
+    double pi_t, pi_r, k_tr, k_rt, d_t, d_r;
+    double cooling_delta;      /* G z / (2 sqrt(gamma)): delta by (R2)       */
+    int smooth;         /* beta = -1: T_rot decoupled                        */
+} ew_rotation;
+
+/* The exchange system at (e, beta, kappa) with the relaxation mode scaled
+   by relax.  EW_EDOM (struct NaN) for parameters outside the closure's
+   ranges, relax outside (0, EW_ROTATION_RELAX_MAX] or NaN, and where the
+   closure's theta_0 is not finite (beta -> -1+ at tiny kappa);
+   EW_EINVAL for NULL. */
+ew_status ew_rotation_init(double e, double beta, double kappa, double relax,
+                           ew_rotation *rot);
+
+/* The rates (R1) at (rho, T_tr, T_rot), all finite and >= 0 (else EW_EDOM,
+   rates NaN). */
+ew_status ew_rotation_rates(const ew_rotation *rot, double rho, double T_tr,
+                            double T_rot, double *dT_tr, double *dT_rot);
+
+/* The exact solution of (R1) after a collision variable s >= 0:
+   T(s) = exp(-z s) [I - (1 - exp(-R s)) Q] T(0), every entry formed from
+   non-negative terms (the diagonal as (1 - pi) + pi exp(-R s)), so that no
+   temperature becomes negative.  *loss (may be NULL) receives
+   (T_tr + T_rot)(0) - (T_tr + T_rot)(s) without cancellation at small s.
+   EW_EDOM for s, T_tr or T_rot negative or not finite (T unchanged). */
+ew_status ew_rotation_evolve(const ew_rotation *rot, double s, double *T_tr,
+                             double *T_rot, double *loss);
+
+/* The exchange and the dissipation at fixed density rho over a time step
+   dt, for any dt >= 0: the s that dt lasts, from
+   G rho dt = int_0^s T_tr(s')^(-1/2) ds' (closed form where T_tr(s) is a
+   single exponential: at theta = theta_0, for smooth spheres; otherwise
+   a safeguarded Newton iteration on a Gauss-Kronrod quadrature to about
+   1e-13 relative), then ew_rotation_evolve.  *s_out (may be NULL): that s.
+   T_tr = 0 with T_rot > 0 starts the exchange from rest (T_tr grows as
+   (B T_rot G rho t / 2)^2).  EW_EDOM for bad arguments (T unchanged);
+   EW_EMAXITER, EW_ETOL if the iteration or the quadrature misses its
+   tolerance (not seen in the tests; T is then the best estimate). */
+ew_status ew_rotation_advance(const ew_rotation *rot, double rho, double dt,
+                              double *T_tr, double *T_rot, double *loss,
+                              double *s_out);
+
+/* ------------------------------------------------------------------------ */
 /* Transport: Navier-Stokes coefficients of the dilute gas (docs/transport.md) */
 /* ------------------------------------------------------------------------ */
 

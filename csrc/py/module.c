@@ -5,6 +5,7 @@
 #include "py/ew_py.h"
 #include "py/dsmc_py.h"
 int ew_py_add_md(PyObject *m);   /* md_py.c */
+int ew_py_add_rotation(PyObject *m);   /* rotation_py.c */
 
 #include <gsl/gsl_errno.h>
 
@@ -253,6 +254,7 @@ PyInit__core(void)
         || PyModule_AddObject(m, "STATUS_NAMES", status_names_impl()) < 0
         || ew_py_add_coefficients(m) < 0
         || ew_py_add_transport(m) < 0
+        || ew_py_add_rotation(m) < 0
         || ew_py_add_dense(m) < 0
         || ew_py_add_analytic(m) < 0
         || ew_py_add_solver(m) < 0

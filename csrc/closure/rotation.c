@@ -1,0 +1,479 @@
+/*
+ * rotation.c -- two temperatures: the exchange and dissipation of energy
+ * between translation and rotation at the rates of the rough-sphere
+ * collision rule in the Maxwellian approximation (Huthmann & Zippelius,
+ * Phys. Rev. E 56, R6275 (1997); Luding, Huthmann, McNamara & Zippelius,
+ * Phys. Rev. E 58, 3416 (1998)); docs/closure.md, "Two temperatures".
+ *
+ * In the collision variable ds = G rho sqrt(T_tr) dt the system (R1) is
+ * linear with the constant symmetric matrix M = [[-A, B], [B, -C]]
+ * (closure.md, section 2).  Its eigenvectors are the cooling mode
+ * (1, theta_0), eigenvalue -z, and the relaxation mode (-theta_0, 1),
+ * eigenvalue -(z + S): theta_0, z and S of the closure, because
+ * -A + B theta_0 = -z is the fixed-point equation and the trace gives the
+ * other eigenvalue, -(A + C) + z = -(z + S).  With (c, s) the unit vector
+ * along (1, theta_0), M = -z I - S Q_1, Q_1 = [[s^2, -cs], [-cs, c^2]]
+ * (A = z + S s^2, B = S c s, C = z + S c^2).  The scaled system is
+ *     M(relax) = -z I - R Q,   R = relax S,                            (R3)
+ *     Q = Q_1                                    for relax <= 1,
+ *     Q = (Q_1 + (relax - 1) Q_inf) / relax      for relax >= 1,
+ *     Q_inf = [[theta_0, -1], [-theta_0, 1]] / (1 + theta_0),
+ * Q_inf the projector along (1, theta_0) onto (1, -1): the limit exchanges
+ * energy without dissipating it.  Both are projectors with Q (1, theta_0)
+ * = 0, so the cooling mode keeps -z and the relaxation eigenvalue is
+ * -(z + R).  For relax <= 1 the column sums of M are linear in relax
+ * between -z and those of the collision rule, -(A - B) and -(C - B); for
+ * relax >= 1 they are the collision rule's (Q_inf's column sums vanish).
+ * exp(s M) = exp(-z s) [I - (1 - exp(-R s)) Q] has non-negative entries.
+ *
+ * The time a step lasts is tau(s) = int_0^s T_tr(s')^(-1/2) ds' with
+ * T_tr(s) = exp(-z s) (a + b exp(-R s)), a = pi_r T_tr + k_tr T_rot >= 0,
+ * a + b = T_tr(0).  (a + b exp(-R s)) is monotone between T_tr(0) and a,
+ * so tau(s) lies between H(s)/sqrt(max) and H(s)/sqrt(min) with
+ * H(s) = (2/z) expm1(z s/2): a bracket of the root in closed form.
+ */
+#include <float.h>
+#include <math.h>
+
+#include <gsl/gsl_integration.h>
+#include <gsl/gsl_math.h>
+
+#include "common/ew_internal.h"
+
+/* Quadrature: a panel is accepted when GSL's (pessimistic) QK15 error
+   estimate is below this fraction of its value; at most this many panels. */
+#define ROT_QUAD_EPSREL 1e-13
+#define ROT_QUAD_PANELS 512
+#define ROT_NEWTON_MAXITER 100
+/* Where the relaxation mode's share of T_tr is below this, it is dropped. */
+#define ROT_TAIL_EPS 1e-17
+
+static void
+fill_nan_impl(ew_rotation *r)
+{
+    r->A = r->B = r->C = r->S = r->gamma = r->delta = NAN;
+    r->theta = r->z = r->R = NAN;
+    r->M_tt = r->M_tr = r->M_rt = r->M_rr = r->cooling_delta = NAN;
+    r->pi_t = r->pi_r = r->k_tr = r->k_rt = r->d_t = r->d_r = NAN;
+    r->smooth = 0;
+}
+
+/* Q of (R3) and M = -z I - R Q */
+static void
+projector_impl(ew_rotation *r, double th, double S, double relax)
+{
+    const double n = hypot(1.0, th), cs = 1.0 / n, sn = th / n;
+    /* Q_1, and the weight of Q_inf: 0 for relax <= 1 */
+    double pt = sn * sn, pr = cs * cs, ktr = cs * sn, krt = cs * sn;
+    double dt = sn * (sn - cs), dr = cs * (cs - sn);
+    if (relax > 1.0) {
+        const double w = (relax - 1.0) / relax, v = 1.0 / relax;
+        const double o = 1.0 / (1.0 + th);
+        pt = v * pt + w * th * o;
+        pr = v * pr + w * o;
+        ktr = v * ktr + w * o;
+        krt = v * krt + w * th * o;
+        dt *= v;               /* Q_inf's column sums are 0 */
+        dr *= v;
+    }
+    r->R = relax * S;
+    r->pi_t = pt;
+    r->pi_r = pr;
+    r->k_tr = ktr;
+    r->k_rt = krt;
+    r->d_t = dt;
+    r->d_r = dr;
+    r->M_tt = -r->z - r->R * pt;                                      /* (R3) */
+    r->M_rr = -r->z - r->R * pr;
+    r->M_tr = r->R * ktr;
+    r->M_rt = r->R * krt;
+}
+
+ew_status
+ew_rotation_init(double e, double beta, double kappa, double relax,
+                 ew_rotation *r)
+{
+    ew_coefficients c;
+    ew_status st;
+
+    if (r == NULL)
+        return EW_EINVAL;
+    r->e = e;
+    r->beta = beta;
+    r->kappa = kappa;
+    r->relax = relax;
+    fill_nan_impl(r);
+    st = ew_coefficients_compute(e, beta, kappa, 0.0, &c);
+    if (st != EW_SUCCESS || !(relax > 0.0 && relax <= EW_ROTATION_RELAX_MAX)
+        || !isfinite(c.theta) || !isfinite(c.z))
+        return EW_EDOM;
+
+    r->A = c.A;
+    r->B = c.B;
+    r->C = c.C;
+    r->S = c.S;
+    r->gamma = c.gamma;
+    r->delta = c.delta;
+    r->theta = c.theta;
+    r->z = c.z;
+    r->smooth = (beta == -1.0);
+    if (r->smooth) {
+        /* B = C = 0: T_rot is constant, the second eigenvalue is 0 */
+        r->R = -c.z;
+        r->pi_t = r->k_tr = r->k_rt = r->d_r = 0.0;
+        r->pi_r = r->d_t = 1.0;
+        r->M_tt = -c.A;
+        r->M_tr = r->M_rt = r->M_rr = 0.0;
+    } else
+        projector_impl(r, c.theta, c.S, relax);
+    /* (R2): at theta_0, dT_tr/dt = -G z rho T_tr^(3/2); (8c) at fixed
+       volume is dT/dt = -2 delta rho T^(3/2) with T = gamma T_tr */
+    r->cooling_delta = EW_ROTATION_G * c.z / (2.0 * sqrt(c.gamma));
+    return EW_SUCCESS;
+}
+
+static int
+temps_ok_impl(double T_tr, double T_rot)
+{
+    return T_tr >= 0.0 && T_tr < INFINITY && T_rot >= 0.0 && T_rot < INFINITY;
+}
+
+ew_status
+ew_rotation_rates(const ew_rotation *r, double rho, double T_tr, double T_rot,
+                  double *dT_tr, double *dT_rot)
+{
+    if (r == NULL || dT_tr == NULL || dT_rot == NULL)
+        return EW_EINVAL;
+    *dT_tr = *dT_rot = NAN;
+    if (!(rho >= 0.0 && rho < INFINITY) || !temps_ok_impl(T_tr, T_rot)
+        || isnan(r->z))
+        return EW_EDOM;
+    {
+        const double f = EW_ROTATION_G * rho * sqrt(T_tr);        /* (R1) */
+        *dT_tr = f * (r->M_tt * T_tr + r->M_tr * T_rot);
+        *dT_rot = f * (r->M_rt * T_tr + r->M_rr * T_rot);
+    }
+    return EW_SUCCESS;
+}
+
+/* exp(s M) applied to (T_tr, T_rot), and the loss of T_tr + T_rot; no
+   checks.  Every term of T is >= 0; the loss is the cooling's share plus
+   the relaxation mode's, each formed with expm1. */
+static void
+evolve_impl(const ew_rotation *r, double s, double *T_tr, double *T_rot,
+            double *loss)
+{
+    const double t0 = *T_tr, r0 = *T_rot;
+    const double ez = exp(-r->z * s), omz = -expm1(-r->z * s);
+
+    if (r->smooth) {
+        *T_tr = ez * t0;
+        *loss = omz * t0;
+        return;
+    }
+    {
+        const double E = exp(-r->R * s), om = -expm1(-r->R * s);
+        *T_tr = ez * ((r->pi_r + r->pi_t * E) * t0 + r->k_tr * om * r0);
+        *T_rot = ez * (r->k_rt * om * t0 + (r->pi_t + r->pi_r * E) * r0);
+        *loss = omz * (t0 + r0) + ez * om * (r->d_t * t0 + r->d_r * r0);
+    }
+}
+
+ew_status
+ew_rotation_evolve(const ew_rotation *r, double s, double *T_tr, double *T_rot,
+                   double *loss)
+{
+    double l = 0.0;
+    if (r == NULL || T_tr == NULL || T_rot == NULL)
+        return EW_EINVAL;
+    if (loss != NULL)
+        *loss = NAN;
+    if (!(s >= 0.0 && s < INFINITY) || !temps_ok_impl(*T_tr, *T_rot)
+        || isnan(r->z))
+        return EW_EDOM;
+    if (s > 0.0)
+        evolve_impl(r, s, T_tr, T_rot, &l);
+    if (loss != NULL)
+        *loss = l;
+    return EW_SUCCESS;
+}
+
+/* ------------------------------------------------------------------------ */
+/* The clock: tau(s) = int_0^s T_tr(s')^(-1/2) ds' and its inverse         */
+/* ------------------------------------------------------------------------ */
+
+typedef struct {
+    double z, R;
+    double a, b;        /* T_tr(s) = exp(-z s) (a + b exp(-R s))            */
+    double T0;          /* T_tr(0) = a + b                                  */
+    double lo;          /* origin of the variable y of clock_f_exp_impl     */
+} clock_params;
+
+/* T_tr(s) exp(z s) = a + b exp(-R s), without cancellation: for b < 0,
+   a + b E = T0 - b (1 - E) */
+static double
+clock_w_impl(const clock_params *p, double s)
+{
+    return (p->b < 0.0) ? p->T0 - p->b * (-expm1(-p->R * s))
+                        : p->a + p->b * exp(-p->R * s);
+}
+
+/* sqrt(T_tr(s)), and the integrand 1/sqrt(T_tr(s)) with the exponential
+   factored out, so that neither underflows before tau itself overflows */
+static double
+clock_sqrtT_impl(const clock_params *p, double s)
+{
+    return exp(-0.5 * p->z * s) * sqrt(clock_w_impl(p, s));
+}
+
+static double
+clock_f_impl(double s, void *vp)
+{
+    const clock_params *p = vp;
+    return exp(0.5 * p->z * s) / sqrt(clock_w_impl(p, s));
+}
+
+/* s = v^2: removes the s^(-1/2) singularity at s = 0 where T_tr(0) = 0 */
+static double
+clock_f_sq_impl(double v, void *vp)
+{
+    return 2.0 * v * clock_f_impl(v * v, vp);
+}
+
+/* y = exp(z (s - lo)/2): ds = (2/z) dy/y takes the growth exp(z s/2) out
+   of the integrand, which becomes (2/z) exp(z lo/2) / sqrt(w), to be
+   multiplied by the constant outside */
+static double
+clock_f_exp_impl(double y, void *vp)
+{
+    const clock_params *p = vp;
+    return 1.0 / sqrt(clock_w_impl(p, p->lo + 2.0 * log(y) / p->z));
+}
+
+/* The inverse of H(s) = int_0^s exp(z s'/2) ds' = (2/z) expm1(z s/2) */
+static double
+haff_inv_impl(double z, double x)
+{
+    return (z > 0.0) ? log1p(0.5 * z * x) / (0.5 * z) : x;
+}
+
+/* int_lo^hi f by QK15 on panels halved until each meets ROT_QUAD_EPSREL
+   (at most ROT_QUAD_PANELS: EW_ETOL beyond). */
+static ew_status
+adaptive_impl(double (*f)(double, void *), const clock_params *p, double lo,
+              double hi, double *out)
+{
+    double stack[2 * 64], total = 0.0, floor_abs = DBL_MIN;
+    int top = 0, panels = 0;
+    gsl_function F;
+    ew_status st = EW_SUCCESS;
+
+    F.function = f;
+    F.params = (void *)p;
+    stack[top++] = lo;
+    stack[top++] = hi;
+    while (top > 0) {
+        const double b = stack[--top], a = stack[--top];
+        const double m = 0.5 * (a + b);
+        double res, err, resabs, resasc;
+        gsl_integration_qk15(&F, a, b, &res, &err, &resabs, &resasc);
+        if (panels++ == 0)     /* a panel far below the whole is not refined */
+            floor_abs = fmax(DBL_MIN, 1e-3 * ROT_QUAD_EPSREL * fabs(res));
+        if (err <= ROT_QUAD_EPSREL * fabs(res) + floor_abs || panels >= ROT_QUAD_PANELS
+            || top + 4 > (int)(sizeof stack / sizeof stack[0]) || !(m > a && m < b)) {
+            if (!(err <= ROT_QUAD_EPSREL * fabs(res) + floor_abs))
+                st = EW_ETOL;
+            total += res;
+            continue;
+        }
+        stack[top++] = m;
+        stack[top++] = b;
+        stack[top++] = a;
+        stack[top++] = m;
+    }
+    *out = total;
+    return st;
+}
+
+static ew_status
+clock_panels_impl(const clock_params *p, double lo, double hi, double *out)
+{
+    if (lo == 0.0)
+        return adaptive_impl(clock_f_sq_impl, p, 0.0, sqrt(hi), out);
+    return adaptive_impl(clock_f_impl, p, lo, hi, out);
+}
+
+/* int_1^Y of clock_f_exp_impl */
+static ew_status
+clock_panels_y_impl(const clock_params *p, double Y, double *out)
+{
+    return adaptive_impl(clock_f_exp_impl, p, 1.0, Y, out);
+}
+
+/* The same with the variable v = sqrt(s) on [0, 1/(z + R)] only, the
+   span over which T_tr(s) can rise from 0 */
+static ew_status
+clock_quad_impl(const clock_params *p, double lo, double hi, double *out)
+{
+    const double s1 = 1.0 / (p->z + p->R);
+    double q1, q2;
+    ew_status st1, st2;
+    if (lo > 0.0 && 0.5 * p->z * (hi - lo) > 1.0) {
+        /* long spans in y = exp(z (s - lo)/2) */
+        clock_params q = *p;
+        q.lo = lo;
+        st1 = clock_panels_y_impl(&q, exp(0.5 * p->z * (hi - lo)), &q1);
+        *out = q1 * (2.0 / p->z) * exp(0.5 * p->z * lo);
+        return st1;
+    }
+    if (lo > 0.0 || hi <= s1)
+        return clock_panels_impl(p, lo, hi, out);
+    st1 = clock_panels_impl(p, 0.0, s1, &q1);
+    st2 = clock_quad_impl(p, s1, hi, &q2);
+    *out = q1 + q2;
+    return (st1 != EW_SUCCESS) ? st1 : st2;
+}
+
+/* int_x^y (either order) */
+static ew_status
+clock_step_impl(const clock_params *p, double x, double y, double *out)
+{
+    ew_status st;
+    if (y >= x)
+        return clock_quad_impl(p, x, y, out);
+    st = clock_quad_impl(p, y, x, out);
+    *out = -*out;
+    return st;
+}
+
+/* The s with tau(s) = tau_t inside [lo, hi], from the iterate x with
+   tau(x) = tx: Newton's method on log(tau(s)/tau_t) (exact for a single
+   exponential, and for tau linear in s near the root), bisection where a
+   step leaves the bracket; tau at each iterate is the previous one plus
+   the quadrature over the step. */
+static ew_status
+clock_newton_impl(const clock_params *p, double tau_t, double lo, double hi,
+                  double x, double tx, ew_status qst, double *s_out)
+{
+    int k;
+
+    for (k = 0; k < ROT_NEWTON_MAXITER; k++) {
+        double d, y, ty;   /* ty: tau(y) - tau(x) */
+        ew_status st;
+        if (tx == tau_t)
+            break;
+        if (tx < tau_t)
+            lo = x;
+        else
+            hi = x;
+        d = log(tx / tau_t) * tx * clock_sqrtT_impl(p, x);
+        y = x - d;
+        if (!(y > lo && y < hi))
+            y = 0.5 * (lo + hi);
+        if (fabs(y - x) <= 4.0 * DBL_EPSILON * x
+            || !(hi - lo > 2.0 * DBL_EPSILON * hi)) {
+            x = y;
+            break;
+        }
+        st = clock_step_impl(p, x, y, &ty);
+        if (st != EW_SUCCESS)
+            qst = st;
+        x = y;
+        tx += ty;
+    }
+    *s_out = x;
+    return (k == ROT_NEWTON_MAXITER) ? EW_EMAXITER : qst;
+}
+
+/* The root of tau(s) = tau_t in [lo, hi].  Beyond s_c, where
+   |b| exp(-R s) < ROT_TAIL_EPS a, T_tr(s) = a exp(-z s) to round-off and
+   tau(s) = tau(s_c) + exp(z s_c/2) H(s - s_c)/sqrt(a) in closed form: the
+   quadrature never runs past s_c, so that a huge step costs no more than
+   a moderate one and the integrand does not overflow. */
+static ew_status
+clock_solve_impl(const clock_params *p, double tau_t, double lo, double hi,
+                 double *s_out)
+{
+    const double s_c = log(fabs(p->b) / (ROT_TAIL_EPS * p->a)) / p->R;
+    double x, tx;
+    ew_status qst;
+
+    if (s_c < hi) {
+        double tc = 0.0, sc = fmax(s_c, 0.0);
+        qst = (sc > 0.0) ? clock_quad_impl(p, 0.0, sc, &tc) : EW_SUCCESS;
+        if (tc <= tau_t) {
+            *s_out = sc + haff_inv_impl(p->z, sqrt(p->a) * (tau_t - tc)
+                                              * exp(-0.5 * p->z * sc));
+            return qst;
+        }
+        return clock_newton_impl(p, tau_t, lo, sc, sc, tc, qst, s_out);
+    }
+    /* the first two orders at small steps: tau = 2 (sqrt(T0 + k s) -
+       sqrt(T0))/k with k = dT_tr/ds > 0 gives s = tau sqrt(T0) + k tau^2/4
+       (the frozen partition where T_tr falls) */
+    {
+        const double k = -p->z * p->T0 - p->R * p->b;     /* (M T)_tr */
+        x = haff_inv_impl(p->z, tau_t * sqrt(p->T0)) + 0.25 * fmax(k, 0.0) * tau_t * tau_t;
+    }
+    if (!(x > 0.0)) {
+        *s_out = 0.0;            /* below the smallest double */
+        return EW_SUCCESS;
+    }
+    x = fmin(fmax(x, lo), hi);
+    qst = clock_quad_impl(p, 0.0, x, &tx);
+    return clock_newton_impl(p, tau_t, lo, hi, x, tx, qst, s_out);
+}
+
+ew_status
+ew_rotation_advance(const ew_rotation *r, double rho, double dt, double *T_tr,
+                    double *T_rot, double *loss, double *s_out)
+{
+    clock_params p;
+    double s = 0.0, l = 0.0;
+    const double tau_t = EW_ROTATION_G * rho * dt;
+    ew_status st = EW_SUCCESS;
+
+    if (r == NULL || T_tr == NULL || T_rot == NULL)
+        return EW_EINVAL;
+    if (loss != NULL)
+        *loss = NAN;
+    if (s_out != NULL)
+        *s_out = NAN;
+    if (!(rho >= 0.0 && rho < INFINITY) || !(dt >= 0.0 && dt < INFINITY)
+        || !temps_ok_impl(*T_tr, *T_rot) || isnan(r->z) || !(tau_t < INFINITY))
+        return EW_EDOM;
+
+    /* Step 1. The clock's T_tr(s) = exp(-z s) (a + b exp(-R s)). */
+    p.z = r->z;
+    p.R = r->R;
+    p.T0 = *T_tr;
+    p.lo = 0.0;
+    if (r->smooth) {
+        p.a = *T_tr;
+        p.b = 0.0;
+    } else {
+        p.a = r->pi_r * *T_tr + r->k_tr * *T_rot;
+        p.b = r->pi_t * *T_tr - r->k_tr * *T_rot;
+    }
+
+    /* Step 2. The s of the step: closed form for a single exponential,
+       else the root of tau(s) = G rho dt inside the bracket of H. */
+    if (tau_t == 0.0 || p.a == 0.0)
+        s = 0.0;                          /* no time, or no energy at all */
+    else if (p.b == 0.0 || p.a == p.T0)
+        s = haff_inv_impl(p.z, tau_t * sqrt(p.a));
+    else {
+        const double lo = haff_inv_impl(p.z, tau_t * sqrt(fmin(p.T0, p.a)));
+        const double hi = haff_inv_impl(p.z, tau_t * sqrt(fmax(p.T0, p.a)));
+        st = clock_solve_impl(&p, tau_t, lo, hi, &s);
+    }
+
+    /* Step 3. The exact solution in s. */
+    if (s > 0.0)
+        evolve_impl(r, s, T_tr, T_rot, &l);
+    if (loss != NULL)
+        *loss = l;
+    if (s_out != NULL)
+        *s_out = s;
+    return st;
+}

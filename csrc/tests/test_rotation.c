@@ -1,0 +1,144 @@
+/* test_rotation.c -- C tests of the two-temperature exchange system. */
+#include <float.h>
+#include <math.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "expwave.h"
+#include "tests/ew_test.h"
+
+static const double cases[][3] = {
+    {0.9, 0.5, 0.4}, {0.85, 0.0, 0.4}, {0.7, 0.9, 0.4}, {1.0, 1.0, 0.4},
+    {0.5, -0.9, 0.1}, {0.99, 0.2, 2.0 / 3.0}};
+#define NCASES (sizeof cases / sizeof cases[0])
+
+/* relax = 1 is the collision rule: M = [[-A, B], [B, -C]]; the fixed point
+   is an eigenvector; (R2) to a few ulp. */
+static void
+test_identities(ew_test_state *t)
+{
+    size_t i;
+    for (i = 0; i < NCASES; i++) {
+        ew_rotation r;
+        double dtt, dtr;
+        const double T = 0.3, th = 0.0;
+        EW_CHECK(t, ew_rotation_init(cases[i][0], cases[i][1], cases[i][2], 1.0,
+                                     &r) == EW_SUCCESS, "init %zu", i);
+        EW_CHECK(t, fabs(r.M_tt + r.A) <= 8 * DBL_EPSILON * r.A, "M_tt %zu", i);
+        EW_CHECK(t, fabs(r.M_tr - r.B) <= 8 * DBL_EPSILON * r.A, "M_tr %zu", i);
+        EW_CHECK(t, fabs(r.M_rt - r.B) <= 8 * DBL_EPSILON * r.A, "M_rt %zu", i);
+        EW_CHECK(t, fabs(r.M_rr + r.C) <= 8 * DBL_EPSILON * r.A, "M_rr %zu", i);
+        EW_CHECK(t, fabs(r.cooling_delta - r.delta) <= 4 * DBL_EPSILON * r.delta,
+                 "(R2) %zu: %.17g %.17g", i, r.cooling_delta, r.delta);
+        ew_rotation_rates(&r, 2.0, T, r.theta * T, &dtt, &dtr);
+        EW_CHECK_REL(t, dtt, -2.0 * sqrt(r.gamma) * r.delta * 2.0 * pow(T, 1.5),
+                     1e-14, "Haff rate");
+        EW_CHECK(t, fabs(dtr - r.theta * dtt)
+                 <= 1e-14 * (1.0 + r.theta) * r.A * EW_ROTATION_G * 2.0 * pow(T, 1.5),
+                 "fixed point %zu", i);
+        (void)th;
+    }
+}
+
+/* The step against the closed form at theta_0 (Haff) and against itself
+   (two steps = one), and the semigroup of evolve. */
+static void
+test_advance(ew_test_state *t)
+{
+    size_t i;
+    for (i = 0; i < NCASES; i++) {
+        ew_rotation r;
+        double a = 0.6, b = 0.6 * 0.0, c2 = 0.6, d2 = 0.0, l1, l2, l, s;
+        ew_rotation_init(cases[i][0], cases[i][1], cases[i][2], 1.0, &r);
+        b = r.theta * a;
+        ew_rotation_advance(&r, 1.5, 3.0, &a, &b, &l, &s);
+        EW_CHECK_REL(t, a, 0.6 / pow(1.0 + 0.5 * EW_ROTATION_G * r.z * sqrt(0.6)
+                                     * 1.5 * 3.0, 2.0), 1e-13, "Haff");
+        EW_CHECK_REL(t, b, r.theta * a, 1e-13, "ratio stays");
+        /* off the fixed point: one step of 3 = steps of 1 and 2 */
+        a = 0.6; b = 0.0;
+        EW_CHECK(t, ew_rotation_advance(&r, 1.5, 3.0, &a, &b, &l, &s) == EW_SUCCESS,
+                 "advance %zu", i);
+        ew_rotation_advance(&r, 1.5, 1.0, &c2, &d2, &l1, &s);
+        ew_rotation_advance(&r, 1.5, 2.0, &c2, &d2, &l2, &s);
+        EW_CHECK_REL(t, c2, a, 1e-12, "T_tr 1 + 2 = 3");
+        EW_CHECK_REL(t, d2, b, 1e-12, "T_rot 1 + 2 = 3");
+        EW_CHECK_REL(t, l1 + l2, l, 1e-12, "loss 1 + 2 = 3");
+        EW_CHECK(t, fabs(l - (0.6 - a - b)) <= 1e-14, "loss budget %zu: %g", i, l - (0.6 - a - b));
+    }
+}
+
+static void
+test_extremes(ew_test_state *t)
+{
+    ew_rotation r;
+    double a, b, l, s;
+    const double dts[] = {1e-300, 1e-8, 1.0, 1e8, 1e100, 1e250};
+    size_t i, k;
+    for (k = 0; k < NCASES; k++) {
+        const double relaxes[] = {1e-8, 1.0, 1e8};
+        size_t j;
+        for (j = 0; j < 3; j++) {
+            ew_rotation_init(cases[k][0], cases[k][1], cases[k][2], relaxes[j], &r);
+            for (i = 0; i < sizeof dts / sizeof dts[0]; i++) {
+                ew_status st;
+                a = 0.0; b = 2.0;
+                st = ew_rotation_advance(&r, 1.0, dts[i], &a, &b, &l, &s);
+                EW_CHECK(t, st == EW_SUCCESS && a >= 0.0 && b >= 0.0
+                         && isfinite(l) && l >= 0.0 && l <= 2.0 * (1 + 1e-15),
+                         "T_tr = 0 start, case %zu relax %g dt %g: st %d %g %g %g",
+                         k, relaxes[j], dts[i], (int)st, a, b, l);
+                a = 3.0; b = 0.0;
+                st = ew_rotation_advance(&r, 1.0, dts[i], &a, &b, &l, &s);
+                /* at dt = 1e250 with relax = 1e-8 the quadrature may report
+                   EW_ETOL (the answer is 0 to every digit anyway) */
+                EW_CHECK(t, (st == EW_SUCCESS || (st == EW_ETOL && dts[i] > 1e200))
+                         && a >= 0.0 && b >= 0.0
+                         && isfinite(l) && l >= 0.0 && l <= 3.0 * (1 + 1e-15),
+                         "T_rot = 0 start, case %zu relax %g dt %g: st %d %g %g %g",
+                         k, relaxes[j], dts[i], (int)st, a, b, l);
+            }
+        }
+    }
+    /* smooth spheres: T_rot is constant */
+    ew_rotation_init(0.9, -1.0, 0.4, 5.0, &r);
+    a = 1.0; b = 0.7;
+    ew_rotation_advance(&r, 1.0, 10.0, &a, &b, &l, &s);
+    EW_CHECK(t, b == 0.7, "smooth T_rot %.17g", b);
+    EW_CHECK_REL(t, a, pow(1.0 + 0.5 * EW_ROTATION_G * r.z * 10.0, -2.0), 1e-14,
+                 "smooth Haff");
+}
+
+static void
+test_domain(ew_test_state *t)
+{
+    ew_rotation r;
+    double a = 1.0, b = 1.0, l, s;
+    EW_CHECK(t, ew_rotation_init(0.9, 0.5, 0.4, 0.0, &r) == EW_EDOM && isnan(r.z),
+             "relax 0");
+    EW_CHECK(t, ew_rotation_init(0.9, 0.5, 0.4, NAN, &r) == EW_EDOM, "relax NaN");
+    EW_CHECK(t, ew_rotation_init(0.9, 0.5, 0.4, 2e100, &r) == EW_EDOM, "relax max");
+    EW_CHECK(t, ew_rotation_init(1.1, 0.5, 0.4, 1.0, &r) == EW_EDOM, "e");
+    EW_CHECK(t, ew_rotation_init(0.9, 0.5, 0.4, 1.0, NULL) == EW_EINVAL, "NULL");
+    ew_rotation_init(0.9, 0.5, 0.4, 1.0, &r);
+    EW_CHECK(t, ew_rotation_advance(&r, -1.0, 1.0, &a, &b, &l, &s) == EW_EDOM, "rho");
+    EW_CHECK(t, ew_rotation_advance(&r, 1.0, -1.0, &a, &b, &l, &s) == EW_EDOM, "dt");
+    EW_CHECK(t, ew_rotation_advance(&r, 1.0, INFINITY, &a, &b, &l, &s) == EW_EDOM,
+             "dt inf");
+    b = -1.0;
+    EW_CHECK(t, ew_rotation_advance(&r, 1.0, 1.0, &a, &b, &l, &s) == EW_EDOM
+             && a == 1.0 && b == -1.0, "T_rot < 0 unchanged");
+    EW_CHECK(t, ew_rotation_evolve(&r, NAN, &a, &b, &l) == EW_EDOM, "evolve s");
+}
+
+int
+main(void)
+{
+    ew_test_state t = {"test_rotation", 0, 0};
+    gsl_set_error_handler_off();
+    test_identities(&t);
+    test_advance(&t);
+    test_extremes(&t);
+    test_domain(&t);
+    return ew_test_summary(&t);
+}
