@@ -27,6 +27,10 @@ dense_escape_speed, dense_rarefaction
 transport, Transport
     Navier-Stokes transport coefficients of the dilute gas of smooth
     inelastic hard spheres (module ``transport``).
+rotation_exchange, two_temperature_cooling
+    Two temperatures: the exchange of energy between translation and
+    rotation and its dissipation, pointwise and in the homogeneous gas
+    (module ``rotation``).
 velocity, density, density_simple, pressure, terminal_velocity, classical,
 head, tail, wave_head
     The paper's analytic solution as NumPy ufuncs (module ``analytic``).
@@ -70,6 +74,8 @@ from .sweep import SweepError, ensemble, ensemble_stats, sweep
 
 from .tables import History, Terminal, terminal, terminal_history
 from .transport import Transport, transport
+from .rotation import (ROTATION_G, ROTATION_RELAX_MAX, RotationExchange,
+                       TwoTemperatureCooling, rotation_exchange, two_temperature_cooling)
 
 __version__ = _core.version
 
@@ -85,3 +91,5 @@ __all__ += ["Scene", "SceneResult", "GravityWarning", "KnudsenWarning", "Density
 __all__ += ["terminal", "Terminal", "terminal_history", "History"]
 __all__ += ["sweep", "ensemble", "ensemble_stats", "SweepError"]
 __all__ += ["transport", "Transport", "md_homogeneous", "MDHomogeneous"]
+__all__ += ["rotation_exchange", "RotationExchange", "two_temperature_cooling",
+            "TwoTemperatureCooling", "ROTATION_G", "ROTATION_RELAX_MAX"]

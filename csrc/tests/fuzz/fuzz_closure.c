@@ -7,7 +7,8 @@
  * beta_min is EW_SUCCESS with -1 <= beta_min <= 1 (or NaN: no valid
  * closure near 1) or a failed search with NaN, and the closure is valid at
  * a finite beta_min; x_max is a root of |U(x)| = C_u; every status is one
- * of the enum.
+ * of the enum; the two-temperature step keeps both temperatures >= 0 and
+ * creates no energy.
  */
 #include "expwave.h"
 #include "tests/fuzz/fuzz.h"
@@ -44,6 +45,26 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                   && c.C1 < 1.0, "valid closure with gamma=%a delta=%a C1=%a",
                   c.gamma, c.delta, c.C1);
 
+    if (what & 0x80) {
+        /* the two-temperature step: EW_EDOM exactly out of range, and never
+           a negative temperature or a created energy */
+        ew_rotation r;
+        const double rho = fz_param(&in, 0.0, 10.0), dt = fz_param(&in, 0.0, 1e6);
+        double T_tr = fz_param(&in, 0.0, 10.0), T_rot = fz_param(&in, 0.0, 10.0);
+        const double E0 = T_tr + T_rot;
+        double loss = 0.0, s = 0.0;
+        ew_status rs = ew_rotation_init(e, beta, kappa, relax, &r);
+        FZ_ASSERT(status_ok(rs), "rotation_init status %d", (int)rs);
+        if (rs == EW_SUCCESS) {
+            rs = ew_rotation_advance(&r, rho, dt, &T_tr, &T_rot, &loss, &s);
+            FZ_ASSERT(status_ok(rs), "rotation_advance status %d", (int)rs);
+            if (rs == EW_SUCCESS)
+                FZ_ASSERT(T_tr >= 0.0 && T_rot >= 0.0 && loss >= -1e-14 * E0
+                          && loss <= E0 * (1.0 + 1e-14),
+                          "rotation step to T = (%a, %a), loss %a from %a", T_tr,
+                          T_rot, loss, E0);
+        }
+    }
     if (what % 4 == 0) {
         double b = 0.0;
         int maxiter = 1 + (int)(fz_u8(&in) % 64);
