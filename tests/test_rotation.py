@@ -157,3 +157,60 @@ def test_bad_input(kwargs, match):
 def test_bad_type():
     with pytest.raises(TypeError):
         expwave.rotation_exchange("0.9")
+
+
+# The stationary T_rot/T_tr of the particles departs from theta_0 by these
+# fractions (docs/dsmc.md, "The stationary state"): the non-Maxwellian state
+# the Maxwellian rates do not describe.
+STATIONARY_DEPARTURE = {(0.9, 0.5, 0.4): 0.018, (0.85, 0.0, 0.4): 0.052,
+                        (0.7, 0.9, 0.4): 0.003}
+
+
+def particle_distance(e, beta, kappa, theta, t, particles, replicas, seed):
+    """Relative distance particles - theory of T_tr, T_rot and the ratio, its
+    standard error over replicas, and max |a_2| (all per output time)."""
+    r = expwave.dsmc_homogeneous(e, beta, kappa, t=t, particles=particles,
+                                 replicas=replicas, theta0=theta, seed=seed)
+    h = expwave.two_temperature_cooling(e, beta, kappa, t=t, theta0=theta)
+    Ttr, Trot = np.array(r.samples["T_tr"]), np.array(r.samples["T_rot"])
+    out = {}
+    for name, x, ref in (("T_tr", Ttr, h.T_tr), ("T_rot", Trot, h.T_rot),
+                         ("ratio", Trot / Ttr, h.ratio)):
+        rel = x / ref - 1.0
+        out[name] = (rel.mean(axis=0), rel.std(ddof=1, axis=0) / math.sqrt(len(rel)))
+    return out, float(np.max(np.abs(r.a2)))
+
+
+@pytest.mark.filterwarnings("ignore::expwave.ClosureWarning")
+@pytest.mark.parametrize("e,beta,kappa", CASES)
+def test_particles_early_relaxation(e, beta, kappa):
+    # From T_rot = 0 the ratio climbs from 0 to about 0.16-0.65 by t = 0.5
+    # (one or two collisions per particle).  The initial rates are exact
+    # (tests/test_dsmc_rough.py); afterwards the particles leave the
+    # Maxwellian.  Allowed: 4 standard errors plus the Sonine-level
+    # departure, the stationary ratio's (above) plus the cooling-rate
+    # correction 3 a_2/16 with the particles' own largest |a_2|.
+    t = np.array([0.25, 0.5])
+    dist, a2 = particle_distance(e, beta, kappa, 0.0, t, 20_000, 16, 5)
+    allowance = STATIONARY_DEPARTURE[(e, beta, kappa)] + 3.0 * a2 / 16.0
+    for name in ("T_tr", "T_rot", "ratio"):
+        mean, sem = dist[name]
+        assert np.all(sem < 0.006), (name, sem)
+        assert np.all(np.abs(mean) <= 4.0 * sem + allowance), (
+            f"{name} at {(e, beta, kappa)}: particles/theory - 1 = {mean} +- {sem}, "
+            f"allowed 4 sem + {allowance:.4f}")
+
+
+@pytest.mark.verify
+@pytest.mark.filterwarnings("ignore::expwave.ClosureWarning")
+@pytest.mark.parametrize("e,beta,kappa", CASES)
+@pytest.mark.parametrize("theta", [0.0, 1.0])
+def test_particles_to_t20_verify(e, beta, kappa, theta):
+    # the table of docs/closure.md, section 10.6: over t in [0, 20] the
+    # distance never exceeds the stationary one plus the a_2 correction
+    t = np.array([0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0])
+    dist, a2 = particle_distance(e, beta, kappa, theta, t, 100_000, 32, 9)
+    allowance = STATIONARY_DEPARTURE[(e, beta, kappa)] + 3.0 * a2 / 16.0
+    for name in ("T_tr", "T_rot", "ratio"):
+        mean, sem = dist[name]
+        assert np.all(np.abs(mean) <= 4.0 * sem + allowance), (name, mean, sem)
