@@ -189,7 +189,7 @@ def two_temperature_cooling(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *,
     Examples
     --------
     >>> c = two_temperature_cooling(0.9, 0.5, t=[0.0, 1.0], theta0=0.0)
-    >>> [round(x, 4) for x in c.ratio]
+    >>> [round(float(x), 4) for x in c.ratio]
     [0.0, 0.5542]
     """
     if t is None:

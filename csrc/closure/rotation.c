@@ -312,12 +312,49 @@ clock_panels_y_impl(const clock_params *p, double Y, double *out)
 
 /* The same with the variable v = sqrt(s) on [0, 1/(z + R)] only, the
    span over which T_tr(s) can rise from 0 */
+/* 8-point Gauss-Legendre on [lo, hi] */
+static double
+gauss8_impl(const clock_params *p, double lo, double hi)
+{
+    static const double x[4] = {0.18343464249564980494, 0.52553240991632898582,
+                                0.79666647741362673959, 0.96028985649753623168};
+    static const double w[4] = {0.36268378337836198297, 0.31370664587788728734,
+                                0.22238103445337447054, 0.10122853629037625915};
+    const double c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
+    double sum = 0.0;
+    int k;
+    for (k = 0; k < 4; k++)
+        sum += w[k] * (clock_f_impl(c - h * x[k], (void *)p)
+                       + clock_f_impl(c + h * x[k], (void *)p));
+    return h * sum;
+}
+
+/* Short spans, (hi - lo)(R + z/2) <= 1/4 with a + b E(lo) >= a/2: the
+   integrand is analytic at a distance >= ln(2)/R from the span (where
+   a + b E = 0), so 8-point Gauss-Legendre errs by about 11^-16 relative;
+   one pass, no error estimate needed.  The fast path of small steps. */
+#define ROT_GAUSS_SPAN 0.25
+
 static ew_status
 clock_quad_impl(const clock_params *p, double lo, double hi, double *out)
 {
     const double s1 = 1.0 / (p->z + p->R);
     double q1, q2;
     ew_status st1, st2;
+    const double span = (hi - lo) * (p->R + 0.5 * p->z);
+    if (span <= ROT_GAUSS_SPAN && clock_w_impl(p, lo) >= 0.5 * p->a) {
+        if (span <= 0.01) {
+            /* Newton's corrections: 3-point Gauss-Legendre, relative
+               error about span^6 of a span far below s itself */
+            const double c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
+            const double x = 0.77459666924148337704 * h;      /* sqrt(3/5) */
+            *out = h * ((8.0 / 9.0) * clock_f_impl(c, (void *)p)
+                        + (5.0 / 9.0) * (clock_f_impl(c - x, (void *)p)
+                                         + clock_f_impl(c + x, (void *)p)));
+        } else
+            *out = gauss8_impl(p, lo, hi);
+        return EW_SUCCESS;
+    }
     if (lo > 0.0 && 0.5 * p->z * (hi - lo) > 1.0) {
         /* long spans in y = exp(z (s - lo)/2) */
         clock_params q = *p;
@@ -460,7 +497,9 @@ ew_rotation_advance(const ew_rotation *r, double rho, double dt, double *T_tr,
        else the root of tau(s) = G rho dt inside the bracket of H. */
     if (tau_t == 0.0 || p.a == 0.0)
         s = 0.0;                          /* no time, or no energy at all */
-    else if (p.b == 0.0 || p.a == p.T0)
+    else if (fabs(p.b) <= 2.0 * DBL_EPSILON * p.a)
+        /* the relaxation mode at round-off (theta_0 itself, whose b is a
+           rounding error): (a + b E)^(-1/2) = a^(-1/2) (1 + O(b/a)) */
         s = haff_inv_impl(p.z, tau_t * sqrt(p.a));
     else {
         const double lo = haff_inv_impl(p.z, tau_t * sqrt(fmin(p.T0, p.a)));

@@ -40,6 +40,41 @@ test_identities(ew_test_state *t)
     }
 }
 
+/* (R3) for every relax: the eigenvalues -z and -(z + R) with the cooling
+   mode (1, theta_0); off-diagonals >= 0; column sums <= 0, equal to the
+   collision rule's for relax >= 1. */
+static void
+test_relax(ew_test_state *t)
+{
+    const double relaxes[] = {1e-6, 0.3, 1.0, 2.0, 1e3, 1e12};
+    size_t i, j;
+    for (i = 0; i < NCASES; i++) {
+        for (j = 0; j < sizeof relaxes / sizeof relaxes[0]; j++) {
+            ew_rotation r;
+            const double rl = relaxes[j];
+            double tr, det, sc;
+            ew_rotation_init(cases[i][0], cases[i][1], cases[i][2], rl, &r);
+            sc = 64 * DBL_EPSILON * (r.A + r.R);
+            EW_CHECK(t, fabs(r.M_tt + r.M_tr * r.theta + r.z) <= sc * (1 + r.theta)
+                     && fabs(r.M_rt + r.M_rr * r.theta + r.z * r.theta)
+                        <= sc * (1 + r.theta), "cooling mode %zu relax %g", i, rl);
+            tr = r.M_tt + r.M_rr;
+            det = r.M_tt * r.M_rr - r.M_tr * r.M_rt;
+            EW_CHECK(t, fabs(tr + 2 * r.z + r.R) <= sc, "trace %zu relax %g", i, rl);
+            EW_CHECK(t, fabs(det - r.z * (r.z + r.R)) <= sc * (r.A + r.R),
+                     "det %zu relax %g", i, rl);
+            EW_CHECK(t, r.M_tr >= 0.0 && r.M_rt >= 0.0, "Metzler %zu relax %g", i, rl);
+            EW_CHECK(t, r.M_tt + r.M_rt <= sc && r.M_tr + r.M_rr <= sc,
+                     "no energy created %zu relax %g", i, rl);
+            if (rl >= 1.0) {
+                EW_CHECK(t, fabs(r.M_tt + r.M_rt + (r.A - r.B)) <= sc
+                         && fabs(r.M_tr + r.M_rr + (r.C - r.B)) <= sc,
+                         "column sums of the rule %zu relax %g", i, rl);
+            }
+        }
+    }
+}
+
 /* The step against the closed form at theta_0 (Haff) and against itself
    (two steps = one), and the semigroup of evolve. */
 static void
@@ -137,6 +172,7 @@ main(void)
     ew_test_state t = {"test_rotation", 0, 0};
     gsl_set_error_handler_off();
     test_identities(&t);
+    test_relax(&t);
     test_advance(&t);
     test_extremes(&t);
     test_domain(&t);
