@@ -12,6 +12,7 @@ every number comes from the C core (``csrc/closure/rotation.c``).
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Union
 
@@ -20,6 +21,7 @@ import numpy as np
 from . import _core
 from ._validate import as_real_array, broadcast, check_range, scalar_or_array
 from .coefficients import KAPPA_SOLID_SPHERE, coefficients
+from .errors import ClosureWarning
 
 __all__ = ["RotationExchange", "rotation_exchange", "TwoTemperatureCooling",
            "two_temperature_cooling", "ROTATION_G", "ROTATION_RELAX_MAX"]
@@ -202,7 +204,15 @@ def two_temperature_cooling(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *,
     check_range(tt, "t", 0.0, np.inf)
     r = as_real_array(rho, "rho")
     check_range(r, "rho", 0.0, np.inf)
-    c = coefficients(*(float(a) for a in arrs[:3]))
+    with warnings.catch_warnings():
+        # the one-temperature closure's validity does not concern two
+        # temperatures; gamma only fixes the unit of the start, T_tr = 1/gamma
+        warnings.simplefilter("ignore", ClosureWarning)
+        c = coefficients(*(float(a) for a in arrs[:3]))
+    if not (1.0 < c.gamma <= 5.0 / 3.0):
+        raise ValueError(f"(e, beta, kappa) = {tuple(float(a) for a in arrs[:3])}: the "
+                         f"closure gives gamma = {c.gamma}, outside (1, 5/3], so the start "
+                         "T_tr = 1/gamma of the units of (7) is not defined")
     th = float(c.theta) if theta0 is None else as_real_array(theta0, "theta0")
     check_range(np.asarray(th), "theta0", 0.0, 1e100)
     T0 = 1.0 / float(c.gamma)

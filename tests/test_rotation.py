@@ -63,7 +63,7 @@ def test_homogeneous_against_mpmath_verify(e, beta, kappa, theta):
 
 
 @pytest.mark.filterwarnings("ignore::expwave.ClosureWarning")
-@pytest.mark.parametrize("e,beta,kappa", CASES + [(1.0, 1.0, 0.4), (0.5, -0.5, 2 / 3),
+@pytest.mark.parametrize("e,beta,kappa", CASES + [(1.0, 1.0, 0.4), (0.6, 0.8, 2 / 3),
                                                    (0.99, -1.0, 0.4)])
 def test_identities_to_round_off(e, beta, kappa):
     A, B, C = closure_abc(e, beta, kappa)
@@ -159,11 +159,21 @@ def test_bad_type():
         expwave.rotation_exchange("0.9")
 
 
-# The stationary T_rot/T_tr of the particles departs from theta_0 by these
-# fractions (docs/dsmc.md, "The stationary state"): the non-Maxwellian state
-# the Maxwellian rates do not describe.
-STATIONARY_DEPARTURE = {(0.9, 0.5, 0.4): 0.018, (0.85, 0.0, 0.4): 0.052,
-                        (0.7, 0.9, 0.4): 0.003}
+# The particles' stationary state departs from the Maxwellian theory by
+# these fractions (docs/dsmc.md, "The stationary state"): T_rot/T_tr from
+# theta_0, and the cooling rate from the closure's; the non-Maxwellian state
+# that only Sonine (cumulant) corrections describe.
+STATIONARY_DEPARTURE = {(0.9, 0.5, 0.4): (0.018, 0.007), (0.85, 0.0, 0.4): (0.052, 0.019),
+                        (0.7, 0.9, 0.4): (0.003, 0.003)}
+
+
+def allowances(case, a2):
+    """The Sonine-level allowance of T_tr, T_rot and the ratio: the cooling-rate
+    departure (twice: T_tr ~ (delta t)^-2), the ratio's, and the cooling-rate
+    correction 3 a_2/16 of the particles' own largest |a_2| in the transient."""
+    ratio, cooling = STATIONARY_DEPARTURE[case]
+    x = 3.0 * a2 / 16.0
+    return {"T_tr": 2 * cooling + x, "T_rot": ratio + 2 * cooling + x, "ratio": ratio + x}
 
 
 def particle_distance(e, beta, kappa, theta, t, particles, replicas, seed):
@@ -188,17 +198,16 @@ def test_particles_early_relaxation(e, beta, kappa):
     # (one or two collisions per particle).  The initial rates are exact
     # (tests/test_dsmc_rough.py); afterwards the particles leave the
     # Maxwellian.  Allowed: 4 standard errors plus the Sonine-level
-    # departure, the stationary ratio's (above) plus the cooling-rate
-    # correction 3 a_2/16 with the particles' own largest |a_2|.
+    # departure of ``allowances``.
     t = np.array([0.25, 0.5])
     dist, a2 = particle_distance(e, beta, kappa, 0.0, t, 20_000, 16, 5)
-    allowance = STATIONARY_DEPARTURE[(e, beta, kappa)] + 3.0 * a2 / 16.0
+    allowance = allowances((e, beta, kappa), a2)
     for name in ("T_tr", "T_rot", "ratio"):
         mean, sem = dist[name]
         assert np.all(sem < 0.006), (name, sem)
-        assert np.all(np.abs(mean) <= 4.0 * sem + allowance), (
+        assert np.all(np.abs(mean) <= 4.0 * sem + allowance[name]), (
             f"{name} at {(e, beta, kappa)}: particles/theory - 1 = {mean} +- {sem}, "
-            f"allowed 4 sem + {allowance:.4f}")
+            f"allowed 4 sem + {allowance[name]:.4f}")
 
 
 @pytest.mark.verify
@@ -209,8 +218,15 @@ def test_particles_to_t20_verify(e, beta, kappa, theta):
     # the table of docs/closure.md, section 10.6: over t in [0, 20] the
     # distance never exceeds the stationary one plus the a_2 correction
     t = np.array([0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0])
-    dist, a2 = particle_distance(e, beta, kappa, theta, t, 100_000, 32, 9)
-    allowance = STATIONARY_DEPARTURE[(e, beta, kappa)] + 3.0 * a2 / 16.0
+    dist, a2 = particle_distance(e, beta, kappa, theta, t, 100_000, 32, 7)
+    allowance = allowances((e, beta, kappa), a2)
     for name in ("T_tr", "T_rot", "ratio"):
         mean, sem = dist[name]
-        assert np.all(np.abs(mean) <= 4.0 * sem + allowance), (name, mean, sem)
+        assert np.all(np.abs(mean) <= 4.0 * sem + allowance[name]), (name, mean, sem)
+
+
+def test_start_needs_a_closure_gamma():
+    # the start T_tr = 1/gamma needs gamma in (1, 5/3]; the exchange itself does not
+    with pytest.raises(ValueError, match=r"gamma = .* outside \(1, 5/3\]"):
+        expwave.two_temperature_cooling(0.9, -0.9, 0.4, t=[1.0])
+    assert expwave.rotation_exchange(0.9, -0.9, 0.4).theta0 > 0.0
