@@ -193,8 +193,10 @@ ew_status ew_rotation_evolve(const ew_rotation *rot, double s, double *T_tr,
    dt, for any dt >= 0: the s that dt lasts, from
    G rho dt = int_0^s T_tr(s')^(-1/2) ds' (closed form where T_tr(s) is a
    single exponential: at theta = theta_0, for smooth spheres; otherwise
-   a safeguarded Newton iteration on a Gauss-Kronrod quadrature to about
-   1e-13 relative), then ew_rotation_evolve.  *s_out (may be NULL): that s.
+   a safeguarded Newton iteration on log tau inside a closed-form bracket,
+   the integral by Gauss-Legendre on short spans and adaptive QK15 (GSL,
+   1e-13) on long ones; docs/closure.md 10.4), then ew_rotation_evolve.
+   No allocation; reentrant.  *s_out (may be NULL): that s.
    T_tr = 0 with T_rot > 0 starts the exchange from rest (T_tr grows as
    (B T_rot G rho t / 2)^2).  EW_EDOM for bad arguments (T unchanged);
    EW_EMAXITER, EW_ETOL if the iteration or the quadrature misses its

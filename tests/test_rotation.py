@@ -230,3 +230,24 @@ def test_start_needs_a_closure_gamma():
     with pytest.raises(ValueError, match=r"gamma = .* outside \(1, 5/3\]"):
         expwave.two_temperature_cooling(0.9, -0.9, 0.4, t=[1.0])
     assert expwave.rotation_exchange(0.9, -0.9, 0.4).theta0 > 0.0
+
+
+@pytest.mark.filterwarnings("ignore::expwave.ClosureWarning")
+@pytest.mark.parametrize("relax", [0.3, 3.0])
+def test_scaled_relaxation_against_ode(relax):
+    # any relax: the step is the exact solution of (R1) with the exported
+    # matrix (SciPy's DOP853 in t), and the ratio relaxes at relax times the
+    # collision rule's rate S near theta_0
+    from scipy.integrate import solve_ivp
+    e, beta, kappa = 0.9, 0.5, 0.4
+    x = expwave.rotation_exchange(e, beta, kappa, relax=relax)
+    x1 = expwave.rotation_exchange(e, beta, kappa)
+    assert x.relaxation == pytest.approx(relax * x1.relaxation, rel=1e-15)
+    assert x.cooling == x1.cooling
+    T0 = 1.0 / expwave.coefficients(e, beta, kappa).gamma
+    M = np.array([[x.M_tt, x.M_tr], [x.M_rt, x.M_rr]])
+    sol = solve_ivp(lambda t, y: G * math.sqrt(y[0]) * (M @ y), (0.0, 3.0), [T0, 0.0],
+                    method="DOP853", rtol=1e-12, atol=1e-15, t_eval=[0.5, 3.0])
+    h = expwave.two_temperature_cooling(e, beta, kappa, t=[0.5, 3.0], theta0=0.0, relax=relax)
+    np.testing.assert_allclose(h.T_tr, sol.y[0], rtol=1e-10)
+    np.testing.assert_allclose(h.T_rot, sol.y[1], rtol=1e-10)
