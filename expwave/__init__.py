@@ -30,6 +30,10 @@ transport, Transport
 rough_hcs, RoughHCS
     The homogeneous cooling state of rough spheres in the leading Sonine
     (cumulant) approximation (module ``rough``).
+rotation_exchange, two_temperature_cooling
+    Two temperatures: the exchange of energy between translation and
+    rotation and its dissipation, pointwise and in the homogeneous gas
+    (module ``rotation``).
 velocity, density, density_simple, pressure, terminal_velocity, classical,
 head, tail, wave_head
     The paper's analytic solution as NumPy ufuncs (module ``analytic``).
@@ -74,6 +78,8 @@ from .sweep import SweepError, ensemble, ensemble_stats, sweep
 from .tables import History, Terminal, terminal, terminal_history
 from .transport import Transport, transport
 from .rough import ROUGH_HCS_CUMULANT_MAX, RoughHCS, rough_hcs
+from .rotation import (ROTATION_G, ROTATION_RELAX_MAX, RotationExchange,
+                       TwoTemperatureCooling, rotation_exchange, two_temperature_cooling)
 
 __version__ = _core.version
 
@@ -90,3 +96,5 @@ __all__ += ["terminal", "Terminal", "terminal_history", "History"]
 __all__ += ["sweep", "ensemble", "ensemble_stats", "SweepError"]
 __all__ += ["transport", "Transport", "md_homogeneous", "MDHomogeneous", "md", "MDSolution"]
 __all__ += ["rough_hcs", "RoughHCS", "ROUGH_HCS_CUMULANT_MAX"]
+__all__ += ["rotation_exchange", "RotationExchange", "two_temperature_cooling",
+            "TwoTemperatureCooling", "ROTATION_G", "ROTATION_RELAX_MAX"]
