@@ -517,6 +517,17 @@ typedef struct {
     ew_solver_monitor_fn monitor;  void *monitor_ctx;
     size_t monitor_work;   /* cell updates between monitor calls (> 0)       */
     ew_solver_output_fn output;    void *output_ctx;
+    /* The dense (Enskog) gas (solver/eos.c; docs/solver.md, "The dense
+       gas"): the initial solid fraction phi0 in [0, EW_SOLID_FRACTION_MAX),
+       0 the dilute gas of (8) (the default; the rest of this block is then
+       unused).  With phi0 > 0 the pressure is the Enskog P = rho T Z(phi)
+       of closure/dense.c (D2), phi = phi0 rho, in units of the dilute P_0
+       (so P = Z(phi0) initially), the sink g_0(phi) times that of (8c)
+       (D6), and the vacuum front moves at U_esc(phi0) (D7); layer and t0
+       must be 0. */
+    double solid_fraction;
+    double restitution;    /* e in (0, 1], which Z needs                     */
+    ew_g0_form g0_form;
 } ew_solver_config;
 
 /* Where and why a run failed (EW_ENONPHYS) and what it cost. */

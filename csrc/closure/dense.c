@@ -352,3 +352,16 @@ ew_dense_rarefaction(const ew_dense_gas *gas, double phi0, double xi,
     gsl_integration_workspace_free(q.w);
     return st;
 }
+
+/* ---- for the solver's equation of state (solver/eos.c) ------------------ */
+
+double
+ew_dense_factors(const ew_dense_gas *gas, double phi, double *Z, double *K,
+                 double *G)
+{
+    double Zm1, Km1;
+    const double g = eos_impl(gas, phi, &Zm1, &Km1, G);
+    *Z = 1.0 + Zm1;
+    *K = 1.0 + Km1;
+    return g;
+}

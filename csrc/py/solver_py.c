@@ -3,7 +3,7 @@
  *
  * _core.solve(gamma, delta, t, *, cells, order, mesh, grading, cfl, limiter,
  *             riemann, dual_energy, t0, buffer, max_steps, monitor, interval,
- *             layer, bottom)
+ *             layer, bottom, solid_fraction, restitution, g0_form)
  *     -> (frames, info)
  * The options are keyword-only; those not given take the defaults of
  * ew_solver_config_init.  The settings (SOLVER_DEFAULTS, SOLVER_MESHES,
@@ -95,11 +95,12 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     static char *kwlist[] = {"gamma", "delta", "t", "cells", "order", "mesh",
                              "grading", "cfl", "limiter", "riemann",
                              "dual_energy", "t0", "buffer", "max_steps",
-                             "monitor", "interval", "layer", "bottom", NULL};
+                             "monitor", "interval", "layer", "bottom",
+                             "solid_fraction", "restitution", "g0_form", NULL};
     double gamma, delta;
     PyObject *t_obj;
     Py_ssize_t cells = 0, buffer, max_steps = 0;
-    int mesh, limiter, riemann, bottom;
+    int mesh, limiter, riemann, bottom, g0_form;
     ew_solver_config d;
 
     ew_solver_config_init(&d, NAN, NAN);
@@ -108,14 +109,16 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     limiter = (int)d.limiter;
     riemann = (int)d.riemann;
     bottom = (int)d.bottom;
+    g0_form = (int)d.g0_form;
     *monitor = Py_None;
     *interval = 0.05;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddi", kwlist,
-                                     &gamma, &delta, &t_obj, &cells, &d.order,
-                                     &mesh, &d.grading, &d.cfl, &limiter,
-                                     &riemann, &d.dual_energy, &d.t0, &buffer,
-                                     &max_steps, monitor, interval, &d.layer,
-                                     &bottom))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddiddi",
+                                     kwlist, &gamma, &delta, &t_obj, &cells,
+                                     &d.order, &mesh, &d.grading, &d.cfl,
+                                     &limiter, &riemann, &d.dual_energy, &d.t0,
+                                     &buffer, &max_steps, monitor, interval,
+                                     &d.layer, &bottom, &d.solid_fraction,
+                                     &d.restitution, &g0_form))
         return -1;
     if (*monitor != Py_None && !PyCallable_Check(*monitor)) {
         PyErr_SetString(PyExc_TypeError, "solve: monitor must be callable or None");
@@ -137,6 +140,7 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     c->limiter = (ew_solver_limiter)limiter;
     c->riemann = (ew_solver_riemann)riemann;
     c->bottom = (ew_solver_bottom)bottom;
+    c->g0_form = (ew_g0_form)g0_form;
     c->buffer = (size_t)buffer;
     c->max_steps = (size_t)max_steps;
     return 0;

@@ -82,7 +82,9 @@ void
 ew_sv_boundary_ghost(ew_sv_state *s, const ew_sv_params *p, double Pinf)
 {
     const size_t n = s->n;
-    const double C = sqrt(Pinf);
+    /* (the dense gas: Pinf = P0 T, C = c0 T^(1/2); exact for the dilute) */
+    const double T = Pinf / p->P0;
+    const double C = p->c0 * sqrt(T);
 
     if (ew_sv_at_bottom(s, p) && n > 0) {
         const double sign = (p->bottom == EW_BOTTOM_WALL) ? -1.0 : 1.0;
@@ -101,7 +103,7 @@ ew_sv_boundary_ghost(ew_sv_state *s, const ew_sv_params *p, double Pinf)
     }
     s->V[n] = 1.0;
     s->u[n] = 0.0;
-    s->e[n] = Pinf / p->ggm1;
+    s->e[n] = T / p->ggm1;
     s->rho[n] = 1.0;
     s->P[n] = Pinf;
     s->Pf[n] = Pinf;
@@ -123,7 +125,9 @@ ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
        the cell's state. */
     {
         if (s->edge && p->order == 2) {
-            s->us[0] = -p->esc;
+            s->us[0] = -p->U;
+        } else if (p->dense) {
+            s->us[0] = s->uR[0] - ew_sv_eos_escape(p, s->rR[0], s->PR[0]);
         } else {
             double a = sqrt(s->PR[0] / s->rR[0]);
             s->us[0] = s->uR[0] - p->esc * a;
@@ -165,6 +169,8 @@ ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
 double
 ew_sv_boundary_vacuum_entropy(const ew_sv_state *s, const ew_sv_params *p)
 {
+    if (p->dense)
+        return ew_sv_eos_entropy(p, s->e[0], s->V[0]);
     return s->P[0] * pow(s->V[0], p->gamma);
 }
 
@@ -172,12 +178,22 @@ double
 ew_sv_boundary_vacuum_cell(ew_sv_state *s, const ew_sv_params *p, double K)
 {
     const double V = s->Vn[0];
-    const double P = K * pow(V, -p->gamma);
-    const double e = P * V / p->ggm1;
-    const double removed = (s->en[0] - e) * s->dh[0];
+    double P, e, removed;
 
     if (!(V > 0.0 && V < HUGE_VAL))
         return 0.0;         /* left for the physical check to report */
+    if (p->dense) {
+        /* the entropy of (D4) for the dense gas (solver/eos.c) */
+        e = ew_sv_eos_entropy_e(p, K, V);
+        removed = (s->en[0] - e) * s->dh[0];
+        s->en[0] = e;
+        s->rho[0] = 1.0 / V;
+        ew_sv_eos_state(p, s->rho[0], e, &s->P[0], &s->C[0]);
+        return removed;
+    }
+    P = K * pow(V, -p->gamma);
+    e = P * V / p->ggm1;
+    removed = (s->en[0] - e) * s->dh[0];
     s->en[0] = e;
     s->P[0] = P;
     s->rho[0] = 1.0 / V;
@@ -190,8 +206,8 @@ ew_sv_boundary_last_disturbed(const ew_sv_state *s, const ew_sv_params *p,
                               size_t look, double t)
 {
     const size_t n = s->n;
-    const double tau = 1.0 + p->delta * t;
-    const double einf = ew_undisturbed_pressure(t, p->delta) / p->ggm1;
+    const double tau = 1.0 + p->dd * t;
+    const double einf = ew_undisturbed_pressure(t, p->dd) / p->ggm1;
     const double tol = EW_SV_CLEAN_TOL;
     size_t i, lo = (look < n) ? n - look : 0;
 

@@ -116,12 +116,11 @@ step_size_impl(ew_solver_workspace *w, double t_k, double *t1, int *synced)
        of the half space has no face left to synchronise with) */
     if (w->cfg.cfl == 1.0 && (p->NL == 0 || r->sync_face <= p->NL)
         && r->sync_face <= s->cap + 1) {
-        double tf = ew_sv_head_time(p->delta,
-                                    s->hf[r->sync_face] - r->kink_offset);
+        double tf = ew_sv_head_time_of(p, s->hf[r->sync_face] - r->kink_offset);
         while (tf <= r->t && (p->NL == 0 || r->sync_face < p->NL)
                && r->sync_face <= s->cap) {
             r->sync_face++;            /* reached by an unsynced step */
-            tf = ew_sv_head_time(p->delta, s->hf[r->sync_face] - r->kink_offset);
+            tf = ew_sv_head_time_of(p, s->hf[r->sync_face] - r->kink_offset);
         }
         if (tf > r->t && tf - r->t <= dt) {
             dt = tf - r->t;
@@ -169,11 +168,11 @@ sink_impl(ew_solver_workspace *w, double t_from, double tau, double flux_dt)
         r->cfl_n = s->n;
     }
     hR = s->hf[s->n];
-    r->head = ew_head_of(t_from + 0.5 * tau, p->delta) + r->kink_offset;
+    r->head = ew_sv_head(p, t_from + 0.5 * tau) + r->kink_offset;
     if (p->NL != 0 && r->head > p->L)
         r->head = p->L;          /* all of a finite layer is disturbed */
-    loss_inf = (ew_undisturbed_pressure(t_from, p->delta)
-                - ew_undisturbed_pressure(t_from + tau, p->delta)) / p->ggm1;
+    loss_inf = (ew_undisturbed_pressure(t_from, p->dd)
+                - ew_undisturbed_pressure(t_from + tau, p->dd)) / p->ggm1;
     r->dissipated += L - loss_inf * hR + r->head * loss_inf;
     r->swept_sum += r->head * loss_inf;
 }
@@ -205,7 +204,7 @@ hydro_step_impl(ew_solver_workspace *w, double dt, double t1)
     const ew_sv_params *p = &w->par;
     ew_sv_state *s = &w->st;
     ew_sv_run *r = &w->run;
-    const double Pinf = ew_sv_Pinf_mean(p->delta, r->t, t1);
+    const double Pinf = p->P0 * ew_sv_Pinf_mean(p->dd, r->t, t1);
     const ew_sv_faces q = ew_sv_faces_of(s);
     ew_sv_rp_count count = {0, 0, 0};
     size_t cells;
@@ -260,7 +259,7 @@ strang_step_impl(ew_solver_workspace *w, double t1, int synced)
        tau = 1e3, 100 cells) and with minmod cut the steps to 1/20
        (docs/solver.md). */
     w->st.edge = w->cfg.order == 2 && w->cfg.limiter == EW_LIMITER_MC
-                 && ew_head_of(r->t, w->par.delta) + r->kink_offset
+                 && ew_sv_head(&w->par, r->t) + r->kink_offset
                     >= w->st.hf[1] * (1.0 - 1e-9);
     sink_impl(w, r->t, 0.5 * dt, dt);
     st = hydro_step_impl(w, dt, t1);
@@ -349,8 +348,8 @@ ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
     if (p->NL != 0 && s->n < p->NL)
         ew_sv_init_undisturbed(s, p, s->n, p->NL, r->t);
     n = (p->NL != 0) ? p->NL : s->n;
-    einf = ew_undisturbed_pressure(r->t, p->delta) / p->ggm1;
-    H = ew_head_of(r->t, p->delta) + r->kink_offset;
+    einf = ew_undisturbed_pressure(r->t, p->dd) / p->ggm1;
+    H = ew_sv_head(p, r->t) + r->kink_offset;
     if (p->NL != 0 && H > p->L)
         H = p->L;
     Xf = r->front;
@@ -390,7 +389,7 @@ ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
     f->entropy_fix = r->entropy_fix;
     /* numerical head: see the comment at the top */
     for (i = n; i-- > 0;)
-        if (fabs(s->u[i]) * (1.0 + p->delta * r->t) > 1e-8)
+        if (fabs(s->u[i]) * (1.0 + p->dd * r->t) > 1e-8)
             break;
     f->head = (umax > 0.0 && i != (size_t)-1) ? s->hf[i + 1] : 0.0;
     f->front = r->front;

@@ -24,9 +24,12 @@ void
 ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p, size_t i0,
                        size_t i1, double t)
 {
-    const double P = ew_undisturbed_pressure(t, p->delta);
-    const double e = P / p->ggm1;
-    const double C = sqrt(P);
+    /* the dense gas: T = tau^-2 with its own cooling rate dd, P = Z T and
+       C = c0 T^(1/2) (solver/eos.c); the dilute products are exact */
+    const double T = ew_undisturbed_pressure(t, p->dd);
+    const double P = p->P0 * T;
+    const double e = T / p->ggm1;
+    const double C = p->c0 * sqrt(T);
     size_t i;
 
     for (i = i0; i < i1; i++) {

@@ -132,6 +132,43 @@ vacuum_edge_impl(ew_sv_state *restrict s, const ew_sv_params *p, double hdt)
     s->cL[1] = sqrt(r * P);
 }
 
+/* The same for the dense gas (solver/eos.c): the face velocity and
+   internal energy of the profile are the dilute ones (phi vanishes at the
+   edge, where the gas is dilute) with the front speed U = U_esc(phi0)
+   (D7); the face pressure is the equation of state's at the face density,
+   and the half step takes the local isentropic exponent Gamma there.  The
+   face density rho/(1 - beta) of the profile is at most that of cell 1
+   (and at least the cell's own): in the first steps, before cell 0 has
+   expanded into the self-similar profile, 4 rho (gamma = 5/3) could pass
+   close packing. */
+static inline void
+vacuum_edge_dense_impl(ew_sv_state *restrict s, const ew_sv_params *p,
+                       double hdt)
+{
+    const double g = p->gamma, U = p->U;
+    const double beta = 2.0 / (g + 1.0), k = p->gm1 / (g + 1.0);
+    const double b = s->hf[1];
+    double r = min_impl(s->rho[0] / (1.0 - beta), s->rho[1]);
+    double u = -U + (1.0 + k) * (s->u[0] + U);
+    double P, G;
+    double uh, Ph, x, xp, xm;
+
+    r = max_impl(r, s->rho[0]);
+    ew_sv_eos_edge(p, s->rho[0], s->Pf[0], r, &P, &G);
+    uh = k * (u + U) / b;
+    Ph = beta * G * P / b;
+    x = hdt * r * uh;
+    xp = max_impl(x, 0.0);
+    xm = max_impl(-x, 0.0);
+    r *= (1.0 + xm) / (1.0 + xp);
+    P *= (1.0 + G * xm) / (1.0 + G * xp);
+    u -= hdt * p->igamma * Ph;
+    s->rL[1] = r;
+    s->uL[1] = u;
+    s->PL[1] = P;
+    s->cL[1] = ew_sv_eos_impedance(p, r, P);
+}
+
 static void
 reconstruct_donor(ew_sv_state *s, const ew_sv_params *p, double dt)
 {
@@ -148,8 +185,11 @@ reconstruct_donor(ew_sv_state *s, const ew_sv_params *p, double dt)
 }
 
 /* Step 1. limited slopes; Step 2. face values at t; Step 3. Hancock half
-   step (positive rational factors for rho and P). */
-#define EW_MUSCL_HANCOCK(NAME, LIMIT)                                         \
+   step (positive rational factors for rho and P).  EDGE is the vacuum-edge
+   state of cell 0 and GEXP the exponent of the pressure factor of cell i:
+   gamma for the dilute gas, the local Gamma = gamma C^2/(rho P) of the
+   dense one (solver/eos.c; P_t = -gamma C^2 u_h in general). */
+#define EW_MUSCL_HANCOCK(NAME, LIMIT, EDGE, GEXP)                             \
 static void                                                                   \
 NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
 {                                                                             \
@@ -157,6 +197,7 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
     const double hdt = 0.5 * dt, g = p->gamma, ig = p->igamma;                \
     const double *restrict rho = s->rho, *restrict u = s->u;                  \
     const double *restrict P = s->Pf, *restrict C = s->C;                     \
+    const double *restrict Pc = s->P;                                         \
     const double *restrict gL = s->gL, *restrict gR = s->gR;                  \
     const double *restrict wL = s->wL, *restrict wR = s->wR;                  \
     const double *restrict bL = s->bL, *restrict bR = s->bR;                  \
@@ -166,6 +207,7 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
     double *restrict cL = s->cL, *restrict cR = s->cR;                        \
     size_t i;                                                                 \
                                                                               \
+    (void)Pc;                                                                 \
     if (n == 0)                                                               \
         return;                                                               \
     /* The cell next to the vacuum: zero slopes, then the vacuum-edge        \
@@ -175,7 +217,7 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
     PR[0] = PL[1] = P[0];                                                     \
     cR[0] = cL[1] = C[0];                                                     \
     if (s->edge && n > 1)                                                     \
-        vacuum_edge_impl(s, p, hdt);                                          \
+        EDGE(s, p, hdt);                                                      \
     for (i = 1; i < n; i++) {                                                 \
         const double sr = LIMIT((rho[i] - rho[i - 1]) * gL[i],                \
                                 (rho[i + 1] - rho[i]) * gR[i],                \
@@ -190,7 +232,8 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
         const double x = hdt * rho[i] * su;                                   \
         const double xp = max_impl(x, 0.0), xm = max_impl(-x, 0.0);           \
         const double fr = (1.0 + xm) / (1.0 + xp);                            \
-        const double fp = (1.0 + g * xm) / (1.0 + g * xp);                    \
+        const double gi = GEXP;                                               \
+        const double fp = (1.0 + gi * xm) / (1.0 + gi * xp);                  \
         const double du = -hdt * ig * sp;                                     \
         rR[i] = (rho[i] - sr * half) * fr;                                    \
         rL[i + 1] = (rho[i] + sr * half) * fr;                                \
@@ -202,9 +245,18 @@ NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
     }                                                                         \
 }
 
-EW_MUSCL_HANCOCK(reconstruct_muscl_mc, limit_mc_impl)
-EW_MUSCL_HANCOCK(reconstruct_muscl_minmod, limit_minmod_impl)
-EW_MUSCL_HANCOCK(reconstruct_muscl_vanleer, limit_vanleer_impl)
+EW_MUSCL_HANCOCK(reconstruct_muscl_mc, limit_mc_impl, vacuum_edge_impl, g)
+EW_MUSCL_HANCOCK(reconstruct_muscl_minmod, limit_minmod_impl,
+                 vacuum_edge_impl, g)
+EW_MUSCL_HANCOCK(reconstruct_muscl_vanleer, limit_vanleer_impl,
+                 vacuum_edge_impl, g)
+#define EW_DENSE_GAMMA (g * C[i] * C[i] / (rho[i] * Pc[i]))
+EW_MUSCL_HANCOCK(reconstruct_muscl_mc_dense, limit_mc_impl,
+                 vacuum_edge_dense_impl, EW_DENSE_GAMMA)
+EW_MUSCL_HANCOCK(reconstruct_muscl_minmod_dense, limit_minmod_impl,
+                 vacuum_edge_dense_impl, EW_DENSE_GAMMA)
+EW_MUSCL_HANCOCK(reconstruct_muscl_vanleer_dense, limit_vanleer_impl,
+                 vacuum_edge_dense_impl, EW_DENSE_GAMMA)
 
 ew_sv_reconstruct_fn
 ew_sv_reconstruct_select(int order, ew_solver_limiter limiter)
@@ -215,6 +267,20 @@ ew_sv_reconstruct_select(int order, ew_solver_limiter limiter)
     case EW_LIMITER_MC:      return reconstruct_muscl_mc;
     case EW_LIMITER_MINMOD:  return reconstruct_muscl_minmod;
     case EW_LIMITER_VANLEER: return reconstruct_muscl_vanleer;
+    case EW_LIMITER_COUNT:   break;      /* not an option (validated) */
+    }
+    return NULL;
+}
+
+ew_sv_reconstruct_fn
+ew_sv_reconstruct_select_dense(int order, ew_solver_limiter limiter)
+{
+    if (order == 1)
+        return reconstruct_donor;
+    switch (limiter) {
+    case EW_LIMITER_MC:      return reconstruct_muscl_mc_dense;
+    case EW_LIMITER_MINMOD:  return reconstruct_muscl_minmod_dense;
+    case EW_LIMITER_VANLEER: return reconstruct_muscl_vanleer_dense;
     case EW_LIMITER_COUNT:   break;      /* not an option (validated) */
     }
     return NULL;

@@ -12,6 +12,8 @@
  *   update.c       conservative update, primitive recovery, CFL limit
  *   workspace.c    configuration, workspace, the mesh extent and the
  *                  active region
+ *   eos.c          the dense (Enskog) gas: its equation of state, sink and
+ *                  Riemann solvers, used where params.dense is set
  *   driver.c       step size, Strang step, advance, run, frames
  *
  * Storage is struct-of-arrays with room for `cap` cells plus two ghosts;
@@ -93,6 +95,19 @@ typedef struct {
     size_t NL;         /* cells in [0, L] (face NL is h = L); 0: half space */
     double t_bottom;   /* when the exact head (12) reaches h = L              */
     ew_solver_bottom bottom;
+    /* The dense gas (solver/eos.c).  For the dilute gas dense = 0 and the
+       undisturbed gas has c0 = 1, dd = delta, P0 = 1, U = esc, so that the
+       products and quotients below that take them are exact there. */
+    int dense;
+    ew_dense_gas gas;
+    double phi0;       /* initial solid fraction                            */
+    double c0;         /* Lagrangian sound speed of the undisturbed gas at
+                          t = 0, sqrt(K(phi0)) (D5)                         */
+    double dd;         /* its cooling rate, delta g_0(phi0) (D6): its
+                          T = (1 + dd t)^-2 and its head
+                          H = c0 ln(1 + dd t)/dd                            */
+    double P0;         /* its initial pressure Z(phi0) (D2)                 */
+    double U;          /* the exact front speed U_esc(phi0) (D7)            */
 } ew_sv_params;
 
 /* The parameters of a run of c to t_last (workspace.c); c must be valid
@@ -148,6 +163,9 @@ typedef void (*ew_sv_reconstruct_fn)(ew_sv_state *s, const ew_sv_params *p,
                                      double dt);
 ew_sv_reconstruct_fn ew_sv_reconstruct_select(int order,
                                               ew_solver_limiter limiter);
+/* The same for the dense gas (solver/eos.c). */
+ew_sv_reconstruct_fn ew_sv_reconstruct_select_dense(int order,
+                                                    ew_solver_limiter limiter);
 
 /* ---- riemann.c -------------------------------------------------------- */
 /* The interface of a Riemann solver, after Clawpack's rp1: face states in,
@@ -180,6 +198,43 @@ ew_sv_faces_of(ew_sv_state *s)
                      s->us, s->ps, s->pu};
     return q;
 }
+
+/* ---- eos.c: the dense gas --------------------------------------- */
+/* g_0, Z, K and G = int_0^phi g_0 at phi, no checks (closure/dense.c). */
+double ew_dense_factors(const ew_dense_gas *gas, double phi, double *Z,
+                        double *K, double *G);
+/* The dense members of p from c (dense, gas, phi0, c0, dd, P0; U = esc
+   until ew_sv_eos_init); the dilute values for phi0 = 0. */
+void ew_sv_eos_params(ew_sv_params *p, const ew_solver_config *c);
+/* p->U = U_esc(phi0) from the closure's quadrature.  EW_ENOMEM, EW_ETOL. */
+ew_status ew_sv_eos_init(ew_sv_params *p);
+/* P and C of a cell of density rho and internal energy e (dense gas). */
+void ew_sv_eos_state(const ew_sv_params *p, double rho, double e, double *P,
+                     double *C);
+/* C of a state (rho, P) of the dense gas (the donor states of the repair). */
+double ew_sv_eos_impedance(const ew_sv_params *p, double rho, double P);
+/* The entropy S = e V^(gamma-1) exp(-(gamma-1) b G(phi0/V)) of (D4), and
+   the e of entropy S at the volume V. */
+double ew_sv_eos_entropy(const ew_sv_params *p, double e, double V);
+double ew_sv_eos_entropy_e(const ew_sv_params *p, double S, double V);
+/* The vacuum-edge face state of cell 0 (reconstruct.c): from the cell's
+   density rho0 and flux pressure Pf0 and the face density rb, the face
+   pressure *Pb and the local isentropic exponent *Gb there. */
+void ew_sv_eos_edge(const ew_sv_params *p, double rho0, double Pf0, double rb,
+                    double *Pb, double *Gb);
+/* The escape speed int_0^rho (c/rho') drho' along the isentrope through
+   (rho, P) (D7 for any state; 8-point Gauss-Legendre in s). */
+double ew_sv_eos_escape(const ew_sv_params *p, double rho, double P);
+/* The sink, the flux pressure and the CFL maximum of source.c and
+   update.c for the dense gas, whose sink rate is delta g_0 rho T^(1/2)
+   = delta C g_0/sqrt(K). */
+double ew_sv_eos_sink(ew_sv_state *s, const ew_sv_params *p, double tau);
+void ew_sv_eos_flux_pressure(ew_sv_state *s, const ew_sv_params *p,
+                             double dt);
+double ew_sv_eos_cfl_max(const ew_sv_state *s, const ew_sv_params *p,
+                         size_t i0, size_t i1);
+/* The Riemann solvers for the dense gas (ew_sv_riemann_select's kinds). */
+ew_sv_riemann_fn ew_sv_eos_riemann_select(ew_solver_riemann kind);
 
 /* ---- boundary.c ------------------------------------------------- */
 /* Nonzero when face n is the bottom of a finite layer (the active region
@@ -325,6 +380,20 @@ ew_sv_head_time(double delta, double h)
     if (y < 0x1p-30)
         return h * (1.0 + y * (0.5 + y / 6.0));
     return expm1(y) / delta;
+}
+
+/* H(t) of the undisturbed gas, c0 ln(1 + dd t)/dd, and its inverse: (12)
+   and ew_sv_head_time for the dilute gas, bit for bit (c0 = 1). */
+static inline double
+ew_sv_head(const ew_sv_params *p, double t)
+{
+    return p->c0 * ew_head_of(t, p->dd);
+}
+
+static inline double
+ew_sv_head_time_of(const ew_sv_params *p, double h)
+{
+    return ew_sv_head_time(p->dd, h / p->c0);
 }
 
 #endif /* EW_SOLVER_INTERNAL_H */

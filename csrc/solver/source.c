@@ -23,6 +23,9 @@
  * right boundary flux.  The momentum budget d/dt integral u dh =
  * -(1/gamma) tau^-2 is then integrated exactly and the undisturbed cells
  * stay in equilibrium with that boundary.
+ *
+ * The dense gas (params.dense) has its own loops in solver/eos.c: its sink
+ * rate is delta g_0 rho T^(1/2) = delta C g_0/sqrt(K) instead of delta C.
  */
 #include <string.h>
 
@@ -38,6 +41,8 @@ ew_sv_sink(ew_sv_state *s, const ew_sv_params *p, double tau)
     double loss = 0.0;
     size_t i;
 
+    if (p->dense)
+        return ew_sv_eos_sink(s, p, tau);   /* solver/eos.c */
     if (dt == 0.0)
         return 0.0;
     for (i = 0; i < n; i++) {
@@ -61,6 +66,10 @@ ew_sv_flux_pressure(ew_sv_state *s, const ew_sv_params *p, double dt)
     double *restrict Pf = s->Pf;
     size_t i;
 
+    if (p->dense) {
+        ew_sv_eos_flux_pressure(s, p, dt);  /* solver/eos.c */
+        return;
+    }
     if (a == 0.0) {
         memcpy(Pf, P, n * sizeof *Pf);
         return;
@@ -86,7 +95,7 @@ ew_sv_sink_flux_pressure(ew_sv_state *s, const ew_sv_params *p, double tau,
     double loss = 0.0;
     size_t i;
 
-    if (d == 0.0 || a == 0.0) {
+    if (d == 0.0 || a == 0.0 || p->dense) {
         loss = ew_sv_sink(s, p, tau);
         ew_sv_flux_pressure(s, p, dt);
         return loss;
@@ -118,7 +127,7 @@ ew_sv_sink_cfl(ew_sv_state *s, const ew_sv_params *p, double tau, double *m)
     double loss = 0.0, mx = 0.0;
     size_t i;
 
-    if (d == 0.0) {
+    if (d == 0.0 || p->dense) {
         loss = ew_sv_sink(s, p, tau);
         *m = ew_sv_cfl_max(s, p, 0, n);
         return loss;

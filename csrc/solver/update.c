@@ -47,6 +47,9 @@
  * (negative when it adds) is kept per cell in fix[] and reported in the
  * budget as `entropy_fix`.  eta = 0 switches the mechanism off.
  * Measurements: docs/verification.md, "Measurement history".
+ *
+ * The dense gas (params.dense): P and C from the Enskog equation of state
+ * and the isentropic value from its entropy (D4), in solver/eos.c.
  */
 #include <math.h>
 
@@ -72,7 +75,9 @@ dual_energy_impl(const ew_sv_params *p, double e_cons, double e_old,
         return e_cons;
     /* Step 2. Isentropic at fixed mass: P V^gamma constant, so
        e V^(gamma-1) constant. */
-    eS = e_old * pow(V_old / V_new, p->gm1);
+    eS = p->dense
+         ? ew_sv_eos_entropy_e(p, ew_sv_eos_entropy(p, e_old, V_old), V_new)
+         : e_old * pow(V_old / V_new, p->gm1);
     *fix = e_cons - eS;
     return eS;
 }
@@ -109,13 +114,19 @@ update_cell_impl(const ew_sv_params *p, double k, double V, double u0,
     const double en = first ? ec : dual_energy_impl(p, ec, e, V, Vn, u0, us[0],
                                                     us[1], &fix);
     const double r = 1.0 / Vn;
-    const double Pn = p->ggm1 * r * en;
+    double Pn, Cn;
+    if (p->dense) {
+        ew_sv_eos_state(p, r, en, &Pn, &Cn);       /* solver/eos.c */
+    } else {
+        Pn = p->ggm1 * r * en;
+        Cn = sqrt(r * Pn);
+    }
     c->V = Vn;
     c->u = u0 + du;
     c->e = en;
     c->rho = r;
     c->P = Pn;
-    c->C = sqrt(r * Pn);
+    c->C = Cn;
     c->fix = fix;
     return physical_impl(Vn, en, c->u);
 }
@@ -209,8 +220,14 @@ cell_ok_impl(const ew_sv_state *s, size_t i)
 }
 
 /* Donor-cell states of face f from the pre-update cells f-1 and f. */
+static double
+donor_impedance_impl(const ew_sv_params *p, double r, double P)
+{
+    return p->dense ? ew_sv_eos_impedance(p, r, P) : sqrt(r * P);
+}
+
 static void
-donor_face_impl(ew_sv_state *s, size_t f)
+donor_face_impl(ew_sv_state *s, const ew_sv_params *p, size_t f)
 {
     if (f > 0) {
         size_t i = f - 1;
@@ -218,14 +235,14 @@ donor_face_impl(ew_sv_state *s, size_t f)
         s->rL[f] = r;
         s->uL[f] = s->u[i];
         s->PL[f] = s->Pf[i];
-        s->cL[f] = sqrt(r * s->Pf[i]);
+        s->cL[f] = donor_impedance_impl(p, r, s->Pf[i]);
     }
     if (f < s->n) {
         double r = 1.0 / s->V[f];
         s->rR[f] = r;
         s->uR[f] = s->u[f];
         s->PR[f] = s->Pf[f];
-        s->cR[f] = sqrt(r * s->Pf[f]);
+        s->cR[f] = donor_impedance_impl(p, r, s->Pf[f]);
     }
 }
 
@@ -252,7 +269,7 @@ ew_sv_update_repair(ew_sv_state *s, const ew_sv_params *p,
                 continue;
             any = 1;
             for (f = i; f <= i + 1; f++) {
-                donor_face_impl(s, f);
+                donor_face_impl(s, p, f);
                 if (f == 0 || f == n) {
                     ew_sv_boundary_fluxes(s, p, Pinf);
                 } else {
@@ -303,6 +320,8 @@ ew_sv_cfl_max(const ew_sv_state *s, const ew_sv_params *p, size_t i0,
     double m = 0.0;
     size_t i;
 
+    if (p->dense)
+        return ew_sv_eos_cfl_max(s, p, i0, i1);    /* solver/eos.c */
     /* The hydro step sees the state after the first half of the sink, in
        which C falls to C/(1 + delta C dt/2).  The condition
        C_mid dt <= dh is dt C (1/dh - delta/2) <= 1: the largest of

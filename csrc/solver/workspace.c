@@ -44,6 +44,9 @@ ew_solver_config_init(ew_solver_config *c, double gamma, double delta)
     c->monitor_work = 65536;
     c->output = NULL;
     c->output_ctx = NULL;
+    c->solid_fraction = 0.0;
+    c->restitution = 1.0;
+    c->g0_form = EW_G0_CARNAHAN_STARLING;
 }
 
 /* The options of the scheme (everything but the physics and the times);
@@ -117,6 +120,27 @@ layer_fits_impl(const ew_solver_config *c, double t_last)
     return p.NL <= EW_SOLVER_MAX_CELLS;
 }
 
+/* The dense gas (solver/eos.c): phi0 in [0, EW_SOLID_FRACTION_MAX); for
+   phi0 > 0 a restitution in (0, 1], a known g_0, and the half space
+   started from the discontinuity. */
+static void
+validate_dense_impl(const ew_solver_config *c, const char **field)
+{
+    if (!(c->solid_fraction >= 0.0
+          && c->solid_fraction < EW_SOLID_FRACTION_MAX))
+        *field = "solid_fraction";
+    else if (c->solid_fraction == 0.0)
+        return;
+    else if (!(c->restitution > 0.0 && c->restitution <= 1.0))
+        *field = "restitution";
+    else if ((unsigned)c->g0_form >= EW_G0_COUNT)
+        *field = "g0_form";
+    else if (c->layer != 0.0)
+        *field = "layer";
+    else if (c->t0 != 0.0)
+        *field = "t0";
+}
+
 /* Physics (comparisons are false for NaN). */
 static ew_status
 validate_physics_impl(const ew_solver_config *c, const char **field)
@@ -129,6 +153,8 @@ validate_physics_impl(const ew_solver_config *c, const char **field)
         *field = "layer";
     else if ((unsigned)c->bottom >= EW_BOTTOM_COUNT)
         *field = "bottom";
+    else
+        validate_dense_impl(c, field);
     return (*field == NULL) ? EW_SUCCESS : EW_EDOM;
 }
 
@@ -326,7 +352,7 @@ ew_sv_active_init(ew_solver_workspace *w)
     }
     if (st != EW_SUCCESS)
         return st;
-    r->kink_offset = r->head - ew_head_of(r->t, p->delta);
+    r->kink_offset = r->head - ew_sv_head(p, r->t);
     r->sync_face = 1;
     while (s->hf[r->sync_face] <= r->head)
         r->sync_face++;
@@ -365,17 +391,18 @@ ew_sv_params_init(ew_sv_params *p, const ew_solver_config *c, double t_last)
     p->z = p->gm1 / (2.0 * c->gamma);
     p->iz = 1.0 / p->z;
     p->delta = c->delta;
+    ew_sv_eos_params(p, c);
     p->order = c->order;
     p->eta = c->dual_energy;
     p->mesh = c->mesh;
     p->grading = c->grading;
-    p->H_design = ew_sv_design_head(c->delta, t_last);
+    p->H_design = p->c0 * ew_sv_design_head(p->dd, t_last);
     p->N = c->cells;
     p->buffer = c->buffer;
     p->L = c->layer;
     p->bottom = c->bottom;
     p->NL = ew_sv_mesh_layer_cells(p);
-    p->t_bottom = (p->NL != 0) ? ew_sv_head_time(p->delta, p->L) : HUGE_VAL;
+    p->t_bottom = (p->NL != 0) ? ew_sv_head_time_of(p, p->L) : HUGE_VAL;
 }
 
 static ew_solver_workspace *
@@ -408,8 +435,14 @@ ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
     memcpy(w->t_out, t, nt * sizeof *t);
     w->n_out = nt;
     ew_sv_params_init(&w->par, c, t[nt - 1]);
-    w->reconstruct = ew_sv_reconstruct_select(c->order, c->limiter);
-    w->riemann = ew_sv_riemann_select(c->riemann);
+    st = ew_sv_eos_init(&w->par);
+    if (st != EW_SUCCESS)
+        return alloc_fail_impl(w, st, status);
+    w->reconstruct = w->par.dense
+        ? ew_sv_reconstruct_select_dense(c->order, c->limiter)
+        : ew_sv_reconstruct_select(c->order, c->limiter);
+    w->riemann = w->par.dense ? ew_sv_eos_riemann_select(c->riemann)
+                              : ew_sv_riemann_select(c->riemann);
     w->info.dt_min = HUGE_VAL;
     w->failed = EW_SUCCESS;
 

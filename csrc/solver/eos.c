@@ -1,0 +1,542 @@
+/*
+ * eos.c -- the dense (Enskog) gas in the solver: equation of state,
+ * isentropes, sink and Riemann solvers for a general convex EOS.
+ *
+ * The closure is that of closure/dense.c (docs/closure.md, "The dense
+ * gas"), with b = 2(1 + e), phi = phi0 rho and the dilute closure's gamma.
+ * In the solver's units (7), with a_0 the sound speed of the dilute gas at
+ * T_0 and P in units of the dilute P_0 = rho_0 T_0 (u_t + P_h/gamma = 0):
+ *
+ *   T = gamma (gamma - 1) e                 (e per unit mass, as dilute)
+ *   P = rho T Z(phi)                                               (D2)
+ *   C^2 = -(1/gamma) dP/dV|_s = rho^2 T K(phi)                     (D5)
+ *   S = e V^(gamma-1) exp(-(gamma-1) b G(phi)) along particle paths (D4)
+ *   dT/dt = -2 delta g_0 rho T^(3/2) at fixed V (the sink, D6),
+ *
+ * so that the dilute formulas are the case Z = K = g_0 = 1, G = 0.  The
+ * local isentropic exponent is Gamma = d ln P/d ln rho|_s = gamma C^2/(rho P)
+ * = gamma K/Z, a function of rho alone.
+ *
+ * The sink at fixed V keeps the dilute form: T^(-1/2) grows linearly, by
+ * delta g_0 rho tau, so q = 1/(1 + x) with x = delta tau C g_0/sqrt(K), and
+ * e, P scale with q^2 and C with q (source.c for the dilute gas).  The
+ * undisturbed gas (rho = 1) cools like T = (1 + dd t)^-2 with
+ * dd = delta g_0(phi0), its Lagrangian sound speed is c0/(1 + dd t),
+ * c0 = sqrt(K(phi0)), and its head is H = c0 ln(1 + dd t)/dd.
+ *
+ * Riemann solvers.  The acoustic solver needs only the impedances C, so it
+ * is unchanged; its fallbacks follow Colella & Glaz (J. Comput. Phys. 59,
+ * 1985): each side K is treated as a polytrope with its own exponent
+ * Gamma_K = gamma K/Z at its face density.  The two-rarefaction solver
+ * solves, by Newton's method in ln P* (the function is convex and
+ * increasing in ln P*, so Newton converges from any start),
+ *     f(P) = e_L ((P/P_L)^z_L - 1) + e_R ((P/P_R)^z_R - 1) + u_R - u_L = 0,
+ *     e_K = 2 a_K/(Gamma_K - 1),  z_K = (Gamma_K - 1)/(2 Gamma_K),
+ *     a_K^2 = Gamma_K P_K/(gamma rho_K),
+ * from the closed form with the mean exponent; vacuum (P* = 0) when
+ * u_R - u_L >= e_L + e_R.  The two-shock correction takes the shock
+ * impedance of each side's polytrope,
+ *     W_K = C_K sqrt(1 + (Gamma_K + 1)/(2 Gamma_K) (P0/P_K - 1))^+.
+ * With Z = K = 1 both are the dilute solvers of riemann.c.
+ *
+ * The vacuum edge.  At h -> 0 the density, and so phi, vanishes: the edge
+ * is that of a dilute gas whose entropy is the cell's, and the front moves
+ * at the escape speed U_esc(phi0) of the whole isentrope (D7) from the
+ * closure's quadrature.  Before the fan covers cell 0, face 0 moves with
+ * the escape speed of the cell's own isentrope (ew_sv_eos_escape).
+ */
+#include <math.h>
+#include <string.h>
+
+#include "solver/solver_internal.h"
+
+/* ---- the equation of state ---------------------------------------------- */
+
+void
+ew_sv_eos_params(ew_sv_params *p, const ew_solver_config *c)
+{
+    double Z, K, G, g;
+
+    p->phi0 = c->solid_fraction;
+    p->dense = c->solid_fraction > 0.0;
+    p->gas.e = c->restitution;
+    p->gas.gamma = c->gamma;
+    p->gas.g0_form = c->g0_form;
+    p->c0 = 1.0;
+    p->dd = c->delta;
+    p->P0 = 1.0;
+    p->U = p->esc;
+    if (!p->dense)
+        return;
+    g = ew_dense_factors(&p->gas, p->phi0, &Z, &K, &G);
+    p->c0 = sqrt(K);
+    p->dd = c->delta * g;
+    p->P0 = Z;
+}
+
+ew_status
+ew_sv_eos_init(ew_sv_params *p)
+{
+    double U, err;
+    ew_status st;
+
+    if (!p->dense)
+        return EW_SUCCESS;
+    st = ew_dense_escape_speed(&p->gas, p->phi0, &U, &err);
+    if (st != EW_SUCCESS)
+        return st;
+    p->U = U;
+    return EW_SUCCESS;
+}
+
+/* Z, K and G at the density rho; g_0 returned.  A density beyond close
+   packing gives NaN factors (the state is then reported as not finite). */
+static inline double
+factors_impl(const ew_sv_params *p, double rho, double *Z, double *K,
+             double *G)
+{
+    const double phi = p->phi0 * rho;
+    if (!(phi >= 0.0 && phi < EW_SOLID_FRACTION_MAX)) {
+        *Z = *K = *G = NAN;
+        return NAN;
+    }
+    return ew_dense_factors(&p->gas, phi, Z, K, G);
+}
+
+void
+ew_sv_eos_state(const ew_sv_params *p, double rho, double e, double *P,
+                double *C)
+{
+    double Z, K, G;
+    const double T = p->ggm1 * e;
+    factors_impl(p, rho, &Z, &K, &G);
+    *P = rho * T * Z;                                       /* (D2) */
+    *C = rho * sqrt(T * K);                                 /* (D5) */
+}
+
+double
+ew_sv_eos_impedance(const ew_sv_params *p, double rho, double P)
+{
+    double Z, K, G;
+    factors_impl(p, rho, &Z, &K, &G);
+    return sqrt(rho * P * K / Z);
+}
+
+/* The local isentropic exponent gamma K/Z at rho. */
+static inline double
+exponent_impl(const ew_sv_params *p, double rho)
+{
+    double Z, K, G;
+    factors_impl(p, rho, &Z, &K, &G);
+    return p->gamma * K / Z;
+}
+
+double
+ew_sv_eos_entropy(const ew_sv_params *p, double e, double V)
+{
+    double Z, K, G;
+    factors_impl(p, 1.0 / V, &Z, &K, &G);
+    return e * pow(V, p->gm1) * exp(-p->gm1 * 2.0 * (1.0 + p->gas.e) * G);
+}
+
+double
+ew_sv_eos_entropy_e(const ew_sv_params *p, double S, double V)
+{
+    double Z, K, G;
+    factors_impl(p, 1.0 / V, &Z, &K, &G);
+    return S * pow(V, -p->gm1) * exp(p->gm1 * 2.0 * (1.0 + p->gas.e) * G);
+}
+
+/* 8-point Gauss-Legendre on [0, 1]: nodes and weights. */
+static const double gl_x[8] = {
+    0.01985507175123188, 0.10166676129318664, 0.23723379504183550,
+    0.40828267875217510, 0.59171732124782490, 0.76276620495816450,
+    0.89833323870681336, 0.98014492824876812};
+static const double gl_w[8] = {
+    0.05061426814518813, 0.11119051722668724, 0.15685332293894364,
+    0.18134189168918099, 0.18134189168918099, 0.15685332293894364,
+    0.11119051722668724, 0.05061426814518813};
+
+double
+ew_sv_eos_escape(const ew_sv_params *p, double rho, double P)
+{
+    /* With s = (rho'/rho)^((gamma-1)/2) (closure/dense.c, D7):
+       int_0^rho c/rho' drho' = (2/(gamma-1)) T^(1/2) int_0^1
+       sqrt(exp((gamma-1) b (G(phi') - G(phi))) K(phi')) ds. */
+    const double bb = p->gm1 * 2.0 * (1.0 + p->gas.e);
+    double Z, K, G, T, sum = 0.0;
+    int j;
+
+    factors_impl(p, rho, &Z, &K, &G);
+    T = P / (rho * Z);
+    for (j = 0; j < 8; j++) {
+        double Zj, Kj, Gj;
+        factors_impl(p, rho * pow(gl_x[j], p->esc), &Zj, &Kj, &Gj);
+        sum += gl_w[j] * sqrt(exp(bb * (Gj - G)) * Kj);
+    }
+    return p->esc * sqrt(T) * sum;
+}
+
+/* ---- the sink (source.c, update.c) -------------------------------------- */
+
+/* g_0/sqrt(K) at rho: the sink rate over delta C. */
+static inline double
+sink_factor_impl(const ew_sv_params *p, double rho)
+{
+    double Z, K, G;
+    const double g = factors_impl(p, rho, &Z, &K, &G);
+    return g / sqrt(K);
+}
+
+double
+ew_sv_eos_sink(ew_sv_state *s, const ew_sv_params *p, double tau)
+{
+    const size_t n = s->n;
+    const double d = p->delta * tau;
+    double loss = 0.0;
+    size_t i;
+
+    if (d == 0.0)
+        return 0.0;
+    for (i = 0; i < n; i++) {
+        const double x = d * s->C[i] * sink_factor_impl(p, s->rho[i]);
+        const double q = 1.0 / (1.0 + x), q2 = q * q;
+        loss += s->e[i] * x * (2.0 + x) * q2 * s->dh[i];
+        s->e[i] *= q2;
+        s->P[i] *= q2;
+        s->C[i] *= q;
+    }
+    return loss;
+}
+
+void
+ew_sv_eos_flux_pressure(ew_sv_state *s, const ew_sv_params *p, double dt)
+{
+    const size_t n = s->n;
+    const double a = 0.5 * p->delta * dt;
+    size_t i;
+
+    if (a == 0.0) {
+        memcpy(s->Pf, s->P, n * sizeof *s->Pf);
+        return;
+    }
+    for (i = 0; i < n; i++) {
+        const double y = a * s->C[i] * sink_factor_impl(p, s->rho[i]);
+        s->Pf[i] = s->P[i] / (1.0 - y * y);
+    }
+}
+
+double
+ew_sv_eos_cfl_max(const ew_sv_state *s, const ew_sv_params *p, size_t i0,
+                  size_t i1)
+{
+    /* C_mid = C/(1 + delta k C dt/2), k = g_0/sqrt(K): the condition
+       C_mid dt <= dh is dt C (1/dh - delta k/2) <= 1 (update.c). */
+    const double hd = 0.5 * p->delta;
+    double m = 0.0;
+    size_t i;
+
+    for (i = i0; i < i1; i++) {
+        const double k = (hd > 0.0) ? sink_factor_impl(p, s->rho[i]) : 0.0;
+        const double a = s->idh[i] - hd * k;
+        const double c = s->C[i] * (a > 0.0 ? a : 0.0);
+        m = c > m ? c : m;
+    }
+    return m;
+}
+
+/* ---- Riemann solvers (see the top) -------------------------------------- */
+
+/* One side of the two-rarefaction problem: its polytrope. */
+typedef struct {
+    double e, z, P;      /* 2 a/(Gamma - 1), (Gamma - 1)/(2 Gamma), P      */
+} side_t;
+
+static inline side_t
+side_impl(const ew_sv_params *p, double rho, double P)
+{
+    const double G = exponent_impl(p, rho);
+    side_t k;
+    k.e = 2.0 * sqrt(G * P / (p->gamma * rho)) / (G - 1.0);
+    k.z = 0.5 * (G - 1.0) / G;
+    k.P = P;
+    return k;
+}
+
+/* P* of two rarefactions, num = e_L + e_R - (u_R - u_L) > 0. */
+static double
+two_rarefaction_pressure_impl(const side_t *l, const side_t *r, double num)
+{
+    const double zm = 0.5 * (l->z + r->z);
+    double y = log(num / (l->e * pow(l->P, -zm) + r->e * pow(r->P, -zm))) / zm;
+    int it;
+
+    for (it = 0; it < 60; it++) {
+        const double Al = exp(l->z * (y - log(l->P)));
+        const double Ar = exp(r->z * (y - log(r->P)));
+        const double f = l->e * Al + r->e * Ar - num;
+        const double fy = l->e * l->z * Al + r->e * r->z * Ar;
+        const double dy = f / fy;
+        y -= dy;
+        if (!(fabs(dy) > 1e-15 * (1.0 + fabs(y))))
+            break;
+    }
+    return exp(y);
+}
+
+/* One side of the exact two-rarefaction problem: the isentrope through
+   its state (rho, T) (D4). */
+typedef struct {
+    double rho, T, G, lnP;
+} curve_t;
+
+static void
+curve_init_impl(const ew_sv_params *p, double rho, double P, curve_t *k)
+{
+    double Z, K;
+    factors_impl(p, rho, &Z, &K, &k->G);
+    k->rho = rho;
+    k->T = P / (rho * Z);
+    k->lnP = log(P);
+}
+
+/* T/T_K, Z and K on the isentrope of k at rho. */
+static double
+curve_T_impl(const ew_sv_params *p, const curve_t *k, double rho, double *Z,
+             double *K)
+{
+    double G;
+    const double bb = p->gm1 * 2.0 * (1.0 + p->gas.e);
+    factors_impl(p, rho, Z, K, &G);
+    return pow(rho / k->rho, p->gm1) * exp(bb * (G - k->G));
+}
+
+/* The density at which the isentrope of k has the pressure exp(lnPs):
+   Newton's method in ln rho, d ln P/d ln rho = Gamma = gamma K/Z. */
+static double
+curve_rho_impl(const ew_sv_params *p, const curve_t *k, double lnPs,
+               double G0)
+{
+    double y = log(k->rho) + (lnPs - k->lnP) / G0;
+    int it;
+    for (it = 0; it < 40; it++) {
+        double Z, K;
+        const double r = exp(y);
+        const double th = curve_T_impl(p, k, r, &Z, &K);
+        const double dy = (log(r * k->T * th * Z) - lnPs) / (p->gamma * K / Z);
+        y -= dy;
+        if (!(fabs(dy) > 1e-14))
+            break;
+    }
+    return exp(y);
+}
+
+/* int_{rho_s}^{rho_K} c/rho drho on the isentrope of k (signed), in
+   s = (rho/rho_K)^((gamma-1)/2): (2/(gamma-1)) T_K^(1/2)
+   int_{s_s}^1 sqrt(T/(T_K s^2) K) ds, 8-point Gauss-Legendre. */
+static double
+curve_du_impl(const ew_sv_params *p, const curve_t *k, double rho_s)
+{
+    const double a = pow(rho_s / k->rho, 0.5 * p->gm1), w = 1.0 - a;
+    double sum = 0.0;
+    int j;
+    for (j = 0; j < 8; j++) {
+        const double sj = a + w * gl_x[j];
+        double Z, K;
+        const double th = curve_T_impl(p, k, k->rho * pow(sj, p->esc), &Z, &K);
+        sum += gl_w[j] * sqrt(th * K) / sj;
+    }
+    return p->esc * sqrt(k->T) * w * sum;
+}
+
+/* gamma C at rho_s on the isentrope of k: dP/du along the wave. */
+static double
+curve_gC_impl(const ew_sv_params *p, const curve_t *k, double rho_s)
+{
+    double Z, K;
+    const double th = curve_T_impl(p, k, rho_s, &Z, &K);
+    return p->gamma * rho_s * sqrt(k->T * th * K);
+}
+
+/* The exact two-rarefaction solution on the isentropes of the two sides:
+   f(P) = u_R - I_R(P) - (u_L + I_L(P)) = 0 by Newton's method in ln P
+   from the local-polytrope estimate, df/d ln P = P (1/(gamma C_L*) +
+   1/(gamma C_R*)); vacuum when f(0) = u_R - u_L - U_L - U_R >= 0, U_K the
+   escape speed of side K.  *Ps, *us; 0, or -1 if not finite. */
+static int
+exact_rarefaction_impl(const ew_sv_params *p, double rl, double ul, double Pl,
+                       double rr, double ur, double Pr, double Ps0,
+                       double *Ps, double *us)
+{
+    curve_t L, R;
+    const double Gl = exponent_impl(p, rl), Gr = exponent_impl(p, rr);
+    double y = log(Ps0), dl = 0.0, dr = 0.0;
+    int it;
+
+    curve_init_impl(p, rl, Pl, &L);
+    curve_init_impl(p, rr, Pr, &R);
+    for (it = 0; it < 40; it++) {
+        const double xl = curve_rho_impl(p, &L, y, Gl);
+        const double xr = curve_rho_impl(p, &R, y, Gr);
+        double dy;
+        dl = curve_du_impl(p, &L, xl);
+        dr = curve_du_impl(p, &R, xr);
+        {
+            const double P = exp(y);
+            const double fv = (ur - dr) - (ul + dl);
+            const double dfv = P * (1.0 / curve_gC_impl(p, &L, xl)
+                                    + 1.0 / curve_gC_impl(p, &R, xr));
+            dy = fv / dfv;
+        }
+        y -= dy;
+        if (!(fabs(dy) > 1e-13))
+            break;
+    }
+    *Ps = exp(y);
+    *us = 0.5 * ((ul + dl) + (ur - dr));
+    return (fabs(*us) < HUGE_VAL && *Ps < HUGE_VAL) ? 0 : -1;
+}
+
+static int
+two_rarefaction_dense_impl(const ew_sv_params *p, const ew_sv_faces *q,
+                           size_t i, ew_sv_rp_count *n)
+{
+    const double rl = q->rL[i], ul = q->uL[i], Pl = q->PL[i];
+    const double rr = q->rR[i], ur = q->uR[i], Pr = q->PR[i];
+    const double Ul = ew_sv_eos_escape(p, rl, Pl);
+    const double Ur = ew_sv_eos_escape(p, rr, Pr);
+    const double num = Ul + Ur - (ur - ul);
+    const side_t l = side_impl(p, rl, Pl), r = side_impl(p, rr, Pr);
+    double Ps, us, num_p;
+
+    if (!(num > 0.0)) {
+        /* vacuum between the fronts u_L + U_L and u_R - U_R */
+        if (!(num <= 0.0))
+            return -1;
+        us = 0.5 * ((ul + Ul) + (ur - Ur));
+        if (!(fabs(us) < HUGE_VAL))
+            return -1;
+        q->us[i] = us;
+        q->ps[i] = 0.0;
+        q->pu[i] = 0.0;
+        n->vacuum++;
+        return 0;
+    }
+    /* the starting value: the local polytropes' P* (of the mean of the
+       two escape-speed sums, which is positive) */
+    num_p = l.e + r.e - (ur - ul);
+    Ps = two_rarefaction_pressure_impl(&l, &r, num_p > 0.0 ? num_p : num);
+    if (exact_rarefaction_impl(p, rl, ul, Pl, rr, ur, Pr, Ps, &Ps, &us) != 0)
+        return -1;
+    q->us[i] = us;
+    q->ps[i] = Ps * p->igamma;
+    q->pu[i] = q->ps[i] * us;
+    return 0;
+}
+
+static void
+two_shock_dense_impl(const ew_sv_params *p, const ew_sv_faces *q, size_t i,
+                     double P0)
+{
+    const double g = p->gamma, ig = p->igamma;
+    const double Gl = exponent_impl(p, q->rL[i]), Gr = exponent_impl(p, q->rR[i]);
+    const double Pl = q->PL[i], Pr = q->PR[i], ul = q->uL[i], ur = q->uR[i];
+    const double wl = q->cL[i] * sqrt(1.0 + 0.5 * (Gl + 1.0) / Gl
+                                      * fmax(P0 / Pl - 1.0, 0.0));
+    const double wr = q->cR[i] * sqrt(1.0 + 0.5 * (Gr + 1.0) / Gr
+                                      * fmax(P0 / Pr - 1.0, 0.0));
+    const double inv = 1.0 / (wl + wr);
+    double Ps = (wr * Pl + wl * Pr - g * wl * wr * (ur - ul)) * inv;
+    double us = (wl * ul + wr * ur - ig * (Pr - Pl)) * inv;
+
+    if (!(Ps > 0.0)) {      /* keep the (positive) acoustic value */
+        const double cl = q->cL[i], cr = q->cR[i];
+        Ps = P0;
+        us = (cl * ul + cr * ur - ig * (Pr - Pl)) / (cl + cr);
+    }
+    q->us[i] = us;
+    q->ps[i] = Ps * ig;
+    q->pu[i] = q->ps[i] * us;
+}
+
+/* The acoustic solver of riemann.c with the fallbacks above. */
+static int
+riemann_acoustic_dense(const ew_sv_params *p, const ew_sv_faces *q,
+                       size_t f0, size_t f1, ew_sv_rp_count *n)
+{
+    const double g = p->gamma, ig = p->igamma;
+    size_t i;
+
+    for (i = f0; i < f1; i++) {
+        const double cl = q->cL[i], cr = q->cR[i], pl = q->PL[i], pr = q->PR[i];
+        const double inv = 1.0 / (cl + cr);
+        const double Ps = (cr * pl + cl * pr
+                           - g * cl * cr * (q->uR[i] - q->uL[i])) * inv;
+        const double u = (cl * q->uL[i] + cr * q->uR[i] - ig * (pr - pl)) * inv;
+        const double Phi = pr > pl ? pr : pl, Plo = pr < pl ? pr : pl;
+        /* Step 1. strong rarefaction; Step 2. strong compression */
+        if (Ps < 0.5 * Phi) {
+            n->fallbacks++;
+            if (two_rarefaction_dense_impl(p, q, i, n) != 0) {
+                n->bad = i;
+                return -1;
+            }
+            continue;
+        }
+        if (Ps > 1.5 * Plo) {
+            n->fallbacks++;
+            two_shock_dense_impl(p, q, i, Ps);
+            continue;
+        }
+        /* Step 3. weak waves (a NaN state fails both tests and lands
+           here; the update's physical check reports it) */
+        q->us[i] = u;
+        q->ps[i] = Ps * ig;
+        q->pu[i] = q->ps[i] * u;
+    }
+    return 0;
+}
+
+static int
+riemann_two_rarefaction_dense(const ew_sv_params *p, const ew_sv_faces *q,
+                              size_t f0, size_t f1, ew_sv_rp_count *n)
+{
+    size_t i;
+    for (i = f0; i < f1; i++) {
+        n->fallbacks++;
+        if (two_rarefaction_dense_impl(p, q, i, n) != 0) {
+            n->bad = i;
+            return -1;
+        }
+    }
+    return 0;
+}
+
+ew_sv_riemann_fn
+ew_sv_eos_riemann_select(ew_solver_riemann kind)
+{
+    switch (kind) {
+    case EW_RIEMANN_ACOUSTIC:         return riemann_acoustic_dense;
+    case EW_RIEMANN_TWO_RAREFACTION:  return riemann_two_rarefaction_dense;
+    case EW_RIEMANN_COUNT:            break;  /* not an option (validated) */
+    }
+    return NULL;
+}
+
+/* ---- the vacuum edge (reconstruct.c) ------------------------------------ */
+
+void
+ew_sv_eos_edge(const ew_sv_params *p, double rho0, double Pf0, double rb,
+               double *Pb, double *Gb)
+{
+    /* The profile's face internal energy is (1 + 2k) that of the cell,
+       e0 = Pf0/(gamma (gamma - 1) rho0 Z(phi0 rho0)); the face pressure is
+       gamma (gamma - 1) rho_b e_b Z(phi0 rho_b), and the local exponent
+       is that at rho_b. */
+    double Z0, Zb, K, G;
+    const double k = p->gm1 / (p->gamma + 1.0);
+    factors_impl(p, rho0, &Z0, &K, &G);
+    factors_impl(p, rb, &Zb, &K, &G);
+    *Pb = (1.0 + 2.0 * k) * Pf0 * (rb / rho0) * (Zb / Z0);
+    *Gb = p->gamma * K / Zb;
+}
