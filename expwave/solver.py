@@ -383,6 +383,9 @@ class _Options:
     layer: float = 0.0          # 0: the half space
     bottom: str = "wall"
     mirror: bool = True         # a free layer as a mirrored wall layer of L/2
+    solid_fraction: float = 0.0  # 0: the dilute gas of (8)
+    restitution: float = 1.0     # e, for the dense gas's pressure
+    g0_form: str = "carnahan-starling"
 
     @property
     def mirrored(self) -> bool:
@@ -396,6 +399,8 @@ class _Options:
         kw.update({k: _OPTION_NAMES[k][getattr(self, k)] for k in _OPTION_NAMES})
         kw["layer"] = 0.5 * self.layer if self.mirrored else self.layer
         kw["bottom"] = _core.SOLVER_BOTTOMS["wall" if self.mirrored else self.bottom]
+        kw.update(solid_fraction=self.solid_fraction, restitution=self.restitution,
+                  g0_form=_core.G0_FORMS[self.g0_form])
         return kw
 
     def params(self) -> dict:
@@ -406,6 +411,9 @@ class _Options:
                                            "max_steps")}
         if self.layer > 0:
             p.update(layer=self.layer, bottom=self.bottom)
+        if self.solid_fraction > 0:
+            p.update(solid_fraction=self.solid_fraction, e=self.restitution,
+                     g0_form=self.g0_form)
         p["version"] = _core.version
         return p
 
@@ -642,7 +650,8 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
              riemann=_DEFAULT_NAME["riemann"], grading=GRADING,
              buffer=_DEFAULTS["buffer"], max_steps=_DEFAULTS["max_steps"],
              dual_energy=DUAL_ENERGY, rtol=None, layer=None, bottom="wall",
-             max_cell_updates=None) -> Solution:
+             max_cell_updates=None, solid_fraction=None, e=None,
+             g0_form="carnahan-starling") -> Solution:
     """Solve the model equations (8) from the initial discontinuity.
 
     The gas at rest (rho = 1, u = 0, P = 1) fills h > 0 at t = 0; vacuum
@@ -700,6 +709,26 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         to 3.3 times the true count): > 0, ``math.inf`` for no limit.  None
         (default): :data:`RTOL_MAX_CELL_UPDATES` with ``rtol``, no limit
         with ``cells``.  Beyond it: ValueError, before the run.
+    solid_fraction : float, optional, keyword-only
+        None or 0 (default): the dilute gas of the paper's (8), bit for bit.
+        phi0 in (0, :data:`expwave.SOLID_FRACTION_MAX`) = (0, 0.64): the
+        dense (Enskog) gas of ``docs/closure.md``, "The dense gas", at the
+        initial solid fraction phi0 (``docs/solver.md``, "The dense gas"):
+        pressure rho T Z(phi) with phi = phi0 rho, sink g_0(phi) times that
+        of (8c).  The units stay those of (7) with a_0 the *dilute* gas's
+        sound speed at the initial temperature, so the initial pressure is
+        Z(phi0) and the head moves at the dense sound speed c(phi0)
+        (``info["sound_speed"]``; ``info["escape_speed"]`` is the front's
+        speed U_esc(phi0), ``info["pressure0"]`` Z(phi0)).  The half space
+        from the discontinuity only (no ``layer``, ``t0`` = 0).
+    e : float, optional, keyword-only
+        Normal restitution in (0, 1], which the dense pressure needs and
+        (gamma, delta) do not carry: taken from the Coefficients in
+        ``simulate(c, t, solid_fraction=phi0)``; required with
+        ``simulate(gamma, delta, t, solid_fraction=phi0, e=...)``; unused
+        for the dilute gas.
+    g0_form : {"carnahan-starling", "torquato"}, keyword-only
+        The contact value g_0 of the dense gas (:func:`expwave.g0`).
     layer : float, optional, keyword-only
         None (default): the half space h > 0 of the paper.  A mass L in
         (0, 1e6] (units of h, monolayers): a finite layer 0 < h < L, with
@@ -763,12 +792,13 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
     KeyboardInterrupt
         On Ctrl-C, within about 0.1 s.
     """
-    gamma, delta, t = _physics_arguments(gamma, delta, t)
+    gamma, delta, t, e_c = _physics_arguments(gamma, delta, t)
     tol = _rtol_argument(rtol, cells)
     budget = _budget_argument(max_cell_updates, tol)
     o = _parse_options(gamma, delta, t, cells, order, mesh, cfl, t0, limiter, riemann,
                        grading, buffer, max_steps, dual_energy)
     o = _layer_arguments(layer, bottom, o)
+    o = _dense_arguments(solid_fraction, e, e_c, g0_form, o)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     if tol is not None:
@@ -919,6 +949,8 @@ def _simulate_options(o: _Options, progress, callback, budget: float = math.inf)
     show = cost > PROGRESS_CELL_UPDATES if progress is None else bool(progress)
     frames, info = _run(run, show, callback)
     info = dict(info, cost_estimate=cost)
+    if o.solid_fraction > 0:
+        info.update(_dense_info(o))
     if idx is not None:
         info["terminal"] = _terminal_check(o, run, frames, t_cap)
         frames = [_terminal_frame(frames[j], float(tk), o, t_cap)
@@ -993,7 +1025,57 @@ def _physics_arguments(gamma, delta, t):
             raise ValueError("simulate: the Coefficients must be scalar (one closure), "
                              f"got gamma of shape {np.shape(c.gamma)}")
         gamma, delta = c.gamma, c.delta
+        if delta is None or t is None:
+            raise TypeError("simulate: t is required")
+        phi = getattr(c, "solid_fraction", None)      # a DenseCoefficients
+        return gamma, delta, t, (float(c.e), None if phi is None else float(phi))
     if delta is None or t is None:
         raise TypeError("simulate: delta and t are required (or pass a Coefficients "
                         "and t)")
-    return gamma, delta, t
+    return gamma, delta, t, (None, None)
+
+
+def _dense_arguments(solid_fraction, e, from_c, g0_form, o: _Options) -> _Options:
+    """solid_fraction (None or phi0 in [0, SOLID_FRACTION_MAX), or that of a
+    DenseCoefficients), e (from the Coefficients, or given) and g0_form; the
+    range is the core's."""
+    e_c, phi_c = from_c
+    if phi_c is not None:
+        if solid_fraction is not None:
+            raise TypeError("simulate: give the solid fraction either through the "
+                            "DenseCoefficients or as solid_fraction=, not both")
+        solid_fraction = phi_c
+    if e is not None and e_c is not None:
+        raise TypeError("simulate: give e either through the Coefficients or as e=, "
+                        "not both")
+    if solid_fraction is None:
+        return o
+    phi = as_real(solid_fraction, "solid_fraction", 0.0, _core.SOLID_FRACTION_MAX,
+                  hi_open=True)
+    if phi == 0.0:
+        return o
+    if not isinstance(g0_form, str) or g0_form not in _core.G0_FORMS:
+        raise ValueError(f"g0_form must be one of {sorted(_core.G0_FORMS)}, got "
+                         f"{g0_form!r}")
+    if e is None and e_c is None:
+        raise TypeError("simulate: the dense gas (solid_fraction > 0) needs the "
+                        "restitution e: pass a Coefficients or e=")
+    rest = e_c if e is None else as_real(e, "e", 0.0, 1.0, lo_open=True)
+    if o.layer > 0:
+        raise ValueError("layer: the dense gas (solid_fraction > 0) is solved for the "
+                         "half space only (layer=None)")
+    if o.t0 != 0.0:
+        raise ValueError("t0 must be 0 for the dense gas (solid_fraction > 0): the "
+                         "start from (13) is the dilute gas's")
+    return replace(o, solid_fraction=phi, restitution=rest, g0_form=g0_form)
+
+
+def _dense_info(o: _Options) -> dict:
+    """The dense gas's initial sound speed, escape speed and pressure in the
+    units of (7), from the closure (closure/dense.c)."""
+    from .dense import dense_eos, dense_escape_speed
+    q = dense_eos(o.solid_fraction, 1.0, o.restitution, o.gamma, o.g0_form)
+    return {"solid_fraction": o.solid_fraction, "sound_speed": float(q.c),
+            "pressure0": float(q.P),
+            "escape_speed": float(dense_escape_speed(o.solid_fraction, o.restitution,
+                                                     o.gamma, o.g0_form))}
