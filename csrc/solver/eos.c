@@ -66,6 +66,7 @@ ew_sv_eos_params(ew_sv_params *p, const ew_solver_config *c)
     p->dd = c->delta;
     p->P0 = 1.0;
     p->U = p->esc;
+    p->fan = NULL;
     if (!p->dense)
         return;
     g = ew_dense_factors(&p->gas, p->phi0, &Z, &K, &G);
@@ -74,8 +75,10 @@ ew_sv_eos_params(ew_sv_params *p, const ew_solver_config *c)
     p->P0 = Z;
 }
 
+static void ew_sv_eos_fan(const ew_sv_params *p, ew_sv_fan *fan);
+
 ew_status
-ew_sv_eos_init(ew_sv_params *p)
+ew_sv_eos_init(ew_sv_params *p, ew_sv_fan *fan)
 {
     double U, err;
     ew_status st;
@@ -86,6 +89,8 @@ ew_sv_eos_init(ew_sv_params *p)
     if (st != EW_SUCCESS)
         return st;
     p->U = U;
+    ew_sv_eos_fan(p, fan);
+    p->fan = fan;
     return EW_SUCCESS;
 }
 
@@ -525,18 +530,138 @@ ew_sv_eos_riemann_select(ew_solver_riemann kind)
 
 /* ---- the vacuum edge (reconstruct.c) ------------------------------------ */
 
-void
-ew_sv_eos_edge(const ew_sv_params *p, double rho0, double Pf0, double rb,
-               double *Pb, double *Gb)
+/*
+ * The profile of cell 0.  For the dilute gas (reconstruct.c) the cell next
+ * to the vacuum holds a piece of the power-law tail (13) in h/t, and its
+ * face values follow from its means by fixed ratios.  The dense gas's tail
+ * is dilute too (phi -> 0 at the edge), but while the fan spans few cells
+ * cell 0 holds dense gas as well, whose profile is not a power law: the
+ * face values are taken from the dense gas's own centred rarefaction at
+ * delta = 0 (D8), by the ratios of the face state to the mean of the gas
+ * between the vacuum and the face, at the point of the fan where that mean
+ * density equals the cell's.  The ratios do not depend on the temperature
+ * of the fan (every velocity scales by T^(1/2)), so the table serves the
+ * cooled gas of delta > 0 as well.  With s = rho^((gamma-1)/2) along the
+ * fan and f(s) = exp((gamma-1) b (G - G_0)) K of closure/dense.c:
+ *   u = -U + p int_0^s sqrt(f),  c = s sqrt(f),  xi = u + c,  p = 2/(gamma-1),
+ *   m(s) = int rho dxi = rho xi - int xi drho           (+ U terms, below)
+ * and the same by parts for int u dm and int e dm, so that no derivative
+ * of f is needed; every integral is 8-point Gauss-Legendre on each of the
+ * EW_SV_FAN intervals of s.
+ */
+typedef struct {
+    double xi, u, e, rho;
+} fan_point;
+
+static fan_point
+fan_point_impl(const ew_sv_params *p, double s, double uU)
 {
-    /* The profile's face internal energy is (1 + 2k) that of the cell,
-       e0 = Pf0/(gamma (gamma - 1) rho0 Z(phi0 rho0)); the face pressure is
-       gamma (gamma - 1) rho_b e_b Z(phi0 rho_b), and the local exponent
-       is that at rho_b. */
-    double Z0, Zb, K, G;
-    const double k = p->gm1 / (p->gamma + 1.0);
-    factors_impl(p, rho0, &Z0, &K, &G);
-    factors_impl(p, rb, &Zb, &K, &G);
-    *Pb = (1.0 + 2.0 * k) * Pf0 * (rb / rho0) * (Zb / Z0);
-    *Gb = p->gamma * K / Zb;
+    const double bb = p->gm1 * 2.0 * (1.0 + p->gas.e);
+    double Z, K, G, G0;
+    fan_point q;
+    factors_impl(p, 1.0, &Z, &K, &G0);
+    q.rho = pow(s, p->esc);
+    factors_impl(p, q.rho, &Z, &K, &G);
+    q.u = uU;                                     /* u + U */
+    q.xi = uU + s * sqrt(exp(bb * (G - G0)) * K); /* xi + U */
+    q.e = s * s * exp(bb * (G - G0)) / p->ggm1;
+    return q;
+}
+
+static double
+sqrtf_impl(const ew_sv_params *p, double s)
+{
+    const double bb = p->gm1 * 2.0 * (1.0 + p->gas.e);
+    double Z, K, G, G0;
+    factors_impl(p, 1.0, &Z, &K, &G0);
+    factors_impl(p, pow(s, p->esc), &Z, &K, &G);
+    return sqrt(exp(bb * (G - G0)) * K);
+}
+
+static void
+ew_sv_eos_fan(const ew_sv_params *p, ew_sv_fan *fan)
+{
+    const double kd = p->gm1 / (p->gamma + 1.0), beta = 2.0 / (p->gamma + 1.0);
+    const double hs = 1.0 / EW_SV_FAN;
+    double uU = 0.0, Im = 0.0, Iu = 0.0, Ie = 0.0;
+    int j, l;
+
+    fan->w[0] = 0.0;
+    fan->Rr[0] = 1.0 / (1.0 - beta);
+    fan->Ru[0] = 1.0 + kd;
+    fan->Re[0] = 1.0 + 2.0 * kd;
+    for (j = 1; j <= EW_SV_FAN; j++) {
+        /* Step 1. int over the interval of xi drho, xi d(u rho), xi d(e rho)
+           (all with xi and u shifted by U: the shifts cancel in the ratios
+           below, since m, int (u + U) dm and int e dm vanish at s = 0) */
+        const double a = (j - 1) * hs;
+        double du = 0.0;
+        fan_point q;
+        for (l = 0; l < 8; l++) {
+            const double sl = a + hs * gl_x[l], wl = hs * gl_w[l];
+            const double sf = sqrtf_impl(p, sl);
+            double uUl = uU, ds;
+            int m;
+            /* u + U at sl: the running integral plus this piece (GL-8) */
+            for (m = 0, ds = sl - a; m < 8; m++)
+                uUl += p->esc * ds * gl_w[m] * sqrtf_impl(p, a + ds * gl_x[m]);
+            q = fan_point_impl(p, sl, uUl);
+            {
+                const double drho = p->esc * pow(sl, p->esc - 1.0);
+                const double T = q.e * p->ggm1, dT = (2.0 / sl) * T
+                    + T * p->gm1 * 2.0 * (1.0 + p->gas.e) * p->phi0 * drho
+                      * ew_dense_factors(&p->gas, p->phi0 * q.rho, &ds, &ds, &ds);
+                Im += wl * q.xi * drho;
+                Iu += wl * q.xi * (p->esc * sf * q.rho + q.u * drho);
+                Ie += wl * q.xi * (dT / p->ggm1 * q.rho + q.e * drho);
+            }
+            du += wl * p->esc * sf;
+        }
+        uU += du;
+        /* Step 2. the means of [0, s_j] and the ratios at s_j */
+        q = fan_point_impl(p, j * hs, uU);
+        {
+            const double m = q.rho * q.xi - Im;
+            const double mu = (q.rho * q.xi * q.u - Iu) / m;
+            const double me = (q.rho * q.xi * q.e - Ie) / m;
+            fan->w[j] = m / q.xi;
+            fan->Rr[j] = q.rho / fan->w[j];
+            fan->Ru[j] = q.u / mu;
+            fan->Re[j] = q.e / me;
+        }
+    }
+}
+
+void
+ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double e,
+               double f, double *rb, double *ub, double *Pb, double *Gb)
+{
+    /* Step 1. the fan point of the cell's mean density (w increasing) */
+    const ew_sv_fan *fan = p->fan;
+    const double w = 1.0 / V;
+    double t, Rr, Ru, Re, Z, K, G;
+    size_t lo = 0, hi = EW_SV_FAN;
+
+    if (w >= fan->w[EW_SV_FAN]) {
+        lo = EW_SV_FAN - 1;
+        t = 1.0;
+    } else {
+        while (hi - lo > 1) {
+            const size_t mid = (lo + hi) / 2;
+            if (fan->w[mid] <= w)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        t = (w - fan->w[lo]) / (fan->w[lo + 1] - fan->w[lo]);
+    }
+    Rr = fan->Rr[lo] + t * (fan->Rr[lo + 1] - fan->Rr[lo]);
+    Ru = fan->Ru[lo] + t * (fan->Ru[lo + 1] - fan->Ru[lo]);
+    Re = fan->Re[lo] + t * (fan->Re[lo + 1] - fan->Re[lo]);
+    /* Step 2. the face state from the cell's means */
+    *rb = Rr * w;
+    *ub = -p->U + Ru * (u + p->U);
+    factors_impl(p, *rb, &Z, &K, &G);
+    *Pb = p->ggm1 * (*rb) * Re * e * f * Z;
+    *Gb = p->gamma * K / Z;
 }

@@ -132,15 +132,10 @@ vacuum_edge_impl(ew_sv_state *restrict s, const ew_sv_params *p, double hdt)
     s->cL[1] = sqrt(r * P);
 }
 
-/* The same for the dense gas (solver/eos.c): the face velocity and
-   internal energy of the profile are the dilute ones (phi vanishes at the
-   edge, where the gas is dilute) with the front speed U = U_esc(phi0)
-   (D7); the face pressure is the equation of state's at the face density,
-   and the half step takes the local isentropic exponent Gamma there.  The
-   face density rho/(1 - beta) of the profile is at most that of cell 1
-   (and at least the cell's own): in the first steps, before cell 0 has
-   expanded into the self-similar profile, 4 rho (gamma = 5/3) could pass
-   close packing. */
+/* The same for the dense gas (solver/eos.c): the face state is that of
+   the dense gas's own fan with the cell's mean volume (ew_sv_eos_edge),
+   the dilute profile above wherever the cell holds dilute gas only; the
+   half step takes the local isentropic exponent Gamma at the face. */
 static inline void
 vacuum_edge_dense_impl(ew_sv_state *restrict s, const ew_sv_params *p,
                        double hdt)
@@ -148,13 +143,10 @@ vacuum_edge_dense_impl(ew_sv_state *restrict s, const ew_sv_params *p,
     const double g = p->gamma, U = p->U;
     const double beta = 2.0 / (g + 1.0), k = p->gm1 / (g + 1.0);
     const double b = s->hf[1];
-    double r = min_impl(s->rho[0] / (1.0 - beta), s->rho[1]);
-    double u = -U + (1.0 + k) * (s->u[0] + U);
-    double P, G;
-    double uh, Ph, x, xp, xm;
+    double r, u, P, G, uh, Ph, x, xp, xm;
 
-    r = max_impl(r, s->rho[0]);
-    ew_sv_eos_edge(p, s->rho[0], s->Pf[0], r, &P, &G);
+    ew_sv_eos_edge(p, s->V[0], s->u[0], s->e[0], s->Pf[0] / s->P[0], &r, &u,
+                   &P, &G);
     uh = k * (u + U) / b;
     Ph = beta * G * P / b;
     x = hdt * r * uh;

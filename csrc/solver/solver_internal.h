@@ -74,6 +74,17 @@ typedef struct {
                           front law u = -2/(gamma - 1) (solver/boundary.c) */
 } ew_sv_state;
 
+/* The shape of the dense gas's centred rarefaction at delta = 0 near its
+   tail, for the vacuum-edge profile of cell 0 (solver/eos.c): at fan
+   points j = 0..EW_SV_FAN, the mean density w = m/(xi + U) of the fan's
+   gas between the vacuum and the point, and the ratios of the point's
+   density, u + U and e to their means there (j = 0: the dilute limits). */
+#define EW_SV_FAN 128
+typedef struct {
+    double w[EW_SV_FAN + 1];
+    double Rr[EW_SV_FAN + 1], Ru[EW_SV_FAN + 1], Re[EW_SV_FAN + 1];
+} ew_sv_fan;
+
 /* Constants of one run, shared by the parts. */
 typedef struct {
     double gamma;
@@ -108,6 +119,7 @@ typedef struct {
                           H = c0 ln(1 + dd t)/dd                            */
     double P0;         /* its initial pressure Z(phi0) (D2)                 */
     double U;          /* the exact front speed U_esc(phi0) (D7)            */
+    const ew_sv_fan *fan; /* the fan's shape (ew_sv_eos_init), NULL before   */
 } ew_sv_params;
 
 /* The parameters of a run of c to t_last (workspace.c); c must be valid
@@ -206,8 +218,9 @@ double ew_dense_factors(const ew_dense_gas *gas, double phi, double *Z,
 /* The dense members of p from c (dense, gas, phi0, c0, dd, P0; U = esc
    until ew_sv_eos_init); the dilute values for phi0 = 0. */
 void ew_sv_eos_params(ew_sv_params *p, const ew_solver_config *c);
-/* p->U = U_esc(phi0) from the closure's quadrature.  EW_ENOMEM, EW_ETOL. */
-ew_status ew_sv_eos_init(ew_sv_params *p);
+/* p->U = U_esc(phi0) from the closure's quadrature, and the fan's shape
+   into *fan (p->fan = fan).  EW_ENOMEM, EW_ETOL. */
+ew_status ew_sv_eos_init(ew_sv_params *p, ew_sv_fan *fan);
 /* P and C of a cell of density rho and internal energy e (dense gas). */
 void ew_sv_eos_state(const ew_sv_params *p, double rho, double e, double *P,
                      double *C);
@@ -217,11 +230,12 @@ double ew_sv_eos_impedance(const ew_sv_params *p, double rho, double P);
    the e of entropy S at the volume V. */
 double ew_sv_eos_entropy(const ew_sv_params *p, double e, double V);
 double ew_sv_eos_entropy_e(const ew_sv_params *p, double S, double V);
-/* The vacuum-edge face state of cell 0 (reconstruct.c): from the cell's
-   density rho0 and flux pressure Pf0 and the face density rb, the face
-   pressure *Pb and the local isentropic exponent *Gb there. */
-void ew_sv_eos_edge(const ew_sv_params *p, double rho0, double Pf0, double rb,
-                    double *Pb, double *Gb);
+/* The vacuum-edge face state of cell 0 (reconstruct.c) from its mean
+   volume V, velocity u, internal energy e and the ratio f = Pf/P of its
+   flux pressure: the face density, velocity and pressure and the local
+   isentropic exponent there. */
+void ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double e,
+                    double f, double *rb, double *ub, double *Pb, double *Gb);
 /* The escape speed int_0^rho (c/rho') drho' along the isentrope through
    (rho, P) (D7 for any state; 8-point Gauss-Legendre in s). */
 double ew_sv_eos_escape(const ew_sv_params *p, double rho, double P);
@@ -340,6 +354,7 @@ struct ew_solver_workspace {
     size_t frames;         /* frames taken so far (ew_solver_frame.index)   */
     ew_sv_reconstruct_fn reconstruct;
     ew_sv_riemann_fn riemann;
+    ew_sv_fan fan;         /* the dense gas's fan (solver/eos.c)            */
     ew_status failed;      /* sticky: a failed step ends the workspace      */
     int in_run;            /* inside ew_solver_run (timing)                 */
 };

@@ -435,7 +435,7 @@ ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
     memcpy(w->t_out, t, nt * sizeof *t);
     w->n_out = nt;
     ew_sv_params_init(&w->par, c, t[nt - 1]);
-    st = ew_sv_eos_init(&w->par);
+    st = ew_sv_eos_init(&w->par, &w->fan);
     if (st != EW_SUCCESS)
         return alloc_fail_impl(w, st, status);
     w->reconstruct = w->par.dense
