@@ -428,6 +428,11 @@ typedef enum {
 #define EW_SOLVER_BUFFER_MIN 3                  /* buffer in [min, max]    */
 #define EW_SOLVER_BUFFER_MAX 4096
 #define EW_SOLVER_DEFAULT_GRADING 2.5
+/* The default grading of the dense gas (solid_fraction > 0): with 2.5 the
+   first cells lie in the cold, dilute tail of its fan, which holds little
+   of its mass, and cell 0 overtook the front during the start for
+   phi0 >= 0.3 (docs/solver.md, "The dense gas"). */
+#define EW_SOLVER_DENSE_GRADING 2.0
 #define EW_SOLVER_DEFAULT_DUAL_ENERGY 1e-2
 #define EW_SOLVER_DEFAULT_BUFFER 8
 /* For delta > 0 the mesh is designed (graded) for the disturbed region at

@@ -43,6 +43,7 @@ from ._validate import (as_choice, as_count, as_real, as_real_array, as_real_sca
                         check_gamma, check_range)
 
 __all__ = ["Solution", "simulate", "load", "head_time", "terminal_remainder", "DEFAULT_CELLS", "GRADING",
+           "DENSE_GRADING",
            "DUAL_ENERGY", "TAU_TERMINAL", "RTOL_RANGE", "RTOL_MAX_CELL_UPDATES",
            "PROGRESS_CELL_UPDATES"]
 
@@ -59,6 +60,9 @@ _DEFAULTS = _core.SOLVER_DEFAULTS
 
 #: Exponent q of the graded mesh h_i = H (i/N)^q.
 GRADING = _DEFAULTS["grading"]
+#: The grading that replaces the default GRADING for the dense gas
+#: (solid_fraction > 0; docs/solver.md, "The dense gas").
+DENSE_GRADING = _core.SOLVER_DENSE_GRADING
 
 #: Threshold eta of the dual-energy switch: a cell whose internal energy
 #: after the conservative update is below eta w^2 (w the largest speed of
@@ -729,6 +733,9 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         for the dilute gas.
     g0_form : {"carnahan-starling", "torquato"}, keyword-only
         The contact value g_0 of the dense gas (:func:`expwave.g0`).
+        The dense gas takes the mesh grading :data:`DENSE_GRADING` (2)
+        where ``grading`` is left at its default :data:`GRADING` (2.5),
+        which failed at phi0 >= 0.3 (``docs/solver.md``).
     layer : float, optional, keyword-only
         None (default): the half space h > 0 of the paper.  A mass L in
         (0, 1e6] (units of h, monolayers): a finite layer 0 < h < L, with
@@ -1067,7 +1074,9 @@ def _dense_arguments(solid_fraction, e, from_c, g0_form, o: _Options) -> _Option
     if o.t0 != 0.0:
         raise ValueError("t0 must be 0 for the dense gas (solid_fraction > 0): the "
                          "start from (13) is the dilute gas's")
-    return replace(o, solid_fraction=phi, restitution=rest, g0_form=g0_form)
+    grading = DENSE_GRADING if o.grading == GRADING else o.grading
+    return replace(o, solid_fraction=phi, restitution=rest, g0_form=g0_form,
+                   grading=grading)
 
 
 def _dense_info(o: _Options) -> dict:

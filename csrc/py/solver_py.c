@@ -467,6 +467,8 @@ add_settings_impl(PyObject *m)
                                                 EW_SOLVER_BUFFER_MAX)) < 0
             || PyModule_AddObject(m, "SOLVER_MAX_LAYER",
                                   PyFloat_FromDouble(EW_SOLVER_MAX_LAYER)) < 0
+            || PyModule_AddObject(m, "SOLVER_DENSE_GRADING",
+                                  PyFloat_FromDouble(EW_SOLVER_DENSE_GRADING)) < 0
             || PyModule_AddObject(m, "SOLVER_GRADED_TAU",
                                   PyFloat_FromDouble(EW_SOLVER_GRADED_TAU)) < 0
             || PyModule_AddObject(m, "SOLVER_RTOL_RANGE",
