@@ -153,7 +153,6 @@ def test_core_refuses_what_python_refuses():
     assert _core.solver_check(**kw, solid_fraction=0.1) is None
 
 
-@pytest.mark.verify
 @pytest.mark.parametrize("phi", [0.05, 0.2, 0.4])
 def test_observed_order_four_resolutions(phi):
     """The table of docs/solver.md: L1(u) at 100-800 cells, order >= 1.7."""

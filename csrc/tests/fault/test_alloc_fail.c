@@ -492,7 +492,7 @@ main(void)
 {
     ew_test_state t = {"test_alloc_fail", 0, 0};
     static const int energy = 1, momentum = 0;
-    solver_ctx sc0, sc1;
+    solver_ctx sc0, sc1, sc2;
     dsmc_ctx dw = {EW_DSMC_WALL, 0, 0}, dv = {EW_DSMC_VACUUM, 0, 0};
     dsmc_ctx db = {EW_DSMC_BOX, 0, 0}, dh = {EW_DSMC_WALL, 1, 0};
     dsmc_ws_ctx ws = {NULL};
@@ -502,6 +502,9 @@ main(void)
     gsl_set_error_handler_off();
     solver_ctx_init(&sc0, 0.0);
     solver_ctx_init(&sc1, 0.2);      /* start from the classical solution */
+    solver_ctx_init(&sc2, 0.0);      /* the dense gas (solver/eos.c) */
+    sc2.cfg.solid_fraction = 0.3;
+    sc2.cfg.restitution = 0.9;
     const entry entries[] = {
         {"ew_coefficients_compute", run_closure, NULL, NULL, NULL},
         {"pointwise kernels", run_kernels, NULL, NULL, NULL},
@@ -517,6 +520,9 @@ main(void)
         {"ew_solver_run", run_solver_run, &sc1, solver_setup, solver_teardown},
         {"ew_solver_solve", run_solver_solve, &sc0, NULL, NULL},
         {"ew_solver_geometry_init", run_solver_geometry, &sc1, NULL, NULL},
+        {"ew_solver_alloc (dense)", run_solver_alloc, &sc2, NULL, NULL},
+        {"ew_solver_advance (dense)", run_solver_advance, &sc2, solver_setup,
+         solver_teardown},
         {"ew_dsmc_run (wall)", run_dsmc_run, &dw, NULL, NULL},
         {"ew_dsmc_run (vacuum)", run_dsmc_run, &dv, NULL, NULL},
         {"ew_dsmc_run (box)", run_dsmc_run, &db, NULL, NULL},

@@ -2,7 +2,8 @@
  * fuzz_solver.c -- the finite-volume solver from fuzzed configurations.
  *
  * The input sets every field of ew_solver_config (enum values and limits
- * included, one time in eight as raw bits or out-of-range integers), the
+ * included, one time in eight as raw bits or out-of-range integers; the
+ * dense gas's solid fraction, restitution and g_0 form too), the
  * output times, and what is done with the workspace (run, advance beyond
  * the design time, a monitor that interrupts).  The work is bounded
  * (at most 48 cells, max_steps at most 4000), so that an input runs in
@@ -140,6 +141,13 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     rc.t = t;
     rc.nt = nt;
     rc.stop_after = (mode & 4) ? 1 + fz_u8(&in) % 4 : 0;
+    /* the dense gas, one input in four (read last: the older corpus keeps
+       its meaning, phi0 = 0); fz_param gives raw bits one time in eight */
+    if (fz_u8(&in) % 4 == 1) {
+        c.solid_fraction = fz_param(&in, 0.0, 0.6);
+        c.restitution = fz_param(&in, 0.0, 1.0);
+        c.g0_form = (ew_g0_form)(fz_u8(&in) % (EW_G0_COUNT + 1));
+    }
     c.output = on_frame;
     c.output_ctx = &rc;
     c.monitor = on_monitor;
@@ -148,10 +156,11 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 #ifdef FZ_VERBOSE
     fprintf(stderr, "gamma %a delta %a cells %zu order %d mesh %d limiter %d "
             "riemann %d buffer %zu grading %a cfl %a dual %a max_steps %zu "
-            "monitor_work %zu t0 %a mode %u stop %u t", c.gamma, c.delta, c.cells,
-            c.order, (int)c.mesh, (int)c.limiter, (int)c.riemann, c.buffer,
-            c.grading, c.cfl, c.dual_energy, c.max_steps, c.monitor_work, c.t0,
-            mode, rc.stop_after);
+            "monitor_work %zu t0 %a mode %u stop %u phi0 %a e %a g0 %d t", c.gamma,
+            c.delta, c.cells, c.order, (int)c.mesh, (int)c.limiter, (int)c.riemann,
+            c.buffer, c.grading, c.cfl, c.dual_energy, c.max_steps, c.monitor_work,
+            c.t0, mode, rc.stop_after, c.solid_fraction, c.restitution,
+            (int)c.g0_form);
     for (k = 0; k < nt; k++)
         fprintf(stderr, " %a", t[k]);
     fputc('\n', stderr);
