@@ -114,21 +114,23 @@ update_cell_impl(const ew_sv_params *p, double k, double V, double u0,
     const double en = first ? ec : dual_energy_impl(p, ec, e, V, Vn, u0, us[0],
                                                     us[1], &fix);
     const double r = 1.0 / Vn;
-    double Pn, Cn;
-    if (p->dense) {
-        ew_sv_eos_state(p, r, en, &Pn, &Cn);       /* solver/eos.c */
-    } else {
-        Pn = p->ggm1 * r * en;
-        Cn = sqrt(r * Pn);
-    }
+    const double Pn = p->ggm1 * r * en;
     c->V = Vn;
     c->u = u0 + du;
     c->e = en;
     c->rho = r;
     c->P = Pn;
-    c->C = Cn;
+    c->C = sqrt(r * Pn);
     c->fix = fix;
     return physical_impl(Vn, en, c->u);
+}
+
+/* The dense gas: P and C of the new state from its equation of state
+   (solver/eos.c), in place of the dilute ones of update_cell_impl. */
+static void
+dense_state_impl(const ew_sv_params *p, cell_state *c)
+{
+    ew_sv_eos_state(p, c->rho, c->e, &c->P, &c->C);
 }
 
 /* Update cell i of s in place (Vn, un, en, rho, P, C, fix). */
@@ -156,8 +158,38 @@ update_cell_at_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
     cell_state c;
     int ok = update_cell_impl(p, dt * s->idh[i], s->V[i], s->u[i], s->e[i],
                               s->us + i, s->ps + i, s->pu + i, i == 0, &c);
+    if (p->dense)
+        dense_state_impl(p, &c);
     return update_store_impl(s->Vn, s->un, s->en, s->rho, s->P, s->C, s->fix,
                              i, ok, &c);
+}
+
+/* ew_sv_update for the dense gas: the same loop, with the state of
+   dense_state_impl. */
+static int
+update_dense_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
+                  double *fix_sum, size_t *fix_cells)
+{
+    const size_t n = s->n;
+    double sum = 0.0;
+    size_t i, m = 0;
+    int bad = 0;
+
+    for (i = 0; i < n; i++) {
+        cell_state c;
+        int ok = update_cell_impl(p, dt * s->idh[i], s->V[i], s->u[i], s->e[i],
+                                  s->us + i, s->ps + i, s->pu + i, i == 0, &c);
+        dense_state_impl(p, &c);
+        bad |= !update_store_impl(s->Vn, s->un, s->en, s->rho, s->P, s->C,
+                                  s->fix, i, ok, &c);
+        if (c.fix != 0.0) {
+            sum += c.fix * s->dh[i];
+            m++;
+        }
+    }
+    *fix_sum = sum;
+    *fix_cells = m;
+    return bad;
 }
 
 int
@@ -181,6 +213,8 @@ ew_sv_update(ew_sv_state *s, const ew_sv_params *p, double dt,
     size_t i, m = 0;
     int bad = 0;
 
+    if (p->dense)
+        return update_dense_impl(s, p, dt, fix_sum, fix_cells);
     for (i = 0; i < n; i++) {
         cell_state c;
         int ok = update_cell_impl(p, dt * idh[i], V[i], u[i], e[i], us + i,
