@@ -431,7 +431,20 @@ two_rarefaction_dense_impl(const ew_sv_params *p, const ew_sv_faces *q,
        two escape-speed sums, which is positive) */
     num_p = l.e + r.e - (ur - ul);
     Ps = two_rarefaction_pressure_impl(&l, &r, num_p > 0.0 ? num_p : num);
-    if (exact_rarefaction_impl(p, rl, ul, Pl, rr, ur, Pr, Ps, &Ps, &us) != 0)
+    us = 0.5 * ((ul + l.e * (1.0 - pow(Ps / l.P, l.z)))
+                + (ur - r.e * (1.0 - pow(Ps / r.P, r.z))));
+    {
+        /* the exact solution where Newton's method gives one (in the cold,
+           hypersonic tail of long runs, P* some 1e-10 of the cells', it can
+           leave the range of doubles: the local polytropes' then stand) */
+        double Pe, ue;
+        if (exact_rarefaction_impl(p, rl, ul, Pl, rr, ur, Pr, Ps, &Pe, &ue) == 0
+            && Pe > 0.0) {
+            Ps = Pe;
+            us = ue;
+        }
+    }
+    if (!(fabs(us) < HUGE_VAL && Ps >= 0.0 && Ps < HUGE_VAL))
         return -1;
     q->us[i] = us;
     q->ps[i] = Ps * p->igamma;
