@@ -620,10 +620,12 @@ ew_sv_eos_fan(const ew_sv_params *p, ew_sv_fan *fan)
                 uUl += p->esc * ds * gl_w[m] * sqrtf_impl(p, a + ds * gl_x[m]);
             q = fan_point_impl(p, sl, uUl);
             {
+                /* d rho/ds and dT/ds = T (2/s + (gamma-1) b g_0 phi0 d rho/ds) */
+                double Z, K, G;
                 const double drho = p->esc * pow(sl, p->esc - 1.0);
+                const double g0 = factors_impl(p, q.rho, &Z, &K, &G);
                 const double T = q.e * p->ggm1, dT = (2.0 / sl) * T
-                    + T * p->gm1 * 2.0 * (1.0 + p->gas.e) * p->phi0 * drho
-                      * ew_dense_factors(&p->gas, p->phi0 * q.rho, &ds, &ds, &ds);
+                    + T * p->gm1 * 2.0 * (1.0 + p->gas.e) * p->phi0 * drho * g0;
                 Im += wl * q.xi * drho;
                 Iu += wl * q.xi * (p->esc * sf * q.rho + q.u * drho);
                 Ie += wl * q.xi * (dT / p->ggm1 * q.rho + q.e * drho);
