@@ -198,6 +198,12 @@ class Solution(Run, format="expwave.Solution/1"):
     rtol
         only with ``rtol``: ``{"rtol", "cells", "runs"}``, the resolution
         chosen and the cells of every run made to choose it.
+    solid_fraction, sound_speed, escape_speed, pressure0
+        only for the dense gas (``solid_fraction`` > 0): phi0, and the
+        initial sound speed c(phi0), the front's speed U_esc(phi0) and the
+        initial pressure Z(phi0) in the units of (7) (a_0 and P_0 of the
+        dilute gas at T_0), from the closure (``docs/solver.md``, "The
+        dense gas").
     """
 
     t: np.ndarray
