@@ -673,9 +673,12 @@ ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double e,
     Rr = fan->Rr[lo] + t * (fan->Rr[lo + 1] - fan->Rr[lo]);
     Ru = fan->Ru[lo] + t * (fan->Ru[lo + 1] - fan->Ru[lo]);
     Re = fan->Re[lo] + t * (fan->Re[lo + 1] - fan->Re[lo]);
-    /* Step 2. the face state from the cell's means */
-    *rb = Rr * w;
-    *ub = -p->U + Ru * (u + p->U);
+    /* Step 2. the face state from the cell's means; a cell faster than the
+       front (possible in the start of the densest runs) gets the front's
+       velocity and at most the fan's largest density at its face: the
+       fan has neither */
+    *rb = Rr * (w < fan->w[EW_SV_FAN] ? w : fan->w[EW_SV_FAN]);
+    *ub = -p->U + Ru * (u + p->U > 0.0 ? u + p->U : 0.0);
     factors_impl(p, *rb, &Z, &K, &G);
     *Pb = p->ggm1 * (*rb) * Re * e * f * Z;
     *Gb = p->gamma * K / Z;
