@@ -159,3 +159,21 @@ def test_observed_order_four_resolutions(phi):
     errs = [_l1_u(_run(phi, n))[0] for n in (100, 200, 400, 800)]
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all(orders > 1.65), orders
+
+
+@pytest.mark.parametrize("beta", [-1.0, 0.5])
+def test_densest_long_run_and_the_upper_bound(beta):
+    """The smooth and rough gas at phi0 = 0.4 run through to tau' = 1e8 (the
+    start of this run once broke), and their escaping energy, momentum and
+    mass exceed the dilute model's (docs/solver.md: the paper's "upper
+    bound" claim fails at equal initial density and temperature)."""
+    c = expwave.coefficients(E, beta=beta)
+    phi = 0.4
+    dd = c.delta * float(expwave.g0(phi))
+    t = (np.array([1e7, 1e8]) - 1.0) / dd
+    s = expwave.simulate(c, t, cells=200, solid_fraction=phi, progress=False)
+    T = expwave.terminal(c)
+    assert np.all(np.isfinite(s.kinetic))
+    assert s.kinetic[-1] > float(T.E_inf) and s.momentum[-1] > float(T.M_inf)
+    h_m = s.momentum[-1] ** 2 / (2.0 * s.kinetic[-1])
+    assert h_m > float(T.h_m)
