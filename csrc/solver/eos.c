@@ -26,24 +26,29 @@
  *
  * Riemann solvers.  The acoustic solver needs only the impedances C, so it
  * is unchanged; its fallbacks follow Colella & Glaz (J. Comput. Phys. 59,
- * 1985): each side K is treated as a polytrope with its own exponent
- * Gamma_K = gamma K/Z at its face density.  The two-rarefaction solver
- * solves, by Newton's method in ln P* (the function is convex and
- * increasing in ln P*, so Newton converges from any start),
- *     f(P) = e_L ((P/P_L)^z_L - 1) + e_R ((P/P_R)^z_R - 1) + u_R - u_L = 0,
+ * 1985).  Strong rarefactions are solved exactly on the isentropes (D4) of
+ * the two sides: Newton's method in ln P* on
+ *     f(P) = u_R - I_R(P) - (u_L + I_L(P)) = 0,
+ *     I_K(P) = int c/rho drho along side K's isentrope, down to P,
+ *     df/d ln P = P (1/(gamma C_L*) + 1/(gamma C_R*)),
+ * started from the solution for two local polytropes of exponents
+ * Gamma_K = gamma K/Z (Newton's method in ln P* on
+ *     e_L ((P/P_L)^z_L - 1) + e_R ((P/P_R)^z_R - 1) + u_R - u_L = 0,
  *     e_K = 2 a_K/(Gamma_K - 1),  z_K = (Gamma_K - 1)/(2 Gamma_K),
  *     a_K^2 = Gamma_K P_K/(gamma rho_K),
- * from the closed form with the mean exponent; vacuum (P* = 0) when
- * u_R - u_L >= e_L + e_R.  The two-shock correction takes the shock
- * impedance of each side's polytrope,
+ * convex and increasing in ln P*), which also stands where the exact
+ * iteration leaves the range of doubles; vacuum (P* = 0) when u_R - u_L
+ * is at least the sum of the two sides' escape speeds.  The two-shock
+ * correction takes the shock impedance of each side's polytrope,
  *     W_K = C_K sqrt(1 + (Gamma_K + 1)/(2 Gamma_K) (P0/P_K - 1))^+.
  * With Z = K = 1 both are the dilute solvers of riemann.c.
  *
- * The vacuum edge.  At h -> 0 the density, and so phi, vanishes: the edge
- * is that of a dilute gas whose entropy is the cell's, and the front moves
- * at the escape speed U_esc(phi0) of the whole isentrope (D7) from the
- * closure's quadrature.  Before the fan covers cell 0, face 0 moves with
- * the escape speed of the cell's own isentrope (ew_sv_eos_escape).
+ * The vacuum edge.  At h -> 0 the density, and so phi, vanishes, and the
+ * front moves at the escape speed U_esc(phi0) of the whole isentrope (D7)
+ * from the closure's quadrature; cell 0 is given the profile of the dense
+ * gas's own centred rarefaction (the table below).  Before the fan covers
+ * cell 0, face 0 moves with the escape speed of the cell's own isentrope
+ * (ew_sv_eos_escape).
  */
 #include <math.h>
 #include <string.h>
