@@ -569,6 +569,11 @@ typedef enum {
 #define EW_SOLVER_BUFFER_MIN 3                  /* buffer in [min, max]    */
 #define EW_SOLVER_BUFFER_MAX 4096
 #define EW_SOLVER_DEFAULT_GRADING 2.5
+/* The default grading of the dense gas (solid_fraction > 0): with 2.5 the
+   first cells lie in the cold, dilute tail of its fan, which holds little
+   of its mass, and cell 0 overtook the front during the start for
+   phi0 >= 0.3 (docs/solver.md, "The dense gas"). */
+#define EW_SOLVER_DENSE_GRADING 2.0
 #define EW_SOLVER_DEFAULT_DUAL_ENERGY 1e-2
 #define EW_SOLVER_DEFAULT_BUFFER 8
 /* gravity in [0, this], units of (7): a_0 / (m/(sigma^2 rho_0 a_0)) */
@@ -684,6 +689,17 @@ typedef struct {
                               (solver/gravity.c)                           */
     ew_solver_initial initial; /* EW_INITIAL_UNIFORM (default); the
                               hydrostatic ones need gravity > 0 and a wall  */
+    /* The dense (Enskog) gas (solver/eos.c; docs/solver.md, "The dense
+       gas"): the initial solid fraction phi0 in [0, EW_SOLID_FRACTION_MAX),
+       0 the dilute gas of (8) (the default; the rest of this block is then
+       unused).  With phi0 > 0 the pressure is the Enskog P = rho T Z(phi)
+       of closure/dense.c (D2), phi = phi0 rho, in units of the dilute P_0
+       (so P = Z(phi0) initially), the sink g_0(phi) times that of (8c)
+       (D6), and the vacuum front moves at U_esc(phi0) (D7); layer and t0
+       must be 0. */
+    double solid_fraction;
+    double restitution;    /* e in (0, 1], which Z needs                     */
+    ew_g0_form g0_form;
 } ew_solver_config;
 
 /* Where and why a run failed (EW_ENONPHYS) and what it cost. */

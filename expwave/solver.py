@@ -47,7 +47,7 @@ from ._validate import (as_choice, as_count, as_real, as_real_array, as_real_sca
                         check_gamma, check_range)
 
 __all__ = ["Solution", "simulate", "load", "head_time", "terminal_remainder", "DEFAULT_CELLS", "GRADING",
-           "INITIALS", "GRAVITY_RANGE",
+           "INITIALS", "GRAVITY_RANGE", "DENSE_GRADING",
            "DUAL_ENERGY", "TAU_TERMINAL", "RTOL_RANGE", "RTOL_MAX_CELL_UPDATES",
            "PROGRESS_CELL_UPDATES"]
 
@@ -64,6 +64,9 @@ _DEFAULTS = _core.SOLVER_DEFAULTS
 
 #: Exponent q of the graded mesh h_i = H (i/N)^q.
 GRADING = _DEFAULTS["grading"]
+#: The grading that replaces the default GRADING for the dense gas
+#: (solid_fraction > 0; docs/solver.md, "The dense gas").
+DENSE_GRADING = _core.SOLVER_DENSE_GRADING
 
 #: Threshold eta of the dual-energy switch: a cell whose internal energy
 #: after the conservative update is below eta w^2 (w the largest speed of
@@ -214,6 +217,12 @@ class Solution(Run, format="expwave.Solution/1"):
     rtol
         only with ``rtol``: ``{"rtol", "cells", "runs"}``, the resolution
         chosen and the cells of every run made to choose it.
+    solid_fraction, sound_speed, escape_speed, pressure0
+        only for the dense gas (``solid_fraction`` > 0): phi0, and the
+        initial sound speed c(phi0), the front's speed U_esc(phi0) and the
+        initial pressure Z(phi0) in the units of (7) (a_0 and P_0 of the
+        dilute gas at T_0), from the closure (``docs/solver.md``, "The
+        dense gas").
     """
 
     t: np.ndarray
@@ -413,6 +422,9 @@ class _Options:
     mirror: bool = True         # a free layer as a mirrored wall layer of L/2
     gravity: float = 0.0
     initial: str = "uniform"
+    solid_fraction: float = 0.0  # 0: the dilute gas of (8)
+    restitution: float = 1.0     # e, for the dense gas's pressure
+    g0_form: str = "carnahan-starling"
 
     @property
     def mirrored(self) -> bool:
@@ -430,6 +442,8 @@ class _Options:
         kw["bottom"] = _core.SOLVER_BOTTOMS["wall" if self.mirrored else self.bottom]
         if self.gravity > 0 or self.initial != "uniform":
             kw.update(gravity=self.gravity, initial=_core.SOLVER_INITIALS[self.initial])
+        kw.update(solid_fraction=self.solid_fraction, restitution=self.restitution,
+                  g0_form=_core.G0_FORMS[self.g0_form])
         return kw
 
     def params(self) -> dict:
@@ -442,6 +456,9 @@ class _Options:
             p.update(layer=self.layer, bottom=self.bottom)
         if self.gravity > 0 or self.initial != "uniform":
             p.update(gravity=self.gravity, initial=self.initial)
+        if self.solid_fraction > 0:
+            p.update(solid_fraction=self.solid_fraction, e=self.restitution,
+                     g0_form=self.g0_form)
         p["version"] = _core.version
         return p
 
@@ -683,7 +700,7 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
              buffer=_DEFAULTS["buffer"], max_steps=_DEFAULTS["max_steps"],
              dual_energy=DUAL_ENERGY, rtol=None, layer=None, bottom="wall",
              max_cell_updates=None, gravity=0.0, initial="uniform",
-             solid_fraction=None) -> Solution:
+             solid_fraction=None, e=None, g0_form="carnahan-starling") -> Solution:
     """Solve the model equations (8) from the initial discontinuity.
 
     The gas at rest (rho = 1, u = 0, P = 1) fills h > 0 at t = 0; vacuum
@@ -741,6 +758,34 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         to 3.3 times the true count): > 0, ``math.inf`` for no limit.  None
         (default): :data:`RTOL_MAX_CELL_UPDATES` with ``rtol``, no limit
         with ``cells``.  Beyond it: ValueError, before the run.
+    solid_fraction : float, optional, keyword-only
+        None or 0 (default): the dilute gas of the paper's (8), bit for bit.
+        phi0 in (0, :data:`expwave.SOLID_FRACTION_MAX`) = (0, 0.64): the
+        dense (Enskog) gas of ``docs/closure.md``, "The dense gas", at the
+        initial solid fraction phi0 (``docs/solver.md``, "The dense gas"):
+        pressure rho T Z(phi) with phi = phi0 rho, sink g_0(phi) times that
+        of (8c).  The units stay those of (7) with a_0 the *dilute* gas's
+        sound speed at the initial temperature, so the initial pressure is
+        Z(phi0) and the head moves at the dense sound speed c(phi0)
+        (``info["sound_speed"]``; ``info["escape_speed"]`` is the front's
+        speed U_esc(phi0), ``info["pressure0"]`` Z(phi0)).  The half space
+        from the discontinuity only (no ``layer``, ``t0`` = 0): finite
+        layers, and so gravity, are dilute for now; there ``rho_max`` times
+        the layer's solid fraction reaching 0.64 marks where spheres could
+        not pack.  Output times whose largest density reaches random close
+        packing (rho phi0 >= 0.64) are listed in ``info["close_packed"]``
+        with a :class:`DensityWarning`.
+    e : float, optional, keyword-only
+        Normal restitution in (0, 1], which the dense pressure needs and
+        (gamma, delta) do not carry: taken from the Coefficients in
+        ``simulate(c, t, solid_fraction=phi0)``; required with
+        ``simulate(gamma, delta, t, solid_fraction=phi0, e=...)``; unused
+        for the dilute gas.
+    g0_form : {"carnahan-starling", "torquato"}, keyword-only
+        The contact value g_0 of the dense gas (:func:`expwave.g0`).
+        The dense gas takes the mesh grading :data:`DENSE_GRADING` (2)
+        where ``grading`` is left at its default :data:`GRADING` (2.5),
+        which failed at phi0 >= 0.3 (``docs/solver.md``).
     layer : float, optional, keyword-only
         None (default): the half space h > 0 of the paper.  A mass L in
         (0, 1e6] (units of h, monolayers): a finite layer 0 < h < L, with
@@ -770,12 +815,6 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         "hydrostatic", the isothermal layer (T = 1) with P = gamma g h;
         "isentropic", P = gamma g h with P/rho^gamma constant and T = 1 at
         the floor.  The hydrostatic states need gravity > 0 and a wall.
-    solid_fraction : float, optional, keyword-only
-        The solid fraction phi of the gas at rho = 1, in (0, 0.64): the
-        output times whose largest density reaches random close packing
-        (rho phi >= 0.64, which the dilute model does not prevent, for
-        example near a floor in gravity) are listed in
-        ``info["close_packed"]`` and a :class:`DensityWarning` is issued.
     order : {1, 2}
         1: donor cell; 2 (default): MUSCL-Hancock with the MC limiter.
     mesh : {"graded", "uniform"}
@@ -825,21 +864,21 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
     KeyboardInterrupt
         On Ctrl-C, within about 0.1 s.
     """
-    gamma, delta, t = _physics_arguments(gamma, delta, t)
+    gamma, delta, t, e_c = _physics_arguments(gamma, delta, t)
     tol = _rtol_argument(rtol, cells)
     budget = _budget_argument(max_cell_updates, tol)
     o = _parse_options(gamma, delta, t, cells, order, mesh, cfl, t0, limiter, riemann,
                        grading, buffer, max_steps, dual_energy)
     o = _layer_arguments(layer, bottom, o)
     o = _gravity_arguments(gravity, initial, o)
-    phi = _solid_fraction_argument(solid_fraction)
+    o = _dense_arguments(solid_fraction, e, e_c, g0_form, o)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     if tol is not None:
         sol = _simulate_rtol(o, tol, progress, callback, budget)
     else:
         sol = _simulate_options(o, progress, callback, budget)
-    return _flag_packing(sol, phi)
+    return _flag_packing(sol, o.solid_fraction or None)
 
 
 def _rtol_argument(rtol, cells) -> Optional[float]:
@@ -985,6 +1024,8 @@ def _simulate_options(o: _Options, progress, callback, budget: float = math.inf)
     show = cost > PROGRESS_CELL_UPDATES if progress is None else bool(progress)
     frames, info = _run(run, show, callback)
     info = dict(info, cost_estimate=cost)
+    if o.solid_fraction > 0:
+        info.update(_dense_info(o))
     if idx is not None:
         info["terminal"] = _terminal_check(o, run, frames, t_cap)
         frames = [_terminal_frame(frames[j], float(tk), o, t_cap)
@@ -1069,15 +1110,6 @@ def _gravity_arguments(gravity, initial, o: _Options) -> _Options:
     return replace(o, gravity=g, initial=init)
 
 
-def _solid_fraction_argument(phi) -> Optional[float]:
-    """None, or the solid fraction of the undisturbed gas in
-    (0, SOLID_FRACTION_MAX)."""
-    if phi is None:
-        return None
-    return as_real(phi, "solid_fraction", 0.0, _core.SOLID_FRACTION_MAX,
-                   lo_open=True, hi_open=True)
-
-
 def _flag_packing(sol: Solution, phi: Optional[float]) -> Solution:
     """With the solid fraction phi of the gas at rho = 1: the output times
     whose largest density exceeds random close packing, rho phi >=
@@ -1127,7 +1159,59 @@ def _physics_arguments(gamma, delta, t):
             raise ValueError("simulate: the Coefficients must be scalar (one closure), "
                              f"got gamma of shape {np.shape(c.gamma)}")
         gamma, delta = c.gamma, c.delta
+        if delta is None or t is None:
+            raise TypeError("simulate: t is required")
+        phi = getattr(c, "solid_fraction", None)      # a DenseCoefficients
+        return gamma, delta, t, (float(c.e), None if phi is None else float(phi))
     if delta is None or t is None:
         raise TypeError("simulate: delta and t are required (or pass a Coefficients "
                         "and t)")
-    return gamma, delta, t
+    return gamma, delta, t, (None, None)
+
+
+def _dense_arguments(solid_fraction, e, from_c, g0_form, o: _Options) -> _Options:
+    """solid_fraction (None or phi0 in [0, SOLID_FRACTION_MAX), or that of a
+    DenseCoefficients), e (from the Coefficients, or given) and g0_form; the
+    range is the core's."""
+    e_c, phi_c = from_c
+    if phi_c is not None:
+        if solid_fraction is not None:
+            raise TypeError("simulate: give the solid fraction either through the "
+                            "DenseCoefficients or as solid_fraction=, not both")
+        solid_fraction = phi_c
+    if e is not None and e_c is not None:
+        raise TypeError("simulate: give e either through the Coefficients or as e=, "
+                        "not both")
+    if solid_fraction is None:
+        return o
+    phi = as_real(solid_fraction, "solid_fraction", 0.0, _core.SOLID_FRACTION_MAX,
+                  hi_open=True)
+    if phi == 0.0:
+        return o
+    if not isinstance(g0_form, str) or g0_form not in _core.G0_FORMS:
+        raise ValueError(f"g0_form must be one of {sorted(_core.G0_FORMS)}, got "
+                         f"{g0_form!r}")
+    if e is None and e_c is None:
+        raise TypeError("simulate: the dense gas (solid_fraction > 0) needs the "
+                        "restitution e: pass a Coefficients or e=")
+    rest = e_c if e is None else as_real(e, "e", 0.0, 1.0, lo_open=True)
+    if o.layer > 0:
+        raise ValueError("layer: the dense gas (solid_fraction > 0) is solved for the "
+                         "half space only (layer=None)")
+    if o.t0 != 0.0:
+        raise ValueError("t0 must be 0 for the dense gas (solid_fraction > 0): the "
+                         "start from (13) is the dilute gas's")
+    grading = DENSE_GRADING if o.grading == GRADING else o.grading
+    return replace(o, solid_fraction=phi, restitution=rest, g0_form=g0_form,
+                   grading=grading)
+
+
+def _dense_info(o: _Options) -> dict:
+    """The dense gas's initial sound speed, escape speed and pressure in the
+    units of (7), from the closure (closure/dense.c)."""
+    from .dense import dense_eos, dense_escape_speed
+    q = dense_eos(o.solid_fraction, 1.0, o.restitution, o.gamma, o.g0_form)
+    return {"solid_fraction": o.solid_fraction, "sound_speed": float(q.c),
+            "pressure0": float(q.P),
+            "escape_speed": float(dense_escape_speed(o.solid_fraction, o.restitution,
+                                                     o.gamma, o.g0_form))}

@@ -168,21 +168,17 @@ def test_collapse_is_flagged_and_stops_the_run():
     assert np.array_equal(s.u[1], s.u[2]) and s.kinetic[1] == s.kinetic[2]
 
 
-def test_close_packing_is_flagged():
-    """With the gas's solid fraction, output times whose density exceeds
-    random close packing (rho phi >= 0.64) are listed and warned about."""
+def test_close_packing_shows_in_rho_max_and_layers_are_dilute():
+    """A collapsing dilute layer passes random close packing long before it
+    stops: rho_max times a solid fraction of 0.3 reaches 0.64 by t = 2.  The
+    dense gas, which would model it, is not yet available for layers: a
+    solid fraction with a layer is refused, naming the layer."""
     c = ew.coefficients(0.9)
-    t = [0.5, 2.0]
-    with pytest.warns(ew.DensityWarning, match="close packing"):
-        s = ew.simulate(c, t, layer=10.0, cells=32, gravity=1.0, solid_fraction=0.3)
-    cp = s.info["close_packed"]
-    assert cp["rho_limit"] == pytest.approx(_core.SOLID_FRACTION_MAX / 0.3)
-    assert cp["t"] == [tk for tk, r in zip(t, s.rho_max) if r >= cp["rho_limit"]]
-    assert cp["t"] and s.rho_max[0] < cp["rho_limit"]
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        s = ew.simulate(c, t, layer=10.0, cells=32, gravity=1.0, solid_fraction=0.01)
-    assert s.info["close_packed"]["t"] == []
+    s = ew.simulate(c, [0.5, 2.0], layer=10.0, cells=32, gravity=1.0)
+    limit = _core.SOLID_FRACTION_MAX / 0.3
+    assert s.rho_max[0] < limit <= s.rho_max[1]
+    with pytest.raises(ValueError, match="layer"):
+        ew.simulate(c, [0.5], layer=10.0, cells=32, gravity=1.0, solid_fraction=0.3)
 
 
 @pytest.mark.parametrize("kw, match", [
@@ -194,7 +190,6 @@ def test_close_packing_is_flagged():
     ({"initial": "hydrostatic", "gravity": 0.1, "bottom": "vacuum"}, "floor"),
     ({"initial": "warm", "gravity": 0.1}, "initial"),
     ({"gravity": 0.1, "solid_fraction": 0.7}, "solid_fraction"),
-    ({"gravity": 0.1, "solid_fraction": 0.0}, "solid_fraction"),
 ])
 def test_bad_gravity_input(kw, match):
     with pytest.raises(ValueError, match=match):

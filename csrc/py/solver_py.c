@@ -3,7 +3,8 @@
  *
  * _core.solve(gamma, delta, t, *, cells, order, mesh, grading, cfl, limiter,
  *             riemann, dual_energy, t0, buffer, max_steps, monitor, interval,
- *             layer, bottom, gravity, initial)
+ *             layer, bottom, gravity, initial, solid_fraction, restitution,
+ *             g0_form)
  *     -> (frames, info)
  * The options are keyword-only; those not given take the defaults of
  * ew_solver_config_init.  The settings (SOLVER_DEFAULTS, SOLVER_MESHES,
@@ -100,11 +101,12 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
                              "grading", "cfl", "limiter", "riemann",
                              "dual_energy", "t0", "buffer", "max_steps",
                              "monitor", "interval", "layer", "bottom",
-                             "gravity", "initial", NULL};
+                             "gravity", "initial", "solid_fraction", "restitution",
+                             "g0_form", NULL};
     double gamma, delta;
     PyObject *t_obj;
     Py_ssize_t cells = 0, buffer, max_steps = 0;
-    int mesh, limiter, riemann, bottom, initial;
+    int mesh, limiter, riemann, bottom, initial, g0_form;
     ew_solver_config d;
 
     ew_solver_config_init(&d, NAN, NAN);
@@ -114,14 +116,17 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     riemann = (int)d.riemann;
     bottom = (int)d.bottom;
     initial = (int)d.initial;
+    g0_form = (int)d.g0_form;
     *monitor = Py_None;
     *interval = 0.05;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddidi", kwlist,
-                                     &gamma, &delta, &t_obj, &cells, &d.order,
-                                     &mesh, &d.grading, &d.cfl, &limiter,
-                                     &riemann, &d.dual_energy, &d.t0, &buffer,
-                                     &max_steps, monitor, interval, &d.layer,
-                                     &bottom, &d.gravity, &initial))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddididdi",
+                                     kwlist, &gamma, &delta, &t_obj, &cells,
+                                     &d.order, &mesh, &d.grading, &d.cfl,
+                                     &limiter, &riemann, &d.dual_energy, &d.t0,
+                                     &buffer, &max_steps, monitor, interval,
+                                     &d.layer, &bottom, &d.gravity, &initial,
+                                     &d.solid_fraction, &d.restitution,
+                                     &g0_form))
         return -1;
     if (*monitor != Py_None && !PyCallable_Check(*monitor)) {
         PyErr_SetString(PyExc_TypeError, "solve: monitor must be callable or None");
@@ -144,6 +149,7 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     c->riemann = (ew_solver_riemann)riemann;
     c->bottom = (ew_solver_bottom)bottom;
     c->initial = (ew_solver_initial)initial;
+    c->g0_form = (ew_g0_form)g0_form;
     c->buffer = (size_t)buffer;
     c->max_steps = (size_t)max_steps;
     return 0;
@@ -481,6 +487,8 @@ add_settings_impl(PyObject *m)
             || PyModule_AddObject(m, "SOLVER_GRAVITY_RANGE",
                                   Py_BuildValue("(dd)", 0.0,
                                                 EW_SOLVER_GRAVITY_MAX)) < 0
+            || PyModule_AddObject(m, "SOLVER_DENSE_GRADING",
+                                  PyFloat_FromDouble(EW_SOLVER_DENSE_GRADING)) < 0
             || PyModule_AddObject(m, "SOLVER_GRADED_TAU",
                                   PyFloat_FromDouble(EW_SOLVER_GRADED_TAU)) < 0
             || PyModule_AddObject(m, "SOLVER_RTOL_RANGE",

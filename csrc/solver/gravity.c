@@ -186,11 +186,11 @@ ew_sv_gravity_step(ew_solver_workspace *w, double dt)
     ew_sv_run *r = &w->run;
 
     if (!p->grav_on) {
-        s->uf_t = s->uf_mid = -p->esc;
+        s->uf_t = s->uf_mid = -p->U;
         return;
     }
-    s->uf_t = -p->esc + p->grav * r->t;
-    s->uf_mid = -p->esc + p->grav * (r->t + 0.5 * dt);
+    s->uf_t = -p->U + p->grav * r->t;
+    s->uf_mid = -p->U + p->grav * (r->t + 0.5 * dt);
     /* the edge needs the fan over cell 0 (the driver's test counts the
        whole layer as disturbed) and a top that still leaves the gas */
     s->edge = s->edge && !r->edge_off

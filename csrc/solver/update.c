@@ -47,6 +47,9 @@
  * (negative when it adds) is kept per cell in fix[] and reported in the
  * budget as `entropy_fix`.  eta = 0 switches the mechanism off.
  * Measurements: docs/verification.md, "Measurement history".
+ *
+ * The dense gas (params.dense): P and C from the Enskog equation of state
+ * and the isentropic value from its entropy (D4), in solver/eos.c.
  */
 #include <math.h>
 
@@ -72,7 +75,9 @@ dual_energy_impl(const ew_sv_params *p, double e_cons, double e_old,
         return e_cons;
     /* Step 2. Isentropic at fixed mass: P V^gamma constant, so
        e V^(gamma-1) constant. */
-    eS = e_old * pow(V_old / V_new, p->gm1);
+    eS = p->dense
+         ? ew_sv_eos_entropy_e(p, ew_sv_eos_entropy(p, e_old, V_old), V_new)
+         : e_old * pow(V_old / V_new, p->gm1);
     *fix = e_cons - eS;
     return eS;
 }
@@ -128,6 +133,14 @@ update_cell_impl(const ew_sv_params *p, double k, double V, double u0,
     return physical_impl(Vn, en, c->u);
 }
 
+/* The dense gas: P and C of the new state from its equation of state
+   (solver/eos.c), in place of the dilute ones of update_cell_impl. */
+static void
+dense_state_impl(const ew_sv_params *p, cell_state *c)
+{
+    ew_sv_eos_state(p, c->rho, c->e, &c->P, &c->C);
+}
+
 /* Update cell i of s in place (Vn, un, en, rho, P, C, fix). */
 static inline int
 update_store_impl(double *restrict Vn, double *restrict un,
@@ -154,8 +167,39 @@ update_cell_at_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
     int ok = update_cell_impl(p, dt * s->idh[i], s->V[i], s->u[i], s->e[i],
                               s->us + i, s->ps + i, s->pu + i, i == 0,
                               p->grav * dt, &c);
+    if (p->dense)
+        dense_state_impl(p, &c);
     return update_store_impl(s->Vn, s->un, s->en, s->rho, s->P, s->C, s->fix,
                              i, ok, &c);
+}
+
+/* ew_sv_update for the dense gas: the same loop, with the state of
+   dense_state_impl. */
+static int
+update_dense_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
+                  double *fix_sum, size_t *fix_cells)
+{
+    const size_t n = s->n;
+    double sum = 0.0;
+    size_t i, m = 0;
+    int bad = 0;
+
+    for (i = 0; i < n; i++) {
+        cell_state c;
+        int ok = update_cell_impl(p, dt * s->idh[i], s->V[i], s->u[i], s->e[i],
+                                  s->us + i, s->ps + i, s->pu + i, i == 0, 0.0,
+                                  &c);          /* no gravity in the dense gas */
+        dense_state_impl(p, &c);
+        bad |= !update_store_impl(s->Vn, s->un, s->en, s->rho, s->P, s->C,
+                                  s->fix, i, ok, &c);
+        if (c.fix != 0.0) {
+            sum += c.fix * s->dh[i];
+            m++;
+        }
+    }
+    *fix_sum = sum;
+    *fix_cells = m;
+    return bad;
 }
 
 int
@@ -180,6 +224,8 @@ ew_sv_update(ew_sv_state *s, const ew_sv_params *p, double dt,
     size_t i, m = 0;
     int bad = 0;
 
+    if (p->dense)
+        return update_dense_impl(s, p, dt, fix_sum, fix_cells);
     for (i = 0; i < n; i++) {
         cell_state c;
         int ok = update_cell_impl(p, dt * idh[i], V[i], u[i], e[i], us + i,
@@ -219,8 +265,14 @@ cell_ok_impl(const ew_sv_state *s, size_t i)
 }
 
 /* Donor-cell states of face f from the pre-update cells f-1 and f. */
+static double
+donor_impedance_impl(const ew_sv_params *p, double r, double P)
+{
+    return p->dense ? ew_sv_eos_impedance(p, r, P) : sqrt(r * P);
+}
+
 static void
-donor_face_impl(ew_sv_state *s, size_t f)
+donor_face_impl(ew_sv_state *s, const ew_sv_params *p, size_t f)
 {
     if (f > 0) {
         size_t i = f - 1;
@@ -228,14 +280,14 @@ donor_face_impl(ew_sv_state *s, size_t f)
         s->rL[f] = r;
         s->uL[f] = s->u[i];
         s->PL[f] = s->Pf[i];
-        s->cL[f] = sqrt(r * s->Pf[i]);
+        s->cL[f] = donor_impedance_impl(p, r, s->Pf[i]);
     }
     if (f < s->n) {
         double r = 1.0 / s->V[f];
         s->rR[f] = r;
         s->uR[f] = s->u[f];
         s->PR[f] = s->Pf[f];
-        s->cR[f] = sqrt(r * s->Pf[f]);
+        s->cR[f] = donor_impedance_impl(p, r, s->Pf[f]);
     }
 }
 
@@ -262,7 +314,7 @@ ew_sv_update_repair(ew_sv_state *s, const ew_sv_params *p,
                 continue;
             any = 1;
             for (f = i; f <= i + 1; f++) {
-                donor_face_impl(s, f);
+                donor_face_impl(s, p, f);
                 ew_sv_gravity_donor_face(s, p, f);
                 if (f == 0 || f == n) {
                     ew_sv_boundary_fluxes(s, p, Pinf);
@@ -314,6 +366,8 @@ ew_sv_cfl_max(const ew_sv_state *s, const ew_sv_params *p, size_t i0,
     double m = 0.0;
     size_t i;
 
+    if (p->dense)
+        return ew_sv_eos_cfl_max(s, p, i0, i1);    /* solver/eos.c */
     /* The hydro step sees the state after the first half of the sink, in
        which C falls to C/(1 + delta C dt/2).  The condition
        C_mid dt <= dh is dt C (1/dh - delta/2) <= 1: the largest of

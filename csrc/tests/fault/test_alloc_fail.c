@@ -545,7 +545,7 @@ main(void)
 {
     ew_test_state t = {"test_alloc_fail", 0, 0};
     static const int energy = 1, momentum = 0;
-    solver_ctx sc0, sc1, sc2;
+    solver_ctx sc0, sc1, sc2, sc3;
     dsmc_ctx dw = {EW_DSMC_WALL, 0, 0}, dv = {EW_DSMC_VACUUM, 0, 0};
     dsmc_ctx db = {EW_DSMC_BOX, 0, 0}, dh = {EW_DSMC_WALL, 1, 0};
     dsmc_ctx dp = {EW_DSMC_PLATE, 0, 0};
@@ -560,6 +560,9 @@ main(void)
     sc2.cfg.layer = 5.0;
     sc2.cfg.gravity = 0.4;
     sc2.cfg.initial = EW_INITIAL_HYDROSTATIC;
+    solver_ctx_init(&sc3, 0.0);      /* the dense gas (solver/eos.c) */
+    sc3.cfg.solid_fraction = 0.3;
+    sc3.cfg.restitution = 0.9;
     const entry entries[] = {
         {"ew_coefficients_compute", run_closure, NULL, NULL, NULL},
         {"pointwise kernels", run_kernels, NULL, NULL, NULL},
@@ -578,6 +581,9 @@ main(void)
         {"ew_solver_geometry_init", run_solver_geometry, &sc1, NULL, NULL},
         {"ew_solver_alloc (gravity)", run_solver_alloc, &sc2, NULL, NULL},
         {"ew_solver_run (gravity)", run_solver_run, &sc2, solver_setup, solver_teardown},
+        {"ew_solver_alloc (dense)", run_solver_alloc, &sc3, NULL, NULL},
+        {"ew_solver_advance (dense)", run_solver_advance, &sc3, solver_setup,
+         solver_teardown},
         {"ew_dsmc_run (wall)", run_dsmc_run, &dw, NULL, NULL},
         {"ew_dsmc_run (vacuum)", run_dsmc_run, &dv, NULL, NULL},
         {"ew_dsmc_run (box)", run_dsmc_run, &db, NULL, NULL},
