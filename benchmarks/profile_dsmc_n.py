@@ -3,7 +3,7 @@
 Runs ``dsmc(0.9, t=[T], particles=n, replicas=1, threads=1, timers=True)``
 for each n given (default 1e4, 1e5, 4e5) and prints, per run, the
 collisions, CPU seconds, collisions per CPU second and the share of each
-timed phase (move, sort, cells, collide; the rest is output and bookkeeping).
+timed phase (move, sort, gather into sorted order, cells, collide; the rest is output and bookkeeping).
 Repeats interleave the particle counts; medians are printed, and the ratio
 to the smallest n of the same repeat.
 
@@ -27,7 +27,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
 import expwave as ew  # noqa: E402
 from expwave import _core  # noqa: E402
 
-PHASES = ("move", "sort", "cells", "collide")
+PHASES = ("move", "sort", "gather", "cells", "collide")
 
 
 def one_run(n, t_end, seed):

@@ -173,7 +173,7 @@ class ParticleSolution(Run, format=_FORMAT):
 
     Cost: ``collisions`` and ``seconds`` (collisions and CPU seconds in
     each output interval, summed over replicas), ``profile`` (CPU seconds
-    by phase: move, sort, cells, collide, summed over the run and
+    by phase: move, sort, gather, cells, collide, summed over the run and
     replicas), ``samples`` (per-replica diagnostics, replicas x outputs).
     Run: ``params`` (every input, the resolved seed and the column).
     """
@@ -733,7 +733,8 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
     prof = {name: [] for name in _PROFILES}
     samp = {name: [] for name in _SCALARS}
     coll, secs, pot = [], [], []
-    totals = {"move": 0.0, "sort": 0.0, "cells": 0.0, "collide": 0.0, "total": 0.0}
+    totals = {"move": 0.0, "sort": 0.0, "gather": 0.0, "cells": 0.0, "collide": 0.0,
+              "total": 0.0}
     for frames in runs:
         rows = {name: [] for name in _PROFILES}
         for name in _SCALARS:
@@ -769,6 +770,7 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
         last = frames[-1]
         totals["move"] += last["t_move"]
         totals["sort"] += last["t_sort"]
+        totals["gather"] += last["t_gather"]
         totals["cells"] += last["t_cells"]
         totals["collide"] += last["t_collide"]
         totals["total"] += last["seconds"]

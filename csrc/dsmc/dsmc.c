@@ -399,9 +399,10 @@ ew_dsmc_expansion_step_(ew_dsmc_workspace *s, double dt)
     move_impl(s, 0.5 * dt);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_move += t1 - t0; t0 = t1; }
     s->moves += ew_dsmc_sort_keys_(s->key, s->n);
+    if (timers) { t1 = dsmc_cpu_seconds(); s->t_sort += t1 - t0; t0 = t1; }
     if (s->steps % DSMC_REORDER == DSMC_REORDER - 1)
         reorder_impl(s);
-    if (timers) { t1 = dsmc_cpu_seconds(); s->t_sort += t1 - t0; t0 = t1; }
+    if (timers) { t1 = dsmc_cpu_seconds(); s->t_gather += t1 - t0; t0 = t1; }
     ncell = cells_impl(s, dt);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_cells += t1 - t0; t0 = t1; }
     collide_impl(s, ncell);
@@ -508,4 +509,5 @@ ew_dsmc_expansion_frame_(ew_dsmc_workspace *s, ew_dsmc_frame *f)
     f->t_cells = s->t_cells;
     f->t_collide = s->t_collide;
     f->t_move = s->t_move;
+    f->t_gather = s->t_gather;
 }

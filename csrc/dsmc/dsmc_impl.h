@@ -202,7 +202,7 @@ struct ew_dsmc_workspace {
     double t, dissipated, wall_impulse, p0;
     size_t collisions, candidates, steps, last_monitor, moves, frames;
     double nu_max;                 /* largest cell collision frequency    */
-    double cpu0, t_sort, t_cells, t_collide, t_move;
+    double cpu0, t_sort, t_cells, t_collide, t_move, t_gather;
     /* the homogeneous box */
     dsmc_moments m;                /* at the current time                 */
     double lost, maxwell;          /* per unit mass, summed over the run  */

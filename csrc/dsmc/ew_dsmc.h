@@ -146,6 +146,7 @@ typedef struct {
     size_t sort_moves;      /* element moves of the sort so far           */
     double seconds;         /* CPU time so far                            */
     double t_sort, t_cells, t_collide, t_move; /* CPU seconds by phase    */
+    double t_gather;        /* of which in sorted order (not in t_sort)  */
 } ew_dsmc_frame;
 
 /* One output time of the homogeneous box. */

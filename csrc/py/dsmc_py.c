@@ -65,6 +65,7 @@ dsmc_output(const ew_dsmc_frame *f, void *vctx)
            || ew_py_set_item(d, "t_cells", PyFloat_FromDouble(f->t_cells)) < 0
            || ew_py_set_item(d, "t_collide", PyFloat_FromDouble(f->t_collide)) < 0
            || ew_py_set_item(d, "t_move", PyFloat_FromDouble(f->t_move)) < 0
+           || ew_py_set_item(d, "t_gather", PyFloat_FromDouble(f->t_gather)) < 0
            || PyList_Append(ctx->frames, d) < 0;
     Py_XDECREF(d);
     PyGILState_Release(g);
