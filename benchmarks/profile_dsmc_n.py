@@ -61,11 +61,11 @@ def main(argv=None):
             rows[n].append(one_run(n, a.t, seed=100 + r))
             c, sec, pr = rows[n][-1]
             print(f"# repeat {r}: n = {n}, {c} collisions, {sec:.3f} s, "
-                  f"{pr['moves']} sort moves in {pr['steps']} steps", flush=True)
+                  f"{pr['moves']} ranks moved in {pr['steps']} steps", flush=True)
     base = None
     print(f"t = {a.t}, e = 0.9 smooth, medians of {a.repeats} interleaved repeats")
     print(f"{'n':>9} {'collisions':>11} {'cpu s':>7} {'coll/s':>9} {'ratio':>6} "
-          + " ".join(f"{p:>7}" for p in PHASES) + "   other  steps  moves/(n step)")
+          + " ".join(f"{p:>7}" for p in PHASES) + "   other  steps  ranks/(n step)")
     for n, rr in rows.items():
         rate = np.array([c / s for c, s, _ in rr])
         if base is None:

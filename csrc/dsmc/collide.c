@@ -43,7 +43,7 @@ ew_dsmc_collide(const ew_dsmc_rule *rule, const double n[3],
 }
 
 size_t
-ew_dsmc_pairs_(ew_dsmc_workspace *w, const dsmc_key *key, size_t i0, size_t k,
+ew_dsmc_pairs_(ew_dsmc_workspace *w, const uint32_t *id, size_t i0, size_t k,
                size_t mc, double gmax, double *lost)
 {
     double *vx = w->vx, *vy = w->vy, *vz = w->vz;
@@ -57,9 +57,12 @@ ew_dsmc_pairs_(ew_dsmc_workspace *w, const dsmc_key *key, size_t i0, size_t k,
         double g[3], g2, u, nrm[3], inv;
         if (b >= a)
             b++;
-        if (key != NULL) {
-            a = key[i0 + a].id;
-            b = key[i0 + b].id;
+        if (id != NULL) {
+            a = id[i0 + a];
+            b = id[i0 + b];
+        } else {
+            a += i0;
+            b += i0;
         }
         g[0] = vx[a] - vx[b];
         g[1] = vy[a] - vy[b];

@@ -4,8 +4,9 @@
  *
  * Method (docs/dsmc.md):
  *   - particles of mass w = mass/particles (units of h) on a line x, with
- *     3-D velocities v and surface velocities W, structure of arrays, kept
- *     sorted by x;
+ *     3-D velocities v and surface velocities W, structure of arrays, put
+ *     in the order of x after each move (an O(n) sort, sort.c, and a gather
+ *     of every array), so that the particles of a cell are contiguous;
  *   - each step: move dt/2, sort, collide in cells of Nc consecutive
  *     particles (a random first-cell size so that cell edges do not stay
  *     with particles), move dt/2 (the symmetric split removes the
@@ -28,9 +29,6 @@
 
 #include <stdlib.h>
 #include <string.h>
-
-/* steps between gathers of the velocities into the sorted order */
-#define DSMC_REORDER 8
 
 size_t
 ew_dsmc_nbins_(size_t n, size_t nb)
@@ -99,16 +97,14 @@ static void
 move_gravity_impl(ew_dsmc_workspace *s, double dt)
 {
     size_t i, n = s->n;
-    dsmc_key *key = s->key;
-    double *vx = s->vx, g = s->c.gravity, L = s->L, imp = 0.0;
+    double *x = s->x, *vx = s->vx, g = s->c.gravity, L = s->L, imp = 0.0;
     for (i = 0; i < n; i++) {
-        uint32_t q = key[i].id;
-        double x1 = key[i].x + dt * (vx[q] + 0.5 * g * dt);   /* ew_dsmc_fall_'s */
+        double x1 = x[i] + dt * (vx[i] + 0.5 * g * dt);   /* ew_dsmc_fall_'s */
         if (s->wall && x1 > L) {
-            imp += ew_dsmc_fall_(&key[i].x, &vx[q], g, dt, L, 1);
+            imp += ew_dsmc_fall_(&x[i], &vx[i], g, dt, L, 1);
         } else {
-            key[i].x = x1;
-            vx[q] += g * dt;
+            x[i] = x1;
+            vx[i] += g * dt;
         }
     }
     s->wall_impulse += s->w * imp;
@@ -120,122 +116,110 @@ static void
 move_impl(ew_dsmc_workspace *s, double dt)
 {
     size_t i, n = s->n;
-    dsmc_key *key = s->key;
-    double *vx = s->vx, L = s->L, imp = 0.0;
+    double *x = s->x, *vx = s->vx, L = s->L, imp = 0.0;
     if (s->c.gravity > 0.0) {
         move_gravity_impl(s, dt);
         return;
     }
     if (!s->wall) {
         for (i = 0; i < n; i++)
-            key[i].x += vx[key[i].id] * dt;
+            x[i] += vx[i] * dt;
         return;
     }
     for (i = 0; i < n; i++) {
-        uint32_t q = key[i].id;
-        double xi = key[i].x + vx[q] * dt;
+        double xi = x[i] + vx[i] * dt;
         if (xi > L) {
             xi = 2.0 * L - xi;
-            imp += 2.0 * vx[q];
-            vx[q] = -vx[q];
+            imp += 2.0 * vx[i];
+            vx[i] = -vx[i];
         } else if (xi < 0.0 && s->box) {
             xi = -xi;
-            imp += 2.0 * vx[q];
-            vx[q] = -vx[q];
+            imp += 2.0 * vx[i];
+            vx[i] = -vx[i];
         }
-        key[i].x = xi;
+        x[i] = xi;
     }
     s->wall_impulse += s->w * imp;
 }
 
-/* Put the velocity arrays in the sorted order (ids become 0..n-1). */
+/* The order of the positions (ew_dsmc_sort_): the word buffer that holds
+   it becomes s->perm, the other s->spare. */
 static void
-reorder_impl(ew_dsmc_workspace *s)
+sort_impl(ew_dsmc_workspace *s)
+{
+    uint64_t *r = ew_dsmc_sort_(s->x, s->n, s->perm, s->spare);
+    if (r != s->perm) {
+        s->spare = s->perm;
+        s->perm = r;
+    }
+}
+
+/* *arr gathered into the order of s->perm through s->spare, which takes
+   the old array's place; the ranks the particles moved by, sum |i - old
+   index|, if asked (between the inversions and twice the inversions, the
+   moves an insertion sort would make: Diaconis and Graham 1977). */
+static size_t
+gather_impl(ew_dsmc_workspace *s, double **arr, int count)
+{
+    const uint64_t *r = s->perm;
+    const double *src = *arr;
+    double *dst = (double *)(void *)s->spare;
+    size_t i, n = s->n, moved = 0;
+    if (count) {
+        for (i = 0; i < n; i++) {
+            size_t q = (uint32_t)r[i];
+            dst[i] = src[q];
+            moved += q > i ? q - i : i - q;
+        }
+    } else {
+        for (i = 0; i < n; i++)
+            dst[i] = src[(uint32_t)r[i]];
+    }
+    s->spare = (uint64_t *)(void *)*arr;
+    *arr = dst;
+    return moved;
+}
+
+/* Every particle array in the order of s->perm (the surface velocities of
+   smooth spheres stay zero and need none); returns the ranks moved. */
+static size_t
+gather_all_impl(ew_dsmc_workspace *s)
 {
     double **arr[6] = {&s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz};
-    size_t i, n = s->n;
-    dsmc_key *key = s->key;
-    for (int a = 0; a < 6; a++) {
-        double *src = *arr[a], *dst = s->tmp;
-        for (i = 0; i < n; i++)
-            dst[i] = src[key[i].id];
-        *arr[a] = dst;
-        s->tmp = src;
-    }
-    for (i = 0; i < n; i++)
-        key[i].id = (uint32_t)i;
+    size_t moved = gather_impl(s, &s->x, 1);
+    int a, na = s->rule.smooth ? 3 : 6;
+    for (a = 0; a < na; a++)
+        gather_impl(s, arr[a], 0);
+    return moved;
 }
 
-/* coarse buckets of the initial sort: their counters stay in L1 */
-#define DSMC_BUCKETS 4096
-
-/* The bucket of position x among nb equal buckets of [0, L]: monotone in x. */
-static inline size_t
-bucket_impl(double x, double scale, size_t nb)
+void
+ew_dsmc_order_(ew_dsmc_workspace *s)
 {
-    size_t b = (size_t)(x * scale);
-    return b < nb ? b : nb - 1;
+    sort_impl(s);
+    gather_all_impl(s);
 }
 
-/* Coarse bucket b of tmp, [i0, i1), scattered into key[i0, i1) by fine
-   buckets (as many as particles, their counters in cnt), all in cache. */
-static void
-fine_sort_impl(const dsmc_key *tmp, dsmc_key *key, size_t *cnt, size_t i0,
-               size_t i1, double scale, size_t b)
-{
-    const size_t k = i1 - i0;
-    const double fk = (double)k, fb = (double)b;
-    size_t i, f;
-    memset(cnt, 0, (k + 1) * sizeof *cnt);
-    for (i = i0; i < i1; i++)
-        cnt[bucket_impl((tmp[i].x * scale - fb) * fk, 1.0, k) + 1]++;
-    for (f = 0; f < k; f++)
-        cnt[f + 1] += cnt[f];
-    for (i = i0; i < i1; i++)
-        key[i0 + cnt[bucket_impl((tmp[i].x * scale - fb) * fk, 1.0, k)]++] = tmp[i];
-}
-
-/* t = 0: uniform positions on [0, L] (density 1: x = h), sorted: scattered
-   into DSMC_BUCKETS equal buckets (in the velocity block, not yet drawn),
-   each split into as many fine buckets as it has particles, in cache, and
-   a last insertion sort within the fine buckets.  Any sort gives the same
-   state: ids are assigned in the sorted order, so equal positions give
-   equal keys whatever their order.  EW_EINTR if the monitor asks to stop. */
+/* t = 0: uniform positions on [0, L] (density 1: x = h), sorted (the
+   velocities are drawn after, in this order).  EW_EINTR if the monitor
+   asks to stop. */
 ew_status
 ew_dsmc_positions_(ew_dsmc_workspace *s)
 {
-    const size_t n = s->n, nb = DSMC_BUCKETS;
-    const double scale = (double)nb / s->L;
-    dsmc_key *key = s->key, *tmp = (dsmc_key *)(void *)s->mem;
-    size_t *cnt = (size_t *)(void *)(s->mem + 2 * n);      /* n + 1 of them */
-    size_t start[DSMC_BUCKETS + 1], i, b;
+    const size_t n = s->n;
+    size_t i;
 
     for (i = 0; i < n; i++) {
         if ((i & DSMC_POLL_MASK) == 0 && ew_dsmc_poll_(s))
             return EW_EINTR;
-        key[i].x = s->L * dsmc_uniform(&s->rng);
-        key[i].id = 0;
-        key[i].pad = 0;
-    }
-    memset(start, 0, sizeof start);
-    for (i = 0; i < n; i++)
-        start[bucket_impl(key[i].x, scale, nb) + 1]++;
-    for (b = 0; b < nb; b++)
-        start[b + 1] += start[b];
-    if (ew_dsmc_poll_(s))
-        return EW_EINTR;
-    for (i = 0; i < n; i++)
-        tmp[start[bucket_impl(key[i].x, scale, nb)]++] = key[i];
-    for (b = 0; b < nb; b++) {        /* start[b] is now the end of bucket b */
-        if ((b & 63) == 0 && ew_dsmc_poll_(s))
-            return EW_EINTR;
-        fine_sort_impl(tmp, key, cnt, b ? start[b - 1] : 0, start[b], scale, b);
+        s->x[i] = s->L * dsmc_uniform(&s->rng);
     }
     if (ew_dsmc_poll_(s))
         return EW_EINTR;
-    ew_dsmc_sort_keys_(key, n);
-    for (i = 0; i < n; i++)
-        key[i].id = (uint32_t)i;
+    sort_impl(s);
+    gather_impl(s, &s->x, 0);
+    if (ew_dsmc_poll_(s))
+        return EW_EINTR;
     return EW_SUCCESS;
 }
 
@@ -243,20 +227,20 @@ ew_dsmc_positions_(ew_dsmc_workspace *s)
 static void
 edges_impl(const ew_dsmc_workspace *s, size_t i0, size_t i1, double *lo, double *hi)
 {
-    const dsmc_key *x = s->key;
+    const double *x = s->x;
     size_t n = s->n;
     if (i0 > 0)
-        *lo = 0.5 * (x[i0 - 1].x + x[i0].x);
+        *lo = 0.5 * (x[i0 - 1] + x[i0]);
     else if (s->box)
         *lo = 0.0;
     else
-        *lo = (n > 1) ? x[0].x - 0.5 * (x[1].x - x[0].x) : x[0].x - 0.5;
+        *lo = (n > 1) ? x[0] - 0.5 * (x[1] - x[0]) : x[0] - 0.5;
     if (i1 < n)
-        *hi = 0.5 * (x[i1 - 1].x + x[i1].x);
+        *hi = 0.5 * (x[i1 - 1] + x[i1]);
     else if (s->wall)
         *hi = s->L;
     else
-        *hi = (n > 1) ? x[n - 1].x + 0.5 * (x[n - 1].x - x[n - 2].x) : x[n - 1].x + 0.5;
+        *hi = (n > 1) ? x[n - 1] + 0.5 * (x[n - 1] - x[n - 2]) : x[n - 1] + 0.5;
 }
 
 /* The cell [i0, i1): sum of squared deviations from its mean velocity
@@ -265,17 +249,14 @@ static double
 cell_spread_impl(const ew_dsmc_workspace *s, size_t i0, size_t i1, double *ss)
 {
     const double *vx = s->vx, *vy = s->vy, *vz = s->vz;
-    const dsmc_key *key = s->key;
     double mx = 0.0, my = 0.0, mz = 0.0, r2 = 0.0, sum = 0.0, k = (double)(i1 - i0);
     size_t i;
     for (i = i0; i < i1; i++) {
-        uint32_t p = key[i].id;
-        mx += vx[p]; my += vy[p]; mz += vz[p];
+        mx += vx[i]; my += vy[i]; mz += vz[i];
     }
     mx /= k; my /= k; mz /= k;
     for (i = i0; i < i1; i++) {
-        uint32_t p = key[i].id;
-        double a = vx[p] - mx, b = vy[p] - my, c = vz[p] - mz;
+        double a = vx[i] - mx, b = vy[i] - my, c = vz[i] - mz;
         double q = a * a + b * b + c * c;
         sum += q;
         r2 = q > r2 ? q : r2;
@@ -293,7 +274,7 @@ cell_candidates_impl(ew_dsmc_workspace *s, size_t i0, size_t k, double r2,
                      double dt, size_t *ncell)
 {
     double gmax = 2.0 * sqrt(r2);
-    double span = s->key[i0 + k - 1].x - s->key[i0].x;
+    double span = s->x[i0 + k - 1] - s->x[i0];
     double M = span > 0.0 ? 0.5 * (double)k * (double)(k - 2) * s->w * DSMC_PI * gmax * dt / span
                           : 0.0;
     size_t mc = dsmc_round_impl(&s->rng, M);
@@ -367,7 +348,7 @@ collide_impl(ew_dsmc_workspace *s, size_t ncell)
 
     for (j = 0; j < ncell; j++) {
         const dsmc_cell *cl = &s->cells[j];
-        coll += ew_dsmc_pairs_(s, s->key, cl->i0, cl->k, cl->m, cl->gmax, &lost);
+        coll += ew_dsmc_pairs_(s, NULL, cl->i0, cl->k, cl->m, cl->gmax, &lost);
         cand += cl->m;
     }
     s->dissipated += s->w * lost;
@@ -386,8 +367,8 @@ ew_dsmc_expansion_init_(ew_dsmc_workspace *s)
     cells_impl(s, 0.0);
 }
 
-/* One step: move dt/2, sort, collide in cells, move dt/2 (symmetric
-   split), with the CPU time of each phase if asked. */
+/* One step: move dt/2, sort and gather, collide in cells, move dt/2
+   (symmetric split), with the CPU time of each phase if asked. */
 void
 ew_dsmc_expansion_step_(ew_dsmc_workspace *s, double dt)
 {
@@ -398,10 +379,9 @@ ew_dsmc_expansion_step_(ew_dsmc_workspace *s, double dt)
     if (timers) t0 = dsmc_cpu_seconds();
     move_impl(s, 0.5 * dt);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_move += t1 - t0; t0 = t1; }
-    s->moves += ew_dsmc_sort_keys_(s->key, s->n);
+    sort_impl(s);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_sort += t1 - t0; t0 = t1; }
-    if (s->steps % DSMC_REORDER == DSMC_REORDER - 1)
-        reorder_impl(s);
+    s->moves += gather_all_impl(s);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_gather += t1 - t0; t0 = t1; }
     ncell = cells_impl(s, dt);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_cells += t1 - t0; t0 = t1; }
@@ -411,7 +391,7 @@ ew_dsmc_expansion_step_(ew_dsmc_workspace *s, double dt)
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_move += t1 - t0; }
 }
 
-/* Bin b of the sorted (and reordered) particles into the arrays of the
+/* Bin b of the sorted particles into the arrays of the
    frame; adds its energy and momentum to *etot, *px, its kinetic energies
    to *ke, *ke_naive. */
 static void
@@ -429,7 +409,7 @@ bin_impl(ew_dsmc_workspace *s, size_t b, double *etot, double *px, double *ke,
 
     edges_impl(s, i0, i1, &lo, &hi);
     for (i = i0; i < i1; i++) {
-        sx += s->key[i].x;
+        sx += s->x[i];
         m[0] += s->vx[i]; m[1] += s->vy[i]; m[2] += s->vz[i];
         mr[0] += s->wx[i]; mr[1] += s->wy[i]; mr[2] += s->wz[i];
     }
@@ -467,7 +447,7 @@ potential_impl(const ew_dsmc_workspace *s)
     if (s->c.gravity == 0.0)
         return 0.0;
     for (i = 0; i < s->n; i++)
-        sum += s->L - s->key[i].x;
+        sum += s->L - s->x[i];
     return s->w * s->c.gravity * sum;
 }
 
@@ -478,7 +458,6 @@ ew_dsmc_expansion_frame_(ew_dsmc_workspace *s, ew_dsmc_frame *f)
     double ke = 0.0, ke_naive = 0.0, etot = 0.0, px = 0.0;
     size_t b;
 
-    reorder_impl(s);               /* ids are now 0..n-1 */
     for (b = 0; b < nbins; b++)
         bin_impl(s, b, &etot, &px, &ke, &ke_naive);
     f->index = s->frames;
@@ -499,7 +478,7 @@ ew_dsmc_expansion_frame_(ew_dsmc_workspace *s, ew_dsmc_frame *f)
     f->dissipated = s->dissipated;
     f->wall_impulse = s->wall_impulse;
     f->potential = potential_impl(s);
-    f->front = s->key[0].x;
+    f->front = s->x[0];
     f->collisions = s->collisions;
     f->candidates = s->candidates;
     f->steps = s->steps;

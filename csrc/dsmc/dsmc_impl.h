@@ -57,14 +57,16 @@ dsmc_uniform(ew_dsmc_rng *r)
 }
 
 /* Integer uniform on [0, n), n < 2^32, by Lemire's multiply-shift with
-   rejection (no modulo bias). */
+   rejection (no modulo bias): the low word of m is rejected below
+   thr = 2^32 mod n < n, so the division that gives thr is needed only
+   when the low word is below n (a fraction n/2^32 of the draws). */
 static inline uint64_t
 dsmc_below(ew_dsmc_rng *r, uint64_t n)
 {
-    uint32_t thr = (uint32_t)(-(uint32_t)n) % (uint32_t)n;
     for (;;) {
         uint64_t m = (dsmc_next(r) >> 32) * n;
-        if ((uint32_t)m >= thr)
+        uint32_t lo = (uint32_t)m;
+        if (lo >= (uint32_t)n || lo >= (uint32_t)(-(uint32_t)n) % (uint32_t)n)
             return m >> 32;
     }
 }
@@ -163,18 +165,13 @@ dsmc_cpu_seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* A particle's position and the index of its velocities: the sort moves
-   these 16 bytes only, and the velocity arrays are put in the sorted order
-   every few steps (dsmc.c). */
-typedef struct {
-    double x;
-    uint32_t id;
-    uint32_t pad;
-} dsmc_key;
-
-/* Sort keys [0, n) by x (insertion sort: the order changes little between
-   steps).  Returns the number of element moves. */
-size_t ew_dsmc_sort_keys_(dsmc_key *key, size_t n);
+/* Sort the positions x[0, n) (n < 2^32): the words of perm and buf (n
+   each) are overwritten, and the one returned (perm or buf) holds in word
+   i, in its low 32 bits, the index of the particle of rank i: the stable
+   order by x (ties keep their index order), the order an insertion sort
+   gives.  O(n): a radix sort of 32-bit keys, then the ties of the keys by
+   x (sort.c). */
+uint64_t *ew_dsmc_sort_(const double *x, size_t n, uint64_t *perm, uint64_t *buf);
 
 typedef struct {
     size_t i0, k, m;               /* first particle, size, candidates    */
@@ -193,10 +190,11 @@ struct ew_dsmc_workspace {
     size_t n, nbins;
     double w, L;                   /* particle mass, column mass          */
     int wall, box;
-    double *mem;                   /* the block of the double arrays      */
-    dsmc_key *key;                 /* positions in sorted order + ids     */
-    double *vx, *vy, *vz, *wx, *wy, *wz;   /* velocities, by id           */
-    double *tmp;                   /* gather buffer                       */
+    double *mem;                   /* the block of the arrays of n words  */
+    double *x;                     /* positions, sorted after each step   */
+    double *vx, *vy, *vz, *wx, *wy, *wz;   /* velocities, in the same order */
+    uint64_t *perm, *spare;        /* the sort's two buffers; the gathers
+                                      rotate spare through the arrays     */
     double *bins;                  /* 9 arrays of nbins                   */
     dsmc_cell *cells;              /* cells with candidates this step     */
     double t, dissipated, wall_impulse, p0;
@@ -227,11 +225,11 @@ dsmc_round_impl(ew_dsmc_rng *r, double M)
 }
 
 /* No-time-counter selection: mc candidate pairs among the k particles
-   i0 .. i0 + k - 1 (their velocities through key[.].id, or directly for
-   key == NULL), each accepted with probability |g|/gmax, collided with a
+   i0 .. i0 + k - 1 (stored at id[i0 .. i0 + k - 1] of the velocity
+   arrays, or at i0 .. i0 + k - 1 for id == NULL), each accepted with probability |g|/gmax, collided with a
    hard-sphere impact normal.  The energy lost per unit mass is added to
    *lost collision by collision; returns the collisions. */
-size_t ew_dsmc_pairs_(ew_dsmc_workspace *w, const dsmc_key *key, size_t i0,
+size_t ew_dsmc_pairs_(ew_dsmc_workspace *w, const uint32_t *id, size_t i0,
                       size_t k, size_t mc, double gmax, double *lost);
 
 /* One particle's free flight of dt under gravity g > 0 (toward +x): x and
@@ -243,8 +241,10 @@ size_t ew_dsmc_pairs_(ew_dsmc_workspace *w, const dsmc_key *key, size_t i0,
 double ew_dsmc_fall_(double *x, double *v, double g, double dt, double L, int wall);
 
 /* The expansion: initial positions, then (after the velocities) the
-   initial momentum and cell pass; one step of dt; the frame. */
+   initial momentum and cell pass; one step of dt; the particles sorted by
+   position, every array in that order; the frame (of sorted particles). */
 ew_status ew_dsmc_positions_(ew_dsmc_workspace *w);
+void ew_dsmc_order_(ew_dsmc_workspace *w);
 void ew_dsmc_expansion_init_(ew_dsmc_workspace *w);
 void ew_dsmc_expansion_step_(ew_dsmc_workspace *w, double dt);
 void ew_dsmc_expansion_frame_(ew_dsmc_workspace *w, ew_dsmc_frame *f);

@@ -143,7 +143,10 @@ typedef struct {
     size_t collisions;      /* collisions so far                          */
     size_t candidates;      /* candidate pairs so far                     */
     size_t steps;           /* time steps so far                          */
-    size_t sort_moves;      /* element moves of the sort so far           */
+    size_t sort_moves;      /* ranks the particles moved by in the sorts
+                               of the steps so far, sum |new - old rank|
+                               (1 to 2 times the moves an insertion sort
+                               would have made)                          */
     double seconds;         /* CPU time so far                            */
     double t_sort, t_cells, t_collide, t_move; /* CPU seconds by phase    */
     double t_gather;        /* of which in sorted order (not in t_sort)  */

@@ -83,31 +83,31 @@ check_times_impl(const double *t, size_t nt)
 
 /* The sizes of the blocks of a workspace (counts clamped to the checked
    ranges so that any input gives a size). */
+/* The expansion's block: x and the six velocities, the sort's two word
+   buffers (8 bytes each: 72 bytes per particle), then the bins. */
 static void
-sizes_impl(const ew_dsmc_config *c, int homogeneous, size_t *ndouble,
-           size_t *nkey, size_t *ncell, size_t *nbins)
+sizes_impl(const ew_dsmc_config *c, int homogeneous, size_t *nword,
+           size_t *ncell, size_t *nbins)
 {
     size_t n = c->particles, nc = c->cell_particles >= 3 ? c->cell_particles : 3;
     *nbins = c->bin_particles >= 2 ? ew_dsmc_nbins_(n, c->bin_particles) : 1;
     if (homogeneous) {
-        *ndouble = 6 * n;
-        *nkey = *ncell = *nbins = 0;
+        *nword = 6 * n;
+        *ncell = *nbins = 0;
         return;
     }
-    *ndouble = 7 * n + 9 * *nbins;
-    *nkey = n;
+    *nword = 9 * n + 9 * *nbins;
     *ncell = n / nc + 2;
 }
 
 static size_t
 bytes_impl(const ew_dsmc_config *c, int homogeneous)
 {
-    size_t nd, nk, ncell, nb;
+    size_t nw, ncell, nb;
     if (c == NULL)
         return 0;
-    sizes_impl(c, homogeneous, &nd, &nk, &ncell, &nb);
-    return nd * sizeof(double) + nk * sizeof(dsmc_key) + ncell * sizeof(dsmc_cell)
-           + sizeof(ew_dsmc_workspace);
+    sizes_impl(c, homogeneous, &nw, &ncell, &nb);
+    return nw * sizeof(double) + ncell * sizeof(dsmc_cell) + sizeof(ew_dsmc_workspace);
 }
 
 size_t
@@ -125,10 +125,10 @@ ew_dsmc_homogeneous_bytes(const ew_dsmc_config *c)
 size_t
 ew_dsmc_frame_bytes(const ew_dsmc_config *c)
 {
-    size_t nd, nk, ncell, nb;
+    size_t nw, ncell, nb;
     if (c == NULL)
         return 0;
-    sizes_impl(c, 0, &nd, &nk, &ncell, &nb);
+    sizes_impl(c, 0, &nw, &ncell, &nb);
     return 8 * nb * sizeof(double);     /* h, dh, X, rho, u, T_xx, T_tr, T_rot */
 }
 
@@ -138,7 +138,6 @@ ew_dsmc_free(ew_dsmc_workspace *w)
     if (w == NULL)
         return;
     free(w->mem);
-    free(w->key);
     free(w->cells);
     free(w);
 }
@@ -150,7 +149,7 @@ alloc_impl(const ew_dsmc_config *c, int homogeneous, ew_status *status)
     ew_dsmc_workspace *w;
     ew_dsmc_rule rule;
     ew_dsmc_rng rng;
-    size_t nd, nk, ncell, nb;
+    size_t nw, ncell, nb;
     ew_status st = check_impl(c, homogeneous);
 
     if (st == EW_SUCCESS)
@@ -163,13 +162,11 @@ alloc_impl(const ew_dsmc_config *c, int homogeneous, ew_status *status)
     *status = EW_ENOMEM;
     if ((w = calloc(1, sizeof *w)) == NULL)
         return NULL;
-    sizes_impl(c, homogeneous, &nd, &nk, &ncell, &nb);
-    w->mem = malloc(nd * sizeof(double));
-    if (!homogeneous) {
-        w->key = malloc(nk * sizeof(dsmc_key));
+    sizes_impl(c, homogeneous, &nw, &ncell, &nb);
+    w->mem = malloc(nw * sizeof(double));
+    if (!homogeneous)
         w->cells = malloc(ncell * sizeof(dsmc_cell));
-    }
-    if (w->mem == NULL || (!homogeneous && (w->key == NULL || w->cells == NULL))) {
+    if (w->mem == NULL || (!homogeneous && w->cells == NULL)) {
         ew_dsmc_free(w);
         return NULL;
     }
@@ -228,8 +225,10 @@ init_impl(ew_dsmc_workspace *w)
     w->wx = w->vz + n; w->wy = w->wx + n; w->wz = w->wy + n;
     if (w->homogeneous)
         return (st = maxwellian_impl(w)) != EW_SUCCESS ? st : ew_dsmc_hcs_init_(w);
-    w->tmp = w->wz + n;
-    w->bins = w->tmp + n;
+    w->x = w->wz + n;
+    w->perm = (uint64_t *)(void *)(w->x + n);
+    w->spare = w->perm + n;
+    w->bins = w->x + 3 * n;
     w->w = w->c.mass / (double)n;
     w->L = w->c.mass;
     w->wall = (w->c.bottom == EW_DSMC_WALL || w->c.bottom == EW_DSMC_BOX);
@@ -322,7 +321,7 @@ ew_dsmc_advance(ew_dsmc_workspace *w, double t1)
         st = checks_impl(w);
     }
     if (!w->homogeneous)
-        ew_dsmc_sort_keys_(w->key, w->n);   /* the frame's order */
+        ew_dsmc_order_(w);                 /* the frame's order */
     if (st != EW_SUCCESS && st != EW_EINTR)
         w->failed = st;
     return st;

@@ -597,12 +597,54 @@ test_gravity(ew_test_state *T)
     EW_CHECK(T, ew_dsmc_run(&d, t, 3) == EW_EDOM, "gravity in the box");
 }
 
+/* The sort of the positions (sort.c) is the stable sort: the order of an
+   insertion sort of the same array, ties (equal x, -0 and +0 included) in
+   their index order, for nearly sorted and for shuffled positions with
+   many equal single-precision keys, negative, tiny and huge values. */
+static void
+test_sort(ew_test_state *T)
+{
+    enum { N = 3000 };
+    static double x[N];
+    static uint64_t a[N], b[N];
+    static uint32_t ref[N];
+    const double special[6] = {-0.0, 0.0, 1e-300, -1e300, 1e300, 25.0};
+    ew_dsmc_rng r;
+    uint64_t words[4] = {7, 8, 9, 10};
+    int kind, bad = 0;
+
+    ew_dsmc_rng_seed(&r, words);
+    for (kind = 0; kind < 3; kind++) {
+        size_t i, j;
+        const uint64_t *out;
+        for (i = 0; i < N; i++) {
+            double u = ew_dsmc_rng_uniform(&r);
+            if (kind == 0)          /* sorted, then moved by a few spacings */
+                x[i] = 25.0 * ((double)i + 20.0 * (u - 0.5)) / N;
+            else if (kind == 1)     /* shuffled, equal floats: 1e-9 apart */
+                x[i] = 25.0 + 1e-9 * floor(200.0 * u);
+            else
+                x[i] = (i % 7 == 0) ? special[i % 6] : 100.0 * (u - 0.7);
+        }
+        for (i = 0; i < N; i++) {   /* the insertion sort of the indices */
+            for (j = i; j > 0 && x[i] < x[ref[j - 1]]; j--)
+                ref[j] = ref[j - 1];
+            ref[j] = (uint32_t)i;
+        }
+        out = ew_dsmc_sort_(x, N, a, b);
+        for (i = 0; i < N; i++)
+            bad += (uint32_t)out[i] != ref[i];
+    }
+    EW_CHECK(T, bad == 0, "the sort is the stable (insertion) order: %d misplaced", bad);
+}
+
 int
 main(void)
 {
     ew_test_state T = {"test_dsmc", 0, 0};
     test_rule(&T);
     test_rng(&T);
+    test_sort(&T);
     test_run(&T);
     test_small_bins(&T);
     test_scale_limits(&T);

@@ -1,0 +1,104 @@
+"""DSMC cost per collision against the particle count, before and after.
+
+One replica on one thread, e = 0.9 smooth, the column of the default run to
+tau = 10 (mass 25.9, ``t = 51.75``), so n sets the particles per unit of h:
+collisions per CPU second (the core's thread clock) at n = 1e4, 1e5, 4e5
+to t = 51.75, and at 1e4 and 2e6 to a shorter ``--t-short`` (default 5.175,
+tau = 1: a 2e6 run to tau = 10 takes minutes), with the ratio to 1e4 of the
+same t and build; the bytes per particle the core allocates
+(``_core.dsmc_bytes``).  Each run is a child process, the builds and the
+particle counts interleaved in each repeat; medians of the repeats.
+
+``--before DIR`` adds a second build, a checkout whose extension is built
+in place (for example ``git worktree add /tmp/main main && make -C /tmp/main
+ext``); its runs of more than ``--before-max`` particles (default 4e5) are
+left out, since the insertion sort it may have costs O(n^2) per step.
+
+Goals (docs/dsmc.md, "Cost per collision against N"): the rate at 4e5 and
+2e6 at least 0.8 of that at 1e4, at least 5e6 collisions per second per
+core, at most 80 bytes per particle.  Not a test.  Writes
+``results/dsmc_scale.txt``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+T_LONG, MASS = 51.75, 25.9
+LONG = (10_000, 100_000, 400_000)
+SHORT = (10_000, 2_000_000)
+
+
+def child(n, t, mass):
+    """One run in this process; prints collisions, CPU seconds, bytes."""
+    import expwave as ew
+    from expwave import _core
+    s = ew.dsmc(0.9, t=[t], particles=n, replicas=1, threads=1, column=mass, seed=100)
+    print(json.dumps({"collisions": int(np.sum(s.collisions)),
+                      "seconds": float(np.sum(s.seconds)),
+                      "bytes": _core.dsmc_bytes(n) / n}))
+
+
+def run(root, n, t, mass):
+    env = dict(os.environ, PYTHONPATH=str(root))
+    out = subprocess.run([sys.executable, __file__, "--child", str(n), str(t), str(mass)],
+                         env=env, capture_output=True, text=True, check=True, cwd=root)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def table(builds, res, cases, a):
+    lines = ["| build | n | t | collisions | CPU s | collisions/s | ratio to 1e4 | bytes/particle |",
+             "|---|---|---|---|---|---|---|---|"]
+    for name, _ in builds:
+        for n, t in cases:
+            rr = res.get((name, n, t))
+            if not rr:
+                continue
+            rate = np.median([r["collisions"] / r["seconds"] for r in rr])
+            base = res.get((name, 10_000, t))
+            ratio = rate / np.median([r["collisions"] / r["seconds"] for r in base]) if base else np.nan
+            lines.append(f"| {name} | {n:.0e} | {t:g} | {rr[0]['collisions']:.4g} | "
+                         f"{np.median([r['seconds'] for r in rr]):.3f} | {rate:.3g} | "
+                         f"{ratio:.2f} | {rr[0]['bytes']:.1f} |")
+    return lines
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--before", type=pathlib.Path, help="a second build to compare")
+    ap.add_argument("--before-max", type=int, default=400_000)
+    ap.add_argument("--t-short", type=float, default=5.175)
+    ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
+    a = ap.parse_args(argv)
+    if a.child:
+        return child(int(a.child[0]), float(a.child[1]), float(a.child[2]))
+    builds = [("after", HERE.parent)] + ([("before", a.before.resolve())] if a.before else [])
+    cases = [(n, T_LONG) for n in LONG] + [(n, a.t_short) for n in SHORT]
+    res = {}
+    for rep in range(a.repeats):
+        for n, t in cases:
+            for name, root in builds:
+                if name == "before" and n > a.before_max:
+                    continue
+                r = run(root, n, t, MASS)
+                res.setdefault((name, n, t), []).append(r)
+                print(f"# repeat {rep}: {name} n = {n} t = {t}: {r['collisions']} collisions, "
+                      f"{r['seconds']:.3f} s", flush=True)
+    lines = [f"e = 0.9 smooth, column {MASS}, one replica, one thread, CPU time, "
+             f"medians of {a.repeats} interleaved repeats"] + table(builds, res, cases, a)
+    print("\n".join(lines))
+    (HERE / "results").mkdir(exist_ok=True)
+    (HERE / "results" / "dsmc_scale.txt").write_text("\n".join(lines) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
