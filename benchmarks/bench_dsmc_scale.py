@@ -5,7 +5,8 @@ tau = 10 (mass 25.9, ``t = 51.75``), so n sets the particles per unit of h:
 collisions per CPU second (the core's thread clock) at n = 1e4, 1e5, 4e5
 to t = 51.75, and at 1e4 and 2e6 to a shorter ``--t-short`` (default 5.175,
 tau = 1: a 2e6 run to tau = 10 takes minutes), with the ratio to 1e4 of the
-same t and build; the bytes per particle the core allocates
+same t and build (the runs of 1e4, a fraction of a second, are repeated
+``--small-repeats`` times); the bytes per particle the core allocates
 (``_core.dsmc_bytes``).  Each run is a child process, the builds and the
 particle counts interleaved in each repeat; medians of the repeats.
 
@@ -53,7 +54,7 @@ def run(root, n, t, mass):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def table(builds, res, cases, a):
+def table(builds, res, cases):
     lines = ["| build | n | t | collisions | CPU s | collisions/s | ratio to 1e4 | bytes/particle |",
              "|---|---|---|---|---|---|---|---|"]
     for name, _ in builds:
@@ -76,6 +77,8 @@ def main(argv=None):
     ap.add_argument("--before-max", type=int, default=400_000)
     ap.add_argument("--t-short", type=float, default=5.175)
     ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--small-repeats", type=int, default=5,
+                    help="runs of n = 1e4 in each repeat (they take a fraction of a second)")
     ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
@@ -88,12 +91,14 @@ def main(argv=None):
             for name, root in builds:
                 if name == "before" and n > a.before_max:
                     continue
-                r = run(root, n, t, MASS)
-                res.setdefault((name, n, t), []).append(r)
-                print(f"# repeat {rep}: {name} n = {n} t = {t}: {r['collisions']} collisions, "
-                      f"{r['seconds']:.3f} s", flush=True)
+                for _ in range(a.small_repeats if n <= 10_000 else 1):
+                    r = run(root, n, t, MASS)
+                    res.setdefault((name, n, t), []).append(r)
+                    print(f"# repeat {rep}: {name} n = {n} t = {t}: {r['collisions']} "
+                          f"collisions, {r['seconds']:.3f} s", flush=True)
     lines = [f"e = 0.9 smooth, column {MASS}, one replica, one thread, CPU time, "
-             f"medians of {a.repeats} interleaved repeats"] + table(builds, res, cases, a)
+             f"medians of {a.repeats} interleaved repeats ({a.small_repeats} runs each "
+             f"for n = 1e4)"] + table(builds, res, cases)
     print("\n".join(lines))
     (HERE / "results").mkdir(exist_ok=True)
     (HERE / "results" / "dsmc_scale.txt").write_text("\n".join(lines) + "\n")
