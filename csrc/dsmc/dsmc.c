@@ -154,30 +154,44 @@ sort_impl(ew_dsmc_workspace *s)
     }
 }
 
-/* *arr gathered into the order of s->perm through s->spare, which takes
-   the old array's place; the ranks the particles moved by, sum |i - old
-   index|, if asked (between the inversions and twice the inversions, the
-   moves an insertion sort would make: Diaconis and Graham 1977). */
+/* x gathered into the order of s->perm through s->spare, which takes the
+   old array's place; the words of s->perm become the 32-bit indices the
+   other gathers read (index i lands in the bytes of word i/2, already
+   read).  Returns the ranks the particles moved by, sum |i - old index|
+   (between the inversions and twice the inversions, the moves an
+   insertion sort would make: Diaconis and Graham 1977). */
 static size_t
-gather_impl(ew_dsmc_workspace *s, double **arr, int count)
+gather_x_impl(ew_dsmc_workspace *s)
 {
     const uint64_t *r = s->perm;
-    const double *src = *arr;
+    unsigned char *idx = (unsigned char *)(void *)s->perm;
+    const double *src = s->x;
     double *dst = (double *)(void *)s->spare;
     size_t i, n = s->n, moved = 0;
-    if (count) {
-        for (i = 0; i < n; i++) {
-            size_t q = (uint32_t)r[i];
-            dst[i] = src[q];
-            moved += q > i ? q - i : i - q;
-        }
-    } else {
-        for (i = 0; i < n; i++)
-            dst[i] = src[(uint32_t)r[i]];
+    for (i = 0; i < n; i++) {
+        uint32_t q = (uint32_t)r[i];
+        dst[i] = src[q];
+        moved += q > i ? q - i : i - q;
+        memcpy(idx + 4 * i, &q, sizeof q);
     }
+    s->spare = (uint64_t *)(void *)s->x;
+    s->x = dst;
+    return moved;
+}
+
+/* *arr gathered through the 32-bit indices gather_x_impl left in
+   s->perm, by way of s->spare, which takes the old array's place. */
+static void
+gather_impl(ew_dsmc_workspace *s, double **arr)
+{
+    const uint32_t *idx = (const uint32_t *)(void *)s->perm;
+    const double *src = *arr;
+    double *dst = (double *)(void *)s->spare;
+    size_t i, n = s->n;
+    for (i = 0; i < n; i++)
+        dst[i] = src[idx[i]];
     s->spare = (uint64_t *)(void *)*arr;
     *arr = dst;
-    return moved;
 }
 
 /* Every particle array in the order of s->perm (the surface velocities of
@@ -186,10 +200,10 @@ static size_t
 gather_all_impl(ew_dsmc_workspace *s)
 {
     double **arr[6] = {&s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz};
-    size_t moved = gather_impl(s, &s->x, 1);
+    size_t moved = gather_x_impl(s);
     int a, na = s->rule.smooth ? 3 : 6;
     for (a = 0; a < na; a++)
-        gather_impl(s, arr[a], 0);
+        gather_impl(s, arr[a]);
     return moved;
 }
 
@@ -217,7 +231,7 @@ ew_dsmc_positions_(ew_dsmc_workspace *s)
     if (ew_dsmc_poll_(s))
         return EW_EINTR;
     sort_impl(s);
-    gather_impl(s, &s->x, 0);
+    gather_x_impl(s);
     if (ew_dsmc_poll_(s))
         return EW_EINTR;
     return EW_SUCCESS;
