@@ -3,7 +3,7 @@
 Runs ``dsmc(0.9, t=[T], particles=n, replicas=1, threads=1, timers=True)``
 for each n given (default 1e4, 1e5, 4e5) and prints, per run, the
 collisions, CPU seconds, collisions per CPU second and the share of each
-timed phase (move, sort, cells, collide; the rest is output and bookkeeping).
+timed phase (move, sort, gather into sorted order, cells, collide; the rest is output and bookkeeping).
 Repeats interleave the particle counts; medians are printed, and the ratio
 to the smallest n of the same repeat.
 
@@ -27,7 +27,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
 import expwave as ew  # noqa: E402
 from expwave import _core  # noqa: E402
 
-PHASES = ("move", "sort", "cells", "collide")
+PHASES = ("move", "sort", "gather", "cells", "collide")
 
 
 def one_run(n, t_end, seed):
@@ -61,11 +61,11 @@ def main(argv=None):
             rows[n].append(one_run(n, a.t, seed=100 + r))
             c, sec, pr = rows[n][-1]
             print(f"# repeat {r}: n = {n}, {c} collisions, {sec:.3f} s, "
-                  f"{pr['moves']} sort moves in {pr['steps']} steps", flush=True)
+                  f"{pr['moves']} ranks moved in {pr['steps']} steps", flush=True)
     base = None
     print(f"t = {a.t}, e = 0.9 smooth, medians of {a.repeats} interleaved repeats")
     print(f"{'n':>9} {'collisions':>11} {'cpu s':>7} {'coll/s':>9} {'ratio':>6} "
-          + " ".join(f"{p:>7}" for p in PHASES) + "   other  steps  moves/(n step)")
+          + " ".join(f"{p:>7}" for p in PHASES) + "   other  steps  ranks/(n step)")
     for n, rr in rows.items():
         rate = np.array([c / s for c, s, _ in rr])
         if base is None:

@@ -283,21 +283,19 @@ ew_dsmc_plate_move_(ew_dsmc_workspace *s, double dt)
 {
     ew_dsmc_plate p;
     size_t i, n = s->n;
-    dsmc_key *key = s->key;
-    double *vx = s->vx, g = s->c.gravity, lo, t0, imp = 0.0, inj = 0.0;
+    double *x = s->x, *vx = s->vx, g = s->c.gravity, lo, t0, imp = 0.0, inj = 0.0;
     ew_status st = ew_dsmc_plate_init(&p, s->L, s->c.plate_amplitude,
                                       s->c.plate_frequency, g, s->c.wall_restitution);
     t0 = (s->plate_mark == s->steps + 1) ? s->t + dt : s->t;
     s->plate_mark = s->steps + 1;
     lo = p.L - p.A;
     for (i = 0; i < n && st == EW_SUCCESS; i++) {
-        uint32_t q = key[i].id;
-        double x0 = key[i].x, x1 = x0 + dt * (vx[q] + 0.5 * g * dt);
+        double x0 = x[i], x1 = x0 + dt * (vx[i] + 0.5 * g * dt);
         if (x0 < lo && x1 < lo) {           /* cannot reach the plate */
-            key[i].x = x1;
-            vx[q] += g * dt;
+            x[i] = x1;
+            vx[i] += g * dt;
         } else {
-            st = ew_dsmc_plate_flight(&p, t0, dt, &key[i].x, &vx[q], &imp, &inj);
+            st = ew_dsmc_plate_flight(&p, t0, dt, &x[i], &vx[i], &imp, &inj);
         }
     }
     s->wall_impulse += s->w * imp;
