@@ -36,7 +36,7 @@ def mp_cooling(e, beta, kappa, T0, R0, times):
         g = 16 * mpmath.sqrt(mpmath.pi) / 3
         f = mpmath.odefun(lambda t, y: [g * mpmath.sqrt(y[0]) * (-A * y[0] + B * y[1]),
                                         g * mpmath.sqrt(y[0]) * (B * y[0] - C * y[1])],
-                          0, [mpmath.mpf(T0), mpmath.mpf(X0)])
+                          0, [mpmath.mpf(T0), mpmath.mpf(R0)])
         return [tuple(float(v) for v in f(mpmath.mpf(t))) for t in times]
 
 

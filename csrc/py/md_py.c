@@ -242,6 +242,7 @@ md_column_output_impl(const ew_md_column_frame *f, double dmin, double seconds,
            || ew_py_set_item(d, "grid_low", PyFloat_FromDouble(f->grid_low)) < 0
            || ew_py_set_item(d, "seconds", PyFloat_FromDouble(seconds)) < 0
            || ew_py_set_item(d, "t_sort", PyFloat_FromDouble(0.0)) < 0
+           || ew_py_set_item(d, "t_gather", PyFloat_FromDouble(0.0)) < 0
            || ew_py_set_item(d, "t_cells", PyFloat_FromDouble(0.0)) < 0
            || ew_py_set_item(d, "t_collide", PyFloat_FromDouble(0.0)) < 0
            || ew_py_set_item(d, "t_move", PyFloat_FromDouble(seconds)) < 0

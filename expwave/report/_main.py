@@ -523,11 +523,30 @@ def _layer_section(path, out, sc, layer, bottom, scene_si, layers, quick) -> lis
             written.append(os.path.join(out, name))
             text.append(f"![{name}]({name})\n\nEscaped mass and energy against the layer's "
                         "mass L, wall and free bottom, beside the half space's values.\n")
+            text += _gravity_text(sc, out, written, quick)
         parts.append("\n".join(text))
     if parts:
         with open(path, "a") as f:
             f.write("\n" + "\n".join(parts))
     return written
+
+
+def _gravity_text(sc, out: str, written: list, quick: bool) -> list:
+    """The figure of a layer of 10 monolayers released on a floor in
+    gravity (expwave.report.gravity) and its paragraph."""
+    from . import gravity as RG
+    name = "gravity_shells.png"
+    _, sols = RG.shell_figure(os.path.join(out, name), e=float(sc.e), beta=float(sc.beta),
+                              kappa=float(sc.kappa), cells=40 if quick else 100)
+    written.append(os.path.join(out, name))
+    t_c = {g: s.info.get("collapse", {}).get("t") for g, s in sols.items()}
+    collapse = ", ".join(f"t = {t:.3g} at g = {g:g}" for g, t in t_c.items() if t is not None)
+    return ["## A layer released in gravity\n",
+            f"![{name}]({name})\n\nHeights above the floor of mass shells h, of the top "
+            "and of the centre of mass of a uniform layer of 10 monolayers released on a "
+            "wall in gravity (solver, docs/solver.md section 9; g in the units of (7)). "
+            "The dilute model compacts at the floor without limit: the run stops where "
+            "the density exceeds 1e6" + (f" ({collapse})" if collapse else "") + ".\n"]
 
 
 def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,

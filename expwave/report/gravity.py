@@ -59,8 +59,8 @@ def _panel(ax, c, g: float, L: float, t_end: float, cells: int, shells, color_of
         ax.axvline(t_c, color="0.6", lw=0.8)
         ax.annotate(f"collapse t = {t_c:.3g}", (t_c, 0.0), xytext=(-4, 4),
                     textcoords="offset points", ha="right", fontsize=8)
-    ax.set_xlabel("t")
-    ax.set_ylabel("height above the floor")
+    ax.set_xlabel(r"time t (units of $\ell/a_0$, $\ell = 1/(n_0 \sigma^2)$)")
+    ax.set_ylabel(r"height above the floor (units of $\ell$)")
     ax.set_title(f"L = {L:g}, g = {g:g}")
     return sol
 
@@ -68,12 +68,14 @@ def _panel(ax, c, g: float, L: float, t_end: float, cells: int, shells, color_of
 def shell_figure(path: Optional[str] = None, e: float = 0.9, L: float = 10.0,
                  gravity: Sequence[float] = (0.1, 1.0), cells: int = 100,
                  shells: Sequence[float] = (0.5, 2.0, 5.0, 8.0),
-                 t_end: Optional[Sequence[float]] = None, particles=None):
+                 t_end: Optional[Sequence[float]] = None, particles=None,
+                 beta: float = -1.0, kappa: float = 0.4):
     """The figure of mass-shell trajectories (one panel per g); saved to
     ``path`` if given.  ``particles``: optional dict g -> ParticleSolution
     of ``dsmc(..., layer=L, gravity=g)``, whose centre of mass is drawn as
-    markers.  Returns (fig, {g: Solution})."""
-    c = coefficients(e)
+    markers.  ``beta``, ``kappa``: the rest of the closure (default smooth
+    spheres).  Returns (fig, {g: Solution})."""
+    c = coefficients(e, beta, kappa)
     if t_end is None:
         t_end = [min(1.2 * 3.0 / g + 5.0, 12.0 / g ** 0.5) for g in gravity]
     fig, ax = style.figure(ncols=len(gravity))
