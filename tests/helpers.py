@@ -25,6 +25,15 @@ DATA = TESTS / "data"
 
 
 # ------------------------------------------------------------- modules, paths
+def closure_abc(e, beta, kappa):
+    """A, B, C of docs/closure.md, section 2 (the test's own transcription)."""
+    eta_t = kappa * (1.0 + beta) / (2.0 * (1.0 + kappa))
+    A = (1.0 - e * e) / 4.0 + eta_t * (1.0 - eta_t)
+    B = eta_t * eta_t / kappa
+    C = (eta_t / kappa) * (1.0 - eta_t / kappa)
+    return A, B, C
+
+
 def load_script(path, name=None):
     """Import the Python file at path (relative to the checkout) as a module,
     for scripts outside the package (scripts/, benchmarks/)."""

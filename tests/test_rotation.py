@@ -15,18 +15,10 @@ import numpy as np
 import pytest
 
 import expwave
+from helpers import closure_abc    # the tests' transcription of A, B, C
 
 CASES = [(0.9, 0.5, 0.4), (0.85, 0.0, 0.4), (0.7, 0.9, 0.4)]
 G = 16.0 / 3.0 * math.sqrt(math.pi)
-
-
-def closure_abc(e, beta, kappa):
-    """A, B, C of docs/closure.md, section 2 (the test's own transcription)."""
-    eta_t = kappa * (1.0 + beta) / (2.0 * (1.0 + kappa))
-    A = (1.0 - e * e) / 4.0 + eta_t * (1.0 - eta_t)
-    B = eta_t * eta_t / kappa
-    C = (eta_t / kappa) * (1.0 - eta_t / kappa)
-    return A, B, C
 
 
 def mp_cooling(e, beta, kappa, T0, R0, times):
