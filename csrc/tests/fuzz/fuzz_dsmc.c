@@ -271,7 +271,9 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                   || st == EW_EDOM || st == EW_EINVAL, "homogeneous: status %d", (int)st);
         FZ_ASSERT(st != EW_SUCCESS || rc.frames == nt, "homogeneous: %zu of %zu "
                   "frames", rc.frames, nt);
-        FZ_ASSERT(!(st == EW_EDOM || st == EW_EINVAL) || rc.frames == 0,
+        /* the one call validates every time first; step by step, an
+           advance to a bad time refuses after the frames before it */
+        FZ_ASSERT(!(st == EW_EDOM || st == EW_EINVAL) || rc.frames == 0 || (mode & 4),
                   "homogeneous: frames before a validation error");
         return 0;
     }
@@ -283,7 +285,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
               || st == EW_EDOM || st == EW_EINVAL, "run: status %d", (int)st);
     FZ_ASSERT(st != EW_SUCCESS || rc.frames == nt, "run: %zu of %zu frames",
               rc.frames, nt);
-    FZ_ASSERT(!(st == EW_EDOM || st == EW_EINVAL) || rc.frames == 0,
+    FZ_ASSERT(!(st == EW_EDOM || st == EW_EINVAL) || rc.frames == 0 || (mode & 4),
               "run: frames before a validation error");
     return 0;
 }
