@@ -864,6 +864,58 @@ def _sweep_cases():
 _sweep_cases()
 
 
+# --- the new options: gravity, the dense gas, the plate, MD, the two temperatures
+
+NUM_BAD = dict(nan=math.nan, pinf=INF, ninf=-INF)
+WRONG_TYPE = dict(string="1", none=None, complex=1j, array=np.array([1.0, 2.0]))
+
+
+def _kw_bad(fname, fn, base, params, numeric=NUM_BAD, types=WRONG_TYPE, skip=()):
+    """The non-finite values and the wrong types for each parameter."""
+    for p in params:
+        for k, v in numeric.items():
+            _kw_case(fname, fn, base, k, "ValueError", **{p: v})
+        for k, v in types.items():
+            if (p, k) not in skip:
+                _kw_case(fname, fn, base, k, "TypeError", **{p: v})
+
+
+SIM_NEW = dict(gamma=4 / 3, delta=1.0, t=[0.5], cells=16)
+
+
+def _simulate_new_cases():
+    f, fn = "simulate", ew.simulate
+    lay = dict(SIM_NEW, layer=2.0)
+    for k, v in dict(NUM_BAD, negative=-1.0).items():
+        _kw_case(f, fn, lay, k, "ValueError", gravity=v)
+    for k, v in WRONG_TYPE.items():
+        _kw_case(f, fn, lay, k, "TypeError", gravity=v)
+    _kw_case(f, fn, SIM_NEW, "half-space", "ValueError", name="gravity", gravity=1.0)
+    _kw_case(f, fn, lay, "unknown", "ValueError", name="initial", initial="hot")
+    # a choice that is not one of the names is a ValueError, as for mesh=
+    _kw_case(f, fn, lay, "number", "ValueError", name="initial", initial=3)
+    _kw_case(f, fn, lay, "None", "ValueError", name="initial", initial=None)
+    dense = dict(SIM_NEW, e=0.9)
+    for k, v in dict(NUM_BAD, negative=-0.1, at_max=0.64, one=1.0).items():
+        _kw_case(f, fn, dense, k, "ValueError", solid_fraction=v)
+    for k, v in WRONG_TYPE.items():
+        if k != "none":      # None: the dilute gas (the default)
+            _kw_case(f, fn, dense, k, "TypeError",
+                     solid_fraction=v)
+    dense = dict(SIM_NEW, solid_fraction=0.1, e=0.9)
+    _kw_case(f, fn, SIM_NEW, "with-layer", "ValueError",
+             name="solid_fraction", solid_fraction=0.1, e=0.9, layer=2.0)
+    # e is then a required argument (as a missing positional argument is)
+    _kw_case(f, fn, SIM_NEW, "without-e", "TypeError", name="e", solid_fraction=0.1)
+    for k, v in dict(NUM_BAD, zero=0.0, above=1.5, negative=-0.5).items():
+        _kw_case(f, fn, dense, k, "ValueError", e=v)
+    _kw_case(f, fn, dense, "string", "TypeError", e="0.9")
+    _kw_case(f, fn, dense, "unknown", "ValueError", name="g0_form", g0_form="py")
+    _kw_case(f, fn, dense, "number", "ValueError", name="g0_form", g0_form=3)
+
+
+_simulate_new_cases()
+
 # --- Solution.save and load ---------------------------------------------------
 
 def _io_cases():
