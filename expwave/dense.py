@@ -161,7 +161,12 @@ def dense_rarefaction(xi, phi0, e, gamma, form="carnahan-starling") -> DenseStat
     """
     code = _form_code(form)
     x = as_real_array(xi, "xi")
-    if np.any(np.isnan(x)):
+    try:
+        has_nan = np.any(np.isnan(x))
+    except MemoryError as exc:
+        raise MemoryError(f"xi: an array of {x.size} elements does not fit "
+                          f"in memory ({exc})") from None
+    if has_nan:
         raise ValueError("xi must not be NaN")
     args = broadcast(x, *_gas_args(phi0, e, gamma), names=("xi", "phi0", "e", "gamma"))
     rho, u, P, status = _core.dense_rarefaction(*args, code)

@@ -114,6 +114,11 @@ C_U_XMAX = _P("C_u", 0.5, 0.0, 2.0 / (G53 - 1.0), lo_open=True, hi_open=True,
               arr=(0.1, 0.3, 0.5, 1.0, 2.5), integer=1)
 ALPHA = _P("alpha_t", 4 / 3, 0.0, 4 / 3, lo_open=True, arr=(0.5, 2 / 3, 0.8, 1.0, 4 / 3),
            integer=1)
+PHI = _P("phi", 0.3, 0.0, 0.64, hi_open=True, arr=(0.0, 0.1, 0.3, 0.5, 0.6), integer=0)
+PHI0 = _P("phi0", 0.3, 0.0, 0.64, hi_open=True, arr=(0.0, 0.1, 0.3, 0.5, 0.6), integer=0)
+TEMP = _P("T", 1.0, 0.0, INF, hi_open=True, arr=(0.0, 0.5, 1.0, 2.0, 5.0), integer=1)
+RHO01 = _P("rho", 0.5, 0.0, 1.0, arr=(0.0, 0.1, 0.5, 0.9, 1.0), integer=1)
+XI = _P("xi", 0.5, -INF, INF, arr=(-3.0, -1.0, 0.0, 0.5, 2.0), integer=0)
 
 #: name -> (callable, kind, params). kind "ufunc": NaN out of domain;
 #: "checked": ValueError/TypeError out of range.
@@ -139,6 +144,11 @@ FUNCS: Dict[str, Tuple[Callable, str, Tuple[Param, ...]]] = {
     "approx_energy": (ew.approx_energy, "checked", (T_FIN, DELTA)),
     "energy_factor": (ew.energy_factor, "checked", (GAMMA, ALPHA)),
     "paper_energy": (ew.paper_energy, "checked", (T_FIN, GAMMA, DELTA, ALPHA)),
+    "g0": (ew.g0, "ufunc", (PHI,)),
+    "dense_eos": (ew.dense_eos, "ufunc", (PHI, TEMP, E, GAMMA)),
+    "dense_isentrope": (ew.dense_isentrope, "ufunc", (PHI0, RHO01, E, GAMMA)),
+    "dense_escape_speed": (ew.dense_escape_speed, "checked", (PHI0, E, GAMMA)),
+    "dense_rarefaction": (ew.dense_rarefaction, "checked", (XI, PHI0, E, GAMMA)),
 }
 
 #: In-range values whose documented result is not finite:
@@ -158,6 +168,8 @@ DOCUMENTED = {
     ("beta_min", "kappa", "inside-lo"): "nan",
     # wave_head: H(inf) = inf, the limit
     ("wave_head", "t", "+inf"): "nonfinite",
+    # dense_eos: the sink g_0 T^(3/2) overflows at T = 1e300 (P and c do not)
+    ("dense_eos", "T", "huge"): "nonfinite",
 }
 
 #: Ufunc parameters for which +inf is inside the domain, and what it gives.
@@ -401,8 +413,8 @@ _build_function_cases()
 def _ufunc_out_cases():
     base = {"t": np.linspace(0.5, 5.0, 6), "h": 0.3, "gamma": G53, "delta": 0.4}
     for fname, (fn, kind, params) in FUNCS.items():
-        if kind != "ufunc":
-            continue
+        if kind != "ufunc" or any(p.name not in base for p in params):
+            continue       # the dense ufuncs: out=, where= are NumPy's own
         args = [base[p.name] for p in params]
         nout = fn.nout
 
