@@ -39,7 +39,7 @@ from ._seeds import child_state, resolve_seed
 from ._stats import mean_sem
 from ._archive import NotAnArchive, Run
 from ._validate import MEAN_FREE_PATH, MEMORY_FRACTION, as_count, as_real_scalar, check_memory, check_range
-from ._validate import output_times
+from ._validate import as_real, output_times
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, coefficients
 
 __all__ = ["dsmc", "dsmc_homogeneous", "ParticleSolution", "HomogeneousCooling",
@@ -273,7 +273,9 @@ class ParticleSolution(Run, format=_FORMAT):
         if self.params.get("bottom") != "plate":
             raise ValueError("period_averages needs a run with bottom='plate'")
         k = as_count(periods, "periods", 1, 10 ** 9)
-        z = as_real_scalar(height, "height")
+        z = as_real(height, "height", -math.inf, math.inf)
+        if rho_max is not None:
+            rho_max = as_real(rho_max, "rho_max", 0.0, math.inf, lo_open=True)
         span = k / self.params["plate"][1]
         start = float(self.t[-1]) - span
         i0 = int(np.argmin(np.abs(self.t - start)))

@@ -928,6 +928,78 @@ def _simulate_new_cases():
 
 _simulate_new_cases()
 
+PLATE_BASE = dict(DSMC_BASE, layer=4.0, gravity=1.0, bottom="plate", plate=(0.1, 1.0))
+
+
+def _dsmc_new_cases():
+    f, fn, lay = "dsmc", ew.dsmc, dict(DSMC_BASE, layer=4.0)
+    _kw_case(f, fn, dict(lay, gravity=1.0), "valid-gravity", "value", name="*")
+    _kw_case(f, fn, PLATE_BASE, "valid-plate", "value", name="*")
+    _kw_bad(f, fn, lay, ("gravity",))
+    _kw_case(f, fn, lay, "negative", "ValueError", gravity=-1.0)
+    _kw_case(f, fn, lay, "huge", "ValueError", gravity=1e101)
+    _kw_case(f, fn, dict(lay, bottom="box"), "in-the-box", "ValueError", gravity=1.0)
+    _kw_case(f, fn, PLATE_BASE, "without-layer", "ValueError", name="layer", layer=None)
+    _kw_case(f, fn, PLATE_BASE, "without-gravity", "ValueError", name="gravity",
+             gravity=0.0)
+    _kw_case(f, fn, DSMC_BASE, "on-a-wall", "ValueError", name="plate", plate=(0.1, 1.0))
+    _kw_case(f, fn, DSMC_BASE, "on-a-wall", "ValueError", name="wall_restitution",
+             wall_restitution=0.5)
+    for k, v in dict(none=None, number=0.1, string="0.1", one=(0.1,),
+                     three=(0.1, 1.0, 2.0)).items():
+        _kw_case(f, fn, PLATE_BASE, k, "TypeError", plate=v)
+    for i, what in enumerate(("amplitude", "frequency")):
+        for k, v in dict(NUM_BAD, negative=-1.0, huge=1e7).items():
+            pl = [0.1, 1.0]
+            pl[i] = v
+            _kw_case(f, fn, PLATE_BASE, f"{what}-{k}", "ValueError",
+                     name=f"plate {what}", plate=tuple(pl))
+        pl = [0.1, 1.0]
+        pl[i] = "1"
+        _kw_case(f, fn, PLATE_BASE, f"{what}-string", "TypeError",
+                 name=f"plate {what}", plate=tuple(pl))
+    _kw_case(f, fn, PLATE_BASE, "frequency-zero", "ValueError", name="plate frequency",
+             plate=(0.1, 0.0))
+    _kw_bad(f, fn, PLATE_BASE, ("wall_restitution",), skip={("wall_restitution", "none")})
+    for k, v in dict(negative=-0.1, above=1.5).items():
+        _kw_case(f, fn, PLATE_BASE, k, "ValueError", wall_restitution=v)
+    f, fn = "dsmc_homogeneous", ew.dsmc_homogeneous
+    _kw_case(f, fn, dict(HCS_BASE, solid_fraction=0.1), "valid-dense", "value", name="*")
+    _kw_bad(f, fn, HCS_BASE, ("solid_fraction",), skip={("solid_fraction", "none")})
+    for k, v in dict(negative=-0.1, at_max=0.64, one=1.0).items():
+        _kw_case(f, fn, HCS_BASE, k, "ValueError", solid_fraction=v)
+
+
+_dsmc_new_cases()
+
+
+def _plate_run():
+    return ew.dsmc(**dict(PLATE_BASE, t=np.linspace(0.0, 5.0, 101)))
+
+
+def _period_averages(solution=_plate_run, **kw):
+    return solution().period_averages(**kw)
+
+
+def _period_cases():
+    f, fn, B = "ParticleSolution.period_averages", _period_averages, {}
+    _kw_case(f, fn, B, "valid", "value", name="*")
+    _kw_case(f, fn, B, "not-a-plate-run", "ValueError", name="bottom",
+             solution=lambda: ew.dsmc(**dict(DSMC_BASE, layer=4.0)))
+    for k, v in dict(zero=0, negative=-1, float=2.5, string="5", none=None).items():
+        _kw_case(f, fn, B, k, "ValueError" if k in ("zero", "negative") else "TypeError",
+                 periods=v)
+    _kw_case(f, fn, B, "longer-than-the-run", "ValueError", periods=50)
+    _kw_bad(f, fn, B, ("height",), skip={("height", "none")})
+    _kw_bad(f, fn, B, ("rho_max",), skip={("rho_max", "none")})
+    _kw_case(f, fn, B, "negative", "ValueError", rho_max=-1.0)
+    _kw_case(f, fn, B, "zero", "ValueError", rho_max=0.0)
+    _kw_case(f, fn, B, "valid", "value", name="rho_max", rho_max=1.0)
+    _kw_case(f, fn, B, "below-the-plate", "value", name="height", height=-0.5)
+
+
+_period_cases()
+
 # --- Solution.save and load ---------------------------------------------------
 
 def _io_cases():
