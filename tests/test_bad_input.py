@@ -118,7 +118,18 @@ PHI = _P("phi", 0.3, 0.0, 0.64, hi_open=True, arr=(0.0, 0.1, 0.3, 0.5, 0.6), int
 PHI0 = _P("phi0", 0.3, 0.0, 0.64, hi_open=True, arr=(0.0, 0.1, 0.3, 0.5, 0.6), integer=0)
 TEMP = _P("T", 1.0, 0.0, INF, hi_open=True, arr=(0.0, 0.5, 1.0, 2.0, 5.0), integer=1)
 RHO01 = _P("rho", 0.5, 0.0, 1.0, arr=(0.0, 0.1, 0.5, 0.9, 1.0), integer=1)
+RELAX_RATE = _P("relax", 1.0, 0.0, 1e100, lo_open=True, arr=(0.1, 0.5, 1.0, 2.0, 10.0),
+                integer=1)
+#: rough_hcs: beta = -1 (smooth) has NaN spin cumulants by definition, so
+#: the array cases use rough values only
+BETA_ROUGH = _P("beta", 0.5, -1.0, 1.0, arr=(-0.5, 0.3, 0.5, 0.8, 1.0), integer=0)
 XI = _P("xi", 0.5, -INF, INF, arr=(-3.0, -1.0, 0.0, 0.5, 2.0), integer=0)
+
+
+def _rotation_exchange(e, beta, kappa, relax):
+    """relax is keyword-only."""
+    return ew.rotation_exchange(e, beta, kappa, relax=relax)
+
 
 #: name -> (callable, kind, params). kind "ufunc": NaN out of domain;
 #: "checked": ValueError/TypeError out of range.
@@ -149,6 +160,8 @@ FUNCS: Dict[str, Tuple[Callable, str, Tuple[Param, ...]]] = {
     "dense_isentrope": (ew.dense_isentrope, "ufunc", (PHI0, RHO01, E, GAMMA)),
     "dense_escape_speed": (ew.dense_escape_speed, "checked", (PHI0, E, GAMMA)),
     "dense_rarefaction": (ew.dense_rarefaction, "checked", (XI, PHI0, E, GAMMA)),
+    "rotation_exchange": (_rotation_exchange, "checked", (E, BETA, KAPPA, RELAX_RATE)),
+    "rough_hcs": (ew.rough_hcs, "checked", (E, BETA_ROUGH, KAPPA)),
 }
 
 #: In-range values whose documented result is not finite:
@@ -170,6 +183,11 @@ DOCUMENTED = {
     ("wave_head", "t", "+inf"): "nonfinite",
     # dense_eos: the sink g_0 T^(3/2) overflows at T = 1e300 (P and c do not)
     ("dense_eos", "T", "huge"): "nonfinite",
+    # rough_hcs: smooth spheres have no spin cumulants (a02, a11 NaN), and
+    # at kappa = 5e-324 no Sonine state (NaN with a ClosureWarning)
+    ("rough_hcs", "beta", "negative"): "nonfinite",
+    ("rough_hcs", "beta", "at-lo"): "nonfinite",
+    ("rough_hcs", "kappa", "inside-lo"): "nonfinite",
 }
 
 #: Ufunc parameters for which +inf is inside the domain, and what it gives.
