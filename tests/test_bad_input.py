@@ -1018,6 +1018,89 @@ def _period_cases():
 
 _period_cases()
 
+MD_BASE = dict(e=0.9, beta=-1.0, t=[0.1], solid_fraction=0.1, particles=200, width=5.0,
+               seed=1)
+MDH_BASE = dict(e=0.9, t=[0.1], solid_fraction=0.1, particles=108, seed=1)
+
+
+def _md_cases():
+    for f, fn, B in (("md", ew.md, MD_BASE), ("md_homogeneous", ew.md_homogeneous, MDH_BASE)):
+        _kw_case(f, fn, B, "valid", "value", name="*")
+        _kw_bad(f, fn, B, ("e", "beta", "kappa", "solid_fraction"))
+        _kw_case(f, fn, B, "above-1", "ValueError", e=1.5)
+        _kw_case(f, fn, B, "below-minus-1", "ValueError", beta=-1.5)
+        _kw_case(f, fn, B, "zero", "ValueError", kappa=0.0)
+        _kw_case(f, fn, B, "above-2/3", "ValueError", kappa=0.7)
+        for k, v in dict(zero=0.0, negative=-0.1, above=0.55, one=1.0).items():
+            _kw_case(f, fn, B, k, "ValueError", solid_fraction=v)
+        for k, v in dict(nan=[math.nan], negative=[-1.0], decreasing=[0.2, 0.1],
+                         empty=[]).items():
+            _kw_case(f, fn, B, k, "ValueError", t=v)
+        _kw_case(f, fn, B, "string", "TypeError", t="0.1")
+        for k, v in dict(zero=0, below=99, negative=-5).items():
+            _kw_case(f, fn, B, k, "ValueError", particles=v)
+        for k, v in dict(float=200.5, string="200", bool=True).items():
+            _kw_case(f, fn, B, k, "TypeError", particles=v)
+        _kw_case(f, fn, B, "negative", "ValueError", equilibrate=-1)
+        _kw_case(f, fn, B, "above", "ValueError", equilibrate=10 ** 6)
+        _kw_case(f, fn, B, "float", "TypeError", equilibrate=1.5)
+    f, fn, B = "md", ew.md, MD_BASE
+    _kw_case(f, fn, B, "above-rsa", "ValueError", solid_fraction=0.35)
+    for k, v in dict(NUM_BAD, zero=0.0, below=2.0, above=2000.0).items():
+        _kw_case(f, fn, B, k, "ValueError", width=v)
+    _kw_case(f, fn, B, "string", "TypeError", width="5")
+    _kw_case(f, fn, B, "all-three", "ValueError", name="column", column=8.0)
+    _kw_case(f, fn, B, "too-short", "ValueError", name="column", particles=None,
+             column=1.0, t=[5.0])
+    _kw_case(f, fn, B, "unknown", "ValueError", bottom="floor")
+    _kw_case(f, fn, B, "vacuum-half-space", "ValueError", name="bottom", bottom="vacuum")
+    for k, v in dict(NUM_BAD, zero=0.0, negative=-1.0).items():
+        _kw_case(f, fn, dict(B, particles=None), k, "ValueError", layer=v)
+    _kw_case(f, fn, B, "zero", "ValueError", replicas=0)
+    _kw_case(f, fn, B, "not-callable", "TypeError", callback=3)
+    _kw_case(f, fn, B, "missing", "TypeError", name="solid_fraction", solid_fraction=None)
+    f, fn, B = "md_homogeneous", ew.md_homogeneous, MDH_BASE
+    _kw_bad(f, fn, B, ("t_c", "theta0"), skip={("theta0", "none")})
+    _kw_case(f, fn, B, "negative", "ValueError", t_c=-1.0)
+    _kw_case(f, fn, B, "negative", "ValueError", theta0=-1.0)
+    _kw_case(f, fn, B, "zero", "ValueError", max_collisions=0)
+    _kw_case(f, fn, B, "float", "TypeError", max_collisions=1.5)
+    _kw_case(f, fn, B, "too-many", "MemoryError", name="particles",
+             particles=10 ** 8, solid_fraction=0.1, memory=1e6)
+
+
+_md_cases()
+
+
+def _two_temperature_cases():
+    f, fn, B = "two_temperature_cooling", ew.two_temperature_cooling, dict(
+        e=0.9, beta=0.5, t=[0.0, 1.0])
+    _kw_case(f, fn, B, "valid", "value", name="*")
+    _kw_bad(f, fn, B, ("e", "beta", "kappa", "relax", "rho", "theta0"),
+            types=dict(string="1", complex=1j), skip=())
+    _kw_case(f, fn, B, "none", "ValueError", name="t", t=None)
+    for k, v in dict(nan=[math.nan], negative=[-1.0], pinf=[INF]).items():
+        _kw_case(f, fn, B, k, "ValueError", t=v)
+    _kw_case(f, fn, B, "string", "TypeError", t="1")
+    for k, v in dict(zero=0.0, negative=-1.0, huge=1e101).items():
+        _kw_case(f, fn, B, k, "ValueError", relax=v)
+    _kw_case(f, fn, B, "negative", "ValueError", rho=-1.0)
+    _kw_case(f, fn, B, "negative", "ValueError", theta0=-1.0)
+    _kw_case(f, fn, B, "array", "ValueError", name="relax", relax=np.array([1.0, 2.0]))
+    f, fn, B = "transport", ew.transport, dict(e=0.9)
+    _kw_case(f, fn, B, "valid", "value", name="*")
+    _kw_bad(f, fn, B, ("e", "beta", "kappa"), types=dict(string="1", none=None, complex=1j))
+    _kw_case(f, fn, B, "rough", "ValueError", beta=0.5)
+    _kw_case(f, fn, B, "above-1", "ValueError", e=1.5)
+    _kw_case(f, fn, B, "zero", "ValueError", e=0.0)
+    _kw_case(f, fn, B, "zero", "ValueError", kappa=0.0)
+    _kw_case(f, fn, B, "unknown", "ValueError", variant="third")
+    _kw_case(f, fn, B, "number", "TypeError", variant=1)
+    _kw_case(f, fn, B, "None", "TypeError", variant=None)
+
+
+_two_temperature_cases()
+
 # --- Solution.save and load ---------------------------------------------------
 
 def _io_cases():
