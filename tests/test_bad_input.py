@@ -889,6 +889,16 @@ def _sweep_cases():
     _kw_case(f, ew.ensemble, B, "float", "TypeError", replicas=2.5)
     _kw_case(f, ew.ensemble, B, "not-callable", "TypeError", name="func", func=3)
     _kw_case(f, ew.ensemble, B, "string", "ValueError", executor="threads")
+    f, B = "ensemble_stats", dict(results=[1.0, 2.0])
+    _kw_case(f, ew.ensemble_stats, B, "valid", "value", name="*")
+    _kw_case(f, ew.ensemble_stats, B, "empty", "ValueError", results=[])
+    _kw_case(f, ew.ensemble_stats, B, "number", "TypeError", results=3.0)
+    _kw_case(f, ew.ensemble_stats, B, "string", "TypeError", results="12")
+    _kw_case(f, ew.ensemble_stats, B, "None", "TypeError", results=None)
+    _kw_case(f, ew.ensemble_stats, B, "of-None", "TypeError", name="result",
+             results=[None, None])
+    _kw_case(f, ew.ensemble_stats, B, "unlike", "ValueError", name="*",
+             results=[1.0, {"y": 2.0}])
 
 
 _sweep_cases()
@@ -1288,6 +1298,9 @@ def test_bad_input(cid):
 def test_every_public_function_is_covered():
     public = set(ew.analytic.__all__) - {"Escape", "ENERGY_FACTOR_SMOOTH"}
     public |= {"coefficients", "beta_min", "simulate", "load"}
+    # every function of the package that takes an argument
+    public |= {n for n in ew.__all__ if inspect.isfunction(getattr(ew, n))} - {"geterr"}
+    public |= {"ParticleSolution.period_averages"}
     covered = {c.func for c in CASES.values()}
     assert public <= covered, sorted(public - covered)
     assert "save" in covered
