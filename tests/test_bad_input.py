@@ -988,6 +988,11 @@ def _dsmc_new_cases():
                  name=f"plate {what}", plate=tuple(pl))
     _kw_case(f, fn, PLATE_BASE, "frequency-zero", "ValueError", name="plate frequency",
              plate=(0.1, 0.0))
+    # arrays of the wrong shape
+    _kw_case(f, fn, PLATE_BASE, "row", "TypeError", plate=np.array([[0.1, 1.0]]))
+    _kw_case(f, fn, PLATE_BASE, "2x2", "TypeError", name="plate amplitude",
+             plate=np.ones((2, 2)))
+    _kw_case(f, fn, PLATE_BASE, "2-d", "ValueError", t=[[0.5, 1.0]])
     _kw_bad(f, fn, PLATE_BASE, ("wall_restitution",), skip={("wall_restitution", "none")})
     for k, v in dict(negative=-0.1, above=1.5).items():
         _kw_case(f, fn, PLATE_BASE, k, "ValueError", wall_restitution=v)
@@ -1047,6 +1052,7 @@ def _md_cases():
                          empty=[]).items():
             _kw_case(f, fn, B, k, "ValueError", t=v)
         _kw_case(f, fn, B, "string", "TypeError", t="0.1")
+        _kw_case(f, fn, B, "2-d", "ValueError", t=[[0.1, 0.2]])
         for k, v in dict(zero=0, below=99, negative=-5).items():
             _kw_case(f, fn, B, k, "ValueError", particles=v)
         for k, v in dict(float=200.5, string="200", bool=True).items():
