@@ -114,6 +114,22 @@ C_U_XMAX = _P("C_u", 0.5, 0.0, 2.0 / (G53 - 1.0), lo_open=True, hi_open=True,
               arr=(0.1, 0.3, 0.5, 1.0, 2.5), integer=1)
 ALPHA = _P("alpha_t", 4 / 3, 0.0, 4 / 3, lo_open=True, arr=(0.5, 2 / 3, 0.8, 1.0, 4 / 3),
            integer=1)
+PHI = _P("phi", 0.3, 0.0, 0.64, hi_open=True, arr=(0.0, 0.1, 0.3, 0.5, 0.6), integer=0)
+PHI0 = _P("phi0", 0.3, 0.0, 0.64, hi_open=True, arr=(0.0, 0.1, 0.3, 0.5, 0.6), integer=0)
+TEMP = _P("T", 1.0, 0.0, INF, hi_open=True, arr=(0.0, 0.5, 1.0, 2.0, 5.0), integer=1)
+RHO01 = _P("rho", 0.5, 0.0, 1.0, arr=(0.0, 0.1, 0.5, 0.9, 1.0), integer=1)
+RELAX_RATE = _P("relax", 1.0, 0.0, 1e100, lo_open=True, arr=(0.1, 0.5, 1.0, 2.0, 10.0),
+                integer=1)
+#: rough_hcs: beta = -1 (smooth) has NaN spin cumulants by definition, so
+#: the array cases use rough values only
+BETA_ROUGH = _P("beta", 0.5, -1.0, 1.0, arr=(-0.5, 0.3, 0.5, 0.8, 1.0), integer=0)
+XI = _P("xi", 0.5, -INF, INF, arr=(-3.0, -1.0, 0.0, 0.5, 2.0), integer=0)
+
+
+def _rotation_exchange(e, beta, kappa, relax):
+    """relax is keyword-only."""
+    return ew.rotation_exchange(e, beta, kappa, relax=relax)
+
 
 #: name -> (callable, kind, params). kind "ufunc": NaN out of domain;
 #: "checked": ValueError/TypeError out of range.
@@ -139,6 +155,13 @@ FUNCS: Dict[str, Tuple[Callable, str, Tuple[Param, ...]]] = {
     "approx_energy": (ew.approx_energy, "checked", (T_FIN, DELTA)),
     "energy_factor": (ew.energy_factor, "checked", (GAMMA, ALPHA)),
     "paper_energy": (ew.paper_energy, "checked", (T_FIN, GAMMA, DELTA, ALPHA)),
+    "g0": (ew.g0, "ufunc", (PHI,)),
+    "dense_eos": (ew.dense_eos, "ufunc", (PHI, TEMP, E, GAMMA)),
+    "dense_isentrope": (ew.dense_isentrope, "ufunc", (PHI0, RHO01, E, GAMMA)),
+    "dense_escape_speed": (ew.dense_escape_speed, "checked", (PHI0, E, GAMMA)),
+    "dense_rarefaction": (ew.dense_rarefaction, "checked", (XI, PHI0, E, GAMMA)),
+    "rotation_exchange": (_rotation_exchange, "checked", (E, BETA, KAPPA, RELAX_RATE)),
+    "rough_hcs": (ew.rough_hcs, "checked", (E, BETA_ROUGH, KAPPA)),
 }
 
 #: In-range values whose documented result is not finite:
@@ -158,6 +181,13 @@ DOCUMENTED = {
     ("beta_min", "kappa", "inside-lo"): "nan",
     # wave_head: H(inf) = inf, the limit
     ("wave_head", "t", "+inf"): "nonfinite",
+    # dense_eos: the sink g_0 T^(3/2) overflows at T = 1e300 (P and c do not)
+    ("dense_eos", "T", "huge"): "nonfinite",
+    # rough_hcs: smooth spheres have no spin cumulants (a02, a11 NaN), and
+    # at kappa = 5e-324 no Sonine state (NaN with a ClosureWarning)
+    ("rough_hcs", "beta", "negative"): "nonfinite",
+    ("rough_hcs", "beta", "at-lo"): "nonfinite",
+    ("rough_hcs", "kappa", "inside-lo"): "nonfinite",
 }
 
 #: Ufunc parameters for which +inf is inside the domain, and what it gives.
@@ -401,8 +431,8 @@ _build_function_cases()
 def _ufunc_out_cases():
     base = {"t": np.linspace(0.5, 5.0, 6), "h": 0.3, "gamma": G53, "delta": 0.4}
     for fname, (fn, kind, params) in FUNCS.items():
-        if kind != "ufunc":
-            continue
+        if kind != "ufunc" or any(p.name not in base for p in params):
+            continue       # the dense ufuncs: out=, where= are NumPy's own
         args = [base[p.name] for p in params]
         nout = fn.nout
 
@@ -859,10 +889,233 @@ def _sweep_cases():
     _kw_case(f, ew.ensemble, B, "float", "TypeError", replicas=2.5)
     _kw_case(f, ew.ensemble, B, "not-callable", "TypeError", name="func", func=3)
     _kw_case(f, ew.ensemble, B, "string", "ValueError", executor="threads")
+    f, B = "ensemble_stats", dict(results=[1.0, 2.0])
+    _kw_case(f, ew.ensemble_stats, B, "valid", "value", name="*")
+    _kw_case(f, ew.ensemble_stats, B, "empty", "ValueError", results=[])
+    _kw_case(f, ew.ensemble_stats, B, "number", "TypeError", results=3.0)
+    _kw_case(f, ew.ensemble_stats, B, "string", "TypeError", results="12")
+    _kw_case(f, ew.ensemble_stats, B, "None", "TypeError", results=None)
+    _kw_case(f, ew.ensemble_stats, B, "of-None", "TypeError", name="result",
+             results=[None, None])
+    _kw_case(f, ew.ensemble_stats, B, "unlike", "ValueError", name="*",
+             results=[1.0, {"y": 2.0}])
 
 
 _sweep_cases()
 
+
+# --- the new options: gravity, the dense gas, the plate, MD, the two temperatures
+
+NUM_BAD = dict(nan=math.nan, pinf=INF, ninf=-INF)
+WRONG_TYPE = dict(string="1", none=None, complex=1j, array=np.array([1.0, 2.0]))
+
+
+def _kw_bad(fname, fn, base, params, numeric=NUM_BAD, types=WRONG_TYPE, skip=()):
+    """The non-finite values and the wrong types for each parameter."""
+    for p in params:
+        for k, v in numeric.items():
+            _kw_case(fname, fn, base, k, "ValueError", **{p: v})
+        for k, v in types.items():
+            if (p, k) not in skip:
+                _kw_case(fname, fn, base, k, "TypeError", **{p: v})
+
+
+SIM_NEW = dict(gamma=4 / 3, delta=1.0, t=[0.5], cells=16)
+
+
+def _simulate_new_cases():
+    f, fn = "simulate", ew.simulate
+    lay = dict(SIM_NEW, layer=2.0)
+    for k, v in dict(NUM_BAD, negative=-1.0).items():
+        _kw_case(f, fn, lay, k, "ValueError", gravity=v)
+    for k, v in WRONG_TYPE.items():
+        _kw_case(f, fn, lay, k, "TypeError", gravity=v)
+    _kw_case(f, fn, SIM_NEW, "half-space", "ValueError", name="gravity", gravity=1.0)
+    _kw_case(f, fn, lay, "unknown", "ValueError", name="initial", initial="hot")
+    # a choice that is not one of the names is a ValueError, as for mesh=
+    _kw_case(f, fn, lay, "number", "ValueError", name="initial", initial=3)
+    _kw_case(f, fn, lay, "None", "ValueError", name="initial", initial=None)
+    dense = dict(SIM_NEW, e=0.9)
+    for k, v in dict(NUM_BAD, negative=-0.1, at_max=0.64, one=1.0).items():
+        _kw_case(f, fn, dense, k, "ValueError", solid_fraction=v)
+    for k, v in WRONG_TYPE.items():
+        if k != "none":      # None: the dilute gas (the default)
+            _kw_case(f, fn, dense, k, "TypeError",
+                     solid_fraction=v)
+    dense = dict(SIM_NEW, solid_fraction=0.1, e=0.9)
+    _kw_case(f, fn, SIM_NEW, "with-layer", "ValueError",
+             name="solid_fraction", solid_fraction=0.1, e=0.9, layer=2.0)
+    # e is then a required argument (as a missing positional argument is)
+    _kw_case(f, fn, SIM_NEW, "without-e", "TypeError", name="e", solid_fraction=0.1)
+    for k, v in dict(NUM_BAD, zero=0.0, above=1.5, negative=-0.5).items():
+        _kw_case(f, fn, dense, k, "ValueError", e=v)
+    _kw_case(f, fn, dense, "string", "TypeError", e="0.9")
+    _kw_case(f, fn, dense, "unknown", "ValueError", name="g0_form", g0_form="py")
+    _kw_case(f, fn, dense, "number", "ValueError", name="g0_form", g0_form=3)
+
+
+_simulate_new_cases()
+
+PLATE_BASE = dict(DSMC_BASE, layer=4.0, gravity=1.0, bottom="plate", plate=(0.1, 1.0))
+
+
+def _dsmc_new_cases():
+    f, fn, lay = "dsmc", ew.dsmc, dict(DSMC_BASE, layer=4.0)
+    _kw_case(f, fn, dict(lay, gravity=1.0), "valid-gravity", "value", name="*")
+    _kw_case(f, fn, PLATE_BASE, "valid-plate", "value", name="*")
+    _kw_bad(f, fn, lay, ("gravity",))
+    _kw_case(f, fn, lay, "negative", "ValueError", gravity=-1.0)
+    _kw_case(f, fn, lay, "huge", "ValueError", gravity=1e101)
+    _kw_case(f, fn, dict(lay, bottom="box"), "in-the-box", "ValueError", gravity=1.0)
+    _kw_case(f, fn, PLATE_BASE, "without-layer", "ValueError", name="layer", layer=None)
+    _kw_case(f, fn, PLATE_BASE, "without-gravity", "ValueError", name="gravity",
+             gravity=0.0)
+    _kw_case(f, fn, DSMC_BASE, "on-a-wall", "ValueError", name="plate", plate=(0.1, 1.0))
+    _kw_case(f, fn, DSMC_BASE, "on-a-wall", "ValueError", name="wall_restitution",
+             wall_restitution=0.5)
+    for k, v in dict(none=None, number=0.1, string="0.1", one=(0.1,),
+                     three=(0.1, 1.0, 2.0)).items():
+        _kw_case(f, fn, PLATE_BASE, k, "TypeError", plate=v)
+    for i, what in enumerate(("amplitude", "frequency")):
+        for k, v in dict(NUM_BAD, negative=-1.0, huge=1e7).items():
+            pl = [0.1, 1.0]
+            pl[i] = v
+            _kw_case(f, fn, PLATE_BASE, f"{what}-{k}", "ValueError",
+                     name=f"plate {what}", plate=tuple(pl))
+        pl = [0.1, 1.0]
+        pl[i] = "1"
+        _kw_case(f, fn, PLATE_BASE, f"{what}-string", "TypeError",
+                 name=f"plate {what}", plate=tuple(pl))
+    _kw_case(f, fn, PLATE_BASE, "frequency-zero", "ValueError", name="plate frequency",
+             plate=(0.1, 0.0))
+    # arrays of the wrong shape
+    _kw_case(f, fn, PLATE_BASE, "row", "TypeError", plate=np.array([[0.1, 1.0]]))
+    _kw_case(f, fn, PLATE_BASE, "2x2", "TypeError", name="plate amplitude",
+             plate=np.ones((2, 2)))
+    _kw_case(f, fn, PLATE_BASE, "2-d", "ValueError", t=[[0.5, 1.0]])
+    _kw_bad(f, fn, PLATE_BASE, ("wall_restitution",), skip={("wall_restitution", "none")})
+    for k, v in dict(negative=-0.1, above=1.5).items():
+        _kw_case(f, fn, PLATE_BASE, k, "ValueError", wall_restitution=v)
+    f, fn = "dsmc_homogeneous", ew.dsmc_homogeneous
+    _kw_case(f, fn, dict(HCS_BASE, solid_fraction=0.1), "valid-dense", "value", name="*")
+    _kw_bad(f, fn, HCS_BASE, ("solid_fraction",), skip={("solid_fraction", "none")})
+    for k, v in dict(negative=-0.1, at_max=0.64, one=1.0).items():
+        _kw_case(f, fn, HCS_BASE, k, "ValueError", solid_fraction=v)
+
+
+_dsmc_new_cases()
+
+
+def _plate_run():
+    return ew.dsmc(**dict(PLATE_BASE, t=np.linspace(0.0, 5.0, 101)))
+
+
+def _period_averages(solution=_plate_run, **kw):
+    return solution().period_averages(**kw)
+
+
+def _period_cases():
+    f, fn, B = "ParticleSolution.period_averages", _period_averages, {}
+    _kw_case(f, fn, B, "valid", "value", name="*")
+    _kw_case(f, fn, B, "not-a-plate-run", "ValueError", name="bottom",
+             solution=lambda: ew.dsmc(**dict(DSMC_BASE, layer=4.0)))
+    for k, v in dict(zero=0, negative=-1, float=2.5, string="5", none=None).items():
+        _kw_case(f, fn, B, k, "ValueError" if k in ("zero", "negative") else "TypeError",
+                 periods=v)
+    _kw_case(f, fn, B, "longer-than-the-run", "ValueError", periods=50)
+    _kw_bad(f, fn, B, ("height",), skip={("height", "none")})
+    _kw_bad(f, fn, B, ("rho_max",), skip={("rho_max", "none")})
+    _kw_case(f, fn, B, "negative", "ValueError", rho_max=-1.0)
+    _kw_case(f, fn, B, "zero", "ValueError", rho_max=0.0)
+    _kw_case(f, fn, B, "valid", "value", name="rho_max", rho_max=1.0)
+    _kw_case(f, fn, B, "below-the-plate", "value", name="height", height=-0.5)
+
+
+_period_cases()
+
+MD_BASE = dict(e=0.9, beta=-1.0, t=[0.1], solid_fraction=0.1, particles=200, width=5.0,
+               seed=1)
+MDH_BASE = dict(e=0.9, t=[0.1], solid_fraction=0.1, particles=108, seed=1)
+
+
+def _md_cases():
+    for f, fn, B in (("md", ew.md, MD_BASE), ("md_homogeneous", ew.md_homogeneous, MDH_BASE)):
+        _kw_case(f, fn, B, "valid", "value", name="*")
+        _kw_bad(f, fn, B, ("e", "beta", "kappa", "solid_fraction"))
+        _kw_case(f, fn, B, "above-1", "ValueError", e=1.5)
+        _kw_case(f, fn, B, "below-minus-1", "ValueError", beta=-1.5)
+        _kw_case(f, fn, B, "zero", "ValueError", kappa=0.0)
+        _kw_case(f, fn, B, "above-2/3", "ValueError", kappa=0.7)
+        for k, v in dict(zero=0.0, negative=-0.1, above=0.55, one=1.0).items():
+            _kw_case(f, fn, B, k, "ValueError", solid_fraction=v)
+        for k, v in dict(nan=[math.nan], negative=[-1.0], decreasing=[0.2, 0.1],
+                         empty=[]).items():
+            _kw_case(f, fn, B, k, "ValueError", t=v)
+        _kw_case(f, fn, B, "string", "TypeError", t="0.1")
+        _kw_case(f, fn, B, "2-d", "ValueError", t=[[0.1, 0.2]])
+        for k, v in dict(zero=0, below=99, negative=-5).items():
+            _kw_case(f, fn, B, k, "ValueError", particles=v)
+        for k, v in dict(float=200.5, string="200", bool=True).items():
+            _kw_case(f, fn, B, k, "TypeError", particles=v)
+        _kw_case(f, fn, B, "negative", "ValueError", equilibrate=-1)
+        _kw_case(f, fn, B, "above", "ValueError", equilibrate=10 ** 6)
+        _kw_case(f, fn, B, "float", "TypeError", equilibrate=1.5)
+    f, fn, B = "md", ew.md, MD_BASE
+    _kw_case(f, fn, B, "above-rsa", "ValueError", solid_fraction=0.35)
+    for k, v in dict(NUM_BAD, zero=0.0, below=2.0, above=2000.0).items():
+        _kw_case(f, fn, B, k, "ValueError", width=v)
+    _kw_case(f, fn, B, "string", "TypeError", width="5")
+    _kw_case(f, fn, B, "all-three", "ValueError", name="column", column=8.0)
+    _kw_case(f, fn, B, "too-short", "ValueError", name="column", particles=None,
+             column=1.0, t=[5.0])
+    _kw_case(f, fn, B, "unknown", "ValueError", bottom="floor")
+    _kw_case(f, fn, B, "vacuum-half-space", "ValueError", name="bottom", bottom="vacuum")
+    for k, v in dict(NUM_BAD, zero=0.0, negative=-1.0).items():
+        _kw_case(f, fn, dict(B, particles=None), k, "ValueError", layer=v)
+    _kw_case(f, fn, B, "zero", "ValueError", replicas=0)
+    _kw_case(f, fn, B, "not-callable", "TypeError", callback=3)
+    _kw_case(f, fn, B, "missing", "TypeError", name="solid_fraction", solid_fraction=None)
+    f, fn, B = "md_homogeneous", ew.md_homogeneous, MDH_BASE
+    _kw_bad(f, fn, B, ("t_c", "theta0"), skip={("theta0", "none")})
+    _kw_case(f, fn, B, "negative", "ValueError", t_c=-1.0)
+    _kw_case(f, fn, B, "negative", "ValueError", theta0=-1.0)
+    _kw_case(f, fn, B, "zero", "ValueError", max_collisions=0)
+    _kw_case(f, fn, B, "float", "TypeError", max_collisions=1.5)
+    _kw_case(f, fn, B, "too-many", "MemoryError", name="particles",
+             particles=10 ** 8, solid_fraction=0.1, memory=1e6)
+
+
+_md_cases()
+
+
+def _two_temperature_cases():
+    f, fn, B = "two_temperature_cooling", ew.two_temperature_cooling, dict(
+        e=0.9, beta=0.5, t=[0.0, 1.0])
+    _kw_case(f, fn, B, "valid", "value", name="*")
+    _kw_bad(f, fn, B, ("e", "beta", "kappa", "relax", "rho", "theta0"),
+            types=dict(string="1", complex=1j), skip=())
+    _kw_case(f, fn, B, "none", "ValueError", name="t", t=None)
+    for k, v in dict(nan=[math.nan], negative=[-1.0], pinf=[INF]).items():
+        _kw_case(f, fn, B, k, "ValueError", t=v)
+    _kw_case(f, fn, B, "string", "TypeError", t="1")
+    for k, v in dict(zero=0.0, negative=-1.0, huge=1e101).items():
+        _kw_case(f, fn, B, k, "ValueError", relax=v)
+    _kw_case(f, fn, B, "negative", "ValueError", rho=-1.0)
+    _kw_case(f, fn, B, "negative", "ValueError", theta0=-1.0)
+    _kw_case(f, fn, B, "array", "ValueError", name="relax", relax=np.array([1.0, 2.0]))
+    f, fn, B = "transport", ew.transport, dict(e=0.9)
+    _kw_case(f, fn, B, "valid", "value", name="*")
+    _kw_bad(f, fn, B, ("e", "beta", "kappa"), types=dict(string="1", none=None, complex=1j))
+    _kw_case(f, fn, B, "rough", "ValueError", beta=0.5)
+    _kw_case(f, fn, B, "above-1", "ValueError", e=1.5)
+    _kw_case(f, fn, B, "zero", "ValueError", e=0.0)
+    _kw_case(f, fn, B, "zero", "ValueError", kappa=0.0)
+    _kw_case(f, fn, B, "unknown", "ValueError", variant="third")
+    _kw_case(f, fn, B, "number", "TypeError", variant=1)
+    _kw_case(f, fn, B, "None", "TypeError", variant=None)
+
+
+_two_temperature_cases()
 
 # --- Solution.save and load ---------------------------------------------------
 
@@ -1051,6 +1304,9 @@ def test_bad_input(cid):
 def test_every_public_function_is_covered():
     public = set(ew.analytic.__all__) - {"Escape", "ENERGY_FACTOR_SMOOTH"}
     public |= {"coefficients", "beta_min", "simulate", "load"}
+    # every function of the package that takes an argument
+    public |= {n for n in ew.__all__ if inspect.isfunction(getattr(ew, n))} - {"geterr"}
+    public |= {"ParticleSolution.period_averages"}
     covered = {c.func for c in CASES.values()}
     assert public <= covered, sorted(public - covered)
     assert "save" in covered
