@@ -190,7 +190,8 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
         Increasing output times > 0 in sigma sqrt(m / T_tr0); default 1, 2,
         ..., 20.
     solid_fraction : float
-        phi = N (pi/6) sigma^3 / L^3, in (0, ``MD_LIMITS['solid_fraction_max']``].
+        phi = N (pi/6) sigma^3 / L^3, in [``MD_LIMITS['solid_fraction_min']``,
+        ``MD_LIMITS['solid_fraction_max']``].
     particles : int
         N, in ``MD_LIMITS['particles']``.
     seed : int or None
@@ -229,8 +230,8 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
     """
     e, beta, kappa = _check_rule(e, beta, kappa)
     phi = as_real_scalar(solid_fraction, "solid_fraction")
-    check_range(np.asarray(phi), "solid_fraction", 0.0, _LIMITS["solid_fraction_max"],
-                lo_open=True)
+    check_range(np.asarray(phi), "solid_fraction", _LIMITS["solid_fraction_min"],
+                _LIMITS["solid_fraction_max"])
     n = _count(particles, "particles", *_LIMITS["particles"])
     eq = _count(equilibrate, "equilibrate", 0, _LIMITS["equilibrate_max"])
     maxc = 0 if max_collisions is None else _count(max_collisions, "max_collisions",
@@ -411,7 +412,7 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
     t : float or sequence of float
         Output times (required), finite, >= 0, strictly increasing.
     solid_fraction : float, keyword-only
-        phi_0 in (0, ``MD_LIMITS['rsa_max']``] (random sequential
+        phi_0 in [``MD_LIMITS['solid_fraction_min']``, ``MD_LIMITS['rsa_max']``] (random sequential
         addition).
     particles : int, keyword-only
         N per replica, in ``MD_LIMITS['particles']``.
@@ -456,7 +457,8 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
                          "needs 1 < gamma <= 5/3 and a finite theta_0")
     tt = output_times(t)
     phi = as_real_scalar(solid_fraction, "solid_fraction")
-    check_range(np.asarray(phi), "solid_fraction", 0.0, _LIMITS["rsa_max"], lo_open=True)
+    check_range(np.asarray(phi), "solid_fraction", _LIMITS["solid_fraction_min"],
+                _LIMITS["rsa_max"])
     bottom = as_choice(bottom, "bottom", _BOTTOMS)
     replicas = as_count(replicas, "replicas", *_core.DSMC_LIMITS["replicas"])
     n, width, mass = _md_geometry(tt, c, particles, width, column, layer, bottom)

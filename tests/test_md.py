@@ -143,6 +143,7 @@ def test_settings_from_core():
     (dict(kappa=0.9), ValueError, "kappa"),
     (dict(solid_fraction=0.6), ValueError, "solid_fraction"),
     (dict(solid_fraction=0.0), ValueError, "solid_fraction"),
+    (dict(solid_fraction=1e-253), ValueError, r"solid_fraction.*1e-06"),
     (dict(solid_fraction="a"), TypeError, "solid_fraction"),
     (dict(particles=10), ValueError, "particles"),
     (dict(particles=1.5), TypeError, "particles"),

@@ -141,6 +141,7 @@ def test_memory_estimate():
 
 @pytest.mark.parametrize("kw, exc, match", [
     (dict(solid_fraction=0.0), ValueError, "solid_fraction"),
+    (dict(solid_fraction=1e-253), ValueError, r"solid_fraction.*1e-06"),
     (dict(solid_fraction=0.35), ValueError, "solid_fraction"),
     (dict(solid_fraction="a"), TypeError, "solid_fraction"),
     (dict(width=2.0), ValueError, "width"),

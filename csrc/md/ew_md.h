@@ -37,6 +37,11 @@ extern "C" {
 #define EW_MD_PARTICLES 4000          /* default particles                   */
 #define EW_MD_PARTICLES_MIN 100       /* fewer: the box is below 3 cells     */
 #define EW_MD_PARTICLES_MAX 100000000 /* indices are 32-bit                  */
+#define EW_MD_PHI_MIN 1e-6            /* smallest solid fraction: the box's
+                                         side grows as phi^(-1/3) and the
+                                         cell crossings per collision as
+                                         phi^(-2/3) (about 3000 here), so a
+                                         smaller phi would run without end */
 #define EW_MD_PHI_MAX 0.5             /* largest solid fraction              */
 #define EW_MD_RSA_MAX 0.3             /* random sequential addition up to
                                          this phi, a melted FCC lattice above */
@@ -70,7 +75,7 @@ typedef int (*ew_md_monitor_fn)(double t, size_t collisions, void *ctx);
 
 typedef struct {
     double e, beta, kappa;   /* collision rule, as ew_dsmc_rule_init        */
-    double phi;              /* solid fraction N (pi/6) / L^3, (0, PHI_MAX] */
+    double phi;              /* solid fraction N (pi/6) / L^3, [PHI_MIN, PHI_MAX] */
     size_t particles;        /* N                                           */
     double T_tr0;            /* initial translational temperature           */
     double theta0;           /* initial T_rot / T_tr (rough spheres)        */

@@ -57,7 +57,7 @@ ew_md_config_check(const ew_md_config *c)
         return EW_EINVAL;
     if ((c->seed[0] | c->seed[1] | c->seed[2] | c->seed[3]) == 0)
         return EW_EDOM;
-    if (!(c->phi > 0.0 && c->phi <= EW_MD_PHI_MAX)
+    if (!(c->phi >= EW_MD_PHI_MIN && c->phi <= EW_MD_PHI_MAX)
         || !(c->T_tr0 >= EW_MD_SCALE_MIN && c->T_tr0 <= EW_MD_SCALE_MAX)
         || !(c->theta0 >= 0.0 && c->theta0 <= EW_MD_SCALE_MAX)
         || !(c->t_c >= 0.0 && c->t_c <= EW_MD_TC_MAX))
@@ -122,7 +122,7 @@ ew_md_bytes(const ew_md_config *c)
         k.particles = EW_MD_PARTICLES_MIN;
     if (k.particles > EW_MD_PARTICLES_MAX)
         k.particles = EW_MD_PARTICLES_MAX;
-    if (!(k.phi > 0.0 && k.phi <= EW_MD_PHI_MAX))
+    if (!(k.phi >= EW_MD_PHI_MIN && k.phi <= EW_MD_PHI_MAX))
         k.phi = EW_MD_PHI_MAX;
     n = k.particles;
     base = sizeof(ew_md_workspace) + 2 * MD_LINE

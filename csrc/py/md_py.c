@@ -409,9 +409,10 @@ add_settings_impl(PyObject *m)
         Py_XDECREF(d);
         return -1;
     }
-    d = Py_BuildValue("{s:(nn),s:d,s:d,s:n,s:d,s:(dd),s:d,s:d,s:(dd),s:n}",
+    d = Py_BuildValue("{s:(nn),s:d,s:d,s:d,s:n,s:d,s:(dd),s:d,s:d,s:(dd),s:n}",
                       "particles", (Py_ssize_t)EW_MD_PARTICLES_MIN,
                       (Py_ssize_t)EW_MD_PARTICLES_MAX,
+                      "solid_fraction_min", EW_MD_PHI_MIN,
                       "solid_fraction_max", EW_MD_PHI_MAX,
                       "rsa_max", EW_MD_RSA_MAX,
                       "equilibrate_max", (Py_ssize_t)EW_MD_EQUILIBRATE_MAX,

@@ -50,6 +50,12 @@ test_config(ew_test_state *T)
     EW_CHECK(T, ew_md_alloc(&c, &st) == NULL && st == EW_EDOM, "phi: %d", st);
     c.phi = NAN;
     EW_CHECK(T, ew_md_config_check(&c) == EW_EDOM, "NaN phi");
+    c.phi = EW_MD_PHI_MIN;
+    EW_CHECK(T, ew_md_config_check(&c) == EW_SUCCESS, "smallest phi rejected");
+    c.phi = 1e-253;    /* a box of side 1e84 sigma: would never equilibrate */
+    EW_CHECK(T, ew_md_alloc(&c, &st) == NULL && st == EW_EDOM, "phi 1e-253: %d", st);
+    c.geometry = EW_MD_VACUUM;
+    EW_CHECK(T, ew_md_config_check(&c) == EW_EDOM, "column, phi 1e-253");
     ew_md_config_init(&c);
     c.e = 0.0;
     EW_CHECK(T, ew_md_config_check(&c) == EW_EDOM, "e = 0");

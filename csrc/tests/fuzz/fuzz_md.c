@@ -19,7 +19,9 @@
  * (a lattice that does not fit), EW_EFAILED (random addition jammed) or
  * EW_EINTR; frames come at the output times with non-decreasing counters,
  * finite non-negative temperatures, an energy that never grows (beyond
- * round-off) and no overlap (smallest distance above 1 - 1e-9).
+ * round-off) and no overlap (smallest distance above 1 - 1e-9).  An output
+ * time before the clock or not finite (raw bits) gives EW_EDOM and leaves
+ * the state as it was; any other time never does.
  */
 #include "expwave.h"
 #include "tests/fuzz/fuzz.h"
@@ -82,6 +84,13 @@ drive_impl(ew_md_workspace *w, const ew_md_config *c, const double *t, size_t nt
     FZ_ASSERT(ew_md_get_frame(w, &prev) == EW_SUCCESS, "first frame");
     for (k = 0; k < nt; k++) {
         double d;
+        if (!(isfinite(t[k]) && t[k] >= prev.t)) {
+            FZ_ASSERT(ew_md_advance(w, t[k]) == EW_EDOM, "advance to %g from %g", t[k], prev.t);
+            FZ_ASSERT(ew_md_get_frame(w, &f) == EW_SUCCESS && f.t == prev.t
+                      && f.events == prev.events, "state after EW_EDOM");
+            prev = f;
+            continue;
+        }
         while ((st = ew_md_advance(w, t[k])) == EW_EINTR && !resumed) {
             resumed = 1;
             mc->stop_after = 0;
