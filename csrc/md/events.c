@@ -236,6 +236,41 @@ exit_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
     return best;
 }
 
+/* The displacement s[] that a neighbour cell's offset (-1, 0 or +1 cell
+   along each periodic direction) stands for, from i's cell to cell. */
+static void
+cell_offset_impl(const ew_md_workspace *w, uint32_t from, uint32_t cell, double s[3])
+{
+    uint32_t a[3], b[3], n[3] = {w->nx, w->ny, w->ny};
+    double side[3] = {w->cx, w->cy, w->cy};
+    int d;
+    md_cell_coords(w, from, a);
+    md_cell_coords(w, cell, b);
+    for (d = 0; d < 3; d++)
+        s[d] = b[d] == a[d] ? 0.0
+               : (b[d] == (a[d] + 1) % n[d] ? side[d] : -side[d]);
+}
+
+/* The image of dr that the neighbour cell's offset s stands for (periodic
+   directions only).  It is not always the nearest image: with 3 cells
+   across a period a pair in adjacent cells may be nearer through the other
+   side while they are about L/2 apart, and then collide through this one
+   before either crosses a face -- the nearest image would miss that
+   collision, and the cell list never predicts the pair again. */
+static inline void
+image_of_cell_impl(const ew_md_workspace *w, const double s[3], double dr[3])
+{
+    double L = w->Ly, h = 0.5 * w->Ly;
+    int k;
+    for (k = w->column; k < 3; k++) {
+        double u = dr[k] - s[k];
+        if (u > h)
+            dr[k] -= L;
+        else if (u < -h)
+            dr[k] += L;
+    }
+}
+
 /* The earliest collision of i at x with a particle of the ncell cells
    listed; *j = MD_NONE if there is none. */
 static double
@@ -249,6 +284,9 @@ collision_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
     *j = MD_NONE;
     for (m = 0; m < ncell; m++) {
         uint32_t q = w->head[cells[m]];
+        double off[3];
+        if (q != MD_NONE)
+            cell_offset_impl(w, p[i].cell, cells[m], off);
         for (; q != MD_NONE; q = w->p[q].next) {
             double dt = t - p[q].tp, dr[3], dv[3], s;
             if (q == i)
@@ -256,7 +294,7 @@ collision_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
             dr[0] = p[q].r[0] + p[q].v[0] * dt - x[0];
             dr[1] = p[q].r[1] + p[q].v[1] * dt - x[1];
             dr[2] = p[q].r[2] + p[q].v[2] * dt - x[2];
-            md_image(w, dr);
+            image_of_cell_impl(w, off, dr);
             dv[0] = p[q].v[0] - vi[0];
             dv[1] = p[q].v[1] - vi[1];
             dv[2] = p[q].v[2] - vi[2];

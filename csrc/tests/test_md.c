@@ -360,6 +360,61 @@ test_column(ew_test_state *T)
     ew_md_free(w);
 }
 
+/* The overlap the fuzzer found: a column 3 cells across (W = 3.2), so that
+   a pair in adjacent cells about W/2 apart is nearer through the other
+   side yet collides through the side of its cells' offset.  A prediction
+   with the nearest image missed such collisions; the monitor, called after
+   every event, checks every pair each time. */
+typedef struct {
+    const ew_md_workspace *w;
+    size_t calls, overlaps;
+} narrow_ctx;
+
+static int
+narrow_monitor_impl(double t, size_t collisions, void *vctx)
+{
+    narrow_ctx *c = vctx;
+    double d;
+    (void)t;
+    (void)collisions;
+    c->calls++;
+    if (ew_md_min_distance_all(c->w, &d) == EW_SUCCESS && !(d > 1.0 - 1e-9))
+        c->overlaps++;
+    return 0;
+}
+
+static void
+test_narrow_column(ew_test_state *T)
+{
+    ew_md_config c;
+    ew_md_workspace *w;
+    ew_status st;
+    narrow_ctx ctx = {NULL, 0, 0};
+    uint64_t s;
+    for (s = 1; s <= 4; s++) {
+        ew_md_config_init(&c);
+        c.geometry = s % 2 ? EW_MD_VACUUM : EW_MD_BOX;
+        c.width = 3.2;
+        c.bin_particles = 10;
+        c.particles = c.geometry == EW_MD_BOX ? 100 : 140;
+        c.phi = c.geometry == EW_MD_BOX ? 0.3 : 0.12;
+        c.e = 0.2;
+        c.t_c = 0.08;
+        c.equilibrate = 2;
+        c.seed[0] = s;
+        c.monitor = narrow_monitor_impl;
+        c.monitor_ctx = &ctx;
+        c.monitor_work = 1;
+        w = ew_md_alloc(&c, &st);
+        ctx.w = w;
+        EW_CHECK(T, w != NULL && ew_md_init(w) == EW_SUCCESS
+                 && ew_md_advance(w, 2.0) == EW_SUCCESS, "narrow column, seed %d", (int)s);
+        ew_md_free(w);
+    }
+    EW_CHECK(T, ctx.calls > 1000 && ctx.overlaps == 0, "%zu overlaps in %zu events",
+             ctx.overlaps, ctx.calls);
+}
+
 int
 main(void)
 {
@@ -371,5 +426,6 @@ main(void)
     test_tc_and_limit(&T);
     test_layout_and_heap(&T);
     test_column(&T);
+    test_narrow_column(&T);
     return ew_test_summary(&T);
 }
