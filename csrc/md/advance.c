@@ -139,8 +139,12 @@ ew_md_advance(ew_md_workspace *w, double t1)
     if (w->final)
         return (ew_status)w->final;
     ti = t1 / w->tscale + w->t_origin;
-    if (!(isfinite(t1) && ti >= w->t && isfinite(ti)))
+    /* before the caller's clock, even where the internal time rounds to
+       the clock (a t1 of -1e-200 at t = 0) */
+    if (!(isfinite(t1) && t1 >= w->t_user && isfinite(ti)))
         return EW_EDOM;
+    if (ti < w->t)
+        ti = w->t;
     st = md_run(w, ti, w->c.max_collisions);
     if (st == EW_EMAXITER || st == EW_ENOMEM)
         w->final = (int)st;
@@ -149,6 +153,8 @@ ew_md_advance(ew_md_workspace *w, double t1)
         w->t_user = t1;      /* exactly, not (t1 + t_origin) - t_origin */
     } else {
         w->t_user = (w->t - w->t_origin) * w->tscale;
+        if (w->t_user > t1)
+            w->t_user = t1;  /* round-off: the same t1 resumes the run */
     }
     return st;
 }

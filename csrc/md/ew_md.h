@@ -129,7 +129,9 @@ size_t ew_md_bytes(const ew_md_config *c);
 ew_status ew_md_init(ew_md_workspace *w);
 
 /* Process every event up to t1 (>= the current time, finite) and stop the
-   clock at t1.  EW_SUCCESS, EW_EINVAL (NULL, not initialised), EW_EDOM (t1),
+   clock at t1.  EW_SUCCESS, EW_EINVAL (NULL, not initialised), EW_EDOM (t1
+   not finite or below the time of the last frame or advance, however
+   little; nothing changes),
    EW_EINTR (the monitor asked to stop; can be resumed), EW_EMAXITER (past
    max_collisions; final), EW_ENOMEM (the column's grid could not grow;
    final).  For a column t1 is in the units of (7) (below). */

@@ -408,6 +408,7 @@ test_narrow_column(ew_test_state *T)
         w = ew_md_alloc(&c, &st);
         ctx.w = w;
         EW_CHECK(T, w != NULL && ew_md_init(w) == EW_SUCCESS
+                 && ew_md_advance(w, -1e-200) == EW_EDOM   /* rounds to t = 0 inside */
                  && ew_md_advance(w, 2.0) == EW_SUCCESS, "narrow column, seed %d", (int)s);
         ew_md_free(w);
     }
