@@ -5,8 +5,12 @@
  * of range, reals one time in eight as raw bits), up to three output times
  * and a monitor that may interrupt the run (the advance is then resumed
  * once).
- * The work is bounded: at most 300 particles, t at most 2 per output, and
- * the monitor stops a run beyond 20000 collisions.
+ * The work is bounded: at most 300 particles, t at most 2 per output, the
+ * monitor stops a run beyond 20000 collisions, and a column's particles
+ * stay within about 1000 of its length unit (8 sqrt(T_tr0 (1 + theta0)) t
+ * at most that): a column's free flight is cell crossings, which no
+ * collision count bounds (T_tr0 = 1e62 or theta0 = 1e80 from raw bits
+ * crossed cells for minutes).
  *
  * The bytes after these choose the geometry (the box when the input ends
  * there, so the older corpus still drives the box), the column's width,
@@ -159,6 +163,9 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (k = 0; k < nt; k++)
         if (!(t[k] <= 2.0 * (double)(k + 1)))
             return 0;
+    if (c.geometry != EW_MD_BOX && nt > 0 && ew_md_config_check(&c) == EW_SUCCESS
+        && !(8.0 * sqrt(c.T_tr0 * (1.0 + c.theta0)) * t[nt - 1] <= 1e3))
+        return 0;
 
     w = ew_md_alloc(&c, &st);
     FZ_ASSERT((w == NULL) == (st != EW_SUCCESS), "alloc: status %d", (int)st);
