@@ -201,7 +201,8 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
         TC model (Luding & McNamara 1998): a collision of a particle whose
         previous one was less than t_c ago is elastic.  0 turns it off.
     theta0 : float, optional
-        Initial T_rot / T_tr of rough spheres; default the closure's
+        Initial T_rot / T_tr of rough spheres, in [0,
+        ``MD_LIMITS['theta0_max']``] = [0, 1e6]; default the closure's
         theta_0 (``coefficients(e, beta, kappa).theta``).
     equilibrate : int
         Elastic collisions per particle before t = 0.
@@ -243,7 +244,7 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
             warnings.simplefilter("ignore", ClosureWarning)
             theta0 = float(coefficients(e, beta, kappa).theta) if beta > -1.0 else 0.0
     theta0 = as_real_scalar(theta0, "theta0")
-    check_range(np.asarray(theta0), "theta0", 0.0, _LIMITS["scale"][1])
+    check_range(np.asarray(theta0), "theta0", 0.0, _LIMITS["theta0_max"])
     tt = _check_times(np.arange(1.0, 21.0) if t is None else t)
     check_memory(_core.md_bytes(n, phi), f"particles={n}", memory=memory,
                  remedy="use fewer particles or a larger memory=")

@@ -50,8 +50,14 @@ extern "C" {
                                          structure)                          */
 #define EW_MD_EQUILIBRATE_MAX 10000
 #define EW_MD_TC_MAX 1e100            /* t_c in [0, this]                    */
-#define EW_MD_SCALE_MIN 1e-100        /* T_tr0 in [min, max], theta0 <= max  */
+#define EW_MD_SCALE_MIN 1e-100        /* T_tr0 in [min, max]                 */
 #define EW_MD_SCALE_MAX 1e100
+#define EW_MD_THETA_MAX 1e6           /* theta0 in [0, this]: a rotational
+                                         energy 1e94 times the translational
+                                         one, handed to translation by a rough
+                                         collision, makes the gaps between
+                                         events fall below the clock's
+                                         rounding, and the run stands still  */
 #define EW_MD_RSA_TRIES 1000          /* insertion attempts per particle     */
 
 /* The column: side of the square cross-section in sigma (the default gives

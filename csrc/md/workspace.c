@@ -59,7 +59,7 @@ ew_md_config_check(const ew_md_config *c)
         return EW_EDOM;
     if (!(c->phi >= EW_MD_PHI_MIN && c->phi <= EW_MD_PHI_MAX)
         || !(c->T_tr0 >= EW_MD_SCALE_MIN && c->T_tr0 <= EW_MD_SCALE_MAX)
-        || !(c->theta0 >= 0.0 && c->theta0 <= EW_MD_SCALE_MAX)
+        || !(c->theta0 >= 0.0 && c->theta0 <= EW_MD_THETA_MAX)
         || !(c->t_c >= 0.0 && c->t_c <= EW_MD_TC_MAX))
         return EW_EDOM;
     if (c->geometry != EW_MD_BOX) {

@@ -409,7 +409,7 @@ add_settings_impl(PyObject *m)
         Py_XDECREF(d);
         return -1;
     }
-    d = Py_BuildValue("{s:(nn),s:d,s:d,s:d,s:n,s:d,s:(dd),s:d,s:d,s:(dd),s:n}",
+    d = Py_BuildValue("{s:(nn),s:d,s:d,s:d,s:n,s:d,s:(dd),s:d,s:d,s:d,s:(dd),s:n}",
                       "particles", (Py_ssize_t)EW_MD_PARTICLES_MIN,
                       (Py_ssize_t)EW_MD_PARTICLES_MAX,
                       "solid_fraction_min", EW_MD_PHI_MIN,
@@ -418,6 +418,7 @@ add_settings_impl(PyObject *m)
                       "equilibrate_max", (Py_ssize_t)EW_MD_EQUILIBRATE_MAX,
                       "t_c_max", EW_MD_TC_MAX,
                       "scale", EW_MD_SCALE_MIN, EW_MD_SCALE_MAX,
+                      "theta0_max", EW_MD_THETA_MAX,
                       "kappa_min", EW_DSMC_KAPPA_MIN, "kappa_max", EW_KAPPA_MAX,
                       "width", EW_MD_WIDTH_MIN, EW_MD_WIDTH_MAX,
                       "bin_particles_min", (Py_ssize_t)EW_MD_BIN_MIN);
