@@ -26,9 +26,11 @@ from helpers import (MIN_PROGRESS, child_sys_path, malloc_kib as _malloc_kib, pr
 SANITIZED = bool(os.environ.get("EXPWAVE_SANITIZED"))
 
 
-def _flat(fn, n, warm=200):
-    """Run fn n times after a warm-up; return (RSS growth KiB, refcount
-    growth, malloc growth KiB)."""
+def _flat(fn, n, warm=None):
+    """Run fn n times after a warm-up (default a quarter of n, 10 to 200
+    calls); return (RSS growth KiB, refcount growth, malloc growth KiB)."""
+    if warm is None:
+        warm = min(200, max(10, n // 4))
     for _ in range(warm):
         fn()
     gc.collect()
@@ -119,38 +121,38 @@ G53 = 5.0 / 3.0
 ew = expwave
 
 LEAK_CASES = [
-    ("coefficients", _coeff_scalar, 20_000),
-    ("coefficients-array", _coeff_array, 20_000),
-    ("coefficients-error", _coeff_error, 20_000),
-    ("beta_min", lambda: expwave.beta_min(0.9), 20_000),   # a root search per call
+    ("coefficients", _coeff_scalar, 5000),
+    ("coefficients-array", _coeff_array, 5000),
+    ("coefficients-error", _coeff_error, 5000),
+    ("beta_min", lambda: expwave.beta_min(0.9), 5000),   # a root search per call
 ]
 for _name in ("velocity", "density", "density_simple", "pressure", "head", "tail"):
     _f = getattr(ew, _name)
-    LEAK_CASES += [(_name, _ufunc(_f, _T, 0.7, G53, 0.4), 100_000),
-                   (_name + "-scalar", _ufunc(_f, 2.0, 0.7, G53, 0.4), 100_000),
-                   (_name + "-nan", _ufunc_bad(_f, 4), 100_000)]
+    LEAK_CASES += [(_name, _ufunc(_f, _T, 0.7, G53, 0.4), 25_000),
+                   (_name + "-scalar", _ufunc(_f, 2.0, 0.7, G53, 0.4), 25_000),
+                   (_name + "-nan", _ufunc_bad(_f, 4), 25_000)]
 LEAK_CASES += [
-    ("classical", _ufunc(ew.classical, _T, 0.7, G53), 100_000),
-    ("classical-nan", _ufunc_bad(ew.classical, 3), 100_000),
-    ("terminal_velocity", _ufunc(ew.terminal_velocity, _H, G53, 0.4), 100_000),
-    ("wave_head", _ufunc(ew.wave_head, _T, 0.4), 100_000),
-    ("curves", _curves, 5_000),
-    ("x_max", lambda: ew.x_max(0.5, G53), 30_000),
-    ("x_max-error", _raises(ew.x_max, ValueError, 5.0, G53), 20_000),
-    ("escape", lambda: ew.escape(G53), 5_000),             # two quadratures
-    ("composite_energy", lambda: ew.composite_energy(5.0, G53, 0.4), 10_000),
-    ("composite_momentum", lambda: ew.composite_momentum(5.0, G53, 0.4), 10_000),
+    ("classical", _ufunc(ew.classical, _T, 0.7, G53), 25_000),
+    ("classical-nan", _ufunc_bad(ew.classical, 3), 25_000),
+    ("terminal_velocity", _ufunc(ew.terminal_velocity, _H, G53, 0.4), 25_000),
+    ("wave_head", _ufunc(ew.wave_head, _T, 0.4), 25_000),
+    ("curves", _curves, 1250),
+    ("x_max", lambda: ew.x_max(0.5, G53), 7500),
+    ("x_max-error", _raises(ew.x_max, ValueError, 5.0, G53), 5000),
+    ("escape", lambda: ew.escape(G53), 1250),             # two quadratures
+    ("composite_energy", lambda: ew.composite_energy(5.0, G53, 0.4), 2500),
+    ("composite_momentum", lambda: ew.composite_momentum(5.0, G53, 0.4), 2500),
     ("composite_energy-error", _raises(ew.composite_energy, ValueError, -1.0, G53, 0.4),
-     20_000),
-    ("swept_energy", lambda: ew.swept_energy(_T, G53, 0.4), 20_000),
-    ("approx_energy", lambda: ew.approx_energy(_T, 0.4), 20_000),
-    ("energy_factor", lambda: ew.energy_factor(G53, 4 / 3), 20_000),
-    ("paper_energy", lambda: ew.paper_energy(5.0, G53, 0.4, 4 / 3), 10_000),
-    ("velocity-typeerror", _raises(ew.velocity, TypeError, "a", 1.0, G53, 0.4), 30_000),
-    ("simulate", _simulate, 2_000),
-    ("simulate-error", _raises(ew.simulate, ValueError, 4 / 3, 1.0, [1.0, 1.0]), 20_000),
-    ("simulate-max-steps", _simulate_fpe, 2_000),
-    ("save-load", _save_load, 300),
+     5000),
+    ("swept_energy", lambda: ew.swept_energy(_T, G53, 0.4), 5000),
+    ("approx_energy", lambda: ew.approx_energy(_T, 0.4), 5000),
+    ("energy_factor", lambda: ew.energy_factor(G53, 4 / 3), 5000),
+    ("paper_energy", lambda: ew.paper_energy(5.0, G53, 0.4, 4 / 3), 2500),
+    ("velocity-typeerror", _raises(ew.velocity, TypeError, "a", 1.0, G53, 0.4), 7500),
+    ("simulate", _simulate, 500),
+    ("simulate-error", _raises(ew.simulate, ValueError, 4 / 3, 1.0, [1.0, 1.0]), 5000),
+    ("simulate-max-steps", _simulate_fpe, 500),
+    ("save-load", _save_load, 75),
 ]
 
 
@@ -167,8 +169,10 @@ def test_repeated_calls_do_not_leak(fn, n):
         assert abs(refs) < 100
         return
     rss, refs, mal = _flat(fn, n)
-    assert rss < 2048, f"RSS grew by {rss} KiB over {n} calls"
-    assert mal < 1024, f"malloc grew by {mal} KiB over {n} calls"
+    # 256 KiB over n calls: about 10 bytes a call for the ufuncs (25,000
+    # calls); a path that leaks a single small object per call fails
+    assert rss < 512, f"RSS grew by {rss} KiB over {n} calls"
+    assert mal < 256, f"malloc grew by {mal} KiB over {n} calls"
     assert abs(refs) < 100
 
 
