@@ -197,6 +197,13 @@ def test_history_against_fresh_runs(g):
     h = expwave.terminal_history(t, g)
     assert np.all(np.abs(h.kinetic - ke) <= HIST_RTOL * ke + ke_err)
     assert np.all(np.abs(h.internal - ie) <= HIST_RTOL * ie + ie_err)
+
+
+#: the late times need 800/1600/3200 cells (most of the history check's
+#: cost): in ``make verify`` at every gamma of FRESH_GAMMAS
+@pytest.mark.verify
+@pytest.mark.parametrize("g", [1.075, 1.35, 1.55])
+def test_late_history_against_fresh_runs(g):
     t_late = np.array([3e4, 2e9, 5e15])
     ke, ke_err, ie, ie_err = _fresh_history(g, t_late, cells=(800, 1600, 3200))
     h = expwave.terminal_history(t_late, g)
