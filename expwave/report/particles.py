@@ -33,8 +33,8 @@ import numpy as np
 
 from .. import analytic as an
 from . import style
-from .analyses import Study
 from ..coefficients import coefficients
+from ..tables import terminal
 from ..dsmc import MEAN_FREE_PATH, a2_sonine, dsmc, dsmc_homogeneous
 from ..solver import simulate
 
@@ -136,7 +136,6 @@ def particle_study(out_dir, budget: str = "report", seed: int = 20261215,
 def _run(scenes, seed, progress=None) -> list:
     """The DSMC, model and composite numbers of every scene (a list of dicts)."""
     say = progress or (lambda msg: None)
-    study = Study(cells=400, terminal_cells=1600, terminal_tau=1e12)
     results = []
     for i, (e, beta, taus, replicas) in enumerate(scenes):
         c = coefficients(e, beta)
@@ -151,9 +150,10 @@ def _run(scenes, seed, progress=None) -> list:
         # the model (8): closure delta, and the DSMC's own rate delta'
         model = simulate(g, d, t)
         model_p = simulate(g, dprime, t)
-        term = study.terminal(g)                    # delta = 1 units
-        E_model = term.E_inf / d
-        E_model_p = term.E_inf / dprime
+        # the stated-error table of E_inf (docs/terminal.md), delta = 1 units
+        E_1 = float(terminal(g).E_inf)
+        E_model = E_1 / d
+        E_model_p = E_1 / dprime
         M_model = 1.0 / (g * d)
         hm_model = M_model ** 2 / (2 * E_model)
         esc = an.escape(g)
