@@ -34,7 +34,7 @@ def _parser() -> argparse.ArgumentParser:
     # summary, and a finite layer (--monolayers, ...) gets its escape rows
     r.add_argument("--diameter", type=float, help="particle diameter, m")
     r.add_argument("--particle-density", type=float, help="material density, kg/m^3")
-    r.add_argument("--solid-fraction", type=float, help="solid fraction, (0, 0.64)")
+    r.add_argument("--solid-fraction", type=float, help=f"solid fraction, (0, {_core.SOLID_FRACTION_MAX:g})")
     rg = r.add_mutually_exclusive_group()
     rg.add_argument("--temperature", type=float, help="T_0 = P_0/rho_0, m^2/s^2")
     rg.add_argument("--sound-speed", type=float, help="a_0, m/s")
@@ -52,7 +52,7 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--kappa", type=float, default=0.4, help="reduced moment of inertia (0.4)")
     s.add_argument("--diameter", type=float, required=True, help="particle diameter, m")
     s.add_argument("--particle-density", type=float, required=True, help="material density, kg/m^3")
-    s.add_argument("--solid-fraction", type=float, required=True, help="solid fraction, (0, 0.64)")
+    s.add_argument("--solid-fraction", type=float, required=True, help=f"solid fraction, (0, {_core.SOLID_FRACTION_MAX:g})")
     g = s.add_mutually_exclusive_group(required=True)
     g.add_argument("--temperature", type=float, help="T_0 = P_0/rho_0, m^2/s^2")
     g.add_argument("--sound-speed", type=float, help="a_0, m/s")

@@ -19,6 +19,14 @@ def quiet(*args, **kw):
         return Scene(*args, **kw)
 
 
+def solve_quiet_but(s, t, category, **kw):
+    """Solve with every warning but ``category`` silenced."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        warnings.simplefilter("always", category)
+        return s.solve(t, **kw)
+
+
 def solve_quiet(s, *args, **kw):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -69,7 +77,7 @@ def test_units_round_trip():
 
 
 def test_si_answer_is_dimensionless_times_scale(no_dsmc):
-    s = quiet(0.9, **GLASS)
+    s = quiet(0.9, **DILUTE)
     r = solve_quiet(s, [0.05, 0.1, 0.3])
     assert np.allclose(r.t_dimensionless * s.unit_time, r.t, rtol=1e-15)
     for n, unit in (("kinetic", s.unit_energy), ("momentum", s.unit_momentum),
@@ -118,12 +126,41 @@ def test_describe_and_repr(no_dsmc):
 
 # ------------------------------------------------------------------ warnings
 def test_density_warning():
-    with pytest.warns(expwave.DensityWarning, match="g_0 = 1.137"):
-        Scene(0.9, **GLASS)
+    # a layer: the dense solver refuses it, the dilute model answers
+    with pytest.warns(expwave.DensityWarning, match="g_0 = 1.137.*half space only"):
+        Scene(0.9, **GLASS, monolayers=10)
+    # beyond the range where the dense solver was checked
+    with pytest.warns(expwave.DensityWarning, match="checked only up to solid fraction 0.4"):
+        Scene(0.9, **dict(GLASS, solid_fraction=0.5))
     with warnings.catch_warnings():
         warnings.simplefilter("error", expwave.DensityWarning)
         s = Scene(0.9, **DILUTE)           # g_0 - 1 = 0.25 %, pressure term 0.4 %
+        g = Scene(0.9, **GLASS)            # the half space: the dense solver answers it
     assert s.g0 == pytest.approx((1 - 0.0005) / 0.999 ** 3, rel=1e-14)
+    assert g.dense_applies and not s.dense_applies
+    assert g.density_error() == pytest.approx(g.pressure_correction, rel=1e-15)
+
+
+def test_dense_solver_answers_the_default_scene(no_dsmc):
+    s = quiet(0.9, **GLASS)
+    td = np.array([5.0, 12.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", expwave.KnudsenWarning)
+        warnings.simplefilter("ignore", expwave.AccuracyWarning)
+        warnings.simplefilter("error", expwave.DensityWarning)
+        r = s.solve(td * s.unit_time, rtol=1e-2)
+    assert r.models == ("dense", "dense")
+    ref = expwave.simulate(s.coefficients, r.t_dimensionless, rtol=1e-2, solid_fraction=0.05)
+    assert np.array_equal(r.kinetic, ref.kinetic) and np.array_equal(r.front, ref.front)
+    # the dilute solver, asked for: its density error is in its stated error
+    with pytest.warns(expwave.DensityWarning, match=r"dilute model's answer \(solver\)"):
+        d = solve_quiet_but(s, td * s.unit_time, expwave.DensityWarning, rtol=1e-2,
+                            model="solver")
+    assert np.all(d.stated_error - r.stated_error >= s.density_error() - 1e-2)
+    # the measured ground of density_error: the dilute KE is within it of the dense
+    assert np.all(np.abs(d.kinetic / r.kinetic - 1) <= s.density_error())
+    with pytest.raises(ValueError, match="half space"):
+        solve_quiet(quiet(0.9, **GLASS, monolayers=5), 0.01, model="dense")
 
 
 def test_closure_warning():
@@ -133,20 +170,105 @@ def test_closure_warning():
     assert "no:" in s.describe()
 
 
-def test_gravity_warning(no_dsmc):
+def test_gravity_in_the_units_of_7():
     s = quiet(0.9, **GLASS, gravity=9.81)
     # the issue's example: g t exceeds the escape speed within 0.1 s
-    g = s.gravity_numbers(0.1)
-    assert g["g_t_over_a0"] > 2 / (s.gamma - 1)
+    assert s.gravity_numbers(0.1)["g_t_over_a0"] > 2 / (s.gamma - 1)
+    # one unit of acceleration is a_0^2/L_u, L_u = 1/(n_0 sigma^2)
+    assert s.g == pytest.approx(9.81 * s.unit_length / s.sound_speed ** 2, rel=1e-15)
+    assert s.g == pytest.approx(9.81 / (s.sound_speed ** 2 * s.number_density * 1e-6),
+                                rel=1e-13)
+    assert s.gravity_mode == "free fall" and quiet(0.9, **GLASS).gravity_mode == "none"
+    assert quiet(0.9, **GLASS, monolayers=3, gravity=1.0).gravity_mode == "floor"
+    assert quiet(0.9, **GLASS, monolayers=3, bottom="vacuum", gravity=1.0).gravity_mode \
+        == "free fall"
+
+
+def test_gravity_warning_only_for_a_model_without_gravity(no_dsmc):
+    s = quiet(0.9, **DILUTE, monolayers=10, gravity=0.05)
+    ts = 0.5 * s.unit_time
+    with pytest.warns(expwave.GravityWarning, match="composite cannot include gravity"):
+        solve_quiet_but(s, ts, expwave.GravityWarning, model="composite")
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", expwave.KnudsenWarning)
-        with pytest.warns(expwave.GravityWarning, match="gravity would change the answer"):
-            s.solve(0.1)
-    s0 = quiet(0.9, **GLASS)
-    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
         warnings.simplefilter("error", expwave.GravityWarning)
-        warnings.simplefilter("ignore", expwave.KnudsenWarning)
-        s0.solve(0.1)
+        r = s.solve(ts, rtol=1e-2)        # auto: the solver, with gravity
+        quiet(0.9, **DILUTE, gravity=0.05).solve(ts, rtol=1e-2)     # free fall
+    assert r.models == ("solver",)
+    # the closed forms' priors carry gravity's effect on a floor
+    td = ts / s.unit_time
+    plan = sc.choose(s, np.array([td]), 1e-2, available=sc.ADAPTERS)
+    assert plan.order[0][0][0] == "solver"
+    composite = dict(plan.order[0])["composite"]
+    assert composite >= float(s.gravity_error(td)[0]) > 1e-2
+
+
+def test_free_fall_is_the_shifted_answer_without_gravity(no_dsmc):
+    """No floor: the g = 0 answer with X + g t^2/2, u + g t, held against the
+    solver with gravity, which solves the free layer directly."""
+    kw = dict(DILUTE, monolayers=5.0, bottom="vacuum")
+    s, s0 = quiet(0.9, **kw, gravity=0.2), quiet(0.9, **kw)
+    td = np.array([0.5, 2.0, 4.0])
+    r = solve_quiet(s, td * s.unit_time, rtol=1e-3, model="solver")
+    r0 = solve_quiet(s0, td * s.unit_time, rtol=1e-3, model="solver")
+    g, L = s.g, s.layer
+    assert np.array_equal(r.kinetic, r0.kinetic) and np.array_equal(r.momentum, r0.momentum)
+    assert np.allclose(r.u, r0.u + g * td[:, None], rtol=0, atol=1e-15 * g * td[-1])
+    assert np.allclose(r.front, r0.front + 0.5 * g * td ** 2, rtol=1e-15)
+    assert np.allclose(r.centre, 0.5 * L - 0.5 * g * td ** 2, rtol=1e-15)
+    diffs = []
+    for n in (1, 2, 4):
+        sol = expwave.simulate(s.coefficients, td, layer=L, bottom="vacuum", gravity=g,
+                               cells=n * r.cells)
+        assert np.allclose(r.top, sol.top, rtol=1e-11)
+        assert np.allclose(r.potential, sol.potential, rtol=1e-11)
+        # the laboratory's kinetic energy: + (g t)^2 L/2, int u dh = 0 by symmetry;
+        # the direct solution converges to it at first order (its far edge is
+        # not graded)
+        diffs.append(np.max(np.abs(sol.kinetic - 0.5 * (g * td) ** 2 * L - r.kinetic)
+                            / r.kinetic))
+    assert diffs[0] > 1.6 * diffs[1] > 2.5 * diffs[2] and diffs[2] < 0.03
+    h = solve_quiet(quiet(0.9, **DILUTE, gravity=0.2), td[:1] * s.unit_time, model="solver")
+    assert np.isnan(h.potential[0]) and np.isnan(h.top[0])     # the half space: no floor
+
+
+def test_gravity_on_a_floor_is_modelled(no_dsmc):
+    s = quiet(0.9, **DILUTE, monolayers=10, gravity=0.05)
+    td = np.array([0.5, 1.0, 4.0])
+    r = solve_quiet(s, td * s.unit_time, rtol=1e-2, model="solver")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sol = expwave.simulate(s.coefficients, td[:2], rtol=1e-2, layer=10, gravity=s.g)
+        probe = expwave.simulate(s.coefficients, td, cells=sc.PROBE_CELLS, layer=10,
+                                 gravity=s.g)
+    for n in ("kinetic", "potential", "top", "wall_impulse"):
+        assert np.array_equal(getattr(r, n)[:2], getattr(sol, n)), n
+        assert getattr(r, n)[2] == getattr(probe, n)[2], n    # the collapsed state
+    assert np.allclose(r.centre, r.potential / (s.g * 10), rtol=1e-15)
+    assert np.allclose(r.si("top"), r.top * s.unit_length, rtol=1e-15)
+    assert np.allclose(r.si("potential"), r.potential * s.unit_energy, rtol=1e-15)
+    assert np.allclose(r.monolayers("centre"), r.centre * s.unit_length / 1e-3, rtol=1e-15)
+    # momentum balance before the collapse: sum u dh = g L t - wall impulse
+    assert np.allclose(-r.momentum[:2], s.g * 10 * td[:2] - r.wall_impulse[:2], rtol=0,
+                       atol=1e-11)
+    # the dilute layer collapses before t = 4: flagged, stated error inf there
+    tc = probe.info["collapse"]["t"]
+    assert 1.0 < tc < 4.0 and math.isinf(r.stated_error[2]) and np.all(
+        np.isfinite(r.stated_error[:2]))
+    assert any("collapsed" in f for f in r.flags)
+    assert "centre" in r.to_pandas().columns and "top" in r.to_xarray()
+
+
+def test_gravity_on_a_floor_in_the_particles():
+    s = quiet(0.9, **DILUTE, monolayers=5, gravity=0.02)
+    td = np.array([0.5, 1.0])
+    r = solve_quiet(s, td * s.unit_time, model="dsmc", replicas=2, seed=1)
+    p = expwave.dsmc(s.coefficients, t=td, layer=5, gravity=s.g, replicas=2,
+                     seed=r.extra["dsmc_seed"])
+    assert np.array_equal(r.potential, p.potential)
+    assert np.array_equal(r.top, p.params["column"] - p.front)
+    assert np.allclose(r.centre, p.potential / (s.g * 5), rtol=1e-15)
+    assert np.all(np.isfinite(r.potential_err)) and np.all(r.potential_err > 0)
 
 
 def test_knudsen_warning(no_dsmc):
@@ -175,11 +297,12 @@ def test_rule_exact_at_delta_zero(no_dsmc):
 
 
 def test_rule_composite_only_within_its_measured_error(no_dsmc):
-    # nearly elastic (delta = 1.8e-5): the hydrodynamic error is small enough
-    # that the composite formula's stated error can meet rtol
+    # nearly elastic (delta = 1.8e-5): the hydrodynamic error (4.3e-3) and
+    # the density error (4.0e-3) are small enough that the composite
+    # formula's stated error can meet rtol
     s = quiet(0.99999, **DILUTE)
     rtol = 5e-2
-    t_ok = 0.9 * rtol / (sc.C_COMPOSITE * s.delta) * s.unit_time
+    t_ok = 0.8 * rtol / (sc.C_COMPOSITE * s.delta) * s.unit_time
     r = solve_quiet(s, t_ok, rtol=rtol)
     assert r.model == "composite" and r.accurate
     # the error estimate bounds the true error against a converged solver run

@@ -13,9 +13,10 @@ Adding a model is one adapter (``register(name, adapter)``) and one row of
 """
 from .._validate import MEAN_FREE_PATH as MEAN_FREE_PATH_H
 from ._adapters import (ADAPTERS, DSMC_COLLISION_BUDGET, DSMC_MAX_REPLICAS, DSMC_REPLICAS,
-                        PROFILE_POINTS, Request, register)
-from ._result import INTEGRALS, ModelAnswer, SceneResult
-from ._rules import (C_COMPOSITE, DSMC_BIAS, K_HYDRO, K_ROUGH, RTOL_RANGE, RULES, Plan, Rule,
+                        GRAVITY_MODELS,
+                        PROBE_CELLS, PROFILE_POINTS, Request, register)
+from ._result import HEIGHTS, INTEGRALS, ModelAnswer, SceneResult
+from ._rules import (C_COMPOSITE, DENSE_CHECKED_MAX, DSMC_BIAS, K_HYDRO, K_ROUGH, RTOL_RANGE, RULES, Plan, Rule,
                      choose, rules_markdown)
 from ._scene import (CLOSE_PACKED_LAYER, DENSITY_CORRECTION_MAX, LAYER_TERMINAL_CELLS, MODELS,
                      SOLID_FRACTION_MAX, Scene, enskog_g0)
@@ -25,4 +26,5 @@ __all__ = ["Scene", "SceneResult", "ModelAnswer", "MODELS", "RULES", "Rule", "Pl
            "MEAN_FREE_PATH_H", "CLOSE_PACKED_LAYER", "SOLID_FRACTION_MAX",
            "DENSITY_CORRECTION_MAX", "C_COMPOSITE", "K_HYDRO", "K_ROUGH", "DSMC_BIAS",
            "DSMC_REPLICAS", "DSMC_COLLISION_BUDGET", "DSMC_MAX_REPLICAS", "RTOL_RANGE", "LAYER_TERMINAL_CELLS",
-           "PROFILE_POINTS", "enskog_g0"]
+           "PROFILE_POINTS", "PROBE_CELLS", "enskog_g0", "DENSE_CHECKED_MAX", "HEIGHTS",
+           "GRAVITY_MODELS"]

@@ -10,6 +10,7 @@ to its adapter; a model is chosen only if it has a row in the rule table
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Callable, Dict, Optional
 
@@ -17,12 +18,18 @@ import numpy as np
 
 from .. import analytic as an
 from ..dsmc import dsmc
+from ..errors import DensityWarning
 from ..solver import simulate
-from ._result import ModelAnswer
-from ._rules import C_COMPOSITE, DSMC_BIAS, ROUNDING
+from ._result import HEIGHTS, ModelAnswer
+from ._rules import C_COMPOSITE, DENSE_CHECKED_MAX, DSMC_BIAS, ROUNDING
 
 __all__ = ["ADAPTERS", "register", "Request", "DSMC_REPLICAS", "DSMC_COLLISION_BUDGET",
-           "DSMC_MAX_REPLICAS", "PROFILE_POINTS"]
+           "DSMC_MAX_REPLICAS", "PROFILE_POINTS", "GRAVITY_MODELS"]
+
+#: The models whose adapters pass gravity on a floor (``gravity=`` of
+#: ``simulate`` and ``dsmc``); any other answering a scene with gravity on a
+#: floor leaves it out (GravityWarning beyond rtol).
+GRAVITY_MODELS = ("solver", "dsmc")
 
 #: Replicas of the particle simulation's first run (the pilot), from whose
 #: standard errors the replicas that rtol needs are computed.
@@ -36,6 +43,10 @@ DSMC_COLLISION_BUDGET = 10_000_000
 DSMC_MAX_REPLICAS = 1000
 #: Points of the profiles' mass grid.
 PROFILE_POINTS = 257
+#: Cells of the probe run that finds a layer's collapse under gravity
+#: before simulate(rtol=) runs (about 1 ms; the collapse time moves by
+#: 0.02-0.06 per doubling of the cells, docs/solver.md).
+PROBE_CELLS = 64
 
 
 @dataclass(frozen=True)
@@ -80,13 +91,33 @@ def _half_space_only(scene, td, name):
             "bottom); use model='solver' (or 'dsmc') for later times")
 
 
-def _continuum(scene, td, name, data, errors, profiles, kind, reason, layer_run=False):
+def _heights(scene, data, errors):
+    """Fill potential, top, centre and wall_impulse where a model has none:
+    the top of a layer from its front, L - front (the floor, or a free
+    layer's initial bottom, is at x = L: the initial density is 1), else NaN."""
+    nan = np.full_like(np.asarray(data["kinetic"], dtype=float), np.nan)
+    if "top" not in data and scene.layer is not None:
+        data["top"] = scene.layer - np.asarray(data["front"], dtype=float)
+    for n in ("potential",) + HEIGHTS:
+        data.setdefault(n, nan)
+    errors.setdefault("potential", nan)
+
+
+def _continuum(scene, td, name, data, errors, profiles, kind, reason, layer_run=False,
+               dense=False):
     """A ModelAnswer of a solution of (8): head, front, the mirror image of a
-    free layer, and the stated error with the hydrodynamic estimate."""
+    free layer, and the stated error with the hydrodynamic estimate, the
+    density error of a dilute model and the effect of gravity where the
+    model leaves it out."""
     notes = []
     head = np.asarray(an.wave_head(td, scene.delta), dtype=float)
-    if layer_run:       # the head stops at the bottom (a free layer: the middle)
+    if dense:
+        head = data.pop("head")
+    elif layer_run:     # the head stops at the bottom (a free layer: the middle)
         head = np.minimum(head, scene.layer if scene.bottom == "wall" else 0.5 * scene.layer)
+    elif scene.gravity_mode == "floor":
+        notes.append(f"{name}: the half-space solution leaves out gravity on the floor "
+                     "(its effect is added to the stated error)")
     elif scene.layer is not None:
         notes.append(
             "finite layer, all times before the head reaches the "
@@ -96,8 +127,13 @@ def _continuum(scene, td, name, data, errors, profiles, kind, reason, layer_run=
         if scene.bottom == "vacuum":
             data = {n: 2.0 * v for n, v in data.items()}
             errors = {n: 2.0 * v for n, v in errors.items()}
-    data["head"], data["front"] = head, -2.0 / (scene.gamma - 1.0) * td
+    data["head"] = head
+    data.setdefault("front", -2.0 / (scene.gamma - 1.0) * td)
+    _heights(scene, data, errors)
     rel = errors["kinetic"] / np.abs(data["kinetic"])
+    rel = rel + (0.0 if dense else scene.density_error(td))
+    if name not in GRAVITY_MODELS:
+        rel = rel + scene.gravity_error(td)
     h, u, rho, P = profiles
     return ModelAnswer(models=[name] * len(td), td=td, values=data, errors=errors,
                        stated=rel + scene.hydro_error(td), kind=[kind] * len(td),
@@ -164,37 +200,126 @@ def composite(scene, td, request) -> ModelAnswer:
     return ans
 
 
-def solver(scene, td, request) -> ModelAnswer:
-    """The solver of (8), resolution from rtol (``simulate(rtol=)``); a
-    finite layer past its bottom time with ``layer=``, ``bottom=``."""
-    g, d = scene.gamma, scene.delta
-    layer_run = scene.layer is not None and float(td[-1]) > scene.t_bottom
-    kw = {"layer": scene.layer, "bottom": scene.bottom} if layer_run else {}
-    sol = simulate(g, d, td, rtol=request.rtol, **kw)
+def _solver_data(sol, td):
+    """Integrals and their errors (simulate(rtol=) estimates those of KE and
+    momentum only) of a solver run."""
     data = dict(kinetic=sol.kinetic, momentum=sol.momentum, internal=sol.internal,
                 dissipated=sol.dissipated, swept=sol.swept)
     data = {n: np.asarray(v, dtype=float) for n, v in data.items()}
-    # simulate(rtol=) estimates the errors of KE and momentum only
     nan = np.full_like(td, np.nan)
     errors = dict(kinetic=np.asarray(sol.kinetic_err, dtype=float),
                   momentum=np.asarray(sol.momentum_err, dtype=float),
                   internal=nan, dissipated=nan, swept=nan)
+    return data, errors
+
+
+def _solver_profiles(scene, sol, td):
+    """(h, u, rho, P) of a solver run on the scene's grid; beyond the active
+    cells the undisturbed state, the last cell's."""
     h = _grid(scene, td[-1])
     u, rho, P = (np.empty((len(td), h.size)) for _ in range(3))
-    tau = 1.0 + d * td
     for k in range(len(td)):
         u[k] = np.interp(h, sol.h[k], sol.u[k], right=0.0)
-        rho[k] = np.interp(h, sol.h[k], sol.rho[k], right=1.0)
-        P[k] = np.interp(h, sol.h[k], sol.P[k], right=tau[k] ** -2.0)
+        rho[k] = np.interp(h, sol.h[k], sol.rho[k], right=float(sol.rho[k][-1]))
+        P[k] = np.interp(h, sol.h[k], sol.P[k], right=float(sol.P[k][-1]))
+    return h, u, rho, P
+
+
+def _collapse(scene, sol, td, ans):
+    """Outputs after the dilute layer's collapse under gravity carry the
+    collapsed state: stated error inf there, and a flag."""
+    c = sol.info.get("collapse")
+    if not c:
+        return
+    after = td > float(c["t"])
+    ans.stated = np.where(after, math.inf, ans.stated)
+    ans.flags.append(f"solver: the layer collapsed at t = {c['t'] * scene.unit_time:.4g} s "
+                     f"(density at the floor beyond {c['rho_limit']:.3g} rho_0, the dilute "
+                     f"model's inelastic collapse); {int(np.sum(after))} later output(s) carry "
+                     "that state (stated error inf)")
+
+
+def _floor_run(gamma, delta, td, rtol, kw):
+    """A layer on a floor in gravity: a probe at PROBE_CELLS finds the
+    collapse; simulate(rtol=) runs only to the outputs before it (after it
+    no resolution converges), and later outputs carry the probe's collapsed
+    state, with its collapse in ``info``."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DensityWarning)
+        probe = simulate(gamma, delta, td, cells=PROBE_CELLS, **kw)
+    c = probe.info.get("collapse")
+    early = int(np.sum(td < float(c["t"]))) if c else td.size
+    if early == td.size:
+        return simulate(gamma, delta, td, rtol=rtol, **kw)
+    if early == 0:
+        probe.kinetic_err = np.full(td.size, np.nan)
+        probe.momentum_err = np.full(td.size, np.nan)
+        return probe
+    sol = simulate(gamma, delta, td[:early], rtol=rtol, **kw)
+    for n in ("kinetic", "momentum", "internal", "dissipated", "swept", "potential", "top",
+              "wall_impulse", "front", "kinetic_err", "momentum_err"):
+        tail = getattr(probe, n)[early:] if n[-4:] != "_err" else np.full(td.size - early, np.nan)
+        setattr(sol, n, np.concatenate([np.asarray(getattr(sol, n), dtype=float), tail]))
+    for n in ("h", "u", "rho", "P"):
+        setattr(sol, n, list(getattr(sol, n)) + list(getattr(probe, n)[early:]))
+    sol.info["collapse"] = c
+    return sol
+
+
+def solver(scene, td, request) -> ModelAnswer:
+    """The dilute solver of (8), resolution from rtol (``simulate(rtol=)``);
+    a finite layer past its bottom time, or on a floor in gravity, with
+    ``layer=``, ``bottom=``, ``gravity=`` (g in the units of (7))."""
+    g, d = scene.gamma, scene.delta
+    grav = scene.gravity_mode == "floor"
+    layer_run = scene.layer is not None and (grav or float(td[-1]) > scene.t_bottom)
+    kw = {"layer": scene.layer, "bottom": scene.bottom} if layer_run else {}
+    if grav:
+        kw["gravity"] = scene.g
+        sol = _floor_run(g, d, td, request.rtol, kw)
+    else:
+        sol = simulate(g, d, td, rtol=request.rtol, **kw)
+    data, errors = _solver_data(sol, td)
+    if grav:
+        data.update(potential=np.asarray(sol.potential, dtype=float),
+                    top=np.asarray(sol.top, dtype=float),
+                    centre=np.asarray(sol.potential, dtype=float) / (scene.g * scene.layer),
+                    wall_impulse=np.asarray(sol.wall_impulse, dtype=float),
+                    front=np.asarray(sol.front, dtype=float))
     reason = ("the solver of (8)" if not layer_run else
-              f"finite layer past the time the head reaches the "
+              f"finite layer on a floor in gravity (g = {scene.g:.4g} in the units of (7)): "
+              f"the solver of (8) with layer={scene.layer:.6g}, gravity={scene.g:.4g}" if grav
+              else f"finite layer past the time the head reaches the "
               f"{'wall' if scene.bottom == 'wall' else 'middle'} "
               f"({scene.t_bottom * scene.unit_time:.4g} s): the solver of (8) with "
               f"layer={scene.layer:.6g}, bottom={scene.bottom!r}")
-    ans = _continuum(scene, td, "solver", data, errors, (h, u, rho, P), "estimate", reason,
-                     layer_run=layer_run)
+    ans = _continuum(scene, td, "solver", data, errors, _solver_profiles(scene, sol, td),
+                     "estimate", reason, layer_run=layer_run)
+    _collapse(scene, sol, td, ans)
     ans.cells = int(sol.cells)
     ans.notes.insert(0, f"solver: simulate(rtol={request.rtol:g}) chose {sol.cells} cells")
+    return ans
+
+
+def dense(scene, td, request) -> ModelAnswer:
+    """The dense (Enskog) solver of the half space at the scene's solid
+    fraction (``simulate(c, t, solid_fraction=phi0, rtol=)``)."""
+    if not scene.dense_applies:
+        raise ValueError("model='dense': the dense solver answers the half space at solid "
+                         f"fraction up to {DENSE_CHECKED_MAX:g} (it refuses finite layers; "
+                         "above that it was not checked); use model='solver' (dilute)")
+    sol = simulate(scene.coefficients, td, rtol=request.rtol,
+                   solid_fraction=scene.solid_fraction)
+    data, errors = _solver_data(sol, td)
+    data.update(head=np.asarray(sol.head, dtype=float), front=np.asarray(sol.front, dtype=float))
+    ans = _continuum(scene, td, "dense", data, errors, _solver_profiles(scene, sol, td),
+                     "estimate", f"the dense (Enskog) solver at solid fraction "
+                     f"{scene.solid_fraction:g} (g_0 = {scene.g0:.4g})", dense=True)
+    ans.cells = int(sol.cells)
+    ans.notes.insert(0, f"dense: simulate(rtol={request.rtol:g}, solid_fraction="
+                        f"{scene.solid_fraction:g}) chose {sol.cells} cells; sound speed "
+                        f"{sol.info['sound_speed']:.5g} a_0, front speed "
+                        f"{sol.info['escape_speed']:.5g} a_0")
     return ans
 
 
@@ -227,6 +352,8 @@ def particles(scene, td, request) -> ModelAnswer:
     kw = dict(t=td, seed=request.seed)
     if scene.layer is not None:
         kw.update(layer=scene.layer, bottom=scene.bottom)
+    if scene.gravity_mode == "floor":
+        kw.update(gravity=scene.g)
     if request.replicas is not None:
         s = dsmc(scene.coefficients, replicas=request.replicas, **kw)
         how, extra = "as asked", {}
@@ -240,7 +367,7 @@ def particles(scene, td, request) -> ModelAnswer:
              f"{DSMC_BIAS:g} (docs/dsmc.md)"]
     data, errors = _particle_integrals(scene, s, notes)
     hb = np.asarray(s.h, dtype=float)
-    rel = errors["kinetic"] / np.abs(data["kinetic"])
+    rel = errors["kinetic"] / np.abs(data["kinetic"]) + scene.density_error(td)
     return ModelAnswer(models=["dsmc"] * len(td), td=td, values=data, errors=errors,
                        stated=rel, kind=["estimate"] * len(td),
                        h=hb.ravel() if hb.ndim == 1 else hb[0],
@@ -276,13 +403,46 @@ def _particle_integrals(scene, s, notes):
     nan = np.full_like(data["kinetic"], np.nan)
     data.update(internal=nan, swept=nan, head=nan, front=np.asarray(s.front, dtype=float))
     errors.update(internal=nan, swept=nan)
+    if scene.gravity_mode == "floor":
+        pot = np.asarray(s.potential, dtype=float)
+        data.update(potential=pot, centre=pot / (scene.g * scene.layer),
+                    top=float(s.params["column"]) - data["front"],
+                    wall_impulse=np.asarray(s.wall_impulse, dtype=float))
+        errors["potential"] = (2.0 * np.nan_to_num(np.asarray(s.potential_err, dtype=float),
+                                                   nan=np.inf) + DSMC_BIAS * np.abs(pot))
+    _heights(scene, data, errors)
     notes.append("particle simulation: internal and swept energy are not comparable "
                  "quantities there (NaN)")
     return data, errors
 
 
+def free_fall(scene, ans: ModelAnswer) -> None:
+    """Without a floor gravity moves the whole gas into a freely falling
+    frame: the g = 0 answer with X + g t^2/2 and u + g t (x points from the
+    vacuum into the gas, the direction of g). The profiles, the front, the
+    top and, for a free layer, the potential energy and the centre of mass
+    (at L/2 + g t^2/2 by symmetry) go to the laboratory; the integrals stay
+    the gas's own, in the falling frame (docs/scenes.md)."""
+    g, td = scene.g, np.asarray(ans.td, dtype=float)
+    fall = 0.5 * g * td ** 2
+    ans.u = np.asarray(ans.u, dtype=float) + (g * td)[:, None]
+    v = ans.values
+    v["front"] = np.asarray(v["front"], dtype=float) + fall
+    if scene.layer is not None:
+        L = scene.layer
+        v["top"] = np.asarray(v["top"], dtype=float) - fall
+        v["centre"] = 0.5 * L - fall
+        v["potential"] = g * L * v["centre"]
+        ans.errors["potential"] = np.zeros_like(td)
+    ans.notes.append(
+        f"gravity without a floor (g = {g:.4g} in the units of (7)): the gas falls freely; "
+        "the answer is the g = 0 one in the falling frame, shifted by g t^2/2 and g t "
+        "(profiles of u, front, top, centre of mass and potential in the laboratory; the "
+        "integrals in the falling frame)")
+
+
 for _name, _adapter in (("exact", exact), ("table", table), ("composite", composite),
-                        ("solver", solver), ("dsmc", particles)):
+                        ("solver", solver), ("dense", dense), ("dsmc", particles)):
     register(_name, _adapter)
 
 

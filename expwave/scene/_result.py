@@ -12,10 +12,13 @@ from typing import Dict, List
 
 import numpy as np
 
-__all__ = ["ModelAnswer", "SceneResult", "combine", "INTEGRALS"]
+__all__ = ["ModelAnswer", "SceneResult", "combine", "INTEGRALS", "HEIGHTS"]
 
 #: The integral quantities every answer carries (NaN where a model has none).
-INTEGRALS = ("kinetic", "momentum", "internal", "dissipated", "swept")
+INTEGRALS = ("kinetic", "momentum", "internal", "dissipated", "swept", "potential")
+#: Heights above the floor (units of length; ``si`` gives m,
+#: :meth:`SceneResult.monolayers` particle diameters) and the floor's impulse.
+HEIGHTS = ("top", "centre", "wall_impulse")
 
 
 @dataclass
@@ -128,14 +131,21 @@ def combine(td, pick, grid) -> ModelAnswer:
 _SI_UNITS = {"kinetic": ("unit_energy", "J/m^2"), "internal": ("unit_energy", "J/m^2"),
              "dissipated": ("unit_energy", "J/m^2"), "swept": ("unit_energy", "J/m^2"),
              "momentum": ("unit_momentum", "kg/(m s)"), "head": ("unit_mass", "kg/m^2"),
-             "front": ("unit_length", "m")}
+             "front": ("unit_length", "m"), "potential": ("unit_energy", "J/m^2"),
+             "top": ("unit_length", "m"), "centre": ("unit_length", "m"),
+             "wall_impulse": ("unit_momentum", "kg/(m s)")}
 _LONG = {"kinetic": "kinetic energy per area of the disturbed gas",
          "momentum": "momentum per area toward the vacuum (the nearer one, for a free layer)",
          "internal": "internal energy per area of the disturbed gas",
          "dissipated": "energy per area removed by collisions",
          "swept": "energy per area swept in by the head",
          "head": "mass per area the wave has disturbed, H(t)",
-         "front": "position of the vacuum front, X(0, t) = -U_esc a_0 t"}
+         "front": "position of the vacuum front, X(0, t) = -U_esc a_0 t",
+         "potential": "potential energy per area relative to the floor (gravity)",
+         "top": "height of the top of the gas above the floor (a free layer: its initial "
+                "bottom)",
+         "centre": "height of the centre of mass above the floor (gravity)",
+         "wall_impulse": "momentum per area the floor has given the gas since t = 0"}
 
 
 @dataclass
@@ -156,6 +166,13 @@ class SceneResult:
         H(t) (units of h) and X(0, t) = -U_esc t (units of length), exact for
         every solution of (8); from the particle simulation NaN and the
         position of its leftmost particle.
+    potential, top, centre, wall_impulse
+        With gravity: the potential energy per area relative to the floor
+        (``potential_err`` its error), the heights above the floor of the
+        top of the gas and of its centre of mass (units of length; ``si``
+        in m, :meth:`monolayers` in particle diameters), and the floor's
+        impulse. ``top`` of any layer is L - front; NaN where undefined
+        (the half space has no floor).
     h, u, rho, P
         Profiles on one mass grid h (units of h), one row per time.
     terminal
@@ -221,6 +238,11 @@ class SceneResult:
     hydrodynamic: tuple = ()
     flags: list = field(default_factory=list)
     extra: dict = field(default_factory=dict)
+    potential: np.ndarray = None
+    potential_err: np.ndarray = None
+    top: np.ndarray = None
+    centre: np.ndarray = None
+    wall_impulse: np.ndarray = None
 
     @property
     def tau(self) -> np.ndarray:
@@ -252,6 +274,13 @@ class SceneResult:
             raise ValueError(f"name must be one of {sorted(_SI_UNITS)} (or <name>_err), got {name!r}")
         return np.asarray(getattr(self, name), dtype=float) * getattr(self.scene, _SI_UNITS[base][0])
 
+    def monolayers(self, name: str) -> np.ndarray:
+        """A height (``top``, ``centre``) in particle diameters: in m over
+        the diameter sigma, the thickness of one monolayer of spheres."""
+        if name not in ("top", "centre"):
+            raise ValueError(f"name must be 'top' or 'centre', got {name!r}")
+        return self.si(name) / self.scene.diameter
+
     @property
     def units(self) -> dict:
         return {k: v[1] for k, v in _SI_UNITS.items()}
@@ -267,17 +296,16 @@ class SceneResult:
         """The integral quantities per time, in SI, as a pandas DataFrame."""
         import pandas as pd
         cols = {"t": self.t, "tau": self.tau}
-        for n in ("kinetic", "momentum", "internal", "dissipated", "swept"):
+        for n in INTEGRALS:
             cols[n] = self.si(n)
             cols[n + "_err"] = self.si(n + "_err")
-        cols["head"] = self.si("head")
-        cols["front"] = self.si("front")
+        for n in ("head", "front") + HEIGHTS:
+            cols[n] = self.si(n)
         cols["model"] = list(self.models)
         cols["stated_error"] = self.stated_error
         df = pd.DataFrame(cols).set_index("t")
         df.attrs["units"] = dict(t="s", tau="1", model="-", stated_error="1", **self.units,
-                                 **{n + "_err": self.units[n] for n in
-                                    ("kinetic", "momentum", "internal", "dissipated", "swept")})
+                                 **{n + "_err": self.units[n] for n in INTEGRALS})
         df.attrs["model"] = self.model
         return df
 
@@ -301,9 +329,9 @@ class SceneResult:
                     "pressure": (self.P * s.unit_pressure, "Pa", "granular pressure")}
         data = {k: (("time", "mass"), v, {"units": u, "long_name": ln})
                 for k, (v, u, ln) in prof.items()}
-        for n in ("kinetic", "momentum", "internal", "dissipated", "swept", "head", "front"):
+        for n in INTEGRALS + ("head", "front") + HEIGHTS:
             data[n] = ("time", self.si(n), {"units": self.units[n], "long_name": _LONG[n]})
-        for n in ("kinetic", "momentum", "internal", "dissipated", "swept"):
+        for n in INTEGRALS:
             data[n + "_err"] = ("time", self.si(n + "_err"),
                                 {"units": self.units[n], "long_name": f"error estimate of {n}"})
         data["model"] = ("time", np.array(self.models, dtype=str),

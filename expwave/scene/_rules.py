@@ -23,7 +23,7 @@ import numpy as np
 from ..solver import RTOL_RANGE as _SOLVER_RTOL_RANGE
 
 __all__ = ["Rule", "RULES", "Plan", "choose", "rules_markdown", "RTOL_RANGE",
-           "C_COMPOSITE", "K_HYDRO", "K_ROUGH", "DSMC_BIAS", "ROUNDING"]
+           "C_COMPOSITE", "K_HYDRO", "K_ROUGH", "DSMC_BIAS", "ROUNDING", "DENSE_CHECKED_MAX"]
 
 #: Accepted rtol of Scene.solve: the range of ``simulate(..., rtol=)``,
 #: exported by the core (EW_SOLVER_RTOL_MIN/MAX).
@@ -43,6 +43,11 @@ K_ROUGH = 0.9
 #: Relative bias of the particle simulation from its finite particle number
 #: (docs/dsmc.md: about 1 % at the default density): the floor of its error.
 DSMC_BIAS = 0.01
+#: The dense solver was checked (its exact rarefaction at delta = 0,
+#: docs/solver.md, "The dense gas") at phi0 = 0.05, 0.2, 0.3 and 0.4; the
+#: rule "dense" applies up to it, DensityWarning above. Its check against
+#: dense particles is still open.
+DENSE_CHECKED_MAX = 0.4
 #: Relative rounding error of the closed forms.
 ROUNDING = 8.0 * np.finfo(float).eps
 
@@ -78,29 +83,50 @@ class Rule:
     error: str
 
 
+def _dilute(scene, td):
+    """The density error of a dilute model (docs/scenes.md)."""
+    return scene.density_error(td)
+
+
+def _closed_prior(scene, td):
+    """What every closed form adds to its own error: hydrodynamics, density
+    and, on a floor, gravity, which the closed forms leave out."""
+    return scene.hydro_error(td) + _dilute(scene, td) + scene.gravity_error(td)
+
+
 RULES: Tuple[Rule, ...] = (
     Rule("exact",
          lambda s, td: (s.delta == 0.0) & _half_space_holds(s, td),
-         lambda s, td, rtol: ROUNDING + s.hydro_error(td),
+         lambda s, td, rtol: ROUNDING + _closed_prior(s, td),
          "delta = 0, before the head reaches a layer's bottom",
-         "rounding (8 eps, a bound) + hydro_error (an estimate)"),
+         "rounding (8 eps, a bound) + hydro_error + density_error + gravity_error (estimates)"),
     Rule("table", _never, lambda s, td, rtol: np.full(np.shape(td), math.inf),
          "never at a finite time (terminal quantities only: every result's `terminal`)",
          "-"),
     Rule("composite",
          lambda s, td: (s.delta > 0.0) & _half_space_holds(s, td),
-         lambda s, td, rtol: C_COMPOSITE * s.delta * np.asarray(td) + s.hydro_error(td),
+         lambda s, td, rtol: C_COMPOSITE * s.delta * np.asarray(td) + _closed_prior(s, td),
          "delta > 0, before the head reaches a layer's bottom",
-         "0.55 (tau - 1) (a measured bound for tau - 1 <= 1) + hydro_error (an estimate)"),
+         "0.55 (tau - 1) (a measured bound for tau - 1 <= 1) + hydro_error + density_error + "
+         "gravity_error (estimates)"),
     Rule("solver", _always,
+         lambda s, td, rtol: rtol + s.hydro_error(td) + _dilute(s, td),
+         "always, dilute (a finite layer past its bottom time, or on a floor in gravity: "
+         "`simulate(layer=, bottom=, gravity=)`)",
+         "its own estimate, rtol before the run (`simulate(rtol=)`) + hydro_error + "
+         "density_error (estimates)"),
+    Rule("dense",
+         lambda s, td: np.full(np.shape(td), s.dense_applies),
          lambda s, td, rtol: rtol + s.hydro_error(td),
-         "always (a finite layer past its bottom time: `simulate(layer=, bottom=)`)",
-         "its own estimate, rtol before the run (`simulate(rtol=)`) + hydro_error (an estimate)"),
+         "the half space at solid fraction up to 0.4 with a density correction above 3 % "
+         "(`simulate(solid_fraction=, e=)`)",
+         "its own estimate, rtol before the run + hydro_error (an estimate; Enskog theory "
+         "itself unchecked)"),
     Rule("dsmc", _always,
-         lambda s, td, rtol: np.full(np.shape(td), DSMC_BIAS),
-         "always",
-         "2 standard errors (measured) + the 1 % particle-number bias; before the run the "
-         "bias alone"),
+         lambda s, td, rtol: DSMC_BIAS + _dilute(s, td),
+         "always, dilute (`dsmc(layer=, bottom=, gravity=)`)",
+         "2 standard errors (measured) + the 1 % particle-number bias (before the run the "
+         "bias alone) + density_error (an estimate)"),
 )
 
 

@@ -33,15 +33,16 @@ from ..coefficients import KAPPA_SOLID_SPHERE, beta_min, coefficients
 from ..errors import (AccuracyWarning, DensityWarning, GravityWarning, KnudsenWarning,
                       _closure_reasons)
 from ..dense import SOLID_FRACTION_MAX as _SOLID_FRACTION_MAX, g0 as _g0
-from ..solver import head_time, simulate
+from ..solver import GRAVITY_RANGE, head_time, simulate
 from ..tables import terminal as _table_terminal
-from ._adapters import ADAPTERS, DSMC_COLLISION_BUDGET, Request, _grid, run_plan
-from ._result import INTEGRALS as _INTEGRALS, ModelAnswer, SceneResult, combine
+from ._adapters import (ADAPTERS, DSMC_COLLISION_BUDGET, GRAVITY_MODELS, Request, _grid,
+                        free_fall, run_plan)
+from ._result import HEIGHTS, INTEGRALS as _INTEGRALS, ModelAnswer, SceneResult, combine
 from . import _rules
-from ._rules import K_HYDRO, K_ROUGH, RTOL_RANGE, Plan, choose
+from ._rules import DENSE_CHECKED_MAX, K_HYDRO, K_ROUGH, RTOL_RANGE, Plan, choose
 
 __all__ = ["Scene", "MODELS", "CLOSE_PACKED_LAYER", "SOLID_FRACTION_MAX",
-           "DENSITY_CORRECTION_MAX", "LAYER_TERMINAL_CELLS", "enskog_g0"]
+           "DENSITY_CORRECTION_MAX", "DENSE_CHECKED_MAX", "LAYER_TERMINAL_CELLS", "enskog_g0"]
 
 #: Models that :meth:`Scene.solve` can be asked for (``model=``): "auto" and
 #: the rows of the rule table.
@@ -124,16 +125,21 @@ class Scene:
     bottom : {"wall", "vacuum"}, keyword-only
         What is below a finite layer: a reflecting wall or vacuum.
     gravity : float, keyword-only
-        g in m/s^2, >= 0 (default 0, as in the paper); used only to say
-        whether gravity would change the answer (it is not in the model).
+        g in m/s^2, >= 0 (default 0, as in the paper), toward the bottom. On
+        a floor (a finite layer, ``bottom="wall"``) the solver and the
+        particles model it (``gravity=`` g L/a_0^2 in the units of (7),
+        :attr:`g`); without a floor (the half space, ``bottom="vacuum"``)
+        it moves the gas into a freely falling frame, and the answer is the
+        g = 0 one shifted by g t^2/2 and g t (docs/scenes.md).
 
     Warns
     -----
     ClosureWarning
         When the closure is outside its validity.
     DensityWarning
-        When the dilute model's neglected density correction exceeds
-        3 % (docs/scenes.md).
+        When no dense model answers the scene (a finite layer, or a solid
+        fraction above :data:`DENSE_CHECKED_MAX`) and the dilute model's
+        neglected density correction exceeds 3 % (docs/scenes.md).
     """
 
     def __init__(self, e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, diameter, particle_density,
@@ -163,8 +169,19 @@ class Scene:
             v = _positive(v, name)
             self.layer = {"monolayers": v, "layer_mass": v / self.unit_mass,
                           "thickness": v / self.unit_length}[name]
+        self._gravity_units()
         self._density_corrections()
         self._terminal = None
+
+    def _gravity_units(self):
+        """g in the units of (7): one unit of acceleration is a_0 per unit of
+        time, a_0^2/(unit of length), so g~ = g L_u/a_0^2 = g/(a_0^2 n_0 sigma^2);
+        ValueError beyond the solver's range (GRAVITY_RANGE)."""
+        self.g = self.gravity * self.unit_length / self.sound_speed ** 2
+        if self.g > GRAVITY_RANGE[1]:
+            raise ValueError(f"gravity: g L_u/a_0^2 = {self.g:.4g} in the units of (7) is "
+                             f"beyond the models' range [0, {GRAVITY_RANGE[1]:g}]; give a "
+                             "smaller gravity or a hotter gas")
 
     @staticmethod
     def _check_layer_inputs(layers, bottom):
@@ -223,14 +240,67 @@ class Scene:
         self.collision_rate_correction = self.g0 - 1.0
         self.pressure_correction = 2.0 * (1.0 + self.e) * nu * self.g0
         self.density_correction = max(self.collision_rate_correction, self.pressure_correction)
-        if self.density_correction > DENSITY_CORRECTION_MAX:
-            warnings.warn(
-                f"solid fraction {nu:g}: the dilute model neglects the Enskog factor "
-                f"g_0 = {self.g0:.4f} (collision rate {100 * self.collision_rate_correction:.1f} % "
-                f"higher) and the collisional pressure 2 (1 + e) nu g_0 = "
-                f"{100 * self.pressure_correction:.1f} % of the kinetic one, more than "
-                f"{100 * DENSITY_CORRECTION_MAX:g} %; the answer is that of a dilute gas",
-                DensityWarning, stacklevel=4)
+        if self.density_correction > DENSITY_CORRECTION_MAX and (
+                self.layer is not None or self.solid_fraction > DENSE_CHECKED_MAX):
+            warnings.warn(self.density_text("the answer is that of a dilute gas"),
+                          DensityWarning, stacklevel=4)
+
+    @property
+    def dense_applies(self) -> bool:
+        """True where the dense (Enskog) solver answers the scene: the half
+        space (the dense solver is half-space only) at a solid fraction up to
+        DENSE_CHECKED_MAX, where it was checked, and whose density correction
+        exceeds DENSITY_CORRECTION_MAX (below it the dilute model answers,
+        its density error in its stated error)."""
+        return (self.layer is None and self.solid_fraction <= DENSE_CHECKED_MAX
+                and self.density_correction > DENSITY_CORRECTION_MAX)
+
+    def density_text(self, consequence) -> str:
+        """The DensityWarning's text: the corrections, why no dense model
+        answers, and ``consequence``."""
+        why = (f"the dense solver is for the half space only, not for a finite layer"
+               if self.layer is not None else
+               f"the dense solver was checked only up to solid fraction "
+               f"{DENSE_CHECKED_MAX:g} (its exact rarefaction; the check against dense "
+               "particles is still open)" if self.solid_fraction > DENSE_CHECKED_MAX else
+               "a dilute model answered")
+        return (f"solid fraction {self.solid_fraction:g}: the dilute model neglects the "
+                f"Enskog factor g_0 = {self.g0:.4f} (collision rate "
+                f"{100 * self.collision_rate_correction:.1f} % higher) and the collisional "
+                f"pressure 2 (1 + e) nu g_0 = {100 * self.pressure_correction:.1f} % of the "
+                f"kinetic one, more than {100 * DENSITY_CORRECTION_MAX:g} %; {why}; "
+                f"{consequence}")
+
+    def density_error(self, td=None):
+        """Estimated relative error of a dilute model's kinetic energy in this
+        dense gas: the larger density correction, max(g_0 - 1, Z - 1), which
+        bounded |KE_dilute/KE_dense - 1| at phi0 = 0.05-0.4 (docs/scenes.md)."""
+        v = self.density_correction
+        return v if td is None else np.full(np.shape(td), v)
+
+    @property
+    def floor(self) -> bool:
+        """True for a finite layer on a floor (``bottom="wall"``)."""
+        return self.layer is not None and self.bottom == "wall"
+
+    @property
+    def gravity_mode(self) -> str:
+        """"none" (g = 0), "floor" (modelled by the solver and the particles)
+        or "free fall" (no floor: the g = 0 answer in a falling frame)."""
+        if self.gravity == 0.0:
+            return "none"
+        return "floor" if self.floor else "free fall"
+
+    def gravity_error(self, td):
+        """Per dimensionless time, the estimated relative effect of gravity
+        on a model that leaves it out: 0 unless the scene has gravity on a
+        floor, else the larger of the momentum effect and the stratification
+        of :meth:`gravity_numbers`."""
+        td = np.atleast_1d(np.asarray(td, dtype=float))
+        if self.gravity_mode != "floor":
+            return np.zeros(td.shape)
+        return np.array([max(n["momentum_effect"], n["stratification"]) for n in
+                         (self.gravity_numbers(t * self.unit_time) for t in td)])
 
     # ------------------------------------------------------------ derived
     @property
@@ -276,6 +346,9 @@ class Scene:
         g, d = self.gamma, self.delta
         if self.layer is not None:
             out = _layer_terminal(g, d, self.layer, self.bottom)
+            if self.gravity > 0.0:
+                out["source"] += (" without gravity (under gravity nothing escapes to "
+                                  "infinity; (56) stays the gravity-free summary)")
         elif d == 0.0:
             out = dict(E_inf=math.inf, E_inf_err=0.0, M_inf=math.inf, h_m=math.inf,
                        h_m_err=0.0, source="exact (delta = 0: everything escapes)")
@@ -443,6 +516,9 @@ class Scene:
         t0 = _time.perf_counter()
         pick, reasons, notes = run_plan(self, plan, request, forced=model != "auto")
         ans = combine(td, pick, _grid(self, td[-1]))
+        if self.gravity_mode == "free fall":
+            free_fall(self, ans)
+            notes.append(ans.notes[-1])
         seconds = _time.perf_counter() - t0
         decisions += notes
         models = tuple(ans.models)
@@ -456,10 +532,20 @@ class Scene:
             h=ans.h, u=ans.u, rho=ans.rho, P=ans.P, cells=ans.cells,
             head=ans.values["head"], front=ans.values["front"], models=models,
             stated_error=np.asarray(ans.stated, dtype=float), error_kind=tuple(ans.kind),
-            flags=flags, extra=dict(ans.extra), hydrodynamic=tuple(ans.hydrodynamic), **{n: ans.values[n] for n in _INTEGRALS},
-            **{n + "_err": ans.errors[n] for n in _INTEGRALS})
+            flags=flags, extra=dict(ans.extra), hydrodynamic=tuple(ans.hydrodynamic),
+            **self._values(ans))
         self._warn(res, ts, td, rtol)
         return res
+
+    @staticmethod
+    def _values(ans: ModelAnswer) -> dict:
+        """The integrals with their errors and the heights of an answer (NaN
+        where its model has none)."""
+        nan = np.full(len(ans.td), np.nan)
+        out = {n: np.asarray(ans.values.get(n, nan), dtype=float) for n in _INTEGRALS + HEIGHTS}
+        out.update({n + "_err": np.asarray(ans.errors.get(n, nan), dtype=float)
+                    for n in _INTEGRALS})
+        return out
 
     def _solve_inputs(self, t, rtol, model, replicas, seed, budget):
         ts = as_real_array(t, "t")
@@ -536,19 +622,43 @@ class Scene:
                           + "".join(f"; {f}" for f in res.flags),
                           AccuracyWarning, stacklevel=3)
         self._warn_gravity(res, ts, rtol)
+        self._warn_density(res)
 
     def _warn_gravity(self, res, ts, rtol):
-        grav = res.gravity
-        if self.gravity == 0.0:
+        """GravityWarning where a model that leaves gravity out answered a
+        scene with gravity on a floor, and gravity's effect exceeds rtol."""
+        mode = self.gravity_mode
+        if mode == "none":
             return
-        effect = max(grav["momentum_effect"], grav["stratification"])
-        res.decisions.append(f"gravity: g t/a_0 = {grav['g_t_over_a0']:.3g}, g D/a_0^2 = "
-                             f"{grav['g_D_over_a0sq']:.3g}; effect {effect:.2g} "
-                             f"({'>' if effect > rtol else '<='} rtol)")
-        if effect > rtol:
+        grav = res.gravity
+        res.decisions.append(f"gravity ({mode}): g = {self.g:.4g} in the units of (7); at the "
+                             f"last time g t/a_0 = {grav['g_t_over_a0']:.3g}, g D/a_0^2 = "
+                             f"{grav['g_D_over_a0sq']:.3g}")
+        if mode != "floor":
+            return
+        effect = self.gravity_error(res.t_dimensionless)
+        bad = [k for k, m in enumerate(res.models) if m not in GRAVITY_MODELS and
+               effect[k] > rtol]
+        if bad:
+            names = ", ".join(dict.fromkeys(res.models[k] for k in bad))
+            k = bad[-1]
             warnings.warn(
-                f"gravity would change the answer: at t = {ts[-1]:g} s, g t/a_0 = "
-                f"{grav['g_t_over_a0']:.3g} (momentum effect {grav['momentum_effect']:.2g}) "
-                f"and g D/a_0^2 = {grav['g_D_over_a0sq']:.3g} (stratification "
-                f"{grav['stratification']:.2g}) exceed rtol = {rtol:g}; the model has no "
-                "gravity", GravityWarning, stacklevel=4)
+                f"gravity would change the answer: {names} cannot include gravity (only "
+                f"{', '.join(GRAVITY_MODELS)} model it on a floor), and at t = {ts[k]:g} s its "
+                f"effect, {effect[k]:.2g} (g t/a_0 and g D/a_0^2 of the decisions), exceeds "
+                f"rtol = {rtol:g}", GravityWarning, stacklevel=4)
+
+    def _warn_density(self, res):
+        """DensityWarning where a dilute model answered a dense scene that
+        the dense solver could have answered (else the Scene warned)."""
+        if self.density_correction <= DENSITY_CORRECTION_MAX:
+            return
+        dilute = [k for k, m in enumerate(res.models) if m != "dense"]
+        if not dilute:
+            return
+        names = ", ".join(dict.fromkeys(res.models[k] for k in dilute))
+        text = self.density_text(f"the dilute model's answer ({names}) at output(s) "
+                                 f"{', '.join(str(k + 1) for k in dilute)}")
+        res.decisions.append(text)
+        if self.dense_applies:
+            warnings.warn(text, DensityWarning, stacklevel=4)
