@@ -825,6 +825,22 @@ def _scene_cases():
     _kw_case(f, S, B, "unknown", "ValueError", bottom="floor")
     _kw_case(f, S, B, "nan", "ValueError", e=math.nan)
     _kw_case(f, S, B, "string", "TypeError", e="0.9")
+    _kw_case(f, S, B, "beyond-range", "ValueError", gravity=1e9)
+    _kw_case(f, S, B, "nan", "ValueError", gravity=math.nan)
+    # a vibrating floor: (amplitude in m, frequency in Hz) under a layer on a floor
+    P = dict(B, monolayers=5.0, gravity=9.81)
+    _kw_case(f, S, P, "valid-plate", "value", name="*", plate=(1e-4, 30.0))
+    _kw_case(f, S, B, "no-layer", "ValueError", name="finite layer", plate=(1e-4, 30.0))
+    _kw_case(f, S, dict(P, bottom="vacuum"), "free-layer", "ValueError", name="floor",
+             plate=(1e-4, 30.0))
+    _kw_case(f, S, dict(P, gravity=0.0), "no-gravity", "ValueError", name="gravity",
+             plate=(1e-4, 30.0))
+    _kw_case(f, S, P, "negative", "ValueError", name="amplitude", plate=(-1e-4, 30.0))
+    _kw_case(f, S, P, "nan", "ValueError", name="amplitude", plate=(math.nan, 30.0))
+    _kw_case(f, S, P, "zero", "ValueError", name="frequency", plate=(1e-4, 0.0))
+    _kw_case(f, S, P, "negative", "ValueError", name="frequency", plate=(1e-4, -30.0))
+    _kw_case(f, S, P, "nan", "ValueError", name="frequency", plate=(1e-4, math.nan))
+    _kw_case(f, S, P, "not-a-pair", "TypeError", name="plate", plate=1e-4)
 
 
 _scene_cases()

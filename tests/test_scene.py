@@ -271,6 +271,33 @@ def test_gravity_on_a_floor_in_the_particles():
     assert np.all(np.isfinite(r.potential_err)) and np.all(r.potential_err > 0)
 
 
+def test_vibrated_layer_through_the_particles():
+    s = quiet(0.9, **GLASS, monolayers=2, gravity=9.81, plate=(0.5e-3, 30.0))
+    A, f = s.plate
+    assert A == pytest.approx(0.5e-3 / s.unit_length, rel=1e-15)
+    assert f == pytest.approx(30.0 * s.unit_time, rel=1e-15)
+    assert s.plate_acceleration == pytest.approx(0.5e-3 * (60 * math.pi) ** 2 / 9.81, rel=1e-14)
+    assert s.plate_acceleration == pytest.approx(A * (2 * math.pi * f) ** 2 / s.g, rel=1e-12)
+    # only the particles have a plate: auto takes them, the solver refuses
+    r = solve_quiet(s, np.array([0.5, 1.0]) / 30.0, replicas=2, seed=1)
+    assert r.models == ("dsmc", "dsmc") and np.all(np.isfinite(r.injected))
+    with pytest.raises(ValueError, match="no plate yet"):
+        solve_quiet(s, 0.01, model="solver")
+    v = s.vibrated(periods=4, particles=200, replicas=2, seed=1)
+    pa, sol = v["averages"], v["solution"]
+    ref = expwave.dsmc(s.coefficients, t=sol.t, layer=2, gravity=s.g, bottom="plate",
+                       plate=s.plate, particles=200, replicas=2, seed=1)
+    assert np.array_equal(ref.potential, sol.potential)
+    assert pa["periods"] == v["average"] == 2 and v["period"] == pytest.approx(1 / 30.0)
+    assert v["z_cm"] == pytest.approx(pa["z_cm"] * s.unit_length, rel=1e-15)
+    assert v["z_cm_monolayers"] == pytest.approx(v["z_cm"] / 1e-3, rel=1e-15)
+    assert v["injected"] == pytest.approx(pa["injected"] * s.unit_energy, rel=1e-15)
+    assert v["injected"] > 0 and v["dissipated"] > 0
+    assert 0 <= v["fluidized"] <= 2 and v["rho_max"] == pytest.approx(0.64 / 0.1)
+    with pytest.raises(ValueError, match="needs a plate"):
+        quiet(0.9, **GLASS, monolayers=2).vibrated()
+
+
 def test_knudsen_warning(no_dsmc):
     s = quiet(0.9, **DILUTE)
     assert s.knudsen() == pytest.approx(0.0515, abs=5e-4)     # 0.225 / h_m
@@ -448,6 +475,13 @@ BAD = [
     (dict(bottom=None), TypeError, "bottom"),
     (dict(bottom="vacuum"), ValueError, "needs a finite layer"),
     (dict(gravity=-9.81), ValueError, "gravity"),
+    (dict(gravity=1e9), ValueError, "gravity"),
+    (dict(plate=(1e-4, 30.0), gravity=9.81), ValueError, "finite layer on a floor"),
+    (dict(plate=(1e-4, 30.0), monolayers=5.0), ValueError, "gravity > 0"),
+    (dict(plate=(-1e-4, 30.0), monolayers=5.0, gravity=9.81), ValueError, "amplitude"),
+    (dict(plate=(1e-4, 0.0), monolayers=5.0, gravity=9.81), ValueError, "frequency"),
+    (dict(plate=(1e-4, math.nan), monolayers=5.0, gravity=9.81), ValueError, "frequency"),
+    (dict(plate="1 mm", monolayers=5.0, gravity=9.81), TypeError, "plate"),
 ]
 
 

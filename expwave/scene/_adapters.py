@@ -82,8 +82,16 @@ def _grid(scene, t_end):
     return top * np.linspace(0.0, 1.0, PROFILE_POINTS) ** 2
 
 
+def _no_plate(scene, name):
+    """ValueError when a continuum model is asked for a vibrated layer."""
+    if scene.plate is not None:
+        raise ValueError(f"model={name!r}: only the particle simulation (model='dsmc') has a "
+                         "vibrating floor; the solver has no plate yet")
+
+
 def _half_space_only(scene, td, name):
     """ValueError when a half-space model is asked past a layer's bottom."""
+    _no_plate(scene, name)
     if scene.layer is not None and float(td[-1]) > scene.t_bottom:
         raise ValueError(
             f"model={name!r} is the half space's and holds for a finite layer only "
@@ -98,9 +106,10 @@ def _heights(scene, data, errors):
     nan = np.full_like(np.asarray(data["kinetic"], dtype=float), np.nan)
     if "top" not in data and scene.layer is not None:
         data["top"] = scene.layer - np.asarray(data["front"], dtype=float)
-    for n in ("potential",) + HEIGHTS:
+    for n in ("potential", "injected") + HEIGHTS:
         data.setdefault(n, nan)
     errors.setdefault("potential", nan)
+    errors.setdefault("injected", nan)
 
 
 def _continuum(scene, td, name, data, errors, profiles, kind, reason, layer_run=False,
@@ -270,6 +279,7 @@ def solver(scene, td, request) -> ModelAnswer:
     """The dilute solver of (8), resolution from rtol (``simulate(rtol=)``);
     a finite layer past its bottom time, or on a floor in gravity, with
     ``layer=``, ``bottom=``, ``gravity=`` (g in the units of (7))."""
+    _no_plate(scene, "solver")
     g, d = scene.gamma, scene.delta
     grav = scene.gravity_mode == "floor"
     layer_run = scene.layer is not None and (grav or float(td[-1]) > scene.t_bottom)
@@ -304,6 +314,7 @@ def solver(scene, td, request) -> ModelAnswer:
 def dense(scene, td, request) -> ModelAnswer:
     """The dense (Enskog) solver of the half space at the scene's solid
     fraction (``simulate(c, t, solid_fraction=phi0, rtol=)``)."""
+    _no_plate(scene, "dense")
     if not scene.dense_applies:
         raise ValueError("model='dense': the dense solver answers the half space at solid "
                          f"fraction up to {DENSE_CHECKED_MAX:g} (it refuses finite layers; "
@@ -354,6 +365,8 @@ def particles(scene, td, request) -> ModelAnswer:
         kw.update(layer=scene.layer, bottom=scene.bottom)
     if scene.gravity_mode == "floor":
         kw.update(gravity=scene.g)
+    if scene.plate is not None:
+        kw.update(bottom="plate", plate=scene.plate)
     if request.replicas is not None:
         s = dsmc(scene.coefficients, replicas=request.replicas, **kw)
         how, extra = "as asked", {}
@@ -408,8 +421,11 @@ def _particle_integrals(scene, s, notes):
         data.update(potential=pot, centre=pot / (scene.g * scene.layer),
                     top=float(s.params["column"]) - data["front"],
                     wall_impulse=np.asarray(s.wall_impulse, dtype=float))
-        errors["potential"] = (2.0 * np.nan_to_num(np.asarray(s.potential_err, dtype=float),
-                                                   nan=np.inf) + DSMC_BIAS * np.abs(pot))
+        for n in ("potential", "injected") if scene.plate is not None else ("potential",):
+            v = np.asarray(getattr(s, n), dtype=float)
+            data[n] = v
+            errors[n] = (2.0 * np.nan_to_num(np.asarray(getattr(s, n + "_err"), dtype=float),
+                                             nan=np.inf) + DSMC_BIAS * np.abs(v))
     _heights(scene, data, errors)
     notes.append("particle simulation: internal and swept energy are not comparable "
                  "quantities there (NaN)")

@@ -15,7 +15,8 @@ import numpy as np
 __all__ = ["ModelAnswer", "SceneResult", "combine", "INTEGRALS", "HEIGHTS"]
 
 #: The integral quantities every answer carries (NaN where a model has none).
-INTEGRALS = ("kinetic", "momentum", "internal", "dissipated", "swept", "potential")
+INTEGRALS = ("kinetic", "momentum", "internal", "dissipated", "swept", "potential",
+             "injected")
 #: Heights above the floor (units of length; ``si`` gives m,
 #: :meth:`SceneResult.monolayers` particle diameters) and the floor's impulse.
 HEIGHTS = ("top", "centre", "wall_impulse")
@@ -132,8 +133,8 @@ _SI_UNITS = {"kinetic": ("unit_energy", "J/m^2"), "internal": ("unit_energy", "J
              "dissipated": ("unit_energy", "J/m^2"), "swept": ("unit_energy", "J/m^2"),
              "momentum": ("unit_momentum", "kg/(m s)"), "head": ("unit_mass", "kg/m^2"),
              "front": ("unit_length", "m"), "potential": ("unit_energy", "J/m^2"),
-             "top": ("unit_length", "m"), "centre": ("unit_length", "m"),
-             "wall_impulse": ("unit_momentum", "kg/(m s)")}
+             "injected": ("unit_energy", "J/m^2"), "top": ("unit_length", "m"),
+             "centre": ("unit_length", "m"), "wall_impulse": ("unit_momentum", "kg/(m s)")}
 _LONG = {"kinetic": "kinetic energy per area of the disturbed gas",
          "momentum": "momentum per area toward the vacuum (the nearer one, for a free layer)",
          "internal": "internal energy per area of the disturbed gas",
@@ -142,6 +143,7 @@ _LONG = {"kinetic": "kinetic energy per area of the disturbed gas",
          "head": "mass per area the wave has disturbed, H(t)",
          "front": "position of the vacuum front, X(0, t) = -U_esc a_0 t",
          "potential": "potential energy per area relative to the floor (gravity)",
+         "injected": "energy per area the vibrating plate has given the gas since t = 0",
          "top": "height of the top of the gas above the floor (a free layer: its initial "
                 "bottom)",
          "centre": "height of the centre of mass above the floor (gravity)",
@@ -166,9 +168,10 @@ class SceneResult:
         H(t) (units of h) and X(0, t) = -U_esc t (units of length), exact for
         every solution of (8); from the particle simulation NaN and the
         position of its leftmost particle.
-    potential, top, centre, wall_impulse
+    potential, injected, top, centre, wall_impulse
         With gravity: the potential energy per area relative to the floor
-        (``potential_err`` its error), the heights above the floor of the
+        (``potential_err`` its error), the energy a vibrating plate has
+        given the gas (``injected_err``), the heights above the floor of the
         top of the gas and of its centre of mass (units of length; ``si``
         in m, :meth:`monolayers` in particle diameters), and the floor's
         impulse. ``top`` of any layer is L - front; NaN where undefined
@@ -240,6 +243,8 @@ class SceneResult:
     extra: dict = field(default_factory=dict)
     potential: np.ndarray = None
     potential_err: np.ndarray = None
+    injected: np.ndarray = None
+    injected_err: np.ndarray = None
     top: np.ndarray = None
     centre: np.ndarray = None
     wall_impulse: np.ndarray = None
@@ -362,12 +367,30 @@ class SceneResult:
         for k in range(len(self.t)):
             lines.append(f"{self.t[k]:11.4g} {self.models[k]:>9} {ke[k]:12.5g} {kee[k]:9.2g} "
                          f"{self.stated_error[k]:8.2g} {m[k]:13.5g} {H[k]:11.4g} {X[k]:10.4g}")
+        lines += self._gravity_lines()
         T = self.terminal_si()
         where = "half-space" if self.scene.layer is None else "this layer"
         lines.append(f"terminal (model (8), {where}): E_inf = {T['E_inf']:.5g} J/m^2 "
                      f"(+- {T['E_inf_err']:.2g}), M_inf = {T['M_inf']:.5g} kg/(m s), "
                      f"h_m = {T['h_m']:.5g} kg/m^2 = {self.terminal['h_m']:.4g} monolayers")
         return "\n".join(lines)
+
+    def _gravity_lines(self) -> list:
+        """Potential energy, heights and wall impulse per time, where given."""
+        if self.top is None or not np.any(np.isfinite(self.top)):
+            return []
+        lines = [f"{'t [s]':>11} {'PE [J/m^2]':>12} {'top [m]':>10} {'top [d]':>8} "
+                 f"{'c.o.m. [m]':>11} {'c.o.m. [d]':>10} {'wall [kg/(m s)]':>15}"
+                 + (f" {'injected [J/m^2]':>16}" if np.any(np.isfinite(self.injected)) else "")]
+        pe, top, cm, w, inj = (self.si(n) for n in ("potential", "top", "centre",
+                                                    "wall_impulse", "injected"))
+        dt, dc = self.monolayers("top"), self.monolayers("centre")
+        for k in range(len(self.t)):
+            lines.append(f"{self.t[k]:11.4g} {pe[k]:12.5g} {top[k]:10.4g} {dt[k]:8.4g} "
+                         f"{cm[k]:11.4g} {dc[k]:10.4g} {w[k]:15.5g}"
+                         + (f" {inj[k]:16.5g}" if np.any(np.isfinite(inj)) else ""))
+        lines.append("heights above the floor; [d]: in particle diameters (monolayers)")
+        return lines
 
     def __repr__(self) -> str:
         return (f"SceneResult(model={self.model!r}, times={len(self.t)}, "

@@ -54,8 +54,13 @@ ROUNDING = 8.0 * np.finfo(float).eps
 
 def _half_space_holds(scene, td):
     """True where the half-space solution is that of the scene (before the
-    head reaches a finite layer's bottom)."""
-    return np.asarray(td) <= scene.t_bottom
+    head reaches a finite layer's bottom), and there is no plate."""
+    return (np.asarray(td) <= scene.t_bottom) & _no_plate(scene, td)
+
+
+def _no_plate(scene, td):
+    """Only the particles have a vibrating floor."""
+    return np.full(np.shape(td), scene.plate is None)
 
 
 def _never(scene, td):
@@ -109,14 +114,14 @@ RULES: Tuple[Rule, ...] = (
          "delta > 0, before the head reaches a layer's bottom",
          "0.55 (tau - 1) (a measured bound for tau - 1 <= 1) + hydro_error + density_error + "
          "gravity_error (estimates)"),
-    Rule("solver", _always,
+    Rule("solver", _no_plate,
          lambda s, td, rtol: rtol + s.hydro_error(td) + _dilute(s, td),
-         "always, dilute (a finite layer past its bottom time, or on a floor in gravity: "
+         "no plate; dilute (a finite layer past its bottom time, or on a floor in gravity: "
          "`simulate(layer=, bottom=, gravity=)`)",
          "its own estimate, rtol before the run (`simulate(rtol=)`) + hydro_error + "
          "density_error (estimates)"),
     Rule("dense",
-         lambda s, td: np.full(np.shape(td), s.dense_applies),
+         lambda s, td: np.full(np.shape(td), s.dense_applies) & _no_plate(s, td),
          lambda s, td, rtol: rtol + s.hydro_error(td),
          "the half space at solid fraction up to 0.4 with a density correction above 3 % "
          "(`simulate(solid_fraction=, e=)`)",
@@ -124,7 +129,7 @@ RULES: Tuple[Rule, ...] = (
          "itself unchecked)"),
     Rule("dsmc", _always,
          lambda s, td, rtol: DSMC_BIAS + _dilute(s, td),
-         "always, dilute (`dsmc(layer=, bottom=, gravity=)`)",
+         "always, dilute (`dsmc(layer=, bottom=, gravity=, plate=)`)",
          "2 standard errors (measured) + the 1 % particle-number bias (before the run the "
          "bias alone) + density_error (an estimate)"),
 )

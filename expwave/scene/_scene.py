@@ -27,12 +27,14 @@ import warnings
 
 import numpy as np
 
-from .. import analytic as an
-from .._validate import CLOSE_PACKED_LAYER, GAMMA_MAX, MEAN_FREE_PATH, as_real_array, as_real_scalar, check_range
+from .. import _core, analytic as an
+from .._validate import (CLOSE_PACKED_LAYER, GAMMA_MAX, MEAN_FREE_PATH, as_count, as_real,
+                         as_real_array, as_real_scalar, check_range)
 from ..coefficients import KAPPA_SOLID_SPHERE, beta_min, coefficients
 from ..errors import (AccuracyWarning, DensityWarning, GravityWarning, KnudsenWarning,
                       _closure_reasons)
 from ..dense import SOLID_FRACTION_MAX as _SOLID_FRACTION_MAX, g0 as _g0
+from ..dsmc import dsmc
 from ..solver import GRAVITY_RANGE, head_time, simulate
 from ..tables import terminal as _table_terminal
 from ._adapters import (ADAPTERS, DSMC_COLLISION_BUDGET, GRAVITY_MODELS, Request, _grid,
@@ -124,6 +126,11 @@ class Scene:
         thickness in m. None of them: the paper's half-space.
     bottom : {"wall", "vacuum"}, keyword-only
         What is below a finite layer: a reflecting wall or vacuum.
+    plate : (float, float), keyword-only
+        (amplitude in m >= 0, frequency in Hz > 0): the floor of a finite
+        layer vibrates, X = L + A sin(2 pi f t), answered by the particles
+        (``dsmc(bottom="plate")``; the solver has no plate); needs
+        ``gravity`` > 0. :meth:`vibrated` gives the per-period averages.
     gravity : float, keyword-only
         g in m/s^2, >= 0 (default 0, as in the paper), toward the bottom. On
         a floor (a finite layer, ``bottom="wall"``) the solver and the
@@ -144,7 +151,7 @@ class Scene:
 
     def __init__(self, e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, diameter, particle_density,
                  solid_fraction, temperature=None, sound_speed=None, monolayers=None,
-                 layer_mass=None, thickness=None, bottom="wall", gravity=0.0):
+                 layer_mass=None, thickness=None, bottom="wall", gravity=0.0, plate=None):
         self.e = as_real_scalar(e, "e")
         self.beta = as_real_scalar(beta, "beta")
         self.kappa = as_real_scalar(kappa, "kappa")
@@ -170,8 +177,47 @@ class Scene:
             self.layer = {"monolayers": v, "layer_mass": v / self.unit_mass,
                           "thickness": v / self.unit_length}[name]
         self._gravity_units()
+        self._plate(plate)
         self._density_corrections()
         self._terminal = None
+
+    def _plate(self, plate):
+        """plate = (amplitude in m, frequency in Hz): a floor at
+        L + A sin(omega t) in the units of (7) (``dsmc(bottom="plate")``),
+        A~ = A/L_u, f~ = f t_u; it needs a finite layer on a floor and
+        gravity, and A~, f~ within the particles' ranges."""
+        self.plate, self.plate_si = None, None
+        if plate is None:
+            return
+        if isinstance(plate, (str, bytes)) or not hasattr(plate, "__len__") or len(plate) != 2:
+            raise TypeError("plate must be (amplitude in m, frequency in Hz), got "
+                            f"{plate!r}")
+        amp = as_real_scalar(plate[0], "plate amplitude")
+        check_range(np.asarray(amp), "plate amplitude (m)", 0.0, math.inf, hi_open=True)
+        freq = _positive(plate[1], "plate frequency (Hz)")
+        if not self.floor:
+            raise ValueError("plate needs a finite layer on a floor (monolayers, layer_mass or "
+                             "thickness, and bottom='wall')")
+        if self.gravity <= 0.0:
+            raise ValueError("plate needs gravity > 0 (m/s^2): it presses the layer onto the "
+                             "plate")
+        A, f = amp / self.unit_length, freq * self.unit_time
+        for name, v, key in (("plate amplitude", A, "plate_amplitude"),
+                             ("plate frequency", f, "plate_frequency")):
+            lo, hi = _core.DSMC_LIMITS[key]
+            if not lo <= v <= hi:
+                raise ValueError(f"{name}: {v:.4g} in the units of (7) is outside the "
+                                 f"particles' range [{lo:g}, {hi:g}]")
+        self.plate, self.plate_si = (A, f), (amp, freq)
+
+    @property
+    def plate_acceleration(self) -> float:
+        """Gamma = A omega^2/g, the plate's peak acceleration in units of g
+        (NaN without a plate)."""
+        if self.plate is None:
+            return math.nan
+        A, f = self.plate_si
+        return A * (2.0 * math.pi * f) ** 2 / self.gravity
 
     def _gravity_units(self):
         """g in the units of (7): one unit of acceleration is a_0 per unit of
@@ -362,6 +408,56 @@ class Scene:
         self._terminal = out
         return out
 
+    def vibrated(self, periods=10, average=None, *, outputs=20, replicas=1, seed=None,
+                 particles=None, height=None, rho_max=None) -> dict:
+        """The vibrated layer's per-period averages, in SI, from the particles.
+
+        Runs ``dsmc(..., bottom="plate", plate=, gravity=)`` over ``periods``
+        drive periods at ``outputs`` outputs a period and averages over the
+        last ``average`` (default half) with
+        :meth:`expwave.ParticleSolution.period_averages`. ``height`` (m,
+        default the layer's initial thickness) is where ``mass_above`` is
+        counted; ``rho_max`` (units of rho_0, default half of close packing,
+        SOLID_FRACTION_MAX/(2 nu)) defines the ``fluidized`` mass. Heights
+        are above the plate's mean position. The solver has no plate.
+
+        Returns a dict: ``period`` (s), ``acceleration`` (Gamma), ``z_cm``,
+        ``z_cm_err``, ``z_cm_periods`` (m) and ``z_cm_monolayers`` (over the
+        diameter), ``repeat`` ({1, 2, 3: m}, a state of period m has a small
+        r_m), ``mass_above`` (kg/m^2), ``fluidized`` (monolayers) and
+        ``fluidized_mass`` (kg/m^2), ``injected``, ``dissipated`` (and
+        ``*_err``, J/m^2 per period), and ``averages`` and ``solution``
+        (dimensionless).
+        """
+        if self.plate is None:
+            raise ValueError("vibrated needs a plate: Scene(..., plate=(amplitude_m, "
+                             "frequency_hz)) with a finite layer on a floor and gravity")
+        n = as_count(periods, "periods", 1, 10 ** 6)
+        k = as_count(max(n // 2, 1) if average is None else average, "average", 1, n)
+        m = as_count(outputs, "outputs", 2, 10 ** 4)
+        z = (self.layer if height is None else
+             as_real(height, "height", -math.inf, math.inf) / self.unit_length)
+        rho = (_SOLID_FRACTION_MAX / (2.0 * self.solid_fraction) if rho_max is None else
+               as_real(rho_max, "rho_max", 0.0, math.inf, lo_open=True))
+        kw = {} if particles is None else {"particles": particles}
+        sol = dsmc(self.coefficients, t=np.arange(1, n * m + 1) / (m * self.plate[1]),
+                   layer=self.layer, gravity=self.g, bottom="plate", plate=self.plate,
+                   replicas=replicas, seed=seed, **kw)
+        pa = sol.period_averages(k, z, rho)
+        Lu, E = self.unit_length, self.unit_energy
+        out = {"period": 1.0 / self.plate_si[1], "acceleration": self.plate_acceleration,
+               "periods": n, "average": k, "height": z * Lu, "rho_max": rho,
+               "z_cm": pa["z_cm"] * Lu, "z_cm_err": pa["z_cm_err"] * Lu,
+               "z_cm_periods": np.asarray(pa["z_cm_periods"]) * Lu,
+               "z_cm_monolayers": pa["z_cm"] * Lu / self.diameter,
+               "repeat": {j: r * Lu for j, r in pa["repeat"].items()},
+               "mass_above": pa["mass_above"] * self.unit_mass,
+               "fluidized": pa["fluidized"], "fluidized_mass": pa["fluidized"] * self.unit_mass,
+               "averages": pa, "solution": sol}
+        for name in ("injected", "dissipated"):
+            out[name], out[name + "_err"] = pa[name] * E, pa[name + "_err"] * E
+        return out
+
     def knudsen(self, t=None):
         """Kn = 0.225 / (mass the answer rests on), dimensionless.
 
@@ -437,8 +533,13 @@ class Scene:
              f"{self.layer:.6g} monolayers ({self.layer / CLOSE_PACKED_LAYER:.4g} close-packed), "
              f"{self.layer * self.unit_mass:.4g} kg/m^2, {self.layer * self.unit_length:.4g} m, "
              f"bottom: {self.bottom}"),
-            ("gravity", f(self.gravity, "m/s^2")),
+            ("gravity", f(self.gravity, "m/s^2") + ("" if self.gravity == 0.0 else
+             f" = {self.g:.4g} in the units of (7) ({self.gravity_mode})")),
         ]
+        if self.plate is not None:
+            rows.append(("plate", f"amplitude {self.plate_si[0]:.4g} m, frequency "
+                                  f"{self.plate_si[1]:.4g} Hz (Gamma = "
+                                  f"{self.plate_acceleration:.4g}; the particles only)"))
         return rows
 
     def describe(self) -> str:
@@ -459,6 +560,8 @@ class Scene:
     def __repr__(self) -> str:
         layer = "" if self.layer is None else f", monolayers={self.layer:.6g}, bottom={self.bottom!r}"
         g = "" if self.gravity == 0.0 else f", gravity={self.gravity:g}"
+        if self.plate is not None:
+            g += f", plate=({self.plate_si[0]:g}, {self.plate_si[1]:g})"
         return (f"Scene(e={self.e:g}, beta={self.beta:g}, kappa={self.kappa:g}, "
                 f"diameter={self.diameter:g}, particle_density={self.particle_density:g}, "
                 f"solid_fraction={self.solid_fraction:g}, sound_speed={self.sound_speed:.6g}"
