@@ -108,3 +108,28 @@ def test_sweep_grid_order_and_shape(grid):
         assert ds["y"].values[idx] == _f(**point)["y"]
     assert ds.attrs["tasks"] == int(np.prod(ds["y"].shape))
     assert ds.attrs["failed"] == 0
+
+
+@SETTINGS
+@given(scenes, _log_uniform(1e-3, 1e3), st.floats(0.1, 10.0))
+def test_gravity_units_and_the_free_fall_of_a_half_space(kw, g, t):
+    """g~ = g/(a_0^2 n_0 sigma^2) (docs/scenes.md); without a floor the answer
+    is the g = 0 one shifted by g t^2/2 and g t, at any scene."""
+    import warnings
+    kw = dict(kw, e=1.0)                               # delta = 0: the exact (13)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        s0 = ew.Scene(**kw)
+        g_units = g / (s0.sound_speed ** 2 * s0.number_density * kw["diameter"] ** 2)
+        if g_units > ew.solver.GRAVITY_RANGE[1]:
+            with pytest.raises(ValueError, match="gravity"):
+                ew.Scene(**kw, gravity=g)
+            return
+        s = ew.Scene(**kw, gravity=g)
+        ts = t * s.unit_time
+        r, r0 = s.solve(ts, model="exact"), s0.solve(ts, model="exact")
+    assert _close(s.g, g_units, 1e-11)
+    assert s.gravity_mode == "free fall"
+    assert np.array_equal(r.kinetic, r0.kinetic)
+    assert _close(float(r.front[0]), float(r0.front[0]) + 0.5 * s.g * t ** 2, 1e-12)
+    assert np.allclose(r.u, r0.u + s.g * t, rtol=1e-13, atol=1e-13 * s.g * t)

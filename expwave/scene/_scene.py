@@ -580,11 +580,14 @@ class Scene:
         rtol : float
             Requested relative accuracy of the kinetic energy, in
             [1e-9, 0.1] (the range of ``simulate(rtol=)``).
-        model : {"auto", "exact", "table", "composite", "solver", "dsmc"}
+        model : {"auto", "exact", "table", "composite", "solver", "dense", "dsmc"}
             "auto" chooses per output time by the rule table of
             docs/scenes.md: the cheapest model whose stated error meets
             rtol, else the smallest stated error (with AccuracyWarning); any
             other forces it (ValueError if it cannot answer this scene).
+            "solver" is the dilute solver (with gravity on a floor),
+            "dense" the Enskog solver of the half space at the scene's solid
+            fraction; only "dsmc" has a plate.
         replicas, seed : keyword-only
             For the particle simulation: replicas (default: those rtol needs,
             from an 8-replica pilot, up to ``collision_budget``) and seed
@@ -603,9 +606,16 @@ class Scene:
         AccuracyWarning
             When the stated error against the particle gas misses rtol (it
             names the error, and any physically impossible value).
-        GravityWarning, KnudsenWarning
-            When gravity, or the failure of hydrodynamics, would change the
-            answer by more than rtol.
+        GravityWarning
+            When a model that leaves gravity out (the closed forms) answered
+            a layer on a floor where gravity changes the answer by more than
+            rtol; it names the model.
+        KnudsenWarning
+            When the failure of hydrodynamics would change the answer by more
+            than rtol.
+        DensityWarning
+            When a dilute model answered a half space whose density
+            correction exceeds 3 %, naming it.
         """
         ts, rtol, request = self._solve_inputs(t, rtol, model, replicas, seed,
                                                collision_budget)
