@@ -263,32 +263,40 @@ typedef enum {
 /* AUTO uses the modified approximation at and below this e. */
 #define EW_TRANSPORT_E_MODIFIED 0.7
 
-/* Reduced coefficients of smooth inelastic hard spheres (d = 3), in units
-   of the elastic values eta_0 = (5/(16 sigma^2)) sqrt(m T/pi) and
-   kappa_0 = 15 eta_0/(4 m), and of nu_0 = n T/eta_0 for rates:
-     eta  = eta_star eta_0                     shear viscosity
-     kappa = kappa_star kappa_0                thermal conductivity
-     mu   = mu_star kappa_0 T/n                heat flux -kappa grad T - mu grad n
-     zeta = zeta_star nu_0                     cooling rate of the HCS      */
+/* Reduced coefficients of the dilute gas (d = 3), in units of the elastic
+   smooth-sphere values at the translational temperature T_tr (T_tr = T for
+   smooth spheres): eta_0 = (5/(16 sigma^2)) sqrt(m T_tr/pi),
+   kappa_0 = 15 eta_0/(4 m), and nu_0 = n T_tr/eta_0 for rates.  T is the
+   hydrodynamic temperature, (T_tr + T_rot)/2 for rough spheres:
+     P_ij = n T_tr delta_ij - eta (2 D_ij - (2/3) delta_ij div u)
+            - eta_b delta_ij div u
+     q    = -kappa grad T - mu grad n,   zeta = zeta_0 + zeta_u div u
+   with eta = eta_star eta_0, eta_b = eta_b_star eta_0,
+   kappa = kappa_star kappa_0, mu = mu_star kappa_0 T_tr/n,
+   zeta_0 = zeta_star nu_0 (docs/transport.md).                           */
 typedef struct {
     /* inputs */
     double e;           /* normal restitution coefficient, (0, 1]            */
-    double beta;        /* tangential restitution; -1 (smooth) only          */
-    double kappa;       /* reduced moment of inertia, (0, 2/3] (unused yet)  */
+    double beta;        /* tangential restitution, [-1, 1]; -1 smooth        */
+    double kappa;       /* reduced moment of inertia, (0, 2/3]               */
     ew_transport_variant variant;  /* FIRST or MODIFIED: the one used        */
     /* coefficients */
-    double a2;          /* fourth cumulant of the HCS, first Sonine          */
-    double zeta_star;   /* zeta / nu_0                                       */
+    double a2;          /* fourth cumulant of the HCS (0: Maxwellian, rough) */
+    double zeta_star;   /* zeta_0 / nu_0                                     */
     double eta_star;    /* eta / eta_0                                       */
     double kappa_star;  /* kappa / kappa_0                                   */
-    double mu_star;     /* n mu / (T kappa_0)                                */
+    double mu_star;     /* n mu / (T_tr kappa_0)                             */
+    double eta_b_star;  /* eta_b / eta_0, bulk viscosity (0 for smooth)      */
+    double zeta_u;      /* zeta_u, dimensionless (0 for smooth)              */
+    double theta0;      /* T_rot / T_tr of the HCS (0 for smooth)            */
 } ew_transport;
 
 /* Transport coefficients at (e, beta, kappa) with the given variant.
-   EW_EDOM (results NaN) for e outside (0, 1], kappa outside (0, 2/3],
-   beta outside [-1, 1], or any NaN; EW_EDOM too for -1 < beta <= 1: the
-   rough-sphere coefficients (Kremer, Santos & Garzo 2014) are not part of
-   this release.  EW_EINVAL for a NULL pointer or an unknown variant. */
+   beta = -1: smooth spheres (FIRST, MODIFIED or AUTO); -1 < beta <= 1: the
+   rough spheres of Kremer, Santos & Garzo (2014), first Sonine with a
+   Maxwellian HCS (AUTO or FIRST; MODIFIED is EW_EDOM).  EW_EDOM (results
+   NaN) for e outside (0, 1], kappa outside (0, 2/3], beta outside [-1, 1],
+   or any NaN.  EW_EINVAL for a NULL pointer or an unknown variant. */
 ew_status ew_transport_compute(double e, double beta, double kappa,
                                int variant, ew_transport *t);
 /* The dense gas: the Enskog closure at finite solid fraction, pointwise    */

@@ -1,12 +1,15 @@
 """Navier-Stokes transport coefficients of a dilute granular gas.
 
-Pointwise reduced coefficients of smooth inelastic hard spheres, from the
-Chapman-Enskog solution of the Boltzmann equation around the homogeneous
-cooling state: Brey, Dufty, Kim & Santos, Phys. Rev. E 58, 4638 (1998);
-Garzo & Dufty, Phys. Rev. E 59, 5895 (1999) (dilute limit); Garzo, Santos &
-Montanero, Physica A 376, 94 (2007) (modified Sonine approximation). The
-formulas, their units and their sources are in docs/transport.md; the
-numbers come from the C core (``csrc/closure/transport.c``).
+Pointwise reduced coefficients from the Chapman-Enskog solution of the
+Boltzmann equation around the homogeneous cooling state (HCS). Smooth
+inelastic hard spheres: Brey, Dufty, Kim & Santos, Phys. Rev. E 58, 4638
+(1998); Garzo & Dufty, Phys. Rev. E 59, 5895 (1999) (dilute limit); Garzo,
+Santos & Montanero, Physica A 376, 94 (2007) (modified Sonine
+approximation). Rough spheres: the one-temperature theory of Kremer, Santos
+& Garzo, Phys. Rev. E 90, 022205 (2014), first Sonine approximation with a
+Maxwellian HCS. The formulas, their units, their sources and their checks
+are in docs/transport.md; the numbers come from the C core
+(``csrc/closure/transport.c``).
 """
 from __future__ import annotations
 
@@ -38,9 +41,16 @@ class Transport:
 
     Attributes are Python floats (``variant``: str) for scalar input and
     NumPy arrays of the broadcast shape for array input. The reference
-    values are those of the elastic gas at the local n and T:
-    eta_0 = (5/(16 sigma^2)) sqrt(m T/pi), kappa_0 = 15 eta_0/(4 m) and the
-    collision frequency nu_0 = n T/eta_0.
+    values are those of the elastic smooth gas at the local n and the
+    translational temperature T_tr: eta_0 = (5/(16 sigma^2)) sqrt(m T_tr/pi),
+    kappa_0 = 15 eta_0/(4 m) and the collision frequency nu_0 = n T_tr/eta_0.
+    The constitutive relations are written with the hydrodynamic
+    temperature T, which is T_tr for smooth spheres and (T_tr + T_rot)/2
+    for rough ones:
+
+        P_ij = n T_tr delta_ij - eta (d_i u_j + d_j u_i - (2/3) delta_ij div u)
+               - eta_b delta_ij div u,
+        q = -kappa grad T - mu grad n,   zeta = zeta_0 + zeta_u div u.
 
     e, beta, kappa
         The inputs.
@@ -59,7 +69,15 @@ class Transport:
         The thermal conductivity kappa / kappa_0.
     mu_star
         The coefficient of the heat flux driven by a density gradient,
-        q = -kappa grad T - mu grad n, as n mu / (T kappa_0).
+        q = -kappa grad T - mu grad n, as n mu / (T_tr kappa_0).
+    eta_b_star
+        The bulk viscosity eta_b / eta_0 (0 for smooth spheres).
+    zeta_u
+        The dimensionless coefficient of div u in the cooling rate (0 for
+        smooth spheres).
+    theta0
+        T_rot / T_tr of the homogeneous cooling state (0 for smooth
+        spheres), the closure's theta_0.
     """
 
     e: ArrayOrFloat
@@ -71,6 +89,9 @@ class Transport:
     eta_star: ArrayOrFloat
     kappa_star: ArrayOrFloat
     mu_star: ArrayOrFloat
+    eta_b_star: ArrayOrFloat
+    zeta_u: ArrayOrFloat
+    theta0: ArrayOrFloat
 
     def as_dict(self) -> dict:
         """The attributes as a dict (for tables and reports)."""
@@ -87,13 +108,13 @@ def _variant_code(variant) -> int:
     return _core.TRANSPORT_VARIANTS[variant]
 
 
-def _check_smooth(beta: np.ndarray) -> None:
-    check_range(beta, "beta", -1.0, 1.0)
+def _check_modified_smooth(beta: np.ndarray, variant: str) -> None:
     rough = beta != -1.0
-    if np.any(rough):
+    if variant == "modified" and np.any(rough):
         raise ValueError(
-            "beta must be -1 (smooth spheres): the rough-sphere coefficients "
-            "(Kremer, Santos & Garzo 2014) are not implemented, got "
+            "beta must be -1 (smooth spheres) with variant='modified': the "
+            "rough-sphere coefficients exist in the first Sonine "
+            "approximation only (variant 'first' or 'auto'), got beta = "
             f"{float(beta[rough].flat[0] if beta.ndim else beta[()])!r}")
 
 
@@ -105,8 +126,14 @@ def transport(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, variant="auto") -> Tran
     e : float or array_like
         Normal restitution coefficient, in (0, 1].
     beta : float or array_like, optional
-        Tangential restitution coefficient; only -1 (smooth spheres, the
-        default) is implemented.
+        Tangential restitution coefficient, in [-1, 1]. -1 (the default) is
+        the smooth gas, without rotational degrees of freedom; -1 < beta
+        <= 1 gives the rough spheres of Kremer, Santos & Garzo (2014). That
+        theory is one-temperature (T_rot/T_tr held at its HCS value
+        theta0) and takes the HCS as Maxwellian; it is not continuous with
+        the smooth gas as beta -> -1 when e < 1 (theta0 diverges there), and
+        its Maxwellian HCS is least trustworthy at weak roughness
+        (docs/transport.md, "Validity").
     kappa : float or array_like, optional
         Reduced moment of inertia 4 I / (m sigma^2), in (0, 2/3] (default
         0.4). Smooth spheres do not depend on it; it is checked and
@@ -116,7 +143,9 @@ def transport(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, variant="auto") -> Tran
         1998, Garzo & Dufty 1999), "modified" that of Garzo, Santos &
         Montanero (2007); "auto" (default) is "modified" for
         e <= ``TRANSPORT_E_MODIFIED`` (0.7) and "first" above. The two
-        differ by a few parts in 1e3 at e = 0.7, where "auto" jumps.
+        differ by a few parts in 1e3 at e = 0.7, where "auto" jumps. Rough
+        spheres have "first" only ("auto" resolves to it; "modified" is
+        refused).
 
     The arguments broadcast against each other.
 
@@ -130,8 +159,9 @@ def transport(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, variant="auto") -> Tran
     TypeError
         For a non-real argument, or a variant that is not a str.
     ValueError
-        For a value outside its range, NaN or inf, a rough beta, or an
-        unknown variant; the message names the parameter and the range.
+        For a value outside its range, NaN or inf, an unknown variant, or
+        variant "modified" with a rough beta; the message names the
+        parameter and the range.
 
     Examples
     --------
@@ -140,14 +170,17 @@ def transport(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, variant="auto") -> Tran
     (1.043, 1.068, 0.116)
     >>> transport(1.0).eta_star
     1.0
+    >>> round(transport(1.0, beta=1.0, kappa=0.4).eta_star, 6)   # Pidduck
+    1.05
     """
     code = _variant_code(variant)
     arrs = [as_real_array(v, n) for v, n in ((e, "e"), (beta, "beta"), (kappa, "kappa"))]
     check_range(arrs[0], "e", 0.0, 1.0, lo_open=True)
-    _check_smooth(arrs[1])
+    check_range(arrs[1], "beta", -1.0, 1.0)
+    _check_modified_smooth(arrs[1], variant)
     check_range(arrs[2], "kappa", 0.0, _core.KAPPA_MAX, lo_open=True)
     b = broadcast(*arrs, names=("e", "beta", "kappa"))
-    a2, zeta, eta, kap, mu, used, status = _core.transport(*b, code)
+    a2, zeta, eta, kap, mu, eta_b, zeta_u, th0, used, status = _core.transport(*b, code)
     if np.any(np.asarray(status) != 0):      # validated above: a core bug
         raise RuntimeError("transport: the core refused an argument the "
                            "validation accepted")
@@ -158,4 +191,5 @@ def transport(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, variant="auto") -> Tran
                      variant=names[()] if np.ndim(names) == 0 else names.astype(str),
                      a2=scalar_or_array(a2), zeta_star=scalar_or_array(zeta),
                      eta_star=scalar_or_array(eta), kappa_star=scalar_or_array(kap),
-                     mu_star=scalar_or_array(mu))
+                     mu_star=scalar_or_array(mu), eta_b_star=scalar_or_array(eta_b),
+                     zeta_u=scalar_or_array(zeta_u), theta0=scalar_or_array(th0))

@@ -1,6 +1,6 @@
 """The Navier-Stokes transport coefficients (expwave.transport): the numbers
 the literature prints, an independent evaluation in multiple precision, the
-limits, broadcasting and bad input."""
+limits, broadcasting and bad input; smooth and rough spheres."""
 import mpmath as mp
 import numpy as np
 import pytest
@@ -211,8 +211,11 @@ def test_variant_names_come_from_c():
     (dict(e=0.9, kappa=0.0), r"kappa must be finite and in \(0, 2/3\]"),
     (dict(e=0.9, kappa=0.7), r"kappa must be finite and in \(0, 2/3\]"),
     (dict(e=0.9, beta=-1.5), r"beta must be finite and in \[-1, 1\]"),
-    (dict(e=0.9, beta=0.5), r"beta must be -1 \(smooth spheres\).*got 0.5"),
-    (dict(e=0.9, beta=[-1.0, -0.99]), r"beta must be -1.*got -0.99"),
+    (dict(e=0.9, beta=1.5), r"beta must be finite and in \[-1, 1\]"),
+    (dict(e=0.9, beta=np.nan), r"beta must be finite"),
+    (dict(e=0.9, beta=0.5, variant="modified"),
+     r"beta must be -1 \(smooth spheres\) with variant='modified'.*got beta = 0.5"),
+    (dict(e=0.9, beta=[-1.0, -0.99], variant="modified"), r"beta must be -1.*got beta = -0.99"),
     (dict(e=0.9, variant="second"), r"variant must be one of .*'second'"),
     (dict(e=[0.5, 0.6], kappa=[0.1, 0.2, 0.3]), r"do not broadcast"),
 ])
@@ -240,9 +243,203 @@ def test_variant_is_keyword_only():
 
 def test_the_core_refuses_what_python_refuses():
     """The ufunc itself returns NaN and EW_EDOM / EW_EINVAL, not garbage."""
-    out = _core.transport(np.array([0.0, 0.9, 0.9, 0.9]), np.array([-1.0, 0.5, -1.0, -1.0]),
-                          np.array([0.4, 0.4, 0.4, 0.4]), np.array([0, 0, 0, 7], dtype=np.intc))
+    out = _core.transport(np.array([0.0, 0.9, 0.9, 0.9, 0.9, 0.9]),
+                          np.array([-1.0, 1.5, -1.0, -1.0, 0.5, np.nan]),
+                          np.array([0.4, 0.4, 0.4, 0.4, 0.4, 0.4]),
+                          np.array([0, 0, 0, 7, 2, 0], dtype=np.intc))
     status = out[-1]
     names = [_core.STATUS_NAMES[s] for s in status]
-    assert names == ["EW_EDOM", "EW_EDOM", "EW_SUCCESS", "EW_EINVAL"]
-    assert np.all(np.isnan(out[2][[0, 1, 3]])) and np.isfinite(out[2][2])
+    assert names == ["EW_EDOM", "EW_EDOM", "EW_SUCCESS", "EW_EINVAL", "EW_EDOM", "EW_EDOM"]
+    bad = [0, 1, 3, 4, 5]
+    for k in range(8):       # every coefficient NaN where refused
+        assert np.all(np.isnan(out[k][bad])) and np.isfinite(out[k][2]), k
+
+
+# ---------------------------------------------------------------------------
+# Rough spheres (Kremer, Santos & Garzo 2014): (R1)-(R8) of docs/transport.md
+# ---------------------------------------------------------------------------
+
+ROUGH_FIELDS = ("zeta_star", "eta_star", "kappa_star", "mu_star", "eta_b_star",
+                "zeta_u", "theta0")
+
+
+def mp_rough(e, beta, kappa, drop_rotation=False):
+    """(R1)-(R8) in 30 digits from the collision rates of Huthmann &
+    Zippelius (A, B, C) and the matrices of docs/transport.md; theta0 from
+    the quadratic B t^2 - (A - C) t - B = 0 by mpmath's root finder, not by
+    the closure's closed form. drop_rotation: b = theta0 = 0 and only the
+    translational heat flux (the smooth gas in the Maxwellian HCS)."""
+    with mp.workdps(DPS):
+        e, beta, kappa = mp.mpf(e), mp.mpf(beta), mp.mpf(kappa)
+        a = (1 + e) / 2
+        b = mp.mpf(0) if drop_rotation else kappa * (1 + beta) / (2 * (1 + kappa))
+        A = (1 - e**2) / 4 + b * (1 - b)
+        B = b**2 / kappa
+        C = (b / kappa) * (1 - b / kappa)
+        if drop_rotation:
+            th = mp.mpf(0)
+        else:
+            f = lambda t: B * t**2 - (A - C) * t - B
+            th = mp.findroot(f, (A - C + mp.sqrt((A - C)**2 + 4 * B**2)) / (2 * B)
+                             if A > C else 2 * B / (mp.sqrt((A - C)**2 + 4 * B**2) - (A - C)))
+            assert abs(f(th)) < mp.mpf(10)**(-25) * (1 + th**2)
+        zeta = 5 * (A - B * th) / 3                       # xi_tr = xi_rot there
+        nu_eta = 1 - (1 - a - b)**2 + b**2 * th / (6 * kappa)
+        eta = 1 / (nu_eta - zeta / 2)
+        S = 2 * B * th - (A - C)             # -f'(theta0), f = B + (A - C) t - B t^2
+        z = 3 * zeta / 5
+        lag = th / ((1 + th) * (S + z / 2)) if th else mp.mpf(0)
+        eta_b = 2 * lag / 5
+        zeta_u = 2 * lag * ((C - B) - 3 * z / 2) / 3
+        N = mp.matrix([[mp.mpf(41) / 12 * (a + b) - mp.mpf(11) / 4 * (a**2 + b**2)
+                        - mp.mpf(4) / 3 * a * b - mp.mpf(7) / 12 * b**2 * th / kappa,
+                        -mp.mpf(25) / 18 * b**2 / kappa],
+                       [mp.mpf(5) / 12 * (b / kappa) * (th - 3 * b - b * th / kappa),
+                        mp.mpf(5) / 18 * (3 * a + 3 * b + 7 * b / kappa - 4 * a * b / kappa
+                                          - 6 * b**2 / kappa - 3 * b**2 / kappa**2)]])
+        if drop_rotation:
+            X = mp.matrix([mp.mpf(5) / 2 / (N[0, 0] - 2 * zeta), 0])
+            Y = mp.matrix([zeta * X[0] / (N[0, 0] - 3 * zeta / 2), 0])
+        else:
+            I2 = mp.eye(2)
+            X = mp.lu_solve(N - 2 * zeta * I2, mp.matrix([mp.mpf(5) / 2, 3 * th / 2]))
+            Y = zeta * mp.lu_solve(N - 3 * zeta / 2 * I2, X)
+        # T = (T_tr + T_rot)/2, or T_tr without rotational degrees of freedom
+        t_tr_over_t = 1 if drop_rotation else 2 / (1 + th)
+        kap = mp.mpf(4) / 15 * (X[0] + X[1]) * t_tr_over_t
+        mu = mp.mpf(4) / 15 * (Y[0] + Y[1])
+        return dict(zeta_star=zeta, eta_star=eta, kappa_star=kap, mu_star=mu,
+                    eta_b_star=eta_b, zeta_u=zeta_u, theta0=th)
+
+
+KAPPAS = np.array([0.02, 0.1, 0.25, 0.4, 0.5, 2 / 3])
+
+
+def test_pidduck_elastic_perfectly_rough():
+    """e = beta = 1: the first approximations of Pidduck (1922) as printed by
+    Chapman & Cowling (ch. 11.6, with K = kappa): eta/eta_0 =
+    6 (1+K)^2/(6+13K), bulk viscosity (1+K)^2/(32 K) sqrt(m T/pi)/sigma^2,
+    i.e. eta_b/eta_0 = (1+K)^2/(10 K), and lambda/lambda_0 =
+    12 (1+K)^2 (37+151K+50K^2) / (25 (12+75K+101K^2+102K^3)); no cooling."""
+    K = KAPPAS
+    t = ew.transport(1.0, 1.0, K)
+    assert np.all(t.variant == "first") and np.all(t.theta0 == 1.0)
+    np.testing.assert_allclose(t.eta_star, 6 * (1 + K)**2 / (6 + 13 * K), rtol=4e-16, atol=0)
+    np.testing.assert_allclose(t.eta_b_star, (1 + K)**2 / (10 * K), rtol=4e-16, atol=0)
+    lam = 12 * (1 + K)**2 * (37 + 151 * K + 50 * K**2) / (25 * (12 + 75 * K + 101 * K**2 + 102 * K**3))
+    np.testing.assert_allclose(t.kappa_star, lam, rtol=2e-15, atol=0)
+    assert np.all(t.zeta_star == 0) and np.all(t.mu_star == 0) and np.all(t.zeta_u == 0)
+
+
+ROUGH_GRID = [(e, b, k) for e in (0.05, 0.3, 0.5, 0.7, 0.9, 0.99, 1.0)
+              for b in (-0.9, -0.5, 0.0, 0.5, 0.9, 1.0) for k in (0.1, 0.4, 2 / 3)]
+
+
+def test_rough_against_mpmath():
+    e, b, k = (np.array(c) for c in zip(*ROUGH_GRID))
+    t = ew.transport(e, b, k)
+    assert np.all(t.variant == "first") and np.all(t.a2 == 0)
+    for i, p in enumerate(ROUGH_GRID):
+        ref = mp_rough(*p)
+        for name in ROUGH_FIELDS:
+            got, want = getattr(t, name)[i], float(ref[name])
+            # theta0 enters twice through the fixed point; zeta_u also
+            # absolutely (C - B - 3z/2 passes through zero)
+            tol = 5e-14 * abs(want) + (1e-15 if name == "zeta_u" else 1e-25)
+            assert abs(got - want) <= tol, (p, name, got, want)
+
+
+def test_rough_matches_the_closure():
+    """theta0 is the closure's theta_0 bit for bit; zeta_u is the closure's
+    first-order C_1 in another normalisation, -(2/3) C_1/(1 + theta_0)
+    (docs/transport.md: model (8) already carries it through gamma)."""
+    e, b, k = (np.array(c) for c in zip(*ROUGH_GRID))
+    t = ew.transport(e, b, k)
+    for i, p in enumerate(ROUGH_GRID):
+        c = ew.coefficients(*p)
+        assert t.theta0[i] == c.theta, p
+        assert abs(t.zeta_u[i] + 2 / 3 * c.C1 / (1 + c.theta)) <= 1e-15 + 1e-14 * abs(c.C1), p
+
+
+def test_rough_theory_without_rotation_is_the_maxwellian_smooth_gas():
+    """(R1)-(R8) with b = theta0 = 0 and the rotational heat flux dropped
+    are (T1)-(T7) at a_2 = 0: the printed kappa* = 1.101, mu* = 0.135 at
+    e = 0.9, and the 30-digit smooth reference at a_2 = 0 everywhere."""
+    r = mp_rough(0.9, -1.0, 0.4, drop_rotation=True)
+    assert _printed(float(r["kappa_star"]), 1.101, 3)
+    assert _printed(float(r["mu_star"]), 0.135, 3)
+    for e in (0.1, 0.5, 0.7, 0.9, 0.999):
+        r = mp_rough(e, -1.0, 0.4, drop_rotation=True)
+        _, zeta, eta, kap, mu = mp_transport(e, "first", maxwellian=True)
+        for got, want in ((r["zeta_star"], zeta), (r["eta_star"], eta),
+                          (r["kappa_star"], kap), (r["mu_star"], mu)):
+            assert abs(got - want) < mp.mpf(10)**-25, e
+
+
+def test_elastic_weakly_rough_limit():
+    """e = 1, beta -> -1: theta0 -> 0 and the smooth elastic eta* = 1,
+    zeta* = mu* = zeta_u = 0 are approached linearly in 1 + beta. kappa*
+    tends to 2 (q = -kappa grad T with T = T_tr/2 when T_rot -> 0: the
+    coefficient of grad T_tr, kappa* (1 + theta0)/2, tends to 1). The bulk
+    viscosity does not vanish: it tends to 0.8 K/((1 - K)(2 - K)), the slow
+    exchange with a rotation that still counts in T (the smooth gas has
+    none: the limit is not the smooth gas)."""
+    for eps in (1e-6, 1e-9):
+        t = ew.transport(1.0, -1.0 + eps, KAPPAS[:-1])
+        K = KAPPAS[:-1]
+        assert np.all(abs(t.eta_star - 1) < 10 * eps)
+        assert np.all(abs(t.kappa_star * (1 + t.theta0) / 2 - 1) < 10 * eps)
+        assert np.all(abs(t.kappa_star - 2) < 10 * eps)
+        assert np.all((t.theta0 > 0) & (t.theta0 < 10 * eps))
+        for name in ("zeta_star", "mu_star", "zeta_u"):
+            assert np.all(abs(getattr(t, name)) < 10 * eps), name
+        lim = 0.8 * K / ((1 - K) * (2 - K))
+        np.testing.assert_allclose(t.eta_b_star, lim, rtol=1e3 * eps)
+
+
+def test_inelastic_weakly_rough_is_not_the_smooth_gas():
+    """e < 1, beta -> -1: theta0 diverges, the HCS cools at the vanishing
+    rate of its rotational energy (zeta* -> 0), b^2 theta0/kappa tends to
+    A - C -> (1 - e^2)/4, and eta* tends to 1/(a (2 - a) + (1 - e^2)/24),
+    not to the smooth gas's 1/(a (2 - a) - zeta*/2)."""
+    e = 0.9
+    a = (1 + e) / 2
+    t = ew.transport(e, -1 + 1e-8, 0.4)
+    s = ew.transport(e, variant="first")
+    assert t.theta0 > 1e15 and t.zeta_star < 1e-7
+    assert abs(t.eta_star - 1 / (a * (2 - a) + (1 - e**2) / 24)) < 1e-6
+    assert t.eta_star < s.eta_star - 0.04
+
+
+def test_rough_is_smooth_in_beta():
+    """No jump or kink in beta on [-0.8, 1] at several (e, kappa): the second
+    differences on a step h = 5e-5 are O(h^2) relative to the local value
+    (a kink would make them O(h))."""
+    h = 5e-5
+    beta = np.linspace(-0.8, 1.0, 36001)
+    for e, k in ((0.9, 0.4), (0.5, 0.4), (0.99, 0.1), (0.7, 2 / 3)):
+        t = ew.transport(e, beta, k)
+        for name in ROUGH_FIELDS:
+            f = getattr(t, name)
+            assert np.all(np.isfinite(f)), name
+            d2 = np.abs(f[2:] - 2 * f[1:-1] + f[:-2])
+            scale = np.maximum(np.abs(f[1:-1]), 1e-2 * np.max(np.abs(f)))
+            assert np.all(d2 < 4000 * h**2 * scale), (e, k, name, np.max(d2 / scale))
+
+
+def test_rough_positive_where_physical():
+    e = np.linspace(0.05, 1.0, 20)[:, None]
+    b = np.linspace(-0.95, 1.0, 40)[None, :]
+    t = ew.transport(e, b, 0.4)
+    for name in ("eta_star", "kappa_star", "eta_b_star", "theta0"):
+        assert np.all(getattr(t, name) > 0), name
+    assert np.all(t.zeta_star >= 0) and np.all(t.mu_star >= 0)
+
+
+def test_modified_is_smooth_only_but_auto_covers_both():
+    t = ew.transport(0.5, [-1.0, 0.0])
+    assert list(t.variant) == ["modified", "first"]
+    assert t.eta_b_star[0] == 0 and t.zeta_u[0] == 0 and t.theta0[0] == 0
+    assert t.eta_b_star[1] > 0
+    s = ew.transport(0.5, -1.0)
+    assert t.eta_star[0] == s.eta_star     # the smooth path is untouched

@@ -15,6 +15,12 @@
  * exact factor 1 - e, and 1 - 2 e^2 (the zero of a_2 at e = 1/sqrt 2) with
  * one rounding by fma, so that e -> 1 gives eta* = kappa* = 1 and
  * zeta* = mu* = a_2 = 0 to round-off.
+ *
+ * Rough spheres (-1 < beta <= 1): the one-temperature Chapman-Enskog
+ * solution around the rough HCS of Kremer, Santos & Garzo, PRE 90, 022205
+ * (2014), first Sonine approximation with a Maxwellian HCS, numbered
+ * (R1)-(R8) in docs/transport.md.  theta_0, S, z, A, B, C are those of the
+ * closure (coefficients.c), so that the two agree by construction.
  */
 #include <math.h>
 
@@ -24,7 +30,7 @@ static int
 transport_param_ok(double e, double beta, double kappa)
 {
     /* Comparisons are false for NaN, so NaN fails every test. */
-    return (e > 0.0 && e <= 1.0) && beta == -1.0
+    return (e > 0.0 && e <= 1.0) && (beta >= -1.0 && beta <= 1.0)
         && (kappa > 0.0 && kappa <= EW_KAPPA_MAX);
 }
 
@@ -32,6 +38,7 @@ static void
 transport_fill_nan(ew_transport *t)
 {
     t->a2 = t->zeta_star = t->eta_star = t->kappa_star = t->mu_star = NAN;
+    t->eta_b_star = t->zeta_u = t->theta0 = NAN;
 }
 
 /* Smooth spheres; variant is FIRST or MODIFIED. */
@@ -82,6 +89,80 @@ transport_smooth_impl(double e, ew_transport_variant variant, ew_transport *t)
     /* (T7) mu* = 2 (zeta* kappa* + (2/3) a_2) / (2 nu_kappa* - 3 zeta*) */
     t->mu_star = 2.0 * (zeta * t->kappa_star + (2.0 / 3.0) * a2)
                  / (2.0 * nu_kappa - 3.0 * zeta) + 0.0;
+    /* no rotational degrees of freedom: no bulk viscosity, no div-u term */
+    t->eta_b_star = 0.0;
+    t->zeta_u = 0.0;
+    t->theta0 = 0.0;
+}
+
+/* x = (m - s I)^(-1) r for the 2x2 matrix m, by Cramer's rule */
+static void
+solve2_impl(const double m[2][2], double s, const double r[2], double x[2])
+{
+    const double m00 = m[0][0] - s, m11 = m[1][1] - s;
+    const double det = m00 * m11 - m[0][1] * m[1][0];
+    x[0] = (r[0] * m11 - m[0][1] * r[1]) / det;
+    x[1] = (m00 * r[1] - m[1][0] * r[0]) / det;
+}
+
+/* (R6) The collision frequencies of the translational and rotational heat
+   fluxes q_tr = int (m V^2/2) V f, q_rot = int (I w^2/2) V f, in units of
+   nu_0:  d(q_tr, q_rot)/dt|coll = -nu_0 N (q_tr, q_rot).  a = (1 + e)/2,
+   b = eta_t = kappa (1 + beta)/(2 (1 + kappa)), B = b^2/kappa. */
+static void
+heat_matrix_impl(double a, double b, double kappa, double th, double B,
+                 double n[2][2])
+{
+    const double bk = b / kappa;
+    n[0][0] = (41.0 / 12.0) * (a + b) - (11.0 / 4.0) * (a * a + b * b)
+              - (4.0 / 3.0) * a * b - (7.0 / 12.0) * B * th;
+    n[0][1] = -(25.0 / 18.0) * B;
+    n[1][0] = (5.0 / 12.0) * (bk * th - 3.0 * B - B * th / kappa);
+    n[1][1] = (5.0 / 18.0) * (3.0 * (a + b) + 7.0 * bk - 4.0 * a * bk
+                              - 6.0 * B - 3.0 * B / kappa);
+}
+
+/* Rough spheres, -1 < beta <= 1: (R1)-(R8) */
+static ew_status
+transport_rough_impl(double e, double beta, double kappa, ew_transport *t)
+{
+    ew_coefficients c;
+    const ew_status st = ew_coefficients_compute(e, beta, kappa, 0.0, &c);
+    double a, b, th, zeta, nu_eta, lag, n[2][2], r[2], x[2], y[2];
+
+    if (st != EW_SUCCESS)
+        return st;
+    a = 0.5 * (1.0 + e);
+    b = kappa * 0.5 * (1.0 + beta) / (1.0 + kappa);
+    th = c.theta;
+    /* (R1) zeta* = (5/3) z, z = ((A - B) + (C - B) theta_0) / (1 + theta_0) */
+    zeta = (5.0 / 3.0) * c.z;
+    /* (R2) nu_eta* = 1 - (1 - a - b)^2 + b^2 theta_0 / (6 kappa) */
+    {
+        const double d = 0.5 * (1.0 - e) - b;       /* 1 - a - b */
+        nu_eta = 1.0 - d * d + c.B * th / 6.0;
+    }
+    /* (R3) eta* = 1 / (nu_eta* - zeta* / 2) */
+    t->eta_star = 1.0 / (nu_eta - 0.5 * zeta);
+    /* (R4), (R5): the lag theta_1 = (2/5) theta_0 div u / (nu_0 (S + z/2)) */
+    lag = th / ((1.0 + th) * (c.S + 0.5 * c.z));
+    t->eta_b_star = 0.4 * lag;
+    t->zeta_u = (2.0 / 3.0) * lag * (c.CmB - 1.5 * c.z) + 0.0;
+    /* (R7) kappa* = (8/15) (X_tr + X_rot) / (1 + theta_0),
+            X = (N - 2 zeta*)^(-1) (5/2, (3/2) theta_0) */
+    heat_matrix_impl(a, b, kappa, th, c.B, n);
+    r[0] = 2.5;
+    r[1] = 1.5 * th;
+    solve2_impl((const double (*)[2])n, 2.0 * zeta, r, x);
+    t->kappa_star = (8.0 / 15.0) * (x[0] + x[1]) / (1.0 + th);
+    /* (R8) mu* = (4/15) (Y_tr + Y_rot), Y = zeta* (N - (3/2) zeta*)^(-1) X */
+    solve2_impl((const double (*)[2])n, 1.5 * zeta, x, y);
+    t->mu_star = (4.0 / 15.0) * zeta * (y[0] + y[1]) + 0.0;
+    t->zeta_star = zeta;
+    t->a2 = 0.0;                  /* the HCS is taken as Maxwellian */
+    t->theta0 = th;
+    t->variant = EW_TRANSPORT_FIRST;
+    return EW_SUCCESS;
 }
 
 ew_status
@@ -105,6 +186,14 @@ ew_transport_compute(double e, double beta, double kappa, int variant,
         return EW_EDOM;
     }
     v = (ew_transport_variant)variant;
+    if (beta != -1.0) {
+        /* the modified approximation exists for smooth spheres only */
+        const ew_status st = (v == EW_TRANSPORT_MODIFIED)
+                             ? EW_EDOM : transport_rough_impl(e, beta, kappa, t);
+        if (st != EW_SUCCESS)
+            transport_fill_nan(t);
+        return st;
+    }
     if (v == EW_TRANSPORT_AUTO)
         v = (e <= EW_TRANSPORT_E_MODIFIED) ? EW_TRANSPORT_MODIFIED
                                            : EW_TRANSPORT_FIRST;

@@ -2,7 +2,8 @@
  * transport_py.c -- a ufunc over the Navier-Stokes transport coefficients.
  *
  * _core.transport(e, beta, kappa, variant) ->
- *     (a2, zeta_star, eta_star, kappa_star, mu_star, variant_used, status)
+ *     (a2, zeta_star, eta_star, kappa_star, mu_star, eta_b_star, zeta_u,
+ *      theta0, variant_used, status)
  *
  * Out-of-domain input gives NaN and its status; the Python layer validates
  * and raises before it calls this.  The variant names, the switch of the
@@ -24,12 +25,12 @@ transport_loop(char **args, const npy_intp *dims, const npy_intp *steps,
             *(double *)(args[1] + i * steps[1]),
             *(double *)(args[2] + i * steps[2]),
             *(int *)(args[3] + i * steps[3]), &r);
-        const double out[5] = {r.a2, r.zeta_star, r.eta_star, r.kappa_star,
-                               r.mu_star};
-        for (k = 0; k < 5; k++)
+        const double out[8] = {r.a2, r.zeta_star, r.eta_star, r.kappa_star,
+                               r.mu_star, r.eta_b_star, r.zeta_u, r.theta0};
+        for (k = 0; k < 8; k++)
             *(double *)(args[4 + k] + i * steps[4 + k]) = out[k];
-        *(int *)(args[9] + i * steps[9]) = (int)r.variant;
-        *(int *)(args[10] + i * steps[10]) = (int)st;
+        *(int *)(args[12] + i * steps[12]) = (int)r.variant;
+        *(int *)(args[13] + i * steps[13]) = (int)st;
     }
 }
 
@@ -73,11 +74,12 @@ ew_py_add_transport(PyObject *m)
     static const char types[] = {
         NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_INT,
         NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE,
-        NPY_INT, NPY_INT};
+        NPY_DOUBLE, NPY_DOUBLE, NPY_DOUBLE, NPY_INT, NPY_INT};
 
-    if (ew_py_add_ufunc(m, "transport", transport_loop, 4, 7, types,
+    if (ew_py_add_ufunc(m, "transport", transport_loop, 4, 10, types,
             "transport(e, beta, kappa, variant) -> (a2, zeta_star, eta_star, "
-            "kappa_star, mu_star, variant_used, status)") < 0)
+            "kappa_star, mu_star, eta_b_star, zeta_u, theta0, variant_used, "
+            "status)") < 0)
         return -1;
     if (add_object_impl(m, "TRANSPORT_VARIANTS", variant_names_impl()) < 0
         || add_object_impl(m, "TRANSPORT_E_MODIFIED",

@@ -176,16 +176,21 @@ test_domain(ew_test_state *t)
         {0.0, -1.0, 0.4}, {-0.1, -1.0, 0.4}, {1.0000000000000002, -1.0, 0.4},
         {NAN, -1.0, 0.4}, {0.9, -1.0, 0.0}, {0.9, -1.0, 0.7},
         {0.9, -1.0, NAN}, {0.9, NAN, 0.4}, {0.9, -1.5, 0.4}, {0.9, 1.5, 0.4},
-        {0.9, 0.5, 0.4}, {0.9, -0.9999999, 0.4}};
+        {0.9, 1.0000000000000002, 0.4}, {0.9, -1.0000000000000002, 0.4}};
     size_t i;
     ew_transport r;
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         ew_status st = ew_transport_compute(bad[i][0], bad[i][1], bad[i][2],
                                             EW_TRANSPORT_AUTO, &r);
         EW_CHECK(t, st == EW_EDOM && isnan(r.eta_star) && isnan(r.kappa_star)
-                 && isnan(r.mu_star) && isnan(r.zeta_star) && isnan(r.a2),
+                 && isnan(r.mu_star) && isnan(r.zeta_star) && isnan(r.a2)
+                 && isnan(r.eta_b_star) && isnan(r.zeta_u) && isnan(r.theta0),
                  "bad input %zu: status %d", i, (int)st);
     }
+    /* the modified approximation exists for smooth spheres only */
+    EW_CHECK(t, ew_transport_compute(0.9, 0.5, 0.4, EW_TRANSPORT_MODIFIED, &r)
+             == EW_EDOM && isnan(r.eta_star) && isnan(r.eta_b_star),
+             "modified, rough");
     EW_CHECK(t, ew_transport_compute(0.9, -1.0, 0.4, -1, &r) == EW_EINVAL
              && isnan(r.eta_star), "variant -1");
     EW_CHECK(t, ew_transport_compute(0.9, -1.0, 0.4,
@@ -196,6 +201,52 @@ test_domain(ew_test_state *t)
     EW_CHECK(t, ew_transport_compute(1e-300, -1.0, EW_KAPPA_MAX,
                                      EW_TRANSPORT_FIRST, &r) == EW_SUCCESS
              && isfinite(r.mu_star), "e = 1e-300, kappa = 2/3");
+}
+
+/* Rough spheres: the elastic perfectly rough gas (Pidduck; Chapman &
+   Cowling 11.6), the closure's theta_0 and C_1, and the smooth fields. */
+static void
+test_rough(ew_test_state *t)
+{
+    static const double ks[] = {0.05, 0.2, 0.4, 2.0 / 3.0};
+    static const double pts[][3] = {{0.9, 0.5, 0.4}, {0.5, 0.0, 0.1},
+                                    {0.99, -0.9, 2.0 / 3.0}, {0.3, 1.0, 0.4}};
+    ew_transport r;
+    ew_coefficients c;
+    size_t i;
+
+    for (i = 0; i < sizeof ks / sizeof ks[0]; i++) {
+        const double K = ks[i];
+        const double eta = 6.0 * (1 + K) * (1 + K) / (6.0 + 13.0 * K);
+        const double eta_b = (1 + K) * (1 + K) / (10.0 * K);
+        const double lam = 12.0 * (1 + K) * (1 + K) * (37 + 151 * K + 50 * K * K)
+                           / (25.0 * (12 + 75 * K + 101 * K * K + 102 * K * K * K));
+        ew_status st = ew_transport_compute(1.0, 1.0, K, EW_TRANSPORT_AUTO, &r);
+        EW_CHECK(t, st == EW_SUCCESS && r.variant == EW_TRANSPORT_FIRST
+                 && r.theta0 == 1.0 && r.zeta_star == 0.0 && r.mu_star == 0.0
+                 && r.zeta_u == 0.0, "Pidduck K=%g: exact zeros", K);
+        EW_CHECK(t, fabs(r.eta_star / eta - 1) < 1e-15
+                 && fabs(r.eta_b_star / eta_b - 1) < 1e-15
+                 && fabs(r.kappa_star / lam - 1) < 4e-15,
+                 "Pidduck K=%g: eta* %.17g/%.17g eta_b* %.17g/%.17g "
+                 "kappa* %.17g/%.17g", K, r.eta_star, eta, r.eta_b_star,
+                 eta_b, r.kappa_star, lam);
+    }
+    for (i = 0; i < sizeof pts / sizeof pts[0]; i++) {
+        ew_status st = ew_transport_compute(pts[i][0], pts[i][1], pts[i][2],
+                                            EW_TRANSPORT_FIRST, &r);
+        ew_coefficients_compute(pts[i][0], pts[i][1], pts[i][2], 0.0, &c);
+        EW_CHECK(t, st == EW_SUCCESS && r.theta0 == c.theta && r.a2 == 0.0
+                 && fabs(r.zeta_u + (2.0 / 3.0) * c.C1 / (1 + c.theta))
+                    <= 1e-15 + 1e-14 * fabs(c.C1)
+                 && fabs(r.zeta_star - (5.0 / 3.0) * c.z) <= 1e-16
+                 && r.eta_star > 0 && r.kappa_star > 0 && r.mu_star >= 0
+                 && r.eta_b_star > 0,
+                 "rough point %zu against the closure", i);
+    }
+    ew_transport_compute(0.9, -1.0, 0.4, EW_TRANSPORT_AUTO, &r);
+    EW_CHECK(t, r.eta_b_star == 0.0 && r.zeta_u == 0.0 && r.theta0 == 0.0,
+             "smooth: no bulk viscosity, no div-u term, theta_0 = 0");
 }
 
 int
@@ -210,5 +261,6 @@ main(void)
     test_auto_switch(&t);
     test_grid(&t);
     test_domain(&t);
+    test_rough(&t);
     return ew_test_summary(&t);
 }

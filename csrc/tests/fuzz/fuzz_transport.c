@@ -3,10 +3,11 @@
  * parameters and variants.
  *
  * Properties: EW_EINVAL exactly for a variant outside the enum, else
- * EW_EDOM exactly for arguments outside their ranges (beta = -1 only),
- * both with NaN results; in range every coefficient is finite, eta* and
- * kappa* are >= 1, mu* and zeta* >= 0, and the variant used is FIRST or
- * MODIFIED as the automatic rule says.
+ * EW_EDOM exactly for arguments outside their ranges or MODIFIED with a
+ * rough beta, both with NaN results; in range every coefficient is
+ * finite; smooth: eta* and kappa* are >= 1, mu* and zeta* >= 0, and the
+ * variant used is FIRST or MODIFIED as the automatic rule says; rough:
+ * eta*, kappa*, eta_b*, theta_0 > 0, mu*, zeta* >= 0, variant FIRST.
  */
 #include "expwave.h"
 #include "tests/fuzz/fuzz.h"
@@ -22,8 +23,10 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const int variant = (int)(fz_u8(&in) % 5) - 1;          /* -1 .. 3 */
     const int variant_ok = variant >= 0
                            && variant < (int)EW_TRANSPORT_VARIANT_COUNT;
-    const int in_range = e > 0.0 && e <= 1.0 && beta == -1.0
-                         && kappa > 0.0 && kappa <= EW_KAPPA_MAX;
+    const int rough = beta != -1.0;
+    const int in_range = e > 0.0 && e <= 1.0 && beta >= -1.0 && beta <= 1.0
+                         && kappa > 0.0 && kappa <= EW_KAPPA_MAX
+                         && !(rough && variant == EW_TRANSPORT_MODIFIED);
     ew_transport r;
     ew_status st;
 
@@ -35,6 +38,20 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (st != EW_SUCCESS) {
         FZ_ASSERT(isnan(r.eta_star) && isnan(r.kappa_star) && isnan(r.mu_star)
                   && isnan(r.zeta_star) && isnan(r.a2), "refused with results");
+        return 0;
+    }
+    if (rough) {
+        FZ_ASSERT(isfinite(r.eta_star) && r.eta_star > 0.0
+                  && isfinite(r.kappa_star) && r.kappa_star > 0.0
+                  && isfinite(r.mu_star) && r.mu_star >= 0.0
+                  && isfinite(r.zeta_star) && r.zeta_star >= 0.0
+                  && isfinite(r.eta_b_star) && r.eta_b_star > 0.0
+                  && isfinite(r.zeta_u) && isfinite(r.theta0) && r.theta0 > 0.0
+                  && r.variant == EW_TRANSPORT_FIRST,
+                  "e=%a beta=%a kappa=%a: eta*=%a kappa*=%a mu*=%a zeta*=%a "
+                  "eta_b*=%a zeta_u=%a theta0=%a", e, beta, kappa, r.eta_star,
+                  r.kappa_star, r.mu_star, r.zeta_star, r.eta_b_star,
+                  r.zeta_u, r.theta0);
         return 0;
     }
     FZ_ASSERT(isfinite(r.eta_star) && r.eta_star >= 1.0
