@@ -443,3 +443,150 @@ def test_modified_is_smooth_only_but_auto_covers_both():
     assert t.eta_b_star[1] > 0
     s = ew.transport(0.5, -1.0)
     assert t.eta_star[0] == s.eta_star     # the smooth path is untouched
+
+
+# ---------------------------------------------------------------------------
+# The collision integrals behind (R1), (R2) and (R6), evaluated afresh
+# ---------------------------------------------------------------------------
+# With the contact direction fixed along z (the contracted moments below are
+# rotation invariant, so the solid angle gives a factor 4 pi), m = sigma = 1
+# and T_tr = 1, every moment is the Gaussian expectation of a polynomial in
+# the 12 variables G (centre of mass), g = v_1 - v_2, W = w_1 + w_2 and
+# w = w_1 - w_2, weighted by (g_z)_+. A product of linear forms is expanded
+# in g_z (half-line moments) and the rest by Wick's theorem: an evaluation
+# independent of the closed forms it checks.
+
+def _wick(forms, var):
+    if not forms:
+        return mp.mpf(1)
+    if len(forms) % 2:
+        return mp.mpf(0)
+    f0, rest = forms[0], forms[1:]
+    tot = mp.mpf(0)
+    for j, fj in enumerate(rest):
+        cov = mp.fsum(x * y * v for x, y, v in zip(f0, fj, var))
+        if cov:
+            tot += cov * _wick(rest[:j] + rest[j + 1:], var)
+    return tot
+
+
+def _expect(terms, var, iz):
+    """E[(x_iz)_+ sum_t c_t prod_i L_ti] for x_iz ~ N(0, var[iz])."""
+    var0 = list(var)
+    var0[iz] = mp.mpf(0)
+    s2 = var[iz]
+    tot = mp.mpf(0)
+    for c, forms in terms:
+        k = len(forms)
+        for mask in range(1 << k):
+            zc, rem = mp.mpf(1), []
+            for i, f in enumerate(forms):
+                if mask >> i & 1:
+                    zc *= f[iz]
+                else:
+                    rem.append(f)
+            if not zc:
+                continue
+            m = bin(mask).count("1")
+            # E[x^m x_+] = (2 s2)^((m+1)/2) Gamma(m/2 + 1) / (2 sqrt(pi))
+            half = (2 * s2)**(mp.mpf(m + 1) / 2) * mp.gamma(mp.mpf(m) / 2 + 1) / (2 * mp.sqrt(mp.pi))
+            tot += c * zc * half * _wick(rem, var0)
+    return tot
+
+
+def _collision_moments(e, beta, kappa, th):
+    """nu_eta*, N* and the energy rates at (e, beta, kappa, theta) by the
+    expansion above; rates in units of nu_0 = (16/5) n sqrt(pi)."""
+    with mp.workdps(DPS):
+        a = (1 + mp.mpf(e)) / 2
+        k = mp.mpf(kappa)
+        b = k * (1 + mp.mpf(beta)) / (2 * (1 + k))
+        th = mp.mpf(th)
+        I = k / 4
+        var = [mp.mpf(1) / 2] * 3 + [mp.mpf(2)] * 3 + [8 * th / k] * 6
+        unit = lambda i: [mp.mpf(1) if j == i else mp.mpf(0) for j in range(12)]
+        lin = lambda *cs: [mp.fsum(c * u[j] for c, u in cs) for j in range(12)]
+        G, g, W, w = ([unit(3 * blk + i) for i in range(3)] for blk in range(4))
+        half = mp.mpf(1) / 2
+        v1 = [lin((1, G[i]), (half, g[i])) for i in range(3)]
+        v2 = [lin((1, G[i]), (-half, g[i])) for i in range(3)]
+        o1 = [lin((half, W[i]), (half, w[i])) for i in range(3)]
+        o2 = [lin((half, W[i]), (-half, w[i])) for i in range(3)]
+        # contact velocity g - (1/2) z x W;  z x W = (-W_y, W_x, 0)
+        gc = [lin((1, g[0]), (half, W[1])), lin((1, g[1]), (-half, W[0])), g[2]]
+        D = [lin((b, gc[0])), lin((b, gc[1])), lin((a, gc[2]))]
+        v1p = [lin((1, v1[i]), (-1, D[i])) for i in range(3)]
+        zD = [lin((-1, D[1])), lin((1, D[0])), [mp.mpf(0)] * 12]
+        o1p = [lin((1, o1[i]), (-2 / k, zD[i])) for i in range(3)]
+
+        def sq(vec, c=1):            # c |vec|^2 as terms
+            return [(c, [x, x]) for x in vec]
+
+        def times(terms, form, c=1):
+            return [(c * ct, fs + [form]) for ct, fs in terms]
+
+        def prod(t1, t2):
+            return [(c1 * c2, f1 + f2) for c1, f1 in t1 for c2, f2 in t2]
+
+        def diff(new, old):          # psi(1') - psi(1)
+            return new + [(-c, f) for c, f in old]
+
+        nu0 = mp.mpf(16) / 5 * mp.sqrt(mp.pi)
+        E = lambda terms: 4 * mp.pi * _expect(terms, var, 5)
+        out = {}
+        # energy rates: xi_tr = -(2/3) E[...], xi_rot = -(2/3) E[...]/theta
+        out["xi_tr"] = -2 * E(diff(sq(v1p, half), sq(v1, half))) / (3 * nu0)
+        out["xi_rot"] = -2 * E(diff(sq(o1p, I / 2), sq(o1, I / 2))) / (3 * th * nu0)
+
+        def tl(vec, i, j):           # traceless V_i V_j
+            t = [(mp.mpf(1), [vec[i], vec[j]])]
+            return t + (sq(vec, -mp.mpf(1) / 3) if i == j else [])
+        S = []
+        for i in range(3):
+            for j in range(3):
+                S += prod(tl(v1, i, j) + tl(v2, i, j), diff(tl(v1p, i, j), tl(v1, i, j)))
+        out["nu_eta"] = -E(S) / (10 * nu0)
+        # heat fluxes: phi (perturbation) and psi (moment), per component i
+        phi = [lambda v, o, i: times(sq(v, half), v[i]) + [(-mp.mpf(5) / 2, [v[i]])],
+               lambda v, o, i: times(sq(o, I / (2 * th)), v[i]) + [(-mp.mpf(3) / 2, [v[i]])]]
+        psi = [lambda v, o, i: times(sq(v, half), v[i]),
+               lambda v, o, i: times(sq(o, I / 2), v[i])]
+        norm = [mp.mpf(5) / 2, 3 * th / 2]       # q_a = norm_a c_a
+        N = [[None, None], [None, None]]
+        for r in range(2):
+            for c in range(2):
+                terms = []
+                for i in range(3):
+                    terms += prod(phi[c](v1, o1, i) + phi[c](v2, o2, i),
+                                  diff(psi[r](v1p, o1p, i), psi[r](v1, o1, i)))
+                N[r][c] = -E(terms) / (3 * norm[c] * nu0)
+        out["N"] = N
+        return out, a, b, k, th
+
+
+@pytest.mark.parametrize("point", [
+    (0.9, 0.5, 0.4, 0.8670773812621968),
+    # a second point, about 4 s more: make verify
+    pytest.param((0.35, -0.6, 0.15, 2.5), marks=pytest.mark.verify)])
+def test_collision_integrals_against_the_closed_forms(point):
+    """(R1) Huthmann-Zippelius rates, (R2) nu_eta* and (R6) N* at an arbitrary
+    theta (the closed forms hold for any theta, not only theta_0), to 1e-20."""
+    out, a, b, k, th = _collision_moments(*point)
+    with mp.workdps(DPS):
+        A = (1 - (2 * a - 1)**2) / 4 + b * (1 - b)
+        B, C = b**2 / k, (b / k) * (1 - b / k)
+        want = {
+            "xi_tr": 5 * (A - B * th) / 3,
+            "xi_rot": 5 * (C - B / th) / 3,
+            "nu_eta": 1 - (1 - a - b)**2 + b**2 * th / (6 * k),
+        }
+        Nw = [[mp.mpf(41) / 12 * (a + b) - mp.mpf(11) / 4 * (a**2 + b**2) - mp.mpf(4) / 3 * a * b
+               - mp.mpf(7) / 12 * b**2 * th / k, -mp.mpf(25) / 18 * b**2 / k],
+              [mp.mpf(5) / 12 * (b / k) * (th - 3 * b - b * th / k),
+               mp.mpf(5) / 18 * (3 * a + 3 * b + 7 * b / k - 4 * a * b / k
+                                 - 6 * b**2 / k - 3 * b**2 / k**2)]]
+        for name, w in want.items():
+            assert abs(out[name] - w) < mp.mpf(10)**-20, (name, out[name], w)
+        for r in range(2):
+            for c in range(2):
+                assert abs(out["N"][r][c] - Nw[r][c]) < mp.mpf(10)**-20, (r, c)
