@@ -25,8 +25,8 @@ dense_escape_speed, dense_rarefaction
     The dense (Enskog) gas: contact value, equation of state, sound speed,
     sink, the isentrope and the centred rarefaction (module ``dense``).
 transport, Transport
-    Navier-Stokes transport coefficients of the dilute gas of smooth
-    inelastic hard spheres (module ``transport``).
+    Navier-Stokes transport coefficients of the dilute gas of smooth and
+    of rough inelastic hard spheres (module ``transport``).
 rough_hcs, RoughHCS
     The homogeneous cooling state of rough spheres in the leading Sonine
     (cumulant) approximation (module ``rough``).

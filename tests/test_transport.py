@@ -243,10 +243,11 @@ def test_variant_is_keyword_only():
 
 def test_the_core_refuses_what_python_refuses():
     """The ufunc itself returns NaN and EW_EDOM / EW_EINVAL, not garbage."""
-    out = _core.transport(np.array([0.0, 0.9, 0.9, 0.9, 0.9, 0.9]),
-                          np.array([-1.0, 1.5, -1.0, -1.0, 0.5, np.nan]),
-                          np.array([0.4, 0.4, 0.4, 0.4, 0.4, 0.4]),
-                          np.array([0, 0, 0, 7, 2, 0], dtype=np.intc))
+    with np.errstate(invalid="ignore"):       # the NaN beta is an input
+        out = _core.transport(np.array([0.0, 0.9, 0.9, 0.9, 0.9, 0.9]),
+                              np.array([-1.0, 1.5, -1.0, -1.0, 0.5, np.nan]),
+                              np.array([0.4, 0.4, 0.4, 0.4, 0.4, 0.4]),
+                              np.array([0, 0, 0, 7, 2, 0], dtype=np.intc))
     status = out[-1]
     names = [_core.STATUS_NAMES[s] for s in status]
     assert names == ["EW_EDOM", "EW_EDOM", "EW_SUCCESS", "EW_EINVAL", "EW_EDOM", "EW_EDOM"]
@@ -349,6 +350,7 @@ def test_rough_against_mpmath():
             assert abs(got - want) <= tol, (p, name, got, want)
 
 
+@pytest.mark.filterwarnings("ignore::expwave.ClosureWarning")
 def test_rough_matches_the_closure():
     """theta0 is the closure's theta_0 bit for bit; zeta_u is the closure's
     first-order C_1 in another normalisation, -(2/3) C_1/(1 + theta_0)
