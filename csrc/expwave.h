@@ -296,7 +296,9 @@ typedef struct {
    rough spheres of Kremer, Santos & Garzo (2014), first Sonine with a
    Maxwellian HCS (AUTO or FIRST; MODIFIED is EW_EDOM).  EW_EDOM (results
    NaN) for e outside (0, 1], kappa outside (0, 2/3], beta outside [-1, 1],
-   or any NaN.  EW_EINVAL for a NULL pointer or an unknown variant. */
+   or any NaN, and for rough spheres whose HCS ratio theta_0 overflows
+   (kappa (1 + beta) below about 1e-160, where b^2/kappa underflows).
+   EW_EINVAL for a NULL pointer or an unknown variant. */
 ew_status ew_transport_compute(double e, double beta, double kappa,
                                int variant, ew_transport *t);
 /* The dense gas: the Enskog closure at finite solid fraction, pointwise    */

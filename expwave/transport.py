@@ -159,9 +159,10 @@ def transport(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, variant="auto") -> Tran
     TypeError
         For a non-real argument, or a variant that is not a str.
     ValueError
-        For a value outside its range, NaN or inf, an unknown variant, or
-        variant "modified" with a rough beta; the message names the
-        parameter and the range.
+        For a value outside its range, NaN or inf, an unknown variant,
+        variant "modified" with a rough beta, or a rough beta with
+        kappa (1 + beta) below about 1e-160 (the HCS ratio theta0
+        overflows); the message names the parameter and the range.
 
     Examples
     --------
@@ -180,9 +181,19 @@ def transport(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, variant="auto") -> Tran
     _check_modified_smooth(arrs[1], variant)
     check_range(arrs[2], "kappa", 0.0, _core.KAPPA_MAX, lo_open=True)
     b = broadcast(*arrs, names=("e", "beta", "kappa"))
-    a2, zeta, eta, kap, mu, eta_b, zeta_u, th0, used, status = _core.transport(*b, code)
-    if np.any(np.asarray(status) != 0):      # validated above: a core bug
-        raise RuntimeError("transport: the core refused an argument the "
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        # a refusal (NaN with its status) is reported below
+        a2, zeta, eta, kap, mu, eta_b, zeta_u, th0, used, status = _core.transport(*b, code)
+    status = np.asarray(status)
+    if np.any(status != 0):
+        i = np.flatnonzero(status.ravel() != 0)[0]
+        kb = [np.broadcast_to(x, status.shape).ravel()[i] for x in (b[2], b[1])]
+        if status.ravel()[i] == _core.STATUS_NAMES.index("EW_EDOM") and kb[1] != -1.0:
+            raise ValueError(
+                f"kappa = {float(kb[0])!r} with beta = {float(kb[1])!r} is too small "
+                "for the rough-sphere theory: kappa (1 + beta) must be above about "
+                "1e-160, where the HCS ratio theta0 overflows")
+        raise RuntimeError("transport: the core refused an argument the "   # a core bug
                            "validation accepted")
     names = np.vectorize(_NAME_OF_CODE.get, otypes=[object])(used)
     return Transport(e=scalar_or_array(np.array(b[0])),

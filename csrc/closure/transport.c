@@ -132,6 +132,10 @@ transport_rough_impl(double e, double beta, double kappa, ew_transport *t)
 
     if (st != EW_SUCCESS)
         return st;
+    /* b^2/kappa underflows for kappa (1 + beta) below about 1e-160: theta_0
+       is then infinite and the one-temperature theory has no numbers */
+    if (!isfinite(c.theta))
+        return EW_EDOM;
     a = 0.5 * (1.0 + e);
     b = kappa * 0.5 * (1.0 + beta) / (1.0 + kappa);
     th = c.theta;
@@ -162,6 +166,10 @@ transport_rough_impl(double e, double beta, double kappa, ew_transport *t)
     t->a2 = 0.0;                  /* the HCS is taken as Maxwellian */
     t->theta0 = th;
     t->variant = EW_TRANSPORT_FIRST;
+    if (!(isfinite(t->eta_star) && isfinite(t->kappa_star)
+          && isfinite(t->mu_star) && isfinite(t->eta_b_star)
+          && isfinite(t->zeta_u)))
+        return EW_EDOM;               /* not seen on a grid down to 1e-323 */
     return EW_SUCCESS;
 }
 

@@ -4,7 +4,8 @@
  *
  * Properties: EW_EINVAL exactly for a variant outside the enum, else
  * EW_EDOM exactly for arguments outside their ranges or MODIFIED with a
- * rough beta, both with NaN results; in range every coefficient is
+ * rough beta (or, allowed, kappa (1 + beta) < 1e-150 where theta_0
+ * overflows), both with NaN results; in range every coefficient is
  * finite; smooth: eta* and kappa* are >= 1, mu* and zeta* >= 0, and the
  * variant used is FIRST or MODIFIED as the automatic rule says; rough:
  * eta*, kappa*, eta_b*, theta_0 > 0, mu*, zeta* >= 0, variant FIRST.
@@ -27,12 +28,15 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const int in_range = e > 0.0 && e <= 1.0 && beta >= -1.0 && beta <= 1.0
                          && kappa > 0.0 && kappa <= EW_KAPPA_MAX
                          && !(rough && variant == EW_TRANSPORT_MODIFIED);
+    /* theta_0 overflows below about 1e-160: EW_EDOM allowed there */
+    const int tiny = rough && in_range && kappa * (1.0 + beta) < 1e-150;
     ew_transport r;
     ew_status st;
 
     fz_setup();
     st = ew_transport_compute(e, beta, kappa, variant, &r);
-    FZ_ASSERT(st == (!variant_ok ? EW_EINVAL : in_range ? EW_SUCCESS : EW_EDOM),
+    FZ_ASSERT((tiny && variant_ok && st == EW_EDOM)
+              || st == (!variant_ok ? EW_EINVAL : in_range ? EW_SUCCESS : EW_EDOM),
               "status %d for e=%a beta=%a kappa=%a variant=%d", (int)st, e,
               beta, kappa, variant);
     if (st != EW_SUCCESS) {
