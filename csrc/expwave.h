@@ -263,6 +263,10 @@ typedef enum {
 /* AUTO uses the modified approximation at and below this e. */
 #define EW_TRANSPORT_E_MODIFIED 0.7
 
+/* Rough spheres need eta_t = kappa (1 + beta)/(2 (1 + kappa)) at least
+   sqrt(DBL_MIN), so that eta_t^2 is a normal number (theta_0 ~ eta_t^-2). */
+#define EW_TRANSPORT_ETA_T_MIN 1.4916681462400413e-154
+
 /* Reduced coefficients of the dilute gas (d = 3), in units of the elastic
    smooth-sphere values at the translational temperature T_tr (T_tr = T for
    smooth spheres): eta_0 = (5/(16 sigma^2)) sqrt(m T_tr/pi),
@@ -296,8 +300,8 @@ typedef struct {
    rough spheres of Kremer, Santos & Garzo (2014), first Sonine with a
    Maxwellian HCS (AUTO or FIRST; MODIFIED is EW_EDOM).  EW_EDOM (results
    NaN) for e outside (0, 1], kappa outside (0, 2/3], beta outside [-1, 1],
-   or any NaN, and for rough spheres whose HCS ratio theta_0 overflows
-   (kappa (1 + beta) below about 1e-160, where b^2/kappa underflows).
+   or any NaN, and for rough spheres with eta_t below
+   EW_TRANSPORT_ETA_T_MIN (kappa (1 + beta) below about 3e-154).
    EW_EINVAL for a NULL pointer or an unknown variant. */
 ew_status ew_transport_compute(double e, double beta, double kappa,
                                int variant, ew_transport *t);

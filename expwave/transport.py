@@ -161,8 +161,8 @@ def transport(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, variant="auto") -> Tran
     ValueError
         For a value outside its range, NaN or inf, an unknown variant,
         variant "modified" with a rough beta, or a rough beta with
-        kappa (1 + beta) below about 1e-160 (the HCS ratio theta0
-        overflows); the message names the parameter and the range.
+        kappa (1 + beta)/(2 (1 + kappa)) below ``_core.TRANSPORT_ETA_T_MIN``
+        (1.5e-154); the message names the parameter and the range.
 
     Examples
     --------
@@ -191,8 +191,9 @@ def transport(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, variant="auto") -> Tran
         if status.ravel()[i] == _core.STATUS_NAMES.index("EW_EDOM") and kb[1] != -1.0:
             raise ValueError(
                 f"kappa = {float(kb[0])!r} with beta = {float(kb[1])!r} is too small "
-                "for the rough-sphere theory: kappa (1 + beta) must be above about "
-                "1e-160, where the HCS ratio theta0 overflows")
+                "for the rough-sphere theory: kappa (1 + beta)/(2 (1 + kappa)) must be "
+                f"at least {_core.TRANSPORT_ETA_T_MIN!r} (its square must be a normal "
+                "double: the HCS ratio theta0 grows like its inverse square)")
         raise RuntimeError("transport: the core refused an argument the "   # a core bug
                            "validation accepted")
     names = np.vectorize(_NAME_OF_CODE.get, otypes=[object])(used)

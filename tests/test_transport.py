@@ -216,8 +216,9 @@ def test_variant_names_come_from_c():
     (dict(e=0.9, beta=0.5, variant="modified"),
      r"beta must be -1 \(smooth spheres\) with variant='modified'.*got beta = 0.5"),
     (dict(e=0.9, beta=[-1.0, -0.99], variant="modified"), r"beta must be -1.*got beta = -0.99"),
-    (dict(e=1.0, beta=1.0, kappa=5e-324), r"kappa = 5e-324 with beta = 1.0 is too small.*1e-160"),
-    (dict(e=0.9, beta=[0.5, -1 + 1e-16], kappa=1e-150), r"kappa = 1e-150 with beta = -0.9999"),
+    (dict(e=1.0, beta=1.0, kappa=5e-324), r"kappa = 5e-324 with beta = 1.0 is too small.*1.49"),
+    (dict(e=0.9, beta=[0.5, -1 + 1e-16], kappa=1e-140), r"kappa = 1e-140 with beta = -0.9999"),
+    (dict(e=0.9, beta=0.5, kappa=1e-300), r"kappa = 1e-300 with beta = 0.5 is too small"),
     (dict(e=0.9, variant="second"), r"variant must be one of .*'second'"),
     (dict(e=[0.5, 0.6], kappa=[0.1, 0.2, 0.3]), r"do not broadcast"),
 ])

@@ -132,12 +132,12 @@ transport_rough_impl(double e, double beta, double kappa, ew_transport *t)
 
     if (st != EW_SUCCESS)
         return st;
-    /* b^2/kappa underflows for kappa (1 + beta) below about 1e-160: theta_0
-       is then infinite and the one-temperature theory has no numbers */
-    if (!isfinite(c.theta))
-        return EW_EDOM;
     a = 0.5 * (1.0 + e);
     b = kappa * 0.5 * (1.0 + beta) / (1.0 + kappa);
+    /* Below EW_TRANSPORT_ETA_T_MIN, b^2 (the closure's B kappa) leaves the
+       normal range: theta_0 loses its digits, then becomes 0 or infinite. */
+    if (!(b >= EW_TRANSPORT_ETA_T_MIN))
+        return EW_EDOM;
     th = c.theta;
     /* (R1) zeta* = (5/3) z, z = ((A - B) + (C - B) theta_0) / (1 + theta_0) */
     zeta = (5.0 / 3.0) * c.z;
@@ -169,7 +169,7 @@ transport_rough_impl(double e, double beta, double kappa, ew_transport *t)
     if (!(isfinite(t->eta_star) && isfinite(t->kappa_star)
           && isfinite(t->mu_star) && isfinite(t->eta_b_star)
           && isfinite(t->zeta_u)))
-        return EW_EDOM;               /* not seen on a grid down to 1e-323 */
+        return EW_EDOM;               /* not seen: a guard */
     return EW_SUCCESS;
 }
 

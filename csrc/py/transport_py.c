@@ -7,7 +7,8 @@
  *
  * Out-of-domain input gives NaN and its status; the Python layer validates
  * and raises before it calls this.  The variant names, the switch of the
- * automatic variant and the parameter ranges are exported from here.
+ * automatic variant, the parameter ranges and the smallest eta_t of rough
+ * spheres are exported from here.
  */
 #include "py/ew_py.h"
 
@@ -84,6 +85,8 @@ ew_py_add_transport(PyObject *m)
     if (add_object_impl(m, "TRANSPORT_VARIANTS", variant_names_impl()) < 0
         || add_object_impl(m, "TRANSPORT_E_MODIFIED",
                            PyFloat_FromDouble(EW_TRANSPORT_E_MODIFIED)) < 0
+        || add_object_impl(m, "TRANSPORT_ETA_T_MIN",
+                           PyFloat_FromDouble(EW_TRANSPORT_ETA_T_MIN)) < 0
         || add_object_impl(m, "KAPPA_MAX", PyFloat_FromDouble(EW_KAPPA_MAX)) < 0)
         return -1;
     return 0;

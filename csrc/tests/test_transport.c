@@ -187,12 +187,15 @@ test_domain(ew_test_state *t)
                  && isnan(r.eta_b_star) && isnan(r.zeta_u) && isnan(r.theta0),
                  "bad input %zu: status %d", i, (int)st);
     }
-    /* theta_0 overflows: refused, not NaN with EW_SUCCESS */
+    /* eta_t below EW_TRANSPORT_ETA_T_MIN: refused, not NaN with EW_SUCCESS */
     EW_CHECK(t, ew_transport_compute(1.0, 1.0, 5e-324, EW_TRANSPORT_AUTO, &r)
              == EW_EDOM && isnan(r.eta_star) && isnan(r.theta0),
              "rough, kappa = 5e-324");
+    EW_CHECK(t, ew_transport_compute(0.9, 0.5, 1e-300, EW_TRANSPORT_AUTO, &r)
+             == EW_EDOM, "rough, kappa = 1e-300");
     EW_CHECK(t, ew_transport_compute(1.0, 1.0, 1e-140, EW_TRANSPORT_AUTO, &r)
-             == EW_SUCCESS && isfinite(r.kappa_star), "rough, kappa = 1e-140");
+             == EW_SUCCESS && isfinite(r.kappa_star) && r.theta0 == 1.0,
+             "rough, kappa = 1e-140");
     /* the modified approximation exists for smooth spheres only */
     EW_CHECK(t, ew_transport_compute(0.9, 0.5, 0.4, EW_TRANSPORT_MODIFIED, &r)
              == EW_EDOM && isnan(r.eta_star) && isnan(r.eta_b_star),

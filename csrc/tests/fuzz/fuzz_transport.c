@@ -4,11 +4,12 @@
  *
  * Properties: EW_EINVAL exactly for a variant outside the enum, else
  * EW_EDOM exactly for arguments outside their ranges or MODIFIED with a
- * rough beta (or, allowed, kappa (1 + beta) < 1e-150 where theta_0
- * overflows), both with NaN results; in range every coefficient is
+ * rough beta or a rough eta_t below EW_TRANSPORT_ETA_T_MIN, both with
+ * NaN results; in range every coefficient is
  * finite; smooth: eta* and kappa* are >= 1, mu* and zeta* >= 0, and the
  * variant used is FIRST or MODIFIED as the automatic rule says; rough:
- * eta*, kappa*, eta_b*, theta_0 > 0, mu*, zeta* >= 0, variant FIRST.
+ * eta*, kappa*, eta_b*, theta_0 > 0, zeta* >= 0, variant FIRST (mu* can
+ * turn negative where kappa < 0.002 and e < 0.075: docs/transport.md).
  */
 #include "expwave.h"
 #include "tests/fuzz/fuzz.h"
@@ -28,15 +29,16 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const int in_range = e > 0.0 && e <= 1.0 && beta >= -1.0 && beta <= 1.0
                          && kappa > 0.0 && kappa <= EW_KAPPA_MAX
                          && !(rough && variant == EW_TRANSPORT_MODIFIED);
-    /* theta_0 overflows below about 1e-160: EW_EDOM allowed there */
-    const int tiny = rough && in_range && kappa * (1.0 + beta) < 1e-150;
+    /* eta_t as the core forms it; below EW_TRANSPORT_ETA_T_MIN: EW_EDOM */
+    const int tiny = rough && in_range
+        && !(kappa * 0.5 * (1.0 + beta) / (1.0 + kappa) >= EW_TRANSPORT_ETA_T_MIN);
     ew_transport r;
     ew_status st;
 
     fz_setup();
     st = ew_transport_compute(e, beta, kappa, variant, &r);
-    FZ_ASSERT((tiny && variant_ok && st == EW_EDOM)
-              || st == (!variant_ok ? EW_EINVAL : in_range ? EW_SUCCESS : EW_EDOM),
+    FZ_ASSERT(st == (!variant_ok ? EW_EINVAL
+                     : (in_range && !tiny) ? EW_SUCCESS : EW_EDOM),
               "status %d for e=%a beta=%a kappa=%a variant=%d", (int)st, e,
               beta, kappa, variant);
     if (st != EW_SUCCESS) {
@@ -47,7 +49,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (rough) {
         FZ_ASSERT(isfinite(r.eta_star) && r.eta_star > 0.0
                   && isfinite(r.kappa_star) && r.kappa_star > 0.0
-                  && isfinite(r.mu_star) && r.mu_star >= 0.0
+                  && isfinite(r.mu_star)      /* < 0 possible: docs, Validity */
                   && isfinite(r.zeta_star) && r.zeta_star >= 0.0
                   && isfinite(r.eta_b_star) && r.eta_b_star > 0.0
                   && isfinite(r.zeta_u) && isfinite(r.theta0) && r.theta0 > 0.0
