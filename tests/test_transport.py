@@ -270,8 +270,8 @@ ROUGH_FIELDS = ("zeta_star", "eta_star", "kappa_star", "mu_star", "eta_b_star",
 def mp_rough(e, beta, kappa, drop_rotation=False):
     """(R1)-(R8) in 30 digits from the collision rates of Huthmann &
     Zippelius (A, B, C) and the matrices of docs/transport.md; theta0 from
-    the quadratic B t^2 - (A - C) t - B = 0 by mpmath's root finder, not by
-    the closure's closed form. drop_rotation: b = theta0 = 0 and only the
+    the quadratic B t^2 - (A - C) t - B = 0 in 30 digits, polished by
+    Newton's method on its residual. drop_rotation: b = theta0 = 0 and only the
     translational heat flux (the smooth gas in the Maxwellian HCS)."""
     with mp.workdps(DPS):
         e, beta, kappa = mp.mpf(e), mp.mpf(beta), mp.mpf(kappa)
@@ -283,10 +283,14 @@ def mp_rough(e, beta, kappa, drop_rotation=False):
         if drop_rotation:
             th = mp.mpf(0)
         else:
-            f = lambda t: B * t**2 - (A - C) * t - B
-            th = mp.findroot(f, (A - C + mp.sqrt((A - C)**2 + 4 * B**2)) / (2 * B)
-                             if A > C else 2 * B / (mp.sqrt((A - C)**2 + 4 * B**2) - (A - C)))
-            assert abs(f(th)) < mp.mpf(10)**(-25) * (1 + th**2)
+            # the root of B t^2 - (A - C) t - B = 0 in the form that does not
+            # cancel, then Newton in 30 digits on the residual
+            d = A - C
+            s2 = mp.sqrt(d**2 + 4 * B**2)
+            th = (d + s2) / (2 * B) if d > 0 else 2 * B / (s2 - d)
+            for _ in range(3):
+                th -= (B * th**2 - d * th - B) / (2 * B * th - d)
+            assert th > 0 and abs(B * th**2 - d * th - B) < mp.mpf(10)**(-27) * (B * th**2 + B + abs(d) * th)
         zeta = 5 * (A - B * th) / 3                       # xi_tr = xi_rot there
         nu_eta = 1 - (1 - a - b)**2 + b**2 * th / (6 * kappa)
         eta = 1 / (nu_eta - zeta / 2)
@@ -350,6 +354,44 @@ def test_rough_against_mpmath():
             # theta0 enters twice through the fixed point; zeta_u also
             # absolutely (C - B - 3z/2 passes through zero)
             tol = 5e-14 * abs(want) + (1e-15 if name == "zeta_u" else 1e-25)
+            assert abs(got - want) <= tol, (p, name, got, want)
+
+
+def _a_equals_c(e, kappa):
+    """The betas in (-1, 1] at which A = C (the closure's theta_0 switches
+    form there): with q = 1/kappa, A - C = 0 is
+    (q + 1) b^2 - b + (1 - e^2)/(4 (q - 1)) = 0."""
+    with mp.workdps(DPS):
+        e, kappa = mp.mpf(e), mp.mpf(kappa)
+        q, loss = 1 / kappa, (1 - e**2) / 4
+        disc = mp.sqrt(1 - 4 * (q + 1) * loss / (q - 1))
+        bs = [(1 - disc) / (2 * (q + 1)), (1 + disc) / (2 * (q + 1))]
+        betas = [float(2 * b * (1 + kappa) / kappa - 1) for b in bs]
+        return [b for b in betas if -1 < b <= 1]
+
+
+def test_rough_against_mpmath_log_spaced_and_at_the_branch():
+    """Log-spaced 1 + beta (1e-12 to 2), 1 - e (1e-12 to 1) and kappa (1e-3
+    to 2/3), and the points next to A = C, where theta_0 changes form."""
+    pts = [(1 - de, -1 + db, k) for de in (1e-12, 1e-6, 1e-2, 0.5, 0.99)
+           for db in (1e-12, 1e-8, 1e-4, 1e-1, 1.0, 2.0) for k in (1e-3, 0.4)]
+    for e, k in ((0.999, 0.1), (0.99, 0.4), (0.9, 2 / 3)):
+        b0s = _a_equals_c(e, k)
+        assert b0s
+        pts += [(e, min(bb, 1.0), k) for b0 in b0s
+                for bb in (np.nextafter(b0, -1), b0, np.nextafter(b0, 1))]
+    e, b, k = (np.array(c) for c in zip(*pts))
+    t = ew.transport(e, b, k)
+    for i, p in enumerate(pts):
+        ref = mp_rough(*p)
+        for name in ROUGH_FIELDS:
+            got, want = getattr(t, name)[i], float(ref[name])
+            # 5e-12: theta0 ~ 1 + (A - C)/(2 B) near A = C, and A - C is a
+            # difference of nearly equal terms near e = 1, beta = -1; the
+            # closure's roundings of A - C (~1e-19) divided by 2 B ~ 6e-8 at
+            # (0.999, -0.9988, 0.1) give 1.3e-12, and 2e-13 at
+            # 1 - e = 1 + beta = 1e-12
+            tol = 5e-12 * abs(want) + (1e-15 if name == "zeta_u" else 1e-25)
             assert abs(got - want) <= tol, (p, name, got, want)
 
 

@@ -97,7 +97,7 @@ transport_smooth_impl(double e, ew_transport_variant variant, ew_transport *t)
 
 /* x = (m - s I)^(-1) r for the 2x2 matrix m, by Cramer's rule */
 static void
-solve2_impl(const double m[2][2], double s, const double r[2], double x[2])
+solve2_impl(double m[2][2], double s, const double r[2], double x[2])
 {
     const double m00 = m[0][0] - s, m11 = m[1][1] - s;
     const double det = m00 * m11 - m[0][1] * m[1][0];
@@ -157,10 +157,10 @@ transport_rough_impl(double e, double beta, double kappa, ew_transport *t)
     heat_matrix_impl(a, b, kappa, th, c.B, n);
     r[0] = 2.5;
     r[1] = 1.5 * th;
-    solve2_impl((const double (*)[2])n, 2.0 * zeta, r, x);
+    solve2_impl(n, 2.0 * zeta, r, x);
     t->kappa_star = (8.0 / 15.0) * (x[0] + x[1]) / (1.0 + th);
     /* (R8) mu* = (4/15) (Y_tr + Y_rot), Y = zeta* (N - (3/2) zeta*)^(-1) X */
-    solve2_impl((const double (*)[2])n, 1.5 * zeta, x, y);
+    solve2_impl(n, 1.5 * zeta, x, y);
     t->mu_star = (4.0 / 15.0) * zeta * (y[0] + y[1]) + 0.0;
     t->zeta_star = zeta;
     t->a2 = 0.0;                  /* the HCS is taken as Maxwellian */
