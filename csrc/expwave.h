@@ -272,7 +272,7 @@ typedef enum {
    smooth spheres): eta_0 = (5/(16 sigma^2)) sqrt(m T_tr/pi),
    kappa_0 = 15 eta_0/(4 m), and nu_0 = n T_tr/eta_0 for rates.  T is the
    hydrodynamic temperature, (T_tr + T_rot)/2 for rough spheres:
-     P_ij = n T_tr delta_ij - eta (2 D_ij - (2/3) delta_ij div u)
+     P_ij = n T_tr delta_ij - eta (d_i u_j + d_j u_i - (2/3) delta_ij div u)
             - eta_b delta_ij div u
      q    = -kappa grad T - mu grad n,   zeta = zeta_0 + zeta_u div u
    with eta = eta_star eta_0, eta_b = eta_b_star eta_0,
