@@ -370,8 +370,8 @@ def _check_half_space(tt, c, layer, mass):
 
 def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, particles=None,
        width=None, column=None, seed=None, replicas=1, threads=None, layer=None,
-       bottom="wall", progress=False, callback=None, equilibrate=None,
-       check_overlap=False, memory=None) -> MDSolution:
+       bottom="wall", progress=False, callback=None, equilibrate=None, t_c=DEFAULT_T_C,
+       max_collisions=None, check_overlap=False, memory=None) -> MDSolution:
     """Molecular dynamics of the expansion of a column of spheres into vacuum.
 
     N inelastic rough hard spheres (the closure's collision rule, exactly
@@ -429,6 +429,19 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
         Elastic collisions per particle before t = 0, in
         [0, ``MD_LIMITS['equilibrate_max']``] (default
         ``MD_DEFAULTS['equilibrate']``, 10).
+    t_c : float, keyword-only
+        TC model (Luding & McNamara 1998), in the units of (7) as ``t``: a
+        collision of a sphere whose previous one was less than t_c ago is
+        elastic and smooth, which rules out inelastic collapse.  0 (the
+        default) turns it off; in [0, ``MD_LIMITS['t_c_max']``].
+        ``docs/md.md`` gives the range over which the answer does not
+        depend on it.
+    max_collisions : int, keyword-only
+        RuntimeError (naming the time reached) once a replica has made
+        this many collisions; by default 20 times those of a uniform gas at
+        density 1 cooling by Haff's law, plus 10^6, as the DSMC's.  An
+        inelastic collapse (t_c too small for strong dissipation) makes
+        the collision rate diverge and ends here instead of hanging.
     check_overlap : bool, keyword-only
         Measure the smallest pair distance at each output
         (``min_distance``).
@@ -466,6 +479,8 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
     _check_half_space(tt, c, layer, mass)
     eq = as_count(_DEFAULTS["equilibrate"] if equilibrate is None else equilibrate,
                   "equilibrate", 0, _LIMITS["equilibrate_max"])
+    t_c = as_real_scalar(t_c, "t_c")
+    check_range(np.asarray(t_c), "t_c", 0.0, _LIMITS["t_c_max"])
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     threads = _threads(threads)
@@ -477,13 +492,13 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
                         replicas * len(tt) * 3 * _core.dsmc_frame_bytes(n, _BIN),
                         f"particles={n}, replicas={replicas}, threads={threads}, "
                         f"{len(tt)} output times", memory)
-    maxc = _max_collisions(None, n, c, tt)
+    maxc = _max_collisions(max_collisions, n, c, tt)
     runner = _Runner(replicas, threads, float(tt[-1]), progress, callback, "expwave.md")
 
     def job(r, mon):
         return _core.md_column(
             e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), phi=phi, particles=n,
-            width=width, geometry=geom, T_tr0=1.0 / g, theta0=theta0, t_c=DEFAULT_T_C,
+            width=width, geometry=geom, T_tr0=1.0 / g, theta0=theta0, t_c=t_c,
             equilibrate=eq, seed=states[r], t=tt, bin_particles=_BIN,
             brute=False, check=1 if check_overlap else 0, max_collisions=maxc, monitor=mon,
             interval=0.1)
@@ -492,7 +507,7 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
     params = dict(e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), gamma=g,
                   delta=float(c.delta), theta0=theta0, T_tr0=1.0 / g, particles=n,
                   width=width, solid_fraction=phi, bin_particles=_BIN, equilibrate=eq,
-                  seed=seed,
+                  t_c=t_c, max_collisions=maxc, seed=seed,
                   replicas=replicas, layer=None if layer is None else mass, column=mass,
                   bottom=bottom, weight=1.0 / width ** 2, bytes_per_particle=nbytes / n)
     return _md_assemble(runs, tt, c, params)

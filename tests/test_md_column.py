@@ -109,6 +109,32 @@ def test_same_seed_same_bits_any_threads():
     assert np.array_equal(a.u, b.u, equal_nan=True) and np.array_equal(a.events, b.events)
 
 
+def test_tc_model_stops_collapse():
+    """The TC model in the column (t_c in the units of (7)).  Strong
+    dissipation (e = 0.1, phi0 = 0.3): without it the collisions of a
+    collapsing cluster pile up before t = 1 and the collision limit ends
+    the run with an error naming the time reached; with t_c = 1e-8 ... 1e-4
+    the run finishes, more collisions are made elastic the larger t_c, the
+    count grows as t_c falls (collapse returns as t_c -> 0) and KE(1)
+    stays within 10 % (one realization each; docs/md.md has the scan)."""
+    kw = dict(t=[0.5, 1.0], solid_fraction=0.3, width=6.0, column=30.0, seed=1, equilibrate=2)
+    n = 30 * 36
+    with pytest.raises(RuntimeError, match=r"max_collisions = 54000 reached at t = 0\.\d+.*t_c"):
+        md(0.1, max_collisions=50 * n, **kw)
+    runs = [md(0.1, t_c=tc, max_collisions=50 * n, **kw) for tc in (1e-8, 1e-6, 1e-4)]
+    coll = [int(np.sum(r.collisions)) for r in runs]
+    assert coll[0] > coll[1] > coll[2] > 2 * n
+    assert all(np.sum(r.elastic) > 0 for r in runs)
+    ke = np.array([r.kinetic[-1] for r in runs])
+    assert np.all(np.abs(ke / ke[0] - 1) < 0.1), ke
+    assert runs[0].params["t_c"] == 1e-8
+    # e = 0.9: no collision comes within t_c = 1e-6 of the previous one,
+    # so the run is the one without the model, bit for bit
+    a = md(0.9, t_c=1e-6, **kw)
+    b = md(0.9, **kw)
+    assert np.all(a.elastic == 0) and np.array_equal(a.u, b.u, equal_nan=True)
+
+
 @pytest.mark.usefixtures("main_thread")
 def test_ctrl_c():
     r = interrupted(lambda cb: md(0.9, t=[300.0], solid_fraction=0.05, particles=20000,
@@ -158,6 +184,9 @@ def test_memory_estimate():
     (dict(threads=0), ValueError, "threads"),
     (dict(equilibrate=-1), ValueError, "equilibrate"),
     (dict(callback=3), TypeError, "callback"),
+    (dict(t_c=-1e-3), ValueError, "t_c"),
+    (dict(t_c="a"), TypeError, "t_c"),
+    (dict(max_collisions=0), ValueError, "max_collisions"),
     (dict(t=[2.0, 1.0]), ValueError, "t"),
 ])
 def test_bad_input(kw, exc, match):

@@ -14,7 +14,10 @@ md_sync(ew_md_workspace *w, uint32_t i, double t)
 
 /* The collision of i and j at time t with the rule of ew_dsmc_collide;
    the TC model makes it elastic and smooth if either particle collided
-   less than t_c ago.  Adds r_ij . dv_i to the virial (r_ij = r_i - r_j). */
+   less than t_c ago (Luding & McNamara 1998: collapse needs an infinite
+   number of collisions in a finite time, so it cannot happen while
+   collisions closer than t_c conserve energy).  Adds r_ij . dv_i to the
+   virial (r_ij = r_i - r_j). */
 static void
 collide_impl(ew_md_workspace *w, uint32_t i, uint32_t j, double t)
 {
@@ -34,8 +37,7 @@ collide_impl(ew_md_workspace *w, uint32_t i, uint32_t j, double t)
     }
     if (w->equilibrating)
         rule = &w->elastic;
-    else if (w->c.t_c > 0.0
-             && (t - w->tlast[i] < w->c.t_c || t - w->tlast[j] < w->c.t_c)) {
+    else if (w->tc > 0.0 && (t - w->tlast[i] < w->tc || t - w->tlast[j] < w->tc)) {
         rule = &w->elastic;
         w->elastic_collisions++;
     }

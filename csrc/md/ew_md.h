@@ -85,7 +85,9 @@ typedef struct {
     size_t particles;        /* N                                           */
     double T_tr0;            /* initial translational temperature           */
     double theta0;           /* initial T_rot / T_tr (rough spheres)        */
-    double t_c;              /* TC model: 0 = off                           */
+    double t_c;              /* TC model: 0 = off; in the caller's time (the
+                                box: sigma sqrt(m/T_unit); a column: the
+                                units of (7), as ew_md_advance's t1)        */
     size_t equilibrate;      /* elastic collisions per particle before t = 0 */
     uint64_t seed[4];        /* xoshiro256** state (not all zero)           */
     size_t max_collisions;   /* EW_EMAXITER beyond this after t = 0 (0: none) */

@@ -79,6 +79,7 @@ struct ew_md_workspace {
     int column, wall;             /* a column; its wall at x = L          */
     double tscale;                /* user time per internal time: 1 for
                                      the box, sigma in (7) for a column   */
+    double tc;                    /* the TC model's t_c, internal time    */
     md_particle *p;
     void *pmem;                   /* the allocation p is aligned within   */
     double *W, *tlast;

@@ -109,6 +109,7 @@ geometry_impl_all(ew_md_workspace *w)
         w->tscale = 6.0 * c->phi / MD_PI;       /* sigma in units of (7) */
     }
     w->xlo = 0.0;
+    w->tc = c->t_c / w->tscale;                 /* the caller's time to ours */
 }
 
 size_t

@@ -256,7 +256,7 @@ md_column_output_impl(const ew_md_column_frame *f, double dmin, double seconds,
    the GIL (the output takes it). */
 static ew_status
 md_column_run_impl(const ew_md_config *c, const double *t, size_t nt, int check,
-                   ew_py_run_ctx *ctx)
+                   ew_py_run_ctx *ctx, double *t_stop)
 {
     ew_status st;
     ew_md_column_frame f;
@@ -276,18 +276,24 @@ md_column_run_impl(const ew_md_config *c, const double *t, size_t nt, int check,
         if (st == EW_SUCCESS && md_column_output_impl(&f, dmin, md_cpu_seconds() - cpu0, ctx))
             st = EW_EINTR;
     }
+    if (st == EW_EMAXITER && ew_md_get_column_frame(w, &f) == EW_SUCCESS)
+        *t_stop = f.t;                       /* where the collisions ran out */
     ew_md_free(w);
     return st;
 }
 
 static PyObject *
-md_column_raise_impl(ew_status st, Py_ssize_t maxc)
+md_column_raise_impl(ew_status st, Py_ssize_t maxc, double t_stop, double t_end)
 {
     if (st == EW_EINTR && PyErr_Occurred())
         return NULL;
-    if (st == EW_EMAXITER)
-        return PyErr_Format(PyExc_RuntimeError, "md_column: passed max_collisions = %zd "
-                            "(inelastic collapse? raise t_c)", maxc);
+    if (st == EW_EMAXITER) {
+        char msg[200];           /* PyErr_Format has no %g */
+        snprintf(msg, sizeof msg, "md_column: max_collisions = %zd reached at t = %.6g "
+                 "of %.6g (inelastic collapse? raise t_c)", (size_t)maxc, t_stop, t_end);
+        PyErr_SetString(PyExc_RuntimeError, msg);
+        return NULL;
+    }
     if (st == EW_EFAILED)
         return ew_py_raise_detail(st, "md_column", "random sequential addition jammed "
                                   "(solid_fraction too high for this column)");
@@ -309,6 +315,7 @@ py_md_column(PyObject *self, PyObject *args, PyObject *kwds)
     ew_py_run_ctx ctx;
     ew_status st;
     size_t nt;
+    double t_stop = NAN;
     (void)self;
     ew_md_config_init(&c);
     if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddddndidddnOOnpinOd", kwlist, &c.e,
@@ -349,13 +356,14 @@ py_md_column(PyObject *self, PyObject *args, PyObject *kwds)
     c.monitor_ctx = &ctx;
     c.monitor_work = 1u << 16;
     Py_BEGIN_ALLOW_THREADS
-    st = md_column_run_impl(&c, (const double *)PyArray_DATA(t_arr), nt, check, &ctx);
+    st = md_column_run_impl(&c, (const double *)PyArray_DATA(t_arr), nt, check, &ctx,
+                            &t_stop);
     Py_END_ALLOW_THREADS
     Py_DECREF(t_arr);
     if (st == EW_SUCCESS)
         return ctx.frames;
     Py_DECREF(ctx.frames);
-    return md_column_raise_impl(st, maxc);
+    return md_column_raise_impl(st, maxc, t_stop, c.t_end);
 }
 
 static PyObject *
