@@ -302,6 +302,24 @@ class MDSolution(ParticleSolution, format="expwave.MDSolution/1"):
     elastic: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     min_distance: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
+    def h_m(self):
+        """(h_m, its standard error) at each output time: h_m = M^2/(2 E),
+        the mass that carries momentum M and kinetic energy E moving at one
+        speed (the solver's ``escaped_mass`` in the half space, (56)), from the replica
+        means of ``momentum`` and ``kinetic``, the error propagated from
+        their covariance over replicas (NaN for one replica)."""
+        M, E = np.asarray(self.samples["momentum"], float), np.asarray(
+            self.samples["kinetic"], float)
+        mM, mE = M.mean(axis=0), E.mean(axis=0)
+        h = mM ** 2 / (2.0 * mE)
+        n = M.shape[0]
+        if n < 2:
+            return h, np.full_like(h, np.nan)
+        gM, gE = mM / mE, -mM ** 2 / (2.0 * mE ** 2)
+        dM, dE = M - mM, E - mE
+        var = np.sum((gM * dM + gE * dE) ** 2, axis=0) / (n - 1) / n
+        return h, np.sqrt(var)
+
     def events_per_second(self) -> float:
         s = float(np.sum(self.seconds))
         return float(np.sum(self.events)) / s if s > 0 else math.inf

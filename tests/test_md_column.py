@@ -8,6 +8,8 @@ nearly dilute expansion against the DSMC, the half space's undisturbed
 bottom, save/load, Ctrl-C, progress, the released GIL, the memory estimate
 and bad input.  Longer comparisons are marked verify (docs/md.md).
 """
+import math
+
 import numpy as np
 import pytest
 
@@ -260,3 +262,77 @@ def test_energy_conserved_over_a_million_collisions():
     assert np.max(np.abs(r.kinetic_total - e0)) / e0 < 1e-12
     assert np.allclose(r.momentum, r.wall_impulse, rtol=1e-12, atol=1e-12)
     assert np.all(r.min_distance > 1 - 1e-10)
+
+
+def _within(a, b, ea, eb, k=3.0):
+    return abs(a - b) < k * math.hypot(ea, eb)
+
+
+@pytest.mark.verify
+def test_tc_scan_column():
+    """The TC model's t_c (units of (7)) at the answer's case, e = 0.9
+    smooth, phi0 = 0.3 (the densest column, the most collisions per time),
+    width 10, the default half space: KE and h_m at tau = 10, 8 replicas
+    per t_c, within 3 combined errors of t_c = 0 for t_c <= 1e-3 (below
+    1 % of the collisions elastic); at 1e-2 (8 %, a tenth of the initial
+    mean free time) the answer moves (docs/md.md)."""
+    c = expwave.coefficients(0.9)
+    tau10 = 9.0 / float(c.delta)
+    rows = {}
+    for tc in (0.0, 1e-5, 1e-4, 1e-3, 1e-2):
+        r = md(0.9, t=[tau10], solid_fraction=0.3, width=10.0, seed=31, replicas=8,
+               equilibrate=2, t_c=tc)
+        h, eh = r.h_m()
+        rows[tc] = (float(r.kinetic[0]), float(r.kinetic_err[0]), float(h[0]), float(eh[0]))
+        el = int(np.sum(r.elastic)) / int(np.sum(r.collisions))
+        print(f"column t_c={tc:g}: KE {rows[tc][0]:.4f} +- {rows[tc][1]:.4f}  h_m "
+              f"{rows[tc][2]:.3f} +- {rows[tc][3]:.3f}  elastic fraction {el:.2e}")
+    ref = rows[0.0]
+    for tc in (1e-5, 1e-4, 1e-3):
+        a = rows[tc]
+        assert _within(a[0], ref[0], a[1], ref[1]) and _within(a[2], ref[2], a[3], ref[3]), tc
+    assert not _within(rows[1e-2][0], ref[0], rows[1e-2][1], ref[1])
+
+
+@pytest.mark.verify
+def test_tc_scan_box():
+    """The box, e = 0.9, phi = 0.1, N = 4000: the Haff slope of T^(-1/2)
+    to t = 10 (3 seeds per t_c, in sigma/sqrt(T_0)) within 3 combined
+    errors of t_c = 0 at t_c = 1e-3 (0.3 % of the collisions elastic);
+    from 1e-2 on the rate falls by about the elastic fraction, since those
+    collisions dissipate nothing (docs/md.md)."""
+    t = np.linspace(0.5, 10.0, 20)
+    slopes = {}
+    for tc in (0.0, 1e-3, 1e-2, 3e-2, 1e-1):
+        s, el = [], []
+        for seed in (1, 2, 3):
+            b = expwave.md_homogeneous(0.9, t=t, solid_fraction=0.1, particles=4000,
+                                       seed=seed, t_c=tc)
+            s.append(np.polyfit(np.r_[0.0, b.t], np.r_[1.0, b.T_tr ** -0.5], 1)[0])
+            el.append(int(b.elastic[-1]) / int(b.collisions[-1]))
+        slopes[tc] = (np.mean(s), np.std(s, ddof=1) / math.sqrt(len(s)))
+        print(f"box t_c={tc:g}: slope {slopes[tc][0]:.5f} +- {slopes[tc][1]:.5f}  "
+              f"elastic fraction {np.mean(el):.2e}")
+    assert _within(slopes[1e-3][0], slopes[0.0][0], slopes[1e-3][1], slopes[0.0][1])
+    assert not _within(slopes[1e-2][0], slopes[0.0][0], slopes[1e-2][1], slopes[0.0][1])
+
+
+@pytest.mark.verify
+def test_tc_scan_collapse():
+    """Collapse returns as t_c -> 0: e = 0.1, phi0 = 0.3, width 6, column
+    30, to t = 1, 4 replicas per t_c.  Without the model the collision
+    limit (100 per sphere) ends the run; with it the collisions per sphere
+    grow as t_c falls."""
+    kw = dict(t=[1.0], solid_fraction=0.3, width=6.0, column=30.0, seed=7, equilibrate=2)
+    n = 30 * 36
+    with pytest.raises(RuntimeError, match="max_collisions") as err:
+        md(0.1, max_collisions=100 * n, **kw)
+    print("collapse t_c=0:", err.value)
+    per = []
+    for tc in (1e-10, 1e-8, 1e-6, 1e-4, 1e-3):
+        r = md(0.1, t_c=tc, replicas=4, max_collisions=100 * n, **kw)
+        per.append(float(np.sum(r.collisions)) / (4 * n))
+        print(f"collapse t_c={tc:g}: collisions per sphere {per[-1]:.2f}  KE "
+              f"{r.kinetic[0]:.4f} +- {r.kinetic_err[0]:.4f}  elastic fraction "
+              f"{np.sum(r.elastic) / np.sum(r.collisions):.3f}")
+    assert all(a > b for a, b in zip(per, per[1:]))
