@@ -12,9 +12,14 @@
  *
  * The instructions per collision are the inclusive count of md_run over
  * the collisions printed.
+ *
+ * With a fourth argument "column" it drives instead the expanding column
+ * (e = 0.9 smooth, the wall, width 20 sigma, T_tr0 = 3/5, no
+ * equilibration) for the same number of collisions per particle.
  */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "md/ew_md.h"
@@ -38,6 +43,12 @@ main(int argc, char **argv)
     per = strtod(argv[3], NULL);
     c.equilibrate = 0;
     c.max_collisions = (size_t)(per * (double)c.particles);
+    if (argc > 4 && strcmp(argv[4], "column") == 0) {
+        c.geometry = EW_MD_WALL;
+        c.e = 0.9;
+        c.T_tr0 = 0.6;
+        c.t_end = 10.0;
+    }
     w = ew_md_alloc(&c, &st);
     if (w == NULL || ew_md_init(w) != EW_SUCCESS) {
         fprintf(stderr, "md_profile: allocation or placement failed (%d)\n", st);

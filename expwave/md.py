@@ -308,17 +308,7 @@ class MDSolution(ParticleSolution, format="expwave.MDSolution/1"):
         speed (the solver's ``escaped_mass`` in the half space, (56)), from the replica
         means of ``momentum`` and ``kinetic``, the error propagated from
         their covariance over replicas (NaN for one replica)."""
-        M, E = np.asarray(self.samples["momentum"], float), np.asarray(
-            self.samples["kinetic"], float)
-        mM, mE = M.mean(axis=0), E.mean(axis=0)
-        h = mM ** 2 / (2.0 * mE)
-        n = M.shape[0]
-        if n < 2:
-            return h, np.full_like(h, np.nan)
-        gM, gE = mM / mE, -mM ** 2 / (2.0 * mE ** 2)
-        dM, dE = M - mM, E - mE
-        var = np.sum((gM * dM + gE * dE) ** 2, axis=0) / (n - 1) / n
-        return h, np.sqrt(var)
+        return _h_m(self.samples)
 
     def events_per_second(self) -> float:
         s = float(np.sum(self.seconds))
@@ -337,6 +327,20 @@ class MDSolution(ParticleSolution, format="expwave.MDSolution/1"):
         run.elastic = z.get("elastic", (n,), "iuf")
         run.min_distance = z.get("min_distance", (n,))
         return run
+
+
+def _h_m(samples):
+    """h_m = <M>^2/(2 <E>) over replicas and its standard error (delta
+    method, from the covariance of M and E over replicas)."""
+    M = np.asarray(samples["momentum"], float)
+    E = np.asarray(samples["kinetic"], float)
+    mM, mE = M.mean(axis=0), E.mean(axis=0)
+    h = mM ** 2 / (2.0 * mE)
+    n = M.shape[0]
+    if n < 2:
+        return h, np.full_like(h, np.nan)
+    g = (mM / mE) * (M - mM) - (mM ** 2 / (2.0 * mE ** 2)) * (E - mE)
+    return h, np.sqrt(np.sum(g ** 2, axis=0) / ((n - 1) * n))
 
 
 def _md_geometry(tt, c, particles, width, column, layer, bottom):

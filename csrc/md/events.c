@@ -136,31 +136,63 @@ md_image(const ew_md_workspace *w, double d[3])
     }
 }
 
+/* The cells k - 1, k, k + 1 along axis d (in that order, periodic; the
+   column's x layers end at the grid's edges) and their offsets -1, 0,
+   +1; returns their number. */
+static inline int
+axis_impl(const ew_md_workspace *w, int d, uint32_t k, uint32_t c[3], signed char o[3])
+{
+    uint32_t n = d == 0 ? w->nx : w->ny;
+    int open = w->column && d == 0, m = 0;
+    if (!open || k > 0) {
+        o[m] = -1;
+        c[m++] = k == 0 ? n - 1 : k - 1;
+    }
+    o[m] = 0;
+    c[m++] = k;
+    if (!open || k + 1 < n) {
+        o[m] = 1;
+        c[m++] = k + 1 == n ? 0 : k + 1;
+    }
+    return m;
+}
+
 /* The cells around cell (itself included): 27 in the box (periodic;
    nx = ny >= 3 makes them distinct), 18 or 27 in the column, whose x
-   layers end at the grid's edges.  Returns their number. */
+   layers end at the grid's edges; off[m] (unless NULL) is the offset of
+   out[m] from cell, -1, 0 or +1 along x, y and z, so that a prediction
+   knows the image a neighbour cell stands for without dividing the cell
+   index again.  Returns their number. */
+static int
+neighbours_impl(const ew_md_workspace *w, uint32_t cell, uint32_t out[27],
+                signed char off[27][3])
+{
+    uint32_t nx = w->nx, n2 = nx * w->ny, k[3], c[3][3];
+    signed char o[3][3];
+    int a, b, d, na, nb, nd, m = 0;
+    md_cell_coords(w, cell, k);
+    na = axis_impl(w, 0, k[0], c[0], o[0]);
+    nb = axis_impl(w, 1, k[1], c[1], o[1]);
+    nd = axis_impl(w, 2, k[2], c[2], o[2]);
+    for (d = 0; d < nd; d++)
+        for (b = 0; b < nb; b++) {
+            uint32_t row = c[2][d] * n2 + c[1][b] * nx;
+            for (a = 0; a < na; a++) {
+                if (off != NULL) {
+                    off[m][0] = o[0][a];
+                    off[m][1] = o[1][b];
+                    off[m][2] = o[2][d];
+                }
+                out[m++] = row + c[0][a];
+            }
+        }
+    return m;
+}
+
 int
 md_neighbours(const ew_md_workspace *w, uint32_t cell, uint32_t out[27])
 {
-    uint32_t nx = w->nx, ny = w->ny, n2 = nx * ny, k[3], xs[3], ys[3], zs[3];
-    int a, b, d, nxs = 0, m = 0;
-    md_cell_coords(w, cell, k);
-    if (!w->column || k[0] > 0)
-        xs[nxs++] = k[0] == 0 ? nx - 1 : k[0] - 1;
-    xs[nxs++] = k[0];
-    if (!w->column || k[0] + 1 < nx)
-        xs[nxs++] = k[0] + 1 == nx ? 0 : k[0] + 1;
-    ys[0] = (k[1] == 0 ? ny - 1 : k[1] - 1) * nx;
-    ys[1] = k[1] * nx;
-    ys[2] = (k[1] + 1 == ny ? 0 : k[1] + 1) * nx;
-    zs[0] = (k[2] == 0 ? ny - 1 : k[2] - 1) * n2;
-    zs[1] = k[2] * n2;
-    zs[2] = (k[2] + 1 == ny ? 0 : k[2] + 1) * n2;
-    for (d = 0; d < 3; d++)
-        for (b = 0; b < 3; b++)
-            for (a = 0; a < nxs; a++)
-                out[m++] = zs[d] + ys[b] + xs[a];
-    return m;
+    return neighbours_impl(w, cell, out, NULL);
 }
 
 /* Time from now until |dr + dv t| = 1 for the relative position dr and
@@ -236,21 +268,6 @@ exit_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
     return best;
 }
 
-/* The displacement s[] that a neighbour cell's offset (-1, 0 or +1 cell
-   along each periodic direction) stands for, from i's cell to cell. */
-static void
-cell_offset_impl(const ew_md_workspace *w, uint32_t from, uint32_t cell, double s[3])
-{
-    uint32_t a[3], b[3], n[3] = {w->nx, w->ny, w->ny};
-    double side[3] = {w->cx, w->cy, w->cy};
-    int d;
-    md_cell_coords(w, from, a);
-    md_cell_coords(w, cell, b);
-    for (d = 0; d < 3; d++)
-        s[d] = b[d] == a[d] ? 0.0
-               : (b[d] == (a[d] + 1) % n[d] ? side[d] : -side[d]);
-}
-
 /* The image of dr that the neighbour cell's offset s stands for (periodic
    directions only).  It is not always the nearest image: with 3 cells
    across a period a pair in adjacent cells may be nearer through the other
@@ -272,10 +289,12 @@ image_of_cell_impl(const ew_md_workspace *w, const double s[3], double dr[3])
 }
 
 /* The earliest collision of i at x with a particle of the ncell cells
-   listed; *j = MD_NONE if there is none. */
+   listed, at offsets off[] (-1, 0, +1 cell per direction) from i's;
+   *j = MD_NONE if there is none. */
 static double
 collision_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
-                    double t, const uint32_t *cells, int ncell, uint32_t *j)
+                    double t, const uint32_t *cells, const signed char (*off)[3],
+                    int ncell, uint32_t *j)
 {
     const md_particle *p = w->p;
     const double *vi = p[i].v;
@@ -284,9 +303,12 @@ collision_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
     *j = MD_NONE;
     for (m = 0; m < ncell; m++) {
         uint32_t q = w->head[cells[m]];
-        double off[3];
-        if (q != MD_NONE)
-            cell_offset_impl(w, p[i].cell, cells[m], off);
+        double s3[3];
+        if (q != MD_NONE) {
+            s3[0] = off[m][0] * w->cx;
+            s3[1] = off[m][1] * w->cy;
+            s3[2] = off[m][2] * w->cy;
+        }
         for (; q != MD_NONE; q = w->p[q].next) {
             double dt = t - p[q].tp, dr[3], dv[3], s;
             if (q == i)
@@ -294,7 +316,7 @@ collision_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
             dr[0] = p[q].r[0] + p[q].v[0] * dt - x[0];
             dr[1] = p[q].r[1] + p[q].v[1] * dt - x[1];
             dr[2] = p[q].r[2] + p[q].v[2] * dt - x[2];
-            image_of_cell_impl(w, off, dr);
+            image_of_cell_impl(w, s3, dr);
             dv[0] = p[q].v[0] - vi[0];
             dv[1] = p[q].v[1] - vi[1];
             dv[2] = p[q].v[2] - vi[2];
@@ -373,13 +395,14 @@ md_predict(ew_md_workspace *w, uint32_t i, double t)
 {
     double x[3], tc;
     uint32_t j, cells[27];
+    signed char off[27][3];
     int nn;
     md_position(w, i, t, x);
     if (w->c.brute) {
         tc = brute_time_impl(w, i, x, t, &j);
     } else {
-        nn = md_neighbours(w, w->p[i].cell, cells);
-        tc = collision_time_impl(w, i, x, t, cells, nn, &j);
+        nn = neighbours_impl(w, w->p[i].cell, cells, off);
+        tc = collision_time_impl(w, i, x, t, cells, (const signed char (*)[3])off, nn, &j);
     }
     store_impl(w, i, t + tc, j);
     schedule_impl(w, i, t, x);
@@ -394,36 +417,36 @@ md_predict(ew_md_workspace *w, uint32_t i, double t)
 void
 md_predict_crossed(ew_md_workspace *w, uint32_t i, int f, double t)
 {
-    uint32_t nx = w->nx, cell = w->p[i].cell, k[3], c[3][3], cells[9], j, a, b, m = 0;
-    uint32_t n[3] = {w->nx, w->ny, w->ny};
-    int d = f / 2, e1 = (d + 1) % 3, e2 = (d + 2) % 3, dd, ok[3][3];
+    uint32_t k[3], c[3][3], cells[9], stride[3], j, layer;
+    int d = f / 2, e1 = (d + 1) % 3, e2 = (d + 2) % 3, a, b, na, nb, m = 0;
+    signed char o[3][3], off[9][3];
     double x[3], tc;
     if (w->c.brute || (w->cpart[i] >= 0 && w->ncoll[w->cpart[i]] != w->pcount[i])) {
         md_predict(w, i, t);
         return;
     }
-    md_cell_coords(w, cell, k);
-    for (dd = 0; dd < 3; dd++) {
-        int open = w->column && dd == 0;
-        c[dd][0] = k[dd] == 0 ? n[dd] - 1 : k[dd] - 1;
-        c[dd][1] = k[dd];
-        c[dd][2] = k[dd] + 1 == n[dd] ? 0 : k[dd] + 1;
-        ok[dd][0] = !open || k[dd] > 0;
-        ok[dd][1] = 1;
-        ok[dd][2] = !open || k[dd] + 1 < n[dd];
+    md_cell_coords(w, w->p[i].cell, k);
+    stride[0] = 1;
+    stride[1] = w->nx;
+    stride[2] = w->nx * w->ny;
+    /* the layer beyond the new cell along d: the last of axis_impl's list
+       for +d, the first for -d (none at the ends of the column's grid) */
+    na = axis_impl(w, d, k[d], c[d], o[d]);
+    if ((f & 1) ? o[d][na - 1] == 1 : o[d][0] == -1) {
+        int s = (f & 1) ? na - 1 : 0;
+        layer = c[d][s] * stride[d];
+        na = axis_impl(w, e1, k[e1], c[e1], o[e1]);
+        nb = axis_impl(w, e2, k[e2], c[e2], o[e2]);
+        for (b = 0; b < nb; b++)
+            for (a = 0; a < na; a++) {
+                off[m][d] = o[d][s];
+                off[m][e1] = o[e1][a];
+                off[m][e2] = o[e2][b];
+                cells[m++] = layer + c[e1][a] * stride[e1] + c[e2][b] * stride[e2];
+            }
     }
-    for (b = 0; b < 3; b++)
-        for (a = 0; a < 3; a++) {
-            uint32_t q[3], s = (f & 1) ? 2 : 0;
-            if (!ok[d][s] || !ok[e1][a] || !ok[e2][b])
-                continue;
-            q[d] = c[d][s];
-            q[e1] = c[e1][a];
-            q[e2] = c[e2][b];
-            cells[m++] = (q[2] * w->ny + q[1]) * nx + q[0];
-        }
     md_position(w, i, t, x);
-    tc = collision_time_impl(w, i, x, t, cells, (int)m, &j);
+    tc = collision_time_impl(w, i, x, t, cells, (const signed char (*)[3])off, (int)m, &j);
     if (j != MD_NONE && t + tc < w->ctime[i])
         store_impl(w, i, t + tc, j);
     schedule_impl(w, i, t, x);
