@@ -4,9 +4,11 @@ What could fail: energy and momentum bookkeeping at e = 1 (drift below
 1e-12), no overlap, no missed collision (the cell grid that grows with the
 front against a search over all pairs, with the same trajectories to
 rounding), the units of (7) (density 1 and T_tr = 1/gamma at t = 0), the
-nearly dilute expansion against the DSMC, the half space's undisturbed
-bottom, save/load, Ctrl-C, progress, the released GIL, the memory estimate
-and bad input.  Longer comparisons are marked verify (docs/md.md).
+nearly dilute expansion against the DSMC, the TC model (collapse without
+it at e = 0.1, none with it), the half space's undisturbed bottom,
+save/load, Ctrl-C, progress, the released GIL, the memory estimate and bad
+input.  Longer comparisons, and the t_c scan, are marked verify
+(docs/md.md).
 """
 import math
 
