@@ -28,7 +28,7 @@ same phi in the same run of this script.
 With ``--answer [replicas]`` it prints the answer table of docs/md.md:
 e = 0.9 smooth, KE at tau = 10 and h_m = M^2/(2 E), molecular dynamics
 (width 10 sigma, the default half space, 2 equilibrating collisions per
-sphere, ``replicas`` per phi0, default 8) at phi0 = 0.01, 0.05, 0.1, 0.3
+sphere, ``replicas`` per phi0, default 8) at phi0 = 0.01, 0.05, 0.1, 0.2, 0.3
 beside the dilute DSMC (its default resolution, the same replicas; in the
 units of (7) it does not depend on phi0), the dilute model (8) and the
 dense one (``simulate(..., solid_fraction=phi0)``), with standard errors
@@ -135,7 +135,7 @@ def column(reps=3, sizes=(10000, 100000), phis=(0.01, 0.1)):
                   f"| {r.params['bytes_per_particle']:.0f} |", flush=True)
 
 
-def answer(replicas=8, phis=(0.01, 0.05, 0.1, 0.3), e=0.9, width=10.0, tau=10.0):
+def answer(replicas=8, phis=(0.01, 0.05, 0.1, 0.2, 0.3), e=0.9, width=10.0, tau=10.0):
     """The answer table: MD, DSMC and the models at tau, e smooth."""
     from expwave.md import _h_m, md
     c = expwave.coefficients(e)

@@ -69,15 +69,13 @@ cross_impl(ew_md_workspace *w, uint32_t i, int f, double t)
     uint32_t k[3], n[3];
     int d = f / 2;
     md_sync(w, i, t);
-    if (w->column && d == 0) {
-        md_cell_coords(w, w->p[i].cell, k);
-        if ((f & 1) ? k[0] + 1 == w->nx : k[0] == 0) {
-            ew_status st = md_grow(w, f & 1);
-            if (st != EW_SUCCESS)
-                return st;
-        }
-    }
     md_cell_coords(w, w->p[i].cell, k);
+    if (w->column && d == 0 && ((f & 1) ? k[0] + 1 == w->nx : k[0] == 0)) {
+        ew_status st = md_grow(w, f & 1);
+        if (st != EW_SUCCESS)
+            return st;
+        md_cell_coords(w, w->p[i].cell, k);     /* the grid has new layers */
+    }
     n[0] = w->nx;
     n[1] = n[2] = w->ny;
     if (f & 1) {
@@ -91,7 +89,7 @@ cross_impl(ew_md_workspace *w, uint32_t i, int f, double t)
     }
     md_cell_remove(w, i);
     md_cell_insert(w, i, (k[2] * w->ny + k[1]) * w->nx + k[0]);
-    md_predict_crossed(w, i, f, t);
+    md_predict_crossed(w, i, f, t, k);
     return EW_SUCCESS;
 }
 

@@ -162,15 +162,14 @@ axis_impl(const ew_md_workspace *w, int d, uint32_t k, uint32_t c[3], signed cha
    layers end at the grid's edges; off[m] (unless NULL) is the offset of
    out[m] from cell, -1, 0 or +1 along x, y and z, so that a prediction
    knows the image a neighbour cell stands for without dividing the cell
-   index again.  Returns their number. */
+   index again.  k[] are the coordinates of cell.  Returns their number. */
 static int
-neighbours_impl(const ew_md_workspace *w, uint32_t cell, uint32_t out[27],
+neighbours_impl(const ew_md_workspace *w, const uint32_t k[3], uint32_t out[27],
                 signed char off[27][3])
 {
-    uint32_t nx = w->nx, n2 = nx * w->ny, k[3], c[3][3];
+    uint32_t nx = w->nx, n2 = nx * w->ny, c[3][3];
     signed char o[3][3];
     int a, b, d, na, nb, nd, m = 0;
-    md_cell_coords(w, cell, k);
     na = axis_impl(w, 0, k[0], c[0], o[0]);
     nb = axis_impl(w, 1, k[1], c[1], o[1]);
     nd = axis_impl(w, 2, k[2], c[2], o[2]);
@@ -192,7 +191,9 @@ neighbours_impl(const ew_md_workspace *w, uint32_t cell, uint32_t out[27],
 int
 md_neighbours(const ew_md_workspace *w, uint32_t cell, uint32_t out[27])
 {
-    return neighbours_impl(w, cell, out, NULL);
+    uint32_t k[3];
+    md_cell_coords(w, cell, k);
+    return neighbours_impl(w, k, out, NULL);
 }
 
 /* Time from now until |dr + dv t| = 1 for the relative position dr and
@@ -223,17 +224,16 @@ md_pair_time(const double dr[3], const double dv[3])
     return pair_time_impl(dr, dv);
 }
 
-/* The time until i, at x, leaves its cell, and through which face (2 d
+/* The time until i, at x, leaves its cell (coordinates k), and through which face (2 d
    for -d, 2 d + 1 for +d, or a wall of the column: MD_WALL_HIGH at x = L,
    always with a wall and while equilibrating, MD_WALL_LOW at x = 0 while
    equilibrating, when the grid still starts there). */
 static double
 exit_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
-               int *face)
+               const uint32_t k[3], int *face)
 {
-    uint32_t k[3], d;
+    uint32_t d;
     double best = INFINITY, lo[3], side[3] = {w->cx, w->cy, w->cy};
-    md_cell_coords(w, w->p[i].cell, k);
     lo[0] = w->xlo + (double)k[0] * w->cx;
     lo[1] = (double)k[1] * w->cy;
     lo[2] = (double)k[2] * w->cy;
@@ -331,12 +331,13 @@ collision_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
 }
 
 /* Schedule the earlier of i's stored collision (ctime, cpart) and its
-   cell crossing from time t, and update the heap. */
+   crossing of its cell (coordinates k) from time t, and update the heap. */
 static void
-schedule_impl(ew_md_workspace *w, uint32_t i, double t, const double x[3])
+schedule_impl(ew_md_workspace *w, uint32_t i, double t, const double x[3],
+              const uint32_t k[3])
 {
     int face;
-    double tx = t + exit_time_impl(w, i, x, &face);
+    double tx = t + exit_time_impl(w, i, x, k, &face);
     if (w->cpart[i] >= 0 && w->ctime[i] <= tx) {
         w->partner[i] = w->cpart[i];
         md_heap_update(w, i, w->ctime[i]);
@@ -388,10 +389,11 @@ brute_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3], double 
     return best;
 }
 
-/* Predict i's next collision against all cells around it from time t
-   (its position is extrapolated from its own time) and schedule. */
-void
-md_predict(ew_md_workspace *w, uint32_t i, double t)
+/* Predict i's next collision against all cells around its cell (at
+   coordinates k) from time t (its position is extrapolated from its own
+   time) and schedule. */
+static void
+predict_impl(ew_md_workspace *w, uint32_t i, double t, const uint32_t k[3])
 {
     double x[3], tc;
     uint32_t j, cells[27];
@@ -401,11 +403,19 @@ md_predict(ew_md_workspace *w, uint32_t i, double t)
     if (w->c.brute) {
         tc = brute_time_impl(w, i, x, t, &j);
     } else {
-        nn = neighbours_impl(w, w->p[i].cell, cells, off);
+        nn = neighbours_impl(w, k, cells, off);
         tc = collision_time_impl(w, i, x, t, cells, (const signed char (*)[3])off, nn, &j);
     }
     store_impl(w, i, t + tc, j);
-    schedule_impl(w, i, t, x);
+    schedule_impl(w, i, t, x, k);
+}
+
+void
+md_predict(ew_md_workspace *w, uint32_t i, double t)
+{
+    uint32_t k[3];
+    md_cell_coords(w, w->p[i].cell, k);
+    predict_impl(w, i, t, k);
 }
 
 /* After i crossed face f into its new cell at time t: unless its stored
@@ -413,19 +423,19 @@ md_predict(ew_md_workspace *w, uint32_t i, double t)
    that have just become adjacent (fewer at the x ends of the column's
    grid) can hold an earlier one -- also when none was found: a neighbour
    that collided since predicted against i itself, and keeps that
-   collision in its own event -- else predict against all of them. */
+   collision in its own event -- else predict against all of them.  k[]
+   are the new cell's coordinates (the caller has them: no division). */
 void
-md_predict_crossed(ew_md_workspace *w, uint32_t i, int f, double t)
+md_predict_crossed(ew_md_workspace *w, uint32_t i, int f, double t, const uint32_t k[3])
 {
-    uint32_t k[3], c[3][3], cells[9], stride[3], j, layer;
+    uint32_t c[3][3], cells[9], stride[3], j, layer;
     int d = f / 2, e1 = (d + 1) % 3, e2 = (d + 2) % 3, a, b, na, nb, m = 0;
     signed char o[3][3], off[9][3];
     double x[3], tc;
     if (w->c.brute || (w->cpart[i] >= 0 && w->ncoll[w->cpart[i]] != w->pcount[i])) {
-        md_predict(w, i, t);
+        predict_impl(w, i, t, k);
         return;
     }
-    md_cell_coords(w, w->p[i].cell, k);
     stride[0] = 1;
     stride[1] = w->nx;
     stride[2] = w->nx * w->ny;
@@ -449,5 +459,5 @@ md_predict_crossed(ew_md_workspace *w, uint32_t i, int f, double t)
     tc = collision_time_impl(w, i, x, t, cells, (const signed char (*)[3])off, (int)m, &j);
     if (j != MD_NONE && t + tc < w->ctime[i])
         store_impl(w, i, t + tc, j);
-    schedule_impl(w, i, t, x);
+    schedule_impl(w, i, t, x, k);
 }

@@ -115,7 +115,8 @@ int md_neighbours(const ew_md_workspace *w, uint32_t cell, uint32_t out[27]);
 void md_cell_coords(const ew_md_workspace *w, uint32_t cell, uint32_t k[3]);
 double md_pair_time(const double dr[3], const double dv[3]);
 void md_predict(ew_md_workspace *w, uint32_t i, double t);
-void md_predict_crossed(ew_md_workspace *w, uint32_t i, int face, double t);
+void md_predict_crossed(ew_md_workspace *w, uint32_t i, int face, double t,
+                        const uint32_t k[3]);
 
 /* advance.c */
 ew_status md_run(ew_md_workspace *w, double t1, size_t max_coll);
