@@ -296,6 +296,9 @@ class MDSolution(ParticleSolution, format="expwave.MDSolution/1"):
     min_distance
         The smallest centre distance at each output over the replicas, in
         sigma (``check_overlap=True``; NaN otherwise).
+
+    :meth:`h_m` gives the escaping mass M^2/(2 E) at each output with its
+    standard error over replicas.
     """
 
     events: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
@@ -475,7 +478,8 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
     -------
     MDSolution
         A :class:`ParticleSolution` with ``events``, ``elastic`` and
-        ``min_distance``; ``params`` records particles, width and column.
+        ``min_distance``; ``params`` records particles, width and column,
+        t_c and the collision limit.
 
     Raises
     ------
