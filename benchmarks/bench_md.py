@@ -25,14 +25,16 @@ particle, to t_2, about 3 more), which leaves out the placement; the
 median of reps runs (different seeds), with the ratio to N = 1e4 of the
 same phi in the same run of this script.
 
-With ``--answer [replicas]`` it prints the answer table of docs/md.md:
-e = 0.9 smooth, KE at tau = 10 and h_m = M^2/(2 E), molecular dynamics
-(width 10 sigma, the default half space, 2 equilibrating collisions per
-sphere, ``replicas`` per phi0, default 8) at phi0 = 0.01, 0.05, 0.1, 0.2, 0.3
-beside the dilute DSMC (its default resolution, the same replicas; in the
-units of (7) it does not depend on phi0), the dilute model (8) and the
-dense one (``simulate(..., solid_fraction=phi0)``), with standard errors
-over replicas and the CPU seconds of each run.
+With ``--answer [replicas [beta]]`` it prints the answer table of
+docs/md.md: e = 0.9, smooth (beta = -1, the default) or rough, KE at
+tau = 10 and h_m = M^2/(2 E), molecular dynamics (width 10 sigma, the
+default half space, 2 equilibrating collisions per sphere, ``replicas``
+per phi0, default 8) at phi0 = 0.01, 0.05, 0.1, 0.2, 0.3 beside the dilute
+DSMC (its default resolution, the same replicas; in the units of (7) it
+does not depend on phi0), the dilute model (8) and the dense one
+(``simulate(..., solid_fraction=phi0, e=e)``: the Enskog pressure of
+smooth spheres with restitution e), with standard errors over replicas
+and the CPU seconds of each run.
 """
 import os
 import subprocess
@@ -135,17 +137,18 @@ def column(reps=3, sizes=(10000, 100000), phis=(0.01, 0.1)):
                   f"| {r.params['bytes_per_particle']:.0f} |", flush=True)
 
 
-def answer(replicas=8, phis=(0.01, 0.05, 0.1, 0.2, 0.3), e=0.9, width=10.0, tau=10.0):
-    """The answer table: MD, DSMC and the models at tau, e smooth."""
+def answer(replicas=8, beta=-1.0, phis=(0.01, 0.05, 0.1, 0.2, 0.3), e=0.9, width=10.0,
+           tau=10.0):
+    """The answer table: MD, DSMC and the models at tau."""
     from expwave.md import _h_m, md
-    c = expwave.coefficients(e)
+    c = expwave.coefficients(e, beta)
     t = [(tau - 1.0) / float(c.delta)]
     t0 = time.process_time()
-    d = expwave.dsmc(e, t=t, seed=26, replicas=replicas, threads=1)
+    d = expwave.dsmc(e, beta, t=t, seed=26, replicas=replicas, threads=1)
     sd = time.process_time() - t0
     hd, hde = _h_m(d.samples)
     dil = expwave.simulate(c.gamma, c.delta, t)
-    print(f"e = {e} smooth, tau = {tau:g} (t = {t[0]:.4g}); MD width {width:g} sigma, "
+    print(f"e = {e}, beta = {beta}, tau = {tau:g} (t = {t[0]:.4g}); MD width {width:g} sigma, "
           f"{replicas} replicas each; DSMC {d.params['particles']} particles, {replicas} "
           f"replicas, {sd:.0f} s")
     print("| phi0 | g_0 | KE MD | KE DSMC | KE model | KE dense model | h_m MD | h_m DSMC "
@@ -153,7 +156,7 @@ def answer(replicas=8, phis=(0.01, 0.05, 0.1, 0.2, 0.3), e=0.9, width=10.0, tau=
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for phi in phis:
         t0 = time.process_time()
-        r = md(e, t=t, solid_fraction=phi, width=width, seed=26, replicas=replicas,
+        r = md(e, beta, t=t, solid_fraction=phi, width=width, seed=26, replicas=replicas,
                equilibrate=2, threads=1)
         s = time.process_time() - t0
         h, he = r.h_m()
@@ -171,7 +174,8 @@ if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "--driver":
         drivers(sys.argv[2:])
     elif len(sys.argv) > 1 and sys.argv[1] == "--answer":
-        answer(int(sys.argv[2]) if len(sys.argv) > 2 else 8)
+        answer(int(sys.argv[2]) if len(sys.argv) > 2 else 8,
+               float(sys.argv[3]) if len(sys.argv) > 3 else -1.0)
     elif len(sys.argv) > 1 and sys.argv[1] == "--column":
         column(int(sys.argv[2]) if len(sys.argv) > 2 else 3)
     else:
