@@ -33,6 +33,7 @@ from ._seeds import child_state, resolve_seed
 from ._validate import as_choice, as_count, as_real_array, as_real_scalar, check_memory
 from ._validate import check_range, output_times
 from .coefficients import KAPPA_SOLID_SPHERE, coefficients
+from .dense import g0 as _g0
 from .errors import ClosureWarning
 
 __all__ = ["md", "MDSolution", "md_homogeneous", "MDHomogeneous", "DEFAULT_PARTICLES",
@@ -207,8 +208,11 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
     equilibrate : int
         Elastic collisions per particle before t = 0.
     max_collisions : int, optional
-        RuntimeError beyond this many collisions (inelastic collapse
-        without the TC model never reaches the next output time).
+        RuntimeError (naming the time reached) beyond this many collisions:
+        inelastic collapse without the TC model never reaches the next
+        output time.  Default 20 times the collisions of the elastic gas at
+        the hottest T_tr its energy allows, T_tr0 (1 + theta0), up to t[-1],
+        plus 10^6: only a collapse reaches it.
     check_overlap : bool
         Measure the smallest pair distance at each output.
     progress : bool
@@ -235,8 +239,8 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
                 _LIMITS["solid_fraction_max"])
     n = _count(particles, "particles", *_LIMITS["particles"])
     eq = _count(equilibrate, "equilibrate", 0, _LIMITS["equilibrate_max"])
-    maxc = 0 if max_collisions is None else _count(max_collisions, "max_collisions",
-                                                    1, 2 ** 62)
+    maxc = None if max_collisions is None else _count(max_collisions, "max_collisions",
+                                                       1, 2 ** 62)
     t_c = as_real_scalar(t_c, "t_c")
     check_range(np.asarray(t_c), "t_c", 0.0, _LIMITS["t_c_max"])
     if theta0 is None:
@@ -246,6 +250,8 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
     theta0 = as_real_scalar(theta0, "theta0")
     check_range(np.asarray(theta0), "theta0", 0.0, _LIMITS["theta0_max"])
     tt = _check_times(np.arange(1.0, 21.0) if t is None else t)
+    if maxc is None:
+        maxc = _box_max_collisions(n, phi, theta0, float(tt[-1]))
     check_memory(_core.md_bytes(n, phi), f"particles={n}", memory=memory,
                  remedy="use fewer particles or a larger memory=")
     seed = resolve_seed(seed)
@@ -263,6 +269,17 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
     return _assemble(r, n, dict(e=e, beta=beta, kappa=kappa, solid_fraction=phi,
                                 particles=n, seed=seed, t_c=t_c, theta0=theta0,
                                 equilibrate=eq))
+
+
+def _box_max_collisions(n, phi, theta0, t_end):
+    """The default collision limit of the box: 20 times the collisions of
+    an elastic gas at the hottest T_tr its energy allows, T_tr0 (1 +
+    theta0), up to t_end (Enskog's rate 4 n g_0 sqrt(pi T) per sphere, half
+    of it per collision), plus 10^6.  A cooling gas makes fewer; only an
+    inelastic collapse reaches it."""
+    dens = 6.0 * phi / math.pi
+    rate = 4.0 * dens * float(_g0(phi)) * math.sqrt(math.pi * (1.0 + theta0))
+    return min(int(20 * 0.5 * n * rate * t_end) + 1_000_000, 2 ** 62)
 
 
 def _assemble(r, n, params) -> MDHomogeneous:

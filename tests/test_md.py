@@ -164,6 +164,18 @@ def test_bad_input(kw, exc, word):
         expwave.md_homogeneous(**args)
 
 
+def test_collapse_stopped_by_default_limit():
+    # e = 0.1 at phi = 0.3 collapses before t = 0.1 without the TC model:
+    # the default limit (20 times an elastic gas's collisions, plus 10^6)
+    # ends it with an error naming the time reached, instead of a run that
+    # never reaches t = 2; with t_c = 1e-6 the same box finishes
+    kw = dict(t=[2.0], solid_fraction=0.3, particles=500, seed=1)
+    with pytest.raises(RuntimeError, match=r"max_collisions = \d+ reached at t = 0\.0\d* of 2 "):
+        expwave.md_homogeneous(0.1, **kw)
+    r = expwave.md_homogeneous(0.1, t_c=1e-6, **kw)
+    assert 0 < r.elastic[-1] < r.collisions[-1] < 50 * 500
+
+
 def test_max_collisions():
     with pytest.raises(RuntimeError, match="max_collisions"):
         expwave.md_homogeneous(0.9, t=[100.0], solid_fraction=0.1, particles=200,

@@ -55,7 +55,7 @@ md_record_impl(const ew_md_frame *f, double dmin, double *row)
    Runs without the GIL. */
 static ew_status
 md_run_impl(const ew_md_config *c, const double *t, size_t nt, int check,
-            double *rows, double *box)
+            double *rows, double *box, double *t_stop)
 {
     ew_status st;
     ew_md_workspace *w = ew_md_alloc(c, &st);
@@ -78,6 +78,8 @@ md_run_impl(const ew_md_config *c, const double *t, size_t nt, int check,
             md_record_impl(&f, dmin, rows + k * MD_NCOL);
     }
     *box = f.box;
+    if (st == EW_EMAXITER && ew_md_get_frame(w, &f) == EW_SUCCESS)
+        *t_stop = f.t;                       /* where the collisions ran out */
     ew_md_free(w);
     return st;
 }
@@ -122,7 +124,7 @@ py_md_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
     ew_py_run_ctx ctx;
     ew_status st;
     int check;
-    double *rows, box = NAN, t0;
+    double *rows, box = NAN, t0, t_stop = NAN, t_end;
     size_t nt;
     (void)self;
 
@@ -149,6 +151,7 @@ py_md_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
     if (t_arr == NULL)
         return NULL;
     nt = (size_t)PyArray_DIM(t_arr, 0);
+    t_end = nt > 0 ? ((const double *)PyArray_DATA(t_arr))[nt - 1] : 0.0;
     rows = PyMem_Calloc(nt * MD_NCOL + 1, sizeof(double));
     if (rows == NULL) {
         Py_DECREF(t_arr);
@@ -161,14 +164,18 @@ py_md_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
     c.monitor_ctx = &ctx;
     c.monitor_work = 1u << 16;
     Py_BEGIN_ALLOW_THREADS
-    st = md_run_impl(&c, (const double *)PyArray_DATA(t_arr), nt, check, rows, &box);
+    st = md_run_impl(&c, (const double *)PyArray_DATA(t_arr), nt, check, rows, &box, &t_stop);
     Py_END_ALLOW_THREADS
     Py_DECREF(t_arr);
     if (st == EW_SUCCESS)
         res = md_result_impl(rows, nt, box, ew_py_monotonic() - t0);
-    else if (st == EW_EMAXITER)
-        PyErr_Format(PyExc_RuntimeError, "md_homogeneous: passed max_collisions = %zd "
-                     "(inelastic collapse? raise t_c)", maxc);
+    else if (st == EW_EMAXITER) {
+        char msg[200];           /* PyErr_Format has no %g */
+        snprintf(msg, sizeof msg, "md_homogeneous: max_collisions = %zd reached at t = "
+                 "%.6g of %.6g (inelastic collapse? raise t_c)", (size_t)maxc, t_stop,
+                 t_end);
+        PyErr_SetString(PyExc_RuntimeError, msg);
+    }
     else if (st == EW_EDOM)
         ew_py_raise_detail(st, "md_homogeneous", "the configuration is out of range "
                            "(for phi above the random addition limit: the FCC "
