@@ -33,6 +33,7 @@ from ._seeds import child_state, resolve_seed
 from ._validate import as_choice, as_count, as_real_array, as_real_scalar, check_memory
 from ._validate import check_range, output_times
 from .coefficients import KAPPA_SOLID_SPHERE, coefficients
+from .dense import g0 as _g0
 from .errors import ClosureWarning
 
 __all__ = ["md", "MDSolution", "md_homogeneous", "MDHomogeneous", "DEFAULT_PARTICLES",
@@ -207,8 +208,11 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
     equilibrate : int
         Elastic collisions per particle before t = 0.
     max_collisions : int, optional
-        RuntimeError beyond this many collisions (inelastic collapse
-        without the TC model never reaches the next output time).
+        RuntimeError (naming the time reached) beyond this many collisions:
+        inelastic collapse without the TC model never reaches the next
+        output time.  Default 20 times the collisions of the elastic gas at
+        the hottest T_tr its energy allows, T_tr0 (1 + theta0), up to t[-1],
+        plus 10^6: only a collapse reaches it.
     check_overlap : bool
         Measure the smallest pair distance at each output.
     progress : bool
@@ -235,8 +239,8 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
                 _LIMITS["solid_fraction_max"])
     n = _count(particles, "particles", *_LIMITS["particles"])
     eq = _count(equilibrate, "equilibrate", 0, _LIMITS["equilibrate_max"])
-    maxc = 0 if max_collisions is None else _count(max_collisions, "max_collisions",
-                                                    1, 2 ** 62)
+    maxc = None if max_collisions is None else _count(max_collisions, "max_collisions",
+                                                       1, 2 ** 62)
     t_c = as_real_scalar(t_c, "t_c")
     check_range(np.asarray(t_c), "t_c", 0.0, _LIMITS["t_c_max"])
     if theta0 is None:
@@ -246,6 +250,8 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
     theta0 = as_real_scalar(theta0, "theta0")
     check_range(np.asarray(theta0), "theta0", 0.0, _LIMITS["theta0_max"])
     tt = _check_times(np.arange(1.0, 21.0) if t is None else t)
+    if maxc is None:
+        maxc = _box_max_collisions(n, phi, theta0, float(tt[-1]))
     check_memory(_core.md_bytes(n, phi), f"particles={n}", memory=memory,
                  remedy="use fewer particles or a larger memory=")
     seed = resolve_seed(seed)
@@ -263,6 +269,17 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
     return _assemble(r, n, dict(e=e, beta=beta, kappa=kappa, solid_fraction=phi,
                                 particles=n, seed=seed, t_c=t_c, theta0=theta0,
                                 equilibrate=eq))
+
+
+def _box_max_collisions(n, phi, theta0, t_end):
+    """The default collision limit of the box: 20 times the collisions of
+    an elastic gas at the hottest T_tr its energy allows, T_tr0 (1 +
+    theta0), up to t_end (Enskog's rate 4 n g_0 sqrt(pi T) per sphere, half
+    of it per collision), plus 10^6.  A cooling gas makes fewer; only an
+    inelastic collapse reaches it."""
+    dens = 6.0 * phi / math.pi
+    rate = 4.0 * dens * float(_g0(phi)) * math.sqrt(math.pi * (1.0 + theta0))
+    return min(int(20 * 0.5 * n * rate * t_end) + 1_000_000, 2 ** 62)
 
 
 def _assemble(r, n, params) -> MDHomogeneous:
@@ -296,11 +313,22 @@ class MDSolution(ParticleSolution, format="expwave.MDSolution/1"):
     min_distance
         The smallest centre distance at each output over the replicas, in
         sigma (``check_overlap=True``; NaN otherwise).
+
+    :meth:`h_m` gives the escaping mass M^2/(2 E) at each output with its
+    standard error over replicas.
     """
 
     events: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     elastic: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     min_distance: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def h_m(self):
+        """(h_m, its standard error) at each output time: h_m = M^2/(2 E),
+        the mass that carries momentum M and kinetic energy E moving at one
+        speed (the solver's ``escaped_mass`` in the half space, (56)), from the replica
+        means of ``momentum`` and ``kinetic``, the error propagated from
+        their covariance over replicas (NaN for one replica)."""
+        return _h_m(self.samples)
 
     def events_per_second(self) -> float:
         s = float(np.sum(self.seconds))
@@ -319,6 +347,20 @@ class MDSolution(ParticleSolution, format="expwave.MDSolution/1"):
         run.elastic = z.get("elastic", (n,), "iuf")
         run.min_distance = z.get("min_distance", (n,))
         return run
+
+
+def _h_m(samples):
+    """h_m = <M>^2/(2 <E>) over replicas and its standard error (delta
+    method, from the covariance of M and E over replicas)."""
+    M = np.asarray(samples["momentum"], float)
+    E = np.asarray(samples["kinetic"], float)
+    mM, mE = M.mean(axis=0), E.mean(axis=0)
+    h = mM ** 2 / (2.0 * mE)
+    n = M.shape[0]
+    if n < 2:
+        return h, np.full_like(h, np.nan)
+    g = (mM / mE) * (M - mM) - (mM ** 2 / (2.0 * mE ** 2)) * (E - mE)
+    return h, np.sqrt(np.sum(g ** 2, axis=0) / ((n - 1) * n))
 
 
 def _md_geometry(tt, c, particles, width, column, layer, bottom):
@@ -370,8 +412,8 @@ def _check_half_space(tt, c, layer, mass):
 
 def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, particles=None,
        width=None, column=None, seed=None, replicas=1, threads=None, layer=None,
-       bottom="wall", progress=False, callback=None, equilibrate=None,
-       check_overlap=False, memory=None) -> MDSolution:
+       bottom="wall", progress=False, callback=None, equilibrate=None, t_c=DEFAULT_T_C,
+       max_collisions=None, check_overlap=False, memory=None) -> MDSolution:
     """Molecular dynamics of the expansion of a column of spheres into vacuum.
 
     N inelastic rough hard spheres (the closure's collision rule, exactly
@@ -429,6 +471,19 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
         Elastic collisions per particle before t = 0, in
         [0, ``MD_LIMITS['equilibrate_max']``] (default
         ``MD_DEFAULTS['equilibrate']``, 10).
+    t_c : float, keyword-only
+        TC model (Luding & McNamara 1998), in the units of (7) as ``t``: a
+        collision of a sphere whose previous one was less than t_c ago is
+        elastic and smooth, which rules out inelastic collapse.  0 (the
+        default) turns it off; in [0, ``MD_LIMITS['t_c_max']``].
+        ``docs/md.md`` gives the range over which the answer does not
+        depend on it.
+    max_collisions : int, keyword-only
+        RuntimeError (naming the time reached) once a replica has made
+        this many collisions; by default 20 times those of a uniform gas at
+        density 1 cooling by Haff's law, plus 10^6, as the DSMC's.  An
+        inelastic collapse (t_c too small for strong dissipation) makes
+        the collision rate diverge and ends here instead of hanging.
     check_overlap : bool, keyword-only
         Measure the smallest pair distance at each output
         (``min_distance``).
@@ -440,7 +495,8 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
     -------
     MDSolution
         A :class:`ParticleSolution` with ``events``, ``elastic`` and
-        ``min_distance``; ``params`` records particles, width and column.
+        ``min_distance``; ``params`` records particles, width and column,
+        t_c and the collision limit.
 
     Raises
     ------
@@ -466,6 +522,8 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
     _check_half_space(tt, c, layer, mass)
     eq = as_count(_DEFAULTS["equilibrate"] if equilibrate is None else equilibrate,
                   "equilibrate", 0, _LIMITS["equilibrate_max"])
+    t_c = as_real_scalar(t_c, "t_c")
+    check_range(np.asarray(t_c), "t_c", 0.0, _LIMITS["t_c_max"])
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     threads = _threads(threads)
@@ -477,13 +535,13 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
                         replicas * len(tt) * 3 * _core.dsmc_frame_bytes(n, _BIN),
                         f"particles={n}, replicas={replicas}, threads={threads}, "
                         f"{len(tt)} output times", memory)
-    maxc = _max_collisions(None, n, c, tt)
+    maxc = _max_collisions(max_collisions, n, c, tt)
     runner = _Runner(replicas, threads, float(tt[-1]), progress, callback, "expwave.md")
 
     def job(r, mon):
         return _core.md_column(
             e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), phi=phi, particles=n,
-            width=width, geometry=geom, T_tr0=1.0 / g, theta0=theta0, t_c=DEFAULT_T_C,
+            width=width, geometry=geom, T_tr0=1.0 / g, theta0=theta0, t_c=t_c,
             equilibrate=eq, seed=states[r], t=tt, bin_particles=_BIN,
             brute=False, check=1 if check_overlap else 0, max_collisions=maxc, monitor=mon,
             interval=0.1)
@@ -492,7 +550,7 @@ def md(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_fraction, partic
     params = dict(e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), gamma=g,
                   delta=float(c.delta), theta0=theta0, T_tr0=1.0 / g, particles=n,
                   width=width, solid_fraction=phi, bin_particles=_BIN, equilibrate=eq,
-                  seed=seed,
+                  t_c=t_c, max_collisions=maxc, seed=seed,
                   replicas=replicas, layer=None if layer is None else mass, column=mass,
                   bottom=bottom, weight=1.0 / width ** 2, bytes_per_particle=nbytes / n)
     return _md_assemble(runs, tt, c, params)

@@ -14,7 +14,10 @@ md_sync(ew_md_workspace *w, uint32_t i, double t)
 
 /* The collision of i and j at time t with the rule of ew_dsmc_collide;
    the TC model makes it elastic and smooth if either particle collided
-   less than t_c ago.  Adds r_ij . dv_i to the virial (r_ij = r_i - r_j). */
+   less than t_c ago (Luding & McNamara 1998: collapse needs an infinite
+   number of collisions in a finite time, so it cannot happen while
+   collisions closer than t_c conserve energy).  Adds r_ij . dv_i to the
+   virial (r_ij = r_i - r_j). */
 static void
 collide_impl(ew_md_workspace *w, uint32_t i, uint32_t j, double t)
 {
@@ -34,8 +37,7 @@ collide_impl(ew_md_workspace *w, uint32_t i, uint32_t j, double t)
     }
     if (w->equilibrating)
         rule = &w->elastic;
-    else if (w->c.t_c > 0.0
-             && (t - w->tlast[i] < w->c.t_c || t - w->tlast[j] < w->c.t_c)) {
+    else if (w->tc > 0.0 && (t - w->tlast[i] < w->tc || t - w->tlast[j] < w->tc)) {
         rule = &w->elastic;
         w->elastic_collisions++;
     }
@@ -67,15 +69,13 @@ cross_impl(ew_md_workspace *w, uint32_t i, int f, double t)
     uint32_t k[3], n[3];
     int d = f / 2;
     md_sync(w, i, t);
-    if (w->column && d == 0) {
-        md_cell_coords(w, w->p[i].cell, k);
-        if ((f & 1) ? k[0] + 1 == w->nx : k[0] == 0) {
-            ew_status st = md_grow(w, f & 1);
-            if (st != EW_SUCCESS)
-                return st;
-        }
-    }
     md_cell_coords(w, w->p[i].cell, k);
+    if (w->column && d == 0 && ((f & 1) ? k[0] + 1 == w->nx : k[0] == 0)) {
+        ew_status st = md_grow(w, f & 1);
+        if (st != EW_SUCCESS)
+            return st;
+        md_cell_coords(w, w->p[i].cell, k);     /* the grid has new layers */
+    }
     n[0] = w->nx;
     n[1] = n[2] = w->ny;
     if (f & 1) {
@@ -89,7 +89,7 @@ cross_impl(ew_md_workspace *w, uint32_t i, int f, double t)
     }
     md_cell_remove(w, i);
     md_cell_insert(w, i, (k[2] * w->ny + k[1]) * w->nx + k[0]);
-    md_predict_crossed(w, i, f, t);
+    md_predict_crossed(w, i, f, t, k);
     return EW_SUCCESS;
 }
 
