@@ -562,14 +562,7 @@ _CHECKS = dict(gravity=_check_gravity, dense=_check_dense, transport=_check_tran
 
 #: Findings of this soak that are not fixed yet: a failure matching one is
 #: listed as known (with the rule) instead of counting as a failure.
-KNOWN_NEW = [
-    ("dense", lambda p, f: (p["form"] == "torquato" and ew.SOLID_FRACTION_MAX - p["phi"] < 1e-5
-                            and f.startswith(("RuntimeError: dense_escape_speed",
-                                              "RuntimeError: dense_rarefaction"))),
-     "dense_escape_speed and dense_rarefaction with the Torquato g_0 raise RuntimeError "
-     "(QAGS: tolerance not reached, or the routine failed) for phi0 within about 1e-5 of "
-     "random close packing 0.64, where g_0 > 1e4; Carnahan-Starling is fine there"),
-]
+KNOWN_NEW: list = []
 
 
 def check_new(p: dict) -> dict:

@@ -84,7 +84,11 @@ def mp_escape(phi0, e, g, form, upper=None):
 
     pts = [0, 1]
     if form == "torquato" and upper > PHI_F:
-        pts = [0, (PHI_F / upper) ** (1 / m), 1]
+        # the peak of width ~ phi_c - upper at the upper end near the pole
+        wu, ks = PHI_C - upper, []
+        while PHI_C - wu * 10 ** (len(ks) + 1) > PHI_F:
+            ks.append(PHI_C - wu * 10 ** (len(ks) + 1))
+        pts = [0, (PHI_F / upper) ** (1 / m)] + [(p / upper) ** (1 / m) for p in ks[::-1]] + [1]
     return mp.quad(integrand, pts)
 
 
@@ -168,6 +172,31 @@ def test_escape_speed_against_mpmath(form):
             want = mp_escape(phi0, e, gamma, form)
             assert rel(v, want) < 1e-12, (phi0, v, want)
             assert 0 <= err < 1e-11 * v
+
+
+def test_escape_speed_and_fan_at_the_torquato_pole():
+    """Up to the largest double below phi_c = 0.64, where g_0 is 1e16: the
+    peak of the integrand at the initial state (width phi_c - phi0) is
+    integrated in v = ln((phi_c - phi)/(phi_c - phi0)) (docs/closure.md 9.5);
+    u + U_esc = int_0^rho c/rho drho inside the fan's layer near its head
+    (to the rounding of rho there, whose error c/rho amplifies)."""
+    e, gamma = 0.9, 5 / 3
+    with mp.workdps(20):
+        for phi0 in (float(np.nextafter(0.64, 0)),):
+            v, err = ew.dense_escape_speed(phi0, e, gamma, "torquato", return_error=True)
+            want = mp_escape(phi0, e, gamma, "torquato")
+            assert rel(v, want) < 1e-12, (phi0, v, want)
+            assert 0 <= err < 1e-11 * v
+        phi0 = 0.64 - 1e-8
+        U = ew.dense_escape_speed(phi0, e, gamma, "torquato")
+        head = float(ew.dense_eos(phi0, 1.0, e, gamma, "torquato").c)
+        xi = np.array([0.0, 0.3 * head, (1 - 1e-6) * head])
+        rho, u, P = ew.dense_rarefaction(xi, phi0, e, gamma, "torquato")
+        assert np.all(np.isfinite(P)) and np.all(np.diff(rho) > 0) and np.all(np.diff(u) > 0)
+        assert rho[1] * phi0 > PHI_F                   # two points above the kink
+        for r, w, x in zip(rho, u, xi):
+            want = mp_escape(phi0, e, gamma, "torquato", upper=r * phi0)
+            assert abs(w + U - want) < 1e-10 * U + 4 * max(x, 0) * 2.3e-16, (r, w + U, want)
 
 
 def test_coefficients_solid_fraction():

@@ -127,17 +127,16 @@ def test_new_paths_have_no_failures(new_records):
     assert failures == []
 
 
-def test_the_known_finding_near_random_close_packing():
+def test_the_dense_runs_near_random_close_packing():
     """Runs 28 and 78 of the dense family (Torquato's g_0 within 5e-8 of
-    phi = 0.64): the escape speed's quadrature fails with RuntimeError.
-    The soak lists them as a known finding (docs/hardening.md); this fails
-    once the quadrature is fixed, to retire the rule."""
+    phi = 0.64) raised RuntimeError from the escape speed's quadrature until
+    its peak at the pole was integrated in v (docs/closure.md 9.5): they
+    pass now, and checked their invariants."""
     for i in (28, 78):
         r = soak.check_new(soak.draw_new("dense", SEED, i))
-        assert r["failure"] is None and r["known"] is not None
-    with pytest.raises(RuntimeError, match="dense_escape_speed"):
-        soak.ew.dense_escape_speed(0.64 - 1e-7, 0.9, 5 / 3, "torquato")
-    assert soak.ew.dense_escape_speed(0.64 - 1e-7, 0.9, 5 / 3) > 0     # Carnahan-Starling
+        assert r["failure"] is None and r["known"] is None
+        assert math.isfinite(r["fan"]) and math.isfinite(r["isentrope"])
+    assert soak.ew.dense_escape_speed(0.64 - 1e-7, 0.9, 5 / 3, "torquato") > 0
 
 
 @pytest.mark.parametrize("family,name", [(f, n) for f in soak.FAMILIES

@@ -172,6 +172,8 @@ typedef struct {
     const ew_dense_gas *gas;
     double phi0, G0, p;            /* p = 2/(gamma - 1)                    */
     double s_f;                    /* s at phi = EW_PHI_FREEZING, or 2     */
+    double w0, v_f;                /* Torquato above phi_f: phi_c - phi0 and
+                                      v at phi_f, v = ln((phi_c - phi)/w0)  */
     double U_esc, xi;
     gsl_integration_workspace *w;
     int gsl_status;
@@ -188,6 +190,48 @@ sqrt_f_impl(double s, void *vp)
     return sqrt(exp(excess_impl(q->gas, G, q->G0)) * (1.0 + Km1));
 }
 
+/* Above phi_f of Torquato's g_0 the integrand of (D7) has a peak of
+   height ~ 1/w0 and width ~ w0 at s = 1 (w0 = phi_c - phi0, phi_c the
+   pole): sqrt(f) ~ (w0/w)^(a/2)/w in w = phi_c - phi, a = (gamma - 1) b
+   g_f (phi_c - phi_f).  In v = ln(w/w0) the integrand sqrt(f) ds/dv is
+   bounded and decays like exp(-a v/2), and w = w0 e^v, G - G0 =
+   -g_f (phi_c - phi_f) v and g_0 = g_f (phi_c - phi_f)/w are exact, so
+   the quadrature and the root in v resolve phi0 up to the largest double
+   below phi_c.  Here: s, sqrt(f) and phi at v. */
+static double
+pole_point_impl(const wave_params *q, double v, double *s, double *phi)
+{
+    const ew_dense_gas *gas = q->gas;
+    const double b = 2.0 * (1.0 + gas->e);
+    const double gw = g0_cs_impl(EW_PHI_FREEZING) * (EW_PHI_RCP - EW_PHI_FREEZING);
+    const double w = q->w0 * exp(v);
+    const double g = gw / w, dg = g / w;
+    const double y = b * (*phi = EW_PHI_RCP - w) * g;
+    const double dZ = b * (g + *phi * dg);
+    const double Km1 = (y + (gas->gamma - 1.0) * y * (2.0 + y) + *phi * dZ)
+                       / gas->gamma;
+    *s = pow(*phi / q->phi0, 1.0 / q->p);
+    return sqrt(exp(-(gas->gamma - 1.0) * b * gw * v) * (1.0 + Km1));
+}
+
+/* sqrt(f) ds/dv = sqrt(f) s w/(p phi) at v (ds/dphi = s/(p phi)). */
+static double
+pole_integrand_impl(double v, void *vp)
+{
+    const wave_params *q = vp;
+    double s, phi;
+    const double sf = pole_point_impl(q, v, &s, &phi);
+    return sf * s * (q->w0 * exp(v)) / (q->p * phi);
+}
+
+/* v at s >= s_f. */
+static double
+pole_v_impl(const wave_params *q, double s)
+{
+    const double w = EW_PHI_RCP - q->phi0 * pow(s, q->p);
+    return w > q->w0 ? log(w / q->w0) : 0.0;
+}
+
 static ew_status
 wave_init_impl(const ew_dense_gas *gas, double phi0, wave_params *q)
 {
@@ -200,6 +244,8 @@ wave_init_impl(const ew_dense_gas *gas, double phi0, wave_params *q)
     g0_all_impl(phi0, gas->g0_form, &g, &dg, &q->G0);
     q->s_f = (gas->g0_form == EW_G0_TORQUATO && phi0 > EW_PHI_FREEZING)
              ? pow(EW_PHI_FREEZING / phi0, 1.0 / q->p) : 2.0;
+    q->w0 = EW_PHI_RCP - phi0;     /* exact (Sterbenz) above phi_f */
+    q->v_f = log((EW_PHI_RCP - EW_PHI_FREEZING) / q->w0);
     q->gsl_status = GSL_SUCCESS;
     q->w = NULL;
     return EW_SUCCESS;
@@ -231,15 +277,41 @@ piece_impl(wave_params *q, double a, double b, double *abserr)
     return v;
 }
 
-/* int_a^1 sqrt(f) ds, split at the kink of Torquato's g_0. */
+/* int_{v_a}^{v_b} sqrt(f) (ds/dv) dv above Torquato's kink (v_a < v_b);
+   pieces shorter than EW_DENSE_SHORT as in piece_impl. */
+static double
+pole_piece_impl(wave_params *q, double a, double b, double *abserr)
+{
+    gsl_function F = {pole_integrand_impl, q};
+    double v = 0.0;
+    int s;
+    *abserr = 0.0;
+    if (!(b - a > EW_DENSE_SHORT)) {
+        const double m = 0.5 * (a + b), h = 0.5 * (b - a);
+        const double x = h * 0.77459666924148337704;        /* sqrt(3/5) */
+        return h * (5.0 * pole_integrand_impl(m - x, q)
+                    + 8.0 * pole_integrand_impl(m, q)
+                    + 5.0 * pole_integrand_impl(m + x, q)) / 9.0;
+    }
+    s = gsl_integration_qags(&F, a, b, 0.0, EW_DENSE_QUAD_EPSREL,
+                             EW_DENSE_QUAD_LIMIT, q->w, &v, abserr);
+    if (s != GSL_SUCCESS && q->gsl_status == GSL_SUCCESS)
+        q->gsl_status = s;
+    return v;
+}
+
+/* int_a^1 sqrt(f) ds, split at the kink of Torquato's g_0; above the kink
+   in v (pole_point_impl). */
 static double
 tail_integral_impl(wave_params *q, double a, double *abserr)
 {
     double v, e2 = 0.0;
-    if (a >= q->s_f || q->s_f >= 1.0)
+    if (q->s_f >= 1.0)
         return piece_impl(q, a, 1.0, abserr);
+    if (a >= q->s_f)
+        return pole_piece_impl(q, 0.0, pole_v_impl(q, a), abserr);
     v = piece_impl(q, a, q->s_f, abserr);
-    v += piece_impl(q, q->s_f, 1.0, &e2);
+    v += pole_piece_impl(q, 0.0, q->v_f, &e2);
     *abserr += e2;
     return v;
 }
@@ -299,6 +371,54 @@ state_at_impl(const wave_params *q, double s, double *rho, double *P)
     *P = r * s * s * exp(excess_impl(q->gas, G, q->G0)) * (1.0 + Zm1);
 }
 
+/* u + c - xi at v above Torquato's kink (D8). */
+static double
+pole_char_speed_impl(double v, void *vp)
+{
+    wave_params *q = vp;
+    double e, s, phi;
+    const double sf = pole_point_impl(q, v, &s, &phi);
+    const double u = -q->p * pole_piece_impl(q, 0.0, v, &e);
+    return u + s * sf - q->xi;
+}
+
+/* The fan's state at v (the root of pole_char_speed_impl): rho = phi/phi0,
+   P = rho (T/T_0) Z with T/T_0 = s^2 f/K (D4). */
+static void
+pole_state_impl(wave_params *q, double v, double *rho, double *u, double *P)
+{
+    const double b = 2.0 * (1.0 + q->gas->e);
+    const double gw = g0_cs_impl(EW_PHI_FREEZING) * (EW_PHI_RCP - EW_PHI_FREEZING);
+    double e, s, phi;
+    pole_point_impl(q, v, &s, &phi);
+    *u = v > 0.0 ? -q->p * pole_piece_impl(q, 0.0, v, &e) : 0.0;
+    *rho = phi / q->phi0;
+    *P = *rho * s * s * exp(-(q->gas->gamma - 1.0) * b * gw * v)
+         * (1.0 + b * phi * gw / (q->w0 * exp(v)));
+}
+
+/* Near Torquato's pole the part of the fan above the kink is a layer of
+   width ~ w0 in s: its root is found in v (pole_point_impl).  Returns 1
+   and the state if xi lies there, 0 if below (the root is in s). */
+static int
+pole_fan_impl(wave_params *q, double *rho, double *u, double *P,
+              ew_status *st)
+{
+    ew_bracket br;
+    double e, s, phi, c_plus, u_f;
+    if (q->s_f >= 1.0)
+        return 0;
+    c_plus = pole_point_impl(q, q->v_f, &s, &phi) * s;
+    u_f = -q->p * pole_piece_impl(q, 0.0, q->v_f, &e);
+    if (!(q->xi > u_f + c_plus))
+        return 0;
+    *st = ew_brent(pole_char_speed_impl, q, 0.0, q->v_f, 4.0 * DBL_EPSILON,
+                   EW_DENSE_ROOT_MAXITER, &br);
+    if (*st == EW_SUCCESS)
+        pole_state_impl(q, br.root, rho, u, P);
+    return 1;
+}
+
 ew_status
 ew_dense_rarefaction(const ew_dense_gas *gas, double phi0, double xi,
                      double *rho, double *u, double *P)
@@ -333,6 +453,14 @@ ew_dense_rarefaction(const ew_dense_gas *gas, double phi0, double xi,
     q.w = gsl_integration_workspace_alloc(EW_DENSE_QUAD_LIMIT);
     if (q.w == NULL)
         return EW_ENOMEM;
+    if (pole_fan_impl(&q, rho, u, P, &st)) {
+        if (st == EW_SUCCESS && q.gsl_status != GSL_SUCCESS) {
+            st = ew_from_gsl(q.gsl_status);
+            *rho = *u = *P = NAN;
+        }
+        gsl_integration_workspace_free(q.w);
+        return st;
+    }
     st = ew_brent(char_speed_impl, &q, 0.0, 1.0, 4.0 * DBL_EPSILON,
                   EW_DENSE_ROOT_MAXITER, &br);
     if (st == EW_SUCCESS && q.gsl_status != GSL_SUCCESS)
