@@ -369,6 +369,41 @@ ew_status ew_dense_escape_speed(const ew_dense_gas *gas, double phi0,
 ew_status ew_dense_rarefaction(const ew_dense_gas *gas, double phi0,
                                double xi, double *rho, double *u, double *P);
 
+/* The Riemann problem of the dense gas at delta = 0 in the solver's
+   Lagrangian units (solver/eos_riemann.c): states (rho in units of rho_0,
+   phi = phi0 rho; u; P in units of the dilute P_0) left and right of
+   h = 0; rho > 0, P > 0, phi0 rho < EW_SOLID_FRACTION_MAX, phi0 in
+   (0, EW_SOLID_FRACTION_MAX), else EW_EDOM.  The star state by the exact
+   Hugoniot and isentrope of (D2)-(D5); the waves' ends in xi = h/t
+   (wL[0], wR[0] the outer ones; equal for a shock).  EW_EDOM also when a
+   vacuum opens between the sides or a shock would compress beyond close
+   packing. */
+typedef struct {
+    double rho, u, P;
+} ew_dense_state;
+typedef struct {
+    ew_dense_gas gas;
+    double phi0;
+    ew_dense_state left, right;
+} ew_dense_tube;
+typedef struct {
+    double P, u, rhoL, rhoR;
+    double wL[2], wR[2];
+} ew_dense_tube_star;
+ew_status ew_dense_riemann_star(const ew_dense_tube *tube,
+                                ew_dense_tube_star *star);
+/* The exact solution at xi = h/t, given the star of the same tube. */
+ew_status ew_dense_riemann_sample(const ew_dense_tube *tube,
+                                  const ew_dense_tube_star *star, double xi,
+                                  double *rho, double *u, double *P);
+/* A test of the solver's scheme (order 2, MC limiter, acoustic Riemann
+   solver) on the tube: `cells` uniform cells of h in [-1, 1] to time t,
+   the cell values into rho, u, P (`cells` each).  EW_EDOM for cells odd
+   or outside [4, EW_SOLVER_MAX_CELLS], t not positive and finite, or waves
+   that would reach 0.9 of the ends by t; EW_ENONPHYS, EW_ENOMEM. */
+ew_status ew_dense_tube_run(const ew_dense_tube *tube, size_t cells,
+                            double t, double *rho, double *u, double *P);
+
 /* ------------------------------------------------------------------------ */
 /* The paper's analytic solution (csrc/analytic/).                          */
 /* ------------------------------------------------------------------------ */

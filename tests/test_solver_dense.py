@@ -177,3 +177,119 @@ def test_densest_long_run_and_the_upper_bound(beta):
     assert s.kinetic[-1] > float(T.E_inf) and s.momentum[-1] > float(T.M_inf)
     h_m = s.momentum[-1] ** 2 / (2.0 * s.kinetic[-1])
     assert h_m > float(T.h_m)
+
+
+# ---- the dense shock tube (solver/eos_riemann.c) ----------------------------
+
+def _tube(phi, rho_r=0.25, T_r=0.25):
+    """Sod-like: rho = 1, T = T_0 at rest for h < 0; rho_r, T_r for h > 0."""
+    Z = lambda p: float(expwave.dense_eos(p, 1.0, E, GAMMA).P)
+    return (1.0, 0.0, Z(phi)), (rho_r, 0.0, rho_r * T_r * Z(phi * rho_r))
+
+
+def _gauss_integral(f, a, b, pieces=64, order=12):
+    """int_a^b f over `pieces` equal pieces, Gauss-Legendre of `order`."""
+    x, w = np.polynomial.legendre.leggauss(order)
+    edges = np.linspace(a, b, pieces + 1)
+    m, hw = 0.5 * (edges[1:] + edges[:-1]), 0.5 * np.diff(edges)
+    pts = (m[:, None] + hw[:, None] * x[None, :]).ravel()
+    return np.sum(f(pts).reshape(pieces, order) * (hw[:, None] * w[None, :]), axis=0).sum()
+
+
+@pytest.mark.parametrize("phi", [0.05, 0.2, 0.4])
+def test_exact_riemann_conserves(phi):
+    """The exact solution at t = 1 on [-S, S] beyond its waves holds the
+    initial V, u and E = e + u^2/2 plus the fluxes through the ends
+    (V_t = u_h, u_t + p_h = 0, E_t + (p u)_h = 0, p = P/gamma): a check of
+    the Hugoniot, the isentrope, the shock speeds and the fan together.
+    Piecewise Gauss-Legendre between the waves' ends."""
+    left, right = _tube(phi)
+    _, _, _, star = _core.dense_riemann(left, right, phi, E, GAMMA, 0, [0.0])
+    S = 1.1 * max(-star["left_head"], star["right_head"])
+    cuts = sorted({-S, star["left_head"], star["left_tail"], 0.0,
+                   star["right_tail"], star["right_head"], S})
+
+    def dens(xi, k):
+        rho, u, P, _ = _core.dense_riemann(left, right, phi, E, GAMMA, 0, xi)
+        T = P / (rho * expwave.dense_eos(phi * rho, 1.0, E, GAMMA).P)
+        return (1.0 / rho, u, T / (GAMMA * (GAMMA - 1)) + 0.5 * u * u)[k]
+
+    def e_of(s):
+        rho, u, P = s
+        T = P / (rho * float(expwave.dense_eos(phi * rho, 1.0, E, GAMMA).P))
+        return T / (GAMMA * (GAMMA - 1)) + 0.5 * u * u
+
+    pL, pR = left[2] / GAMMA, right[2] / GAMMA
+    want = (S * (1 / left[0] + 1 / right[0]) + (right[1] - left[1]),
+            S * (left[1] + right[1]) - (pR - pL),
+            S * (e_of(left) + e_of(right)) - (pR * right[1] - pL * left[1]))
+    for k in range(3):
+        got = sum(_gauss_integral(lambda x: dens(x, k), a, b, pieces=8)
+                  for a, b in zip(cuts[:-1], cuts[1:]) if b > a)
+        assert got == pytest.approx(want[k], rel=1e-11, abs=1e-11), (k, got, want[k])
+    # a shock into the right state and a fan into the left one
+    assert star["right_head"] == star["right_tail"] and star["P"] > right[2]
+    assert star["left_head"] < star["left_tail"] < 0 and star["P"] < left[2]
+
+
+def test_exact_riemann_dilute_limit():
+    """phi0 -> 0: the ideal-gas star state (Toro, ch. 4) in p = P/gamma,
+    the sound speed of (7) c^2 = gamma p/rho, to O(phi0)."""
+    from scipy.optimize import brentq
+    left, right = (1.0, 0.0, 1.0), (0.125, 0.0, 0.1)
+    g = GAMMA
+
+    def f(p, rho, pk):
+        if p > pk:
+            A, B = 2 / ((g + 1) * rho), (g - 1) / (g + 1) * pk
+            return (p - pk) * math.sqrt(A / (p + B))
+        c = math.sqrt(g * pk / rho)
+        return 2 * c / (g - 1) * ((p / pk) ** ((g - 1) / (2 * g)) - 1)
+
+    pL, pR = left[2] / g, right[2] / g
+    p = brentq(lambda p: f(p, 1.0, pL) + f(p, 0.125, pR), 1e-8, 10, xtol=1e-15)
+    u = 0.5 * (-f(p, 1.0, pL) + f(p, 0.125, pR))
+    for phi in (1e-7, 1e-6):
+        _, _, _, star = _core.dense_riemann(left, right, phi, E, GAMMA, 0, [0.0])
+        assert star["P"] / g == pytest.approx(p, rel=20 * phi)
+        assert star["u"] == pytest.approx(u, rel=20 * phi)
+        assert abs(star["P"] / g - p) > 1e-3 * phi * p    # the dense gas, not the dilute
+
+
+@pytest.mark.parametrize("phi", [0.05, 0.2, 0.4])
+def test_shock_tube_first_order(phi):
+    """The solver's scheme (solver/eos_riemann.c, ew_dense_tube_run) against
+    the exact solution at the cell centres, t = 0.8 / the fastest wave:
+    L1 of rho first order (the shock and the contact), fitted over 100-800
+    cells (docs/solver.md: 0.96-1.01)."""
+    left, right = _tube(phi)
+    _, _, _, star = _core.dense_riemann(left, right, phi, E, GAMMA, 0, [0.0])
+    t = 0.8 / max(-star["left_head"], star["right_head"])
+    N = np.array([100, 200, 400, 800])
+    err = []
+    for n in N:
+        rho, u, P = _core.dense_tube_run(left, right, phi, E, GAMMA, 0, (int(n), t))
+        h = (np.arange(n) + 0.5) * 2.0 / n - 1.0
+        ex = _core.dense_riemann(left, right, phi, E, GAMMA, 0, h / t)
+        err.append(np.sum(np.abs(rho - ex[0])) * 2.0 / n)
+        # mass, momentum and energy leave only through the ends (exactly)
+        assert np.sum(1 / rho) * 2.0 / n == pytest.approx(
+            1 / left[0] + 1 / right[0] + t * (right[1] - left[1]), rel=1e-12)
+    order = -np.polyfit(np.log(N), np.log(err), 1)[0]
+    assert 0.85 < order < 1.2, (phi, err, order)
+    assert err[-1] < 1.2e-3
+
+
+def test_shock_tube_bad_input():
+    left, right = _tube(0.2)
+    with pytest.raises(ValueError, match="dense_tube_run"):
+        _core.dense_tube_run(left, right, 0.2, E, GAMMA, 0, (100, 10.0))   # waves reach the ends
+    with pytest.raises(ValueError, match="cells"):
+        _core.dense_tube_run(left, right, 0.2, E, GAMMA, 0, (2, 0.1))
+    for bad in ((1.0, 0.0, -1.0), (3.5, 0.0, 1.0), (math.nan, 0.0, 1.0), (1.0, math.inf, 1.0)):
+        with pytest.raises(ValueError, match=r"dense_riemann: phi0 must be in \(0, 0.64\)"):
+            _core.dense_riemann(bad, right, 0.2, E, GAMMA, 0, [0.0])
+    with pytest.raises(ValueError, match="dense_riemann"):      # vacuum opens
+        _core.dense_riemann((1.0, -20.0, 1.0), (1.0, 20.0, 1.0), 0.2, E, GAMMA, 0, [0.0])
+    with pytest.raises(ValueError, match="dense_riemann"):
+        _core.dense_riemann(left, right, 0.0, E, GAMMA, 0, [0.0])

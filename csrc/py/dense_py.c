@@ -13,6 +13,9 @@
  * "raise") a ValueError naming the argument and its domain.  The last two
  * return a status; the Python layer validates and raises before and after.
  * Constants: SOLID_FRACTION_MAX, PHI_RCP, PHI_FREEZING, G0_FORMS.
+ * Functions of the shock tube (solver/eos_riemann.c): dense_riemann (the
+ * exact solution) and dense_tube_run (the solver's scheme on it, a test
+ * entry point).
  */
 #include "py/ew_py.h"
 
@@ -248,6 +251,123 @@ add_constants_impl(PyObject *m)
                                   PyFloat_FromDouble(EW_PHI_FREEZING)) < 0) ? -1 : 0;
 }
 
+/* ---- the dense shock tube (solver/eos_riemann.c) ------------------------ */
+
+#define TUBE_DOMAIN "phi0 must be in (0, 0.64), each state (rho, u, P) have " \
+    "rho > 0 with phi0 rho < 0.64, P > 0 and u finite, e in (0, 1], gamma in " \
+    "(1, 5/3], and no vacuum may open between the states"
+
+/* The tube from (left, right, phi0, e, gamma, form), each state a
+   (rho, u, P) tuple; 0, or -1 with an exception. */
+static int
+tube_of_impl(PyObject *args, ew_dense_tube *tube, PyObject **rest)
+{
+    int form;
+    if (!PyArg_ParseTuple(args, "(ddd)(ddd)dddiO", &tube->left.rho,
+                          &tube->left.u, &tube->left.P, &tube->right.rho,
+                          &tube->right.u, &tube->right.P, &tube->phi0,
+                          &tube->gas.e, &tube->gas.gamma, &form, rest))
+        return -1;
+    tube->gas.g0_form = (ew_g0_form)form;
+    return 0;
+}
+
+/* dense_riemann(left, right, phi0, e, gamma, form, xi) -> (rho, u, P, star):
+   the exact solution at the float64 array xi = h/t; star a dict. */
+static PyObject *
+py_dense_riemann(PyObject *self, PyObject *args)
+{
+    ew_dense_tube tube;
+    ew_dense_tube_star s;
+    PyObject *xo, *out[3] = {NULL, NULL, NULL}, *star;
+    PyArrayObject *x;
+    npy_intp n, i, k;
+    ew_status st;
+    (void)self;
+    if (tube_of_impl(args, &tube, &xo) < 0)
+        return NULL;
+    st = ew_dense_riemann_star(&tube, &s);
+    if (st == EW_EDOM)
+        return ew_py_raise_detail(st, "dense_riemann", TUBE_DOMAIN);
+    if (st != EW_SUCCESS)
+        return ew_py_raise(st, "dense_riemann");
+    x = (PyArrayObject *)PyArray_FROMANY(xo, NPY_DOUBLE, 1, 1, NPY_ARRAY_CARRAY_RO);
+    if (x == NULL)
+        return NULL;
+    n = PyArray_SIZE(x);
+    for (k = 0; k < 3; k++)
+        if ((out[k] = PyArray_SimpleNew(1, &n, NPY_DOUBLE)) == NULL)
+            goto fail;
+    for (i = 0; i < n && st == EW_SUCCESS; i++)
+        st = ew_dense_riemann_sample(&tube, &s, ((const double *)PyArray_DATA(x))[i],
+                                     (double *)PyArray_DATA((PyArrayObject *)out[0]) + i,
+                                     (double *)PyArray_DATA((PyArrayObject *)out[1]) + i,
+                                     (double *)PyArray_DATA((PyArrayObject *)out[2]) + i);
+    if (st != EW_SUCCESS) {
+        ew_py_raise(st, "dense_riemann");
+        goto fail;
+    }
+    star = Py_BuildValue("{sdsdsdsdsdsdsdsd}", "P", s.P, "u", s.u, "rhoL", s.rhoL,
+                         "rhoR", s.rhoR, "left_head", s.wL[0], "left_tail", s.wL[1],
+                         "right_head", s.wR[0], "right_tail", s.wR[1]);
+    Py_DECREF(x);
+    if (star == NULL)
+        goto fail0;
+    return Py_BuildValue("NNNN", out[0], out[1], out[2], star);
+fail:
+    Py_DECREF(x);
+fail0:
+    for (k = 0; k < 3; k++)
+        Py_XDECREF(out[k]);
+    return NULL;
+}
+
+/* dense_tube_run(left, right, phi0, e, gamma, form, (cells, t)) -> (rho, u, P) */
+static PyObject *
+py_dense_tube_run(PyObject *self, PyObject *args)
+{
+    ew_dense_tube tube;
+    PyObject *ct, *r;
+    Py_ssize_t cells;
+    double t, *buf;
+    ew_status st;
+    (void)self;
+    if (tube_of_impl(args, &tube, &ct) < 0)
+        return NULL;
+    if (!PyArg_ParseTuple(ct, "nd", &cells, &t))
+        return NULL;
+    if (cells < 4 || (size_t)cells > EW_SOLVER_MAX_CELLS || cells % 2 != 0)
+        return ew_py_raise_detail(EW_EDOM, "dense_tube_run",
+                                  "cells must be even and in [4, 1e7]");
+    buf = PyMem_Malloc(3 * (size_t)cells * sizeof(double));
+    if (buf == NULL)
+        return PyErr_NoMemory();
+    Py_BEGIN_ALLOW_THREADS
+    st = ew_dense_tube_run(&tube, (size_t)cells, t, buf, buf + cells, buf + 2 * cells);
+    Py_END_ALLOW_THREADS
+    if (st != EW_SUCCESS) {
+        PyMem_Free(buf);
+        return st == EW_EDOM ? ew_py_raise_detail(st, "dense_tube_run", TUBE_DOMAIN
+                                   " (or the waves reach 0.9 of h in [-1, 1] by t)")
+                             : ew_py_raise(st, "dense_tube_run");
+    }
+    r = Py_BuildValue("NNN", ew_py_copy_array(buf, (size_t)cells),
+                      ew_py_copy_array(buf + cells, (size_t)cells),
+                      ew_py_copy_array(buf + 2 * cells, (size_t)cells));
+    PyMem_Free(buf);
+    return r;
+}
+
+static PyMethodDef dense_methods[] = {
+    {"dense_riemann", py_dense_riemann, METH_VARARGS,
+     "dense_riemann(left, right, phi0, e, gamma, form, xi) -> (rho, u, P, star): "
+     "the exact Riemann problem of the dense gas at delta = 0 in the mass "
+     "coordinate, states (rho, u, P), xi = h/t"},
+    {"dense_tube_run", py_dense_tube_run, METH_VARARGS,
+     "dense_tube_run(left, right, phi0, e, gamma, form, (cells, t)) -> (rho, u, P): "
+     "the solver's scheme on the tube h in [-1, 1] (a test entry point)"},
+    {NULL, NULL, 0, NULL}};
+
 int
 ew_py_add_dense(PyObject *m)
 {
@@ -274,7 +394,8 @@ ew_py_add_dense(PyObject *m)
             "status)") < 0
         || ew_py_add_ufunc(m, "dense_rarefaction", rarefaction_loop, 5, 4, Trf,
             "dense_rarefaction(xi, phi0, e, gamma, form) -> (rho, u, P, "
-            "status)") < 0)
+            "status)") < 0
+        || ew_py_add_methods(m, dense_methods) < 0)
         return -1;
     return add_constants_impl(m);
 }

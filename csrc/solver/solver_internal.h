@@ -14,6 +14,8 @@
  *                  active region
  *   eos.c          the dense (Enskog) gas: its equation of state, sink and
  *                  Riemann solvers, used where params.dense is set
+ *   eos_riemann.c  the dense gas's exact Riemann problem, and a shock
+ *                  tube run with the kernels above (a test entry point)
  *   driver.c       step size, Strang step, advance, run, frames
  *   gravity.c      gravity: checks, hydrostatic states, the hydrostatic
  *                  face pressures, the top, the potential energy

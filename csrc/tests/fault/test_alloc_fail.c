@@ -155,6 +155,25 @@ run_dense_rarefaction(void *ctx, ew_status *st)
                                : (isnan(rho) && isnan(u) && isnan(P));
 }
 
+/* the dense shock tube (solver/eos_riemann.c): a fan into the left
+   state, a shock into the right one */
+static int
+run_dense_tube(void *ctx, ew_status *st)
+{
+    const ew_dense_tube tube = {{0.9, 5.0 / 3.0, EW_G0_CARNAHAN_STARLING}, 0.2,
+                                {1.0, 0.0, 2.3359375}, {0.25, 0.0, 0.076}};
+    double rho[8], u[8], P[8];
+    ew_dense_tube_star s;
+    if (ctx == NULL) {
+        *st = ew_dense_riemann_star(&tube, &s);
+        return (*st == EW_SUCCESS) ? (s.P > 0.076 && s.P < 2.3359375 && s.u > 0.0)
+                                   : (isnan(s.P) && isnan(s.u) && isnan(s.wL[0]));
+    }
+    *st = ew_dense_tube_run(&tube, 8, 0.1, rho, u, P);
+    return (*st == EW_SUCCESS) ? (rho[0] == 1.0 && rho[7] == 0.25 && P[3] > 0.0)
+                               : (isnan(rho[0]) && isnan(u[7]) && isnan(P[3]));
+}
+
 /* The pointwise kernels take no memory: a run with the first allocation
    armed must make none. */
 static int
@@ -574,6 +593,8 @@ main(void)
         {"ew_composite_momentum", run_composite, (void *)&momentum, NULL, NULL},
         {"ew_dense_escape_speed", run_dense_escape, NULL, NULL, NULL},
         {"ew_dense_rarefaction", run_dense_rarefaction, NULL, NULL, NULL},
+        {"ew_dense_riemann_star", run_dense_tube, NULL, NULL, NULL},
+        {"ew_dense_tube_run", run_dense_tube, (void *)&energy, NULL, NULL},
         {"ew_solver_alloc", run_solver_alloc, &sc1, NULL, NULL},
         {"ew_solver_advance", run_solver_advance, &sc0, solver_setup, solver_teardown},
         {"ew_solver_run", run_solver_run, &sc1, solver_setup, solver_teardown},
