@@ -730,8 +730,9 @@ typedef struct {
        unused).  With phi0 > 0 the pressure is the Enskog P = rho T Z(phi)
        of closure/dense.c (D2), phi = phi0 rho, in units of the dilute P_0
        (so P = Z(phi0) initially), the sink g_0(phi) times that of (8c)
-       (D6), and the vacuum front moves at U_esc(phi0) (D7); layer and t0
-       must be 0. */
+       (D6), and the vacuum front moves at U_esc(phi0) (D7); t0 and
+       gravity must be 0 (a finite layer's wall and vacuum bottom take the
+       dense gas's, solver/eos.c). */
     double solid_fraction;
     double restitution;    /* e in (0, 1], which Z needs                     */
     ew_g0_form g0_form;

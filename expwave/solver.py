@@ -769,10 +769,11 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         Z(phi0) and the head moves at the dense sound speed c(phi0)
         (``info["sound_speed"]``; ``info["escape_speed"]`` is the front's
         speed U_esc(phi0), ``info["pressure0"]`` Z(phi0)).  The half space
-        from the discontinuity only (no ``layer``, ``t0`` = 0): finite
-        layers, and so gravity, are dilute for now; there ``rho_max`` times
-        the layer's solid fraction reaching 0.64 marks where spheres could
-        not pack.  Output times whose largest density reaches random close
+        or a finite ``layer`` (its wall and vacuum bottom with the dense
+        gas's), from the discontinuity (``t0`` = 0) and without gravity
+        (gravity is dilute for now; there ``rho_max`` times the layer's
+        solid fraction reaching 0.64 marks where spheres could not pack).
+        Output times whose largest density reaches random close
         packing (rho phi0 >= 0.64) are listed in ``info["close_packed"]``
         with a :class:`DensityWarning`.
     e : float, optional, keyword-only
@@ -1195,12 +1196,12 @@ def _dense_arguments(solid_fraction, e, from_c, g0_form, o: _Options) -> _Option
         raise TypeError("simulate: the dense gas (solid_fraction > 0) needs the "
                         "restitution e: pass a Coefficients or e=")
     rest = e_c if e is None else as_real(e, "e", 0.0, 1.0, lo_open=True)
-    if o.layer > 0:
-        raise ValueError("layer: the dense gas (solid_fraction > 0) is solved for the "
-                         "half space only (layer=None)")
     if o.t0 != 0.0:
         raise ValueError("t0 must be 0 for the dense gas (solid_fraction > 0): the "
                          "start from (13) is the dilute gas's")
+    if o.gravity != 0.0:
+        raise ValueError("gravity must be 0 for the dense gas (solid_fraction > 0): its "
+                         "hydrostatic states and floor are the dilute gas's")
     grading = DENSE_GRADING if o.grading == GRADING else o.grading
     return replace(o, solid_fraction=phi, restitution=rest, g0_form=g0_form,
                    grading=grading)

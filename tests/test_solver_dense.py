@@ -124,8 +124,8 @@ def test_bad_combinations():
         expwave.simulate(GAMMA, 0.0, [1.0], solid_fraction=0.1, e=1.5)
     with pytest.raises(TypeError, match="not both"):
         expwave.simulate(c, [1.0], solid_fraction=0.1, e=0.8)
-    with pytest.raises(ValueError, match="layer"):
-        expwave.simulate(c, [1.0], solid_fraction=0.1, layer=5.0)
+    with pytest.raises(ValueError, match="gravity must be 0 for the dense gas"):
+        expwave.simulate(c, [1.0], solid_fraction=0.1, layer=5.0, gravity=0.1)
     with pytest.raises(ValueError, match="t0"):
         expwave.simulate(c, [1.0], solid_fraction=0.1, t0=0.5)
     with pytest.raises(ValueError, match="g0_form"):
@@ -148,7 +148,8 @@ def test_core_refuses_what_python_refuses():
     assert _core.solver_check(**kw, solid_fraction=0.64) == "solid_fraction"
     assert _core.solver_check(**kw, solid_fraction=-1e-3) == "solid_fraction"
     assert _core.solver_check(**kw, solid_fraction=0.1, restitution=0.0) == "restitution"
-    assert _core.solver_check(**kw, solid_fraction=0.1, layer=2.0) == "layer"
+    assert _core.solver_check(**kw, solid_fraction=0.1, layer=2.0) is None
+    assert _core.solver_check(**kw, solid_fraction=0.1, layer=2.0, gravity=0.1) == "gravity"
     assert _core.solver_check(**kw, solid_fraction=0.1, g0_form=7) == "g0_form"
     assert _core.solver_check(**kw, solid_fraction=0.1) is None
 
@@ -293,3 +294,64 @@ def test_shock_tube_bad_input():
         _core.dense_riemann((1.0, -20.0, 1.0), (1.0, 20.0, 1.0), 0.2, E, GAMMA, 0, [0.0])
     with pytest.raises(ValueError, match="dense_riemann"):
         _core.dense_riemann(left, right, 0.0, E, GAMMA, 0, [0.0])
+
+
+# ---- dense finite layers ------------------------------------------------------
+
+@pytest.mark.parametrize("bottom", ["wall", "vacuum"])
+@pytest.mark.parametrize("phi,delta", [(0.05, 0.0), (0.4, 0.0), (0.4, 0.5)])
+def test_dense_layer_budgets(phi, delta, bottom):
+    """A layer of mass 2: the energy budget closes to round-off (before and
+    after the head reaches the bottom), the undisturbed internal energy is
+    swept in whole, and with a wall -int u dh is its impulse (8a)."""
+    t = [0.5, 3.0, 20.0]
+    s = expwave.simulate(GAMMA, delta, t, cells=100, solid_fraction=phi, e=E, layer=2.0,
+                         bottom=bottom, progress=False)
+    for k in range(len(t)):
+        assert abs(s.residual[k] - s.vacuum_fix[k] - s.entropy_fix[k]) < 1e-13
+        if bottom == "wall":
+            assert -np.sum(s.u[k] * s.dh[k]) == pytest.approx(s.wall_impulse[k], rel=1e-12)
+    if delta == 0.0:
+        assert s.swept[-1] == pytest.approx(2.0 / (GAMMA * (GAMMA - 1)), rel=1e-14)
+        total = s.kinetic[-1] + s.internal[-1]
+        assert total == pytest.approx(s.swept[-1] - s.vacuum_fix[-1] - s.entropy_fix[-1],
+                                      rel=1e-13)
+    assert np.all(s.rho[-1] * phi < expwave.SOLID_FRACTION_MAX)
+
+
+def test_dense_vacuum_bottom_directly():
+    """The direct vacuum bottom of solver/boundary.c with the dense escape
+    speed converges to the mirrored free layer (a wall at L/2) at first order,
+    as for the dilute gas (tests/test_layers.py): at phi0 = 0.4, delta = 0,
+    measured 0.030, 0.016, 0.0079 at 50, 100, 200 cells per half."""
+    from dataclasses import replace
+    from expwave import solver as S
+    diffs = []
+    for N in (50, 100, 200):
+        o = S._parse_options(GAMMA, 0.0, [1.0, 4.0], N, 2, "graded", None, 0.0, "mc",
+                             "acoustic", S.GRADING, S._DEFAULTS["buffer"], 0, S.DUAL_ENERGY)
+        o = S._layer_arguments(2.0, "vacuum", o)
+        o = S._dense_arguments(0.4, E, (None, None), "carnahan-starling", o)
+        m = S._simulate_options(o, False, None)
+        d = S._simulate_options(replace(o, mirror=False, cells=2 * N), False, None)
+        for k in range(2):
+            assert abs(np.sum(d.u[k] * d.dh[k])) < 1e-14          # net momentum 0
+            assert abs(d.residual[k] - d.vacuum_fix[k] - d.entropy_fix[k]) < 1e-13
+        diffs.append(np.max(np.abs(d.kinetic / m.kinetic - 1)))
+    assert diffs[-1] < 0.01
+    assert np.all(np.log2(np.array(diffs[:-1]) / np.array(diffs[1:])) > 0.8), diffs
+
+
+def test_dense_layer_before_the_bottom_is_the_half_space():
+    """Until the head (speed c(phi0)) reaches h = L, a layer is the half space:
+    its kinetic energy at delta = 0 agrees with the half space's to the
+    discretisation error, and so does the exact rarefaction's L1 distance."""
+    phi = 0.2
+    c0 = float(expwave.dense_eos(phi, 1.0, E, GAMMA).c)
+    t = 0.8 * 4.0 / c0
+    lay = expwave.simulate(GAMMA, 0.0, [t], cells=200, solid_fraction=phi, e=E, layer=4.0,
+                           progress=False)
+    half = _run(phi, 200, t=t)
+    assert lay.kinetic[0] == pytest.approx(half.kinetic[0], rel=2e-3)
+    l1, _ = _l1_u(lay, t)
+    assert l1 < 2 * _l1_u(half, t)[0] + 1e-4

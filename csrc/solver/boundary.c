@@ -140,11 +140,13 @@ ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
         const double rl = s->rL[n], ul = s->uL[n], Pl = s->PL[n];
         const double al = sqrt(Pl / rl);
         if (p->bottom == EW_BOTTOM_VACUUM) {
-            s->us[n] = ul + p->esc * al;
+            s->us[n] = ul + (p->dense ? ew_sv_eos_escape(p, rl, Pl) : p->esc * al);
             s->ps[n] = 0.0;
         } else {
             double Ps;
-            if (ul < 0.0) {
+            if (p->dense) {        /* solver/eos.c */
+                Ps = ew_sv_eos_wall_pressure(p, rl, ul, Pl, s->cL[n]);
+            } else if (ul < 0.0) {
                 const double b = 1.0 + 0.5 * p->gm1 * ul / al;
                 Ps = (b > 0.0) ? Pl * pow(b, 2.0 * p->gamma / p->gm1) : 0.0;
             } else {

@@ -157,6 +157,26 @@ ew_sv_eos_entropy_e(const ew_sv_params *p, double S, double V)
     return S * pow(V, -p->gm1) * exp(p->gm1 * 2.0 * (1.0 + p->gas.e) * G);
 }
 
+/* The pressure at a reflecting wall (the bottom of a finite layer) from
+   the face state (rho, u, P, C) of the cell next to it, as the symmetric
+   Riemann problem u* = 0: a compression (u > 0, toward the wall) takes the
+   acoustic P + gamma C u; a rarefaction the local polytrope of exponent
+   Gamma = gamma K/Z at rho, P (1 + (Gamma - 1) u/(2 a))^(2 Gamma/(Gamma - 1)),
+   a^2 = Gamma P/(gamma rho) (0 past its vacuum).  With Z = K = 1 it is the
+   dilute wall of boundary.c. */
+double
+ew_sv_eos_wall_pressure(const ew_sv_params *p, double rho, double u, double P,
+                        double C)
+{
+    double Gm, a, b;
+    if (u >= 0.0)
+        return P + p->gamma * C * u;
+    Gm = exponent_impl(p, rho);
+    a = sqrt(Gm * P / (p->gamma * rho));
+    b = 1.0 + 0.5 * (Gm - 1.0) * u / a;
+    return b > 0.0 ? P * pow(b, 2.0 * Gm / (Gm - 1.0)) : 0.0;
+}
+
 /* 8-point Gauss-Legendre on [0, 1]: nodes and weights. */
 static const double gl_x[8] = {
     0.01985507175123188, 0.10166676129318664, 0.23723379504183550,

@@ -274,6 +274,10 @@ void ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double e,
 /* The escape speed int_0^rho (c/rho') drho' along the isentrope through
    (rho, P) (D7 for any state; 8-point Gauss-Legendre in s). */
 double ew_sv_eos_escape(const ew_sv_params *p, double rho, double P);
+/* The wall pressure of a finite layer's bottom from the face state next
+   to it (boundary.c; the symmetric Riemann problem, local polytrope). */
+double ew_sv_eos_wall_pressure(const ew_sv_params *p, double rho, double u,
+                               double P, double C);
 /* The sink, the flux pressure and the CFL maximum of source.c and
    update.c for the dense gas, whose sink rate is delta g_0 rho T^(1/2)
    = delta C g_0/sqrt(K). */

@@ -123,8 +123,8 @@ layer_fits_impl(const ew_solver_config *c, double t_last)
 }
 
 /* The dense gas (solver/eos.c): phi0 in [0, EW_SOLID_FRACTION_MAX); for
-   phi0 > 0 a restitution in (0, 1], a known g_0, and the half space
-   started from the discontinuity. */
+   phi0 > 0 a restitution in (0, 1], a known g_0, the start from the
+   discontinuity and no gravity (half space or finite layer). */
 static void
 validate_dense_impl(const ew_solver_config *c, const char **field)
 {
@@ -137,10 +137,10 @@ validate_dense_impl(const ew_solver_config *c, const char **field)
         *field = "restitution";
     else if ((unsigned)c->g0_form >= EW_G0_COUNT)
         *field = "g0_form";
-    else if (c->layer != 0.0)
-        *field = "layer";
     else if (c->t0 != 0.0)
         *field = "t0";
+    else if (c->gravity != 0.0)
+        *field = "gravity";
 }
 
 /* Physics (comparisons are false for NaN). */
