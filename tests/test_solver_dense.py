@@ -355,3 +355,30 @@ def test_dense_layer_before_the_bottom_is_the_half_space():
     assert lay.kinetic[0] == pytest.approx(half.kinetic[0], rel=2e-3)
     l1, _ = _l1_u(lay, t)
     assert l1 < 2 * _l1_u(half, t)[0] + 1e-4
+
+
+# ---- the answer to the "upper bound" claim (expwave/report/dense.py) -----------
+
+def test_dense_terminal_and_its_figure(tmp_path):
+    """dense_terminal at 60 cells: M_inf is the exact Z/(gamma delta g_0)
+    (docs/solver.md), h_m = M^2/(2E), the errors cover the difference from
+    the 200-cell value of the table, and all three exceed the dilute ones
+    (the claim fails at equal initial density and temperature); the
+    figure draws the rows with labelled axes."""
+    pytest.importorskip("matplotlib")
+    from expwave.report import dense as D
+    c = expwave.coefficients(E)
+    rows = [D.dense_terminal(E, -1.0, phi, cells=60) for phi in (0.0, 0.2)]
+    Z, g = float(expwave.dense_eos(0.2, 1.0, E, c.gamma).P), float(expwave.g0(0.2))
+    assert rows[1]["M_inf"] == pytest.approx(Z / (c.gamma * c.delta * g), rel=1e-6)
+    assert rows[0]["M_inf"] == pytest.approx(1 / (c.gamma * c.delta), rel=1e-6)
+    for r in rows:
+        assert r["h_m"] == pytest.approx(r["M_inf"] ** 2 / (2 * r["E_inf"]), rel=1e-15)
+        assert 0 < r["E_err"] < 1e-2 * r["E_inf"] and r["h_m_err"] > 0
+    assert abs(rows[1]["E_inf"] - 1.754429) < 2 * rows[1]["E_err"] + 3e-4   # the table's 200 cells
+    assert all(rows[1][k] > rows[0][k] for k in ("E_inf", "M_inf", "h_m"))
+    assert "| 0.9, -1 | 0.2 |" in D.format_table(rows)
+    fig, _ = D.upper_bound_figure(str(tmp_path / "dense.png"), rows)
+    axes = fig.axes
+    assert len(axes) == 3 and all(a.get_xlabel() and a.get_ylabel() for a in axes)
+    assert (tmp_path / "dense.png").stat().st_size > 10000

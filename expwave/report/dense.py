@@ -1,0 +1,152 @@
+"""The dense gas's answer to the paper's "upper bound" claim.
+
+The paper's section 5 claims that the dilute values of the escaping energy,
+momentum and mass "serve as upper bounds" for denser gases.
+:func:`dense_terminal` runs the dense model (``simulate(c, t,
+solid_fraction=phi0)``, docs/solver.md, "The dense gas") to
+tau' = 1 + delta g_0(phi0) t = :data:`TAU_END` with outputs a decade apart,
+and extrapolates the last decade as the solver's terminal mode does
+(:func:`expwave.solver.terminal_remainder`). The kinetic energy falls like
+tau'^-(gamma - 1) and the momentum's increments like tau'^-1, so the rates
+per decade are (gamma - 1) ln 10 and ln 10. h_m = M_inf^2/(2 E_inf), in
+monolayers (units of h). The units are those of (7) with the dilute a_0,
+at the same initial density and temperature. phi0 = 0 is the dilute solver
+on the dense gas's mesh grading (:data:`expwave.solver.DENSE_GRADING`), so
+the column compares like with like.
+
+Errors: each quantity at N cells, with the difference from the run at N/2
+(the solver converges at order 1.7-1.8 here, so the difference bounds the
+error of the N run), plus the remainder still to come after the last output
+for E_inf and M_inf; the error of h_m follows to first order.
+:func:`upper_bound_figure` draws the three against phi0 for each closure,
+with the dilute values as horizontal lines. ``python -m
+expwave.report.dense`` prints the table (``benchmarks/dense_table.py``
+times it).
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import warnings
+from typing import Optional, Sequence
+
+import numpy as np
+
+from ..coefficients import coefficients
+from ..dense import g0
+from ..errors import DensityWarning
+from ..solver import DENSE_GRADING, simulate, terminal_remainder
+from . import style
+
+__all__ = ["dense_terminal", "dense_table", "format_table", "upper_bound_figure",
+           "PHIS", "CLOSURES", "TAU_END"]
+
+#: The solid fractions and closures (e, beta) of the table.
+PHIS = (0.0, 0.05, 0.1, 0.2, 0.3, 0.4)
+CLOSURES = ((0.9, -1.0), (0.9, 0.5))
+#: tau' = 1 + delta g_0(phi0) t of the last output (one decade after the first).
+TAU_END = 1e8
+CELLS = 200
+
+
+def _run(c, phi: float, cells: int):
+    dd = c.delta * (float(g0(phi)) if phi > 0 else 1.0)
+    t = (np.array([TAU_END / 10, TAU_END]) - 1.0) / dd
+    kw = dict(solid_fraction=phi) if phi > 0 else dict(grading=DENSE_GRADING)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DensityWarning)
+        s = simulate(c, t, cells=cells, progress=False, **kw)
+    g = c.gamma
+    rE = terminal_remainder(s.kinetic[1] - s.kinetic[0], (g - 1.0) * math.log(10.0))
+    rM = terminal_remainder(s.momentum[1] - s.momentum[0], math.log(10.0))
+    return s.kinetic[1] + rE, s.momentum[1] + rM, abs(rE), abs(rM)
+
+
+def dense_terminal(e: float = 0.9, beta: float = -1.0, solid_fraction: float = 0.0,
+                   cells: int = CELLS, kappa: float = 0.4) -> dict:
+    """E_inf, M_inf and h_m of the dense model at phi0 = solid_fraction, with
+    their errors (module docstring): dict with E_inf, E_err, M_inf, M_err,
+    h_m, h_m_err (units of (7), h_m in monolayers)."""
+    c = coefficients(e, beta, kappa)
+    E, M, rE, rM = _run(c, solid_fraction, cells)
+    E2, M2, _, _ = _run(c, solid_fraction, cells // 2)
+    E_err, M_err = abs(E - E2) + rE, abs(M - M2) + rM
+    h = M * M / (2.0 * E)
+    return dict(phi=solid_fraction, e=e, beta=beta, E_inf=E, E_err=E_err, M_inf=M,
+                M_err=M_err, h_m=h, h_m_err=h * (2.0 * M_err / M + E_err / E))
+
+
+def dense_table(phis: Sequence[float] = PHIS, closures=CLOSURES, cells: int = CELLS) -> list:
+    """Rows of :func:`dense_terminal` for every closure (e, beta) and phi0."""
+    return [dense_terminal(e, beta, phi, cells) for e, beta in closures for phi in phis]
+
+
+def format_table(rows) -> str:
+    """The rows as the Markdown table of docs/solver.md."""
+    out = ["| e, beta | phi0 | E_inf (err) | M_inf (err) | h_m (err) | E_inf / dilute |",
+           "| --- | ---: | --- | --- | --- | ---: |"]
+    dilute = {(r["e"], r["beta"]): r["E_inf"] for r in rows if r["phi"] == 0.0}
+    for r in rows:
+        base = dilute.get((r["e"], r["beta"]), math.nan)
+        out.append(f"| {r['e']:g}, {r['beta']:g} | {r['phi']:g} | {r['E_inf']:.6f} "
+                   f"({r['E_err']:.1e}) | {r['M_inf']:.6f} ({r['M_err']:.1e}) | "
+                   f"{r['h_m']:.4f} ({r['h_m_err']:.1e}) | {r['E_inf'] / base:.4f} |")
+    return "\n".join(out)
+
+
+_PANELS = (("E_inf", "E_err", r"escaped energy $E_\infty$ (units of $\rho_0 a_0^2 \ell$)"),
+           ("M_inf", "M_err", r"escaped momentum $M_\infty$ (units of $\rho_0 a_0 \ell$)"),
+           ("h_m", "h_m_err", r"escaped mass $h_m$ (monolayers)"))
+
+
+def _name(e, beta):
+    return f"e = {e:g}, " + ("smooth" if beta == -1.0 else f"beta = {beta:g}")
+
+
+def upper_bound_figure(path: Optional[str] = None, rows=None, cells: int = CELLS):
+    """E_inf, M_inf and h_m against phi0 (one panel each), one line per
+    closure with error bars, the dilute value as a dashed line; saved to
+    ``path`` if given. ``rows``: those of :func:`dense_table` (computed
+    if None). Returns (fig, rows)."""
+    rows = dense_table(cells=cells) if rows is None else rows
+    from matplotlib.lines import Line2D
+    fig, ax = style.figure(ncols=3, width=4.2, height=3.6)
+    keys = sorted({(r["e"], r["beta"]) for r in rows})
+    for j, (e, beta) in enumerate(keys):
+        rs = sorted((r for r in rows if (r["e"], r["beta"]) == (e, beta)),
+                    key=lambda r: r["phi"])
+        phi = np.array([r["phi"] for r in rs])
+        for i, (q, qe, label) in enumerate(_PANELS):
+            a = ax[0, i]
+            y = np.array([r[q] for r in rs])
+            style.line(a, phi, y, "model", color=style.series(j), marker="o", ms=3.5)
+            a.errorbar(phi, y, yerr=[r[qe] for r in rs], fmt="none", ecolor=style.series(j))
+            if phi[0] == 0.0:        # the dilute value, the paper's "upper bound"
+                a.axhline(y[0], color=style.series(j), ls="--", lw=1.0)
+            a.set_xlabel(r"initial solid fraction $\phi_0$")
+            a.set_ylabel(label)
+    style.legend(ax[0, 0], colors={_name(e, b): style.series(j) for j, (e, b) in enumerate(keys)},
+                 methods=("model",),
+                 extra=[(Line2D([], [], color="0.35", ls="--", lw=1.0),
+                         r"dilute value ($\phi_0 = 0$)")])
+    style.panel_letters(ax)
+    if path is not None:
+        style.save(fig, path)
+    return fig, rows
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cells", type=int, default=CELLS)
+    ap.add_argument("--figure", default=None, help="also write the figure here")
+    args = ap.parse_args(argv)
+    rows = dense_table(cells=args.cells)
+    print(format_table(rows))
+    if args.figure:
+        upper_bound_figure(args.figure, rows)
+        print(args.figure)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
