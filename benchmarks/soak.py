@@ -300,11 +300,13 @@ def table(records, seed: int, wall_seconds: float, jobs: int) -> str:
 # every scene above as it was.  Each run's invariants are relative
 # violations (0 when met); EXACT_NEW lists those that hold to rounding.
 
-FAMILIES = ("gravity", "dense", "transport", "md", "enskog")
+FAMILIES = ("gravity", "dense", "transport", "md", "enskog", "dense_solver")
 #: runs of each family in a full soak
-NEW_RUNS = dict(gravity=1000, dense=5000, transport=10000, md=500, enskog=500)
+NEW_RUNS = dict(gravity=1000, dense=5000, transport=10000, md=500, enskog=500,
+                dense_solver=1000)
 #: repeated calls of the memory check of each family (after 20 to warm up)
-MEMORY_CALLS = dict(gravity=100, dense=500, transport=2000, md=100, enskog=100)
+MEMORY_CALLS = dict(gravity=100, dense=500, transport=2000, md=100, enskog=100,
+                    dense_solver=100)
 
 #: family -> [(invariant, description)]
 NEW_INVARIANTS = {
@@ -341,6 +343,11 @@ NEW_INVARIANTS = {
         ("elastic_energy", "e = 1, beta = +-1: T_tr + T_rot constant"),
         ("energy_growth", "T_tr + T_rot never grows"),
     ],
+    "dense_solver": [
+        ("energy", "residual - vacuum_fix - entropy_fix round-off (relative to swept)"),
+        ("momentum", "-int u dh = wall impulse (half space, wall; relative to it)"),
+        ("packing", "rho phi0 < 0.64 in every cell, or the run flags close packing"),
+    ],
 }
 #: the invariants that hold to rounding (tests/test_soak.py: ROUND_OFF)
 EXACT_NEW = {
@@ -349,6 +356,7 @@ EXACT_NEW = {
     "transport": ("bounds", "monotone_e", "elastic", "array_scalar", "auto_rule"),
     "md": ("elastic_energy", "energy_growth", "Z"),
     "enskog": ("dilute", "elastic_energy", "energy_growth"),
+    "dense_solver": ("energy", "momentum", "packing"),
 }
 
 
@@ -417,6 +425,14 @@ def draw_new(family, seed, index):
                  phi=0.0 if index % 10 == 0 else float(rng.uniform(0.0, 0.6)),   # 0: dilute
                  particles=int(round(_loguniform(rng, 5000, 20000))),
                  t_end=float(rng.uniform(1.0, 2.0)), seed=int(rng.integers(2**32)))
+    elif family == "dense_solver":
+        e, beta, kappa, _ = _valid_rule(rng, 0.6, 0.2, 0.4)
+        kind = ("half", "wall", "vacuum")[int(rng.integers(3))]
+        p.update(e=e, beta=beta, kappa=kappa, kind=kind,
+                 phi=float(rng.uniform(0.005, 0.5)),
+                 layer=None if kind == "half" else _loguniform(rng, 0.5, 20.0),
+                 cells=int(round(_loguniform(rng, 16, 120))),
+                 delta0=rng.random() < 0.2, t_end=_loguniform(rng, 0.05, 1e4))
     else:
         raise ValueError(f"family must be one of {FAMILIES}, got {family!r}")
     return p
@@ -557,12 +573,43 @@ def _check_enskog(p, out):
     return None
 
 
+def _check_dense_solver(p, out):
+    """The dense solver (half space or layer): its energy budget and
+    momentum balance to round-off, and close packing flagged."""
+    c = ew.coefficients(p["e"], p["beta"], p["kappa"])
+    gamma, delta = c.gamma, (0.0 if p["delta0"] else c.delta)
+    t = list(p["t_end"] * np.array([0.01, 0.1, 1.0]))
+    kw = dict(cells=p["cells"], solid_fraction=p["phi"], e=p["e"], progress=False)
+    if p["layer"] is not None:
+        kw.update(layer=p["layer"], bottom=p["kind"])
+    s = ew.simulate(gamma, delta, t, **kw)
+    if not _finite(s.kinetic, s.internal, s.residual, s.momentum):
+        return "non-finite budget"
+    bal = np.abs(np.asarray(s.residual) - s.vacuum_fix - s.entropy_fix)
+    out["energy"] = float(np.max(bal / np.maximum(s.swept, 1e-300)))
+    if p["kind"] != "vacuum":
+        net = np.array([-np.sum(u * dh) for u, dh in zip(s.u, s.dh)])
+        out["momentum"] = float(np.max(np.abs(net - s.wall_impulse)
+                                       / np.maximum(np.abs(s.wall_impulse), 1e-300)))
+    over = max(float(np.max(r)) for r in s.rho) * p["phi"] >= ew.SOLID_FRACTION_MAX
+    out["packing"] = float(over and "close_packed" not in s.info)
+    return None
+
+
 _CHECKS = dict(gravity=_check_gravity, dense=_check_dense, transport=_check_transport,
-               md=_check_md, enskog=_check_enskog)
+               md=_check_md, enskog=_check_enskog, dense_solver=_check_dense_solver)
 
 #: Findings of this soak that are not fixed yet: a failure matching one is
 #: listed as known (with the rule) instead of counting as a failure.
-KNOWN_NEW: list = []
+KNOWN_NEW = [
+    ("dense_solver", lambda p, f: (p["phi"] > 0.43 and f.startswith(
+        ("FloatingPointError: simulate: non-physical state",
+         "FloatingPointError: simulate: non-finite face state"))),
+     "the dense solver stops next to the vacuum (cell 0 or 1, a non-physical state "
+     "or a non-finite face state) for phi0 above about 0.44 (half space and layers; "
+     "e = 0.9, delta = 0: 0.45 runs, 0.46 fails at 25-200 cells; docs/solver.md, "
+     "the dense gas)"),
+]
 
 
 def check_new(p: dict) -> dict:
@@ -655,6 +702,14 @@ def _memory_call(family):
     elif family == "md":
         ew.md_homogeneous(0.9, 0.5, t=[0.1, 0.2], solid_fraction=0.2, particles=100, seed=1,
                           check_overlap=True)
+    elif family == "dense_solver":
+        ew.simulate(5 / 3, 0.5, [0.5, 2.0], cells=40, solid_fraction=0.3, e=0.9, layer=3.0,
+                    progress=False)
+        try:
+            ew.simulate(5 / 3, 0.5, [1.0], cells=40, solid_fraction=0.3, e=0.9, gravity=0.1,
+                        layer=3.0)
+        except ValueError:
+            pass
     elif family == "enskog":
         ew.dsmc_homogeneous(0.9, 0.5, t=[0.0, 0.3], particles=200, seed=1, replicas=2,
                             solid_fraction=0.2)
@@ -693,7 +748,8 @@ def table_new(results: dict, memory: dict, seed: int, wall_seconds: float, jobs:
     """The section of soak.md for the new paths: per family, the worst
     violation of each invariant, the failures and the memory check."""
     runs = " ".join(f"--{f}-runs {len(results[f])}" for f in results)
-    lines = ["# Soak: the new paths (gravity, dense gas, transport, MD, Enskog box)", "",
+    lines = ["# Soak: the new paths (gravity, dense gas, transport, MD, Enskog box, "
+             "dense solver)", "",
              f"`python benchmarks/soak.py --new-only --seed {seed} --jobs {jobs} {runs}`", "",
              f"Wall time {wall_seconds:.0f} s on {jobs} process(es) (shared machine).", ""]
     for fam, records in results.items():
