@@ -328,7 +328,7 @@ py_dense_tube_run(PyObject *self, PyObject *args)
 {
     ew_dense_tube tube;
     PyObject *ct, *r;
-    Py_ssize_t cells;
+    Py_ssize_t cells, k;
     double t, *buf;
     ew_status st;
     (void)self;
@@ -351,9 +351,14 @@ py_dense_tube_run(PyObject *self, PyObject *args)
                                    " (or the waves reach 0.9 of h in [-1, 1] by t)")
                              : ew_py_raise(st, "dense_tube_run");
     }
-    r = Py_BuildValue("NNN", ew_py_copy_array(buf, (size_t)cells),
-                      ew_py_copy_array(buf + cells, (size_t)cells),
-                      ew_py_copy_array(buf + 2 * cells, (size_t)cells));
+    r = PyTuple_New(3);
+    for (k = 0; r != NULL && k < 3; k++) {
+        PyObject *a = ew_py_copy_array(buf + k * cells, (size_t)cells);
+        if (a == NULL)
+            Py_CLEAR(r);
+        else
+            PyTuple_SET_ITEM(r, k, a);
+    }
     PyMem_Free(buf);
     return r;
 }
