@@ -41,8 +41,9 @@ with its seed and index.
 
 The new paths (``FAMILIES``, below ``draw_new``): ``dsmc(..., gravity=g)``,
 the dense closure (``expwave.dense``), ``expwave.transport``,
-``expwave.md_homogeneous`` and the Enskog box
-``dsmc_homogeneous(..., solid_fraction=phi)``, each with its invariants
+``expwave.md_homogeneous``, the Enskog box
+``dsmc_homogeneous(..., solid_fraction=phi)`` and the dense solver
+``simulate(..., solid_fraction=phi)`` (half space and layers), each with its invariants
 (``NEW_INVARIANTS``; ``EXACT_NEW`` those that hold to rounding) and a check
 that repeated calls keep RSS and malloc flat (``memory_new``).  A failure
 that matches a known, documented finding (``KNOWN_NEW``) is listed as
@@ -295,7 +296,7 @@ def table(records, seed: int, wall_seconds: float, jobs: int) -> str:
 
 # ------------------------------------------------------------ the new paths
 #
-# Five more families, each drawn from its own stream (run i of family f:
+# Six more families, each drawn from its own stream (run i of family f:
 # SeedSequence([child_seed(seed, i), code of f])), so that adding them left
 # every scene above as it was.  Each run's invariants are relative
 # violations (0 when met); EXACT_NEW lists those that hold to rounding.
