@@ -124,8 +124,8 @@ def test_bad_combinations():
         expwave.simulate(GAMMA, 0.0, [1.0], solid_fraction=0.1, e=1.5)
     with pytest.raises(TypeError, match="not both"):
         expwave.simulate(c, [1.0], solid_fraction=0.1, e=0.8)
-    with pytest.raises(ValueError, match="layer"):
-        expwave.simulate(c, [1.0], solid_fraction=0.1, layer=5.0)
+    with pytest.raises(ValueError, match="gravity must be 0 for the dense gas"):
+        expwave.simulate(c, [1.0], solid_fraction=0.1, layer=5.0, gravity=0.1)
     with pytest.raises(ValueError, match="t0"):
         expwave.simulate(c, [1.0], solid_fraction=0.1, t0=0.5)
     with pytest.raises(ValueError, match="g0_form"):
@@ -148,7 +148,8 @@ def test_core_refuses_what_python_refuses():
     assert _core.solver_check(**kw, solid_fraction=0.64) == "solid_fraction"
     assert _core.solver_check(**kw, solid_fraction=-1e-3) == "solid_fraction"
     assert _core.solver_check(**kw, solid_fraction=0.1, restitution=0.0) == "restitution"
-    assert _core.solver_check(**kw, solid_fraction=0.1, layer=2.0) == "layer"
+    assert _core.solver_check(**kw, solid_fraction=0.1, layer=2.0) is None
+    assert _core.solver_check(**kw, solid_fraction=0.1, layer=2.0, gravity=0.1) == "gravity"
     assert _core.solver_check(**kw, solid_fraction=0.1, g0_form=7) == "g0_form"
     assert _core.solver_check(**kw, solid_fraction=0.1) is None
 
@@ -177,3 +178,207 @@ def test_densest_long_run_and_the_upper_bound(beta):
     assert s.kinetic[-1] > float(T.E_inf) and s.momentum[-1] > float(T.M_inf)
     h_m = s.momentum[-1] ** 2 / (2.0 * s.kinetic[-1])
     assert h_m > float(T.h_m)
+
+
+# ---- the dense shock tube (solver/eos_riemann.c) ----------------------------
+
+def _tube(phi, rho_r=0.25, T_r=0.25):
+    """Sod-like: rho = 1, T = T_0 at rest for h < 0; rho_r, T_r for h > 0."""
+    Z = lambda p: float(expwave.dense_eos(p, 1.0, E, GAMMA).P)
+    return (1.0, 0.0, Z(phi)), (rho_r, 0.0, rho_r * T_r * Z(phi * rho_r))
+
+
+def _gauss_integral(f, a, b, pieces=64, order=12):
+    """int_a^b f over `pieces` equal pieces, Gauss-Legendre of `order`."""
+    x, w = np.polynomial.legendre.leggauss(order)
+    edges = np.linspace(a, b, pieces + 1)
+    m, hw = 0.5 * (edges[1:] + edges[:-1]), 0.5 * np.diff(edges)
+    pts = (m[:, None] + hw[:, None] * x[None, :]).ravel()
+    return np.sum(f(pts).reshape(pieces, order) * (hw[:, None] * w[None, :]), axis=0).sum()
+
+
+@pytest.mark.parametrize("phi", [0.05, 0.2, 0.4])
+def test_exact_riemann_conserves(phi):
+    """The exact solution at t = 1 on [-S, S] beyond its waves holds the
+    initial V, u and E = e + u^2/2 plus the fluxes through the ends
+    (V_t = u_h, u_t + p_h = 0, E_t + (p u)_h = 0, p = P/gamma): a check of
+    the Hugoniot, the isentrope, the shock speeds and the fan together.
+    Piecewise Gauss-Legendre between the waves' ends."""
+    left, right = _tube(phi)
+    _, _, _, star = _core.dense_riemann(left, right, phi, E, GAMMA, 0, [0.0])
+    S = 1.1 * max(-star["left_head"], star["right_head"])
+    cuts = sorted({-S, star["left_head"], star["left_tail"], 0.0,
+                   star["right_tail"], star["right_head"], S})
+
+    def dens(xi, k):
+        rho, u, P, _ = _core.dense_riemann(left, right, phi, E, GAMMA, 0, xi)
+        T = P / (rho * expwave.dense_eos(phi * rho, 1.0, E, GAMMA).P)
+        return (1.0 / rho, u, T / (GAMMA * (GAMMA - 1)) + 0.5 * u * u)[k]
+
+    def e_of(s):
+        rho, u, P = s
+        T = P / (rho * float(expwave.dense_eos(phi * rho, 1.0, E, GAMMA).P))
+        return T / (GAMMA * (GAMMA - 1)) + 0.5 * u * u
+
+    pL, pR = left[2] / GAMMA, right[2] / GAMMA
+    want = (S * (1 / left[0] + 1 / right[0]) + (right[1] - left[1]),
+            S * (left[1] + right[1]) - (pR - pL),
+            S * (e_of(left) + e_of(right)) - (pR * right[1] - pL * left[1]))
+    for k in range(3):
+        got = sum(_gauss_integral(lambda x: dens(x, k), a, b, pieces=8)
+                  for a, b in zip(cuts[:-1], cuts[1:]) if b > a)
+        assert got == pytest.approx(want[k], rel=1e-11, abs=1e-11), (k, got, want[k])
+    # a shock into the right state and a fan into the left one
+    assert star["right_head"] == star["right_tail"] and star["P"] > right[2]
+    assert star["left_head"] < star["left_tail"] < 0 and star["P"] < left[2]
+
+
+def test_exact_riemann_dilute_limit():
+    """phi0 -> 0: the ideal-gas star state (Toro, ch. 4) in p = P/gamma,
+    the sound speed of (7) c^2 = gamma p/rho, to O(phi0)."""
+    from scipy.optimize import brentq
+    left, right = (1.0, 0.0, 1.0), (0.125, 0.0, 0.1)
+    g = GAMMA
+
+    def f(p, rho, pk):
+        if p > pk:
+            A, B = 2 / ((g + 1) * rho), (g - 1) / (g + 1) * pk
+            return (p - pk) * math.sqrt(A / (p + B))
+        c = math.sqrt(g * pk / rho)
+        return 2 * c / (g - 1) * ((p / pk) ** ((g - 1) / (2 * g)) - 1)
+
+    pL, pR = left[2] / g, right[2] / g
+    p = brentq(lambda p: f(p, 1.0, pL) + f(p, 0.125, pR), 1e-8, 10, xtol=1e-15)
+    u = 0.5 * (-f(p, 1.0, pL) + f(p, 0.125, pR))
+    for phi in (1e-7, 1e-6):
+        _, _, _, star = _core.dense_riemann(left, right, phi, E, GAMMA, 0, [0.0])
+        assert star["P"] / g == pytest.approx(p, rel=20 * phi)
+        assert star["u"] == pytest.approx(u, rel=20 * phi)
+        assert abs(star["P"] / g - p) > 1e-3 * phi * p    # the dense gas, not the dilute
+
+
+@pytest.mark.parametrize("phi", [0.05, 0.2, 0.4])
+def test_shock_tube_first_order(phi):
+    """The solver's scheme (solver/eos_riemann.c, ew_dense_tube_run) against
+    the exact solution at the cell centres, t = 0.8 / the fastest wave:
+    L1 of rho first order (the shock and the contact), fitted over 100-800
+    cells (docs/solver.md: 0.96-1.01)."""
+    left, right = _tube(phi)
+    _, _, _, star = _core.dense_riemann(left, right, phi, E, GAMMA, 0, [0.0])
+    t = 0.8 / max(-star["left_head"], star["right_head"])
+    N = np.array([100, 200, 400, 800])
+    err = []
+    for n in N:
+        rho, u, P = _core.dense_tube_run(left, right, phi, E, GAMMA, 0, (int(n), t))
+        h = (np.arange(n) + 0.5) * 2.0 / n - 1.0
+        ex = _core.dense_riemann(left, right, phi, E, GAMMA, 0, h / t)
+        err.append(np.sum(np.abs(rho - ex[0])) * 2.0 / n)
+        # mass, momentum and energy leave only through the ends (exactly)
+        assert np.sum(1 / rho) * 2.0 / n == pytest.approx(
+            1 / left[0] + 1 / right[0] + t * (right[1] - left[1]), rel=1e-12)
+    order = -np.polyfit(np.log(N), np.log(err), 1)[0]
+    assert 0.85 < order < 1.2, (phi, err, order)
+    assert err[-1] < 1.2e-3
+
+
+def test_shock_tube_bad_input():
+    left, right = _tube(0.2)
+    with pytest.raises(ValueError, match="dense_tube_run"):
+        _core.dense_tube_run(left, right, 0.2, E, GAMMA, 0, (100, 10.0))   # waves reach the ends
+    with pytest.raises(ValueError, match="cells"):
+        _core.dense_tube_run(left, right, 0.2, E, GAMMA, 0, (2, 0.1))
+    for bad in ((1.0, 0.0, -1.0), (3.5, 0.0, 1.0), (math.nan, 0.0, 1.0), (1.0, math.inf, 1.0)):
+        with pytest.raises(ValueError, match=r"dense_riemann: phi0 must be in \(0, 0.64\)"):
+            _core.dense_riemann(bad, right, 0.2, E, GAMMA, 0, [0.0])
+    with pytest.raises(ValueError, match="dense_riemann"):      # vacuum opens
+        _core.dense_riemann((1.0, -20.0, 1.0), (1.0, 20.0, 1.0), 0.2, E, GAMMA, 0, [0.0])
+    with pytest.raises(ValueError, match="dense_riemann"):
+        _core.dense_riemann(left, right, 0.0, E, GAMMA, 0, [0.0])
+
+
+# ---- dense finite layers ------------------------------------------------------
+
+@pytest.mark.parametrize("bottom", ["wall", "vacuum"])
+@pytest.mark.parametrize("phi,delta", [(0.05, 0.0), (0.4, 0.0), (0.4, 0.5)])
+def test_dense_layer_budgets(phi, delta, bottom):
+    """A layer of mass 2: the energy budget closes to round-off (before and
+    after the head reaches the bottom), the undisturbed internal energy is
+    swept in whole, and with a wall -int u dh is its impulse (8a)."""
+    t = [0.5, 3.0, 20.0]
+    s = expwave.simulate(GAMMA, delta, t, cells=100, solid_fraction=phi, e=E, layer=2.0,
+                         bottom=bottom, progress=False)
+    for k in range(len(t)):
+        assert abs(s.residual[k] - s.vacuum_fix[k] - s.entropy_fix[k]) < 1e-13
+        if bottom == "wall":
+            assert -np.sum(s.u[k] * s.dh[k]) == pytest.approx(s.wall_impulse[k], rel=1e-12)
+    if delta == 0.0:
+        assert s.swept[-1] == pytest.approx(2.0 / (GAMMA * (GAMMA - 1)), rel=1e-14)
+        total = s.kinetic[-1] + s.internal[-1]
+        assert total == pytest.approx(s.swept[-1] - s.vacuum_fix[-1] - s.entropy_fix[-1],
+                                      rel=1e-13)
+    assert np.all(s.rho[-1] * phi < expwave.SOLID_FRACTION_MAX)
+
+
+def test_dense_vacuum_bottom_directly():
+    """The direct vacuum bottom of solver/boundary.c with the dense escape
+    speed converges to the mirrored free layer (a wall at L/2) at first order,
+    as for the dilute gas (tests/test_layers.py): at phi0 = 0.4, delta = 0,
+    measured 0.030, 0.016, 0.0079 at 50, 100, 200 cells per half."""
+    from dataclasses import replace
+    from expwave import solver as S
+    diffs = []
+    for N in (50, 100, 200):
+        o = S._parse_options(GAMMA, 0.0, [1.0, 4.0], N, 2, "graded", None, 0.0, "mc",
+                             "acoustic", S.GRADING, S._DEFAULTS["buffer"], 0, S.DUAL_ENERGY)
+        o = S._layer_arguments(2.0, "vacuum", o)
+        o = S._dense_arguments(0.4, E, (None, None), "carnahan-starling", o)
+        m = S._simulate_options(o, False, None)
+        d = S._simulate_options(replace(o, mirror=False, cells=2 * N), False, None)
+        for k in range(2):
+            assert abs(np.sum(d.u[k] * d.dh[k])) < 1e-14          # net momentum 0
+            assert abs(d.residual[k] - d.vacuum_fix[k] - d.entropy_fix[k]) < 1e-13
+        diffs.append(np.max(np.abs(d.kinetic / m.kinetic - 1)))
+    assert diffs[-1] < 0.01
+    assert np.all(np.log2(np.array(diffs[:-1]) / np.array(diffs[1:])) > 0.8), diffs
+
+
+def test_dense_layer_before_the_bottom_is_the_half_space():
+    """Until the head (speed c(phi0)) reaches h = L, a layer is the half space:
+    its kinetic energy at delta = 0 agrees with the half space's to the
+    discretisation error, and so does the exact rarefaction's L1 distance."""
+    phi = 0.2
+    c0 = float(expwave.dense_eos(phi, 1.0, E, GAMMA).c)
+    t = 0.8 * 4.0 / c0
+    lay = expwave.simulate(GAMMA, 0.0, [t], cells=200, solid_fraction=phi, e=E, layer=4.0,
+                           progress=False)
+    half = _run(phi, 200, t=t)
+    assert lay.kinetic[0] == pytest.approx(half.kinetic[0], rel=2e-3)
+    l1, _ = _l1_u(lay, t)
+    assert l1 < 2 * _l1_u(half, t)[0] + 1e-4
+
+
+# ---- the answer to the "upper bound" claim (expwave/report/dense.py) -----------
+
+def test_dense_terminal_and_its_figure(tmp_path):
+    """dense_terminal at 60 cells: M_inf is the exact Z/(gamma delta g_0)
+    (docs/solver.md), h_m = M^2/(2E), the errors cover the difference from
+    the 200-cell value of the table, and all three exceed the dilute ones
+    (the claim fails at equal initial density and temperature); the
+    figure draws the rows with labelled axes."""
+    pytest.importorskip("matplotlib")
+    from expwave.report import dense as D
+    c = expwave.coefficients(E)
+    rows = [D.dense_terminal(E, -1.0, phi, cells=60) for phi in (0.0, 0.2)]
+    Z, g = float(expwave.dense_eos(0.2, 1.0, E, c.gamma).P), float(expwave.g0(0.2))
+    assert rows[1]["M_inf"] == pytest.approx(Z / (c.gamma * c.delta * g), rel=1e-6)
+    assert rows[0]["M_inf"] == pytest.approx(1 / (c.gamma * c.delta), rel=1e-6)
+    for r in rows:
+        assert r["h_m"] == pytest.approx(r["M_inf"] ** 2 / (2 * r["E_inf"]), rel=1e-15)
+        assert 0 < r["E_err"] < 1e-2 * r["E_inf"] and r["h_m_err"] > 0
+    assert abs(rows[1]["E_inf"] - 1.754429) < 2 * rows[1]["E_err"] + 3e-4   # the table's 200 cells
+    assert all(rows[1][k] > rows[0][k] for k in ("E_inf", "M_inf", "h_m"))
+    assert "| 0.9, -1 | 0.2 |" in D.format_table(rows)
+    fig, _ = D.upper_bound_figure(str(tmp_path / "dense.png"), rows)
+    axes = fig.axes
+    assert len(axes) == 3 and all(a.get_xlabel() and a.get_ylabel() for a in axes)
+    assert (tmp_path / "dense.png").stat().st_size > 10000
