@@ -560,6 +560,16 @@ typedef enum {
     EW_INITIAL_COUNT
 } ew_solver_initial;
 
+/* The rotational degrees of freedom (ew_solver_config.rotation;
+   docs/solver.md, "Relaxing rotation"). */
+typedef enum {
+    EW_ROTATION_LOCKED = 0,    /* T_rot = theta_0 T_tr everywhere: (8)       */
+    EW_ROTATION_RELAXING = 1,  /* T_rot a field of its own, exchanged with
+                                  T_tr at the collision rule's rates
+                                  (closure/rotation.c, solver/relax.c)      */
+    EW_ROTATION_COUNT
+} ew_solver_rotation;
+
 /* Limits and defaults of ew_solver_config (ew_solver_validate,
    ew_solver_config_init). */
 #define EW_SOLVER_MAX_CELLS ((size_t)10000000) /* cells in [1, this] (1e7) */
@@ -644,6 +654,14 @@ typedef struct {
     double collapse;       /* 0, or the time at which the layer collapsed
                               (EW_SOLVER_COLLAPSE_DENSITY): the state is
                               that of this time                             */
+    /* EW_ROTATION_RELAXING (NULL and 0 otherwise): the temperatures
+       T_tr = p/rho and T_rot (units a_0^2, T_tr = 1/gamma in the gas at
+       rest at t = 0) per cell, and the rotational energy
+       sum (e_rot - e_rot,inf) dh + head e_rot,inf of the disturbed
+       region; internal is then the translational energy alone, and
+       residual = swept - (kinetic + internal + rotational + dissipated). */
+    const double *T_tr, *T_rot;
+    double rotational;
 } ew_solver_frame;
 
 /* Monitor: called every `monitor_work` cell updates; nonzero stops the run
@@ -698,8 +716,22 @@ typedef struct {
        (D6), and the vacuum front moves at U_esc(phi0) (D7); layer and t0
        must be 0. */
     double solid_fraction;
-    double restitution;    /* e in (0, 1], which Z needs                     */
+    double restitution;    /* e in (0, 1], which Z needs (and the relaxing
+                              rotation below)                              */
     ew_g0_form g0_form;
+    /* Rotation (solver/relax.c; docs/solver.md, "Relaxing rotation"):
+       EW_ROTATION_LOCKED (the default) is (8).  EW_ROTATION_RELAXING
+       carries the rotational energy as a field of its own; the closure is
+       that of (restitution, roughness, inertia) = (e, beta, kappa), whose
+       gamma and delta must be the config's (relative 1e-12), and
+       rotation_relax (default 1) scales its relaxation mode
+       (ew_rotation_init).  Not with solid_fraction > 0.  For smooth
+       spheres (beta = -1) the rotation is decoupled and the run is the
+       locked one, bit for bit. */
+    ew_solver_rotation rotation;
+    double roughness;      /* beta in [-1, 1]                                */
+    double inertia;        /* kappa in (0, 2/3]                              */
+    double rotation_relax; /* (0, EW_ROTATION_RELAX_MAX]                     */
 } ew_solver_config;
 
 /* Where and why a run failed (EW_ENONPHYS) and what it cost. */
@@ -734,7 +766,8 @@ ew_status ew_solver_validate(const ew_solver_config *c, const double *t,
 /* As ew_solver_validate; in *field (if not NULL) the name of what failed:
    a member of ew_solver_config ("gamma", "delta", "cells", "order",
    "mesh", "limiter", "riemann", "grading", "cfl", "dual_energy", "buffer",
-   "monitor_work", "layer", "bottom", "t0", "gravity", "initial") or "t"
+   "monitor_work", "layer", "bottom", "t0", "gravity", "initial",
+   "rotation", "rotation_relax") or "t"
    for the output times
    ("t0" also when the classical fan of the start does not fit in
    EW_SOLVER_MAX_CELLS cells; "t" when t[nt-1] is so small that the first

@@ -4,7 +4,7 @@
  * _core.solve(gamma, delta, t, *, cells, order, mesh, grading, cfl, limiter,
  *             riemann, dual_energy, t0, buffer, max_steps, monitor, interval,
  *             layer, bottom, gravity, initial, solid_fraction, restitution,
- *             g0_form)
+ *             g0_form, rotation, roughness, inertia, rotation_relax)
  *     -> (frames, info)
  * The options are keyword-only; those not given take the defaults of
  * ew_solver_config_init.  The settings (SOLVER_DEFAULTS, SOLVER_MESHES,
@@ -18,7 +18,8 @@
  * them again.
  *
  * frames is a list with one dict per output time (arrays h, dh, rho, u, P,
- * X and the scalar diagnostics of ew_solver_frame); info is a dict with
+ * X and the scalar diagnostics of ew_solver_frame; with the relaxing
+ * rotation also the arrays T_tr, T_rot and the scalar rotational); info is a dict with
  * the cost of the run.  No validation beyond the core's: expwave.simulate
  * validates first.
  *
@@ -68,6 +69,11 @@ output_impl(const ew_solver_frame *f, void *vctx)
            || ew_py_set_item(d, "potential", PyFloat_FromDouble(f->potential)) < 0
            || ew_py_set_item(d, "top", PyFloat_FromDouble(f->top)) < 0
            || ew_py_set_item(d, "collapse", PyFloat_FromDouble(f->collapse)) < 0
+           || (f->T_rot != NULL
+               && (ew_py_set_item(d, "T_tr", ew_py_copy_array(f->T_tr, f->n)) < 0
+                   || ew_py_set_item(d, "T_rot", ew_py_copy_array(f->T_rot, f->n)) < 0
+                   || ew_py_set_item(d, "rotational",
+                                     PyFloat_FromDouble(f->rotational)) < 0))
            || PyList_Append(ctx->frames, d) < 0;
     }
     Py_XDECREF(d);
@@ -102,11 +108,12 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
                              "dual_energy", "t0", "buffer", "max_steps",
                              "monitor", "interval", "layer", "bottom",
                              "gravity", "initial", "solid_fraction", "restitution",
-                             "g0_form", NULL};
+                             "g0_form", "rotation", "roughness", "inertia",
+                             "rotation_relax", NULL};
     double gamma, delta;
     PyObject *t_obj;
     Py_ssize_t cells = 0, buffer, max_steps = 0;
-    int mesh, limiter, riemann, bottom, initial, g0_form;
+    int mesh, limiter, riemann, bottom, initial, g0_form, rotation;
     ew_solver_config d;
 
     ew_solver_config_init(&d, NAN, NAN);
@@ -117,16 +124,18 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     bottom = (int)d.bottom;
     initial = (int)d.initial;
     g0_form = (int)d.g0_form;
+    rotation = (int)d.rotation;
     *monitor = Py_None;
     *interval = 0.05;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddididdi",
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddididdiiddd",
                                      kwlist, &gamma, &delta, &t_obj, &cells,
                                      &d.order, &mesh, &d.grading, &d.cfl,
                                      &limiter, &riemann, &d.dual_energy, &d.t0,
                                      &buffer, &max_steps, monitor, interval,
                                      &d.layer, &bottom, &d.gravity, &initial,
                                      &d.solid_fraction, &d.restitution,
-                                     &g0_form))
+                                     &g0_form, &rotation, &d.roughness,
+                                     &d.inertia, &d.rotation_relax))
         return -1;
     if (*monitor != Py_None && !PyCallable_Check(*monitor)) {
         PyErr_SetString(PyExc_TypeError, "solve: monitor must be callable or None");
@@ -150,6 +159,7 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     c->bottom = (ew_solver_bottom)bottom;
     c->initial = (ew_solver_initial)initial;
     c->g0_form = (ew_g0_form)g0_form;
+    c->rotation = (ew_solver_rotation)rotation;
     c->buffer = (size_t)buffer;
     c->max_steps = (size_t)max_steps;
     return 0;
@@ -450,18 +460,22 @@ add_settings_impl(PyObject *m)
     static const char *const riemanns[EW_RIEMANN_COUNT] = {
         [EW_RIEMANN_ACOUSTIC] = "acoustic",
         [EW_RIEMANN_TWO_RAREFACTION] = "two-rarefaction"};
+    static const char *const rotations[EW_ROTATION_COUNT] = {
+        [EW_ROTATION_LOCKED] = "locked", [EW_ROTATION_RELAXING] = "relaxing"};
     ew_solver_config c;
     PyObject *d;
 
     ew_solver_config_init(&c, NAN, NAN);
-    d = Py_BuildValue("{s:i,s:i,s:d,s:d,s:i,s:i,s:d,s:d,s:n,s:n,s:d,s:i}",
+    d = Py_BuildValue("{s:i,s:i,s:d,s:d,s:i,s:i,s:d,s:d,s:n,s:n,s:d,s:i,s:i,s:d}",
                       "order", c.order, "mesh", (int)c.mesh,
                       "grading", c.grading, "cfl", c.cfl,
                       "limiter", (int)c.limiter, "riemann", (int)c.riemann,
                       "dual_energy", c.dual_energy, "t0", c.t0,
                       "buffer", (Py_ssize_t)c.buffer,
                       "max_steps", (Py_ssize_t)c.max_steps,
-                      "gravity", c.gravity, "initial", (int)c.initial);
+                      "gravity", c.gravity, "initial", (int)c.initial,
+                      "rotation", (int)c.rotation,
+                      "rotation_relax", c.rotation_relax);
     if (d == NULL || PyModule_AddObject(m, "SOLVER_DEFAULTS", d) < 0) {
         Py_XDECREF(d);
         return -1;
@@ -470,7 +484,8 @@ add_settings_impl(PyObject *m)
         || add_names_impl(m, "SOLVER_LIMITERS", limiters, EW_LIMITER_COUNT) < 0
         || add_names_impl(m, "SOLVER_RIEMANN", riemanns, EW_RIEMANN_COUNT) < 0
         || add_names_impl(m, "SOLVER_BOTTOMS", bottoms, EW_BOTTOM_COUNT) < 0
-        || add_names_impl(m, "SOLVER_INITIALS", initials, EW_INITIAL_COUNT) < 0)
+        || add_names_impl(m, "SOLVER_INITIALS", initials, EW_INITIAL_COUNT) < 0
+        || add_names_impl(m, "SOLVER_ROTATIONS", rotations, EW_ROTATION_COUNT) < 0)
         return -1;
     return (PyModule_AddIntConstant(m, "SOLVER_MAX_CELLS",
                                     (long)EW_SOLVER_MAX_CELLS) < 0

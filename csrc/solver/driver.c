@@ -155,12 +155,14 @@ sink_impl(ew_solver_workspace *w, double t_from, double tau, double flux_dt)
     ew_sv_run *r = &w->run;
     double L, hR, loss_inf;
 
-    if (p->delta == 0.0) {
+    if (p->relax) {
+        /* the exchange in place of the sink (solver/relax.c) */
+        L = ew_sv_relax_sink(w, t_from, tau, flux_dt);
+    } else if (p->delta == 0.0) {
         if (flux_dt > 0.0)
             ew_sv_flux_pressure(s, p, flux_dt);
         return;
-    }
-    if (flux_dt > 0.0) {
+    } else if (flux_dt > 0.0) {
         L = ew_sv_sink_flux_pressure(s, p, tau, flux_dt);
     } else {
         /* the second half step: the CFL maximum of the next step too */
@@ -294,20 +296,20 @@ checks_impl(ew_solver_workspace *w, double t_k)
         return EW_EMAXITER;
     if (c->monitor != NULL && r->work >= c->monitor_work) {
         r->work = 0;
-        if (c->monitor(r->t, r->steps, c->monitor_ctx) != 0)
+        if (c->monitor(w->par.relax ? r->t / w->par.ts : r->t, r->steps,
+                       c->monitor_ctx) != 0)
             return EW_EINTR;
     }
     return EW_SUCCESS;
 }
 
-ew_status
-ew_solver_advance(ew_solver_workspace *w, double t1)
+/* ew_solver_advance to t1 in the units of the hydro step (relax.c) */
+static ew_status
+advance_impl(ew_solver_workspace *w, double t1)
 {
     double wall0;
     ew_status st = EW_SUCCESS;
 
-    if (w == NULL)
-        return EW_EINVAL;
     if (w->failed != EW_SUCCESS)
         return w->failed;
     if (!(t1 >= w->run.t && t1 < HUGE_VAL))
@@ -331,6 +333,14 @@ ew_solver_advance(ew_solver_workspace *w, double t1)
     if (!w->in_run)
         w->info.seconds += ew_sv_now() - wall0;
     return st;
+}
+
+ew_status
+ew_solver_advance(ew_solver_workspace *w, double t1)
+{
+    if (w == NULL)
+        return EW_EINVAL;
+    return advance_impl(w, w->par.relax ? w->par.ts * t1 : t1);
 }
 
 ew_status
@@ -403,6 +413,7 @@ ew_solver_get_frame(ew_solver_workspace *w, ew_solver_frame *f)
     f->steps = r->steps;
     f->cell_updates = r->cell_updates;
     ew_sv_gravity_frame(w, f);
+    ew_sv_relax_frame(w, f);       /* the caller's units (solver/relax.c) */
     return EW_SUCCESS;
 }
 
@@ -422,12 +433,13 @@ ew_solver_get_info(const ew_solver_workspace *w, ew_solver_info *info)
         info->cells_max = w->st.n;
     if (info->dt_min == HUGE_VAL)
         info->dt_min = 0.0;
+    ew_sv_relax_info(w, info);
 }
 
 double
 ew_solver_time(const ew_solver_workspace *w)
 {
-    return w == NULL ? NAN : w->run.t;
+    return w == NULL ? NAN : (w->par.relax ? w->run.t / w->par.ts : w->run.t);
 }
 
 ew_status
@@ -445,11 +457,13 @@ ew_solver_run(ew_solver_workspace *w, ew_solver_info *info)
         ew_solver_frame f;
         if (w->t_out[w->k_next] < w->run.t)
             continue;                /* passed by an earlier advance */
-        st = ew_solver_advance(w, w->t_out[w->k_next]);
+        st = advance_impl(w, w->t_out[w->k_next]);
         if (st != EW_SUCCESS)
             break;
         ew_solver_get_frame(w, &f);
         f.index = w->k_next;
+        if (w->par.relax)
+            f.t = w->t_out[w->n_out + w->k_next];     /* the caller's t */
         if (w->cfg.output != NULL && w->cfg.output(&f, w->cfg.output_ctx) != 0)
             st = EW_EINTR;
     }

@@ -41,6 +41,8 @@ ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p, size_t i0,
         s->C[i] = C;
         s->Pf[i] = P;
     }
+    if (p->relax)
+        ew_sv_relax_undisturbed(s, p, i0, i1, e);    /* solver/relax.c */
 }
 
 /* integral over [a, b] (a, b in [0, t0]) of (h/t0)^m dh, m > -1 */

@@ -122,6 +122,8 @@ ew_solver_geometry_init(const ew_solver_config *c, double t_last,
                         ew_solver_geometry *g, const char **field)
 {
     ew_sv_params p;
+    ew_solver_config h;
+    double ts;
     ew_status st = ew_solver_check(c, &t_last, 1, field);
 
     if (g == NULL)
@@ -129,8 +131,9 @@ ew_solver_geometry_init(const ew_solver_config *c, double t_last,
     memset(g, 0, sizeof *g);
     if (st != EW_SUCCESS)
         return st;
-    ew_sv_params_init(&p, c, t_last);
-    g->delta = c->delta;
+    ew_sv_relax_config(c, &h, &ts);        /* the hydro's units (relax.c) */
+    ew_sv_params_init(&p, &h, ts == 1.0 ? t_last : ts * t_last);
+    g->delta = h.delta;
     g->cells = c->cells;
     g->grading = (c->mesh == EW_MESH_GRADED) ? c->grading : 1.0;
     g->H_design = p.H_design;

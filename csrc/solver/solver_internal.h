@@ -17,6 +17,8 @@
  *   driver.c       step size, Strang step, advance, run, frames
  *   gravity.c      gravity: checks, hydrostatic states, the hydrostatic
  *                  face pressures, the top, the potential energy
+ *   relax.c        the relaxing rotation: e_rot, the exchange source step,
+ *                  the units of the hydro step and the conversions
  *
  * Storage is struct-of-arrays with room for `cap` cells plus two ghosts;
  * nothing is allocated inside the time loop except when the active region
@@ -76,6 +78,10 @@ typedef struct {
                           front law u = -2/(gamma - 1) (solver/boundary.c) */
     double uf_t, uf_mid; /* velocity of that front law at t and at t + dt/2:
                           -2/(gamma - 1) + g t (solver/gravity.c)          */
+    /* the relaxing rotation (solver/relax.c; NULL, 0 otherwise): e_rot per
+       unit mass, and the frame's u, T_tr, T_rot in the caller's units */
+    int rot_on;
+    double *er, *uo, *To, *Ro;
 } ew_sv_state;
 
 /* The shape of the dense gas's centred rarefaction at delta = 0 near its
@@ -131,6 +137,13 @@ typedef struct {
     double P0;         /* its initial pressure Z(phi0) (D2)                 */
     double U;          /* the exact front speed U_esc(phi0) (D7)            */
     const ew_sv_fan *fan; /* the fan's shape (ew_sv_eos_init), NULL before   */
+    /* The relaxing rotation (solver/relax.c): relax = 0 for the locked
+       model (8), ts = 1.  Else the members above are those of the hydro
+       step, the gas of exponent 5/3 in units of its sound speed (R2),
+       ts = c0 its ratio to a_0, and rot the exchange system. */
+    int relax;
+    double ts;
+    ew_rotation rot;
 } ew_sv_params;
 
 /* The parameters of a run of c to t_last (workspace.c); c must be valid
@@ -159,6 +172,27 @@ ew_sv_gravity_slope(double s, double G, double P, double half)
     m = 0.999 * P / half;
     return t > m ? m : (t < -m ? -m : t);
 }
+
+/* ---- relax.c ---------------------------------------------------- */
+#define EW_SV_GAMMA_TR (5.0 / 3.0)  /* the translational gas's exponent */
+/* Nonzero for EW_ROTATION_RELAXING with rough spheres (beta != -1). */
+int ew_sv_relax_on(const ew_solver_config *c);
+/* The name of the rotation field that c makes invalid, or NULL. */
+const char *ew_sv_relax_check(const ew_solver_config *c);
+/* The config *h of the hydro step (R2) and the time scale *ts = c0 (c
+   itself and 1 for the locked model). */
+void ew_sv_relax_config(const ew_solver_config *c, ew_solver_config *h,
+                        double *ts);
+/* relax, ts and rot of p from the caller's config c. */
+ew_status ew_sv_relax_params(ew_sv_params *p, const ew_solver_config *c);
+/* (Re)allocate the four arrays of length len; free them. */
+ew_status ew_sv_relax_reserve(ew_sv_state *s, size_t len);
+void ew_sv_relax_release(ew_sv_state *s);
+/* e_rot = theta_0 e on cells [i0, i1) (the undisturbed e), and on every
+   active cell from its own e (the hydrostatic starts, ew_sv_relax_start). */
+void ew_sv_relax_undisturbed(ew_sv_state *s, const ew_sv_params *p,
+                             size_t i0, size_t i1, double e);
+void ew_sv_relax_undisturbed_cells(ew_sv_state *s, const ew_sv_params *p);
 
 /* ---- mesh.c ----------------------------------------------------- */
 /* Face i of the mesh (i may exceed N: beyond H_design the last cell size
@@ -380,6 +414,9 @@ typedef struct {
     double t_collapse;     /* HUGE_VAL, or when rho_max exceeded
                               EW_SOLVER_COLLAPSE_DENSITY                    */
     int edge_off;          /* the top is no longer a free vacuum edge       */
+    /* the relaxing rotation (solver/relax.c): the rotational halves of
+       dissipated and swept_sum */
+    double rot_dissipated, rot_swept_sum;
 } ew_sv_run;
 
 struct ew_solver_workspace {
@@ -423,6 +460,17 @@ void ew_sv_gravity_donor_face(ew_sv_state *s, const ew_sv_params *p,
    the largest density and the collapse */
 void ew_sv_gravity_moved(ew_solver_workspace *w, double dt);
 void ew_sv_gravity_frame(const ew_solver_workspace *w, ew_solver_frame *f);
+
+/* The relaxing rotation's parts of the workspace (solver/relax.c): the
+   start, the source step over tau from t_from in place of the sink
+   (driver.c's sink_impl, the same flux_dt; returns the decrease of
+   sum e dh, the translational energy), and the conversion of a frame and
+   of the info into the caller's units (no-ops for the locked model). */
+void ew_sv_relax_start(ew_solver_workspace *w);
+double ew_sv_relax_sink(ew_solver_workspace *w, double t_from, double tau,
+                        double flux_dt);
+void ew_sv_relax_frame(ew_solver_workspace *w, ew_solver_frame *f);
+void ew_sv_relax_info(const ew_solver_workspace *w, ew_solver_info *info);
 
 /* Record a failure (EW_ENONPHYS) of cell `cell` at time t in w->info. */
 void ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell,

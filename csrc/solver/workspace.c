@@ -49,6 +49,10 @@ ew_solver_config_init(ew_solver_config *c, double gamma, double delta)
     c->solid_fraction = 0.0;
     c->restitution = 1.0;
     c->g0_form = EW_G0_CARNAHAN_STARLING;
+    c->rotation = EW_ROTATION_LOCKED;      /* solver/relax.c */
+    c->roughness = -1.0;
+    c->inertia = EW_KAPPA_SOLID_SPHERE;
+    c->rotation_relax = 1.0;
 }
 
 /* The options of the scheme (everything but the physics and the times);
@@ -157,6 +161,8 @@ validate_physics_impl(const ew_solver_config *c, const char **field)
         *field = "bottom";
     else if ((*field = ew_sv_gravity_check(c)) == NULL)
         validate_dense_impl(c, field);
+    if (*field == NULL)
+        *field = ew_sv_relax_check(c);     /* solver/relax.c */
     return (*field == NULL) ? EW_SUCCESS : EW_EDOM;
 }
 
@@ -184,6 +190,8 @@ ew_solver_check(const ew_solver_config *c, const double *t, size_t nt,
                 const char **field)
 {
     const char *dummy;
+    ew_solver_config h;
+    double ts, tl;
     ew_status st;
 
     if (field == NULL)
@@ -202,11 +210,13 @@ ew_solver_check(const ew_solver_config *c, const double *t, size_t nt,
         return st;
     /* The mesh: a layer within the cell limit (first: the other two build
        its parameters), the classical fan of t0, the first face normal. */
-    if (!layer_fits_impl(c, t[nt - 1]))
+    ew_sv_relax_config(c, &h, &ts);        /* the hydro's units (relax.c) */
+    tl = (ts == 1.0) ? t[nt - 1] : ts * t[nt - 1];
+    if (!layer_fits_impl(&h, tl))
         *field = "layer";
-    else if (!fan_fits_impl(c, t[nt - 1]))
+    else if (!fan_fits_impl(&h, tl))
         *field = "t0";
-    else if (!mesh_resolved_impl(c, t[nt - 1]))
+    else if (!mesh_resolved_impl(&h, tl))
         *field = "t";
     return (*field == NULL) ? EW_SUCCESS : EW_EDOM;
 }
@@ -277,6 +287,8 @@ reserve_impl(ew_sv_state *s, size_t cap)
             return EW_ENOMEM;
         *a[k] = p;
     }
+    if (s->rot_on && ew_sv_relax_reserve(s, len) != EW_SUCCESS)
+        return EW_ENOMEM;
     s->cap = cap;
     return EW_SUCCESS;
 }
@@ -292,6 +304,7 @@ release_impl(ew_sv_state *s)
         free(*a[k]);
         *a[k] = NULL;
     }
+    ew_sv_relax_release(s);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -357,6 +370,7 @@ ew_sv_active_init(ew_solver_workspace *w)
     if (st != EW_SUCCESS)
         return st;
     ew_sv_gravity_start(w);
+    ew_sv_relax_start(w);
     r->kink_offset = r->head - ew_sv_head(p, r->t);
     r->sync_face = 1;
     while (s->hf[r->sync_face] <= r->head)
@@ -424,7 +438,10 @@ ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
                 ew_status *status)
 {
     ew_solver_workspace *w;
+    ew_solver_config h;
     ew_status st, dummy;
+    double ts;
+    size_t k;
 
     if (status == NULL)
         status = &dummy;
@@ -434,14 +451,25 @@ ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
     w = calloc(1, sizeof *w);
     if (w == NULL)
         return alloc_fail_impl(NULL, EW_ENOMEM, status);
-    w->cfg = *c;
-    w->t_out = malloc(nt * sizeof *w->t_out);
+    /* the relaxing rotation runs in the hydro's units (solver/relax.c):
+       its config and times, and the caller's times after them */
+    ew_sv_relax_config(c, &h, &ts);
+    w->cfg = h;
+    w->t_out = malloc((ts == 1.0 ? 1 : 2) * nt * sizeof *w->t_out);
     if (w->t_out == NULL)
         return alloc_fail_impl(w, EW_ENOMEM, status);
     memcpy(w->t_out, t, nt * sizeof *t);
+    if (ts != 1.0) {
+        memcpy(w->t_out + nt, t, nt * sizeof *t);
+        for (k = 0; k < nt; k++)
+            w->t_out[k] = ts * t[k];
+    }
     w->n_out = nt;
-    ew_sv_params_init(&w->par, c, t[nt - 1]);
-    st = ew_sv_eos_init(&w->par, &w->fan);
+    ew_sv_params_init(&w->par, &h, w->t_out[nt - 1]);
+    st = ew_sv_relax_params(&w->par, c);
+    if (st == EW_SUCCESS)
+        st = ew_sv_eos_init(&w->par, &w->fan);
+    w->st.rot_on = w->par.relax;
     if (st != EW_SUCCESS)
         return alloc_fail_impl(w, st, status);
     w->reconstruct = w->par.dense
