@@ -93,6 +93,12 @@ BOTTOMS = tuple(_core.SOLVER_BOTTOMS)
 #: EW_INITIAL_*): "uniform" (the paper's), "hydrostatic" (isothermal, in
 #: gravity), "isentropic" (hydrostatic, P/rho^gamma constant).
 INITIALS = tuple(_core.SOLVER_INITIALS)
+#: The rotation models (simulate's ``rotation``; the core's EW_ROTATION_*):
+#: "locked" (the model (8), T_rot = theta_0 T_tr) and "relaxing" (T_rot a
+#: field of its own; ``docs/solver.md``, "Relaxing rotation").
+ROTATIONS = tuple(_core.SOLVER_ROTATIONS)
+#: The arrays per output frame of the relaxing rotation.
+_ROTATION_ARRAYS = ("T_tr", "T_rot")
 #: The range of ``gravity`` (the core's [0, EW_SOLVER_GRAVITY_MAX]).
 GRAVITY_RANGE = tuple(_core.SOLVER_GRAVITY_RANGE)
 
@@ -184,6 +190,15 @@ class Solution(Run, format="expwave.Solution/1"):
     resolution N), ``cell_updates``, and ``params`` (every input and option).
 
     Error estimates, arrays over k, with ``rtol`` (else None):
+    With ``rotation="relaxing"`` (rough spheres; else None): ``T_tr[k]``,
+    ``T_rot[k]``, the translational temperature p/rho and the rotational
+    one per cell (units a_0^2; the gas at rest at t = 0 has T_tr =
+    1/gamma, T_rot = theta_0/gamma), ``theta(k)`` their ratio, and
+    ``rotational``, the rotational energy of the disturbed region; P is
+    then gamma p (gamma of (8)), ``internal`` the translational energy
+    alone and ``residual`` = swept - (kinetic + internal + rotational +
+    dissipated).
+
     ``kinetic_err``, ``momentum_err`` (absolute) and ``u_l1_err`` (of the
     L1 norm of u over the mass, sum |u| dh, absolute): the differences from
     a run at half the resolution, which bound the error where it falls at
@@ -217,6 +232,10 @@ class Solution(Run, format="expwave.Solution/1"):
     rtol
         only with ``rtol``: ``{"rtol", "cells", "runs"}``, the resolution
         chosen and the cells of every run made to choose it.
+    rotation
+        only for ``rotation="relaxing"`` with rough spheres: ``{"theta0",
+        "rotation_relax"}``, the closure's T_rot/T_tr and the factor of the
+        relaxation rate.
     solid_fraction, sound_speed, escape_speed, pressure0
         only for the dense gas (``solid_fraction`` > 0): phi0, and the
         initial sound speed c(phi0), the front's speed U_esc(phi0) and the
@@ -258,6 +277,9 @@ class Solution(Run, format="expwave.Solution/1"):
     escaped_momentum: Optional[np.ndarray] = None
     potential: Optional[np.ndarray] = None
     top: Optional[np.ndarray] = None
+    T_tr: Optional[List[np.ndarray]] = None
+    T_rot: Optional[List[np.ndarray]] = None
+    rotational: Optional[np.ndarray] = None
 
     @property
     def rho_max(self) -> np.ndarray:
@@ -289,6 +311,13 @@ class Solution(Run, format="expwave.Solution/1"):
             return np.where(self.kinetic > 0,
                             self.escaped_momentum ** 2 / (2.0 * self.kinetic), 0.0)
 
+    def theta(self, k: int) -> np.ndarray:
+        """T_rot/T_tr per cell at output k (relaxing rotation only)."""
+        if self.T_rot is None:
+            raise ValueError("theta: the run has no rotational temperature (it needs "
+                             "rotation='relaxing' with rough spheres, beta > -1)")
+        return self.T_rot[k] / self.T_tr[k]
+
     def x(self, k: int) -> np.ndarray:
         """delta h of the cell centres at output k, (20)."""
         return self.delta * self.h[k]
@@ -310,6 +339,10 @@ class Solution(Run, format="expwave.Solution/1"):
         for name in _ERR_NAMES:
             if getattr(self, name) is not None:
                 data[name] = getattr(self, name)
+        if self.T_rot is not None:
+            for name in _ROTATION_ARRAYS:
+                data[name] = np.concatenate(getattr(self, name))
+            data["rotational"] = self.rotational
         meta = {"steps": self.steps, "seconds": self.seconds,
                 "cells": self.cells, "cell_updates": self.cell_updates,
                 "info": self.info, "params": self.params}
@@ -344,6 +377,11 @@ class Solution(Run, format="expwave.Solution/1"):
             scalars[name] = z.get(name, (n,), "fiu",
                                   default=None if late is None else late.copy())
         errs = {name: z.get(name, (n,)) for name in _ERR_NAMES if name in z}
+        if "T_rot" in z:
+            for name in _ROTATION_ARRAYS:
+                a = z.get(name, (total,))
+                errs[name] = [b.copy() for b in np.split(a, cuts)] if n else []
+            errs["rotational"] = z.get("rotational", (n,))
         return cls(t=t, **fields, **scalars, **errs,
                    steps=int(meta["steps"]), seconds=float(meta["seconds"]),
                    cells=int(meta["cells"]), cell_updates=int(meta["cell_updates"]),
@@ -425,6 +463,10 @@ class _Options:
     solid_fraction: float = 0.0  # 0: the dilute gas of (8)
     restitution: float = 1.0     # e, for the dense gas's pressure
     g0_form: str = "carnahan-starling"
+    rotation: str = "locked"     # "relaxing": T_rot a field (solver/relax.c)
+    roughness: float = -1.0      # beta, kappa of the closure (relaxing)
+    inertia: float = 0.4
+    rotation_relax: float = 1.0
 
     @property
     def mirrored(self) -> bool:
@@ -444,6 +486,10 @@ class _Options:
             kw.update(gravity=self.gravity, initial=_core.SOLVER_INITIALS[self.initial])
         kw.update(solid_fraction=self.solid_fraction, restitution=self.restitution,
                   g0_form=_core.G0_FORMS[self.g0_form])
+        if self.rotation != "locked":
+            kw.update(rotation=_core.SOLVER_ROTATIONS[self.rotation],
+                      roughness=self.roughness, inertia=self.inertia,
+                      rotation_relax=self.rotation_relax)
         return kw
 
     def params(self) -> dict:
@@ -459,6 +505,9 @@ class _Options:
         if self.solid_fraction > 0:
             p.update(solid_fraction=self.solid_fraction, e=self.restitution,
                      g0_form=self.g0_form)
+        if self.rotation != "locked":
+            p.update(rotation=self.rotation, e=self.restitution, beta=self.roughness,
+                     kappa=self.inertia, rotation_relax=self.rotation_relax)
         p["version"] = _core.version
         return p
 
@@ -682,7 +731,12 @@ def _solution(o: _Options, frames, info) -> Solution:
     def col(name, dtype=np.float64):
         return np.array([f[name] for f in frames], dtype=dtype)
 
+    rot = {}
+    if frames and "T_rot" in frames[0]:
+        rot = {name: [f[name] for f in frames] for name in _ROTATION_ARRAYS}
+        rot["rotational"] = col("rotational")
     return Solution(
+        **rot,
         t=o.t.copy(),
         **{name: [f[name] for f in frames] for name in _FRAME_ARRAYS},
         **{name: col(name) for name in _FRAME_SCALARS},
@@ -700,7 +754,8 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
              buffer=_DEFAULTS["buffer"], max_steps=_DEFAULTS["max_steps"],
              dual_energy=DUAL_ENERGY, rtol=None, layer=None, bottom="wall",
              max_cell_updates=None, gravity=0.0, initial="uniform",
-             solid_fraction=None, e=None, g0_form="carnahan-starling") -> Solution:
+             solid_fraction=None, e=None, g0_form="carnahan-starling",
+             rotation="locked", rotation_relax=1.0) -> Solution:
     """Solve the model equations (8) from the initial discontinuity.
 
     The gas at rest (rho = 1, u = 0, P = 1) fills h > 0 at t = 0; vacuum
@@ -783,6 +838,20 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         for the dilute gas.
     g0_form : {"carnahan-starling", "torquato"}, keyword-only
         The contact value g_0 of the dense gas (:func:`expwave.g0`).
+    rotation : {"locked", "relaxing"}, keyword-only
+        "locked" (default): the model (8), T_rot = theta_0 T_tr everywhere.
+        "relaxing": the rotational energy is a field of its own, the
+        pressure works on the translational temperature only and the
+        collisions exchange and dissipate energy at the rates of the
+        rough-sphere rule (``docs/solver.md``, "Relaxing rotation").  It
+        needs the closure: ``simulate(c, t, rotation="relaxing")`` with a
+        Coefficients c; not with solid_fraction.  For smooth spheres
+        (beta = -1) the rotation is decoupled and the run is the locked
+        one, bit for bit (T_rot is then None).
+    rotation_relax : float in (0, ROTATION_RELAX_MAX], keyword-only
+        Factor of the relaxation rate of T_rot/T_tr toward theta_0
+        (default 1, the collision rule; large values approach "locked";
+        :func:`expwave.rotation_exchange`).  Only with "relaxing".
         The dense gas takes the mesh grading :data:`DENSE_GRADING` (2)
         where ``grading`` is left at its default :data:`GRADING` (2.5),
         which failed at phi0 >= 0.3 (``docs/solver.md``).
@@ -864,6 +933,7 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
     KeyboardInterrupt
         On Ctrl-C, within about 0.1 s.
     """
+    coef = gamma
     gamma, delta, t, e_c = _physics_arguments(gamma, delta, t)
     tol = _rtol_argument(rtol, cells)
     budget = _budget_argument(max_cell_updates, tol)
@@ -872,6 +942,7 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
     o = _layer_arguments(layer, bottom, o)
     o = _gravity_arguments(gravity, initial, o)
     o = _dense_arguments(solid_fraction, e, e_c, g0_form, o)
+    o = _rotation_arguments(rotation, rotation_relax, coef, o)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     if tol is not None:
@@ -1026,6 +1097,9 @@ def _simulate_options(o: _Options, progress, callback, budget: float = math.inf)
     info = dict(info, cost_estimate=cost)
     if o.solid_fraction > 0:
         info.update(_dense_info(o))
+    if o.rotation != "locked" and o.roughness != -1.0:
+        info["rotation"] = {"theta0": _rotation_theta(o),
+                            "rotation_relax": o.rotation_relax}
     if idx is not None:
         info["terminal"] = _terminal_check(o, run, frames, t_cap)
         frames = [_terminal_frame(frames[j], float(tk), o, t_cap)
@@ -1065,10 +1139,11 @@ def _layer_frame(f: dict, o: _Options) -> dict:
     g["h"] = np.concatenate([f["h"], L - f["h"][::-1]])
     g["X"] = np.concatenate([f["X"], L - f["X"][::-1]])
     g["u"] = np.concatenate([f["u"], -f["u"][::-1]])
-    for name in ("dh", "rho", "P"):
+    for name in ("dh", "rho", "P") + tuple(n for n in _ROTATION_ARRAYS if n in f):
         g[name] = np.concatenate([f[name], f[name][::-1]])
     for name in ("kinetic", "momentum", "internal", "dissipated", "swept", "residual",
-                 "vacuum_fix", "entropy_fix", "escaped_momentum"):
+                 "vacuum_fix", "entropy_fix", "escaped_momentum") + (
+                     ("rotational",) if "rotational" in f else ()):
         g[name] = 2.0 * f[name]
     g["wall_impulse"] = 0.0
     g["cell_updates"] = 2 * f["cell_updates"]
@@ -1215,3 +1290,35 @@ def _dense_info(o: _Options) -> dict:
             "pressure0": float(q.P),
             "escape_speed": float(dense_escape_speed(o.solid_fraction, o.restitution,
                                                      o.gamma, o.g0_form))}
+
+
+def _rotation_arguments(rotation, rotation_relax, coef, o: _Options) -> _Options:
+    """rotation (one of ROTATIONS) and rotation_relax; "relaxing" takes e,
+    beta and kappa from the Coefficients coef (the core checks that its
+    gamma and delta are those of the run)."""
+    from .coefficients import Coefficients
+    from .rotation import ROTATION_RELAX_MAX
+    rot = as_choice(rotation, "rotation", ROTATIONS)
+    relax = as_real(rotation_relax, "rotation_relax", 0.0, ROTATION_RELAX_MAX,
+                    lo_open=True)
+    if rot == "locked":
+        if relax != 1.0:
+            raise ValueError(f"rotation_relax = {relax!r} needs rotation='relaxing' (the "
+                             "locked model has no relaxation rate)")
+        return o
+    if not isinstance(coef, Coefficients):
+        raise TypeError("rotation: 'relaxing' needs the closure's (e, beta, kappa): pass "
+                        "a Coefficients, simulate(coefficients(e, beta), t, "
+                        "rotation='relaxing')")
+    if o.solid_fraction > 0:
+        raise ValueError("rotation: 'relaxing' is the dilute gas only (solid_fraction "
+                         "must be None or 0)")
+    return replace(o, rotation=rot, restitution=float(coef.e), roughness=float(coef.beta),
+                   inertia=float(coef.kappa), rotation_relax=relax)
+
+
+def _rotation_theta(o: _Options) -> float:
+    """The closure's theta_0 of the run (closure/rotation.c)."""
+    from .rotation import rotation_exchange
+    return float(rotation_exchange(o.restitution, o.roughness, o.inertia,
+                                   relax=o.rotation_relax).theta0)
