@@ -956,6 +956,30 @@ def _simulate_new_cases():
 
 _simulate_new_cases()
 
+
+def _simulate_rotation_cases():
+    f, fn = "simulate", ew.simulate
+    rough = dict(gamma=ew.coefficients(0.9, 0.5), t=[0.5], cells=16)
+    relax = dict(rough, rotation="relaxing")
+    _kw_case(f, fn, relax, "valid", "value", name="*")
+    _kw_case(f, fn, rough, "unknown", "ValueError", name="rotation", rotation="spinning")
+    _kw_case(f, fn, rough, "number", "ValueError", name="rotation", rotation=1)
+    _kw_case(f, fn, rough, "None", "ValueError", name="rotation", rotation=None)
+    for k, v in dict(NUM_BAD, zero=0.0, negative=-1.0, above=1e101).items():
+        _kw_case(f, fn, relax, k, "ValueError", rotation_relax=v)
+    for k, v in WRONG_TYPE.items():
+        _kw_case(f, fn, relax, k, "TypeError", rotation_relax=v)
+    _kw_case(f, fn, rough, "locked", "ValueError", name="rotation_relax",
+             rotation_relax=2.0)
+    # the relaxing rotation needs the closure's (e, beta, kappa)
+    _kw_case(f, fn, SIM_NEW, "without-coefficients", "TypeError", name="rotation",
+             rotation="relaxing")
+    _kw_case(f, fn, relax, "with-solid-fraction", "ValueError", name="rotation",
+             solid_fraction=0.1)
+
+
+_simulate_rotation_cases()
+
 PLATE_BASE = dict(DSMC_BASE, layer=4.0, gravity=1.0, bottom="plate", plate=(0.1, 1.0))
 
 
