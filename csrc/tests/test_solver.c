@@ -446,6 +446,120 @@ test_geometry(ew_test_state *t)
     EW_CHECK(t, ew_solver_geometry_init(&c, 1.0, NULL, NULL) != EW_SUCCESS, "NULL");
 }
 
+/* The relaxing rotation (solver/relax.c): the budget with the rotational
+   energy closes to round-off, the gas at rest is the locked model's (T_tr
+   = 1/gamma cooling by Haff's law, T_rot = theta_0 T_tr), the temperatures
+   stay positive, frames carry the caller's times, smooth spheres are the
+   locked run bit for bit, and the rotation fields are checked. */
+typedef struct {
+    ew_test_state *t;
+    double gamma, delta, theta, last;
+    size_t frames;
+    int layer;              /* a finite layer: no gas at rest at the end */
+} relax_ctx;
+
+static int
+relax_frame(const ew_solver_frame *f, void *vctx)
+{
+    relax_ctx *c = vctx;
+    ew_test_state *t = c->t;
+    const double tau = 1.0 + c->delta * f->t;
+    const double tot = f->kinetic + f->internal + f->rotational + f->dissipated;
+    size_t i;
+    int positive = f->T_tr != NULL && f->T_rot != NULL;
+
+    for (i = 0; positive && i < f->n; i++)
+        positive = f->T_tr[i] > 0.0 && f->T_rot[i] > 0.0 && isfinite(f->T_rot[i]);
+    EW_CHECK(t, positive, "T_tr, T_rot > 0 at t = %g", f->t);
+    EW_CHECK(t, fabs(f->residual - f->vacuum_fix - f->entropy_fix) <= 1e-12 * tot,
+             "relaxing budget: %g", f->residual - f->vacuum_fix - f->entropy_fix);
+    c->frames++;
+    c->last = f->t;
+    if (c->layer)
+        return 0;
+    EW_CHECK_REL(t, f->T_tr[f->n - 1], 1.0 / (c->gamma * tau * tau), 1e-12,
+                 "T_tr at rest");
+    EW_CHECK_REL(t, f->T_rot[f->n - 1], c->theta * f->T_tr[f->n - 1], 1e-12,
+                 "T_rot at rest");
+    EW_CHECK_REL(t, f->momentum, f->t / (c->gamma * tau), 1e-12, "momentum");
+    return 0;
+}
+
+static void
+test_relaxing(ew_test_state *t)
+{
+    const double times[3] = {0.3, 1.7, 6.1};
+    ew_coefficients cf;
+    ew_solver_config c;
+    ew_solver_workspace *w;
+    ew_solver_info info;
+    ew_solver_frame f;
+    relax_ctx rc = {t, 0.0, 0.0, 0.0, 0.0, 0, 0};
+    const char *field = NULL;
+    double ke[2];
+    int k;
+    ew_status st;
+
+    EW_CHECK(t, ew_coefficients_compute(0.9, 0.5, 0.4, 0.0, &cf) == EW_SUCCESS, "closure");
+    ew_solver_config_init(&c, cf.gamma, cf.delta);
+    c.cells = 40;
+    c.rotation = EW_ROTATION_RELAXING;
+    c.restitution = 0.9;
+    c.roughness = 0.5;
+    c.inertia = 0.4;
+    rc.gamma = cf.gamma;
+    rc.delta = cf.delta;
+    rc.theta = cf.theta;
+    c.output = relax_frame;
+    c.output_ctx = &rc;
+    st = ew_solver_solve(&c, times, 3, &info);
+    EW_CHECK(t, st == EW_SUCCESS && rc.frames == 3 && rc.last == times[2],
+             "relaxing run: %d, %zu frames", (int)st, rc.frames);
+    c.layer = 2.0;
+    rc.layer = 1;
+    rc.frames = 0;
+    st = ew_solver_solve(&c, times, 3, &info);
+    EW_CHECK(t, st == EW_SUCCESS && rc.frames == 3, "relaxing layer: %d", (int)st);
+    c.layer = 0.0;
+
+    /* advance: the caller's time */
+    c.output = NULL;
+    w = ew_solver_alloc(&c, times, 3, &st);
+    EW_CHECK(t, w != NULL && ew_solver_advance(w, 1.25) == EW_SUCCESS
+                && fabs(ew_solver_time(w) - 1.25) <= 1e-15
+                && ew_solver_get_frame(w, &f) == EW_SUCCESS && f.T_rot != NULL
+                && fabs(f.t - 1.25) <= 1e-15, "advance in the caller's time");
+    ew_solver_free(w);
+
+    /* bad rotation fields */
+    c.rotation_relax = 0.0;
+    EW_CHECK(t, ew_solver_check(&c, times, 3, &field) == EW_EDOM && field != NULL
+                && strcmp(field, "rotation_relax") == 0, "rotation_relax 0");
+    c.rotation_relax = 1.0;
+    c.gamma = 1.4;
+    EW_CHECK(t, ew_solver_check(&c, times, 3, &field) == EW_EDOM && field != NULL
+                && strcmp(field, "rotation") == 0, "gamma not the closure's");
+    c.gamma = cf.gamma;
+    c.rotation = (ew_solver_rotation)EW_ROTATION_COUNT;
+    EW_CHECK(t, ew_solver_check(&c, times, 3, &field) == EW_EDOM && field != NULL
+                && strcmp(field, "rotation") == 0, "rotation out of range");
+
+    /* smooth spheres: the locked run bit for bit */
+    EW_CHECK(t, ew_coefficients_compute(0.9, -1.0, 0.4, 0.0, &cf) == EW_SUCCESS, "smooth");
+    for (k = 0; k < 2; k++) {
+        ew_solver_config_init(&c, cf.gamma, cf.delta);
+        c.cells = 40;
+        c.rotation = k ? EW_ROTATION_RELAXING : EW_ROTATION_LOCKED;
+        c.restitution = 0.9;
+        w = ew_solver_alloc(&c, times, 3, &st);
+        ke[k] = (w != NULL && ew_solver_advance(w, 2.0) == EW_SUCCESS
+                 && ew_solver_get_frame(w, &f) == EW_SUCCESS && f.T_rot == NULL)
+                ? f.kinetic : NAN;
+        ew_solver_free(w);
+    }
+    EW_CHECK(t, ke[0] == ke[1], "smooth relaxing = locked: %a %a", ke[0], ke[1]);
+}
+
 int
 main(void)
 {
@@ -462,5 +576,6 @@ main(void)
     test_head_time(&t);
     test_check_field(&t);
     test_geometry(&t);
+    test_relaxing(&t);
     return ew_test_summary(&t);
 }

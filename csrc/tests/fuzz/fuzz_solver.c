@@ -4,7 +4,8 @@
  * The input sets every field of ew_solver_config (enum values and limits
  * included, one time in eight as raw bits or out-of-range integers; the
  * layer, its bottom, gravity and the initial state one time in four; the
- * dense gas's solid fraction, restitution and g_0 form one time in four), the
+ * dense gas's solid fraction, restitution and g_0 form one time in four;
+ * the relaxing rotation with its closure one time in four), the
  * output times, and what is done with the workspace (run, advance beyond
  * the design time, a monitor that interrupts).  The work is bounded
  * (at most 48 cells, max_steps at most 4000), so that an input runs in
@@ -40,6 +41,10 @@ on_frame(const ew_solver_frame *f, void *vctx)
               && isfinite(f->P[i]) && isfinite(f->u[i])))
             c->bad++;
         if (i > 0 && !(f->h[i] > f->h[i - 1]))
+            c->bad++;
+        if (f->T_rot != NULL
+            && !(f->T_tr[i] > 0.0 && f->T_rot[i] >= 0.0 && isfinite(f->T_tr[i])
+                 && isfinite(f->T_rot[i])))
             c->bad++;
     }
     if (!(f->kinetic >= 0.0 && isfinite(f->kinetic)))
@@ -157,6 +162,24 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         c.solid_fraction = fz_param(&in, 0.0, 0.6);
         c.restitution = fz_param(&in, 0.0, 1.0);
         c.g0_form = (ew_g0_form)(fz_u8(&in) % (EW_G0_COUNT + 1));
+    }
+    /* the relaxing rotation, one input in four (read last): e, beta, kappa
+       and the relax factor (fz_param: raw bits one time in eight), gamma
+       and delta those of the closure but one time in eight, the enum one
+       value beyond its range */
+    if (fz_u8(&in) % 4 == 1) {
+        ew_coefficients cf;
+        c.rotation = (ew_solver_rotation)(fz_u8(&in) % (EW_ROTATION_COUNT + 1));
+        c.restitution = fz_param(&in, 0.0, 1.0);
+        c.roughness = fz_param(&in, -1.0, 1.0);
+        c.inertia = fz_param(&in, 0.0, EW_KAPPA_MAX);
+        c.rotation_relax = (fz_u8(&in) % 2) ? 1.0 : fz_param(&in, 0.0, 1e3);
+        if (fz_u8(&in) % 8 != 0
+            && ew_coefficients_compute(c.restitution, c.roughness, c.inertia, 0.0,
+                                       &cf) == EW_SUCCESS) {
+            c.gamma = cf.gamma;
+            c.delta = cf.delta;
+        }
     }
     c.output = on_frame;
     c.output_ctx = &rc;
