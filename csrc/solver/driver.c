@@ -339,9 +339,17 @@ advance_impl(ew_solver_workspace *w, double t1)
 ew_status
 ew_solver_advance(ew_solver_workspace *w, double t1)
 {
+    ew_status st;
     if (w == NULL)
         return EW_EINVAL;
-    return advance_impl(w, w->par.relax ? w->par.ts * t1 : t1);
+    if (!w->par.relax)
+        return advance_impl(w, t1);
+    st = advance_impl(w, w->par.ts * t1);
+    if (st == EW_SUCCESS) {
+        w->run.t_user = t1;            /* reported as such (relax.c) */
+        w->run.t_user_int = w->run.t;
+    }
+    return st;
 }
 
 ew_status
@@ -440,7 +448,7 @@ ew_solver_get_info(const ew_solver_workspace *w, ew_solver_info *info)
 double
 ew_solver_time(const ew_solver_workspace *w)
 {
-    return w == NULL ? NAN : (w->par.relax ? w->run.t / w->par.ts : w->run.t);
+    return w == NULL ? NAN : (w->par.relax ? ew_sv_relax_time(w) : w->run.t);
 }
 
 ew_status
@@ -463,8 +471,11 @@ ew_solver_run(ew_solver_workspace *w, ew_solver_info *info)
             break;
         ew_solver_get_frame(w, &f);
         f.index = w->k_next;
-        if (w->par.relax)
+        if (w->par.relax) {
             f.t = w->t_out[w->n_out + w->k_next];     /* the caller's t */
+            w->run.t_user = f.t;
+            w->run.t_user_int = w->run.t;
+        }
         if (w->cfg.output != NULL && w->cfg.output(&f, w->cfg.output_ctx) != 0)
             st = EW_EINTR;
     }

@@ -251,7 +251,7 @@ ew_sv_relax_frame(ew_solver_workspace *w, ew_solver_frame *f)
     f->u = s->uo;
     f->T_tr = s->To;
     f->T_rot = s->Ro;
-    f->t = w->run.t / ts;
+    f->t = ew_sv_relax_time(w);
     f->rotational = t2 * (R + H * einf);
     f->kinetic *= t2;
     f->internal *= t2;
@@ -277,4 +277,12 @@ ew_sv_relax_info(const ew_solver_workspace *w, ew_solver_info *info)
     info->dt_max /= ts;
     info->fail_t /= ts;
     info->fail_u *= ts;
+}
+
+double
+ew_sv_relax_time(const ew_solver_workspace *w)
+{
+    const ew_sv_run *r = &w->run;
+    return (r->t == r->t_user_int && r->t_user_int != 0.0) ? r->t_user
+                                                          : r->t / w->par.ts;
 }

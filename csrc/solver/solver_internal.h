@@ -417,6 +417,8 @@ typedef struct {
     /* the relaxing rotation (solver/relax.c): the rotational halves of
        dissipated and swept_sum */
     double rot_dissipated, rot_swept_sum;
+    double t_user, t_user_int; /* the caller's last time reached and its
+                              image in the hydro's units                    */
 } ew_sv_run;
 
 struct ew_solver_workspace {
@@ -471,6 +473,9 @@ double ew_sv_relax_sink(ew_solver_workspace *w, double t_from, double tau,
                         double flux_dt);
 void ew_sv_relax_frame(ew_solver_workspace *w, ew_solver_frame *f);
 void ew_sv_relax_info(const ew_solver_workspace *w, ew_solver_info *info);
+/* The current time in the caller's units: exactly the last time it asked
+   for while the workspace is there. */
+double ew_sv_relax_time(const ew_solver_workspace *w);
 
 /* Record a failure (EW_ENONPHYS) of cell `cell` at time t in w->info. */
 void ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell,

@@ -545,7 +545,7 @@ main(void)
 {
     ew_test_state t = {"test_alloc_fail", 0, 0};
     static const int energy = 1, momentum = 0;
-    solver_ctx sc0, sc1, sc2, sc3;
+    solver_ctx sc0, sc1, sc2, sc3, sc4;
     dsmc_ctx dw = {EW_DSMC_WALL, 0, 0}, dv = {EW_DSMC_VACUUM, 0, 0};
     dsmc_ctx db = {EW_DSMC_BOX, 0, 0}, dh = {EW_DSMC_WALL, 1, 0};
     dsmc_ctx dp = {EW_DSMC_PLATE, 0, 0};
@@ -563,6 +563,16 @@ main(void)
     solver_ctx_init(&sc3, 0.0);      /* the dense gas (solver/eos.c) */
     sc3.cfg.solid_fraction = 0.3;
     sc3.cfg.restitution = 0.9;
+    solver_ctx_init(&sc4, 0.0);      /* the relaxing rotation (solver/relax.c) */
+    {
+        ew_coefficients cf;
+        (void)ew_coefficients_compute(0.9, 0.5, 0.4, 0.0, &cf);
+        sc4.cfg.gamma = cf.gamma;
+        sc4.cfg.delta = cf.delta;
+        sc4.cfg.rotation = EW_ROTATION_RELAXING;
+        sc4.cfg.restitution = 0.9;
+        sc4.cfg.roughness = 0.5;
+    }
     const entry entries[] = {
         {"ew_coefficients_compute", run_closure, NULL, NULL, NULL},
         {"pointwise kernels", run_kernels, NULL, NULL, NULL},
@@ -583,6 +593,9 @@ main(void)
         {"ew_solver_run (gravity)", run_solver_run, &sc2, solver_setup, solver_teardown},
         {"ew_solver_alloc (dense)", run_solver_alloc, &sc3, NULL, NULL},
         {"ew_solver_advance (dense)", run_solver_advance, &sc3, solver_setup,
+         solver_teardown},
+        {"ew_solver_alloc (relaxing)", run_solver_alloc, &sc4, NULL, NULL},
+        {"ew_solver_advance (relaxing)", run_solver_advance, &sc4, solver_setup,
          solver_teardown},
         {"ew_dsmc_run (wall)", run_dsmc_run, &dw, NULL, NULL},
         {"ew_dsmc_run (vacuum)", run_dsmc_run, &dv, NULL, NULL},
