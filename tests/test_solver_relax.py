@@ -64,19 +64,26 @@ def test_the_state_at_rest_is_that_of_the_locked_model():
 
 @pytest.mark.parametrize("kw", [{}, {"layer": 2.0}, {"layer": 3.0, "bottom": "vacuum"},
                                 {"t0": 0.2}, {"rotation_relax": 0.05},
-                                {"rotation_relax": 1e6}])
+                                {"rotation_relax": 1e6},
+                                {"layer": 2.0, "gravity": 0.5},
+                                {"layer": 2.0, "gravity": 0.5, "initial": "isentropic"},
+                                {"layer": 2.0, "gravity": 0.5, "bottom": "vacuum"}])
 def test_energy_budget_to_round_off(kw):
-    t = [0.5, 2.0, 6.0]
+    # (a wall layer in gravity collapses near t = 2.7: the dilute model's
+    # inelastic collapse)
+    t = [0.5, 1.0, 2.0] if "gravity" in kw else [0.5, 2.0, 6.0]
     s = _relax(t, 60, **kw)
     closed = s.residual - s.vacuum_fix - s.entropy_fix
-    total = s.kinetic + s.internal + s.rotational + s.dissipated
+    total = s.kinetic + s.internal + s.rotational + s.dissipated + np.abs(s.potential)
     # (a start from (13) at t0 > 0 is not on the budget of (8) either: the
     # offset is that of the start and stays constant)
     ref = closed[0] if kw.get("t0") else 0.0
     assert np.all(np.abs(closed - ref) <= 1e-12 * total), closed
     # energy is exchanged: the rotational energy is not theta_0 times the
     # translational one, but for an instant exchange
-    assert np.all(s.rotational > 0) and np.all(s.dissipated > 0)
+    assert np.all(s.rotational > 0)
+    # (a free layer in gravity keeps the head bookkeeping of g = 0)
+    assert np.all(s.dissipated > 0) or kw.get("bottom") == "vacuum"
     locked = np.allclose(s.rotational, C.theta * s.internal, rtol=1e-3)
     assert locked == (kw.get("rotation_relax", 1.0) > 1e3)
 

@@ -147,9 +147,17 @@ ew_sv_relax_undisturbed(ew_sv_state *s, const ew_sv_params *p, size_t i0,
 void
 ew_sv_relax_start(ew_solver_workspace *w)
 {
-    /* gravity's hydrostatic start sets e cell by cell: each at theta_0 */
-    if (w->par.relax && w->par.grav_on)
-        ew_sv_relax_undisturbed_cells(&w->st, &w->par);
+    /* gravity's hydrostatic start sets e cell by cell: each at theta_0;
+       on a wall all of it is disturbed, and the swept energy is the
+       initial one (gravity.c) */
+    ew_sv_state *s = &w->st;
+    size_t i;
+    if (!(w->par.relax && w->par.grav_on))
+        return;
+    ew_sv_relax_undisturbed_cells(s, &w->par);
+    w->run.rot_internal0 = 0.0;
+    for (i = 0; i < s->n; i++)
+        w->run.rot_internal0 += s->er[i] * s->dh[i];
 }
 
 void
@@ -252,13 +260,19 @@ ew_sv_relax_frame(ew_solver_workspace *w, ew_solver_frame *f)
     f->T_tr = s->To;
     f->T_rot = s->Ro;
     f->t = ew_sv_relax_time(w);
-    f->rotational = t2 * (R + H * einf);
+    {
+        /* the rotational halves of the budget (gravity on a wall: all of
+           the layer is disturbed from t0, swept is the initial energy) */
+        const double rR = R + H * einf, rD = w->run.rot_dissipated;
+        const double rS = (p->grav_on && p->bottom == EW_BOTTOM_WALL)
+                          ? w->run.rot_internal0 : H * einf + w->run.rot_swept_sum;
+        f->rotational = t2 * rR;
+        f->residual = t2 * (f->residual + rS - rR - rD);
+        f->swept = t2 * (f->swept + rS);
+        f->dissipated = t2 * (f->dissipated + rD);
+    }
     f->kinetic *= t2;
     f->internal *= t2;
-    f->dissipated = t2 * (f->dissipated + w->run.rot_dissipated);
-    f->swept = t2 * (f->swept + H * einf + w->run.rot_swept_sum);
-    f->residual = f->swept - (f->kinetic + f->internal + f->rotational
-                              + f->dissipated);
     f->vacuum_fix *= t2;
     f->entropy_fix *= t2;
     f->momentum *= ts;

@@ -417,6 +417,7 @@ typedef struct {
     /* the relaxing rotation (solver/relax.c): the rotational halves of
        dissipated and swept_sum */
     double rot_dissipated, rot_swept_sum;
+    double rot_internal0;  /* sum e_rot dh at t0 (gravity on a wall)       */
     double t_user, t_user_int; /* the caller's last time reached and its
                               image in the hydro's units                    */
 } ew_sv_run;
