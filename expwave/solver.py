@@ -97,6 +97,8 @@ INITIALS = tuple(_core.SOLVER_INITIALS)
 #: "locked" (the model (8), T_rot = theta_0 T_tr) and "relaxing" (T_rot a
 #: field of its own; ``docs/solver.md``, "Relaxing rotation").
 ROTATIONS = tuple(_core.SOLVER_ROTATIONS)
+_ROTATION_DEFAULT = next(n for n, v in _core.SOLVER_ROTATIONS.items()
+                         if v == _DEFAULTS["rotation"])
 #: The arrays per output frame of the relaxing rotation.
 _ROTATION_ARRAYS = ("T_tr", "T_rot")
 #: The range of ``gravity`` (the core's [0, EW_SOLVER_GRAVITY_MAX]).
@@ -755,7 +757,8 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
              dual_energy=DUAL_ENERGY, rtol=None, layer=None, bottom="wall",
              max_cell_updates=None, gravity=0.0, initial="uniform",
              solid_fraction=None, e=None, g0_form="carnahan-starling",
-             rotation="locked", rotation_relax=1.0) -> Solution:
+             rotation=_ROTATION_DEFAULT,
+             rotation_relax=_DEFAULTS["rotation_relax"]) -> Solution:
     """Solve the model equations (8) from the initial discontinuity.
 
     The gas at rest (rho = 1, u = 0, P = 1) fills h > 0 at t = 0; vacuum
@@ -1302,7 +1305,7 @@ def _rotation_arguments(rotation, rotation_relax, coef, o: _Options) -> _Options
     relax = as_real(rotation_relax, "rotation_relax", 0.0, ROTATION_RELAX_MAX,
                     lo_open=True)
     if rot == "locked":
-        if relax != 1.0:
+        if relax != _DEFAULTS["rotation_relax"]:
             raise ValueError(f"rotation_relax = {relax!r} needs rotation='relaxing' (the "
                              "locked model has no relaxation rate)")
         return o

@@ -30,6 +30,16 @@ def _same(a, b):
             assert np.array_equal(x, y), name
 
 
+def test_defaults_are_the_c_defaults():
+    import inspect
+    from expwave import _core
+    sig = inspect.signature(ew.simulate).parameters
+    d = _core.SOLVER_DEFAULTS
+    assert _core.SOLVER_ROTATIONS[sig["rotation"].default] == d["rotation"]
+    assert sig["rotation"].default == "locked"
+    assert sig["rotation_relax"].default == d["rotation_relax"] == 1.0
+
+
 def test_locked_is_the_default_bit_for_bit():
     t = [0.5, 2.0]
     a = ew.simulate(C, t, cells=40)
