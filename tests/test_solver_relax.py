@@ -161,3 +161,15 @@ def test_observed_order_at_tau_10_verify():
     ke = np.array([_relax(t, n).kinetic for n in (100, 200, 400, 800)])
     p = np.log2(np.abs(ke[:-2] - ke[1:-1]) / np.abs(ke[1:-1] - ke[2:]))
     assert np.all(p >= 1.8), p
+
+
+def test_rtol_and_its_error_estimate():
+    # the error model of rtol= works unchanged: the estimate meets the
+    # tolerance and bounds the error against a fine run
+    t = [1.0, 4.0]
+    s = _relax(t, None, rtol=3e-3)
+    fine = _relax(t, 400)
+    assert s.kinetic_err is not None and s.info["rtol"]["rtol"] == 3e-3
+    assert np.all(s.kinetic_err <= 3e-3 * s.kinetic)
+    assert np.all(np.abs(s.kinetic - fine.kinetic) <= 2.0 * s.kinetic_err + 1e-6)
+    assert s.T_rot is not None
