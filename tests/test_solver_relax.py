@@ -134,18 +134,28 @@ def test_front_and_head_of_the_translational_gas():
     assert H <= s.head[0] <= 1.06 * H, (s.head, H)
 
 
-def test_relax_to_infinity_approaches_locked():
+def test_relax_to_infinity_approaches_instant_exchange():
     # at fixed cells KE(rotation_relax) converges like 1/rotation_relax
-    # (0.86 decades per decade measured between 10 and 100); its limit
-    # approaches the locked run as the cells grow (slowly: the captured
-    # front, docs/solver.md)
-    t = [2.0]
-    ke = {r: _relax(t, 100, rotation_relax=r).kinetic[0] for r in (10.0, 100.0, 1e6)}
+    # (0.86 decades per decade measured between 10 and 100).  Its limit is
+    # the instant exchange: (8) with C_1 = 0, gamma_inf = 1 + 2/(3 (1 +
+    # theta_0)) (the closure's gamma holds the lag C_1 of relax = 1),
+    # here in the units of the closure's gamma: velocities k = sqrt(gamma_inf
+    # / gamma) times theirs.  The scheme approaches it at first order (the
+    # stiff limit of a frozen predictor; 0.56, 0.27, 0.13 % at 50, 100, 200)
+    t = 2.0
+    ke = {r: _relax([t], 100, rotation_relax=r).kinetic[0] for r in (10.0, 100.0, 1e6)}
     rate = math.log10(abs(ke[10.0] - ke[1e6]) / abs(ke[100.0] - ke[1e6]))
     assert rate > 0.7, (ke, rate)
-    gap = [abs(_relax(t, n, rotation_relax=1e6).kinetic[0]
-               - ew.simulate(C, t, cells=n).kinetic[0]) for n in (50, 200)]
-    assert gap[1] < gap[0] and gap[1] < 0.04 * ke[1e6], gap
+    g_inf = 1.0 + (2.0 / 3.0) / (1.0 + C.theta)
+    k = math.sqrt(g_inf / C.gamma)
+    gap = [abs(_relax([t], n, rotation_relax=1e6).kinetic[0]
+               / (k * k * ew.simulate(g_inf, C.delta / k, [k * t], cells=n).kinetic[0]) - 1.0)
+           for n in (50, 200)]
+    order = math.log2(gap[0] / gap[1]) / 2.0
+    assert order > 0.8 and gap[1] < 3e-3, (gap, order)
+    # and not the closure's locked model, whose gamma has the lag C_1
+    lk = ew.simulate(C, [t], cells=200).kinetic[0]
+    assert abs(_relax([t], 200, rotation_relax=1e6).kinetic[0] / lk - 1.0) > 10 * gap[1]
 
 
 def test_observed_order_of_the_kinetic_energy():

@@ -3,11 +3,14 @@
  * and rotational temperatures as separate Lagrangian fields
  * (docs/solver.md, "Relaxing rotation").
  *
- * The model (8) carries one internal energy e = (3/2)(1 + theta_0) T_tr per
- * unit mass (k/m = 1), with p = rho T_tr, so that its exponent is
- *     gamma = 1 + 2/(3 (1 + theta_0))                                  (R1)
- * and its sound speed a_0^2 = gamma p0/rho0 = 1 gives T_tr = 1/gamma in the
- * gas at rest at t = 0.  The relaxing model keeps p = rho T_tr but moves
+ * Units are those of (8): a_0^2 = gamma p0/rho0 = 1 with the closure's
+ * gamma = 1 + alpha_t (1 - C_1)/2, alpha_t = (4/3)/(1 + theta_0), so that
+ * T_tr = 1/gamma in the gas at rest at t = 0 (p = rho T_tr, k/m = 1).  An
+ * instant exchange holds e = (3/2)(1 + theta_0) T_tr per unit mass, the
+ * exponent
+ *     gamma_inf = 1 + alpha_t/2 = 1 + 2/(3 (1 + theta_0))              (R1)
+ * of (8) at C_1 = 0: C_1 is the first-order lag of the partition at
+ * relax = 1, which the two fields resolve instead.  The relaxing model keeps p = rho T_tr but moves
  * only the translational energy e_tr = (3/2) T_tr with the pressure: its
  * hyperbolic part is the gas of exponent 5/3 (EW_SV_GAMMA_TR), and the
  * rotational energy e_rot = (3/2) T_rot per unit mass is carried by the
