@@ -560,6 +560,32 @@ typedef enum {
     EW_INITIAL_COUNT
 } ew_solver_initial;
 
+/* The transport model of the solver (ew_solver_config.transport.model). */
+typedef enum {
+    EW_SOLVER_EULER = 0,          /* the inviscid model (8), the default      */
+    EW_SOLVER_NAVIER_STOKES = 1,  /* (8) with the dilute Navier-Stokes-Fourier
+                                     terms of docs/transport.md, flux-limited
+                                     (solver/viscous.c)                      */
+    EW_SOLVER_TRANSPORT_COUNT
+} ew_solver_transport;
+
+/* The flux limiter of the Navier-Stokes terms: the viscous stress and the
+   heat flux are limited to lambda times their free-streaming values
+   (solver/viscous.c, (V6)); lambda in [MIN, inf] (inf: no limiter),
+   default 1 (the bounds themselves). */
+#define EW_SOLVER_TRANSPORT_LIMITER 1.0
+#define EW_SOLVER_TRANSPORT_LIMITER_MIN 1e-3
+
+/* The Navier-Stokes block of ew_solver_config: the collision model whose
+   coefficients ew_transport_compute gives (e, beta, kappa, variant) and
+   the limiter.  Unused with EW_SOLVER_EULER. */
+typedef struct {
+    ew_solver_transport model;
+    double e, beta, kappa; /* of the closure; beta = -1: smooth spheres      */
+    int variant;           /* ew_transport_variant, default AUTO             */
+    double limiter;        /* lambda of (V6)                                 */
+} ew_solver_transport_config;
+
 /* Limits and defaults of ew_solver_config (ew_solver_validate,
    ew_solver_config_init). */
 #define EW_SOLVER_MAX_CELLS ((size_t)10000000) /* cells in [1, this] (1e7) */
@@ -700,6 +726,13 @@ typedef struct {
     double solid_fraction;
     double restitution;    /* e in (0, 1], which Z needs                     */
     ew_g0_form g0_form;
+    /* Navier-Stokes transport (solver/viscous.c; docs/solver.md, section
+       12): default EW_SOLVER_EULER, the model (8) bit for bit.  With
+       EW_SOLVER_NAVIER_STOKES the dilute gas only (solid_fraction 0), no
+       gravity, a uniform start, the half space or a layer on a wall; the
+       coefficients at (e, beta, kappa) must exist (ew_transport_compute),
+       and smooth spheres need gamma = 5/3. */
+    ew_solver_transport_config transport;
 } ew_solver_config;
 
 /* Where and why a run failed (EW_ENONPHYS) and what it cost. */
@@ -734,7 +767,8 @@ ew_status ew_solver_validate(const ew_solver_config *c, const double *t,
 /* As ew_solver_validate; in *field (if not NULL) the name of what failed:
    a member of ew_solver_config ("gamma", "delta", "cells", "order",
    "mesh", "limiter", "riemann", "grading", "cfl", "dual_energy", "buffer",
-   "monitor_work", "layer", "bottom", "t0", "gravity", "initial") or "t"
+   "monitor_work", "layer", "bottom", "t0", "gravity", "initial",
+   "transport", "transport_limiter") or "t"
    for the output times
    ("t0" also when the classical fan of the start does not fit in
    EW_SOLVER_MAX_CELLS cells; "t" when t[nt-1] is so small that the first

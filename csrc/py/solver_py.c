@@ -4,7 +4,8 @@
  * _core.solve(gamma, delta, t, *, cells, order, mesh, grading, cfl, limiter,
  *             riemann, dual_energy, t0, buffer, max_steps, monitor, interval,
  *             layer, bottom, gravity, initial, solid_fraction, restitution,
- *             g0_form)
+ *             g0_form, transport, transport_e, transport_beta,
+ *             transport_kappa, transport_variant, transport_limiter)
  *     -> (frames, info)
  * The options are keyword-only; those not given take the defaults of
  * ew_solver_config_init.  The settings (SOLVER_DEFAULTS, SOLVER_MESHES,
@@ -91,6 +92,50 @@ info_dict_impl(const ew_solver_info *info)
                          "vacuum_faces", (Py_ssize_t)info->vacuum_faces);
 }
 
+/* The Navier-Stokes keywords of solve (transport, transport_e,
+   transport_beta, transport_kappa, transport_variant, transport_limiter:
+   the members of ew_solver_transport_config), taken out of *kwds (a new
+   dict in their place) into c->transport.  0, or -1 with an exception. */
+static int
+parse_transport_impl(PyObject **kwds, ew_solver_transport_config *c)
+{
+    static const char *const reals[] = {"transport_e", "transport_beta",
+                                        "transport_kappa", "transport_limiter"};
+    double *rv[4];
+    PyObject *d, *v;
+    long k;
+    size_t i;
+
+    rv[0] = &c->e; rv[1] = &c->beta; rv[2] = &c->kappa; rv[3] = &c->limiter;
+    if (*kwds == NULL)
+        return 0;
+    d = PyDict_Copy(*kwds);
+    if (d == NULL)
+        return -1;
+    *kwds = d;          /* the caller releases it */
+    for (i = 0; i < 4; i++) {
+        if ((v = PyDict_GetItemString(d, reals[i])) == NULL)
+            continue;
+        *rv[i] = PyFloat_AsDouble(v);
+        if (PyErr_Occurred() || PyDict_DelItemString(d, reals[i]) < 0)
+            return -1;
+    }
+    if ((v = PyDict_GetItemString(d, "transport_variant")) != NULL) {
+        k = PyLong_AsLong(v);
+        if (PyErr_Occurred() || PyDict_DelItemString(d, "transport_variant") < 0)
+            return -1;
+        c->variant = (int)k;
+    }
+    if ((v = PyDict_GetItemString(d, "transport")) != NULL) {
+        k = PyLong_AsLong(v);
+        if (PyErr_Occurred() || PyDict_DelItemString(d, "transport") < 0)
+            return -1;
+        c->model = (k < 0 || k >= EW_SOLVER_TRANSPORT_COUNT)
+                   ? EW_SOLVER_TRANSPORT_COUNT : (ew_solver_transport)k;
+    }
+    return 0;
+}
+
 /* The keyword arguments of solve into a config (defaults: config_init),
    the output times and the monitor.  0, or -1 with an exception set. */
 static int
@@ -106,10 +151,16 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     double gamma, delta;
     PyObject *t_obj;
     Py_ssize_t cells = 0, buffer, max_steps = 0;
-    int mesh, limiter, riemann, bottom, initial, g0_form;
+    int mesh, limiter, riemann, bottom, initial, g0_form, ok;
     ew_solver_config d;
 
     ew_solver_config_init(&d, NAN, NAN);
+    if (kwds != NULL)
+        Py_INCREF(kwds);
+    if (parse_transport_impl(&kwds, &d.transport) < 0) {
+        Py_XDECREF(kwds);
+        return -1;
+    }
     buffer = (Py_ssize_t)d.buffer;
     mesh = (int)d.mesh;
     limiter = (int)d.limiter;
@@ -119,14 +170,16 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     g0_form = (int)d.g0_form;
     *monitor = Py_None;
     *interval = 0.05;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddididdi",
+    ok = PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddididdi",
                                      kwlist, &gamma, &delta, &t_obj, &cells,
                                      &d.order, &mesh, &d.grading, &d.cfl,
                                      &limiter, &riemann, &d.dual_energy, &d.t0,
                                      &buffer, &max_steps, monitor, interval,
                                      &d.layer, &bottom, &d.gravity, &initial,
                                      &d.solid_fraction, &d.restitution,
-                                     &g0_form))
+                                     &g0_form);
+    Py_XDECREF(kwds);
+    if (!ok)
         return -1;
     if (*monitor != Py_None && !PyCallable_Check(*monitor)) {
         PyErr_SetString(PyExc_TypeError, "solve: monitor must be callable or None");
@@ -431,6 +484,28 @@ add_names_impl(PyObject *m, const char *attr, const char *const *names,
     return 0;
 }
 
+/* The transport models (SOLVER_TRANSPORTS), the limiter's default
+   (SOLVER_TRANSPORT_LIMITER) and range (SOLVER_TRANSPORT_LIMITER_RANGE). */
+static int
+add_transport_impl(PyObject *m)
+{
+    static const char *const models[EW_SOLVER_TRANSPORT_COUNT] = {
+        [EW_SOLVER_EULER] = "euler",
+        [EW_SOLVER_NAVIER_STOKES] = "navier-stokes"};
+    ew_solver_config c;
+
+    ew_solver_config_init(&c, NAN, NAN);
+    if (add_names_impl(m, "SOLVER_TRANSPORTS", models,
+                       EW_SOLVER_TRANSPORT_COUNT) < 0)
+        return -1;
+    return (PyModule_AddObject(m, "SOLVER_TRANSPORT_LIMITER",
+                               PyFloat_FromDouble(c.transport.limiter)) < 0
+            || PyModule_AddObject(m, "SOLVER_TRANSPORT_LIMITER_RANGE",
+                                  Py_BuildValue("(dd)",
+                                                EW_SOLVER_TRANSPORT_LIMITER_MIN,
+                                                HUGE_VAL)) < 0) ? -1 : 0;
+}
+
 /* The settings of the solver, from expwave.h and ew_solver_config_init:
    the Python layer derives its checks and defaults from them. */
 static int
@@ -470,7 +545,8 @@ add_settings_impl(PyObject *m)
         || add_names_impl(m, "SOLVER_LIMITERS", limiters, EW_LIMITER_COUNT) < 0
         || add_names_impl(m, "SOLVER_RIEMANN", riemanns, EW_RIEMANN_COUNT) < 0
         || add_names_impl(m, "SOLVER_BOTTOMS", bottoms, EW_BOTTOM_COUNT) < 0
-        || add_names_impl(m, "SOLVER_INITIALS", initials, EW_INITIAL_COUNT) < 0)
+        || add_names_impl(m, "SOLVER_INITIALS", initials, EW_INITIAL_COUNT) < 0
+        || add_transport_impl(m) < 0)
         return -1;
     return (PyModule_AddIntConstant(m, "SOLVER_MAX_CELLS",
                                     (long)EW_SOLVER_MAX_CELLS) < 0

@@ -8,7 +8,9 @@
  *   hydro_step_impl   ghost, reconstruction, Riemann problems, boundary
  *                     fluxes, update, vacuum cell and the first-order
  *                     repair;
- *   strang_step_impl  sink(dt/2), hydro(dt), sink(dt/2) (Strang 1968); the
+ *   strang_step_impl  sink(dt/2), hydro(dt), [transport(dt)], sink(dt/2)
+ *                     (Strang 1968; the transport step of viscous.c only
+ *                     with transport = navier-stokes); the
  *                     first sink sweep also forms the flux pressures of the
  *                     hydro step, the second the CFL maximum of the next
  *                     step (one sweep over the cells fewer each).
@@ -267,6 +269,8 @@ strang_step_impl(ew_solver_workspace *w, double t1, int synced)
     ew_sv_gravity_step(w, dt);     /* the front law; gravity may end the edge */
     sink_impl(w, r->t, 0.5 * dt, dt);
     st = hydro_step_impl(w, dt, t1);
+    if (st == EW_SUCCESS)
+        st = ew_sv_viscous_step(w, dt);   /* Navier-Stokes (viscous.c) */
     if (st != EW_SUCCESS)
         return st;
     sink_impl(w, r->t + 0.5 * dt, 0.5 * dt, 0.0);

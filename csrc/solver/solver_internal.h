@@ -17,6 +17,7 @@
  *   driver.c       step size, Strang step, advance, run, frames
  *   gravity.c      gravity: checks, hydrostatic states, the hydrostatic
  *                  face pressures, the top, the potential energy
+ *   viscous.c      the Navier-Stokes-Fourier terms (transport option)
  *
  * Storage is struct-of-arrays with room for `cap` cells plus two ghosts;
  * nothing is allocated inside the time loop except when the active region
@@ -131,6 +132,12 @@ typedef struct {
     double P0;         /* its initial pressure Z(phi0) (D2)                 */
     double U;          /* the exact front speed U_esc(phi0) (D7)            */
     const ew_sv_fan *fan; /* the fan's shape (ew_sv_eos_init), NULL before   */
+    /* Navier-Stokes transport (solver/viscous.c): all 0 for Euler.  With
+       T = P/rho, sigma = ns_eta T^(1/2) rho u_h, q = -T^(1/2) (ns_kappa rho
+       T_h + ns_mu T rho_h), the free-streaming heat flux ns_fs P T^(1/2),
+       ns_ilim = 1/lambda of the limiter (V6). */
+    int ns;
+    double ns_eta, ns_kappa, ns_mu, ns_fs, ns_ilim;
 } ew_sv_params;
 
 /* The parameters of a run of c to t_last (workspace.c); c must be valid
@@ -159,6 +166,13 @@ ew_sv_gravity_slope(double s, double G, double P, double half)
     m = 0.999 * P / half;
     return t > m ? m : (t < -m ? -m : t);
 }
+
+/* ---- viscous.c: Navier-Stokes transport ------------------------- */
+/* The name of the config field that the transport options make invalid,
+   or NULL. */
+const char *ew_sv_viscous_check(const ew_solver_config *c);
+/* The transport members of p (ns = 0 for Euler). */
+void ew_sv_viscous_params(ew_sv_params *p, const ew_solver_config *c);
 
 /* ---- mesh.c ----------------------------------------------------- */
 /* Face i of the mesh (i may exceed N: beyond H_design the last cell size
@@ -423,6 +437,11 @@ void ew_sv_gravity_donor_face(ew_sv_state *s, const ew_sv_params *p,
    the largest density and the collapse */
 void ew_sv_gravity_moved(ew_solver_workspace *w, double dt);
 void ew_sv_gravity_frame(const ew_solver_workspace *w, ew_solver_frame *f);
+
+/* The transport step over dt after the hyperbolic one (viscous.c), at
+   fixed V: u, e, P, C of the active cells; the wall's viscous stress in
+   the wall impulse.  No-op for Euler.  EW_ENONPHYS (w->info says where). */
+ew_status ew_sv_viscous_step(ew_solver_workspace *w, double dt);
 
 /* Record a failure (EW_ENONPHYS) of cell `cell` at time t in w->info. */
 void ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell,

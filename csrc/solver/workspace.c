@@ -49,6 +49,12 @@ ew_solver_config_init(ew_solver_config *c, double gamma, double delta)
     c->solid_fraction = 0.0;
     c->restitution = 1.0;
     c->g0_form = EW_G0_CARNAHAN_STARLING;
+    c->transport.model = EW_SOLVER_EULER;
+    c->transport.e = 1.0;
+    c->transport.beta = -1.0;
+    c->transport.kappa = 0.4;
+    c->transport.variant = (int)EW_TRANSPORT_AUTO;
+    c->transport.limiter = EW_SOLVER_TRANSPORT_LIMITER;
 }
 
 /* The options of the scheme (everything but the physics and the times);
@@ -157,6 +163,8 @@ validate_physics_impl(const ew_solver_config *c, const char **field)
         *field = "bottom";
     else if ((*field = ew_sv_gravity_check(c)) == NULL)
         validate_dense_impl(c, field);
+    if (*field == NULL)
+        *field = ew_sv_viscous_check(c);
     return (*field == NULL) ? EW_SUCCESS : EW_EDOM;
 }
 
@@ -409,6 +417,7 @@ ew_sv_params_init(ew_sv_params *p, const ew_solver_config *c, double t_last)
     p->NL = ew_sv_mesh_layer_cells(p);
     p->t_bottom = (p->NL != 0) ? ew_sv_head_time_of(p, p->L) : HUGE_VAL;
     ew_sv_gravity_params(p, c);
+    ew_sv_viscous_params(p, c);
 }
 
 static ew_solver_workspace *

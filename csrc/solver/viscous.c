@@ -1,0 +1,316 @@
+/*
+ * viscous.c -- the Navier-Stokes-Fourier terms of the dilute gas
+ * (ew_solver_config.transport; docs/solver.md, section 12, numbers
+ * (V1)-(V8)).
+ *
+ * The equations.  With p = P/gamma, V = 1/rho, e = p V/(gamma - 1), the
+ * temperature T = P/rho = gamma (gamma - 1) e (T/T_0 of docs/transport.md)
+ * and the mass coordinate h, the model (8) gains a viscous stress sigma
+ * and a heat flux q:
+ *     V_t - u_h = 0,   u_t + (p - sigma)_h = 0,
+ *     (e + u^2/2)_t + (p u - sigma u + q)_h = -S,                   (V1)
+ * in the units of (7) (sigma in rho_0 a_0^2, q in rho_0 a_0^3).  From
+ * docs/transport.md, with eta_0 = (5/16) (T/(pi gamma))^(1/2) in
+ * m a_0/sigma^2 and d/dx = rho d/dh,
+ *     sigma = (4/3) eta* eta_0 rho u_h = A_eta T^(1/2) rho u_h,
+ *             A_eta = (5/12) eta* / (pi gamma)^(1/2),                  (V2)
+ *     q     = -(1/gamma)(15/4) eta_0 (kappa* rho T_h + mu* T rho_h)
+ *           = -T^(1/2) (A_kappa rho T_h + A_mu T rho_h),
+ *             A_kappa = (75/64) kappa* / (gamma (pi gamma)^(1/2)),
+ *             A_mu = (75/64) mu* / (gamma (pi gamma)^(1/2))            (V3)
+ * (the 1/gamma of q turns the P_0 a_0 of docs/transport.md into
+ * rho_0 a_0^3 = gamma P_0 a_0).  eta*, kappa*, mu* come from
+ * ew_transport_compute at the closure's (e, beta, kappa): the smooth-sphere
+ * coefficients today; rough spheres are refused until it returns theirs,
+ * and then used with T = P/rho (docs/solver.md says what that leaves out).
+ *
+ * The flux limiter.  At the vacuum edge the local Knudsen number grows
+ * without bound (T and rho vanish like powers of h, so |d ln T/dh| ~ 1/h
+ * while the mean free path in the mass coordinate, about 1/(sqrt 2 pi)
+ * in units of m/sigma^2, stays fixed) and the Navier-Stokes fluxes exceed
+ * what the molecules can carry.  Two bounds of the free-molecular gas fix
+ * the limits before any comparison:
+ *     |sigma| <= p            the normal stress P_xx = P - gamma sigma of
+ *                             a gas streaming freely apart is >= 0;   (V4)
+ *     |q| <= q_fs = p (2 T/(pi gamma))^(1/2)
+ *                             the energy flux of a half-Maxwellian, the
+ *                             most heat a gas at (P, T) can stream into
+ *                             one direction (n T (2 T/(pi m))^(1/2)). (V5)
+ * Each flux is limited as
+ *     F = F_NS / (1 + |F_NS| / (lambda F_max)),                       (V6)
+ * lambda = ew_solver_config.transport.limiter (1 by default: the bounds
+ * themselves; inf switches the limiter off).  |F_NS|/F_max is the local
+ * Knudsen number of the flux, so (V6) is F_NS where it is small and
+ * lambda F_max where it is large.  The factor is formed from the state at
+ * the start of the transport step (lagged), which keeps the step linear.
+ *
+ * The step (operator splitting after the hyperbolic step of driver.c, at
+ * fixed V: the parabolic terms do not move the mesh).  Crank-Nicolson in
+ * time, with the face coefficients (V6) frozen:
+ *   (1) momentum: dh_i (u'_i - u_i) = dt (sigma_{i+1} - sigma_i),
+ *       sigma_f = D_f (ub_f - ub_{f-1}), ub = (u + u')/2: one tridiagonal
+ *       solve (Thomas), then u' = u + (dt/dh) (sigma_{i+1} - sigma_i), a
+ *       flux difference, so sum u dh changes only by the wall's
+ *       stress;                                                       (V7)
+ *   (2) energy: the work flux W_f = sigma_f (ub_{f-1} + ub_f)/2, the heat
+ *       flux q_f = -K_f (Tb_f - Tb_{f-1}) + Q_f with the mu part Q_f
+ *       explicit (rho does not change in this step), Tb = (T + T')/2: one
+ *       tridiagonal solve for T', then
+ *       e' = e + (dt/dh)(W_{i+1} - q_{i+1} - W_i + q_i) - du (u + du/2),
+ *       the update of update.c, so total energy is conserved to
+ *       round-off.  With ub the mean velocity the viscous heating of a
+ *       cell, (dt/dh)[sigma_{i+1}(ub_{i+1} - ub_i) + sigma_i (ub_i -
+ *       ub_{i-1})]/2, is >= 0 term by term.                           (V8)
+ * Boundaries: face 0 (the vacuum) carries no stress and no heat, and the
+ * vacuum-edge treatment of boundary.c and reconstruct.c is kept: the
+ * limited fluxes vanish with p at h = 0, so the first particle still
+ * feels no force and the front law u = -2/(gamma - 1) holds.  The right
+ * end of the half space's active region is undisturbed gas (no gradient:
+ * no flux).  A wall has u = 0 (the mirror ghost), no heat flux (adiabatic)
+ * and no work; its stress -D_w ub is added to the wall impulse.
+ *
+ * Scratch: after the hyperbolic step the face arrays and Vn, un, en are
+ * free until the next step; this file uses them and allocates nothing.
+ */
+#include <math.h>
+
+#include "solver/solver_internal.h"
+
+/* Crank-Nicolson weight of the new state. */
+#define VISCOUS_THETA 0.5
+
+#define VISCOUS_PI 3.14159265358979323846
+
+const char *
+ew_sv_viscous_check(const ew_solver_config *c)
+{
+    const ew_solver_transport_config *t = &c->transport;
+    ew_transport tr;
+
+    if ((unsigned)t->model >= EW_SOLVER_TRANSPORT_COUNT)
+        return "transport";
+    if (t->model == EW_SOLVER_EULER)
+        return NULL;
+    if (!(t->limiter >= EW_SOLVER_TRANSPORT_LIMITER_MIN))
+        return "transport_limiter";
+    if (c->solid_fraction != 0.0 || c->gravity != 0.0
+        || c->initial != EW_INITIAL_UNIFORM || c->bottom != EW_BOTTOM_WALL)
+        return "transport";
+    if (ew_transport_compute(t->e, t->beta, t->kappa, t->variant, &tr)
+        != EW_SUCCESS)
+        return "transport";
+    /* smooth spheres are a monatomic gas: their closure's gamma is 5/3 */
+    if (t->beta == -1.0 && !(fabs(c->gamma - 5.0 / 3.0) <= 1e-12))
+        return "transport";
+    return NULL;
+}
+
+void
+ew_sv_viscous_params(ew_sv_params *p, const ew_solver_config *c)
+{
+    const ew_solver_transport_config *t = &c->transport;
+    const double spg = sqrt(VISCOUS_PI * c->gamma);
+    ew_transport tr;
+
+    p->ns = 0;
+    p->ns_eta = p->ns_kappa = p->ns_mu = p->ns_fs = p->ns_ilim = 0.0;
+    if (t->model != EW_SOLVER_NAVIER_STOKES
+        || ew_transport_compute(t->e, t->beta, t->kappa, t->variant, &tr)
+           != EW_SUCCESS)
+        return;
+    p->ns = 1;
+    p->ns_eta = (5.0 / 12.0) * tr.eta_star / spg;                    /* (V2) */
+    p->ns_kappa = (75.0 / 64.0) * tr.kappa_star / (c->gamma * spg);  /* (V3) */
+    p->ns_mu = (75.0 / 64.0) * tr.mu_star / (c->gamma * spg);
+    p->ns_fs = sqrt(2.0 / (VISCOUS_PI * c->gamma)) / c->gamma;             /* (V5) */
+    p->ns_ilim = 1.0 / t->limiter;                                   /* (V6) */
+}
+
+/* (V6): the factor 1/(1 + |F|/(lambda Fmax)); 0 where Fmax is 0. */
+static inline double
+limit_impl(double F, double Fmax, double ilim)
+{
+    if (!(Fmax > 0.0))
+        return 0.0;
+    return 1.0 / (1.0 + fabs(F) * ilim / Fmax);
+}
+
+/* The face coefficients from the state before the step: D (momentum,
+   in cL), K (heat, per unit of e, in cR), Q (the explicit mu flux, in pu) of faces
+   0..n, and the temperatures T of the cells (in PR).  *Dw: the wall's
+   coefficient (sigma_n = -Dw ub_{n-1}), 0 for the half space. */
+static void
+faces_impl(ew_sv_state *s, const ew_sv_params *p, int wall, double *Dw)
+{
+    const size_t n = s->n;
+    double *D = s->cL, *K = s->cR, *Q = s->pu, *T = s->PR;
+    size_t i, f;
+
+    for (i = 0; i < n; i++)
+        T[i] = s->P[i] * s->V[i];
+    D[0] = K[0] = Q[0] = 0.0;
+    D[n] = K[n] = Q[n] = 0.0;
+    for (f = 1; f < n; f++) {
+        const double Tf = 0.5 * (T[f - 1] + T[f]);
+        const double rf = 0.5 * (s->rho[f - 1] + s->rho[f]);
+        const double pf = 0.5 * (s->P[f - 1] + s->P[f]) * p->igamma;
+        const double sq = sqrt(Tf), g = s->gL[f];
+        const double A = p->ns_eta * sq * rf * g;                    /* (V2) */
+        const double Kc = p->ns_kappa * sq * rf * g;                 /* (V3) */
+        const double Mc = p->ns_mu * sq * Tf * g * (s->rho[f] - s->rho[f - 1]);
+        const double qns = -(Kc * (T[f] - T[f - 1]) + Mc);
+        const double psi = limit_impl(qns, p->ns_fs * pf * p->gamma * sq,
+                                      p->ns_ilim);                   /* (V5) */
+        D[f] = A * limit_impl(A * (s->u[f] - s->u[f - 1]), pf, p->ns_ilim);
+        K[f] = psi * Kc * p->ggm1;   /* per unit of e = T/(gamma(gamma-1)) */
+        Q[f] = -psi * Mc;
+    }
+    *Dw = 0.0;
+    if (wall && n > 0) {
+        /* the mirror ghost: u_h = -u/d at the wall, d = L - h_{n-1} */
+        const double sq = sqrt(T[n - 1]);
+        const double A = p->ns_eta * sq * s->rho[n - 1]
+                         / (s->hf[n] - s->h[n - 1]);
+        *Dw = A * limit_impl(A * s->u[n - 1], s->P[n - 1] * p->igamma,
+                             p->ns_ilim);
+    }
+}
+
+/* Thomas algorithm: row i is a_i x_{i-1} + b_i x_i + c_i x_{i+1} = d_i
+   (a_0 and c_{n-1} unused); the system is diagonally dominant (an
+   M-matrix), so no pivoting is needed.  b is overwritten, x replaces d. */
+static void
+thomas_impl(size_t n, const double *a, double *b, const double *c, double *d)
+{
+    size_t i;
+
+    for (i = 1; i < n; i++) {
+        const double m = a[i] / b[i - 1];
+        b[i] -= m * c[i - 1];
+        d[i] -= m * d[i - 1];
+    }
+    d[n - 1] /= b[n - 1];
+    for (i = n - 1; i-- > 0;)
+        d[i] = (d[i] - c[i] * d[i + 1]) / b[i];
+}
+
+/* The implicit system of a diffusion with face coefficients F (faces
+   0..n, F_0 = F_n = 0 except the wall term Fw on the diagonal of the last
+   row), capacities cap_i, old values y and explicit source src:
+   cap (y' - y) = dt [F_{i+1} (yb_{i+1} - yb_i) - F_i (yb_i - yb_{i-1})]
+                  - dt Fw yb_{n-1} + src_i,   yb = th y' + (1 - th) y.
+   Returns y' in s->rR (the rows in rL, uL, PL). */
+static void
+diffusion_impl(ew_sv_state *s, size_t n, const double *F, double Fw,
+               const double *cap, const double *y, const double *src,
+               double dt)
+{
+    double *a = s->rL, *b = s->uL, *c = s->PL, *d = s->rR;
+    const double th = VISCOUS_THETA, ex = 1.0 - VISCOUS_THETA;
+    size_t i;
+
+    for (i = 0; i < n; i++) {
+        const double Fl = F[i], Fr = (i + 1 < n) ? F[i + 1] : 0.0;
+        const double yl = (i > 0) ? y[i - 1] : 0.0;
+        const double yr = (i + 1 < n) ? y[i + 1] : 0.0;
+        const double flux = Fr * (yr - y[i]) - Fl * (y[i] - yl)
+                            - ((i + 1 == n) ? Fw * y[i] : 0.0);
+        a[i] = -dt * th * Fl;
+        c[i] = -dt * th * Fr;
+        b[i] = cap[i] + dt * th * (Fl + Fr + ((i + 1 == n) ? Fw : 0.0));
+        d[i] = cap[i] * y[i] + dt * ex * flux + (src ? src[i] : 0.0);
+    }
+    thomas_impl(n, a, b, c, d);
+}
+
+/* (V7): u' of cells [0, n) into un as du = u' - u, the face stresses
+   sigma into ps and the mean velocities ub into us; returns the wall's
+   stress sigma_n. */
+static double
+momentum_impl(ew_sv_state *s, double Dw, double dt)
+{
+    const size_t n = s->n;
+    const double *D = s->cL, *x = s->rR;
+    double *ub = s->us, *sig = s->ps, *du = s->un;
+    size_t i;
+
+    diffusion_impl(s, n, D, Dw, s->dh, s->u, NULL, dt);
+    for (i = 0; i < n; i++)
+        ub[i] = VISCOUS_THETA * x[i] + (1.0 - VISCOUS_THETA) * s->u[i];
+    sig[0] = 0.0;
+    for (i = 1; i < n; i++)
+        sig[i] = D[i] * (ub[i] - ub[i - 1]);
+    sig[n] = -Dw * ub[n - 1];
+    for (i = 0; i < n; i++)
+        du[i] = dt * s->idh[i] * (sig[i + 1] - sig[i]);
+    return sig[n];
+}
+
+/* The work flux W_f = sigma_f (ub_{f-1} + ub_f)/2 of face f (0 at the
+   vacuum and at the wall, where u* = 0). */
+static inline double
+work_impl(const ew_sv_state *s, size_t f)
+{
+    if (f == 0 || f >= s->n)
+        return 0.0;
+    return s->ps[f] * 0.5 * (s->us[f - 1] + s->us[f]);
+}
+
+/* (V8): the heat solve and the new e, u, P, C of cells [0, n).  Returns
+   the first cell that is not physical, or (size_t)-1. */
+static size_t
+energy_impl(ew_sv_state *s, const ew_sv_params *p, double dt)
+{
+    const size_t n = s->n;
+    const double *K = s->cR, *Q = s->pu, *du = s->un, *y = s->rR;
+    const double th = VISCOUS_THETA, ex = 1.0 - VISCOUS_THETA;
+    double *src = s->uR, *q = s->PR;
+    size_t i, bad = (size_t)-1;
+
+    for (i = 0; i < n; i++)
+        src[i] = dt * (work_impl(s, i + 1) - work_impl(s, i))
+                 - s->dh[i] * du[i] * (s->u[i] + 0.5 * du[i])
+                 - dt * (Q[i + 1] - Q[i]);
+    diffusion_impl(s, n, K, 0.0, s->dh, s->e, src, dt);
+    /* the heat flux of the faces from the mean state; 0 at both ends */
+    q[0] = q[n] = 0.0;
+    for (i = 1; i < n; i++)
+        q[i] = -K[i] * ((th * y[i] + ex * s->e[i])
+                        - (th * y[i - 1] + ex * s->e[i - 1])) + Q[i];
+    for (i = 0; i < n; i++) {
+        const double dE = dt * s->idh[i]
+                          * ((work_impl(s, i + 1) - q[i + 1])
+                             - (work_impl(s, i) - q[i]));
+        const double e = s->e[i] + dE - du[i] * (s->u[i] + 0.5 * du[i]);
+        s->u[i] += du[i];
+        s->e[i] = e;
+        s->P[i] = p->ggm1 * s->rho[i] * e;
+        s->C[i] = sqrt(s->rho[i] * s->P[i]);
+        if (!(e > 0.0 && e < HUGE_VAL && fabs(s->u[i]) < HUGE_VAL)
+            && bad == (size_t)-1)
+            bad = i;
+    }
+    return bad;
+}
+
+ew_status
+ew_sv_viscous_step(ew_solver_workspace *w, double dt)
+{
+    ew_sv_state *s = &w->st;
+    const ew_sv_params *p = &w->par;
+    const int wall = ew_sv_at_bottom(s, p) && p->bottom == EW_BOTTOM_WALL;
+    double Dw;
+    size_t bad;
+
+    if (!p->ns || s->n == 0)
+        return EW_SUCCESS;
+    faces_impl(s, p, wall, &Dw);
+    w->run.wall_impulse -= dt * momentum_impl(s, Dw, dt);
+    bad = energy_impl(s, p, dt);
+    if (bad != (size_t)-1) {
+        ew_sv_fail(w, "non-physical state after the transport step", bad,
+                   w->run.t + dt);
+        return EW_ENONPHYS;
+    }
+    return EW_SUCCESS;
+}
