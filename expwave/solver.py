@@ -425,6 +425,11 @@ class _Options:
     solid_fraction: float = 0.0  # 0: the dilute gas of (8)
     restitution: float = 1.0     # e, for the dense gas's pressure
     g0_form: str = "carnahan-starling"
+    # Navier-Stokes transport (docs/solver.md, section 12): the collision
+    # model (e, beta, kappa) whose coefficients the core takes, and lambda
+    transport: str = "euler"
+    transport_model: tuple = (1.0, -1.0, 0.4)
+    transport_limiter: float = _core.SOLVER_TRANSPORT_LIMITER
 
     @property
     def mirrored(self) -> bool:
@@ -444,6 +449,11 @@ class _Options:
             kw.update(gravity=self.gravity, initial=_core.SOLVER_INITIALS[self.initial])
         kw.update(solid_fraction=self.solid_fraction, restitution=self.restitution,
                   g0_form=_core.G0_FORMS[self.g0_form])
+        if self.transport != "euler":
+            e, beta, kappa = self.transport_model
+            kw.update(transport=_core.SOLVER_TRANSPORTS[self.transport], transport_e=e,
+                      transport_beta=beta, transport_kappa=kappa,
+                      transport_limiter=self.transport_limiter)
         return kw
 
     def params(self) -> dict:
@@ -459,6 +469,10 @@ class _Options:
         if self.solid_fraction > 0:
             p.update(solid_fraction=self.solid_fraction, e=self.restitution,
                      g0_form=self.g0_form)
+        if self.transport != "euler":
+            e, beta, kappa = self.transport_model
+            p.update(transport=self.transport, transport_e=e, transport_beta=beta,
+                     transport_kappa=kappa, transport_limiter=self.transport_limiter)
         p["version"] = _core.version
         return p
 
@@ -562,6 +576,15 @@ def _check_mesh(o: _Options) -> None:
         raise ValueError(f"layer = {o.layer!r} would need more than "
                          f"{_core.SOLVER_MAX_CELLS} cells at cells = {o.cells}; take a "
                          f"smaller layer or fewer cells")
+    if field == "transport":
+        e, beta, kappa = o.transport_model
+        if beta == -1.0:
+            raise ValueError(f"transport: {o.transport!r} with smooth spheres (beta = -1) "
+                             f"is a monatomic gas and needs gamma = 5/3, got {o.gamma!r}")
+        raise ValueError(f"transport: {o.transport!r} needs transport coefficients at "
+                         f"e = {e!r}, beta = {beta!r}, kappa = {kappa!r}, which "
+                         "expwave.transport does not have (smooth spheres, beta = -1, "
+                         "only so far)")
     raise ValueError(f"simulate: {field} is out of range")
 
 
@@ -589,6 +612,14 @@ def _run(o: _Options, progress: bool, callback):
 #: tau = 1e108).  Later output times get the values at TAU_TERMINAL, once
 #: the kinetic energy is shown to have converged there (_terminal_check).
 TAU_TERMINAL = 1e90
+
+#: The transport models of ``simulate(transport=)`` (the core's names).
+TRANSPORTS = tuple(sorted(_core.SOLVER_TRANSPORTS, key=_core.SOLVER_TRANSPORTS.get))
+#: The flux limiter lambda of transport="navier-stokes": its default (the
+#: free-streaming bounds themselves) and range (inf: no limiter);
+#: docs/solver.md, section 12.
+TRANSPORT_LIMITER = _core.SOLVER_TRANSPORT_LIMITER
+TRANSPORT_LIMITER_RANGE = _core.SOLVER_TRANSPORT_LIMITER_RANGE
 #: A finite layer stops earlier, at tau = 1e16: once the whole layer
 #: streams away, runs to later times break next to the vacuum (measured at
 #: the default scene: tau = 3e20 for L = 1 and 10, 1e36 for L = 100, with
@@ -700,7 +731,8 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
              buffer=_DEFAULTS["buffer"], max_steps=_DEFAULTS["max_steps"],
              dual_energy=DUAL_ENERGY, rtol=None, layer=None, bottom="wall",
              max_cell_updates=None, gravity=0.0, initial="uniform",
-             solid_fraction=None, e=None, g0_form="carnahan-starling") -> Solution:
+             solid_fraction=None, e=None, g0_form="carnahan-starling",
+             transport="euler", transport_limiter=None) -> Solution:
     """Solve the model equations (8) from the initial discontinuity.
 
     The gas at rest (rho = 1, u = 0, P = 1) fills h > 0 at t = 0; vacuum
@@ -781,6 +813,24 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         ``simulate(c, t, solid_fraction=phi0)``; required with
         ``simulate(gamma, delta, t, solid_fraction=phi0, e=...)``; unused
         for the dilute gas.
+    transport : {"euler", "navier-stokes"}, keyword-only
+        "euler" (default): the inviscid model (8), bit for bit.
+        "navier-stokes": (8) with the dilute Navier-Stokes-Fourier terms,
+        viscous stress (4/3) eta du/dx and heat flux -kappa dT/dx - mu
+        drho/dx, with the coefficients of :func:`expwave.transport` at the
+        closure's (e, beta, kappa), limited to their free-streaming values
+        where the local Knudsen number is large (``docs/solver.md``,
+        section 12).  Needs the collision model: a Coefficients
+        (``simulate(c, t, transport="navier-stokes")``) or, for smooth
+        spheres, ``gamma=5/3`` and ``e=``.  Smooth spheres only until the
+        core has rough-sphere coefficients (ValueError naming transport);
+        the dilute gas without gravity, from a uniform start.
+    transport_limiter : float, keyword-only
+        lambda of the flux limiter, in [1e-3, inf] (:data:`TRANSPORT_LIMITER_RANGE`;
+        inf: no limiter): the viscous stress is limited to lambda times the
+        pressure p = P/gamma and the heat flux to lambda times the energy
+        flux of a half-Maxwellian.  Default :data:`TRANSPORT_LIMITER` (1, the
+        bounds themselves).  Only with ``transport="navier-stokes"``.
     g0_form : {"carnahan-starling", "torquato"}, keyword-only
         The contact value g_0 of the dense gas (:func:`expwave.g0`).
         The dense gas takes the mesh grading :data:`DENSE_GRADING` (2)
@@ -864,6 +914,7 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
     KeyboardInterrupt
         On Ctrl-C, within about 0.1 s.
     """
+    model = _transport_model(gamma, e, transport)
     gamma, delta, t, e_c = _physics_arguments(gamma, delta, t)
     tol = _rtol_argument(rtol, cells)
     budget = _budget_argument(max_cell_updates, tol)
@@ -871,7 +922,9 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
                        grading, buffer, max_steps, dual_energy)
     o = _layer_arguments(layer, bottom, o)
     o = _gravity_arguments(gravity, initial, o)
-    o = _dense_arguments(solid_fraction, e, e_c, g0_form, o)
+    o = _dense_arguments(solid_fraction, e if transport == "euler" else None, e_c,
+                         g0_form, o)
+    o = _transport_arguments(transport, transport_limiter, model, o)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     if tol is not None:
@@ -1204,6 +1257,48 @@ def _dense_arguments(solid_fraction, e, from_c, g0_form, o: _Options) -> _Option
     grading = DENSE_GRADING if o.grading == GRADING else o.grading
     return replace(o, solid_fraction=phi, restitution=rest, g0_form=g0_form,
                    grading=grading)
+
+
+def _transport_model(c, e, transport):
+    """The collision model (e, beta, kappa) of transport="navier-stokes": the
+    Coefficients' (simulate(c, t, ...)) or smooth spheres at e=; None for
+    Euler (the core checks that its coefficients exist)."""
+    from .coefficients import Coefficients
+    if transport == "euler" or not isinstance(transport, str):
+        return None
+    if isinstance(c, Coefficients):
+        if e is not None:
+            raise TypeError("simulate: give e either through the Coefficients or as "
+                            "e=, not both")
+        return (float(c.e), float(c.beta), float(c.kappa))
+    if e is None:
+        raise TypeError(f"simulate: transport={transport!r} needs the collision "
+                        "model: pass a Coefficients, or gamma = 5/3 and e= for smooth "
+                        "spheres")
+    return (as_real(e, "e", 0.0, 1.0, lo_open=True), -1.0, 0.4)
+
+
+def _transport_arguments(transport, limiter, model, o: _Options) -> _Options:
+    """transport (one of TRANSPORTS) and transport_limiter (lambda in
+    TRANSPORT_LIMITER_RANGE, inf allowed), with the collision model."""
+    as_choice(transport, "transport", _core.SOLVER_TRANSPORTS)
+    if transport == "euler":
+        if limiter is not None:
+            raise ValueError("transport_limiter: only with transport='navier-stokes'")
+        return o
+    lo, hi = TRANSPORT_LIMITER_RANGE
+    if limiter is None:
+        lam = TRANSPORT_LIMITER
+    else:
+        lam = as_real_scalar(limiter, "transport_limiter")
+        if not lam >= lo:          # (NaN too; inf is no limiter)
+            raise ValueError(f"transport_limiter must be in [{lo:g}, inf] (inf: no "
+                             f"limiter), got {lam!r}")
+    if o.solid_fraction > 0 or o.gravity > 0 or o.initial != "uniform":
+        raise ValueError(f"transport: {transport!r} is the dilute gas without gravity "
+                         "from a uniform start (solid_fraction, gravity and initial at "
+                         "their defaults)")
+    return replace(o, transport=transport, transport_model=model, transport_limiter=lam)
 
 
 def _dense_info(o: _Options) -> dict:
