@@ -867,6 +867,21 @@ void ew_solver_get_info(const ew_solver_workspace *w, ew_solver_info *info);
    call delivers nothing more and returns EW_SUCCESS. */
 ew_status ew_solver_run(ew_solver_workspace *w, ew_solver_info *info);
 
+/* A test geometry of the transport terms (solver/viscous.c;
+   docs/solver.md, section 12): a box of n >= 4 cells of mass dh each
+   between two reflecting walls, no sink (delta is taken as 0), advanced
+   from the cell states rho, u, P (n each; rho, P > 0) to t with the scheme
+   of c (order, limiter, riemann, cfl, dual_energy, transport) and steps
+   of cfl times the acoustic limit: the hyperbolic step of the solver with
+   mirror ghost cells, then its transport step between adiabatic no-slip
+   walls.  The states at t replace the input, *steps (if not NULL) the
+   steps taken.  EW_SUCCESS, EW_EINVAL/EW_EDOM (bad input or
+   configuration), EW_ENOMEM, EW_ENONPHYS (the input arrays are then left
+   as they were). */
+ew_status ew_solver_box(const ew_solver_config *c, size_t n, double dh,
+                        double t, double *rho, double *u, double *P,
+                        size_t *steps);
+
 /* alloc + run + free. */
 ew_status ew_solver_solve(const ew_solver_config *c, const double *t,
                           size_t nt, ew_solver_info *info);

@@ -278,6 +278,63 @@ py_solve(PyObject *self, PyObject *args, PyObject *kwds)
     return res;
 }
 
+/* solver_box(rho, u, P, dh, *, gamma, delta, t, **options of solve) ->
+   (rho, u, P, steps): ew_solver_box to t[-1] (the test geometry of the
+   transport terms); ValueError for what the core refuses. */
+static PyObject *
+py_solver_box(PyObject *self, PyObject *args, PyObject *kwds)
+{
+    PyObject *ro, *uo, *Po, *monitor, *empty, *res = NULL;
+    PyArrayObject *a[3] = {NULL, NULL, NULL}, *t_arr = NULL;
+    ew_solver_config c;
+    double dh, interval, t_end;
+    size_t steps = 0;
+    npy_intp n, k;
+    ew_status st;
+    int bad;
+    (void)self;
+
+    if (!PyArg_ParseTuple(args, "OOOd", &ro, &uo, &Po, &dh))
+        return NULL;
+    empty = PyTuple_New(0);
+    bad = empty == NULL
+          || parse_solve_impl(empty, kwds, &c, &t_arr, &monitor, &interval) < 0;
+    Py_XDECREF(empty);
+    if (bad)
+        return NULL;
+    n = PyArray_DIM(t_arr, 0);
+    t_end = (n > 0) ? ((const double *)PyArray_DATA(t_arr))[n - 1] : NAN;
+    Py_DECREF(t_arr);
+    a[0] = (PyArrayObject *)PyArray_FROMANY(ro, NPY_DOUBLE, 1, 1,
+                                            NPY_ARRAY_ENSURECOPY | NPY_ARRAY_CARRAY);
+    a[1] = (PyArrayObject *)PyArray_FROMANY(uo, NPY_DOUBLE, 1, 1,
+                                            NPY_ARRAY_ENSURECOPY | NPY_ARRAY_CARRAY);
+    a[2] = (PyArrayObject *)PyArray_FROMANY(Po, NPY_DOUBLE, 1, 1,
+                                            NPY_ARRAY_ENSURECOPY | NPY_ARRAY_CARRAY);
+    if (a[0] == NULL || a[1] == NULL || a[2] == NULL)
+        goto done;
+    n = PyArray_DIM(a[0], 0);
+    for (k = 1; k < 3; k++)
+        if (PyArray_DIM(a[k], 0) != n) {
+            PyErr_SetString(PyExc_ValueError, "solver_box: rho, u and P differ in length");
+            goto done;
+        }
+    Py_BEGIN_ALLOW_THREADS
+    st = ew_solver_box(&c, (size_t)n, dh, t_end, (double *)PyArray_DATA(a[0]),
+                       (double *)PyArray_DATA(a[1]), (double *)PyArray_DATA(a[2]),
+                       &steps);
+    Py_END_ALLOW_THREADS
+    if (st != EW_SUCCESS) {
+        ew_py_raise(st, "solver_box");
+        goto done;
+    }
+    res = Py_BuildValue("(OOOn)", a[0], a[1], a[2], (Py_ssize_t)steps);
+done:
+    for (k = 0; k < 3; k++)
+        Py_XDECREF(a[k]);
+    return res;
+}
+
 /* workspace_bytes(cells, buffer) -> (bytes, cells allocated) */
 static PyObject *
 py_workspace_bytes(PyObject *self, PyObject *args, PyObject *kwds)
@@ -432,6 +489,12 @@ static PyMethodDef solver_methods[] = {
      "(frames, info)\n\n"
      "Run the finite-volume solver (no validation: use expwave.simulate).\n"
      "Options not given take the defaults of SOLVER_DEFAULTS."},
+    {"solver_box", (PyCFunction)(void (*)(void))py_solver_box,
+     METH_VARARGS | METH_KEYWORDS,
+     "solver_box(rho, u, P, dh, *, gamma, delta, t, **options of solve)\n"
+     "-> (rho, u, P, steps)\n\n"
+     "The test geometry of the transport terms (ew_solver_box): n cells of\n"
+     "mass dh between two reflecting walls, advanced to t[-1] without sink."},
     {"workspace_bytes", (PyCFunction)(void (*)(void))py_workspace_bytes,
      METH_VARARGS | METH_KEYWORDS,
      "workspace_bytes(cells, buffer) -> (bytes, cells allocated)\n\n"

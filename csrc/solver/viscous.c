@@ -136,11 +136,13 @@ limit_impl(double F, double Fmax, double ilim)
 }
 
 /* The face coefficients from the state before the step: D (momentum,
-   in cL), K (heat, per unit of e, in cR), Q (the explicit mu flux, in pu) of faces
-   0..n, and the temperatures T of the cells (in PR).  *Dw: the wall's
-   coefficient (sigma_n = -Dw ub_{n-1}), 0 for the half space. */
+   in cL), K (heat, per unit of e, in cR), Q (the explicit mu flux, in pu)
+   of faces 0..n, and the temperatures T of the cells (in PR).  Dw[0],
+   Dw[1]: the coefficients of a wall at face 0 and at face n (wall[k]
+   nonzero; sigma_0 = Dw[0] ub_0, sigma_n = -Dw[1] ub_{n-1}), else 0. */
 static void
-faces_impl(ew_sv_state *s, const ew_sv_params *p, int wall, double *Dw)
+faces_impl(ew_sv_state *s, const ew_sv_params *p, const int wall[2],
+           double Dw[2])
 {
     const size_t n = s->n;
     double *D = s->cL, *K = s->cR, *Q = s->pu, *T = s->PR;
@@ -165,14 +167,15 @@ faces_impl(ew_sv_state *s, const ew_sv_params *p, int wall, double *Dw)
         K[f] = psi * Kc * p->ggm1;   /* per unit of e = T/(gamma(gamma-1)) */
         Q[f] = -psi * Mc;
     }
-    *Dw = 0.0;
-    if (wall && n > 0) {
-        /* the mirror ghost: u_h = -u/d at the wall, d = L - h_{n-1} */
-        const double sq = sqrt(T[n - 1]);
-        const double A = p->ns_eta * sq * s->rho[n - 1]
-                         / (s->hf[n] - s->h[n - 1]);
-        *Dw = A * limit_impl(A * s->u[n - 1], s->P[n - 1] * p->igamma,
-                             p->ns_ilim);
+    for (i = 0; i < 2; i++) {
+        /* the mirror ghost: u_h = u/d at a wall at distance d of the
+           centre of the cell next to it */
+        const size_t c = (i == 0) ? 0 : n - 1;
+        const double d = (i == 0) ? s->h[0] - s->hf[0] : s->hf[n] - s->h[c];
+        const double A = p->ns_eta * sqrt(T[c]) * s->rho[c] / d;
+        Dw[i] = (wall[i] && n > 0)
+                ? A * limit_impl(A * s->u[c], s->P[c] * p->igamma, p->ns_ilim)
+                : 0.0;
     }
 }
 
@@ -195,13 +198,14 @@ thomas_impl(size_t n, const double *a, double *b, const double *c, double *d)
 }
 
 /* The implicit system of a diffusion with face coefficients F (faces
-   0..n, F_0 = F_n = 0 except the wall term Fw on the diagonal of the last
-   row), capacities cap_i, old values y and explicit source src:
-   cap (y' - y) = dt [F_{i+1} (yb_{i+1} - yb_i) - F_i (yb_i - yb_{i-1})]
-                  - dt Fw yb_{n-1} + src_i,   yb = th y' + (1 - th) y.
-   Returns y' in s->rR (the rows in rL, uL, PL). */
+   0..n, F_0 = F_n = 0) and the wall terms Fw[0], Fw[1] on the diagonals
+   of the first and the last row, capacities cap_i, old values y and
+   explicit source src (NULL: 0):
+   cap (y' - y) = dt [F_{i+1} (yb_{i+1} - yb_i) - F_i (yb_i - yb_{i-1})
+                      - Fw yb_i (first and last row)] + src_i,
+   yb = th y' + (1 - th) y.  Returns y' in s->rR (the rows in rL, uL, PL). */
 static void
-diffusion_impl(ew_sv_state *s, size_t n, const double *F, double Fw,
+diffusion_impl(ew_sv_state *s, size_t n, const double *F, const double Fw[2],
                const double *cap, const double *y, const double *src,
                double dt)
 {
@@ -211,23 +215,24 @@ diffusion_impl(ew_sv_state *s, size_t n, const double *F, double Fw,
 
     for (i = 0; i < n; i++) {
         const double Fl = F[i], Fr = (i + 1 < n) ? F[i + 1] : 0.0;
+        const double fw = ((i == 0) ? Fw[0] : 0.0)
+                          + ((i + 1 == n) ? Fw[1] : 0.0);
         const double yl = (i > 0) ? y[i - 1] : 0.0;
         const double yr = (i + 1 < n) ? y[i + 1] : 0.0;
-        const double flux = Fr * (yr - y[i]) - Fl * (y[i] - yl)
-                            - ((i + 1 == n) ? Fw * y[i] : 0.0);
+        const double flux = Fr * (yr - y[i]) - Fl * (y[i] - yl) - fw * y[i];
         a[i] = -dt * th * Fl;
         c[i] = -dt * th * Fr;
-        b[i] = cap[i] + dt * th * (Fl + Fr + ((i + 1 == n) ? Fw : 0.0));
+        b[i] = cap[i] + dt * th * (Fl + Fr + fw);
         d[i] = cap[i] * y[i] + dt * ex * flux + (src ? src[i] : 0.0);
     }
     thomas_impl(n, a, b, c, d);
 }
 
 /* (V7): u' of cells [0, n) into un as du = u' - u, the face stresses
-   sigma into ps and the mean velocities ub into us; returns the wall's
-   stress sigma_n. */
-static double
-momentum_impl(ew_sv_state *s, double Dw, double dt)
+   sigma into ps and the mean velocities ub into us; the stresses of the
+   two ends into sig_end. */
+static void
+momentum_impl(ew_sv_state *s, const double Dw[2], double dt, double sig_end[2])
 {
     const size_t n = s->n;
     const double *D = s->cL, *x = s->rR;
@@ -237,13 +242,14 @@ momentum_impl(ew_sv_state *s, double Dw, double dt)
     diffusion_impl(s, n, D, Dw, s->dh, s->u, NULL, dt);
     for (i = 0; i < n; i++)
         ub[i] = VISCOUS_THETA * x[i] + (1.0 - VISCOUS_THETA) * s->u[i];
-    sig[0] = 0.0;
+    sig[0] = Dw[0] * ub[0];
     for (i = 1; i < n; i++)
         sig[i] = D[i] * (ub[i] - ub[i - 1]);
-    sig[n] = -Dw * ub[n - 1];
+    sig[n] = -Dw[1] * ub[n - 1];
     for (i = 0; i < n; i++)
         du[i] = dt * s->idh[i] * (sig[i + 1] - sig[i]);
-    return sig[n];
+    sig_end[0] = sig[0];
+    sig_end[1] = sig[n];
 }
 
 /* The work flux W_f = sigma_f (ub_{f-1} + ub_f)/2 of face f (0 at the
@@ -264,6 +270,7 @@ energy_impl(ew_sv_state *s, const ew_sv_params *p, double dt)
     const size_t n = s->n;
     const double *K = s->cR, *Q = s->pu, *du = s->un, *y = s->rR;
     const double th = VISCOUS_THETA, ex = 1.0 - VISCOUS_THETA;
+    const double nowall[2] = {0.0, 0.0};    /* adiabatic walls */
     double *src = s->uR, *q = s->PR;
     size_t i, bad = (size_t)-1;
 
@@ -271,7 +278,7 @@ energy_impl(ew_sv_state *s, const ew_sv_params *p, double dt)
         src[i] = dt * (work_impl(s, i + 1) - work_impl(s, i))
                  - s->dh[i] * du[i] * (s->u[i] + 0.5 * du[i])
                  - dt * (Q[i + 1] - Q[i]);
-    diffusion_impl(s, n, K, 0.0, s->dh, s->e, src, dt);
+    diffusion_impl(s, n, K, nowall, s->dh, s->e, src, dt);
     /* the heat flux of the faces from the mean state; 0 at both ends */
     q[0] = q[n] = 0.0;
     for (i = 1; i < n; i++)
@@ -293,24 +300,199 @@ energy_impl(ew_sv_state *s, const ew_sv_params *p, double dt)
     return bad;
 }
 
+/* The transport step of the cells of s over dt with walls at face 0
+   and face n as flagged; the stresses of the two ends into sig_end.
+   Returns the first cell that is not physical, or (size_t)-1. */
+static size_t
+transport_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
+               const int wall[2], double sig_end[2])
+{
+    double Dw[2];
+
+    faces_impl(s, p, wall, Dw);
+    momentum_impl(s, Dw, dt, sig_end);
+    return energy_impl(s, p, dt);
+}
+
 ew_status
 ew_sv_viscous_step(ew_solver_workspace *w, double dt)
 {
     ew_sv_state *s = &w->st;
     const ew_sv_params *p = &w->par;
-    const int wall = ew_sv_at_bottom(s, p) && p->bottom == EW_BOTTOM_WALL;
-    double Dw;
+    const int wall[2] = {0, ew_sv_at_bottom(s, p)
+                            && p->bottom == EW_BOTTOM_WALL};
+    double sig_end[2];
     size_t bad;
 
     if (!p->ns || s->n == 0)
         return EW_SUCCESS;
-    faces_impl(s, p, wall, &Dw);
-    w->run.wall_impulse -= dt * momentum_impl(s, Dw, dt);
-    bad = energy_impl(s, p, dt);
+    bad = transport_impl(s, p, dt, wall, sig_end);
+    w->run.wall_impulse -= dt * sig_end[1];
     if (bad != (size_t)-1) {
         ew_sv_fail(w, "non-physical state after the transport step", bad,
                    w->run.t + dt);
         return EW_ENONPHYS;
     }
     return EW_SUCCESS;
+}
+
+/* ------------------------------------------------------------------------ */
+/* The box: a test geometry for the transport terms                         */
+/* ------------------------------------------------------------------------ */
+
+/* Mirror cells on each side of the box in the hyperbolic step: the MUSCL
+   slopes of the cells next to a wall reach two cells out. */
+#define BOX_GHOSTS 3
+
+/* The mirror ghosts of the box of n cells behind BOX_GHOSTS ghosts, and
+   the extra ghost cell N = n + 2 BOX_GHOSTS of the state; Pf = P (no
+   sink). */
+static void
+box_ghosts_impl(ew_sv_state *s, size_t n)
+{
+    const size_t G = BOX_GHOSTS, N = n + 2 * BOX_GHOSTS;
+    size_t j, i;
+
+    for (j = 0; j <= 2 * G; j++) {
+        /* j < G: the left ghosts; else the right ones and cell N */
+        const size_t dst = (j < G) ? G - 1 - j : G + n + (j - G);
+        const size_t src = (j < G) ? G + j
+                           : G + n - 1 - ((j - G < G) ? j - G : G - 1);
+        s->V[dst] = s->V[src];
+        s->e[dst] = s->e[src];
+        s->u[dst] = -s->u[src];
+        s->rho[dst] = s->rho[src];
+        s->P[dst] = s->P[src];
+        s->C[dst] = s->C[src];
+    }
+    for (i = 0; i <= N; i++)
+        s->Pf[i] = s->P[i];
+}
+
+/* The cells of the box proper as a state of n cells (the arrays the
+   transport step reads and writes, offset past the ghosts). */
+static ew_sv_state
+box_view_impl(const ew_sv_state *s, size_t n)
+{
+    const size_t G = BOX_GHOSTS;
+    ew_sv_state v = *s;
+    v.n = n;
+    v.V += G; v.u += G; v.e += G; v.rho += G; v.P += G; v.C += G;
+    v.h += G; v.hf += G; v.dh += G; v.idh += G; v.gL += G;
+    return v;
+}
+
+/* One step of the box over dt: the hyperbolic step of the scheme on all
+   cells (the ghosts' own updates are discarded), then the transport step
+   of the box proper between its walls.  0, or -1 if a cell of the box is
+   not physical. */
+static int
+box_step_impl(ew_solver_workspace *w, size_t n, double dt)
+{
+    ew_sv_state *s = &w->st;
+    const ew_sv_params *p = &w->par;
+    const ew_sv_faces q = ew_sv_faces_of(s);
+    const int wall[2] = {1, 1};
+    ew_sv_rp_count count = {0, 0, 0};
+    ew_sv_state v;
+    double fix_sum, sig[2];
+    size_t cells, i, N = s->n;
+
+    box_ghosts_impl(s, n);
+    w->reconstruct(s, p, dt);
+    if (w->riemann(p, &q, 1, N, &count) != 0)
+        return -1;
+    s->us[0] = s->ps[0] = s->pu[0] = 0.0;
+    s->us[N] = s->ps[N] = s->pu[N] = 0.0;
+    (void)ew_sv_update(s, p, dt, &fix_sum, &cells);
+    ew_sv_update_commit(s);
+    v = box_view_impl(s, n);
+    if (p->ns && transport_impl(&v, p, dt, wall, sig) != (size_t)-1)
+        return -1;
+    for (i = 0; i < n; i++)
+        if (!(v.V[i] > 0.0 && v.e[i] > 0.0 && v.e[i] < HUGE_VAL
+              && fabs(v.u[i]) < HUGE_VAL))
+            return -1;
+    return 0;
+}
+
+/* The box's input: n >= 4 cells within EW_SOLVER_MAX_CELLS, dh > 0, t >= 0
+   finite, states finite with rho, P > 0. */
+static int
+box_input_ok_impl(size_t n, double dh, double t, const double *rho,
+                  const double *u, const double *P)
+{
+    size_t i;
+
+    if (rho == NULL || u == NULL || P == NULL || n < 4
+        || n > EW_SOLVER_MAX_CELLS - 2 * BOX_GHOSTS
+        || !(dh > 0.0 && dh < HUGE_VAL) || !(t >= 0.0 && t < HUGE_VAL)
+        || !(dh * (double)(n + 2 * BOX_GHOSTS) <= EW_SOLVER_MAX_LAYER))
+        return 0;
+    for (i = 0; i < n; i++)
+        if (!(rho[i] > 0.0 && rho[i] < HUGE_VAL && P[i] > 0.0
+              && P[i] < HUGE_VAL && fabs(u[i]) < HUGE_VAL))
+            return 0;
+    return 1;
+}
+
+ew_status
+ew_solver_box(const ew_solver_config *c, size_t n, double dh, double t,
+              double *rho, double *u, double *P, size_t *steps)
+{
+    const size_t G = BOX_GHOSTS;
+    ew_solver_config cc;
+    ew_solver_workspace *w;
+    ew_sv_state *s;
+    double time = 0.0, t_alloc;
+    size_t i, k = 0;
+    ew_status st;
+
+    if (c == NULL || !box_input_ok_impl(n, dh, t, rho, u, P))
+        return (c == NULL) ? EW_EINVAL : EW_EDOM;
+    cc = *c;
+    cc.delta = 0.0;
+    cc.mesh = EW_MESH_UNIFORM;
+    cc.cells = n + 2 * G;
+    cc.layer = dh * (double)(n + 2 * G);
+    cc.bottom = EW_BOTTOM_WALL;
+    cc.t0 = 0.0;
+    t_alloc = 2.0 * cc.layer;     /* the mesh spans the layer: faces L i/N */
+    w = ew_solver_alloc(&cc, &t_alloc, 1, &st);
+    if (w == NULL)
+        return st;
+    s = &w->st;
+    s->n = cc.cells;
+    s->edge = 0;
+    for (i = 0; i < n; i++) {
+        const size_t j = G + i;
+        s->rho[j] = rho[i];
+        s->V[j] = 1.0 / rho[i];
+        s->u[j] = u[i];
+        s->P[j] = P[i];
+        s->e[j] = P[i] * s->V[j] / w->par.ggm1;
+        s->C[j] = sqrt(rho[i] * P[i]);
+    }
+    st = EW_SUCCESS;
+    while (time < t && st == EW_SUCCESS) {
+        const double m = ew_sv_cfl_max(s, &w->par, G, G + n);
+        double dt = (m > 0.0) ? cc.cfl / m : t - time;
+        if (dt >= t - time)
+            dt = t - time;
+        else if (dt > 0.5 * (t - time))
+            dt = 0.5 * (t - time);
+        if (box_step_impl(w, n, dt) != 0)
+            st = EW_ENONPHYS;
+        time = (dt == t - time) ? t : time + dt;
+        k++;
+    }
+    for (i = 0; i < n && st == EW_SUCCESS; i++) {
+        rho[i] = s->rho[G + i];
+        u[i] = s->u[G + i];
+        P[i] = s->P[G + i];
+    }
+    if (steps != NULL)
+        *steps = k;
+    ew_solver_free(w);
+    return st;
 }
