@@ -263,8 +263,10 @@ strang_step_impl(ew_solver_workspace *w, double t1, int synced)
        of cell 1, which heated (entropy 25 times exact, gamma = 5/3,
        tau = 1e3, 100 cells) and with minmod cut the steps to 1/20
        (docs/solver.md). */
+    /* (not with the Navier-Stokes terms: the front law needs the Euler
+       edge profile, viscous.c) */
     w->st.edge = w->cfg.order == 2 && w->cfg.limiter == EW_LIMITER_MC
-                 && ew_sv_head(&w->par, r->t) + r->kink_offset
+                 && !w->par.ns && ew_sv_head(&w->par, r->t) + r->kink_offset
                     >= w->st.hf[1] * (1.0 - 1e-9);
     ew_sv_gravity_step(w, dt);     /* the front law; gravity may end the edge */
     sink_impl(w, r->t, 0.5 * dt, dt);
