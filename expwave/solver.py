@@ -914,7 +914,7 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
     KeyboardInterrupt
         On Ctrl-C, within about 0.1 s.
     """
-    model = _transport_model(gamma, e, transport)
+    model = _transport_model(gamma, e, transport, solid_fraction)
     gamma, delta, t, e_c = _physics_arguments(gamma, delta, t)
     tol = _rtol_argument(rtol, cells)
     budget = _budget_argument(max_cell_updates, tol)
@@ -1259,13 +1259,17 @@ def _dense_arguments(solid_fraction, e, from_c, g0_form, o: _Options) -> _Option
                    grading=grading)
 
 
-def _transport_model(c, e, transport):
+def _transport_model(c, e, transport, solid_fraction):
     """The collision model (e, beta, kappa) of transport="navier-stokes": the
     Coefficients' (simulate(c, t, ...)) or smooth spheres at e=; None for
     Euler (the core checks that its coefficients exist)."""
     from .coefficients import Coefficients
-    if transport == "euler" or not isinstance(transport, str):
+    as_choice(transport, "transport", _core.SOLVER_TRANSPORTS)
+    if transport == "euler":
         return None
+    if solid_fraction is not None or getattr(c, "solid_fraction", None) is not None:
+        raise ValueError(f"transport: {transport!r} is the dilute gas "
+                         "(no solid_fraction, no DenseCoefficients)")
     if isinstance(c, Coefficients):
         if e is not None:
             raise TypeError("simulate: give e either through the Coefficients or as "

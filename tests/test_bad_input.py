@@ -956,6 +956,36 @@ def _simulate_new_cases():
 
 _simulate_new_cases()
 
+
+def _simulate_transport_cases():
+    """transport= and transport_limiter= (docs/solver.md, section 12)."""
+    f, fn = "simulate", ew.simulate
+    ns = dict(gamma=G53, delta=0.17, t=[0.5], cells=16, e=0.9, transport="navier-stokes")
+    for k, v in dict(unknown="ns", number=1, none=None).items():
+        _kw_case(f, fn, SIM_NEW, "ns-" + k, "ValueError", name="transport", transport=v)
+    for k, v in dict(nan=math.nan, ninf=-INF, zero=0.0, negative=-1.0,
+                     below=0.999e-3).items():
+        _kw_case(f, fn, ns, "ns-" + k, "ValueError", transport_limiter=v)
+    _kw_case(f, fn, ns, "ns-pinf", "value", transport_limiter=INF)   # no limiter
+    for k, v in WRONG_TYPE.items():
+        if k != "none":      # None: the default limiter
+            _kw_case(f, fn, ns, "ns-" + k, "TypeError", transport_limiter=v)
+    _kw_case(f, fn, SIM_NEW, "ns-limiter-with-euler", "ValueError",
+             name="transport_limiter", transport_limiter=2.0)
+    # the collision model: e (smooth spheres) or a Coefficients is required
+    _kw_case(f, fn, SIM_NEW, "ns-without-e", "TypeError", name="transport",
+             transport="navier-stokes")
+    _kw_case(f, fn, dict(ns, gamma=4 / 3), "ns-gamma-not-5/3", "ValueError",
+             name="transport")
+    for k, v in dict(zero=0.0, above=1.5, nan=math.nan).items():
+        _kw_case(f, fn, ns, "ns-" + k, "ValueError", e=v)
+    _kw_case(f, fn, ns, "ns-with-gravity", "ValueError", name="transport", layer=2.0,
+             gravity=0.5)
+    _kw_case(f, fn, ns, "ns-dense", "ValueError", name="transport", solid_fraction=0.1)
+
+
+_simulate_transport_cases()
+
 PLATE_BASE = dict(DSMC_BASE, layer=4.0, gravity=1.0, bottom="plate", plate=(0.1, 1.0))
 
 
