@@ -876,8 +876,9 @@ ew_status ew_solver_run(ew_solver_workspace *w, ew_solver_info *info);
    mirror ghost cells, then its transport step between adiabatic no-slip
    walls.  The states at t replace the input, *steps (if not NULL) the
    steps taken.  EW_SUCCESS, EW_EINVAL/EW_EDOM (bad input or
-   configuration), EW_ENOMEM, EW_ENONPHYS (the input arrays are then left
-   as they were). */
+   configuration), EW_ENOMEM, EW_ENONPHYS or EW_EMAXITER (more than
+   c->max_steps steps, if set); on failure the input arrays are left as
+   they were. */
 ew_status ew_solver_box(const ew_solver_config *c, size_t n, double dh,
                         double t, double *rho, double *u, double *P,
                         size_t *steps);

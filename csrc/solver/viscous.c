@@ -481,7 +481,9 @@ ew_solver_box(const ew_solver_config *c, size_t n, double dh, double t,
             dt = t - time;
         else if (dt > 0.5 * (t - time))
             dt = 0.5 * (t - time);
-        if (box_step_impl(w, n, dt) != 0)
+        if (cc.max_steps != 0 && k >= cc.max_steps)
+            st = EW_EMAXITER;
+        else if (box_step_impl(w, n, dt) != 0)
             st = EW_ENONPHYS;
         time = (dt == t - time) ? t : time + dt;
         k++;

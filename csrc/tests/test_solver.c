@@ -446,6 +446,121 @@ test_geometry(ew_test_state *t)
     EW_CHECK(t, ew_solver_geometry_init(&c, 1.0, NULL, NULL) != EW_SUCCESS, "NULL");
 }
 
+/* The integrals of two frames of a run, and u of cell 0 at the last. */
+typedef struct {
+    int ok;
+    size_t k;
+    double kinetic[2], momentum[2], wall_impulse[2], budget[2], swept[2];
+    double u_last0;
+} frames_capture;
+
+static int
+capture_frame(const ew_solver_frame *f, void *vctx)
+{
+    frames_capture *a = vctx;
+    if (a->k < 2) {
+        a->kinetic[a->k] = f->kinetic;
+        a->momentum[a->k] = f->momentum;
+        a->wall_impulse[a->k] = f->wall_impulse;
+        a->budget[a->k] = f->residual - f->vacuum_fix - f->entropy_fix;
+        a->swept[a->k] = f->swept;
+        a->u_last0 = f->u[0];
+        a->k++;
+    }
+    return 0;
+}
+
+static void
+capture_run(ew_solver_config *c, const double *times, size_t nt,
+            frames_capture *a)
+{
+    ew_solver_info info;
+    memset(a, 0, sizeof *a);
+    c->output = capture_frame;
+    c->output_ctx = a;
+    a->ok = ew_solver_solve(c, times, nt, &info) == EW_SUCCESS && a->k == nt;
+    c->output = NULL;
+    c->output_ctx = NULL;
+}
+
+/* transport = navier-stokes (solver/viscous.c): the Euler default is
+   untouched by the transport block; momentum and the energy budget close
+   to round-off; the box conserves energy and damps a sound mode; the
+   checks name the transport fields. */
+static void
+test_navier_stokes(ew_test_state *t)
+{
+    const double times[] = {20.0, 200.0};
+    const double g53 = 5.0 / 3.0, delta = 0.17390533424411603;
+    ew_solver_config c, d;
+    frames_capture a, b;
+    const char *field;
+    double rho[16], u[16], P[16], E0, E1, amp[2];
+    size_t i, k, steps;
+
+    ew_solver_config_init(&c, g53, delta);
+    c.cells = 60;
+    d = c;
+    d.transport.e = 0.5;                   /* unused by Euler */
+    d.transport.limiter = 7.0;
+    capture_run(&c, times, 2, &a);
+    capture_run(&d, times, 2, &b);
+    EW_CHECK(t, a.ok && b.ok && a.kinetic[1] == b.kinetic[1]
+                && a.u_last0 == b.u_last0, "euler: the transport block is unused");
+    c.transport.model = EW_SOLVER_NAVIER_STOKES;
+    c.transport.e = 0.9;
+    capture_run(&c, times, 2, &b);
+    EW_CHECK(t, b.ok && b.kinetic[1] < a.kinetic[1], "navier-stokes: KE %.6g < %.6g",
+             b.kinetic[1], a.kinetic[1]);
+    for (i = 0; i < 2; i++) {
+        EW_CHECK_REL(t, b.momentum[i], b.wall_impulse[i], 1e-12, "NS momentum balance");
+        EW_CHECK(t, fabs(b.budget[i]) < 1e-12 * b.swept[i], "NS energy budget %.3g",
+                 b.budget[i]);
+    }
+    /* the checks name the fields */
+    d = c;
+    d.transport.limiter = 0.0;
+    EW_CHECK(t, ew_solver_check(&d, times, 2, &field) == EW_EDOM
+                && strcmp(field, "transport_limiter") == 0, "limiter 0");
+    d = c;
+    d.gamma = 1.4;
+    EW_CHECK(t, ew_solver_check(&d, times, 2, &field) == EW_EDOM
+                && strcmp(field, "transport") == 0, "smooth spheres need 5/3");
+    d = c;
+    d.transport.model = EW_SOLVER_TRANSPORT_COUNT;
+    EW_CHECK(t, ew_solver_check(&d, times, 2, &field) == EW_EDOM
+                && strcmp(field, "transport") == 0, "bad model");
+    d = c;
+    d.layer = 2.0;
+    d.gravity = 0.5;
+    EW_CHECK(t, ew_solver_check(&d, times, 2, &field) == EW_EDOM
+                && strcmp(field, "transport") == 0, "no gravity");
+    /* the box: energy is conserved (walls do no work and pass no heat),
+       a sound mode decays (20 periods), much less without transport */
+    c.transport.e = 1.0;
+    for (k = 0; k < 2; k++) {
+        c.transport.model = k ? EW_SOLVER_EULER : EW_SOLVER_NAVIER_STOKES;
+        E0 = E1 = 0.0;
+        for (i = 0; i < 16; i++) {
+            const double x = cos(3.14159265358979323846 * ((double)i + 0.5) / 16.0);
+            rho[i] = 1.0 + 1e-3 * x;
+            P[i] = 1.0 + g53 * 1e-3 * x;
+            u[i] = 0.0;
+            E0 += P[i] / (rho[i] * g53 * (g53 - 1.0));
+        }
+        EW_CHECK(t, ew_solver_box(&c, 16, 2.0, 640.0, rho, u, P, &steps)
+                    == EW_SUCCESS && steps > 160, "box run");
+        for (i = 0; i < 16; i++)
+            E1 += P[i] / (rho[i] * g53 * (g53 - 1.0)) + 0.5 * u[i] * u[i];
+        EW_CHECK_REL(t, E1, E0, 1e-13, "box energy");
+        amp[k] = fabs(rho[0] - rho[15]);
+    }
+    EW_CHECK(t, amp[0] < 0.8 * amp[1], "box: the mode decays, %.3g against %.3g",
+             amp[0], amp[1]);
+    EW_CHECK(t, ew_solver_box(&c, 3, 2.0, 1.0, rho, u, P, NULL) == EW_EDOM,
+             "box: 3 cells");
+}
+
 int
 main(void)
 {
@@ -462,5 +577,6 @@ main(void)
     test_head_time(&t);
     test_check_field(&t);
     test_geometry(&t);
+    test_navier_stokes(&t);
     return ew_test_summary(&t);
 }
