@@ -874,7 +874,9 @@ ew_status ew_solver_run(ew_solver_workspace *w, ew_solver_info *info);
    of c (order, limiter, riemann, cfl, dual_energy, transport) and steps
    of cfl times the acoustic limit: the hyperbolic step of the solver with
    mirror ghost cells, then its transport step between adiabatic no-slip
-   walls.  The states at t replace the input, *steps (if not NULL) the
+   walls (delta, mesh, cells, layer, bottom, t0, gravity, initial and
+   solid_fraction of c are not used).  The states at t replace the input,
+   *steps (if not NULL) the
    steps taken.  EW_SUCCESS, EW_EINVAL/EW_EDOM (bad input or
    configuration), EW_ENOMEM, EW_ENONPHYS or EW_EMAXITER (more than
    c->max_steps steps, if set); on failure the input arrays are left as

@@ -8,8 +8,9 @@ box of ew_solver_box decay at the rates of the linearised Navier-Stokes
 equations with the same coefficients (docs/transport.md), converging with
 the resolution; the rough-sphere case is refused until the core has its
 coefficients.  The observed order of the kinetic energy on the expansion
-is below the 1.8 that the issue asks for (0.7-0.9, docs/solver.md): that
-test is a strict xfail, so that it reports when the order is reached.
+is at least 1.8 at transport_limiter = 1/2 but about 1 at the default 1
+(0.6-0.9, docs/solver.md): that test is a strict xfail, so that it reports
+when the order is reached.
 """
 import math
 
@@ -182,8 +183,18 @@ def test_box_refuses_bad_input():
 
 # --- convergence on the expansion ---------------------------------------------
 
-@pytest.mark.xfail(strict=True, reason="the edge with heat flux converges at "
-                   "first order or below (docs/solver.md, section 12)")
+def test_observed_order_of_the_kinetic_energy_at_half_the_bounds(c09):
+    """With lambda = 1/2 the kinetic energy converges at second order (the
+    default lambda = 1 at first order: the strict xfail below)."""
+    ke = np.array([expwave.simulate(c09, _times(c09)[:1], cells=n, transport=NS,
+                                    transport_limiter=0.5).kinetic[0]
+                   for n in (100, 200, 400)])
+    d = np.abs(np.diff(ke))
+    assert math.log2(d[0] / d[1]) >= 1.8
+
+
+@pytest.mark.xfail(strict=True, reason="at the default limiter the kinetic energy "
+                   "converges at first order (docs/solver.md, section 12)")
 def test_observed_order_of_the_kinetic_energy(c09):
     ke = np.array([expwave.simulate(c09, _times(c09)[:1], cells=n,
                                     transport=NS).kinetic[0]

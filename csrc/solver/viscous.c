@@ -457,6 +457,9 @@ ew_solver_box(const ew_solver_config *c, size_t n, double dh, double t,
     cc.layer = dh * (double)(n + 2 * G);
     cc.bottom = EW_BOTTOM_WALL;
     cc.t0 = 0.0;
+    cc.gravity = 0.0;
+    cc.initial = EW_INITIAL_UNIFORM;
+    cc.solid_fraction = 0.0;
     t_alloc = 2.0 * cc.layer;     /* the mesh spans the layer: faces L i/N */
     w = ew_solver_alloc(&cc, &t_alloc, 1, &st);
     if (w == NULL)

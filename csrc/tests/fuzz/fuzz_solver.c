@@ -4,7 +4,9 @@
  * The input sets every field of ew_solver_config (enum values and limits
  * included, one time in eight as raw bits or out-of-range integers; the
  * layer, its bottom, gravity and the initial state one time in four; the
- * dense gas's solid fraction, restitution and g_0 form one time in four), the
+ * dense gas's solid fraction, restitution and g_0 form one time in four;
+ * the Navier-Stokes transport block one time in four, with a run of
+ * ew_solver_box), the
  * output times, and what is done with the workspace (run, advance beyond
  * the design time, a monitor that interrupts).  The work is bounded
  * (at most 48 cells, max_steps at most 4000), so that an input runs in
@@ -95,6 +97,42 @@ check_geometry_impl(const ew_solver_config *c, const double *t, size_t nt,
     }
 }
 
+/* ew_solver_box (the test geometry of the transport terms) on a few
+   cells of a perturbed uniform gas: its status agrees with the check of
+   the configuration, and a successful run leaves a physical state with
+   the total energy it started with. */
+static void
+box_impl(const ew_solver_config *c0, fz_input *in)
+{
+    ew_solver_config c = *c0;
+    const size_t n = 4 + fz_u8(in) % 12;
+    const double dh = fz_param(in, 0.5, 5.0), t = fz_param(in, 0.0, 10.0);
+    double rho[16], u[16], P[16], E0 = 0.0, E1 = 0.0;
+    ew_status st;
+    size_t i;
+
+    for (i = 0; i < n; i++) {
+        rho[i] = fz_in(in, 0.5, 1.5);
+        u[i] = fz_in(in, -0.2, 0.2);
+        P[i] = fz_in(in, 0.5, 1.5);
+        if (isfinite(rho[i]) && isfinite(P[i]) && isfinite(u[i]) && rho[i] > 0.0)
+            E0 += (P[i] / (rho[i] * c.gamma * (c.gamma - 1.0)) + 0.5 * u[i] * u[i]) * dh;
+    }
+    c.max_steps = 2000;
+    st = ew_solver_box(&c, n, dh, t, rho, u, P, NULL);
+    FZ_ASSERT(st == EW_SUCCESS || st == EW_EDOM || st == EW_EINVAL
+              || st == EW_ENONPHYS || st == EW_EMAXITER || st == EW_ENOMEM,
+              "box: status %d", (int)st);
+    if (st != EW_SUCCESS)
+        return;
+    for (i = 0; i < n; i++) {
+        FZ_ASSERT(rho[i] > 0.0 && P[i] > 0.0 && isfinite(u[i]) && isfinite(P[i]),
+                  "box cell %zu: rho=%a P=%a u=%a", i, rho[i], P[i], u[i]);
+        E1 += (P[i] / (rho[i] * c.gamma * (c.gamma - 1.0)) + 0.5 * u[i] * u[i]) * dh;
+    }
+    FZ_ASSERT(fabs(E1 - E0) <= 1e-9 * E0, "box energy %a -> %a", E0, E1);
+}
+
 int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -157,6 +195,21 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         c.solid_fraction = fz_param(&in, 0.0, 0.6);
         c.restitution = fz_param(&in, 0.0, 1.0);
         c.g0_form = (ew_g0_form)(fz_u8(&in) % (EW_G0_COUNT + 1));
+    }
+    /* Navier-Stokes transport, one input in four (read last): the model
+       (one value beyond the enum), e, beta (smooth one time in two), the
+       variant (one beyond), the limiter (raw bits one time in eight);
+       gamma 5/3 one time in two, as smooth spheres need */
+    if (fz_u8(&in) % 4 == 1) {
+        c.transport.model = (ew_solver_transport)(fz_u8(&in)
+                                                  % (EW_SOLVER_TRANSPORT_COUNT + 1));
+        c.transport.e = fz_param(&in, 0.0, 1.0);
+        c.transport.beta = (fz_u8(&in) & 1) ? -1.0 : fz_param(&in, -1.0, 1.0);
+        c.transport.variant = (int)(fz_u8(&in) % (EW_TRANSPORT_VARIANT_COUNT + 1));
+        c.transport.limiter = fz_param(&in, 0.0, 10.0);
+        if (fz_u8(&in) & 1)
+            c.gamma = 5.0 / 3.0;
+        box_impl(&c, &in);
     }
     c.output = on_frame;
     c.output_ctx = &rc;
