@@ -305,6 +305,27 @@ run_solver_solve(void *ctx, ew_status *st)
     return (*st == EW_SUCCESS) ? c->frames == c->nt : c->frames < c->nt;
 }
 
+/* ew_solver_box (solver/viscous.c) on 8 cells: on failure the input is
+   left as it was. */
+static int
+run_solver_box(void *ctx, ew_status *st)
+{
+    solver_ctx *c = ctx;
+    double rho[8], u[8], P[8];
+    size_t i, steps = 0;
+    int same = 1;
+
+    for (i = 0; i < 8; i++) {
+        rho[i] = 1.0 + 0.01 * (double)i;
+        u[i] = 0.0;
+        P[i] = 1.0;
+    }
+    *st = ew_solver_box(&c->cfg, 8, 1.0, 2.0, rho, u, P, &steps);
+    for (i = 0; i < 8; i++)
+        same &= rho[i] == 1.0 + 0.01 * (double)i && P[i] == 1.0;
+    return (*st == EW_SUCCESS) ? steps > 0 : same;
+}
+
 /* The geometry of a run and ew_solver_check allocate nothing: the sweep
    finds zero allocations, and the results are whole. */
 static int
@@ -540,12 +561,13 @@ md_sweep_impl(ew_test_state *t)
     }
 }
 
+/* With an argument, only the entries whose name contains it. */
 int
-main(void)
+main(int argc, char **argv)
 {
     ew_test_state t = {"test_alloc_fail", 0, 0};
     static const int energy = 1, momentum = 0;
-    solver_ctx sc0, sc1, sc2, sc3;
+    solver_ctx sc0, sc1, sc2, sc3, sc4;
     dsmc_ctx dw = {EW_DSMC_WALL, 0, 0}, dv = {EW_DSMC_VACUUM, 0, 0};
     dsmc_ctx db = {EW_DSMC_BOX, 0, 0}, dh = {EW_DSMC_WALL, 1, 0};
     dsmc_ctx dp = {EW_DSMC_PLATE, 0, 0};
@@ -563,6 +585,11 @@ main(void)
     solver_ctx_init(&sc3, 0.0);      /* the dense gas (solver/eos.c) */
     sc3.cfg.solid_fraction = 0.3;
     sc3.cfg.restitution = 0.9;
+    solver_ctx_init(&sc4, 0.0);      /* Navier-Stokes (solver/viscous.c) */
+    sc4.cfg.gamma = 5.0 / 3.0;
+    sc4.cfg.delta = 0.17;
+    sc4.cfg.transport.model = EW_SOLVER_NAVIER_STOKES;
+    sc4.cfg.transport.e = 0.9;
     const entry entries[] = {
         {"ew_coefficients_compute", run_closure, NULL, NULL, NULL},
         {"pointwise kernels", run_kernels, NULL, NULL, NULL},
@@ -584,6 +611,9 @@ main(void)
         {"ew_solver_alloc (dense)", run_solver_alloc, &sc3, NULL, NULL},
         {"ew_solver_advance (dense)", run_solver_advance, &sc3, solver_setup,
          solver_teardown},
+        {"ew_solver_advance (navier-stokes)", run_solver_advance, &sc4,
+         solver_setup, solver_teardown},
+        {"ew_solver_box", run_solver_box, &sc4, NULL, NULL},
         {"ew_dsmc_run (wall)", run_dsmc_run, &dw, NULL, NULL},
         {"ew_dsmc_run (vacuum)", run_dsmc_run, &dv, NULL, NULL},
         {"ew_dsmc_run (box)", run_dsmc_run, &db, NULL, NULL},
@@ -594,6 +624,8 @@ main(void)
         {"ew_dsmc_advance", run_dsmc_advance, &ws, dsmc_setup, dsmc_teardown},
     };
     for (k = 0; k < sizeof entries / sizeof entries[0]; k++) {
+        if (argc > 1 && strstr(entries[k].name, argv[1]) == NULL)
+            continue;
         calls = sweep(&t, &entries[k]);
         printf("  %-24s %4ld allocations, each failed in turn\n",
                entries[k].name, calls);
