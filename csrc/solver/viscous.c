@@ -42,7 +42,9 @@
  * themselves; inf switches the limiter off).  |F_NS|/F_max is the local
  * Knudsen number of the flux, so (V6) is F_NS where it is small and
  * lambda F_max where it is large.  The factor is formed from the state at
- * the start of the transport step (lagged), which keeps the step linear.
+ * the start of the transport step (lagged), which keeps the step linear,
+ * and formed again from the mean of the state before and after it for a
+ * second pass (transport_impl).
  *
  * The step (operator splitting after the hyperbolic step of driver.c, at
  * fixed V: the parabolic terms do not move the mesh).  Crank-Nicolson in
@@ -135,27 +137,26 @@ limit_impl(double F, double Fmax, double ilim)
     return 1.0 / (1.0 + fabs(F) * ilim / Fmax);
 }
 
-/* The face coefficients from the state before the step: D (momentum,
-   in cL), K (heat, per unit of e, in cR), Q (the explicit mu flux, in pu)
-   of faces 0..n, and the temperatures T of the cells (in PR).  Dw[0],
+/* The face coefficients at the cell velocities uu and temperatures T
+   (with the cells' densities): D (momentum, in cL), K (heat, per unit of
+   e, in cR), Q (the explicit mu flux, in pu) of faces 0..n.  Dw[0],
    Dw[1]: the coefficients of a wall at face 0 and at face n (wall[k]
    nonzero; sigma_0 = Dw[0] ub_0, sigma_n = -Dw[1] ub_{n-1}), else 0. */
 static void
 faces_impl(ew_sv_state *s, const ew_sv_params *p, const int wall[2],
-           double Dw[2])
+           const double *uu, const double *T, double Dw[2])
 {
     const size_t n = s->n;
-    double *D = s->cL, *K = s->cR, *Q = s->pu, *T = s->PR;
+    double *D = s->cL, *K = s->cR, *Q = s->pu;
     size_t i, f;
 
-    for (i = 0; i < n; i++)
-        T[i] = s->P[i] * s->V[i];
     D[0] = K[0] = Q[0] = 0.0;
     D[n] = K[n] = Q[n] = 0.0;
     for (f = 1; f < n; f++) {
         const double Tf = 0.5 * (T[f - 1] + T[f]);
         const double rf = 0.5 * (s->rho[f - 1] + s->rho[f]);
-        const double pf = 0.5 * (s->P[f - 1] + s->P[f]) * p->igamma;
+        const double pf = 0.5 * (s->rho[f - 1] * T[f - 1] + s->rho[f] * T[f])
+                          * p->igamma;
         const double sq = sqrt(Tf), g = s->gL[f];
         const double A = p->ns_eta * sq * rf * g;                    /* (V2) */
         const double Kc = p->ns_kappa * sq * rf * g;                 /* (V3) */
@@ -163,7 +164,7 @@ faces_impl(ew_sv_state *s, const ew_sv_params *p, const int wall[2],
         const double qns = -(Kc * (T[f] - T[f - 1]) + Mc);
         const double psi = limit_impl(qns, p->ns_fs * pf * p->gamma * sq,
                                       p->ns_ilim);                   /* (V5) */
-        D[f] = A * limit_impl(A * (s->u[f] - s->u[f - 1]), pf, p->ns_ilim);
+        D[f] = A * limit_impl(A * (uu[f] - uu[f - 1]), pf, p->ns_ilim);
         K[f] = psi * Kc * p->ggm1;   /* per unit of e = T/(gamma(gamma-1)) */
         Q[f] = -psi * Mc;
     }
@@ -174,7 +175,8 @@ faces_impl(ew_sv_state *s, const ew_sv_params *p, const int wall[2],
         const double d = (i == 0) ? s->h[0] - s->hf[0] : s->hf[n] - s->h[c];
         const double A = p->ns_eta * sqrt(T[c]) * s->rho[c] / d;
         Dw[i] = (wall[i] && n > 0)
-                ? A * limit_impl(A * s->u[c], s->P[c] * p->igamma, p->ns_ilim)
+                ? A * limit_impl(A * uu[c], s->rho[c] * T[c] * p->igamma,
+                                 p->ns_ilim)
                 : 0.0;
     }
 }
@@ -302,14 +304,38 @@ energy_impl(ew_sv_state *s, const ew_sv_params *p, double dt)
 
 /* The transport step of the cells of s over dt with walls at face 0
    and face n as flagged; the stresses of the two ends into sig_end.
-   Returns the first cell that is not physical, or (size_t)-1. */
+   Two passes: the coefficients and the limiter (V6) of the first are
+   those of the state before the step, those of the second the means of
+   the state before and after the first (a Picard step: the lagged
+   limiter then costs no order in time).  Scratch: Vn, en (the state
+   before), fix, work (the means).  Returns the first cell that is not
+   physical, or (size_t)-1. */
 static size_t
 transport_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
                const int wall[2], double sig_end[2])
 {
+    const size_t n = s->n;
+    double *u0 = s->Vn, *e0 = s->en, *um = s->fix, *Tm = s->work;
     double Dw[2];
+    size_t i, bad;
 
-    faces_impl(s, p, wall, Dw);
+    for (i = 0; i < n; i++) {
+        u0[i] = s->u[i];
+        e0[i] = s->e[i];
+        Tm[i] = p->ggm1 * s->e[i];
+    }
+    faces_impl(s, p, wall, s->u, Tm, Dw);
+    momentum_impl(s, Dw, dt, sig_end);
+    bad = energy_impl(s, p, dt);
+    if (bad != (size_t)-1)
+        return bad;
+    for (i = 0; i < n; i++) {
+        um[i] = 0.5 * (u0[i] + s->u[i]);
+        Tm[i] = 0.5 * p->ggm1 * (e0[i] + s->e[i]);
+        s->u[i] = u0[i];
+        s->e[i] = e0[i];
+    }
+    faces_impl(s, p, wall, um, Tm, Dw);
     momentum_impl(s, Dw, dt, sig_end);
     return energy_impl(s, p, dt);
 }
