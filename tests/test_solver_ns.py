@@ -102,6 +102,23 @@ def test_the_limiter_orders_the_deficit(c09):
     assert euler > ke[0] > ke[1] > ke[2]
 
 
+def test_the_edge(c09):
+    """With heat flux face 0 takes the vacuum Riemann solution of cell 0:
+    the front runs ahead of the Euler front law -U t and does not converge
+    (docs/solver.md, section 12), but the gas next to it does: the mean u
+    of the first 0.05 of mass converges."""
+    fronts, means = [], []
+    for n in (100, 200, 400):
+        s = expwave.simulate(c09, _times(c09)[:1], cells=n, transport=NS)
+        h = np.cumsum(s.dh[0])
+        sel = h <= 0.05
+        means.append(np.sum(s.u[0][sel] * s.dh[0][sel]) / np.sum(s.dh[0][sel]))
+        fronts.append(s.front[0] / s.t[0])
+    assert all(f < -3.0 for f in fronts)
+    d = np.abs(np.diff(means))
+    assert d[1] < 0.5 * d[0]
+
+
 def test_rough_spheres_are_refused_until_the_core_has_them():
     c = expwave.coefficients(0.9, beta=0.5)
     try:
