@@ -517,7 +517,9 @@ double ew_energy_factor(double gamma, double alpha_t);
  * exact undisturbed pressure flux at the right end of the active region;
  * exact sink by Strang splitting.  Only the cells the wave has reached plus
  * `buffer` undisturbed cells are advanced.  Index convention: face i lies
- * between cell i-1 and cell i; face 0 is the vacuum face.
+ * between cell i-1 and cell i; face 0 is the vacuum face.  Optionally
+ * (ew_solver_config.transport) the flux-limited Navier-Stokes-Fourier
+ * terms after the hyperbolic step, implicit (solver/viscous.c).
  */
 
 /* Option enums.  The *_COUNT constants are not options: they bound the
