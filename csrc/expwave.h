@@ -566,7 +566,9 @@ double ew_energy_factor(double gamma, double alpha_t);
  * exact undisturbed pressure flux at the right end of the active region;
  * exact sink by Strang splitting.  Only the cells the wave has reached plus
  * `buffer` undisturbed cells are advanced.  Index convention: face i lies
- * between cell i-1 and cell i; face 0 is the vacuum face.
+ * between cell i-1 and cell i; face 0 is the vacuum face.  Optionally
+ * (ew_solver_config.transport) the flux-limited Navier-Stokes-Fourier
+ * terms after the hyperbolic step, implicit (solver/viscous.c).
  */
 
 /* Option enums.  The *_COUNT constants are not options: they bound the
@@ -618,6 +620,31 @@ typedef enum {
                                   (closure/rotation.c, solver/relax.c)      */
     EW_ROTATION_COUNT
 } ew_solver_rotation;
+/* The transport model of the solver (ew_solver_config.transport.model). */
+typedef enum {
+    EW_SOLVER_EULER = 0,          /* the inviscid model (8), the default      */
+    EW_SOLVER_NAVIER_STOKES = 1,  /* (8) with the dilute Navier-Stokes-Fourier
+                                     terms of docs/transport.md, flux-limited
+                                     (solver/viscous.c)                      */
+    EW_SOLVER_TRANSPORT_COUNT
+} ew_solver_transport;
+
+/* The flux limiter of the Navier-Stokes terms: the viscous stress and the
+   heat flux are limited to lambda times their free-streaming values
+   (solver/viscous.c, (V6)); lambda in [MIN, inf] (inf: no limiter),
+   default 1 (the bounds themselves). */
+#define EW_SOLVER_TRANSPORT_LIMITER 1.0
+#define EW_SOLVER_TRANSPORT_LIMITER_MIN 1e-3
+
+/* The Navier-Stokes block of ew_solver_config: the collision model whose
+   coefficients ew_transport_compute gives (e, beta, kappa, variant) and
+   the limiter.  Unused with EW_SOLVER_EULER. */
+typedef struct {
+    ew_solver_transport model;
+    double e, beta, kappa; /* of the closure; beta = -1: smooth spheres      */
+    int variant;           /* ew_transport_variant, default AUTO             */
+    double limiter;        /* lambda of (V6)                                 */
+} ew_solver_transport_config;
 
 /* Limits and defaults of ew_solver_config (ew_solver_validate,
    ew_solver_config_init). */
@@ -782,6 +809,13 @@ typedef struct {
     double roughness;      /* beta in [-1, 1]                                */
     double inertia;        /* kappa in (0, 2/3]                              */
     double rotation_relax; /* (0, EW_ROTATION_RELAX_MAX]                     */
+    /* Navier-Stokes transport (solver/viscous.c; docs/solver.md, section
+       12): default EW_SOLVER_EULER, the model (8) bit for bit.  With
+       EW_SOLVER_NAVIER_STOKES the dilute gas only (solid_fraction 0), no
+       gravity, a uniform start, the half space or a layer on a wall; the
+       coefficients at (e, beta, kappa) must exist (ew_transport_compute),
+       and smooth spheres need gamma = 5/3. */
+    ew_solver_transport_config transport;
 } ew_solver_config;
 
 /* Where and why a run failed (EW_ENONPHYS) and what it cost. */
@@ -817,7 +851,7 @@ ew_status ew_solver_validate(const ew_solver_config *c, const double *t,
    a member of ew_solver_config ("gamma", "delta", "cells", "order",
    "mesh", "limiter", "riemann", "grading", "cfl", "dual_energy", "buffer",
    "monitor_work", "layer", "bottom", "t0", "gravity", "initial",
-   "rotation", "rotation_relax") or "t"
+   "rotation", "rotation_relax", "transport", "transport_limiter") or "t"
    for the output times
    ("t0" also when the classical fan of the start does not fit in
    EW_SOLVER_MAX_CELLS cells; "t" when t[nt-1] is so small that the first
@@ -915,6 +949,24 @@ void ew_solver_get_info(const ew_solver_workspace *w, ew_solver_info *info);
    EW_ENONPHYS (info says where), EW_EINTR, EW_EMAXITER, EW_ENOMEM.  A second
    call delivers nothing more and returns EW_SUCCESS. */
 ew_status ew_solver_run(ew_solver_workspace *w, ew_solver_info *info);
+
+/* A test geometry of the transport terms (solver/viscous.c;
+   docs/solver.md, section 12): a box of n >= 4 cells of mass dh each
+   between two reflecting walls, no sink (delta is taken as 0), advanced
+   from the cell states rho, u, P (n each; rho, P > 0) to t with the scheme
+   of c (order, limiter, riemann, cfl, dual_energy, transport) and steps
+   of cfl times the acoustic limit: the hyperbolic step of the solver with
+   mirror ghost cells, then its transport step between adiabatic no-slip
+   walls (delta, mesh, cells, layer, bottom, t0, gravity, initial and
+   solid_fraction of c are not used).  The states at t replace the input,
+   *steps (if not NULL) the
+   steps taken.  EW_SUCCESS, EW_EINVAL/EW_EDOM (bad input or
+   configuration), EW_ENOMEM, EW_ENONPHYS or EW_EMAXITER (more than
+   c->max_steps steps, if set); on failure the input arrays are left as
+   they were. */
+ew_status ew_solver_box(const ew_solver_config *c, size_t n, double dh,
+                        double t, double *rho, double *u, double *P,
+                        size_t *steps);
 
 /* alloc + run + free. */
 ew_status ew_solver_solve(const ew_solver_config *c, const double *t,

@@ -4,7 +4,9 @@
  * _core.solve(gamma, delta, t, *, cells, order, mesh, grading, cfl, limiter,
  *             riemann, dual_energy, t0, buffer, max_steps, monitor, interval,
  *             layer, bottom, gravity, initial, solid_fraction, restitution,
- *             g0_form, rotation, roughness, inertia, rotation_relax)
+ *             g0_form, rotation, roughness, inertia, rotation_relax,
+ *             transport, transport_e, transport_beta, transport_kappa,
+ *             transport_variant, transport_limiter)
  *     -> (frames, info)
  * The options are keyword-only; those not given take the defaults of
  * ew_solver_config_init.  The settings (SOLVER_DEFAULTS, SOLVER_MESHES,
@@ -97,6 +99,50 @@ info_dict_impl(const ew_solver_info *info)
                          "vacuum_faces", (Py_ssize_t)info->vacuum_faces);
 }
 
+/* The Navier-Stokes keywords of solve (transport, transport_e,
+   transport_beta, transport_kappa, transport_variant, transport_limiter:
+   the members of ew_solver_transport_config), taken out of *kwds (a new
+   dict in their place) into c->transport.  0, or -1 with an exception. */
+static int
+parse_transport_impl(PyObject **kwds, ew_solver_transport_config *c)
+{
+    static const char *const reals[] = {"transport_e", "transport_beta",
+                                        "transport_kappa", "transport_limiter"};
+    double *rv[4];
+    PyObject *d, *v;
+    long k;
+    size_t i;
+
+    rv[0] = &c->e; rv[1] = &c->beta; rv[2] = &c->kappa; rv[3] = &c->limiter;
+    if (*kwds == NULL)
+        return 0;
+    d = PyDict_Copy(*kwds);
+    if (d == NULL)
+        return -1;
+    *kwds = d;          /* the caller releases it */
+    for (i = 0; i < 4; i++) {
+        if ((v = PyDict_GetItemString(d, reals[i])) == NULL)
+            continue;
+        *rv[i] = PyFloat_AsDouble(v);
+        if (PyErr_Occurred() || PyDict_DelItemString(d, reals[i]) < 0)
+            return -1;
+    }
+    if ((v = PyDict_GetItemString(d, "transport_variant")) != NULL) {
+        k = PyLong_AsLong(v);
+        if (PyErr_Occurred() || PyDict_DelItemString(d, "transport_variant") < 0)
+            return -1;
+        c->variant = (int)k;
+    }
+    if ((v = PyDict_GetItemString(d, "transport")) != NULL) {
+        k = PyLong_AsLong(v);
+        if (PyErr_Occurred() || PyDict_DelItemString(d, "transport") < 0)
+            return -1;
+        c->model = (k < 0 || k >= EW_SOLVER_TRANSPORT_COUNT)
+                   ? EW_SOLVER_TRANSPORT_COUNT : (ew_solver_transport)k;
+    }
+    return 0;
+}
+
 /* The keyword arguments of solve into a config (defaults: config_init),
    the output times and the monitor.  0, or -1 with an exception set. */
 static int
@@ -113,10 +159,16 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     double gamma, delta;
     PyObject *t_obj;
     Py_ssize_t cells = 0, buffer, max_steps = 0;
-    int mesh, limiter, riemann, bottom, initial, g0_form, rotation;
+    int mesh, limiter, riemann, bottom, initial, g0_form, rotation, ok;
     ew_solver_config d;
 
     ew_solver_config_init(&d, NAN, NAN);
+    if (kwds != NULL)
+        Py_INCREF(kwds);
+    if (parse_transport_impl(&kwds, &d.transport) < 0) {
+        Py_XDECREF(kwds);
+        return -1;
+    }
     buffer = (Py_ssize_t)d.buffer;
     mesh = (int)d.mesh;
     limiter = (int)d.limiter;
@@ -127,7 +179,7 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
     rotation = (int)d.rotation;
     *monitor = Py_None;
     *interval = 0.05;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddididdiiddd",
+    ok = PyArg_ParseTupleAndKeywords(args, kwds, "ddO|$niiddiiddnnOddididdiiddd",
                                      kwlist, &gamma, &delta, &t_obj, &cells,
                                      &d.order, &mesh, &d.grading, &d.cfl,
                                      &limiter, &riemann, &d.dual_energy, &d.t0,
@@ -135,7 +187,9 @@ parse_solve_impl(PyObject *args, PyObject *kwds, ew_solver_config *c,
                                      &d.layer, &bottom, &d.gravity, &initial,
                                      &d.solid_fraction, &d.restitution,
                                      &g0_form, &rotation, &d.roughness,
-                                     &d.inertia, &d.rotation_relax))
+                                     &d.inertia, &d.rotation_relax);
+    Py_XDECREF(kwds);
+    if (!ok)
         return -1;
     if (*monitor != Py_None && !PyCallable_Check(*monitor)) {
         PyErr_SetString(PyExc_TypeError, "solve: monitor must be callable or None");
@@ -232,6 +286,63 @@ py_solve(PyObject *self, PyObject *args, PyObject *kwds)
     res = (d == NULL) ? NULL : PyTuple_Pack(2, ctx.frames, d);
     Py_DECREF(ctx.frames);
     Py_XDECREF(d);
+    return res;
+}
+
+/* solver_box(rho, u, P, dh, *, gamma, delta, t, **options of solve) ->
+   (rho, u, P, steps): ew_solver_box to t[-1] (the test geometry of the
+   transport terms); ValueError for what the core refuses. */
+static PyObject *
+py_solver_box(PyObject *self, PyObject *args, PyObject *kwds)
+{
+    PyObject *ro, *uo, *Po, *monitor, *empty, *res = NULL;
+    PyArrayObject *a[3] = {NULL, NULL, NULL}, *t_arr = NULL;
+    ew_solver_config c;
+    double dh, interval, t_end;
+    size_t steps = 0;
+    npy_intp n, k;
+    ew_status st;
+    int bad;
+    (void)self;
+
+    if (!PyArg_ParseTuple(args, "OOOd", &ro, &uo, &Po, &dh))
+        return NULL;
+    empty = PyTuple_New(0);
+    bad = empty == NULL
+          || parse_solve_impl(empty, kwds, &c, &t_arr, &monitor, &interval) < 0;
+    Py_XDECREF(empty);
+    if (bad)
+        return NULL;
+    n = PyArray_DIM(t_arr, 0);
+    t_end = (n > 0) ? ((const double *)PyArray_DATA(t_arr))[n - 1] : NAN;
+    Py_DECREF(t_arr);
+    a[0] = (PyArrayObject *)PyArray_FROMANY(ro, NPY_DOUBLE, 1, 1,
+                                            NPY_ARRAY_ENSURECOPY | NPY_ARRAY_CARRAY);
+    a[1] = (PyArrayObject *)PyArray_FROMANY(uo, NPY_DOUBLE, 1, 1,
+                                            NPY_ARRAY_ENSURECOPY | NPY_ARRAY_CARRAY);
+    a[2] = (PyArrayObject *)PyArray_FROMANY(Po, NPY_DOUBLE, 1, 1,
+                                            NPY_ARRAY_ENSURECOPY | NPY_ARRAY_CARRAY);
+    if (a[0] == NULL || a[1] == NULL || a[2] == NULL)
+        goto done;
+    n = PyArray_DIM(a[0], 0);
+    for (k = 1; k < 3; k++)
+        if (PyArray_DIM(a[k], 0) != n) {
+            PyErr_SetString(PyExc_ValueError, "solver_box: rho, u and P differ in length");
+            goto done;
+        }
+    Py_BEGIN_ALLOW_THREADS
+    st = ew_solver_box(&c, (size_t)n, dh, t_end, (double *)PyArray_DATA(a[0]),
+                       (double *)PyArray_DATA(a[1]), (double *)PyArray_DATA(a[2]),
+                       &steps);
+    Py_END_ALLOW_THREADS
+    if (st != EW_SUCCESS) {
+        ew_py_raise(st, "solver_box");
+        goto done;
+    }
+    res = Py_BuildValue("(OOOn)", a[0], a[1], a[2], (Py_ssize_t)steps);
+done:
+    for (k = 0; k < 3; k++)
+        Py_XDECREF(a[k]);
     return res;
 }
 
@@ -389,6 +500,12 @@ static PyMethodDef solver_methods[] = {
      "(frames, info)\n\n"
      "Run the finite-volume solver (no validation: use expwave.simulate).\n"
      "Options not given take the defaults of SOLVER_DEFAULTS."},
+    {"solver_box", (PyCFunction)(void (*)(void))py_solver_box,
+     METH_VARARGS | METH_KEYWORDS,
+     "solver_box(rho, u, P, dh, *, gamma, delta, t, **options of solve)\n"
+     "-> (rho, u, P, steps)\n\n"
+     "The test geometry of the transport terms (ew_solver_box): n cells of\n"
+     "mass dh between two reflecting walls, advanced to t[-1] without sink."},
     {"workspace_bytes", (PyCFunction)(void (*)(void))py_workspace_bytes,
      METH_VARARGS | METH_KEYWORDS,
      "workspace_bytes(cells, buffer) -> (bytes, cells allocated)\n\n"
@@ -441,6 +558,28 @@ add_names_impl(PyObject *m, const char *attr, const char *const *names,
     return 0;
 }
 
+/* The transport models (SOLVER_TRANSPORTS), the limiter's default
+   (SOLVER_TRANSPORT_LIMITER) and range (SOLVER_TRANSPORT_LIMITER_RANGE). */
+static int
+add_transport_impl(PyObject *m)
+{
+    static const char *const models[EW_SOLVER_TRANSPORT_COUNT] = {
+        [EW_SOLVER_EULER] = "euler",
+        [EW_SOLVER_NAVIER_STOKES] = "navier-stokes"};
+    ew_solver_config c;
+
+    ew_solver_config_init(&c, NAN, NAN);
+    if (add_names_impl(m, "SOLVER_TRANSPORTS", models,
+                       EW_SOLVER_TRANSPORT_COUNT) < 0)
+        return -1;
+    return (PyModule_AddObject(m, "SOLVER_TRANSPORT_LIMITER",
+                               PyFloat_FromDouble(c.transport.limiter)) < 0
+            || PyModule_AddObject(m, "SOLVER_TRANSPORT_LIMITER_RANGE",
+                                  Py_BuildValue("(dd)",
+                                                EW_SOLVER_TRANSPORT_LIMITER_MIN,
+                                                HUGE_VAL)) < 0) ? -1 : 0;
+}
+
 /* The settings of the solver, from expwave.h and ew_solver_config_init:
    the Python layer derives its checks and defaults from them. */
 static int
@@ -485,7 +624,8 @@ add_settings_impl(PyObject *m)
         || add_names_impl(m, "SOLVER_RIEMANN", riemanns, EW_RIEMANN_COUNT) < 0
         || add_names_impl(m, "SOLVER_BOTTOMS", bottoms, EW_BOTTOM_COUNT) < 0
         || add_names_impl(m, "SOLVER_INITIALS", initials, EW_INITIAL_COUNT) < 0
-        || add_names_impl(m, "SOLVER_ROTATIONS", rotations, EW_ROTATION_COUNT) < 0)
+        || add_names_impl(m, "SOLVER_ROTATIONS", rotations, EW_ROTATION_COUNT) < 0
+        || add_transport_impl(m) < 0)
         return -1;
     return (PyModule_AddIntConstant(m, "SOLVER_MAX_CELLS",
                                     (long)EW_SOLVER_MAX_CELLS) < 0

@@ -8,7 +8,9 @@
  *   hydro_step_impl   ghost, reconstruction, Riemann problems, boundary
  *                     fluxes, update, vacuum cell and the first-order
  *                     repair;
- *   strang_step_impl  sink(dt/2), hydro(dt), sink(dt/2) (Strang 1968); the
+ *   strang_step_impl  sink(dt/2), hydro(dt), [transport(dt)], sink(dt/2)
+ *                     (Strang 1968; the transport step of viscous.c only
+ *                     with transport = navier-stokes); the
  *                     first sink sweep also forms the flux pressures of the
  *                     hydro step, the second the CFL maximum of the next
  *                     step (one sweep over the cells fewer each).
@@ -263,13 +265,18 @@ strang_step_impl(ew_solver_workspace *w, double t1, int synced)
        of cell 1, which heated (entropy 25 times exact, gamma = 5/3,
        tau = 1e3, 100 cells) and with minmod cut the steps to 1/20
        (docs/solver.md). */
-    /* (the relaxing rotation captures its front instead: solver/relax.c) */
+    /* (the relaxing rotation captures its front instead: solver/relax.c;
+       nor with the Navier-Stokes terms: the front law needs the Euler
+       edge profile, viscous.c) */
     w->st.edge = w->cfg.order == 2 && w->cfg.limiter == EW_LIMITER_MC
-                 && !w->par.relax && ew_sv_head(&w->par, r->t) + r->kink_offset
+                 && !w->par.relax && !w->par.ns
+                 && ew_sv_head(&w->par, r->t) + r->kink_offset
                     >= w->st.hf[1] * (1.0 - 1e-9);
     ew_sv_gravity_step(w, dt);     /* the front law; gravity may end the edge */
     sink_impl(w, r->t, 0.5 * dt, dt);
     st = hydro_step_impl(w, dt, t1);
+    if (st == EW_SUCCESS)
+        st = ew_sv_viscous_step(w, dt);   /* Navier-Stokes (viscous.c) */
     if (st != EW_SUCCESS)
         return st;
     sink_impl(w, r->t + 0.5 * dt, 0.5 * dt, 0.0);

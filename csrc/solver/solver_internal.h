@@ -21,6 +21,7 @@
  *                  face pressures, the top, the potential energy
  *   relax.c        the relaxing rotation: e_rot, the exchange source step,
  *                  the units of the hydro step and the conversions
+ *   viscous.c      the Navier-Stokes-Fourier terms (transport option)
  *
  * Storage is struct-of-arrays with room for `cap` cells plus two ghosts;
  * nothing is allocated inside the time loop except when the active region
@@ -146,6 +147,12 @@ typedef struct {
     int relax;
     double ts;
     ew_rotation rot;
+    /* Navier-Stokes transport (solver/viscous.c): all 0 for Euler.  With
+       T = P/rho, sigma = ns_eta T^(1/2) rho u_h, q = -T^(1/2) (ns_kappa rho
+       T_h + ns_mu T rho_h), the free-streaming heat flux ns_fs P T^(1/2),
+       ns_ilim = 1/lambda of the limiter (V6). */
+    int ns;
+    double ns_eta, ns_kappa, ns_mu, ns_fs, ns_ilim;
 } ew_sv_params;
 
 /* The parameters of a run of c to t_last (workspace.c); c must be valid
@@ -195,6 +202,12 @@ void ew_sv_relax_release(ew_sv_state *s);
 void ew_sv_relax_undisturbed(ew_sv_state *s, const ew_sv_params *p,
                              size_t i0, size_t i1, double e);
 void ew_sv_relax_undisturbed_cells(ew_sv_state *s, const ew_sv_params *p);
+/* ---- viscous.c: Navier-Stokes transport ------------------------- */
+/* The name of the config field that the transport options make invalid,
+   or NULL. */
+const char *ew_sv_viscous_check(const ew_solver_config *c);
+/* The transport members of p (ns = 0 for Euler). */
+void ew_sv_viscous_params(ew_sv_params *p, const ew_solver_config *c);
 
 /* ---- mesh.c ----------------------------------------------------- */
 /* Face i of the mesh (i may exceed N: beyond H_design the last cell size
@@ -483,6 +496,10 @@ void ew_sv_relax_info(const ew_solver_workspace *w, ew_solver_info *info);
 /* The current time in the caller's units: exactly the last time it asked
    for while the workspace is there. */
 double ew_sv_relax_time(const ew_solver_workspace *w);
+/* The transport step over dt after the hyperbolic one (viscous.c), at
+   fixed V: u, e, P, C of the active cells; the wall's viscous stress in
+   the wall impulse.  No-op for Euler.  EW_ENONPHYS (w->info says where). */
+ew_status ew_sv_viscous_step(ew_solver_workspace *w, double dt);
 
 /* Record a failure (EW_ENONPHYS) of cell `cell` at time t in w->info. */
 void ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell,

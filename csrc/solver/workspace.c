@@ -53,6 +53,12 @@ ew_solver_config_init(ew_solver_config *c, double gamma, double delta)
     c->roughness = -1.0;
     c->inertia = EW_KAPPA_SOLID_SPHERE;
     c->rotation_relax = 1.0;
+    c->transport.model = EW_SOLVER_EULER;
+    c->transport.e = 1.0;
+    c->transport.beta = -1.0;
+    c->transport.kappa = 0.4;
+    c->transport.variant = (int)EW_TRANSPORT_AUTO;
+    c->transport.limiter = EW_SOLVER_TRANSPORT_LIMITER;
 }
 
 /* The options of the scheme (everything but the physics and the times);
@@ -163,6 +169,11 @@ validate_physics_impl(const ew_solver_config *c, const char **field)
         validate_dense_impl(c, field);
     if (*field == NULL)
         *field = ew_sv_relax_check(c);     /* solver/relax.c */
+    if (*field == NULL)
+        *field = ew_sv_viscous_check(c);   /* solver/viscous.c */
+    if (*field == NULL && c->rotation == EW_ROTATION_RELAXING
+        && c->transport.model != EW_SOLVER_EULER)
+        *field = "transport";   /* the two models do not combine yet */
     return (*field == NULL) ? EW_SUCCESS : EW_EDOM;
 }
 
@@ -423,6 +434,7 @@ ew_sv_params_init(ew_sv_params *p, const ew_solver_config *c, double t_last)
     p->NL = ew_sv_mesh_layer_cells(p);
     p->t_bottom = (p->NL != 0) ? ew_sv_head_time_of(p, p->L) : HUGE_VAL;
     ew_sv_gravity_params(p, c);
+    ew_sv_viscous_params(p, c);
 }
 
 static ew_solver_workspace *

@@ -1,0 +1,534 @@
+/*
+ * viscous.c -- the Navier-Stokes-Fourier terms of the dilute gas
+ * (ew_solver_config.transport; docs/solver.md, section 12, numbers
+ * (V1)-(V8)).
+ *
+ * The equations.  With p = P/gamma, V = 1/rho, e = p V/(gamma - 1), the
+ * temperature T = P/rho = gamma (gamma - 1) e (T/T_0 of docs/transport.md)
+ * and the mass coordinate h, the model (8) gains a viscous stress sigma
+ * and a heat flux q:
+ *     V_t - u_h = 0,   u_t + (p - sigma)_h = 0,
+ *     (e + u^2/2)_t + (p u - sigma u + q)_h = -S,                   (V1)
+ * in the units of (7) (sigma in rho_0 a_0^2, q in rho_0 a_0^3).  From
+ * docs/transport.md, with eta_0 = (5/16) (T/(pi gamma))^(1/2) in
+ * m a_0/sigma^2 and d/dx = rho d/dh,
+ *     sigma = (4/3) eta* eta_0 rho u_h = A_eta T^(1/2) rho u_h,
+ *             A_eta = (5/12) eta* / (pi gamma)^(1/2),                  (V2)
+ *     q     = -(1/gamma)(15/4) eta_0 (kappa* rho T_h + mu* T rho_h)
+ *           = -T^(1/2) (A_kappa rho T_h + A_mu T rho_h),
+ *             A_kappa = (75/64) kappa* / (gamma (pi gamma)^(1/2)),
+ *             A_mu = (75/64) mu* / (gamma (pi gamma)^(1/2))            (V3)
+ * (the 1/gamma of q turns the P_0 a_0 of docs/transport.md into
+ * rho_0 a_0^3 = gamma P_0 a_0).  eta*, kappa*, mu* come from
+ * ew_transport_compute at the closure's (e, beta, kappa): the smooth-sphere
+ * coefficients today; rough spheres are refused until it returns theirs,
+ * and then used with T = P/rho (docs/solver.md says what that leaves out).
+ *
+ * The flux limiter.  At the vacuum edge the local Knudsen number grows
+ * without bound (T and rho vanish like powers of h, so |d ln T/dh| ~ 1/h
+ * while the mean free path in the mass coordinate, about 1/(sqrt 2 pi)
+ * in units of m/sigma^2, stays fixed) and the Navier-Stokes fluxes exceed
+ * what the molecules can carry.  Two bounds of the free-molecular gas fix
+ * the limits before any comparison:
+ *     |sigma| <= p            the normal stress P_xx = P - gamma sigma of
+ *                             a gas streaming freely apart is >= 0;   (V4)
+ *     |q| <= q_fs = p (2 T/(pi gamma))^(1/2)
+ *                             the energy flux of a half-Maxwellian, the
+ *                             most heat a gas at (P, T) can stream into
+ *                             one direction (n T (2 T/(pi m))^(1/2)). (V5)
+ * Each flux is limited as
+ *     F = F_NS / (1 + |F_NS| / (lambda F_max)),                       (V6)
+ * lambda = ew_solver_config.transport.limiter (1 by default: the bounds
+ * themselves; inf switches the limiter off).  |F_NS|/F_max is the local
+ * Knudsen number of the flux, so (V6) is F_NS where it is small and
+ * lambda F_max where it is large.  The factor is formed from the state at
+ * the start of the transport step (lagged), which keeps the step linear,
+ * and formed again from the mean of the state before and after it for a
+ * second pass (transport_impl).
+ *
+ * The step (operator splitting after the hyperbolic step of driver.c, at
+ * fixed V: the parabolic terms do not move the mesh).  Crank-Nicolson in
+ * time, with the face coefficients (V6) frozen:
+ *   (1) momentum: dh_i (u'_i - u_i) = dt (sigma_{i+1} - sigma_i),
+ *       sigma_f = D_f (ub_f - ub_{f-1}), ub = (u + u')/2: one tridiagonal
+ *       solve (Thomas), then u' = u + (dt/dh) (sigma_{i+1} - sigma_i), a
+ *       flux difference, so sum u dh changes only by the wall's
+ *       stress;                                                       (V7)
+ *   (2) energy: the work flux W_f = sigma_f (ub_{f-1} + ub_f)/2, the heat
+ *       flux q_f = -K_f (Tb_f - Tb_{f-1}) + Q_f with the mu part Q_f
+ *       explicit (rho does not change in this step), Tb = (T + T')/2: one
+ *       tridiagonal solve for T', then
+ *       e' = e + (dt/dh)(W_{i+1} - q_{i+1} - W_i + q_i) - du (u + du/2),
+ *       the update of update.c, so total energy is conserved to
+ *       round-off.  With ub the mean velocity the viscous heating of a
+ *       cell, (dt/dh)[sigma_{i+1}(ub_{i+1} - ub_i) + sigma_i (ub_i -
+ *       ub_{i-1})]/2, is >= 0 term by term.                           (V8)
+ * Boundaries: face 0 (the vacuum) carries no stress and no heat, and the
+ * vacuum-edge treatment of boundary.c and reconstruct.c is kept: the
+ * limited fluxes vanish with p at h = 0, so the first particle still
+ * feels no force and the front law u = -2/(gamma - 1) holds.  The right
+ * end of the half space's active region is undisturbed gas (no gradient:
+ * no flux).  A wall has u = 0 (the mirror ghost), no heat flux (adiabatic)
+ * and no work; its stress -D_w ub is added to the wall impulse.
+ *
+ * Scratch: after the hyperbolic step the face arrays and Vn, un, en are
+ * free until the next step; this file uses them and allocates nothing.
+ */
+#include <math.h>
+
+#include "solver/solver_internal.h"
+
+/* Crank-Nicolson weight of the new state. */
+#define VISCOUS_THETA 0.5
+
+#define VISCOUS_PI 3.14159265358979323846
+
+const char *
+ew_sv_viscous_check(const ew_solver_config *c)
+{
+    const ew_solver_transport_config *t = &c->transport;
+    ew_transport tr;
+
+    if ((unsigned)t->model >= EW_SOLVER_TRANSPORT_COUNT)
+        return "transport";
+    if (t->model == EW_SOLVER_EULER)
+        return NULL;
+    if (!(t->limiter >= EW_SOLVER_TRANSPORT_LIMITER_MIN))
+        return "transport_limiter";
+    if (c->solid_fraction != 0.0 || c->gravity != 0.0
+        || c->initial != EW_INITIAL_UNIFORM || c->bottom != EW_BOTTOM_WALL)
+        return "transport";
+    /* rough spheres: ew_transport_compute gives their one-temperature
+       coefficients (docs/transport.md), but the terms here lack the bulk
+       viscosity and take T as the translational temperature: refused */
+    if (t->beta != -1.0)
+        return "transport";
+    if (ew_transport_compute(t->e, t->beta, t->kappa, t->variant, &tr)
+        != EW_SUCCESS)
+        return "transport";
+    /* smooth spheres are a monatomic gas: their closure's gamma is 5/3 */
+    if (t->beta == -1.0 && !(fabs(c->gamma - 5.0 / 3.0) <= 1e-12))
+        return "transport";
+    return NULL;
+}
+
+void
+ew_sv_viscous_params(ew_sv_params *p, const ew_solver_config *c)
+{
+    const ew_solver_transport_config *t = &c->transport;
+    const double spg = sqrt(VISCOUS_PI * c->gamma);
+    ew_transport tr;
+
+    p->ns = 0;
+    p->ns_eta = p->ns_kappa = p->ns_mu = p->ns_fs = p->ns_ilim = 0.0;
+    if (t->model != EW_SOLVER_NAVIER_STOKES
+        || ew_transport_compute(t->e, t->beta, t->kappa, t->variant, &tr)
+           != EW_SUCCESS)
+        return;
+    p->ns = 1;
+    p->ns_eta = (5.0 / 12.0) * tr.eta_star / spg;                    /* (V2) */
+    p->ns_kappa = (75.0 / 64.0) * tr.kappa_star / (c->gamma * spg);  /* (V3) */
+    p->ns_mu = (75.0 / 64.0) * tr.mu_star / (c->gamma * spg);
+    p->ns_fs = sqrt(2.0 / (VISCOUS_PI * c->gamma)) / c->gamma;             /* (V5) */
+    p->ns_ilim = 1.0 / t->limiter;                                   /* (V6) */
+}
+
+/* (V6): the factor 1/(1 + |F|/(lambda Fmax)); 0 where Fmax is 0. */
+static inline double
+limit_impl(double F, double Fmax, double ilim)
+{
+    if (!(Fmax > 0.0))
+        return 0.0;
+    return 1.0 / (1.0 + fabs(F) * ilim / Fmax);
+}
+
+/* The face coefficients at the cell velocities uu and temperatures T
+   (with the cells' densities): D (momentum, in cL), K (heat, per unit of
+   e, in cR), Q (the explicit mu flux, in pu) of faces 0..n.  Dw[0],
+   Dw[1]: the coefficients of a wall at face 0 and at face n (wall[k]
+   nonzero; sigma_0 = Dw[0] ub_0, sigma_n = -Dw[1] ub_{n-1}), else 0. */
+static void
+faces_impl(ew_sv_state *s, const ew_sv_params *p, const int wall[2],
+           const double *uu, const double *T, double Dw[2])
+{
+    const size_t n = s->n;
+    double *D = s->cL, *K = s->cR, *Q = s->pu;
+    size_t i, f;
+
+    D[0] = K[0] = Q[0] = 0.0;
+    D[n] = K[n] = Q[n] = 0.0;
+    for (f = 1; f < n; f++) {
+        const double Tf = 0.5 * (T[f - 1] + T[f]);
+        const double rf = 0.5 * (s->rho[f - 1] + s->rho[f]);
+        const double pf = 0.5 * (s->rho[f - 1] * T[f - 1] + s->rho[f] * T[f])
+                          * p->igamma;
+        const double sq = sqrt(Tf), g = s->gL[f];
+        const double A = p->ns_eta * sq * rf * g;                    /* (V2) */
+        const double Kc = p->ns_kappa * sq * rf * g;                 /* (V3) */
+        const double Mc = p->ns_mu * sq * Tf * g * (s->rho[f] - s->rho[f - 1]);
+        const double qns = -(Kc * (T[f] - T[f - 1]) + Mc);
+        const double psi = limit_impl(qns, p->ns_fs * pf * p->gamma * sq,
+                                      p->ns_ilim);                   /* (V5) */
+        D[f] = A * limit_impl(A * (uu[f] - uu[f - 1]), pf, p->ns_ilim);
+        K[f] = psi * Kc * p->ggm1;   /* per unit of e = T/(gamma(gamma-1)) */
+        Q[f] = -psi * Mc;
+    }
+    for (i = 0; i < 2; i++) {
+        /* the mirror ghost: u_h = u/d at a wall at distance d of the
+           centre of the cell next to it */
+        const size_t c = (i == 0) ? 0 : n - 1;
+        const double d = (i == 0) ? s->h[0] - s->hf[0] : s->hf[n] - s->h[c];
+        const double A = p->ns_eta * sqrt(T[c]) * s->rho[c] / d;
+        Dw[i] = (wall[i] && n > 0)
+                ? A * limit_impl(A * uu[c], s->rho[c] * T[c] * p->igamma,
+                                 p->ns_ilim)
+                : 0.0;
+    }
+}
+
+/* Thomas algorithm: row i is a_i x_{i-1} + b_i x_i + c_i x_{i+1} = d_i
+   (a_0 and c_{n-1} unused); the system is diagonally dominant (an
+   M-matrix), so no pivoting is needed.  b is overwritten, x replaces d. */
+static void
+thomas_impl(size_t n, const double *a, double *b, const double *c, double *d)
+{
+    size_t i;
+
+    for (i = 1; i < n; i++) {
+        const double m = a[i] / b[i - 1];
+        b[i] -= m * c[i - 1];
+        d[i] -= m * d[i - 1];
+    }
+    d[n - 1] /= b[n - 1];
+    for (i = n - 1; i-- > 0;)
+        d[i] = (d[i] - c[i] * d[i + 1]) / b[i];
+}
+
+/* The implicit system of a diffusion with face coefficients F (faces
+   0..n, F_0 = F_n = 0) and the wall terms Fw[0], Fw[1] on the diagonals
+   of the first and the last row, capacities cap_i, old values y and
+   explicit source src (NULL: 0):
+   cap (y' - y) = dt [F_{i+1} (yb_{i+1} - yb_i) - F_i (yb_i - yb_{i-1})
+                      - Fw yb_i (first and last row)] + src_i,
+   yb = th y' + (1 - th) y.  Returns y' in s->rR (the rows in rL, uL, PL). */
+static void
+diffusion_impl(ew_sv_state *s, size_t n, const double *F, const double Fw[2],
+               const double *cap, const double *y, const double *src,
+               double dt)
+{
+    double *a = s->rL, *b = s->uL, *c = s->PL, *d = s->rR;
+    const double th = VISCOUS_THETA, ex = 1.0 - VISCOUS_THETA;
+    size_t i;
+
+    for (i = 0; i < n; i++) {
+        const double Fl = F[i], Fr = (i + 1 < n) ? F[i + 1] : 0.0;
+        const double fw = ((i == 0) ? Fw[0] : 0.0)
+                          + ((i + 1 == n) ? Fw[1] : 0.0);
+        const double yl = (i > 0) ? y[i - 1] : 0.0;
+        const double yr = (i + 1 < n) ? y[i + 1] : 0.0;
+        const double flux = Fr * (yr - y[i]) - Fl * (y[i] - yl) - fw * y[i];
+        a[i] = -dt * th * Fl;
+        c[i] = -dt * th * Fr;
+        b[i] = cap[i] + dt * th * (Fl + Fr + fw);
+        d[i] = cap[i] * y[i] + dt * ex * flux + (src ? src[i] : 0.0);
+    }
+    thomas_impl(n, a, b, c, d);
+}
+
+/* (V7): u' of cells [0, n) into un as du = u' - u, the face stresses
+   sigma into ps and the mean velocities ub into us; the stresses of the
+   two ends into sig_end. */
+static void
+momentum_impl(ew_sv_state *s, const double Dw[2], double dt, double sig_end[2])
+{
+    const size_t n = s->n;
+    const double *D = s->cL, *x = s->rR;
+    double *ub = s->us, *sig = s->ps, *du = s->un;
+    size_t i;
+
+    diffusion_impl(s, n, D, Dw, s->dh, s->u, NULL, dt);
+    for (i = 0; i < n; i++)
+        ub[i] = VISCOUS_THETA * x[i] + (1.0 - VISCOUS_THETA) * s->u[i];
+    sig[0] = Dw[0] * ub[0];
+    for (i = 1; i < n; i++)
+        sig[i] = D[i] * (ub[i] - ub[i - 1]);
+    sig[n] = -Dw[1] * ub[n - 1];
+    for (i = 0; i < n; i++)
+        du[i] = dt * s->idh[i] * (sig[i + 1] - sig[i]);
+    sig_end[0] = sig[0];
+    sig_end[1] = sig[n];
+}
+
+/* The work flux W_f = sigma_f (ub_{f-1} + ub_f)/2 of face f (0 at the
+   vacuum and at the wall, where u* = 0). */
+static inline double
+work_impl(const ew_sv_state *s, size_t f)
+{
+    if (f == 0 || f >= s->n)
+        return 0.0;
+    return s->ps[f] * 0.5 * (s->us[f - 1] + s->us[f]);
+}
+
+/* (V8): the heat solve and the new e, u, P, C of cells [0, n).  Returns
+   the first cell that is not physical, or (size_t)-1. */
+static size_t
+energy_impl(ew_sv_state *s, const ew_sv_params *p, double dt)
+{
+    const size_t n = s->n;
+    const double *K = s->cR, *Q = s->pu, *du = s->un, *y = s->rR;
+    const double th = VISCOUS_THETA, ex = 1.0 - VISCOUS_THETA;
+    const double nowall[2] = {0.0, 0.0};    /* adiabatic walls */
+    double *src = s->uR, *q = s->PR;
+    size_t i, bad = (size_t)-1;
+
+    for (i = 0; i < n; i++)
+        src[i] = dt * (work_impl(s, i + 1) - work_impl(s, i))
+                 - s->dh[i] * du[i] * (s->u[i] + 0.5 * du[i])
+                 - dt * (Q[i + 1] - Q[i]);
+    diffusion_impl(s, n, K, nowall, s->dh, s->e, src, dt);
+    /* the heat flux of the faces from the mean state; 0 at both ends */
+    q[0] = q[n] = 0.0;
+    for (i = 1; i < n; i++)
+        q[i] = -K[i] * ((th * y[i] + ex * s->e[i])
+                        - (th * y[i - 1] + ex * s->e[i - 1])) + Q[i];
+    for (i = 0; i < n; i++) {
+        const double dE = dt * s->idh[i]
+                          * ((work_impl(s, i + 1) - q[i + 1])
+                             - (work_impl(s, i) - q[i]));
+        const double e = s->e[i] + dE - du[i] * (s->u[i] + 0.5 * du[i]);
+        s->u[i] += du[i];
+        s->e[i] = e;
+        s->P[i] = p->ggm1 * s->rho[i] * e;
+        s->C[i] = sqrt(s->rho[i] * s->P[i]);
+        if (!(e > 0.0 && e < HUGE_VAL && fabs(s->u[i]) < HUGE_VAL)
+            && bad == (size_t)-1)
+            bad = i;
+    }
+    return bad;
+}
+
+/* The transport step of the cells of s over dt with walls at face 0
+   and face n as flagged; the stresses of the two ends into sig_end.
+   Two passes: the coefficients and the limiter (V6) of the first are
+   those of the state before the step, those of the second the means of
+   the state before and after the first (a Picard step: the lagged
+   limiter then costs no order in time).  Scratch: Vn, en (the state
+   before), fix, work (the means).  Returns the first cell that is not
+   physical, or (size_t)-1. */
+static size_t
+transport_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
+               const int wall[2], double sig_end[2])
+{
+    const size_t n = s->n;
+    double *u0 = s->Vn, *e0 = s->en, *um = s->fix, *Tm = s->work;
+    double Dw[2];
+    size_t i, bad;
+
+    for (i = 0; i < n; i++) {
+        u0[i] = s->u[i];
+        e0[i] = s->e[i];
+        Tm[i] = p->ggm1 * s->e[i];
+    }
+    faces_impl(s, p, wall, s->u, Tm, Dw);
+    momentum_impl(s, Dw, dt, sig_end);
+    bad = energy_impl(s, p, dt);
+    if (bad != (size_t)-1)
+        return bad;
+    for (i = 0; i < n; i++) {
+        um[i] = 0.5 * (u0[i] + s->u[i]);
+        Tm[i] = 0.5 * p->ggm1 * (e0[i] + s->e[i]);
+        s->u[i] = u0[i];
+        s->e[i] = e0[i];
+    }
+    faces_impl(s, p, wall, um, Tm, Dw);
+    momentum_impl(s, Dw, dt, sig_end);
+    return energy_impl(s, p, dt);
+}
+
+ew_status
+ew_sv_viscous_step(ew_solver_workspace *w, double dt)
+{
+    ew_sv_state *s = &w->st;
+    const ew_sv_params *p = &w->par;
+    const int wall[2] = {0, ew_sv_at_bottom(s, p)
+                            && p->bottom == EW_BOTTOM_WALL};
+    double sig_end[2];
+    size_t bad;
+
+    if (!p->ns || s->n == 0)
+        return EW_SUCCESS;
+    bad = transport_impl(s, p, dt, wall, sig_end);
+    w->run.wall_impulse -= dt * sig_end[1];
+    if (bad != (size_t)-1) {
+        ew_sv_fail(w, "non-physical state after the transport step", bad,
+                   w->run.t + dt);
+        return EW_ENONPHYS;
+    }
+    return EW_SUCCESS;
+}
+
+/* ------------------------------------------------------------------------ */
+/* The box: a test geometry for the transport terms                         */
+/* ------------------------------------------------------------------------ */
+
+/* Mirror cells on each side of the box in the hyperbolic step: the MUSCL
+   slopes of the cells next to a wall reach two cells out. */
+#define BOX_GHOSTS 3
+
+/* The mirror ghosts of the box of n cells behind BOX_GHOSTS ghosts, and
+   the extra ghost cell N = n + 2 BOX_GHOSTS of the state; Pf = P (no
+   sink). */
+static void
+box_ghosts_impl(ew_sv_state *s, size_t n)
+{
+    const size_t G = BOX_GHOSTS, N = n + 2 * BOX_GHOSTS;
+    size_t j, i;
+
+    for (j = 0; j <= 2 * G; j++) {
+        /* j < G: the left ghosts; else the right ones and cell N */
+        const size_t dst = (j < G) ? G - 1 - j : G + n + (j - G);
+        const size_t src = (j < G) ? G + j
+                           : G + n - 1 - ((j - G < G) ? j - G : G - 1);
+        s->V[dst] = s->V[src];
+        s->e[dst] = s->e[src];
+        s->u[dst] = -s->u[src];
+        s->rho[dst] = s->rho[src];
+        s->P[dst] = s->P[src];
+        s->C[dst] = s->C[src];
+    }
+    for (i = 0; i <= N; i++)
+        s->Pf[i] = s->P[i];
+}
+
+/* The cells of the box proper as a state of n cells (the arrays the
+   transport step reads and writes, offset past the ghosts). */
+static ew_sv_state
+box_view_impl(const ew_sv_state *s, size_t n)
+{
+    const size_t G = BOX_GHOSTS;
+    ew_sv_state v = *s;
+    v.n = n;
+    v.V += G; v.u += G; v.e += G; v.rho += G; v.P += G; v.C += G;
+    v.h += G; v.hf += G; v.dh += G; v.idh += G; v.gL += G;
+    return v;
+}
+
+/* One step of the box over dt: the hyperbolic step of the scheme on all
+   cells (the ghosts' own updates are discarded), then the transport step
+   of the box proper between its walls.  0, or -1 if a cell of the box is
+   not physical. */
+static int
+box_step_impl(ew_solver_workspace *w, size_t n, double dt)
+{
+    ew_sv_state *s = &w->st;
+    const ew_sv_params *p = &w->par;
+    const ew_sv_faces q = ew_sv_faces_of(s);
+    const int wall[2] = {1, 1};
+    ew_sv_rp_count count = {0, 0, 0};
+    ew_sv_state v;
+    double fix_sum, sig[2];
+    size_t cells, i, N = s->n;
+
+    box_ghosts_impl(s, n);
+    w->reconstruct(s, p, dt);
+    if (w->riemann(p, &q, 1, N, &count) != 0)
+        return -1;
+    s->us[0] = s->ps[0] = s->pu[0] = 0.0;
+    s->us[N] = s->ps[N] = s->pu[N] = 0.0;
+    (void)ew_sv_update(s, p, dt, &fix_sum, &cells);
+    ew_sv_update_commit(s);
+    v = box_view_impl(s, n);
+    if (p->ns && transport_impl(&v, p, dt, wall, sig) != (size_t)-1)
+        return -1;
+    for (i = 0; i < n; i++)
+        if (!(v.V[i] > 0.0 && v.e[i] > 0.0 && v.e[i] < HUGE_VAL
+              && fabs(v.u[i]) < HUGE_VAL))
+            return -1;
+    return 0;
+}
+
+/* The box's input: n >= 4 cells within EW_SOLVER_MAX_CELLS, dh > 0, t >= 0
+   finite, states finite with rho, P > 0. */
+static int
+box_input_ok_impl(size_t n, double dh, double t, const double *rho,
+                  const double *u, const double *P)
+{
+    size_t i;
+
+    if (rho == NULL || u == NULL || P == NULL || n < 4
+        || n > EW_SOLVER_MAX_CELLS - 2 * BOX_GHOSTS
+        || !(dh > 0.0 && dh < HUGE_VAL) || !(t >= 0.0 && t < HUGE_VAL)
+        || !(dh * (double)(n + 2 * BOX_GHOSTS) <= EW_SOLVER_MAX_LAYER))
+        return 0;
+    for (i = 0; i < n; i++)
+        if (!(rho[i] > 0.0 && rho[i] < HUGE_VAL && P[i] > 0.0
+              && P[i] < HUGE_VAL && fabs(u[i]) < HUGE_VAL))
+            return 0;
+    return 1;
+}
+
+ew_status
+ew_solver_box(const ew_solver_config *c, size_t n, double dh, double t,
+              double *rho, double *u, double *P, size_t *steps)
+{
+    const size_t G = BOX_GHOSTS;
+    ew_solver_config cc;
+    ew_solver_workspace *w;
+    ew_sv_state *s;
+    double time = 0.0, t_alloc;
+    size_t i, k = 0;
+    ew_status st;
+
+    if (c == NULL || !box_input_ok_impl(n, dh, t, rho, u, P))
+        return (c == NULL) ? EW_EINVAL : EW_EDOM;
+    cc = *c;
+    cc.delta = 0.0;
+    cc.mesh = EW_MESH_UNIFORM;
+    cc.cells = n + 2 * G;
+    cc.layer = dh * (double)(n + 2 * G);
+    cc.bottom = EW_BOTTOM_WALL;
+    cc.t0 = 0.0;
+    cc.gravity = 0.0;
+    cc.initial = EW_INITIAL_UNIFORM;
+    cc.solid_fraction = 0.0;
+    t_alloc = 2.0 * cc.layer;     /* the mesh spans the layer: faces L i/N */
+    w = ew_solver_alloc(&cc, &t_alloc, 1, &st);
+    if (w == NULL)
+        return st;
+    s = &w->st;
+    s->n = cc.cells;
+    s->edge = 0;
+    for (i = 0; i < n; i++) {
+        const size_t j = G + i;
+        s->rho[j] = rho[i];
+        s->V[j] = 1.0 / rho[i];
+        s->u[j] = u[i];
+        s->P[j] = P[i];
+        s->e[j] = P[i] * s->V[j] / w->par.ggm1;
+        s->C[j] = sqrt(rho[i] * P[i]);
+    }
+    st = EW_SUCCESS;
+    while (time < t && st == EW_SUCCESS) {
+        const double m = ew_sv_cfl_max(s, &w->par, G, G + n);
+        double dt = (m > 0.0) ? cc.cfl / m : t - time;
+        if (dt >= t - time)
+            dt = t - time;
+        else if (dt > 0.5 * (t - time))
+            dt = 0.5 * (t - time);
+        if (cc.max_steps != 0 && k >= cc.max_steps)
+            st = EW_EMAXITER;
+        else if (box_step_impl(w, n, dt) != 0)
+            st = EW_ENONPHYS;
+        time = (dt == t - time) ? t : time + dt;
+        k++;
+    }
+    for (i = 0; i < n && st == EW_SUCCESS; i++) {
+        rho[i] = s->rho[G + i];
+        u[i] = s->u[G + i];
+        P[i] = s->P[G + i];
+    }
+    if (steps != NULL)
+        *steps = k;
+    ew_solver_free(w);
+    return st;
+}
