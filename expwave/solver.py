@@ -629,13 +629,17 @@ def _check_mesh(o: _Options) -> None:
                          f"smaller layer or fewer cells")
     if field == "transport":
         e, beta, kappa = o.transport_model
+        if o.rotation != "locked":
+            raise ValueError(f"transport: {o.transport!r} does not combine with "
+                             f"rotation={o.rotation!r} yet; take one of the two")
         if beta == -1.0:
             raise ValueError(f"transport: {o.transport!r} with smooth spheres (beta = -1) "
                              f"is a monatomic gas and needs gamma = 5/3, got {o.gamma!r}")
-        raise ValueError(f"transport: {o.transport!r} needs transport coefficients at "
-                         f"e = {e!r}, beta = {beta!r}, kappa = {kappa!r}, which "
-                         "expwave.transport does not have (smooth spheres, beta = -1, "
-                         "only so far)")
+        raise ValueError(f"transport: {o.transport!r} is for smooth spheres (beta = -1) "
+                         f"only so far, got e = {e!r}, beta = {beta!r}, kappa = {kappa!r}: "
+                         "the rough spheres' coefficients (expwave.transport) need a bulk "
+                         "viscosity and a translational temperature that the solver's "
+                         "terms lack (docs/solver.md, section 12)")
     raise ValueError(f"simulate: {field} is out of range")
 
 

@@ -119,16 +119,15 @@ def test_the_edge(c09):
     assert d[1] < 0.5 * d[0]
 
 
-def test_rough_spheres_are_refused_until_the_core_has_them():
+def test_rough_spheres_are_refused_until_the_terms_have_them():
+    """The rough coefficients exist (expwave.transport), but the terms lack
+    the bulk viscosity: the solver refuses them, naming transport."""
     c = expwave.coefficients(0.9, beta=0.5)
-    try:
-        expwave.transport(0.9, beta=0.5)
-    except ValueError:
-        with pytest.raises(ValueError, match="transport"):
-            expwave.simulate(c, [1.0], cells=16, transport=NS)
-    else:                          # the coefficients exist: the run takes them
-        s = expwave.simulate(c, [1.0], cells=16, transport=NS)
-        assert s.params["transport_beta"] == 0.5
+    assert np.isfinite(expwave.transport(0.9, beta=0.5).eta_star)
+    with pytest.raises(ValueError, match="transport.*smooth spheres"):
+        expwave.simulate(c, [1.0], cells=16, transport=NS)
+    with pytest.raises(ValueError, match="transport.*does not combine"):
+        expwave.simulate(c, [1.0], cells=16, transport=NS, rotation="relaxing")
 
 
 # --- linear modes in the box -------------------------------------------------
