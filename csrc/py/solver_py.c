@@ -119,7 +119,8 @@ parse_transport_impl(PyObject **kwds, ew_solver_transport_config *c)
     d = PyDict_Copy(*kwds);
     if (d == NULL)
         return -1;
-    *kwds = d;          /* the caller releases it */
+    Py_DECREF(*kwds);   /* the caller's reference to its dict */
+    *kwds = d;          /* the caller releases the copy */
     for (i = 0; i < 4; i++) {
         if ((v = PyDict_GetItemString(d, reals[i])) == NULL)
             continue;
