@@ -15,6 +15,14 @@ in place (for example ``git worktree add /tmp/main main && make -C /tmp/main
 ext``); its runs of more than ``--before-max`` particles (default 4e5) are
 left out, since the insertion sort it may have costs O(n^2) per step.
 
+``--statistics DIR`` instead compares the results of this build with those
+of the build in DIR (a change of generator changes every bit, so the check
+is statistical): the smooth and rough expansion (e = 0.9, beta = -1 and
+0.5, tau = 2 and 10) and homogeneous boxes (e = 0.9 smooth, e = 0.85 with
+beta = 0, e = 0.9 with beta = 0.5), ``--stat-replicas`` replicas each,
+independent seeds for the two builds; prints each mean with its standard
+error and z = (after - before) / sqrt(se_a^2 + se_b^2).
+
 Goals (docs/dsmc.md, "Cost per collision against N"): the rate at 4e5 and
 2e6 at least 0.8 of that at 1e4, at least 5e6 collisions per second per
 core, at most 80 bytes per particle.  Not a test.  Writes
@@ -45,6 +53,54 @@ def child(n, t, mass):
     print(json.dumps({"collisions": int(np.sum(s.collisions)),
                       "seconds": float(np.sum(s.seconds)),
                       "bytes": _core.dsmc_bytes(n) / n}))
+
+
+#: (name, function, arguments, quantities) of the statistical comparison
+STAT_CASES = [
+    ("expansion e=0.9 smooth", "dsmc", dict(e=0.9, t=[10.35, 51.75]),
+     ("kinetic", "momentum", "dissipated")),
+    ("expansion e=0.9 beta=0.5", "dsmc", dict(e=0.9, beta=0.5, t=[10.35, 51.75]),
+     ("kinetic", "momentum", "dissipated")),
+    ("box e=0.9 smooth", "dsmc_homogeneous", dict(e=0.9, t=[5.0, 20.0], particles=20000),
+     ("T_tr", "a2")),
+    ("box e=0.85 beta=0", "dsmc_homogeneous",
+     dict(e=0.85, beta=0.0, t=[5.0, 20.0], particles=20000), ("T_tr", "T_rot")),
+    ("box e=0.9 beta=0.5", "dsmc_homogeneous",
+     dict(e=0.9, beta=0.5, t=[5.0, 20.0], particles=20000), ("T_tr", "T_rot")),
+]
+
+
+def stat_child(replicas, seed):
+    """The means and standard errors of STAT_CASES in this process."""
+    import expwave as ew
+    out = {}
+    for name, fn, kw, qs in STAT_CASES:
+        s = getattr(ew, fn)(**kw, replicas=replicas, seed=seed, threads=2)
+        for q in qs:
+            err = s.errors[q] if fn == "dsmc" else getattr(s, q + "_err")
+            out[f"{name}|{q}"] = [np.asarray(getattr(s, q)).tolist(), np.asarray(err).tolist()]
+    print(json.dumps(out))
+
+
+def statistics(before, replicas):
+    """After against before: one line per case, quantity and output time."""
+    res = {}
+    for name, root, seed in (("after", HERE.parent, 2), ("before", before, 1)):
+        env = dict(os.environ, PYTHONPATH=str(root))
+        out = subprocess.run([sys.executable, __file__, "--stat-child", str(replicas), str(seed)],
+                             env=env, capture_output=True, text=True, check=True, cwd=root)
+        res[name] = json.loads(out.stdout.strip().splitlines()[-1])
+    lines = [f"{replicas} replicas per build and case (seeds 1 before, 2 after)",
+             "| case | quantity | t | before | after | after/before - 1 | z |",
+             "|---|---|---|---|---|---|---|"]
+    for name, _, kw, qs in STAT_CASES:
+        for q in qs:
+            (mb, eb), (ma, ea) = res["before"][f"{name}|{q}"], res["after"][f"{name}|{q}"]
+            for k, t in enumerate(kw["t"]):
+                z = (ma[k] - mb[k]) / np.hypot(ea[k], eb[k])
+                lines.append(f"| {name} | {q} | {t:g} | {mb[k]:.5g} +- {eb[k]:.2g} | "
+                             f"{ma[k]:.5g} +- {ea[k]:.2g} | {ma[k] / mb[k] - 1:+.2%} | {z:+.2f} |")
+    return lines
 
 
 def run(root, n, t, mass):
@@ -79,10 +135,22 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=1)
     ap.add_argument("--small-repeats", type=int, default=5,
                     help="runs of n = 1e4 in each repeat (they take a fraction of a second)")
+    ap.add_argument("--statistics", type=pathlib.Path,
+                    help="compare the results (not the speed) with the build in this checkout")
+    ap.add_argument("--stat-replicas", type=int, default=32)
     ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
+    ap.add_argument("--stat-child", nargs=2, type=int, help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
         return child(int(a.child[0]), float(a.child[1]), float(a.child[2]))
+    if a.stat_child:
+        return stat_child(*a.stat_child)
+    if a.statistics:
+        lines = statistics(a.statistics.resolve(), a.stat_replicas)
+        print("\n".join(lines))
+        (HERE / "results").mkdir(exist_ok=True)
+        (HERE / "results" / "dsmc_statistics.txt").write_text("\n".join(lines) + "\n")
+        return 0
     builds = [("after", HERE.parent)] + ([("before", a.before.resolve())] if a.before else [])
     cases = [(n, T_LONG) for n in LONG] + [(n, a.t_short) for n in SHORT]
     res = {}

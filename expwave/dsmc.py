@@ -16,9 +16,12 @@ m/(sigma^2 rho_0 a_0).  Temperatures are in a_0^2 and pressures in P_0
 1/(sqrt(2) pi) = 0.225 units of h at any density.
 
 Every replica r of a run seeded with ``seed`` draws its random numbers from
-child r of ``numpy.random.SeedSequence(seed)`` (:mod:`expwave._seeds`), so
-its bits depend only on (seed, r): not on the number of threads, the order
-in which replicas finish, or the machine (for the same build of the core).
+child r of ``numpy.random.SeedSequence(seed)`` (:mod:`expwave._seeds`): its
+initial state from xoshiro256** seeded with those four words, and every
+number of a step from Philox4x64-10 keyed by them, at the counter of the
+step and the collision cell.  So its bits depend only on (seed, r): not on
+the number of threads (of the replicas or inside one), the order in which
+replicas finish, or the machine (for the same build of the core).
 """
 from __future__ import annotations
 
@@ -681,8 +684,18 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     column : float, keyword-only
         Mass of the half-space column (overrides the default).
     threads : int, keyword-only
-        Worker threads for the replicas (default: the CPU count); the
-        result does not depend on it.
+        Threads of the run, in [1, 1024] (default: the CPU count); the
+        result does not depend on it, to the bit.  ``min(threads,
+        replicas)`` replicas run at once, and each replica's steps run on
+        ``max(1, threads // replicas)`` threads (all of them for
+        ``replicas=1``; at most one per
+        ``_core.DSMC_LIMITS["thread_particles"]`` = 4096 particles are
+        started): the cells of a step are split among them, each cell
+        drawing its random numbers from its own counter (Philox4x64-10
+        keyed by the replica's seed, counter (step, cell)) and every sum
+        taken in cell or block order (docs/dsmc.md, "Threads").  On an
+        executor each task runs one replica on ``max(1, threads //
+        replicas)`` threads.
     executor : None, "serial", concurrent.futures.Executor or dask Client, keyword-only
         None (default): the replicas run on ``threads`` threads of this
         process, with ``callback`` and a progress bar over replica time.
@@ -760,8 +773,9 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     threads = _threads(threads)
+    per_replica = max(1, threads // replicas)
     seed, states = _replica_states(seed, replicas)
-    nbytes = _core.dsmc_bytes(n, nc, nb)
+    nbytes = _core.dsmc_bytes(n, nc, nb, threads=per_replica)
     _check_memory(nbytes * min(threads, replicas),
                   replicas * len(tt) * _FRAME_COPIES * _core.dsmc_frame_bytes(n, nb),
                   f"particles={n}, replicas={replicas}, threads={threads}, {len(tt)} output "
@@ -770,7 +784,7 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     g, theta0 = float(c.gamma), float(c.theta)
     head = (float(c.e), float(c.beta), float(c.kappa), 1.0 / g, theta0, n, mass,
             _core.DSMC_BOTTOMS[bottom], nc, nb, dtf)
-    tail = (tt, bool(timers), None, 0.1, max_collisions, grav, amp, freq, rest)
+    tail = (tt, bool(timers), None, 0.1, max_collisions, grav, amp, freq, rest, per_replica)
     runs = _run_replicas(head, tail, states, executor, threads, progress, callback)
     return _assemble(runs, tt, c, dict(
         e=float(c.e), beta=float(c.beta), kappa=float(c.kappa), gamma=g,

@@ -43,7 +43,7 @@ ew_dsmc_collide(const ew_dsmc_rule *rule, const double n[3],
 }
 
 size_t
-ew_dsmc_pairs_(ew_dsmc_workspace *w, const uint32_t *id, size_t i0, size_t k,
+ew_dsmc_pairs_(ew_dsmc_workspace *w, dsmc_stream *st, size_t i0, size_t k,
                size_t mc, double gmax, double *lost)
 {
     double *vx = w->vx, *vy = w->vy, *vz = w->vz;
@@ -52,28 +52,23 @@ ew_dsmc_pairs_(ew_dsmc_workspace *w, const uint32_t *id, size_t i0, size_t k,
     size_t coll = 0, m;
 
     for (m = 0; m < mc; m++) {
-        size_t a = (size_t)dsmc_below(&w->rng, k);
-        size_t b = (size_t)dsmc_below(&w->rng, k - 1);
+        size_t a = (size_t)dsmc_st_below(st, k);
+        size_t b = (size_t)dsmc_st_below(st, k - 1);
         double g[3], g2, u, nrm[3], inv;
         if (b >= a)
             b++;
-        if (id != NULL) {
-            a = id[i0 + a];
-            b = id[i0 + b];
-        } else {
-            a += i0;
-            b += i0;
-        }
+        a += i0;
+        b += i0;
         g[0] = vx[a] - vx[b];
         g[1] = vy[a] - vy[b];
         g[2] = vz[a] - vz[b];
         g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-        u = dsmc_uniform(&w->rng) * gmax;
+        u = dsmc_st_uniform(st) * gmax;
         if (!(u * u < g2))
             continue;
         inv = 1.0 / sqrt(g2);
         g[0] *= inv; g[1] *= inv; g[2] *= inv;
-        dsmc_impact_normal(&w->rng, g, nrm);
+        dsmc_impact_normal(st, g, nrm);
         acc += dsmc_collide_soa(&w->rule, nrm, vx, vy, vz, wx, wy, wz, a, b);
         coll++;
     }

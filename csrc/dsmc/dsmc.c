@@ -92,17 +92,14 @@ ew_dsmc_fall_(double *x, double *v, double g, double dt, double L, int wall)
     return 2.0 * vL * (k + 1.0);
 }
 
-/* The flight of every particle under gravity (docs/dsmc.md, "Gravity"). */
-static void
-move_gravity_impl(ew_dsmc_workspace *s, double dt)
+/* The flight of particles [i0, i1) under gravity (docs/dsmc.md,
+   "Gravity"); returns the wall's impulse per unit mass. */
+static double
+move_gravity_impl(ew_dsmc_workspace *s, size_t i0, size_t i1, double dt)
 {
-    size_t i, n = s->n;
+    size_t i;
     double *x = s->x, *vx = s->vx, g = s->c.gravity, L = s->L, imp = 0.0;
-    if (s->plate) {                /* the vibrating floor */
-        ew_dsmc_plate_move_(s, dt);
-        return;
-    }
-    for (i = 0; i < n; i++) {
+    for (i = i0; i < i1; i++) {
         double x1 = x[i] + dt * (vx[i] + 0.5 * g * dt);   /* ew_dsmc_fall_'s */
         if (s->wall && x1 > L) {
             imp += ew_dsmc_fall_(&x[i], &vx[i], g, dt, L, 1);
@@ -111,26 +108,25 @@ move_gravity_impl(ew_dsmc_workspace *s, double dt)
             vx[i] += g * dt;
         }
     }
-    s->wall_impulse += s->w * imp;
+    return imp;
 }
 
-/* Stream every particle by dt; specular walls at x = L (and x = 0 for the
-   box); under gravity the parabola of move_gravity_impl. */
-static void
-move_impl(ew_dsmc_workspace *s, double dt)
+/* Stream particles [i0, i1) by dt; specular walls at x = L (and x = 0 for
+   the box); under gravity the parabola of move_gravity_impl.  Returns the
+   walls' impulse per unit mass. */
+static double
+move_range_impl(ew_dsmc_workspace *s, size_t i0, size_t i1, double dt)
 {
-    size_t i, n = s->n;
+    size_t i;
     double *x = s->x, *vx = s->vx, L = s->L, imp = 0.0;
-    if (s->c.gravity > 0.0) {
-        move_gravity_impl(s, dt);
-        return;
-    }
+    if (s->c.gravity > 0.0)
+        return move_gravity_impl(s, i0, i1, dt);
     if (!s->wall) {
-        for (i = 0; i < n; i++)
+        for (i = i0; i < i1; i++)
             x[i] += vx[i] * dt;
-        return;
+        return 0.0;
     }
-    for (i = 0; i < n; i++) {
+    for (i = i0; i < i1; i++) {
         double xi = x[i] + vx[i] * dt;
         if (xi > L) {
             xi = 2.0 * L - xi;
@@ -143,6 +139,38 @@ move_impl(ew_dsmc_workspace *s, double dt)
         }
         x[i] = xi;
     }
+    return imp;
+}
+
+/* Part p of the move: its blocks of DSMC_CHUNK particles, the impulse of
+   each kept apart. */
+static void
+move_task(ew_dsmc_workspace *s, size_t p, size_t parts)
+{
+    size_t nch = (s->n + DSMC_CHUNK - 1) / DSMC_CHUNK, c;
+    for (c = dsmc_split(nch, p, parts); c < dsmc_split(nch, p + 1, parts); c++) {
+        size_t i0 = c * DSMC_CHUNK, i1 = i0 + DSMC_CHUNK < s->n ? i0 + DSMC_CHUNK : s->n;
+        s->chunk[c] = move_range_impl(s, i0, i1, s->task_dt);
+    }
+}
+
+/* Every particle's flight of dt, on the threads; the impulses of the
+   blocks added in block order.  The vibrating floor moves on one. */
+static void
+move_impl(ew_dsmc_workspace *s, double dt)
+{
+    size_t nch = (s->n + DSMC_CHUNK - 1) / DSMC_CHUNK, c;
+    double imp = 0.0;
+    if (s->plate) {
+        ew_dsmc_plate_move_(s, dt);
+        return;
+    }
+    s->task_dt = dt;
+    ew_dsmc_parallel_(s, move_task);
+    if (!s->wall)
+        return;
+    for (c = 0; c < nch; c++)
+        imp += s->chunk[c];
     s->wall_impulse += s->w * imp;
 }
 
@@ -158,55 +186,52 @@ sort_impl(ew_dsmc_workspace *s)
     }
 }
 
-/* x gathered into the order of s->perm through s->spare, which takes the
-   old array's place; the words of s->perm become the 32-bit indices the
-   other gathers read (index i lands in the bytes of word i/2, already
-   read).  Returns the ranks the particles moved by, sum |i - old index|
-   (between the inversions and twice the inversions, the moves an
-   insertion sort would make: Diaconis and Graham 1977). */
-static size_t
-gather_x_impl(ew_dsmc_workspace *s)
+/* Part p of a gather: task_dst[i] = task_src[index of rank i]; for x also
+   the ranks the particles moved by. */
+static void
+gather_task(ew_dsmc_workspace *s, size_t p, size_t parts)
 {
     const uint64_t *r = s->perm;
-    unsigned char *idx = (unsigned char *)(void *)s->perm;
-    const double *src = s->x;
-    double *dst = (double *)(void *)s->spare;
-    size_t i, n = s->n, moved = 0;
-    for (i = 0; i < n; i++) {
+    const double *src = s->task_src;
+    double *dst = s->task_dst;
+    size_t i, i1 = dsmc_split(s->n, p + 1, parts), moved = 0;
+    for (i = dsmc_split(s->n, p, parts); i < i1; i++) {
         uint32_t q = (uint32_t)r[i];
         dst[i] = src[q];
         moved += q > i ? q - i : i - q;
-        memcpy(idx + 4 * i, &q, sizeof q);
     }
-    s->spare = (uint64_t *)(void *)s->x;
-    s->x = dst;
-    return moved;
+    s->part[p].moved += moved;
 }
 
-/* *arr gathered through the 32-bit indices gather_x_impl left in
-   s->perm, by way of s->spare, which takes the old array's place. */
+/* *arr gathered into the order of s->perm by way of s->spare, which takes
+   the old array's place. */
 static void
 gather_impl(ew_dsmc_workspace *s, double **arr)
 {
-    const uint32_t *idx = (const uint32_t *)(void *)s->perm;
-    const double *src = *arr;
-    double *dst = (double *)(void *)s->spare;
-    size_t i, n = s->n;
-    for (i = 0; i < n; i++)
-        dst[i] = src[idx[i]];
+    s->task_src = *arr;
+    s->task_dst = (double *)(void *)s->spare;
+    ew_dsmc_parallel_(s, gather_task);
     s->spare = (uint64_t *)(void *)*arr;
-    *arr = dst;
+    *arr = s->task_dst;
 }
 
 /* Every particle array in the order of s->perm (the surface velocities of
-   smooth spheres stay zero and need none); returns the ranks moved. */
+   smooth spheres stay zero and need none); returns the ranks the particles
+   moved by, sum |i - old index| (between the inversions and twice the
+   inversions, the moves an insertion sort would make: Diaconis and Graham
+   1977). */
 static size_t
 gather_all_impl(ew_dsmc_workspace *s)
 {
-    double **arr[6] = {&s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz};
-    size_t moved = gather_x_impl(s);
-    int a, na = s->rule.smooth ? 3 : 6;
-    for (a = 0; a < na; a++)
+    double **arr[7] = {&s->x, &s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz};
+    size_t moved = 0, p;
+    int a, na = s->rule.smooth ? 4 : 7;
+    for (p = 0; p < s->parts; p++)
+        s->part[p].moved = 0;
+    gather_impl(s, arr[0]);
+    for (p = 0; p < s->parts; p++)
+        moved += s->part[p].moved;
+    for (a = 1; a < na; a++)
         gather_impl(s, arr[a]);
     return moved;
 }
@@ -235,7 +260,7 @@ ew_dsmc_positions_(ew_dsmc_workspace *s)
     if (ew_dsmc_poll_(s))
         return EW_EINTR;
     sort_impl(s);
-    gather_x_impl(s);
+    gather_impl(s, &s->x);
     if (ew_dsmc_poll_(s))
         return EW_EINTR;
     return EW_SUCCESS;
@@ -283,95 +308,125 @@ cell_spread_impl(const ew_dsmc_workspace *s, size_t i0, size_t i1, double *ss)
     return r2;
 }
 
-/* The candidates of cell [i0, i0 + k) in a step dt: (k - 2) w / span,
+/* The candidates of a cell of k particles in a step dt: (k - 2) w / span,
    span = x_last - x_first (k - 1 Poisson spacings), is an unbiased
    estimate of the density; each of the k particles collides at pi rho <g>,
    each collision counted once. */
-static void
-cell_candidates_impl(ew_dsmc_workspace *s, size_t i0, size_t k, double r2,
-                     double dt, size_t *ncell)
+static double
+cell_candidates_impl(const ew_dsmc_workspace *s, size_t i0, size_t k, double gmax, double dt)
 {
-    double gmax = 2.0 * sqrt(r2);
     double span = s->x[i0 + k - 1] - s->x[i0];
-    double M = span > 0.0 ? 0.5 * (double)k * (double)(k - 2) * s->w * DSMC_PI * gmax * dt / span
-                          : 0.0;
-    size_t mc = dsmc_round_impl(&s->rng, M);
-    if (mc > 0) {
-        dsmc_cell *cl = &s->cells[(*ncell)++];
-        cl->i0 = i0;
-        cl->k = k;
-        cl->m = mc;
-        cl->gmax = gmax;
-    }
+    return span > 0.0 ? 0.5 * (double)k * (double)(k - 2) * s->w * DSMC_PI * gmax * dt / span
+                      : 0.0;
 }
 
-/* The cell pass: group the sorted particles into cells of Nc (the first of
-   random size), measure each (length, largest deviation, temperature), the
-   largest collision frequency, and, for dt > 0, the candidates of the
-   step.  Returns the cells with candidates. */
+/* The cells of a step: groups of Nc consecutive particles, the first of
+   random size (from the step's own stream), the last taking a remainder
+   below kmin.  Returns their number. */
 static size_t
-cells_impl(ew_dsmc_workspace *s, double dt)
+layout_impl(ew_dsmc_workspace *s, uint64_t step)
 {
     const size_t n = s->n, nc = s->c.cell_particles;
     const size_t kmin = (nc + 1) / 2 > 3 ? (nc + 1) / 2 : 3;
-    double nu_max = 0.0, blen = 0.0, bss = 0.0;
-    size_t i0 = 0, size, ncell = 0, bk = 0;
+    size_t i0 = 0, size, ncell = 0;
+    dsmc_stream st;
 
-    size = kmin + (size_t)dsmc_below(&s->rng, nc);
+    dsmc_cell_stream(s, &st, step, DSMC_STEP_CELL);
+    size = kmin + (size_t)dsmc_st_below(&st, nc);
     while (i0 < n) {
-        size_t i1 = i0 + size, k;
-        double lo, hi, len, r2, ss;
+        size_t i1 = i0 + size;
+        dsmc_cell *cl = &s->cells[ncell++];
         if (i1 > n || n - i1 < kmin)
             i1 = n;
-        k = i1 - i0;
+        cl->i0 = (uint32_t)i0;
+        cl->k = (uint32_t)(i1 - i0);
         size = nc;
-        if (k < 3) {
-            i0 = i1;
+        i0 = i1;
+    }
+    return ncell;
+}
+
+/* Part p of the cell pass: for each of its cells the length, the spread
+   of the velocities and, for dt > 0, the candidates and collisions, every
+   number from the cell's own stream (step, cell index). */
+static void
+cells_task(ew_dsmc_workspace *s, size_t p, size_t parts)
+{
+    const size_t ncell = s->task_ncell;
+    const double dt = s->task_dt;
+    const uint64_t step = dt > 0.0 ? (uint64_t)s->steps : DSMC_INIT_STEP;
+    size_t j, j1 = dsmc_split(ncell, p + 1, parts), coll = 0, cand = 0;
+
+    for (j = dsmc_split(ncell, p, parts); j < j1; j++) {
+        dsmc_cell *cl = &s->cells[j];
+        size_t i0 = cl->i0, k = cl->k;
+        double lo, hi, r2, gmax, lost = 0.0;
+        dsmc_stream st;
+        size_t mc;
+        cl->len = 0.0;
+        cl->lost = 0.0;
+        if (k < 3)
             continue;
-        }
-        edges_impl(s, i0, i1, &lo, &hi);
-        len = hi - lo;
-        r2 = cell_spread_impl(s, i0, i1, &ss);
-        if (!(len > 0.0)) {
-            i0 = i1;
+        edges_impl(s, i0, i0 + k, &lo, &hi);
+        r2 = cell_spread_impl(s, i0, i0 + k, &cl->ss);
+        if (!(hi - lo > 0.0))
             continue;
-        }
-        /* collision frequency pi rho <g>, <g> = 4 sqrt(T/pi) for a
-           Maxwellian, measured over blocks of at least EW_DSMC_BLOCK
-           particles so that its maximum is not that of the noise */
-        blen += len;
-        bss += ss;
-        bk += k;
-        if (bk >= EW_DSMC_BLOCK || i1 == n) {
+        cl->len = hi - lo;
+        if (!(dt > 0.0))
+            continue;
+        gmax = 2.0 * sqrt(r2);
+        dsmc_cell_stream(s, &st, step, j);
+        mc = dsmc_round_impl(&st, cell_candidates_impl(s, i0, k, gmax, dt));
+        if (mc > 0)
+            coll += ew_dsmc_pairs_(s, &st, i0, k, mc, gmax, &lost);
+        cand += mc;
+        cl->lost = lost;
+    }
+    s->part[p].coll = coll;
+    s->part[p].cand = cand;
+}
+
+/* After the cell pass, in cell order: the collision frequency pi rho <g>,
+   <g> = 4 sqrt(T/pi) for a Maxwellian, measured over blocks of at least
+   EW_DSMC_BLOCK particles so that its maximum is not that of the noise,
+   and the energy lost. */
+static void
+cells_finish_impl(ew_dsmc_workspace *s, size_t ncell)
+{
+    double nu_max = 0.0, blen = 0.0, bss = 0.0, lost = 0.0;
+    size_t j, bk = 0, p;
+    for (j = 0; j < ncell; j++) {
+        const dsmc_cell *cl = &s->cells[j];
+        if (!(cl->len > 0.0))
+            continue;
+        blen += cl->len;
+        bss += cl->ss;
+        bk += cl->k;
+        lost += cl->lost;
+        if (bk >= EW_DSMC_BLOCK || (size_t)cl->i0 + cl->k == s->n) {
             double dens = (double)bk * s->w / blen;
             double nu = dens * 4.0 * sqrt(DSMC_PI * bss / (3.0 * (double)(bk - 1)));
             nu_max = nu > nu_max ? nu : nu_max;
             blen = bss = 0.0;
             bk = 0;
         }
-        if (dt > 0.0)
-            cell_candidates_impl(s, i0, k, r2, dt, &ncell);
-        i0 = i1;
     }
     s->nu_max = nu_max;
-    return ncell;
+    s->dissipated += s->w * lost;
+    for (p = 0; p < s->parts; p++) {
+        s->collisions += s->part[p].coll;
+        s->candidates += s->part[p].cand;
+    }
 }
 
-/* The collisions of the step in the cells the cell pass selected. */
+/* The cell pass (dt = 0: the measure alone) on the threads. */
 static void
-collide_impl(ew_dsmc_workspace *s, size_t ncell)
+cells_impl(ew_dsmc_workspace *s, double dt)
 {
-    double lost = 0.0;
-    size_t cand = 0, coll = 0, j;
-
-    for (j = 0; j < ncell; j++) {
-        const dsmc_cell *cl = &s->cells[j];
-        coll += ew_dsmc_pairs_(s, NULL, cl->i0, cl->k, cl->m, cl->gmax, &lost);
-        cand += cl->m;
-    }
-    s->dissipated += s->w * lost;
-    s->collisions += coll;
-    s->candidates += cand;
+    s->task_ncell = layout_impl(s, dt > 0.0 ? (uint64_t)s->steps : DSMC_INIT_STEP);
+    s->task_dt = dt;
+    ew_dsmc_parallel_(s, cells_task);
+    cells_finish_impl(s, s->task_ncell);
 }
 
 void
@@ -392,7 +447,6 @@ ew_dsmc_expansion_step_(ew_dsmc_workspace *s, double dt)
 {
     const int timers = s->c.timers;
     double t0 = 0.0, t1 = 0.0;
-    size_t ncell;
 
     if (timers) t0 = dsmc_cpu_seconds();
     move_impl(s, 0.5 * dt);
@@ -401,9 +455,7 @@ ew_dsmc_expansion_step_(ew_dsmc_workspace *s, double dt)
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_sort += t1 - t0; t0 = t1; }
     s->moves += gather_all_impl(s);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_gather += t1 - t0; t0 = t1; }
-    ncell = cells_impl(s, dt);
-    if (timers) { t1 = dsmc_cpu_seconds(); s->t_cells += t1 - t0; t0 = t1; }
-    collide_impl(s, ncell);
+    cells_impl(s, dt);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_collide += t1 - t0; t0 = t1; }
     move_impl(s, 0.5 * dt);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_move += t1 - t0; }
@@ -501,7 +553,7 @@ ew_dsmc_expansion_frame_(ew_dsmc_workspace *s, ew_dsmc_frame *f)
     f->candidates = s->candidates;
     f->steps = s->steps;
     f->sort_moves = s->moves;
-    f->seconds = dsmc_cpu_seconds() - s->cpu0;
+    f->seconds = dsmc_cpu_seconds() - s->cpu0 + ew_dsmc_pool_cpu_(s->pool);
     f->t_sort = s->t_sort;
     f->t_cells = s->t_cells;
     f->t_collide = s->t_collide;

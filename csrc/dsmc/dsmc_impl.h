@@ -72,6 +72,103 @@ dsmc_below(ew_dsmc_rng *r, uint64_t n)
     }
 }
 
+/* ---- Philox4x64-10 (ew_dsmc.h) ---- */
+#define DSMC_PHILOX_M0 0xD2E7470EE14C6C93u
+#define DSMC_PHILOX_M1 0xCA5A826395121157u
+#define DSMC_PHILOX_W0 0x9E3779B97F4A7C15u
+#define DSMC_PHILOX_W1 0xBB67AE8584CAA73Bu
+
+/* The high and low words of a b. */
+static inline uint64_t
+dsmc_mulhilo(uint64_t a, uint64_t b, uint64_t *hi)
+{
+#ifdef __SIZEOF_INT128__
+    __extension__ unsigned __int128 p = (unsigned __int128)a * b;
+    *hi = (uint64_t)(p >> 64);
+    return (uint64_t)p;
+#else
+    uint64_t a0 = a & 0xffffffffu, a1 = a >> 32, b0 = b & 0xffffffffu, b1 = b >> 32;
+    uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
+    *hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+    return a * b;
+#endif
+}
+
+/* Ten rounds: (c0, c1, c2, c3) -> (hi(M1 c2) ^ c1 ^ k0, lo(M1 c2),
+   hi(M0 c0) ^ c3 ^ k1, lo(M0 c0)), the key bumped by (W0, W1) after each
+   round but the last. */
+static inline void
+dsmc_philox(const uint64_t ctr[4], const uint64_t key[2], uint64_t out[4])
+{
+    uint64_t c0 = ctr[0], c1 = ctr[1], c2 = ctr[2], c3 = ctr[3];
+    uint64_t k0 = key[0], k1 = key[1];
+    for (int r = 0; r < 10; r++) {
+        uint64_t h0, h1, l0, l1;
+        if (r > 0) {
+            k0 += DSMC_PHILOX_W0;
+            k1 += DSMC_PHILOX_W1;
+        }
+        l0 = dsmc_mulhilo(DSMC_PHILOX_M0, c0, &h0);
+        l1 = dsmc_mulhilo(DSMC_PHILOX_M1, c2, &h1);
+        c0 = h1 ^ c1 ^ k0;
+        c1 = l1;
+        c2 = h0 ^ c3 ^ k1;
+        c3 = l0;
+    }
+    out[0] = c0; out[1] = c1; out[2] = c2; out[3] = c3;
+}
+
+/* The random numbers of one cell in one step: the blocks of counter
+   (j, cell, step, tag) for j = 0, 1, ... under the run's key, four words a
+   block, used in order. */
+typedef struct {
+    uint64_t key[2], ctr[4], out[4];
+    unsigned used;
+} dsmc_stream;
+
+static inline void
+dsmc_stream_init(dsmc_stream *st, const uint64_t key[2], uint64_t tag,
+                 uint64_t step, uint64_t cell)
+{
+    st->key[0] = key[0];
+    st->key[1] = key[1];
+    st->ctr[0] = 0;
+    st->ctr[1] = cell;
+    st->ctr[2] = step;
+    st->ctr[3] = tag;
+    st->used = 4;
+}
+
+static inline uint64_t
+dsmc_st_next(dsmc_stream *st)
+{
+    if (st->used == 4) {
+        dsmc_philox(st->ctr, st->key, st->out);
+        st->ctr[0]++;
+        st->used = 0;
+    }
+    return st->out[st->used++];
+}
+
+static inline double
+dsmc_st_uniform(dsmc_stream *st)
+{
+    return (double)(dsmc_st_next(st) >> 11) * 0x1.0p-53;
+}
+
+/* dsmc_below's multiply-shift with rejection, on the stream */
+static inline uint64_t
+dsmc_st_below(dsmc_stream *st, uint64_t n)
+{
+    for (;;) {
+        uint64_t m = (dsmc_st_next(st) >> 32) * n;
+        uint32_t lo = (uint32_t)m;
+        if (lo >= (uint32_t)n || lo >= (uint32_t)(-(uint32_t)n) % (uint32_t)n)
+            return m >> 32;
+    }
+}
+
 static inline double
 dsmc_normal(ew_dsmc_rng *r)
 {
@@ -88,13 +185,13 @@ dsmc_normal(ew_dsmc_rng *r)
    g.n > 0, for the unit vector g: the direction of g + r, r uniform on
    the unit sphere (the hard-sphere distribution of impact normals). */
 static inline void
-dsmc_impact_normal(ew_dsmc_rng *r, const double g[3], double n[3])
+dsmc_impact_normal(dsmc_stream *r, const double g[3], double n[3])
 {
     double a, b, s, q, len;
     do {
         do {
-            a = 2.0 * dsmc_uniform(r) - 1.0;
-            b = 2.0 * dsmc_uniform(r) - 1.0;
+            a = 2.0 * dsmc_st_uniform(r) - 1.0;
+            b = 2.0 * dsmc_st_uniform(r) - 1.0;
             s = a * a + b * b;
         } while (s >= 1.0);
         q = 2.0 * sqrt(1.0 - s);
@@ -174,10 +271,43 @@ dsmc_cpu_seconds(void)
    x (sort.c). */
 uint64_t *ew_dsmc_sort_(const double *x, size_t n, uint64_t *perm, uint64_t *buf);
 
+/* A collision cell of one step: the layout sets i0 and k, the cell pass
+   (any thread) its length (0: no collisions, not measured), the sum of
+   squared velocity deviations and the energy its collisions lost per unit
+   mass; the sums over cells are then made in cell order. */
 typedef struct {
-    size_t i0, k, m;               /* first particle, size, candidates    */
-    double gmax;
+    uint32_t i0, k;                /* first particle, size                */
+    double len, ss, lost;
 } dsmc_cell;
+
+/* What one part of a parallel pass counts (a cache line each). */
+typedef struct {
+    size_t coll, cand, moved;
+    double pad[5];
+} dsmc_part;
+
+/* Particles per block of the free flight: the wall impulse is summed per
+   block and the blocks in order, whatever the threads. */
+#define DSMC_CHUNK 4096
+
+typedef struct dsmc_pool dsmc_pool;
+typedef void (*dsmc_task_fn)(ew_dsmc_workspace *w, size_t part, size_t parts);
+
+/* threads.c: parts - 1 workers (fewer if the system refuses threads; their
+   parts then run on the caller); NULL if out of memory.  parallel_ runs
+   fn(w, p, parts) for every part p (fn(w, 0, 1) without a pool) and
+   returns when all are done; pool_cpu_ is the CPU time of the workers. */
+dsmc_pool *ew_dsmc_pool_new_(ew_dsmc_workspace *w, size_t parts);
+void ew_dsmc_parallel_(ew_dsmc_workspace *w, dsmc_task_fn fn);
+double ew_dsmc_pool_cpu_(dsmc_pool *p);
+void ew_dsmc_pool_free_(dsmc_pool *p);
+
+/* The first unit of part p of n units split into parts. */
+static inline size_t
+dsmc_split(size_t n, size_t p, size_t parts)
+{
+    return (size_t)((uint64_t)n * p / parts);
+}
 
 typedef struct {
     double T_tr, T_rot, a2, gmax;
@@ -187,7 +317,16 @@ struct ew_dsmc_workspace {
     ew_dsmc_config c;              /* a copy of the configuration         */
     int homogeneous;               /* the periodic box (no positions)     */
     ew_dsmc_rule rule;
-    ew_dsmc_rng rng;
+    ew_dsmc_rng rng;               /* the initial state                   */
+    uint64_t key[2], tag;          /* the steps' Philox streams           */
+    size_t parts;                  /* threads of the replica              */
+    dsmc_pool *pool;               /* NULL for one                        */
+    dsmc_part *part;               /* parts of them                       */
+    double *chunk;                 /* wall impulse per DSMC_CHUNK block   */
+    double task_dt;                /* the arguments of a parallel pass    */
+    const double *task_src;
+    double *task_dst;
+    size_t task_ncell;
     size_t n, nbins;
     double w, L;                   /* particle mass, column mass          */
     int wall, box;
@@ -224,20 +363,31 @@ int ew_dsmc_poll_(const ew_dsmc_workspace *w);
 
 /* Stochastic rounding of a candidate number M >= 0 (one uniform). */
 static inline size_t
-dsmc_round_impl(ew_dsmc_rng *r, double M)
+dsmc_round_impl(dsmc_stream *r, double M)
 {
     size_t mc = (size_t)M;
-    if (dsmc_uniform(r) < M - (double)mc)
+    if (dsmc_st_uniform(r) < M - (double)mc)
         mc++;
     return mc;
 }
 
+/* The stream of cell `cell` in step `step` of the run (dsmc_stream_init
+   with the workspace's key and tag); cell DSMC_STEP_CELL is the step's own
+   (the first cell's size), step DSMC_INIT_STEP the initial cell pass. */
+#define DSMC_STEP_CELL UINT64_MAX
+#define DSMC_INIT_STEP UINT64_MAX
+static inline void
+dsmc_cell_stream(const ew_dsmc_workspace *w, dsmc_stream *st, uint64_t step, uint64_t cell)
+{
+    dsmc_stream_init(st, w->key, w->tag, step, cell);
+}
+
 /* No-time-counter selection: mc candidate pairs among the k particles
-   i0 .. i0 + k - 1 (stored at id[i0 .. i0 + k - 1] of the velocity
-   arrays, or at i0 .. i0 + k - 1 for id == NULL), each accepted with probability |g|/gmax, collided with a
-   hard-sphere impact normal.  The energy lost per unit mass is added to
-   *lost collision by collision; returns the collisions. */
-size_t ew_dsmc_pairs_(ew_dsmc_workspace *w, const uint32_t *id, size_t i0,
+   i0 .. i0 + k - 1, each accepted with probability |g|/gmax, collided with
+   a hard-sphere impact normal, every number from the cell's stream st.
+   The energy lost per unit mass is added to *lost collision by collision;
+   returns the collisions. */
+size_t ew_dsmc_pairs_(ew_dsmc_workspace *w, dsmc_stream *st, size_t i0,
                       size_t k, size_t mc, double gmax, double *lost);
 
 /* One particle's free flight of dt under gravity g > 0 (toward +x): x and

@@ -39,6 +39,18 @@ double ew_dsmc_rng_uniform(ew_dsmc_rng *r);
 /* Standard normal deviate (Marsaglia's polar method, no cached value). */
 double ew_dsmc_rng_normal(ew_dsmc_rng *r);
 
+/* ---- counter-based random numbers: Philox4x64-10 ------------------------ */
+/* Salmon, Moraes, Dror & Shaw, "Parallel random numbers: as easy as 1, 2,
+   3" (SC11): a keyed bijection of 256-bit counters, ten rounds of two
+   64 x 64 -> 128-bit products (multipliers 0xD2E7470EE14C6C93,
+   0xCA5A826395121157) with the key bumped by the Weyl increments
+   (0x9E3779B97F4A7C15, 0xBB67AE8584CAA73B) between rounds.  out = the
+   four words of counter ctr under key key; the step of a run draws its
+   numbers from counters (block, cell, step, seed word), so that a cell's
+   draws do not depend on the thread that processes it (docs/dsmc.md,
+   "Random numbers"). */
+void ew_dsmc_philox(const uint64_t ctr[4], const uint64_t key[2], uint64_t out[4]);
+
 /* ---- the collision rule of inelastic rough spheres ---------------------- */
 /* After a collision the normal part of the contact-point relative velocity
    g is multiplied by -e and the tangential part by -beta.  Particle 1's
@@ -100,6 +112,9 @@ double ew_dsmc_collide(const ew_dsmc_rule *rule, const double n[3],
 #define EW_DSMC_BIN_MIN 2
 #define EW_DSMC_REPLICAS_MAX 10000
 #define EW_DSMC_MASS_MAX 1e9
+/* threads of one replica, and the particles each must have at least */
+#define EW_DSMC_THREADS_MAX 1024
+#define EW_DSMC_THREAD_PARTICLES 4096
 /* The largest gravity g (units of (7), a_0^2 sigma^2 rho_0 / m): as
    T_tr0, no square or sum of speeds g t can overflow before the positions
    do (t < 1e300 is accepted, but g t^2 / 2 then overflows; the library's
@@ -148,8 +163,11 @@ typedef struct {
                                of the steps so far, sum |new - old rank|
                                (1 to 2 times the moves an insertion sort
                                would have made)                          */
-    double seconds;         /* CPU time so far                            */
-    double t_sort, t_cells, t_collide, t_move; /* CPU seconds by phase    */
+    double seconds;         /* CPU time so far, of every thread of the run */
+    double t_sort, t_cells, t_collide, t_move; /* CPU seconds by phase of
+                               the calling thread (the cell pass and the
+                               collisions are one pass, in t_collide;
+                               t_cells is 0)                             */
     double injected;        /* energy the plate has given the gas (sum of
                                the kinetic-energy changes of its contacts) */
     double t_gather;        /* of which in sorted order (not in t_sort)  */
@@ -213,12 +231,19 @@ typedef struct {
        (omega = 2 pi frequency), the plate's restitution in [0, 1] (in the
        plate's frame; 1: elastic); other bottoms ignore them */
     double plate_amplitude, plate_frequency, wall_restitution;
+    /* threads of the expansion's steps (0 or 1: the calling thread alone;
+       at most EW_DSMC_THREADS_MAX, and one per EW_DSMC_THREAD_PARTICLES
+       particles: more are not started).  The results are the same bits
+       for any number: every random number of a step comes from the
+       counter of its cell (ew_dsmc_philox) and every sum is taken in a
+       fixed order.  The homogeneous box runs on the calling thread. */
+    size_t threads;
 } ew_dsmc_config;
 
 /* Defaults: smooth e = 1, T_tr0 = 3/5, theta0 = 0, 1000 particles over a
    column of mass 10, wall, Nc = EW_DSMC_CELL, EW_DSMC_BIN per bin,
    dt_factor EW_DSMC_DT_FACTOR, no gravity, seed 1, a monitor call every 2^20
-   collisions, solid fraction 0 (dilute). */
+   collisions, solid fraction 0 (dilute), one thread. */
 void ew_dsmc_config_init(ew_dsmc_config *c);
 
 /* ---- the workspace: allocate once, advance again and again -------------- */

@@ -64,12 +64,13 @@ maxwell_rate_impl(const ew_dsmc_workspace *w)
            * (w->AmB * w->m.T_tr + w->CmB * w->m.T_rot) * w->g0;
 }
 
-/* No-time-counter selection of mc candidate pairs in the whole box, as
-   ew_dsmc_pairs_ without keys (the same random numbers in the same order),
+/* No-time-counter selection of mc candidate pairs in the whole box from
+   the stream st, as ew_dsmc_pairs_ (the same random numbers in the same
+   order),
    adding each accepted pair's g_n = (v_a - v_b) . n to *gn (the virial
    without sigma eta_n).  Returns the collisions. */
 static size_t
-pairs_impl(ew_dsmc_workspace *w, size_t mc, double gmax, double *gn)
+pairs_impl(ew_dsmc_workspace *w, dsmc_stream *st, size_t mc, double gmax, double *gn)
 {
     double *vx = w->vx, *vy = w->vy, *vz = w->vz;
     double *wx = w->wx, *wy = w->wy, *wz = w->wz;
@@ -77,8 +78,8 @@ pairs_impl(ew_dsmc_workspace *w, size_t mc, double gmax, double *gn)
     size_t coll = 0, m, k = w->n;
 
     for (m = 0; m < mc; m++) {
-        size_t a = (size_t)dsmc_below(&w->rng, k);
-        size_t b = (size_t)dsmc_below(&w->rng, k - 1);
+        size_t a = (size_t)dsmc_st_below(st, k);
+        size_t b = (size_t)dsmc_st_below(st, k - 1);
         double g[3], g2, u, nrm[3], inv;
         if (b >= a)
             b++;
@@ -86,12 +87,12 @@ pairs_impl(ew_dsmc_workspace *w, size_t mc, double gmax, double *gn)
         g[1] = vy[a] - vy[b];
         g[2] = vz[a] - vz[b];
         g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-        u = dsmc_uniform(&w->rng) * gmax;
+        u = dsmc_st_uniform(st) * gmax;
         if (!(u * u < g2))
             continue;
         inv = 1.0 / sqrt(g2);
         g[0] *= inv; g[1] *= inv; g[2] *= inv;
-        dsmc_impact_normal(&w->rng, g, nrm);
+        dsmc_impact_normal(st, g, nrm);
         sn += (g[0] * nrm[0] + g[1] * nrm[1] + g[2] * nrm[2]) / inv;
         acc += dsmc_collide_soa(&w->rule, nrm, vx, vy, vz, wx, wy, wz, a, b);
         coll++;
@@ -138,9 +139,12 @@ ew_dsmc_hcs_step_(ew_dsmc_workspace *w, double dt)
     const size_t n = w->n;
     double rate0 = maxwell_rate_impl(w), T0 = w->m.T_tr, gn = 0.0;
     double M = 0.5 * (double)(n - 1) * DSMC_PI * w->m.gmax * dt * w->g0;
-    size_t mc = dsmc_round_impl(&w->rng, M);
+    dsmc_stream st;
+    size_t mc;
 
-    w->collisions += pairs_impl(w, mc, w->m.gmax, &gn);
+    dsmc_cell_stream(w, &st, w->steps, 0);      /* the box is cell 0 */
+    mc = dsmc_round_impl(&st, M);
+    w->collisions += pairs_impl(w, &st, mc, w->m.gmax, &gn);
     w->candidates += mc;
     w->vir_imp += w->sigma * w->rule.eta_n * gn / (3.0 * (double)n);
     moments_impl(w);

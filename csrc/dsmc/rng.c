@@ -1,8 +1,10 @@
 /*
- * rng.c -- xoshiro256** random numbers for the DSMC (public wrappers of
- * the inlined generator of dsmc_impl.h).  The state is seeded directly
- * from four 64-bit words, which the Python layer draws from NumPy's
- * SeedSequence so that replica r of seed s has the same bits anywhere.
+ * rng.c -- random numbers for the DSMC (public wrappers of the inlined
+ * generators of dsmc_impl.h).  xoshiro256** draws the initial state; its
+ * state is seeded directly from four 64-bit words, which the Python layer
+ * draws from NumPy's SeedSequence so that replica r of seed s has the same
+ * bits anywhere.  Philox4x64-10 draws every number of the steps, from
+ * counters (block, cell, step, seed word) under a key of two seed words.
  */
 #include "dsmc/dsmc_impl.h"
 
@@ -36,4 +38,10 @@ double
 ew_dsmc_rng_normal(ew_dsmc_rng *r)
 {
     return dsmc_normal(r);
+}
+
+void
+ew_dsmc_philox(const uint64_t ctr[4], const uint64_t key[2], uint64_t out[4])
+{
+    dsmc_philox(ctr, key, out);
 }

@@ -61,6 +61,8 @@ check_impl(const ew_dsmc_config *c, int homogeneous)
         || !(c->solid_fraction >= 0.0 && c->solid_fraction < EW_SOLID_FRACTION_MAX)
         || (!homogeneous && c->solid_fraction != 0.0))
         return EW_EDOM;
+    if (c->threads > EW_DSMC_THREADS_MAX)
+        return EW_EINVAL;
     if (!homogeneous && c->bottom == EW_DSMC_PLATE) {     /* plate.c */
         ew_dsmc_plate p;
         if (ew_dsmc_plate_init(&p, c->mass, c->plate_amplitude, c->plate_frequency,
@@ -109,14 +111,28 @@ sizes_impl(const ew_dsmc_config *c, int homogeneous, size_t *nword,
     *ncell = n / nc + 2;
 }
 
+/* The threads a replica of config c runs on (parts of each pass). */
+static size_t
+parts_impl(const ew_dsmc_config *c, int homogeneous)
+{
+    size_t t = c->threads < EW_DSMC_THREADS_MAX ? c->threads : EW_DSMC_THREADS_MAX;
+    size_t most = c->particles / EW_DSMC_THREAD_PARTICLES;
+    if (homogeneous || t < 2 || most < 2)
+        return 1;
+    return t < most ? t : most;
+}
+
 static size_t
 bytes_impl(const ew_dsmc_config *c, int homogeneous)
 {
-    size_t nw, ncell, nb;
+    size_t nw, ncell, nb, parts;
     if (c == NULL)
         return 0;
     sizes_impl(c, homogeneous, &nw, &ncell, &nb);
-    return nw * sizeof(double) + ncell * sizeof(dsmc_cell) + sizeof(ew_dsmc_workspace);
+    parts = parts_impl(c, homogeneous);
+    return nw * sizeof(double) + ncell * sizeof(dsmc_cell) + sizeof(ew_dsmc_workspace)
+           + parts * sizeof(dsmc_part)
+           + (homogeneous ? 0 : (c->particles / DSMC_CHUNK + 1) * sizeof(double));
 }
 
 size_t
@@ -146,8 +162,11 @@ ew_dsmc_free(ew_dsmc_workspace *w)
 {
     if (w == NULL)
         return;
+    ew_dsmc_pool_free_(w->pool);
     free(w->mem);
     free(w->cells);
+    free(w->part);
+    free(w->chunk);
     free(w);
 }
 
@@ -172,10 +191,16 @@ alloc_impl(const ew_dsmc_config *c, int homogeneous, ew_status *status)
     if ((w = calloc(1, sizeof *w)) == NULL)
         return NULL;
     sizes_impl(c, homogeneous, &nw, &ncell, &nb);
+    w->parts = parts_impl(c, homogeneous);
     w->mem = malloc(nw * sizeof(double));
-    if (!homogeneous)
+    w->part = calloc(w->parts, sizeof(dsmc_part));
+    if (!homogeneous) {
         w->cells = malloc(ncell * sizeof(dsmc_cell));
-    if (w->mem == NULL || (!homogeneous && w->cells == NULL)) {
+        w->chunk = malloc((c->particles / DSMC_CHUNK + 1) * sizeof(double));
+    }
+    if (w->mem == NULL || w->part == NULL
+        || (!homogeneous && (w->cells == NULL || w->chunk == NULL))
+        || (w->parts > 1 && (w->pool = ew_dsmc_pool_new_(w, w->parts)) == NULL)) {
         ew_dsmc_free(w);
         return NULL;
     }
@@ -183,6 +208,11 @@ alloc_impl(const ew_dsmc_config *c, int homogeneous, ew_status *status)
     w->homogeneous = homogeneous;
     w->rule = rule;
     w->rng = rng;
+    /* the steps' streams: key of seed words 0 and 1, the fourth counter
+       word 2 ^ 3 */
+    w->key[0] = c->seed[0];
+    w->key[1] = c->seed[1];
+    w->tag = c->seed[2] ^ c->seed[3];
     w->n = c->particles;
     w->nbins = nb;
     *status = EW_SUCCESS;

@@ -4,9 +4,10 @@
  * _core.dsmc_run(e, beta, kappa, T_tr0, theta0, particles, mass, bottom,
  *                cell_particles, bin_particles, dt_factor, seed, t, timers,
  *                monitor, interval[, max_collisions, gravity, plate_amplitude,
- *                plate_frequency, wall_restitution]) -> list of dicts, one
- *                per output time (max_collisions 0: no limit; gravity 0, the
- *                plate's restitution 1 by default)
+ *                plate_frequency, wall_restitution, threads]) -> list of
+ *                dicts, one per output time (max_collisions 0: no limit;
+ *                gravity 0, the plate's restitution 1, one thread by
+ *                default; the same bits on any number of threads)
  * _core.dsmc_plate_root(L, amplitude, frequency, g, t0, x0, v0, dt) -> the
  *                first contact of a flight with the plate (inf: none)
  * _core.dsmc_homogeneous(e, beta, kappa, T_tr0, theta0, particles,
@@ -14,7 +15,8 @@
  *     -> list of (t, T_tr, T_rot, a2, dissipated, maxwell_loss, collisions,
  *                 kinetic_impulse, virial_impulse) (solid_fraction 0, the
  *                 dilute box, by default)
- * _core.dsmc_bytes(particles[, cell_particles, bin_particles, homogeneous])
+ * _core.dsmc_bytes(particles[, cell_particles, bin_particles, homogeneous,
+ *                threads])
  *     -> bytes of one replica's workspace
  * _core.dsmc_frame_bytes(particles, bin_particles) -> bytes of one frame
  * _core.DSMC_DEFAULTS, DSMC_LIMITS, DSMC_BOTTOMS: the defaults, ranges and
@@ -118,9 +120,9 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
                              "dt_factor", "seed", "t", "timers", "monitor",
                              "interval", "max_collisions", "gravity",
                              "plate_amplitude", "plate_frequency", "wall_restitution",
-                             NULL};
+                             "threads", NULL};
     ew_dsmc_config c;
-    Py_ssize_t particles, nc, nb, maxc = 0;
+    Py_ssize_t particles, nc, nb, maxc = 0, thr = 1;
     int bottom, timers;
     PyObject *seed_obj, *t_obj, *monitor;
     PyArrayObject *t_arr;
@@ -129,15 +131,15 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
     (void)self;
 
     ew_dsmc_config_init(&c);
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "dddddndinndOOpOd|ndddd", kwlist,
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "dddddndinndOOpOd|nddddn", kwlist,
                                      &c.e, &c.beta, &c.kappa, &c.T_tr0, &c.theta0,
                                      &particles, &c.mass, &bottom, &nc, &nb,
                                      &c.dt_factor, &seed_obj, &t_obj, &timers,
                                      &monitor, &ctx.interval, &maxc, &c.gravity,
                                      &c.plate_amplitude, &c.plate_frequency,
-                                     &c.wall_restitution))
+                                     &c.wall_restitution, &thr))
         return NULL;
-    if (particles < 0 || nc < 0 || nb < 0 || maxc < 0) {
+    if (particles < 0 || nc < 0 || nb < 0 || maxc < 0 || thr < 0) {
         PyErr_SetString(PyExc_ValueError, "dsmc: negative count");
         return NULL;
     }
@@ -153,6 +155,7 @@ py_dsmc_run(PyObject *self, PyObject *args, PyObject *kwds)
     c.bottom = (ew_dsmc_bottom)bottom;
     c.timers = timers;
     c.max_collisions = (size_t)maxc;
+    c.threads = (size_t)thr;
     t_arr = dsmc_begin_impl(t_obj, monitor, &ctx, &c);
     if (t_arr == NULL)
         return NULL;
@@ -248,19 +251,19 @@ py_dsmc_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
 }
 
 /* dsmc_bytes(particles, cell_particles=EW_DSMC_CELL, bin_particles=EW_DSMC_BIN,
-   homogeneous=False) and dsmc_frame_bytes(particles, bin_particles). */
+   homogeneous=False, threads=1) and dsmc_frame_bytes(particles, bin_particles). */
 static PyObject *
 py_dsmc_bytes(PyObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"particles", "cell_particles", "bin_particles",
-                             "homogeneous", NULL};
-    Py_ssize_t n, nc = EW_DSMC_CELL, nb = EW_DSMC_BIN;
+                             "homogeneous", "threads", NULL};
+    Py_ssize_t n, nc = EW_DSMC_CELL, nb = EW_DSMC_BIN, thr = 1;
     int hom = 0;
     ew_dsmc_config c;
     (void)self;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "n|nnp", kwlist, &n, &nc, &nb, &hom))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "n|nnpn", kwlist, &n, &nc, &nb, &hom, &thr))
         return NULL;
-    if (n < 0 || nc < 0 || nb < 0) {
+    if (n < 0 || nc < 0 || nb < 0 || thr < 0) {
         PyErr_SetString(PyExc_ValueError, "dsmc_bytes: negative count");
         return NULL;
     }
@@ -268,6 +271,7 @@ py_dsmc_bytes(PyObject *self, PyObject *args, PyObject *kwds)
     c.particles = (size_t)n;
     c.cell_particles = (size_t)nc;
     c.bin_particles = (size_t)nb;
+    c.threads = (size_t)thr;
     return PyLong_FromSize_t(hom ? ew_dsmc_homogeneous_bytes(&c) : ew_dsmc_bytes(&c));
 }
 
@@ -317,8 +321,8 @@ static PyMethodDef dsmc_methods[] = {
      "use expwave.dsmc_homogeneous)."},
     {"dsmc_bytes", (PyCFunction)(void (*)(void))py_dsmc_bytes, METH_VARARGS | METH_KEYWORDS,
      "dsmc_bytes(particles, cell_particles=DSMC_DEFAULTS['cell_particles'], "
-     "bin_particles=DSMC_DEFAULTS['bin_particles'], homogeneous=False) -> bytes "
-     "the workspace of one replica allocates."},
+     "bin_particles=DSMC_DEFAULTS['bin_particles'], homogeneous=False, threads=1) "
+     "-> bytes the workspace of one replica allocates."},
     {"dsmc_frame_bytes", py_dsmc_frame_bytes, METH_VARARGS,
      "dsmc_frame_bytes(particles, bin_particles) -> bytes of the arrays of one output "
      "frame of the expansion."},
@@ -355,7 +359,7 @@ add_settings_impl(PyObject *m)
         return -1;
     }
     d = Py_BuildValue("{s:(nn),s:(nn),s:n,s:(nn),s:(dd),s:(dd),s:d,s:(dd),s:(dd),s:(dd),"
-                      "s:(dd),s:(dd),s:n,s:n}",
+                      "s:(dd),s:(dd),s:n,s:n,s:n,s:n}",
                       "particles", (Py_ssize_t)EW_DSMC_PARTICLES_MIN,
                       (Py_ssize_t)EW_DSMC_PARTICLES_MAX,
                       "cell_particles", (Py_ssize_t)EW_DSMC_CELL_MIN,
@@ -371,7 +375,9 @@ add_settings_impl(PyObject *m)
                       "plate_frequency", 0.0, EW_DSMC_PLATE_MAX,
                       "wall_restitution", 0.0, 1.0,
                       "plate_bounces", (Py_ssize_t)EW_DSMC_PLATE_BOUNCES,
-                      "plate_iterations", (Py_ssize_t)EW_DSMC_PLATE_ITER);
+                      "plate_iterations", (Py_ssize_t)EW_DSMC_PLATE_ITER,
+                      "threads_max", (Py_ssize_t)EW_DSMC_THREADS_MAX,
+                      "thread_particles", (Py_ssize_t)EW_DSMC_THREAD_PARTICLES);
     if (d == NULL || PyModule_AddObject(m, "DSMC_LIMITS", d) < 0) {
         Py_XDECREF(d);
         return -1;

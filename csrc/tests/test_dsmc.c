@@ -158,6 +158,42 @@ test_rng(ew_test_state *T)
     EW_CHECK(T, fabs(s2 / n - 1) < 5 * sqrt(2.0 / n), "normal variance %.5g", s2 / n);
 }
 
+/* Philox4x64-10 against the known-answer vectors of Random123
+   (kat_vectors, "philox4x64 10": counter, key, output), and the counter
+   property: a block depends on its counter and key alone. */
+static void
+test_philox(ew_test_state *T)
+{
+    static const uint64_t kat[3][10] = {
+        {0, 0, 0, 0, 0, 0,
+         0x16554d9eca36314cu, 0xdb20fe9d672d0fdcu, 0xd7e772cee186176bu, 0x7e68b68aec7ba23bu},
+        {~0ull, ~0ull, ~0ull, ~0ull, ~0ull, ~0ull,
+         0x87b092c3013fe90bu, 0x438c3c67be8d0224u, 0x9cc7d7c69cd777b6u, 0xa09caebf594f0ba0u},
+        {0x243f6a8885a308d3u, 0x13198a2e03707344u, 0xa4093822299f31d0u, 0x082efa98ec4e6c89u,
+         0x452821e638d01377u, 0xbe5466cf34e90c6cu,
+         0xa528f45403e61d95u, 0x38c72dbd566e9788u, 0xa5a1610e72fd18b5u, 0x57bd43b5e52b7fe6u}};
+    uint64_t out[4], again[4], ctr[4] = {0, 7, 3, 1}, key[2] = {5, 6};
+    double s = 0.0;
+    int n = 100000;
+    for (int v = 0; v < 3; v++) {
+        ew_dsmc_philox(kat[v], kat[v] + 4, out);
+        for (int k = 0; k < 4; k++)
+            EW_CHECK(T, out[k] == kat[v][6 + k], "philox4x64-10 vector %d word %d: %016llx", v, k,
+                     (unsigned long long)out[k]);
+    }
+    /* the same counter and key give the same block after other blocks */
+    ew_dsmc_philox(ctr, key, out);
+    for (int j = 0; j < n / 4; j++) {
+        uint64_t c2[4] = {(uint64_t)j, 8, 3, 1}, o[4];
+        ew_dsmc_philox(c2, key, o);
+        for (int k = 0; k < 4; k++)
+            s += (double)(o[k] >> 11) * 0x1.0p-53;
+    }
+    ew_dsmc_philox(ctr, key, again);
+    EW_CHECK(T, memcmp(out, again, sizeof out) == 0, "philox: a block changed with the history");
+    EW_CHECK(T, fabs(s / n - 0.5) < 5 * sqrt(1.0 / (12.0 * n)), "philox uniform mean %.5g", s / n);
+}
+
 typedef struct {
     double ke_total0, first_total, last_total, last_diss, last_mom, last_wall;
     double checksum;
@@ -233,6 +269,67 @@ test_run(ew_test_state *T)
         d = c;
         d.seed[0] = d.seed[1] = d.seed[2] = d.seed[3] = 0;
         EW_CHECK(T, ew_dsmc_run(&d, t, 3) == EW_EDOM, "zero seed");
+    }
+}
+
+/* Every bit of every frame, hashed (FNV-1a over the words). */
+static uint64_t
+hash_doubles_impl(uint64_t h, const double *a, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        uint64_t u;
+        memcpy(&u, &a[i], sizeof u);
+        h = (h ^ u) * 0x100000001b3u;
+    }
+    return h;
+}
+
+static int
+hash_output(const ew_dsmc_frame *f, void *ctx)
+{
+    uint64_t *h = ctx;
+    const double *arr[8] = {f->h, f->dh, f->X, f->rho, f->u, f->T_xx, f->T_tr, f->T_rot};
+    const double sc[8] = {f->kinetic, f->kinetic_total, f->dissipated, f->wall_impulse,
+                          f->momentum, f->front, f->potential, (double)f->collisions};
+    for (int a = 0; a < 8; a++)
+        *h = hash_doubles_impl(*h, arr[a], f->nbins);
+    *h = hash_doubles_impl(*h, sc, 8);
+    *h = (*h ^ f->candidates ^ (f->steps << 32) ^ f->sort_moves) * 0x100000001b3u;
+    return 0;
+}
+
+/* One replica on 1, 2, 3 and 7 threads (7 asked, 4 started for 20000
+   particles): the same bits, smooth and rough, with and without gravity. */
+static void
+test_threads(ew_test_state *T)
+{
+    const double t[] = {0.3, 1.5};
+    const size_t threads[4] = {1, 2, 3, 7};
+    for (int v = 0; v < 3; v++) {
+        ew_dsmc_config c;
+        uint64_t h[4];
+        ew_dsmc_config_init(&c);
+        c.e = 0.8;
+        c.beta = v == 0 ? -1.0 : 0.5;
+        c.theta0 = 0.8;
+        c.particles = 20000;
+        c.mass = 20.0;
+        c.gravity = v == 2 ? 0.5 : 0.0;
+        c.seed[0] = 3; c.seed[1] = 1; c.seed[2] = 4;
+        c.output = hash_output;
+        for (int k = 0; k < 4; k++) {
+            h[k] = 0xcbf29ce484222325u;
+            c.threads = threads[k];
+            c.output_ctx = &h[k];
+            EW_CHECK(T, ew_dsmc_run(&c, t, 2) == EW_SUCCESS, "run on %zu threads", threads[k]);
+            EW_CHECK(T, h[k] == h[0], "variant %d: %zu threads differ from one", v, threads[k]);
+        }
+    }
+    {
+        ew_dsmc_config c;
+        ew_dsmc_config_init(&c);
+        c.threads = EW_DSMC_THREADS_MAX + 1;
+        EW_CHECK(T, ew_dsmc_run(&c, t, 2) == EW_EINVAL, "threads beyond the limit");
     }
 }
 
@@ -791,8 +888,10 @@ main(void)
     ew_test_state T = {"test_dsmc", 0, 0};
     test_rule(&T);
     test_rng(&T);
+    test_philox(&T);
     test_sort(&T);
     test_run(&T);
+    test_threads(&T);
     test_small_bins(&T);
     test_scale_limits(&T);
     test_homogeneous(&T);
