@@ -48,6 +48,27 @@ def test_reproducible_and_thread_independent():
     assert np.array_equal(d.samples["kinetic"], a.samples["kinetic"][:2])
 
 
+def test_one_replica_on_threads_is_the_same_bits():
+    """The cells of one replica split among 1, 2 or 3 threads (20000
+    particles: up to 4 are started), here or on an executor's worker: the
+    same bits, rough spheres and the wall impulse included."""
+    import concurrent.futures as cf
+    kw = dict(t=[0.3, 1.0], seed=9, replicas=1, particles=20000)
+    ref = expwave.dsmc(0.8, 0.5, **kw, threads=1)
+    runs = [expwave.dsmc(0.8, 0.5, **kw, threads=k) for k in (2, 3)]
+    runs.append(expwave.dsmc(0.8, 0.5, **kw, threads=3, executor="serial"))
+    with cf.ThreadPoolExecutor(2) as pool:
+        runs.append(expwave.dsmc(0.8, 0.5, **kw, threads=2, executor=pool))
+    assert np.sum(ref.collisions) > 20000 and ref.wall_impulse[-1] > 0
+    for s in runs:
+        for name in ("u", "rho", "T_tr", "T_rot", "kinetic", "momentum", "dissipated",
+                     "wall_impulse"):
+            assert np.array_equal(getattr(s, name), getattr(ref, name), equal_nan=True), name
+        assert np.array_equal(s.collisions, ref.collisions)
+    other = expwave.dsmc(0.8, 0.5, **{**kw, "seed": 10}, threads=2)
+    assert not np.array_equal(other.u, ref.u)
+
+
 def test_seed_none_is_recorded():
     a = expwave.dsmc(0.9, t=[0.5], particles=500, seed=None)
     b = expwave.dsmc(0.9, t=[0.5], particles=500, seed=a.params["seed"])

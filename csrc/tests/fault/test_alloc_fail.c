@@ -327,6 +327,7 @@ typedef struct {
     ew_dsmc_bottom bottom;
     int homogeneous;
     size_t frames;
+    size_t threads;                /* > 1: the pool of a threaded replica */
 } dsmc_ctx;
 
 static int
@@ -372,6 +373,10 @@ run_dsmc_run(void *ctx, ew_status *st)
 
     dsmc_config(&c, d->bottom);
     c.seed[1] = c.seed[2] = c.seed[3] = 0;
+    if (d->threads > 1) {
+        c.threads = d->threads;
+        c.particles = d->threads * EW_DSMC_THREAD_PARTICLES;
+    }
     c.output = dsmc_count_frame;
     c.output_ctx = d;
     d->frames = 0;
@@ -546,9 +551,9 @@ main(void)
     ew_test_state t = {"test_alloc_fail", 0, 0};
     static const int energy = 1, momentum = 0;
     solver_ctx sc0, sc1, sc2, sc3;
-    dsmc_ctx dw = {EW_DSMC_WALL, 0, 0}, dv = {EW_DSMC_VACUUM, 0, 0};
-    dsmc_ctx db = {EW_DSMC_BOX, 0, 0}, dh = {EW_DSMC_WALL, 1, 0};
-    dsmc_ctx dp = {EW_DSMC_PLATE, 0, 0};
+    dsmc_ctx dw = {EW_DSMC_WALL, 0, 0, 1}, dv = {EW_DSMC_VACUUM, 0, 0, 1};
+    dsmc_ctx db = {EW_DSMC_BOX, 0, 0, 1}, dh = {EW_DSMC_WALL, 1, 0, 1};
+    dsmc_ctx dp = {EW_DSMC_PLATE, 0, 0, 1}, dt = {EW_DSMC_WALL, 0, 0, 2};
     dsmc_ws_ctx ws = {NULL};
     size_t k;
     long calls;
@@ -588,6 +593,7 @@ main(void)
         {"ew_dsmc_run (vacuum)", run_dsmc_run, &dv, NULL, NULL},
         {"ew_dsmc_run (box)", run_dsmc_run, &db, NULL, NULL},
         {"ew_dsmc_run (plate)", run_dsmc_run, &dp, NULL, NULL},
+        {"ew_dsmc_run (2 threads)", run_dsmc_run, &dt, NULL, NULL},
         {"ew_dsmc_homogeneous", run_dsmc_homogeneous, &dw, NULL, NULL},
         {"ew_dsmc_alloc (box)", run_dsmc_alloc, &db, NULL, NULL},
         {"ew_dsmc_homogeneous_alloc", run_dsmc_alloc, &dh, NULL, NULL},

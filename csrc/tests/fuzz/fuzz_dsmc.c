@@ -23,7 +23,10 @@
  * restitution fuzzed), and every input drives one contact search and one
  * flight of plate.c directly: a status of their vocabulary, a contact in
  * [0, dt] with f = 0 there, and a flight whose energy and momentum changes
- * are the ones it reports.
+ * are the ones it reports.  After those, one expansion input in eight runs
+ * on 2 to 4 threads with EW_DSMC_THREAD_PARTICLES particles per thread
+ * (the fewest at which they start) and must give the same frames, bit for
+ * bit, and the same status as the run on one thread.
  */
 #include "expwave.h"
 #include "tests/fuzz/fuzz.h"
@@ -36,7 +39,20 @@ typedef struct {
     unsigned stop_after, monitor_calls;
     double gravity;
     int plate;
+    uint64_t hash;                 /* of every frame's bits */
 } dsmc_run_ctx;
+
+static uint64_t
+hash_impl(uint64_t h, const double *a, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        uint64_t u;
+        memcpy(&u, &a[i], sizeof u);
+        h = (h ^ u) * 0x100000001b3u;
+    }
+    return h;
+}
 
 static int
 on_monitor(double t, size_t collisions, void *vctx)
@@ -72,7 +88,33 @@ on_frame(const ew_dsmc_frame *f, void *vctx)
         c->bad++;
     c->last_collisions = f->collisions;
     c->frames++;
+    {
+        const double sc[4] = {f->kinetic_total, f->momentum, f->dissipated,
+                              (double)f->collisions};
+        c->hash = hash_impl(c->hash, f->u, f->nbins);
+        c->hash = hash_impl(c->hash, f->T_tr, f->nbins);
+        c->hash = hash_impl(c->hash, f->T_rot, f->nbins);
+        c->hash = hash_impl(c->hash, sc, 4);
+    }
     return 0;
+}
+
+/* The run of c on c->threads threads against the one on one thread: the
+   same status, frames and bits. */
+static void
+threads_impl(ew_dsmc_config *c, const double *t, size_t nt, dsmc_run_ctx *rc)
+{
+    dsmc_run_ctx one = *rc;
+    ew_status st, st1;
+    st = ew_dsmc_run(c, t, nt);
+    c->threads = 1;
+    c->output_ctx = &one;
+    c->monitor_ctx = &one;
+    st1 = ew_dsmc_run(c, t, nt);
+    FZ_ASSERT(st == st1 && one.frames == rc->frames && one.hash == rc->hash
+              && one.bad == rc->bad,
+              "threads: status %d, %zu frames against %d, %zu on one thread (or other bits)",
+              (int)st, rc->frames, (int)st1, one.frames);
 }
 
 static int
@@ -279,6 +321,17 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     c.output = on_frame;
     c.output_ctx = &rc;
+    {
+        /* threads, read last (older inputs run on one); the monitor's
+           20000-collision stop bounds the work of the 8192-16384 particles */
+        unsigned th = fz_u8(&in);
+        if (th % 8 == 7 && !(mode & 2)) {
+            c.threads = 2 + (th / 8) % 3;
+            c.particles = c.threads * EW_DSMC_THREAD_PARTICLES;
+            threads_impl(&c, t, nt, &rc);
+            return 0;
+        }
+    }
     st = (mode & 4) ? drive_impl(&c, t, nt, 0, &rc) : ew_dsmc_run(&c, t, nt);
     FZ_ASSERT(rc.bad == 0, "run: %zu bad values", rc.bad);
     FZ_ASSERT(st == EW_SUCCESS || st == EW_EINTR || st == EW_EMAXITER
