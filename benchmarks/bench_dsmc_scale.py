@@ -10,6 +10,12 @@ same t and build (the runs of 1e4, a fraction of a second, are repeated
 (``_core.dsmc_bytes``).  Each run is a child process, the builds and the
 particle counts interleaved in each repeat; medians of the repeats.
 
+``--threads-n N`` (default 2e6) adds a run of N particles to ``--t-short``
+on 2 threads (``dsmc(..., replicas=1, threads=2)``: the cells of one
+replica split between them), after the same run on one: the CPU seconds of
+both threads and the wall time, whose ratio is the speed-up, and whether
+the results are the same bits (they must be).
+
 ``--before DIR`` adds a second build, a checkout whose extension is built
 in place (for example ``git worktree add /tmp/main main && make -C /tmp/main
 ext``); its runs of more than ``--before-max`` particles (default 4e5) are
@@ -45,14 +51,21 @@ LONG = (10_000, 100_000, 400_000)
 SHORT = (10_000, 2_000_000)
 
 
-def child(n, t, mass):
-    """One run in this process; prints collisions, CPU seconds, bytes."""
+def child(n, t, mass, threads=1):
+    """One run in this process; prints collisions, CPU seconds (of every
+    thread), wall seconds, bytes and a hash of the results' bits."""
+    import hashlib
+    import time
     import expwave as ew
     from expwave import _core
-    s = ew.dsmc(0.9, t=[t], particles=n, replicas=1, threads=1, column=mass, seed=100)
+    w0 = time.perf_counter()
+    s = ew.dsmc(0.9, t=[t], particles=n, replicas=1, threads=threads, column=mass, seed=100)
+    wall = time.perf_counter() - w0
+    bits = hashlib.sha1(b"".join(np.ascontiguousarray(getattr(s, q)).tobytes()
+                                 for q in ("rho", "u", "T_tr", "kinetic", "momentum")))
     print(json.dumps({"collisions": int(np.sum(s.collisions)),
-                      "seconds": float(np.sum(s.seconds)),
-                      "bytes": _core.dsmc_bytes(n) / n}))
+                      "seconds": float(np.sum(s.seconds)), "wall": wall,
+                      "bytes": _core.dsmc_bytes(n) / n, "hash": bits.hexdigest()[:12]}))
 
 
 #: (name, function, arguments, quantities) of the statistical comparison
@@ -103,9 +116,10 @@ def statistics(before, replicas):
     return lines
 
 
-def run(root, n, t, mass):
+def run(root, n, t, mass, threads=1):
     env = dict(os.environ, PYTHONPATH=str(root))
-    out = subprocess.run([sys.executable, __file__, "--child", str(n), str(t), str(mass)],
+    out = subprocess.run([sys.executable, __file__, "--child", str(n), str(t), str(mass),
+                          str(threads)],
                          env=env, capture_output=True, text=True, check=True, cwd=root)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -127,6 +141,28 @@ def table(builds, res, cases):
     return lines
 
 
+def threads_table(n, t, repeats):
+    """One replica of n particles on 1 and 2 threads, interleaved repeats:
+    medians of CPU and wall seconds, the wall-time ratio."""
+    rr = {1: [], 2: []}
+    for rep in range(repeats):
+        for k in (1, 2):
+            rr[k].append(run(HERE.parent, n, t, MASS, k))
+            print(f"# repeat {rep}: n = {n} on {k} threads: {rr[k][-1]}", flush=True)
+    same = len({r["hash"] for r in rr[1] + rr[2]}) == 1
+    lines = ["", f"One replica of {n:.0e} particles to t = {t:g}, medians of {repeats} "
+             f"interleaved repeats, load {os.getloadavg()[0]:.1f} at the end",
+             "| threads | collisions | CPU s | wall s | collisions per CPU s | "
+             "wall speed-up | same bits |", "|---|---|---|---|---|---|---|"]
+    w1 = np.median([r["wall"] for r in rr[1]])
+    for k in (1, 2):
+        cpu = np.median([r["seconds"] for r in rr[k]])
+        wall = np.median([r["wall"] for r in rr[k]])
+        lines.append(f"| {k} | {rr[k][0]['collisions']} | {cpu:.2f} | {wall:.2f} | "
+                     f"{rr[k][0]['collisions'] / cpu:.3g} | {w1 / wall:.2f} | {same} |")
+    return lines
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--before", type=pathlib.Path, help="a second build to compare")
@@ -138,11 +174,15 @@ def main(argv=None):
     ap.add_argument("--statistics", type=pathlib.Path,
                     help="compare the results (not the speed) with the build in this checkout")
     ap.add_argument("--stat-replicas", type=int, default=32)
-    ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
+    ap.add_argument("--threads-n", type=int, default=2_000_000,
+                    help="particles of the run on 1 and 2 threads (0: none)")
+    ap.add_argument("--threads-only", action="store_true",
+                    help="only the run on 1 and 2 threads")
+    ap.add_argument("--child", nargs=4, help=argparse.SUPPRESS)
     ap.add_argument("--stat-child", nargs=2, type=int, help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
-        return child(int(a.child[0]), float(a.child[1]), float(a.child[2]))
+        return child(int(a.child[0]), float(a.child[1]), float(a.child[2]), int(a.child[3]))
     if a.stat_child:
         return stat_child(*a.stat_child)
     if a.statistics:
@@ -152,7 +192,7 @@ def main(argv=None):
         (HERE / "results" / "dsmc_statistics.txt").write_text("\n".join(lines) + "\n")
         return 0
     builds = [("after", HERE.parent)] + ([("before", a.before.resolve())] if a.before else [])
-    cases = [(n, T_LONG) for n in LONG] + [(n, a.t_short) for n in SHORT]
+    cases = [] if a.threads_only else [(n, T_LONG) for n in LONG] + [(n, a.t_short) for n in SHORT]
     res = {}
     for rep in range(a.repeats):
         for n, t in cases:
@@ -166,10 +206,13 @@ def main(argv=None):
                           f"collisions, {r['seconds']:.3f} s", flush=True)
     lines = [f"e = 0.9 smooth, column {MASS}, one replica, one thread, CPU time, "
              f"medians of {a.repeats} interleaved repeats ({a.small_repeats} runs each "
-             f"for n = 1e4)"] + table(builds, res, cases)
+             f"for n = 1e4), load {os.getloadavg()[0]:.1f} at the end"] + table(builds, res, cases)
+    if a.threads_n:
+        lines += threads_table(a.threads_n, a.t_short, a.repeats)
     print("\n".join(lines))
     (HERE / "results").mkdir(exist_ok=True)
-    (HERE / "results" / "dsmc_scale.txt").write_text("\n".join(lines) + "\n")
+    name = "dsmc_threads.txt" if a.threads_only else "dsmc_scale.txt"
+    (HERE / "results" / name).write_text("\n".join(lines) + "\n")
     return 0
 
 

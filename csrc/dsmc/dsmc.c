@@ -179,7 +179,7 @@ move_impl(ew_dsmc_workspace *s, double dt)
 static void
 sort_impl(ew_dsmc_workspace *s)
 {
-    uint64_t *r = ew_dsmc_sort_(s->x, s->n, s->perm, s->spare);
+    uint64_t *r = ew_dsmc_sort_parallel_(s);
     if (r != s->perm) {
         s->spare = s->perm;
         s->perm = r;

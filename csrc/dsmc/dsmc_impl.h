@@ -270,6 +270,12 @@ dsmc_cpu_seconds(void)
    gives.  O(n): a radix sort of 32-bit keys, then the ties of the keys by
    x (sort.c). */
 uint64_t *ew_dsmc_sort_(const double *x, size_t n, uint64_t *perm, uint64_t *buf);
+/* The same sort of w->x through w->perm and w->spare on the replica's
+   threads (the same order for any number). */
+uint64_t *ew_dsmc_sort_parallel_(ew_dsmc_workspace *w);
+typedef struct dsmc_sort dsmc_sort;
+/* the sort's counts: parts x SORT_DIGITS x SORT_RADIX words (sort.c) */
+#define DSMC_SORT_HIST (3u * 2048u)
 
 /* A collision cell of one step: the layout sets i0 and k, the cell pass
    (any thread) its length (0: no collisions, not measured), the sum of
@@ -327,6 +333,8 @@ struct ew_dsmc_workspace {
     const double *task_src;
     double *task_dst;
     size_t task_ncell;
+    dsmc_sort *sort;               /* the sort in progress (sort.c)       */
+    uint32_t *hist;                /* its counts, DSMC_SORT_HIST a part   */
     size_t n, nbins;
     double w, L;                   /* particle mass, column mass          */
     int wall, box;

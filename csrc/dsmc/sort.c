@@ -23,6 +23,7 @@
 #define SORT_BITS 11
 #define SORT_RADIX (1u << SORT_BITS)
 #define SORT_DIGITS ((32 + SORT_BITS - 1) / SORT_BITS)
+_Static_assert(SORT_DIGITS * SORT_RADIX == DSMC_SORT_HIST, "DSMC_SORT_HIST");
 
 /* The key of x: unsigned order is the order of (float)x, which is monotone
    in x (round to nearest never inverts two values); + 0.0f makes -0 the
@@ -36,20 +37,90 @@ key_impl(double x)
     return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
 }
 
-/* One stable scatter of src into dst by digit d, with the counts c of its
-   values (turned into the start offsets here). */
-static void
-scatter_impl(const uint64_t *src, uint64_t *dst, size_t n, uint32_t *c, int d)
+/* The sort as passes over parts of the words, so that the threads of a
+   replica can share it (ew_dsmc_sort_parallel_) and one thread can run it
+   alone (ew_dsmc_sort_): part p of `parts` owns the words [i0, i1) of
+   dsmc_split, counts its digits into hist + p * SORT_DIGITS * SORT_RADIX
+   and scatters them from its own offsets.  The offsets of part p for value
+   v start after every word of a smaller value and the words of value v of
+   the parts before p: the stable order, for any number of parts. */
+struct dsmc_sort {
+    const double *x;
+    size_t n, parts;
+    uint64_t *src, *dst;
+    uint32_t *hist;                /* parts x SORT_DIGITS x SORT_RADIX    */
+    int d;                         /* the digit of the pass               */
+};
+
+static uint32_t *
+hist_impl(const dsmc_sort *so, size_t p, int d)
 {
-    const int shift = 32 + d * SORT_BITS;
-    uint32_t sum = 0, t;
-    size_t i;
-    for (i = 0; i < SORT_RADIX; i++) {
-        t = c[i];
-        c[i] = sum;
-        sum += t;
+    return so->hist + (p * SORT_DIGITS + (size_t)d) * SORT_RADIX;
+}
+
+/* Part p: the words (key, index) of its positions and the counts of every
+   digit. */
+static void
+keys_part_impl(dsmc_sort *so, size_t p)
+{
+    size_t i, i1 = dsmc_split(so->n, p + 1, so->parts);
+    uint32_t *c = hist_impl(so, p, 0);
+    int d;
+    memset(c, 0, SORT_DIGITS * SORT_RADIX * sizeof *c);
+    for (i = dsmc_split(so->n, p, so->parts); i < i1; i++) {
+        uint32_t k = key_impl(so->x[i]);
+        so->src[i] = ((uint64_t)k << 32) | (uint64_t)i;
+        for (d = 0; d < SORT_DIGITS; d++)
+            c[d * SORT_RADIX + ((k >> (d * SORT_BITS)) & (SORT_RADIX - 1))]++;
     }
-    for (i = 0; i < n; i++) {
+}
+
+/* Part p: the counts of digit so->d in its words of src (after a scatter
+   has changed which words it holds). */
+static void
+count_part_impl(dsmc_sort *so, size_t p)
+{
+    const int shift = 32 + so->d * SORT_BITS;
+    size_t i, i1 = dsmc_split(so->n, p + 1, so->parts);
+    uint32_t *c = hist_impl(so, p, so->d);
+    memset(c, 0, SORT_RADIX * sizeof *c);
+    for (i = dsmc_split(so->n, p, so->parts); i < i1; i++)
+        c[(so->src[i] >> shift) & (SORT_RADIX - 1)]++;
+}
+
+/* The counts of digit d of every part turned into the parts' start
+   offsets; nonzero if all words share one value of the digit (nothing
+   would move). */
+static int
+offsets_impl(dsmc_sort *so, int d)
+{
+    uint32_t sum = 0;
+    size_t v, p;
+    for (v = 0; v < SORT_RADIX; v++) {
+        uint32_t tot = 0;
+        for (p = 0; p < so->parts; p++)
+            tot += hist_impl(so, p, d)[v];
+        if (tot == so->n)
+            return 1;
+        for (p = 0; p < so->parts; p++) {
+            uint32_t *c = hist_impl(so, p, d) + v, t = *c;
+            *c = sum;
+            sum += t;
+        }
+    }
+    return 0;
+}
+
+/* Part p: its words of src scattered into dst by digit so->d. */
+static void
+scatter_part_impl(dsmc_sort *so, size_t p)
+{
+    const int shift = 32 + so->d * SORT_BITS;
+    const uint64_t *src = so->src;
+    uint64_t *dst = so->dst;
+    uint32_t *c = hist_impl(so, p, so->d);
+    size_t i, i1 = dsmc_split(so->n, p + 1, so->parts);
+    for (i = dsmc_split(so->n, p, so->parts); i < i1; i++) {
         uint64_t v = src[i];
         dst[c[(v >> shift) & (SORT_RADIX - 1)]++] = v;
     }
@@ -78,31 +149,67 @@ ties_impl(const double *x, uint64_t *r, size_t n)
     }
 }
 
+typedef void (*sort_pass_fn)(dsmc_sort *so, size_t p);
+
+/* Every part of a pass: on the workspace's threads, or here. */
+static void
+pass_impl(ew_dsmc_workspace *w, dsmc_sort *so, sort_pass_fn fn, dsmc_task_fn task)
+{
+    size_t p;
+    if (w != NULL) {
+        ew_dsmc_parallel_(w, task);
+        return;
+    }
+    for (p = 0; p < so->parts; p++)
+        fn(so, p);
+}
+
+static void keys_task(ew_dsmc_workspace *w, size_t p, size_t parts)
+{ (void)parts; keys_part_impl(w->sort, p); }
+static void count_task(ew_dsmc_workspace *w, size_t p, size_t parts)
+{ (void)parts; count_part_impl(w->sort, p); }
+static void scatter_task(ew_dsmc_workspace *w, size_t p, size_t parts)
+{ (void)parts; scatter_part_impl(w->sort, p); }
+
+/* The sort of so (src and dst the two buffers); returns the buffer that
+   holds the order. */
+static uint64_t *
+sort_impl(ew_dsmc_workspace *w, dsmc_sort *so)
+{
+    int d, moved = 0;
+    pass_impl(w, so, keys_part_impl, keys_task);
+    for (d = 0; d < SORT_DIGITS && so->n > 0; d++) {
+        uint64_t *t;
+        so->d = d;
+        if (moved)
+            pass_impl(w, so, count_part_impl, count_task);
+        if (offsets_impl(so, d))
+            continue;                       /* one value: nothing moves   */
+        pass_impl(w, so, scatter_part_impl, scatter_task);
+        t = so->src;
+        so->src = so->dst;
+        so->dst = t;
+        moved = 1;
+    }
+    ties_impl(so->x, so->src, so->n);
+    return so->src;
+}
+
 uint64_t *
 ew_dsmc_sort_(const double *x, size_t n, uint64_t *perm, uint64_t *buf)
 {
-    uint32_t c[SORT_DIGITS][SORT_RADIX];
-    uint64_t *src = perm, *dst = buf, *t;
-    size_t i;
-    int d;
+    uint32_t c[SORT_DIGITS * SORT_RADIX];
+    dsmc_sort so = {x, n, 1, perm, buf, c, 0};
+    return sort_impl(NULL, &so);
+}
 
-    memset(c, 0, sizeof c);
-    for (i = 0; i < n; i++) {
-        uint32_t k = key_impl(x[i]);
-        perm[i] = ((uint64_t)k << 32) | (uint64_t)i;
-        for (d = 0; d < SORT_DIGITS; d++)
-            c[d][(k >> (d * SORT_BITS)) & (SORT_RADIX - 1)]++;
-    }
-    for (d = 0; d < SORT_DIGITS && n > 0; d++) {
-        /* any word holds the digit that all share, if they do */
-        uint32_t one = (uint32_t)((src[0] >> (32 + d * SORT_BITS)) & (SORT_RADIX - 1));
-        if (c[d][one] == n)
-            continue;                       /* one value: nothing moves   */
-        scatter_impl(src, dst, n, c[d], d);
-        t = src;
-        src = dst;
-        dst = t;
-    }
-    ties_impl(x, src, n);
-    return src;
+uint64_t *
+ew_dsmc_sort_parallel_(ew_dsmc_workspace *w)
+{
+    dsmc_sort so = {w->x, w->n, w->parts, w->perm, w->spare, w->hist, 0};
+    uint64_t *r;
+    w->sort = &so;
+    r = sort_impl(w, &so);
+    w->sort = NULL;
+    return r;
 }

@@ -132,7 +132,8 @@ bytes_impl(const ew_dsmc_config *c, int homogeneous)
     parts = parts_impl(c, homogeneous);
     return nw * sizeof(double) + ncell * sizeof(dsmc_cell) + sizeof(ew_dsmc_workspace)
            + parts * sizeof(dsmc_part)
-           + (homogeneous ? 0 : (c->particles / DSMC_CHUNK + 1) * sizeof(double));
+           + (homogeneous ? 0 : (c->particles / DSMC_CHUNK + 1) * sizeof(double)
+                                + parts * DSMC_SORT_HIST * sizeof(uint32_t));
 }
 
 size_t
@@ -167,6 +168,7 @@ ew_dsmc_free(ew_dsmc_workspace *w)
     free(w->cells);
     free(w->part);
     free(w->chunk);
+    free(w->hist);
     free(w);
 }
 
@@ -197,9 +199,10 @@ alloc_impl(const ew_dsmc_config *c, int homogeneous, ew_status *status)
     if (!homogeneous) {
         w->cells = malloc(ncell * sizeof(dsmc_cell));
         w->chunk = malloc((c->particles / DSMC_CHUNK + 1) * sizeof(double));
+        w->hist = malloc(w->parts * DSMC_SORT_HIST * sizeof(uint32_t));
     }
     if (w->mem == NULL || w->part == NULL
-        || (!homogeneous && (w->cells == NULL || w->chunk == NULL))
+        || (!homogeneous && (w->cells == NULL || w->chunk == NULL || w->hist == NULL))
         || (w->parts > 1 && (w->pool = ew_dsmc_pool_new_(w, w->parts)) == NULL)) {
         ew_dsmc_free(w);
         return NULL;
