@@ -59,12 +59,17 @@ def child(n, t, mass, threads=1):
     import expwave as ew
     from expwave import _core
     w0 = time.perf_counter()
-    s = ew.dsmc(0.9, t=[t], particles=n, replicas=1, threads=threads, column=mass, seed=100)
+    s = ew.dsmc(0.9, t=[t], particles=n, replicas=1, threads=threads, column=mass, seed=100,
+                timers=threads > 1)
     wall = time.perf_counter() - w0
+    # the calling thread's CPU time: the phases it timed (the critical
+    # path when the other threads keep pace), or all of it on one thread
+    caller = (sum(float(np.sum(v)) for k, v in s.profile.items() if k != "total")
+              if threads > 1 else float(np.sum(s.seconds)))
     bits = hashlib.sha1(b"".join(np.ascontiguousarray(getattr(s, q)).tobytes()
                                  for q in ("rho", "u", "T_tr", "kinetic", "momentum")))
     print(json.dumps({"collisions": int(np.sum(s.collisions)),
-                      "seconds": float(np.sum(s.seconds)), "wall": wall,
+                      "seconds": float(np.sum(s.seconds)), "wall": wall, "caller": caller,
                       "bytes": _core.dsmc_bytes(n) / n, "hash": bits.hexdigest()[:12]}))
 
 
@@ -152,14 +157,18 @@ def threads_table(n, t, repeats):
     same = len({r["hash"] for r in rr[1] + rr[2]}) == 1
     lines = ["", f"One replica of {n:.0e} particles to t = {t:g}, medians of {repeats} "
              f"interleaved repeats, load {os.getloadavg()[0]:.1f} at the end",
-             "| threads | collisions | CPU s | wall s | collisions per CPU s | "
-             "wall speed-up | same bits |", "|---|---|---|---|---|---|---|"]
+             "| threads | collisions | CPU s | calling thread's CPU s | wall s | "
+             "collisions per CPU s | wall speed-up | CPU speed-up of the calling thread | "
+             "same bits |", "|---|---|---|---|---|---|---|---|---|"]
     w1 = np.median([r["wall"] for r in rr[1]])
+    c1 = np.median([r["caller"] for r in rr[1]])
     for k in (1, 2):
         cpu = np.median([r["seconds"] for r in rr[k]])
         wall = np.median([r["wall"] for r in rr[k]])
-        lines.append(f"| {k} | {rr[k][0]['collisions']} | {cpu:.2f} | {wall:.2f} | "
-                     f"{rr[k][0]['collisions'] / cpu:.3g} | {w1 / wall:.2f} | {same} |")
+        caller = np.median([r["caller"] for r in rr[k]])
+        lines.append(f"| {k} | {rr[k][0]['collisions']} | {cpu:.2f} | {caller:.2f} | "
+                     f"{wall:.2f} | {rr[k][0]['collisions'] / cpu:.3g} | {w1 / wall:.2f} | "
+                     f"{c1 / caller:.2f} | {same} |")
     return lines
 
 

@@ -307,16 +307,17 @@ def test_callback_exception_stops_every_replica():
 
 
 @pytest.mark.usefixtures("main_thread")
-@pytest.mark.parametrize("replicas", [1, 2])
-def test_ctrl_c(replicas):
+@pytest.mark.parametrize("replicas, threads", [(1, 1), (2, 2), (1, 2)])
+def test_ctrl_c(replicas, threads):
     """SIGINT (sent from another thread at the second callback) raises
-    KeyboardInterrupt.  One replica runs in this thread, and Python's
-    handler runs at its first monitor check after the signal, with no
-    callback between and none after; two run on worker threads while this
-    one waits, and after the handler has run each stops at its next monitor
-    check (at most the one callback under way when the handler ran)."""
+    KeyboardInterrupt.  One replica runs in this thread (its steps on one
+    or two threads), and Python's handler runs at its first monitor check
+    after the signal, with no callback between and none after; two run on
+    worker threads while this one waits, and after the handler has run each
+    stops at its next monitor check (at most the one callback under way
+    when the handler ran)."""
     r = interrupted(lambda cb: expwave.dsmc(0.9, t=[2000.0], seed=1, replicas=replicas,
-                                            particles=40000, threads=replicas, callback=cb),
+                                            particles=40000, threads=threads, callback=cb),
                     after=2)
     assert r["raised"] and r["sent"] is not None, r
     if replicas == 1:

@@ -12,7 +12,8 @@
  * In these units the hard-sphere collision frequency is pi rho <|v_12|>
  * and the mean free path in h is 1/(sqrt(2) pi) = 0.225.
  *
- * Nothing here has global state; a workspace belongs to one thread.
+ * Nothing here has global state; a workspace belongs to one calling thread
+ * (the workers of config.threads are its own, started and joined by it).
  */
 #ifndef EW_DSMC_H
 #define EW_DSMC_H
@@ -26,7 +27,8 @@
 extern "C" {
 #endif
 
-/* ---- random numbers: xoshiro256** (Blackman & Vigna 2018) -------------- */
+/* ---- random numbers of the initial state: xoshiro256** (Blackman & Vigna
+   2018) ---------------------------------------------------------------- */
 typedef struct {
     uint64_t s[4];
 } ew_dsmc_rng;

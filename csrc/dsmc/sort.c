@@ -206,8 +206,11 @@ ew_dsmc_sort_(const double *x, size_t n, uint64_t *perm, uint64_t *buf)
 uint64_t *
 ew_dsmc_sort_parallel_(ew_dsmc_workspace *w)
 {
-    dsmc_sort so = {w->x, w->n, w->parts, w->perm, w->spare, w->hist, 0};
+    uint32_t c[SORT_DIGITS * SORT_RADIX];     /* one part: on the stack */
+    dsmc_sort so = {w->x, w->n, w->parts, w->perm, w->spare, c, 0};
     uint64_t *r;
+    if (w->parts > 1)
+        so.hist = w->hist;
     w->sort = &so;
     r = sort_impl(w, &so);
     w->sort = NULL;

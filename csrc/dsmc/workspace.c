@@ -95,7 +95,9 @@ check_times_impl(const double *t, size_t nt)
 /* The sizes of the blocks of a workspace (counts clamped to the checked
    ranges so that any input gives a size). */
 /* The expansion's block: x and the six velocities, the sort's two word
-   buffers (8 bytes each: 72 bytes per particle), then the bins. */
+   buffers (8 bytes each: 72 bytes per particle), then the bins; apart, the
+   cells, the wall impulse per block of the move and, on threads, each
+   part's counters and sort counts. */
 static void
 sizes_impl(const ew_dsmc_config *c, int homogeneous, size_t *nword,
            size_t *ncell, size_t *nbins)
@@ -133,7 +135,7 @@ bytes_impl(const ew_dsmc_config *c, int homogeneous)
     return nw * sizeof(double) + ncell * sizeof(dsmc_cell) + sizeof(ew_dsmc_workspace)
            + parts * sizeof(dsmc_part)
            + (homogeneous ? 0 : (c->particles / DSMC_CHUNK + 1) * sizeof(double)
-                                + parts * DSMC_SORT_HIST * sizeof(uint32_t));
+                                + (parts > 1 ? parts * DSMC_SORT_HIST * sizeof(uint32_t) : 0));
 }
 
 size_t
@@ -199,10 +201,12 @@ alloc_impl(const ew_dsmc_config *c, int homogeneous, ew_status *status)
     if (!homogeneous) {
         w->cells = malloc(ncell * sizeof(dsmc_cell));
         w->chunk = malloc((c->particles / DSMC_CHUNK + 1) * sizeof(double));
-        w->hist = malloc(w->parts * DSMC_SORT_HIST * sizeof(uint32_t));
+        if (w->parts > 1)          /* one part counts on the stack */
+            w->hist = malloc(w->parts * DSMC_SORT_HIST * sizeof(uint32_t));
     }
     if (w->mem == NULL || w->part == NULL
-        || (!homogeneous && (w->cells == NULL || w->chunk == NULL || w->hist == NULL))
+        || (!homogeneous && (w->cells == NULL || w->chunk == NULL))
+        || (!homogeneous && w->parts > 1 && w->hist == NULL)
         || (w->parts > 1 && (w->pool = ew_dsmc_pool_new_(w, w->parts)) == NULL)) {
         ew_dsmc_free(w);
         return NULL;
