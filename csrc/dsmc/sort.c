@@ -181,7 +181,9 @@ sort_impl(ew_dsmc_workspace *w, dsmc_sort *so)
     for (d = 0; d < SORT_DIGITS && so->n > 0; d++) {
         uint64_t *t;
         so->d = d;
-        if (moved)
+        /* one part's counts hold whatever the order; several parts hold
+           other words after a scatter */
+        if (moved && so->parts > 1)
             pass_impl(w, so, count_part_impl, count_task);
         if (offsets_impl(so, d))
             continue;                       /* one value: nothing moves   */
