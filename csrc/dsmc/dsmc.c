@@ -186,10 +186,21 @@ sort_impl(ew_dsmc_workspace *s)
     }
 }
 
-/* Part p of a gather: task_dst[i] = task_src[index of rank i]; for x also
-   the ranks the particles moved by. */
+/* Part p of a gather: task_dst[i] = task_src[index of rank i]. */
 static void
 gather_task(ew_dsmc_workspace *s, size_t p, size_t parts)
+{
+    const uint64_t *r = s->perm;
+    const double *src = s->task_src;
+    double *dst = s->task_dst;
+    size_t i, i1 = dsmc_split(s->n, p + 1, parts);
+    for (i = dsmc_split(s->n, p, parts); i < i1; i++)
+        dst[i] = src[(uint32_t)r[i]];
+}
+
+/* The same for x, with the ranks the particles moved by. */
+static void
+gather_x_task(ew_dsmc_workspace *s, size_t p, size_t parts)
 {
     const uint64_t *r = s->perm;
     const double *src = s->task_src;
@@ -200,17 +211,17 @@ gather_task(ew_dsmc_workspace *s, size_t p, size_t parts)
         dst[i] = src[q];
         moved += q > i ? q - i : i - q;
     }
-    s->part[p].moved += moved;
+    s->part[p].moved = moved;
 }
 
 /* *arr gathered into the order of s->perm by way of s->spare, which takes
-   the old array's place. */
+   the old array's place (fn: gather_task, or gather_x_task for x). */
 static void
-gather_impl(ew_dsmc_workspace *s, double **arr)
+gather_impl(ew_dsmc_workspace *s, double **arr, dsmc_task_fn fn)
 {
     s->task_src = *arr;
     s->task_dst = (double *)(void *)s->spare;
-    ew_dsmc_parallel_(s, gather_task);
+    ew_dsmc_parallel_(s, fn);
     s->spare = (uint64_t *)(void *)*arr;
     *arr = s->task_dst;
 }
@@ -226,13 +237,11 @@ gather_all_impl(ew_dsmc_workspace *s)
     double **arr[7] = {&s->x, &s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz};
     size_t moved = 0, p;
     int a, na = s->rule.smooth ? 4 : 7;
-    for (p = 0; p < s->parts; p++)
-        s->part[p].moved = 0;
-    gather_impl(s, arr[0]);
+    gather_impl(s, arr[0], gather_x_task);
     for (p = 0; p < s->parts; p++)
         moved += s->part[p].moved;
     for (a = 1; a < na; a++)
-        gather_impl(s, arr[a]);
+        gather_impl(s, arr[a], gather_task);
     return moved;
 }
 
@@ -260,7 +269,7 @@ ew_dsmc_positions_(ew_dsmc_workspace *s)
     if (ew_dsmc_poll_(s))
         return EW_EINTR;
     sort_impl(s);
-    gather_impl(s, &s->x);
+    gather_impl(s, &s->x, gather_task);
     if (ew_dsmc_poll_(s))
         return EW_EINTR;
     return EW_SUCCESS;

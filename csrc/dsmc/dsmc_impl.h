@@ -344,7 +344,7 @@ struct ew_dsmc_workspace {
     uint64_t *perm, *spare;        /* the sort's two buffers; the gathers
                                       rotate spare through the arrays     */
     double *bins;                  /* 9 arrays of nbins                   */
-    dsmc_cell *cells;              /* cells with candidates this step     */
+    dsmc_cell *cells;              /* the cells of the step               */
     double t, dissipated, wall_impulse, p0;
     size_t collisions, candidates, steps, last_monitor, moves, frames;
     double nu_max;                 /* largest cell collision frequency    */

@@ -64,12 +64,14 @@ static void
 keys_part_impl(dsmc_sort *so, size_t p)
 {
     size_t i, i1 = dsmc_split(so->n, p + 1, so->parts);
+    const double *x = so->x;
+    uint64_t *src = so->src;
     uint32_t *c = hist_impl(so, p, 0);
     int d;
     memset(c, 0, SORT_DIGITS * SORT_RADIX * sizeof *c);
     for (i = dsmc_split(so->n, p, so->parts); i < i1; i++) {
-        uint32_t k = key_impl(so->x[i]);
-        so->src[i] = ((uint64_t)k << 32) | (uint64_t)i;
+        uint32_t k = key_impl(x[i]);
+        src[i] = ((uint64_t)k << 32) | (uint64_t)i;
         for (d = 0; d < SORT_DIGITS; d++)
             c[d * SORT_RADIX + ((k >> (d * SORT_BITS)) & (SORT_RADIX - 1))]++;
     }
