@@ -23,7 +23,11 @@
  *   - dt = dt_factor / (largest cell collision frequency pi rho <g>),
  *     clipped to output times;
  *   - in gravity g > 0 (toward +x) the flights are parabolas, reflected at
- *     the floor from the first root of the quadratic (ew_dsmc_fall_).
+ *     the floor from the first root of the quadratic (ew_dsmc_fall_);
+ *   - every random number of a step comes from the Philox stream of its
+ *     cell (dsmc_cell_stream), and the move, the sort, the gathers and the
+ *     cell pass run on the replica's threads (threads.c), each sum taken
+ *     per block or cell and added in order: the same bits on any number.
  */
 #include "dsmc/dsmc_impl.h"
 

@@ -166,12 +166,27 @@ pass_impl(ew_dsmc_workspace *w, dsmc_sort *so, sort_pass_fn fn, dsmc_task_fn tas
         fn(so, p);
 }
 
-static void keys_task(ew_dsmc_workspace *w, size_t p, size_t parts)
-{ (void)parts; keys_part_impl(w->sort, p); }
-static void count_task(ew_dsmc_workspace *w, size_t p, size_t parts)
-{ (void)parts; count_part_impl(w->sort, p); }
-static void scatter_task(ew_dsmc_workspace *w, size_t p, size_t parts)
-{ (void)parts; scatter_part_impl(w->sort, p); }
+/* The passes as tasks of the workspace's threads (w->sort: the sort). */
+static void
+keys_task(ew_dsmc_workspace *w, size_t p, size_t parts)
+{
+    (void)parts;
+    keys_part_impl(w->sort, p);
+}
+
+static void
+count_task(ew_dsmc_workspace *w, size_t p, size_t parts)
+{
+    (void)parts;
+    count_part_impl(w->sort, p);
+}
+
+static void
+scatter_task(ew_dsmc_workspace *w, size_t p, size_t parts)
+{
+    (void)parts;
+    scatter_part_impl(w->sort, p);
+}
 
 /* The sort of so (src and dst the two buffers); returns the buffer that
    holds the order. */
