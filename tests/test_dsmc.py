@@ -48,6 +48,27 @@ def test_reproducible_and_thread_independent():
     assert np.array_equal(d.samples["kinetic"], a.samples["kinetic"][:2])
 
 
+def test_one_replica_on_threads_is_the_same_bits():
+    """The cells of one replica split among 1, 2 or 3 threads (20000
+    particles: up to 4 are started), here or on an executor's worker: the
+    same bits, rough spheres and the wall impulse included."""
+    import concurrent.futures as cf
+    kw = dict(t=[0.3, 1.0], seed=9, replicas=1, particles=20000)
+    ref = expwave.dsmc(0.8, 0.5, **kw, threads=1)
+    runs = [expwave.dsmc(0.8, 0.5, **kw, threads=k) for k in (2, 3)]
+    runs.append(expwave.dsmc(0.8, 0.5, **kw, threads=3, executor="serial"))
+    with cf.ThreadPoolExecutor(2) as pool:
+        runs.append(expwave.dsmc(0.8, 0.5, **kw, threads=2, executor=pool))
+    assert np.sum(ref.collisions) > 20000 and ref.wall_impulse[-1] > 0
+    for s in runs:
+        for name in ("u", "rho", "T_tr", "T_rot", "kinetic", "momentum", "dissipated",
+                     "wall_impulse"):
+            assert np.array_equal(getattr(s, name), getattr(ref, name), equal_nan=True), name
+        assert np.array_equal(s.collisions, ref.collisions)
+    other = expwave.dsmc(0.8, 0.5, **{**kw, "seed": 10}, threads=2)
+    assert not np.array_equal(other.u, ref.u)
+
+
 def test_seed_none_is_recorded():
     a = expwave.dsmc(0.9, t=[0.5], particles=500, seed=None)
     b = expwave.dsmc(0.9, t=[0.5], particles=500, seed=a.params["seed"])
@@ -286,16 +307,17 @@ def test_callback_exception_stops_every_replica():
 
 
 @pytest.mark.usefixtures("main_thread")
-@pytest.mark.parametrize("replicas", [1, 2])
-def test_ctrl_c(replicas):
+@pytest.mark.parametrize("replicas, threads", [(1, 1), (2, 2), (1, 2)])
+def test_ctrl_c(replicas, threads):
     """SIGINT (sent from another thread at the second callback) raises
-    KeyboardInterrupt.  One replica runs in this thread, and Python's
-    handler runs at its first monitor check after the signal, with no
-    callback between and none after; two run on worker threads while this
-    one waits, and after the handler has run each stops at its next monitor
-    check (at most the one callback under way when the handler ran)."""
+    KeyboardInterrupt.  One replica runs in this thread (its steps on one
+    or two threads), and Python's handler runs at its first monitor check
+    after the signal, with no callback between and none after; two run on
+    worker threads while this one waits, and after the handler has run each
+    stops at its next monitor check (at most the one callback under way
+    when the handler ran)."""
     r = interrupted(lambda cb: expwave.dsmc(0.9, t=[2000.0], seed=1, replicas=replicas,
-                                            particles=40000, threads=replicas, callback=cb),
+                                            particles=40000, threads=threads, callback=cb),
                     after=2)
     assert r["raised"] and r["sent"] is not None, r
     if replicas == 1:
