@@ -53,7 +53,8 @@ from ._validate import GAMMA_MAX, as_real_array, check_range, scalar_or_array
 
 __all__ = ["Terminal", "terminal", "History", "terminal_history",
            "solve_terminal", "terminal_from_runs", "extrapolate_terminal",
-           "terminal_table", "terminal_cells", "TAU_MAX", "TERMINAL_CELLS", "GAMMA_LO", "GAMMA_HI"]
+           "terminal_table", "terminal_cells", "solve_dense_terminal",
+           "TAU_MAX", "TERMINAL_CELLS", "DENSE_CELLS", "GAMMA_LO", "GAMMA_HI"]
 
 #: Last output of the runs behind the table (delta = 1).
 TAU_MAX = 1e40
@@ -70,6 +71,9 @@ COARSE_BELOW = 1.06
 TERMINAL_CELLS_COARSE = (400, 800, 1600)
 COARSEST_BELOW = 1.02
 TERMINAL_CELLS_COARSEST = (200, 400, 800)
+#: Resolutions of the dense gas's runs (:func:`solve_dense_terminal`): at
+#: gamma = 5/3 about 1.5 s of CPU per point, relative error about 3e-5.
+DENSE_CELLS = (100, 200, 400)
 #: Outputs per decade of tau.
 PER_DECADE = 4
 #: Smallest gamma of the table: below it the runs to TAU_MAX leave E_1
@@ -138,12 +142,14 @@ class Terminal:
         return self.solver["M_solver"]
 
 
-def _derived(g, d, E1, err1, lo1, hi1, solver=None, scalar=False) -> Terminal:
-    """Terminal from delta = 1 values by the scaling of (20)."""
+def _derived(g, d, E1, err1, lo1, hi1, solver=None, scalar=False, M1=None,
+             U_esc=None) -> Terminal:
+    """Terminal from delta = 1 values by the scaling of (20). M1 (delta M_inf)
+    and U_esc default to the dilute gas's 1/gamma and 2/(gamma - 1)."""
     with np.errstate(divide="ignore", invalid="ignore"):
         E = E1 / d
-        M = 1.0 / (g * d)
-        U = 2.0 / (g - 1.0)
+        M = 1.0 / (g * d) if M1 is None else M1 / d
+        U = 2.0 / (g - 1.0) if U_esc is None else U_esc
         zero = (d == 0) & np.isfinite(E1)
         out = dict(gamma=g, delta=d, E_inf=E, E_inf_err=np.where(zero, 0.0, err1 / d),
                    M_inf=np.where(np.isnan(E1), np.nan, M), h_m=M * M / (2.0 * E),
@@ -292,6 +298,15 @@ def terminal_from_runs(gamma: float, tau, runs) -> Terminal:
         if r.gamma != g or r.delta != 1.0 or not np.allclose(r.tau, tau, rtol=1e-12):
             raise ValueError("runs must be at this gamma, delta = 1 and outputs tau")
     rem = tau ** -2.0 / (2.0 * g * (g - 1.0))
+    E, err, lo, hi, diag = _extrapolate_runs(g, tau, runs, rem, cells)
+    return _derived(np.float64(g), np.float64(1.0), E, err, lo, hi,
+                    solver=diag, scalar=True)
+
+
+def _extrapolate_runs(g, tau, runs, rem, cells):
+    """Richardson in N, then :func:`extrapolate_terminal` in tau, of the
+    series L = KE and U = KE + IE + rem (rem: the energy still to be swept
+    in after each output). Returns (E, err, lower, upper, diagnostics)."""
     L = [r.kinetic for r in runs]
     U = [r.kinetic + r.internal + rem for r in runs]
     M = float(runs[-1].momentum[-1] / (1.0 - 1.0 / tau[-1]))
@@ -309,8 +324,97 @@ def terminal_from_runs(gamma: float, tau, runs) -> Terminal:
             "tau_err": half, "resolution_err": noise,
             "KE_last": float(Lr[-1]), "U_last": float(Ur[-1]),
             "tau": tau, "KE": Lr, "IE": Ur - rem - Lr, "KE_err": Le, **info}
-    return _derived(np.float64(g), np.float64(1.0), E, err, lo - noise, hi + noise,
-                    solver=diag, scalar=True)
+    return E, err, lo - noise, hi + noise, diag
+
+
+# ---------------------------------------------------------------- the dense gas
+def _dense_constants(g, e, phi, g0_form):
+    """(g_0, Z, c_0, U_esc) of the dense gas at (phi0, T_0), from the C core."""
+    from .dense import dense_eos, dense_escape_speed, g0
+    q = dense_eos(phi, 1.0, e, g, g0_form)
+    return (float(g0(phi, g0_form)), float(q.P), float(q.c),
+            float(dense_escape_speed(phi, e, g, g0_form)))
+
+
+def solve_dense_terminal(gamma: float, e: float, solid_fraction: float,
+                         g0_form: str = "carnahan-starling",
+                         cells: Optional[Sequence[int]] = None,
+                         tau_max: Optional[float] = None,
+                         per_decade: int = PER_DECADE) -> Terminal:
+    """E_1 = delta E_inf of the dense gas at phi0 = solid_fraction (delta = 1),
+    from fresh solver runs, with its error (docs/terminal.md, "Dense gas").
+
+    The method of :func:`solve_terminal` in the dense gas's time
+    tau' = 1 + g_0(phi0) t: three runs ``simulate(gamma, 1, t,
+    solid_fraction=phi0, e=e)`` at ``cells`` (default :data:`DENSE_CELLS`)
+    with outputs :func:`tau_grid` in tau' up to ``tau_max`` (default
+    :func:`tau_max_for`), Richardson in N and :func:`extrapolate_terminal`
+    in tau' of L = KE and U = KE + IE + E_tot tau'^-2. The gas ahead of the
+    head cools as T = tau'^-2 and the head moves at c_0 T^(1/2), so the
+    energy still to be swept in is E_tot tau'^-2 with E_tot =
+    c_0/(2 gamma (gamma - 1) g_0), and the momentum is exact:
+    M_1 = Z(phi0)/(gamma g_0(phi0)). Returns a scalar :class:`Terminal` at
+    delta = 1 (k_E, k_M with the dense escape speed); ``solver`` holds the
+    diagnostics, with ``M_solver`` the runs' momentum at tau_max over
+    1 - 1/tau_max.
+    """
+    from .solver import simulate
+    g, ee, phi = float(gamma), float(e), float(solid_fraction)
+    cells = _check_cells(DENSE_CELLS if cells is None else cells)
+    tau = tau_grid(tau_max_for(g) if tau_max is None else float(tau_max), per_decade)
+    gz, Z, c0, U = _dense_constants(g, ee, phi, g0_form)
+    runs = [simulate(g, 1.0, (tau - 1.0) / gz, cells=n, solid_fraction=phi, e=ee,
+                     g0_form=g0_form, progress=False) for n in cells]
+    rem = c0 * tau ** -2.0 / (2.0 * g * (g - 1.0) * gz)
+    E, err, lo, hi, diag = _extrapolate_runs(g, tau, runs, rem, cells)
+    diag.update(solid_fraction=phi, e=ee, g0_form=g0_form, g0=gz, Z=Z, sound_speed=c0,
+                escape_speed=U)
+    return _derived(np.float64(g), np.float64(1.0), E, err, lo, hi, solver=diag,
+                    scalar=True, M1=Z / (g * gz), U_esc=U)
+
+
+def _dense_inputs(gamma, solid_fraction, e):
+    """(gamma or the Coefficients' gamma, phi0, e): a DenseCoefficients gives
+    its solid fraction, a Coefficients its e, unless they are given."""
+    from .coefficients import Coefficients
+    if isinstance(gamma, Coefficients):
+        if e is not None:
+            raise TypeError("terminal: e comes from the Coefficients object; do not give it too")
+        e = gamma.e
+        if solid_fraction is None:
+            solid_fraction = getattr(gamma, "solid_fraction", None)
+    return solid_fraction, e
+
+
+def _terminal_dense(g, d, phi, e, g0_form, cells, scalar) -> Terminal:
+    """terminal() at phi0 > 0 somewhere: solver runs per distinct (gamma, e,
+    phi0), the table where phi0 = 0; g, d, phi, e broadcast float arrays."""
+    tab = terminal_table()
+    flat = [a.ravel() for a in (g, d, phi, e)]
+    n = flat[0].size
+    E1, err, lo, hi, M1, U = (np.full(n, np.nan) for _ in range(6))
+    ok = _gamma_ok(flat[0], tab, stacklevel=4)
+    done, diags = {}, []
+    for i in np.flatnonzero(ok):
+        gi, di, pi, ei = (float(a[i]) for a in flat)
+        if pi == 0.0:
+            E1[i], err[i] = (float(v[0]) for v in tab.evaluate(np.array([gi])))
+            lo[i], hi[i], M1[i], U[i] = E1[i] - err[i], E1[i] + err[i], 1.0 / gi, 2.0 / (gi - 1.0)
+            continue
+        if di == 0.0:            # inf without runs (the classical wave)
+            E1[i] = err[i] = lo[i] = hi[i] = M1[i] = U[i] = 1.0
+            continue
+        key = (gi, ei, pi)
+        if key not in done:
+            done[key] = solve_dense_terminal(gi, ei, pi, g0_form, cells)
+            diags.append(done[key].solver)
+        t = done[key]
+        E1[i], err[i], lo[i], hi[i] = t.E_inf, t.E_inf_err, t.E_lower, t.E_upper
+        M1[i], U[i] = t.M_inf, t.solver["escape_speed"]
+    shape = g.shape
+    solver = diags[0] if scalar and diags else {"points": diags}
+    return _derived(g, d, *(a.reshape(shape) for a in (E1, err, lo, hi)), solver=solver,
+                    scalar=scalar, M1=M1.reshape(shape), U_esc=U.reshape(shape))
 
 
 # ---------------------------------------------------------------- the table
@@ -371,7 +475,48 @@ def _gamma_delta(gamma, delta):
     return gamma, 1.0 if delta is None else delta
 
 
-def terminal(gamma, delta=None) -> Terminal:
+def _gamma_ok(flat, tab, stacklevel):
+    """Where gamma lies in the table's range; a RuntimeWarning for the rest
+    (NaN in gives NaN out quietly)."""
+    ok = (flat >= tab.lo) & (flat <= tab.hi)
+    if not np.all(ok | np.isnan(flat)):
+        bad = flat[~ok & ~np.isnan(flat)]
+        inside = bad[(bad > 1.0) & (bad <= GAMMA_HI)]
+        if inside.size:
+            warnings.warn(f"terminal: gamma = {inside.min():.6g} is below the table "
+                          f"({tab.lo:g}): runs to tau = 1e40 leave E_inf undetermined "
+                          f"there; NaN returned", RuntimeWarning, stacklevel=stacklevel)
+        if inside.size < bad.size:
+            warnings.warn("terminal: gamma outside (1, 5/3]; NaN returned",
+                          RuntimeWarning, stacklevel=stacklevel)
+    return ok
+
+
+def _dense_arguments(solid_fraction, e, g0_form, cells):
+    """None for the dilute gas (solid_fraction None or all 0), else the
+    validated (phi0, e) arrays; ``cells`` only with phi0 > 0."""
+    from .dense import G0_FORMS, SOLID_FRACTION_MAX
+    if not isinstance(g0_form, str) or g0_form not in G0_FORMS:
+        raise ValueError(f"g0_form must be one of {sorted(G0_FORMS)}, got {g0_form!r}")
+    if solid_fraction is None:
+        phi = None
+    else:
+        phi = as_real_array(solid_fraction, "solid_fraction")
+        check_range(phi, "solid_fraction", 0.0, SOLID_FRACTION_MAX, hi_open=True)
+    if phi is None or not np.any(phi > 0):
+        if cells is not None:
+            raise TypeError("terminal: cells is for the dense gas (solid_fraction > 0) only")
+        return None
+    if e is None:
+        raise TypeError("terminal: the dense gas (solid_fraction > 0) needs e, the normal "
+                        "restitution in (0, 1] (its pressure depends on it)")
+    ea = as_real_array(e, "e")
+    check_range(ea, "e", 0.0, 1.0, lo_open=True)
+    return phi, ea
+
+
+def terminal(gamma, delta=None, *, solid_fraction=None, e=None,
+             g0_form="carnahan-starling", cells=None) -> Terminal:
     """Terminal energy, momentum and escaping mass of the model (8).
 
     ``terminal(gamma, delta=1.0)`` or ``terminal(c)`` with ``c`` a
@@ -397,27 +542,59 @@ def terminal(gamma, delta=None) -> Terminal:
     delta : float or array_like, default 1
         Dissipation parameter, >= 0 (0 gives inf: the classical wave's energy
         grows without end).
+    solid_fraction : float or array_like, optional, keyword-only
+        None or 0 (default): the dilute gas of (8), the table above, bit for
+        bit.  phi0 in (0, :data:`expwave.SOLID_FRACTION_MAX`) = (0, 0.64):
+        the dense (Enskog) gas of ``simulate(..., solid_fraction=phi0)`` at
+        the same initial density and temperature, in the units of (7) with
+        the dilute a_0.  Its values come from fresh solver runs,
+        :func:`solve_dense_terminal`, one set per distinct (gamma, e, phi0)
+        (delta scales out as for (8)): about 1.5 s of CPU per point at
+        gamma = 5/3 with the default ``cells``, with a stated error of about
+        3e-5 relative (docs/terminal.md, "Dense gas").  M_inf =
+        Z(phi0)/(gamma delta g_0(phi0)) (exact), k_E and k_M with the dense
+        escape speed; ``solver`` holds the runs' diagnostics.  Above phi0 of
+        about 0.44 the dense solver stops with FloatingPointError
+        (docs/solver.md, "The dense gas").
+    e : float or array_like, optional, keyword-only
+        Normal restitution in (0, 1]: required with solid_fraction > 0 (the
+        dense pressure depends on it, (gamma, delta) do not carry it); taken
+        from ``gamma`` when that is a Coefficients.  Unused for the dilute gas.
+    g0_form : {"carnahan-starling", "torquato"}, keyword-only
+        The contact value g_0 of the dense gas (:func:`expwave.g0`).
+    cells : three ints, each twice the previous, keyword-only
+        Resolutions of the dense runs (default :data:`DENSE_CELLS`); only
+        with solid_fraction > 0.
+
+    A :class:`~expwave.DenseCoefficients` gives its solid fraction and e
+    (``terminal(coefficients(0.9, solid_fraction=0.2))`` is the dense gas).
 
     Returns
     -------
     Terminal
         Arrays (floats for scalar input) E_inf, E_inf_err, M_inf, h_m, k_E,
-        k_M, E_lower, E_upper (= E_inf -+ E_inf_err).
+        k_M, E_lower, E_upper (= E_inf -+ E_inf_err), of the broadcast shape
+        of (gamma, delta) (and of solid_fraction, e for the dense gas).
 
     Raises
     ------
     TypeError
-        gamma or delta not real numbers (str, complex, None, object arrays).
+        gamma, delta, solid_fraction or e not real numbers (str, complex,
+        None, object arrays); e missing for the dense gas; cells without it.
     ValueError
-        delta negative, NaN or infinite, or shapes that do not broadcast.
+        delta negative, NaN or infinite; solid_fraction outside [0, 0.64) or
+        NaN; e outside (0, 1]; shapes that do not broadcast.
         (NaN gamma gives NaN quietly, as in the ufuncs.)
 
-    Cost: about that of a NumPy ufunc on the same number of points.
+    Cost: about that of a NumPy ufunc on the same number of points for the
+    dilute gas; solver runs for the dense gas.
     """
+    solid_fraction, e = _dense_inputs(gamma, solid_fraction, e)
     gamma, delta = _gamma_delta(gamma, delta)
     g = as_real_array(gamma, "gamma")
     d = as_real_array(delta, "delta")
     check_range(d, "delta", 0.0, np.inf, hi_open=True)
+    dense = _dense_arguments(solid_fraction, e, g0_form, cells)
     scalar = g.ndim == 0 and d.ndim == 0
     try:
         g, d = np.broadcast_arrays(g, d)
@@ -426,21 +603,19 @@ def terminal(gamma, delta=None) -> Terminal:
                          f"and {np.shape(d)}") from None
     g = np.array(g, dtype=float)
     d = np.array(d, dtype=float)
+    if dense is not None:
+        phi, e = dense
+        try:
+            g, d, phi, e = (np.array(a, dtype=float) for a in np.broadcast_arrays(g, d, phi, e))
+        except ValueError:
+            raise ValueError(f"gamma, delta, solid_fraction and e do not broadcast: shapes "
+                             f"{g.shape}, {d.shape}, {phi.shape} and {e.shape}") from None
+        return _terminal_dense(g, d, phi, e, g0_form, cells, scalar and phi.ndim == 0)
     tab = terminal_table()
     flat = g.ravel()
     E1 = np.full(flat.shape, np.nan)
     err = np.full(flat.shape, np.nan)
-    ok = (flat >= tab.lo) & (flat <= tab.hi)
-    if not np.all(ok | np.isnan(flat)):         # NaN in gives NaN out quietly
-        bad = flat[~ok & ~np.isnan(flat)]
-        inside = bad[(bad > 1.0) & (bad <= GAMMA_HI)]
-        if inside.size:
-            warnings.warn(f"terminal: gamma = {inside.min():.6g} is below the table "
-                          f"({tab.lo:g}): runs to tau = 1e40 leave E_inf undetermined "
-                          f"there; NaN returned", RuntimeWarning, stacklevel=2)
-        if inside.size < bad.size:
-            warnings.warn("terminal: gamma outside (1, 5/3]; NaN returned",
-                          RuntimeWarning, stacklevel=2)
+    ok = _gamma_ok(flat, tab, stacklevel=3)
     if np.any(ok):
         E1[ok], err[ok] = tab.evaluate(flat[ok])
     E1 = E1.reshape(g.shape)

@@ -253,3 +253,104 @@ def test_history_bad_input():
     with pytest.warns(RuntimeWarning, match="gamma"):
         h = expwave.terminal_history(1.0, 1.8)
     assert math.isnan(h.kinetic)
+
+
+# ---------------------------------------------------------------- dense gas
+#: Cheap resolutions for the dense checks (the default is DENSE_CELLS, twice these).
+DENSE_TEST_CELLS = (50, 100, 200)
+E_DENSE = 0.9
+
+
+def _dense(phi, delta=1.0, cells=DENSE_TEST_CELLS, **kw):
+    return expwave.terminal(expwave.coefficients(E_DENSE).gamma, delta, solid_fraction=phi,
+                            e=E_DENSE, cells=cells, **kw)
+
+
+@pytest.mark.parametrize("phi", [0.1, 0.3])
+def test_dense_stated_error_bounds_a_finer_run(phi):
+    """The stated error of the dense estimate covers its difference from the
+    estimate at twice every resolution, which is itself more accurate."""
+    coarse = _dense(phi)
+    fine = _dense(phi, cells=tuple(2 * n for n in DENSE_TEST_CELLS))
+    assert abs(coarse.E_inf - fine.E_inf) <= coarse.E_inf_err
+    assert fine.E_inf_err < coarse.E_inf_err < 1e-3 * coarse.E_inf
+    assert coarse.E_lower <= coarse.E_inf <= coarse.E_upper
+    # the momentum is exact, Z/(gamma delta g_0), and the runs reproduce it
+    g = expwave.coefficients(E_DENSE).gamma
+    Z, g0 = float(expwave.dense_eos(phi, 1.0, E_DENSE, g).P), float(expwave.g0(phi))
+    assert coarse.M_inf == pytest.approx(Z / (g * g0), rel=1e-14)
+    assert coarse.solver["M_solver"] == pytest.approx(coarse.M_inf, rel=1e-9)
+    assert coarse.h_m == pytest.approx(coarse.M_inf ** 2 / (2 * coarse.E_inf), rel=1e-15)
+    assert coarse.k_E == pytest.approx(
+        coarse.E_inf / expwave.dense_escape_speed(phi, E_DENSE, g) ** 2, rel=1e-15)
+
+
+def test_dense_limit_phi_to_zero_is_the_table():
+    g = expwave.coefficients(E_DENSE).gamma
+    small = _dense(1e-7)
+    dilute = expwave.terminal(g)
+    assert abs(small.E_inf - dilute.E_inf) <= small.E_inf_err + dilute.E_inf_err
+    assert small.M_inf == pytest.approx(dilute.M_inf, rel=1e-6)
+    # and at 0.05 the density's effect is far outside both errors
+    assert _dense(0.05).E_inf - dilute.E_inf > 100 * (small.E_inf_err + dilute.E_inf_err)
+
+
+def test_dense_delta_scales_out():
+    """E_inf ~ 1/delta: terminal scales one set of runs, and a run at another
+    delta (outputs at the same tau' = 1 + delta g_0 t) has the same
+    kinetic energy times delta."""
+    g, phi = expwave.coefficients(E_DENSE).gamma, 0.2
+    d = np.array([0.25, 1.0, 4.0])
+    r = _dense(phi, d)
+    assert r.E_inf.shape == (3,) and len(r.solver["points"]) == 1     # one set of runs
+    np.testing.assert_allclose(r.E_inf * d, r.E_inf[1], rtol=1e-15)
+    np.testing.assert_allclose(r.E_inf_err * d, r.E_inf_err[1], rtol=1e-15)
+    np.testing.assert_allclose(r.M_inf * d, r.M_inf[1], rtol=1e-15)
+    g0 = float(expwave.g0(phi))
+    taup = np.array([10.0, 1e3, 1e6])
+    runs = [expwave.simulate(g, dd, (taup - 1) / (dd * g0), cells=40, solid_fraction=phi,
+                             e=E_DENSE) for dd in (1.0, 0.25)]
+    np.testing.assert_allclose(runs[1].kinetic * 0.25, runs[0].kinetic, rtol=1e-9)
+    inf = _dense(phi, 0.0)
+    assert inf.E_inf == math.inf and inf.M_inf == math.inf and inf.E_inf_err == 0.0
+
+
+def test_dense_zero_is_the_dilute_function_and_coefficients():
+    g = np.array([1.2, 4.0 / 3.0])
+    ref = expwave.terminal(g, 0.7)
+    for kw in (dict(solid_fraction=0.0), dict(solid_fraction=None), dict(solid_fraction=0, e=0.5)):
+        r = expwave.terminal(g, 0.7, **kw)
+        assert type(r) is type(ref)
+        for k in ("E_inf", "E_inf_err", "M_inf", "h_m", "k_E", "k_M", "E_lower", "E_upper"):
+            np.testing.assert_array_equal(getattr(r, k), getattr(ref, k))
+    # a DenseCoefficients gives its solid fraction and e
+    c = expwave.coefficients(E_DENSE, solid_fraction=0.1)
+    a = expwave.terminal(c, cells=DENSE_TEST_CELLS)
+    b = _dense(0.1, c.delta)
+    assert a.E_inf == b.E_inf and a.E_inf_err == b.E_inf_err
+
+
+@pytest.mark.parametrize("kw, exc, match", [
+    (dict(solid_fraction=-0.1, e=0.9), ValueError, r"solid_fraction.*\[0, 0\.64\)"),
+    (dict(solid_fraction=0.64, e=0.9), ValueError, r"solid_fraction.*\[0, 0\.64\)"),
+    (dict(solid_fraction=np.nan, e=0.9), ValueError, "solid_fraction"),
+    (dict(solid_fraction="0.1", e=0.9), TypeError, "solid_fraction"),
+    (dict(solid_fraction=0.1), TypeError, "needs e"),
+    (dict(solid_fraction=0.1, e=1.5), ValueError, r"e must .*\(0, 1\]"),
+    (dict(solid_fraction=0.1, e=0.9, g0_form="x"), ValueError, "g0_form"),
+    (dict(cells=(50, 100, 200)), TypeError, "cells"),
+    (dict(solid_fraction=0.1, e=0.9, cells=(50, 60, 70)), ValueError, "cells"),
+    (dict(solid_fraction=np.ones(2) * 0.1, e=np.ones(3) * 0.9), ValueError, "broadcast"),
+])
+def test_dense_bad_input(kw, exc, match):
+    with pytest.raises(exc, match=match):
+        expwave.terminal(1.5, 1.0, **kw)
+
+
+def test_dense_out_of_range_gamma_is_nan_with_a_warning():
+    with pytest.warns(RuntimeWarning, match="outside"):
+        r = expwave.terminal(np.array([0.9, 1.8]), solid_fraction=0.1, e=0.9)
+    assert np.all(np.isnan(r.E_inf)) and np.all(np.isnan(r.M_inf))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert math.isnan(expwave.terminal(np.nan, solid_fraction=0.1, e=0.9).E_inf)
