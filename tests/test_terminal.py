@@ -354,3 +354,20 @@ def test_dense_out_of_range_gamma_is_nan_with_a_warning():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert math.isnan(expwave.terminal(np.nan, solid_fraction=0.1, e=0.9).E_inf)
+
+
+@pytest.mark.verify
+@pytest.mark.parametrize("beta", [-1.0, 0.5])
+@pytest.mark.parametrize("phi", [0.1, 0.3])
+def test_dense_default_resolution_against_a_finer_run(beta, phi):
+    """At the default resolutions (DENSE_CELLS) the stated error covers the
+    difference from twice every resolution, smooth and rough (gamma = 1.31,
+    runs to tau' = 1e26)."""
+    c = expwave.coefficients(E_DENSE, beta)
+    est = expwave.terminal(c, solid_fraction=phi)
+    fine = expwave.terminal(c, solid_fraction=phi, cells=tuple(2 * n for n in T.DENSE_CELLS))
+    print(f"beta {beta:g} phi {phi:g}: E_inf {est.E_inf:.9g} +- {est.E_inf_err:.2g}, "
+          f"finer {fine.E_inf:.9g} +- {fine.E_inf_err:.2g}, "
+          f"|dev|/err {abs(est.E_inf - fine.E_inf) / est.E_inf_err:.2f}")
+    assert abs(est.E_inf - fine.E_inf) <= est.E_inf_err
+    assert est.E_inf_err < 1e-4 * est.E_inf

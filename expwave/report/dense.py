@@ -2,24 +2,18 @@
 
 The paper's section 5 claims that the dilute values of the escaping energy,
 momentum and mass "serve as upper bounds" for denser gases.
-:func:`dense_terminal` runs the dense model (``simulate(c, t,
-solid_fraction=phi0)``, docs/solver.md, "The dense gas") to
-tau' = 1 + delta g_0(phi0) t = :data:`TAU_END` with outputs a decade apart,
-and extrapolates the last decade as the solver's terminal mode does
-(:func:`expwave.solver.terminal_remainder`). The kinetic energy falls like
-tau'^-(gamma - 1) and the momentum's increments like tau'^-1, so the rates
-per decade are (gamma - 1) ln 10 and ln 10. h_m = M_inf^2/(2 E_inf), in
-monolayers (units of h). The units are those of (7) with the dilute a_0,
-at the same initial density and temperature. phi0 = 0 is the dilute solver
-on the dense gas's mesh grading (:data:`expwave.solver.DENSE_GRADING`), so
-the column compares like with like.
+:func:`dense_terminal` asks :func:`expwave.terminal` for E_inf, M_inf and
+h_m at ``solid_fraction=phi0`` (the dense model, ``simulate(c, t,
+solid_fraction=phi0)``, docs/solver.md, "The dense gas"; three resolutions
+extrapolated in N and in tau' = 1 + delta g_0(phi0) t with a stated error,
+docs/terminal.md, "Dense gas"), and phi0 = 0 from the dilute table. h_m =
+M_inf^2/(2 E_inf), in monolayers (units of h). The units are those of (7)
+with the dilute a_0, at the same initial density and temperature.
 
-Errors: each quantity at N cells, with the difference from the run at N/2
-(the solver converges at order 1.7-1.8 here, so the difference bounds the
-error of the N run), plus the remainder still to come after the last output
-for E_inf and M_inf; the error of h_m follows to first order.
-:func:`upper_bound_figure` draws the three against phi0 for each closure,
-with the dilute values as horizontal lines. ``python -m
+Errors: E_err is the stated error of :func:`expwave.terminal`; M_inf is
+exact (Z(phi0)/(gamma delta g_0(phi0))), so M_err is 0 and h_m_err =
+h_m E_err/E_inf. :func:`upper_bound_figure` draws the three against phi0
+for each closure, with the dilute values as horizontal lines. ``python -m
 expwave.report.dense`` prints the table (``benchmarks/dense_table.py``
 times it).
 """
@@ -33,47 +27,34 @@ from typing import Optional, Sequence
 import numpy as np
 
 from ..coefficients import coefficients
-from ..dense import g0
 from ..errors import DensityWarning
-from ..solver import DENSE_GRADING, simulate, terminal_remainder
+from ..tables import DENSE_CELLS, terminal
 from . import style
 
 __all__ = ["dense_terminal", "dense_table", "format_table", "upper_bound_figure",
-           "PHIS", "CLOSURES", "TAU_END"]
+           "PHIS", "CLOSURES", "CELLS"]
 
 #: The solid fractions and closures (e, beta) of the table.
 PHIS = (0.0, 0.05, 0.1, 0.2, 0.3, 0.4)
 CLOSURES = ((0.9, -1.0), (0.9, 0.5))
-#: tau' = 1 + delta g_0(phi0) t of the last output (one decade after the first).
-TAU_END = 1e8
-CELLS = 200
-
-
-def _run(c, phi: float, cells: int):
-    dd = c.delta * (float(g0(phi)) if phi > 0 else 1.0)
-    t = (np.array([TAU_END / 10, TAU_END]) - 1.0) / dd
-    kw = dict(solid_fraction=phi) if phi > 0 else dict(grading=DENSE_GRADING)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", DensityWarning)
-        s = simulate(c, t, cells=cells, progress=False, **kw)
-    g = c.gamma
-    rE = terminal_remainder(s.kinetic[1] - s.kinetic[0], (g - 1.0) * math.log(10.0))
-    rM = terminal_remainder(s.momentum[1] - s.momentum[0], math.log(10.0))
-    return s.kinetic[1] + rE, s.momentum[1] + rM, abs(rE), abs(rM)
+#: Coarsest of the three resolutions (N, 2N, 4N) of the dense runs.
+CELLS = DENSE_CELLS[0]
 
 
 def dense_terminal(e: float = 0.9, beta: float = -1.0, solid_fraction: float = 0.0,
                    cells: int = CELLS, kappa: float = 0.4) -> dict:
     """E_inf, M_inf and h_m of the dense model at phi0 = solid_fraction, with
-    their errors (module docstring): dict with E_inf, E_err, M_inf, M_err,
-    h_m, h_m_err (units of (7), h_m in monolayers)."""
+    their errors (module docstring), from :func:`expwave.terminal` with runs
+    at ``cells``, 2 ``cells`` and 4 ``cells``: dict with phi, e, beta, E_inf,
+    E_err, M_inf, M_err, h_m, h_m_err (units of (7), h_m in monolayers)."""
     c = coefficients(e, beta, kappa)
-    E, M, rE, rM = _run(c, solid_fraction, cells)
-    E2, M2, _, _ = _run(c, solid_fraction, cells // 2)
-    E_err, M_err = abs(E - E2) + rE, abs(M - M2) + rM
-    h = M * M / (2.0 * E)
+    kw = dict(e=e, cells=(cells, 2 * cells, 4 * cells)) if solid_fraction > 0 else {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DensityWarning)
+        t = terminal(c.gamma, c.delta, solid_fraction=solid_fraction, **kw)
+    E, E_err, M, h = t.E_inf, t.E_inf_err, t.M_inf, t.h_m
     return dict(phi=solid_fraction, e=e, beta=beta, E_inf=E, E_err=E_err, M_inf=M,
-                M_err=M_err, h_m=h, h_m_err=h * (2.0 * M_err / M + E_err / E))
+                M_err=0.0, h_m=h, h_m_err=h * E_err / E)
 
 
 def dense_table(phis: Sequence[float] = PHIS, closures=CLOSURES, cells: int = CELLS) -> list:
