@@ -9,6 +9,9 @@ delta = 1 is tabulated over gamma in [GAMMA_LO, 5/3] from solver runs far
 into the terminal regime, extrapolated in resolution and in tau
 (``docs/terminal.md``); :func:`terminal` evaluates the table, and
 :func:`solve_terminal` recomputes one value from fresh solver runs.
+``terminal(..., solid_fraction=phi0, e=e)`` gives the dense gas's values,
+from runs by :func:`solve_dense_terminal` (the same extrapolations in the
+dense gas's time tau' = 1 + delta g_0(phi0) t; docs/terminal.md, "Dense gas").
 
 The extrapolation in tau
 ------------------------
@@ -115,6 +118,13 @@ class Terminal:
 
     For delta = 0 E_inf, M_inf, h_m, k_E, k_M are inf (the classical wave
     gains energy without end).
+
+    For the dense gas (``terminal(..., solid_fraction=phi0, e=e)``) the same
+    attributes: M_inf = Z(phi0)/(gamma delta g_0(phi0)) (exact), U_esc the
+    dense escape speed (:func:`expwave.dense_escape_speed`), E_lower and
+    E_upper the runs' bracket widened by the resolution error; ``solver``
+    the diagnostics of the runs (a scalar point) or ``{"points": [...]}``,
+    one dict per distinct (gamma, e, phi0).
     """
 
     gamma: object
