@@ -77,6 +77,10 @@ TERMINAL_CELLS_COARSEST = (200, 400, 800)
 #: Resolutions of the dense gas's runs (:func:`solve_dense_terminal`): at
 #: gamma = 5/3 about 1.5 s of CPU per point, relative error about 3e-5.
 DENSE_CELLS = (100, 200, 400)
+#: Outputs of the dense runs: the last DENSE_OUTPUTS, DENSE_PER_DECADE per
+#: decade of tau', up to tau_max_for(gamma).
+DENSE_OUTPUTS = 6
+DENSE_PER_DECADE = 1
 #: Outputs per decade of tau.
 PER_DECADE = 4
 #: Smallest gamma of the table: below it the runs to TAU_MAX leave E_1
@@ -350,15 +354,15 @@ def solve_dense_terminal(gamma: float, e: float, solid_fraction: float,
                          g0_form: str = "carnahan-starling",
                          cells: Optional[Sequence[int]] = None,
                          tau_max: Optional[float] = None,
-                         per_decade: int = PER_DECADE) -> Terminal:
+                         per_decade: int = DENSE_PER_DECADE) -> Terminal:
     """E_1 = delta E_inf of the dense gas at phi0 = solid_fraction (delta = 1),
     from fresh solver runs, with its error (docs/terminal.md, "Dense gas").
 
     The method of :func:`solve_terminal` in the dense gas's time
     tau' = 1 + g_0(phi0) t: three runs ``simulate(gamma, 1, t,
     solid_fraction=phi0, e=e)`` at ``cells`` (default :data:`DENSE_CELLS`)
-    with outputs :func:`tau_grid` in tau' up to ``tau_max`` (default
-    :func:`tau_max_for`), Richardson in N and :func:`extrapolate_terminal`
+    with :data:`DENSE_OUTPUTS` outputs ``per_decade`` per decade of tau' up
+    to ``tau_max`` (default :func:`tau_max_for`), Richardson in N and :func:`extrapolate_terminal`
     in tau' of L = KE and U = KE + IE + E_tot tau'^-2. The gas ahead of the
     head cools as T = tau'^-2 and the head moves at c_0 T^(1/2), so the
     energy still to be swept in is E_tot tau'^-2 with E_tot =
@@ -371,7 +375,10 @@ def solve_dense_terminal(gamma: float, e: float, solid_fraction: float,
     from .solver import simulate
     g, ee, phi = float(gamma), float(e), float(solid_fraction)
     cells = _check_cells(DENSE_CELLS if cells is None else cells)
-    tau = tau_grid(tau_max_for(g) if tau_max is None else float(tau_max), per_decade)
+    top = tau_max_for(g) if tau_max is None else float(tau_max)
+    # only the outputs the extrapolation reads: each output clips a step, and
+    # the 136 of tau_grid left a resolution error that did not fall with N
+    tau = top * 10.0 ** (-np.arange(DENSE_OUTPUTS - 1, -1, -1) / per_decade)
     gz, Z, c0, U = _dense_constants(g, ee, phi, g0_form)
     runs = [simulate(g, 1.0, (tau - 1.0) / gz, cells=n, solid_fraction=phi, e=ee,
                      g0_form=g0_form, progress=False) for n in cells]
