@@ -75,7 +75,7 @@ TERMINAL_CELLS_COARSE = (400, 800, 1600)
 COARSEST_BELOW = 1.02
 TERMINAL_CELLS_COARSEST = (200, 400, 800)
 #: Resolutions of the dense gas's runs (:func:`solve_dense_terminal`): at
-#: gamma = 5/3 about 1.5 s of CPU per point, relative error about 3e-5.
+#: gamma = 5/3 about 1.7 s of CPU per point, relative error 2e-5 to 5e-5.
 DENSE_CELLS = (100, 200, 400)
 #: Outputs of the dense runs: the last DENSE_OUTPUTS, DENSE_PER_DECADE per
 #: decade of tau', up to tau_max_for(gamma).
@@ -566,9 +566,10 @@ def terminal(gamma, delta=None, *, solid_fraction=None, e=None,
         the same initial density and temperature, in the units of (7) with
         the dilute a_0.  Its values come from fresh solver runs,
         :func:`solve_dense_terminal`, one set per distinct (gamma, e, phi0)
-        (delta scales out as for (8)): about 1.5 s of CPU per point at
-        gamma = 5/3 with the default ``cells``, with a stated error of about
-        3e-5 relative (docs/terminal.md, "Dense gas").  M_inf =
+        (delta scales out as for (8)): with the default ``cells`` about
+        1.7 s of CPU per point at gamma = 5/3 and 5.5 s at gamma = 1.31,
+        with a stated error of 2e-5 to 5e-5 relative (docs/terminal.md,
+        "Dense gas").  M_inf =
         Z(phi0)/(gamma delta g_0(phi0)) (exact), k_E and k_M with the dense
         escape speed; ``solver`` holds the runs' diagnostics.  Above phi0 of
         about 0.44 the dense solver stops with FloatingPointError

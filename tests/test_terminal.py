@@ -362,7 +362,7 @@ def test_dense_out_of_range_gamma_is_nan_with_a_warning():
 def test_dense_default_resolution_against_a_finer_run(beta, phi):
     """At the default resolutions (DENSE_CELLS) the stated error covers the
     difference from twice every resolution, smooth and rough (gamma = 1.31,
-    runs to tau' = 1e26)."""
+    runs to tau' = 1e25)."""
     c = expwave.coefficients(E_DENSE, beta)
     est = expwave.terminal(c, solid_fraction=phi)
     fine = expwave.terminal(c, solid_fraction=phi, cells=tuple(2 * n for n in T.DENSE_CELLS))
