@@ -243,6 +243,18 @@ ew_status ew_rotation_advance(const ew_rotation *rot, double rho, double dt,
                               double *T_tr, double *T_rot, double *loss,
                               double *s_out);
 
+/* The same step at second order in dt, for the solver's source step:
+   the collision variable s of the step from the midpoint rule on the
+   clock (docs/closure.md 11.5), then the exact solution in s, so that no
+   temperature becomes negative and theta_0 cools by Haff's law exactly.
+   Where the relaxation is stiff over the step (R G rho dt sqrt(T_tr) >
+   1/4 at the middle of the step), where T_tr = 0, for smooth spheres and for bad arguments it is
+   ew_rotation_advance (same arguments, same statuses).  Local error of
+   s: O((R s)^2 s |b|/T_tr) with b the relaxation mode's share of T_tr. */
+ew_status ew_rotation_step(const ew_rotation *rot, double rho, double dt,
+                           double *T_tr, double *T_rot, double *loss,
+                           double *s_out);
+
 /* ------------------------------------------------------------------------ */
 /* Transport: Navier-Stokes coefficients of the dilute gas (docs/transport.md) */
 /* ------------------------------------------------------------------------ */

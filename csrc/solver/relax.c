@@ -15,8 +15,11 @@
  * hyperbolic part is the gas of exponent 5/3 (EW_SV_GAMMA_TR), and the
  * rotational energy e_rot = (3/2) T_rot per unit mass is carried by the
  * particle.  Collisions exchange and dissipate at fixed volume, the
- * system (X1) of closure/rotation.c, integrated exactly per cell by
- * ew_rotation_advance (no temperature becomes negative for any step).
+ * system (X1) of closure/rotation.c, integrated per cell by
+ * ew_rotation_step: exact in the collision variable s, whose value over
+ * the step comes from the midpoint rule on the clock at second order in
+ * dt (ew_rotation_advance's accurate root where the relaxation is stiff
+ * over the step); no temperature becomes negative for any step.
  * Its fixed point is T_rot = theta_0 T_tr, where the gas cools at the
  * closure's delta: the undisturbed gas (11) is the same as that of (8).
  *
@@ -175,31 +178,35 @@ ew_sv_relax_undisturbed_cells(ew_sv_state *s, const ew_sv_params *p)
 /* The source step                                                          */
 /* ------------------------------------------------------------------------ */
 
-/* Exchange and dissipation over tau on cells [0, n) (e, er, P, C); the
-   decrease of sum e_rot dh into *Lrot; returns that of sum e_tr dh.
-   EW_EMAXITER/EW_ETOL of ew_rotation_advance leave its best estimate,
-   which keeps both temperatures >= 0 (not seen in the tests). */
+/* Exchange and dissipation over tau on cells [0, n) (e, er, P, C) by
+   ew_rotation_step; the decrease of sum e_rot dh into *Lrot; returns that
+   of sum e_tr dh.  Both are formed as the differences of the energies
+   the cells hold, so that the budget closes to round-off whatever the
+   step's accuracy.  EW_EMAXITER/EW_ETOL of the accurate path leave its
+   best estimate, which keeps both temperatures >= 0 (not seen in the
+   tests). */
 static double
 exchange_impl(ew_sv_state *s, const ew_sv_params *p, double tau,
               double *Lrot)
 {
     const double g = EW_SV_GAMMA_TR, ig = 1.0 / EW_SV_GAMMA_TR;
-    double Ltot = 0.0, Lr = 0.0;
+    double Lt = 0.0, Lr = 0.0;
     size_t i;
 
     for (i = 0; i < s->n; i++) {
         const double rho = s->rho[i], dh = s->dh[i];
-        double Tt = ig * s->P[i] * s->V[i], Tr = s->er[i] / 1.5, loss = 0.0;
-        (void)ew_rotation_advance(&p->rot, rho, tau, &Tt, &Tr, &loss, NULL);
-        Ltot += 1.5 * loss * dh;
-        Lr += (s->er[i] - 1.5 * Tr) * dh;
+        double Tt = ig * s->P[i] * s->V[i], Tr = s->er[i] / 1.5;
+        const double et = s->e[i], er = s->er[i];
+        (void)ew_rotation_step(&p->rot, rho, tau, &Tt, &Tr, NULL, NULL);
         s->e[i] = 1.5 * Tt;
         s->er[i] = 1.5 * Tr;
+        Lt += (et - s->e[i]) * dh;
+        Lr += (er - s->er[i]) * dh;
         s->P[i] = g * rho * Tt;
         s->C[i] = sqrt(rho * s->P[i]);
     }
     *Lrot = Lr;
-    return Ltot - Lr;
+    return Lt;
 }
 
 double

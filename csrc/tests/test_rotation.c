@@ -166,6 +166,94 @@ test_domain(ew_test_state *t)
     EW_CHECK(t, ew_rotation_evolve(&r, NAN, &a, &b, &l) == EW_EDOM, "evolve s");
 }
 
+/* err of ew_rotation_step against ew_rotation_advance (1e-13) from
+   (T0, R0) over dt: the larger error of T_tr and T_rot relative to
+   T_tr + T_rot (a temperature that starts from 0 has a relative error
+   one order lower: that of s) */
+static double
+step_error_impl(const ew_rotation *r, double rho, double dt, double T0,
+                double R0)
+{
+    double a = T0, b = R0, c = T0, d = R0, l, s;
+    ew_rotation_step(r, rho, dt, &a, &b, &l, &s);
+    ew_rotation_advance(r, rho, dt, &c, &d, &l, &s);
+    return fmax(fabs(a - c), fabs(b - d)) / (c + d);
+}
+
+/* The one-step scheme: Haff's law at theta_0 to round-off; off it, second
+   order (the local error falls by 2^3 per halving of dt, in both the Pade
+   and the libm range of z s); never negative, the loss its budget; the
+   accurate path itself where stiff, at T_tr = 0 and for bad input. */
+static void
+test_step(ew_test_state *t)
+{
+    const double relaxes[] = {1e-3, 1.0, 10.0};
+    size_t i, j, k;
+    for (i = 0; i < NCASES; i++) {
+        for (j = 0; j < 3; j++) {
+            ew_rotation r;
+            const double T0 = 0.6, rho = 1.3;
+            double a, b, c, d, l, l2, s, s2, dt, e[4];
+            ew_rotation_init(cases[i][0], cases[i][1], cases[i][2], relaxes[j], &r);
+            /* the step with G rho dt sqrt(T0) max(R, z) = 0.2 */
+            if (!(r.R > 0.0 && r.z > 0.0))
+                continue;
+            dt = 0.2 / (fmax(r.R, r.z) * EW_ROTATION_G * rho * sqrt(T0));
+            a = T0;
+            b = r.theta * T0;
+            EW_CHECK(t, ew_rotation_step(&r, rho, dt, &a, &b, &l, &s) == EW_SUCCESS,
+                     "step %zu", i);
+            EW_CHECK_REL(t, a, T0 / pow(1.0 + 0.5 * EW_ROTATION_G * r.z * sqrt(T0)
+                                        * rho * dt, 2.0), 1e-13, "step Haff");
+            EW_CHECK_REL(t, b, r.theta * a, 1e-13, "step ratio stays");
+            for (k = 0; k < 4; k++)
+                e[k] = step_error_impl(&r, rho, dt / (double)(1 << k), T0, 0.0);
+            for (k = 0; k < 3; k++)
+                EW_CHECK(t, e[k] / e[k + 1] > 6.0 && e[k] / e[k + 1] < 10.0,
+                         "second order %zu relax %g: %g %g", i, relaxes[j], e[k],
+                         e[k + 1]);
+            EW_CHECK(t, e[0] < 2e-3, "step error %zu relax %g: %g", i, relaxes[j], e[0]);
+            a = T0; b = 0.0;
+            ew_rotation_step(&r, rho, dt, &a, &b, &l, &s);
+            EW_CHECK(t, a > 0.0 && b > 0.0 && fabs(T0 - a - b - l) <= 1e-15 * T0,
+                     "step budget %zu: %g", i, T0 - a - b - l);
+            /* z s >> 1 (the libm forms): within the same error */
+            if (r.z > r.R) {
+                const double dl = 0.2 / (r.R * EW_ROTATION_G * rho * sqrt(T0));
+                e[0] = step_error_impl(&r, rho, dl, T0, 0.0);
+                EW_CHECK(t, e[0] < 2e-3, "long step %zu relax %g: %g", i,
+                         relaxes[j], e[0]);
+            } else {
+                /* stiff: the accurate path, bit for bit */
+                a = c = T0; b = d = 0.0;
+                ew_rotation_step(&r, rho, 4.0 * dt, &a, &b, &l, &s);
+                ew_rotation_advance(&r, rho, 4.0 * dt, &c, &d, &l2, &s2);
+                EW_CHECK(t, a == c && b == d && l == l2 && s == s2, "stiff %zu", i);
+            }
+            a = c = 0.0; b = d = 1.0;
+            ew_rotation_step(&r, rho, dt, &a, &b, &l, &s);
+            ew_rotation_advance(&r, rho, dt, &c, &d, &l2, &s2);
+            EW_CHECK(t, a == c && b == d && l == l2 && s == s2, "T_tr = 0 %zu", i);
+        }
+    }
+    {
+        ew_rotation r;
+        double a = 1.0, b = -1.0, l, s;
+        ew_rotation_init(0.9, 0.5, 0.4, 1.0, &r);
+        EW_CHECK(t, ew_rotation_step(&r, 1.0, 1e-3, &a, &b, &l, &s) == EW_EDOM
+                 && a == 1.0 && b == -1.0, "step T_rot < 0 unchanged");
+        b = 1.0;
+        EW_CHECK(t, ew_rotation_step(&r, NAN, 1e-3, &a, &b, &l, &s) == EW_EDOM,
+                 "step rho NaN");
+        EW_CHECK(t, ew_rotation_step(&r, 1.0, -1e-3, &a, &b, &l, &s) == EW_EDOM,
+                 "step dt < 0");
+        EW_CHECK(t, ew_rotation_step(NULL, 1.0, 1e-3, &a, &b, &l, &s) == EW_EINVAL,
+                 "step NULL");
+        EW_CHECK(t, ew_rotation_step(&r, 1.0, 1e-3, &a, &b, NULL, NULL) == EW_SUCCESS
+                 && a < 1.0, "step without loss, s");
+    }
+}
+
 int
 main(void)
 {
@@ -176,5 +264,6 @@ main(void)
     test_advance(&t);
     test_extremes(&t);
     test_domain(&t);
+    test_step(&t);
     return ew_test_summary(&t);
 }

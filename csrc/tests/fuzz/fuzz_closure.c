@@ -56,6 +56,20 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         ew_status rs = ew_rotation_init(e, beta, kappa, relax, &r);
         FZ_ASSERT(status_ok(rs), "rotation_init status %d", (int)rs);
         if (rs == EW_SUCCESS) {
+            /* the solver's one-step scheme, at dt and at a short step
+               (where it does not fall back to the accurate path) */
+            int k;
+            for (k = 0; k < 2; k++) {
+                double a = T_tr, b = T_rot, l = 0.0;
+                rs = ew_rotation_step(&r, rho, k ? 1e-6 * dt : dt, &a, &b, &l, &s);
+                FZ_ASSERT(status_ok(rs), "rotation_step status %d", (int)rs);
+                if (rs == EW_SUCCESS)
+                    FZ_ASSERT(a >= 0.0 && b >= 0.0 && l >= -1e-14 * E0
+                              && l <= E0 * (1.0 + 1e-14)
+                              && fabs(E0 - a - b - l) <= 1e-13 * E0,
+                              "rotation_step to T = (%a, %a), loss %a from %a", a, b,
+                              l, E0);
+            }
             rs = ew_rotation_advance(&r, rho, dt, &T_tr, &T_rot, &loss, &s);
             FZ_ASSERT(status_ok(rs), "rotation_advance status %d", (int)rs);
             if (rs == EW_SUCCESS)
