@@ -527,14 +527,6 @@ ew_rotation_advance(const ew_rotation *r, double rho, double dt, double *T_tr,
 /* Below this z s/2 the logarithm and the exponential are Pade forms. */
 #define ROT_STEP_UPADE 0.25
 
-/* log1p(v)/v: its (1,1) Pade form (6 + v)/(6 + 4 v) below UPADE (relative
-   error v^3/36), else libm's */
-static double
-log1p_ratio_impl(double v)
-{
-    return (v <= ROT_STEP_UPADE) ? (6.0 + v) / (6.0 + 4.0 * v) : log1p(v) / v;
-}
-
 /* The step in s is exact (evolve_impl's formula); only the clock is
    approximated.  In the variable v = H(s') = (2/z) expm1(z s'/2) the
    clock is tau = int_0^H(s) w^(-1/2) dv, w = a + b exp(-R s'), with a
@@ -544,7 +536,12 @@ log1p_ratio_impl(double v)
    so that s = H^-1(tau sqrt(w_m)) and exp(-z s) = 1/(1 + z tau
    sqrt(w_m)/2)^2 in closed form.  The error of tau is O(x^3) relative to
    H(s) (the midpoint rule, plus the O(x^2) error of the predictor times
-   dw/dv), at any z s; exact at theta_0 (b = 0: Haff's law).  h = R s_m. */
+   dw/dv), at any z s; exact at theta_0 (b = 0: Haff's law).  h = R s_m.
+   Where z s/2 = u <= ROT_STEP_UPADE, R s = R x log1p(u)/u takes the
+   (1,1) Pade form (6 + u)/(6 + 4 u) of log1p(u)/u (relative error
+   u^3/36) and exp(-R s) its (2,2) Pade form (error (R s)^5/720), both
+   over one division with exp(-z s); 0 < exp(-R s) < 1 either way, so
+   that every entry of the step stays >= 0. */
 static void
 step_impl(const ew_rotation *r, double tau, double h, double *T_tr,
           double *T_rot, double *loss, double *s_out)
@@ -555,25 +552,26 @@ step_impl(const ew_rotation *r, double tau, double h, double *T_tr,
     const double om_h = h * (1.0 - 0.5 * h);
     const double w = (b < 0.0) ? t0 - b * om_h : a + b * (1.0 - om_h);
     const double x = tau * sqrt(w), u = 0.5 * r->z * x, q = 1.0 + u;
-    const double ez = 1.0 / (q * q);          /* exp(-z s), s = H^-1(x) */
-    /* R s = R x log1p(u)/u; exp(-R s) by its (2,2) Pade form where z s
-       is small (error (R s)^5/720), 0 < E < 1, so that every entry of the
-       step stays >= 0 */
-    const double p = r->R * x * log1p_ratio_impl(u);
-    double om, E;
+    double ez, eom, eE;        /* exp(-z s) times 1, 1 - E, E = exp(-R s) */
 
     if (u <= ROT_STEP_UPADE) {
-        const double d = 1.0 / (12.0 + p * (6.0 + p));
-        om = 12.0 * p * d;
-        E = (12.0 - p * (6.0 - p)) * d;
+        /* p = R s = n/m; E = (12 - 6 p + p^2)/(12 + 6 p + p^2) */
+        const double n = r->R * x * (6.0 + u), m = 6.0 + 4.0 * u;
+        const double m2 = 12.0 * m * m, nm = 6.0 * n * m, n2 = n * n;
+        const double inv = 1.0 / (q * q * (m2 + nm + n2));
+        ez = (m2 + nm + n2) * inv;
+        eom = 2.0 * nm * inv;
+        eE = (m2 - nm + n2) * inv;
     } else {
-        om = -expm1(-p);
-        E = 1.0 - om;
+        const double om = -expm1(-r->R * log1p(u) / (0.5 * r->z));
+        ez = 1.0 / (q * q);
+        eom = ez * om;
+        eE = ez * (1.0 - om);
     }
-    *T_tr = ez * ((r->pi_r + r->pi_t * E) * t0 + r->k_tr * om * r0);
-    *T_rot = ez * (r->k_rt * om * t0 + (r->pi_t + r->pi_r * E) * r0);
+    *T_tr = (r->pi_r * ez + r->pi_t * eE) * t0 + r->k_tr * eom * r0;
+    *T_rot = r->k_rt * eom * t0 + (r->pi_t * ez + r->pi_r * eE) * r0;
     if (loss != NULL)          /* 1 - exp(-z s) = u (2 + u)/q^2 */
-        *loss = u * (2.0 + u) * ez * (t0 + r0) + ez * om * (r->d_t * t0 + r->d_r * r0);
+        *loss = u * (2.0 + u) / (q * q) * (t0 + r0) + eom * (r->d_t * t0 + r->d_r * r0);
     if (s_out != NULL)
         *s_out = (u > 0.0) ? log1p(u) / (0.5 * r->z) : x;
 }
@@ -582,14 +580,17 @@ ew_status
 ew_rotation_step(const ew_rotation *r, double rho, double dt, double *T_tr,
                  double *T_rot, double *loss, double *s_out)
 {
-    double tau, x0, h;
+    double tau, x0, v, h;
 
     if (r == NULL || T_tr == NULL || T_rot == NULL)
         return EW_EINVAL;
     tau = EW_ROTATION_G * rho * dt;
     x0 = tau * sqrt(*T_tr);
-    /* h = R s_m, s_m = H^-1(x_0/2) = (x_0/2) log1p(z x_0/4)/(z x_0/4) */
-    h = r->R * 0.5 * x0 * log1p_ratio_impl(0.25 * r->z * x0);
+    /* h = R s_m, s_m = H^-1(x_0/2) = (x_0/2) log1p(v)/v, v = z x_0/4;
+       log1p(v)/v to O(v^3) where v is small (a predictor) */
+    v = 0.25 * r->z * x0;
+    h = r->R * 0.5 * x0
+        * ((v <= 0.5 * ROT_STEP_UPADE) ? 1.0 - v * (0.5 - v * (1.0 / 3.0)) : log1p(v) / v);
     /* the one-step scheme where it is valid; else, and for every bad or
        degenerate argument, the accurate path (its checks included) */
     if (!(h <= 0.5 * ROT_STEP_YMAX && rho >= 0.0 && dt >= 0.0 && *T_tr > 0.0

@@ -195,7 +195,7 @@ exchange_impl(ew_sv_state *s, const ew_sv_params *p, double tau,
 
     for (i = 0; i < s->n; i++) {
         const double rho = s->rho[i], dh = s->dh[i];
-        double Tt = ig * s->P[i] * s->V[i], Tr = s->er[i] / 1.5;
+        double Tt = ig * s->P[i] * s->V[i], Tr = (2.0 / 3.0) * s->er[i];
         const double et = s->e[i], er = s->er[i];
         (void)ew_rotation_step(&p->rot, rho, tau, &Tt, &Tr, NULL, NULL);
         s->e[i] = 1.5 * Tt;
