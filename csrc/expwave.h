@@ -245,12 +245,13 @@ ew_status ew_rotation_advance(const ew_rotation *rot, double rho, double dt,
 
 /* The same step at second order in dt, for the solver's source step:
    the collision variable s of the step from the midpoint rule on the
-   clock (docs/closure.md 11.5), then the exact solution in s, so that no
-   temperature becomes negative and theta_0 cools by Haff's law exactly.
-   Where the relaxation is stiff over the step (R G rho dt sqrt(T_tr) >
-   1/4 at the middle of the step), where T_tr = 0, for smooth spheres and for bad arguments it is
+   clock (X4) (docs/closure.md 11.7), then the exact solution in s, so
+   that no temperature becomes negative and theta_0 cools by Haff's law
+   exactly.  Where the relaxation is stiff over the step (R s > 1/8 at
+   the predicted middle of the step, about R G rho dt sqrt(T_tr) > 1/4),
+   where T_tr = 0, for smooth spheres and for bad arguments it is
    ew_rotation_advance (same arguments, same statuses).  Local error of
-   s: O((R s)^2 s |b|/T_tr) with b the relaxation mode's share of T_tr. */
+   T_tr and T_rot: O(dt^3) relative to T_tr + T_rot.  No allocation. */
 ew_status ew_rotation_step(const ew_rotation *rot, double rho, double dt,
                            double *T_tr, double *T_rot, double *loss,
                            double *s_out);

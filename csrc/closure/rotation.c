@@ -522,7 +522,7 @@ ew_rotation_advance(const ew_rotation *r, double rho, double dt, double *T_tr,
 /* ------------------------------------------------------------------------ */
 
 /* The range of the one-step scheme: R s_m <= ROT_STEP_YMAX/2 at the
-   predicted middle s_m of the step (docs/closure.md 11.5). */
+   predicted middle s_m of the step (docs/closure.md 11.7). */
 #define ROT_STEP_YMAX 0.25
 /* Below this z s/2 the logarithm and the exponential are Pade forms. */
 #define ROT_STEP_UPADE 0.25
