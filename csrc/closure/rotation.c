@@ -526,6 +526,8 @@ ew_rotation_advance(const ew_rotation *r, double rho, double dt, double *T_tr,
 #define ROT_STEP_YMAX 0.25
 /* Below this z s/2 the logarithm and the exponential are Pade forms. */
 #define ROT_STEP_UPADE 0.25
+/* ... and where w_m/T_tr(0) - 1 <= this (T_tr far below T_rot). */
+#define ROT_STEP_WGROW 0.25
 
 /* The step in s is exact (evolve_impl's formula); only the clock is
    approximated.  In the variable v = H(s') = (2/z) expm1(z s'/2) the
@@ -542,7 +544,7 @@ ew_rotation_advance(const ew_rotation *r, double rho, double dt, double *T_tr,
    u^3/36) and exp(-R s) its (2,2) Pade form (error (R s)^5/720), both
    over one division with exp(-z s); 0 < exp(-R s) < 1 either way, so
    that every entry of the step stays >= 0. */
-static void
+static int
 step_impl(const ew_rotation *r, double tau, double h, double *T_tr,
           double *T_rot, double *loss, double *s_out)
 {
@@ -551,9 +553,15 @@ step_impl(const ew_rotation *r, double tau, double h, double *T_tr,
     /* 1 - exp(-h) to O(h^3), >= 0 for h <= 2 */
     const double om_h = h * (1.0 - 0.5 * h);
     const double w = (b < 0.0) ? t0 - b * om_h : a + b * (1.0 - om_h);
-    const double x = tau * sqrt(w), u = 0.5 * r->z * x, q = 1.0 + u;
-    double ez, eom, eE;        /* exp(-z s) times 1, 1 - E, E = exp(-R s) */
+    double x, u, q, ez, eom, eE;  /* exp(-z s) times 1, 1 - E, E = exp(-R s) */
 
+    /* T_tr rising from far below T_rot (b < 0): w grows by more than
+       ROT_STEP_WGROW over the half step, beyond the midpoint rule */
+    if (!(-b * om_h <= ROT_STEP_WGROW * t0))
+        return 0;
+    x = tau * sqrt(w);
+    u = 0.5 * r->z * x;
+    q = 1.0 + u;
     if (u <= ROT_STEP_UPADE) {
         /* p = R s = n/m; E = (12 - 6 p + p^2)/(12 + 6 p + p^2) */
         const double n = r->R * x * (6.0 + u), m = 6.0 + 4.0 * u;
@@ -574,6 +582,7 @@ step_impl(const ew_rotation *r, double tau, double h, double *T_tr,
         *loss = u * (2.0 + u) / (q * q) * (t0 + r0) + eom * (r->d_t * t0 + r->d_r * r0);
     if (s_out != NULL)
         *s_out = (u > 0.0) ? log1p(u) / (0.5 * r->z) : x;
+    return 1;
 }
 
 ew_status
@@ -595,8 +604,8 @@ ew_rotation_step(const ew_rotation *r, double rho, double dt, double *T_tr,
        degenerate argument, the accurate path (its checks included) */
     if (!(h <= 0.5 * ROT_STEP_YMAX && rho >= 0.0 && dt >= 0.0 && *T_tr > 0.0
           && temps_ok_impl(*T_tr, *T_rot) && !r->smooth && r->z >= 0.0
-          && tau < INFINITY))
+          && tau < INFINITY)
+        || !step_impl(r, tau, h, T_tr, T_rot, loss, s_out))
         return ew_rotation_advance(r, rho, dt, T_tr, T_rot, loss, s_out);
-    step_impl(r, tau, h, T_tr, T_rot, loss, s_out);
     return EW_SUCCESS;
 }

@@ -230,6 +230,24 @@ test_step(ew_test_state *t)
                 ew_rotation_advance(&r, rho, 4.0 * dt, &c, &d, &l2, &s2);
                 EW_CHECK(t, a == c && b == d && l == l2 && s == s2, "stiff %zu", i);
             }
+            /* T_tr far below T_rot: where w of (X4) would grow by more
+               than 1/4 over the half step (at (0.9, 0.5) relax >= 1) the
+               accurate path; else the scheme, within its error */
+            a = c = 1e-6 * T0; b = d = T0;
+            ew_rotation_step(&r, rho, dt, &a, &b, &l, &s);
+            ew_rotation_advance(&r, rho, dt, &c, &d, &l2, &s2);
+            EW_CHECK(t, fmax(fabs(a - c), fabs(b - d)) <= 2e-3 * (c + d) && a > 0.0,
+                     "T_tr << T_rot %zu relax %g: %g %g", i, relaxes[j], a - c, b - d);
+            if (i == 0 && relaxes[j] >= 1.0)
+                EW_CHECK(t, a == c && b == d && l == l2 && s == s2,
+                         "T_tr << T_rot declined, relax %g", relaxes[j]);
+            /* T_tr below T_rot within the range: second order too */
+            for (k = 0; k < 4; k++)
+                e[k] = step_error_impl(&r, rho, dt / (double)(2 << k), 0.5 * T0, T0);
+            for (k = 0; k < 3; k++)
+                EW_CHECK(t, e[k] / e[k + 1] > 6.0 && e[k] / e[k + 1] < 10.0,
+                         "second order from T_rot > T_tr %zu relax %g: %g %g", i,
+                         relaxes[j], e[k], e[k + 1]);
             a = c = 0.0; b = d = 1.0;
             ew_rotation_step(&r, rho, dt, &a, &b, &l, &s);
             ew_rotation_advance(&r, rho, dt, &c, &d, &l2, &s2);
