@@ -46,7 +46,12 @@
  * The vacuum edge.  At h -> 0 the density, and so phi, vanishes, and the
  * front moves at the escape speed U_esc(phi0) of the whole isentrope (D7)
  * from the closure's quadrature; cell 0 is given the profile of the dense
- * gas's own centred rarefaction (the table below).  Before the fan covers
+ * gas's own centred rarefaction (the table below), and the Hancock half
+ * step of its face takes that fan's own slopes d ln P/d ln h and
+ * d ln(u + U)/d ln h, not the dilute 2 gamma/(gamma + 1) times the local
+ * exponent (which above phi0 of about 0.45 drove the face faster than the
+ * front, opened a vacuum at face 1 and squeezed cell 0 past close
+ * packing).  Before the fan covers
  * cell 0, face 0 moves with the escape speed of the cell's own isentrope
  * (ew_sv_eos_escape).
  */
@@ -616,6 +621,27 @@ sqrtf_impl(const ew_sv_params *p, double s)
     return sqrt(exp(bb * (G - G0)) * K);
 }
 
+/* The fan's slopes at its point of density rho, where u + U = uU and
+   c = sqrt(T K): with A = d ln C/d ln rho on the isentrope (C = rho c = h/t
+   along the fan), A = 1 + ((gamma-1) Z + d ln K/d ln rho)/2 (D4, D5),
+   d ln P/d ln h = Gamma/A and d ln(u + U)/d ln h = c/((u + U) A), since
+   d(u + U) = c d ln rho along the fan.  In the dilute gas these are
+   2 gamma/(gamma + 1) and (gamma - 1)/(gamma + 1), those of (13).
+   d ln K/d ln rho by central differences (step 1e-5 in ln rho). */
+static void
+fan_slopes_impl(const ew_sv_params *p, double rho, double uU, double c,
+                double *ku, double *kP)
+{
+    const double h = 1e-5;
+    double Z, K, G, Zp, Kp, Gp, Zm, Km, Gm, A;
+    factors_impl(p, rho, &Z, &K, &G);
+    factors_impl(p, rho * exp(h), &Zp, &Kp, &Gp);
+    factors_impl(p, rho * exp(-h), &Zm, &Km, &Gm);
+    A = 1.0 + 0.5 * (p->gm1 * Z + (log(Kp) - log(Km)) / (2.0 * h));
+    *kP = p->gamma * K / Z / A;
+    *ku = c / (uU * A);
+}
+
 static void
 ew_sv_eos_fan(const ew_sv_params *p, ew_sv_fan *fan)
 {
@@ -628,6 +654,8 @@ ew_sv_eos_fan(const ew_sv_params *p, ew_sv_fan *fan)
     fan->Rr[0] = 1.0 / (1.0 - beta);
     fan->Ru[0] = 1.0 + kd;
     fan->Re[0] = 1.0 + 2.0 * kd;
+    fan->ku[0] = kd;
+    fan->kP[0] = beta * p->gamma;
     for (j = 1; j <= EW_SV_FAN; j++) {
         /* Step 1. int over the interval of xi drho, xi d(u rho), xi d(e rho)
            (all with xi and u shifted by U: the shifts cancel in the ratios
@@ -668,13 +696,16 @@ ew_sv_eos_fan(const ew_sv_params *p, ew_sv_fan *fan)
             fan->Rr[j] = q.rho / fan->w[j];
             fan->Ru[j] = q.u / mu;
             fan->Re[j] = q.e / me;
+            fan_slopes_impl(p, q.rho, q.u, q.xi - q.u, &fan->ku[j],
+                            &fan->kP[j]);
         }
     }
 }
 
 void
 ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double e,
-               double f, double *rb, double *ub, double *Pb, double *Gb)
+               double f, double *rb, double *ub, double *Pb, double *Gb,
+               double *ku, double *kP)
 {
     /* Step 1. the fan point of the cell's mean density (w increasing) */
     const ew_sv_fan *fan = p->fan;
@@ -698,6 +729,8 @@ ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double e,
     Rr = fan->Rr[lo] + t * (fan->Rr[lo + 1] - fan->Rr[lo]);
     Ru = fan->Ru[lo] + t * (fan->Ru[lo + 1] - fan->Ru[lo]);
     Re = fan->Re[lo] + t * (fan->Re[lo + 1] - fan->Re[lo]);
+    *ku = fan->ku[lo] + t * (fan->ku[lo + 1] - fan->ku[lo]);
+    *kP = fan->kP[lo] + t * (fan->kP[lo + 1] - fan->kP[lo]);
     /* Step 2. the face state from the cell's means; a cell faster than the
        front (possible in the start of the densest runs) gets the front's
        velocity and at most the fan's largest density at its face: the

@@ -141,15 +141,13 @@ static inline void
 vacuum_edge_dense_impl(ew_sv_state *restrict s, const ew_sv_params *p,
                        double hdt)
 {
-    const double g = p->gamma, U = p->U;
-    const double beta = 2.0 / (g + 1.0), k = p->gm1 / (g + 1.0);
-    const double b = s->hf[1];
-    double r, u, P, G, uh, Ph, x, xp, xm;
+    const double U = p->U, b = s->hf[1];
+    double r, u, P, G, ku, kP, uh, Ph, x, xp, xm;
 
     ew_sv_eos_edge(p, s->V[0], s->u[0], s->e[0], s->Pf[0] / s->P[0], &r, &u,
-                   &P, &G);
-    uh = k * (u + U) / b;
-    Ph = beta * G * P / b;
+                   &P, &G, &ku, &kP);
+    uh = ku * (u + U) / b;
+    Ph = kP * P / b;
     x = hdt * r * uh;
     xp = max_impl(x, 0.0);
     xm = max_impl(-x, 0.0);

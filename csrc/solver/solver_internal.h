@@ -90,11 +90,14 @@ typedef struct {
    tail, for the vacuum-edge profile of cell 0 (solver/eos.c): at fan
    points j = 0..EW_SV_FAN, the mean density w = m/(xi + U) of the fan's
    gas between the vacuum and the point, and the ratios of the point's
-   density, u + U and e to their means there (j = 0: the dilute limits). */
+   density, u + U and e to their means there, and the exponents
+   d ln(u + U)/d ln h and d ln P/d ln h of the fan at the point (j = 0:
+   the dilute limits). */
 #define EW_SV_FAN 128
 typedef struct {
     double w[EW_SV_FAN + 1];
     double Rr[EW_SV_FAN + 1], Ru[EW_SV_FAN + 1], Re[EW_SV_FAN + 1];
+    double ku[EW_SV_FAN + 1], kP[EW_SV_FAN + 1];
 } ew_sv_fan;
 
 /* Constants of one run, shared by the parts. */
@@ -301,10 +304,12 @@ double ew_sv_eos_entropy(const ew_sv_params *p, double e, double V);
 double ew_sv_eos_entropy_e(const ew_sv_params *p, double S, double V);
 /* The vacuum-edge face state of cell 0 (reconstruct.c) from its mean
    volume V, velocity u, internal energy e and the ratio f = Pf/P of its
-   flux pressure: the face density, velocity and pressure and the local
-   isentropic exponent there. */
+   flux pressure: the face density, velocity and pressure, the local
+   isentropic exponent there and the fan's slopes at the face,
+   d ln(u + U)/d ln h and d ln P/d ln h. */
 void ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double e,
-                    double f, double *rb, double *ub, double *Pb, double *Gb);
+                    double f, double *rb, double *ub, double *Pb, double *Gb,
+                    double *ku, double *kP);
 /* The escape speed int_0^rho (c/rho') drho' along the isentrope through
    (rho, P) (D7 for any state; 8-point Gauss-Legendre in s). */
 double ew_sv_eos_escape(const ew_sv_params *p, double rho, double P);
