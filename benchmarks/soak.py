@@ -602,14 +602,10 @@ _CHECKS = dict(gravity=_check_gravity, dense=_check_dense, transport=_check_tran
 
 #: Findings of this soak that are not fixed yet: a failure matching one is
 #: listed as known (with the rule) instead of counting as a failure.
-KNOWN_NEW = [
-    ("dense_solver", lambda p, f: (p["phi"] > 0.43 and f.startswith(
-        ("FloatingPointError: simulate: non-physical state",
-         "FloatingPointError: simulate: non-finite face state"))),
-     "the dense solver stops next to the vacuum (cell 0 or 1, a non-physical state "
-     "or a non-finite face state) for phi0 above about 0.44 (half space and layers; "
-     "e = 0.9, delta = 0: 0.45 runs, 0.46 fails at 25-200 cells; docs/solver.md, "
-     "the dense gas)"),
+KNOWN_NEW: list = [
+    # (the dense solver's stop next to the vacuum above phi0 of about 0.44,
+    # the only entry so far, is fixed: the Hancock half step of cell 0's
+    # face takes the dense fan's own slopes; docs/solver.md, the dense gas)
 ]
 
 

@@ -128,6 +128,18 @@ def test_new_paths_have_no_failures(new_records):
     assert failures == []
 
 
+def test_the_dense_solver_above_phi0_044(new_records):
+    """The dense solver's draws above phi0 = 0.44 stopped next to the vacuum
+    (54 of 1000, listed as a known finding) until the Hancock half step of
+    cell 0's face took the dense fan's own slopes (docs/solver.md, the dense
+    gas): the short soak's dense draws there run and check their budgets."""
+    dense = [r for r in new_records["dense_solver"] if r["phi"] > 0.44]
+    assert dense
+    for r in dense:
+        assert r["failure"] is None and r["known"] is None, r
+        assert math.isfinite(r["energy"])
+
+
 def test_the_dense_runs_near_random_close_packing():
     """Runs 28 and 78 of the dense family (Torquato's g_0 within 5e-8 of
     phi = 0.64) raised RuntimeError from the escape speed's quadrature until

@@ -18,12 +18,12 @@ def _run(phi, cells, t=1.0, delta=0.0, **kw):
     return expwave.simulate(GAMMA, delta, [t], cells=cells, solid_fraction=phi, e=E, **kw)
 
 
-def _l1_u(sol, t=1.0):
+def _l1_u(sol, t=1.0, form="carnahan-starling"):
     """L1 distance in the mass of u from the exact rarefaction at the cell
     centres' positions, and the front's distance from -U_esc t."""
     X = sol.X[0]
-    ex = expwave.dense_rarefaction(X / t, sol.params["solid_fraction"], E, GAMMA)
-    U = expwave.dense_escape_speed(sol.params["solid_fraction"], E, GAMMA)
+    ex = expwave.dense_rarefaction(X / t, sol.params["solid_fraction"], E, GAMMA, form)
+    U = expwave.dense_escape_speed(sol.params["solid_fraction"], E, GAMMA, form)
     return float(np.sum(np.abs(sol.u[0] - ex.u) * sol.dh[0])), float(sol.front[0] + U * t)
 
 
@@ -73,7 +73,7 @@ def test_info_from_the_closure():
     assert s.P[0][-1] == pytest.approx(s.info["pressure0"], rel=1e-12)
 
 
-@pytest.mark.parametrize("phi", [0.1, 0.4])
+@pytest.mark.parametrize("phi", [0.1, 0.4, 0.6])
 def test_budgets_close_with_the_sink(phi):
     """delta > 0: energy is conserved to round-off apart from the reported
     corrections, and the momentum equals its exact value
@@ -160,6 +160,39 @@ def test_observed_order_four_resolutions(phi):
     errs = [_l1_u(_run(phi, n))[0] for n in (100, 200, 400, 800)]
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all(orders > 1.65), orders
+
+
+@pytest.mark.parametrize("phi,form,order_min", [
+    (0.5, "carnahan-starling", 1.65), (0.6, "carnahan-starling", 1.65),
+    (0.6, "torquato", 1.5)])
+def test_exact_rarefaction_near_close_packing(phi, form, order_min):
+    """Above phi0 = 0.44, where the start once stopped (docs/solver.md, the
+    dense gas): u converges to the exact centred rarefaction at the order of
+    the dilute-looking runs (measured 1.69-1.74 with Carnahan-Starling's
+    g_0, 1.62-1.63 with Torquato's, whose kink at phi = 0.49 lies in the
+    fan), and the front's start-up offset falls like N^-2."""
+    errs, fronts = [], []
+    for n in (100, 200, 400):
+        err, front = _l1_u(_run(phi, n, g0_form=form), form=form)
+        errs.append(err)
+        fronts.append(abs(front))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(orders > order_min), (phi, form, errs)
+    assert errs[-1] < 3e-3
+    assert fronts[2] < 0.3 * fronts[1] < 0.09 * fronts[0] and fronts[0] < 1e-4
+
+
+@pytest.mark.parametrize("cells", [25, 50, 100, 200])
+def test_the_start_at_phi0_046(cells):
+    """The runs of the finding: phi0 = 0.46, e = 0.9, delta = 0, t = 1 stopped
+    in cell 0 or 1 at every resolution. They run through, below close
+    packing, with the energy conserved apart from the reported fix, and the
+    face of cell 0 never moves faster than the front."""
+    s = _run(0.46, cells, t=1.0)
+    assert np.max(s.rho[0]) * 0.46 < expwave.SOLID_FRACTION_MAX
+    assert abs(s.residual[0] - s.vacuum_fix[0] - s.entropy_fix[0]) < 1e-13
+    U = expwave.dense_escape_speed(0.46, E, GAMMA)
+    assert np.all(s.u[0] >= -U) and abs(s.front[0] + U) < 1e-5
 
 
 @pytest.mark.parametrize("beta", [-1.0, 0.5])
@@ -299,7 +332,7 @@ def test_shock_tube_bad_input():
 # ---- dense finite layers ------------------------------------------------------
 
 @pytest.mark.parametrize("bottom", ["wall", "vacuum"])
-@pytest.mark.parametrize("phi,delta", [(0.05, 0.0), (0.4, 0.0), (0.4, 0.5)])
+@pytest.mark.parametrize("phi,delta", [(0.05, 0.0), (0.4, 0.0), (0.4, 0.5), (0.6, 0.5)])
 def test_dense_layer_budgets(phi, delta, bottom):
     """A layer of mass 2: the energy budget closes to round-off (before and
     after the head reaches the bottom), the undisturbed internal energy is
