@@ -195,6 +195,16 @@ def test_the_start_at_phi0_046(cells):
     assert np.all(s.u[0] >= -U) and abs(s.front[0] + U) < 1e-5
 
 
+@pytest.mark.parametrize("phi", [0.63999, 0.64 - 1e-12])
+def test_the_start_next_to_close_packing(phi):
+    """Carnahan-Starling's gas within 1e-5 and 1e-12 of close packing: the
+    fan's slopes at its head are one-sided there (the central difference
+    would step past 0.64), and the run goes through, below close packing."""
+    s = _run(phi, 50, t=1.0)
+    assert np.all(np.isfinite(s.u[0])) and np.max(s.rho[0]) * phi < expwave.SOLID_FRACTION_MAX
+    assert abs(s.residual[0] - s.vacuum_fix[0] - s.entropy_fix[0]) < 1e-11
+
+
 @pytest.mark.parametrize("beta", [-1.0, 0.5])
 def test_densest_long_run_and_the_upper_bound(beta):
     """The smooth and rough gas at phi0 = 0.4 run through to tau' = 1e8 (the

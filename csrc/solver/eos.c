@@ -627,17 +627,26 @@ sqrtf_impl(const ew_sv_params *p, double s)
    d ln P/d ln h = Gamma/A and d ln(u + U)/d ln h = c/((u + U) A), since
    d(u + U) = c d ln rho along the fan.  In the dilute gas these are
    2 gamma/(gamma + 1) and (gamma - 1)/(gamma + 1), those of (13).
-   d ln K/d ln rho by central differences (step 1e-5 in ln rho). */
+   d ln K/d ln rho by central differences (step 1e-5 in ln rho), one-sided
+   (second order, backward) where the forward point would pass close
+   packing. */
 static void
 fan_slopes_impl(const ew_sv_params *p, double rho, double uU, double c,
                 double *ku, double *kP)
 {
     const double h = 1e-5;
-    double Z, K, G, Zp, Kp, Gp, Zm, Km, Gm, A;
+    double Z, K, G, Za, Ka, Ga, Zb, Kb, Gb, dK, A;
     factors_impl(p, rho, &Z, &K, &G);
-    factors_impl(p, rho * exp(h), &Zp, &Kp, &Gp);
-    factors_impl(p, rho * exp(-h), &Zm, &Km, &Gm);
-    A = 1.0 + 0.5 * (p->gm1 * Z + (log(Kp) - log(Km)) / (2.0 * h));
+    if (p->phi0 * rho * exp(h) < EW_SOLID_FRACTION_MAX) {
+        factors_impl(p, rho * exp(h), &Za, &Ka, &Ga);
+        factors_impl(p, rho * exp(-h), &Zb, &Kb, &Gb);
+        dK = (log(Ka) - log(Kb)) / (2.0 * h);
+    } else {
+        factors_impl(p, rho * exp(-h), &Za, &Ka, &Ga);
+        factors_impl(p, rho * exp(-2.0 * h), &Zb, &Kb, &Gb);
+        dK = (3.0 * log(K) - 4.0 * log(Ka) + log(Kb)) / (2.0 * h);
+    }
+    A = 1.0 + 0.5 * (p->gm1 * Z + dK);
     *kP = p->gamma * K / Z / A;
     *ku = c / (uU * A);
 }
