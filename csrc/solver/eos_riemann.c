@@ -395,15 +395,12 @@ ew_dense_riemann_sample(const ew_dense_tube *tube,
 static double *
 tube_arrays_impl(ew_sv_state *s, size_t n)
 {
-    double **list[] = {
-        &s->hf, &s->h, &s->dh, &s->idh, &s->gL, &s->gR, &s->wL, &s->wR,
-        &s->bL, &s->bR, &s->V, &s->u, &s->e, &s->Vn, &s->un, &s->en,
-        &s->rho, &s->P, &s->C, &s->Pf, &s->fix,
-        &s->rL, &s->uL, &s->PL, &s->cL, &s->rR, &s->uR, &s->PR, &s->cR,
-        &s->us, &s->ps, &s->pu, &s->work};
-    const size_t m = sizeof list / sizeof list[0], len = n + 4;
+    double **list[EW_SOLVER_WORKSPACE_ARRAYS];
+    const size_t m = EW_SOLVER_WORKSPACE_ARRAYS, len = n + 4;
     double *block;
     size_t k;
+
+    ew_sv_state_arrays(s, list);        /* the workspace's own list */
     if (len > ((size_t)-1) / sizeof(double) / m)
         return NULL;
     block = calloc(m * len, sizeof(double));

@@ -410,6 +410,10 @@ ew_sv_Pinf_mean(double delta, double t0, double t1)
 }
 
 /* ---- the workspace (workspace.c, driver.c) ------------------------------ */
+/* The addresses of the EW_SOLVER_WORKSPACE_ARRAYS arrays of a state, in the
+   one order in which every block of them is laid out (workspace.c; the
+   test tube of eos_riemann.c uses it too). */
+void ew_sv_state_arrays(ew_sv_state *s, double **a[EW_SOLVER_WORKSPACE_ARRAYS]);
 
 /* The state of the time integration between steps (the "evolve" state of
    GSL's odeiv2): time, exact head, budgets and counters.  The energy

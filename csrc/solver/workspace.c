@@ -242,8 +242,8 @@ ew_solver_validate(const ew_solver_config *c, const double *t, size_t nt)
 /* Storage                                                                  */
 /* ------------------------------------------------------------------------ */
 
-static void
-arrays_impl(ew_sv_state *s, double **a[EW_SOLVER_WORKSPACE_ARRAYS])
+void
+ew_sv_state_arrays(ew_sv_state *s, double **a[EW_SOLVER_WORKSPACE_ARRAYS])
 {
     double **list[] = {
         &s->hf, &s->h, &s->dh, &s->idh, &s->gL, &s->gR, &s->wL, &s->wR,
@@ -291,7 +291,7 @@ reserve_impl(ew_sv_state *s, size_t cap)
 
     if (len > ((size_t)-1) / sizeof(double))
         return EW_ENOMEM;
-    arrays_impl(s, a);
+    ew_sv_state_arrays(s, a);
     for (k = 0; k < EW_SOLVER_WORKSPACE_ARRAYS; k++) {
         double *p = realloc(*a[k], len * sizeof(double));
         if (p == NULL)
@@ -310,7 +310,7 @@ release_impl(ew_sv_state *s)
     double **a[EW_SOLVER_WORKSPACE_ARRAYS];
     size_t k;
 
-    arrays_impl(s, a);
+    ew_sv_state_arrays(s, a);
     for (k = 0; k < EW_SOLVER_WORKSPACE_ARRAYS; k++) {
         free(*a[k]);
         *a[k] = NULL;
