@@ -695,6 +695,11 @@ typedef struct {
    the density diverges in a finite time (solver/gravity.c).  The run stops
    there; later output times carry its state (ew_solver_frame.collapse). */
 #define EW_SOLVER_COLLAPSE_DENSITY 1e6
+/* The dense gas's collapse: a layer in gravity whose largest solid
+   fraction phi0 rho reaches this fraction of EW_SOLID_FRACTION_MAX has
+   packed at the floor (its equation of state ends at close packing), and
+   the run stops as at EW_SOLVER_COLLAPSE_DENSITY (solver/gravity.c). */
+#define EW_SOLVER_PACKED_FRACTION 0.999
 /* For delta > 0 the mesh is designed (graded) for the disturbed region at
    min(tau_last, EW_SOLVER_GRADED_TAU); beyond it the head meets cells of
    the mass of the last designed cell, added as it advances, so that the

@@ -679,6 +679,12 @@ def _check_mesh(o: _Options) -> None:
         raise ValueError(f"transport: {o.transport!r} has no coefficients at e = {e!r}, "
                          f"beta = {beta!r}, kappa = {kappa!r} with gamma = {o.gamma!r} "
                          "(expwave.transport; rough spheres need the closure's gamma)")
+    if field == "gravity" and o.solid_fraction > 0 and o.initial == "hydrostatic":
+        raise ValueError(f"gravity = {o.gravity!r} with layer = {o.layer!r}: the floor "
+                         f"pressure gamma g L of the isothermal dense layer is beyond that "
+                         f"of random close packing at T = 1 (solid_fraction = "
+                         f"{o.solid_fraction!r}); take a smaller gravity or layer, or "
+                         f"initial='uniform'")
     raise ValueError(f"simulate: {field} is out of range")
 
 
@@ -1228,25 +1234,33 @@ def _simulate_options(o: _Options, progress, callback, budget: float = math.inf)
         frames = [_terminal_frame(frames[j], float(tk), o, t_cap)
                   for j, tk in zip(idx, o.t)]
     frames = [_layer_frame(f, o) for f in frames]
-    _collapse_info(frames, info)
+    _collapse_info(frames, info, o.solid_fraction)
     return _solution(o, frames, info)
 
 
-def _collapse_info(frames, info: dict) -> None:
+def _collapse_info(frames, info: dict, phi: float = 0.0) -> None:
     """info["collapse"] and a DensityWarning when a layer in gravity has
     collapsed (the core stops where its largest density exceeds
-    SOLVER_COLLAPSE_DENSITY; later outputs carry that state)."""
+    SOLVER_COLLAPSE_DENSITY, or for the dense gas of solid fraction phi
+    SOLVER_PACKED_FRACTION of close packing; later outputs carry that
+    state)."""
     t_c = max([f.get("collapse", 0.0) for f in frames] + [0.0])
     if not t_c > 0:
         return
     later = sum(1 for f in frames if f["t"] > t_c)
-    info["collapse"] = {"t": t_c, "rho_limit": _core.SOLVER_COLLAPSE_DENSITY,
-                        "outputs_after": later}
+    if phi > 0:
+        limit = _core.SOLVER_PACKED_FRACTION * _core.SOLID_FRACTION_MAX / phi
+        what = (f"reaches {_core.SOLVER_PACKED_FRACTION:g} of random close packing "
+                f"(rho = {limit:.4g}; the dense gas's compaction at the floor, where "
+                f"its equation of state ends)")
+    else:
+        limit = _core.SOLVER_COLLAPSE_DENSITY
+        what = (f"exceeds {limit:.0e} rho_0 (the dilute model's inelastic collapse, a "
+                f"divergence in finite time)")
+    info["collapse"] = {"t": t_c, "rho_limit": limit, "outputs_after": later}
     warnings.warn(f"simulate: the layer collapsed at t = {t_c!r}: its density at the "
-                  f"floor exceeds {_core.SOLVER_COLLAPSE_DENSITY:.0e} rho_0 (the dilute "
-                  f"model's inelastic collapse, a divergence in finite time); the run "
-                  f"stopped there and the {later} later output time(s) carry its state",
-                  DensityWarning, stacklevel=4)
+                  f"floor {what}; the run stopped there and the {later} later output "
+                  f"time(s) carry its state", DensityWarning, stacklevel=4)
 
 
 def _layer_frame(f: dict, o: _Options) -> dict:
@@ -1471,9 +1485,10 @@ def _dense_arguments(solid_fraction, e, from_c, g0_form, o: _Options) -> _Option
     if o.t0 != 0.0:
         raise ValueError("t0 must be 0 for the dense gas (solid_fraction > 0): the "
                          "start from (13) is the dilute gas's")
-    if o.gravity != 0.0:
-        raise ValueError("gravity must be 0 for the dense gas (solid_fraction > 0): its "
-                         "hydrostatic states and floor are the dilute gas's")
+    if o.initial == "isentropic":
+        raise ValueError("initial: 'isentropic' is the dilute gas's layer; the dense gas "
+                         "(solid_fraction > 0) in gravity starts 'uniform' or "
+                         "'hydrostatic' (isothermal, T = 1)")
     grading = DENSE_GRADING if o.grading == GRADING else o.grading
     return replace(o, solid_fraction=phi, restitution=rest, g0_form=g0_form,
                    grading=grading)

@@ -991,8 +991,9 @@ def _simulate_new_cases():
             _kw_case(f, fn, dense, k, "TypeError",
                      solid_fraction=v)
     dense = dict(SIM_NEW, solid_fraction=0.1, e=0.9)
-    _kw_case(f, fn, SIM_NEW, "with-gravity", "ValueError",
-             name="gravity", solid_fraction=0.1, e=0.9, layer=2.0, gravity=0.1)
+    _kw_case(f, fn, SIM_NEW, "with-gravity-isentropic", "ValueError",
+             name="initial", solid_fraction=0.1, e=0.9, layer=2.0, gravity=0.1,
+             initial="isentropic")
     _kw_case(f, fn, SIM_NEW, "layer-with-t0", "ValueError",
              name="t0", solid_fraction=0.1, e=0.9, layer=2.0, t0=0.05)
     # e is then a required argument (as a missing positional argument is)

@@ -124,8 +124,9 @@ def test_bad_combinations():
         expwave.simulate(GAMMA, 0.0, [1.0], solid_fraction=0.1, e=1.5)
     with pytest.raises(TypeError, match="not both"):
         expwave.simulate(c, [1.0], solid_fraction=0.1, e=0.8)
-    with pytest.raises(ValueError, match="gravity must be 0 for the dense gas"):
-        expwave.simulate(c, [1.0], solid_fraction=0.1, layer=5.0, gravity=0.1)
+    with pytest.raises(ValueError, match="initial: 'isentropic'"):
+        expwave.simulate(c, [1.0], solid_fraction=0.1, layer=5.0, gravity=0.1,
+                         initial="isentropic")
     with pytest.raises(ValueError, match="t0"):
         expwave.simulate(c, [1.0], solid_fraction=0.1, t0=0.5)
     with pytest.raises(ValueError, match="g0_form"):
@@ -149,7 +150,9 @@ def test_core_refuses_what_python_refuses():
     assert _core.solver_check(**kw, solid_fraction=-1e-3) == "solid_fraction"
     assert _core.solver_check(**kw, solid_fraction=0.1, restitution=0.0) == "restitution"
     assert _core.solver_check(**kw, solid_fraction=0.1, layer=2.0) is None
-    assert _core.solver_check(**kw, solid_fraction=0.1, layer=2.0, gravity=0.1) == "gravity"
+    assert _core.solver_check(**kw, solid_fraction=0.1, layer=2.0, gravity=0.1) is None
+    assert _core.solver_check(**kw, solid_fraction=0.1, layer=2.0, gravity=0.1,
+                              initial=_core.SOLVER_INITIALS["isentropic"]) == "initial"
     assert _core.solver_check(**kw, solid_fraction=0.1, g0_form=7) == "g0_form"
     assert _core.solver_check(**kw, solid_fraction=0.1) is None
 

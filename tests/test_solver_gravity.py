@@ -170,15 +170,13 @@ def test_collapse_is_flagged_and_stops_the_run():
 
 def test_close_packing_shows_in_rho_max_and_layers_are_dilute():
     """A collapsing dilute layer passes random close packing long before it
-    stops: rho_max times a solid fraction of 0.3 reaches 0.64 by t = 2.  The
-    dense gas, which would model it, is not yet available with gravity: a
-    solid fraction with gravity is refused, naming gravity."""
+    stops: rho_max times a solid fraction of 0.3 reaches 0.64 by t = 2.  (The
+    dense gas in gravity stops at close packing instead:
+    tests/test_solver_dense_gravity.py.)"""
     c = ew.coefficients(0.9)
     s = ew.simulate(c, [0.5, 2.0], layer=10.0, cells=32, gravity=1.0)
     limit = _core.SOLID_FRACTION_MAX / 0.3
     assert s.rho_max[0] < limit <= s.rho_max[1]
-    with pytest.raises(ValueError, match="gravity must be 0 for the dense gas"):
-        ew.simulate(c, [0.5], layer=10.0, cells=32, gravity=1.0, solid_fraction=0.3)
 
 
 @pytest.mark.parametrize("kw, match", [

@@ -679,6 +679,8 @@ add_settings_impl(PyObject *m)
                                   PyFloat_FromDouble(EW_SOLVER_MAX_LAYER)) < 0
             || PyModule_AddObject(m, "SOLVER_COLLAPSE_DENSITY",
                                   PyFloat_FromDouble(EW_SOLVER_COLLAPSE_DENSITY)) < 0
+            || PyModule_AddObject(m, "SOLVER_PACKED_FRACTION",
+                                  PyFloat_FromDouble(EW_SOLVER_PACKED_FRACTION)) < 0
             || PyModule_AddObject(m, "SOLVER_PLATE_MAX",
                                   PyFloat_FromDouble(EW_SOLVER_PLATE_MAX)) < 0
             || PyModule_AddIntConstant(m, "SOLVER_PLATE_STEPS",

@@ -162,6 +162,44 @@ ew_sv_eos_entropy_e(const ew_sv_params *p, double S, double V)
     return S * pow(V, -p->gm1) * exp(p->gm1 * 2.0 * (1.0 + p->gas.e) * G);
 }
 
+/* The isothermal state T = 1 (gravity.c's hydrostatic layer): P = rho Z
+   with phi = phi0 rho, so phi Z(phi) = phi0 P, increasing in phi on
+   [0, phi_max); bisection in phi until the bracket stops shrinking (at
+   most 200 halvings), since P spans many decades over a layer and Z is
+   steep near close packing.  The pressure of the densest state is that
+   of the largest double below phi_max (finite for Torquato's g_0 too). */
+double
+ew_dense_isothermal_limit(const ew_dense_gas *gas, double phi0)
+{
+    const double phi = nextafter(EW_SOLID_FRACTION_MAX, 0.0);
+    double Z, K, G;
+    ew_dense_factors(gas, phi, &Z, &K, &G);
+    return phi * Z / phi0;
+}
+
+double
+ew_dense_isothermal_rho(const ew_dense_gas *gas, double phi0, double P)
+{
+    double lo = 0.0, hi = nextafter(EW_SOLID_FRACTION_MAX, 0.0);
+    const double target = phi0 * P;
+    int it;
+
+    if (!(P >= 0.0 && P <= ew_dense_isothermal_limit(gas, phi0)))
+        return NAN;
+    for (it = 0; it < 200; it++) {
+        const double mid = 0.5 * (lo + hi);
+        double Z, K, G;
+        if (!(mid > lo && mid < hi))
+            break;
+        ew_dense_factors(gas, mid, &Z, &K, &G);
+        if (mid * Z < target)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi) / phi0;
+}
+
 /* The pressure at a reflecting wall (the bottom of a finite layer) from
    the face state (rho, u, P, C) of the cell next to it, as the symmetric
    Riemann problem u* = 0: a compression (u > 0, toward the wall) takes the
@@ -712,9 +750,9 @@ ew_sv_eos_fan(const ew_sv_params *p, ew_sv_fan *fan)
 }
 
 void
-ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double e,
-               double f, double *rb, double *ub, double *Pb, double *Gb,
-               double *ku, double *kP)
+ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double uf,
+               double e, double f, double *rb, double *ub, double *Pb,
+               double *Gb, double *ku, double *kP)
 {
     /* Step 1. the fan point of the cell's mean density (w increasing) */
     const ew_sv_fan *fan = p->fan;
@@ -743,9 +781,10 @@ ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double e,
     /* Step 2. the face state from the cell's means; a cell faster than the
        front (possible in the start of the densest runs) gets the front's
        velocity and at most the fan's largest density at its face: the
-       fan has neither */
+       fan has neither.  uf is the front law, -U, or -U + g t in gravity
+       (the fan then lives in the falling frame, solver/gravity.c) */
     *rb = Rr * (w < fan->w[EW_SV_FAN] ? w : fan->w[EW_SV_FAN]);
-    *ub = -p->U + Ru * (u + p->U > 0.0 ? u + p->U : 0.0);
+    *ub = uf + Ru * (u - uf > 0.0 ? u - uf : 0.0);
     factors_impl(p, *rb, &Z, &K, &G);
     *Pb = p->ggm1 * (*rb) * Re * e * f * Z;
     *Gb = p->gamma * K / Z;

@@ -76,6 +76,22 @@
  * solution of cell 0's hydrostatic top state; a hydrostatic start never
  * uses the edge.
  *
+ * The dense gas (solver/eos.c).  Nothing above depends on the equation
+ * of state: the hydrostatic pressure is linear in h for the Enskog gas
+ * too, the dense reconstruction limits the same deviation P - G h, and
+ * the wall's symmetric Riemann problem and the acoustic solver see equal
+ * pressures and velocities on the two sides of every face of a
+ * hydrostatic state.  Its hydrostatic start is the isothermal one (T = 1,
+ * rho Z(phi0 rho) = P_i by bisection, ew_dense_isothermal_rho); its
+ * isentropic layer is refused (the dense isentrope has no closed form
+ * for rho(P), and the isothermal start is the one a settled bed
+ * approximates).  The edge's fan (ew_sv_eos_edge) lives in the falling
+ * frame as the dilute profile does, and its switch uses the dense head
+ * c0 ln(1 + dd t)/dd.  Under its weight the cooling dense gas compacts
+ * toward close packing at the floor, where its equation of state ends:
+ * the run stops (t_collapse) once phi0 rho_max reaches
+ * EW_SOLVER_PACKED_FRACTION of it.
+ *
  * The whole layer is disturbed at t = 0 (gravity acts on all of it): all
  * its cells are active, the mesh is designed over [0, L], and the
  * integrals cover the layer.
@@ -124,7 +140,11 @@ ew_sv_gravity_params(ew_sv_params *p, const ew_solver_config *c)
     p->t_bottom = 0.0;
 }
 
-/* The hydrostatic state (see the top) in cells [0, NL). */
+/* The hydrostatic state (see the top) in cells [0, NL).  The dense gas
+   (solver/eos.c) has only the isothermal one: T = 1, e = 1/(gamma
+   (gamma - 1)), and rho Z(phi0 rho) = P_i solved for rho
+   (ew_dense_isothermal_rho; the validation keeps P(L) below close
+   packing). */
 static void
 hydrostatic_impl(ew_sv_state *s, const ew_sv_params *p)
 {
@@ -133,14 +153,16 @@ hydrostatic_impl(ew_sv_state *s, const ew_sv_params *p)
 
     for (i = 0; i < p->NL; i++) {
         const double P = p->G * s->h[i];
-        const double rho = (p->initial == EW_INITIAL_HYDROSTATIC)
-                           ? P : PL * pow(P / PL, p->igamma);
+        double rho = (p->initial == EW_INITIAL_HYDROSTATIC)
+                     ? P : PL * pow(P / PL, p->igamma);
+        if (p->dense)
+            rho = ew_dense_isothermal_rho(&p->gas, p->phi0, P);
         s->V[i] = 1.0 / rho;
         s->u[i] = 0.0;
-        s->e[i] = P / (p->ggm1 * rho);
+        s->e[i] = p->dense ? 1.0 / p->ggm1 : P / (p->ggm1 * rho);
         s->rho[i] = rho;
         s->P[i] = P;
-        s->C[i] = sqrt(rho * P);
+        s->C[i] = p->dense ? ew_sv_eos_impedance(p, rho, P) : sqrt(rho * P);
         s->Pf[i] = P;
     }
 }
@@ -202,9 +224,11 @@ ew_sv_gravity_step(ew_solver_workspace *w, double dt)
                 + p->grav * (r->t + 0.5 * dt);
     ew_sv_plate_step(w, dt);      /* solver/plate.c */
     /* the edge needs the fan over cell 0 (the driver's test counts the
-       whole layer as disturbed) and a top that still leaves the gas */
+       whole layer as disturbed) and a top that still leaves the gas; the
+       head is the gas's own, c0 ln(1 + dd t)/dd, that of (12) for the
+       dilute gas bit for bit */
     s->edge = s->edge && !r->edge_off
-              && ew_head_of(r->t, p->delta) >= s->hf[1] * (1.0 - 1e-9);
+              && ew_sv_head(p, r->t) >= s->hf[1] * (1.0 - 1e-9);
     if (s->edge && !(s->u[0] - s->uf_t > 0.0)) {
         r->edge_off = 1;
         s->edge = 0;
@@ -292,8 +316,13 @@ ew_sv_gravity_moved(ew_solver_workspace *w, double dt)
     r->com += 0.5 * dt * m;
     r->rho_max = rmax;
     ew_sv_plate_moved(w, dt);
-    /* (r->t is still the start of the step) */
-    if (rmax > EW_SOLVER_COLLAPSE_DENSITY)
+    /* (r->t is still the start of the step; the dense gas collapses at
+       close packing, where its equation of state ends: a packed cell's
+       state, or NaN pressure beyond it, stays in the later outputs) */
+    if (rmax > EW_SOLVER_COLLAPSE_DENSITY
+        || (w->par.dense && !(w->par.phi0 * rmax
+                              < EW_SOLVER_PACKED_FRACTION
+                                * EW_SOLID_FRACTION_MAX)))
         r->t_collapse = r->t + dt;
 }
 

@@ -148,12 +148,13 @@ static inline void
 vacuum_edge_dense_impl(ew_sv_state *restrict s, const ew_sv_params *p,
                        double hdt)
 {
-    const double U = p->U, b = s->hf[1];
+    const double b = s->hf[1];
     double r, u, P, G, ku, kP, uh, Ph, x, xp, xm;
 
-    ew_sv_eos_edge(p, s->V[0], s->u[0], s->e[0], s->Pf[0] / s->P[0], &r, &u,
-                   &P, &G, &ku, &kP);
-    uh = ku * (u + U) / b;
+    /* (the front law s->uf_t is -U, or -U + g t with gravity) */
+    ew_sv_eos_edge(p, s->V[0], s->u[0], s->uf_t, s->e[0], s->Pf[0] / s->P[0],
+                   &r, &u, &P, &G, &ku, &kP);
+    uh = ku * (u - s->uf_t) / b;
     Ph = kP * P / b;
     x = hdt * r * uh;
     xp = max_impl(x, 0.0);

@@ -322,13 +322,19 @@ double ew_sv_eos_impedance(const ew_sv_params *p, double rho, double P);
 double ew_sv_eos_entropy(const ew_sv_params *p, double e, double V);
 double ew_sv_eos_entropy_e(const ew_sv_params *p, double S, double V);
 /* The vacuum-edge face state of cell 0 (reconstruct.c) from its mean
-   volume V, velocity u, internal energy e and the ratio f = Pf/P of its
-   flux pressure: the face density, velocity and pressure, the local
-   isentropic exponent there and the fan's slopes at the face,
-   d ln(u + U)/d ln h and d ln P/d ln h. */
-void ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double e,
-                    double f, double *rb, double *ub, double *Pb, double *Gb,
-                    double *ku, double *kP);
+   volume V, velocity u, the front law uf (-U, or -U + g t in gravity),
+   internal energy e and the ratio f = Pf/P of its flux pressure: the face
+   density, velocity and pressure, the local isentropic exponent there and
+   the fan's slopes at the face, d ln(u - uf)/d ln h and d ln P/d ln h. */
+void ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double uf,
+                    double e, double f, double *rb, double *ub, double *Pb,
+                    double *Gb, double *ku, double *kP);
+/* The density of the isothermal state T = 1 of pressure P of the gas
+   (phi0, gas): rho Z(phi0 rho) = P, by bisection in phi (gravity.c's
+   hydrostatic layer); NaN where P is beyond the pressure at close
+   packing, ew_dense_isothermal_limit = phi_max Z(phi_max-)/phi0. */
+double ew_dense_isothermal_rho(const ew_dense_gas *gas, double phi0, double P);
+double ew_dense_isothermal_limit(const ew_dense_gas *gas, double phi0);
 /* The escape speed int_0^rho (c/rho') drho' along the isentrope through
    (rho, P) (D7 for any state; 8-point Gauss-Legendre in s). */
 double ew_sv_eos_escape(const ew_sv_params *p, double rho, double P);

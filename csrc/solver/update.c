@@ -213,9 +213,10 @@ update_dense_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
 
     for (i = 0; i < n; i++) {
         cell_state c;
+        /* (g dt = 0 without gravity: the terms fold away, solver/gravity.c) */
         int ok = update_cell_impl(p, dt * s->idh[i], s->V[i], s->u[i], s->e[i],
-                                  s->us + i, s->ps + i, s->pu + i, i == 0, 0.0,
-                                  &c);          /* no gravity in the dense gas */
+                                  s->us + i, s->ps + i, s->pu + i, i == 0,
+                                  p->grav * dt, &c);
         dense_state_impl(p, &c);
         bad |= !update_store_impl(s->Vn, s->un, s->en, s->rho, s->P, s->C,
                                   s->fix, i, ok, &c);

@@ -130,8 +130,10 @@ layer_fits_impl(const ew_solver_config *c, double t_last)
 }
 
 /* The dense gas (solver/eos.c): phi0 in [0, EW_SOLID_FRACTION_MAX); for
-   phi0 > 0 a restitution in (0, 1], a known g_0, the start from the
-   discontinuity and no gravity (half space or finite layer). */
+   phi0 > 0 a restitution in (0, 1], a known g_0 and the start from the
+   discontinuity.  In gravity (solver/gravity.c) of the hydrostatic starts
+   only the isothermal one, whose floor pressure gamma g L must be below
+   that of close packing at T = 1. */
 static void
 validate_dense_impl(const ew_solver_config *c, const char **field)
 {
@@ -146,8 +148,14 @@ validate_dense_impl(const ew_solver_config *c, const char **field)
         *field = "g0_form";
     else if (c->t0 != 0.0)
         *field = "t0";
-    else if (c->gravity != 0.0)
-        *field = "gravity";
+    else if (c->initial == EW_INITIAL_ISENTROPIC)
+        *field = "initial";
+    else if (c->initial == EW_INITIAL_HYDROSTATIC) {
+        const ew_dense_gas gas = {c->restitution, c->gamma, c->g0_form};
+        if (!(c->gamma * c->gravity * c->layer
+              < ew_dense_isothermal_limit(&gas, c->solid_fraction)))
+            *field = "gravity";
+    }
 }
 
 /* Physics (comparisons are false for NaN). */
