@@ -913,9 +913,11 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         (``info["sound_speed"]``; ``info["escape_speed"]`` is the front's
         speed U_esc(phi0), ``info["pressure0"]`` Z(phi0)).  The half space
         or a finite ``layer`` (its wall and vacuum bottom with the dense
-        gas's), from the discontinuity (``t0`` = 0) and without gravity
-        (gravity is dilute for now; there ``rho_max`` times the layer's
-        solid fraction reaching 0.64 marks where spheres could not pack).
+        gas's), from the discontinuity (``t0`` = 0), and in ``gravity`` on a
+        floor (``initial`` "uniform" or the isothermal "hydrostatic"; not
+        "isentropic"): there the run stops where the bed at the floor
+        reaches close packing (``info["collapse"]``, ``docs/solver.md``
+        9.1).
         Output times whose largest density reaches random close
         packing (rho phi0 >= 0.64) are listed in ``info["close_packed"]``
         with a :class:`DensityWarning`.
