@@ -1340,11 +1340,11 @@ def _plate_arguments(plate, o: _Options) -> _Options:
                         f"got {plate!r}")
     amp = as_real(plate[0], "plate amplitude", 0.0, PLATE_MAX)
     freq = as_real(plate[1], "plate frequency", 0.0, PLATE_MAX, lo_open=True)
-    for name, bad in (("solid_fraction", o.solid_fraction > 0),
-                      ("rotation", o.rotation != "locked"), ("transport", o.transport != "euler")):
+    for name, bad in (("rotation", o.rotation != "locked"),
+                      ("transport", o.transport != "euler")):
         if bad:
-            raise ValueError(f"bottom='plate' is for the dilute Euler model with the locked "
-                             f"rotation; {name} is not")
+            raise ValueError(f"bottom='plate' is for the Euler model (dilute or dense) "
+                             f"with the locked rotation; {name} is not")
     return replace(o, plate=(amp, freq))
 
 

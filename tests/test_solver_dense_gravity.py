@@ -164,3 +164,70 @@ def test_bad_dense_gravity_input():
     hydro = _core.SOLVER_INITIALS["hydrostatic"]
     assert _core.solver_check(**dict(kw, gravity=1e4), initial=hydro) == "gravity"
     assert _core.solver_check(**kw, initial=hydro) is None
+
+
+# ---- the dense gas on the vibrating floor (csrc/solver/plate.c) ----------
+
+PG, PL, PF = 1.0, 1.0, 0.02        # gravity, layer, plate frequency
+POMEGA = 2 * math.pi * PF
+
+
+def _plate(gamma_plate, phi, periods=2, delta=0.0, cells=60, per_period=40, **kw):
+    A = gamma_plate * PG / POMEGA ** 2
+    t = np.arange(1, periods * per_period + 1) / (per_period * PF)
+    kw.setdefault("initial", "hydrostatic")
+    return _dense(delta, t, phi, cells=cells, layer=PL, bottom="plate",
+                  plate=(A, PF), gravity=PG, mesh="uniform", **kw)
+
+
+@pytest.mark.parametrize("phi", [0.1, 0.4])
+def test_dense_plate_of_zero_amplitude_is_the_wall(phi):
+    sol = _plate(0.0, phi, periods=1, per_period=4)
+    assert max(np.max(np.abs(u)) for u in sol.u) < 1e-13
+    assert np.all(sol.contact) and np.all(sol.gap == 0.0)
+    assert np.all(sol.injected == 0.0) and sol.separations[-1] == 0
+    wall = _dense(0.0, sol.t, phi, cells=60, layer=PL, gravity=PG, mesh="uniform",
+                  initial="hydrostatic")
+    assert np.allclose(sol.P[-1], wall.P[-1], rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("phi", [0.1, 0.4])
+def test_dense_plate_energy_budget_to_rounding(phi):
+    """Through lift-offs and impacts at Gamma = 2, delta = 0: kinetic +
+    internal + potential = initial + the plate's work to rounding (the
+    reported vacuum_fix and entropy_fix aside)."""
+    sol = _plate(2.0, phi)
+    assert sol.separations[-1] >= 1 and np.any(~sol.contact)
+    assert np.max(sol.gap) > 0
+    scale = max(np.max(np.abs(sol.injected)), sol.kinetic[0])
+    left = sol.residual - sol.vacuum_fix - sol.entropy_fix
+    assert np.max(np.abs(left)) < 1e-12 * scale
+    assert np.max(np.abs(sol.injected)) > 10 * np.max(np.abs(sol.residual))
+
+
+@pytest.mark.parametrize("phi", [0.1, 0.4])
+def test_dense_plate_momentum_balance(phi):
+    sol = _plate(3.0, phi, periods=1)
+    assert sol.separations[-1] >= 1
+    A = 3.0 * PG / POMEGA ** 2
+    lhs = -sol.momentum - A * POMEGA * PL
+    rhs = PG * PL * sol.t - sol.wall_impulse
+    assert np.max(np.abs(lhs - rhs)) < 1e-12 * np.max(np.abs(rhs))
+
+
+def test_dense_plate_below_one_g_keeps_contact():
+    sol = _plate(0.8, 0.2)
+    assert np.all(sol.contact) and sol.separations[-1] == 0
+    assert sol.info["lift_off"] == math.inf
+
+
+def test_the_core_accepts_the_dense_plate():
+    kw = dict(cells=20, layer=1.0, bottom=_core.SOLVER_BOTTOMS["plate"], gravity=1.0,
+              solid_fraction=0.2, restitution=E, plate_amplitude=1.0,
+              plate_frequency=0.02)
+    assert _core.solver_check(GAMMA, 0.0, [1.0], **kw) is None
+    assert _core.solver_check(GAMMA, 0.0, [1.0], **dict(kw, gravity=0.0)) == "gravity"
+    with pytest.raises(ValueError, match="transport"):
+        ew.simulate(ew.coefficients(E), [1.0], solid_fraction=0.2, layer=1.0,
+                    gravity=1.0, bottom="plate", plate=(1.0, 0.02),
+                    transport="navier-stokes")

@@ -470,6 +470,53 @@ exact_rarefaction_impl(const ew_sv_params *p, double rl, double ul, double Pl,
     return (fabs(*us) < HUGE_VAL && *Ps < HUGE_VAL) ? 0 : -1;
 }
 
+/* The piston problem of the vibrating floor (plate.c, P1) for the dense
+   gas: the face state (rho, u, P) on the gas's side, the piston's
+   velocity w, du = u - w.  du >= 0 (into the piston): the shock of the
+   local polytrope of exponent Gamma = gamma K/Z, as the two-shock
+   correction above, p* = p + rho du (k + sqrt(k^2 + a^2)),
+   k = (Gamma + 1) du/4, a^2 = Gamma P/(gamma rho) (the dilute formula at
+   Gamma = gamma).  du < 0: the exact rarefaction on the state's isentrope
+   (D4), int_{rho*}^{rho} c/rho' drho' = -du by Newton's method in ln P*
+   (d/d ln P* of the integral is -P_s / (gamma C_s)) from the local
+   polytrope's P*; no contact (lift-off) where -du reaches the escape
+   speed of the isentrope (ew_sv_eos_escape).  *ps is the star pressure
+   over gamma; returns 1 in contact, 0 at lift-off (*ps = 0). */
+int
+ew_sv_eos_piston(const ew_sv_params *p, double r, double u, double P,
+                 double w, double *ps)
+{
+    const double du = u - w, Gm = exponent_impl(p, r);
+    const double a = sqrt(Gm * P / (p->gamma * r));
+    curve_t k;
+    double b, y;
+    int it;
+
+    if (du >= 0.0) {
+        const double kk = 0.25 * (Gm + 1.0) * du;
+        *ps = P * p->igamma + r * du * (kk + sqrt(kk * kk + a * a));
+        return 1;
+    }
+    *ps = 0.0;
+    if (!(-du < ew_sv_eos_escape(p, r, P)))
+        return 0;
+    b = 1.0 + 0.5 * (Gm - 1.0) * du / a;
+    curve_init_impl(p, r, P, &k);
+    y = k.lnP + (b > 1e-3 ? 2.0 * Gm / (Gm - 1.0) * log(b) : log(1e-3));
+    for (it = 0; it < 60; it++) {
+        const double rs = curve_rho_impl(p, &k, y, Gm);
+        const double F = du + curve_du_impl(p, &k, rs);   /* 0 at P* */
+        const double dy = -F * curve_gC_impl(p, &k, rs) / exp(y);
+        y -= dy;
+        if (!(fabs(dy) > 1e-13))
+            break;
+    }
+    if (!(y < k.lnP + 1e-12 && exp(y) > 0.0))
+        return 0;
+    *ps = exp(y) * p->igamma;
+    return 1;
+}
+
 static int
 two_rarefaction_dense_impl(const ew_sv_params *p, const ew_sv_faces *q,
                            size_t i, ew_sv_rp_count *n)

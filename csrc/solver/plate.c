@@ -42,6 +42,14 @@
  * plate's mean velocity w_c over [t0 + s_c, t1], for that part of the step
  * (P2); from t1 on it is in contact.
  *
+ * The dense gas (solver/eos.c, ew_sv_eos_piston): the same contact with
+ * the dense piston problem, a compression by the shock of the local
+ * polytrope of exponent Gamma = gamma K/Z (the dilute formula with
+ * Gamma for gamma), a rarefaction exactly on the isentrope of the face
+ * state (D4); lift-off where the plate recedes at the escape speed
+ * int_0^rho c/rho' drho' of that isentrope or faster, and a free face
+ * moves at u + that escape speed.
+ *
  * Budgets.  The update is conservative (update.c), so whatever the face
  * does, the total energy of the layer changes by -p* u* dt of face L and
  * its momentum by -p* dt: injected = -sum p* u* dt, and with the start's
@@ -69,8 +77,8 @@ ew_sv_plate_check(const ew_solver_config *c)
         return "plate";
     if (!(c->gravity > 0.0))
         return "gravity";
-    if (c->solid_fraction != 0.0)
-        return "solid_fraction";
+    if (c->solid_fraction != 0.0 && c->transport.model != EW_SOLVER_EULER)
+        return "solid_fraction";    /* (dense Navier-Stokes: not a model) */
     if (c->rotation != EW_ROTATION_LOCKED)
         return "rotation";
     if (c->transport.model != EW_SOLVER_EULER)
@@ -174,6 +182,8 @@ contact_impl(const ew_sv_params *p, double r, double u, double P, double w,
     const double du = u - w, a2 = P / r, pl = P * p->igamma;
     double b;
 
+    if (p->dense)
+        return ew_sv_eos_piston(p, r, u, P, w, ps);   /* solver/eos.c */
     if (du >= 0.0) {
         const double k = 0.25 * (p->gamma + 1.0) * du;
         *ps = pl + r * du * (k + sqrt(k * k + a2));
@@ -209,7 +219,9 @@ ew_sv_plate_face(ew_sv_state *s, const ew_sv_params *p)
     const size_t n = s->n;
     ew_sv_plate *b = &s->pl;
     const double rl = s->rL[n], ul = s->uL[n], Pl = s->PL[n];
-    const double vac = ul + p->esc * sqrt(Pl / rl);   /* a vacuum edge */
+    /* a vacuum edge (the dense gas: its isentrope's escape speed) */
+    const double vac = ul + (p->dense ? ew_sv_eos_escape(p, rl, Pl)
+                                      : p->esc * sqrt(Pl / rl));
     double ps = 0.0, us = vac, pu = 0.0;
 
     b->separated = b->impact = 0;
