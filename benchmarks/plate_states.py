@@ -26,6 +26,13 @@ close packing at nu_0 = 0.05, the particles' definition, docs/dsmc.md).
 Not a test: ``python benchmarks/plate_states.py [--quick]`` prints the table
 and writes ``benchmarks/results/plate_states.md`` (about 5 minutes of CPU);
 ``tests/test_solver_plate_states.py`` (``make verify``) checks its claims.
+
+``--dense PHI [--g0-form FORM]``: the solver's rows only, for the dense gas
+``simulate(c, t, ..., solid_fraction=PHI, g0_form=FORM)`` (docs/solver.md,
+14.2), with the same definitions; its collapse is the bed at the floor
+reaching close packing, and fluidized is the mass below half of close
+packing, rho < 0.32/PHI (the RHO_F above at 0.05). The table goes into its
+own section of ``plate_states.md`` (the dilute table above it unchanged).
 """
 from __future__ import annotations
 
@@ -73,14 +80,17 @@ def state_of(z, repeat) -> str:
     return "none"
 
 
-def solver_row(gamma_plate, f, periods=PERIODS, cells=CELLS) -> dict:
-    """The solver's run at (Gamma, f): collapse, lift-offs, injection."""
+def solver_row(gamma_plate, f, periods=PERIODS, cells=CELLS, dense=None) -> dict:
+    """The solver's run at (Gamma, f): collapse, lift-offs, injection;
+    ``dense`` = (phi0, g0_form) for the dense gas."""
     c = ew.coefficients(E)
     t = times(f, periods)
+    kw = {} if dense is None else {"solid_fraction": dense[0], "e": E, "g0_form": dense[1]}
+    rho_f = RHO_F if dense is None else 0.5 * ew.SOLID_FRACTION_MAX / dense[0]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ew.DensityWarning)
         sol = ew.simulate(c.gamma, c.delta, t, cells=cells, layer=LAYER, bottom="plate",
-                          plate=(amplitude(gamma_plate, f), f), gravity=G)
+                          plate=(amplitude(gamma_plate, f), f), gravity=G, **kw)
     t_c = sol.info.get("collapse", {"t": math.inf})["t"]
     k = int(np.searchsorted(sol.t, t_c)) if t_c < math.inf else len(sol.t) - 1
     row = {"collapse": t_c, "collapse_periods": t_c * f,
@@ -88,11 +98,70 @@ def solver_row(gamma_plate, f, periods=PERIODS, cells=CELLS) -> dict:
            "dissipated": float(sol.dissipated[k]), "rho_max": float(sol.rho_max[k]),
            "state": "collapse", "solution": sol}
     if t_c == math.inf:
-        pa = sol.period_averages(periods // 2, 1.0, RHO_F)
+        pa = sol.period_averages(periods // 2, 1.0, rho_f)
         i0 = len(sol.t) - OUTPUTS * (periods // 2) - 1
-        row.update(z_cm=pa["z_cm"], fluidized=pa["fluidized"],
+        row.update(z_cm=pa["z_cm"], fluidized=pa["fluidized"], repeat=pa["repeat"],
+                   injected_period=pa["injected"], dissipated_period=pa["dissipated"],
                    state=state_of(sol.potential[i0:] / (G * LAYER), pa["repeat"]))
     return row
+
+
+def dense_markdown(rows) -> str:
+    """The dense solver's rows (dense_table)."""
+    head = ("| Gamma | f | A | settles at t (periods) | lift-offs | largest phi | "
+            "injected / dissipated (before, or per period) | z_cm | fluidized | "
+            "r1, r2, r3 | state | CPU s |\n" + "| --- " * 12 + "|")
+    out = [head]
+    for r in rows:
+        s = r["solver"]
+        done = s["collapse"] < math.inf
+        col = "none" if not done else f"{s['collapse']:.3g} ({s['collapse_periods']:.2g})"
+        if done:
+            rest = (f"{s['injected']:.3g} / {s['dissipated']:.3g} | - | - | - | "
+                    f"packed")
+        else:
+            rr = ", ".join(f"{s['repeat'][m]:.3g}" for m in (1, 2, 3))
+            rest = (f"{s['injected_period']:.3g} / {s['dissipated_period']:.3g} | "
+                    f"{s['z_cm']:.3g} | {s['fluidized']:.3g} | {rr} | {s['state']}")
+        out.append(f"| {r['Gamma']:g} | {r['f']:g} | {r['A']:.3g} | {col} | "
+                   f"{s['separations']} | {s['rho_max'] * r['phi']:.4f} | {rest} | "
+                   f"{r['cpu']:.1f} |")
+    return "\n".join(out)
+
+
+def dense_table(phi, form, gammas=GAMMAS, freqs=FREQS, periods=PERIODS, progress=None):
+    """The dense solver's rows at solid fraction phi."""
+    rows = []
+    for f in freqs:
+        for gp in gammas:
+            t0 = time.process_time()
+            s = solver_row(gp, f, periods, dense=(phi, form))
+            rows.append({"Gamma": gp, "f": f, "A": amplitude(gp, f), "phi": phi,
+                         "solver": s, "cpu": time.process_time() - t0})
+            if progress is not None:
+                progress(rows)
+    return rows
+
+
+def dense_main(phi, form, out) -> int:
+    """--dense: the section of plate_states.md for (phi, form)."""
+    title = f"## The dense model, phi0 = {phi:g}, {form}"
+    old = out.read_text() if out.exists() else ""
+    keep = old.split(title)[0].rstrip() if title in old else old.rstrip()
+
+    def write(rows):
+        text = (f"{title}\n\nThe solver only, `simulate(..., solid_fraction={phi:g}, "
+                f"g0_form={form!r})`, {CELLS} cells, otherwise as above. Settles: the "
+                f"bed at the floor reaches {ew._core.SOLVER_PACKED_FRACTION:g} of close "
+                f"packing and the run stops. Fluidized: the mass whose density stays "
+                f"below half of close packing, rho < {0.32 / phi:.4g}. Command: "
+                f"`python benchmarks/plate_states.py --dense {phi:g} --g0-form {form}`."
+                f"\n\n{dense_markdown(rows)}\n")
+        out.write_text((keep + "\n\n" if keep else "") + text)
+        print(dense_markdown(rows[-1:]).splitlines()[-1], flush=True)
+
+    dense_table(phi, form, GAMMAS, FREQS[::-1], progress=write)
+    return 0
 
 
 def particle_row(gamma_plate, f, periods=PERIODS, particles=PARTICLES, seed=3) -> dict:
@@ -151,8 +220,14 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true",
                     help="Gamma = 5, 20 at f = 1 only (to plate_states_quick.md)")
+    ap.add_argument("--dense", type=float, default=None, metavar="PHI",
+                    help="the dense solver's rows at solid fraction PHI (own section)")
+    ap.add_argument("--g0-form", default="carnahan-starling",
+                    choices=("carnahan-starling", "torquato"))
     args = ap.parse_args(argv)
     out = HERE / "results" / ("plate_states_quick.md" if args.quick else "plate_states.md")
+    if args.dense is not None:
+        return dense_main(args.dense, args.g0_form, HERE / "results" / "plate_states.md")
 
     def write(rows):
         text = (f"# Vibrated layer: solver beside particles\n\ne = {E}, smooth, layer = "

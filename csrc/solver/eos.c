@@ -274,6 +274,12 @@ ew_sv_eos_sink(ew_sv_state *s, const ew_sv_params *p, double tau)
     for (i = 0; i < n; i++) {
         const double x = d * s->C[i] * sink_factor_impl(p, s->rho[i]);
         const double q = 1.0 / (1.0 + x), q2 = q * q;
+        /* a cell pressed beyond close packing (the last step of a bed
+           packing at the floor, gravity.c, which then stops the run) has
+           no sink: it keeps its e (its P and C are NaN, outside the
+           equation of state) */
+        if (!(p->phi0 * s->rho[i] < EW_SOLID_FRACTION_MAX))
+            continue;
         loss += s->e[i] * x * (2.0 + x) * q2 * s->dh[i];
         s->e[i] *= q2;
         s->P[i] *= q2;
