@@ -149,6 +149,25 @@ def test_dense_layer_packs_at_the_floor_and_is_flagged(form):
     assert np.array_equal(s.u[1], s.u[2]) and s.kinetic[1] == s.kinetic[2]
 
 
+def test_a_step_beyond_close_packing_is_flagged_and_stays_finite():
+    """A Carnahan-Starling bed (finite pressure at 0.64) can pass close
+    packing within its last step (measured phi = 0.6408: phi0 = 0.05,
+    g = 0.1, 50 cells): the run stops, the output is listed in
+    info["close_packed"], and the packed cell reports the pressure of the
+    densest state instead of the NaN beyond the equation of state."""
+    c = ew.coefficients(E)
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        s = ew.simulate(c, np.linspace(0.075, 30.0, 400), solid_fraction=0.05,
+                        layer=10.0, cells=50, gravity=0.1)
+    assert s.info["close_packed"]["t"]
+    assert 11.0 < s.info["collapse"]["t"] < 12.0
+    assert np.max(s.rho_max) * 0.05 > _core.SOLID_FRACTION_MAX
+    assert all(np.all(np.isfinite(P) & (P > 0)) for P in s.P)
+    assert np.isfinite(s.dissipated[-1]) and np.isfinite(s.internal[-1])
+    assert sum(issubclass(x.category, ew.DensityWarning) for x in w) == 2
+
+
 def test_bad_dense_gravity_input():
     c = ew.coefficients(E)
     with pytest.raises(ValueError, match="initial: 'isentropic'"):

@@ -200,6 +200,27 @@ ew_dense_isothermal_rho(const ew_dense_gas *gas, double phi0, double P)
     return 0.5 * (lo + hi) / phi0;
 }
 
+/* A bed packed at the floor (gravity.c stops the run there): a cell the
+   last step pressed beyond close packing, where the equation of state
+   ends (NaN), reports the P and C of the densest state, phi just below
+   phi_max, at its T; the others are unchanged. */
+void
+ew_sv_eos_packed(ew_sv_state *s, const ew_sv_params *p)
+{
+    const double phi = nextafter(EW_SOLID_FRACTION_MAX, 0.0);
+    size_t i;
+
+    for (i = 0; i < s->n; i++) {
+        double Z, K, G, T;
+        if (p->phi0 * s->rho[i] < EW_SOLID_FRACTION_MAX)
+            continue;
+        ew_dense_factors(&p->gas, phi, &Z, &K, &G);
+        T = p->ggm1 * s->e[i];
+        s->P[i] = s->rho[i] * T * Z;
+        s->C[i] = s->rho[i] * sqrt(T * K);
+    }
+}
+
 /* The pressure at a reflecting wall (the bottom of a finite layer) from
    the face state (rho, u, P, C) of the cell next to it, as the symmetric
    Riemann problem u* = 0: a compression (u > 0, toward the wall) takes the
@@ -276,8 +297,7 @@ ew_sv_eos_sink(ew_sv_state *s, const ew_sv_params *p, double tau)
         const double q = 1.0 / (1.0 + x), q2 = q * q;
         /* a cell pressed beyond close packing (the last step of a bed
            packing at the floor, gravity.c, which then stops the run) has
-           no sink: it keeps its e (its P and C are NaN, outside the
-           equation of state) */
+           no sink: it keeps its e (outside the equation of state) */
         if (!(p->phi0 * s->rho[i] < EW_SOLID_FRACTION_MAX))
             continue;
         loss += s->e[i] * x * (2.0 + x) * q2 * s->dh[i];

@@ -317,13 +317,15 @@ ew_sv_gravity_moved(ew_solver_workspace *w, double dt)
     r->rho_max = rmax;
     ew_sv_plate_moved(w, dt);
     /* (r->t is still the start of the step; the dense gas collapses at
-       close packing, where its equation of state ends: a packed cell's
-       state, or NaN pressure beyond it, stays in the later outputs) */
-    if (rmax > EW_SOLVER_COLLAPSE_DENSITY
-        || (w->par.dense && !(w->par.phi0 * rmax
-                              < EW_SOLVER_PACKED_FRACTION
-                                * EW_SOLID_FRACTION_MAX)))
+       close packing, where its equation of state ends: a cell pressed
+       beyond it reports the pressure of the densest state) */
+    if (rmax > EW_SOLVER_COLLAPSE_DENSITY)
         r->t_collapse = r->t + dt;
+    if (w->par.dense && !(w->par.phi0 * rmax
+                          < EW_SOLVER_PACKED_FRACTION * EW_SOLID_FRACTION_MAX)) {
+        r->t_collapse = r->t + dt;
+        ew_sv_eos_packed(&w->st, &w->par);   /* (no NaN P beyond packing) */
+    }
 }
 
 void

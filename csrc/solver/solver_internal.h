@@ -338,6 +338,9 @@ double ew_dense_isothermal_limit(const ew_dense_gas *gas, double phi0);
 /* The escape speed int_0^rho (c/rho') drho' along the isentrope through
    (rho, P) (D7 for any state; 8-point Gauss-Legendre in s). */
 double ew_sv_eos_escape(const ew_sv_params *p, double rho, double P);
+/* P and C of the densest state for the cells beyond close packing of a
+   bed packed at the floor (gravity.c, at the collapse). */
+void ew_sv_eos_packed(ew_sv_state *s, const ew_sv_params *p);
 /* The contact pressure p_s = P_s / gamma (the star pressure) of the vibrating floor's piston
    problem (plate.c) for the dense gas; 0 (and *ps = 0) at lift-off. */
 int ew_sv_eos_piston(const ew_sv_params *p, double r, double u, double P,

@@ -4,7 +4,8 @@
  * The input sets every field of ew_solver_config (enum values and limits
  * included, one time in eight as raw bits or out-of-range integers; the
  * layer, its bottom, gravity and the initial state one time in four; the
- * dense gas's solid fraction, restitution and g_0 form one time in four;
+ * dense gas's solid fraction, restitution and g_0 form one time in four
+ * (and the dense gas in gravity, on a wall or a plate, one time in four);
  * the relaxing rotation with its closure one time in four; the
  * Navier-Stokes transport block one time in four, with a run of
  * ew_solver_box), the
@@ -277,6 +278,32 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (c.layer == 0.0 && (fz_u8(&in) & 1)) {
             c.layer = fz_param(&in, 0.0, 20.0);
             c.gravity = fz_param(&in, 0.0, 3.0);
+        }
+        rc.plate = c.bottom == EW_BOTTOM_PLATE;
+    }
+    /* the dense gas in gravity and on the plate, one input in four (read
+       last): a solid fraction where there was none, a layer in gravity
+       where there was none, then a wall (with the initial state, one value
+       beyond the enum) or a plate, or the bottom left as it was */
+    if (fz_u8(&in) % 4 == 1) {
+        unsigned k;
+        if (c.solid_fraction == 0.0) {
+            c.solid_fraction = fz_param(&in, 0.0, 0.6);
+            c.restitution = fz_param(&in, 0.0, 1.0);
+            c.g0_form = (ew_g0_form)(fz_u8(&in) % (EW_G0_COUNT + 1));
+        }
+        if (c.layer == 0.0) {
+            c.layer = fz_param(&in, 0.0, 20.0);
+            c.gravity = fz_param(&in, 0.0, 3.0);
+        }
+        k = fz_u8(&in) % 3;
+        if (k == 0) {
+            c.bottom = EW_BOTTOM_WALL;
+            c.initial = (ew_solver_initial)(fz_u8(&in) % (EW_INITIAL_COUNT + 1));
+        } else if (k == 1) {
+            c.bottom = EW_BOTTOM_PLATE;
+            c.plate.amplitude = fz_param(&in, 0.0, 2.0);
+            c.plate.frequency = fz_param(&in, 0.0, 4.0);
         }
         rc.plate = c.bottom == EW_BOTTOM_PLATE;
     }
