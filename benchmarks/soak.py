@@ -43,7 +43,8 @@ The new paths (``FAMILIES``, below ``draw_new``): ``dsmc(..., gravity=g)``,
 the dense closure (``expwave.dense``), ``expwave.transport``,
 ``expwave.md_homogeneous``, the Enskog box
 ``dsmc_homogeneous(..., solid_fraction=phi)`` and the dense solver
-``simulate(..., solid_fraction=phi)`` (half space and layers), each with its invariants
+``simulate(..., solid_fraction=phi)`` (half space and layers; and in gravity on a
+wall or a plate, ``dense_gravity``), each with its invariants
 (``NEW_INVARIANTS``; ``EXACT_NEW`` those that hold to rounding) and a check
 that repeated calls keep RSS and malloc flat (``memory_new``).  A failure
 that matches a known, documented finding (``KNOWN_NEW``) is listed as
@@ -301,13 +302,14 @@ def table(records, seed: int, wall_seconds: float, jobs: int) -> str:
 # every scene above as it was.  Each run's invariants are relative
 # violations (0 when met); EXACT_NEW lists those that hold to rounding.
 
-FAMILIES = ("gravity", "dense", "transport", "md", "enskog", "dense_solver", "plate")
+FAMILIES = ("gravity", "dense", "transport", "md", "enskog", "dense_solver", "plate",
+            "dense_gravity")
 #: runs of each family in a full soak
 NEW_RUNS = dict(gravity=1000, dense=5000, transport=10000, md=500, enskog=500,
-                dense_solver=1000, plate=1000)
+                dense_solver=1000, plate=1000, dense_gravity=1000)
 #: repeated calls of the memory check of each family (after 20 to warm up)
 MEMORY_CALLS = dict(gravity=100, dense=500, transport=2000, md=100, enskog=100,
-                    dense_solver=100, plate=100)
+                    dense_solver=100, plate=100, dense_gravity=100)
 
 #: family -> [(invariant, description)]
 NEW_INVARIANTS = {
@@ -357,6 +359,13 @@ NEW_INVARIANTS = {
         ("gap", "the face of h = L never passes the plate: -min(gap) relative to 1 + A"),
         ("contact", "Gamma < 1 from a hydrostatic start: no lift-off"),
     ],
+    "dense_gravity": [
+        ("energy", "residual - vacuum_fix - entropy_fix round-off until the bed packs "
+                   "(relative to the energies and the plate's work)"),
+        ("momentum", "int u dh - its start = g L t - wall impulse until the bed packs "
+                     "(relative to the impulses, g L t and L (1 + A omega))"),
+        ("packing", "rho phi0 < 0.64 in every cell, or the run flags close packing"),
+    ],
 }
 #: the invariants that hold to rounding (tests/test_soak.py: ROUND_OFF)
 EXACT_NEW = {
@@ -367,6 +376,7 @@ EXACT_NEW = {
     "enskog": ("dilute", "elastic_energy", "energy_growth"),
     "dense_solver": ("energy", "momentum", "packing"),
     "plate": ("energy", "momentum", "gap", "contact"),
+    "dense_gravity": ("energy", "momentum", "packing"),
 }
 
 
@@ -450,6 +460,17 @@ def draw_new(family, seed, index):
                  gravity=_loguniform(rng, 0.05, 3.0),
                  initial=("uniform", "hydrostatic", "isentropic")[int(rng.integers(3))],
                  cells=int(round(_loguniform(rng, 10, 80))), periods=float(rng.uniform(0.3, 3.0)))
+    elif family == "dense_gravity":
+        e, beta, kappa, c = _valid_rule(rng, 0.6, 0.2, 1.0)
+        plate = rng.random() < 0.4
+        p.update(e=e, delta0=rng.random() < 0.3, phi=float(rng.uniform(0.005, 0.5)),
+                 g0_form=("carnahan-starling", "torquato")[int(rng.integers(2))],
+                 layer=_loguniform(rng, 0.5, 20.0), gravity=_loguniform(rng, 0.05, 3.0),
+                 initial=("uniform", "hydrostatic")[int(rng.integers(2))],
+                 cells=int(round(_loguniform(rng, 10, 80))), plate=plate,
+                 Gamma=_loguniform(rng, 0.1, 30.0) if plate else 0.0,
+                 f=_loguniform(rng, 0.05, 4.0) if plate else 0.0,
+                 t_end=_loguniform(rng, 0.1, 30.0))
     else:
         raise ValueError(f"family must be one of {FAMILIES}, got {family!r}")
     return p
@@ -640,16 +661,54 @@ def _check_plate(p, out):
     return None
 
 
+def _check_dense_gravity(p, out):
+    """The dense gas in gravity on a wall or a plate: its energy budget and
+    momentum balance to round-off until the bed packs at the floor (the
+    run stops; later outputs carry its state), and close packing flagged."""
+    c = ew.coefficients(p["e"])
+    g, L = p["gravity"], p["layer"]
+    kw = dict(cells=p["cells"], layer=L, gravity=g, initial=p["initial"],
+              solid_fraction=p["phi"], e=p["e"], g0_form=p["g0_form"], progress=False)
+    A = u0 = 0.0
+    if p["plate"]:
+        A = p["Gamma"] * g / (2 * math.pi * p["f"]) ** 2
+        u0 = A * 2 * math.pi * p["f"]
+        kw.update(bottom="plate", plate=(A, p["f"]))
+    t = np.linspace(0.25, 1.0, 4) * p["t_end"]
+    s = ew.simulate(c.gamma, 0.0 if p["delta0"] else c.delta, t, **kw)
+    inj = s.injected if p["plate"] else np.zeros(len(s.t))   # (None on a wall)
+    if not _finite(s.kinetic, s.internal, s.potential, s.residual, s.momentum, inj):
+        return "non-finite budget"
+    k = s.t <= s.info.get("collapse", {"t": math.inf})["t"]
+    scale = (s.kinetic + s.internal + np.abs(s.potential) + np.abs(inj) + s.swept)[k]
+    bal = np.abs(s.residual - s.vacuum_fix - s.entropy_fix)[k]
+    out["energy"] = float(np.max(bal / scale)) if np.any(k) else 0.0
+    lhs = -s.momentum - u0 * L - (g * L * s.t - s.wall_impulse)
+    ref = np.abs(s.wall_impulse) + g * L * s.t + L * (1.0 + u0)
+    out["momentum"] = float(np.max(np.abs(lhs[k]) / ref[k])) if np.any(k) else 0.0
+    over = max(float(np.max(r)) for r in s.rho) * p["phi"] >= ew.SOLID_FRACTION_MAX
+    out["packing"] = float(over and not s.info.get("close_packed", {}).get("t"))
+    return None
+
+
 _CHECKS = dict(gravity=_check_gravity, dense=_check_dense, transport=_check_transport,
                md=_check_md, enskog=_check_enskog, dense_solver=_check_dense_solver,
-               plate=_check_plate)
+               plate=_check_plate, dense_gravity=_check_dense_gravity)
 
 #: Findings of this soak that are not fixed yet: a failure matching one is
 #: listed as known (with the rule) instead of counting as a failure.
 KNOWN_NEW: list = [
-    # (the dense solver's stop next to the vacuum above phi0 of about 0.44,
-    # the only entry so far, is fixed: the Hancock half step of cell 0's
-    # face takes the dense fan's own slopes; docs/solver.md, the dense gas)
+    # (the dense solver's stop next to the vacuum above phi0 of about 0.44
+    # is fixed: the Hancock half step of cell 0's face takes the dense
+    # fan's own slopes; docs/solver.md, the dense gas)
+    # The dense gas on a plate, Carnahan-Starling, a bed close to packing
+    # (phi about 0.6) at few cells: a face state predicted beyond close
+    # packing, where the equation of state ends, stops the run before the
+    # bed's packing does (docs/solver.md 14.2; 1 draw in 300, index 144).
+    ("dense_gravity",
+     lambda p, msg: p["plate"] and p["g0_form"] == "carnahan-starling"
+     and "non-finite face state" in msg,
+     "a face predicted beyond close packing next to a packing bed (docs/solver.md 14.2)"),
 ]
 
 
@@ -748,7 +807,18 @@ def _memory_call(family):
                     progress=False)
         try:
             ew.simulate(5 / 3, 0.5, [1.0], cells=40, solid_fraction=0.3, e=0.9, gravity=0.1,
-                        layer=3.0)
+                        layer=3.0, initial="isentropic")
+        except ValueError:
+            pass
+    elif family == "dense_gravity":
+        ew.simulate(5 / 3, 0.2, [1.0, 2.0], cells=20, layer=2.0, bottom="plate",
+                    plate=(0.1, 1.0), gravity=1.0, solid_fraction=0.2, e=0.9,
+                    progress=False)
+        ew.simulate(5 / 3, 0.2, [1.0, 2.0], cells=20, layer=2.0, gravity=1.0,
+                    initial="hydrostatic", solid_fraction=0.2, e=0.9, progress=False)
+        try:
+            ew.simulate(5 / 3, 0.2, [1.0], cells=20, layer=2.0, gravity=1e4,
+                        initial="hydrostatic", solid_fraction=0.2, e=0.9)
         except ValueError:
             pass
     elif family == "plate":
