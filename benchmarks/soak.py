@@ -701,14 +701,9 @@ KNOWN_NEW: list = [
     # (the dense solver's stop next to the vacuum above phi0 of about 0.44
     # is fixed: the Hancock half step of cell 0's face takes the dense
     # fan's own slopes; docs/solver.md, the dense gas)
-    # The dense gas on a plate, Carnahan-Starling, a bed close to packing
-    # (phi about 0.6) at few cells: a face state predicted beyond close
-    # packing, where the equation of state ends, stops the run before the
-    # bed's packing does (docs/solver.md 14.2; 1 draw in 300, index 144).
-    ("dense_gravity",
-     lambda p, msg: p["plate"] and p["g0_form"] == "carnahan-starling"
-     and "non-finite face state" in msg,
-     "a face predicted beyond close packing next to a packing bed (docs/solver.md 14.2)"),
+    # (nor the dense plate's face state predicted beyond close packing
+    # next to a packing bed, draw 144 of dense_gravity: the dense
+    # reconstruction takes order 1 in such a cell; docs/solver.md 14.2)
 ]
 
 

@@ -346,12 +346,49 @@ EW_MUSCL_HANCOCK(reconstruct_muscl_minmod, limit_minmod_impl,
 EW_MUSCL_HANCOCK(reconstruct_muscl_vanleer, limit_vanleer_impl,
                  vacuum_edge_impl, g, EW_GW, EW_GF, 1)
 #define EW_DENSE_GAMMA (g * C[i] * C[i] / (rho[i] * Pc[i]))
-EW_MUSCL_HANCOCK(reconstruct_muscl_mc_dense, limit_mc_impl,
+EW_MUSCL_HANCOCK(muscl_mc_dense_impl, limit_mc_impl,
                  vacuum_edge_dense_impl, EW_DENSE_GAMMA, EW_GW, EW_GF, 1)
-EW_MUSCL_HANCOCK(reconstruct_muscl_minmod_dense, limit_minmod_impl,
+EW_MUSCL_HANCOCK(muscl_minmod_dense_impl, limit_minmod_impl,
                  vacuum_edge_dense_impl, EW_DENSE_GAMMA, EW_GW, EW_GF, 1)
-EW_MUSCL_HANCOCK(reconstruct_muscl_vanleer_dense, limit_vanleer_impl,
+EW_MUSCL_HANCOCK(muscl_vanleer_dense_impl, limit_vanleer_impl,
                  vacuum_edge_dense_impl, EW_DENSE_GAMMA, EW_GW, EW_GF, 1)
+
+/* The dense gas's equation of state ends at close packing: a cell whose
+   predicted face density would reach it (next to a bed packing at the
+   floor, solver/gravity.c) takes its own values at both faces (order 1
+   there), as the limiter keeps face values between positive
+   neighbours.  Cells whose faces stay below close packing keep their
+   bits. */
+static void
+dense_packing_impl(ew_sv_state *s, const ew_sv_params *p, double dt)
+{
+    const double lim = EW_SOLID_FRACTION_MAX / p->phi0;
+    size_t i;
+
+    for (i = 1; i < s->n; i++) {
+        double v;
+        if (s->rR[i] < lim && s->rL[i + 1] < lim)
+            continue;
+        /* (in gravity the hydrostatic donor faces of gravity.c) */
+        v = s->Pf[i] - p->G * (s->h[i] - s->hf[i]);
+        s->rR[i] = s->rL[i + 1] = s->rho[i];
+        s->uR[i] = s->uL[i + 1] = s->u[i] + 0.5 * dt * p->gfree;
+        s->PR[i] = v > 0.0 ? v : 0.0;
+        s->PL[i + 1] = s->Pf[i] + p->G * (s->hf[i + 1] - s->h[i]);
+        s->cR[i] = s->cL[i + 1] = s->C[i];
+    }
+}
+
+#define EW_DENSE_VARIANT(NAME, IMPL)                                          \
+static void                                                                   \
+NAME(ew_sv_state *s, const ew_sv_params *p, double dt)                        \
+{                                                                             \
+    IMPL(s, p, dt);                                                           \
+    dense_packing_impl(s, p, dt);                                             \
+}
+EW_DENSE_VARIANT(reconstruct_muscl_mc_dense, muscl_mc_dense_impl)
+EW_DENSE_VARIANT(reconstruct_muscl_minmod_dense, muscl_minmod_dense_impl)
+EW_DENSE_VARIANT(reconstruct_muscl_vanleer_dense, muscl_vanleer_dense_impl)
 
 /* MUSCL-Hancock with the MC limiter, the default: without gravity the
    variant in which its terms are constants. */
