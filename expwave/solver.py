@@ -933,7 +933,11 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         ``rotation="locked"`` (whose gamma already holds the zeta_u of the
         cooling rate); with ``rotation="relaxing"`` the terms act on its
         own T_tr and T_rot, without the bulk viscosity and zeta_u.  The
-        dilute gas without gravity, from a uniform start.
+        dilute gas; with ``gravity``, every ``initial`` and ``bottom``
+        (the plate with the locked rotation): the floor is a no-slip,
+        adiabatic wall whose viscous normal stress joins ``wall_impulse``
+        and, on a plate, the plate's work ``injected``
+        (``docs/solver.md``, sections 12.5 and 14.3).
     transport_limiter : float, keyword-only
         lambda of the flux limiter, in [1e-3, inf] (:data:`TRANSPORT_LIMITER_RANGE`;
         inf: no limiter): the viscous stress is limited to lambda times the
@@ -988,6 +992,9 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         ``info["lift_off"]`` (the first lift-off) and
         :meth:`Solution.period_averages`; ``residual`` counts ``injected``
         and the start's kinetic energy.  At most 1/256 of a period a step.
+        With ``transport="navier-stokes"`` the force on the plate is the
+        pressure less the viscous normal stress, and the layer leaves where
+        that total would not be positive.
     gravity : float, keyword-only
         g in [0, 1e6] (:data:`GRAVITY_RANGE`), units of (7) (those of
         ``dsmc(..., gravity=)``), pointing from the vacuum into the gas,
@@ -1325,9 +1332,9 @@ def _plate_arguments(plate, o: _Options) -> _Options:
     amp = as_real(plate[0], "plate amplitude", 0.0, PLATE_MAX)
     freq = as_real(plate[1], "plate frequency", 0.0, PLATE_MAX, lo_open=True)
     for name, bad in (("solid_fraction", o.solid_fraction > 0),
-                      ("rotation", o.rotation != "locked"), ("transport", o.transport != "euler")):
+                      ("rotation", o.rotation != "locked")):
         if bad:
-            raise ValueError(f"bottom='plate' is for the dilute Euler model with the locked "
+            raise ValueError(f"bottom='plate' is for the dilute gas with the locked "
                              f"rotation; {name} is not")
     return replace(o, plate=(amp, freq))
 
@@ -1518,10 +1525,9 @@ def _transport_arguments(transport, limiter, model, o: _Options) -> _Options:
         if not lam >= lo:          # (NaN too; inf is no limiter)
             raise ValueError(f"transport_limiter must be in [{lo:g}, inf] (inf: no "
                              f"limiter), got {lam!r}")
-    if o.solid_fraction > 0 or o.gravity > 0 or o.initial != "uniform":
-        raise ValueError(f"transport: {transport!r} is the dilute gas without gravity "
-                         "from a uniform start (solid_fraction, gravity and initial at "
-                         "their defaults)")
+    if o.solid_fraction > 0:
+        raise ValueError(f"transport: {transport!r} is the dilute gas (solid_fraction "
+                         "at its default)")
     return replace(o, transport=transport, transport_model=model, transport_limiter=lam)
 
 

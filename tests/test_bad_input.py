@@ -1051,7 +1051,7 @@ def _simulate_transport_cases():
              name="transport")
     for k, v in dict(zero=0.0, above=1.5, nan=math.nan).items():
         _kw_case(f, fn, ns, "ns-" + k, "ValueError", e=v)
-    _kw_case(f, fn, ns, "ns-with-gravity", "ValueError", name="transport", layer=2.0,
+    _kw_case(f, fn, ns, "ns-gravity-half-space", "ValueError", name="gravity",
              gravity=0.5)
     _kw_case(f, fn, ns, "ns-dense", "ValueError", name="transport", solid_fraction=0.1)
 

@@ -42,6 +42,17 @@
  * plate's mean velocity w_c over [t0 + s_c, t1], for that part of the step
  * (P2); from t1 on it is in contact.
  *
+ * Navier-Stokes (transport; viscous.c, (V11)).  The force on the plate is
+ * p* - sigma_n, sigma_n the viscous normal stress at the wall, and the
+ * lift-off test is that this total would not be positive:
+ *     p* - sigma_n <= 0,  sigma_n = D_w (w - u_{n-1}) at the state of the
+ *     step's start,                                                    (P3)
+ * with p* still the exact piston pressure (P1) of the inviscid part.  A
+ * receding plate (w > u) pulls on the gas (sigma_n > 0), so the viscous
+ * tension can only bring the lift-off forward.  The transport step after
+ * the hyperbolic one treats the plate as a no-slip adiabatic wall while
+ * in contact, and adds its work sigma_n w dt to `injected`.
+ *
  * Budgets.  The update is conservative (update.c), so whatever the face
  * does, the total energy of the layer changes by -p* u* dt of face L and
  * its momentum by -p* dt: injected = -sum p* u* dt, and with the start's
@@ -73,9 +84,7 @@ ew_sv_plate_check(const ew_solver_config *c)
         return "solid_fraction";
     if (c->rotation != EW_ROTATION_LOCKED)
         return "rotation";
-    if (c->transport.model != EW_SOLVER_EULER)
-        return "transport";
-    return NULL;
+    return NULL;        /* either transport (P3) */
 }
 
 void
@@ -214,7 +223,9 @@ ew_sv_plate_face(ew_sv_state *s, const ew_sv_params *p)
 
     b->separated = b->impact = 0;
     if (b->contact) {
-        if (contact_impl(p, rl, ul, Pl, b->w, &ps)) {
+        /* (P3): the total normal stress p* - sigma_n must stay positive */
+        if (contact_impl(p, rl, ul, Pl, b->w, &ps)
+            && (!p->ns || ps - ew_sv_viscous_wall_stress(s, p, b->w) > 0.0)) {
             us = b->w;
             pu = ps * us;
         } else {
@@ -238,6 +249,14 @@ ew_sv_plate_face(ew_sv_state *s, const ew_sv_params *p)
     s->us[n] = us;
     s->ps[n] = ps;
     s->pu[n] = pu;
+}
+
+double
+ew_sv_plate_velocity(const ew_solver_workspace *w)
+{
+    const ew_sv_plate *b = &w->st.pl;
+
+    return plate_dz_impl(&w->par.plate, b->t0, b->dt) / b->dt;
 }
 
 void

@@ -511,6 +511,8 @@ void ew_sv_plate_ghost(ew_sv_state *s);
 void ew_sv_plate_face(ew_sv_state *s, const ew_sv_params *p);
 void ew_sv_plate_moved(ew_solver_workspace *w, double dt);
 void ew_sv_plate_frame(const ew_solver_workspace *w, ew_solver_frame *f);
+/* The plate's mean velocity over the step in progress (viscous.c). */
+double ew_sv_plate_velocity(const ew_solver_workspace *w);
 
 /* The relaxing rotation's parts of the workspace (solver/relax.c): the
    start, the source step over tau from t_from in place of the sink
@@ -529,6 +531,10 @@ double ew_sv_relax_time(const ew_solver_workspace *w);
    fixed V: u, e, P, C of the active cells; the wall's viscous stress in
    the wall impulse.  No-op for Euler.  EW_ENONPHYS (w->info says where). */
 ew_status ew_sv_viscous_step(ew_solver_workspace *w, double dt);
+/* The viscous stress sigma_n of a wall at face n moving at uw, from the
+   state at the step's start (the lift-off test of plate.c); 0 for Euler. */
+double ew_sv_viscous_wall_stress(const ew_sv_state *s, const ew_sv_params *p,
+                                 double uw);
 
 /* Record a failure (EW_ENONPHYS) of cell `cell` at time t in w->info. */
 void ew_sv_fail(ew_solver_workspace *w, const char *what, size_t cell,

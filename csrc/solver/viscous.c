@@ -84,6 +84,21 @@
  * no flux).  A wall has u = 0 (the mirror ghost), no heat flux (adiabatic)
  * and no work; its stress -D_w ub is added to the wall impulse.
  *
+ * A floor in gravity and the plate (docs/solver.md, sections 12.5, 14.3).
+ * Gravity enters only the hyperbolic step (gravity.c): this step changes
+ * u and e by flux differences at fixed V, so it moves no centre of mass
+ * and leaves the potential energy alone, and kinetic + internal changes
+ * by the work at face n only.  A bottom = vacuum layer has no stress and
+ * no heat at face n (D_n = K_n = 0, a vacuum edge like face 0).  The
+ * plate (bottom = plate) is a wall while in contact at the end of the
+ * hyperbolic step, moving at uw, its mean velocity over the step
+ * (plate.c): no slip (the mirror ghost about uw, u_h = (uw - u)/d),
+ * adiabatic (q_n = 0: a wall of restitution 1; a wall restitution below 1
+ * would add a sink at the wall, not modelled), its stress
+ *     sigma_n = D_w (uw - ub_{n-1}),  W_n = sigma_n uw,               (V11)
+ * the first in the wall impulse (F_wall = p* - sigma_n) and the second in
+ * the plate's work `injected`; while free, face n is a vacuum edge.
+ *
  * Scratch: after the hyperbolic step the face arrays and Vn, un, en are
  * free until the next step; this file uses them and allocates nothing.
  */
@@ -109,8 +124,9 @@ ew_sv_viscous_check(const ew_solver_config *c)
         return NULL;
     if (!(t->limiter >= EW_SOLVER_TRANSPORT_LIMITER_MIN))
         return "transport_limiter";
-    if (c->solid_fraction != 0.0 || c->gravity != 0.0
-        || c->initial != EW_INITIAL_UNIFORM || c->bottom != EW_BOTTOM_WALL)
+    /* gravity, the hydrostatic starts and every bottom combine with it
+       (docs/solver.md, section 12.5); the dense gas does not */
+    if (c->solid_fraction != 0.0)
         return "transport";
     if (ew_transport_compute(c->restitution, c->roughness, c->inertia,
                              t->variant, &tr) != EW_SUCCESS)
@@ -178,10 +194,12 @@ limit_impl(double F, double Fmax, double ilim)
    rotational temperatures Tr (relaxing; else NULL) also Kr (the
    rotational heat, per unit of e_rot, in To).  Dw[0], Dw[1]: the
    coefficients of a wall at face 0 and at face n (wall[k] nonzero;
-   sigma_0 = Dw[0] ub_0, sigma_n = -Dw[1] ub_{n-1}), else 0. */
+   sigma_0 = Dw[0] ub_0, sigma_n = Dw[1] (uw - ub_{n-1}), uw the velocity
+   of the wall at face n: a plate's, else 0), else 0. */
 static void
 faces_impl(ew_sv_state *s, const ew_sv_params *p, const int wall[2],
-           const double *uu, const double *T, const double *Tr, double Dw[2])
+           double uw, const double *uu, const double *T, const double *Tr,
+           double Dw[2])
 {
     const size_t n = s->n;
     double *D = s->cL, *K = s->cR, *Q = s->pu, *Kr = s->To;
@@ -213,13 +231,14 @@ faces_impl(ew_sv_state *s, const ew_sv_params *p, const int wall[2],
             Kr[f] = psi * Kt * (2.0 / 3.0);  /* per unit of e_rot (V10) */
     }
     for (i = 0; i < 2; i++) {
-        /* the mirror ghost: u_h = u/d at a wall at distance d of the
-           centre of the cell next to it */
+        /* the mirror ghost about the wall's velocity: u_h = (u - uw)/d
+           at a wall at distance d of the centre of the cell next to it */
         const size_t c = (i == 0) ? 0 : n - 1;
         const double d = (i == 0) ? s->h[0] - s->hf[0] : s->hf[n] - s->h[c];
         const double A = p->ns_eta * sqrt(T[c]) * s->rho[c] / d;
+        const double du = uu[c] - ((i == 0) ? 0.0 : uw);
         Dw[i] = (wall[i] && n > 0)
-                ? A * limit_impl(A * uu[c], s->rho[c] * T[c] * p->igamma,
+                ? A * limit_impl(A * du, s->rho[c] * T[c] * p->igamma,
                                  p->ns_ilim)
                 : 0.0;
     }
@@ -246,14 +265,14 @@ thomas_impl(size_t n, const double *a, double *b, const double *c, double *d)
 /* The implicit system of a diffusion with face coefficients F (faces
    0..n, F_0 = F_n = 0) and the wall terms Fw[0], Fw[1] on the diagonals
    of the first and the last row, capacities cap_i, old values y and
-   explicit source src (NULL: 0):
+   explicit source src (NULL: 0), the walls' own values yw (NULL: 0):
    cap (y' - y) = dt [F_{i+1} (yb_{i+1} - yb_i) - F_i (yb_i - yb_{i-1})
-                      - Fw yb_i (first and last row)] + src_i,
+                      - Fw (yb_i - yw) (first and last row)] + src_i,
    yb = th y' + (1 - th) y.  Returns y' in s->rR (the rows in rL, uL, PL). */
 static void
 diffusion_impl(ew_sv_state *s, size_t n, const double *F, const double Fw[2],
                const double *cap, const double *y, const double *src,
-               double dt)
+               const double *yw, double dt)
 {
     double *a = s->rL, *b = s->uL, *c = s->PL, *d = s->rR;
     const double th = VISCOUS_THETA, ex = 1.0 - VISCOUS_THETA;
@@ -270,28 +289,36 @@ diffusion_impl(ew_sv_state *s, size_t n, const double *F, const double Fw[2],
         c[i] = -dt * th * Fr;
         b[i] = cap[i] + dt * th * (Fl + Fr + fw);
         d[i] = cap[i] * y[i] + dt * ex * flux + (src ? src[i] : 0.0);
+        if (yw != NULL)
+            d[i] += dt * (((i == 0) ? Fw[0] * yw[0] : 0.0)
+                          + ((i + 1 == n) ? Fw[1] * yw[1] : 0.0));
     }
     thomas_impl(n, a, b, c, d);
 }
 
 /* (V7): u' of cells [0, n) into un as du = u' - u, the face stresses
-   sigma into ps and the mean velocities ub into us; the stresses of the
-   two ends into sig_end. */
+   sigma into ps and the mean velocities ub into us, with us[n] the
+   velocity uw of the wall at face n (V11); the stresses of the two ends
+   into sig_end. */
 static void
-momentum_impl(ew_sv_state *s, const double Dw[2], double dt, double sig_end[2])
+momentum_impl(ew_sv_state *s, const double Dw[2], double uw, double dt,
+              double sig_end[2])
 {
     const size_t n = s->n;
     const double *D = s->cL, *x = s->rR;
+    const double yw[2] = {0.0, uw};
     double *ub = s->us, *sig = s->ps, *du = s->un;
     size_t i;
 
-    diffusion_impl(s, n, D, Dw, s->dh, s->u, NULL, dt);
+    diffusion_impl(s, n, D, Dw, s->dh, s->u, NULL,
+                   (uw != 0.0) ? yw : NULL, dt);
     for (i = 0; i < n; i++)
         ub[i] = VISCOUS_THETA * x[i] + (1.0 - VISCOUS_THETA) * s->u[i];
     sig[0] = Dw[0] * ub[0];
     for (i = 1; i < n; i++)
         sig[i] = D[i] * (ub[i] - ub[i - 1]);
-    sig[n] = -Dw[1] * ub[n - 1];
+    sig[n] = (uw != 0.0) ? Dw[1] * (uw - ub[n - 1]) : -Dw[1] * ub[n - 1];
+    ub[n] = uw;
     for (i = 0; i < n; i++)
         du[i] = dt * s->idh[i] * (sig[i + 1] - sig[i]);
     sig_end[0] = sig[0];
@@ -299,12 +326,14 @@ momentum_impl(ew_sv_state *s, const double Dw[2], double dt, double sig_end[2])
 }
 
 /* The work flux W_f = sigma_f (ub_{f-1} + ub_f)/2 of face f (0 at the
-   vacuum and at the wall, where u* = 0). */
+   vacuum and at a still wall, where u* = 0; sigma_n uw at a plate, V11). */
 static inline double
 work_impl(const ew_sv_state *s, size_t f)
 {
-    if (f == 0 || f >= s->n)
+    if (f == 0)
         return 0.0;
+    if (f >= s->n)
+        return (s->us[s->n] != 0.0) ? s->ps[s->n] * s->us[s->n] : 0.0;
     return s->ps[f] * 0.5 * (s->us[f - 1] + s->us[f]);
 }
 
@@ -337,7 +366,7 @@ energy_impl(ew_sv_state *s, const ew_sv_params *p, double dt, double *gain)
                  - s->dh[i] * du[i] * (s->u[i] + 0.5 * du[i])
                  - dt * (Q[i + 1] - Q[i])
                  + ((r1 != 0.0) ? r1 * s->dh[i] * heating_impl(s, i, dt) : 0.0);
-    diffusion_impl(s, n, K, nowall, s->dh, s->e, src, dt);
+    diffusion_impl(s, n, K, nowall, s->dh, s->e, src, NULL, dt);
     /* the heat flux of the faces from the mean state; 0 at both ends */
     q[0] = q[n] = 0.0;
     for (i = 1; i < n; i++)
@@ -376,7 +405,7 @@ rotation_impl(ew_sv_state *s, double dt)
     double *q = s->Ro;
     size_t i, bad = (size_t)-1;
 
-    diffusion_impl(s, n, Kr, nowall, s->dh, s->er, NULL, dt);
+    diffusion_impl(s, n, Kr, nowall, s->dh, s->er, NULL, NULL, dt);
     q[0] = q[n] = 0.0;
     for (i = 1; i < n; i++)
         q[i] = -Kr[i] * ((th * y[i] + ex * s->er[i])
@@ -393,14 +422,14 @@ rotation_impl(ew_sv_state *s, double dt)
    momentum, the energy and (Tr not NULL) the rotational energy. */
 static size_t
 pass_impl(ew_sv_state *s, const ew_sv_params *p, double dt, const int wall[2],
-          const double *uu, const double *T, const double *Tr,
+          double uw, const double *uu, const double *T, const double *Tr,
           double sig_end[2], double *gain)
 {
     double Dw[2];
     size_t bad;
 
-    faces_impl(s, p, wall, uu, T, Tr, Dw);
-    momentum_impl(s, Dw, dt, sig_end);
+    faces_impl(s, p, wall, uw, uu, T, Tr, Dw);
+    momentum_impl(s, Dw, uw, dt, sig_end);
     bad = energy_impl(s, p, dt, gain);
     if (bad == (size_t)-1 && Tr != NULL)
         bad = rotation_impl(s, dt);
@@ -408,7 +437,7 @@ pass_impl(ew_sv_state *s, const ew_sv_params *p, double dt, const int wall[2],
 }
 
 /* The transport step of the cells of s over dt with walls at face 0
-   and face n as flagged; the stresses of the two ends into sig_end, the
+   and face n as flagged (the one at face n moving at uw); the stresses of the two ends into sig_end, the
    gain of (V9) into *gain.  Two passes: the coefficients and the limiter
    (V6) of the first are those of the state before the step, those of the
    second the means of the state before and after the first (a Picard
@@ -418,7 +447,7 @@ pass_impl(ew_sv_state *s, const ew_sv_params *p, double dt, const int wall[2],
    physical, or (size_t)-1. */
 static size_t
 transport_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
-               const int wall[2], double sig_end[2], double *gain)
+               const int wall[2], double uw, double sig_end[2], double *gain)
 {
     const size_t n = s->n;
     const int rot = p->ns_krot > 0.0;
@@ -435,7 +464,7 @@ transport_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
             Tr[i] = (2.0 / 3.0) * s->er[i];
         }
     }
-    bad = pass_impl(s, p, dt, wall, s->u, Tm, Tr, sig_end, gain);
+    bad = pass_impl(s, p, dt, wall, uw, s->u, Tm, Tr, sig_end, gain);
     if (bad != (size_t)-1)
         return bad;
     for (i = 0; i < n; i++) {
@@ -448,7 +477,24 @@ transport_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
             s->er[i] = r0[i];
         }
     }
-    return pass_impl(s, p, dt, wall, um, Tm, Tr, sig_end, gain);
+    return pass_impl(s, p, dt, wall, uw, um, Tm, Tr, sig_end, gain);
+}
+
+double
+ew_sv_viscous_wall_stress(const ew_sv_state *s, const ew_sv_params *p,
+                          double uw)
+{
+    const size_t n = s->n;
+    double T, A, du;
+
+    if (!p->ns || n == 0)
+        return 0.0;
+    /* the wall term of faces_impl at the state of the last cell (V11) */
+    T = p->ggm1 * s->e[n - 1];
+    A = p->ns_eta * sqrt(T) * s->rho[n - 1] / (s->hf[n] - s->h[n - 1]);
+    du = s->u[n - 1] - uw;
+    return -A * limit_impl(A * du, s->rho[n - 1] * T * p->igamma, p->ns_ilim)
+           * du;
 }
 
 ew_status
@@ -456,15 +502,20 @@ ew_sv_viscous_step(ew_solver_workspace *w, double dt)
 {
     ew_sv_state *s = &w->st;
     const ew_sv_params *p = &w->par;
+    /* a plate is a wall while in contact at the step's end (V11) */
+    const int plate = p->bottom == EW_BOTTOM_PLATE && s->pl.contact;
     const int wall[2] = {0, ew_sv_at_bottom(s, p)
-                            && p->bottom == EW_BOTTOM_WALL};
+                            && (p->bottom == EW_BOTTOM_WALL || plate)};
+    const double uw = (wall[1] && plate) ? ew_sv_plate_velocity(w) : 0.0;
     double sig_end[2], gain = 0.0;
     size_t bad;
 
     if (!p->ns || s->n == 0)
         return EW_SUCCESS;
-    bad = transport_impl(s, p, dt, wall, sig_end, &gain);
+    bad = transport_impl(s, p, dt, wall, uw, sig_end, &gain);
     w->run.wall_impulse -= dt * sig_end[1];
+    if (plate)
+        s->pl.injected += dt * sig_end[1] * uw;     /* its work (V11) */
     w->run.dissipated -= gain;      /* the ledger's share of (V9) */
     if (bad != (size_t)-1) {
         ew_sv_fail(w, "non-physical state after the transport step", bad,
@@ -545,7 +596,8 @@ box_step_impl(ew_solver_workspace *w, size_t n, double dt)
     (void)ew_sv_update(s, p, dt, &fix_sum, &cells);
     ew_sv_update_commit(s);
     v = box_view_impl(s, n);
-    if (p->ns && transport_impl(&v, p, dt, wall, sig, &gain) != (size_t)-1)
+    if (p->ns && transport_impl(&v, p, dt, wall, 0.0, sig, &gain)
+                 != (size_t)-1)
         return -1;
     for (i = 0; i < n; i++)
         if (!(v.V[i] > 0.0 && v.e[i] > 0.0 && v.e[i] < HUGE_VAL

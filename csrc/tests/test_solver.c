@@ -533,8 +533,12 @@ test_navier_stokes(ew_test_state *t)
     d = c;
     d.layer = 2.0;
     d.gravity = 0.5;
+    EW_CHECK(t, ew_solver_check(&d, times, 2, &field) == EW_SUCCESS,
+             "a layer in gravity");
+    d = c;
+    d.solid_fraction = 0.1;
     EW_CHECK(t, ew_solver_check(&d, times, 2, &field) == EW_EDOM
-                && strcmp(field, "transport") == 0, "no gravity");
+                && strcmp(field, "transport") == 0, "no dense gas");
     /* the box: energy is conserved (walls do no work and pass no heat),
        a sound mode decays (20 periods), much less without transport */
     c.restitution = 1.0;
