@@ -26,6 +26,10 @@ close packing at nu_0 = 0.05, the particles' definition, docs/dsmc.md).
 Not a test: ``python benchmarks/plate_states.py [--quick]`` prints the table
 and writes ``benchmarks/results/plate_states.md`` (about 5 minutes of CPU);
 ``tests/test_solver_plate_states.py`` (``make verify``) checks its claims.
+``--transport navier-stokes`` runs the solver's rows with the Navier-Stokes
+terms beside the Euler ones, without the particles (they do not depend on
+the model: their columns are those of plate_states.md), and writes
+``benchmarks/results/plate_states_navier-stokes.md`` (seconds of CPU).
 """
 from __future__ import annotations
 
@@ -73,14 +77,15 @@ def state_of(z, repeat) -> str:
     return "none"
 
 
-def solver_row(gamma_plate, f, periods=PERIODS, cells=CELLS) -> dict:
+def solver_row(gamma_plate, f, periods=PERIODS, cells=CELLS, transport="euler") -> dict:
     """The solver's run at (Gamma, f): collapse, lift-offs, injection."""
     c = ew.coefficients(E)
     t = times(f, periods)
+    kw = {} if transport == "euler" else {"transport": transport, "e": E}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ew.DensityWarning)
         sol = ew.simulate(c.gamma, c.delta, t, cells=cells, layer=LAYER, bottom="plate",
-                          plate=(amplitude(gamma_plate, f), f), gravity=G)
+                          plate=(amplitude(gamma_plate, f), f), gravity=G, **kw)
     t_c = sol.info.get("collapse", {"t": math.inf})["t"]
     k = int(np.searchsorted(sol.t, t_c)) if t_c < math.inf else len(sol.t) - 1
     row = {"collapse": t_c, "collapse_periods": t_c * f,
@@ -147,11 +152,58 @@ def markdown(rows, periods=PERIODS) -> str:
     return "\n".join(out)
 
 
+def _solver_cells(s) -> str:
+    col = ("none" if s["collapse"] == math.inf
+           else f"{s['collapse']:.3g} ({s['collapse_periods']:.2g})")
+    tail = ("" if s["collapse"] < math.inf
+            else f", z_cm {s['z_cm']:.3g}, fluidized {s['fluidized']:.3g}, {s['state']}")
+    return (f"{col} | {s['separations']} | {s['injected']:.3g} / {s['dissipated']:.3g}"
+            f"{tail}")
+
+
+def transport_table(transport, gammas=GAMMAS, freqs=FREQS[::-1], periods=PERIODS,
+                    cells=CELLS) -> str:
+    """The solver's rows with ``transport`` beside the Euler ones."""
+    out = ["| Gamma | f | euler: collapse at t (periods) | lift-offs | injected / dissipated "
+           f"before | {transport}: collapse at t (periods) | lift-offs | injected / "
+           "dissipated before | CPU s (euler, " + transport + ") |", "| --- " * 9 + "|"]
+    for f in freqs:
+        for gp in gammas:
+            t0 = time.process_time()
+            e = solver_row(gp, f, periods, cells)
+            t1 = time.process_time()
+            n = solver_row(gp, f, periods, cells, transport)
+            t2 = time.process_time()
+            out.append(f"| {gp:g} | {f:g} | {_solver_cells(e)} | {_solver_cells(n)} | "
+                       f"{t1 - t0:.2f}, {t2 - t1:.2f} |")
+            print(out[-1], flush=True)
+    return "\n".join(out)
+
+
+def _transport_main(transport, cells) -> int:
+    out = HERE / "results" / f"plate_states_{transport}.md"
+    text = (f"# Vibrated layer: the solver with transport={transport!r}\n\ne = {E}, smooth, "
+            f"layer = {LAYER:g}, g = {G:g}, {PERIODS} periods, {OUTPUTS} outputs a period, "
+            f"{cells} cells; the particles' columns are those of plate_states.md. Command: "
+            f"`python benchmarks/plate_states.py --transport {transport}"
+            f"{'' if cells == CELLS else f' --cells {cells}'}`.\n\n"
+            f"{transport_table(transport, cells=cells)}\n")
+    out.with_name(out.stem + ("" if cells == CELLS else f"_{cells}") + ".md").write_text(text)
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true",
                     help="Gamma = 5, 20 at f = 1 only (to plate_states_quick.md)")
+    ap.add_argument("--transport", choices=("euler", "navier-stokes"), default="euler",
+                    help="navier-stokes: the solver's rows with the transport terms beside "
+                         "the Euler ones, no particles (to plate_states_navier-stokes.md)")
+    ap.add_argument("--cells", type=int, default=CELLS,
+                    help="the solver's cells (with --transport navier-stokes only)")
     args = ap.parse_args(argv)
+    if args.transport != "euler":
+        return _transport_main(args.transport, args.cells)
     out = HERE / "results" / ("plate_states_quick.md" if args.quick else "plate_states.md")
 
     def write(rows):
