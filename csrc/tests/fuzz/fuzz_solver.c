@@ -7,7 +7,8 @@
  * dense gas's solid fraction, restitution and g_0 form one time in four;
  * the relaxing rotation with its closure one time in four; the
  * Navier-Stokes transport block one time in four, with a run of
- * ew_solver_box), the
+ * ew_solver_box, combined with gravity and the plate where those blocks
+ * are read too), the
  * output times, and what is done with the workspace (run, advance beyond
  * the design time, a monitor that interrupts).  The work is bounded
  * (at most 48 cells, max_steps at most 4000), so that an input runs in
@@ -18,7 +19,10 @@
  * exists exactly when alloc succeeds; a successful run delivers every
  * output time in order, each frame with rho > 0, P > 0, finite u and
  * increasing h; a failed run is one of the documented statuses; a later
- * call after a final failure repeats it.
+ * call after a final failure repeats it.  A layer in gravity on a wall
+ * or the plate (locked rotation; Euler or Navier-Stokes) keeps the
+ * momentum balance d/dt sum u dh = g L - F_wall, and at delta = 0 its
+ * energy budget, to rounding up to its collapse.
  */
 #include "expwave.h"
 #include "tests/fuzz/fuzz.h"
@@ -30,6 +34,9 @@ typedef struct {
     unsigned stop_after;       /* monitor calls before it interrupts; 0: never */
     unsigned monitor_calls;
     int plate;                 /* bottom = EW_BOTTOM_PLATE                   */
+    int floor;                 /* a layer in gravity on a wall or the plate,
+                                  locked rotation                           */
+    double gL, u0L;            /* g L and the start's sum u dh (A omega L)   */
 } run_ctx;
 
 static int
@@ -57,10 +64,16 @@ on_frame(const ew_solver_frame *f, void *vctx)
        budget closes to rounding of the energies involved */
     if (!(f->gap >= 0.0 && isfinite(f->injected)))
         c->bad++;
-    if (c->plate && f->dissipated == 0.0
+    if ((c->plate || c->floor) && f->dissipated == 0.0
         && !(fabs(f->residual - f->vacuum_fix - f->entropy_fix)
              <= 1e-9 * (fabs(f->injected) + f->kinetic + f->internal
                         + fabs(f->potential) + 1.0)))
+        c->bad++;
+    /* a layer on a floor, Euler or Navier-Stokes: d/dt sum u dh = g L -
+       F_wall (the wall force with its viscous stress), up to a collapse */
+    if (c->floor && f->collapse == 0.0
+        && !(fabs(-f->momentum - c->u0L - (c->gL * f->t - f->wall_impulse))
+             <= 1e-9 * (c->gL * f->t + fabs(f->wall_impulse) + fabs(c->u0L) + 1.0)))
         c->bad++;
     c->frames++;
     c->last_t = f->t;
@@ -203,6 +216,9 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     /* a layer in gravity (one input in four; read last, so that the
        inputs of before keep their meaning): L, the bottom, g (one in
        eight raw), the initial state (one value beyond the enum) */
+#ifdef FZ_VERBOSE
+    fprintf(stderr, "layer block at %zu of %zu\n", size - in.n, size);
+#endif
     if (fz_u8(&in) % 4 == 1) {
         c.layer = fz_param(&in, 0.0, 20.0);
         /* (wall or vacuum: the plate has its own block below) */
@@ -280,6 +296,13 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         rc.plate = c.bottom == EW_BOTTOM_PLATE;
     }
+    rc.floor = c.gravity > 0.0 && c.layer > 0.0 && c.rotation == EW_ROTATION_LOCKED
+               && (c.bottom == EW_BOTTOM_WALL || c.bottom == EW_BOTTOM_PLATE);
+    rc.gL = c.gravity * c.layer;
+    rc.u0L = (c.bottom == EW_BOTTOM_PLATE)
+             ? c.plate.amplitude * 2.0 * 3.14159265358979323846 * c.plate.frequency
+               * c.layer
+             : 0.0;
     c.output = on_frame;
     c.output_ctx = &rc;
     c.monitor = on_monitor;
@@ -288,11 +311,12 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 #ifdef FZ_VERBOSE
     fprintf(stderr, "gamma %a delta %a cells %zu order %d mesh %d limiter %d "
             "riemann %d buffer %zu grading %a cfl %a dual %a max_steps %zu "
-            "monitor_work %zu t0 %a mode %u stop %u phi0 %a e %a g0 %d t", c.gamma,
+            "monitor_work %zu t0 %a mode %u stop %u phi0 %a e %a g0 %d transport %d t",
+            c.gamma,
             c.delta, c.cells, c.order, (int)c.mesh, (int)c.limiter, (int)c.riemann,
             c.buffer, c.grading, c.cfl, c.dual_energy, c.max_steps, c.monitor_work,
             c.t0, mode, rc.stop_after, c.solid_fraction, c.restitution,
-            (int)c.g0_form);
+            (int)c.g0_form, (int)c.transport.model);
     for (k = 0; k < nt; k++)
         fprintf(stderr, " %a", t[k]);
     fputc('\n', stderr);
