@@ -43,7 +43,8 @@ The new paths (``FAMILIES``, below ``draw_new``): ``dsmc(..., gravity=g)``,
 the dense closure (``expwave.dense``), ``expwave.transport``,
 ``expwave.md_homogeneous``, the Enskog box
 ``dsmc_homogeneous(..., solid_fraction=phi)`` and the dense solver
-``simulate(..., solid_fraction=phi)`` (half space and layers), each with its invariants
+``simulate(..., solid_fraction=phi)`` (half space and layers), the plate, and
+Navier-Stokes in gravity (``ns_gravity``: wall, plate and free layers), each with its invariants
 (``NEW_INVARIANTS``; ``EXACT_NEW`` those that hold to rounding) and a check
 that repeated calls keep RSS and malloc flat (``memory_new``).  A failure
 that matches a known, documented finding (``KNOWN_NEW``) is listed as
@@ -301,13 +302,14 @@ def table(records, seed: int, wall_seconds: float, jobs: int) -> str:
 # every scene above as it was.  Each run's invariants are relative
 # violations (0 when met); EXACT_NEW lists those that hold to rounding.
 
-FAMILIES = ("gravity", "dense", "transport", "md", "enskog", "dense_solver", "plate")
+FAMILIES = ("gravity", "dense", "transport", "md", "enskog", "dense_solver", "plate",
+            "ns_gravity")
 #: runs of each family in a full soak
 NEW_RUNS = dict(gravity=1000, dense=5000, transport=10000, md=500, enskog=500,
-                dense_solver=1000, plate=1000)
+                dense_solver=1000, plate=1000, ns_gravity=500)
 #: repeated calls of the memory check of each family (after 20 to warm up)
 MEMORY_CALLS = dict(gravity=100, dense=500, transport=2000, md=100, enskog=100,
-                    dense_solver=100, plate=100)
+                    dense_solver=100, plate=100, ns_gravity=100)
 
 #: family -> [(invariant, description)]
 NEW_INVARIANTS = {
@@ -357,6 +359,17 @@ NEW_INVARIANTS = {
         ("gap", "the face of h = L never passes the plate: -min(gap) relative to 1 + A"),
         ("contact", "Gamma < 1 from a hydrostatic start: no lift-off"),
     ],
+    "ns_gravity": [
+        ("energy", "Navier-Stokes in gravity (wall, plate, vacuum): residual - vacuum_fix - "
+                   "entropy_fix round-off (relative to the energies and the plate's work)"),
+        ("momentum", "wall and plate: int u dh - its start = g L t - wall impulse, the wall "
+                     "force with its viscous stress (relative to the impulses, g L t and "
+                     "L (1 + A omega))"),
+        ("free_fall", "vacuum: X and u the g = 0 run's shifted by g t^2/2 and g t (relative "
+                      "to their scale)"),
+        ("rest", "e = 1 smooth, isothermal hydrostatic on a wall: max |u| over "
+                 "(gamma g L)^(1/2)"),
+    ],
 }
 #: the invariants that hold to rounding (tests/test_soak.py: ROUND_OFF)
 EXACT_NEW = {
@@ -367,6 +380,7 @@ EXACT_NEW = {
     "enskog": ("dilute", "elastic_energy", "energy_growth"),
     "dense_solver": ("energy", "momentum", "packing"),
     "plate": ("energy", "momentum", "gap", "contact"),
+    "ns_gravity": ("energy", "momentum", "free_fall", "rest"),
 }
 
 
@@ -450,6 +464,19 @@ def draw_new(family, seed, index):
                  gravity=_loguniform(rng, 0.05, 3.0),
                  initial=("uniform", "hydrostatic", "isentropic")[int(rng.integers(3))],
                  cells=int(round(_loguniform(rng, 10, 80))), periods=float(rng.uniform(0.3, 3.0)))
+    elif family == "ns_gravity":
+        e, beta, kappa, _ = _valid_rule(rng, 0.7, 0.3, 0.6)
+        kind = ("wall", "wall", "plate", "vacuum")[int(rng.integers(4))]
+        rough = beta != -1.0
+        p.update(e=e, beta=beta, kappa=kappa, kind=kind,
+                 rotation="relaxing" if rough and kind == "wall" and rng.random() < 0.3
+                 else "locked",
+                 layer=_loguniform(rng, 0.5, 10.0), gravity=_loguniform(rng, 0.05, 3.0),
+                 initial="uniform" if kind == "vacuum"
+                 else ("uniform", "hydrostatic", "isentropic")[int(rng.integers(3))],
+                 Gamma=_loguniform(rng, 0.1, 10.0), f=_loguniform(rng, 0.05, 2.0),
+                 cells=int(round(_loguniform(rng, 10, 50))),
+                 t_end=float(rng.uniform(0.5, 5.0)))
     else:
         raise ValueError(f"family must be one of {FAMILIES}, got {family!r}")
     return p
@@ -640,9 +667,54 @@ def _check_plate(p, out):
     return None
 
 
+def _ns_run(p, c, t, g, **kw):
+    return ew.simulate(c, t, cells=p["cells"], layer=p["layer"], gravity=g,
+                       initial=p["initial"], transport="navier-stokes",
+                       rotation=p["rotation"], progress=False, **kw)
+
+
+def _check_ns_gravity(p, out):
+    """Navier-Stokes in gravity: the energy budget and the momentum balance
+    to round-off (up to a collapse), free fall without a floor, rest of the
+    isothermal layer at delta = 0."""
+    c = ew.coefficients(p["e"], p["beta"], p["kappa"])
+    g, L, kind = p["gravity"], p["layer"], p["kind"]
+    # (on the plate 0.3-3 periods)
+    t = np.linspace(0.25, 1.0, 4) * p["t_end"] * (0.6 / p["f"] if kind == "plate" else 1.0)
+    A = p["Gamma"] * g / (2 * math.pi * p["f"]) ** 2 if kind == "plate" else 0.0
+    kw = dict(bottom=kind) if kind != "plate" else dict(bottom="plate", plate=(A, p["f"]))
+    s = _ns_run(p, c, t, g, **kw)
+    inj = s.injected if kind == "plate" else np.zeros_like(s.t)
+    if not _finite(s.kinetic, s.internal, s.potential, s.residual, s.momentum, inj):
+        return "non-finite budget"
+    k = s.t <= s.info.get("collapse", {"t": math.inf})["t"]
+    scale = (s.kinetic + s.internal + np.abs(s.potential) + np.abs(inj) + s.swept)[k]
+    bal = np.abs(s.residual - s.vacuum_fix - s.entropy_fix)[k]
+    out["energy"] = float(np.max(bal / scale)) if np.any(k) else 0.0
+    if kind == "vacuum":
+        # the g = 0 layer solved directly (simulate would use its symmetry)
+        from expwave import _core
+        z, _ = _core.solve(c.gamma, c.delta, np.asarray(t), cells=p["cells"], layer=L,
+                           bottom=_core.SOLVER_BOTTOMS["vacuum"],
+                           transport=_core.SOLVER_TRANSPORTS["navier-stokes"],
+                           restitution=p["e"], roughness=p["beta"], inertia=p["kappa"])
+        out["free_fall"] = max(max(float(np.max(np.abs(x - (f["X"] + 0.5 * g * tt * tt))))
+                                   / (float(np.max(np.abs(f["X"]))) + 0.5 * g * tt * tt),
+                                   float(np.max(np.abs(u - (f["u"] + g * tt)))) / (3.0 + g * tt))
+                               for x, u, f, tt in zip(s.X, s.u, z, s.t))
+        return None
+    u0 = A * 2 * math.pi * p["f"]
+    lhs = -s.momentum - u0 * L - (g * L * s.t - s.wall_impulse)
+    ref = np.abs(s.wall_impulse) + g * L * s.t + L * (1.0 + u0)
+    out["momentum"] = float(np.max(np.abs(lhs[k]) / ref[k])) if np.any(k) else 0.0
+    if kind == "wall" and p["initial"] == "hydrostatic" and p["e"] == 1.0 and p["beta"] == -1.0:
+        out["rest"] = max(float(np.max(np.abs(u))) for u in s.u) / math.sqrt(c.gamma * g * L)
+    return None
+
+
 _CHECKS = dict(gravity=_check_gravity, dense=_check_dense, transport=_check_transport,
                md=_check_md, enskog=_check_enskog, dense_solver=_check_dense_solver,
-               plate=_check_plate)
+               plate=_check_plate, ns_gravity=_check_ns_gravity)
 
 #: Findings of this soak that are not fixed yet: a failure matching one is
 #: listed as known (with the rule) instead of counting as a failure.
@@ -757,6 +829,14 @@ def _memory_call(family):
         try:
             ew.simulate(5 / 3, 0.2, [1.0], cells=20, layer=2.0, bottom="plate",
                         plate=(-0.1, 1.0), gravity=1.0)
+        except ValueError:
+            pass
+    elif family == "ns_gravity":
+        ew.simulate(ew.coefficients(0.9), [1.0, 2.0], cells=20, layer=2.0, bottom="plate",
+                    plate=(0.1, 1.0), gravity=1.0, transport="navier-stokes", progress=False)
+        try:
+            ew.simulate(ew.coefficients(0.9), [1.0], cells=20, gravity=1.0,
+                        transport="navier-stokes")
         except ValueError:
             pass
     elif family == "enskog":
