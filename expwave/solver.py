@@ -174,7 +174,10 @@ class Solution(Run, format="expwave.Solution/1"):
         (1/gamma) int P* dt at the right end: the wall at h = L of a finite
         layer with ``bottom="wall"``, the undisturbed gas beyond the active
         region of the half space (there exactly the momentum), 0 for a free
-        layer.  -sum u dh equals it to rounding (momentum balance).
+        layer.  -sum u dh equals it to rounding (momentum balance; in
+        gravity d/dt int u dh = g L - F_wall).  With
+        ``transport="navier-stokes"`` the force at a wall or a plate is
+        F_wall = p* - sigma, the viscous normal stress included.
     escaped_momentum, escaped_energy, escaped_mass
         what leaves the layer (``docs/scenes.md``): the momentum toward the
         vacuum, M (the wall impulse; for a free layer twice the impulse its

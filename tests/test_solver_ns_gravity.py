@@ -225,3 +225,21 @@ def test_bad_input():
     with pytest.raises(ValueError, match="transport"):
         ew.simulate(c.gamma, c.delta, [1.0], cells=10, layer=1.0, gravity=1.0, e=0.9,
                     transport=NS, solid_fraction=0.1)
+
+
+def test_the_plate_states_with_navier_stokes_collapse():
+    """The claim of docs/solver.md, section 14.4 (benchmarks/plate_states.py
+    --transport navier-stokes), at f = 1, Gamma = 5 and 20: with heat
+    conduction and an adiabatic plate the layer still collapses at the
+    floor within four periods, later than the Euler layer, after the plate
+    injected more than it does for Euler but less than was dissipated."""
+    from helpers import load_script
+    states = load_script("benchmarks/plate_states.py")
+    for gp in (5.0, 20.0):
+        e = states.solver_row(gp, 1.0, periods=4)
+        n = states.solver_row(gp, 1.0, periods=4, transport=NS)
+        assert n["solution"].params["transport"] == NS
+        assert e["collapse"] < n["collapse"] < 4.0, (gp, e["collapse"], n["collapse"])
+        sol = n["solution"]
+        assert int(np.argmax(sol.rho[-1])) == len(sol.rho[-1]) - 1     # at the floor
+        assert e["injected"] < n["injected"] < n["dissipated"]
