@@ -596,7 +596,7 @@ main(int argc, char **argv)
 {
     ew_test_state t = {"test_alloc_fail", 0, 0};
     static const int energy = 1, momentum = 0;
-    solver_ctx sc0, sc1, sc2, sc3, sc4, sc5, sc6, sc7;
+    solver_ctx sc0, sc1, sc2, sc3, sc4, sc5, sc6, sc7, sc8, sc9;
     dsmc_ctx dw = {EW_DSMC_WALL, 0, 0, 1, 0.0}, dv = {EW_DSMC_VACUUM, 0, 0, 1, 0.0};
     dsmc_ctx db = {EW_DSMC_BOX, 0, 0, 1, 0.0}, dh = {EW_DSMC_WALL, 1, 0, 1, 0.0};
     dsmc_ctx dp = {EW_DSMC_PLATE, 0, 0, 1, 0.0}, dt = {EW_DSMC_WALL, 0, 0, 2, 0.0};
@@ -638,6 +638,20 @@ main(int argc, char **argv)
     sc7 = sc4;
     sc7.cfg.transport.model = EW_SOLVER_NAVIER_STOKES;
     sc7.cfg.output_ctx = &sc7;
+    /* Navier-Stokes in gravity: a hydrostatic layer on a wall, and on the
+       plate (solver/viscous.c, (V11)) */
+    sc8 = sc5;
+    sc8.cfg.delta = 0.0;
+    sc8.cfg.restitution = 1.0;
+    sc8.cfg.layer = 5.0;
+    sc8.cfg.gravity = 0.4;
+    sc8.cfg.initial = EW_INITIAL_HYDROSTATIC;
+    sc8.cfg.output_ctx = &sc8;
+    sc9 = sc8;
+    sc9.cfg.bottom = EW_BOTTOM_PLATE;
+    sc9.cfg.plate.amplitude = 2.0;
+    sc9.cfg.plate.frequency = 0.1;
+    sc9.cfg.output_ctx = &sc9;
     const entry entries[] = {
         {"ew_coefficients_compute", run_closure, NULL, NULL, NULL},
         {"pointwise kernels", run_kernels, NULL, NULL, NULL},
@@ -671,6 +685,12 @@ main(int argc, char **argv)
          solver_setup, solver_teardown},
         {"ew_solver_box (rough)", run_solver_box, &sc6, NULL, NULL},
         {"ew_solver_advance (navier-stokes, relaxing)", run_solver_advance, &sc7,
+         solver_setup, solver_teardown},
+        {"ew_solver_alloc (navier-stokes, gravity)", run_solver_alloc, &sc8, NULL, NULL},
+        {"ew_solver_run (navier-stokes, gravity)", run_solver_run, &sc8,
+         solver_setup, solver_teardown},
+        {"ew_solver_alloc (navier-stokes, plate)", run_solver_alloc, &sc9, NULL, NULL},
+        {"ew_solver_run (navier-stokes, plate)", run_solver_run, &sc9,
          solver_setup, solver_teardown},
         {"ew_dsmc_run (wall)", run_dsmc_run, &dw, NULL, NULL},
         {"ew_dsmc_run (vacuum)", run_dsmc_run, &dv, NULL, NULL},
