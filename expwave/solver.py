@@ -174,7 +174,10 @@ class Solution(Run, format="expwave.Solution/1"):
         (1/gamma) int P* dt at the right end: the wall at h = L of a finite
         layer with ``bottom="wall"``, the undisturbed gas beyond the active
         region of the half space (there exactly the momentum), 0 for a free
-        layer.  -sum u dh equals it to rounding (momentum balance).
+        layer.  -sum u dh equals it to rounding (momentum balance; in
+        gravity d/dt int u dh = g L - F_wall).  With
+        ``transport="navier-stokes"`` the force at a wall or a plate is
+        F_wall = p* - sigma, the viscous normal stress included.
     escaped_momentum, escaped_energy, escaped_mass
         what leaves the layer (``docs/scenes.md``): the momentum toward the
         vacuum, M (the wall impulse; for a free layer twice the impulse its
@@ -941,7 +944,11 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         ``rotation="locked"`` (whose gamma already holds the zeta_u of the
         cooling rate); with ``rotation="relaxing"`` the terms act on its
         own T_tr and T_rot, without the bulk viscosity and zeta_u.  The
-        dilute gas without gravity, from a uniform start.
+        dilute gas; with ``gravity``, every ``initial`` and ``bottom``
+        (the plate with the locked rotation): the floor is a no-slip,
+        adiabatic wall whose viscous normal stress joins ``wall_impulse``
+        and, on a plate, the plate's work ``injected``
+        (``docs/solver.md``, sections 12.5 and 14.3).
     transport_limiter : float, keyword-only
         lambda of the flux limiter, in [1e-3, inf] (:data:`TRANSPORT_LIMITER_RANGE`;
         inf: no limiter): the viscous stress is limited to lambda times the
@@ -996,6 +1003,9 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         ``info["lift_off"]`` (the first lift-off) and
         :meth:`Solution.period_averages`; ``residual`` counts ``injected``
         and the start's kinetic energy.  At most 1/256 of a period a step.
+        With ``transport="navier-stokes"`` the force on the plate is the
+        pressure less the viscous normal stress, and the layer leaves where
+        that total would not be positive.
     gravity : float, keyword-only
         g in [0, 1e6] (:data:`GRAVITY_RANGE`), units of (7) (those of
         ``dsmc(..., gravity=)``), pointing from the vacuum into the gas,
@@ -1341,10 +1351,11 @@ def _plate_arguments(plate, o: _Options) -> _Options:
     amp = as_real(plate[0], "plate amplitude", 0.0, PLATE_MAX)
     freq = as_real(plate[1], "plate frequency", 0.0, PLATE_MAX, lo_open=True)
     for name, bad in (("rotation", o.rotation != "locked"),
-                      ("transport", o.transport != "euler")):
+                      ("transport", o.transport != "euler" and o.solid_fraction > 0)):
         if bad:
-            raise ValueError(f"bottom='plate' is for the Euler model (dilute or dense) "
-                             f"with the locked rotation; {name} is not")
+            raise ValueError(f"bottom='plate' is for the Euler model (dilute or dense) or "
+                             f"the dilute Navier-Stokes model, with the locked rotation; "
+                             f"{name} is not")
     return replace(o, plate=(amp, freq))
 
 
@@ -1535,10 +1546,9 @@ def _transport_arguments(transport, limiter, model, o: _Options) -> _Options:
         if not lam >= lo:          # (NaN too; inf is no limiter)
             raise ValueError(f"transport_limiter must be in [{lo:g}, inf] (inf: no "
                              f"limiter), got {lam!r}")
-    if o.solid_fraction > 0 or o.gravity > 0 or o.initial != "uniform":
-        raise ValueError(f"transport: {transport!r} is the dilute gas without gravity "
-                         "from a uniform start (solid_fraction, gravity and initial at "
-                         "their defaults)")
+    if o.solid_fraction > 0:
+        raise ValueError(f"transport: {transport!r} is the dilute gas (solid_fraction "
+                         "at its default)")
     return replace(o, transport=transport, transport_model=model, transport_limiter=lam)
 
 
