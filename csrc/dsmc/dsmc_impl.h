@@ -322,7 +322,8 @@ typedef struct {
 typedef struct {
     size_t coll, cand, moved;
     double lo, hi;                 /* the sort's range of its positions   */
-    double pad[3];
+    size_t tie0;                   /* the first word of its ties pass     */
+    double pad[2];
 } dsmc_part;
 
 /* Particles per block of the free flight: the wall impulse is summed per

@@ -178,6 +178,35 @@ ties_impl(const double *x, uint64_t *r, size_t n)
     }
 }
 
+/* The first word at or after i that starts a run of equal keys in r[0, n)
+   (0 for i = 0, n past the end): runs never straddle two parts' words. */
+static size_t
+run_start_impl(const uint64_t *r, size_t i, size_t n)
+{
+    while (i > 0 && i < n && !((r[i] ^ r[i - 1]) >> 32))
+        i++;
+    return i;
+}
+
+/* Part p: the ties of the runs that start in its words (their bounds set
+   by ties_bounds_impl before any part moves a word). */
+static void
+ties_part_impl(dsmc_sort *so, size_t p)
+{
+    size_t i0 = so->part[p].tie0, i1 = p + 1 < so->parts ? so->part[p + 1].tie0 : so->n;
+    if (i1 > i0)
+        ties_impl(so->x, so->src + i0, i1 - i0);
+}
+
+/* Each part's first run. */
+static void
+ties_bounds_impl(dsmc_sort *so)
+{
+    size_t p;
+    for (p = 0; p < so->parts; p++)
+        so->part[p].tie0 = run_start_impl(so->src, dsmc_split(so->n, p, so->parts), so->n);
+}
+
 typedef void (*sort_pass_fn)(dsmc_sort *so, size_t p);
 
 /* Every part of a pass: on the workspace's threads, or here. */
@@ -222,6 +251,13 @@ scatter_task(ew_dsmc_workspace *w, size_t p, size_t parts)
     scatter_part_impl(w->sort, p);
 }
 
+static void
+ties_task(ew_dsmc_workspace *w, size_t p, size_t parts)
+{
+    (void)parts;
+    ties_part_impl(w->sort, p);
+}
+
 /* The sort of so (src and dst the two buffers); returns the buffer that
    holds the order. */
 static uint64_t *
@@ -253,7 +289,8 @@ sort_impl(ew_dsmc_workspace *w, dsmc_sort *so)
         so->dst = t;
         moved = 1;
     }
-    ties_impl(so->x, so->src, so->n);
+    ties_bounds_impl(so);
+    pass_impl(w, so, ties_part_impl, ties_task);
     return so->src;
 }
 
