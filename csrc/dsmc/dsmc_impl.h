@@ -299,15 +299,15 @@ dsmc_cpu_seconds(void)
    each) are overwritten, and the one returned (perm or buf) holds in word
    i, in its low 32 bits, the index of the particle of rank i: the stable
    order by x (ties keep their index order), the order an insertion sort
-   gives.  O(n): a radix sort of 22-bit fixed-point keys, then the ties of
-   the keys by x (sort.c). */
+   gives.  O(n): a radix sort of 22-bit fixed-point keys, high digit first,
+   then the ties of the keys by x (sort.c). */
 uint64_t *ew_dsmc_sort_(const double *x, size_t n, uint64_t *perm, uint64_t *buf);
 /* The same sort of w->x through w->perm and w->spare on the replica's
    threads (the same order for any number). */
 uint64_t *ew_dsmc_sort_parallel_(ew_dsmc_workspace *w);
 typedef struct dsmc_sort dsmc_sort;
-/* the sort's counts: parts x SORT_DIGITS x SORT_RADIX words (sort.c) */
-#define DSMC_SORT_HIST (2u * 2048u)
+/* the sort's counts: parts x 4096 high digits (sort.c) */
+#define DSMC_SORT_HIST 4096u
 
 /* A collision cell of one step: the layout sets i0 and k, the cell pass
    (any thread) its length (0: no collisions, not measured), the sum of
@@ -322,7 +322,7 @@ typedef struct {
 typedef struct {
     size_t coll, cand, moved;
     double lo, hi;                 /* the sort's range of its positions   */
-    size_t tie0;                   /* the first word of its ties pass     */
+    size_t b0;                     /* its first bucket or run of the sort */
     double pad[2];
 } dsmc_part;
 

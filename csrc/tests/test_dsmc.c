@@ -965,6 +965,54 @@ test_sort(ew_test_state *T)
     EW_CHECK(T, bad == 0, "the sort is the stable (insertion) order: %d misplaced", bad);
 }
 
+/* The sort of at least 262144 words (high digit first, sort.c) is the
+   stable sort too: nearly sorted positions, and shuffled ones with long
+   runs of equal values, against qsort by (x, index). */
+static const double *sort_large_x;
+
+static int
+sort_large_cmp(const void *a, const void *b)
+{
+    uint32_t i = *(const uint32_t *)a, j = *(const uint32_t *)b;
+    double xi = sort_large_x[i], xj = sort_large_x[j];
+    return xi < xj ? -1 : xj < xi ? 1 : (i > j) - (i < j);
+}
+
+static void
+test_sort_large(ew_test_state *T)
+{
+    enum { N = 300000 };
+    double *x = malloc(N * sizeof *x);
+    uint64_t *a = malloc(N * sizeof *a), *b = malloc(N * sizeof *b);
+    uint32_t *ref = malloc(N * sizeof *ref);
+    ew_dsmc_rng r;
+    uint64_t words[4] = {5, 6, 7, 8};
+    int kind, bad = 0;
+
+    EW_CHECK(T, x && a && b && ref, "memory of the large sort");
+    ew_dsmc_rng_seed(&r, words);
+    for (kind = 0; kind < 2 && x && a && b && ref; kind++) {
+        size_t i;
+        const uint64_t *out;
+        for (i = 0; i < N; i++) {
+            double u = ew_dsmc_rng_uniform(&r);
+            x[i] = kind == 0 ? 25.0 * ((double)i + 30.0 * (u - 0.5)) / N
+                             : (i % 3 == 0 ? -0.0 : floor(3000.0 * u) / 7.0);
+            ref[i] = (uint32_t)i;
+        }
+        sort_large_x = x;
+        qsort(ref, N, sizeof *ref, sort_large_cmp);
+        out = ew_dsmc_sort_(x, N, a, b);
+        for (i = 0; i < N; i++)
+            bad += (uint32_t)out[i] != ref[i];
+    }
+    EW_CHECK(T, bad == 0, "the large sort is the stable order: %d misplaced", bad);
+    free(x);
+    free(a);
+    free(b);
+    free(ref);
+}
+
 int
 main(void)
 {
@@ -973,6 +1021,7 @@ main(void)
     test_rng(&T);
     test_philox(&T);
     test_sort(&T);
+    test_sort_large(&T);
     test_run(&T);
     test_threads(&T);
     test_small_bins(&T);
