@@ -42,3 +42,16 @@ def test_high_digit_sort_on_threads_keeps_the_bits():
     ref = expwave.dsmc(0.9, **kw, threads=1)
     assert np.sum(ref.collisions) > 10_000
     _same(expwave.dsmc(0.9, **kw, threads=3), ref)
+
+
+def test_vibrating_floor_on_threads_keeps_the_bits():
+    """The flights on a vibrating floor run on the threads too, their
+    impulses and energies summed per block of particles in block order."""
+    kw = dict(t=[0.5, 1.5], seed=8, replicas=1, particles=12_289, gravity=1.0,
+              layer=2.0, bottom="plate", plate=(0.2, 0.5), wall_restitution=0.9)
+    ref = expwave.dsmc(0.9, **kw, threads=1)
+    assert ref.injected[-1] != 0.0 and ref.wall_impulse[-1] > 0.0
+    for k in (2, 3):
+        s = expwave.dsmc(0.9, **kw, threads=k)
+        _same(s, ref)
+        assert np.array_equal(s.injected, ref.injected)

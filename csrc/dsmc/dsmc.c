@@ -161,7 +161,7 @@ move_task(ew_dsmc_workspace *s, size_t p, size_t parts)
 }
 
 /* Every particle's flight of dt, on the threads; the impulses of the
-   blocks added in block order.  The vibrating floor moves on one. */
+   blocks added in block order (the vibrating floor's in plate.c). */
 static void
 move_impl(ew_dsmc_workspace *s, double dt)
 {

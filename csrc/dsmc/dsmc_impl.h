@@ -323,7 +323,8 @@ typedef struct {
     size_t coll, cand, moved;
     double lo, hi;                 /* the sort's range of its positions   */
     size_t b0;                     /* its first bucket or run of the sort */
-    double pad[2];
+    ew_status status;              /* its flights on the plate            */
+    double pad[1];
 } dsmc_part;
 
 /* Particles per block of the free flight: the wall impulse is summed per
@@ -363,8 +364,9 @@ struct ew_dsmc_workspace {
     size_t parts;                  /* threads of the replica              */
     dsmc_pool *pool;               /* NULL for one                        */
     dsmc_part *part;               /* parts of them                       */
-    double *chunk;                 /* wall impulse per DSMC_CHUNK block   */
-    double task_dt;                /* the arguments of a parallel pass    */
+    double *chunk;                 /* wall impulse per DSMC_CHUNK block
+                                      (and the plate's energy: 2 each)    */
+    double task_dt, task_t0;       /* the arguments of a parallel pass    */
     const double *task_src;
     double *task_dst;
     size_t task_ncell;
@@ -445,8 +447,9 @@ size_t ew_dsmc_pairs_(ew_dsmc_workspace *w, dsmc_stream *st, size_t i0,
    (toward -x). */
 double ew_dsmc_fall_(double *x, double *v, double g, double dt, double L, int wall);
 
-/* Every particle's flight of dt on the vibrating floor (plate.c); a failure
-   of a flight is kept in plate_status, which ends the advance. */
+/* Every particle's flight of dt on the vibrating floor (plate.c), on the
+   replica's threads; a failure of a flight is kept in plate_status, which
+   ends the advance. */
 void ew_dsmc_plate_move_(ew_dsmc_workspace *s, double dt);
 
 /* The expansion: initial positions, then (after the velocities) the

@@ -274,29 +274,77 @@ ew_dsmc_plate_flight(const ew_dsmc_plate *p, double t0, double dt, double *x, do
     return EW_EMAXITER;
 }
 
-/* The move of every particle over dt on the plate (the hook of
-   move_gravity_impl): the fast path of the bracket, else the flight.  The
-   move starts at the step's time, or half a step later for the second
-   half of the split (plate_mark tells them apart). */
-void
-ew_dsmc_plate_move_(ew_dsmc_workspace *s, double dt)
+/* The flights of particles [i0, i1) over dt from t0 (the hook of
+   move_gravity_impl): the fast path of the bracket, else the flight; the
+   plate's impulse and energy added to *imp, *inj.  Stops at a failed
+   flight. */
+static ew_status
+plate_range_impl(ew_dsmc_workspace *s, const ew_dsmc_plate *p, double t0, double dt,
+                 size_t i0, size_t i1, double *imp, double *inj)
 {
-    ew_dsmc_plate p;
-    size_t i, n = s->n;
-    double *x = s->x, *vx = s->vx, g = s->c.gravity, lo, t0, imp = 0.0, inj = 0.0;
-    ew_status st = ew_dsmc_plate_init(&p, s->L, s->c.plate_amplitude,
-                                      s->c.plate_frequency, g, s->c.wall_restitution);
-    t0 = (s->plate_mark == s->steps + 1) ? s->t + dt : s->t;
-    s->plate_mark = s->steps + 1;
-    lo = p.L - p.A;
-    for (i = 0; i < n && st == EW_SUCCESS; i++) {
+    size_t i;
+    double *x = s->x, *vx = s->vx, g = p->g, lo = p->L - p->A;
+    ew_status st = EW_SUCCESS;
+    for (i = i0; i < i1 && st == EW_SUCCESS; i++) {
         double x0 = x[i], x1 = x0 + dt * (vx[i] + 0.5 * g * dt);
         if (x0 < lo && x1 < lo) {           /* cannot reach the plate */
             x[i] = x1;
             vx[i] += g * dt;
         } else {
-            st = ew_dsmc_plate_flight(&p, t0, dt, &x[i], &vx[i], &imp, &inj);
+            st = ew_dsmc_plate_flight(p, t0, dt, &x[i], &vx[i], imp, inj);
         }
+    }
+    return st;
+}
+
+static ew_status
+plate_impl(const ew_dsmc_workspace *s, ew_dsmc_plate *p)
+{
+    return ew_dsmc_plate_init(p, s->L, s->c.plate_amplitude, s->c.plate_frequency,
+                              s->c.gravity, s->c.wall_restitution);
+}
+
+/* Part q of the move: its blocks of DSMC_CHUNK particles, the impulse and
+   the energy of each kept apart (chunk[2 c], chunk[2 c + 1]). */
+static void
+plate_task(ew_dsmc_workspace *s, size_t q, size_t parts)
+{
+    size_t nch = (s->n + DSMC_CHUNK - 1) / DSMC_CHUNK, c;
+    ew_dsmc_plate p;
+    ew_status st = plate_impl(s, &p);
+    for (c = dsmc_split(nch, q, parts); c < dsmc_split(nch, q + 1, parts); c++) {
+        size_t i0 = c * DSMC_CHUNK, i1 = i0 + DSMC_CHUNK < s->n ? i0 + DSMC_CHUNK : s->n;
+        double imp = 0.0, inj = 0.0;
+        if (st == EW_SUCCESS)
+            st = plate_range_impl(s, &p, s->task_t0, s->task_dt, i0, i1, &imp, &inj);
+        s->chunk[2 * c] = imp;
+        s->chunk[2 * c + 1] = inj;
+    }
+    s->part[q].status = st;
+}
+
+/* The move of every particle over dt on the plate, on the replica's
+   threads, the blocks' impulses and energies added in block order (the
+   same bits on any number).  The move starts at the step's time, or half
+   a step later for the second half of the split (plate_mark tells them
+   apart). */
+void
+ew_dsmc_plate_move_(ew_dsmc_workspace *s, double dt)
+{
+    ew_dsmc_plate p;
+    size_t nch = (s->n + DSMC_CHUNK - 1) / DSMC_CHUNK, c, q;
+    double imp = 0.0, inj = 0.0;
+    ew_status st = plate_impl(s, &p);
+    s->task_t0 = (s->plate_mark == s->steps + 1) ? s->t + dt : s->t;
+    s->task_dt = dt;
+    s->plate_mark = s->steps + 1;
+    if (st == EW_SUCCESS)
+        ew_dsmc_parallel_(s, plate_task);
+    for (q = 0; q < s->parts && st == EW_SUCCESS; q++)
+        st = s->part[q].status;
+    for (c = 0; c < nch && st == EW_SUCCESS; c++) {
+        imp += s->chunk[2 * c];
+        inj += s->chunk[2 * c + 1];
     }
     s->wall_impulse += s->w * imp;
     s->injected += s->w * inj;

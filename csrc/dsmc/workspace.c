@@ -129,6 +129,14 @@ parts_impl(const ew_dsmc_config *c, int homogeneous)
     return t < most ? t : most;
 }
 
+/* The words of the move's blocks: an impulse each, and on the vibrating
+   floor the energy it gave too. */
+static size_t
+chunks_impl(const ew_dsmc_config *c)
+{
+    return (c->bottom == EW_DSMC_PLATE ? 2 : 1) * (c->particles / DSMC_CHUNK + 1);
+}
+
 static size_t
 bytes_impl(const ew_dsmc_config *c, int homogeneous)
 {
@@ -140,7 +148,7 @@ bytes_impl(const ew_dsmc_config *c, int homogeneous)
     return nw * sizeof(double) + ncell * sizeof(dsmc_cell) + sizeof(ew_dsmc_workspace)
            + (!homogeneous && c->solid_fraction > 0.0 ? ew_dsmc_enskog_bytes_(ncell) : 0)
            + parts * sizeof(dsmc_part)
-           + (homogeneous ? 0 : (c->particles / DSMC_CHUNK + 1) * sizeof(double)
+           + (homogeneous ? 0 : chunks_impl(c) * sizeof(double)
                                 + (parts > 1 ? parts * DSMC_SORT_HIST * sizeof(uint32_t) : 0));
 }
 
@@ -207,7 +215,7 @@ alloc_impl(const ew_dsmc_config *c, int homogeneous, ew_status *status)
     w->part = calloc(w->parts, sizeof(dsmc_part));
     if (!homogeneous) {
         w->cells = malloc(ncell * sizeof(dsmc_cell));
-        w->chunk = malloc((c->particles / DSMC_CHUNK + 1) * sizeof(double));
+        w->chunk = malloc(chunks_impl(c) * sizeof(double));
         if (w->parts > 1)          /* one part counts on the stack */
             w->hist = malloc(w->parts * DSMC_SORT_HIST * sizeof(uint32_t));
         if (c->solid_fraction > 0.0)
