@@ -159,8 +159,11 @@ def threads_table(n, t, repeats):
             rr[k].append(run(HERE.parent, n, t, MASS, k))
             print(f"# repeat {rep}: n = {n} on {k} threads: {rr[k][-1]}", flush=True)
     same = len({r["hash"] for r in rr[1] + rr[2]}) == 1
+    ratios = [a["wall"] / b["wall"] for a, b in zip(rr[1], rr[2])]
     lines = ["", f"One replica of {n:.0e} particles to t = {t:g}, medians of {repeats} "
-             f"interleaved repeats, load {os.getloadavg()[0]:.1f} at the end",
+             f"interleaved repeats, load {os.getloadavg()[0]:.1f} at the end; wall-time "
+             f"ratios 1 thread / 2 of each repeat {', '.join(f'{q:.2f}' for q in ratios)}, "
+             f"median {np.median(ratios):.2f}",
              "| threads | collisions | CPU s | calling thread's CPU s | wall s | "
              "collisions per CPU s | wall speed-up | CPU speed-up of the calling thread | "
              "same bits |", "|---|---|---|---|---|---|---|---|---|"]
