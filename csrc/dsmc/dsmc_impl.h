@@ -299,15 +299,15 @@ dsmc_cpu_seconds(void)
    each) are overwritten, and the one returned (perm or buf) holds in word
    i, in its low 32 bits, the index of the particle of rank i: the stable
    order by x (ties keep their index order), the order an insertion sort
-   gives.  O(n): a radix sort of 22-bit fixed-point keys, then the ties of
-   the keys by x (sort.c). */
+   gives.  O(n): a radix sort of 22-bit fixed-point keys, high digit first,
+   then the ties of the keys by x (sort.c). */
 uint64_t *ew_dsmc_sort_(const double *x, size_t n, uint64_t *perm, uint64_t *buf);
 /* The same sort of w->x through w->perm and w->spare on the replica's
    threads (the same order for any number). */
 uint64_t *ew_dsmc_sort_parallel_(ew_dsmc_workspace *w);
 typedef struct dsmc_sort dsmc_sort;
-/* the sort's counts: parts x SORT_DIGITS x SORT_RADIX words (sort.c) */
-#define DSMC_SORT_HIST (2u * 2048u)
+/* the sort's counts: parts x 4096 high digits (sort.c) */
+#define DSMC_SORT_HIST 4096u
 
 /* A collision cell of one step: the layout sets i0 and k, the cell pass
    (any thread) its length (0: no collisions, not measured), the sum of
@@ -322,7 +322,9 @@ typedef struct {
 typedef struct {
     size_t coll, cand, moved;
     double lo, hi;                 /* the sort's range of its positions   */
-    double pad[3];
+    size_t b0;                     /* its first bucket or run of the sort */
+    ew_status status;              /* its flights on the plate            */
+    double pad[1];
 } dsmc_part;
 
 /* Particles per block of the free flight: the wall impulse is summed per
@@ -362,8 +364,9 @@ struct ew_dsmc_workspace {
     size_t parts;                  /* threads of the replica              */
     dsmc_pool *pool;               /* NULL for one                        */
     dsmc_part *part;               /* parts of them                       */
-    double *chunk;                 /* wall impulse per DSMC_CHUNK block   */
-    double task_dt;                /* the arguments of a parallel pass    */
+    double *chunk;                 /* wall impulse per DSMC_CHUNK block
+                                      (and the plate's energy: 2 each)    */
+    double task_dt, task_t0;       /* the arguments of a parallel pass    */
     const double *task_src;
     double *task_dst;
     size_t task_ncell;
@@ -444,8 +447,9 @@ size_t ew_dsmc_pairs_(ew_dsmc_workspace *w, dsmc_stream *st, size_t i0,
    (toward -x). */
 double ew_dsmc_fall_(double *x, double *v, double g, double dt, double L, int wall);
 
-/* Every particle's flight of dt on the vibrating floor (plate.c); a failure
-   of a flight is kept in plate_status, which ends the advance. */
+/* Every particle's flight of dt on the vibrating floor (plate.c), on the
+   replica's threads; a failure of a flight is kept in plate_status, which
+   ends the advance. */
 void ew_dsmc_plate_move_(ew_dsmc_workspace *s, double dt);
 
 /* The expansion: initial positions, then (after the velocities) the
