@@ -366,6 +366,289 @@ def correlations(seeds=3, phis=(0.1, 0.2, 0.3), e=0.9, n=4000, t_end=100.0,
         print(f"<!-- phi = {phi}: {cpu:.0f} s of CPU -->", flush=True)
 
 
+# ------------------------------------------------------------ --profiles
+PROFILE_SEED = 26
+PROFILE_CACHE = os.environ.get("EXPWAVE_MD_PROFILES", "/tmp/expwave_md_profiles")
+PROFILE_TAUS = (2.0, 5.0, 10.0)
+PROFILE_FIELDS = ("h", "dh", "rho", "u", "T_tr", "T_rot")
+
+
+def _profile_times(beta, e=0.9):
+    c = expwave.coefficients(e, beta)
+    return c, [(x - 1.0) / float(c.delta) for x in PROFILE_TAUS]
+
+
+def _profile_replica(kind, beta, phi, r, cache=PROFILE_CACHE, e=0.9, width=10.0):
+    """Replica r of the MD (width 10, 2 equilibrating collisions per sphere)
+    or of the Enskog DSMC (its defaults) at phi0, seeded with child r of
+    SeedSequence(PROFILE_SEED) (the bits of replica r of a run with
+    replicas=R and that seed): its diagnostics and profiles at tau = 2, 5,
+    10, cached as one .npz per replica."""
+    from expwave._seeds import child_state
+    from expwave.md import md
+    path = os.path.join(cache, f"{kind}_e{e:g}_b{beta:g}_phi{phi:g}_r{r}.npz")
+    if os.path.exists(path):
+        with np.load(path) as z:
+            return {k: z[k] for k in z.files}
+    os.makedirs(cache, exist_ok=True)
+    _, t = _profile_times(beta, e)
+    words = [int(x) for x in child_state(PROFILE_SEED, r, 4)]
+    t0 = time.process_time()
+    if kind == "md":
+        s = md(e, beta, t=t, solid_fraction=phi, width=width, seed=words, equilibrate=2,
+               threads=1)
+    else:
+        s = expwave.dsmc(e, beta, t=t, seed=words, threads=1, solid_fraction=phi)
+    out = {k: np.asarray(getattr(s, k), float) for k in PROFILE_FIELDS}
+    out.update(t=np.asarray(t), kinetic=np.asarray(s.kinetic, float),
+               momentum=np.asarray(s.momentum, float), particles=s.params["particles"],
+               seconds=time.process_time() - t0)
+    np.savez(path + ".tmp.npz", **out)
+    os.replace(path + ".tmp.npz", path)
+    return out
+
+
+PROFILE_SHELLS = (0.0, 1.0, 0.25, 0.5, 1.0)     # h = 0, 1, then fractions of H(t); the end
+PROFILE_BOOT = 200
+
+
+def _stack(runs, name):
+    return np.stack([np.asarray(x[name], float) for x in runs])
+
+
+def _profile_means(runs, k, idx=None):
+    """Replica means of u, rho, T_tr and T_rot/T_tr (a ratio of means) at
+    output k over the replicas idx (all by default)."""
+    idx = np.arange(len(runs)) if idx is None else idx
+    m = {f: _stack(runs, f)[idx, k].mean(axis=0) for f in ("u", "rho", "T_tr", "T_rot")}
+    with np.errstate(invalid="ignore", divide="ignore"):
+        m["theta"] = m["T_rot"] / m["T_tr"]
+    return m
+
+
+def _profile_errors(runs, k, boot):
+    """Standard errors of the replica means (the bootstrap's for theta)."""
+    from expwave._stats import mean_sem
+    err = {f: mean_sem(_stack(runs, f)[:, k])[1] for f in ("u", "rho", "T_tr")}
+    err["theta"] = np.std([_profile_means(runs, k, b)["theta"] for b in boot], axis=0, ddof=1)
+    return err
+
+
+def _l1(a_dh, fa, b_dh, fb, hmax):
+    """sum |f_a - f_b| dh over b's bins below hmax, f_a remapped
+    conservatively onto them (expwave.solver._u_l1_distance)."""
+    from expwave.solver import _u_l1_distance
+    nb = int(np.searchsorted(np.cumsum(b_dh), hmax)) + 1
+    na = int(np.searchsorted(np.cumsum(a_dh), np.sum(b_dh[:nb]) + 1e-9)) + 1
+    fa, fb = np.nan_to_num(fa[:na]), np.nan_to_num(fb[:nb])
+    return _u_l1_distance({"dh": a_dh[:na], "u": fa}, {"dh": b_dh[:nb], "u": fb})
+
+
+def _model_profiles(c, phi, t, e=0.9):
+    """The dense solver at t: its cells (h, dh), u, rho and T_tr = P / (Z rho)
+    in a_0^2 (Z from expwave.dense_eos at the local solid fraction phi0 rho;
+    P in the dilute rho_0 T_0, T_0 = a_0^2 / gamma)."""
+    m = expwave.simulate(c.gamma, c.delta, [t], solid_fraction=phi, e=e)
+    rho, P = np.asarray(m.rho[0]), np.asarray(m.P[0])
+    z = expwave.dense_eos(phi * rho, 1.0, e, float(c.gamma)).P
+    with np.errstate(invalid="ignore", divide="ignore"):
+        T = np.where(rho > 0, P / (z * rho), 0.0) / float(c.gamma)
+    return {"h": np.asarray(m.h[0]), "dh": np.asarray(m.dh[0]), "u": np.asarray(m.u[0]),
+            "rho": rho, "T_tr": T}
+
+
+def _profile_l1(md_runs, en_runs, model, k, hmax, boot_md, boot_en, fields):
+    """L1 distances of MD from the Enskog DSMC and from the model at output
+    k (h < hmax) per field: the distance of the means, its bootstrap
+    standard error, and the noise floor (the mean L1 of the bootstrap
+    deviations alone: what two profiles with equal expectations give)."""
+    dm, de = md_runs[0]["dh"], en_runs[0]["dh"]
+    a, b = _profile_means(md_runs, k), _profile_means(en_runs, k)
+    out = {}
+    for f in fields:
+        d0 = _l1(de, b[f], dm, a[f], hmax)
+        ds, fl, dmod = [], [], []
+        for im, ie in zip(boot_md, boot_en):
+            am, be = _profile_means(md_runs, k, im)[f], _profile_means(en_runs, k, ie)[f]
+            ds.append(_l1(de, be, dm, am, hmax))
+            fl.append(_l1(de, be - b[f], dm, am - a[f], hmax))
+            if f in model:
+                dmod.append(_l1(model["dh"], model[f], dm, am, hmax))
+        out[f] = {"enskog": (d0, float(np.std(ds, ddof=1)), float(np.mean(fl)))}
+        if f in model:
+            out[f]["model"] = (_l1(model["dh"], model[f], dm, a[f], hmax),
+                               float(np.std(dmod, ddof=1)))
+    return out
+
+
+def _shell_sums(run, k, edges):
+    """Per replica: -sum u dh (momentum) and (1/2) sum dh (u^2 - T_tr / n_b)
+    (the kinetic energy, its noise bias removed with T_tr for T_xx; n_b the
+    bin's particles) in the mass shells between edges (bins by centre)."""
+    dh, h = np.asarray(run["dh"]), np.asarray(run["h"])
+    nb = dh * float(run["particles"]) / float(np.sum(dh))
+    u, T = np.asarray(run["u"][k]), np.nan_to_num(np.asarray(run["T_tr"][k]))
+    which = np.searchsorted(edges, h, side="right") - 1
+    mom = np.array([-np.sum((u * dh)[which == j]) for j in range(len(edges) - 1)])
+    ke = np.array([0.5 * np.sum((dh * (u * u - T / nb))[which == j])
+                   for j in range(len(edges) - 1)])
+    return mom, ke
+
+
+
+def _profile_case(beta, phi, replicas, rng):
+    """The cached replicas of one case, the bootstrap draws and the model."""
+    md_runs = [_profile_replica("md", beta, phi, r) for r in range(replicas)]
+    en_runs = [_profile_replica("enskog", beta, phi, r) for r in range(replicas)]
+    boot_md = [rng.integers(0, replicas, replicas) for _ in range(PROFILE_BOOT)]
+    boot_en = [rng.integers(0, replicas, replicas) for _ in range(PROFILE_BOOT)]
+    c, t = _profile_times(beta)
+    return md_runs, en_runs, boot_md, boot_en, c, t
+
+
+def _diag_lines(beta, phi, md_runs, en_runs):
+    """Rows of KE, M and h_m at tau = 2, 5, 10: MD, Enskog DSMC, ratio and z."""
+    from expwave._stats import mean_sem
+    from expwave.md import _h_m
+    out, st = [], {}
+    for name, runs in (("md", md_runs), ("en", en_runs)):
+        smp = {"kinetic": _stack(runs, "kinetic"), "momentum": _stack(runs, "momentum")}
+        st[name] = {"KE": mean_sem(smp["kinetic"]), "M": mean_sem(smp["momentum"]),
+                    "h_m": _h_m(smp)}
+    for k, tau in enumerate(PROFILE_TAUS):
+        cells = []
+        for q in ("KE", "M", "h_m"):
+            (a, ea), (b, eb) = [(st[n][q][0][k], st[n][q][1][k]) for n in ("md", "en")]
+            cells.append(f"{a:.4g} +- {ea:.2g} | {b:.4g} +- {eb:.2g} | {a / b - 1:+.2%} "
+                         f"({_z(a, ea, b, eb):+.1f})")
+        out.append(f"| {beta:g} | {phi:g} | {tau:g} | " + " | ".join(cells) + " |")
+    return out
+
+
+def _shell_lines(beta, phi, md_runs, en_runs, t):
+    """Rows of the momentum and KE by mass shell at tau = 10, MD against the
+    Enskog DSMC, with z."""
+    from expwave._stats import mean_sem
+    from expwave.dsmc import _head
+    c, _ = _profile_times(beta)
+    H = float(_head(t[-1], float(c.delta)))
+    end = min(float(np.sum(md_runs[0]["dh"])), float(np.sum(en_runs[0]["dh"])))
+    edges = np.array(list(PROFILE_SHELLS[:2]) + [x * H for x in PROFILE_SHELLS[2:]]
+                     + [end + 1.0])
+    sums = {n: [_shell_sums(r, len(t) - 1, edges) for r in runs]
+            for n, runs in (("md", md_runs), ("en", en_runs))}
+    out = []
+    for j in range(len(edges) - 1):
+        cells = []
+        for q in (0, 1):
+            a, ea = mean_sem(np.array([x[q][j] for x in sums["md"]]))
+            b, eb = mean_sem(np.array([x[q][j] for x in sums["en"]]))
+            cells.append(f"{a:.4f} +- {ea:.4f} | {b:.4f} +- {eb:.4f} | {a - b:+.4f} "
+                         f"({_z(a, ea, b, eb):+.1f})")
+        hi = "end" if j == len(edges) - 2 else f"{edges[j + 1]:.2f}"
+        out.append(f"| {beta:g} | {phi:g} | {edges[j]:.2f}-{hi} | " + " | ".join(cells) + " |")
+    return out
+
+
+def profiles(replicas=16, phis=(0.1, 0.3), betas=(-1.0, 0.5),
+             out="benchmarks/results/md_profiles.md", ship_to=None):
+    """MD against the Enskog DSMC (equal replicas) and the dense solver:
+    the diagnostics at tau = 2, 5, 10, the momentum and KE by mass shell
+    and the L1 distances of the profiles at tau = 10; writes out (and, with
+    ship_to, the profiles and distances as the .npz the report draws)."""
+    from expwave.dsmc import _head
+    rng = np.random.default_rng(PROFILE_SEED)
+    diag, shells, l1, cpu, ship = [], [], [], {}, {}
+    for beta in betas:
+        for phi in phis:
+            md_runs, en_runs, bm, be, c, t = _profile_case(beta, phi, replicas, rng)
+            cpu[(beta, phi)] = (sum(float(x["seconds"]) for x in md_runs),
+                                sum(float(x["seconds"]) for x in en_runs),
+                                int(md_runs[0]["particles"]), int(en_runs[0]["particles"]))
+            diag += _diag_lines(beta, phi, md_runs, en_runs)
+            shells += _shell_lines(beta, phi, md_runs, en_runs, t)
+            hmax = 1.2 * float(_head(t[-1], float(c.delta)))
+            fields = ("u", "rho", "T_tr") + (("theta",) if beta > -1 else ())
+            model = _model_profiles(c, phi, t[-1])
+            if beta > -1:
+                model.pop("T_tr")            # the model's T is the closure's total one
+            res = _profile_l1(md_runs, en_runs, model, -1, hmax, bm, be, fields)
+            ship.update(_ship_arrays(beta, phi, md_runs, en_runs, model, hmax, bm, be, res))
+            for f in fields:
+                d, ed, fl = res[f]["enskog"]
+                mod = res[f].get("model")
+                mcell = f"{mod[0]:.4f} +- {mod[1]:.4f}" if mod else "-"
+                l1.append(f"| {beta:g} | {phi:g} | {f} | {hmax:.2f} | {d:.4f} +- {ed:.4f} "
+                          f"| {fl:.4f} | {mcell} |")
+    lines = [f"# Molecular dynamics against the Enskog DSMC: diagnostics and profiles "
+             f"(bench_md.py --profiles {replicas})", "",
+             f"e = 0.9, smooth (beta = -1) and rough (beta = 0.5, kappa = 0.4); MD width 10 "
+             f"sigma, 2 equilibrating collisions per sphere; the Enskog DSMC "
+             f"(`dsmc(..., solid_fraction=phi0)`) at its defaults; {replicas} replicas of each, "
+             f"replica r seeded with child r of SeedSequence({PROFILE_SEED}). Errors are "
+             "standard errors over replicas; z is the difference in combined errors.", "",
+             "| beta | phi0 | MD CPU s | Enskog DSMC CPU s | MD spheres | DSMC particles |",
+             "|---|---|---|---|---|---|"]
+    lines += [f"| {b:g} | {p:g} | {v[0]:.0f} | {v[1]:.0f} | {v[2]} | {v[3]} |"
+              for (b, p), v in cpu.items()]
+    lines += ["", "## KE, M and h_m (MD, Enskog DSMC, MD/Enskog - 1 (z))", "",
+              "| beta | phi0 | tau | KE MD | KE Enskog | KE | M MD | M Enskog | M "
+              "| h_m MD | h_m Enskog | h_m |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines += diag
+    lines += ["", "## Momentum -sum u dh and KE (1/2) sum dh (u^2 - T_tr/n_b) by mass shell "
+              "at tau = 10 (h from the vacuum side; H = H(t) the wave's head, (12))", "",
+              "| beta | phi0 | shell h | M MD | M Enskog | MD - Enskog (z) | KE MD "
+              "| KE Enskog | MD - Enskog (z) |", "|---|---|---|---|---|---|---|---|---|"]
+    lines += [x.replace(") | ", ") | ", 1) for x in shells]
+    lines += ["", "## L1 distances of the profiles at tau = 10, sum |f_MD - f| dh over the "
+              "MD's bins with h < h_max = 1.2 H (the other profile remapped conservatively "
+              "onto them); error: bootstrap over replicas (200 draws); noise: the mean L1 "
+              "of the bootstrap deviations alone (two profiles with equal expectations)", "",
+              "| beta | phi0 | field | h_max | L1 MD-Enskog DSMC | noise | L1 MD-dense model |",
+              "|---|---|---|---|---|---|---|"]
+    lines += l1
+    text = "\n".join(lines) + "\n"
+    print(text)
+    with open(out, "w") as fh:
+        fh.write(text)
+    if ship_to is not None:
+        import json
+        meta = {"format": "expwave.md_profiles/1", "replicas": replicas, "tau": PROFILE_TAUS[-1],
+                "source": f"benchmarks/bench_md.py --profiles {replicas} --ship: e = 0.9, "
+                          "smooth and beta = 0.5; MD (width 10 sigma) and the Enskog DSMC "
+                          f"(its defaults), {replicas} replicas each, and the dense solver; "
+                          "benchmarks/results/md_profiles.md"}
+        np.savez_compressed(ship_to, meta=json.dumps(meta), **ship)
+        print(ship_to)
+
+
+def _ship_arrays(beta, phi, md_runs, en_runs, model, hmax, boot_md, boot_en, res):
+    """The arrays of one case for the shipped .npz (h < hmax, float32):
+    profiles of MD and the Enskog DSMC at tau = 10 with their errors, the
+    model's, and the L1 distances (value, error, noise floor)."""
+    key = f"{'smooth' if beta == -1 else 'rough'}_{phi:g}"
+    out = {f"{key}_hmax": np.float64(hmax)}
+    for name, runs, boot in (("md", md_runs, boot_md), ("enskog", en_runs, boot_en)):
+        h = np.asarray(runs[0]["h"])
+        keep = h < hmax
+        m, e = _profile_means(runs, -1), _profile_errors(runs, -1, boot)
+        out[f"{key}_{name}_h"] = h[keep].astype(np.float32)
+        for f in ("u", "rho", "T_tr", "theta"):
+            if f == "theta" and beta == -1:
+                continue
+            out[f"{key}_{name}_{f}"] = m[f][keep].astype(np.float32)
+            out[f"{key}_{name}_{f}_err"] = e[f][keep].astype(np.float32)
+    keep = model["h"] < hmax
+    for f in ("h", "u", "rho", "T_tr"):
+        if f in model:
+            out[f"{key}_model_{f}"] = model[f][keep].astype(np.float32)
+    for f, v in res.items():
+        out[f"{key}_l1_{f}_enskog"] = np.array(v["enskog"])
+        if "model" in v:
+            out[f"{key}_l1_{f}_model"] = np.array(v["model"])
+    return out
+
+
 if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "--driver":
         drivers(sys.argv[2:])
@@ -373,6 +656,14 @@ if __name__ == "__main__":
         answer(int(sys.argv[2]) if len(sys.argv) > 2 else 8,
                float(sys.argv[3]) if len(sys.argv) > 3 else -1.0,
                enskog_replicas=int(sys.argv[4]) if len(sys.argv) > 4 else 4)
+    elif len(sys.argv) > 6 and sys.argv[1:3] == ["--profiles", "run"]:
+        for _r in range(int(sys.argv[6]), int(sys.argv[7])):
+            _o = _profile_replica(sys.argv[3], float(sys.argv[4]), float(sys.argv[5]), _r)
+            print(sys.argv[3:6], _r, f"{float(_o['seconds']):.1f} s", flush=True)
+    elif len(sys.argv) > 1 and sys.argv[1] == "--profiles":
+        _rest = [a for a in sys.argv[2:] if not a.startswith("--")]
+        profiles(int(_rest[0]) if _rest else 16,
+                 ship_to="expwave/data/md_profiles.npz" if "--ship" in sys.argv else None)
     elif len(sys.argv) > 1 and sys.argv[1] == "--correlations":
         correlations(int(sys.argv[2]) if len(sys.argv) > 2 else 3)
     elif len(sys.argv) > 3 and sys.argv[1] == "--speed":
