@@ -63,6 +63,27 @@ temperature; 1 under molecular chaos) and the clustering index (the mean
 over the slabs of mass) in the output intervals ending at tau = 2, 4 and
 10 (extra output times do not change the trajectories).
 
+With ``--profiles [replicas [dense_replicas]] [--ship]`` it puts the MD
+(width 10 sigma, 2 equilibrating collisions per sphere) beside the Enskog
+DSMC (``dsmc(..., solid_fraction=phi0)`` at its defaults) with equal
+replica counts (default 16; ``dense_replicas``, default 12, for smooth
+spheres at phi0 = 0.3, whose Enskog DSMC costs about 36 s of CPU a replica)
+and the dense solver, e = 0.9 smooth and beta = 0.5, phi0 = 0.1 and 0.3:
+KE, M and h_m at tau = 2, 5, 10 with the z of each difference (and 64 MD
+replicas at smooth phi0 = 0.3), the momentum and KE by mass shell at
+tau = 10, and the L1 distances of u(h), rho(h), T_tr(h) (and T_rot/T_tr
+for rough spheres) at tau = 10 with bootstrap errors and the noise floor;
+the tables go to benchmarks/results/md_profiles.md, and with ``--ship``
+the profiles to expwave/data/md_profiles.npz (``make report``'s
+md_profiles.png).  Replica r is child r of SeedSequence(26), computed
+once and cached as an .npz under $EXPWAVE_MD_PROFILES (default
+/tmp/expwave_md_profiles), so the runs can be made in parts, side by side:
+
+    PYTHONPATH=. nice python benchmarks/bench_md.py --profiles run enskog -1 0.3 0 6
+    PYTHONPATH=. nice python benchmarks/bench_md.py --profiles 16 12 --ship
+
+(``run KIND BETA PHI0 R0 R1``: replicas R0 to R1 - 1 of "md" or "enskog".)
+
 With ``--correlations [seeds]`` it follows the homogeneous cooling of
 e = 0.9 smooth spheres in the box (N = 4000, the boxes of the cooling-rate
 table of docs/md.md) at phi = 0.1, 0.2 and 0.3 to t = 100, ``seeds`` runs
@@ -379,8 +400,9 @@ def _profile_times(beta, e=0.9):
 
 
 def _profile_replica(kind, beta, phi, r, cache=PROFILE_CACHE, e=0.9, width=10.0):
-    """Replica r of the MD (width 10, 2 equilibrating collisions per sphere)
-    or of the Enskog DSMC (its defaults) at phi0, seeded with child r of
+    """Replica r of the MD (width 10, 2 equilibrating collisions per sphere;
+    kind "md", its default half space, or "mddeep", the column of the Enskog
+    DSMC) or of the Enskog DSMC (kind "enskog", its defaults) at phi0, seeded with child r of
     SeedSequence(PROFILE_SEED) (the bits of replica r of a run with
     replicas=R and that seed): its diagnostics and profiles at tau = 2, 5,
     10, cached as one .npz per replica."""
@@ -394,9 +416,12 @@ def _profile_replica(kind, beta, phi, r, cache=PROFILE_CACHE, e=0.9, width=10.0)
     _, t = _profile_times(beta, e)
     words = [int(x) for x in child_state(PROFILE_SEED, r, 4)]
     t0 = time.process_time()
-    if kind == "md":
-        s = md(e, beta, t=t, solid_fraction=phi, width=width, seed=words, equilibrate=2,
-               threads=1)
+    if kind in ("md", "mddeep"):
+        # "mddeep": the column of the Enskog DSMC's half space (its replica 0)
+        column = (float(np.sum(_profile_replica("enskog", beta, phi, 0, cache, e)["dh"]))
+                  if kind == "mddeep" else None)
+        s = md(e, beta, t=t, solid_fraction=phi, width=width, column=column, seed=words,
+               equilibrate=2, threads=1)
     else:
         s = expwave.dsmc(e, beta, t=t, seed=words, threads=1, solid_fraction=phi)
     out = {k: np.asarray(getattr(s, k), float) for k in PROFILE_FIELDS}
@@ -434,12 +459,18 @@ def _profile_errors(runs, k, boot):
     return err
 
 
+def _cuts(a_dh, b_dh, hmax):
+    """The bins of b up to the first that reaches hmax, and of a up to the
+    first that covers them."""
+    nb = int(np.searchsorted(np.cumsum(b_dh), hmax)) + 1
+    return int(np.searchsorted(np.cumsum(a_dh), np.sum(b_dh[:nb]) + 1e-9)) + 1, nb
+
+
 def _l1(a_dh, fa, b_dh, fb, hmax):
     """sum |f_a - f_b| dh over b's bins below hmax, f_a remapped
     conservatively onto them (expwave.solver._u_l1_distance)."""
     from expwave.solver import _u_l1_distance
-    nb = int(np.searchsorted(np.cumsum(b_dh), hmax)) + 1
-    na = int(np.searchsorted(np.cumsum(a_dh), np.sum(b_dh[:nb]) + 1e-9)) + 1
+    na, nb = _cuts(a_dh, b_dh, hmax)
     fa, fb = np.nan_to_num(fa[:na]), np.nan_to_num(fb[:nb])
     return _u_l1_distance({"dh": a_dh[:na], "u": fa}, {"dh": b_dh[:nb], "u": fb})
 
@@ -482,22 +513,25 @@ def _profile_l1(md_runs, en_runs, model, k, hmax, boot_md, boot_en, fields):
 
 
 def _shell_sums(run, k, edges):
-    """Per replica: -sum u dh (momentum) and (1/2) sum dh (u^2 - T_tr / n_b)
+    """Per replica: -sum u dh (momentum), (1/2) sum dh (u^2 - T_tr / n_b)
     (the kinetic energy, its noise bias removed with T_tr for T_xx; n_b the
-    bin's particles) in the mass shells between edges (bins by centre)."""
+    bin's particles) and the mass mean of T_tr in the mass shells between
+    edges (bins by centre; T_tr NaN in an empty shell)."""
     dh, h = np.asarray(run["dh"]), np.asarray(run["h"])
     nb = dh * float(run["particles"]) / float(np.sum(dh))
     u, T = np.asarray(run["u"][k]), np.nan_to_num(np.asarray(run["T_tr"][k]))
     which = np.searchsorted(edges, h, side="right") - 1
-    mom = np.array([-np.sum((u * dh)[which == j]) for j in range(len(edges) - 1)])
-    ke = np.array([0.5 * np.sum((dh * (u * u - T / nb))[which == j])
-                   for j in range(len(edges) - 1)])
-    return mom, ke
+    shells = range(len(edges) - 1)
+    mom = np.array([-np.sum((u * dh)[which == j]) for j in shells])
+    ke = np.array([0.5 * np.sum((dh * (u * u - T / nb))[which == j]) for j in shells])
+    with np.errstate(invalid="ignore"):
+        temp = np.array([np.sum((dh * T)[which == j]) / np.sum(dh[which == j]) for j in shells])
+    return mom, ke, temp
 
 
 
 def _profile_case(beta, phi, replicas, rng):
-    """The cached replicas of one case, the bootstrap draws and the model."""
+    """The cached replicas of one case and the bootstrap draws."""
     md_runs = [_profile_replica("md", beta, phi, r) for r in range(replicas)]
     en_runs = [_profile_replica("enskog", beta, phi, r) for r in range(replicas)]
     boot_md = [rng.integers(0, replicas, replicas) for _ in range(PROFILE_BOOT)]
@@ -506,7 +540,7 @@ def _profile_case(beta, phi, replicas, rng):
     return md_runs, en_runs, boot_md, boot_en, c, t
 
 
-def _diag_lines(beta, phi, md_runs, en_runs):
+def _diag_lines(beta, phi, md_runs, en_runs, label=None):
     """Rows of KE, M and h_m at tau = 2, 5, 10: MD, Enskog DSMC, ratio and z."""
     from expwave._stats import mean_sem
     from expwave.md import _h_m
@@ -521,36 +555,40 @@ def _diag_lines(beta, phi, md_runs, en_runs):
             (a, ea), (b, eb) = [(st[n][q][0][k], st[n][q][1][k]) for n in ("md", "en")]
             cells.append(f"{a:.4g} +- {ea:.2g} | {b:.4g} +- {eb:.2g} | {a / b - 1:+.2%} "
                          f"({_z(a, ea, b, eb):+.1f})")
-        out.append(f"| {beta:g} | {phi:g} | {tau:g} | " + " | ".join(cells) + " |")
+        out.append(f"| {label or f'{beta:g}'} | {phi:g} | {tau:g} | " + " | ".join(cells)
+                   + " |")
     return out
 
 
-def _shell_lines(beta, phi, md_runs, en_runs, t):
-    """Rows of the momentum and KE by mass shell at tau = 10, MD against the
-    Enskog DSMC, with z."""
+def _shell_lines(beta, phi, md_runs, en_runs, t, label=None):
+    """Rows of the momentum, KE and T_tr by mass shell at tau = 10, MD
+    against the Enskog DSMC, with z; the last shells end at the shorter
+    and at the longer of the two columns."""
     from expwave._stats import mean_sem
     from expwave.dsmc import _head
     c, _ = _profile_times(beta)
     H = float(_head(t[-1], float(c.delta)))
-    end = min(float(np.sum(md_runs[0]["dh"])), float(np.sum(en_runs[0]["dh"])))
+    ends = sorted(float(np.sum(r[0]["dh"])) for r in (md_runs, en_runs))
     edges = np.array(list(PROFILE_SHELLS[:2]) + [x * H for x in PROFILE_SHELLS[2:]]
-                     + [end + 1.0])
+                     + [ends[0] + 1e-9, ends[1] + 1.0])
     sums = {n: [_shell_sums(r, len(t) - 1, edges) for r in runs]
             for n, runs in (("md", md_runs), ("en", en_runs))}
     out = []
-    for j in range(len(edges) - 1):
+    for j in range(len(edges) - 2 + (ends[1] - ends[0] > 0.5)):
         cells = []
-        for q in (0, 1):
+        for q in (0, 1, 2):
             a, ea = mean_sem(np.array([x[q][j] for x in sums["md"]]))
             b, eb = mean_sem(np.array([x[q][j] for x in sums["en"]]))
             cells.append(f"{a:.4f} +- {ea:.4f} | {b:.4f} +- {eb:.4f} | {a - b:+.4f} "
                          f"({_z(a, ea, b, eb):+.1f})")
         hi = "end" if j == len(edges) - 2 else f"{edges[j + 1]:.2f}"
-        out.append(f"| {beta:g} | {phi:g} | {edges[j]:.2f}-{hi} | " + " | ".join(cells) + " |")
+        out.append(f"| {label or f'{beta:g}'} | {phi:g} | {edges[j]:.2f}-{hi} | "
+                   + " | ".join(cells) + " |")
     return out
 
 
-def profiles(replicas=16, phis=(0.1, 0.3), betas=(-1.0, 0.5),
+def profiles(replicas=16, dense_replicas=12, extra_md=64, deep_md=24, phis=(0.1, 0.3),
+             betas=(-1.0, 0.5),
              out="benchmarks/results/md_profiles.md", ship_to=None):
     """MD against the Enskog DSMC (equal replicas) and the dense solver:
     the diagnostics at tau = 2, 5, 10, the momentum and KE by mass shell
@@ -561,12 +599,21 @@ def profiles(replicas=16, phis=(0.1, 0.3), betas=(-1.0, 0.5),
     diag, shells, l1, cpu, ship = [], [], [], {}, {}
     for beta in betas:
         for phi in phis:
-            md_runs, en_runs, bm, be, c, t = _profile_case(beta, phi, replicas, rng)
+            n = dense_replicas if (beta, phi) == (-1.0, 0.3) else replicas
+            md_runs, en_runs, bm, be, c, t = _profile_case(beta, phi, n, rng)
             cpu[(beta, phi)] = (sum(float(x["seconds"]) for x in md_runs),
                                 sum(float(x["seconds"]) for x in en_runs),
                                 int(md_runs[0]["particles"]), int(en_runs[0]["particles"]))
-            diag += _diag_lines(beta, phi, md_runs, en_runs)
-            shells += _shell_lines(beta, phi, md_runs, en_runs, t)
+            diag += _diag_lines(beta, phi, md_runs, en_runs, f"{beta:g} ({n} + {n})")
+            if (beta, phi) == (-1.0, 0.3) and extra_md:
+                more = [_profile_replica("md", beta, phi, r) for r in range(extra_md)]
+                diag += _diag_lines(beta, phi, more, en_runs, f"{beta:g} ({extra_md} + {n})")
+            shells += _shell_lines(beta, phi, md_runs, en_runs, t, f"{beta:g} ({n} + {n})")
+            if (beta, phi) == (-1.0, 0.3) and deep_md:
+                deep = [_profile_replica("mddeep", beta, phi, r) for r in range(deep_md)]
+                lab = f"{beta:g} ({deep_md} deep + {n})"
+                diag += _diag_lines(beta, phi, deep, en_runs, lab)
+                shells += _shell_lines(beta, phi, deep, en_runs, t, lab)
             hmax = 1.2 * float(_head(t[-1], float(c.delta)))
             fields = ("u", "rho", "T_tr") + (("theta",) if beta > -1 else ())
             model = _model_profiles(c, phi, t[-1])
@@ -581,12 +628,14 @@ def profiles(replicas=16, phis=(0.1, 0.3), betas=(-1.0, 0.5),
                 l1.append(f"| {beta:g} | {phi:g} | {f} | {hmax:.2f} | {d:.4f} +- {ed:.4f} "
                           f"| {fl:.4f} | {mcell} |")
     lines = [f"# Molecular dynamics against the Enskog DSMC: diagnostics and profiles "
-             f"(bench_md.py --profiles {replicas})", "",
+             f"(bench_md.py --profiles {replicas} {dense_replicas})", "",
              f"e = 0.9, smooth (beta = -1) and rough (beta = 0.5, kappa = 0.4); MD width 10 "
              f"sigma, 2 equilibrating collisions per sphere; the Enskog DSMC "
-             f"(`dsmc(..., solid_fraction=phi0)`) at its defaults; {replicas} replicas of each, "
-             f"replica r seeded with child r of SeedSequence({PROFILE_SEED}). Errors are "
-             "standard errors over replicas; z is the difference in combined errors.", "",
+             f"(`dsmc(..., solid_fraction=phi0)`) at its defaults; {replicas} replicas of each "
+             f"({dense_replicas} for smooth spheres at phi0 = 0.3), replica r seeded with child r "
+             f"of SeedSequence({PROFILE_SEED}). Errors are standard errors over replicas; z is "
+             "the difference in combined errors; the first column gives beta and (MD + Enskog "
+             "DSMC replicas).", "",
              "| beta | phi0 | MD CPU s | Enskog DSMC CPU s | MD spheres | DSMC particles |",
              "|---|---|---|---|---|---|"]
     lines += [f"| {b:g} | {p:g} | {v[0]:.0f} | {v[1]:.0f} | {v[2]} | {v[3]} |"
@@ -595,11 +644,13 @@ def profiles(replicas=16, phis=(0.1, 0.3), betas=(-1.0, 0.5),
               "| beta | phi0 | tau | KE MD | KE Enskog | KE | M MD | M Enskog | M "
               "| h_m MD | h_m Enskog | h_m |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     lines += diag
-    lines += ["", "## Momentum -sum u dh and KE (1/2) sum dh (u^2 - T_tr/n_b) by mass shell "
-              "at tau = 10 (h from the vacuum side; H = H(t) the wave's head, (12))", "",
+    lines += ["", "## Momentum -sum u dh, KE (1/2) sum dh (u^2 - T_tr/n_b) and the mass mean "
+              "of T_tr by mass shell at tau = 10 (h from the vacuum side; H = H(t) the dilute "
+              "wave's head, (12); the last shells end at the MD's and the DSMC's columns)", "",
               "| beta | phi0 | shell h | M MD | M Enskog | MD - Enskog (z) | KE MD "
-              "| KE Enskog | MD - Enskog (z) |", "|---|---|---|---|---|---|---|---|---|"]
-    lines += [x.replace(") | ", ") | ", 1) for x in shells]
+              "| KE Enskog | MD - Enskog (z) | T_tr MD | T_tr Enskog | MD - Enskog (z) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines += shells
     lines += ["", "## L1 distances of the profiles at tau = 10, sum |f_MD - f| dh over the "
               "MD's bins with h < h_max = 1.2 H (the other profile remapped conservatively "
               "onto them); error: bootstrap over replicas (200 draws); noise: the mean L1 "
@@ -614,34 +665,37 @@ def profiles(replicas=16, phis=(0.1, 0.3), betas=(-1.0, 0.5),
     if ship_to is not None:
         import json
         meta = {"format": "expwave.md_profiles/1", "replicas": replicas, "tau": PROFILE_TAUS[-1],
-                "source": f"benchmarks/bench_md.py --profiles {replicas} --ship: e = 0.9, "
-                          "smooth and beta = 0.5; MD (width 10 sigma) and the Enskog DSMC "
-                          f"(its defaults), {replicas} replicas each, and the dense solver; "
+                "source": f"benchmarks/bench_md.py --profiles {replicas} {dense_replicas} "
+                          "--ship: e = 0.9, smooth and beta = 0.5; MD (width 10 sigma) and the "
+                          f"Enskog DSMC (its defaults), {replicas} replicas each "
+                          f"({dense_replicas} smooth at phi0 = 0.3), and the dense solver; "
                           "benchmarks/results/md_profiles.md"}
         np.savez_compressed(ship_to, meta=json.dumps(meta), **ship)
         print(ship_to)
 
 
 def _ship_arrays(beta, phi, md_runs, en_runs, model, hmax, boot_md, boot_en, res):
-    """The arrays of one case for the shipped .npz (h < hmax, float32):
+    """The arrays of one case for the shipped .npz (the bins of the L1
+    distances, up to hmax; float32):
     profiles of MD and the Enskog DSMC at tau = 10 with their errors, the
     model's, and the L1 distances (value, error, noise floor)."""
     key = f"{'smooth' if beta == -1 else 'rough'}_{phi:g}"
     out = {f"{key}_hmax": np.float64(hmax)}
+    cut = dict(zip(("enskog", "md"), _cuts(en_runs[0]["dh"], md_runs[0]["dh"], hmax)))
     for name, runs, boot in (("md", md_runs, boot_md), ("enskog", en_runs, boot_en)):
-        h = np.asarray(runs[0]["h"])
-        keep = h < hmax
+        keep = slice(0, cut[name])
         m, e = _profile_means(runs, -1), _profile_errors(runs, -1, boot)
-        out[f"{key}_{name}_h"] = h[keep].astype(np.float32)
+        for f in ("h", "dh"):
+            out[f"{key}_{name}_{f}"] = np.asarray(runs[0][f])[keep].astype(np.float32)
         for f in ("u", "rho", "T_tr", "theta"):
             if f == "theta" and beta == -1:
                 continue
             out[f"{key}_{name}_{f}"] = m[f][keep].astype(np.float32)
             out[f"{key}_{name}_{f}_err"] = e[f][keep].astype(np.float32)
-    keep = model["h"] < hmax
-    for f in ("h", "u", "rho", "T_tr"):
+    keep = slice(0, _cuts(model["dh"], md_runs[0]["dh"], hmax)[0])
+    for f in ("h", "dh", "u", "rho", "T_tr"):
         if f in model:
-            out[f"{key}_model_{f}"] = model[f][keep].astype(np.float32)
+            out[f"{key}_model_{f}"] = np.asarray(model[f])[keep].astype(np.float32)
     for f, v in res.items():
         out[f"{key}_l1_{f}_enskog"] = np.array(v["enskog"])
         if "model" in v:
@@ -662,7 +716,7 @@ if __name__ == "__main__":
             print(sys.argv[3:6], _r, f"{float(_o['seconds']):.1f} s", flush=True)
     elif len(sys.argv) > 1 and sys.argv[1] == "--profiles":
         _rest = [a for a in sys.argv[2:] if not a.startswith("--")]
-        profiles(int(_rest[0]) if _rest else 16,
+        profiles(int(_rest[0]) if _rest else 16, int(_rest[1]) if len(_rest) > 1 else 12,
                  ship_to="expwave/data/md_profiles.npz" if "--ship" in sys.argv else None)
     elif len(sys.argv) > 1 and sys.argv[1] == "--correlations":
         correlations(int(sys.argv[2]) if len(sys.argv) > 2 else 3)
