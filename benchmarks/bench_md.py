@@ -401,8 +401,8 @@ def _profile_times(beta, e=0.9):
 
 def _profile_replica(kind, beta, phi, r, cache=PROFILE_CACHE, e=0.9, width=10.0):
     """Replica r of the MD (width 10, 2 equilibrating collisions per sphere;
-    kind "md", its default half space, or "mddeep", the column of the Enskog
-    DSMC) or of the Enskog DSMC (kind "enskog", its defaults) at phi0, seeded with child r of
+    kind "md", its default half space, "mddeep", the column of the Enskog
+    DSMC, or "mdeq10", 10 equilibrating collisions per sphere) or of the Enskog DSMC (kind "enskog", its defaults) at phi0, seeded with child r of
     SeedSequence(PROFILE_SEED) (the bits of replica r of a run with
     replicas=R and that seed): its diagnostics and profiles at tau = 2, 5,
     10, cached as one .npz per replica."""
@@ -416,12 +416,12 @@ def _profile_replica(kind, beta, phi, r, cache=PROFILE_CACHE, e=0.9, width=10.0)
     _, t = _profile_times(beta, e)
     words = [int(x) for x in child_state(PROFILE_SEED, r, 4)]
     t0 = time.process_time()
-    if kind in ("md", "mddeep"):
+    if kind in ("md", "mddeep", "mdeq10"):
         # "mddeep": the column of the Enskog DSMC's half space (its replica 0)
         column = (float(np.sum(_profile_replica("enskog", beta, phi, 0, cache, e)["dh"]))
                   if kind == "mddeep" else None)
         s = md(e, beta, t=t, solid_fraction=phi, width=width, column=column, seed=words,
-               equilibrate=2, threads=1)
+               equilibrate=10 if kind == "mdeq10" else 2, threads=1)
     else:
         s = expwave.dsmc(e, beta, t=t, seed=words, threads=1, solid_fraction=phi)
     out = {k: np.asarray(getattr(s, k), float) for k in PROFILE_FIELDS}
@@ -433,7 +433,7 @@ def _profile_replica(kind, beta, phi, r, cache=PROFILE_CACHE, e=0.9, width=10.0)
     return out
 
 
-PROFILE_SHELLS = (0.0, 1.0, 0.25, 0.5, 1.0)     # h = 0, 1, then fractions of H(t); the end
+PROFILE_SHELLS = (0.0, 1.0, 0.25, 0.5, 1.0)     # h = 0, 1, then fractions of H(t); the ends
 PROFILE_BOOT = 200
 
 
@@ -562,15 +562,17 @@ def _diag_lines(beta, phi, md_runs, en_runs, label=None):
 
 def _shell_lines(beta, phi, md_runs, en_runs, t, label=None):
     """Rows of the momentum, KE and T_tr by mass shell at tau = 10, MD
-    against the Enskog DSMC, with z; the last shells end at the shorter
-    and at the longer of the two columns."""
+    against the Enskog DSMC, with z; the inner edges are multiples of the
+    MD's bin (0.25, four DSMC bins of 0.0625, so that both sum the same
+    mass), the last shells end at the shorter and at the longer column."""
     from expwave._stats import mean_sem
     from expwave.dsmc import _head
     c, _ = _profile_times(beta)
     H = float(_head(t[-1], float(c.delta)))
     ends = sorted(float(np.sum(r[0]["dh"])) for r in (md_runs, en_runs))
-    edges = np.array(list(PROFILE_SHELLS[:2]) + [x * H for x in PROFILE_SHELLS[2:]]
-                     + [ends[0] + 1e-9, ends[1] + 1.0])
+    step = float(md_runs[0]["dh"][0])              # edges on the MD's bin edges
+    inner = [step * round(x * H / step) for x in PROFILE_SHELLS[2:]]
+    edges = np.unique(list(PROFILE_SHELLS[:2]) + inner + [ends[0] + 1e-9, ends[1] + 1.0])
     sums = {n: [_shell_sums(r, len(t) - 1, edges) for r in runs]
             for n, runs in (("md", md_runs), ("en", en_runs))}
     out = []

@@ -520,6 +520,19 @@ def _md_part(out: str, summary_path: str, sc, log) -> list:
     return [os.path.join(out, name)]
 
 
+def _md_profiles_part(out: str, summary_path: str, log) -> list:
+    """MD, the Enskog DSMC and the dense model's profiles at tau = 10
+    (md_profiles.png, from the shipped file: no runs); returns the file."""
+    from . import md as RM
+    log.part("molecular dynamics profiles")
+    name = "md_profiles.png"
+    _, d = RM.md_profiles_figure(os.path.join(out, name))
+    log.part(None)
+    with open(summary_path, "a") as f:
+        f.write(f"\n![{name}]({name})\n\n{RM.md_profiles_caption(d)}\n")
+    return [os.path.join(out, name)]
+
+
 def _dense_part(out: str, summary_path: str, log) -> list:
     """E_inf and h_m of the dense model against phi0, and the dense
     particles beside it (dense_answer.png, from the shipped numbers: no
@@ -667,6 +680,7 @@ def run_report(e: float = 0.9, beta: float = -1.0, kappa: float = 0.4,
         written += _transport_part(out, path, log)
     if md if md is not None else not quick:
         written += _md_part(out, path, sc, log)
+        written += _md_profiles_part(out, path, log)
     if dense if dense is not None else not quick:
         written += _dense_part(out, path, log)
     _append_timing(path, log.parts, log.close())

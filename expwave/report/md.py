@@ -19,6 +19,8 @@ prints the table.
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import time
 from typing import Optional, Sequence
 
@@ -32,7 +34,7 @@ from ..solver import simulate
 from . import style
 
 __all__ = ["md_answer", "format_table", "md_figure", "PHIS", "WIDTH", "REPLICAS", "TAU",
-           "SEED"]
+           "SEED", "PROFILES", "shipped_profiles", "md_profiles_figure", "md_profiles_caption"]
 
 #: Initial solid fractions, column width (sigma), replicas, tau and seed of
 #: the report's runs.
@@ -152,6 +154,102 @@ def md_figure(path: Optional[str] = None, res: Optional[dict] = None, **kw):
 def _dashed():
     from matplotlib.lines import Line2D
     return Line2D([], [], color="0.35", **style.method_style("classical"))
+
+
+# ------------------------------------------------ the shipped profiles
+#: The profiles at tau = 10 of md_profiles.png: MD and the Enskog DSMC at
+#: equal replica counts and the dense solver, phi0 = 0.1 and 0.3, e = 0.9
+#: smooth and rough, written by ``benchmarks/bench_md.py --profiles N
+#: --ship`` (docs/md.md, "Profiles against the Enskog DSMC").
+PROFILES = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                        "data", "md_profiles.npz")
+_CLOSURES = (("smooth", "e = 0.9, smooth"), ("rough", "e = 0.9, beta = 0.5"))
+_PANELS = (("u", r"velocity u (units of $a_0$)"), ("rho", r"density $\rho/\rho_0$"),
+           ("T_tr", r"$T_{tr}$ (units of $a_0^2$)"))
+
+
+def shipped_profiles(path: str = PROFILES) -> dict:
+    """The arrays of :data:`PROFILES` and its "meta" (replicas, tau, source)."""
+    with np.load(path, allow_pickle=False) as z:
+        meta = json.loads(str(z["meta"]))
+        if meta.get("format") != "expwave.md_profiles/1":
+            raise ValueError(f"{path}: not an expwave MD profile file")
+        out = {k: z[k].copy() for k in z.files if k != "meta"}
+    out["meta"] = meta
+    return out
+
+
+def _phis(d, closure):
+    return sorted({float(k.split("_")[1]) for k in d if k.startswith(closure + "_")
+                   and k.endswith("_hmax")})
+
+
+def _profile_panel(a, d, key, field, color):
+    """MD (markers, one error), the Enskog DSMC (band of one error either
+    side) and the dense model (solid) of one field at one case."""
+    h, v, e = (d[f"{key}_enskog_{x}"] for x in ("h", field, field + "_err"))
+    a.fill_between(h, v - e, v + e, color=color, alpha=0.3, lw=0)
+    if f"{key}_model_{field}" in d:
+        style.line(a, d[f"{key}_model_h"], d[f"{key}_model_{field}"], "model", color=color,
+                   lw=1.2)
+    style.particles(a, d[f"{key}_md_h"], d[f"{key}_md_{field}"], d[f"{key}_md_{field}_err"],
+                    color=color, ms=2.5, elinewidth=0.6, capsize=0, zorder=3)
+
+
+def md_profiles_figure(path: Optional[str] = None, data: Optional[dict] = None):
+    """u(h), rho(h) and T_tr(h) at tau = 10 (smooth, top) and u, rho and
+    T_rot/T_tr (rough, bottom): MD, the Enskog DSMC and the dense solver
+    from :data:`PROFILES` (no runs).  Returns (fig, data)."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    d = shipped_profiles() if data is None else data
+    fig, ax = style.figure(ncols=3, nrows=2, width=3.6, height=2.9)
+    colors = {}
+    for row, (closure, title) in enumerate(_CLOSURES):
+        panels = _PANELS if closure == "smooth" else _PANELS[:2] + (
+            ("theta", r"$T_{rot}/T_{tr}$"),)
+        for i, phi in enumerate(_phis(d, closure)):
+            col = style.series(i)
+            colors[rf"$\phi_0$ = {phi:g}"] = col
+            for j, (field, _) in enumerate(panels):
+                _profile_panel(ax[row, j], d, f"{closure}_{phi:g}", field, col)
+        for j, (field, label) in enumerate(panels):
+            a = ax[row, j]
+            a.set_xlabel("mass coordinate h (monolayers)")
+            a.set_ylabel(label)
+            a.set_title(f"{title}, tau = {d['meta']['tau']:g}", fontsize=8)
+            if field == "T_tr":
+                a.set_yscale("log")
+    style.legend(ax[0, 0], colors=colors, extra=[
+        (Line2D([], [], color="0.35", ls="none", marker="o", ms=3), "MD (one standard error)"),
+        (Patch(color="0.35", alpha=0.3), "Enskog DSMC (+- one error)"),
+        (Line2D([], [], color="0.35", **style.method_style("model")), "dense model (solver)")])
+    style.panel_letters(ax)
+    if path is not None:
+        style.save(fig, path)
+    return fig, d
+
+
+def md_profiles_caption(d: dict) -> str:
+    """The caption of md_profiles.png from the shipped data it drew."""
+    m = d["meta"]
+    parts = []
+    for closure, title in _CLOSURES:
+        for phi in _phis(d, closure):
+            key = f"{closure}_{phi:g}"
+            u, ue, un = d[f"{key}_l1_u_enskog"]
+            um, ume = d[f"{key}_l1_u_model"]
+            parts.append(f"{title}, phi0 = {phi:g}: {u:.3f} +- {ue:.3f} (noise {un:.3f}) "
+                         f"against the Enskog DSMC, {um:.3f} +- {ume:.3f} against the model")
+    return (
+        f"Profiles at tau = {m['tau']:g} against the mass coordinate h: molecular dynamics "
+        "(markers, one standard error over replicas), the Enskog DSMC (band, one error either "
+        "side) and the dense model (solid: the solver's Enskog half space, simulate(..., "
+        "solid_fraction=phi0, e=0.9)); top smooth spheres (u, rho, T_tr on a log scale), "
+        "bottom rough ones (beta = 0.5, kappa = 0.4: u, rho, T_rot/T_tr). Drawn from the "
+        f"shipped file expwave/data/md_profiles.npz ({m['source']}). L1 distance of u, "
+        "sum |u_MD - u| dh over h < 1.2 H(t) with its bootstrap error and the noise floor "
+        "of equal expectations: " + "; ".join(parts) + ".")
 
 
 def main(argv=None) -> int:
