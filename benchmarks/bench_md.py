@@ -402,7 +402,7 @@ def _profile_times(beta, e=0.9):
 def _profile_replica(kind, beta, phi, r, cache=PROFILE_CACHE, e=0.9, width=10.0):
     """Replica r of the MD (width 10, 2 equilibrating collisions per sphere;
     kind "md", its default half space, "mddeep", the column of the Enskog
-    DSMC, or "mdeq10", 10 equilibrating collisions per sphere) or of the Enskog DSMC (kind "enskog", its defaults) at phi0, seeded with child r of
+    DSMC, or "mdeqN", N equilibrating collisions per sphere) or of the Enskog DSMC (kind "enskog", its defaults) at phi0, seeded with child r of
     SeedSequence(PROFILE_SEED) (the bits of replica r of a run with
     replicas=R and that seed): its diagnostics and profiles at tau = 2, 5,
     10, cached as one .npz per replica."""
@@ -416,12 +416,12 @@ def _profile_replica(kind, beta, phi, r, cache=PROFILE_CACHE, e=0.9, width=10.0)
     _, t = _profile_times(beta, e)
     words = [int(x) for x in child_state(PROFILE_SEED, r, 4)]
     t0 = time.process_time()
-    if kind in ("md", "mddeep", "mdeq10"):
+    if kind in ("md", "mddeep") or kind.startswith("mdeq"):
         # "mddeep": the column of the Enskog DSMC's half space (its replica 0)
         column = (float(np.sum(_profile_replica("enskog", beta, phi, 0, cache, e)["dh"]))
                   if kind == "mddeep" else None)
         s = md(e, beta, t=t, solid_fraction=phi, width=width, column=column, seed=words,
-               equilibrate=10 if kind == "mdeq10" else 2, threads=1)
+               equilibrate=int(kind[4:]) if kind.startswith("mdeq") else 2, threads=1)
     else:
         s = expwave.dsmc(e, beta, t=t, seed=words, threads=1, solid_fraction=phi)
     out = {k: np.asarray(getattr(s, k), float) for k in PROFILE_FIELDS}
