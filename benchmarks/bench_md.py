@@ -82,7 +82,9 @@ once and cached as an .npz under $EXPWAVE_MD_PROFILES (default
     PYTHONPATH=. nice python benchmarks/bench_md.py --profiles run enskog -1 0.3 0 6
     PYTHONPATH=. nice python benchmarks/bench_md.py --profiles 16 12 --ship
 
-(``run KIND BETA PHI0 R0 R1``: replicas R0 to R1 - 1 of "md" or "enskog".)
+(``run KIND BETA PHI0 R0 R1``: replicas R0 to R1 - 1 of "md", "enskog",
+"mddeep" (the MD in the Enskog DSMC's column) or "mdeqN" (N equilibrating
+collisions per sphere).)
 
 With ``--correlations [seeds]`` it follows the homogeneous cooling of
 e = 0.9 smooth spheres in the box (N = 4000, the boxes of the cooling-rate
@@ -589,8 +591,8 @@ def _shell_lines(beta, phi, md_runs, en_runs, t, label=None):
     return out
 
 
-def profiles(replicas=16, dense_replicas=12, extra_md=64, deep_md=24, phis=(0.1, 0.3),
-             betas=(-1.0, 0.5),
+def profiles(replicas=16, dense_replicas=12, extra_md=64, deep_md=24, eq_md=(10, 30),
+             phis=(0.1, 0.3), betas=(-1.0, 0.5),
              out="benchmarks/results/md_profiles.md", ship_to=None):
     """MD against the Enskog DSMC (equal replicas) and the dense solver:
     the diagnostics at tau = 2, 5, 10, the momentum and KE by mass shell
@@ -611,6 +613,10 @@ def profiles(replicas=16, dense_replicas=12, extra_md=64, deep_md=24, phis=(0.1,
                 more = [_profile_replica("md", beta, phi, r) for r in range(extra_md)]
                 diag += _diag_lines(beta, phi, more, en_runs, f"{beta:g} ({extra_md} + {n})")
             shells += _shell_lines(beta, phi, md_runs, en_runs, t, f"{beta:g} ({n} + {n})")
+            if (beta, phi) == (-1.0, 0.3) and eq_md:
+                for eq, kind in [(2, "md")] + [(q, f"mdeq{q}") for q in eq_md]:
+                    runs = [_profile_replica(kind, beta, phi, r) for r in range(32)]
+                    diag += _diag_lines(beta, phi, runs, en_runs, f"{beta:g} (32 + {n}, {eq} eq.)")
             if (beta, phi) == (-1.0, 0.3) and deep_md:
                 deep = [_profile_replica("mddeep", beta, phi, r) for r in range(deep_md)]
                 lab = f"{beta:g} ({deep_md} deep + {n})"
