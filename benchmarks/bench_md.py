@@ -591,6 +591,42 @@ def _shell_lines(beta, phi, md_runs, en_runs, t, label=None):
     return out
 
 
+def _profiles_markdown(replicas, dense_replicas, cpu, diag, shells, l1):
+    """The lines of benchmarks/results/md_profiles.md around the rows."""
+    lines = [f"# Molecular dynamics against the Enskog DSMC: diagnostics and profiles "
+             f"(bench_md.py --profiles {replicas} {dense_replicas})", "",
+             f"e = 0.9, smooth (beta = -1) and rough (beta = 0.5, kappa = 0.4); MD width 10 "
+             f"sigma, 2 equilibrating collisions per sphere; the Enskog DSMC "
+             f"(`dsmc(..., solid_fraction=phi0)`) at its defaults; {replicas} replicas of each "
+             f"({dense_replicas} for smooth spheres at phi0 = 0.3), replica r seeded with child r "
+             f"of SeedSequence({PROFILE_SEED}). Errors are standard errors over replicas; z is "
+             "the difference in combined errors; the first column gives beta and (MD + Enskog "
+             "DSMC replicas).", "",
+             "| beta | phi0 | MD CPU s | Enskog DSMC CPU s | MD spheres | DSMC particles |",
+             "|---|---|---|---|---|---|"]
+    lines += [f"| {b:g} | {p:g} | {v[0]:.0f} | {v[1]:.0f} | {v[2]} | {v[3]} |"
+              for (b, p), v in cpu.items()]
+    lines += ["", "## KE, M and h_m (MD, Enskog DSMC, MD/Enskog - 1 (z))", "",
+              "| beta | phi0 | tau | KE MD | KE Enskog | KE | M MD | M Enskog | M "
+              "| h_m MD | h_m Enskog | h_m |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines += diag
+    lines += ["", "## Momentum -sum u dh, KE (1/2) sum dh (u^2 - T_tr/n_b) and the mass mean "
+              "of T_tr by mass shell at tau = 10 (h from the vacuum side; H = H(t) the dilute "
+              "wave's head, (12); the last shells end at the MD's and the DSMC's columns)", "",
+              "| beta | phi0 | shell h | M MD | M Enskog | MD - Enskog (z) | KE MD "
+              "| KE Enskog | MD - Enskog (z) | T_tr MD | T_tr Enskog | MD - Enskog (z) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines += shells
+    lines += ["", "## L1 distances of the profiles at tau = 10, sum |f_MD - f| dh over the "
+              "MD's bins with h < h_max = 1.2 H (the other profile remapped conservatively "
+              "onto them); error: bootstrap over replicas (200 draws); noise: the mean L1 "
+              "of the bootstrap deviations alone (two profiles with equal expectations)", "",
+              "| beta | phi0 | field | h_max | L1 MD-Enskog DSMC | noise | L1 MD-dense model |",
+              "|---|---|---|---|---|---|---|"]
+    lines += l1
+    return lines
+
+
 def profiles(replicas=16, dense_replicas=12, extra_md=64, deep_md=24, eq_md=(10, 30),
              phis=(0.1, 0.3), betas=(-1.0, 0.5),
              out="benchmarks/results/md_profiles.md", ship_to=None):
@@ -635,37 +671,7 @@ def profiles(replicas=16, dense_replicas=12, extra_md=64, deep_md=24, eq_md=(10,
                 mcell = f"{mod[0]:.4f} +- {mod[1]:.4f}" if mod else "-"
                 l1.append(f"| {beta:g} | {phi:g} | {f} | {hmax:.2f} | {d:.4f} +- {ed:.4f} "
                           f"| {fl:.4f} | {mcell} |")
-    lines = [f"# Molecular dynamics against the Enskog DSMC: diagnostics and profiles "
-             f"(bench_md.py --profiles {replicas} {dense_replicas})", "",
-             f"e = 0.9, smooth (beta = -1) and rough (beta = 0.5, kappa = 0.4); MD width 10 "
-             f"sigma, 2 equilibrating collisions per sphere; the Enskog DSMC "
-             f"(`dsmc(..., solid_fraction=phi0)`) at its defaults; {replicas} replicas of each "
-             f"({dense_replicas} for smooth spheres at phi0 = 0.3), replica r seeded with child r "
-             f"of SeedSequence({PROFILE_SEED}). Errors are standard errors over replicas; z is "
-             "the difference in combined errors; the first column gives beta and (MD + Enskog "
-             "DSMC replicas).", "",
-             "| beta | phi0 | MD CPU s | Enskog DSMC CPU s | MD spheres | DSMC particles |",
-             "|---|---|---|---|---|---|"]
-    lines += [f"| {b:g} | {p:g} | {v[0]:.0f} | {v[1]:.0f} | {v[2]} | {v[3]} |"
-              for (b, p), v in cpu.items()]
-    lines += ["", "## KE, M and h_m (MD, Enskog DSMC, MD/Enskog - 1 (z))", "",
-              "| beta | phi0 | tau | KE MD | KE Enskog | KE | M MD | M Enskog | M "
-              "| h_m MD | h_m Enskog | h_m |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    lines += diag
-    lines += ["", "## Momentum -sum u dh, KE (1/2) sum dh (u^2 - T_tr/n_b) and the mass mean "
-              "of T_tr by mass shell at tau = 10 (h from the vacuum side; H = H(t) the dilute "
-              "wave's head, (12); the last shells end at the MD's and the DSMC's columns)", "",
-              "| beta | phi0 | shell h | M MD | M Enskog | MD - Enskog (z) | KE MD "
-              "| KE Enskog | MD - Enskog (z) | T_tr MD | T_tr Enskog | MD - Enskog (z) |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    lines += shells
-    lines += ["", "## L1 distances of the profiles at tau = 10, sum |f_MD - f| dh over the "
-              "MD's bins with h < h_max = 1.2 H (the other profile remapped conservatively "
-              "onto them); error: bootstrap over replicas (200 draws); noise: the mean L1 "
-              "of the bootstrap deviations alone (two profiles with equal expectations)", "",
-              "| beta | phi0 | field | h_max | L1 MD-Enskog DSMC | noise | L1 MD-dense model |",
-              "|---|---|---|---|---|---|---|"]
-    lines += l1
+    lines = _profiles_markdown(replicas, dense_replicas, cpu, diag, shells, l1)
     text = "\n".join(lines) + "\n"
     print(text)
     with open(out, "w") as fh:
