@@ -27,9 +27,10 @@ __all__ = ["ADAPTERS", "register", "Request", "DSMC_REPLICAS", "DSMC_COLLISION_B
            "DSMC_MAX_REPLICAS", "PROFILE_POINTS", "GRAVITY_MODELS"]
 
 #: The models whose adapters pass gravity on a floor (``gravity=`` of
-#: ``simulate`` and ``dsmc``); any other answering a scene with gravity on a
-#: floor leaves it out (GravityWarning beyond rtol).
-GRAVITY_MODELS = ("solver", "dsmc")
+#: ``simulate`` and ``dsmc``; a solver model only where the solver accepts
+#: its options in gravity, Scene.model_refusal); any other answering a scene
+#: with gravity on a floor leaves it out (GravityWarning beyond rtol).
+GRAVITY_MODELS = tuple(SOLVER_MODELS) + ("dsmc",)
 
 #: Replicas of the particle simulation's first run (the pilot), from whose
 #: standard errors the replicas that rtol needs are computed.
@@ -249,23 +250,23 @@ def _collapse(scene, sol, td, ans):
                      "that state (stated error inf)")
 
 
-def _floor_run(gamma, delta, td, rtol, kw):
+def _floor_run(args, td, rtol, kw):
     """A layer on a floor in gravity: a probe at PROBE_CELLS finds the
     collapse; simulate(rtol=) runs only to the outputs before it (after it
     no resolution converges), and later outputs carry the probe's collapsed
     state, with its collapse in ``info``."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DensityWarning)
-        probe = simulate(gamma, delta, td, cells=PROBE_CELLS, **kw)
+        probe = simulate(*args, td, cells=PROBE_CELLS, **kw)
     c = probe.info.get("collapse")
     early = int(np.sum(td < float(c["t"]))) if c else td.size
     if early == td.size:
-        return simulate(gamma, delta, td, rtol=rtol, **kw)
+        return simulate(*args, td, rtol=rtol, **kw)
     if early == 0:
         probe.kinetic_err = np.full(td.size, np.nan)
         probe.momentum_err = np.full(td.size, np.nan)
         return probe
-    sol = simulate(gamma, delta, td[:early], rtol=rtol, **kw)
+    sol = simulate(*args, td[:early], rtol=rtol, **kw)
     for n in ("kinetic", "momentum", "internal", "dissipated", "swept", "potential", "top",
               "wall_impulse", "front", "kinetic_err", "momentum_err"):
         tail = getattr(probe, n)[early:] if n[-4:] != "_err" else np.full(td.size - early, np.nan)
@@ -278,15 +279,13 @@ def _floor_run(gamma, delta, td, rtol, kw):
 
 def _model_options(scene, name):
     """The simulate options of a solver model; ValueError where the model
-    cannot answer the scene (a plate, a floor in gravity for the new
-    models, a combination the solver refuses)."""
+    cannot answer the scene (a plate, a combination the solver refuses,
+    in gravity on a floor too: Scene.model_refusal asks it with the scene's
+    layer and gravity)."""
     _no_plate(scene, name)
     transport, rotation = SOLVER_MODELS[name]
     if name == "solver":
         return {}
-    if scene.gravity_mode == "floor":
-        raise ValueError(f"model={name!r} has no gravity on a floor here; use model='solver' "
-                         "(or 'dsmc')")
     refused = scene.model_refusal(name)
     if refused is not None:
         raise ValueError(f"model={name!r} is not available for this closure: {refused}")
@@ -309,8 +308,8 @@ def _solver_reason(scene, name, grav, layer_run):
 
 def _solver_model(scene, td, request, name) -> ModelAnswer:
     """A solver model (SOLVER_MODELS[name]) with the resolution from rtol;
-    a finite layer past its bottom time (or, for the model (8), on a floor
-    in gravity) with ``layer=``, ``bottom=``, ``gravity=``."""
+    a finite layer past its bottom time, or on a floor in gravity, with
+    ``layer=``, ``bottom=``, ``gravity=``."""
     opts = _model_options(scene, name)
     g, d = scene.gamma, scene.delta
     grav = scene.gravity_mode == "floor"
@@ -318,7 +317,8 @@ def _solver_model(scene, td, request, name) -> ModelAnswer:
     kw = {"layer": scene.layer, "bottom": scene.bottom} if layer_run else {}
     if grav:
         kw["gravity"] = scene.g
-        sol = _floor_run(g, d, td, request.rtol, kw)
+        sol = _floor_run((scene.coefficients,) if opts else (g, d), td, request.rtol,
+                         dict(kw, **opts))
     elif opts:
         sol = simulate(scene.coefficients, td, rtol=request.rtol, **opts, **kw)
     else:

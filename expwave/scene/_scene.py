@@ -597,9 +597,10 @@ class Scene:
 
     def model_refusal(self, model):
         """None if the solver accepts the options of ``model`` (a key of
-        ``SOLVER_MODELS``) for this scene's closure, else its ValueError's
-        text. Asked of the solver at run time, by a 12-cell run to t = 1
-        (well under a millisecond), once per scene and model."""
+        ``SOLVER_MODELS``) for this scene's closure (and, on a floor in
+        gravity, its layer and gravity), else its ValueError's text. Asked
+        of the solver at run time, by a 12-cell run to t = 1 (well under a
+        millisecond), once per scene and model."""
         if not isinstance(model, str):
             raise TypeError(f"model must be a name of SOLVER_MODELS, not {type(model).__name__}")
         if model not in _rules.SOLVER_MODELS:
@@ -608,14 +609,19 @@ class Scene:
         if model not in cache:
             transport, rotation = _rules.SOLVER_MODELS[model]
             kw = {"layer": self.layer, "bottom": self.bottom} if self.layer is not None else {}
+            if self.gravity_mode == "floor":
+                kw["gravity"] = self.g
             try:
-                simulate(self.coefficients, [1.0], cells=12, transport=transport,
-                         rotation=rotation, **kw)
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", DensityWarning)
+                    simulate(self.coefficients, [1.0], cells=12, transport=transport,
+                             rotation=rotation, **kw)
                 cache[model] = None
             except ValueError as exc:
-                if not str(exc).startswith(("transport", "rotation")):
+                text = str(exc).removeprefix("simulate: ")
+                if not text.startswith(("transport", "rotation")):
                     raise
-                cache[model] = str(exc)
+                cache[model] = text
         return cache[model]
 
     def gravity_numbers(self, t_seconds) -> dict:

@@ -1,0 +1,67 @@
+"""The scene's floor: the solver's models in gravity on a floor, the vibrated
+layer with Navier-Stokes, and the floor's restitution."""
+import warnings
+
+import numpy as np
+import pytest
+
+import expwave
+from expwave import scene as sc
+from expwave.errors import GravityWarning
+from expwave.scene import Scene
+
+DILUTE = dict(diameter=1e-3, particle_density=2500.0, solid_fraction=1e-3, temperature=0.01)
+
+
+def quiet(*args, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return Scene(*args, **kw)
+
+
+def solve(s, t, **kw):
+    """Scene.solve with every warning but GravityWarning silenced."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        warnings.simplefilter("error", GravityWarning)
+        return s.solve(t, **kw)
+
+
+@pytest.mark.parametrize("model", ["navier-stokes", "navier-stokes-relaxing"])
+def test_navier_stokes_in_gravity_on_a_floor_runs_the_solver(model):
+    s = quiet(0.9, **DILUTE, monolayers=4, gravity=0.05)
+    assert s.gravity_mode == "floor" and s.model_refusal(model) is None
+    td = np.array([0.5, 1.0])
+    r = solve(s, td * s.unit_time, rtol=1e-2, model=model)
+    transport, rotation = sc.SOLVER_MODELS[model]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sol = expwave.simulate(s.coefficients, td, rtol=1e-2, layer=4, gravity=s.g,
+                               transport=transport, rotation=rotation)
+    assert r.models == (model,) * 2 and "collapse" not in sol.info
+    for n in ("kinetic", "potential", "top", "wall_impulse", "front"):
+        assert np.array_equal(getattr(r, n), getattr(sol, n)), n
+    # the gravity is in it: sum u dh = g L t - wall impulse, and the energy
+    # is not the g = 0 layer's
+    assert np.allclose(-r.momentum, s.g * 4 * td - r.wall_impulse, rtol=0, atol=1e-11)
+    r0 = solve(quiet(0.9, **DILUTE, monolayers=4), td * s.unit_time, rtol=1e-2,
+               model=model)
+    assert not np.allclose(r.kinetic, r0.kinetic, rtol=1e-6)
+    assert np.all(np.isfinite(r.stated_error)) and model in sc.GRAVITY_MODELS
+
+
+def test_a_refusal_in_gravity_is_the_solvers(monkeypatch):
+    """The refusal is asked of the solver with the scene's layer and gravity."""
+    real = sc._scene.simulate
+
+    def refuses_gravity(*args, **kw):
+        if kw.get("gravity", 0.0) > 0.0 and kw.get("transport") == "navier-stokes":
+            raise ValueError("simulate: transport is out of range")
+        return real(*args, **kw)
+
+    monkeypatch.setattr(sc._scene, "simulate", refuses_gravity)
+    s = quiet(0.9, **DILUTE, monolayers=4, gravity=0.05)
+    assert s.model_refusal("navier-stokes") == "transport is out of range"
+    assert quiet(0.9, **DILUTE, monolayers=4).model_refusal("navier-stokes") is None
+    with pytest.raises(ValueError, match="model='navier-stokes' is not available"):
+        solve(s, [0.01], rtol=1e-2, model="navier-stokes")
