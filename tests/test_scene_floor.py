@@ -65,3 +65,26 @@ def test_a_refusal_in_gravity_is_the_solvers(monkeypatch):
     assert quiet(0.9, **DILUTE, monolayers=4).model_refusal("navier-stokes") is None
     with pytest.raises(ValueError, match="model='navier-stokes' is not available"):
         solve(s, [0.01], rtol=1e-2, model="navier-stokes")
+
+
+GLASS_PLATE = dict(diameter=1e-3, particle_density=2500.0, solid_fraction=0.05,
+                   temperature=0.01, monolayers=2, gravity=9.81, plate=(0.5e-3, 30.0))
+
+
+def test_vibrated_with_navier_stokes_has_the_solvers_averages():
+    s = quiet(0.9, **GLASS_PLATE)
+    ns = s.vibrated(periods=2, model="navier-stokes", cells=30)
+    eu = s.vibrated(periods=2, model="solver", cells=30)
+    sol = ns["solution"]
+    assert ns["model"] == "navier-stokes" and sol.params["transport"] == "navier-stokes"
+    assert sol.params["bottom"] == "plate" and sol.params["plate"] == s.plate
+    assert set(ns) == set(eu) and set(ns["averages"]) == set(eu["averages"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref = expwave.simulate(s.coefficients, sol.t, layer=2, bottom="plate", plate=s.plate,
+                               gravity=s.g, transport="navier-stokes", cells=30)
+    assert np.array_equal(ref.potential, sol.potential)
+    # the transport terms change the answer
+    assert not np.array_equal(eu["solution"].potential, sol.potential)
+    assert ns["z_cm"] == pytest.approx(ns["averages"]["z_cm"] * s.unit_length, rel=1e-15)
+    assert ns["collapse"] is None or ns["collapse"] > 0

@@ -488,7 +488,8 @@ class Scene:
                  particles=None, height=None, rho_max=None, model="dsmc",
                  cells=100) -> dict:
         """The vibrated layer's per-period averages, in SI, from the particles
-        (``model="dsmc"``) or the solver (``model="solver"``).
+        (``model="dsmc"``) or the solver (``model="solver"``, Euler, or
+        ``model="navier-stokes"``, ``transport="navier-stokes"``).
 
         Runs ``dsmc(..., bottom="plate", plate=, gravity=)`` over ``periods``
         drive periods at ``outputs`` outputs a period and averages over the
@@ -497,7 +498,8 @@ class Scene:
         default the layer's initial thickness) is where ``mass_above`` is
         counted; ``rho_max`` (units of rho_0, default half of close packing,
         SOLID_FRACTION_MAX/(2 nu)) defines the ``fluidized`` mass. Heights
-        are above the plate's mean position. ``model="solver"`` runs
+        are above the plate's mean position. ``model="solver"`` (and
+        ``"navier-stokes"``, with ``transport="navier-stokes"``) runs
         ``simulate(..., bottom="plate", cells=cells)`` from the uniform layer
         instead (``replicas``, ``seed``, ``particles`` unused; no errors:
         ``*_err`` are NaN); where the dilute model collapses at the floor
@@ -522,7 +524,8 @@ class Scene:
              as_real(height, "height", -math.inf, math.inf) / self.unit_length)
         rho = (_SOLID_FRACTION_MAX / (2.0 * self.solid_fraction) if rho_max is None else
                as_real(rho_max, "rho_max", 0.0, math.inf, lo_open=True))
-        sol = self._vibrated_run(as_choice(model, "model", ("dsmc", "solver")),
+        model = as_choice(model, "model", ("dsmc", "solver", "navier-stokes"))
+        sol = self._vibrated_run(model,
                                  np.arange(1, n * m + 1) / (m * self.plate[1]), replicas,
                                  seed, particles, cells)
         pa = sol.period_averages(k, z, rho)
@@ -543,12 +546,15 @@ class Scene:
         return out
 
     def _vibrated_run(self, model, t, replicas, seed, particles, cells):
-        """The plate run of vibrated: the particles or the solver."""
-        if model == "solver":
+        """The plate run of vibrated: the particles or the solver (Euler or
+        Navier-Stokes, locked rotation)."""
+        if model in ("solver", "navier-stokes"):
+            args, opts = ((self.gamma, self.delta), {}) if model == "solver" else (
+                (self.coefficients,), {"transport": "navier-stokes"})
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", DensityWarning)   # reported as collapse
-                return simulate(self.gamma, self.delta, t, layer=self.layer, bottom="plate",
-                                plate=self.plate, gravity=self.g,
+                return simulate(*args, t, layer=self.layer, bottom="plate", plate=self.plate,
+                                gravity=self.g, **opts,
                                 cells=as_count(cells, "cells", 1, _core.SOLVER_MAX_CELLS))
         kw = {} if particles is None else {"particles": particles}
         return dsmc(self.coefficients, t=t, layer=self.layer, gravity=self.g, bottom="plate",
