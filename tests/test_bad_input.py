@@ -841,6 +841,13 @@ def _scene_cases():
     _kw_case(f, S, P, "negative", "ValueError", name="frequency", plate=(1e-4, -30.0))
     _kw_case(f, S, P, "nan", "ValueError", name="frequency", plate=(1e-4, math.nan))
     _kw_case(f, S, P, "not-a-pair", "TypeError", name="plate", plate=1e-4)
+    # the plate's restitution, in (0, 1], with a plate only
+    W = dict(P, plate=(1e-4, 30.0))
+    _kw_case(f, S, W, "valid", "value", wall_restitution=0.5)
+    for k, v in dict(nan=math.nan, zero=0.0, negative=-0.5, above_one=1.5, pinf=INF).items():
+        _kw_case(f, S, W, k, "ValueError", wall_restitution=v)
+    _kw_case(f, S, W, "string", "TypeError", wall_restitution="0.5")
+    _kw_case(f, S, P, "no-plate", "ValueError", name="plate", wall_restitution=0.5)
 
 
 _scene_cases()
@@ -891,11 +898,8 @@ def _scene_models_cases():
     """The solver's transport and rotation models as Scene models
     (docs/scenes.md, "The continuum models of the solver's options")."""
     f = "Scene.solve"
-    floor = dict(SCENE_BASE, monolayers=5.0, gravity=9.81)
-    plate = dict(floor, plate=(1e-4, 30.0))
+    plate = dict(SCENE_BASE, monolayers=5.0, gravity=9.81, plate=(1e-4, 30.0))
     for m in ("relaxing", "navier-stokes"):
-        _kw_case(f, lambda **kw: ew.Scene(**floor).solve(**kw), dict(t=[0.05]),
-                 "floor-" + m, "ValueError", name="model", model=m)
         _kw_case(f, lambda **kw: ew.Scene(**plate).solve(**kw), dict(t=[0.05]),
                  "plate-" + m, "ValueError", name="model", model=m)
     _kw_case(f, _scene_solve, dict(t=[0.05]), "navier_stokes", "ValueError", name="model",

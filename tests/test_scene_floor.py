@@ -88,3 +88,35 @@ def test_vibrated_with_navier_stokes_has_the_solvers_averages():
     assert not np.array_equal(eu["solution"].potential, sol.potential)
     assert ns["z_cm"] == pytest.approx(ns["averages"]["z_cm"] * s.unit_length, rel=1e-15)
     assert ns["collapse"] is None or ns["collapse"] > 0
+
+
+def test_the_plates_restitution_reaches_the_particles():
+    s = quiet(0.9, **GLASS_PLATE, wall_restitution=0.8)
+    assert s.wall_restitution == 0.8 and "wall_restitution=0.8" in repr(s)
+    assert "plate restitution e_w" in s.describe()
+    assert quiet(0.9, **GLASS_PLATE).wall_restitution == expwave._core.DSMC_DEFAULTS[
+        "wall_restitution"]
+    v = s.vibrated(periods=2, particles=200, replicas=2, seed=1)
+    sol = v["solution"]
+    assert sol.params["wall_restitution"] == 0.8
+    kw = dict(t=sol.t, layer=2, gravity=s.g, bottom="plate", plate=s.plate, particles=200,
+              replicas=2, seed=1)
+    ref = expwave.dsmc(s.coefficients, wall_restitution=0.8, **kw)
+    elastic = expwave.dsmc(s.coefficients, **kw)
+    assert np.array_equal(ref.potential, sol.potential)
+    assert not np.array_equal(elastic.potential, sol.potential)
+    td = np.array([0.5, 1.0]) / 30.0
+    r = solve(s, td, replicas=2, seed=1)
+    p = expwave.dsmc(s.coefficients, t=td / s.unit_time, layer=2, gravity=s.g, bottom="plate",
+                     plate=s.plate, wall_restitution=0.8, replicas=2,
+                     seed=r.extra["dsmc_seed"])
+    assert r.models == ("dsmc", "dsmc") and np.array_equal(r.kinetic, p.kinetic)
+
+
+@pytest.mark.parametrize("model", ["solver", "navier-stokes"])
+def test_the_solvers_plate_is_elastic(model):
+    s = quiet(0.9, **GLASS_PLATE, wall_restitution=0.8)
+    with pytest.raises(ValueError, match="wall_restitution"):
+        s.vibrated(periods=2, model=model, cells=30)
+    with pytest.raises(ValueError, match="no plate yet"):
+        solve(s, [0.01], model=model)

@@ -423,7 +423,7 @@ def particles(scene, td, request) -> ModelAnswer:
     if scene.gravity_mode == "floor":
         kw.update(gravity=scene.g)
     if scene.plate is not None:
-        kw.update(bottom="plate", plate=scene.plate)
+        kw.update(bottom="plate", plate=scene.plate, wall_restitution=scene.wall_restitution)
     if request.replicas is not None:
         s = dsmc(scene.coefficients, replicas=request.replicas, **kw)
         how, extra = "as asked", {}

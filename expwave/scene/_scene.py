@@ -183,6 +183,12 @@ class Scene:
         (``dsmc(bottom="plate")``; :meth:`vibrated` with ``model="solver"``
         runs ``simulate(bottom="plate")``); needs ``gravity`` > 0.
         :meth:`vibrated` gives the per-period averages.
+    wall_restitution : float, keyword-only
+        The plate's normal restitution e_w in (0, 1] (default 1, elastic),
+        for a scene with ``plate``: the particles' ``dsmc(wall_restitution=)``.
+        The solver's plate is elastic (adiabatic, no slip): :meth:`vibrated`
+        with a solver model refuses e_w < 1 (ValueError), and ``solve``
+        answers a plate by the particles only (docs/scenes.md, section 5).
     gravity : float, keyword-only
         g in m/s^2, >= 0 (default 0, as in the paper), toward the bottom. On
         a floor (a finite layer, ``bottom="wall"``) the solver and the
@@ -203,7 +209,8 @@ class Scene:
 
     def __init__(self, e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, diameter, particle_density,
                  solid_fraction, temperature=None, sound_speed=None, monolayers=None,
-                 layer_mass=None, thickness=None, bottom="wall", gravity=0.0, plate=None):
+                 layer_mass=None, thickness=None, bottom="wall", gravity=0.0, plate=None,
+                 wall_restitution=None):
         self.e = as_real_scalar(e, "e")
         self.beta = as_real_scalar(beta, "beta")
         self.kappa = as_real_scalar(kappa, "kappa")
@@ -230,6 +237,7 @@ class Scene:
                           "thickness": v / self.unit_length}[name]
         self._gravity_units()
         self._plate(plate)
+        self._wall_restitution(wall_restitution)
         self._density_corrections()
         self._terminal = None
 
@@ -261,6 +269,22 @@ class Scene:
                 raise ValueError(f"{name}: {v:.4g} in the units of (7) is outside the "
                                  f"particles' range [{lo:g}, {hi:g}]")
         self.plate, self.plate_si = (A, f), (amp, freq)
+
+    def _wall_restitution(self, value):
+        """The plate's restitution e_w in (0, 1] (``dsmc(wall_restitution=)``;
+        default ``_core.DSMC_DEFAULTS["wall_restitution"]``, elastic); a value
+        other than the default needs a plate."""
+        default = _core.DSMC_DEFAULTS["wall_restitution"]
+        self.wall_restitution = default
+        if value is None:
+            return
+        v = as_real_scalar(value, "wall_restitution")
+        check_range(np.asarray(v), "wall_restitution", _core.DSMC_LIMITS["wall_restitution"][0],
+                    _core.DSMC_LIMITS["wall_restitution"][1], lo_open=True)
+        if v != default and self.plate is None:
+            raise ValueError("wall_restitution applies to a vibrating floor only: give "
+                             "plate=(amplitude_m, frequency_hz) (a still floor is elastic)")
+        self.wall_restitution = v
 
     @property
     def plate_acceleration(self) -> float:
@@ -549,6 +573,10 @@ class Scene:
         """The plate run of vibrated: the particles or the solver (Euler or
         Navier-Stokes, locked rotation)."""
         if model in ("solver", "navier-stokes"):
+            if self.wall_restitution != _core.DSMC_DEFAULTS["wall_restitution"]:
+                raise ValueError(f"wall_restitution = {self.wall_restitution:g}: model="
+                                 f"{model!r} has an elastic plate only (wall_restitution = 1); "
+                                 "use model='dsmc'")
             args, opts = ((self.gamma, self.delta), {}) if model == "solver" else (
                 (self.coefficients,), {"transport": "navier-stokes"})
             with warnings.catch_warnings():
@@ -558,7 +586,8 @@ class Scene:
                                 cells=as_count(cells, "cells", 1, _core.SOLVER_MAX_CELLS))
         kw = {} if particles is None else {"particles": particles}
         return dsmc(self.coefficients, t=t, layer=self.layer, gravity=self.g, bottom="plate",
-                    plate=self.plate, replicas=replicas, seed=seed, **kw)
+                    plate=self.plate, wall_restitution=self.wall_restitution,
+                    replicas=replicas, seed=seed, **kw)
 
     def _knudsen_mass(self) -> float:
         """h_m for the Knudsen number: the scene's own, but for a dense half
@@ -690,6 +719,9 @@ class Scene:
             rows.append(("plate", f"amplitude {self.plate_si[0]:.4g} m, frequency "
                                   f"{self.plate_si[1]:.4g} Hz (Gamma = "
                                   f"{self.plate_acceleration:.4g}; the particles only)"))
+            elastic = self.wall_restitution == _core.DSMC_DEFAULTS["wall_restitution"]
+            rows.append(("plate restitution e_w", f"{self.wall_restitution:g}" + (
+                " (elastic)" if elastic else " (the particles; the solver's plate is elastic)")))
         return rows
 
     def describe(self) -> str:
@@ -714,6 +746,8 @@ class Scene:
         g = "" if self.gravity == 0.0 else f", gravity={self.gravity:g}"
         if self.plate is not None:
             g += f", plate=({self.plate_si[0]:g}, {self.plate_si[1]:g})"
+            if self.wall_restitution != _core.DSMC_DEFAULTS["wall_restitution"]:
+                g += f", wall_restitution={self.wall_restitution:g}"
         return (f"Scene(e={self.e:g}, beta={self.beta:g}, kappa={self.kappa:g}, "
                 f"diameter={self.diameter:g}, particle_density={self.particle_density:g}, "
                 f"solid_fraction={self.solid_fraction:g}, sound_speed={self.sound_speed:.6g}"
