@@ -64,6 +64,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--plate", type=float, nargs=2, metavar=("AMPLITUDE", "FREQUENCY"),
                    help="a vibrating floor below the layer: amplitude in m, frequency in Hz "
                         "(needs --gravity and a finite layer)")
+    s.add_argument("--wall-restitution", type=float, default=None,
+                   help="the plate's restitution, (0, 1] (default 1; needs --plate)")
     s.add_argument("--t", type=float, nargs="+", required=True, help="output times, s")
     s.add_argument("--rtol", type=float, default=1e-3,
                    help="requested accuracy of the kinetic energy, [1e-9, 0.1] (1e-3)")
@@ -89,7 +91,8 @@ def _scene(args) -> int:
                        sound_speed=args.sound_speed, monolayers=args.monolayers,
                        layer_mass=args.layer_mass, thickness=args.thickness,
                        bottom=args.bottom, gravity=args.gravity,
-                       plate=None if args.plate is None else tuple(args.plate))
+                       plate=None if args.plate is None else tuple(args.plate),
+                       wall_restitution=args.wall_restitution)
             print(sc.describe())
             print()
             res = sc.solve(args.t, rtol=args.rtol, model=args.model, replicas=args.replicas,

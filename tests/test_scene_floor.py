@@ -120,3 +120,19 @@ def test_the_solvers_plate_is_elastic(model):
         s.vibrated(periods=2, model=model, cells=30)
     with pytest.raises(ValueError, match="no plate yet"):
         solve(s, [0.01], model=model)
+
+
+def test_command_line_wall_restitution(capsys):
+    from expwave.cli import main
+    base = ["scene", "--e", "0.9", "--diameter", "1e-3", "--particle-density", "2500",
+            "--solid-fraction", "0.05", "--temperature", "0.01", "--monolayers", "2",
+            "--gravity", "9.81", "--t", "0.01", "--model", "dsmc", "--replicas", "2",
+            "--seed", "1", "--rtol", "0.1"]
+    plate = ["--plate", "5e-4", "30"]
+    assert main(base + ["--wall-restitution", "0.8"]) == 2      # no plate
+    assert "wall_restitution" in capsys.readouterr().err
+    assert main(base + plate + ["--wall-restitution", "1.5"]) == 2
+    assert "wall_restitution" in capsys.readouterr().err
+    assert main(base + plate + ["--wall-restitution", "0.8"]) in (0, 3)
+    out = capsys.readouterr().out
+    assert "plate restitution e_w" in out and "0.8 (the particles" in out
