@@ -281,7 +281,7 @@ def test_vibrated_layer_through_the_particles():
     # only the particles have a plate: auto takes them, the solver refuses
     r = solve_quiet(s, np.array([0.5, 1.0]) / 30.0, replicas=2, seed=1)
     assert r.models == ("dsmc", "dsmc") and np.all(np.isfinite(r.injected))
-    with pytest.raises(ValueError, match="no plate yet"):
+    with pytest.raises(ValueError, match="only the particle simulation"):
         solve_quiet(s, 0.01, model="solver")
     v = s.vibrated(periods=4, particles=200, replicas=2, seed=1)
     pa, sol = v["averages"], v["solution"]

@@ -118,7 +118,7 @@ def test_the_solvers_plate_is_elastic(model):
     s = quiet(0.9, **GLASS_PLATE, wall_restitution=0.8)
     with pytest.raises(ValueError, match="wall_restitution"):
         s.vibrated(periods=2, model=model, cells=30)
-    with pytest.raises(ValueError, match="no plate yet"):
+    with pytest.raises(ValueError, match="only the particle simulation"):
         solve(s, [0.01], model=model)
 
 

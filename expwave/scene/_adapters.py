@@ -86,9 +86,9 @@ def _grid(scene, t_end):
 def _no_plate(scene, name):
     """ValueError when a continuum model is asked for a vibrated layer."""
     if scene.plate is not None:
-        raise ValueError(f"model={name!r}: only the particle simulation (model='dsmc') has a "
-                         "vibrating floor in solve(), where the solver has no plate yet; "
-                         "the solver's is Scene.vibrated(model='solver')")
+        raise ValueError(f"model={name!r}: in solve() only the particle simulation "
+                         "(model='dsmc') answers a vibrating floor; the solver's plate is "
+                         "Scene.vibrated(model='solver' or 'navier-stokes')")
 
 
 def _half_space_only(scene, td, name):

@@ -515,9 +515,9 @@ class Scene:
         (``model="dsmc"``) or the solver (``model="solver"``, Euler, or
         ``model="navier-stokes"``, ``transport="navier-stokes"``).
 
-        Runs ``dsmc(..., bottom="plate", plate=, gravity=)`` over ``periods``
-        drive periods at ``outputs`` outputs a period and averages over the
-        last ``average`` (default half) with
+        Runs ``dsmc(..., bottom="plate", plate=, gravity=, wall_restitution=)``
+        over ``periods`` drive periods at ``outputs`` outputs a period and
+        averages over the last ``average`` (default half) with
         :meth:`expwave.ParticleSolution.period_averages`. ``height`` (m,
         default the layer's initial thickness) is where ``mass_above`` is
         counted; ``rho_max`` (units of rho_0, default half of close packing,
@@ -526,7 +526,8 @@ class Scene:
         ``"navier-stokes"``, with ``transport="navier-stokes"``) runs
         ``simulate(..., bottom="plate", cells=cells)`` from the uniform layer
         instead (``replicas``, ``seed``, ``particles`` unused; no errors:
-        ``*_err`` are NaN); where the dilute model collapses at the floor
+        ``*_err`` are NaN; its plate is elastic, so ``wall_restitution`` < 1
+        is a ValueError there); where the dilute model collapses at the floor
         the averages carry the collapsed state and ``collapse`` gives its
         time in s (None otherwise; docs/solver.md, "The vibrating floor").
 
@@ -774,9 +775,10 @@ class Scene:
             docs/scenes.md: the cheapest model whose stated error meets
             rtol, else the smallest stated error (with AccuracyWarning); any
             other forces it (ValueError if it cannot answer this scene).
-            "solver" is the dilute solver (with gravity on a floor),
-            "dense" the Enskog solver of the half space at the scene's solid
-            fraction; only "dsmc" has a plate.
+            "solver" is the dilute solver (with gravity on a floor; forced,
+            the solver's other models model it too), "dense" the Enskog
+            solver of the half space at the scene's solid fraction; only
+            "dsmc" has a plate here (the solver's: :meth:`vibrated`).
         replicas, seed : keyword-only
             For the particle simulation: replicas (default: those rtol needs,
             from an 8-replica pilot, up to ``collision_budget``) and seed
