@@ -183,6 +183,12 @@ class Scene:
         (``dsmc(bottom="plate")``; :meth:`vibrated` with ``model="solver"``
         runs ``simulate(bottom="plate")``); needs ``gravity`` > 0.
         :meth:`vibrated` gives the per-period averages.
+    wall_restitution : float, keyword-only
+        The plate's normal restitution e_w in (0, 1] (default 1, elastic),
+        for a scene with ``plate``: the particles' ``dsmc(wall_restitution=)``.
+        The solver's plate is elastic (adiabatic, no slip): :meth:`vibrated`
+        with a solver model refuses e_w < 1 (ValueError), and ``solve``
+        answers a plate by the particles only (docs/scenes.md, section 5).
     gravity : float, keyword-only
         g in m/s^2, >= 0 (default 0, as in the paper), toward the bottom. On
         a floor (a finite layer, ``bottom="wall"``) the solver and the
@@ -203,7 +209,8 @@ class Scene:
 
     def __init__(self, e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, *, diameter, particle_density,
                  solid_fraction, temperature=None, sound_speed=None, monolayers=None,
-                 layer_mass=None, thickness=None, bottom="wall", gravity=0.0, plate=None):
+                 layer_mass=None, thickness=None, bottom="wall", gravity=0.0, plate=None,
+                 wall_restitution=None):
         self.e = as_real_scalar(e, "e")
         self.beta = as_real_scalar(beta, "beta")
         self.kappa = as_real_scalar(kappa, "kappa")
@@ -230,6 +237,7 @@ class Scene:
                           "thickness": v / self.unit_length}[name]
         self._gravity_units()
         self._plate(plate)
+        self._wall_restitution(wall_restitution)
         self._density_corrections()
         self._terminal = None
 
@@ -261,6 +269,22 @@ class Scene:
                 raise ValueError(f"{name}: {v:.4g} in the units of (7) is outside the "
                                  f"particles' range [{lo:g}, {hi:g}]")
         self.plate, self.plate_si = (A, f), (amp, freq)
+
+    def _wall_restitution(self, value):
+        """The plate's restitution e_w in (0, 1] (``dsmc(wall_restitution=)``;
+        default ``_core.DSMC_DEFAULTS["wall_restitution"]``, elastic); a value
+        other than the default needs a plate."""
+        default = _core.DSMC_DEFAULTS["wall_restitution"]
+        self.wall_restitution = default
+        if value is None:
+            return
+        v = as_real_scalar(value, "wall_restitution")
+        check_range(np.asarray(v), "wall_restitution", _core.DSMC_LIMITS["wall_restitution"][0],
+                    _core.DSMC_LIMITS["wall_restitution"][1], lo_open=True)
+        if v != default and self.plate is None:
+            raise ValueError("wall_restitution applies to a vibrating floor only: give "
+                             "plate=(amplitude_m, frequency_hz) (a still floor is elastic)")
+        self.wall_restitution = v
 
     @property
     def plate_acceleration(self) -> float:
@@ -488,19 +512,22 @@ class Scene:
                  particles=None, height=None, rho_max=None, model="dsmc",
                  cells=100) -> dict:
         """The vibrated layer's per-period averages, in SI, from the particles
-        (``model="dsmc"``) or the solver (``model="solver"``).
+        (``model="dsmc"``) or the solver (``model="solver"``, Euler, or
+        ``model="navier-stokes"``, ``transport="navier-stokes"``).
 
-        Runs ``dsmc(..., bottom="plate", plate=, gravity=)`` over ``periods``
-        drive periods at ``outputs`` outputs a period and averages over the
-        last ``average`` (default half) with
+        Runs ``dsmc(..., bottom="plate", plate=, gravity=, wall_restitution=)``
+        over ``periods`` drive periods at ``outputs`` outputs a period and
+        averages over the last ``average`` (default half) with
         :meth:`expwave.ParticleSolution.period_averages`. ``height`` (m,
         default the layer's initial thickness) is where ``mass_above`` is
         counted; ``rho_max`` (units of rho_0, default half of close packing,
         SOLID_FRACTION_MAX/(2 nu)) defines the ``fluidized`` mass. Heights
-        are above the plate's mean position. ``model="solver"`` runs
+        are above the plate's mean position. ``model="solver"`` (and
+        ``"navier-stokes"``, with ``transport="navier-stokes"``) runs
         ``simulate(..., bottom="plate", cells=cells)`` from the uniform layer
         instead (``replicas``, ``seed``, ``particles`` unused; no errors:
-        ``*_err`` are NaN); where the dilute model collapses at the floor
+        ``*_err`` are NaN; its plate is elastic, so ``wall_restitution`` < 1
+        is a ValueError there); where the dilute model collapses at the floor
         the averages carry the collapsed state and ``collapse`` gives its
         time in s (None otherwise; docs/solver.md, "The vibrating floor").
 
@@ -522,7 +549,8 @@ class Scene:
              as_real(height, "height", -math.inf, math.inf) / self.unit_length)
         rho = (_SOLID_FRACTION_MAX / (2.0 * self.solid_fraction) if rho_max is None else
                as_real(rho_max, "rho_max", 0.0, math.inf, lo_open=True))
-        sol = self._vibrated_run(as_choice(model, "model", ("dsmc", "solver")),
+        model = as_choice(model, "model", ("dsmc", "solver", "navier-stokes"))
+        sol = self._vibrated_run(model,
                                  np.arange(1, n * m + 1) / (m * self.plate[1]), replicas,
                                  seed, particles, cells)
         pa = sol.period_averages(k, z, rho)
@@ -543,16 +571,24 @@ class Scene:
         return out
 
     def _vibrated_run(self, model, t, replicas, seed, particles, cells):
-        """The plate run of vibrated: the particles or the solver."""
-        if model == "solver":
+        """The plate run of vibrated: the particles or the solver (Euler or
+        Navier-Stokes, locked rotation)."""
+        if model in ("solver", "navier-stokes"):
+            if self.wall_restitution != _core.DSMC_DEFAULTS["wall_restitution"]:
+                raise ValueError(f"wall_restitution = {self.wall_restitution:g}: model="
+                                 f"{model!r} has an elastic plate only (wall_restitution = 1); "
+                                 "use model='dsmc'")
+            args, opts = ((self.gamma, self.delta), {}) if model == "solver" else (
+                (self.coefficients,), {"transport": "navier-stokes"})
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", DensityWarning)   # reported as collapse
-                return simulate(self.gamma, self.delta, t, layer=self.layer, bottom="plate",
-                                plate=self.plate, gravity=self.g,
+                return simulate(*args, t, layer=self.layer, bottom="plate", plate=self.plate,
+                                gravity=self.g, **opts,
                                 cells=as_count(cells, "cells", 1, _core.SOLVER_MAX_CELLS))
         kw = {} if particles is None else {"particles": particles}
         return dsmc(self.coefficients, t=t, layer=self.layer, gravity=self.g, bottom="plate",
-                    plate=self.plate, replicas=replicas, seed=seed, **kw)
+                    plate=self.plate, wall_restitution=self.wall_restitution,
+                    replicas=replicas, seed=seed, **kw)
 
     def _knudsen_mass(self) -> float:
         """h_m for the Knudsen number: the scene's own, but for a dense half
@@ -597,9 +633,10 @@ class Scene:
 
     def model_refusal(self, model):
         """None if the solver accepts the options of ``model`` (a key of
-        ``SOLVER_MODELS``) for this scene's closure, else its ValueError's
-        text. Asked of the solver at run time, by a 12-cell run to t = 1
-        (well under a millisecond), once per scene and model."""
+        ``SOLVER_MODELS``) for this scene's closure (and, on a floor in
+        gravity, its layer and gravity), else its ValueError's text. Asked
+        of the solver at run time, by a 12-cell run to t = 1 (well under a
+        millisecond), once per scene and model."""
         if not isinstance(model, str):
             raise TypeError(f"model must be a name of SOLVER_MODELS, not {type(model).__name__}")
         if model not in _rules.SOLVER_MODELS:
@@ -608,14 +645,19 @@ class Scene:
         if model not in cache:
             transport, rotation = _rules.SOLVER_MODELS[model]
             kw = {"layer": self.layer, "bottom": self.bottom} if self.layer is not None else {}
+            if self.gravity_mode == "floor":
+                kw["gravity"] = self.g
             try:
-                simulate(self.coefficients, [1.0], cells=12, transport=transport,
-                         rotation=rotation, **kw)
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", DensityWarning)
+                    simulate(self.coefficients, [1.0], cells=12, transport=transport,
+                             rotation=rotation, **kw)
                 cache[model] = None
             except ValueError as exc:
-                if not str(exc).startswith(("transport", "rotation")):
+                text = str(exc).removeprefix("simulate: ")
+                if not text.startswith(("transport", "rotation")):
                     raise
-                cache[model] = str(exc)
+                cache[model] = text
         return cache[model]
 
     def gravity_numbers(self, t_seconds) -> dict:
@@ -678,6 +720,9 @@ class Scene:
             rows.append(("plate", f"amplitude {self.plate_si[0]:.4g} m, frequency "
                                   f"{self.plate_si[1]:.4g} Hz (Gamma = "
                                   f"{self.plate_acceleration:.4g}; the particles only)"))
+            elastic = self.wall_restitution == _core.DSMC_DEFAULTS["wall_restitution"]
+            rows.append(("plate restitution e_w", f"{self.wall_restitution:g}" + (
+                " (elastic)" if elastic else " (the particles; the solver's plate is elastic)")))
         return rows
 
     def describe(self) -> str:
@@ -702,6 +747,8 @@ class Scene:
         g = "" if self.gravity == 0.0 else f", gravity={self.gravity:g}"
         if self.plate is not None:
             g += f", plate=({self.plate_si[0]:g}, {self.plate_si[1]:g})"
+            if self.wall_restitution != _core.DSMC_DEFAULTS["wall_restitution"]:
+                g += f", wall_restitution={self.wall_restitution:g}"
         return (f"Scene(e={self.e:g}, beta={self.beta:g}, kappa={self.kappa:g}, "
                 f"diameter={self.diameter:g}, particle_density={self.particle_density:g}, "
                 f"solid_fraction={self.solid_fraction:g}, sound_speed={self.sound_speed:.6g}"
@@ -728,9 +775,10 @@ class Scene:
             docs/scenes.md: the cheapest model whose stated error meets
             rtol, else the smallest stated error (with AccuracyWarning); any
             other forces it (ValueError if it cannot answer this scene).
-            "solver" is the dilute solver (with gravity on a floor),
-            "dense" the Enskog solver of the half space at the scene's solid
-            fraction; only "dsmc" has a plate.
+            "solver" is the dilute solver (with gravity on a floor; forced,
+            the solver's other models model it too), "dense" the Enskog
+            solver of the half space at the scene's solid fraction; only
+            "dsmc" has a plate here (the solver's: :meth:`vibrated`).
         replicas, seed : keyword-only
             For the particle simulation: replicas (default: those rtol needs,
             from an 8-replica pilot, up to ``collision_budget``) and seed
