@@ -497,6 +497,8 @@ def draw_new(family, seed, index):
                  Gamma=_loguniform(rng, 0.1, 10.0), f=_loguniform(rng, 0.05, 2.0),
                  cells=int(round(_loguniform(rng, 10, 50))),
                  t_end=float(rng.uniform(0.5, 5.0)))
+        if index % 10 == 0:     # every tenth run: the elastic isothermal rest
+            p.update(e=1.0, beta=-1.0, kind="wall", rotation="locked", initial="hydrostatic")
     else:
         raise ValueError(f"family must be one of {FAMILIES}, got {family!r}")
     return p
