@@ -267,13 +267,7 @@ check-memory: check-memory-c check-memory-py
 
 check-memory-py: $(BUILD)/.deps-test-$(ENV_ID)
 	@echo "expwave: every allocation failure through Python (EW_FAULT_INJECTION build)"
-	@rm -rf $(BUILD)/fault-py && mkdir -p $(BUILD)/fault-py/expwave
-	@EW_FAULT_INJECTION=1 $(PYTHON) setup.py -q build_ext --build-lib $(BUILD)/fault-py \
-	  --build-temp $(BUILD)/fault-py/tmp >/dev/null
-	@cd expwave && find . -name '*.py' -not -path '*/__pycache__/*' \
-	  -exec install -D -m 644 {} $(CURDIR)/$(BUILD)/fault-py/expwave/{} \;
-	@EXPWAVE_FAULT_BUILD="$(CURDIR)/$(BUILD)/fault-py" $(RUN_PY) -m pytest -q \
-	  -p no:cacheprovider tests/test_fault_injection.py
+	@$(RUN_PY) -m pytest -q -p no:cacheprovider tests/test_fault_injection.py
 	@echo "expwave: Python test suite against an ASan/UBSan build of the extension"
 	@rm -rf $(BUILD)/asan-py && mkdir -p $(BUILD)/asan-py
 	@cp -r $(ASAN_TREE) $(BUILD)/asan-py/ && rm -f $(BUILD)/asan-py/expwave/_core*.so

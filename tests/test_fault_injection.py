@@ -4,11 +4,16 @@ The extension is rebuilt with EW_FAULT_INJECTION=1 (setup.py), which routes
 the core's malloc, calloc, realloc and free, and GSL's workspace and solver
 allocators, through the counting wrappers of csrc/tests/fault/ew_fault.c.
 ``tests/fault_sweep.py`` then fails every allocation of every allocating
-public function in turn, in a subprocess that imports that build. ``make
-check-memory`` builds it once and passes it in EXPWAVE_FAULT_BUILD;
-otherwise the test builds it in a temporary directory (a few seconds).
-The C-level sweep of every entry point is csrc/tests/fault/test_alloc_fail.c.
+public function in turn, in a subprocess that imports that build. A build
+given in EXPWAVE_FAULT_BUILD is used as it is; otherwise the test builds it
+at -O1 (the optimisation of the C harness; the allocations are those of the
+-O2 build, call for call) into build/fault-test of the checkout and reuses
+it while the key of its inputs (the C sources and headers, setup.py, the
+interpreter, NumPy, EW_EXTRA_CFLAGS) is unchanged; the Python files are copied
+afresh on every run. The C-level sweep of every entry point is
+csrc/tests/fault/test_alloc_fail.c.
 """
+import hashlib
 import json
 import os
 import shutil
@@ -16,6 +21,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -32,23 +38,67 @@ def _clean_env():
     return env
 
 
-@pytest.fixture(scope="module")
-def fault_build(tmp_path_factory):
-    given = os.environ.get("EXPWAVE_FAULT_BUILD")
-    if given:
-        return Path(given)
-    out = tmp_path_factory.mktemp("fault")
-    env = _clean_env()
-    env["EW_FAULT_INJECTION"] = "1"
+#: Added to EW_EXTRA_CFLAGS: the C harness's -O1 (Makefile), no debug
+#: information; the allocation calls are the same as at -O2.
+FAULT_CFLAGS = "-O1 -g0"
+
+
+def _build_key(env):
+    """Hash of everything the fault-injection build is made from."""
+    h = hashlib.sha256()
+    files = [ROOT / "setup.py", ROOT / "csrc" / "flags.mk"]
+    files += [f for f in sorted((ROOT / "csrc").rglob("*")) if f.suffix in (".c", ".h")
+              and (f.parent.name == "fault" or "tests" not in f.relative_to(ROOT).parts)]
+    for f in files:
+        h.update(str(f.relative_to(ROOT)).encode() + b"\0" + f.read_bytes() + b"\0")
+    h.update(f"{sys.executable}\0{sys.version}\0{np.__version__}\0"
+             f"{env['EW_EXTRA_CFLAGS']}".encode())
+    return h.hexdigest()
+
+
+def _build_into(out, env):
+    """setup.py build_ext of the fault-injection extension into out."""
     proc = subprocess.run(
         [sys.executable, "setup.py", "-q", "build_ext", "--build-lib", str(out),
          "--build-temp", str(out / "tmp")],
         cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    for f in (ROOT / "expwave").rglob("*.py"):       # subpackages included
+
+
+def _copy_package(out):
+    """The package's Python files (subpackages included), none left over."""
+    for f in (out / "expwave").rglob("*.py"):
+        f.unlink()
+    for f in (ROOT / "expwave").rglob("*.py"):
         target = out / "expwave" / f.relative_to(ROOT / "expwave")
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(f, target)
+
+
+@pytest.fixture(scope="module")
+def fault_build(tmp_path_factory):
+    given = os.environ.get("EXPWAVE_FAULT_BUILD")
+    if given:
+        return Path(given)
+    env = _clean_env()
+    env["EW_FAULT_INJECTION"] = "1"
+    env["EW_EXTRA_CFLAGS"] = (env.get("EW_EXTRA_CFLAGS", "") + " " + FAULT_CFLAGS).strip()
+    key = _build_key(env)
+    out = ROOT / "build" / "fault-test"
+    stamp = out / "build-key"
+    try:
+        fresh = not (stamp.is_file() and stamp.read_text() == key
+                     and any((out / "expwave").glob("_core*.so")))
+        if fresh:
+            shutil.rmtree(out, ignore_errors=True)
+            out.mkdir(parents=True)
+    except OSError:                   # a read-only checkout: build for this run only
+        out, fresh = tmp_path_factory.mktemp("fault"), True
+        stamp = out / "build-key"
+    if fresh:
+        _build_into(out, env)
+        stamp.write_text(key)
+    _copy_package(out)
     return out
 
 
