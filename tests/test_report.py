@@ -109,12 +109,38 @@ def test_table_source_follows_the_table_metadata():
     assert _cell_counts(table_source(other)) == {"100/200/400"} and "1e20" in table_source(other)
 
 
-def test_report_quick_rough_spheres(tmp_path, capsys):
+#: The SI scene of the command line's report options: the paper's rough case
+#: (e = 0.9, beta = 1), a free layer of 8 monolayers of 1 mm glass beads.
+SCENE_ARGS = ["report", "--e", "0.9", "--beta", "1", "--monolayers", "8", "--bottom", "vacuum",
+              "--diameter", "1e-3", "--particle-density", "2500", "--solid-fraction", "0.05",
+              "--temperature", "0.01"]
+
+
+@pytest.fixture(scope="module")
+def rough_report(tmp_path_factory):
+    """One quick report of the rough case with the scene options of
+    SCENE_ARGS, shared by the tests of the whole report and of the options:
+    (run_report's result, output folder, what it printed, the scene, its
+    layer)."""
+    import contextlib
+    import io
+    from expwave.cli import _parser, _report_scene
+    from expwave.report import run_report
+    args = _parser().parse_args(SCENE_ARGS)
+    scene, layer = _report_scene(args)
+    out = tmp_path_factory.mktemp("report")
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        res = run_report(e=args.e, beta=args.beta, out=str(out), quick=True, layer=layer,
+                         bottom=args.bottom, scene_si=scene)
+    return res, out, printed.getvalue(), scene, layer
+
+
+def test_report_quick_rough_spheres(rough_report):
     """The paper's rough case (e = 0.9, beta = 1; gamma = 1.286, where finite
     layers do not converge to 1e-6 by tau = 1e16) writes the whole report."""
-    from expwave.report import run_report
     from expwave.report._main import table_source
-    out = run_report(e=0.9, beta=1.0, out=str(tmp_path), quick=True)
+    out, tmp_path, printed = rough_report[:3]
     names = {os.path.basename(p) for p in out["files"]}
     for n in ("fig3_characteristics.png", "fig4_escape_velocity.png", "fig5_escape_coefficients.png",
               "fig6_escape_energy.png", "fig7_escape_mass.png", "fig8_energy.png",
@@ -140,7 +166,6 @@ def test_report_quick_rough_spheres(tmp_path, capsys):
     timing = text[text.index("## Time per part"):]
     for part in ("solver: field run", "figures", "summary", "finite layers", "total"):
         assert f"| {part} |" in timing
-    printed = capsys.readouterr().out
     assert f"and {sum(n.endswith('.png') for n in names)} figures" in printed
 
 
@@ -168,18 +193,16 @@ def test_cli_rejects_bad_scene(capsys):
     assert "e must be" in capsys.readouterr().err
 
 
-def test_report_scene_options_and_layers(tmp_path):
-    from expwave.cli import _parser, _report_scene
-    from expwave.report import run_report
-    args = _parser().parse_args(
-        ["report", "--monolayers", "8", "--bottom", "vacuum", "--diameter", "1e-3",
-         "--particle-density", "2500", "--solid-fraction", "0.05", "--temperature", "0.01"])
-    scene, layer = _report_scene(args)
+def test_report_scene_options_and_layers(rough_report):
+    """The command line's scene options reach the report: the scene in SI
+    units, the rows of the scene and of its free layer of 8 monolayers."""
+    _, tmp_path, _, scene, layer = rough_report
     assert layer == 8.0 and scene.bottom == "vacuum"
-    run_report(out=str(tmp_path), quick=True, layer=layer, bottom="vacuum", scene_si=scene)
+    assert (scene.e, scene.beta) == (0.9, 1.0)
     text = (tmp_path / "summary.md").read_text()
-    assert "h_m for the scene (e = 0.9, beta = -1)" in text
+    assert "h_m for the scene (e = 0.9, beta = 1)" in text
     assert "## The scene in SI units" in text and "## Finite layers: what escapes" in text
+    assert scene.describe() in text
     assert "         8  vacuum" in text
     assert os.path.getsize(tmp_path / "layers_escape.png") > 10_000
 
