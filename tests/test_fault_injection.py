@@ -9,7 +9,7 @@ given in EXPWAVE_FAULT_BUILD is used as it is; otherwise the test builds it
 at -O1 (the optimisation of the C harness; the allocations are those of the
 -O2 build, call for call) into build/fault-test of the checkout and reuses
 it while the key of its inputs (the C sources and headers, setup.py, the
-interpreter, NumPy, EW_EXTRA_CFLAGS) is unchanged; the Python files are copied
+interpreter, NumPy, the compiler, GSL, EW_EXTRA_CFLAGS) is unchanged; the Python files are copied
 afresh on every run. The C-level sweep of every entry point is
 csrc/tests/fault/test_alloc_fail.c.
 """
@@ -43,6 +43,19 @@ def _clean_env():
 FAULT_CFLAGS = "-O1 -g0"
 
 
+def _toolchain():
+    """The versions of the C compiler and of GSL the build uses, best effort."""
+    import sysconfig
+    cc = (os.environ.get("CC") or sysconfig.get_config_var("CC") or "cc").split()[0]
+    out = []
+    for cmd in ([cc, "--version"], ["gsl-config", "--version"]):
+        try:
+            out.append(subprocess.run(cmd, capture_output=True, text=True, timeout=60).stdout)
+        except (OSError, subprocess.SubprocessError):
+            out.append("")
+    return "\0".join(out)
+
+
 def _build_key(env):
     """Hash of everything the fault-injection build is made from."""
     h = hashlib.sha256()
@@ -52,7 +65,7 @@ def _build_key(env):
     for f in files:
         h.update(str(f.relative_to(ROOT)).encode() + b"\0" + f.read_bytes() + b"\0")
     h.update(f"{sys.executable}\0{sys.version}\0{np.__version__}\0"
-             f"{env['EW_EXTRA_CFLAGS']}".encode())
+             f"{env['EW_EXTRA_CFLAGS']}\0{_toolchain()}".encode())
     return h.hexdigest()
 
 
