@@ -11,7 +11,11 @@
  *   valgrind --tool=callgrind build/md_profile 10000 0.1 2
  *
  * The instructions per collision are the inclusive count of md_run over
- * the collisions printed.
+ * the collisions printed.  The hash printed last is of the final state
+ * (positions, velocities, surface velocities; independent of the
+ * particles' numbering): two builds that print the same hash ran the
+ * same trajectories.  The driver reads the workspace (md_impl.h), so it
+ * is built against the headers of the core it links.
  *
  * With a fourth argument "column" it drives instead the expanding column
  * (e = 0.9 smooth, the wall, width 20 sigma, T_tr0 = 3/5, no
@@ -26,7 +30,31 @@
 #include <string.h>
 #include <time.h>
 
-#include "md/ew_md.h"
+#include "md/md_impl.h"
+
+/* An exclusive or of the bits of every particle's position (at the
+   clock), velocity and surface velocity: the same for the same state
+   whatever the particles' numbering, unlike the frame's sums. */
+static unsigned long long
+state_hash(const ew_md_workspace *w)
+{
+    unsigned long long h = 0, b;
+    uint32_t i;
+    int d;
+    for (i = 0; i < w->n; i++) {
+        double x[3];
+        md_position(w, i, w->t, x);
+        for (d = 0; d < 3; d++) {
+            memcpy(&b, &x[d], sizeof b);
+            h ^= b * (2 * d + 1);
+            memcpy(&b, &w->p[i].v[d], sizeof b);
+            h ^= b * (2 * d + 7);
+            memcpy(&b, &w->W[3 * i + d], sizeof b);
+            h ^= b * (2 * d + 13);
+        }
+    }
+    return h;
+}
 
 int
 main(int argc, char **argv)
@@ -65,9 +93,9 @@ main(int argc, char **argv)
     per = (double)(clock() - t0) / CLOCKS_PER_SEC;
     ew_md_get_frame(w, &f);
     printf("N %zu phi %g collisions %zu events %zu cpu %.4g coll/s %.4g bytes/particle %.1f"
-           " a2 %.17g\n",
+           " a2 %.17g hash %016llx\n",
            c.particles, c.phi, f.collisions, f.events, per, (double)f.collisions / per,
-           (double)ew_md_bytes(&c) / (double)c.particles, f.a2);
+           (double)ew_md_bytes(&c) / (double)c.particles, f.a2, state_hash(w));
     ew_md_free(w);
     return st == EW_EMAXITER ? 0 : 1;
 }

@@ -207,6 +207,11 @@ md_run(ew_md_workspace *w, double t1, size_t max_coll)
             md_predict(w, i, te);          /* the partner has collided */
         else
             collide_impl(w, i, (uint32_t)p, te);
+        /* renumbered as the spheres move (order.c); not while the
+           column equilibrates, whose start sums over the spheres */
+        if (++w->since_order >= w->order_every && w->order_every > 0
+            && !(w->equilibrating && w->column))
+            md_order(w);
         if (++w->since_monitor >= w->c.monitor_work) {
             w->since_monitor = 0;
             if (w->c.monitor != NULL

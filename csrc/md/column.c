@@ -89,6 +89,7 @@ md_grow(ew_md_workspace *w, int high)
     head = malloc((size_t)mx * ny * ny * sizeof(uint32_t));
     if (head == NULL)
         return EW_ENOMEM;
+    md_huge(head, (size_t)mx * ny * ny * sizeof(uint32_t));
     for (row = 0; row < ny * ny; row++) {
         for (kx = 0; kx < mx; kx++)
             head[row * mx + kx] = MD_NONE;

@@ -8,7 +8,8 @@
  *   advance.c    processing of events (collision, cell crossing, stale
  *                event), ew_md_advance, the frame and the overlap check;
  *   column.c     the column: its geometry, the growth of its grid, the
- *                wall events, its initial state and its frame.
+ *                wall events, its initial state and its frame;
+ *   order.c      the particles renumbered in the order of their cells.
  *
  * Storage is by particle i in [0, N): p[i] holds the position r valid
  * at the particle's own time tp (lazy update: r(t) = r + v (t - tp)),
@@ -47,6 +48,8 @@
 #define MD_WALL_HIGH 6            /* event faces of the column's walls    */
 #define MD_WALL_LOW 7
 #define MD_GROW_MIN 16            /* layers added to the grid at least    */
+#define MD_BRICK 8                /* cells per side of the order's bricks */
+#define MD_ORDER_EVENTS 16        /* events per particle between renumberings */
 
 /* What a prediction reads of a neighbour, in one 64-byte line (the
    array is aligned to 64 bytes): the cell and the next particle of the
@@ -101,6 +104,8 @@ struct ew_md_workspace {
     size_t qpops, qrebuilds;      /* tops since qmark; width changes      */
     uint64_t *ncoll;
     uint32_t *head;
+    size_t order_every;           /* events between renumberings (0: none) */
+    size_t since_order, orders;   /* events since the last; renumberings  */
     double t;                     /* the clock (internal time)            */
     double t_origin;              /* internal time of t = 0               */
     double t_user;                /* the caller's time of the clock       */
@@ -139,6 +144,12 @@ double md_pair_time(const double dr[3], const double dv[3]);
 void md_predict(ew_md_workspace *w, uint32_t i, double t);
 void md_predict_crossed(ew_md_workspace *w, uint32_t i, int face, double t,
                         const uint32_t k[3]);
+
+/* workspace.c */
+void md_huge(void *p, size_t bytes);
+
+/* order.c */
+void md_order(ew_md_workspace *w);
 
 /* advance.c */
 ew_status md_run(ew_md_workspace *w, double t1, size_t max_coll);

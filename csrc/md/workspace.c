@@ -2,10 +2,36 @@
  * workspace.c -- configuration, allocation and the initial state of the
  * molecular dynamics.
  */
+#define _DEFAULT_SOURCE 1          /* madvise */
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "md/md_impl.h"
+
+/* Ask for huge pages (2 MiB) where the system gives them on request
+   (Linux transparent huge pages in "madvise" mode) over the whole 2 MiB
+   pages inside [p, p + bytes): at N = 1e5 and above the random accesses
+   of the events reach more 4 kB pages than the TLB holds.  Only a hint:
+   the contents and the results do not change. */
+void
+md_huge(void *p, size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    uintptr_t a = (uintptr_t)p, lo, hi, huge = (uintptr_t)1 << 21;
+    if (p == NULL || bytes < 2 * huge)
+        return;
+    lo = (a + huge - 1) & ~(huge - 1);
+    hi = (a + bytes) & ~(huge - 1);
+    if (hi > lo)
+        (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
 
 void
 ew_md_config_init(ew_md_config *c)
@@ -221,6 +247,13 @@ ew_md_alloc(const ew_md_config *c, ew_status *status)
             *status = EW_ENOMEM;
         return NULL;
     }
+    md_huge(w->pmem, n * sizeof(md_particle) + MD_LINE);
+    md_huge(w->W, 3 * n * sizeof(double));
+    md_huge(w->tlast, n * sizeof(double));
+    md_huge(w->ncoll, n * sizeof(uint64_t));
+    md_huge(w->q, n * sizeof(md_qnode));
+    md_huge(w->bucket, ((size_t)w->nb + 1) * sizeof(uint32_t));
+    md_huge(w->head, (size_t)w->nx * w->ny * w->ny * sizeof(uint32_t));
     w->p = (md_particle *)((char *)w->pmem
                            + (MD_LINE - (uintptr_t)w->pmem % MD_LINE) % MD_LINE);
     ew_dsmc_rule_init(&w->rule, c->e, c->beta, c->kappa);
@@ -389,6 +422,8 @@ ew_md_init(ew_md_workspace *w)
         w->K += 0.5 * (w->p[i].v[0] * w->p[i].v[0] + w->p[i].v[1] * w->p[i].v[1]
                        + w->p[i].v[2] * w->p[i].v[2]);
     }
+    w->order_every = MD_ORDER_EVENTS * (size_t)w->n;
+    w->since_order = 0;
     w->equilibrating = w->c.equilibrate > 0;    /* the column's walls at 0 */
     md_queue_reset(w);
     for (i = 0; i < w->n; i++)
@@ -409,6 +444,12 @@ ew_md_init(ew_md_workspace *w)
     w->equilibrating = 0;
     for (i = 0; i < w->n; i++)
         w->tlast[i] = -INFINITY;
+    md_order(w);
+    if (w->column) {             /* the momentum's origin, in the new order */
+        w->p0 = 0.0;
+        for (i = 0; i < w->n; i++)
+            w->p0 += w->p[i].v[0];
+    }
     restart_impl(w);
     return EW_SUCCESS;
 }

@@ -519,6 +519,93 @@ test_pair_diagnostics(ew_test_state *T)
     ew_md_free(w);
 }
 
+/* An exclusive or of the bits of every particle's position at the clock,
+   velocity and surface velocity: independent of the numbering. */
+static uint64_t
+state_hash(const ew_md_workspace *w)
+{
+    uint64_t h = 0, b;
+    uint32_t i;
+    int d;
+    for (i = 0; i < w->n; i++) {
+        double x[3];
+        md_position(w, i, w->t, x);
+        for (d = 0; d < 3; d++) {
+            memcpy(&b, &x[d], sizeof b);
+            h ^= b * (uint64_t)(2 * d + 1);
+            memcpy(&b, &w->p[i].v[d], sizeof b);
+            h ^= b * (uint64_t)(2 * d + 7);
+            memcpy(&b, &w->W[3 * i + d], sizeof b);
+            h ^= b * (uint64_t)(2 * d + 13);
+        }
+    }
+    return h;
+}
+
+/* Cells whose list is not a run of consecutive indices, and particles
+   whose cell is not that of their position or not in its list. */
+static uint32_t
+order_faults(const ew_md_workspace *w, int runs)
+{
+    uint32_t c, q, bad = 0, seen = 0, ncells = w->nx * w->ny * w->ny;
+    for (c = 0; c < ncells; c++)
+        for (q = w->head[c]; q != MD_NONE && seen <= w->n; q = w->p[q].next, seen++) {
+            double x[3];
+            md_position(w, q, w->t, x);
+            bad += w->p[q].cell != c || md_cell_of(w, x) != c;
+            bad += runs && w->p[q].next != MD_NONE && w->p[q].next != q + 1;
+        }
+    return bad + (seen != w->n);
+}
+
+/* The renumbering (order.c) changes no trajectory: a run renumbered
+   every 29 events ends in the same state, bit for bit, as one renumbered
+   only at the start, box (rough, inelastic, t_c) and column alike, and
+   leaves the cells' lists as runs of consecutive indices and the queue
+   consistent. */
+static void
+test_order(ew_test_state *T)
+{
+    ew_md_config c;
+    ew_md_workspace *w[2];
+    ew_status st;
+    int geo, k;
+    ew_md_config_init(&c);
+    c.e = 0.9;
+    c.beta = 0.2;
+    c.t_c = 1e-3;
+    c.particles = 700;
+    c.equilibrate = 2;
+    for (geo = EW_MD_BOX; geo <= EW_MD_WALL; geo++) {
+        c.geometry = (ew_md_geometry)geo;
+        c.width = 6.0;
+        c.T_tr0 = geo == EW_MD_BOX ? 1.0 : 0.6;
+        for (k = 0; k < 2; k++) {
+            w[k] = ew_md_alloc(&c, &st);
+            EW_CHECK(T, w[k] != NULL && ew_md_init(w[k]) == EW_SUCCESS, "init");
+            if (w[k] == NULL)
+                return;
+            w[k]->order_every = k == 0 ? 29 : 0;
+        }
+        EW_CHECK(T, order_faults(w[0], 1) == 0, "not in the cells' order after init");
+        EW_CHECK(T, ew_md_advance(w[0], 4.0) == EW_SUCCESS
+                 && ew_md_advance(w[1], 4.0) == EW_SUCCESS, "advance");
+        EW_CHECK(T, w[0]->orders > 100 && w[1]->orders == 1,
+                 "renumberings %zu and %zu", w[0]->orders, w[1]->orders);
+        EW_CHECK(T, w[0]->collisions == w[1]->collisions && w[0]->events == w[1]->events
+                 && w[0]->collisions > 1000, "collisions %zu %zu, events %zu %zu",
+                 w[0]->collisions, w[1]->collisions, w[0]->events, w[1]->events);
+        EW_CHECK(T, state_hash(w[0]) == state_hash(w[1]), "geometry %d: states differ", geo);
+        EW_CHECK(T, md_queue_check(w[0]) == 0 && order_faults(w[0], 0) == 0,
+                 "queue or cells broken");
+        md_order(w[0]);
+        EW_CHECK(T, order_faults(w[0], 1) == 0 && md_queue_check(w[0]) == 0,
+                 "md_order: not in the cells' order");
+        for (k = 0; k < 2; k++)
+            ew_md_free(w[k]);
+    }
+}
+
 int
 main(void)
 {
@@ -533,5 +620,6 @@ main(void)
     test_column(&T);
     test_narrow_column(&T);
     test_pair_diagnostics(&T);
+    test_order(&T);
     return ew_test_summary(&T);
 }
