@@ -38,16 +38,18 @@ static void
 new_index_impl(const ew_md_workspace *w, uint32_t *to)
 {
     uint32_t n[3] = {w->nx, w->ny, w->ny}, b[3], nbk[3], k = 0, m, c, q, kk[3];
+    uint32_t cube[MD_BRICK * MD_BRICK * MD_BRICK][3];
     int d;
+    for (m = 0; m < MD_BRICK * MD_BRICK * MD_BRICK; m++)
+        morton_impl(m, cube[m]);
     for (d = 0; d < 3; d++)
         nbk[d] = (n[d] + MD_BRICK - 1) / MD_BRICK;
     for (b[2] = 0; b[2] < nbk[2]; b[2]++)
         for (b[1] = 0; b[1] < nbk[1]; b[1]++)
             for (b[0] = 0; b[0] < nbk[0]; b[0]++)
                 for (m = 0; m < MD_BRICK * MD_BRICK * MD_BRICK; m++) {
-                    morton_impl(m, kk);
                     for (d = 0; d < 3; d++)
-                        kk[d] += b[d] * MD_BRICK;
+                        kk[d] = cube[m][d] + b[d] * MD_BRICK;
                     if (kk[0] >= n[0] || kk[1] >= n[1] || kk[2] >= n[2])
                         continue;
                     c = (kk[2] * w->ny + kk[1]) * w->nx + kk[0];
