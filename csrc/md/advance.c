@@ -209,7 +209,7 @@ md_run(ew_md_workspace *w, double t1, size_t max_coll)
             collide_impl(w, i, (uint32_t)p, te);
         /* renumbered as the spheres move (order.c); not while the
            column equilibrates, whose start sums over the spheres */
-        if (++w->since_order >= w->order_every && w->order_every > 0
+        if (++w->since_order >= w->order_wait && w->order_every > 0
             && !(w->equilibrating && w->column))
             md_order(w);
         if (++w->since_monitor >= w->c.monitor_work) {

@@ -106,6 +106,7 @@ struct ew_md_workspace {
     uint32_t *head;
     size_t order_every;           /* events between renumberings (0: none) */
     size_t since_order, orders;   /* events since the last; renumberings  */
+    size_t order_wait;            /* order_every, longer on a sparse grid */
     double t;                     /* the clock (internal time)            */
     double t_origin;              /* internal time of t = 0               */
     double t_user;                /* the caller's time of the clock       */

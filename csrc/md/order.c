@@ -122,7 +122,8 @@ permute_impl(ew_md_workspace *w, uint32_t *to)
 void
 md_order(ew_md_workspace *w)
 {
-    uint32_t i, s, *to = w->bucket;
+    uint32_t i, s, by, *to = w->bucket;
+    double swept;
     w->since_order = 0;
     if (w->c.brute)
         return;
@@ -137,4 +138,11 @@ md_order(ew_md_workspace *w)
         if (w->q[i].prev >= w->n)
             w->bucket[w->q[i].prev - w->n] = i;
     w->orders++;
+    /* a sweep over more than MD_CELLS_MAX cells per sphere (the bricks
+       over a column's grid, grown for a dilute front) waits as much
+       longer: it costs per event about what it costs in the box */
+    by = (w->ny + MD_BRICK - 1) / MD_BRICK;
+    swept = (double)((w->nx + MD_BRICK - 1) / MD_BRICK) * by * by * MD_BRICK * MD_BRICK * MD_BRICK;
+    s = (uint32_t)(swept / (MD_CELLS_MAX * w->n));
+    w->order_wait = w->order_every * (s > 1 ? s : 1);
 }

@@ -422,7 +422,7 @@ ew_md_init(ew_md_workspace *w)
         w->K += 0.5 * (w->p[i].v[0] * w->p[i].v[0] + w->p[i].v[1] * w->p[i].v[1]
                        + w->p[i].v[2] * w->p[i].v[2]);
     }
-    w->order_every = MD_ORDER_EVENTS * (size_t)w->n;
+    w->order_every = w->order_wait = MD_ORDER_EVENTS * (size_t)w->n;
     w->since_order = 0;
     w->equilibrating = w->c.equilibrate > 0;    /* the column's walls at 0 */
     md_queue_reset(w);

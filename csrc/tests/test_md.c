@@ -585,7 +585,7 @@ test_order(ew_test_state *T)
             EW_CHECK(T, w[k] != NULL && ew_md_init(w[k]) == EW_SUCCESS, "init");
             if (w[k] == NULL)
                 return;
-            w[k]->order_every = k == 0 ? 29 : 0;
+            w[k]->order_every = w[k]->order_wait = k == 0 ? 29 : 0;
         }
         EW_CHECK(T, order_faults(w[0], 1) == 0, "not in the cells' order after init");
         EW_CHECK(T, ew_md_advance(w[0], 4.0) == EW_SUCCESS
