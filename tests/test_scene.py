@@ -681,3 +681,21 @@ def test_finite_layer_terminal_quantities_are_the_layers():
     line = next(x for x in thin.describe().splitlines() if x.startswith("escaping mass"))
     import re
     assert float(re.search(r"([0-9.e+-]+) monolayers", line).group(1)) <= thin.layer
+
+
+def test_rough_layer_terminal_states_what_is_still_to_come():
+    # gamma = 1.314 (e = 0.9, beta = 0.5): at the layer's cap tau = 1e16 the
+    # kinetic energy still changes by about 2e-6 of itself, which simulate's
+    # terminal check refuses; the scene runs to the cap and states it
+    s = quiet(0.9, 0.5, **DILUTE, monolayers=4)
+    with pytest.raises(ValueError, match="still to come"):
+        expwave.simulate(s.gamma, s.delta, [1e300], cells=64, layer=4.0)
+    T = s.terminal()
+    tau = expwave.solver.TAU_TERMINAL_LAYER
+    t = [(tau / 100 - 1.0) / s.delta, (tau / 10 - 1.0) / s.delta, (tau - 1.0) / s.delta]
+    runs = [expwave.simulate(s.gamma, s.delta, t, cells=n, layer=4.0)
+            for n in (sc.LAYER_TERMINAL_CELLS, 2 * sc.LAYER_TERMINAL_CELLS)]
+    assert T["E_inf"] == pytest.approx(float(runs[1].kinetic[-1]), rel=1e-12)
+    still = T["E_inf_err"] - abs(float(runs[1].kinetic[-1]) - float(runs[0].kinetic[-1]))
+    assert 1e-6 * T["E_inf"] < still < 1e-4 * T["E_inf"]
+    assert 0.0 < T["h_m"] < 4.0 and np.isfinite(T["h_m_err"])

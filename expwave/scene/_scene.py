@@ -37,7 +37,8 @@ from ..errors import (AccuracyWarning, DensityWarning, GravityWarning, KnudsenWa
                       _closure_reasons)
 from ..dense import SOLID_FRACTION_MAX as _SOLID_FRACTION_MAX, g0 as _g0
 from ..dsmc import dsmc
-from ..solver import GRAVITY_RANGE, head_time, simulate
+from ..solver import (GRAVITY_RANGE, TAU_TERMINAL_LAYER, head_time, simulate,
+                      terminal_remainder)
 from ..tables import terminal as _table_terminal
 from ._adapters import (ADAPTERS, DSMC_COLLISION_BUDGET, GRAVITY_MODELS, Request, _grid,
                         free_fall, run_plan)
@@ -134,12 +135,25 @@ def _head_arrival(mass, delta):
 
 def _layer_terminal(gamma, delta, layer, bottom, cells=LAYER_TERMINAL_CELLS):
     """Terminal M_inf, E_inf, h_m of a finite layer from its solver runs to
-    the terminal regime at cells and 2 cells (docs/scenes.md, section 4)."""
+    the terminal regime at cells and 2 cells (docs/scenes.md, section 4).
+
+    The runs stop at the layer's cap tau = TAU_TERMINAL_LAYER, with two
+    earlier decades, and the kinetic energy still to come after it (the
+    estimator of simulate's terminal check, from the ratio of the last two
+    decades) is added to the stated error: the check itself would refuse a
+    slowly converging layer (gamma near 1.3, about 2e-6 still to come)
+    that this error states instead."""
+    cap = TAU_TERMINAL_LAYER
+    t_cap = cap if delta == 0 else (cap - 1.0) / delta
+    t_dec = [cap / 100, cap / 10] if delta == 0 else [(cap / 100 - 1.0) / delta,
+                                                     (cap / 10 - 1.0) / delta]
     runs = []
     for n in (2 * cells, cells):
-        s = simulate(gamma, delta, [1e300], cells=n, layer=layer, bottom=bottom)
-        runs.append((float(s.escaped_momentum[0]), float(s.kinetic[0]),
-                     float(s.info.get("terminal", {}).get("kinetic_to_come", 0.0))))
+        s = simulate(gamma, delta, t_dec + [t_cap], cells=n, layer=layer, bottom=bottom)
+        K0, K1, K2 = (float(k) for k in s.kinetic)
+        r = abs(K2 - K1) / abs(K1 - K0) if K1 != K0 else 0.0
+        to_come = terminal_remainder(abs(K2 - K1), -math.log(r) if r > 0.0 else math.inf)
+        runs.append((float(s.escaped_momentum[-1]), K2, to_come))
     (M, E, to_come), (M1, E1, _) = runs
     M_err, E_err = abs(M - M1), abs(E - E1) + to_come
     hm = M * M / (2.0 * E)
