@@ -194,7 +194,9 @@ class ParticleSolution(Run, format=_FORMAT):
     Cost: ``collisions`` and ``seconds`` (collisions and CPU seconds in
     each output interval, summed over replicas), ``profile`` (CPU seconds
     by phase: move, sort, gather, cells, collide, summed over the run and
-    replicas), ``samples`` (per-replica diagnostics, replicas x outputs).
+    replicas; ``steps`` and ``candidates``, the step and collision candidate
+    counts; ``majorant_over``, the Enskog candidates whose acceptance
+    probability exceeded 1, 0 for true majorants), ``samples`` (per-replica diagnostics, replicas x outputs).
     Run: ``params`` (every input, the resolved seed and the column).
     """
 
@@ -980,7 +982,7 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
     samp = {name: [] for name in _SCALARS}
     coll, secs, pot, inj, vir = [], [], [], [], []
     totals = {"move": 0.0, "sort": 0.0, "gather": 0.0, "cells": 0.0, "collide": 0.0,
-              "total": 0.0}
+              "total": 0.0, "steps": 0, "candidates": 0, "majorant_over": 0}
     for frames in runs:
         rows = {name: [] for name in _PROFILES}
         for name in _SCALARS:
@@ -1025,6 +1027,9 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
         totals["cells"] += last["t_cells"]
         totals["collide"] += last["t_collide"]
         totals["total"] += last["seconds"]
+        totals["steps"] += last["steps"]
+        totals["candidates"] += last["candidates"]
+        totals["majorant_over"] += last.get("majorant_over", 0)
     errors = {}
     kw = {}
     for name in _PROFILES:

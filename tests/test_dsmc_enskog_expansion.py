@@ -105,6 +105,20 @@ def test_wall_impulse_balances_the_momentum():
     assert np.all(s.momentum > 0)
 
 
+@pytest.mark.parametrize("phi, bottom", [(0.2, "wall"), (0.4, "vacuum")])
+def test_majorants_bound_every_acceptance(phi, bottom):
+    """No candidate's acceptance probability exceeds 1 (the per-bin
+    majorants of enskog.c are true ones): the core counts every candidate
+    whose g.k g_0 n is above its bound, over a run with a vacuum edge, a
+    wall (or a second vacuum edge) and the wall's dense contact layer."""
+    s = expwave.dsmc(1.0, t=[0.5, 1.0], particles=2000, seed=9, threads=1,
+                     solid_fraction=phi, layer=5.0, bottom=bottom)
+    assert s.profile["candidates"] > np.sum(s.collisions) > 1000
+    assert s.profile["majorant_over"] == 0
+    # the bound is not loose beyond reason: more than 1 in 40 accepted
+    assert np.sum(s.collisions) > s.profile["candidates"] / 40
+
+
 def test_threads_do_not_change_the_bits():
     kw = dict(t=[0.3, 0.6], particles=8200, seed=6, solid_fraction=0.2, column=20.0)
     a = expwave.dsmc(E, threads=1, **kw)

@@ -445,7 +445,7 @@ cells_impl(ew_dsmc_workspace *s, double dt)
         ew_dsmc_parallel_(s, cells_task);
     cells_finish_impl(s, s->task_ncell);
     if (s->ens != NULL)
-        s->nu_max *= s->g0_max;     /* the Enskog rate: g_0 times the dilute */
+        s->nu_max = s->enskog_nu;   /* the Enskog rate, enskog.c */
 }
 
 void
@@ -570,6 +570,7 @@ ew_dsmc_expansion_frame_(ew_dsmc_workspace *s, ew_dsmc_frame *f)
     f->front = s->x[0];
     f->collisions = s->collisions;
     f->candidates = s->candidates;
+    f->majorant_over = s->enskog_over;
     f->steps = s->steps;
     f->sort_moves = s->moves;
     f->seconds = dsmc_cpu_seconds() - s->cpu0 + ew_dsmc_pool_cpu_(s->pool);

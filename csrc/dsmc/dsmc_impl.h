@@ -397,8 +397,11 @@ struct ew_dsmc_workspace {
     ew_status plate_status;        /* a failure of a plate move           */
     /* the Enskog expansion (enskog.c; sigma > 0) */
     struct dsmc_enskog_cell *ens;  /* the cells' densities and majorants  */
-    double g0_max, virial;         /* largest cell g_0 of the step; the
-                                      frame's virial so far              */
+    double virial;                 /* the frame's virial so far           */
+    double enskog_nu;              /* largest Enskog collision frequency  */
+    double *enskog_tmp;            /* 3 x cells of scratch, in ens's block */
+    size_t enskog_over;            /* candidates whose acceptance
+                                      probability exceeded 1             */
 };
 
 /* The initialisation calls the monitor every DSMC_POLL_MASK + 1 particles
@@ -467,7 +470,8 @@ void ew_dsmc_edges_(const ew_dsmc_workspace *s, size_t i0, size_t i1, double *lo
 /* The Enskog expansion (enskog.c): the per-cell record, and the cell pass
    of a step dt (0: the measure alone) over the task_ncell cells of the
    layout, on the calling thread, with the same outputs as the dilute pass
-   (each cell's len, ss, lost; part[0]'s counts) and s->g0_max. */
+   (each cell's len, ss, lost; part[0]'s counts) and s->enskog_nu, the
+   step's measure of the largest collision frequency. */
 typedef struct dsmc_enskog_cell dsmc_enskog_cell;
 void ew_dsmc_enskog_cells_(ew_dsmc_workspace *s, double dt);
 size_t ew_dsmc_enskog_bytes_(size_t ncell);

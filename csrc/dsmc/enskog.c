@@ -44,13 +44,16 @@
 
 #include <stdlib.h>
 
+/* the bins of k_x in [-1, 1] that carry their own majorants */
+#define ENSKOG_BINS 8
+
 struct dsmc_enskog_cell {
     double lo, hi;          /* edges                                      */
     double n;               /* density of partners k w / (hi - lo)        */
     double g0;              /* g_0 at the smoothed density                */
     double u[3], r;         /* mean velocity, largest |v - u|             */
     double ck, cl;          /* k and hi - lo summed through this cell     */
-    double gmax, amax;      /* the majorants G and A                      */
+    double bound[ENSKOG_BINS]; /* G A of each bin of k_x                  */
     size_t wlo, whi;        /* the cells within sigma of this one         */
 };
 
@@ -61,7 +64,7 @@ struct dsmc_enskog_cell {
 size_t
 ew_dsmc_enskog_bytes_(size_t ncell)
 {
-    return ncell * sizeof(dsmc_enskog_cell);
+    return ncell * (sizeof(dsmc_enskog_cell) + 3 * sizeof(double));
 }
 
 /* Cell j's edges, partner density, mean velocity and spread (also the
@@ -98,13 +101,16 @@ measure_impl(ew_dsmc_workspace *s, size_t j)
 }
 
 /* g_0 of every cell at the density of the cells j - m .. j + m, m set by
-   EW_DSMC_ENSKOG_SMOOTH; the largest into s->g0_max. */
+   EW_DSMC_ENSKOG_SMOOTH; each cell's len for the step's measure (dsmc.c,
+   the largest collision frequency over blocks of cells) divided by it, so
+   that the measure is the Enskog rate g_0 times the dilute one where it
+   is taken. */
 static void
 smooth_impl(ew_dsmc_workspace *s, size_t ncell)
 {
     dsmc_enskog_cell *E = s->ens;
     size_t m = EW_DSMC_ENSKOG_SMOOTH / s->c.cell_particles / 2, j;
-    double phi0 = s->c.solid_fraction, gm = 1.0;
+    double phi0 = s->c.solid_fraction;
     for (j = 0; j < ncell; j++) {
         size_t a = j > m ? j - m : 0, b = j + m < ncell ? j + m : ncell - 1;
         double k = E[b].ck - (a > 0 ? E[a - 1].ck : 0.0);
@@ -112,22 +118,96 @@ smooth_impl(ew_dsmc_workspace *s, size_t ncell)
         double phi = len > 0.0 ? phi0 * k * s->w / len : 0.0;
         phi = phi < ENSKOG_PHI_CAP ? phi : ENSKOG_PHI_CAP;
         E[j].g0 = ew_g0(phi, EW_G0_CARNAHAN_STARLING);
-        gm = E[j].g0 > gm ? E[j].g0 : gm;
     }
-    s->g0_max = gm;
+}
+
+/* The collision frequency of a block of k particles, sum len / g_0 = l and
+   sum |v - u|^2 = ss: g_0 n 4 sqrt(T / pi) pi, n = k w / l. */
+static double
+block_rate_impl(const ew_dsmc_workspace *s, size_t k, double l, double ss)
+{
+    return (double)k * s->w / l * 4.0 * sqrt(DSMC_PI * ss / (3.0 * (double)(k - 1)));
+}
+
+/* The step's measure (dsmc.c): the largest Enskog collision frequency over
+   blocks of at least EW_DSMC_BLOCK particles, the density of a block its
+   count over the sum of len / g_0 of its cells (the rate g_0 n where it
+   is taken, not the largest g_0 times the largest n), a short last block
+   joined to the one before it. */
+static void
+rate_impl(ew_dsmc_workspace *s, size_t ncell)
+{
+    double nu_max = 0.0, before = 0.0, l = 0.0, ss = 0.0, pl = 0.0, pss = 0.0;
+    size_t j, k = 0, pk = 0;
+    for (j = 0; j < ncell; j++) {
+        const dsmc_cell *cl = &s->cells[j];
+        if (!(cl->len > 0.0))
+            continue;
+        l += cl->len / s->ens[j].g0;
+        ss += cl->ss;
+        k += cl->k;
+        if (k >= EW_DSMC_BLOCK) {
+            double nu = block_rate_impl(s, k, l, ss);
+            before = nu_max;
+            nu_max = nu > nu_max ? nu : nu_max;
+            pk = k; pl = l; pss = ss;
+            l = ss = 0.0;
+            k = 0;
+        }
+    }
+    if (k > 1 || pk > 0) {
+        double nu;
+        if (pk > 0) {                       /* join the short last block */
+            nu_max = before;
+            k += pk; l += pl; ss += pss;
+        }
+        nu = block_rate_impl(s, k, l, ss);
+        nu_max = nu > nu_max ? nu : nu_max;
+    }
+    s->enskog_nu = nu_max;
+}
+
+/* The largest of v[c] over the cells c of [a, b] that meet [x0, x1] (v
+   of stride `stride` doubles from v0; 0 if none); *a moves to the first
+   cell that meets it, which is where the next, later interval starts. */
+static double
+range_max_impl(const dsmc_enskog_cell *E, size_t *a, size_t b, double x0, double x1,
+               const double *v, double floor_)
+{
+    size_t c = *a;
+    double m = floor_;
+    while (c < b && E[c].hi < x0)
+        c++;
+    *a = c;
+    for (; c <= b && E[c].lo <= x1; c++)
+        m = v[c] > m ? v[c] : m;
+    return m;
 }
 
 /* Each cell's window (the cells that meet [lo - sigma, hi + sigma], by two
-   pointers) and its majorants G and A. */
+   pointers) and, for each of the ENSKOG_BINS equal bins [k_q, k_q+1] of
+   k_x, the majorant G A: G = r + max(r_c + |u - u_c|) and max n_c over the
+   cells c that meet [lo + sigma k_q, hi + sigma k_q+1], where the partner
+   falls, times max g_0 over those that meet [lo + sigma k_q / 2, hi +
+   sigma k_q+1 / 2], where the midpoint falls (each interval widened by a
+   relative 1e-9 against rounding).  s->enskog_tmp holds the per-cell
+   values G, n and g_0 that the bins take their maxima of. */
 static void
 majorants_impl(ew_dsmc_workspace *s, size_t ncell)
 {
     dsmc_enskog_cell *E = s->ens;
-    const double sg = s->sigma;
+    double *gq = s->enskog_tmp, *nq = gq + ncell, *g0q = nq + ncell;
+    const double sg = s->sigma, dk = 2.0 / ENSKOG_BINS;
     size_t j, a = 0, b = 0, c;
+    for (c = 0; c < ncell; c++) {
+        nq[c] = E[c].n;
+        g0q[c] = E[c].g0;
+    }
     for (j = 0; j < ncell; j++) {
         dsmc_enskog_cell *e = &E[j];
-        double nmax = 0.0, gmx = 1.0, gg = 0.0;
+        double eps = 1e-9 * (fabs(e->lo) + fabs(e->hi) + sg);
+        size_t pa, ma;
+        int q;
         while (a < j && E[a].hi < e->lo - sg)
             a++;
         if (b < j)
@@ -139,13 +219,19 @@ majorants_impl(ew_dsmc_workspace *s, size_t ncell)
         for (c = a; c <= b; c++) {
             double d0 = e->u[0] - E[c].u[0], d1 = e->u[1] - E[c].u[1];
             double d2 = e->u[2] - E[c].u[2];
-            double q = E[c].r + sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-            nmax = E[c].n > nmax ? E[c].n : nmax;
-            gmx = E[c].g0 > gmx ? E[c].g0 : gmx;
-            gg = q > gg ? q : gg;
+            gq[c] = E[c].r + sqrt(d0 * d0 + d1 * d1 + d2 * d2);
         }
-        e->gmax = e->r + gg;
-        e->amax = nmax * gmx;
+        pa = ma = a;
+        for (q = 0; q < ENSKOG_BINS; q++) {
+            double k0 = -1.0 + q * dk, k1 = k0 + dk;
+            double p0 = e->lo + sg * k0 - eps, p1 = e->hi + sg * k1 + eps;
+            double m0 = e->lo + 0.5 * sg * k0 - eps, m1 = e->hi + 0.5 * sg * k1 + eps;
+            size_t pb = pa;
+            double g = range_max_impl(E, &pa, b, p0, p1, gq, 0.0);
+            double n = range_max_impl(E, &pb, b, p0, p1, nq, 0.0);
+            double g0 = range_max_impl(E, &ma, b, m0, m1, g0q, 1.0);
+            e->bound[q] = (e->r + g) * n * g0;
+        }
     }
 }
 
@@ -165,18 +251,21 @@ find_impl(const dsmc_enskog_cell *E, size_t a, size_t b, double x)
     return a;
 }
 
-/* One candidate of cell j (bound = G A): returns 1 if it collided, adding
-   the energy lost to *lost and its virial to *vir. */
+/* One candidate of cell j in bin q of k_x: returns 1 if it collided,
+   adding the energy lost to *lost and its virial to *vir; an acceptance
+   probability above 1 (a majorant that is not one) is counted in
+   s->enskog_over. */
 static int
-candidate_impl(ew_dsmc_workspace *s, size_t j, dsmc_stream *st, double bound,
+candidate_impl(ew_dsmc_workspace *s, size_t j, int q, dsmc_stream *st,
                double *lost, double *vir)
 {
     const dsmc_enskog_cell *E = s->ens, *e = &E[j];
     const dsmc_cell *cj = &s->cells[j];
     double *vx = s->vx, *vy = s->vy, *vz = s->vz;
     size_t a = cj->i0 + (size_t)dsmc_st_below(st, cj->k), b, c, cm;
-    double kx = 2.0 * dsmc_st_uniform(st) - 1.0, ph = 2.0 * DSMC_PI * dsmc_st_uniform(st);
-    double sq = sqrt(fmax(0.0, 1.0 - kx * kx)), nrm[3], p, nb, gk, mid, vb0;
+    double kx = 2.0 * (q + dsmc_st_uniform(st)) / ENSKOG_BINS - 1.0;
+    double ph = 2.0 * DSMC_PI * dsmc_st_uniform(st), bound = e->bound[q];
+    double sq = sqrt(fmax(0.0, 1.0 - kx * kx)), nrm[3], p, nb, gk, mid, vb0, acc;
 
     nrm[0] = kx;
     nrm[1] = sq * cos(ph);
@@ -197,8 +286,11 @@ candidate_impl(ew_dsmc_workspace *s, size_t j, dsmc_stream *st, double bound,
     if (!(gk > 0.0))
         return 0;
     mid = s->x[a] + 0.5 * s->sigma * kx;
-    cm = find_impl(E, e->wlo, e->whi, mid);
-    if (cm == ENSKOG_NONE || !(dsmc_st_uniform(st) * bound < gk * nb * E[cm].g0))
+    if ((cm = find_impl(E, e->wlo, e->whi, mid)) == ENSKOG_NONE)
+        return 0;
+    acc = gk * nb * E[cm].g0;
+    s->enskog_over += acc > bound;
+    if (!(dsmc_st_uniform(st) * bound < acc))
         return 0;
     vb0 = vx[b];
     *lost += dsmc_collide_soa(&s->rule, nrm, vx, vy, vz, s->wx, s->wy, s->wz, a, b);
@@ -216,16 +308,21 @@ collide_impl(ew_dsmc_workspace *s, size_t ncell, double dt)
     for (j = 0; j < ncell; j++) {
         const dsmc_enskog_cell *e = &s->ens[j];
         dsmc_cell *cl = &s->cells[j];
-        double bound = e->gmax * e->amax, lost = 0.0;
+        double lost = 0.0, per = 2.0 * DSMC_PI * (double)cl->k * dt / ENSKOG_BINS;
         dsmc_stream st;
         size_t mc, m;
-        if (cl->k < 3 || !(cl->len > 0.0) || !(bound > 0.0))
+        int q;
+        if (cl->k < 3 || !(cl->len > 0.0))
             continue;
         dsmc_cell_stream(s, &st, (uint64_t)s->steps, j);
-        mc = dsmc_round_impl(&st, 2.0 * DSMC_PI * (double)cl->k * bound * dt);
-        for (m = 0; m < mc; m++)
-            coll += (size_t)candidate_impl(s, j, &st, bound, &lost, &vir);
-        cand += mc;
+        for (q = 0; q < ENSKOG_BINS; q++) {
+            if (!(e->bound[q] > 0.0))
+                continue;
+            mc = dsmc_round_impl(&st, per * e->bound[q]);
+            for (m = 0; m < mc; m++)
+                coll += (size_t)candidate_impl(s, j, q, &st, &lost, &vir);
+            cand += mc;
+        }
         cl->lost = lost;
     }
     s->part[0].coll = coll;
@@ -241,6 +338,7 @@ ew_dsmc_enskog_cells_(ew_dsmc_workspace *s, double dt)
     for (j = 0; j < ncell; j++)
         measure_impl(s, j);
     smooth_impl(s, ncell);
+    rate_impl(s, ncell);
     for (p = 0; p < s->parts; p++)
         s->part[p].coll = s->part[p].cand = 0;
     if (!(dt > 0.0))

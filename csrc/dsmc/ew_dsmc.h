@@ -163,6 +163,9 @@ typedef struct {
     double front;           /* position of the leftmost particle          */
     size_t collisions;      /* collisions so far                          */
     size_t candidates;      /* candidate pairs so far                     */
+    size_t majorant_over;   /* the Enskog expansion: candidates so far
+                               whose acceptance probability exceeded 1
+                               (0 while the majorants are true ones)     */
     size_t steps;           /* time steps so far                          */
     size_t sort_moves;      /* ranks the particles moved by in the sorts
                                of the steps so far, sum |new - old rank|

@@ -210,8 +210,9 @@ alloc_impl(const ew_dsmc_config *c, int homogeneous, ew_status *status)
         w->chunk = malloc((c->particles / DSMC_CHUNK + 1) * sizeof(double));
         if (w->parts > 1)          /* one part counts on the stack */
             w->hist = malloc(w->parts * DSMC_SORT_HIST * sizeof(uint32_t));
-        if (c->solid_fraction > 0.0)
-            w->ens = malloc(ew_dsmc_enskog_bytes_(ncell));
+        if (c->solid_fraction > 0.0 && (w->ens = malloc(ew_dsmc_enskog_bytes_(ncell))) != NULL)
+            w->enskog_tmp = (double *)((char *)w->ens + ew_dsmc_enskog_bytes_(ncell)
+                                       - 3 * ncell * sizeof(double));   /* after the cells */
     }
     if (w->mem == NULL || w->part == NULL
         || (!homogeneous && (w->cells == NULL || w->chunk == NULL))

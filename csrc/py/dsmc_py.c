@@ -68,6 +68,7 @@ dsmc_output(const ew_dsmc_frame *f, void *vctx)
            || ew_py_set_item(d, "injected", PyFloat_FromDouble(f->injected)) < 0
            || ew_py_set_item(d, "collisions", PyLong_FromSize_t(f->collisions)) < 0
            || ew_py_set_item(d, "candidates", PyLong_FromSize_t(f->candidates)) < 0
+           || ew_py_set_item(d, "majorant_over", PyLong_FromSize_t(f->majorant_over)) < 0
            || ew_py_set_item(d, "steps", PyLong_FromSize_t(f->steps)) < 0
            || ew_py_set_item(d, "sort_moves", PyLong_FromSize_t(f->sort_moves)) < 0
            || ew_py_set_item(d, "seconds", PyFloat_FromDouble(f->seconds)) < 0
