@@ -805,7 +805,7 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     threads = _threads(threads)
     per_replica = max(1, threads // replicas)
     seed, states = _replica_states(seed, replicas)
-    nbytes = _core.dsmc_bytes(n, nc, nb, threads=per_replica)
+    nbytes = _core.dsmc_bytes(n, nc, nb, threads=per_replica, solid_fraction=phi or 0.0)
     _check_memory(nbytes * min(threads, replicas),
                   replicas * len(tt) * _FRAME_COPIES * _core.dsmc_frame_bytes(n, nb),
                   f"particles={n}, replicas={replicas}, threads={threads}, {len(tt)} output "

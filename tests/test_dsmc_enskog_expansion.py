@@ -10,6 +10,7 @@ box and the collisional pressure that of the Enskog equation of state.
 The comparison with the dense continuum model is in `make verify` and in
 benchmarks/dense_particles.py.
 """
+import importlib
 import math
 
 import numpy as np
@@ -172,6 +173,29 @@ def test_bad_solid_fraction_names_the_range(bad):
 def test_enskog_refuses_box_gravity_and_plate(kw):
     with pytest.raises(ValueError, match="solid_fraction"):
         expwave.dsmc(E, t=[0.5], particles=200, solid_fraction=0.1, **kw)
+
+
+def test_memory_estimate_counts_the_enskog_block():
+    """The core's byte count of a dense replica holds the Enskog block of
+    every cell (about 18 bytes a particle at Nc = 10), and dsmc's budget
+    check uses it: a budget that fits the dilute run but not the dense one
+    refuses the dense one."""
+    n, nc = 100_000, 10
+    dilute = _core.dsmc_bytes(n, nc, 50)
+    dense = _core.dsmc_bytes(n, nc, 50, solid_fraction=0.2)
+    assert _core.dsmc_bytes(n, nc, 50, solid_fraction=0.0) == dilute
+    assert 10 < (dense - dilute) / n < 40
+    assert _core.dsmc_bytes(n, nc, 50, homogeneous=True, solid_fraction=0.2) == \
+        _core.dsmc_bytes(n, nc, 50, homogeneous=True)
+    t, m = [0.1], 200
+    frames = len(t) * importlib.import_module("expwave.dsmc")._FRAME_COPIES * _core.dsmc_frame_bytes(m, 25)
+    budget = _core.dsmc_bytes(m, nc, 25) + frames           # the dilute run exactly
+    kw = dict(t=t, particles=m, bin_particles=25, seed=1, threads=1)
+    expwave.dsmc(E, memory=budget, **kw)
+    with pytest.raises(MemoryError):
+        expwave.dsmc(E, memory=budget, solid_fraction=0.2, **kw)
+    with pytest.raises(ValueError, match="negative"):
+        _core.dsmc_bytes(n, solid_fraction=-0.1)
 
 
 def test_save_and_load_carry_the_solid_fraction(tmp_path):

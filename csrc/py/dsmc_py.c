@@ -18,7 +18,7 @@
  *                 kinetic_impulse, virial_impulse) (solid_fraction 0, the
  *                 dilute box, by default)
  * _core.dsmc_bytes(particles[, cell_particles, bin_particles, homogeneous,
- *                threads])
+ *                threads, solid_fraction])
  *     -> bytes of one replica's workspace
  * _core.dsmc_frame_bytes(particles, bin_particles) -> bytes of one frame
  * _core.DSMC_DEFAULTS, DSMC_LIMITS, DSMC_BOTTOMS: the defaults, ranges and
@@ -257,19 +257,22 @@ py_dsmc_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
 }
 
 /* dsmc_bytes(particles, cell_particles=EW_DSMC_CELL, bin_particles=EW_DSMC_BIN,
-   homogeneous=False, threads=1) and dsmc_frame_bytes(particles, bin_particles). */
+   homogeneous=False, threads=1, solid_fraction=0) and dsmc_frame_bytes(particles,
+   bin_particles); solid_fraction > 0 counts the Enskog expansion's block. */
 static PyObject *
 py_dsmc_bytes(PyObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"particles", "cell_particles", "bin_particles",
-                             "homogeneous", "threads", NULL};
+                             "homogeneous", "threads", "solid_fraction", NULL};
     Py_ssize_t n, nc = EW_DSMC_CELL, nb = EW_DSMC_BIN, thr = 1;
     int hom = 0;
+    double phi = 0.0;
     ew_dsmc_config c;
     (void)self;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "n|nnpn", kwlist, &n, &nc, &nb, &hom, &thr))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "n|nnpnd", kwlist, &n, &nc, &nb, &hom, &thr,
+                                     &phi))
         return NULL;
-    if (n < 0 || nc < 0 || nb < 0 || thr < 0) {
+    if (n < 0 || nc < 0 || nb < 0 || thr < 0 || !(phi >= 0.0)) {
         PyErr_SetString(PyExc_ValueError, "dsmc_bytes: negative count");
         return NULL;
     }
@@ -278,6 +281,7 @@ py_dsmc_bytes(PyObject *self, PyObject *args, PyObject *kwds)
     c.cell_particles = (size_t)nc;
     c.bin_particles = (size_t)nb;
     c.threads = (size_t)thr;
+    c.solid_fraction = phi;
     return PyLong_FromSize_t(hom ? ew_dsmc_homogeneous_bytes(&c) : ew_dsmc_bytes(&c));
 }
 
