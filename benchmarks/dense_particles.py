@@ -32,7 +32,7 @@ import expwave  # noqa: E402
 from expwave.md import _h_m  # noqa: E402
 
 CLOSURES = ((0.9, -1.0, 0.4), (0.9, 0.5, 0.4))
-PHIS = (0.0, 0.05, 0.1, 0.2, 0.3)
+PHIS = (0.0, 0.05, 0.1, 0.2, 0.3, 0.4)
 SEED = 2024
 
 

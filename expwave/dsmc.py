@@ -796,10 +796,9 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     n, nc, nb, dtf = _counts(mass, particles, cell_particles, bin_particles, dt_factor)
     grav = _gravity(gravity, bottom)
     amp, freq, rest = _plate(plate, wall_restitution, bottom, layer, grav)
-    if phi > 0.0 and (bottom not in ("wall", "vacuum") or grav != 0.0):
+    if phi > 0.0 and bottom not in ("wall", "vacuum"):
         raise ValueError(f"solid_fraction > 0 (the Enskog expansion) needs bottom='wall' or "
-                         f"'vacuum' and gravity 0, got solid_fraction={phi!r}, "
-                         f"bottom={bottom!r}, gravity={grav!r}")
+                         f"'vacuum', got solid_fraction={phi!r}, bottom={bottom!r}")
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     threads = _threads(threads)

@@ -167,10 +167,10 @@ def test_bad_solid_fraction_names_the_range(bad):
         expwave.dsmc(E, t=[0.5], particles=100, solid_fraction=bad)
 
 
-@pytest.mark.parametrize("kw", [dict(layer=5.0, bottom="box"), dict(gravity=1.0),
+@pytest.mark.parametrize("kw", [dict(layer=5.0, bottom="box"),
                                 dict(layer=5.0, bottom="plate", gravity=1.0,
                                      plate=(0.1, 1.0))])
-def test_enskog_refuses_box_gravity_and_plate(kw):
+def test_enskog_refuses_box_and_plate(kw):
     with pytest.raises(ValueError, match="solid_fraction"):
         expwave.dsmc(E, t=[0.5], particles=200, solid_fraction=0.1, **kw)
 

@@ -408,9 +408,6 @@ test_enskog(ew_test_state *T)
     c.bottom = EW_DSMC_BOX;
     EW_CHECK(T, ew_dsmc_run(&c, t, 2) == EW_EDOM, "expansion: phi = 0.1 in the box refused");
     c.bottom = EW_DSMC_WALL;
-    c.gravity = 1.0;
-    EW_CHECK(T, ew_dsmc_run(&c, t, 2) == EW_EDOM, "expansion: phi = 0.1 in gravity refused");
-    c.gravity = 0.0;
     c.virial_lo = NAN;
     EW_CHECK(T, ew_dsmc_run(&c, t, 2) == EW_EDOM, "expansion: a NaN virial window refused");
     hcs_config(&c, 0.9, -1.0, 0.0, 2000, &r);

@@ -29,7 +29,7 @@
  * bit, and the same status as the run on one thread.  After the threads
  * byte, one expansion input in four is the Enskog expansion (a solid
  * fraction in [0, 0.7), enskog.c): out of [0, 0.64), or with a bottom
- * other than the wall and vacuum, or with gravity, it must give EW_EDOM;
+ * other than the wall and vacuum, it must give EW_EDOM;
  * otherwise the frames pass the same checks, with a finite virial (0 for
  * the dilute gas; a pair inside one cell may add a negative term).
  */
@@ -337,8 +337,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             rc.dense = 1;
             if (!(c.solid_fraction >= 0.0 && c.solid_fraction < EW_SOLID_FRACTION_MAX)
                 || (c.solid_fraction > 0.0
-                    && ((c.bottom != EW_DSMC_WALL && c.bottom != EW_DSMC_VACUUM)
-                        || c.gravity != 0.0))) {
+                    && c.bottom != EW_DSMC_WALL && c.bottom != EW_DSMC_VACUUM)) {
                 st = ew_dsmc_run(&c, t, nt);
                 FZ_ASSERT(st == EW_EDOM || st == EW_EINVAL,
                           "Enskog: solid fraction %a, bottom %d, gravity %a: status %d",
