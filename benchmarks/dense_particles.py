@@ -2,7 +2,7 @@
 the answer table of docs/dsmc.md, "The Enskog expansion".
 
 For e = 0.9 smooth and (e, beta, kappa) = (0.9, 0.5, 0.4) rough, at
-phi0 = 0, 0.05, 0.1, 0.2, 0.3: the kinetic energy KE, the escaped momentum
+phi0 = 0, 0.05, 0.1, 0.2, 0.3, 0.4: the kinetic energy KE, the escaped momentum
 M and h_m = M^2/(2 KE) at tau = 1 + delta t = 10 (and the KE at tau = 2
 and 5), from ``expwave.dsmc(..., solid_fraction=phi0)`` (the default
 half space and resolution, ``replicas`` replicas, standard errors over
@@ -14,11 +14,14 @@ calling thread with threads=1).  Prints Markdown and writes it to
 ``benchmarks/results/dense_particles.md``.
 
 Not a test: ``PYTHONPATH=. nice python benchmarks/dense_particles.py
-[--replicas R] [--tau TAU] [--phis 0,0.05,...]``.
+[--replicas R] [--tau TAU] [--phis 0,0.05,...] [--out NAME.md]``; with
+``--gravity`` the layer of 10 monolayers on a floor (g = 1) at phi0 = 0,
+0.1, 0.2 instead (``benchmarks/results/dense_gravity.md``).
 """
 from __future__ import annotations
 
 import argparse
+import json
 import pathlib
 import sys
 import time
@@ -96,21 +99,93 @@ def ke_table(rows):
     return "\n".join(out)
 
 
+def gravity_rows(phis=(0.0, 0.1, 0.2), layer=10.0, g=1.0, t_end=8.0, replicas=4):
+    """A layer of `layer` monolayers (e = 0.9 smooth), uniform at T_0,
+    released on a floor under g: per phi0, the largest height of the top
+    (L - front) and its time, the height of the centre of mass above the
+    floor (potential / (g M)) at t = 1, 2, 4 and t_end, and the time it
+    first falls below L/4 (the settling), from dsmc with gravity."""
+    t = np.linspace(0.0, t_end, int(8 * t_end) + 1)
+    rows = []
+    for phi in phis:
+        t0 = time.process_time()
+        s = expwave.dsmc(0.9, t=t, layer=layer, gravity=g, bottom="wall", replicas=replicas,
+                         seed=SEED + int(1000 * phi), threads=1, solid_fraction=phi or None,
+                         max_collisions=10**8)
+        cpu = time.process_time() - t0
+        com = np.array(s.potential) / (g * layer)
+        com_err = np.array(s.errors["potential"]) / (g * layer)
+        top = layer - np.array(s.front)
+        k, kt = int(np.argmax(com)), int(np.argmax(top))
+        after = np.nonzero(com < 0.25 * layer)[0]
+        at = [int(np.argmin(np.abs(t - x))) for x in (1.0, 2.0, 4.0, t_end)]
+        at = [(com[q], com_err[q]) for q in at]
+        rows.append(dict(phi=phi, com=com[k], com_err=com_err[k], t_com=t[k], top=top[kt], t_top=t[kt],
+                         settle=float(t[after[0]]) if len(after) else float("nan"),
+                         at=at, end=com[-1], cpu=cpu, particles=s.params["particles"]))
+        print(f"gravity, phi0 = {phi:g}: {cpu:.1f} s CPU", file=sys.stderr, flush=True)
+    return rows
+
+
+def gravity_table(rows, layer, g):
+    out = [f"| phi0 | largest top height | at t | centre of mass at t = 1, 2, 4, 8 "
+           f"| centre of mass below {layer / 4:g} at t | CPU s |",
+           "|---:|---:|---:|---|---:|---:|"]
+    for r in rows:
+        out.append(f"| {r['phi']:g} | {r['top']:.2f} | {r['t_top']:.2f} "
+                   f"| {', '.join(_pm(x, dx) for x, dx in r['at'])} | {r['settle']:.2f} "
+                   f"| {r['cpu']:.0f} |")
+    return "\n".join(out)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--replicas", type=int, default=8)
     ap.add_argument("--tau", type=float, default=10.0)
     ap.add_argument("--phis", default=",".join(str(p) for p in PHIS))
+    ap.add_argument("--gravity", action="store_true",
+                    help="the layer of 10 monolayers on a floor (g = 1) instead; "
+                         "writes results/dense_gravity.md")
+    ap.add_argument("--out", default="dense_particles.md",
+                    help="file name under benchmarks/results")
+    ap.add_argument("--closures", default="smooth,rough",
+                    help="which of the two closures to run")
+    ap.add_argument("--rows", default=None,
+                    help="also keep the rows, as JSON, in this file (after every row)")
+    ap.add_argument("--merge", default=None,
+                    help="comma-separated JSON row files of earlier runs: write their "
+                         "table instead of running")
     args = ap.parse_args(argv)
+    if args.gravity:
+        rows = gravity_rows(replicas=args.replicas)
+        text = (f"A layer of 10 monolayers (e = 0.9 smooth, expwave.dsmc(..., layer=10, "
+                f"gravity=1, bottom='wall', solid_fraction=phi0), {args.replicas} replicas, "
+                f"seed {SEED} + 1000 phi0) released at T_0 on a floor; heights above the "
+                f"floor in the units of (7) (monolayers); errors are standard errors over "
+                f"replicas; phi0 = 0 is the dilute gas. The wall's excluded volume is not "
+                f"modelled.\n\n" + gravity_table(rows, 10.0, 1.0) + "\n")
+        print(text)
+        (HERE / "results" / "dense_gravity.md").write_text(text)
+        return 0
     phis = [float(p) for p in args.phis.split(",")]
     rows = []
-    for e, beta, kappa in CLOSURES:
+    if args.merge:
+        for name in args.merge.split(","):
+            rows += json.loads(pathlib.Path(name).read_text())
+        rows = [{k: np.asarray(v) if isinstance(v, list) and k != "taus" else v
+                 for k, v in r.items()} for r in rows]
+    closures = [c for c, name in zip(CLOSURES, ("smooth", "rough"))
+                if name in args.closures.split(",")]
+    for e, beta, kappa in closures if not args.merge else ():
         for phi in phis:
             rows.append(one(e, beta, kappa, phi, args.tau, args.replicas))
             r = rows[-1]
             print(f"e = {e:g}, beta = {beta:g}, phi0 = {phi:g}: {r['particles']} particles, "
                   f"column {r['column']:.1f}, {r['cpu']:.1f} s CPU", file=sys.stderr,
                   flush=True)
+            if args.rows:
+                pathlib.Path(args.rows).write_text(json.dumps(
+                    rows, default=lambda v: v.tolist() if hasattr(v, "tolist") else float(v)))
     text = (f"Enskog particles (expwave.dsmc(..., solid_fraction=phi0), {args.replicas} "
             f"replicas, seed {SEED} + 1000 phi0) and the dense model "
             f"(expwave.simulate(..., solid_fraction=phi0, e=0.9)) at tau = {args.tau:g}; "
@@ -118,7 +193,7 @@ def main(argv=None) -> int:
             f"both.\n\n" + table(rows, args.tau) + "\n\nKE(tau), particles over the model:\n\n"
             + ke_table(rows) + "\n\nCPU seconds per row: all replicas of the particles.\n")
     print(text)
-    out = HERE / "results" / "dense_particles.md"
+    out = HERE / "results" / args.out
     out.parent.mkdir(exist_ok=True)
     out.write_text(text)
     return 0

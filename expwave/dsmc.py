@@ -755,8 +755,9 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
         sigma = 6 phi0/pi (units of (7)) along the impact direction, at a
         rate scaled by the Carnahan-Starling g_0 of the local density at
         the contact midpoint (docs/dsmc.md, "The Enskog expansion").  The
-        half space and finite layers (``bottom="wall"`` or ``"vacuum"``)
-        take it; gravity, the box and the plate do not.  The default
+        half space and finite layers (``bottom="wall"`` or ``"vacuum"``,
+        with or without ``gravity``; the wall's excluded volume is not
+        modelled) take it; the box and the plate do not.  The default
         column grows with the dense gas's initial sound speed.  None or 0
         (default): the dilute gas, bit for bit.  ``virial`` then holds the
         collisional momentum flux.
