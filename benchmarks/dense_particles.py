@@ -74,16 +74,48 @@ def table(rows, tau):
         key = (r["e"], r["beta"])
         if r["phi"] == 0.0:
             dil[key] = (r["KE"][k], r["KE_m"][k])
-        kp, km = dil[key]
-        dev = r["KE"][k] / r["KE_m"][k] - 1.0
-        out.append(
-            f"| {r['e']:g}, {r['beta']:g} | {r['phi']:g} | {r['g0']:.3f} "
+        out.append(_row_line(r, k, *dil[key]))
+    return "\n".join(out)
+
+
+def _row_line(r, k, kp, km):
+    """The answer table's line of row r at its k-th time, (kp, km) the
+    dilute KE of the particles and the model."""
+    dev = r["KE"][k] / r["KE_m"][k] - 1.0
+    return (f"| {r['e']:g}, {r['beta']:g} | {r['phi']:g} | {r['g0']:.3f} "
             f"| {_pm(r['KE'][k], r['KE_err'][k])} | {r['KE_m'][k]:.3f} "
             f"| {100 * dev:+.1f} % +- {100 * r['KE_err'][k] / r['KE_m'][k]:.1f} % "
             f"| {_pm(r['M'][k], r['M_err'][k])} | {r['M_m'][k]:.3f} "
             f"| {_pm(r['h'][k], r['h_err'][k], 2)} | {r['h_m'][k]:.2f} "
             f"| {r['KE'][k] / kp:.3f} | {r['KE_m'][k] / km:.3f} | {r['cpu']:.0f} |")
-    return "\n".join(out)
+
+
+def _ke_line(r):
+    cells = [f"{r['KE'][k] / r['KE_m'][k]:.3f} +- {r['KE_err'][k] / r['KE_m'][k]:.3f}"
+             for k in range(len(r["taus"]))]
+    return f"| {r['e']:g}, {r['beta']:g} | {r['phi']:g} | " + " | ".join(cells) + " |"
+
+
+def insert(text, rows, tau):
+    """The stored result text with the lines of `rows` (new phi0 of a
+    closure whose dilute row the text has) put in both tables: after the
+    closure's last line, or in place of a line of the same closure and
+    phi0."""
+    lines = text.splitlines()
+    for r in rows:
+        key = f"{r['e']:g}, {r['beta']:g}"
+        cells = [[x.strip() for x in ln.strip().strip("|").split("|")] for ln in lines]
+        dil = next(c for c in cells if len(c) == 13 and c[0] == key and c[1] == "0")
+        kp, km = float(dil[3].split("+-")[0]), float(dil[4])
+        for ncol, new in ((13, _row_line(r, r["taus"].index(tau), kp, km)), (5, _ke_line(r))):
+            idx = [i for i, c in enumerate(cells) if len(c) == ncol and c[0] == key]
+            same = [i for i in idx if cells[i][1] == f"{r['phi']:g}"]
+            if same:
+                lines[same[0]] = new
+            else:
+                lines.insert(idx[-1] + 1, new)
+                cells.insert(idx[-1] + 1, [])
+    return "\n".join(lines) + "\n"
 
 
 def ke_table(rows):
@@ -92,10 +124,7 @@ def ke_table(rows):
     out = ["| e, beta | phi0 | " + " | ".join(f"KE particles/model at tau = {x:g}"
                                                for x in taus) + " |",
            "|---|---:|" + "---|" * len(taus)]
-    for r in rows:
-        cells = [f"{r['KE'][k] / r['KE_m'][k]:.3f} +- {r['KE_err'][k] / r['KE_m'][k]:.3f}"
-                 for k in range(len(taus))]
-        out.append(f"| {r['e']:g}, {r['beta']:g} | {r['phi']:g} | " + " | ".join(cells) + " |")
+    out += [_ke_line(r) for r in rows]
     return "\n".join(out)
 
 
@@ -155,6 +184,9 @@ def main(argv=None) -> int:
     ap.add_argument("--merge", default=None,
                     help="comma-separated JSON row files of earlier runs: write their "
                          "table instead of running")
+    ap.add_argument("--insert", default=None,
+                    help="comma-separated JSON row files: put their rows into the stored "
+                         "results file (its dilute rows give the ratios) instead of running")
     args = ap.parse_args(argv)
     if args.gravity:
         rows = gravity_rows(replicas=args.replicas)
@@ -169,6 +201,13 @@ def main(argv=None) -> int:
         return 0
     phis = [float(p) for p in args.phis.split(",")]
     rows = []
+    if args.insert:
+        out = HERE / "results" / args.out
+        for name in args.insert.split(","):
+            out.write_text(insert(out.read_text(), json.loads(pathlib.Path(name).read_text()),
+                                  args.tau))
+        print(out.read_text())
+        return 0
     if args.merge:
         for name in args.merge.split(","):
             rows += json.loads(pathlib.Path(name).read_text())

@@ -106,8 +106,11 @@ def test_dense_error_and_warning():
     with warnings.catch_warnings():
         warnings.simplefilter("error", DensityWarning)
         Scene(0.9, solid_fraction=DENSE_PARTICLES_MAX, **GLASS)
-    with pytest.warns(DensityWarning, match=r"dense particles .* only up to 0\.3"):
-        beyond = Scene(0.9, solid_fraction=0.35, **GLASS)
-    assert beyond.dense_applies and beyond.dense_error() >= s.dense_error()
-    with pytest.warns(DensityWarning, match=r"against the dense particles only up to 0\.3"):
+    from expwave.scene import DENSE_CHECKED_MAX
+    assert DENSE_PARTICLES_MAX == DENSE_CHECKED_MAX == 0.4    # the whole dense range
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DensityWarning)
+        dense = Scene(0.9, solid_fraction=0.35, **GLASS)
+    assert dense.dense_applies and dense.dense_error() > 0
+    with pytest.warns(DensityWarning, match=r"against the dense particles only up to 0\.4"):
         Scene(0.9, solid_fraction=0.5, **GLASS)
