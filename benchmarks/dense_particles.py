@@ -147,7 +147,7 @@ def gravity_rows(phis=(0.0, 0.1, 0.2), layer=10.0, g=1.0, t_end=8.0, replicas=4)
         top = layer - np.array(s.front)
         k, kt = int(np.argmax(com)), int(np.argmax(top))
         after = np.nonzero(com < 0.25 * layer)[0]
-        at = [int(np.argmin(np.abs(t - x))) for x in (1.0, 2.0, 4.0, t_end)]
+        at = [int(np.argmin(np.abs(t - x))) for x in (1.0, 2.0, 0.5 * t_end, t_end)]
         at = [(com[q], com_err[q]) for q in at]
         rows.append(dict(phi=phi, com=com[k], com_err=com_err[k], t_com=t[k], top=top[kt], t_top=t[kt],
                          settle=float(t[after[0]]) if len(after) else float("nan"),
@@ -157,7 +157,7 @@ def gravity_rows(phis=(0.0, 0.1, 0.2), layer=10.0, g=1.0, t_end=8.0, replicas=4)
 
 
 def gravity_table(rows, layer, g):
-    out = [f"| phi0 | largest top height | at t | centre of mass at t = 1, 2, 4, 8 "
+    out = [f"| phi0 | largest top height | at t | centre of mass at t = 1, 2, t_end/2, t_end "
            f"| centre of mass below {layer / 4:g} at t | CPU s |",
            "|---:|---:|---:|---|---:|---:|"]
     for r in rows:
@@ -175,6 +175,7 @@ def main(argv=None) -> int:
     ap.add_argument("--gravity", action="store_true",
                     help="the layer of 10 monolayers on a floor (g = 1) instead; "
                          "writes results/dense_gravity.md")
+    ap.add_argument("--t-end", type=float, default=8.0, help="with --gravity: the last time")
     ap.add_argument("--out", default="dense_particles.md",
                     help="file name under benchmarks/results")
     ap.add_argument("--closures", default="smooth,rough",
@@ -189,7 +190,7 @@ def main(argv=None) -> int:
                          "results file (its dilute rows give the ratios) instead of running")
     args = ap.parse_args(argv)
     if args.gravity:
-        rows = gravity_rows(replicas=args.replicas)
+        rows = gravity_rows(replicas=args.replicas, t_end=args.t_end)
         text = (f"A layer of 10 monolayers (e = 0.9 smooth, expwave.dsmc(..., layer=10, "
                 f"gravity=1, bottom='wall', solid_fraction=phi0), {args.replicas} replicas, "
                 f"seed {SEED} + 1000 phi0) released at T_0 on a floor; heights above the "
