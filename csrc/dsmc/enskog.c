@@ -24,16 +24,21 @@
  *     EW_DSMC_ENSKOG_SMOOTH particles centred on the cell (fewer near the
  *     ends), capped below close packing; outside the gas g_0 plays no part
  *     (there is no partner);
- *   - per step and cell, M = (1/2) k 4 pi G A dt candidates (each pair
- *     counted once), G >= |v_i - v_j| and A >= g_0 n over the cells within
- *     sigma of the cell (the majorants of the acceptance-rejection): i
- *     uniform in the cell, k uniform on the sphere, j uniform in the cell
- *     of x_i + sigma k_x, accepted with probability
- *     theta(g.k) (g.k) g_0(mid) n_j / (G A), then collided with normal k
- *     by the dilute rule (collide.c);
- *   - G = r_c + max over the window of (r_c' + |u_c - u_c'|), r the largest
- *     |v - u| of a cell and u its mean velocity; A = max n times max g_0
- *     over the window.
+ *   - k_x in [-1, 1] is cut into ENSKOG_BINS equal bins; per step, cell
+ *     and bin q, M = (1/2) k (4 pi / ENSKOG_BINS) G_q A_q dt candidates
+ *     (each pair counted once), G_q >= |v_i - v_j| over the cells the
+ *     partner can fall in from the cell with k_x in the bin, A_q >= g_0 n
+ *     (n over those cells, g_0 over the cells the midpoint can fall in):
+ *     i uniform in the cell, k_x uniform in the bin, the azimuth uniform,
+ *     j uniform in the cell of x_i + sigma k_x, accepted with probability
+ *     theta(g.k) (g.k) g_0(mid) n_j / (G_q A_q), then collided with normal
+ *     k by the dilute rule (collide.c); a probability above 1 is counted
+ *     (s->enskog_over, the frame's majorant_over);
+ *   - G_q = r_c + max (r_c' + |u_c - u_c'|), r the largest |v - u| of a
+ *     cell and u its mean velocity; A_q = max n times max g_0;
+ *   - the step's collision frequency (dsmc.c's dt) is the largest Enskog
+ *     rate g_0 n 4 sqrt(pi T) over blocks of EW_DSMC_BLOCK particles, the
+ *     rate where it is taken (rate_impl).
  * The collisions of a step are taken cell after cell on the calling
  * thread (a partner may lie in another cell), every random number from the
  * stream of the cell of i: the same bits for any number of threads.  The
