@@ -73,13 +73,12 @@ DSMC_BIAS = 0.01
 DENSE_CHECKED_MAX = 0.4
 #: The dense model against the dense (Enskog) particles of the expansion,
 #: benchmarks/results/dense_particles.md (benchmarks/dense_particles.py,
-#: 8 replicas, 3 for smooth spheres at 0.4, e = 0.9): per closure, (phi0,
-#: KE particles/model at tau = 10,
+#: 8 replicas, e = 0.9): per closure, (phi0, KE particles/model at tau = 10,
 #: its standard error). phi0 = 0 is the dilute gas of both. Checked up to
 #: DENSE_PARTICLES_MAX; DensityWarning above.
 DENSE_PARTICLES = {
     "smooth": ((0.0, 0.898, 0.011), (0.05, 0.922, 0.011), (0.1, 0.936, 0.013),
-               (0.2, 0.966, 0.013), (0.3, 0.959, 0.014), (0.4, 0.970, 0.003)),
+               (0.2, 0.966, 0.013), (0.3, 0.959, 0.014), (0.4, 0.977, 0.012)),
     "rough": ((0.0, 0.643, 0.011), (0.05, 0.690, 0.011), (0.1, 0.690, 0.006),
               (0.2, 0.685, 0.014), (0.3, 0.692, 0.014), (0.4, 0.669, 0.011)),
 }
