@@ -194,7 +194,9 @@ class ParticleSolution(Run, format=_FORMAT):
     Cost: ``collisions`` and ``seconds`` (collisions and CPU seconds in
     each output interval, summed over replicas), ``profile`` (CPU seconds
     by phase: move, sort, gather, cells, collide, summed over the run and
-    replicas), ``samples`` (per-replica diagnostics, replicas x outputs).
+    replicas; ``steps`` and ``candidates``, the step and collision candidate
+    counts; ``majorant_over``, the Enskog candidates whose acceptance
+    probability exceeded 1, 0 for true majorants), ``samples`` (per-replica diagnostics, replicas x outputs).
     Run: ``params`` (every input, the resolved seed and the column).
     """
 
@@ -753,8 +755,9 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
         sigma = 6 phi0/pi (units of (7)) along the impact direction, at a
         rate scaled by the Carnahan-Starling g_0 of the local density at
         the contact midpoint (docs/dsmc.md, "The Enskog expansion").  The
-        half space and finite layers (``bottom="wall"`` or ``"vacuum"``)
-        take it; gravity, the box and the plate do not.  The default
+        half space and finite layers (``bottom="wall"`` or ``"vacuum"``,
+        with or without ``gravity``; the wall's excluded volume is not
+        modelled) take it; the box and the plate do not.  The default
         column grows with the dense gas's initial sound speed.  None or 0
         (default): the dilute gas, bit for bit.  ``virial`` then holds the
         collisional momentum flux.
@@ -794,16 +797,15 @@ def dsmc(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, particles=None,
     n, nc, nb, dtf = _counts(mass, particles, cell_particles, bin_particles, dt_factor)
     grav = _gravity(gravity, bottom)
     amp, freq, rest = _plate(plate, wall_restitution, bottom, layer, grav)
-    if phi > 0.0 and (bottom not in ("wall", "vacuum") or grav != 0.0):
+    if phi > 0.0 and bottom not in ("wall", "vacuum"):
         raise ValueError(f"solid_fraction > 0 (the Enskog expansion) needs bottom='wall' or "
-                         f"'vacuum' and gravity 0, got solid_fraction={phi!r}, "
-                         f"bottom={bottom!r}, gravity={grav!r}")
+                         f"'vacuum', got solid_fraction={phi!r}, bottom={bottom!r}")
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable or None")
     threads = _threads(threads)
     per_replica = max(1, threads // replicas)
     seed, states = _replica_states(seed, replicas)
-    nbytes = _core.dsmc_bytes(n, nc, nb, threads=per_replica)
+    nbytes = _core.dsmc_bytes(n, nc, nb, threads=per_replica, solid_fraction=phi or 0.0)
     _check_memory(nbytes * min(threads, replicas),
                   replicas * len(tt) * _FRAME_COPIES * _core.dsmc_frame_bytes(n, nb),
                   f"particles={n}, replicas={replicas}, threads={threads}, {len(tt)} output "
@@ -980,7 +982,7 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
     samp = {name: [] for name in _SCALARS}
     coll, secs, pot, inj, vir = [], [], [], [], []
     totals = {"move": 0.0, "sort": 0.0, "gather": 0.0, "cells": 0.0, "collide": 0.0,
-              "total": 0.0}
+              "total": 0.0, "steps": 0, "candidates": 0, "majorant_over": 0}
     for frames in runs:
         rows = {name: [] for name in _PROFILES}
         for name in _SCALARS:
@@ -1025,6 +1027,9 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
         totals["cells"] += last["t_cells"]
         totals["collide"] += last["t_collide"]
         totals["total"] += last["seconds"]
+        totals["steps"] += last["steps"]
+        totals["candidates"] += last["candidates"]
+        totals["majorant_over"] += last.get("majorant_over", 0)
     errors = {}
     kw = {}
     for name in _PROFILES:

@@ -10,6 +10,7 @@ box and the collisional pressure that of the Enskog equation of state.
 The comparison with the dense continuum model is in `make verify` and in
 benchmarks/dense_particles.py.
 """
+import importlib
 import math
 
 import numpy as np
@@ -105,6 +106,20 @@ def test_wall_impulse_balances_the_momentum():
     assert np.all(s.momentum > 0)
 
 
+@pytest.mark.parametrize("phi, bottom", [(0.2, "wall"), (0.4, "vacuum")])
+def test_majorants_bound_every_acceptance(phi, bottom):
+    """No candidate's acceptance probability exceeds 1 (the per-bin
+    majorants of enskog.c are true ones): the core counts every candidate
+    whose g.k g_0 n is above its bound, over a run with a vacuum edge, a
+    wall (or a second vacuum edge) and the wall's dense contact layer."""
+    s = expwave.dsmc(1.0, t=[0.5, 1.0], particles=2000, seed=9, threads=1,
+                     solid_fraction=phi, layer=5.0, bottom=bottom)
+    assert s.profile["candidates"] > np.sum(s.collisions) > 1000
+    assert s.profile["majorant_over"] == 0
+    # the bound is not loose beyond reason: more than 1 in 40 accepted
+    assert np.sum(s.collisions) > s.profile["candidates"] / 40
+
+
 def test_threads_do_not_change_the_bits():
     kw = dict(t=[0.3, 0.6], particles=8200, seed=6, solid_fraction=0.2, column=20.0)
     a = expwave.dsmc(E, threads=1, **kw)
@@ -152,12 +167,35 @@ def test_bad_solid_fraction_names_the_range(bad):
         expwave.dsmc(E, t=[0.5], particles=100, solid_fraction=bad)
 
 
-@pytest.mark.parametrize("kw", [dict(layer=5.0, bottom="box"), dict(gravity=1.0),
+@pytest.mark.parametrize("kw", [dict(layer=5.0, bottom="box"),
                                 dict(layer=5.0, bottom="plate", gravity=1.0,
                                      plate=(0.1, 1.0))])
-def test_enskog_refuses_box_gravity_and_plate(kw):
+def test_enskog_refuses_box_and_plate(kw):
     with pytest.raises(ValueError, match="solid_fraction"):
         expwave.dsmc(E, t=[0.5], particles=200, solid_fraction=0.1, **kw)
+
+
+def test_memory_estimate_counts_the_enskog_block():
+    """The core's byte count of a dense replica holds the Enskog block of
+    every cell (about 18 bytes a particle at Nc = 10), and dsmc's budget
+    check uses it: a budget that fits the dilute run but not the dense one
+    refuses the dense one."""
+    n, nc = 100_000, 10
+    dilute = _core.dsmc_bytes(n, nc, 50)
+    dense = _core.dsmc_bytes(n, nc, 50, solid_fraction=0.2)
+    assert _core.dsmc_bytes(n, nc, 50, solid_fraction=0.0) == dilute
+    assert 10 < (dense - dilute) / n < 40
+    assert _core.dsmc_bytes(n, nc, 50, homogeneous=True, solid_fraction=0.2) == \
+        _core.dsmc_bytes(n, nc, 50, homogeneous=True)
+    t, m = [0.1], 200
+    frames = len(t) * importlib.import_module("expwave.dsmc")._FRAME_COPIES * _core.dsmc_frame_bytes(m, 25)
+    budget = _core.dsmc_bytes(m, nc, 25) + frames           # the dilute run exactly
+    kw = dict(t=t, particles=m, bin_particles=25, seed=1, threads=1)
+    expwave.dsmc(E, memory=budget, **kw)
+    with pytest.raises(MemoryError):
+        expwave.dsmc(E, memory=budget, solid_fraction=0.2, **kw)
+    with pytest.raises(ValueError, match="negative"):
+        _core.dsmc_bytes(n, solid_fraction=-0.1)
 
 
 def test_save_and_load_carry_the_solid_fraction(tmp_path):

@@ -62,8 +62,7 @@ check_impl(const ew_dsmc_config *c, int homogeneous)
         || (!homogeneous && c->bottom == EW_DSMC_BOX && c->gravity != 0.0)
         || !(c->solid_fraction >= 0.0 && c->solid_fraction < EW_SOLID_FRACTION_MAX)
         || (!homogeneous && c->solid_fraction != 0.0
-            && ((c->bottom != EW_DSMC_WALL && c->bottom != EW_DSMC_VACUUM)
-                || c->gravity != 0.0))
+            && c->bottom != EW_DSMC_WALL && c->bottom != EW_DSMC_VACUUM)
         || !(c->virial_lo <= c->virial_hi))
         return EW_EDOM;
     if (c->threads > EW_DSMC_THREADS_MAX)
@@ -218,8 +217,9 @@ alloc_impl(const ew_dsmc_config *c, int homogeneous, ew_status *status)
         w->chunk = malloc(chunks_impl(c) * sizeof(double));
         if (w->parts > 1)          /* one part counts on the stack */
             w->hist = malloc(w->parts * DSMC_SORT_HIST * sizeof(uint32_t));
-        if (c->solid_fraction > 0.0)
-            w->ens = malloc(ew_dsmc_enskog_bytes_(ncell));
+        if (c->solid_fraction > 0.0 && (w->ens = malloc(ew_dsmc_enskog_bytes_(ncell))) != NULL)
+            w->enskog_tmp = (double *)((char *)w->ens + ew_dsmc_enskog_bytes_(ncell)
+                                       - 3 * ncell * sizeof(double));   /* after the cells */
     }
     if (w->mem == NULL || w->part == NULL
         || (!homogeneous && (w->cells == NULL || w->chunk == NULL))
