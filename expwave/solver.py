@@ -839,7 +839,7 @@ def _solution(o: _Options, frames, info) -> Solution:
 def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
              mesh=_DEFAULT_NAME["mesh"], cfl=None, progress=None, callback=None, *,
              t0=_DEFAULTS["t0"], limiter=_DEFAULT_NAME["limiter"],
-             riemann=_DEFAULT_NAME["riemann"], grading=GRADING,
+             riemann=_DEFAULT_NAME["riemann"], grading=None,
              buffer=_DEFAULTS["buffer"], max_steps=_DEFAULTS["max_steps"],
              dual_energy=DUAL_ENERGY, rtol=None, layer=None, bottom="wall",
              max_cell_updates=None, gravity=0.0, initial="uniform",
@@ -972,8 +972,10 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         (default 1, the collision rule; large values approach "locked";
         :func:`expwave.rotation_exchange`).  Only with "relaxing".
         The dense gas takes the mesh grading :data:`DENSE_GRADING` (2)
-        where ``grading`` is left at its default :data:`GRADING` (2.5),
-        which failed at phi0 >= 0.3 (``docs/solver.md``).
+        where ``grading`` is not given (None), in place of the dilute
+        default :data:`GRADING` (2.5), which failed at phi0 >= 0.3
+        (``docs/solver.md``); a grading given, 2.5 included, is used as
+        given.
     layer : float, optional, keyword-only
         None (default): the half space h > 0 of the paper.  A mass L in
         (0, 1e6] (units of h, monolayers): a finite layer 0 < h < L, with
@@ -1048,7 +1050,8 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
         discontinuity (an approximation of order delta t0 for delta > 0;
         kept for measurements). Must not exceed t[0].
     limiter : {"mc", "minmod", "vanleer"}, riemann : {"acoustic",
-        "two-rarefaction"}, grading : float in [1, 8], buffer : int in
+        "two-rarefaction"}, grading : float in [1, 8] or None (default
+        :data:`GRADING`; :data:`DENSE_GRADING` for the dense gas), buffer : int in
         [3, 4096], max_steps : int >= 0 (0: no limit), dual_energy : float
         in [0, 1] (default :data:`DUAL_ENERGY`, 0 switches the isentropic
         update of cold cells off), keyword-only
@@ -1076,12 +1079,13 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
     tol = _rtol_argument(rtol, cells)
     budget = _budget_argument(max_cell_updates, tol)
     o = _parse_options(gamma, delta, t, cells, order, mesh, cfl, t0, limiter, riemann,
-                       grading, buffer, max_steps, dual_energy)
+                       GRADING if grading is None else grading, buffer, max_steps,
+                       dual_energy)
     o = _layer_arguments(layer, bottom, o)
     o = _gravity_arguments(gravity, initial, o)
     o = _plate_arguments(plate, o)
     o = _dense_arguments(solid_fraction, e if transport == "euler" else None, e_c,
-                         g0_form, o)
+                         g0_form, o, grading is None)
     o = _rotation_arguments(rotation, rotation_relax, coef, o)
     o = _transport_arguments(transport, transport_limiter, model, o)
     if callback is not None and not callable(callback):
@@ -1469,7 +1473,8 @@ def _physics_arguments(gamma, delta, t):
     return gamma, delta, t, (None, None)
 
 
-def _dense_arguments(solid_fraction, e, from_c, g0_form, o: _Options) -> _Options:
+def _dense_arguments(solid_fraction, e, from_c, g0_form, o: _Options,
+                     default_grading: bool = True) -> _Options:
     """solid_fraction (None or phi0 in [0, SOLID_FRACTION_MAX), or that of a
     DenseCoefficients), e (from the Coefficients, or given) and g0_form; the
     range is the core's."""
@@ -1502,7 +1507,7 @@ def _dense_arguments(solid_fraction, e, from_c, g0_form, o: _Options) -> _Option
         raise ValueError("initial: 'isentropic' is the dilute gas's layer; the dense gas "
                          "(solid_fraction > 0) in gravity starts 'uniform' or "
                          "'hydrostatic' (isothermal, T = 1)")
-    grading = DENSE_GRADING if o.grading == GRADING else o.grading
+    grading = DENSE_GRADING if default_grading else o.grading
     return replace(o, solid_fraction=phi, restitution=rest, g0_form=g0_form,
                    grading=grading)
 

@@ -666,8 +666,9 @@ def _simulate_cases():
         _sim_case(k, "TypeError", delta=v)
         _sim_case(k, "TypeError", cfl=v) if k != "None_" else None
         _sim_case(k, "TypeError", cells=v) if k != "None_" else None
-        _sim_case(k, "TypeError", grading=v)
+        _sim_case(k, "TypeError", grading=v) if k != "None_" else None
     _sim_case("None", "value", cfl=None)
+    _sim_case("None", "value", grading=None)
     _sim_case("None", "value", cells=None)
     _sim_case("array", "TypeError", gamma=lambda: np.array([G53]))
     _sim_case("array", "TypeError", delta=lambda: np.array([1.0, 2.0]))

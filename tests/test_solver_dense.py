@@ -428,3 +428,18 @@ def test_dense_terminal_and_its_figure(tmp_path):
     axes = fig.axes
     assert len(axes) == 3 and all(a.get_xlabel() and a.get_ylabel() for a in axes)
     assert (tmp_path / "dense.png").stat().st_size > 10000
+
+
+def test_a_grading_given_is_used_as_given_for_the_dense_gas():
+    # the dense default grading replaces only a grading left unset; an
+    # explicit 2.5 (the dilute default's value) is the user's and is kept
+    c = expwave.coefficients(0.9)
+    kw = dict(cells=40, solid_fraction=0.1, e=0.9)
+    unset = expwave.simulate(c.gamma, c.delta, [1.0], **kw)
+    two = expwave.simulate(c.gamma, c.delta, [1.0], grading=expwave.solver.DENSE_GRADING, **kw)
+    given = expwave.simulate(c.gamma, c.delta, [1.0], grading=expwave.solver.GRADING, **kw)
+    assert np.array_equal(unset.h[0], two.h[0])
+    assert not np.array_equal(given.h[0], two.h[0])
+    dilute = expwave.simulate(c.gamma, c.delta, [1.0], cells=40)
+    assert np.array_equal(dilute.h[0], expwave.simulate(c.gamma, c.delta, [1.0], cells=40,
+                                                        grading=expwave.solver.GRADING).h[0])
