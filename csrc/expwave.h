@@ -743,7 +743,9 @@ typedef struct {
                               from h = 0 traced through the computed state  */
     double front;          /* X(0, t), the Eulerian vacuum front             */
     double wall_impulse;   /* integral of p* dt (p = P/gamma) at the right
-                              face: the wall at h = L of a finite layer, the
+                              face, p* - sigma_n with Navier-Stokes (the
+                              viscous normal stress at the wall, (V11)):
+                              the wall at h = L of a finite layer, the
                               undisturbed gas (11) beyond the active region
                               of the half space; -sum u dh equals it
                               (momentum balance, (8a))                     */
