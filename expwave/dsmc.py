@@ -1027,8 +1027,10 @@ def _assemble(runs, tt, c, params) -> ParticleSolution:
         totals["cells"] += last["t_cells"]
         totals["collide"] += last["t_collide"]
         totals["total"] += last["seconds"]
-        totals["steps"] += last["steps"]
-        totals["candidates"] += last["candidates"]
+        # (the molecular-dynamics column, assembled here too, has no steps,
+        # candidates or majorant)
+        totals["steps"] += last.get("steps", 0)
+        totals["candidates"] += last.get("candidates", 0)
         totals["majorant_over"] += last.get("majorant_over", 0)
     errors = {}
     kw = {}

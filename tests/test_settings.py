@@ -13,7 +13,8 @@ def test_simulate_defaults_are_the_c_defaults():
     sig = inspect.signature(ew.simulate).parameters
     d = _core.SOLVER_DEFAULTS
     assert sig["order"].default == d["order"]
-    assert sig["grading"].default == d["grading"] == ew.solver.GRADING
+    # grading None: the C default GRADING, or the dense gas's DENSE_GRADING
+    assert sig["grading"].default is None and d["grading"] == ew.solver.GRADING
     assert sig["dual_energy"].default == d["dual_energy"] == ew.solver.DUAL_ENERGY
     assert sig["buffer"].default == d["buffer"]
     assert sig["max_steps"].default == d["max_steps"]
