@@ -662,6 +662,29 @@ def _check_dense_solver(p, out):
     return None
 
 
+def _floor_energy(s, inj, out):
+    """The energy budget of a run on a floor up to its collapse (relative to
+    the energies, the plate's work ``inj`` and the swept energy) into
+    ``out["energy"]``; the outputs before the collapse, or None if the
+    budget is not finite."""
+    if not _finite(s.kinetic, s.internal, s.potential, s.residual, s.momentum, inj):
+        return None
+    k = s.t <= s.info.get("collapse", {"t": math.inf})["t"]
+    scale = (s.kinetic + s.internal + np.abs(s.potential) + np.abs(inj) + s.swept)[k]
+    bal = np.abs(s.residual - s.vacuum_fix - s.entropy_fix)[k]
+    out["energy"] = float(np.max(bal / scale)) if np.any(k) else 0.0
+    return k
+
+
+def _floor_momentum(s, k, u0, g, L, out):
+    """The momentum balance -int u dh - u0 L = g L t - wall impulse of a run
+    on a floor (u0 the plate's initial speed) over the outputs k, relative
+    to the impulses, g L t and L (1 + u0), into ``out["momentum"]``."""
+    lhs = -s.momentum - u0 * L - (g * L * s.t - s.wall_impulse)
+    ref = np.abs(s.wall_impulse) + g * L * s.t + L * (1.0 + u0)
+    out["momentum"] = float(np.max(np.abs(lhs[k]) / ref[k])) if np.any(k) else 0.0
+
+
 def _check_plate(p, out):
     """The solver on a vibrating floor: its energy budget and momentum
     balance to round-off (up to a collapse, whose later outputs carry its
@@ -673,16 +696,11 @@ def _check_plate(p, out):
     s = ew.simulate(c.gamma, 0.0 if p["delta0"] else c.delta, t, cells=p["cells"], layer=L,
                     bottom="plate", plate=(A, f), gravity=g, initial=p["initial"],
                     progress=False)
-    if not _finite(s.kinetic, s.internal, s.potential, s.residual, s.momentum, s.injected):
+    k = _floor_energy(s, s.injected, out)
+    if k is None:
         return "non-finite budget"
-    k = s.t <= s.info.get("collapse", {"t": math.inf})["t"]
-    scale = (s.kinetic + s.internal + np.abs(s.potential) + np.abs(s.injected) + s.swept)[k]
-    bal = np.abs(s.residual - s.vacuum_fix - s.entropy_fix)[k]
-    out["energy"] = float(np.max(bal / scale)) if np.any(k) else 0.0
     u0 = A * 2 * math.pi * f
-    lhs = -s.momentum - u0 * L - (g * L * s.t - s.wall_impulse)
-    ref = np.abs(s.wall_impulse) + g * L * s.t + L * (1.0 + u0)
-    out["momentum"] = float(np.max(np.abs(lhs[k]) / ref[k])) if np.any(k) else 0.0
+    _floor_momentum(s, k, u0, g, L, out)
     out["gap"] = max(0.0, float(-np.min(s.gap))) / (1.0 + A)
     if p["Gamma"] < 1.0 and p["initial"] != "uniform":
         out["contact"] = float(s.separations[-1])
@@ -705,15 +723,10 @@ def _check_dense_gravity(p, out):
     t = np.linspace(0.25, 1.0, 4) * p["t_end"]
     s = ew.simulate(c.gamma, 0.0 if p["delta0"] else c.delta, t, **kw)
     inj = s.injected if p["plate"] else np.zeros(len(s.t))   # (None on a wall)
-    if not _finite(s.kinetic, s.internal, s.potential, s.residual, s.momentum, inj):
+    k = _floor_energy(s, inj, out)
+    if k is None:
         return "non-finite budget"
-    k = s.t <= s.info.get("collapse", {"t": math.inf})["t"]
-    scale = (s.kinetic + s.internal + np.abs(s.potential) + np.abs(inj) + s.swept)[k]
-    bal = np.abs(s.residual - s.vacuum_fix - s.entropy_fix)[k]
-    out["energy"] = float(np.max(bal / scale)) if np.any(k) else 0.0
-    lhs = -s.momentum - u0 * L - (g * L * s.t - s.wall_impulse)
-    ref = np.abs(s.wall_impulse) + g * L * s.t + L * (1.0 + u0)
-    out["momentum"] = float(np.max(np.abs(lhs[k]) / ref[k])) if np.any(k) else 0.0
+    _floor_momentum(s, k, u0, g, L, out)
     over = max(float(np.max(r)) for r in s.rho) * p["phi"] >= ew.SOLID_FRACTION_MAX
     out["packing"] = float(over and not s.info.get("close_packed", {}).get("t"))
     return None
@@ -737,12 +750,9 @@ def _check_ns_gravity(p, out):
     kw = dict(bottom=kind) if kind != "plate" else dict(bottom="plate", plate=(A, p["f"]))
     s = _ns_run(p, c, t, g, **kw)
     inj = s.injected if kind == "plate" else np.zeros_like(s.t)
-    if not _finite(s.kinetic, s.internal, s.potential, s.residual, s.momentum, inj):
+    k = _floor_energy(s, inj, out)
+    if k is None:
         return "non-finite budget"
-    k = s.t <= s.info.get("collapse", {"t": math.inf})["t"]
-    scale = (s.kinetic + s.internal + np.abs(s.potential) + np.abs(inj) + s.swept)[k]
-    bal = np.abs(s.residual - s.vacuum_fix - s.entropy_fix)[k]
-    out["energy"] = float(np.max(bal / scale)) if np.any(k) else 0.0
     if kind == "vacuum":
         # the g = 0 layer solved directly (simulate would use its symmetry)
         from expwave import _core
@@ -756,9 +766,7 @@ def _check_ns_gravity(p, out):
                                for x, u, f, tt in zip(s.X, s.u, z, s.t))
         return None
     u0 = A * 2 * math.pi * p["f"]
-    lhs = -s.momentum - u0 * L - (g * L * s.t - s.wall_impulse)
-    ref = np.abs(s.wall_impulse) + g * L * s.t + L * (1.0 + u0)
-    out["momentum"] = float(np.max(np.abs(lhs[k]) / ref[k])) if np.any(k) else 0.0
+    _floor_momentum(s, k, u0, g, L, out)
     if kind == "wall" and p["initial"] == "hydrostatic" and p["e"] == 1.0 and p["beta"] == -1.0:
         out["rest"] = max(float(np.max(np.abs(u))) for u in s.u) / math.sqrt(c.gamma * g * L)
     return None

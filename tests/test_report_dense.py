@@ -32,7 +32,7 @@ def test_shipped_numbers_are_the_stored_tables():
 def test_shipped_rejects_another_file(tmp_path):
     p = tmp_path / "x.npz"
     np.savez(p, meta='{"format": "something else"}')
-    with pytest.raises(ValueError, match="not an expwave dense answer table"):
+    with pytest.raises(ValueError, match="not an expwave table of format .expwave.dense_answer"):
         D.shipped(str(p))
 
 

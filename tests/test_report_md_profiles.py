@@ -43,7 +43,7 @@ def test_shipped_distances_are_those_of_the_shipped_profiles():
 def test_shipped_profiles_rejects_another_file(tmp_path):
     p = tmp_path / "x.npz"
     np.savez(p, meta=json.dumps({"format": "something else"}))
-    with pytest.raises(ValueError, match="not an expwave MD profile file"):
+    with pytest.raises(ValueError, match="not an expwave table of format .expwave.md_profiles"):
         RM.shipped_profiles(str(p))
 
 

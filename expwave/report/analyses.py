@@ -17,6 +17,7 @@ run compute it once.
 """
 from __future__ import annotations
 
+import json
 import math
 import time
 from typing import Callable, Dict, Optional, Sequence, Tuple
@@ -252,3 +253,13 @@ def tail_comparison(study: "Study", gamma: float = GAMMA_SMOOTH, times=(0.5, 2.0
         rows.append(out)
     return rows
 
+
+def read_shipped(path: str, fmt: str) -> Tuple[dict, dict]:
+    """The arrays and the "meta" record of a table the package ships as a
+    ``.npz`` (the report's dense answer, the MD profiles); ValueError if
+    the file is not of the format ``fmt``."""
+    with np.load(path, allow_pickle=False) as z:
+        meta = json.loads(str(z["meta"]))
+        if meta.get("format") != fmt:
+            raise ValueError(f"{path}: not an expwave table of format {fmt!r}")
+        return {k: z[k].copy() for k in z.files if k != "meta"}, meta

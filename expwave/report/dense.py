@@ -39,6 +39,7 @@ from ..coefficients import coefficients
 from ..errors import DensityWarning
 from ..tables import DENSE_CELLS, terminal
 from . import style
+from .analyses import read_shipped
 
 __all__ = ["dense_terminal", "dense_table", "format_table", "upper_bound_figure",
            "PHIS", "CLOSURES", "CELLS", "SHIPPED", "parse_results", "ship", "shipped",
@@ -192,11 +193,7 @@ def ship(root: str = ".", path: str = SHIPPED) -> str:
 
 def shipped(path: str = SHIPPED) -> dict:
     """The shipped numbers (arrays of :func:`parse_results`, and "source")."""
-    with np.load(path, allow_pickle=False) as z:
-        meta = json.loads(str(z["meta"]))
-        if meta.get("format") != "expwave.dense_answer/1":
-            raise ValueError(f"{path}: not an expwave dense answer table")
-        out = {k: z[k].copy() for k in z.files if k != "meta"}
+    out, meta = read_shipped(path, "expwave.dense_answer/1")
     out["source"] = meta["source"]
     return out
 

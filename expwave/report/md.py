@@ -19,7 +19,6 @@ prints the table.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import time
 from typing import Optional, Sequence
@@ -32,6 +31,7 @@ from ..dsmc import dsmc
 from ..md import _h_m, md
 from ..solver import simulate
 from . import style
+from .analyses import read_shipped
 
 __all__ = ["md_answer", "format_table", "md_figure", "PHIS", "WIDTH", "REPLICAS", "TAU",
            "SEED", "PROFILES", "shipped_profiles", "md_profiles_figure", "md_profiles_caption"]
@@ -170,11 +170,7 @@ _PANELS = (("u", r"velocity u (units of $a_0$)"), ("rho", r"density $\rho/\rho_0
 
 def shipped_profiles(path: str = PROFILES) -> dict:
     """The arrays of :data:`PROFILES` and its "meta" (replicas, tau, source)."""
-    with np.load(path, allow_pickle=False) as z:
-        meta = json.loads(str(z["meta"]))
-        if meta.get("format") != "expwave.md_profiles/1":
-            raise ValueError(f"{path}: not an expwave MD profile file")
-        out = {k: z[k].copy() for k in z.files if k != "meta"}
+    out, meta = read_shipped(path, "expwave.md_profiles/1")
     out["meta"] = meta
     return out
 
