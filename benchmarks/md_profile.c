@@ -32,30 +32,6 @@
 
 #include "md/md_impl.h"
 
-/* An exclusive or of the bits of every particle's position (at the
-   clock), velocity and surface velocity: the same for the same state
-   whatever the particles' numbering, unlike the frame's sums. */
-static unsigned long long
-state_hash(const ew_md_workspace *w)
-{
-    unsigned long long h = 0, b;
-    uint32_t i;
-    int d;
-    for (i = 0; i < w->n; i++) {
-        double x[3];
-        md_position(w, i, w->t, x);
-        for (d = 0; d < 3; d++) {
-            memcpy(&b, &x[d], sizeof b);
-            h ^= b * (2 * d + 1);
-            memcpy(&b, &w->p[i].v[d], sizeof b);
-            h ^= b * (2 * d + 7);
-            memcpy(&b, &w->W[3 * i + d], sizeof b);
-            h ^= b * (2 * d + 13);
-        }
-    }
-    return h;
-}
-
 int
 main(int argc, char **argv)
 {
@@ -95,7 +71,8 @@ main(int argc, char **argv)
     printf("N %zu phi %g collisions %zu events %zu cpu %.4g coll/s %.4g bytes/particle %.1f"
            " a2 %.17g hash %016llx\n",
            c.particles, c.phi, f.collisions, f.events, per, (double)f.collisions / per,
-           (double)ew_md_bytes(&c) / (double)c.particles, f.a2, state_hash(w));
+           (double)ew_md_bytes(&c) / (double)c.particles, f.a2,
+           (unsigned long long)md_state_hash(w));
     ew_md_free(w);
     return st == EW_EMAXITER ? 0 : 1;
 }

@@ -37,6 +37,7 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "md/ew_md.h"
 
@@ -138,6 +139,31 @@ uint32_t md_cell_of(const ew_md_workspace *w, const double x[3]);
 void md_cell_insert(ew_md_workspace *w, uint32_t i, uint32_t cell);
 void md_cell_remove(ew_md_workspace *w, uint32_t i);
 void md_position(const ew_md_workspace *w, uint32_t i, double t, double x[3]);
+
+/* An exclusive or of the bits of every particle's position (at the
+   clock), velocity and surface velocity: the same for the same state
+   whatever the particles' numbering (md/order.c), unlike the frame's sums.
+   For the tests and the profile driver. */
+static inline uint64_t
+md_state_hash(const ew_md_workspace *w)
+{
+    uint64_t h = 0, b;
+    uint32_t i;
+    int d;
+    for (i = 0; i < w->n; i++) {
+        double x[3];
+        md_position(w, i, w->t, x);
+        for (d = 0; d < 3; d++) {
+            memcpy(&b, &x[d], sizeof b);
+            h ^= b * (uint64_t)(2 * d + 1);
+            memcpy(&b, &w->p[i].v[d], sizeof b);
+            h ^= b * (uint64_t)(2 * d + 7);
+            memcpy(&b, &w->W[3 * i + d], sizeof b);
+            h ^= b * (uint64_t)(2 * d + 13);
+        }
+    }
+    return h;
+}
 void md_image(const ew_md_workspace *w, double d[3]);
 int md_neighbours(const ew_md_workspace *w, uint32_t cell, uint32_t out[27]);
 void md_cell_coords(const ew_md_workspace *w, uint32_t cell, uint32_t k[3]);

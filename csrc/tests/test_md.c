@@ -519,29 +519,6 @@ test_pair_diagnostics(ew_test_state *T)
     ew_md_free(w);
 }
 
-/* An exclusive or of the bits of every particle's position at the clock,
-   velocity and surface velocity: independent of the numbering. */
-static uint64_t
-state_hash(const ew_md_workspace *w)
-{
-    uint64_t h = 0, b;
-    uint32_t i;
-    int d;
-    for (i = 0; i < w->n; i++) {
-        double x[3];
-        md_position(w, i, w->t, x);
-        for (d = 0; d < 3; d++) {
-            memcpy(&b, &x[d], sizeof b);
-            h ^= b * (uint64_t)(2 * d + 1);
-            memcpy(&b, &w->p[i].v[d], sizeof b);
-            h ^= b * (uint64_t)(2 * d + 7);
-            memcpy(&b, &w->W[3 * i + d], sizeof b);
-            h ^= b * (uint64_t)(2 * d + 13);
-        }
-    }
-    return h;
-}
-
 /* Cells whose list is not a run of consecutive indices, and particles
    whose cell is not that of their position or not in its list. */
 static uint32_t
@@ -595,7 +572,7 @@ test_order(ew_test_state *T)
         EW_CHECK(T, w[0]->collisions == w[1]->collisions && w[0]->events == w[1]->events
                  && w[0]->collisions > 1000, "collisions %zu %zu, events %zu %zu",
                  w[0]->collisions, w[1]->collisions, w[0]->events, w[1]->events);
-        EW_CHECK(T, state_hash(w[0]) == state_hash(w[1]), "geometry %d: states differ", geo);
+        EW_CHECK(T, md_state_hash(w[0]) == md_state_hash(w[1]), "geometry %d: states differ", geo);
         EW_CHECK(T, md_queue_check(w[0]) == 0 && order_faults(w[0], 0) == 0,
                  "queue or cells broken");
         md_order(w[0]);
