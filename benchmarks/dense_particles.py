@@ -17,6 +17,15 @@ Not a test: ``PYTHONPATH=. nice python benchmarks/dense_particles.py
 [--replicas R] [--tau TAU] [--phis 0,0.05,...] [--out NAME.md]``; with
 ``--gravity`` the layer of 10 monolayers on a floor (g = 1) at phi0 = 0,
 0.1, 0.2 instead (``benchmarks/results/dense_gravity.md``).
+
+A later time: run with ``--tau 30 --rows ROWS.json`` (the tables of that
+run are written to ``--out``), then ``--tau 30 --merge ROWS.json,...
+--later`` puts the section "At a later time: tau = 30" at the end of the
+stored result file (replacing an earlier one): KE, M and h_m at tau = 30
+beside the stored tau = 10 table and the dense model's terminal values
+(``expwave.terminal(gamma, delta, solid_fraction=phi0, e=0.9)``), with the
+ratios to the dilute rows.  The rows given to ``--merge`` must put each
+closure's phi0 = 0 row before its dense rows.
 """
 from __future__ import annotations
 
@@ -128,6 +137,90 @@ def ke_table(rows):
     return "\n".join(out)
 
 
+LATER = "## At a later time"
+QUANTITIES = (("KE", "KE_m", "E_inf", 3), ("M", "M_m", "M_inf", 6), ("h", "h_m", "h_m", 8))
+
+
+def stored_rows(text):
+    """The tau = 10 answer table of the stored result text: per (closure,
+    phi0), the particles' and the model's KE, M and h_m, each particle
+    value as (value, error)."""
+    out = {}
+    for ln in text.split(LATER)[0].splitlines():
+        c = [x.strip() for x in ln.strip().strip("|").split("|")]
+        if len(c) != 13 or not c[1].replace(".", "").isdigit():
+            continue
+        pm = [tuple(float(v) for v in c[k].split("+-")) for k in (3, 6, 8)]
+        out[(c[0], c[1])] = dict(KE=pm[0], M=pm[1], h=pm[2], KE_m=float(c[4]),
+                                 M_m=float(c[7]), h_m=float(c[9]))
+    return out
+
+
+def terminals(rows):
+    """The dense model's terminal values per row (expwave.terminal at the
+    row's gamma, delta, solid fraction and e), as a dict of (E_inf, M_inf, h_m)."""
+    out = {}
+    for r in rows:
+        c = expwave.coefficients(r["e"], r["beta"], 0.4)
+        tt = expwave.terminal(c.gamma, c.delta, solid_fraction=r["phi"] or None,
+                              e=r["e"] if r["phi"] else None)
+        out[(r["e"], r["beta"], r["phi"])] = dict(E_inf=float(tt.E_inf),
+                                                  M_inf=float(tt.M_inf), h_m=float(tt.h_m))
+    return out
+
+
+def _ratio(x, dx, y, dy):
+    """x/y and its standard error (x, y independent)."""
+    q = x / y
+    return q, abs(q) * float(np.hypot(dx / x, dy / y))
+
+
+def later_table(rows, tau, old, term, name):
+    """Quantity `name` (KE, M or h) at tau beside tau = 10 (`old`, the
+    stored rows) and the terminal values `term`: the particles, the model,
+    their ratio, and the ratios to the dilute values."""
+    _, mod, inf, _ = next(q for q in QUANTITIES if q[0] == name)
+    out = [f"| e, beta | phi0 | particles | model | model, tau -> inf "
+           f"| particles/model, tau = 10 -> {tau:g} | /dilute, particles, 10 -> {tau:g} "
+           f"| /dilute, model, 10 -> {tau:g} | /dilute, model, tau -> inf |",
+           "|---|---:|---|---:|---:|---|---|---|---:|"]
+    dil = {}
+    for r in rows:
+        k, key = r["taus"].index(tau), f"{r['e']:g}, {r['beta']:g}"
+        x, dx, xm = r[name][k], r[name + "_err"][k], r[mod][k]
+        o, ti = old[(key, f"{r['phi']:g}")], term[(r["e"], r["beta"], r["phi"])][inf]
+        if r["phi"] == 0.0:
+            dil[key] = (x, dx, xm, old[(key, "0")], ti)
+        d = dil[key]
+        now, then = _ratio(x, dx, d[0], d[1]), _ratio(*o[name], *d[3][name])
+        out.append(f"| {key} | {r['phi']:g} | {_pm(x, dx)} | {xm:.3f} | {ti:.3f} "
+                   f"| {o[name][0] / o[mod]:.3f} -> {x / xm:.3f} +- {dx / xm:.3f} "
+                   f"| {then[0]:.3f} -> {_pm(*now) if r['phi'] else '1.000'} "
+                   f"| {o[mod] / d[3][mod]:.3f} -> {xm / d[2]:.3f} | {ti / d[4]:.3f} |")
+    return "\n".join(out)
+
+
+def later_section(rows, tau, replicas, text):
+    """The section of the result file at tau > 10: one table per quantity."""
+    old, term = stored_rows(text), terminals(rows)
+    head = (f"{LATER}: tau = {tau:g}\n\nThe same runs (expwave.dsmc(..., "
+            f"solid_fraction=phi0), {replicas} replicas, seed {SEED} + 1000 phi0, the "
+            f"default column for the last time) and the dense model at tau = {tau:g}, "
+            f"beside the tau = 10 table above and the dense model's terminal values "
+            f"(expwave.terminal(gamma, delta, solid_fraction=phi0, e=0.9)). \"/dilute\" "
+            f"is the ratio to the phi0 = 0 row of the same closure and time; errors are "
+            f"standard errors over replicas (ratios: both rows' errors combined).\n")
+    parts = [head]
+    for name, label in (("KE", "KE"), ("M", "M (escaped momentum)"),
+                        ("h", "h_m = M^2/(2 KE), monolayers")):
+        parts.append(f"{label}:\n\n" + later_table(rows, tau, old, term, name) + "\n")
+    cpu = "\n".join(f"| {r['e']:g}, {r['beta']:g} | {r['phi']:g} | {r['particles']} "
+                     f"| {r['cpu']:.0f} |" for r in rows)
+    parts.append("CPU seconds of each row (all replicas, threads=1):\n\n"
+                 "| e, beta | phi0 | particles | CPU s |\n|---|---:|---:|---:|\n" + cpu + "\n")
+    return "\n".join(parts)
+
+
 def gravity_rows(phis=(0.0, 0.1, 0.2), layer=10.0, g=1.0, t_end=8.0, replicas=4):
     """A layer of `layer` monolayers (e = 0.9 smooth), uniform at T_0,
     released on a floor under g: per phi0, the largest height of the top
@@ -188,6 +281,10 @@ def main(argv=None) -> int:
     ap.add_argument("--insert", default=None,
                     help="comma-separated JSON row files: put their rows into the stored "
                          "results file (its dilute rows give the ratios) instead of running")
+    ap.add_argument("--later", action="store_true",
+                    help="with --merge and --tau > 10: put the rows' section at that tau, "
+                         "beside the stored tau = 10 table and the terminal values, "
+                         "at the end of the stored results file")
     args = ap.parse_args(argv)
     if args.gravity:
         rows = gravity_rows(replicas=args.replicas, t_end=args.t_end)
@@ -214,6 +311,13 @@ def main(argv=None) -> int:
             rows += json.loads(pathlib.Path(name).read_text())
         rows = [{k: np.asarray(v) if isinstance(v, list) and k != "taus" else v
                  for k, v in r.items()} for r in rows]
+    if args.merge and args.later:
+        out = HERE / "results" / args.out
+        text = out.read_text().split("\n" + LATER)[0].rstrip("\n") + "\n"
+        text += "\n" + later_section(rows, args.tau, args.replicas, text)
+        out.write_text(text)
+        print(text)
+        return 0
     closures = [c for c, name in zip(CLOSURES, ("smooth", "rough"))
                 if name in args.closures.split(",")]
     for e, beta, kappa in closures if not args.merge else ():
