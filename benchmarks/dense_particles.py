@@ -24,8 +24,8 @@ run are written to ``--out``), then ``--tau 30 --merge ROWS.json,...
 stored result file (replacing an earlier one): KE, M and h_m at tau = 30
 beside the stored tau = 10 table and the dense model's terminal values
 (``expwave.terminal(gamma, delta, solid_fraction=phi0, e=0.9)``), with the
-ratios to the dilute rows.  The rows given to ``--merge`` must put each
-closure's phi0 = 0 row before its dense rows.
+ratios to the dilute rows.  The rows given to ``--merge`` must hold each
+closure's phi0 = 0 row (any order).
 """
 from __future__ import annotations
 
@@ -201,7 +201,9 @@ def later_table(rows, tau, old, term, name):
 
 
 def later_section(rows, tau, replicas, text):
-    """The section of the result file at tau > 10: one table per quantity."""
+    """The section of the result file at tau > 10: one table per quantity,
+    the rows in the order of CLOSURES and phi0."""
+    rows = sorted(rows, key=lambda r: (CLOSURES.index((r["e"], r["beta"], 0.4)), r["phi"]))
     old, term = stored_rows(text), terminals(rows)
     head = (f"{LATER}: tau = {tau:g}\n\nThe same runs (expwave.dsmc(..., "
             f"solid_fraction=phi0), {replicas} replicas, seed {SEED} + 1000 phi0, the "
