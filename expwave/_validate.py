@@ -220,3 +220,22 @@ def scalar_or_array(x):
     if isinstance(x, np.ndarray) and x.ndim == 0:
         return x[()].item()
     return x
+
+
+def plate_window(t, params, periods):
+    """(k, i0): the count of the last ``periods`` drive periods of a run on
+    the vibrating plate (params: its "bottom" and "plate" = (amplitude,
+    frequency)) and the first of its output times ``t`` in that window;
+    ValueError if the run has no plate or the window does not start at an
+    output time.  For the solver's and the particles' period_averages."""
+    if params.get("bottom") != "plate":
+        raise ValueError("period_averages needs a run with bottom='plate'")
+    k = as_count(periods, "periods", 1, 10 ** 9)
+    span = k / params["plate"][1]
+    start = float(t[-1]) - span
+    i0 = int(np.argmin(np.abs(t - start)))
+    if not abs(t[i0] - start) <= 1e-9 * span / k:
+        raise ValueError(f"periods: the window of {k} periods starts at t = {start!r}, "
+                         "which is not an output time (give outputs on a grid of the "
+                         "period that reaches back that far)")
+    return k, i0

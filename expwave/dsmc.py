@@ -42,7 +42,7 @@ from ._seeds import child_state, resolve_seed
 from ._stats import mean_sem
 from ._archive import NotAnArchive, Run
 from ._validate import MEAN_FREE_PATH, MEMORY_FRACTION, as_count, as_real_scalar, check_memory, check_range
-from ._validate import as_real, output_times
+from ._validate import as_real, output_times, plate_window
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, coefficients
 
 __all__ = ["dsmc", "dsmc_homogeneous", "ParticleSolution", "HomogeneousCooling",
@@ -284,19 +284,10 @@ class ParticleSolution(Run, format=_FORMAT):
         ``injected``, ``dissipated`` (and ``*_err``)
             Energy the plate gave and the collisions dissipated per period.
         """
-        if self.params.get("bottom") != "plate":
-            raise ValueError("period_averages needs a run with bottom='plate'")
-        k = as_count(periods, "periods", 1, 10 ** 9)
+        k, i0 = plate_window(self.t, self.params, periods)
         z = as_real(height, "height", -math.inf, math.inf)
         if rho_max is not None:
             rho_max = as_real(rho_max, "rho_max", 0.0, math.inf, lo_open=True)
-        span = k / self.params["plate"][1]
-        start = float(self.t[-1]) - span
-        i0 = int(np.argmin(np.abs(self.t - start)))
-        if not abs(self.t[i0] - start) <= 1e-9 * span / k:
-            raise ValueError(f"periods: the window of {k} periods starts at t = {start!r}, "
-                             "which is not an output time (give outputs on a grid of the "
-                             "period that reaches back that far)")
         out = {"periods": k, "window": (float(self.t[i0]), float(self.t[-1]))}
         out.update(_period_heights(self, i0, z, rho_max))
         out.update(_period_energies(self, i0, k))

@@ -44,7 +44,7 @@ from . import _core
 from .errors import AccuracyWarning, DensityWarning
 from ._archive import NotAnArchive, Run, load
 from ._validate import (as_choice, as_count, as_real, as_real_array, as_real_scalar,
-                        check_gamma, check_range)
+                        check_gamma, check_range, plate_window)
 
 __all__ = ["Solution", "simulate", "load", "head_time", "terminal_remainder", "DEFAULT_CELLS", "GRADING",
            "INITIALS", "GRAVITY_RANGE", "DENSE_GRADING",
@@ -1365,17 +1365,7 @@ def _plate_arguments(plate, o: _Options) -> _Options:
 
 def _plate_window(sol: Solution, periods):
     """The first output of the last ``periods`` drive periods of a plate run."""
-    if sol.params.get("bottom") != "plate":
-        raise ValueError("period_averages needs a run with bottom='plate'")
-    k = as_count(periods, "periods", 1, 10 ** 9)
-    span = k / sol.params["plate"][1]
-    start = float(sol.t[-1]) - span
-    i0 = int(np.argmin(np.abs(sol.t - start)))
-    if not abs(sol.t[i0] - start) <= 1e-9 * span / k:
-        raise ValueError(f"periods: the window of {k} periods starts at t = {start!r}, "
-                         "which is not an output time (give outputs on a grid of the "
-                         "period that reaches back that far)")
-    return k, i0
+    return plate_window(sol.t, sol.params, periods)
 
 
 def _plate_period_averages(sol: Solution, periods, height, rho_max) -> dict:
