@@ -276,3 +276,14 @@ def box_mode_rates(mo, A, mode, rho, P, eps):
     amp = np.sum(field * ca) / np.sum(ca * ca) / eps
     exact = (expm(A * t) @ v)[i]
     return -math.log(amp / v[i]) / t, -math.log(exact / v[i]) / t
+
+
+def run_report_part(part, tmp_path):
+    """(files, summary text) of one part of ``make report``
+    (``expwave.report._main._<name>_part``) run into ``tmp_path`` with an
+    empty summary."""
+    from expwave.report import _main
+    summary = Path(tmp_path) / "summary.md"
+    summary.write_text("")
+    files = part(str(tmp_path), str(summary), _main._Log())
+    return files, summary.read_text()

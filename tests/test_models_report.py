@@ -4,6 +4,7 @@ import numpy as np
 
 import expwave
 from expwave.report import _main, transport
+from helpers import run_report_part
 
 
 def test_model_curves_are_the_solvers_runs_or_its_refusals():
@@ -36,11 +37,8 @@ def test_transport_part_writes_the_figure_and_its_caption(tmp_path, monkeypatch)
             f.write(b"png")
         return path, facts
     monkeypatch.setattr(transport, "transport_figure", fake_figure)
-    summary = tmp_path / "summary.md"
-    summary.write_text("")
-    files = _main._transport_part(str(tmp_path), str(summary), _main._Log())
+    files, text = run_report_part(_main._transport_part, tmp_path)
     assert [f.rsplit("/", 1)[-1] for f in files] == ["transport.png"]
-    text = summary.read_text()
     assert "![transport.png](transport.png)" in text
     assert "euler/locked 1.090" in text and "navier-stokes/relaxing refused" in text
     assert "1.200 +- 0.040" in text          # two standard errors at tau = 100

@@ -8,6 +8,7 @@ import pytest
 
 from expwave.report import _main, dense as D
 from expwave.report._captions import dense_caption
+from helpers import run_report_part
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -37,12 +38,9 @@ def test_shipped_rejects_another_file(tmp_path):
 
 
 def test_dense_part_writes_figure_and_caption(tmp_path):
-    summary = tmp_path / "summary.md"
-    summary.write_text("")
-    files = _main._dense_part(str(tmp_path), str(summary), _main._Log())
+    files, text = run_report_part(_main._dense_part, tmp_path)
     assert [os.path.basename(f) for f in files] == ["dense_answer.png"]
     assert os.path.getsize(files[0]) > 1000
-    text = summary.read_text()
     assert "## The dense gas against the solid fraction" in text
     assert "![dense_answer.png](dense_answer.png)" in text
     # the caption's numbers are those of the shipped data

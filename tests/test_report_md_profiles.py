@@ -9,6 +9,7 @@ import pytest
 
 from expwave.report import _main, md as RM
 from expwave.solver import _u_l1_distance
+from helpers import run_report_part
 
 
 def _cases(d):
@@ -48,12 +49,9 @@ def test_shipped_profiles_rejects_another_file(tmp_path):
 
 
 def test_md_profiles_part_writes_figure_and_caption(tmp_path):
-    summary = tmp_path / "summary.md"
-    summary.write_text("")
-    files = _main._md_profiles_part(str(tmp_path), str(summary), _main._Log())
+    files, text = run_report_part(_main._md_profiles_part, tmp_path)
     assert [os.path.basename(f) for f in files] == ["md_profiles.png"]
     assert os.path.getsize(files[0]) > 10_000
-    text = summary.read_text()
     d = RM.shipped_profiles()
     assert "![md_profiles.png](md_profiles.png)" in text
     assert RM.md_profiles_caption(d) in text
