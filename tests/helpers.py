@@ -287,3 +287,24 @@ def run_report_part(part, tmp_path):
     summary.write_text("")
     files = part(str(tmp_path), str(summary), _main._Log())
     return files, summary.read_text()
+
+
+def assert_particle_floor_momentum(w):
+    """The momentum balance of a particle run on a floor:
+    -(int u dh - its initial value) = F_wall impulse - g L t, to rounding."""
+    mass = w.params["column"]
+    expected = w.wall_impulse - w.params["gravity"] * mass * w.t
+    assert np.allclose(w.momentum, expected, rtol=0, atol=1e-10 * mass)
+
+
+def assert_floor_energy_conserved(s, potential_change):
+    """A solver run on a floor at delta = 0: the energy budget and the sum
+    kinetic + internal + potential (+ the edge's repairs) conserved to
+    1e-12 of the initial internal energy, while the potential energy
+    changes by more than ``potential_change`` of itself and the layer moves."""
+    total = s.kinetic + s.internal + s.potential + s.vacuum_fix + s.entropy_fix
+    scale = s.internal[0]
+    assert np.max(np.abs(s.residual - s.vacuum_fix - s.entropy_fix)) < 1e-12 * scale
+    assert np.max(np.abs(np.diff(total))) < 1e-12 * scale
+    assert np.ptp(s.potential) > potential_change * abs(s.potential[0])
+    assert np.max(s.kinetic) > 0.01 * scale

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from expwave import _core, dsmc, load
+from helpers import assert_particle_floor_momentum
 
 T = np.array([0.0, 0.5, 1.0, 2.0])
 G = 0.7
@@ -71,11 +72,7 @@ def test_energy_is_conserved_with_a_floor(floor_run):
 
 
 def test_momentum_balance_with_a_floor(floor_run):
-    # -(int u dh - its initial value) = F_wall impulse - g L t
-    w = floor_run
-    mass = w.params["column"]
-    expected = w.wall_impulse - w.params["gravity"] * mass * w.t
-    assert np.allclose(w.momentum, expected, rtol=0, atol=1e-10 * mass)
+    assert_particle_floor_momentum(floor_run)
 
 
 def test_inelastic_energy_balance_with_a_floor():

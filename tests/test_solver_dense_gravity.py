@@ -21,6 +21,7 @@ import pytest
 
 import expwave as ew
 from expwave import _core
+from helpers import assert_floor_energy_conserved
 
 GAMMA = 5 / 3
 E = 0.9
@@ -60,12 +61,7 @@ def test_dense_energy_conserved_at_zero_delta(phi):
     t = np.linspace(2.0, 40.0, 5)
     s = _dense(0.0, t, phi, gravity=0.3)
     assert "collapse" not in s.info
-    total = s.kinetic + s.internal + s.potential + s.vacuum_fix + s.entropy_fix
-    scale = s.internal[0]
-    assert np.max(np.abs(s.residual - s.vacuum_fix - s.entropy_fix)) < 1e-12 * scale
-    assert np.max(np.abs(np.diff(total))) < 1e-12 * scale
-    assert np.ptp(s.potential) > 0.05 * abs(s.potential[0])
-    assert np.max(s.kinetic) > 0.01 * scale
+    assert_floor_energy_conserved(s, 0.05)
 
 
 @pytest.mark.parametrize("phi", [0.05, 0.4])

@@ -22,6 +22,7 @@ import pytest
 
 import expwave as ew
 from expwave import _core
+from helpers import assert_floor_energy_conserved
 
 GAMMA = 5 / 3
 U_ESC = 2 / (GAMMA - 1)
@@ -105,12 +106,7 @@ def test_energy_conserved_at_zero_delta():
     itself changes by O(1)."""
     t = np.linspace(2.0, 40.0, 5)
     s = ew.simulate(GAMMA, 0.0, t, layer=10.0, cells=64, gravity=0.3)
-    total = s.kinetic + s.internal + s.potential + s.vacuum_fix + s.entropy_fix
-    scale = s.internal[0]
-    assert np.max(np.abs(s.residual - s.vacuum_fix - s.entropy_fix)) < 1e-12 * scale
-    assert np.max(np.abs(np.diff(total))) < 1e-12 * scale
-    assert np.ptp(s.potential) > 0.1 * abs(s.potential[0])
-    assert np.max(s.kinetic) > 0.01 * scale
+    assert_floor_energy_conserved(s, 0.1)
 
 
 @pytest.mark.parametrize("bottom", ["wall", "vacuum"])
