@@ -6,11 +6,9 @@ budget close to round-off with the transport terms; no negative energy for
 any limiter; small-amplitude sound and heat modes of the elastic gas in the
 box of ew_solver_box decay at the rates of the linearised Navier-Stokes
 equations with the same coefficients (docs/transport.md), converging with
-the resolution; the rough-sphere case is refused until the core has its
-coefficients.  The observed order of the kinetic energy on the expansion
-is at least 1.8 at transport_limiter = 1/2 but about 1 at the default 1
-(0.6-0.9, docs/solver.md): that test is a strict xfail, so that it reports
-when the order is reached.
+the resolution; the observed order of the kinetic energy on the expansion
+is at least 1.8 at transport_limiter = 1/2 and at the default 1
+(docs/solver.md, section 12).
 """
 import math
 
@@ -179,8 +177,7 @@ def test_box_refuses_bad_input():
 # --- convergence on the expansion ---------------------------------------------
 
 def test_observed_order_of_the_kinetic_energy_at_half_the_bounds(c09):
-    """With lambda = 1/2 the kinetic energy converges at second order (the
-    default lambda = 1 at first order: the strict xfail below)."""
+    """With lambda = 1/2 the kinetic energy converges at second order."""
     ke = np.array([expwave.simulate(c09, _times(c09)[:1], cells=n, transport=NS,
                                     transport_limiter=0.5).kinetic[0]
                    for n in (100, 200, 400)])
@@ -188,9 +185,11 @@ def test_observed_order_of_the_kinetic_energy_at_half_the_bounds(c09):
     assert math.log2(d[0] / d[1]) >= 1.8
 
 
-@pytest.mark.xfail(strict=True, reason="at the default limiter the kinetic energy "
-                   "converges at first order (docs/solver.md, section 12)")
 def test_observed_order_of_the_kinetic_energy(c09):
+    """At the default limiter too: the symmetric splitting of the transport
+    step (driver.c) removes the first-order offset of half a transport step
+    that the state carried when read after a whole one (docs/solver.md,
+    section 12, "Order on the expansion")."""
     ke = np.array([expwave.simulate(c09, _times(c09)[:1], cells=n,
                                     transport=NS).kinetic[0]
                    for n in (100, 200, 400)])

@@ -8,9 +8,10 @@
  *   hydro_step_impl   ghost, reconstruction, Riemann problems, boundary
  *                     fluxes, update, vacuum cell and the first-order
  *                     repair;
- *   strang_step_impl  sink(dt/2), hydro(dt), [transport(dt)], sink(dt/2)
+ *   strang_step_impl  [transport], sink(dt/2), hydro(dt), sink(dt/2)
  *                     (Strang 1968; the transport step of viscous.c only
- *                     with transport = navier-stokes); the
+ *                     with transport = navier-stokes, over the half steps
+ *                     on either side of the step's start); the
  *                     first sink sweep also forms the flux pressures of the
  *                     hydro step, the second the CFL maximum of the next
  *                     step (one sweep over the cells fewer each).
@@ -254,6 +255,7 @@ strang_step_impl(ew_solver_workspace *w, double t1, int synced)
 {
     ew_sv_run *r = &w->run;
     const double dt = t1 - r->t;
+    const int split = w->par.ns && w->par.bottom != EW_BOTTOM_PLATE;
     ew_status st;
 
     if (dt < w->info.dt_min)
@@ -274,11 +276,27 @@ strang_step_impl(ew_solver_workspace *w, double t1, int synced)
                  && !w->par.relax && !w->par.ns
                  && ew_sv_head(&w->par, r->t) + r->kink_offset
                     >= w->st.hf[1] * (1.0 - 1e-9);
+    /* Navier-Stokes (viscous.c): the transport step over the second half
+       of the last step and the first half of this one (0.5 (ns_dt + dt)),
+       the closing half at the end of advance_impl: the symmetric
+       splitting T(dt/2) [sink, hydro, sink] T(dt/2).  On the plate, whose
+       contact and wall velocity are those of the hydro step, the transport
+       step follows the hydro step over the same dt. */
+    if (split) {
+        st = ew_sv_viscous_step(w, 0.5 * (r->ns_dt + dt));
+        if (st == EW_SUCCESS)
+            st = ew_sv_active_track(w);
+        if (st != EW_SUCCESS)
+            return st;
+        r->ns_dt = dt;
+    }
     ew_sv_gravity_step(w, dt);     /* the front law; gravity may end the edge */
     sink_impl(w, r->t, 0.5 * dt, dt);
     st = hydro_step_impl(w, dt, t1);
     if (st == EW_SUCCESS)
-        st = ew_sv_viscous_step(w, dt);   /* Navier-Stokes (viscous.c) */
+        ew_sv_viscous_cooling(w);   /* the dense gas's zeta_U (viscous.c) */
+    if (st == EW_SUCCESS && !split)
+        st = ew_sv_viscous_step(w, dt);
     if (st != EW_SUCCESS)
         return st;
     sink_impl(w, r->t + 0.5 * dt, 0.5 * dt, 0.0);
@@ -335,6 +353,17 @@ advance_impl(ew_solver_workspace *w, double t1)
             st = strang_step_impl(w, t_next, synced);
         if (st == EW_SUCCESS)
             st = checks_impl(w, t1);
+    }
+    if ((st == EW_SUCCESS || st == EW_EINTR) && w->run.ns_dt > 0.0) {
+        /* the closing transport half step (strang_step_impl); the next
+           step's CFL limit is taken from the state after it */
+        ew_status sv = ew_sv_viscous_step(w, 0.5 * w->run.ns_dt);
+        if (sv == EW_SUCCESS)
+            sv = ew_sv_active_track(w);
+        w->run.ns_dt = 0.0;
+        w->run.cfl_n = 0;
+        if (sv != EW_SUCCESS)
+            st = sv;
     }
     if (st == EW_SUCCESS)
         w->run.t = t1;

@@ -467,6 +467,8 @@ typedef struct {
     double rot_internal0;  /* sum e_rot dh at t0 (gravity on a wall)       */
     double t_user, t_user_int; /* the caller's last time reached and its
                               image in the hydro's units                    */
+    double ns_dt;          /* the last step, whose closing transport half
+                              step is pending (0: none; driver.c)           */
 } ew_sv_run;
 
 struct ew_solver_workspace {
@@ -540,10 +542,13 @@ void ew_sv_relax_info(const ew_solver_workspace *w, ew_solver_info *info);
 /* The current time in the caller's units: exactly the last time it asked
    for while the workspace is there. */
 double ew_sv_relax_time(const ew_solver_workspace *w);
-/* The transport step over dt after the hyperbolic one (viscous.c), at
-   fixed V: u, e, P, C of the active cells; the wall's viscous stress in
-   the wall impulse.  No-op for Euler.  EW_ENONPHYS (w->info says where). */
+/* The transport step over dt (viscous.c), at fixed V: u, e, P, C of the
+   active cells; the wall's viscous stress in the wall impulse.  No-op for
+   Euler.  EW_ENONPHYS (w->info says where). */
 ew_status ew_sv_viscous_step(ew_solver_workspace *w, double dt);
+/* The dense gas's cooling zeta_U div u over the hyperbolic step just
+   taken (viscous.c, (V13)); no-op unless dense with transport. */
+void ew_sv_viscous_cooling(ew_solver_workspace *w);
 /* The viscous stress sigma_n of a wall at face n moving at uw, from the
    state at the step's start (the lift-off test of plate.c); 0 for Euler. */
 double ew_sv_viscous_wall_stress(const ew_sv_state *s, const ew_sv_params *p,

@@ -662,6 +662,13 @@ ew_sv_viscous_wall_stress(const ew_sv_state *s, const ew_sv_params *p,
     }
 }
 
+void
+ew_sv_viscous_cooling(ew_solver_workspace *w)
+{
+    if (w->par.ns && w->par.dense && w->st.n != 0)
+        w->run.dissipated += zeta_u_impl(&w->st, &w->par);
+}
+
 ew_status
 ew_sv_viscous_step(ew_solver_workspace *w, double dt)
 {
@@ -675,10 +682,8 @@ ew_sv_viscous_step(ew_solver_workspace *w, double dt)
     double sig_end[2], gain = 0.0;
     size_t bad;
 
-    if (!p->ns || s->n == 0)
+    if (!p->ns || s->n == 0 || dt == 0.0)
         return EW_SUCCESS;
-    if (p->dense)
-        w->run.dissipated += zeta_u_impl(s, p);
     bad = transport_impl(s, p, dt, wall, uw, sig_end, &gain);
     w->run.wall_impulse -= dt * sig_end[1];
     if (plate)
