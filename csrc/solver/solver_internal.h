@@ -544,7 +544,7 @@ void ew_sv_relax_info(const ew_solver_workspace *w, ew_solver_info *info);
 double ew_sv_relax_time(const ew_solver_workspace *w);
 /* The transport step over dt (viscous.c), at fixed V: u, e, P, C of the
    active cells; the wall's viscous stress in the wall impulse.  No-op for
-   Euler.  EW_ENONPHYS (w->info says where). */
+   Euler and for dt = 0.  EW_ENONPHYS (w->info says where). */
 ew_status ew_sv_viscous_step(ew_solver_workspace *w, double dt);
 /* The dense gas's cooling zeta_U div u over the hyperbolic step just
    taken (viscous.c, (V13)); no-op unless dense with transport. */

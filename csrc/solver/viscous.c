@@ -59,9 +59,11 @@
  * and formed again from the mean of the state before and after it for a
  * second pass (transport_impl).
  *
- * The step (operator splitting after the hyperbolic step of driver.c, at
- * fixed V: the parabolic terms do not move the mesh).  Crank-Nicolson in
- * time, with the face coefficients (V6) frozen:
+ * The step (operator splitting, symmetric about the hyperbolic step of
+ * driver.c: a transport step over the mean of two successive steps between
+ * two hyperbolic steps, over half a step at the start and at each output;
+ * at fixed V: the parabolic terms do not move the mesh).  Crank-Nicolson
+ * in time, with the face coefficients (V6) frozen:
  *   (1) momentum: dh_i (u'_i - u_i) = dt (sigma_{i+1} - sigma_i),
  *       sigma_f = D_f (ub_f - ub_{f-1}), ub = (u + u')/2: one tridiagonal
  *       solve (Thomas), then u' = u + (dt/dh) (sigma_{i+1} - sigma_i), a
@@ -99,8 +101,9 @@
  * the first in the wall impulse (F_wall = p* - sigma_n) and the second in
  * the plate's work `injected`; while free, face n is a vacuum edge.
  *
- * Scratch: after the hyperbolic step the face arrays and Vn, un, en are
- * free until the next step; this file uses them and allocates nothing.
+ * Scratch: between two hyperbolic steps the face arrays and Vn, un, en
+ * are free (the next step's sink forms Pf after this step); this file uses
+ * them and allocates nothing.
  */
 #include <math.h>
 
@@ -769,11 +772,10 @@ box_transport_impl(ew_solver_workspace *w, size_t n, double dt)
    step of the scheme over dt on all cells (the ghosts' own updates are
    discarded).  ew_solver_box passes dtv = the mean of this dt and the one
    before (dt/2 for the first step) and ends with a transport step over
-   the last dt/2, so that its sequence is the solver's (hyperbolic step,
-   then transport step over the same dt) observed half a transport step
-   from each end: the symmetric (Strang) splitting, whose first-order
-   offset of the state vanishes (docs/solver.md, section 12.7, "The
-   heat modes").  0, or -1 if a cell of the box is not physical. */
+   the last dt/2: the symmetric (Strang) splitting of the solver
+   (driver.c), whose state carries no first-order offset (docs/solver.md,
+   section 12.7, "The heat modes").  0, or -1 if a cell of the box is not
+   physical. */
 static int
 box_step_impl(ew_solver_workspace *w, size_t n, double dtv, double dt)
 {
