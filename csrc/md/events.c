@@ -382,20 +382,6 @@ interior_impl(const ew_md_workspace *w, const uint32_t k[3])
            && k[2] + 2 <= w->ny;
 }
 
-/* neighbours_impl for an interior cell: the same cells in the same
-   order (z slowest, then y, then x, each -1, 0, +1). */
-static inline void
-interior_cells_impl(const ew_md_workspace *w, const uint32_t k[3], uint32_t out[27])
-{
-    uint32_t nx = w->nx, n2 = nx * w->ny;
-    uint32_t c = (k[2] * w->ny + k[1]) * nx + k[0] - n2 - nx - 1;
-    int a, b, d, m = 0;
-    for (d = 0; d < 3; d++, c += n2 - 3 * nx)
-        for (b = 0; b < 3; b++, c += nx - 3)
-            for (a = 0; a < 3; a++)
-                out[m++] = c++;
-}
-
 int
 md_neighbours(const ew_md_workspace *w, uint32_t cell, uint32_t out[27])
 {
@@ -503,25 +489,30 @@ static double
 exit_time_impl(ew_md_workspace *w, uint32_t i, const double x[3],
                const uint32_t k[3], double t, int *face)
 {
-    uint32_t d;
-    double best = INFINITY, lo[3], side[3] = {w->cx, w->cy, w->cy};
+    const double *v = w->p[i].v;
+    double best = INFINITY, lo[3], hi[3];
+    int d, ends;
     lo[0] = w->xlo + (double)k[0] * w->cx;
+    hi[0] = w->xlo + (double)(k[0] + 1) * w->cx;
     lo[1] = (double)k[1] * w->cy;
+    hi[1] = (double)(k[1] + 1) * w->cy;
     lo[2] = (double)k[2] * w->cy;
+    hi[2] = (double)(k[2] + 1) * w->cy;
     *face = 0;
+    /* the column's walls stand at the grid's x ends only */
+    ends = w->column && (k[0] == 0 || k[0] + 1 == w->nx);
     if (w->grav != 0.0)
         best = exit_x_gravity_impl(w, i, x, k, face);
     for (d = w->grav != 0.0; d < 3; d++) {
-        double u = w->p[i].v[d], s;
-        int f = (int)(2 * d) + (u > 0.0);
+        double u = v[d], s;
+        int f = 2 * d + (u > 0.0);
         if (u > 0.0)
-            s = (d == 0 ? w->xlo + (double)(k[0] + 1) * w->cx : (double)(k[d] + 1) * side[d])
-                - x[d];
+            s = hi[d] - x[d];
         else if (u < 0.0)
             s = lo[d] - x[d];
         else
             continue;
-        if (d == 0 && w->column) {
+        if (d == 0 && ends) {
             if (u > 0.0 && k[0] + 1 == w->nx && (w->wall || w->equilibrating)) {
                 s = w->L - x[0];
                 f = MD_WALL_HIGH;
@@ -563,55 +554,44 @@ image_of_cell_impl(const ew_md_workspace *w, const double s[3], double dr[3])
     }
 }
 
-/* The earliest collision of i at x with a particle of the ncell cells
-   listed, at offsets off[] (-1, 0, +1 cell per direction) from i's;
+/* The earliest collision of i at x (its velocity current at t) with
+   the particles of the lists that start at first[0..nu), in that order;
    *j = MD_NONE if there is none.  off = NULL: cells around an interior
    cell, whose displacements are their images (both spheres within their
    cells, |dr - s| < one cell < L / 2: image_of_cell_impl changes
-   nothing). */
+   nothing); else off[used[u]] is the offset of list u's cell (-1, 0, +1
+   cell per direction) from i's.  The usual case, an interior cell out of
+   gravity, takes a loop of its own without either test. */
 static double
-collision_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
-                    double t, const uint32_t *cells, const signed char (*off)[3],
-                    int ncell, uint32_t *j)
+pairs_impl(const ew_md_workspace *w, uint32_t i, const double x[3], double t,
+           const uint32_t *first, int nu, const int *used, const signed char (*off)[3],
+           uint32_t *j)
 {
     const md_particle *p = w->p;
-    const double *vi = p[i].v, g = w->grav;
+    const double vi[3] = {p[i].v[0], p[i].v[1], p[i].v[2]}, g = w->grav;
     double best = INFINITY;
-    uint32_t first[27];
-    int m, used[27], nu = 0, u;
+    int u;
     *j = MD_NONE;
-    /* the non-empty cells first, their first records fetched meanwhile:
-       the loads of the heads and records overlap instead of waiting on
-       each other through the loop's branches */
-    for (m = 0; m < ncell; m++) {
-        uint32_t q = w->head[cells[m]];
-        if (q != MD_NONE) {
-            __builtin_prefetch(&p[q]);
-            first[nu] = q;
-            used[nu++] = m;
-        }
-    }
     for (u = 0; u < nu; u++) {
         uint32_t q = first[u];
         double s3[3] = {0.0, 0.0, 0.0};
-        m = used[u];
         if (off != NULL) {
-            s3[0] = off[m][0] * w->cx;
-            s3[1] = off[m][1] * w->cy;
-            s3[2] = off[m][2] * w->cy;
+            s3[0] = off[used[u]][0] * w->cx;
+            s3[1] = off[used[u]][1] * w->cy;
+            s3[2] = off[used[u]][2] * w->cy;
         }
-        for (; q != MD_NONE; q = w->p[q].next) {
+        for (; q != MD_NONE; q = p[q].next) {
             double dt = t - p[q].tp, dr[3], dv[3], s;
             if (q == i)
                 continue;
             dr[0] = p[q].r[0] + p[q].v[0] * dt - x[0];
             dr[1] = p[q].r[1] + p[q].v[1] * dt - x[1];
             dr[2] = p[q].r[2] + p[q].v[2] * dt - x[2];
-            if (off != NULL)
-                image_of_cell_impl(w, s3, dr);
             dv[0] = p[q].v[0] - vi[0];
             dv[1] = p[q].v[1] - vi[1];
             dv[2] = p[q].v[2] - vi[2];
+            if (off != NULL)
+                image_of_cell_impl(w, s3, dr);
             if (g != 0.0) {     /* q on its parabola, i synced at t */
                 dr[0] += 0.5 * g * dt * dt;
                 dv[0] += g * dt;
@@ -624,6 +604,106 @@ collision_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
         }
     }
     return best;
+}
+
+/* pairs_impl for an interior cell out of gravity (off = NULL, g = 0). */
+static double
+pairs_plain_impl(const ew_md_workspace *w, uint32_t i, const double x[3], double t,
+                 const uint32_t *first, int nu, uint32_t *j)
+{
+    const md_particle *p = w->p;
+    const double vi[3] = {p[i].v[0], p[i].v[1], p[i].v[2]};
+    double best = INFINITY;
+    int u;
+    *j = MD_NONE;
+    for (u = 0; u < nu; u++) {
+        uint32_t q;
+        for (q = first[u]; q != MD_NONE; q = p[q].next) {
+            double dt = t - p[q].tp, dr[3], dv[3], s;
+            if (q == i)
+                continue;
+            dr[0] = p[q].r[0] + p[q].v[0] * dt - x[0];
+            dr[1] = p[q].r[1] + p[q].v[1] * dt - x[1];
+            dr[2] = p[q].r[2] + p[q].v[2] * dt - x[2];
+            dv[0] = p[q].v[0] - vi[0];
+            dv[1] = p[q].v[1] - vi[1];
+            dv[2] = p[q].v[2] - vi[2];
+            s = pair_time_impl(dr, dv);
+            if (s < best) {
+                best = s;
+                *j = q;
+            }
+        }
+    }
+    return best;
+}
+
+/* The first particle of the non-empty cells among the ncell listed (the
+   cell's index in the list to used[], unless NULL), each record fetched
+   meanwhile: the loads of the heads and records overlap instead of
+   waiting on each other through the pair loop's branches.  Returns
+   their number. */
+static inline int
+gather_impl(const ew_md_workspace *w, const uint32_t *cells, int ncell, uint32_t *first,
+            int *used)
+{
+    int m, nu = 0;
+    for (m = 0; m < ncell; m++) {
+        uint32_t q = w->head[cells[m]];
+        if (q != MD_NONE) {
+            __builtin_prefetch(&w->p[q]);
+            used[nu] = m;
+            first[nu++] = q;
+        }
+    }
+    return nu;
+}
+
+/* One head h[0] of the lists: kept (and its record fetched) if not empty. */
+#define MD_TAKE(h)                                          \
+    do {                                                    \
+        uint32_t q_ = (h);                                  \
+        if (q_ != MD_NONE) {                                \
+            __builtin_prefetch(&w->p[q_]);                  \
+            first[nu++] = q_;                               \
+        }                                                   \
+    } while (0)
+
+/* The earliest collision of i at x with the particles of the 27 cells
+   around its interior cell (index cell): the cells in the order of
+   neighbours_impl (z slowest, then y, then x), nine runs of three heads
+   read from the head array at fixed strides, no list of cells built. */
+static double
+interior_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3], double t,
+                   uint32_t cell, uint32_t *j)
+{
+    uint32_t nx = w->nx, n2 = nx * w->ny, first[27];
+    const uint32_t *h = w->head + (cell - n2 - nx - 1);
+    int a, b, nu = 0;
+    for (b = 0; b < 3; b++, h += n2 - 3 * nx)
+        for (a = 0; a < 3; a++, h += nx) {
+            MD_TAKE(h[0]);
+            MD_TAKE(h[1]);
+            MD_TAKE(h[2]);
+        }
+    if (w->grav != 0.0)
+        return pairs_impl(w, i, x, t, first, nu, NULL, NULL, j);
+    return pairs_plain_impl(w, i, x, t, first, nu, j);
+}
+
+/* The earliest collision of i at x with a particle of the ncell cells
+   listed, at offsets off[] from i's (off = NULL: around an interior
+   cell); *j = MD_NONE if there is none. */
+static double
+collision_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3],
+                    double t, const uint32_t *cells, const signed char (*off)[3],
+                    int ncell, uint32_t *j)
+{
+    uint32_t first[27];
+    int used[27], nu = gather_impl(w, cells, ncell, first, used);
+    if (off == NULL && w->grav == 0.0)
+        return pairs_plain_impl(w, i, x, t, first, nu, j);
+    return pairs_impl(w, i, x, t, first, nu, used, off, j);
 }
 
 /* Schedule the earlier of i's stored collision (ctime, cpart) and its
@@ -705,8 +785,7 @@ predict_impl(ew_md_workspace *w, uint32_t i, double t, const uint32_t k[3])
     if (w->c.brute) {
         tc = brute_time_impl(w, i, x, t, &j);
     } else if (interior_impl(w, k)) {
-        interior_cells_impl(w, k, cells);
-        tc = collision_time_impl(w, i, x, t, cells, NULL, 27, &j);
+        tc = interior_time_impl(w, i, x, t, (k[2] * w->ny + k[1]) * w->nx + k[0], &j);
     } else {
         nn = neighbours_impl(w, k, cells, off);
         tc = collision_time_impl(w, i, x, t, cells, (const signed char (*)[3])off, nn, &j);
@@ -724,8 +803,9 @@ md_predict(ew_md_workspace *w, uint32_t i, double t)
 }
 
 /* The cells that have just become adjacent to the new cell (coordinates
-   k) of a sphere that crossed face f, with their offsets; returns their
-   number (9, fewer at the x ends of the column's grid, 0 beyond them). */
+   k, not interior: crossed_time_impl takes those) of a sphere that
+   crossed face f, with their offsets; returns their number (9, fewer at
+   the x ends of the column's grid, 0 beyond them). */
 static int
 crossed_cells_impl(const ew_md_workspace *w, int f, const uint32_t k[3], uint32_t cells[9],
                    signed char off[9][3])
@@ -736,19 +816,6 @@ crossed_cells_impl(const ew_md_workspace *w, int f, const uint32_t k[3], uint32_
     stride[0] = 1;
     stride[1] = w->nx;
     stride[2] = w->nx * w->ny;
-    if (interior_impl(w, k)) {                  /* no wrap, no edge */
-        s = (f & 1) ? 1 : -1;
-        layer = (k[2] * w->ny + k[1]) * w->nx + k[0] + ((f & 1) ? stride[d] : -stride[d])
-                - stride[e1] - stride[e2];
-        for (b = 0; b < 3; b++)
-            for (a = 0; a < 3; a++) {
-                off[m][d] = (signed char)s;
-                off[m][e1] = (signed char)(a - 1);
-                off[m][e2] = (signed char)(b - 1);
-                cells[m++] = layer + (uint32_t)a * stride[e1] + (uint32_t)b * stride[e2];
-            }
-        return m;
-    }
     /* the layer beyond the new cell along d: the last of axis_impl's list
        for +d, the first for -d (none at the ends of the column's grid) */
     na = axis_impl(w, d, k[d], c[d], o[d]);
@@ -766,6 +833,31 @@ crossed_cells_impl(const ew_md_workspace *w, int f, const uint32_t k[3], uint32_
             cells[m++] = layer + c[e1][a] * stride[e1] + c[e2][b] * stride[e2];
         }
     return m;
+}
+
+/* The earliest collision of i at x with the particles of the 9 cells
+   that have just become adjacent to its new interior cell (coordinates
+   k) after it crossed face f: the layer beyond the cell along the face's
+   axis d, in the order of crossed_cells_impl (the axis after d fastest),
+   read at fixed strides. */
+static double
+crossed_time_impl(const ew_md_workspace *w, uint32_t i, int f, const double x[3], double t,
+                  const uint32_t k[3], uint32_t *j)
+{
+    uint32_t stride[3], first[9];
+    int d = f / 2, a, b, nu = 0;
+    const uint32_t *h;
+    stride[0] = 1;
+    stride[1] = w->nx;
+    stride[2] = w->nx * w->ny;
+    h = w->head + ((k[2] * w->ny + k[1]) * w->nx + k[0] + ((f & 1) ? stride[d] : -stride[d])
+                   - stride[(d + 1) % 3] - stride[(d + 2) % 3]);
+    for (b = 0; b < 3; b++, h += stride[(d + 2) % 3])
+        for (a = 0; a < 3; a++)
+            MD_TAKE(h[a * stride[(d + 1) % 3]]);
+    if (w->grav != 0.0)
+        return pairs_impl(w, i, x, t, first, nu, NULL, NULL, j);
+    return pairs_plain_impl(w, i, x, t, first, nu, j);
 }
 
 /* After i crossed face f into its new cell at time t: unless its stored
@@ -786,10 +878,13 @@ md_predict_crossed(ew_md_workspace *w, uint32_t i, int f, double t, const uint32
         predict_impl(w, i, t, k);
         return;
     }
-    m = crossed_cells_impl(w, f, k, cells, off);
     md_position(w, i, t, x);
-    tc = collision_time_impl(w, i, x, t, cells,
-                             interior_impl(w, k) ? NULL : (const signed char (*)[3])off, m, &j);
+    if (interior_impl(w, k))
+        tc = crossed_time_impl(w, i, f, x, t, k, &j);
+    else {
+        m = crossed_cells_impl(w, f, k, cells, off);
+        tc = collision_time_impl(w, i, x, t, cells, (const signed char (*)[3])off, m, &j);
+    }
     if (j != MD_NONE && t + tc < w->q[i].ctime)
         store_impl(w, i, t + tc, j);
     schedule_impl(w, i, t, x, k);
