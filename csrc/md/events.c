@@ -53,9 +53,11 @@ link_impl(ew_md_workspace *w, uint32_t i)
 {
     double d = (w->q[i].t - w->q0) * w->qinv;
     uint32_t s, h;
-    if (d < (double)(w->cur + w->nb))
-        s = d < (double)w->cur ? (uint32_t)(w->cur & (w->nb - 1))
-                               : (uint32_t)((uint64_t)d & (w->nb - 1));
+    /* signed conversions (one instruction each; cur stays far below
+       2^63): the same values as the unsigned ones */
+    if (d < (double)(int64_t)(w->cur + w->nb))
+        s = d < (double)(int64_t)w->cur ? (uint32_t)(w->cur & (w->nb - 1))
+                                        : (uint32_t)((int64_t)d & (w->nb - 1));
     else {                                  /* beyond the year, or NaN */
         s = w->nb;
         if (d < w->ovmin)
@@ -189,7 +191,7 @@ md_queue_top(ew_md_workspace *w)
         rebuild_impl(w);
     }
     for (;;) {
-        if (w->ovmin < (double)w->cur + 1.0)
+        if (w->ovmin < (double)(int64_t)w->cur + 1.0)
             migrate_impl(w);
         best = w->bucket[w->cur & (w->nb - 1)];
         if (best != MD_NONE)
@@ -490,14 +492,8 @@ exit_time_impl(ew_md_workspace *w, uint32_t i, const double x[3],
                const uint32_t k[3], double t, int *face)
 {
     const double *v = w->p[i].v;
-    double best = INFINITY, lo[3], hi[3];
+    double best = INFINITY, side[3] = {w->cx, w->cy, w->cy};
     int d, ends;
-    lo[0] = w->xlo + (double)k[0] * w->cx;
-    hi[0] = w->xlo + (double)(k[0] + 1) * w->cx;
-    lo[1] = (double)k[1] * w->cy;
-    hi[1] = (double)(k[1] + 1) * w->cy;
-    lo[2] = (double)k[2] * w->cy;
-    hi[2] = (double)(k[2] + 1) * w->cy;
     *face = 0;
     /* the column's walls stand at the grid's x ends only */
     ends = w->column && (k[0] == 0 || k[0] + 1 == w->nx);
@@ -505,18 +501,17 @@ exit_time_impl(ew_md_workspace *w, uint32_t i, const double x[3],
         best = exit_x_gravity_impl(w, i, x, k, face);
     for (d = w->grav != 0.0; d < 3; d++) {
         double u = v[d], s;
-        int f = 2 * d + (u > 0.0);
-        if (u > 0.0)
-            s = hi[d] - x[d];
-        else if (u < 0.0)
-            s = lo[d] - x[d];
-        else
+        int up = u > 0.0, f = 2 * d + up;
+        if (!(up || u < 0.0))
             continue;
+        /* the face ahead: lo = k side, hi = (k + 1) side (x from xlo) */
+        s = (double)(k[d] + (uint32_t)up) * side[d];
+        s = (d == 0 ? w->xlo + s : s) - x[d];
         if (d == 0 && ends) {
-            if (u > 0.0 && k[0] + 1 == w->nx && (w->wall || w->equilibrating)) {
+            if (up && k[0] + 1 == w->nx && (w->wall || w->equilibrating)) {
                 s = w->L - x[0];
                 f = MD_WALL_HIGH;
-            } else if (u < 0.0 && k[0] == 0 && w->equilibrating) {
+            } else if (!up && k[0] == 0 && w->equilibrating) {
                 s = -x[0];
                 f = MD_WALL_LOW;
             }
@@ -529,7 +524,7 @@ exit_time_impl(ew_md_workspace *w, uint32_t i, const double x[3],
             *face = f;
         }
     }
-    if (w->plate && lo[0] + w->cx >= w->pl.L - w->pl.A - w->cx)
+    if (w->plate && (w->xlo + (double)k[0] * w->cx) + w->cx >= w->pl.L - w->pl.A - w->cx)
         best = plate_time_impl(w, i, x, t, best, face);
     return best;
 }
