@@ -195,7 +195,7 @@ md_run(ew_md_workspace *w, double t1, size_t max_coll)
     for (;;) {
         uint32_t i = md_queue_top(w);
         double te = w->q[i].t;
-        int32_t p = w->q[i].partner;
+        int32_t p = md_event_partner(&w->q[i]);
         if (!(te <= t1) || isinf(te))
             return EW_SUCCESS;
         if (max_coll > 0 && w->collisions >= max_coll)
@@ -208,7 +208,7 @@ md_run(ew_md_workspace *w, double t1, size_t max_coll)
             ew_status st = cross_impl(w, i, -1 - p, te);
             if (st != EW_SUCCESS)
                 return st;
-        } else if (w->ncoll[p] != w->q[i].pcount)
+        } else if (md_count_moved(w->ncoll[p], w->q[i].tag))
             md_predict(w, i, te);          /* the partner has collided */
         else
             collide_impl(w, i, (uint32_t)p, te);

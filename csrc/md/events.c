@@ -154,8 +154,10 @@ void
 md_queue_reset(ew_md_workspace *w)
 {
     uint32_t i;
-    for (i = 0; i < w->n; i++)
+    for (i = 0; i < w->n; i++) {
         w->q[i].t = INFINITY;
+        w->q[i].tag = 0;
+    }
     w->qdirty = 1;
     w->qinv = 0.0;
     w->top = MD_NONE;
@@ -709,11 +711,12 @@ schedule_impl(ew_md_workspace *w, uint32_t i, double t, const double x[3],
 {
     int face;
     double tx = t + exit_time_impl(w, i, x, k, t, &face);
+    uint32_t c = w->q[i].tag & MD_COUNT_MASK;
     if (w->q[i].cpart >= 0 && w->q[i].ctime <= tx) {
-        w->q[i].partner = w->q[i].cpart;
+        w->q[i].tag = c;
         md_queue_update(w, i, w->q[i].ctime);
     } else {
-        w->q[i].partner = -1 - face;
+        w->q[i].tag = c | ((uint32_t)(face + 1) << MD_COUNT_BITS);
         md_queue_update(w, i, tx);
     }
 }
@@ -727,7 +730,7 @@ store_impl(ew_md_workspace *w, uint32_t i, double when, uint32_t j)
     } else {
         w->q[i].cpart = (int32_t)j;
         w->q[i].ctime = when;
-        w->q[i].pcount = w->ncoll[j];
+        w->q[i].tag = (w->q[i].tag & ~MD_COUNT_MASK) | ((uint32_t)w->ncoll[j] & MD_COUNT_MASK);
     }
 }
 
@@ -869,7 +872,7 @@ md_predict_crossed(ew_md_workspace *w, uint32_t i, int f, double t, const uint32
     signed char off[9][3];
     double x[3], tc;
     int m;
-    if (w->c.brute || (w->q[i].cpart >= 0 && w->ncoll[w->q[i].cpart] != w->q[i].pcount)) {
+    if (w->c.brute || (w->q[i].cpart >= 0 && md_count_moved(w->ncoll[w->q[i].cpart], w->q[i].tag))) {
         predict_impl(w, i, t, k);
         return;
     }

@@ -17,16 +17,16 @@
  * the velocity v, its cell and the next particle of that cell's list;
  * tlast[i] is the time of its last collision (TC model), W[3i..3i+2] its
  * surface velocity, ncoll[i] its collision counter.  The event of
- * particle i is q[i] (its time t, partner, pcount): a
- * collision with partner >= 0, valid while ncoll[partner] == pcount,
- * or (partner = -1 - face) the crossing of face 0..5 (-x, +x, -y, +y,
+ * particle i is q[i] (its time t, its partner md_event_partner and the
+ * count in its tag): a collision with partner >= 0, valid while
+ * ncoll[partner] has the count, or (partner = -1 - face) the crossing of face 0..5 (-x, +x, -y, +y,
  * -z, +z) of its cell, or the hit of the wall at x = X_c (face
  * MD_WALL_HIGH) or, while equilibrating, x = 0 (MD_WALL_LOW).
  *
  * Cells: nx along x (the box: periodic; the column: from x = xlo, grown
  * at either end), ny along y and z (periodic), index (kz ny + ky) nx + kx.
  *
- * The earliest collision found (q[i].ctime, cpart or -1, pcount) is
+ * The earliest collision found (q[i].ctime, cpart or -1, its count) is
  * kept while a crossing comes first, so that a crossing searches only the
  * newly adjacent cells.  q[i] holds the time of i's event and its links
  * in the calendar queue (events.c): nb buckets of width 1 / qinv from
@@ -64,17 +64,39 @@ typedef struct {
     uint32_t next, cell;          /* cell list                            */
 } md_particle;
 
-/* A particle's event, in one record: its time, its bucket's list in the
-   calendar queue (prev >= n: the head of bucket prev - n), the partner
-   (or -1 - face) and the partner's count it is valid for, and the
-   earliest collision found (cpart or -1, at ctime). */
+/* A particle's event, in one record of 32 bytes (half a line; the array
+   is aligned to 64 bytes): its time, its bucket's list in the calendar
+   queue (prev >= n: the head of bucket prev - n), the earliest collision
+   found (cpart or -1, at ctime) and in tag the event's kind and the
+   partner's count it is valid for.  tag >> MD_COUNT_BITS is 0 for the
+   collision with cpart, else 1 + the face crossed (md_event_partner);
+   the low MD_COUNT_BITS bits are ncoll[cpart] then, modulo
+   2^MD_COUNT_BITS (a stale event would pass for valid only if cpart
+   collided a multiple of 2^28 times while it was pending). */
 typedef struct {
-    double t;
+    double t, ctime;
     uint32_t next, prev;
-    int32_t partner, cpart;
-    uint64_t pcount;
-    double ctime;
+    int32_t cpart;
+    uint32_t tag;
 } md_qnode;
+
+#define MD_COUNT_BITS 28
+#define MD_COUNT_MASK ((1u << MD_COUNT_BITS) - 1u)
+
+/* The partner of event e (cpart), or -1 - face for a crossing or a wall. */
+static inline int32_t
+md_event_partner(const md_qnode *e)
+{
+    uint32_t f = e->tag >> MD_COUNT_BITS;
+    return f != 0 ? -(int32_t)f : e->cpart;
+}
+
+/* Whether j has collided since the count c (a tag) was taken. */
+static inline int
+md_count_moved(uint64_t ncoll_j, uint32_t c)
+{
+    return ((uint32_t)ncoll_j & MD_COUNT_MASK) != (c & MD_COUNT_MASK);
+}
 
 /* A particle's x and index, sorted for the column's frame. */
 typedef struct {
@@ -97,7 +119,8 @@ struct ew_md_workspace {
     md_particle *p;
     void *pmem;                   /* the allocation p is aligned within   */
     double *W, *tlast;
-    md_qnode *q;                  /* the queue's entries                  */
+    md_qnode *q;                  /* the queue's entries (aligned)        */
+    void *qmem;                   /* the allocation q is aligned within   */
     uint32_t *bucket;             /* nb slots and the overflow            */
     uint32_t nb, top;             /* slots (a power of 2); the earliest   */
     int qdirty;                   /* relink every entry before the next top */

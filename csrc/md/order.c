@@ -74,8 +74,6 @@ rename_impl(ew_md_workspace *w, const uint32_t *to)
             e->next = to[e->next];
         if (e->prev < n)
             e->prev = to[e->prev];
-        if (e->partner >= 0)
-            e->partner = (int32_t)to[e->partner];
         if (e->cpart >= 0)
             e->cpart = (int32_t)to[e->cpart];
     }

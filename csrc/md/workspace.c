@@ -194,7 +194,7 @@ ew_md_bytes(const ew_md_config *c)
     if (!(k.phi >= EW_MD_PHI_MIN && k.phi <= EW_MD_PHI_MAX))
         k.phi = EW_MD_PHI_MAX;
     n = k.particles;
-    base = sizeof(ew_md_workspace) + 2 * MD_LINE
+    base = sizeof(ew_md_workspace) + 3 * MD_LINE
            + n * (sizeof(md_particle) + sizeof(md_qnode) + 4 * sizeof(double)
                   + sizeof(uint64_t))
            + (md_queue_slots(n) + 1) * sizeof(uint32_t);
@@ -226,7 +226,7 @@ ew_md_free(ew_md_workspace *w)
     free(w->W);
     free(w->tlast);
     free(w->ncoll);
-    free(w->q);
+    free(w->qmem);
     free(w->bucket);
     free(w->head);
     free(w->key);
@@ -260,12 +260,12 @@ ew_md_alloc(const ew_md_config *c, ew_status *status)
     w->tlast = malloc(n * sizeof(double));
     w->ncoll = malloc(n * sizeof(uint64_t));
     w->nb = (uint32_t)md_queue_slots(n);
-    w->q = malloc(n * sizeof(md_qnode));
+    w->qmem = malloc(n * sizeof(md_qnode) + MD_LINE);
     w->bucket = malloc(((size_t)w->nb + 1) * sizeof(uint32_t));
     w->head = malloc((size_t)w->nx * w->ny * w->ny * sizeof(uint32_t));
     w->ccount = malloc((size_t)w->cm * w->cm * (w->column ? 1 : w->cm) * sizeof(uint32_t));
     if ((w->column && md_column_alloc(w) != EW_SUCCESS) || w->pmem == NULL || w->W == NULL
-        || w->tlast == NULL || w->ncoll == NULL || w->q == NULL
+        || w->tlast == NULL || w->ncoll == NULL || w->qmem == NULL
         || w->bucket == NULL || w->head == NULL || w->ccount == NULL) {
         ew_md_free(w);
         if (status != NULL)
@@ -276,11 +276,12 @@ ew_md_alloc(const ew_md_config *c, ew_status *status)
     md_huge(w->W, 3 * n * sizeof(double));
     md_huge(w->tlast, n * sizeof(double));
     md_huge(w->ncoll, n * sizeof(uint64_t));
-    md_huge(w->q, n * sizeof(md_qnode));
+    md_huge(w->qmem, n * sizeof(md_qnode) + MD_LINE);
     md_huge(w->bucket, ((size_t)w->nb + 1) * sizeof(uint32_t));
     md_huge(w->head, (size_t)w->nx * w->ny * w->ny * sizeof(uint32_t));
     w->p = (md_particle *)((char *)w->pmem
                            + (MD_LINE - (uintptr_t)w->pmem % MD_LINE) % MD_LINE);
+    w->q = (md_qnode *)((char *)w->qmem + (MD_LINE - (uintptr_t)w->qmem % MD_LINE) % MD_LINE);
     ew_dsmc_rule_init(&w->rule, c->e, c->beta, c->kappa);
     ew_dsmc_rule_init(&w->elastic, 1.0, -1.0, c->kappa);
     ew_dsmc_rng_seed(&w->rng, c->seed);
