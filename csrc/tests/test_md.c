@@ -759,6 +759,31 @@ test_plate_still(ew_test_state *T)
         ew_md_free(w[k]);
 }
 
+/* The queue entry's tag: the event's kind and the partner's count share
+   one word (md_impl.h); every face decodes to -1 - face, a collision to
+   its partner, and the count compares modulo 2^MD_COUNT_BITS. */
+static void
+test_event_tag(ew_test_state *T)
+{
+    md_qnode e;
+    uint32_t c = MD_COUNT_MASK - 1u;
+    int f, bad = 0;
+    EW_CHECK(T, sizeof(md_qnode) == 32, "md_qnode is %zu bytes", sizeof(md_qnode));
+    memset(&e, 0, sizeof e);
+    e.cpart = 12345;
+    for (f = 0; f <= MD_PLATE_FACE; f++) {
+        e.tag = c | ((uint32_t)(f + 1) << MD_COUNT_BITS);
+        bad += md_event_partner(&e) != -1 - f;
+        bad += (e.tag & MD_COUNT_MASK) != c;
+    }
+    EW_CHECK(T, bad == 0, "faces decoded wrong: %d", bad);
+    e.tag = c;
+    EW_CHECK(T, md_event_partner(&e) == 12345, "collision partner %d", md_event_partner(&e));
+    EW_CHECK(T, !md_count_moved((uint64_t)c, e.tag) && md_count_moved((uint64_t)c + 1, e.tag)
+             && !md_count_moved(((uint64_t)7 << MD_COUNT_BITS) + c, e.tag | (3u << MD_COUNT_BITS)),
+             "counts compared wrong");
+}
+
 int
 main(void)
 {
@@ -774,6 +799,7 @@ main(void)
     test_narrow_column(&T);
     test_pair_diagnostics(&T);
     test_order(&T);
+    test_event_tag(&T);
     test_gravity(&T);
     test_plate_still(&T);
     return ew_test_summary(&T);
