@@ -960,6 +960,9 @@ double ew_solver_head_time(double h, double delta);
    of the last one. */
 typedef struct {
     double delta;          /* of the config                                 */
+    double head_speed;     /* the head H = head_speed ln(1 + head_rate t)/
+                              head_rate: c(phi0) of the dense gas (D5), 1  */
+    double head_rate;      /* delta g_0(phi0) of the dense gas, delta       */
     size_t cells;          /* N, the cells of the designed region           */
     double grading;        /* q (1 for EW_MESH_UNIFORM)                     */
     double H_design;       /* span of the designed region: H(t_last), for
@@ -980,8 +983,9 @@ ew_status ew_solver_geometry_init(const ew_solver_config *c, double t_last,
                                   ew_solver_geometry *g, const char **field);
 
 /* The (fractional) index of the mesh face that the exact head (12) has
-   reached at time t: the disturbed cells, and the steps of a run at
-   cfl = 1.  0 for t <= 0, NaN for NaN. */
+   reached at time t (for the dense gas the head of its sound speed and
+   cooling rate, solver/eos.c): the disturbed cells, and the steps of a run
+   at cfl = 1.  0 for t <= 0, NaN for NaN. */
 double ew_solver_head_cells(const ew_solver_geometry *g, double t);
 
 /* The estimated cost, in cell updates, of a run to t (from t0 = 0):

@@ -443,3 +443,35 @@ def test_a_grading_given_is_used_as_given_for_the_dense_gas():
     dilute = expwave.simulate(c.gamma, c.delta, [1.0], cells=40)
     assert np.array_equal(dilute.h[0], expwave.simulate(c.gamma, c.delta, [1.0], cells=40,
                                                         grading=expwave.solver.GRADING).h[0])
+
+
+@pytest.mark.parametrize("phi", [0.1, 0.3, 0.5])
+def test_cost_estimate_takes_the_dense_head(phi):
+    """info["cost_estimate"] counts the head cells with the dense head
+    c(phi0) ln(1 + delta g_0 t)/(delta g_0): within the 0.75-3.5 times the
+    true count that the dilute estimate is held to (test_solver.py; measured
+    1.16-2.01 here, where the dilute head law gave 0.36-1.55), and the head
+    cells at each output are at most the active ones."""
+    d = expwave.coefficients(E).delta
+    for delta, t, kw in ((0.0, [1.0], {}), (d, [1.0, 10.0, 100.0], {}), (d, [1e4], {}),
+                         (d, [1e3], dict(layer=5.0))):
+        s = expwave.simulate(GAMMA, delta, t, cells=100, solid_fraction=phi, e=E, **kw)
+        assert 0.75 * s.cell_updates <= s.info["cost_estimate"] <= 3.5 * s.cell_updates
+        g = _core.solver_geometry(GAMMA, delta, np.array(t, float), cells=100,
+                                  solid_fraction=phi, restitution=E, **kw)
+        assert g["head_speed"] == s.info["sound_speed"]
+        for k, tk in enumerate(s.t):
+            assert _core.solver_head_cells(g, float(tk)) <= s.n_cells[k] + 1e-9
+
+
+def test_dense_torquato_next_to_close_packing_runs():
+    """phi0 = 0.6398 with Torquato's g_0 (50 cells, delta = 0) once stalled at
+    a time step of 5e-16: the first step's escape speed of cell 0 (8-point
+    Gauss-Legendre in s) missed the isentrope's by 0.99 next to the pole.
+    With the part above the kink in v = ln(phi_c - phi) it is within 1e-6
+    and the run takes a few dozen steps (58 measured; 2000 is the stop)."""
+    s = _run(0.6398, 50, t=1.0, g0_form="torquato", max_steps=2000)
+    U = expwave.dense_escape_speed(0.6398, E, GAMMA, "torquato")
+    assert s.steps < 2000 and abs(s.front[0] + U) < 1e-6
+    assert np.max(s.rho[0]) * 0.6398 < expwave.SOLID_FRACTION_MAX
+    assert abs(s.residual[0] - s.vacuum_fix[0] - s.entropy_fix[0]) < 1e-10

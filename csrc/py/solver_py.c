@@ -456,8 +456,9 @@ py_solver_geometry(PyObject *self, PyObject *args, PyObject *kwds)
     if (st != EW_SUCCESS)
         return PyErr_Format(PyExc_ValueError, "solver_geometry: %s is out of range",
                             field ? field : "the configuration");
-    return Py_BuildValue("{s:d,s:n,s:d,s:d,s:d,s:d,s:d,s:n,s:n,s:d}",
-                         "delta", g.delta, "cells", (Py_ssize_t)g.cells,
+    return Py_BuildValue("{s:d,s:d,s:d,s:n,s:d,s:d,s:d,s:d,s:d,s:n,s:n,s:d}",
+                         "delta", g.delta, "head_speed", g.head_speed,
+                         "head_rate", g.head_rate, "cells", (Py_ssize_t)g.cells,
                          "grading", g.grading, "H_design", g.H_design,
                          "first", g.first, "last", g.last,
                          "head_end", g.head_end,
@@ -471,20 +472,22 @@ static int
 geometry_from_dict_impl(PyObject *d, ew_solver_geometry *g)
 {
     static const char *const reals[] = {"delta", "grading", "H_design",
-                                        "first", "last", "head_end", "cfl"};
+                                        "first", "last", "head_end", "cfl",
+                                        "head_speed", "head_rate"};
     static const char *const counts[] = {"cells", "layer_cells", "buffer"};
-    double *rv[7];
+    double *rv[9];
     size_t *cv[3];
     size_t k;
 
     rv[0] = &g->delta; rv[1] = &g->grading; rv[2] = &g->H_design;
     rv[3] = &g->first; rv[4] = &g->last; rv[5] = &g->head_end; rv[6] = &g->cfl;
+    rv[7] = &g->head_speed; rv[8] = &g->head_rate;
     cv[0] = &g->cells; cv[1] = &g->layer_cells; cv[2] = &g->buffer;
     if (!PyDict_Check(d)) {
         PyErr_SetString(PyExc_TypeError, "geometry must be a dict of solver_geometry");
         return -1;
     }
-    for (k = 0; k < 7; k++) {
+    for (k = 0; k < 9; k++) {
         PyObject *v = PyDict_GetItemString(d, reals[k]);
         *rv[k] = (v == NULL) ? -1.0 : PyFloat_AsDouble(v);
         if (v == NULL || PyErr_Occurred())
@@ -557,7 +560,8 @@ static PyMethodDef solver_methods[] = {
     {"solver_geometry", (PyCFunction)(void (*)(void))py_solver_geometry,
      METH_VARARGS | METH_KEYWORDS,
      "solver_geometry(gamma, delta, t, **options of solve) -> dict\n\n"
-     "The mesh of a run to t[-1] (ew_solver_geometry): delta, cells,\n"
+     "The mesh of a run to t[-1] (ew_solver_geometry): delta, head_speed,\n"
+     "head_rate (the head c(phi0) ln(1 + rate t)/rate), cells,\n"
      "grading (1 for a uniform mesh), H_design, first, last (cell masses),\n"
      "head_end (L of a layer, else inf), layer_cells, buffer, cfl.\n"
      "ValueError naming the field the core refuses."},

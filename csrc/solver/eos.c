@@ -251,22 +251,70 @@ static const double gl_w[8] = {
     0.18134189168918099, 0.18134189168918099, 0.15685332293894364,
     0.11119051722668724, 0.05061426814518813};
 
+/* 8-point Gauss-Legendre of sqrt(exp(bb (G(phi') - G)) K(phi')) ds over
+   [a, b] of s = (rho'/rho)^((gamma-1)/2) on the isentrope through rho (of
+   G(phi0 rho) = G), the integrand of (D7). */
+static double
+escape_s_impl(const ew_sv_params *p, double rho, double G, double a, double b)
+{
+    const double bb = p->gm1 * 2.0 * (1.0 + p->gas.e);
+    double sum = 0.0;
+    int j;
+    for (j = 0; j < 8; j++) {
+        double Zj, Kj, Gj;
+        const double sj = a + (b - a) * gl_x[j];
+        factors_impl(p, rho * pow(sj, p->esc), &Zj, &Kj, &Gj);
+        sum += gl_w[j] * sqrt(exp(bb * (Gj - G)) * Kj);
+    }
+    return (b - a) * sum;
+}
+
+/* The same above Torquato's kink phi_f, in v = ln(w/w0), w = phi_c - phi',
+   w0 = phi_c - phi (phi = phi0 rho > phi_f), as closure/dense.c does for
+   (D7): the integrand has a peak of height ~ 1/w0 and width ~ w0 at s = 1,
+   and sqrt(f) ds/dv = sqrt(f) s w/(p phi') is bounded and smooth in v on
+   [0, v_f], v_f = ln((phi_c - phi_f)/w0).  8-point Gauss-Legendre. */
+static double
+escape_pole_impl(const ew_sv_params *p, double rho, double G)
+{
+    const double bb = p->gm1 * 2.0 * (1.0 + p->gas.e);
+    const double phi = p->phi0 * rho, w0 = EW_PHI_RCP - phi;
+    const double vf = log((EW_PHI_RCP - EW_PHI_FREEZING) / w0);
+    double sum = 0.0;
+    int j;
+    for (j = 0; j < 8; j++) {
+        double Zj, Kj, Gj;
+        const double w = w0 * exp(vf * gl_x[j]), phij = EW_PHI_RCP - w;
+        const double sj = pow(phij / phi, 1.0 / p->esc);
+        factors_impl(p, phij / p->phi0, &Zj, &Kj, &Gj);
+        sum += gl_w[j] * sqrt(exp(bb * (Gj - G)) * Kj) * sj * w
+               / (p->esc * phij);
+    }
+    return vf * sum;
+}
+
 double
 ew_sv_eos_escape(const ew_sv_params *p, double rho, double P)
 {
     /* With s = (rho'/rho)^((gamma-1)/2) (closure/dense.c, D7):
        int_0^rho c/rho' drho' = (2/(gamma-1)) T^(1/2) int_0^1
-       sqrt(exp((gamma-1) b (G(phi') - G(phi))) K(phi')) ds. */
-    const double bb = p->gm1 * 2.0 * (1.0 + p->gas.e);
-    double Z, K, G, T, sum = 0.0;
-    int j;
+       sqrt(exp((gamma-1) b (G(phi') - G(phi))) K(phi')) ds,
+       8-point Gauss-Legendre in s; for Torquato's g_0 above its kink split
+       there, and the part above in v (escape_pole_impl).  Relative error of
+       the whole isentrope's speed against the closure's QAGS (gamma = 5/3,
+       e = 0.9): 3.3e-5 at phi = 0.4, 1.0e-2 at 0.6 and 3.0e-2 at 0.6399
+       (Carnahan-Starling); Torquato above the kink 4.5e-4 at 0.5, 1.2e-4 at
+       0.6, 4.0e-7 at 0.6398, where the single rule in s missed by 0.99. */
+    double Z, K, G, T, sum;
 
     factors_impl(p, rho, &Z, &K, &G);
     T = P / (rho * Z);
-    for (j = 0; j < 8; j++) {
-        double Zj, Kj, Gj;
-        factors_impl(p, rho * pow(gl_x[j], p->esc), &Zj, &Kj, &Gj);
-        sum += gl_w[j] * sqrt(exp(bb * (Gj - G)) * Kj);
+    if (p->gas.g0_form == EW_G0_TORQUATO
+        && p->phi0 * rho > EW_PHI_FREEZING) {
+        const double sf = pow(EW_PHI_FREEZING / (p->phi0 * rho), 1.0 / p->esc);
+        sum = escape_s_impl(p, rho, G, 0.0, sf) + escape_pole_impl(p, rho, G);
+    } else {
+        sum = escape_s_impl(p, rho, G, 0.0, 1.0);
     }
     return p->esc * sqrt(T) * sum;
 }

@@ -134,6 +134,8 @@ ew_solver_geometry_init(const ew_solver_config *c, double t_last,
     ew_sv_relax_config(c, &h, &ts);        /* the hydro's units (relax.c) */
     ew_sv_params_init(&p, &h, ts == 1.0 ? t_last : ts * t_last);
     g->delta = h.delta;
+    g->head_speed = p.c0;              /* the dense head (solver/eos.c) */
+    g->head_rate = p.dd;
     g->cells = c->cells;
     g->grading = (c->mesh == EW_MESH_GRADED) ? c->grading : 1.0;
     g->H_design = p.H_design;
@@ -155,7 +157,7 @@ ew_solver_head_cells(const ew_solver_geometry *g, double t)
         return NAN;
     if (!(t > 0.0))
         return 0.0;
-    H = ew_head_of(t, g->delta);
+    H = g->head_speed * ew_head_of(t, g->head_rate);
     if (H > g->head_end)
         H = g->head_end;
     if (H <= g->H_design)
@@ -176,7 +178,8 @@ ew_solver_cell_updates(const ew_solver_geometry *g, double t)
     /* a finite layer after the head has reached its bottom at tb: all its
        cells, about 4 steps per unit of ln t (measured 2.3-3.7) */
     if (g->layer_cells != 0) {
-        const double tb = ew_sv_head_time(g->delta, g->head_end);
+        const double tb = ew_sv_head_time(g->head_rate,
+                                          g->head_end / g->head_speed);
         if (t > tb)
             cost += 4.0 * (double)g->layer_cells * log(t / tb);
     }

@@ -336,7 +336,8 @@ void ew_sv_eos_edge(const ew_sv_params *p, double V, double u, double uf,
 double ew_dense_isothermal_rho(const ew_dense_gas *gas, double phi0, double P);
 double ew_dense_isothermal_limit(const ew_dense_gas *gas, double phi0);
 /* The escape speed int_0^rho (c/rho') drho' along the isentrope through
-   (rho, P) (D7 for any state; 8-point Gauss-Legendre in s). */
+   (rho, P) (D7 for any state; 8-point Gauss-Legendre in s, above
+   Torquato's kink split there and in v = ln(w/w0) beyond it, solver/eos.c). */
 double ew_sv_eos_escape(const ew_sv_params *p, double rho, double P);
 /* P and C of the densest state for the cells beyond close packing of a
    bed packed at the floor (gravity.c, at the collapse). */
