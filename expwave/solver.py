@@ -1048,7 +1048,9 @@ def simulate(gamma, delta=None, t=None, cells=None, order=_DEFAULTS["order"],
     t0 : float, keyword-only
         Start from the classical solution (13) at t0 instead of the
         discontinuity (an approximation of order delta t0 for delta > 0;
-        kept for measurements). Must not exceed t[0].
+        kept for measurements); the dense gas starts from the cell averages
+        of its own centred rarefaction (D8), 0 < h < c(phi0) t0. Must not
+        exceed t[0].
     limiter : {"mc", "minmod", "vanleer"}, riemann : {"acoustic",
         "two-rarefaction"}, grading : float in [1, 8] or None (default
         :data:`GRADING`; :data:`DENSE_GRADING` for the dense gas), buffer : int in
@@ -1487,9 +1489,6 @@ def _dense_arguments(solid_fraction, e, from_c, g0_form, o: _Options,
         raise TypeError("simulate: the dense gas (solid_fraction > 0) needs the "
                         "restitution e: pass a Coefficients or e=")
     rest = e_c if e is None else as_real(e, "e", 0.0, 1.0, lo_open=True)
-    if o.t0 != 0.0:
-        raise ValueError("t0 must be 0 for the dense gas (solid_fraction > 0): the "
-                         "start from (13) is the dilute gas's")
     if o.initial == "isentropic":
         raise ValueError("initial: 'isentropic' is the dilute gas's layer; the dense gas "
                          "(solid_fraction > 0) in gravity starts 'uniform' or "

@@ -128,7 +128,7 @@ def test_bad_combinations():
         expwave.simulate(c, [1.0], solid_fraction=0.1, layer=5.0, gravity=0.1,
                          initial="isentropic")
     with pytest.raises(ValueError, match="t0"):
-        expwave.simulate(c, [1.0], solid_fraction=0.1, t0=0.5)
+        expwave.simulate(c, [1.0], solid_fraction=0.1, t0=1.5)
     with pytest.raises(ValueError, match="g0_form"):
         expwave.simulate(c, [1.0], solid_fraction=0.1, g0_form="virial")
     with pytest.raises(TypeError, match="not both"):
@@ -475,3 +475,129 @@ def test_dense_torquato_next_to_close_packing_runs():
     assert s.steps < 2000 and abs(s.front[0] + U) < 1e-6
     assert np.max(s.rho[0]) * 0.6398 < expwave.SOLID_FRACTION_MAX
     assert abs(s.residual[0] - s.vacuum_fix[0] - s.entropy_fix[0]) < 1e-10
+
+
+
+def _fan_cell_averages(sol, phi, t0, form="carnahan-starling", n=20):
+    """The mass averages of rho (as mass over the cell's mass), u and e over
+    each fan cell of sol's first frame, from the closure's exact rarefaction
+    (QAGS and Brent's method, independent of the start's balances) by
+    n-point Gauss-Legendre in x over the cell's extent, the head cell split
+    at the head c(phi0) t0.  Returns their largest relative differences from
+    the frame's cells: mass, u (over U_esc) and e."""
+    rho, u, P, dh = sol.rho[0], sol.u[0], sol.P[0], sol.dh[0]
+    U = expwave.dense_escape_speed(phi, E, GAMMA, form)
+    head = expwave.dense_eos(phi, 1.0, E, GAMMA, form).c * t0
+    xf = sol.front[0] + np.concatenate([[0.0], np.cumsum(dh / rho)])
+    xg, wg = np.polynomial.legendre.leggauss(n)
+    errs = np.zeros(3)
+    for i in range(len(dh)):
+        a, b = xf[i], xf[i + 1]
+        if a >= head:
+            break
+        m = M = EE = 0.0
+        for lo, hi in ((a, min(b, head)), (min(b, head), b)):
+            if hi > lo:
+                x, w = 0.5 * (lo + hi) + 0.5 * (hi - lo) * xg, 0.5 * (hi - lo) * wg
+                ex = expwave.dense_rarefaction(x / t0, phi, E, GAMMA, form)
+                Zx = expwave.dense_eos(phi * ex.rho, 1.0, E, GAMMA, form).P
+                ee = ex.P / (ex.rho * Zx) / (GAMMA * (GAMMA - 1.0))
+                m += np.sum(w * ex.rho)
+                M += np.sum(w * ex.rho * ex.u)
+                EE += np.sum(w * ex.rho * (ee + 0.5 * ex.u ** 2))
+        Zi = expwave.dense_eos(phi * rho[i], 1.0, E, GAMMA, form).P
+        ei = P[i] / (rho[i] * Zi) / (GAMMA * (GAMMA - 1.0))
+        eb = EE / m - 0.5 * (M / m) ** 2
+        errs = np.maximum(errs, [abs(m / dh[i] - 1.0), abs(u[i] - M / m) / U,
+                                 abs(ei - eb) / (EE / m)])
+    assert i > 10          # the fan covered the cells checked
+    return errs
+
+
+@pytest.mark.parametrize("phi", [0.05, 0.2, 0.4])
+def test_dense_t0_start_is_the_exact_fan(phi):
+    """simulate(..., t0=) of the dense gas starts from the cell averages of
+    its own centred rarefaction (D8) at t0: against the closure's exact fan
+    they agree to 1.6e-13 (measured; 60 cells, t0 = 0.5), the front starts
+    at -U_esc t0 and the momentum is the exact -Z(phi0) t0/gamma."""
+    t0 = 0.5
+    s = _run(phi, 60, t=t0, t0=t0)
+    assert s.steps == 0
+    assert np.all(_fan_cell_averages(s, phi, t0) < 1e-11)
+    U = expwave.dense_escape_speed(phi, E, GAMMA)
+    assert abs(s.front[0] + U * t0) < 1e-15 * U
+    Z = expwave.dense_eos(phi, 1.0, E, GAMMA).P
+    assert np.sum(s.u[0] * s.dh[0]) == pytest.approx(-Z * t0 / GAMMA, rel=1e-13)
+
+
+@pytest.mark.parametrize("phi", [0.05, 0.2, 0.4])
+def test_dense_t0_run_matches_the_run_from_zero(phi):
+    """delta = 0: runs from t0 = 0.1 to t = 1 keep the front exact and lie
+    within the solver's error of the run from the discontinuity: their L1(u)
+    from the exact fan is below the latter's (measured 0.4-0.5 of it), they
+    differ from it by less than its own error, and their kinetic energies
+    converge together at second order (3.5e-5 at 200 cells)."""
+    dke = []
+    for n in (100, 200):
+        a, b = _run(phi, n), _run(phi, n, t0=0.1)
+        ea, _ = _l1_u(a)
+        eb, fb = _l1_u(b)
+        m = min(a.u[0].size, b.u[0].size)
+        assert eb < ea and abs(fb) < 1e-12
+        assert np.sum(np.abs(a.u[0][:m] - b.u[0][:m]) * a.dh[0][:m]) < ea
+        dke.append(abs(b.kinetic[0] / a.kinetic[0] - 1.0))
+    assert dke[1] < 0.35 * dke[0] and dke[1] < 1e-4
+
+
+def test_dense_t0_with_the_sink():
+    """delta > 0: as for the dilute gas the start is the fan of delta = 0
+    with the undisturbed gas cooled to t0 ahead of it, an error of order
+    delta g_0 t0^2: from t0 = 0.01 KE and momentum at t = 10 are within
+    3e-4 and 5e-5 of the run from 0 (measured 2.2e-4, 1.2e-5 at
+    phi0 = 0.2), and ten times t0 moves them about a hundred times more."""
+    d = expwave.coefficients(E).delta
+    a = _run(0.2, 100, t=10.0, delta=d)
+    dk, dm = [], []
+    for t0 in (0.01, 0.1):
+        b = _run(0.2, 100, t=10.0, delta=d, t0=t0)
+        dk.append(abs(b.kinetic[0] / a.kinetic[0] - 1.0))
+        dm.append(abs(b.momentum[0] / a.momentum[0] - 1.0))
+    assert dk[0] < 3e-4 and dm[0] < 5e-5
+    assert 50.0 < dm[1] / dm[0] < 200.0
+
+
+def test_dense_t0_dilute_limit_and_bits():
+    """phi0 -> 0: the dense start is the closed form (13) of the dilute start
+    (on the dense grading 2), to order phi0 (rho and P by 3.8 phi0, u to
+    round-off at delta = 0); solid_fraction = 0 with t0 is the dilute run
+    bit for bit."""
+    for phi in (1e-9, 1e-7):
+        s = _run(phi, 100, t=0.5, t0=0.5)
+        d = expwave.simulate(GAMMA, 0.0, [0.5], cells=100, t0=0.5, grading=2.0)
+        assert np.max(np.abs(s.u[0] - d.u[0])) < 1e-12
+        assert np.max(np.abs(s.rho[0] / d.rho[0] - 1.0)) < 5.0 * phi
+        assert np.max(np.abs(s.P[0] / d.P[0] - 1.0)) < 5.0 * phi
+    c = expwave.coefficients(E)
+    ref = expwave.simulate(c, [1.0, 10.0], t0=0.5)
+    s = expwave.simulate(c, [1.0, 10.0], t0=0.5, solid_fraction=0.0)
+    for k in range(2):
+        for x, y in ((s.u, ref.u), (s.rho, ref.rho), (s.P, ref.P)):
+            assert np.array_equal(x[k], y[k])
+
+
+@pytest.mark.parametrize("t0", [-0.1, 1.5, float("nan"), float("inf")])
+def test_dense_bad_t0(t0):
+    """Bad t0 as for the dilute gas: a ValueError naming t0."""
+    with pytest.raises(ValueError, match="t0"):
+        _run(0.2, 20, t=1.0, t0=t0)
+
+
+def test_dense_t0_fan_that_does_not_fit():
+    """The dense fan spans c(phi0) t0 in the mass: a start whose fan would
+    need more than SOLVER_MAX_CELLS cells is refused, naming t0, by the
+    core's check."""
+    kw = dict(gamma=GAMMA, delta=1.0, t=np.array([1e99]), cells=20,
+              solid_fraction=0.3, restitution=E)
+    assert _core.solver_check(**kw, t0=1e98) == "t0"
+    with pytest.raises(ValueError, match="t0"):
+        expwave.simulate(GAMMA, 1.0, [1e99], cells=20, solid_fraction=0.3, e=E, t0=1e98)

@@ -55,6 +55,7 @@
  * cell 0, face 0 moves with the escape speed of the cell's own isentrope
  * (ew_sv_eos_escape).
  */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -272,25 +273,34 @@ escape_s_impl(const ew_sv_params *p, double rho, double G, double a, double b)
 /* The same above Torquato's kink phi_f, in v = ln(w/w0), w = phi_c - phi',
    w0 = phi_c - phi (phi = phi0 rho > phi_f), as closure/dense.c does for
    (D7): the integrand has a peak of height ~ 1/w0 and width ~ w0 at s = 1,
-   and sqrt(f) ds/dv = sqrt(f) s w/(p phi') is bounded and smooth in v on
-   [0, v_f], v_f = ln((phi_c - phi_f)/w0).  8-point Gauss-Legendre. */
+   and sqrt(f) |ds/dv| = sqrt(f) s w/(p phi') is bounded and smooth in v on
+   [0, v_f], v_f = ln((phi_c - phi_f)/w0).  8-point Gauss-Legendre on
+   [va, vb] (v = 0 is s = 1). */
 static double
-escape_pole_impl(const ew_sv_params *p, double rho, double G)
+escape_pole_impl(const ew_sv_params *p, double rho, double G, double va,
+                 double vb)
 {
     const double bb = p->gm1 * 2.0 * (1.0 + p->gas.e);
     const double phi = p->phi0 * rho, w0 = EW_PHI_RCP - phi;
-    const double vf = log((EW_PHI_RCP - EW_PHI_FREEZING) / w0);
     double sum = 0.0;
     int j;
     for (j = 0; j < 8; j++) {
         double Zj, Kj, Gj;
-        const double w = w0 * exp(vf * gl_x[j]), phij = EW_PHI_RCP - w;
+        const double w = w0 * exp(va + (vb - va) * gl_x[j]);
+        const double phij = EW_PHI_RCP - w;
         const double sj = pow(phij / phi, 1.0 / p->esc);
         factors_impl(p, phij / p->phi0, &Zj, &Kj, &Gj);
         sum += gl_w[j] * sqrt(exp(bb * (Gj - G)) * Kj) * sj * w
                / (p->esc * phij);
     }
-    return vf * sum;
+    return (vb - va) * sum;
+}
+
+/* v_f of escape_pole_impl for the isentrope through rho. */
+static inline double
+pole_vf_impl(const ew_sv_params *p, double rho)
+{
+    return log((EW_PHI_RCP - EW_PHI_FREEZING) / (EW_PHI_RCP - p->phi0 * rho));
 }
 
 double
@@ -312,11 +322,117 @@ ew_sv_eos_escape(const ew_sv_params *p, double rho, double P)
     if (p->gas.g0_form == EW_G0_TORQUATO
         && p->phi0 * rho > EW_PHI_FREEZING) {
         const double sf = pow(EW_PHI_FREEZING / (p->phi0 * rho), 1.0 / p->esc);
-        sum = escape_s_impl(p, rho, G, 0.0, sf) + escape_pole_impl(p, rho, G);
+        sum = escape_s_impl(p, rho, G, 0.0, sf)
+              + escape_pole_impl(p, rho, G, 0.0, pole_vf_impl(p, rho));
     } else {
         sum = escape_s_impl(p, rho, G, 0.0, 1.0);
     }
     return p->esc * sqrt(T) * sum;
+}
+
+/* ---- the centred fan at delta = 0 (the start at t0 > 0, init.c) ------- */
+
+typedef double (*rule_fn)(const ew_sv_params *, double, double, double,
+                          double);
+
+/* Composite 8-point Gauss-Legendre, FAN_PANELS equal panels of [a, b], on
+   the fan's isentrope (rho = 1, G0).  Not adaptive: next to Torquato's
+   pole G is rounded to about 1e-12 relative (phi_c - phi from phi), so no
+   error test could settle there. */
+#define FAN_PANELS 16
+static double
+composite_impl(const ew_sv_params *p, rule_fn rule, double G0, double a,
+               double b)
+{
+    const double hp = (b - a) / FAN_PANELS;
+    double sum = 0.0;
+    int k;
+    for (k = 0; k < FAN_PANELS; k++)
+        sum += rule(p, 1.0, G0, a + k * hp,
+                    (k == FAN_PANELS - 1) ? b : a + (k + 1) * hp);
+    return sum;
+}
+
+/* I(s) = int_0^s sqrt(f) ds' on the fan's isentrope: u + U = p I(s) (D8);
+   above Torquato's kink in v (escape_pole_impl). */
+static double
+fan_integral_impl(const ew_sv_params *p, double G0, double s)
+{
+    const double w0 = EW_PHI_RCP - p->phi0;
+    double sf, w;
+    if (!(p->gas.g0_form == EW_G0_TORQUATO && p->phi0 > EW_PHI_FREEZING))
+        return composite_impl(p, escape_s_impl, G0, 0.0, s);
+    sf = pow(EW_PHI_FREEZING / p->phi0, 1.0 / p->esc);
+    if (s <= sf)
+        return composite_impl(p, escape_s_impl, G0, 0.0, s);
+    w = EW_PHI_RCP - p->phi0 * pow(s, p->esc);
+    return composite_impl(p, escape_s_impl, G0, 0.0, sf)
+           + composite_impl(p, escape_pole_impl, G0,
+                                 w > w0 ? log(w / w0) : 0.0,
+                                 pole_vf_impl(p, 1.0));
+}
+
+/* C = rho c = s^(p+1) sqrt(f) on the fan at s (T_0 = 1). */
+static double
+fan_C_impl(const ew_sv_params *p, double G0, double s)
+{
+    const double bb = p->gm1 * 2.0 * (1.0 + p->gas.e);
+    const double rho = pow(s, p->esc);
+    double Z, K, G;
+    factors_impl(p, rho, &Z, &K, &G);
+    return rho * s * sqrt(exp(bb * (G - G0)) * K);
+}
+
+double
+ew_sv_eos_fan_total(const ew_sv_params *p)
+{
+    double Z, K, G0;
+    factors_impl(p, 1.0, &Z, &K, &G0);
+    return fan_integral_impl(p, G0, 1.0);
+}
+
+void
+ew_sv_eos_fan_point(const ew_sv_params *p, double J, double chi,
+                    double out[3])
+{
+    const double bb = p->gm1 * 2.0 * (1.0 + p->gas.e);
+    double Z, K, G, G0, lo = 0.0, hi = 1.0, sv, rho, T, c, C, uU, u, P, E;
+    int it;
+
+    factors_impl(p, 1.0, &Z, &K, &G0);
+    /* Step 1. s where C(s) = chi: bisection (C increases along the fan) */
+    if (!(chi > 0.0)) {
+        out[0] = out[1] = out[2] = 0.0;       /* the vacuum end */
+        return;
+    }
+    if (chi >= p->c0) {
+        sv = 1.0;
+    } else {
+        for (it = 0; it < 200; it++) {
+            const double mid = 0.5 * (lo + hi);
+            if (!(mid > lo && mid < hi))
+                break;
+            if (fan_C_impl(p, G0, mid) < chi)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        sv = 0.5 * (lo + hi);
+    }
+    /* Step 2. the state at s (D4, D5, D8) */
+    rho = pow(sv, p->esc);
+    factors_impl(p, rho, &Z, &K, &G);
+    T = sv * sv * exp(bb * (G - G0));
+    c = sqrt(T * K);
+    C = rho * c;
+    uU = p->esc * fan_integral_impl(p, G0, sv);
+    u = (sv == 1.0) ? 0.0 : uU - p->esc * J;   /* -p int_s^1 sqrt(f) */
+    P = rho * T * Z;
+    E = T / p->ggm1 + 0.5 * u * u;
+    /* Step 3. the integrals over [0, h] per unit t */
+    out[0] = c + uU;
+    out[1] = u * C - P * p->igamma;
+    out[2] = E * C - P * u * p->igamma;
 }
 
 /* ---- the sink (source.c, update.c) -------------------------------------- */

@@ -15,6 +15,20 @@
  * t0, so the integrals carry an error of order delta t0^2 (the momentum
  * is then t0/gamma instead of t0/(gamma tau0)).  Ahead of h = t0 the state
  * is the undisturbed (11) at t0.
+ *
+ * The dense gas (solver/eos.c) starts from its own centred rarefaction
+ * (D8) at t0, which covers 0 < h < c0 t0 (C = rho c = h/t along it,
+ * c0 = c(phi0)).  Its cell averages need no quadrature of V, u or E over
+ * the cell: the fan is self-similar, so the integrals over [0, h(s)] of V,
+ * u and E = e + u^2/2 are t0 times
+ *     xi + U,   u C - P/gamma,   E C - P u/gamma
+ * at the point s (the volume is the distance from the front; the other two
+ * are the balances u_t + P_h/gamma = 0 and E_t + (P u)_h/gamma = 0 of the
+ * part [0, h] swept at the speed C), and a cell's integral is the
+ * difference at its faces.  Only u + U = p int_0^s sqrt(f) (the Riemann
+ * invariant, D8) is a quadrature.  With Z = K = 1 these are the closed
+ * forms above.  For delta > 0 the treatment is the dilute one: the fan of
+ * delta = 0, and ahead of it the undisturbed gas cooled to t0.
  */
 #include <math.h>
 
@@ -53,6 +67,56 @@ power_integral_impl(double a, double b, double t0, double m)
     return t0 * (pow(b / t0, m1) - pow(a / t0, m1)) / m1;
 }
 
+/* The mass averages of cell i from its integrals IV, Iu, IE over mass m. */
+static void
+cell_state_impl(ew_sv_state *s, const ew_sv_params *p, size_t i, double m,
+                double IV, double Iu, double IE)
+{
+    const double V = IV / m, u = Iu / m, E = IE / m;
+    s->V[i] = V;
+    s->u[i] = u;
+    s->e[i] = E - 0.5 * u * u;
+    s->rho[i] = 1.0 / V;
+    ew_sv_eos_state(p, s->rho[i], s->e[i], &s->P[i], &s->C[i]);
+    s->Pf[i] = s->P[i];
+}
+
+/* The dense start (see the top). */
+static size_t
+init_dense_impl(ew_sv_state *s, const ew_sv_params *p, size_t n, double t0)
+{
+    const double head = p->c0 * t0, J = ew_sv_eos_fan_total(p);
+    const double e_rest = ew_undisturbed_pressure(t0, p->dd) / p->ggm1;
+    double Fa[3] = {0.0, 0.0, 0.0}, Fb[3];
+    size_t i, fan = 0;
+
+    ew_sv_init_undisturbed(s, p, 0, n, t0);
+    for (i = 0; i < n; i++) {
+        const double a = s->hf[i], b = s->hf[i + 1];
+        const double bf = fmin(b, head);
+        double IV, Iu, IE;
+        int k;
+
+        if (a >= head)
+            break;
+        fan++;
+        /* Step 1. the fan part [a, bf]: differences at the faces */
+        ew_sv_eos_fan_point(p, J, bf / t0, Fb);
+        IV = t0 * (Fb[0] - Fa[0]);
+        Iu = t0 * (Fb[1] - Fa[1]);
+        IE = t0 * (Fb[2] - Fa[2]);
+        for (k = 0; k < 3; k++)
+            Fa[k] = Fb[k];
+        /* Step 2. the undisturbed part [bf, b] of the head cell, at rest */
+        if (b > bf) {
+            IV += b - bf;
+            IE += (b - bf) * e_rest;
+        }
+        cell_state_impl(s, p, i, b - a, IV, Iu, IE);
+    }
+    return fan;
+}
+
 size_t
 ew_sv_init_classical(ew_sv_state *s, const ew_sv_params *p, size_t n,
                      double t0)
@@ -62,6 +126,8 @@ ew_sv_init_classical(ew_sv_state *s, const ew_sv_params *p, size_t n,
     const double U = p->esc;
     size_t i, fan = 0;
 
+    if (p->dense)
+        return init_dense_impl(s, p, n, t0);
     ew_sv_init_undisturbed(s, p, 0, n, t0);
     for (i = 0; i < n; i++) {
         double a = s->hf[i], b = s->hf[i + 1];

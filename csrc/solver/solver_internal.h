@@ -236,7 +236,8 @@ void ew_sv_mesh_fill(ew_sv_state *s, const ew_sv_params *p, size_t i0,
 void ew_sv_init_undisturbed(ew_sv_state *s, const ew_sv_params *p,
                             size_t i0, size_t i1, double t);
 /* Cells [0, n) to exact mass averages of the classical solution (13) at t0
-   (rest state with P = 1 beyond h = t0); returns the number of cells that
+   (rest state with P = 1 beyond h = t0), for the dense gas of its centred
+   rarefaction (D8) over 0 < h < c0 t0; returns the number of cells that
    intersect the fan. */
 size_t ew_sv_init_classical(ew_sv_state *s, const ew_sv_params *p, size_t n,
                             double t0);
@@ -339,6 +340,20 @@ double ew_dense_isothermal_limit(const ew_dense_gas *gas, double phi0);
    (rho, P) (D7 for any state; 8-point Gauss-Legendre in s, above
    Torquato's kink split there and in v = ln(w/w0) beyond it, solver/eos.c). */
 double ew_sv_eos_escape(const ew_sv_params *p, double rho, double P);
+/* The dense gas's centred rarefaction at delta = 0 (D8) from rho = 1,
+   T = 1 (the start at t0 > 0, init.c), in s = rho^((gamma-1)/2):
+   J = int_0^1 sqrt(f) ds (ew_sv_eos_fan_total; p J is the escape speed of
+   the quadrature), and at the point of the fan where C = rho c = chi
+   (= h/t, in [0, c0]; beyond c0 the head), the integrals over [0, h] of V,
+   u and E = e + u^2/2 per unit t, from the balances of the self-similar
+   fan: out = {xi + U, u C - P/gamma, E C - P u/gamma}.  u + U = p int_0^s
+   sqrt(f) by 16 panels of 8-point Gauss-Legendre, in v = ln(phi_c - phi)
+   above Torquato's kink (p J is the closure's U_esc to 1e-15 up to
+   phi0 = 0.5, 1.2e-12 at 0.6 and 2.8e-11 at 0.64- with Carnahan-Starling's
+   g_0, 4e-13 with Torquato's to 0.63999); s by bisection. */
+double ew_sv_eos_fan_total(const ew_sv_params *p);
+void ew_sv_eos_fan_point(const ew_sv_params *p, double J, double chi,
+                         double out[3]);
 /* P and C of the densest state for the cells beyond close packing of a
    bed packed at the floor (gravity.c, at the collapse). */
 void ew_sv_eos_packed(ew_sv_state *s, const ew_sv_params *p);

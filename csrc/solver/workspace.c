@@ -102,10 +102,10 @@ fan_fits_impl(const ew_solver_config *c, double t_last)
     if (c->t0 == 0.0)
         return 1;
     ew_sv_params_init(&p, c, t_last);
-    if (c->t0 <= p.H_design)
+    if (p.c0 * c->t0 <= p.H_design)     /* the dense fan: 0 < h < c0 t0 */
         return 1;
     last = p.H_design - ew_sv_mesh_face(&p, p.N - 1);
-    return (c->t0 - p.H_design) / last <= (double)EW_SOLVER_MAX_CELLS;
+    return (p.c0 * c->t0 - p.H_design) / last <= (double)EW_SOLVER_MAX_CELLS;
 }
 
 /* The first face H(t_last) (1/N)^q of the mesh must be a normal number:
@@ -130,10 +130,10 @@ layer_fits_impl(const ew_solver_config *c, double t_last)
 }
 
 /* The dense gas (solver/eos.c): phi0 in [0, EW_SOLID_FRACTION_MAX); for
-   phi0 > 0 a restitution in (0, 1], a known g_0 and the start from the
-   discontinuity.  In gravity (solver/gravity.c) of the hydrostatic starts
-   only the isothermal one, whose floor pressure gamma g L must be below
-   that of close packing at T = 1. */
+   phi0 > 0 a restitution in (0, 1] and a known g_0.  In gravity
+   (solver/gravity.c) of the hydrostatic starts only the isothermal one,
+   whose floor pressure gamma g L must be below that of close packing at
+   T = 1. */
 static void
 validate_dense_impl(const ew_solver_config *c, const char **field)
 {
@@ -146,8 +146,6 @@ validate_dense_impl(const ew_solver_config *c, const char **field)
         *field = "restitution";
     else if ((unsigned)c->g0_form >= EW_G0_COUNT)
         *field = "g0_form";
-    else if (c->t0 != 0.0)
-        *field = "t0";
     else if (c->initial == EW_INITIAL_ISENTROPIC)
         *field = "initial";
     else if (c->initial == EW_INITIAL_HYDROSTATIC) {
@@ -372,13 +370,13 @@ ew_sv_active_init(ew_solver_workspace *w)
                               ? p->NL : p->buffer, 0.0);
     } else {
         size_t fan = 0;
-        while (ew_sv_mesh_face(p, fan) < t0)
+        while (ew_sv_mesh_face(p, fan) < p->c0 * t0)   /* c0 = 1 dilute */
             fan++;
         st = grow_impl(w, fan + p->buffer, t0);
         if (st == EW_SUCCESS)
             ew_sv_init_classical(s, p, s->n, t0);
-        r->head = t0;
-        r->front = -p->esc * t0;
+        r->head = p->c0 * t0;
+        r->front = -p->U * t0;      /* U = esc for the dilute gas */
     }
     if (st != EW_SUCCESS)
         return st;

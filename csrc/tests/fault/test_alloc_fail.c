@@ -631,6 +631,7 @@ main(int argc, char **argv)
     ew_test_state t = {"test_alloc_fail", 0, 0};
     static const int energy = 1, momentum = 0;
     solver_ctx sc0, sc1, sc2, sc3, sc4, sc5, sc6, sc7, sc8, sc9, sc10, sc11;
+    solver_ctx sc12;
     dsmc_ctx dw = {EW_DSMC_WALL, 0, 0, 1, 0.0}, dv = {EW_DSMC_VACUUM, 0, 0, 1, 0.0};
     dsmc_ctx db = {EW_DSMC_BOX, 0, 0, 1, 0.0}, dh = {EW_DSMC_WALL, 1, 0, 1, 0.0};
     dsmc_ctx dp = {EW_DSMC_PLATE, 0, 0, 1, 0.0}, dt = {EW_DSMC_WALL, 0, 0, 2, 0.0};
@@ -650,6 +651,9 @@ main(int argc, char **argv)
     solver_ctx_init(&sc3, 0.0);      /* the dense gas (solver/eos.c) */
     sc3.cfg.solid_fraction = 0.3;
     sc3.cfg.restitution = 0.9;
+    sc12 = sc3;                      /* the dense start from its fan (init.c) */
+    sc12.cfg.t0 = 0.2;
+    sc12.cfg.output_ctx = &sc12;
     solver_ctx_init(&sc4, 0.0);      /* the relaxing rotation (solver/relax.c) */
     {
         ew_coefficients cf;
@@ -719,6 +723,9 @@ main(int argc, char **argv)
         {"ew_solver_run (gravity)", run_solver_run, &sc2, solver_setup, solver_teardown},
         {"ew_solver_alloc (dense)", run_solver_alloc, &sc3, NULL, NULL},
         {"ew_solver_advance (dense)", run_solver_advance, &sc3, solver_setup,
+         solver_teardown},
+        {"ew_solver_alloc (dense, t0)", run_solver_alloc, &sc12, NULL, NULL},
+        {"ew_solver_run (dense, t0)", run_solver_run, &sc12, solver_setup,
          solver_teardown},
         {"ew_solver_alloc (relaxing)", run_solver_alloc, &sc4, NULL, NULL},
         {"ew_solver_advance (relaxing)", run_solver_advance, &sc4, solver_setup,
