@@ -536,7 +536,7 @@ def test_dense_t0_run_matches_the_run_from_zero(phi):
     within the solver's error of the run from the discontinuity: their L1(u)
     from the exact fan is below the latter's (measured 0.4-0.5 of it), they
     differ from it by less than its own error, and their kinetic energies
-    converge together at second order (3.5e-5 at 200 cells)."""
+    converge together at second order (2.6-3.8e-5 at 200 cells)."""
     dke = []
     for n in (100, 200):
         a, b = _run(phi, n), _run(phi, n, t0=0.1)
