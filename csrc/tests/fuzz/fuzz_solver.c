@@ -370,6 +370,18 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
               "validate %d, alloc %d", (int)vst, (int)ast);
     if (w == NULL)
         return 0;
+    if (c.t0 > 0.0) {
+        /* the start from the fan at t0 (dilute (13), dense (D8), init.c):
+           a physical state below close packing in every cell */
+        ew_solver_frame f0;
+        FZ_ASSERT(ew_solver_get_frame(w, &f0) == EW_SUCCESS && f0.t == c.t0,
+                  "frame at t0");
+        for (k = 0; k < f0.n; k++)
+            FZ_ASSERT(f0.rho[k] > 0.0 && f0.P[k] > 0.0 && isfinite(f0.u[k])
+                      && c.solid_fraction * f0.rho[k] < EW_SOLID_FRACTION_MAX,
+                      "cell %zu at t0: rho=%a P=%a u=%a", k, f0.rho[k],
+                      f0.P[k], f0.u[k]);
+    }
 
     if (mode & 1) {
         /* run through the outputs, then beyond the design time */
