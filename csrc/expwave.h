@@ -841,7 +841,8 @@ typedef struct {
                               instead (solver/update.c); 0 disables        */
     double t0;             /* 0: start from the discontinuity at t = 0;
                               > 0: start from the classical solution (13) at
-                              t0 (an approximation of order delta t0 when
+                              t0 (the dense gas: its fan, D8; an
+                              approximation of order delta t0 when
                               delta > 0); must not exceed the first output  */
     size_t buffer;         /* undisturbed cells kept ahead of the wave, >= 3 */
     double layer;          /* 0: the half space h > 0; > 0: a finite layer of
@@ -865,9 +866,12 @@ typedef struct {
        unused).  With phi0 > 0 the pressure is the Enskog P = rho T Z(phi)
        of closure/dense.c (D2), phi = phi0 rho, in units of the dilute P_0
        (so P = Z(phi0) initially), the sink g_0(phi) times that of (8c)
-       (D6), and the vacuum front moves at U_esc(phi0) (D7); t0 and
-       gravity must be 0 (a finite layer's wall and vacuum bottom take the
-       dense gas's, solver/eos.c). */
+       (D6), and the vacuum front moves at U_esc(phi0) (D7); a start at
+       t0 > 0 takes the cell averages of the dense gas's own centred
+       rarefaction (D8) over 0 < h < c(phi0) t0 (solver/init.c); a finite
+       layer's wall and vacuum bottom take the dense gas's (solver/eos.c),
+       and in gravity (solver/gravity.c) its hydrostatic start is the
+       isothermal one. */
     double solid_fraction;
     /* The collision model, one block for every model that needs it: the
        dense gas's Z (restitution), the relaxing rotation and the
