@@ -841,7 +841,8 @@ typedef struct {
                               instead (solver/update.c); 0 disables        */
     double t0;             /* 0: start from the discontinuity at t = 0;
                               > 0: start from the classical solution (13) at
-                              t0 (an approximation of order delta t0 when
+                              t0 (the dense gas: its fan, D8; an
+                              approximation of order delta t0 when
                               delta > 0); must not exceed the first output  */
     size_t buffer;         /* undisturbed cells kept ahead of the wave, >= 3 */
     double layer;          /* 0: the half space h > 0; > 0: a finite layer of
@@ -865,9 +866,12 @@ typedef struct {
        unused).  With phi0 > 0 the pressure is the Enskog P = rho T Z(phi)
        of closure/dense.c (D2), phi = phi0 rho, in units of the dilute P_0
        (so P = Z(phi0) initially), the sink g_0(phi) times that of (8c)
-       (D6), and the vacuum front moves at U_esc(phi0) (D7); t0 and
-       gravity must be 0 (a finite layer's wall and vacuum bottom take the
-       dense gas's, solver/eos.c). */
+       (D6), and the vacuum front moves at U_esc(phi0) (D7); a start at
+       t0 > 0 takes the cell averages of the dense gas's own centred
+       rarefaction (D8) over 0 < h < c(phi0) t0 (solver/init.c); a finite
+       layer's wall and vacuum bottom take the dense gas's (solver/eos.c),
+       and in gravity (solver/gravity.c) its hydrostatic start is the
+       isothermal one. */
     double solid_fraction;
     /* The collision model, one block for every model that needs it: the
        dense gas's Z (restitution), the relaxing rotation and the
@@ -960,6 +964,9 @@ double ew_solver_head_time(double h, double delta);
    of the last one. */
 typedef struct {
     double delta;          /* of the config                                 */
+    double head_speed;     /* the head H = head_speed ln(1 + head_rate t)/
+                              head_rate: c(phi0) of the dense gas (D5), 1  */
+    double head_rate;      /* delta g_0(phi0) of the dense gas, delta       */
     size_t cells;          /* N, the cells of the designed region           */
     double grading;        /* q (1 for EW_MESH_UNIFORM)                     */
     double H_design;       /* span of the designed region: H(t_last), for
@@ -980,8 +987,9 @@ ew_status ew_solver_geometry_init(const ew_solver_config *c, double t_last,
                                   ew_solver_geometry *g, const char **field);
 
 /* The (fractional) index of the mesh face that the exact head (12) has
-   reached at time t: the disturbed cells, and the steps of a run at
-   cfl = 1.  0 for t <= 0, NaN for NaN. */
+   reached at time t (for the dense gas the head of its sound speed and
+   cooling rate, solver/eos.c): the disturbed cells, and the steps of a run
+   at cfl = 1.  0 for t <= 0, NaN for NaN. */
 double ew_solver_head_cells(const ew_solver_geometry *g, double t);
 
 /* The estimated cost, in cell updates, of a run to t (from t0 = 0):
