@@ -204,24 +204,8 @@ gather_task(ew_dsmc_workspace *s, size_t p, size_t parts)
         dst[i] = src[(uint32_t)r[i]];
 }
 
-/* The same for x, with the ranks the particles moved by. */
-static void
-gather_x_task(ew_dsmc_workspace *s, size_t p, size_t parts)
-{
-    const uint64_t *r = s->perm;
-    const double *src = s->task_src;
-    double *dst = s->task_dst;
-    size_t i, i1 = dsmc_split(s->n, p + 1, parts), moved = 0;
-    for (i = dsmc_split(s->n, p, parts); i < i1; i++) {
-        uint32_t q = (uint32_t)r[i];
-        dst[i] = src[q];
-        moved += q > i ? q - i : i - q;
-    }
-    s->part[p].moved = moved;
-}
-
 /* *arr gathered into the order of s->perm by way of s->spare, which takes
-   the old array's place (fn: gather_task, or gather_x_task for x). */
+   the old array's place (fn: gather_task). */
 static void
 gather_impl(ew_dsmc_workspace *s, double **arr, dsmc_task_fn fn)
 {
@@ -232,21 +216,168 @@ gather_impl(ew_dsmc_workspace *s, double **arr, dsmc_task_fn fn)
     *arr = s->task_dst;
 }
 
-/* Every particle array in the order of s->perm (the surface velocities of
-   smooth spheres stay zero and need none); returns the ranks the particles
-   moved by, sum |i - old index| (between the inversions and twice the
-   inversions, the moves an insertion sort would make: Diaconis and Graham
-   1977). */
+/* The arrays a gather moves: x and the velocities (the surface velocities
+   of smooth spheres stay zero and need none). */
+#define GATHER_MAX 7
+static size_t
+gather_arrays_impl(ew_dsmc_workspace *s, double *arr[GATHER_MAX])
+{
+    arr[0] = s->x; arr[1] = s->vx; arr[2] = s->vy; arr[3] = s->vz;
+    arr[4] = s->wx; arr[5] = s->wy; arr[6] = s->wz;
+    return s->rule.smooth ? 4 : 7;
+}
+
+/* Part p of the scan of the order: the ranks its particles moved by,
+   sum |i - old index|, and the largest of them. */
+static void
+reach_task(ew_dsmc_workspace *s, size_t p, size_t parts)
+{
+    const uint64_t *r = s->perm;
+    size_t i, i1 = dsmc_split(s->n, p + 1, parts), moved = 0, reach = 0;
+    for (i = dsmc_split(s->n, p, parts); i < i1; i++) {
+        size_t q = (uint32_t)r[i], d = q > i ? q - i : i - q;
+        moved += d;
+        reach = d > reach ? d : reach;
+    }
+    s->part[p].moved = moved;
+    s->part[p].reach = reach;
+}
+
+/* The gather in place.  No particle moves by more than W = gather_reach
+   ranks, so while part p (ranks [i0, i1)) writes rank i, the old values it
+   may still need are those of ranks [i - W, i + W]: a window of R > 2 W
+   records (a power of two, slot j & (R - 1) for rank j; a record holds one
+   particle's na values), filled ahead with rank i + W before rank i is
+   written, and rank i taken from the slot of its old index.  The window
+   and the old values of the W ranks after i1 (the next part's, which it
+   may write first) live in part p's (R + W) na words of s->spare; the W
+   ranks before i0 go into the window before any part writes (halo_task,
+   a pass of its own).  One pass reads the order once and every array in
+   sequence, in place of a pass per array; the values and their order are
+   those of the gathers into a spare array, so are the bits. */
+static double *
+window_impl(ew_dsmc_workspace *s, size_t p, size_t na)
+{
+    return (double *)(void *)s->spare + p * (s->gather_mask + 1 + s->gather_reach) * na;
+}
+
+/* One record of the arrays at rank j into rec. */
+static inline void
+record_impl(double *const *arr, size_t na, size_t j, double *rec)
+{
+    size_t a;
+    for (a = 0; a < na; a++)
+        rec[a] = arr[a][j];
+}
+
+/* Part p, before any part writes: the W old ranks before its first into
+   its window, the W after its last into the words after the window. */
+static void
+halo_task(ew_dsmc_workspace *s, size_t p, size_t parts)
+{
+    double *arr[GATHER_MAX];
+    const size_t na = gather_arrays_impl(s, arr), W = s->gather_reach, m = s->gather_mask;
+    const size_t i0 = dsmc_split(s->n, p, parts), i1 = dsmc_split(s->n, p + 1, parts);
+    double *ring = window_impl(s, p, na), *after = ring + (m + 1) * na;
+    size_t j;
+    for (j = i0 > W ? i0 - W : 0; j < i0; j++)
+        record_impl(arr, na, j, ring + (j & m) * na);
+    for (j = i1; j < i1 + W && j < s->n; j++)
+        record_impl(arr, na, j, after + (j - i1) * na);
+}
+
+/* Ranks [i, i1) of part p written from the window, each after the record
+   of rank i + W enters it (from the arrays if ahead_arr, else from the
+   words after the window); na a constant where inlined. */
+static inline void
+ring_run_impl(double *const *arr, const uint64_t *r, double *ring, size_t m, size_t W,
+              const double *ahead, size_t ahead0, size_t i, size_t i1, size_t n,
+              const size_t na)
+{
+    size_t a;
+    for (; i < i1; i++) {
+        size_t j = i + W;
+        const double *src;
+        if (ahead == NULL)
+            record_impl(arr, na, j, ring + (j & m) * na);
+        else if (j < n)
+            for (a = 0; a < na; a++)
+                ring[(j & m) * na + a] = ahead[(j - ahead0) * na + a];
+        src = ring + (((uint32_t)r[i]) & m) * na;
+        for (a = 0; a < na; a++)
+            arr[a][i] = src[a];
+    }
+}
+
+/* Part p of the gather in place (na = 4 or 7 as a constant). */
+static inline void
+ring_part_impl(ew_dsmc_workspace *s, size_t p, size_t parts, const size_t na)
+{
+    double *arr[GATHER_MAX];
+    const size_t W = s->gather_reach, m = s->gather_mask, n = s->n;
+    const size_t i0 = dsmc_split(n, p, parts), i1 = dsmc_split(n, p + 1, parts);
+    double *ring = window_impl(s, p, na), *after = ring + (m + 1) * na;
+    size_t j;
+    gather_arrays_impl(s, arr);
+    for (j = i0; j < i0 + W; j++)           /* i1 - i0 >= W (gather_fits_impl) */
+        record_impl(arr, na, j, ring + (j & m) * na);
+    ring_run_impl(arr, s->perm, ring, m, W, NULL, 0, i0, i1 - W, n, na);
+    ring_run_impl(arr, s->perm, ring, m, W, after, i1, i1 - W, i1, n, na);
+}
+
+static void
+ring_task(ew_dsmc_workspace *s, size_t p, size_t parts)
+{
+    if (s->rule.smooth)
+        ring_part_impl(s, p, parts, 4);
+    else
+        ring_part_impl(s, p, parts, 7);
+}
+
+/* Whether the gather in place fits: every part at least W ranks, and
+   the parts' windows and words after them within spare's n words. */
+static int
+gather_fits_impl(ew_dsmc_workspace *s, size_t na)
+{
+    size_t W = s->gather_reach, R = 1, p;
+    while (R < 2 * W + 1)
+        R <<= 1;
+    s->gather_mask = R - 1;
+    if (W > s->n / (4 * na * s->parts))    /* (R + W) na parts < 5 W na parts */
+        return 0;
+    for (p = 0; p < s->parts; p++)
+        if (dsmc_split(s->n, p + 1, s->parts) - dsmc_split(s->n, p, s->parts) < W)
+            return 0;
+    return (R + W) * na * s->parts <= s->n;
+}
+
+/* Every particle array in the order of s->perm: in place (above), or,
+   where its windows do not fit (a first sort of random positions), by a
+   gather of each array into spare, which takes the old array's place.
+   Returns the ranks the particles moved by, sum |i - old index| (between
+   the inversions and twice the inversions, the moves an insertion sort
+   would make: Diaconis and Graham 1977). */
 static size_t
 gather_all_impl(ew_dsmc_workspace *s)
 {
-    double **arr[7] = {&s->x, &s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz};
-    size_t moved = 0, p;
-    int a, na = s->rule.smooth ? 4 : 7;
-    gather_impl(s, arr[0], gather_x_task);
-    for (p = 0; p < s->parts; p++)
+    double **arr[GATHER_MAX] = {&s->x, &s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz};
+    double *tmp[GATHER_MAX];
+    size_t moved = 0, reach = 0, p, a, na = gather_arrays_impl(s, tmp);
+    ew_dsmc_parallel_(s, reach_task);
+    for (p = 0; p < s->parts; p++) {
         moved += s->part[p].moved;
-    for (a = 1; a < na; a++)
+        reach = s->part[p].reach > reach ? s->part[p].reach : reach;
+    }
+    if (reach == 0)
+        return 0;                           /* already in order */
+    s->gather_reach = reach;
+    if (gather_fits_impl(s, na)) {
+        if (s->parts > 1)
+            ew_dsmc_parallel_(s, halo_task);
+        ew_dsmc_parallel_(s, ring_task);
+        return moved;
+    }
+    for (a = 0; a < na; a++)
         gather_impl(s, arr[a], gather_task);
     return moved;
 }
