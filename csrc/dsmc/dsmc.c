@@ -382,11 +382,11 @@ gather_all_impl(ew_dsmc_workspace *s)
     return moved;
 }
 
-void
+size_t
 ew_dsmc_order_(ew_dsmc_workspace *s)
 {
     sort_impl(s);
-    gather_all_impl(s);
+    return gather_all_impl(s);
 }
 
 /* t = 0: uniform positions on [0, L] (density 1: x = h), sorted (the

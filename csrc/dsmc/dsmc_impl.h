@@ -461,9 +461,10 @@ double ew_dsmc_plate_x_(const ew_dsmc_workspace *s, double t);
 
 /* The expansion: initial positions, then (after the velocities) the
    initial momentum and cell pass; one step of dt; the particles sorted by
-   position, every array in that order; the frame (of sorted particles). */
+   position, every array in that order (returns the ranks they moved by,
+   sum |rank - old index|); the frame (of sorted particles). */
 ew_status ew_dsmc_positions_(ew_dsmc_workspace *w);
-void ew_dsmc_order_(ew_dsmc_workspace *w);
+size_t ew_dsmc_order_(ew_dsmc_workspace *w);
 void ew_dsmc_expansion_init_(ew_dsmc_workspace *w);
 void ew_dsmc_expansion_step_(ew_dsmc_workspace *w, double dt);
 void ew_dsmc_expansion_frame_(ew_dsmc_workspace *w, ew_dsmc_frame *f);

@@ -1024,6 +1024,88 @@ test_sort_large(ew_test_state *T)
     free(ref);
 }
 
+/* The gather into sorted order (dsmc.c), smooth (4 arrays) and rough (7),
+   on 1 and 3 threads: positions moved by up to 20 spacings (in place: the
+   arrays stay where they are), reversed and with one particle moved from
+   the front to the back (too far for the windows: into the spare buffer);
+   every array follows x, and the ranks moved (returned) are sum |i - old
+   index|. */
+static double
+gather_value_impl(int a, double x)
+{
+    return (double)(a + 1) * x + (double)a;
+}
+
+static int
+gather_case_impl(ew_dsmc_workspace *w, int kind, int na, ew_dsmc_rng *r, size_t *moved)
+{
+    double *arr[7] = {w->x, w->vx, w->vy, w->vz, w->wx, w->wy, w->wz};
+    const size_t n = w->n;
+    size_t i, d;
+    int a, bad = 0;
+    for (i = 0; i < n; i++) {
+        double u = ew_dsmc_rng_uniform(r);
+        arr[0][i] = kind == 0 ? (double)i + 20.0 * u : kind == 1 ? (double)(n - i) + 0.5 * u
+                                                                : (double)i + 0.5 * u;
+    }
+    if (kind == 2)
+        arr[0][0] = (double)n + 1.0;
+    for (a = 1; a < na; a++)
+        for (i = 0; i < n; i++)
+            arr[a][i] = gather_value_impl(a, arr[0][i]);
+    *moved = 0;                             /* the ranks, by counting */
+    for (i = 0; i < n; i++) {
+        size_t rank = 0;
+        for (d = i > 64 ? i - 64 : 0; kind == 0 && d < n && d < i + 64; d++)
+            rank += arr[0][d] < arr[0][i];
+        rank += kind == 0 ? (i > 64 ? i - 64 : 0) : 0;
+        if (kind == 1)
+            rank = n - 1 - i;
+        if (kind == 2)
+            rank = i == 0 ? n - 1 : i - 1;
+        *moved += rank > i ? rank - i : i - rank;
+    }
+    bad += ew_dsmc_order_(w) != *moved;
+    arr[0] = w->x; arr[1] = w->vx; arr[2] = w->vy; arr[3] = w->vz;
+    arr[4] = w->wx; arr[5] = w->wy; arr[6] = w->wz;
+    for (i = 1; i < n; i++)
+        bad += !(arr[0][i - 1] < arr[0][i]);
+    for (a = 1; a < na; a++)
+        for (i = 0; i < n; i++)
+            bad += arr[a][i] != gather_value_impl(a, arr[0][i]);
+    return bad;
+}
+
+static void
+test_gather(ew_test_state *T)
+{
+    uint64_t words[4] = {2, 7, 1, 8};
+    ew_dsmc_rng r;
+    ew_dsmc_rng_seed(&r, words);
+    for (int v = 0; v < 4; v++) {
+        ew_dsmc_config c;
+        ew_dsmc_workspace *w;
+        ew_status st;
+        ew_dsmc_config_init(&c);
+        c.beta = v % 2 == 0 ? -1.0 : 0.5;
+        c.threads = v < 2 ? 1 : 3;
+        c.particles = 20000;
+        w = ew_dsmc_alloc(&c, &st);
+        EW_CHECK(T, w != NULL, "the gather's workspace");
+        if (w == NULL)
+            continue;
+        for (int kind = 0; kind < 3; kind++) {
+            const double *x0 = w->x;
+            size_t moved;
+            int bad = gather_case_impl(w, kind, v % 2 == 0 ? 4 : 7, &r, &moved);
+            EW_CHECK(T, bad == 0, "gather %d of variant %d: %d values out of order", kind, v, bad);
+            EW_CHECK(T, (w->x == x0) == (kind == 0), "gather %d of variant %d: in place "
+                     "exactly when the moves are short", kind, v);
+        }
+        ew_dsmc_free(w);
+    }
+}
+
 int
 main(void)
 {
@@ -1033,6 +1115,7 @@ main(void)
     test_philox(&T);
     test_sort(&T);
     test_sort_large(&T);
+    test_gather(&T);
     test_run(&T);
     test_threads(&T);
     test_small_bins(&T);
