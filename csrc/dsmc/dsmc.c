@@ -216,6 +216,15 @@ gather_impl(ew_dsmc_workspace *s, double **arr, dsmc_task_fn fn)
     *arr = s->task_dst;
 }
 
+/* The gather in place is written once for 4 and 7 arrays, each copy
+   with its count a constant (gcc and clang would otherwise keep one copy
+   and test the count in the loop). */
+#if defined(__GNUC__)
+#define GATHER_INLINE static inline __attribute__((always_inline))
+#else
+#define GATHER_INLINE static inline
+#endif
+
 /* The arrays a gather moves: x and the velocities (the surface velocities
    of smooth spheres stay zero and need none). */
 #define GATHER_MAX 7
@@ -250,24 +259,16 @@ reach_task(ew_dsmc_workspace *s, size_t p, size_t parts)
    particle's na values), filled ahead with rank i + W before rank i is
    written, and rank i taken from the slot of its old index.  The window
    and the old values of the W ranks after i1 (the next part's, which it
-   may write first) live in part p's (R + W) na words of s->spare; the W
-   ranks before i0 go into the window before any part writes (halo_task,
-   a pass of its own).  One pass reads the order once and every array in
-   sequence, in place of a pass per array; the values and their order are
-   those of the gathers into a spare array, so are the bits. */
+   may write first; na arrays of W) live in part p's (R + W) na words of
+   s->spare; the W ranks before i0 go into the window before any part
+   writes (halo_task, a pass of its own).  One pass reads the order once
+   and every array in sequence, in place of a pass per array; the values
+   and their order are those of the gathers into a spare array, so are the
+   bits. */
 static double *
 window_impl(ew_dsmc_workspace *s, size_t p, size_t na)
 {
     return (double *)(void *)s->spare + p * (s->gather_mask + 1 + s->gather_reach) * na;
-}
-
-/* One record of the arrays at rank j into rec. */
-static inline void
-record_impl(double *const *arr, size_t na, size_t j, double *rec)
-{
-    size_t a;
-    for (a = 0; a < na; a++)
-        rec[a] = arr[a][j];
 }
 
 /* Part p, before any part writes: the W old ranks before its first into
@@ -279,59 +280,89 @@ halo_task(ew_dsmc_workspace *s, size_t p, size_t parts)
     const size_t na = gather_arrays_impl(s, arr), W = s->gather_reach, m = s->gather_mask;
     const size_t i0 = dsmc_split(s->n, p, parts), i1 = dsmc_split(s->n, p + 1, parts);
     double *ring = window_impl(s, p, na), *after = ring + (m + 1) * na;
-    size_t j;
-    for (j = i0 > W ? i0 - W : 0; j < i0; j++)
-        record_impl(arr, na, j, ring + (j & m) * na);
-    for (j = i1; j < i1 + W && j < s->n; j++)
-        record_impl(arr, na, j, after + (j - i1) * na);
-}
-
-/* Ranks [i, i1) of part p written from the window, each after the record
-   of rank i + W enters it (from the arrays if ahead_arr, else from the
-   words after the window); na a constant where inlined. */
-static inline void
-ring_run_impl(double *const *arr, const uint64_t *r, double *ring, size_t m, size_t W,
-              const double *ahead, size_t ahead0, size_t i, size_t i1, size_t n,
-              const size_t na)
-{
-    size_t a;
-    for (; i < i1; i++) {
-        size_t j = i + W;
-        const double *src;
-        if (ahead == NULL)
-            record_impl(arr, na, j, ring + (j & m) * na);
-        else if (j < n)
-            for (a = 0; a < na; a++)
-                ring[(j & m) * na + a] = ahead[(j - ahead0) * na + a];
-        src = ring + (((uint32_t)r[i]) & m) * na;
-        for (a = 0; a < na; a++)
-            arr[a][i] = src[a];
+    size_t j, a;
+    for (a = 0; a < na; a++) {
+        for (j = i0 > W ? i0 - W : 0; j < i0; j++)
+            ring[(j & m) * na + a] = arr[a][j];
+        for (j = i1; j < i1 + W && j < s->n; j++)
+            after[a * W + j - i1] = arr[a][j];
     }
 }
 
-/* Part p of the gather in place (na = 4 or 7 as a constant). */
-static inline void
-ring_part_impl(ew_dsmc_workspace *s, size_t p, size_t parts, const size_t na)
-{
+/* What one run of the gather in place reads and writes: the arrays, the
+   old values of rank j at src[a][j - off] (NULL: none enter), the window
+   and its mask, the order. */
+typedef struct {
     double *arr[GATHER_MAX];
-    const size_t W = s->gather_reach, m = s->gather_mask, n = s->n;
+    const double *src[GATHER_MAX];
+    size_t off, W, m;
+    double *ring;
+    const uint64_t *r;
+} ring_run;
+
+/* Ranks [i, i1) written from the window, each after the record of rank
+   i + W enters it; rough: 7 arrays, else 4 (a constant where inlined). */
+GATHER_INLINE void
+ring_run_impl(const ring_run *g, size_t i, size_t i1, const int rough)
+{
+    const size_t na = rough ? 7 : 4, W = g->W, m = g->m, off = g->off;
+    double *x = g->arr[0], *vx = g->arr[1], *vy = g->arr[2], *vz = g->arr[3];
+    double *wx = g->arr[4], *wy = g->arr[5], *wz = g->arr[6], *ring = g->ring;
+    const double *s0 = g->src[0], *s1 = g->src[1], *s2 = g->src[2], *s3 = g->src[3];
+    const double *s4 = g->src[4], *s5 = g->src[5], *s6 = g->src[6];
+    const uint64_t *r = g->r;
+    for (; i < i1; i++) {
+        const double *o;
+        if (s0 != NULL) {
+            size_t j = i + W - off;
+            double *d = ring + ((i + W) & m) * na;
+            d[0] = s0[j]; d[1] = s1[j]; d[2] = s2[j]; d[3] = s3[j];
+            if (rough) {
+                d[4] = s4[j]; d[5] = s5[j]; d[6] = s6[j];
+            }
+        }
+        o = ring + ((uint32_t)r[i] & m) * na;
+        x[i] = o[0]; vx[i] = o[1]; vy[i] = o[2]; vz[i] = o[3];
+        if (rough) {
+            wx[i] = o[4]; wy[i] = o[5]; wz[i] = o[6];
+        }
+    }
+}
+
+/* Part p of the gather in place: the window's first W ranks, then the
+   ranks whose record ahead is in the arrays, then the last W (whose
+   records ahead are the next part's, none for the last part). */
+GATHER_INLINE void
+ring_part_impl(ew_dsmc_workspace *s, size_t p, size_t parts, const int rough)
+{
+    ring_run g;
+    const size_t n = s->n, na = gather_arrays_impl(s, g.arr);
     const size_t i0 = dsmc_split(n, p, parts), i1 = dsmc_split(n, p + 1, parts);
-    double *ring = window_impl(s, p, na), *after = ring + (m + 1) * na;
-    size_t j;
-    gather_arrays_impl(s, arr);
-    for (j = i0; j < i0 + W; j++)           /* i1 - i0 >= W (gather_fits_impl) */
-        record_impl(arr, na, j, ring + (j & m) * na);
-    ring_run_impl(arr, s->perm, ring, m, W, NULL, 0, i0, i1 - W, n, na);
-    ring_run_impl(arr, s->perm, ring, m, W, after, i1, i1 - W, i1, n, na);
+    size_t a;
+    g.W = s->gather_reach;
+    g.m = s->gather_mask;
+    g.ring = window_impl(s, p, na);
+    g.r = s->perm;
+    g.off = 0;
+    for (a = 0; a < GATHER_MAX; a++)
+        g.src[a] = g.arr[a];
+    for (a = 0; a < g.W; a++)               /* i1 - i0 >= W (gather_fits_impl) */
+        for (size_t b = 0; b < na; b++)
+            g.ring[((i0 + a) & g.m) * na + b] = g.arr[b][i0 + a];
+    ring_run_impl(&g, i0, i1 - g.W, rough);
+    for (a = 0; a < GATHER_MAX; a++)
+        g.src[a] = i1 < n && a < na ? g.ring + (g.m + 1) * na + a * g.W : NULL;
+    g.off = i1;
+    ring_run_impl(&g, i1 - g.W, i1, rough);
 }
 
 static void
 ring_task(ew_dsmc_workspace *s, size_t p, size_t parts)
 {
     if (s->rule.smooth)
-        ring_part_impl(s, p, parts, 4);
+        ring_part_impl(s, p, parts, 0);
     else
-        ring_part_impl(s, p, parts, 7);
+        ring_part_impl(s, p, parts, 1);
 }
 
 /* Whether the gather in place fits: every part at least W ranks, and
