@@ -253,18 +253,20 @@ reach_task(ew_dsmc_workspace *s, size_t p, size_t parts)
 }
 
 /* The gather in place.  No particle moves by more than W = gather_reach
-   ranks, so while part p (ranks [i0, i1)) writes rank i, the old values it
-   may still need are those of ranks [i - W, i + W]: a window of R > 2 W
-   records (a power of two, slot j & (R - 1) for rank j; a record holds one
-   particle's na values), filled ahead with rank i + W before rank i is
-   written, and rank i taken from the slot of its old index.  The window
-   and the old values of the W ranks after i1 (the next part's, which it
-   may write first; na arrays of W) live in part p's (R + W) na words of
-   s->spare; the W ranks before i0 go into the window before any part
-   writes (halo_task, a pass of its own).  One pass reads the order once
-   and every array in sequence, in place of a pass per array; the values
-   and their order are those of the gathers into a spare array, so are the
-   bits. */
+   ranks.  Part p writes ranks [i0, i1) in order; rank i takes the values
+   of old index q from the arrays if q >= i (not written yet), else from a
+   window of R > W records (a power of two; a record holds one particle's
+   na values), where each rank's old record is saved, at slot j & (R - 1)
+   for rank j, just before it is written.  Both sources lie just behind or
+   ahead of the rank being written, so every access is near the front of
+   the pass, in cache, whatever W.  The old records of the W ranks before
+   i0 (the previous part's, which it may overwrite first) enter the window
+   before any part writes, and those of the W ranks after i1 the words
+   after the window (na arrays of W; halo_task, a pass of its own); they
+   live in part p's (R + W) na words of s->spare.  One pass reads the order
+   once and every array in sequence, in place of a pass per array; the
+   values and their order are those of the gathers into a spare array, so
+   are the bits. */
 static double *
 window_impl(ew_dsmc_workspace *s, size_t p, size_t na)
 {
@@ -290,70 +292,87 @@ halo_task(ew_dsmc_workspace *s, size_t p, size_t parts)
 }
 
 /* What one run of the gather in place reads and writes: the arrays, the
-   old values of rank j at src[a][j - off] (NULL: none enter), the window
-   and its mask, the order. */
+   window and its mask, the records after the part's last rank i1 (na
+   arrays of W), the order. */
 typedef struct {
     double *arr[GATHER_MAX];
-    const double *src[GATHER_MAX];
-    size_t off, W, m;
     double *ring;
+    const double *after;
+    size_t W, m, i1;
     const uint64_t *r;
 } ring_run;
 
-/* Ranks [i, i1) written from the window, each after the record of rank
-   i + W enters it; rough: 7 arrays, else 4 (a constant where inlined). */
+/* Ranks [i, i_end) of a part, none of whose old indices is at or after
+   the part's end; rough: 7 arrays, else 4 (a constant where inlined). */
 GATHER_INLINE void
-ring_run_impl(const ring_run *g, size_t i, size_t i1, const int rough)
+ring_run_impl(const ring_run *g, size_t i, size_t i_end, const int rough)
 {
-    const size_t na = rough ? 7 : 4, W = g->W, m = g->m, off = g->off;
+    const size_t na = rough ? 7 : 4, m = g->m;
     double *x = g->arr[0], *vx = g->arr[1], *vy = g->arr[2], *vz = g->arr[3];
     double *wx = g->arr[4], *wy = g->arr[5], *wz = g->arr[6], *ring = g->ring;
-    const double *s0 = g->src[0], *s1 = g->src[1], *s2 = g->src[2], *s3 = g->src[3];
-    const double *s4 = g->src[4], *s5 = g->src[5], *s6 = g->src[6];
     const uint64_t *r = g->r;
-    for (; i < i1; i++) {
-        const double *o;
-        if (s0 != NULL) {
-            size_t j = i + W - off;
-            double *d = ring + ((i + W) & m) * na;
-            d[0] = s0[j]; d[1] = s1[j]; d[2] = s2[j]; d[3] = s3[j];
-            if (rough) {
-                d[4] = s4[j]; d[5] = s5[j]; d[6] = s6[j];
-            }
-        }
-        o = ring + ((uint32_t)r[i] & m) * na;
-        x[i] = o[0]; vx[i] = o[1]; vy[i] = o[2]; vz[i] = o[3];
+    for (; i < i_end; i++) {
+        size_t q = (uint32_t)r[i];
+        const double *o = ring + (q & m) * na;
+        double *d = ring + (i & m) * na;
+        /* all ones if q < i; the choice of source by a mask, not a branch
+           (a particle moves back or ahead about as often) */
+        const uintptr_t back = (uintptr_t)0 - (uintptr_t)(q < i);
+#define RING_PICK(w, a) (*(const double *)(void *)(((uintptr_t)(o + (w)) & back) \
+                                                   | ((uintptr_t)((a) + q) & ~back)))
+        double a0 = RING_PICK(0, x), a1 = RING_PICK(1, vx);
+        double a2 = RING_PICK(2, vy), a3 = RING_PICK(3, vz);
+        d[0] = x[i]; d[1] = vx[i]; d[2] = vy[i]; d[3] = vz[i];
+        x[i] = a0; vx[i] = a1; vy[i] = a2; vz[i] = a3;
         if (rough) {
-            wx[i] = o[4]; wy[i] = o[5]; wz[i] = o[6];
+            double a4 = RING_PICK(4, wx), a5 = RING_PICK(5, wy), a6 = RING_PICK(6, wz);
+            d[4] = wx[i]; d[5] = wy[i]; d[6] = wz[i];
+            wx[i] = a4; wy[i] = a5; wz[i] = a6;
+        }
+#undef RING_PICK
+    }
+}
+
+/* The last W ranks of a part that is not the last: an old index at or
+   after i1 is the next part's, taken from the records after the window. */
+static void
+ring_tail_impl(const ring_run *g, size_t i, size_t na)
+{
+    double v[GATHER_MAX];
+    size_t a;
+    for (; i < g->i1; i++) {
+        size_t q = (uint32_t)g->r[i];
+        double *d = g->ring + (i & g->m) * na;
+        for (a = 0; a < na; a++)
+            v[a] = q >= g->i1 ? g->after[a * g->W + q - g->i1]
+                 : q < i ? g->ring[(q & g->m) * na + a] : g->arr[a][q];
+        for (a = 0; a < na; a++) {
+            d[a] = g->arr[a][i];
+            g->arr[a][i] = v[a];
         }
     }
 }
 
-/* Part p of the gather in place: the window's first W ranks, then the
-   ranks whose record ahead is in the arrays, then the last W (whose
-   records ahead are the next part's, none for the last part). */
+/* Part p of the gather in place: every rank whose old index is before
+   the part's end, then (but for the last part) its last W ranks. */
 GATHER_INLINE void
 ring_part_impl(ew_dsmc_workspace *s, size_t p, size_t parts, const int rough)
 {
     ring_run g;
     const size_t n = s->n, na = gather_arrays_impl(s, g.arr);
-    const size_t i0 = dsmc_split(n, p, parts), i1 = dsmc_split(n, p + 1, parts);
-    size_t a;
+    const size_t i0 = dsmc_split(n, p, parts);
+    g.i1 = dsmc_split(n, p + 1, parts);
     g.W = s->gather_reach;
     g.m = s->gather_mask;
     g.ring = window_impl(s, p, na);
+    g.after = g.ring + (g.m + 1) * na;
     g.r = s->perm;
-    g.off = 0;
-    for (a = 0; a < GATHER_MAX; a++)
-        g.src[a] = g.arr[a];
-    for (a = 0; a < g.W; a++)               /* i1 - i0 >= W (gather_fits_impl) */
-        for (size_t b = 0; b < na; b++)
-            g.ring[((i0 + a) & g.m) * na + b] = g.arr[b][i0 + a];
-    ring_run_impl(&g, i0, i1 - g.W, rough);
-    for (a = 0; a < GATHER_MAX; a++)
-        g.src[a] = i1 < n && a < na ? g.ring + (g.m + 1) * na + a * g.W : NULL;
-    g.off = i1;
-    ring_run_impl(&g, i1 - g.W, i1, rough);
+    if (g.i1 == n) {
+        ring_run_impl(&g, i0, n, rough);
+        return;
+    }
+    ring_run_impl(&g, i0, g.i1 - g.W, rough);   /* i1 - i0 >= W (gather_fits_impl) */
+    ring_tail_impl(&g, g.i1 - g.W, na);
 }
 
 static void
@@ -371,10 +390,10 @@ static int
 gather_fits_impl(ew_dsmc_workspace *s, size_t na)
 {
     size_t W = s->gather_reach, R = 1, p;
-    while (R < 2 * W + 1)
+    while (R <= W)
         R <<= 1;
     s->gather_mask = R - 1;
-    if (W > s->n / (4 * na * s->parts))    /* (R + W) na parts < 5 W na parts */
+    if (W > s->n / (3 * na * s->parts))    /* (R + W) na parts <= 3 W na parts */
         return 0;
     for (p = 0; p < s->parts; p++)
         if (dsmc_split(s->n, p + 1, s->parts) - dsmc_split(s->n, p, s->parts) < W)
