@@ -5,8 +5,9 @@
  * Method (docs/dsmc.md):
  *   - particles of mass w = mass/particles (units of h) on a line x, with
  *     3-D velocities v and surface velocities W, structure of arrays, put
- *     in the order of x after each move (an O(n) sort, sort.c, and a gather
- *     of every array), so that the particles of a cell are contiguous;
+ *     in the order of x after each move (an O(n) sort, sort.c, and one
+ *     gather of every array in place), so that the particles of a cell are
+ *     contiguous and the cells and collisions read no index;
  *   - each step: move dt/2, sort, collide in cells of Nc consecutive
  *     particles (a random first-cell size so that cell edges do not stay
  *     with particles), move dt/2 (the symmetric split removes the
