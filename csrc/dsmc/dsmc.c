@@ -205,8 +205,24 @@ gather_task(ew_dsmc_workspace *s, size_t p, size_t parts)
         dst[i] = src[(uint32_t)r[i]];
 }
 
+/* The same for x, with the ranks the particles moved by. */
+static void
+gather_x_task(ew_dsmc_workspace *s, size_t p, size_t parts)
+{
+    const uint64_t *r = s->perm;
+    const double *src = s->task_src;
+    double *dst = s->task_dst;
+    size_t i, i1 = dsmc_split(s->n, p + 1, parts), moved = 0;
+    for (i = dsmc_split(s->n, p, parts); i < i1; i++) {
+        uint32_t q = (uint32_t)r[i];
+        dst[i] = src[q];
+        moved += q > i ? q - i : i - q;
+    }
+    s->part[p].moved = moved;
+}
+
 /* *arr gathered into the order of s->perm by way of s->spare, which takes
-   the old array's place (fn: gather_task). */
+   the old array's place (fn: gather_task, or gather_x_task for x). */
 static void
 gather_impl(ew_dsmc_workspace *s, double **arr, dsmc_task_fn fn)
 {
@@ -402,33 +418,43 @@ gather_fits_impl(ew_dsmc_workspace *s, size_t na)
     return (R + W) * na * s->parts <= s->n;
 }
 
-/* Every particle array in the order of s->perm: in place (above), or,
-   where its windows do not fit (a first sort of random positions), by a
-   gather of each array into spare, which takes the old array's place.
-   Returns the ranks the particles moved by, sum |i - old index| (between
-   the inversions and twice the inversions, the moves an insertion sort
-   would make: Diaconis and Graham 1977). */
+/* Every particle array in the order of s->perm: from DSMC_GATHER_PLACE_N
+   particles on in place (above), else, or where its windows do not fit (a
+   first sort of random positions), by a gather of each array into spare,
+   which takes the old array's place (the arrays then fit the second-level
+   cache, where the separate gathers take fewer instructions: docs/dsmc.md,
+   "One gather in place").  Returns the ranks the particles moved by,
+   sum |i - old index| (between the inversions and twice the inversions,
+   the moves an insertion sort would make: Diaconis and Graham 1977). */
 static size_t
 gather_all_impl(ew_dsmc_workspace *s)
 {
     double **arr[GATHER_MAX] = {&s->x, &s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz};
     double *tmp[GATHER_MAX];
     size_t moved = 0, reach = 0, p, a, na = gather_arrays_impl(s, tmp);
-    ew_dsmc_parallel_(s, reach_task);
-    for (p = 0; p < s->parts; p++) {
-        moved += s->part[p].moved;
-        reach = s->part[p].reach > reach ? s->part[p].reach : reach;
-    }
-    if (reach == 0)
-        return 0;                           /* already in order */
-    s->gather_reach = reach;
-    if (gather_fits_impl(s, na)) {
-        if (s->parts > 1)
-            ew_dsmc_parallel_(s, halo_task);
-        ew_dsmc_parallel_(s, ring_task);
+    if (s->n >= DSMC_GATHER_PLACE_N) {
+        ew_dsmc_parallel_(s, reach_task);
+        for (p = 0; p < s->parts; p++) {
+            moved += s->part[p].moved;
+            reach = s->part[p].reach > reach ? s->part[p].reach : reach;
+        }
+        if (reach == 0)
+            return 0;                       /* already in order */
+        s->gather_reach = reach;
+        if (gather_fits_impl(s, na)) {
+            if (s->parts > 1)
+                ew_dsmc_parallel_(s, halo_task);
+            ew_dsmc_parallel_(s, ring_task);
+            return moved;
+        }
+        for (a = 0; a < na; a++)
+            gather_impl(s, arr[a], gather_task);
         return moved;
     }
-    for (a = 0; a < na; a++)
+    gather_impl(s, arr[0], gather_x_task);
+    for (p = 0; p < s->parts; p++)
+        moved += s->part[p].moved;
+    for (a = 1; a < na; a++)
         gather_impl(s, arr[a], gather_task);
     return moved;
 }

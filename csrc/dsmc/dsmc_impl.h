@@ -327,6 +327,10 @@ typedef struct {
     size_t reach;                  /* the gather's largest |rank - index| */
 } dsmc_part;
 
+/* From this many particles on the gather into sorted order runs in place
+   (dsmc.c), below it one gather per array into the spare buffer. */
+#define DSMC_GATHER_PLACE_N 262144u
+
 /* Particles per block of the free flight: the wall impulse is summed per
    block and the blocks in order, whatever the threads. */
 #define DSMC_CHUNK 4096

@@ -1025,9 +1025,10 @@ test_sort_large(ew_test_state *T)
 }
 
 /* The gather into sorted order (dsmc.c), smooth (4 arrays) and rough (7),
-   on 1 and 3 threads: positions moved by up to 20 spacings (in place: the
-   arrays stay where they are), reversed and with one particle moved from
-   the front to the back (too far for the windows: into the spare buffer);
+   on 1 and 3 threads, below and above DSMC_GATHER_PLACE_N particles:
+   positions moved by up to 20 spacings (in place above it: the arrays stay
+   where they are), reversed and with one particle moved from the front to
+   the back (too far for the windows: into the spare buffer);
    every array follows x, and the ranks moved (returned) are sum |i - old
    index|. */
 static double
@@ -1056,9 +1057,9 @@ gather_case_impl(ew_dsmc_workspace *w, int kind, int na, ew_dsmc_rng *r, size_t 
     *moved = 0;                             /* the ranks, by counting */
     for (i = 0; i < n; i++) {
         size_t rank = 0;
-        for (d = i > 64 ? i - 64 : 0; kind == 0 && d < n && d < i + 64; d++)
+        for (d = i > 24 ? i - 24 : 0; kind == 0 && d < n && d < i + 24; d++)
             rank += arr[0][d] < arr[0][i];
-        rank += kind == 0 ? (i > 64 ? i - 64 : 0) : 0;
+        rank += kind == 0 ? (i > 24 ? i - 24 : 0) : 0;
         if (kind == 1)
             rank = n - 1 - i;
         if (kind == 2)
@@ -1082,14 +1083,16 @@ test_gather(ew_test_state *T)
     uint64_t words[4] = {2, 7, 1, 8};
     ew_dsmc_rng r;
     ew_dsmc_rng_seed(&r, words);
-    for (int v = 0; v < 4; v++) {
+    for (int v = 0; v < 8; v++) {
         ew_dsmc_config c;
         ew_dsmc_workspace *w;
         ew_status st;
+        const int large = v >= 4;
         ew_dsmc_config_init(&c);
         c.beta = v % 2 == 0 ? -1.0 : 0.5;
-        c.threads = v < 2 ? 1 : 3;
-        c.particles = 20000;
+        c.threads = v % 4 < 2 ? 1 : 3;
+        c.particles = large ? DSMC_GATHER_PLACE_N + 7919 : 20000;
+        c.mass = large ? 300.0 : 25.0;
         w = ew_dsmc_alloc(&c, &st);
         EW_CHECK(T, w != NULL, "the gather's workspace");
         if (w == NULL)
@@ -1099,8 +1102,8 @@ test_gather(ew_test_state *T)
             size_t moved;
             int bad = gather_case_impl(w, kind, v % 2 == 0 ? 4 : 7, &r, &moved);
             EW_CHECK(T, bad == 0, "gather %d of variant %d: %d values out of order", kind, v, bad);
-            EW_CHECK(T, (w->x == x0) == (kind == 0), "gather %d of variant %d: in place "
-                     "exactly when the moves are short", kind, v);
+            EW_CHECK(T, (w->x == x0) == (large && kind == 0), "gather %d of variant %d: in "
+                     "place exactly when large and the moves are short", kind, v);
         }
         ew_dsmc_free(w);
     }
