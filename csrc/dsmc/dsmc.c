@@ -5,9 +5,8 @@
  * Method (docs/dsmc.md):
  *   - particles of mass w = mass/particles (units of h) on a line x, with
  *     3-D velocities v and surface velocities W, structure of arrays, put
- *     in the order of x after each move (an O(n) sort, sort.c, and one
- *     gather of every array in place), so that the particles of a cell are
- *     contiguous and the cells and collisions read no index;
+ *     in the order of x after each move (an O(n) sort, sort.c, and a gather
+ *     of every array), so that the particles of a cell are contiguous;
  *   - each step: move dt/2, sort, collide in cells of Nc consecutive
  *     particles (a random first-cell size so that cell edges do not stay
  *     with particles), move dt/2 (the symmetric split removes the
@@ -233,224 +232,17 @@ gather_impl(ew_dsmc_workspace *s, double **arr, dsmc_task_fn fn)
     *arr = s->task_dst;
 }
 
-/* The gather in place is written once for 4 and 7 arrays, each copy
-   with its count a constant (gcc and clang would otherwise keep one copy
-   and test the count in the loop). */
-#if defined(__GNUC__)
-#define GATHER_INLINE static inline __attribute__((always_inline))
-#else
-#define GATHER_INLINE static inline
-#endif
-
-/* The arrays a gather moves: x and the velocities (the surface velocities
-   of smooth spheres stay zero and need none). */
-#define GATHER_MAX 7
-static size_t
-gather_arrays_impl(ew_dsmc_workspace *s, double *arr[GATHER_MAX])
-{
-    arr[0] = s->x; arr[1] = s->vx; arr[2] = s->vy; arr[3] = s->vz;
-    arr[4] = s->wx; arr[5] = s->wy; arr[6] = s->wz;
-    return s->rule.smooth ? 4 : 7;
-}
-
-/* Part p of the scan of the order: the ranks its particles moved by,
-   sum |i - old index|, and the largest of them. */
-static void
-reach_task(ew_dsmc_workspace *s, size_t p, size_t parts)
-{
-    const uint64_t *r = s->perm;
-    size_t i, i1 = dsmc_split(s->n, p + 1, parts), moved = 0, reach = 0;
-    for (i = dsmc_split(s->n, p, parts); i < i1; i++) {
-        size_t q = (uint32_t)r[i], d = q > i ? q - i : i - q;
-        moved += d;
-        reach = d > reach ? d : reach;
-    }
-    s->part[p].moved = moved;
-    s->part[p].reach = reach;
-}
-
-/* The gather in place.  No particle moves by more than W = gather_reach
-   ranks.  Part p writes ranks [i0, i1) in order; rank i takes the values
-   of old index q from the arrays if q >= i (not written yet), else from a
-   window of R > W records (a power of two; a record holds one particle's
-   na values), where each rank's old record is saved, at slot j & (R - 1)
-   for rank j, just before it is written.  Both sources lie just behind or
-   ahead of the rank being written, so every access is near the front of
-   the pass, in cache, whatever W.  The old records of the W ranks before
-   i0 (the previous part's, which it may overwrite first) enter the window
-   before any part writes, and those of the W ranks after i1 the words
-   after the window (na arrays of W; halo_task, a pass of its own); they
-   live in part p's (R + W) na words of s->spare.  One pass reads the order
-   once and every array in sequence, in place of a pass per array; the
-   values and their order are those of the gathers into a spare array, so
-   are the bits. */
-static double *
-window_impl(ew_dsmc_workspace *s, size_t p, size_t na)
-{
-    return (double *)(void *)s->spare + p * (s->gather_mask + 1 + s->gather_reach) * na;
-}
-
-/* Part p, before any part writes: the W old ranks before its first into
-   its window, the W after its last into the words after the window. */
-static void
-halo_task(ew_dsmc_workspace *s, size_t p, size_t parts)
-{
-    double *arr[GATHER_MAX];
-    const size_t na = gather_arrays_impl(s, arr), W = s->gather_reach, m = s->gather_mask;
-    const size_t i0 = dsmc_split(s->n, p, parts), i1 = dsmc_split(s->n, p + 1, parts);
-    double *ring = window_impl(s, p, na), *after = ring + (m + 1) * na;
-    size_t j, a;
-    for (a = 0; a < na; a++) {
-        for (j = i0 > W ? i0 - W : 0; j < i0; j++)
-            ring[(j & m) * na + a] = arr[a][j];
-        for (j = i1; j < i1 + W && j < s->n; j++)
-            after[a * W + j - i1] = arr[a][j];
-    }
-}
-
-/* What one run of the gather in place reads and writes: the arrays, the
-   window and its mask, the records after the part's last rank i1 (na
-   arrays of W), the order. */
-typedef struct {
-    double *arr[GATHER_MAX];
-    double *ring;
-    const double *after;
-    size_t W, m, i1;
-    const uint64_t *r;
-} ring_run;
-
-/* Ranks [i, i_end) of a part, none of whose old indices is at or after
-   the part's end; rough: 7 arrays, else 4 (a constant where inlined). */
-GATHER_INLINE void
-ring_run_impl(const ring_run *g, size_t i, size_t i_end, const int rough)
-{
-    const size_t na = rough ? 7 : 4, m = g->m;
-    double *x = g->arr[0], *vx = g->arr[1], *vy = g->arr[2], *vz = g->arr[3];
-    double *wx = g->arr[4], *wy = g->arr[5], *wz = g->arr[6], *ring = g->ring;
-    const uint64_t *r = g->r;
-    for (; i < i_end; i++) {
-        size_t q = (uint32_t)r[i];
-        const double *o = ring + (q & m) * na;
-        double *d = ring + (i & m) * na;
-        /* all ones if q < i; the choice of source by a mask, not a branch
-           (a particle moves back or ahead about as often) */
-        const uintptr_t back = (uintptr_t)0 - (uintptr_t)(q < i);
-#define RING_PICK(w, a) (*(const double *)(void *)(((uintptr_t)(o + (w)) & back) \
-                                                   | ((uintptr_t)((a) + q) & ~back)))
-        double a0 = RING_PICK(0, x), a1 = RING_PICK(1, vx);
-        double a2 = RING_PICK(2, vy), a3 = RING_PICK(3, vz);
-        d[0] = x[i]; d[1] = vx[i]; d[2] = vy[i]; d[3] = vz[i];
-        x[i] = a0; vx[i] = a1; vy[i] = a2; vz[i] = a3;
-        if (rough) {
-            double a4 = RING_PICK(4, wx), a5 = RING_PICK(5, wy), a6 = RING_PICK(6, wz);
-            d[4] = wx[i]; d[5] = wy[i]; d[6] = wz[i];
-            wx[i] = a4; wy[i] = a5; wz[i] = a6;
-        }
-#undef RING_PICK
-    }
-}
-
-/* The last W ranks of a part that is not the last: an old index at or
-   after i1 is the next part's, taken from the records after the window. */
-static void
-ring_tail_impl(const ring_run *g, size_t i, size_t na)
-{
-    double v[GATHER_MAX];
-    size_t a;
-    for (; i < g->i1; i++) {
-        size_t q = (uint32_t)g->r[i];
-        double *d = g->ring + (i & g->m) * na;
-        for (a = 0; a < na; a++)
-            v[a] = q >= g->i1 ? g->after[a * g->W + q - g->i1]
-                 : q < i ? g->ring[(q & g->m) * na + a] : g->arr[a][q];
-        for (a = 0; a < na; a++) {
-            d[a] = g->arr[a][i];
-            g->arr[a][i] = v[a];
-        }
-    }
-}
-
-/* Part p of the gather in place: every rank whose old index is before
-   the part's end, then (but for the last part) its last W ranks. */
-GATHER_INLINE void
-ring_part_impl(ew_dsmc_workspace *s, size_t p, size_t parts, const int rough)
-{
-    ring_run g;
-    const size_t n = s->n, na = gather_arrays_impl(s, g.arr);
-    const size_t i0 = dsmc_split(n, p, parts);
-    g.i1 = dsmc_split(n, p + 1, parts);
-    g.W = s->gather_reach;
-    g.m = s->gather_mask;
-    g.ring = window_impl(s, p, na);
-    g.after = g.ring + (g.m + 1) * na;
-    g.r = s->perm;
-    if (g.i1 == n) {
-        ring_run_impl(&g, i0, n, rough);
-        return;
-    }
-    ring_run_impl(&g, i0, g.i1 - g.W, rough);   /* i1 - i0 >= W (gather_fits_impl) */
-    ring_tail_impl(&g, g.i1 - g.W, na);
-}
-
-static void
-ring_task(ew_dsmc_workspace *s, size_t p, size_t parts)
-{
-    if (s->rule.smooth)
-        ring_part_impl(s, p, parts, 0);
-    else
-        ring_part_impl(s, p, parts, 1);
-}
-
-/* Whether the gather in place fits: every part at least W ranks, and
-   the parts' windows and words after them within spare's n words. */
-static int
-gather_fits_impl(ew_dsmc_workspace *s, size_t na)
-{
-    size_t W = s->gather_reach, R = 1, p;
-    while (R <= W)
-        R <<= 1;
-    s->gather_mask = R - 1;
-    if (W > s->n / (3 * na * s->parts))    /* (R + W) na parts <= 3 W na parts */
-        return 0;
-    for (p = 0; p < s->parts; p++)
-        if (dsmc_split(s->n, p + 1, s->parts) - dsmc_split(s->n, p, s->parts) < W)
-            return 0;
-    return (R + W) * na * s->parts <= s->n;
-}
-
-/* Every particle array in the order of s->perm: from DSMC_GATHER_PLACE_N
-   particles on in place (above), else, or where its windows do not fit (a
-   first sort of random positions), by a gather of each array into spare,
-   which takes the old array's place (the arrays then fit the second-level
-   cache, where the separate gathers take fewer instructions: docs/dsmc.md,
-   "One gather in place").  Returns the ranks the particles moved by,
-   sum |i - old index| (between the inversions and twice the inversions,
-   the moves an insertion sort would make: Diaconis and Graham 1977). */
+/* Every particle array in the order of s->perm (the surface velocities of
+   smooth spheres stay zero and need none); returns the ranks the particles
+   moved by, sum |i - old index| (between the inversions and twice the
+   inversions, the moves an insertion sort would make: Diaconis and Graham
+   1977). */
 static size_t
 gather_all_impl(ew_dsmc_workspace *s)
 {
-    double **arr[GATHER_MAX] = {&s->x, &s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz};
-    double *tmp[GATHER_MAX];
-    size_t moved = 0, reach = 0, p, a, na = gather_arrays_impl(s, tmp);
-    if (s->n >= DSMC_GATHER_PLACE_N) {
-        ew_dsmc_parallel_(s, reach_task);
-        for (p = 0; p < s->parts; p++) {
-            moved += s->part[p].moved;
-            reach = s->part[p].reach > reach ? s->part[p].reach : reach;
-        }
-        if (reach == 0)
-            return 0;                       /* already in order */
-        s->gather_reach = reach;
-        if (gather_fits_impl(s, na)) {
-            if (s->parts > 1)
-                ew_dsmc_parallel_(s, halo_task);
-            ew_dsmc_parallel_(s, ring_task);
-            return moved;
-        }
-        for (a = 0; a < na; a++)
-            gather_impl(s, arr[a], gather_task);
-        return moved;
-    }
+    double **arr[7] = {&s->x, &s->vx, &s->vy, &s->vz, &s->wx, &s->wy, &s->wz};
+    size_t moved = 0, p;
+    int a, na = s->rule.smooth ? 4 : 7;
     gather_impl(s, arr[0], gather_x_task);
     for (p = 0; p < s->parts; p++)
         moved += s->part[p].moved;

@@ -324,12 +324,8 @@ typedef struct {
     double lo, hi;                 /* the sort's range of its positions   */
     size_t b0;                     /* its first bucket or run of the sort */
     ew_status status;              /* its flights on the plate            */
-    size_t reach;                  /* the gather's largest |rank - index| */
+    double pad[1];
 } dsmc_part;
-
-/* From this many particles on the gather into sorted order runs in place
-   (dsmc.c), below it one gather per array into the spare buffer. */
-#define DSMC_GATHER_PLACE_N 262144u
 
 /* Particles per block of the free flight: the wall impulse is summed per
    block and the blocks in order, whatever the threads. */
@@ -374,7 +370,6 @@ struct ew_dsmc_workspace {
     const double *task_src;
     double *task_dst;
     size_t task_ncell;
-    size_t gather_reach, gather_mask;   /* the in-place gather (dsmc.c)   */
     dsmc_sort *sort;               /* the sort in progress (sort.c)       */
     uint32_t *hist;                /* its counts, DSMC_SORT_HIST a part   */
     size_t n, nbins;
@@ -383,9 +378,8 @@ struct ew_dsmc_workspace {
     double *mem;                   /* the block of the arrays of n words  */
     double *x;                     /* positions, sorted after each step   */
     double *vx, *vy, *vz, *wx, *wy, *wz;   /* velocities, in the same order */
-    uint64_t *perm, *spare;        /* the sort's two buffers; the gather
-                                      in place keeps its windows in spare
-                                      (or rotates it through the arrays) */
+    uint64_t *perm, *spare;        /* the sort's two buffers; the gathers
+                                      rotate spare through the arrays     */
     double *bins;                  /* 9 arrays of nbins                   */
     dsmc_cell *cells;              /* the cells of the step               */
     double t, dissipated, wall_impulse, p0;

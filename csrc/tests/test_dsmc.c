@@ -1025,12 +1025,10 @@ test_sort_large(ew_test_state *T)
 }
 
 /* The gather into sorted order (dsmc.c), smooth (4 arrays) and rough (7),
-   on 1 and 3 threads, below and above DSMC_GATHER_PLACE_N particles:
-   positions moved by up to 20 spacings (in place above it: the arrays stay
-   where they are), reversed and with one particle moved from the front to
-   the back (too far for the windows: into the spare buffer);
-   every array follows x, and the ranks moved (returned) are sum |i - old
-   index|. */
+   on 1 and 3 threads, of 20000 particles and of 270001 (the sort by the
+   high digit first): positions moved by up to 20 spacings, reversed, and
+   with one particle moved from the front to the back; every array follows
+   x, and the ranks moved (returned) are sum |i - old index|. */
 static double
 gather_value_impl(int a, double x)
 {
@@ -1083,27 +1081,23 @@ test_gather(ew_test_state *T)
     uint64_t words[4] = {2, 7, 1, 8};
     ew_dsmc_rng r;
     ew_dsmc_rng_seed(&r, words);
-    for (int v = 0; v < 8; v++) {
+    for (int v = 0; v < 6; v++) {
         ew_dsmc_config c;
         ew_dsmc_workspace *w;
         ew_status st;
-        const int large = v >= 4;
         ew_dsmc_config_init(&c);
         c.beta = v % 2 == 0 ? -1.0 : 0.5;
         c.threads = v % 4 < 2 ? 1 : 3;
-        c.particles = large ? DSMC_GATHER_PLACE_N + 7919 : 20000;
-        c.mass = large ? 300.0 : 25.0;
+        c.particles = v >= 4 ? 270001 : 20000;
+        c.mass = v >= 4 ? 300.0 : 25.0;
         w = ew_dsmc_alloc(&c, &st);
         EW_CHECK(T, w != NULL, "the gather's workspace");
         if (w == NULL)
             continue;
         for (int kind = 0; kind < 3; kind++) {
-            const double *x0 = w->x;
             size_t moved;
             int bad = gather_case_impl(w, kind, v % 2 == 0 ? 4 : 7, &r, &moved);
             EW_CHECK(T, bad == 0, "gather %d of variant %d: %d values out of order", kind, v, bad);
-            EW_CHECK(T, (w->x == x0) == (large && kind == 0), "gather %d of variant %d: in "
-                     "place exactly when large and the moves are short", kind, v);
         }
         ew_dsmc_free(w);
     }
