@@ -1024,6 +1024,85 @@ test_sort_large(ew_test_state *T)
     free(ref);
 }
 
+/* The gather into sorted order (dsmc.c), smooth (4 arrays) and rough (7),
+   on 1 and 3 threads, of 20000 particles and of 270001 (the sort by the
+   high digit first): positions moved by up to 20 spacings, reversed, and
+   with one particle moved from the front to the back; every array follows
+   x, and the ranks moved (returned) are sum |i - old index|. */
+static double
+gather_value_impl(int a, double x)
+{
+    return (double)(a + 1) * x + (double)a;
+}
+
+static int
+gather_case_impl(ew_dsmc_workspace *w, int kind, int na, ew_dsmc_rng *r, size_t *moved)
+{
+    double *arr[7] = {w->x, w->vx, w->vy, w->vz, w->wx, w->wy, w->wz};
+    const size_t n = w->n;
+    size_t i, d;
+    int a, bad = 0;
+    for (i = 0; i < n; i++) {
+        double u = ew_dsmc_rng_uniform(r);
+        arr[0][i] = kind == 0 ? (double)i + 20.0 * u : kind == 1 ? (double)(n - i) + 0.5 * u
+                                                                : (double)i + 0.5 * u;
+    }
+    if (kind == 2)
+        arr[0][0] = (double)n + 1.0;
+    for (a = 1; a < na; a++)
+        for (i = 0; i < n; i++)
+            arr[a][i] = gather_value_impl(a, arr[0][i]);
+    *moved = 0;                             /* the ranks, by counting */
+    for (i = 0; i < n; i++) {
+        size_t rank = 0;
+        for (d = i > 24 ? i - 24 : 0; kind == 0 && d < n && d < i + 24; d++)
+            rank += arr[0][d] < arr[0][i];
+        rank += kind == 0 ? (i > 24 ? i - 24 : 0) : 0;
+        if (kind == 1)
+            rank = n - 1 - i;
+        if (kind == 2)
+            rank = i == 0 ? n - 1 : i - 1;
+        *moved += rank > i ? rank - i : i - rank;
+    }
+    bad += ew_dsmc_order_(w) != *moved;
+    arr[0] = w->x; arr[1] = w->vx; arr[2] = w->vy; arr[3] = w->vz;
+    arr[4] = w->wx; arr[5] = w->wy; arr[6] = w->wz;
+    for (i = 1; i < n; i++)
+        bad += !(arr[0][i - 1] < arr[0][i]);
+    for (a = 1; a < na; a++)
+        for (i = 0; i < n; i++)
+            bad += arr[a][i] != gather_value_impl(a, arr[0][i]);
+    return bad;
+}
+
+static void
+test_gather(ew_test_state *T)
+{
+    uint64_t words[4] = {2, 7, 1, 8};
+    ew_dsmc_rng r;
+    ew_dsmc_rng_seed(&r, words);
+    for (int v = 0; v < 6; v++) {
+        ew_dsmc_config c;
+        ew_dsmc_workspace *w;
+        ew_status st;
+        ew_dsmc_config_init(&c);
+        c.beta = v % 2 == 0 ? -1.0 : 0.5;
+        c.threads = v % 4 < 2 ? 1 : 3;
+        c.particles = v >= 4 ? 270001 : 20000;
+        c.mass = v >= 4 ? 300.0 : 25.0;
+        w = ew_dsmc_alloc(&c, &st);
+        EW_CHECK(T, w != NULL, "the gather's workspace");
+        if (w == NULL)
+            continue;
+        for (int kind = 0; kind < 3; kind++) {
+            size_t moved;
+            int bad = gather_case_impl(w, kind, v % 2 == 0 ? 4 : 7, &r, &moved);
+            EW_CHECK(T, bad == 0, "gather %d of variant %d: %d values out of order", kind, v, bad);
+        }
+        ew_dsmc_free(w);
+    }
+}
+
 int
 main(void)
 {
@@ -1033,6 +1112,7 @@ main(void)
     test_philox(&T);
     test_sort(&T);
     test_sort_large(&T);
+    test_gather(&T);
     test_run(&T);
     test_threads(&T);
     test_small_bins(&T);
