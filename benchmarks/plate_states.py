@@ -208,7 +208,7 @@ def still_floor_row(phi, form, transport, t_end=12.0) -> dict:
     k = max(int(np.searchsorted(sol.t, t_c)) - 1, 0) if t_c < math.inf else len(sol.t) - 1
     return {"collapse": t_c, "top_max": float(np.max(sol.top[:k + 1])),
             "z_cm_last": float(sol.potential[k] / (G * LAYER)), "t_last": float(sol.t[k]),
-            "cpu": time.process_time() - t0}
+            "cpu": cpu}
 
 
 def dense_transport_main(phi, form, transport, periods=PERIODS) -> int:
@@ -256,17 +256,36 @@ def particle_row(gamma_plate, f, periods=PERIODS, particles=PARTICLES, seed=3) -
             "rho_peak": float(np.max(pa["rho_peak"]))}
 
 
-def dense_particle_run(gamma_plate, f, phi, seed, particles, layer=LAYER,
-                       periods=PERIODS, bins=16) -> dict:
-    """One seed of the Enskog particles at (Gamma, f): the period averages
-    of the last half, the fluidized masses (half of close packing, see the
-    top) and the largest solid fractions of the window."""
+def _dense_particle_solution(gamma_plate, f, phi, seed, particles, layer, periods, bins,
+                             runs=None):
+    """The run of one seed and its CPU seconds; with ``runs`` (a folder) the
+    run is kept there (``expwave.save``, its CPU seconds beside it) and
+    read back instead of rerun when it is there."""
+    name = (f"enskog_G{gamma_plate:g}_f{f:g}_phi{phi:g}_L{layer:g}_N{particles}_b{bins}"
+            f"_p{periods}_s{seed}")
+    if runs is not None and (runs / (name + ".npz")).exists():
+        return ew.load(runs / (name + ".npz")), float((runs / (name + ".cpu")).read_text())
     t = np.concatenate([[0.0], times(f, periods)])
     t0 = time.process_time()
     sol = ew.dsmc(E, t=t, layer=layer, gravity=G, bottom="plate",
                   plate=(amplitude(gamma_plate, f), f), particles=particles,
                   bin_particles=max(2, round(particles / bins)), seed=seed, threads=1,
                   max_collisions=10 ** 10, solid_fraction=phi)
+    cpu = time.process_time() - t0
+    if runs is not None:
+        runs.mkdir(parents=True, exist_ok=True)
+        sol.save(runs / (name + ".npz"))
+        (runs / (name + ".cpu")).write_text(repr(cpu))
+    return sol, cpu
+
+
+def dense_particle_run(gamma_plate, f, phi, seed, particles, layer=LAYER,
+                       periods=PERIODS, bins=16, runs=None) -> dict:
+    """One seed of the Enskog particles at (Gamma, f): the period averages
+    of the last half, the fluidized masses (half of close packing, see the
+    top) and the largest solid fractions of the window."""
+    sol, cpu = _dense_particle_solution(gamma_plate, f, phi, seed, particles, layer,
+                                        periods, bins, runs)
     k = periods // 2
     rho_f = 0.5 * ew.SOLID_FRACTION_MAX / phi
     pa = sol.period_averages(k, 1.0, rho_f)
@@ -279,7 +298,7 @@ def dense_particle_run(gamma_plate, f, phi, seed, particles, layer=LAYER,
             "phi_peak": phi * float(np.max(pa["rho_peak"][:-1])),
             "phi_mean": phi * float(np.max(pa["rho_mean"][:-1])),
             "state": state_of(z, pa["repeat"]), "collisions": int(np.sum(sol.collisions)),
-            "cpu": time.process_time() - t0}
+            "cpu": cpu}
 
 
 def _mean_err(values):
@@ -289,10 +308,10 @@ def _mean_err(values):
 
 
 def dense_particle_row(gamma_plate, f, phi, seeds, particles, layer=LAYER,
-                       periods=PERIODS, bins=16) -> dict:
+                       periods=PERIODS, bins=16, keep=None) -> dict:
     """The seeds of one row, their means and standard errors, and the dense
     model's packing time (t, inf if it does not pack) at the same phi."""
-    runs = [dense_particle_run(gamma_plate, f, phi, s, particles, layer, periods, bins)
+    runs = [dense_particle_run(gamma_plate, f, phi, s, particles, layer, periods, bins, keep)
             for s in seeds]
     row = {"Gamma": gamma_plate, "f": f, "A": amplitude(gamma_plate, f), "runs": runs,
            "cpu": sum(r["cpu"] for r in runs)}
@@ -347,10 +366,10 @@ def dense_particles_main(args, out) -> int:
              + ("" if args.periods == PERIODS else f", {args.periods} periods")
              + ("" if args.bins == 16 else f", {args.bins} bins"))
     argv, skip = [], False
-    for a in args.argv or []:                  # (the command without --out)
-        if not skip and a != "--out":
+    for a in args.argv or []:                  # (the command without --out, --runs)
+        if not skip and a not in ("--out", "--runs"):
             argv.append(a)
-        skip = a == "--out"
+        skip = a in ("--out", "--runs")
     cmd = " ".join(["python benchmarks/plate_states.py"] + argv)
     rows = []
 
@@ -373,7 +392,7 @@ def dense_particles_main(args, out) -> int:
     for f in args.freqs:
         for gp in args.gammas:
             rows.append(dense_particle_row(gp, f, phi, seeds, n, layer, args.periods,
-                                           args.bins))
+                                           args.bins, args.runs))
             write()
     return 0
 
@@ -482,6 +501,8 @@ def main(argv=None) -> int:
                          "--transport navier-stokes)")
     ap.add_argument("--out", type=pathlib.Path, default=HERE / "results" / "plate_states.md",
                     help="with --particles-dense: the file to write its section to")
+    ap.add_argument("--runs", type=pathlib.Path, default=None, metavar="DIR",
+                    help="with --particles-dense: keep each seed's run in DIR and reuse it")
     ap.add_argument("--bins", type=int, default=16,
                     help="with --particles-dense: mass shells (default 16)")
     ap.add_argument("--gammas", type=float, nargs="+", default=list(GAMMAS),

@@ -255,3 +255,29 @@ def plate_window(t, params, periods):
                          "which is not an output time (give outputs on a grid of the "
                          "period that reaches back that far)")
     return k, i0
+
+
+def plate_phase_means(t, rho, frequency, k, bins):
+    """(phase, rho_phase): the density of each shell (columns of ``rho``,
+    one row per output of ``t``, a window of ``k`` drive periods from the
+    plate_window output) averaged over the outputs at the same drive phase,
+    omega t / 2 pi mod 1 cut into ``bins`` equal bins; ``phase`` their
+    centres (fractions of a period), rho_phase (bins x shells).  The
+    window's first output is left out (it is the phase of its last), so each
+    output of the k periods counts once.  TypeError / ValueError naming
+    ``phase_bins`` unless it is an integer from 1 to the outputs of a period
+    and every bin holds an output.  For the solver's and the particles'
+    period_averages."""
+    t, rho = np.asarray(t, dtype=float)[1:], np.asarray(rho, dtype=float)[1:]
+    per_period = len(t) // k
+    b = as_count(bins, "phase_bins", 1, max(per_period, 1))
+    phase = np.mod(t * frequency, 1.0)
+    idx = np.floor(phase * b + 1e-9).astype(np.int64) % b
+    count = np.bincount(idx, minlength=b)
+    if np.any(count == 0):
+        raise ValueError(f"phase_bins: {b} phase bins leave {int(np.sum(count == 0))} of them "
+                         f"without an output; give at most the distinct output phases of a "
+                         f"period (here {len(np.unique(np.round(phase * 1e9)))})")
+    sums = np.zeros((b, rho.shape[1]))
+    np.add.at(sums, idx, rho)
+    return (np.arange(b) + 0.5) / b, sums / count[:, None]

@@ -42,7 +42,7 @@ from ._seeds import child_state, resolve_seed
 from ._stats import mean_sem
 from ._archive import NotAnArchive, Run
 from ._validate import MEAN_FREE_PATH, MEMORY_FRACTION, as_count, as_real_scalar, check_memory, check_range
-from ._validate import as_real, output_times, plate_pair, plate_window
+from ._validate import as_real, output_times, plate_pair, plate_phase_means, plate_window
 from .coefficients import KAPPA_SOLID_SPHERE, Coefficients, coefficients
 
 __all__ = ["dsmc", "dsmc_homogeneous", "ParticleSolution", "HomogeneousCooling",
@@ -249,7 +249,7 @@ class ParticleSolution(Run, format=_FORMAT):
         return float(np.sum(self.collisions)) / s if s > 0 else math.inf
 
     def period_averages(self, periods: int = 5, height: float = 1.0,
-                        rho_max: Optional[float] = None) -> dict:
+                        rho_max: Optional[float] = None, phase_bins: int = 10) -> dict:
         """Averages over the last ``periods`` drive periods of a plate run.
 
         The window is [t[-1] - periods/frequency, t[-1]]; it must start at
@@ -280,7 +280,24 @@ class ParticleSolution(Run, format=_FORMAT):
             length, and its ``rho``, is then NaN).
         ``fluidized``
             With ``rho_max``: the mass of the shells whose density stays
-            below rho_max (units of (7)) throughout the window; else None.
+            below rho_max (units of (7)) at every output of the window (the
+            strict count); else None.  Each output's density is the mean
+            over replicas, so its noise lowers the count as the particle
+            number falls (docs/solver.md, 14.6).
+        ``phase``, ``rho_phase``
+            The drive phase omega t / 2 pi mod 1 cut into ``phase_bins``
+            equal bins (their centres), and each shell's density averaged
+            over the window's outputs in each bin (over periods and
+            replicas; bins x shells, inf where a bin's particles all rode
+            the plate at one of its outputs).  ``phase_bins``: an integer
+            from 1 to the outputs of a period, with an output in every bin;
+            1 gives the period mean (without the trapezoidal weights).
+        ``fluidized_phase``
+            With ``rho_max``: the mass of the shells whose phase-mean
+            density stays below rho_max in every phase bin; else None.  It
+            is at least ``fluidized`` and at most its own count at
+            ``phase_bins=1`` (the mean over the same outputs), and its noise
+            falls with periods x replicas x particles (docs/solver.md, 14.6).
         ``injected``, ``dissipated`` (and ``*_err``)
             Energy the plate gave and the collisions dissipated per period.
         """
@@ -290,6 +307,7 @@ class ParticleSolution(Run, format=_FORMAT):
             rho_max = as_real(rho_max, "rho_max", 0.0, math.inf, lo_open=True)
         out = {"periods": k, "window": (float(self.t[i0]), float(self.t[-1]))}
         out.update(_period_heights(self, i0, z, rho_max))
+        out.update(_period_phases(self, i0, k, rho_max, phase_bins))
         out.update(_period_energies(self, i0, k))
         return out
 
@@ -549,6 +567,16 @@ def _period_heights(sol, i0, z, rho_max):
             "height": w @ hgt, "T_tr": w @ sol.T_tr[i0:], "rho_peak": peak,
             "rho_mean": w @ np.nan_to_num(sol.rho[i0:], nan=np.inf),
             "fluidized": None if rho_max is None else float(np.sum(sol.dh[peak < rho_max]))}
+
+
+def _period_phases(sol, i0, k, rho_max, bins):
+    """The shells' phase-mean densities and the phase-resolved fluidized
+    mass (ParticleSolution.period_averages)."""
+    rho = np.nan_to_num(sol.rho[i0:], nan=np.inf)
+    phase, rp = plate_phase_means(sol.t[i0:], rho, sol.params["plate"][1], k, bins)
+    return {"phase": phase, "rho_phase": rp,
+            "fluidized_phase": None if rho_max is None
+            else float(np.sum(sol.dh[np.max(rp, axis=0) < rho_max]))}
 
 
 def _trapezoid_weights(t):

@@ -44,7 +44,7 @@ from . import _core
 from .errors import AccuracyWarning, DensityWarning
 from ._archive import NotAnArchive, Run, load
 from ._validate import (as_choice, as_count, as_real, as_real_array, as_real_scalar,
-                        check_gamma, check_range, plate_window)
+                        check_gamma, check_range, plate_phase_means, plate_window)
 
 __all__ = ["Solution", "simulate", "load", "head_time", "terminal_remainder", "DEFAULT_CELLS", "GRADING",
            "INITIALS", "GRAVITY_RANGE", "DENSE_GRADING",
@@ -342,7 +342,7 @@ class Solution(Run, format="expwave.Solution/1"):
         return self.cell_updates / self.seconds if self.seconds > 0 else math.inf
 
     def period_averages(self, periods: int = 5, height: float = 1.0,
-                        rho_max: Optional[float] = None) -> dict:
+                        rho_max: Optional[float] = None, phase_bins: int = 10) -> dict:
         """Averages over the last ``periods`` drive periods of a plate run,
         with the names and definitions of
         :meth:`expwave.ParticleSolution.period_averages` (heights above the
@@ -355,10 +355,13 @@ class Solution(Run, format="expwave.Solution/1"):
         ``height``, ``T_tr`` (the temperature p/rho = P/(gamma rho)),
         ``rho_peak``, ``rho_mean``, ``fluidized`` (with ``rho_max``: the mass
         of the cells whose density stays below it at every output of the
-        window), ``injected`` and ``dissipated`` per period, and
-        ``separations`` (lift-offs in the window).
+        window), ``phase``, ``rho_phase`` and ``fluidized_phase`` (the
+        cells' density averaged over periods at each of ``phase_bins`` drive
+        phases, and the mass of the cells whose phase mean stays below
+        ``rho_max`` at every phase), ``injected`` and ``dissipated`` per
+        period, and ``separations`` (lift-offs in the window).
         """
-        return _plate_period_averages(self, periods, height, rho_max)
+        return _plate_period_averages(self, periods, height, rho_max, phase_bins)
 
     # -- persistence ---------------------------------------------------
     def _archive_members(self):
@@ -1365,7 +1368,7 @@ def _plate_window(sol: Solution, periods):
     return plate_window(sol.t, sol.params, periods)
 
 
-def _plate_period_averages(sol: Solution, periods, height, rho_max) -> dict:
+def _plate_period_averages(sol: Solution, periods, height, rho_max, phase_bins=10) -> dict:
     """Solution.period_averages: the window's averages (trapezoidal in time),
     as ParticleSolution.period_averages forms them."""
     k, i0 = _plate_window(sol, periods)
@@ -1388,6 +1391,7 @@ def _plate_period_averages(sol: Solution, periods, height, rho_max) -> dict:
     above = [float(np.interp(z, hh[::-1], h[::-1], left=L, right=0.0)) for hh in hgt]
     rho = np.array(sol.rho[i0:])
     peak = np.max(rho, axis=0)
+    phase, rp = plate_phase_means(t, rho, sol.params["plate"][1], k, phase_bins)
     T = np.array([sol.P[i] / (sol.params["gamma"] * sol.rho[i])
                   for i in range(i0, len(sol.t))])
     return {"periods": k, "window": (float(t[0]), float(t[-1])), "z_cm": float(w @ zc),
@@ -1395,6 +1399,8 @@ def _plate_period_averages(sol: Solution, periods, height, rho_max) -> dict:
             "mass_above": float(w @ above), "h": h.copy(), "height": w @ hgt, "T_tr": w @ T,
             "rho_peak": peak, "rho_mean": w @ rho,
             "fluidized": None if rho_max is None else float(np.sum(sol.dh[-1][peak < rho_max])),
+            "phase": phase, "rho_phase": rp, "fluidized_phase": None if rho_max is None
+            else float(np.sum(sol.dh[-1][np.max(rp, axis=0) < rho_max])),
             "injected": float(sol.injected[-1] - sol.injected[i0]) / k, "injected_err": math.nan,
             "dissipated": float(sol.dissipated[-1] - sol.dissipated[i0]) / k,
             "dissipated_err": math.nan,
