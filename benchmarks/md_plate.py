@@ -12,12 +12,14 @@ layer at rest, the TC model at T_C; each (Gamma, f) with the seeds SEEDS:
 
     md(0.9, t=..., solid_fraction=0.1, layer=10, width=10, gravity=1,
        bottom="plate", plate=(A, f), seed=s, t_c=T_C)
-    .period_averages(PERIODS // 2, 1.0, RHO_F)
+    .period_averages(PERIODS // 2, 1.0, RHO_F, PHASE_BINS)
 
 z_cm, the mass above height 1, the fluidized mass (the shells whose
 density stays below RHO_F = 3.2, a local solid fraction of half of close
-packing, 0.32 = 0.1 x 3.2, throughout the window) and the energy injected
-and dissipated per period are means over the seeds with their standard
+packing, 0.32 = 0.1 x 3.2: at every output of the window, the strict count;
+in the period mean; or in the mean at each of PHASE_BINS drive phases, the
+phase-resolved count of docs/solver.md, 14.6) and the energy injected and
+dissipated per period are means over the seeds with their standard
 errors; the state is ``plate_states.state_of`` of each seed's window (the
 criterion of that benchmark), listed per seed.
 
@@ -54,6 +56,7 @@ PERIODS = 32
 OUTPUTS = 20
 T_C = 1e-5
 RHO_F = 0.5 * 0.64 / PHI0
+PHASE_BINS = 10
 RESULTS = HERE / "results" / "md_plate.md"
 
 
@@ -70,7 +73,8 @@ def plate_run(gamma_plate, f, seed, periods=PERIODS, t_c=T_C):
     s = ew.md(E, t=t, solid_fraction=PHI0, layer=LAYER, width=WIDTH, gravity=G,
               bottom="plate", plate=(a, f), seed=seed, t_c=t_c, max_collisions=10 ** 10)
     cpu = time.process_time() - c0
-    pa = s.period_averages(periods // 2, 1.0, RHO_F)
+    pa = s.period_averages(periods // 2, 1.0, RHO_F, PHASE_BINS)
+    pa["fluidized_mean"] = float(np.sum(s.dh[pa["rho_mean"] < RHO_F]))
     i0 = int(np.searchsorted(s.t, pa["window"][0]))
     z = s.potential[i0:] / (G * s.params["column"])
     return dict(A=a, pa=pa, state=state_of(z, pa["repeat"]), cpu=cpu,
@@ -83,7 +87,8 @@ def plate_row(gamma_plate, f, seeds=SEEDS, periods=PERIODS):
     row = {"Gamma": gamma_plate, "f": f, "A": runs[0]["A"], "states": [r["state"] for r in runs],
            "cpu": sum(r["cpu"] for r in runs), "collisions": sum(r["collisions"] for r in runs),
            "elastic": sum(r["elastic"] for r in runs), "kicks": sum(r["kicks"] for r in runs)}
-    for key in ("z_cm", "mass_above", "fluidized", "injected", "dissipated"):
+    for key in ("z_cm", "mass_above", "fluidized", "fluidized_mean", "fluidized_phase",
+                "injected", "dissipated"):
         vals = [r["pa"][key] for r in runs]
         row[key], row[key + "_err"] = float(np.mean(vals)), _sem(vals)
     row["repeat"] = [tuple(r["pa"]["repeat"][m] for m in (1, 2, 3)) for r in runs]
@@ -121,10 +126,12 @@ def plate_table(rows, seeds, periods):
             f"({int(LAYER * WIDTH ** 2)} spheres), g = {G:g}, elastic plate, t_c = {T_C:g}, "
             f"{periods} periods ({periods // 2} averaged), 20 outputs a period, seeds "
             f"{', '.join(map(str, seeds))}; mean +- standard error over the seeds. "
-            f"Fluidized: rho < {RHO_F:g} (solid fraction below 0.32). Command: "
+            f"Fluidized: rho < {RHO_F:g} (solid fraction below 0.32) at every output "
+            f"of the window, in its period mean, or in each of its {PHASE_BINS} phase bins' "
+            f"means (`period_averages(..., phase_bins={PHASE_BINS})`). Command: "
             "`python benchmarks/md_plate.py`.\n\n")
     cols = ("Gamma", "f", "A", "z_cm", "mass above 1", "fluidized",
-            "injected / dissipated per period", "r1, r2, r3 (first seed)", "state per seed",
+            "fluidized (period mean)", "fluidized (phase means)", "injected / dissipated per period", "r1, r2, r3 (first seed)", "state per seed",
             "collisions (elastic share)", "CPU s")
     lines = ["| " + " | ".join(cols) + " |", "|" + " --- |" * len(cols)]
     for r in rows:
@@ -133,6 +140,8 @@ def plate_table(rows, seeds, periods):
             f"| {r['Gamma']:g} | {r['f']:g} | {r['A']:.3g} | {_fmt(r['z_cm'], r['z_cm_err'])} "
             f"| {_fmt(r['mass_above'], r['mass_above_err'], 2)} "
             f"| {_fmt(r['fluidized'], r['fluidized_err'], 2)} "
+            f"| {_fmt(r['fluidized_mean'], r['fluidized_mean_err'], 2)} "
+            f"| {_fmt(r['fluidized_phase'], r['fluidized_phase_err'], 2)} "
             f"| {r['injected']:.3g} / {r['dissipated']:.3g} | {rep} "
             f"| {', '.join(r['states'])} "
             f"| {r['collisions']:.3g} ({r['elastic'] / max(r['collisions'], 1):.2g}) "

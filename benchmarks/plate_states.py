@@ -82,6 +82,7 @@ OUTPUTS = 20
 CELLS = 100
 PARTICLES = 400
 RHO_F = 6.4
+PHASE_BINS = 10
 
 
 def times(f, periods=PERIODS):
@@ -280,7 +281,7 @@ def _dense_particle_solution(gamma_plate, f, phi, seed, particles, layer, period
 
 
 def dense_particle_run(gamma_plate, f, phi, seed, particles, layer=LAYER,
-                       periods=PERIODS, bins=16, runs=None) -> dict:
+                       periods=PERIODS, bins=16, runs=None, phase_bins=PHASE_BINS) -> dict:
     """One seed of the Enskog particles at (Gamma, f): the period averages
     of the last half, the fluidized masses (half of close packing, see the
     top) and the largest solid fractions of the window."""
@@ -288,11 +289,13 @@ def dense_particle_run(gamma_plate, f, phi, seed, particles, layer=LAYER,
                                         periods, bins, runs)
     k = periods // 2
     rho_f = 0.5 * ew.SOLID_FRACTION_MAX / phi
-    pa = sol.period_averages(k, 1.0, rho_f)
+    pa = sol.period_averages(k, 1.0, rho_f, phase_bins)
     z = sol.potential[len(sol.t) - OUTPUTS * k - 1:] / (G * layer)
     zp = pa["z_cm_periods"]
     return {"z_cm": pa["z_cm"], "fluidized": pa["fluidized"],
             "fluidized_mean": float(np.sum(sol.dh[pa["rho_mean"] < rho_f])),
+            "fluidized_phase": pa["fluidized_phase"],
+            "phi_phase": phi * float(np.max(pa["rho_phase"][:, :-1])),
             "injected": pa["injected"], "dissipated": pa["dissipated"],
             "drift": float(np.mean(zp[k - k // 2:]) - np.mean(zp[:k // 2])),
             "phi_peak": phi * float(np.max(pa["rho_peak"][:-1])),
@@ -308,15 +311,16 @@ def _mean_err(values):
 
 
 def dense_particle_row(gamma_plate, f, phi, seeds, particles, layer=LAYER,
-                       periods=PERIODS, bins=16, keep=None) -> dict:
+                       periods=PERIODS, bins=16, keep=None, phase_bins=PHASE_BINS) -> dict:
     """The seeds of one row, their means and standard errors, and the dense
     model's packing time (t, inf if it does not pack) at the same phi."""
-    runs = [dense_particle_run(gamma_plate, f, phi, s, particles, layer, periods, bins, keep)
-            for s in seeds]
+    runs = [dense_particle_run(gamma_plate, f, phi, s, particles, layer, periods, bins, keep,
+                               phase_bins) for s in seeds]
     row = {"Gamma": gamma_plate, "f": f, "A": amplitude(gamma_plate, f), "runs": runs,
            "cpu": sum(r["cpu"] for r in runs)}
-    for name in ("z_cm", "fluidized", "fluidized_mean", "injected", "dissipated", "drift",
-                 "phi_peak", "phi_mean"):
+    row["phase_bins"] = phase_bins
+    for name in ("z_cm", "fluidized", "fluidized_mean", "fluidized_phase", "injected",
+                 "dissipated", "drift", "phi_peak", "phi_mean", "phi_phase"):
         row[name] = _mean_err([r[name] for r in runs])
     row["states"] = [r["state"] for r in runs]
     if layer == LAYER:
@@ -332,8 +336,9 @@ def _pm(v, fmt=".3g"):
 def dense_particles_markdown(rows) -> str:
     """The Enskog particles' rows (dense_particle_row)."""
     head = ("| Gamma | f | A omega | z_cm | fluidized (every output) | fluidized (period "
-            "mean) | injected / dissipated per period | z_cm drift | largest phi: mean, "
-            "peak | states | dense model packs at t | CPU s |\n" + "| --- " * 12 + "|")
+            "mean) | fluidized (phase means) | injected / dissipated per period | z_cm drift "
+            "| largest phi: mean, peak | largest phi of a phase mean | states | dense model "
+            "packs at t | CPU s |\n" + "| --- " * 14 + "|")
     out = [head]
     for r in rows:
         states = ", ".join(f"{s.split()[-1]}" for s in r["states"])
@@ -341,8 +346,10 @@ def dense_particles_markdown(rows) -> str:
         model = "-" if model is None else ("never" if model == math.inf else f"{model:.3g}")
         out.append(f"| {r['Gamma']:g} | {r['f']:g} | {r['A'] * 2 * math.pi * r['f']:.3g} | "
                    f"{_pm(r['z_cm'])} | {_pm(r['fluidized'])} | {_pm(r['fluidized_mean'])} | "
+                   f"{_pm(r['fluidized_phase'])} | "
                    f"{_pm(r['injected'])} / {_pm(r['dissipated'])} | {_pm(r['drift'], '.2g')} | "
-                   f"{r['phi_mean'][0]:.3g}, {r['phi_peak'][0]:.3g} | {states} | {model} | "
+                   f"{r['phi_mean'][0]:.3g}, {r['phi_peak'][0]:.3g} | "
+                   f"{_pm(r['phi_phase'])} | {states} | {model} | "
                    f"{r['cpu']:.1f} |")
     return "\n".join(out)
 
@@ -364,7 +371,8 @@ def dense_particles_main(args, out) -> int:
     seeds = args.seeds or list(range(1, args.replicas + 1))
     title = (f"## The Enskog particles, phi0 = {phi:g}, layer {layer:g}, {n} particles"
              + ("" if args.periods == PERIODS else f", {args.periods} periods")
-             + ("" if args.bins == 16 else f", {args.bins} bins"))
+             + ("" if args.bins == 16 else f", {args.bins} bins")
+            + ("" if args.phase_bins == PHASE_BINS else f", {args.phase_bins} phase bins"))
     argv, skip = [], False
     for a in args.argv or []:                  # (the command without --out, --runs)
         if not skip and a not in ("--out", "--runs"):
@@ -381,9 +389,11 @@ def dense_particles_main(args, out) -> int:
                 f"({args.periods // 2} averaged), {OUTPUTS} outputs a period. Fluidized: "
                 f"the mass (monolayers) of the shells whose solid fraction {phi:g} rho stays "
                 f"below half of close packing (rho < {0.32 / phi:.4g}) at every output of the "
-                f"window, or in its period mean. Drift: z_cm over the last half of the window "
+                f"window, or in its period mean, or in each of its {args.phase_bins} phase "
+                f"bins' means (the outputs at that drive phase averaged over the window's "
+                f"periods, `period_averages(..., phase_bins={args.phase_bins})`). Drift: z_cm over the last half of the window "
                 f"minus the first. Largest phi: over the shells but the one on the plate, "
-                f"their largest period mean and peak. States (`state_of`), per seed: 1, 2, 3 "
+                f"their largest period mean and peak, and of a phase mean. States (`state_of`), per seed: 1, 2, 3 "
                 f"for a state of that period, none for none. CPU s: the row's seeds. Command: `{cmd}`.\n\n{dense_particles_markdown(rows)}\n")
         old = out.read_text() if out.exists() else ""
         out.write_text(_replace_section(old, title, text))
@@ -392,7 +402,7 @@ def dense_particles_main(args, out) -> int:
     for f in args.freqs:
         for gp in args.gammas:
             rows.append(dense_particle_row(gp, f, phi, seeds, n, layer, args.periods,
-                                           args.bins, args.runs))
+                                           args.bins, args.runs, args.phase_bins))
             write()
     return 0
 
@@ -503,6 +513,9 @@ def main(argv=None) -> int:
                     help="with --particles-dense: the file to write its section to")
     ap.add_argument("--runs", type=pathlib.Path, default=None, metavar="DIR",
                     help="with --particles-dense: keep each seed's run in DIR and reuse it")
+    ap.add_argument("--phase-bins", type=int, default=PHASE_BINS,
+                    help="with --particles-dense: drive-phase bins of the phase-resolved "
+                         "count (default 10)")
     ap.add_argument("--bins", type=int, default=16,
                     help="with --particles-dense: mass shells (default 16)")
     ap.add_argument("--gammas", type=float, nargs="+", default=list(GAMMAS),

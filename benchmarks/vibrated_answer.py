@@ -9,9 +9,12 @@ tables they wrote (the section headings and column names below):
   the dilute DSMC (400 particles, seed 3) of the first table; the dense
   Euler solver at phi0 = 0.1, carnahan-starling (packs at t); the Enskog
   DSMC at phi0 = 0.1 (400 particles, 5 seeds, and 1600 particles, 3 seeds,
-  at three of the rows); the layers of 10, 20 and 40
+  at three of the rows), with its three fluidized counts (every output,
+  period mean, phase means); the layers of 10, 20 and 40
   monolayers of the Enskog DSMC at Gamma = 10, 20, f = 0.5, all with 25
-  particles a shell (0.625 monolayers);
+  particles a shell (0.625 monolayers); the Enskog DSMC's counts against
+  the particle number (NSERIES: 400-25600 particles, 16 shells, at
+  Gamma = 10, 20, f = 0.5);
 - ``results/plate_states_dense_navier-stokes.md``: the dense Navier-Stokes
   solver at phi0 = 0.1, 64 periods, carnahan-starling and torquato;
 - ``results/md_plate.md``: molecular dynamics at phi0 = 0.1 (3 seeds).
@@ -45,7 +48,7 @@ MD = "md_plate.md"
 ENSKOG = "## The Enskog particles, phi0 = 0.1, layer 10, 400 particles"
 #: (method, file, section heading, {quantity: column}); quantities: end (the
 #: model's collapse or packing time), z_cm, fluid (every output), fluid_mean
-#: (period mean), state
+#: (period mean), fluid_phase (phase means), state
 METHODS = (
     ("euler", PLATE, "# Vibrated layer: solver beside particles",
      {"end": "solver: collapse at t (periods)"}),
@@ -59,13 +62,24 @@ METHODS = (
      {"end": "settles at t (periods)", "z_cm": "z_cm", "fluid": "fluidized", "state": "state"}),
     ("enskog", PLATE, ENSKOG,
      {"z_cm": "z_cm", "fluid": "fluidized (every output)",
-      "fluid_mean": "fluidized (period mean)", "state": "states"}),
+      "fluid_mean": "fluidized (period mean)", "fluid_phase": "fluidized (phase means)",
+      "state": "states"}),
     ("enskog_1600", PLATE, "## The Enskog particles, phi0 = 0.1, layer 10, 1600 particles",
      {"z_cm": "z_cm", "fluid": "fluidized (every output)",
-      "fluid_mean": "fluidized (period mean)", "state": "states"}),
+      "fluid_mean": "fluidized (period mean)", "fluid_phase": "fluidized (phase means)",
+      "state": "states"}),
     ("md", MD, "# The vibrated layer by molecular dynamics",
-     {"z_cm": "z_cm", "fluid": "fluidized", "state": "state per seed"}),
+     {"z_cm": "z_cm", "fluid": "fluidized", "fluid_mean": "fluidized (period mean)",
+      "fluid_phase": "fluidized (phase means)", "state": "state per seed"}),
 )
+#: the Enskog DSMC (phi0 = 0.1, layer 10, 16 shells) against the particle
+#: number at Gamma = NSERIES_GAMMAS, f = 0.5: (particles, section heading)
+NSERIES = tuple((n, f"## The Enskog particles, phi0 = 0.1, layer 10, {n} particles")
+                for n in (400, 1600, 3200, 6400, 12800, 25600))
+NSERIES_GAMMAS = (10.0, 20.0)
+NSERIES_COLUMNS = (("fluid", "fluidized (every output)"), ("fluid_mean", "fluidized (period mean)"),
+                   ("fluid_phase", "fluidized (phase means)"),
+                   ("phi_phase", "largest phi of a phase mean"), ("z_cm", "z_cm"))
 #: the Enskog layers at 25 particles a shell: (L, section heading)
 LAYER_SECTIONS = (
     (10.0, ENSKOG),
@@ -142,6 +156,27 @@ def collect(results=RESULTS) -> dict:
             for k, g in enumerate(LAYER_GAMMAS):
                 out[f"layer_{q}"][i, k] = v[j, GAMMAS.index(g)]
                 out[f"layer_{q}_err"][i, k] = e[j, GAMMAS.index(g)]
+    out.update(_nseries(results))
+    return out
+
+
+def _nseries(results) -> dict:
+    """The Enskog counts against the particle number (NaN where a section
+    lacks the row or the column)."""
+    out = {"nseries_particles": np.array([n for n, _ in NSERIES], dtype=float),
+           "nseries_gamma": np.array(NSERIES_GAMMAS)}
+    shape = (len(NSERIES), len(NSERIES_GAMMAS))
+    j = FREQS.index(0.5)
+    for q, column in NSERIES_COLUMNS:
+        val, err = np.full(shape, np.nan), np.full(shape, np.nan)
+        for i, (_, heading) in enumerate(NSERIES):
+            cols, rows = table(results / PLATE, heading)
+            if column not in cols:
+                continue
+            v, e = _grid(cols, rows, column, False)
+            for k, g in enumerate(NSERIES_GAMMAS):
+                val[i, k], err[i, k] = v[j, GAMMAS.index(g)], e[j, GAMMAS.index(g)]
+        out[f"nseries_{q}"], out[f"nseries_{q}_err"] = val, err
     return out
 
 
@@ -151,7 +186,8 @@ def meta() -> dict:
                       "benchmarks/results/plate_states.md, plate_states_dense_navier-stokes.md "
                       "and md_plate.md (e = 0.9 smooth, layer 10, g = 1)",
             "sections": {m[0]: f"{m[1]}: {m[2].lstrip('# ')}" for m in METHODS},
-            "layer_sections": [f"{PLATE}: {h.lstrip('# ')}" for _, h in LAYER_SECTIONS]}
+            "layer_sections": [f"{PLATE}: {h.lstrip('# ')}" for _, h in LAYER_SECTIONS],
+            "nseries_sections": [f"{PLATE}: {h.lstrip('# ')}" for _, h in NSERIES]}
 
 
 def main(argv=None) -> int:
