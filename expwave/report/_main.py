@@ -613,7 +613,9 @@ def _gravity_text(sc, out: str, written: list, quick: bool) -> list:
             "and of the centre of mass of a uniform layer of 10 monolayers released on a "
             "wall in gravity (solver, docs/solver.md section 9; g in the units of (7)). "
             "The dilute model compacts at the floor without limit: the run stops where "
-            "the density exceeds 1e6" + (f" ({collapse})" if collapse else "") + ".\n"
+            "the density exceeds 1e6" + (f" ({collapse})" if collapse else "") + ". "
+            "Markers: the particles, to the collapse of the model at 100 cells, where the "
+            "scene is theirs (e = 0.9 smooth; " + RG.shipped_shells()["meta"]["source"] + ").\n"
             ] + _vibrated_text(out, written)
 
 
