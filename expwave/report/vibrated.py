@@ -44,6 +44,8 @@ _ENDS = (
     ("dense_ns", "dense NS (C-S) packs", "1", 3),
     ("dense_ns_torquato", "dense NS (Torquato) packs", "2", 4),
 )
+#: the methods with a phase-resolved count: (key, colour index)
+_PHASE = (("enskog", 1), ("enskog_1600", 5), ("md", 2))
 BAND = (6.0, 12.0)
 
 
@@ -71,6 +73,10 @@ def _state_panel(a, d, q: str, i: int, ends: bool):
             a.plot(G, d[f"{key}_fluid_mean"][i], ls="none", marker="o", ms=7, mfc="none",
                    color=style.series(c), alpha=0.5,
                    label="Enskog DSMC, period mean" if key == "enskog" else None)
+        for k, (key, c) in enumerate(_PHASE):
+            a.plot(G * (1.0 + 0.025 * (k - 1)), d[f"{key}_fluid_phase"][i], ls="none",
+                   marker="*", ms=8, color=style.series(c),
+                   label="phase-resolved count" if k == 0 else None)
         a.axhspan(*BAND, color="0.92", zorder=0, lw=0, label="6-12 monolayers")
     if ends:
         _mark_ends(a, d, i)
@@ -124,10 +130,32 @@ def _layers_panel(a, d):
     a.legend(fontsize=6, loc="upper right")
 
 
+def _nseries_panel(a, d):
+    """The Enskog DSMC's three counts against the particle number (f = 0.5)."""
+    N = d["nseries_particles"]
+    for k, g in enumerate(d["nseries_gamma"]):
+        c = style.series(k)
+        for j, (q, mk, lab) in enumerate((("fluid", "o", "every output"),
+                                          ("fluid_phase", "*", "phase-resolved"),
+                                          ("fluid_mean", "s", "period mean"))):
+            y, e = d[f"nseries_{q}"][:, k], d[f"nseries_{q}_err"][:, k]
+            ok = np.isfinite(y)
+            style.particles(a, N[ok] * (1.0 + 0.04 * (j - 1)), y[ok], e[ok], color=c,
+                            marker=mk, mfc="none" if q == "fluid_mean" else None,
+                            label=f"{lab}, Gamma = {g:g}")
+    a.axhspan(*BAND, color="0.92", zorder=0, lw=0)
+    _log_ticks(a, N)
+    a.set_ylim(0.0, 13.0)
+    a.set_xlabel("particles (16 shells)")
+    a.set_ylabel("fluidized mass (monolayers)")
+    a.set_title("Enskog DSMC, L = 10, f = 0.5", fontsize=9)
+    a.legend(fontsize=6, loc="lower right", ncols=2)
+
+
 def vibrated_figure(path: Optional[str] = None, data: Optional[dict] = None):
-    """Fluidized mass and centre of mass against Gamma (f = 0.5, 1), and the
-    fluidized mass against the layer's mass; saved to ``path`` if given.
-    Returns (fig, data)."""
+    """Fluidized mass and centre of mass against Gamma (f = 0.5, 1), the
+    fluidized mass against the layer's mass and against the particle
+    number; saved to ``path`` if given.  Returns (fig, data)."""
     d = shipped_answer() if data is None else data
     fig, ax = style.figure(ncols=3, nrows=2, width=4.2, height=3.4)
     for i in range(len(d["freq"])):
@@ -137,10 +165,10 @@ def vibrated_figure(path: Optional[str] = None, data: Optional[dict] = None):
     ax[0, 0].set_ylabel("fluidized mass (monolayers)")
     ax[1, 0].set_ylabel(r"centre of mass $z_{cm}$ (units of $\ell$)")
     _layers_panel(ax[0, 2], d)
+    _nseries_panel(ax[1, 2], d)
     h, lab = ax[0, 1].get_legend_handles_labels()
-    ax[1, 2].axis("off")
-    ax[1, 2].legend(h, lab, fontsize=7, loc="center")
-    style.panel_letters([ax[0, 0], ax[0, 1], ax[0, 2], ax[1, 0], ax[1, 1]])
+    fig.legend(h, lab, fontsize=7, loc="outside lower center", ncols=5)
+    style.panel_letters([ax[0, 0], ax[0, 1], ax[0, 2], ax[1, 0], ax[1, 1], ax[1, 2]])
     if path is not None:
         style.save(fig, path)
     return fig, d
