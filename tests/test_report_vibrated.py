@@ -54,6 +54,18 @@ def test_shipped_rows_are_consistent():
         ok = np.isfinite(f)
         assert np.all(m[ok] >= f[ok]), pre
     assert np.all(d["layer_fluid_mean"] <= d["layers"][:, None])
+    # the phase-resolved count is at least the stricter one (exact), within the layer
+    for pre in ("enskog_", "enskog_1600_", "md_", "nseries_"):
+        f, p = d[f"{pre}fluid"], d[f"{pre}fluid_phase"]
+        ok = np.isfinite(p)
+        assert np.any(ok) and np.all(p[ok] >= f[ok]) and np.all(p[ok] <= 10), pre
+    # the counts against the particle number hold the 400 and 1600 rows
+    j = [list(d["gamma"]).index(g) for g in d["nseries_gamma"]]
+    n = list(d["nseries_particles"])
+    for q in ("fluid", "fluid_phase", "fluid_mean"):
+        np.testing.assert_array_equal(d[f"nseries_{q}"][n.index(400)], d[f"enskog_{q}"][0, j])
+        np.testing.assert_array_equal(d[f"nseries_{q}"][n.index(1600)],
+                                      d[f"enskog_1600_{q}"][0, j])
     # layer 10 of the layers panel is the Enskog row of the Gamma panels
     j = [list(d["gamma"]).index(g) for g in d["layer_gamma"]]
     np.testing.assert_array_equal(d["layer_fluid"][0], d["enskog_fluid"][0, j])
@@ -86,3 +98,9 @@ def test_caption_follows_the_data():
         d[key] = np.minimum(d[key], 5.0)
     text = RV.vibrated_caption(d)
     assert "no method reaches 6 monolayers by the stricter count" in text
+    assert "the particles reach 6-12 monolayers only at Gamma = 20, f = 0.5" in \
+        RV.vibrated_caption(RV.shipped_answer())
+    for key in ("enskog_fluid_phase", "enskog_1600_fluid_phase", "md_fluid_phase"):
+        d[key] = np.minimum(d[key], 5.0)
+    assert "no particle method reaches 6 monolayers by the phase-resolved count" in \
+        RV.vibrated_caption(d)

@@ -140,9 +140,9 @@ def _nseries_panel(a, d):
                                           ("fluid_mean", "s", "period mean"))):
             y, e = d[f"nseries_{q}"][:, k], d[f"nseries_{q}_err"][:, k]
             ok = np.isfinite(y)
+            kw = {"mfc": "none"} if q == "fluid_mean" else ({"ms": 8} if mk == "*" else {})
             style.particles(a, N[ok] * (1.0 + 0.04 * (j - 1)), y[ok], e[ok], color=c,
-                            marker=mk, mfc="none" if q == "fluid_mean" else None,
-                            label=f"{lab}, Gamma = {g:g}")
+                            marker=mk, label=f"{lab}, Gamma = {g:g}", **kw)
     a.axhspan(*BAND, color="0.92", zorder=0, lw=0)
     _log_ticks(a, N)
     a.set_ylim(0.0, 13.0)
@@ -201,6 +201,52 @@ def _ends_text(d) -> str:
     return "; ".join(parts)
 
 
+def _phase_text(d) -> str:
+    """The phase-resolved counts: the particle methods at f = 0.5 and the
+    Enskog DSMC against the particle number."""
+    i = list(d["freq"]).index(0.5)
+    rows = []
+    for key, lab in (("enskog", "Enskog DSMC, 400"), ("enskog_1600", "Enskog DSMC, 1600"),
+                     ("md", "MD")):
+        v, e = d[f"{key}_fluid_phase"][i], d[f"{key}_fluid_phase_err"][i]
+        rows.append(f"{lab}: " + ", ".join(f"{_pm(v[j], e[j])} (Gamma = {g:g})"
+                                           for j, g in enumerate(d["gamma"])
+                                           if g >= 10 and np.isfinite(v[j])))
+    N = d["nseries_particles"]
+    series = []
+    for k, g in enumerate(d["nseries_gamma"]):
+        for q, lab in (("fluid", "every output"), ("fluid_phase", "phase-resolved")):
+            v, e = d[f"nseries_{q}"][:, k], d[f"nseries_{q}_err"][:, k]
+            ok = np.isfinite(v)
+            series.append(f"Gamma = {g:g}, {lab}: " + ", ".join(
+                f"{_pm(a, b)} ({n:g})" for a, b, n in zip(v[ok], e[ok], N[ok])))
+    return ("The phase-resolved count (stars; the shells' solid fraction averaged over "
+            "periods and seeds at each of 10 drive phases, below 0.32 at every phase) at "
+            f"f = 0.5: {'; '.join(rows)}. Against the particle number (f; 16 shells): "
+            f"{'; '.join(series)}")
+
+
+def _phase_verdict(d) -> str:
+    """Where the particle methods' phase-resolved count reaches the band,
+    and the largest count elsewhere."""
+    names = {k: lab for k, lab, *_ in _STATES}
+    inside, where, rest = [], set(), (-np.inf, "")
+    for key in ("enskog", "enskog_1600", "md"):
+        y, e = d[f"{key}_fluid_phase"], d[f"{key}_fluid_phase_err"]
+        for i, j in zip(*np.nonzero(np.isfinite(y))):
+            at = f"Gamma = {d['gamma'][j]:g}, f = {d['freq'][i]:g}"
+            if y[i, j] >= BAND[0]:
+                inside.append(f"{names[key]} {_pm(y[i, j], e[i, j])}")
+                where.add(at)
+            elif y[i, j] > rest[0]:
+                rest = (y[i, j], f"{names[key]} {_pm(y[i, j], e[i, j])} at {at}")
+    if not inside:
+        return "no particle method reaches 6 monolayers by the phase-resolved count"
+    return (f"by the phase-resolved count the particles reach 6-12 monolayers only at "
+            f"{' and '.join(sorted(where))} ({'; '.join(inside)}), and elsewhere at most "
+            f"{rest[1]}")
+
+
 def vibrated_caption(d: dict) -> str:
     """The paragraph under vibrated_answer.png: the answer as measured."""
     names = {k: lab for k, lab, *_ in _STATES}
@@ -212,18 +258,14 @@ def vibrated_caption(d: dict) -> str:
             best.append(f"{names[key]} {_pm(b[0], b[1])} ({where})")
             if b[0] >= BAND[0]:
                 reached.append(f"{names[key]} ({where})")
-    mean = _best(d, "enskog", "fluid_mean")
     k20 = list(d["layer_gamma"]).index(20.0)
-    lm = d["layer_fluid_mean"][:, k20]
-    in_band = [f"{L:g}" for L, v in zip(d["layers"], lm) if BAND[0] <= v <= BAND[1]]
     layers = ", ".join(f"L = {L:g}: {_pm(d['layer_fluid'][i, k20], d['layer_fluid_err'][i, k20])}"
                        f" (period mean {_pm(d['layer_fluid_mean'][i, k20], d['layer_fluid_mean_err'][i, k20])})"
                        for i, L in enumerate(d["layers"]))
-    verdict = ("6 monolayers is reached by the stricter count only by " + " and ".join(reached)
-               if reached else "no method reaches 6 monolayers by the stricter count")
+    strict = ("by the stricter count 6 monolayers is reached only by " + " and ".join(reached)
+              if reached else "no method reaches 6 monolayers by the stricter count")
+    verdict = _phase_verdict(d)
     ends = _ends_text(d)
-    verdict += ("; by the period-mean count the Enskog layers of " + " and ".join(in_band)
-                + " monolayers fall in 6-12 at Gamma = 20" if in_band else "")
     return (
         "The vibrated layer (e = 0.9 smooth, 10 monolayers, g = 1, an elastic plate, "
         "Gamma = 2-20 at f = 0.5 and 1 in the units of (7)): (a, b) the fluidized mass, "
@@ -232,23 +274,21 @@ def vibrated_caption(d: dict) -> str:
         "errors over seeds (the dilute DSMC's, one seed, over its period means); the models that collapse "
         "or pack are marked in a strip at the foot of (a, b) with the time in periods, not as "
         "a value; (c) the Enskog particles' fluidized mass against the layer's mass at f = 0.5 "
-        "(25 particles a shell), the 6-12 band shaded. Fluidized: the mass (monolayers) of "
-        "the shells whose local solid fraction stays below 0.32 (half of close packing) at "
-        "every output of the averaged window: rho < 3.2 at phi0 = 0.1 in the Enskog DSMC, "
-        "MD and the dense solver, rho < 6.4 at the dilute DSMC's nominal nu_0 = 0.05; the "
-        "particles count in shells of 0.625 monolayers, MD in shells of 0.25, the solver per "
-        "cell (0.1 monolayers on average), so the particles' counts compare like with like "
-        "(to a shell) and the solver's is finer. The "
-        "Enskog DSMC also counts the shells whose period-mean solid fraction stays below it "
-        "(the looser count, large circles). "
-        f"Largest fluidized mass: {'; '.join(best)}; the Enskog DSMC's period-mean count "
-        f"{_pm(mean[0], mean[1])} (the whole layer at f = 0.5, Gamma >= 10). "
-        f"{ends[0].upper()}{ends[1:]}. At Gamma = 20, f = 0.5, the Enskog "
-        f"layers: {layers}. Verdict, as measured: {verdict}. The Enskog count at that row "
-        "rises with the particle number (400 against 1600 particles, the same shells): a shell "
-        "counts out at the first output where its noise lifts it above 0.32, so the stricter "
-        "count of every particle method is biased low by the shells' noise (measured up to "
-        "25600 particles in docs/solver.md, 14.6). "
+        "(25 particles a shell) and (f) against the particle number, the 6-12 band shaded. "
+        "Fluidized: the mass (monolayers) of the shells whose local solid fraction stays "
+        "below 0.32 (half of close packing), counted three ways (docs/solver.md, 14.1): at "
+        "every output of the averaged window (the stricter count, filled markers), in the "
+        "period mean (large circles) and phase-resolved (stars); rho < 3.2 at phi0 = 0.1 in "
+        "the Enskog DSMC, MD and the dense solver, rho < 6.4 at the dilute DSMC's nominal "
+        "nu_0 = 0.05; the particles count in shells of 0.625 monolayers, MD in shells of "
+        "0.25, the solver per cell (0.1 monolayers on average). "
+        f"Largest stricter count: {'; '.join(best)}. {ends[0].upper()}{ends[1:]}. "
+        f"At Gamma = 20, f = 0.5, the Enskog layers: {layers}. "
+        "The stricter count is biased low by the shells' noise (a shell counts out at the "
+        "first output where its noise lifts it above 0.32) and rises with the particle "
+        f"number. {_phase_text(d)}. Verdict, as measured: {strict}; {verdict} (with 10 "
+        "phase bins; finer bins resolve more of each impact's compression and count less, "
+        "docs/solver.md, 14.6). "
         f"Source: {d['meta']['source']}; docs/solver.md, 14.6.")
 
 
