@@ -44,9 +44,15 @@ the runs; ``--bins B`` shells of equal mass (default 16: 0.625 monolayers
 at L = 10) at any N.
 Fluidized: the mass whose local solid fraction PHI rho stays below half of
 close packing (rho < 0.32/PHI) at every output of the window, and (a second
-column) whose period-mean solid fraction does; beside it the dense model's
-packing time at the same PHI (``--dense``'s solver row). The table goes into
-its own section of ``plate_states.md``, named by PHI, L and N.
+column) whose period-mean solid fraction does, and (a third) whose mean at
+each drive phase does (``period_averages(..., phase_bins=B)``, ``--phase-bins
+B``, default PHASE_BINS = 10; docs/solver.md, 14.1); beside it the dense
+model's packing time at the same PHI (``--dense``'s solver row). The table
+goes into its own section of ``plate_states.md``, named by PHI, L and N (and
+B if not the default). ``--runs DIR`` keeps each seed's run in DIR
+(``expwave.save``, with its CPU seconds) and reads it back instead of
+rerunning it: the runs are deterministic, so a section can be rewritten
+with new columns without the CPU.
 
 ``--transport navier-stokes`` runs the solver's rows with the Navier-Stokes
 terms beside the Euler ones, without the particles (they do not depend on
