@@ -1140,6 +1140,12 @@ def _period_cases():
     _kw_case(f, fn, B, "zero", "ValueError", rho_max=0.0)
     _kw_case(f, fn, B, "valid", "value", name="rho_max", rho_max=1.0)
     _kw_case(f, fn, B, "below-the-plate", "value", name="height", height=-0.5)
+    # the phase bins: 1 to the outputs of a period (20 here)
+    for k, v in dict(zero=0, negative=-1, beyond=21, float=2.5, string="5", none=None,
+                     boolean=True).items():
+        _kw_case(f, fn, B, k, "ValueError" if k in ("zero", "negative", "beyond")
+                 else "TypeError", phase_bins=v)
+    _kw_case(f, fn, B, "valid", "value", name="phase_bins", phase_bins=20, rho_max=1.0)
 
 
 _period_cases()
