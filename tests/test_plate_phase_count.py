@@ -142,3 +142,24 @@ def test_phase_bins_need_an_output_each():
     assert sol.period_averages(2, rho_max=1.0, phase_bins=1)["rho_phase"].shape[0] == 1
     with pytest.raises(ValueError, match="phase_bins"):
         sol.period_averages(2, rho_max=1.0, phase_bins=4)
+
+
+@pytest.mark.verify
+@pytest.mark.parametrize("gamma_plate", [10.0, 20.0])
+def test_the_phase_resolved_answer(gamma_plate):
+    """The claims of docs/solver.md 14.6 on one seed of each method at
+    f = 0.5: the Enskog DSMC at 1600 particles (benchmarks/plate_states.py)
+    and MD at 1000 spheres (benchmarks/md_plate.py) count by phase at least
+    their stricter count, 3-5 monolayers at Gamma = 10 and the whole layer
+    (at least 9 of 10) at Gamma = 20, and the two agree within two shells."""
+    from helpers import load_script
+    states = load_script("benchmarks/plate_states.py")
+    e = states.dense_particle_run(gamma_plate, 0.5, 0.1, 1, 1600)
+    m = load_script("benchmarks/md_plate.py").plate_run(gamma_plate, 0.5, 1)["pa"]
+    for r in (e, m):
+        assert r["fluidized"] <= r["fluidized_phase"]
+        if gamma_plate == 10.0:
+            assert 3.0 <= r["fluidized_phase"] <= 5.0
+        else:
+            assert r["fluidized_phase"] >= 9.0
+    assert abs(e["fluidized_phase"] - m["fluidized_phase"]) <= 2 * 0.625
