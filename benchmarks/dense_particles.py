@@ -26,11 +26,24 @@ beside the stored tau = 10 table and the dense model's terminal values
 (``expwave.terminal(gamma, delta, solid_fraction=phi0, e=0.9)``), with the
 ratios to the dilute rows.  The rows given to ``--merge`` must hold each
 closure's phi0 = 0 row (any order).
+
+The terminal values from the particles: run with ``--tau 100 --decade 4
+--ns --rows ROWS.json`` (outputs also at 4 per decade over the last
+decade, tau = 10-100, and the dense Navier-Stokes model for smooth
+spheres), then ``--merge ROWS.json,... --final`` puts the section "At tau
+= 100" at the end of the stored result file (replacing an earlier one, the
+rest unchanged): KE, M and h_m at tau = 100 of the particles and of the
+dense Euler and Navier-Stokes models; the particles' E_inf and M_inf, the
+tau = 100 value plus the remainder (:func:`particle_terminal`) beside the
+model's (``expwave.terminal``); their ratios to the dilute rows at equal
+initial density and temperature and per unit of the initial pressure;
+and the check of the closing wall.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import pathlib
 import sys
 import time
@@ -42,16 +55,28 @@ sys.path.insert(0, str(HERE.parent))
 
 import expwave  # noqa: E402
 from expwave.md import _h_m  # noqa: E402
+from expwave.solver import terminal_remainder  # noqa: E402
 
 CLOSURES = ((0.9, -1.0, 0.4), (0.9, 0.5, 0.4))
 PHIS = (0.0, 0.05, 0.1, 0.2, 0.3, 0.4)
 SEED = 2024
 
 
-def one(e, beta, kappa, phi, tau, replicas):
-    """Particles and model at tau = (2, 5, tau): a dict of the table's numbers."""
+def output_taus(tau, decade=0):
+    """The output times: tau = 2, 5 and tau, and with decade = K > 0 also K
+    per decade (evenly in ln tau) over the last decade, tau/10 to tau."""
+    taus = {2.0, 5.0, float(tau)}
+    if decade:
+        taus |= {float(tau) * 10.0 ** (-k / decade) for k in range(1, decade + 1)}
+    return sorted(x for x in taus if x > 1.0)
+
+
+def one(e, beta, kappa, phi, tau, replicas, decade=0, ns=False):
+    """Particles and model at tau = (2, 5, tau) (and the last decade's
+    outputs, output_taus): a dict of the table's numbers; with ns and
+    smooth spheres also the dense Navier-Stokes model's KE, M and h_m."""
     c = expwave.coefficients(e, beta, kappa)
-    taus = sorted({2.0, 5.0, float(tau)})
+    taus = output_taus(tau, decade)
     t = [(x - 1.0) / float(c.delta) for x in taus]
     t0 = time.process_time()
     s = expwave.dsmc(e, beta, kappa, t=t, seed=SEED + int(1000 * phi), replicas=replicas,
@@ -60,11 +85,37 @@ def one(e, beta, kappa, phi, tau, replicas):
     m = expwave.simulate(c.gamma, c.delta, t, solid_fraction=phi or None,
                          e=e if phi else None)
     h, he = _h_m(s.samples)
-    return dict(e=e, beta=beta, phi=phi, taus=taus, g0=float(expwave.g0(phi)),
-                KE=s.kinetic, KE_err=s.errors["kinetic"], M=s.momentum,
-                M_err=s.errors["momentum"], h=h, h_err=he, KE_m=m.kinetic,
-                M_m=m.escaped_momentum, h_m=m.escaped_mass, cpu=cpu,
-                particles=s.params["particles"], column=s.params["column"])
+    out = dict(e=e, beta=beta, phi=phi, taus=taus, g0=float(expwave.g0(phi)),
+               KE=s.kinetic, KE_err=s.errors["kinetic"], M=s.momentum,
+               M_err=s.errors["momentum"], h=h, h_err=he, KE_m=m.kinetic,
+               M_m=m.escaped_momentum, h_m=m.escaped_mass, cpu=cpu,
+               particles=s.params["particles"], column=s.params["column"],
+               front=s.front, **_deep(s), KE_samples=np.asarray(s.samples["kinetic"]),
+               M_samples=np.asarray(s.samples["momentum"]))
+    if ns and beta == -1.0:
+        n = expwave.simulate(c.gamma, c.delta, t, solid_fraction=phi or None, e=e,
+                             transport="navier-stokes")
+        out.update(KE_ns=n.kinetic, M_ns=n.escaped_momentum, h_ns=n.escaped_mass)
+    return out
+
+
+def _deep(s, margin=5.0):
+    """The gas next to the closing wall at the last output: the mean
+    velocity u of the bins within `margin` (mass) of the wall over its
+    standard error (replicas); the mass coordinate of the deepest block of
+    bins (mass `margin` each) whose mean u exceeds 4 of its standard
+    errors; the kinetic energy (1/2) sum dh u^2 of the bins within 2 margin
+    of the wall (noise included: an upper bound); and T_undisturbed."""
+    h, u, ue = np.asarray(s.h), np.asarray(s.u)[-1], np.asarray(s.u_err)[-1]
+    block = np.floor(h / margin).astype(int)
+    z = np.array([np.mean(u[block == b]) * np.sum(block == b)
+                  / np.sqrt(np.sum(ue[block == b] ** 2)) for b in range(block[-1] + 1)])
+    moved = np.nonzero(np.abs(z) > 4.0)[0]
+    dh = np.asarray(s.dh)
+    deep = h > s.params["column"] - 2.0 * margin
+    return dict(u_wall_z=float(z[-1]), KE_deep=float(0.5 * np.sum(dh[deep] * u[deep] ** 2)),
+                moved_depth=float(margin * (moved[-1] + 1)) if len(moved) else 0.0,
+                T_undisturbed=float(np.asarray(s.T_undisturbed)[-1]))
 
 
 def _pm(x, err, digits=3):
@@ -223,6 +274,230 @@ def later_section(rows, tau, replicas, text):
     return "\n".join(parts)
 
 
+FINAL = "## At tau = 100"
+#: The particles' own rate of approach counts as measured when its
+#: jackknife standard error (over replicas) is below this part of it.
+RATE_MEASURED = 1.0 / 3.0
+#: The exponent p of the late law X = X_inf - A tau^-p (the dense table's,
+#: docs/solver.md section 10): gamma - 1 for the kinetic energy, 1 for M.
+ASYMPTOTIC = {"KE": lambda gamma: gamma - 1.0, "M": lambda gamma: 1.0}
+
+
+def _rate(d, step):
+    """The exponent p of increments d (one per output, spaced by `step` in
+    ln tau) that decay like tau^-p: least squares of ln d; NaN unless every
+    increment is positive."""
+    d = np.asarray(d, float)
+    if len(d) < 2 or np.any(d <= 0.0):
+        return math.nan
+    return float(-np.polyfit(np.arange(len(d)), np.log(d), 1)[0] / step)
+
+
+def last_decade(taus):
+    """The indices of the outputs evenly spaced in ln tau (by the last
+    spacing, `step`) over the last decade, and `step`."""
+    taus = np.asarray(taus, float)
+    step = math.log(taus[-1] / taus[-2])
+    n = np.log(taus[-1] / taus) / step
+    k = np.nonzero((np.abs(n - np.round(n)) < 1e-6) & (taus >= taus[-1] / 10.0 * (1 - 1e-9)))[0]
+    return k, step
+
+
+def particle_terminal(r, name, gamma):
+    """X_inf = X(tau) + the remainder (terminal_remainder of the last
+    increment) for the particles' KE or M of row r, over its last decade
+    (the outputs tau/10..tau, evenly in ln tau): the particles' own exponent
+    if measured (RATE_MEASURED), else the model's over the same decade.
+    Returns dict(value, stat, rem, rem_err, p, source): stat the standard
+    error of X(tau), rem_err the jackknife one of the remainder (the
+    model's exponent: plus the change to the asymptotic exponent)."""
+    k, step = last_decade(r["taus"])
+    X = np.asarray(r[name + "_samples"], float)[:, k]
+    n = X.shape[0]
+    D = np.diff(X, axis=1)
+    jack = [np.delete(D, i, axis=0).mean(axis=0) for i in range(n)]
+    p = _rate(D.mean(axis=0), step)
+    pj = np.array([_rate(d, step) for d in jack])
+    p_err = math.sqrt((n - 1) / n * np.sum((pj - pj.mean()) ** 2)) if np.all(np.isfinite(pj)) \
+        else math.inf
+    own = math.isfinite(p) and p > 0.0 and p_err < RATE_MEASURED * p
+    if not own:
+        pj = np.full(n, _rate(np.diff(np.asarray(r[name + "_m"])[k]), step))
+        p = float(pj[0])
+    rem = terminal_remainder(float(D.mean(axis=0)[-1]), p * step)
+    rj = np.array([terminal_remainder(float(d[-1]), q * step) for d, q in zip(jack, pj)])
+    rem_err = math.sqrt((n - 1) / n * np.sum((rj - rj.mean()) ** 2))
+    if not own:
+        pa = ASYMPTOTIC[name](gamma)
+        rem_err += abs(terminal_remainder(float(D.mean(axis=0)[-1]), pa * step) - rem)
+    return dict(value=float(X[:, -1].mean() + rem), stat=float(r[name + "_err"][-1]),
+                rem=float(rem), rem_err=float(rem_err), p=p, p_err=p_err,
+                source="particles" if own else "model")
+
+
+def final_rows(rows):
+    """Per row of the final runs: the particles' E_inf, M_inf
+    (particle_terminal) and h_m = M_inf^2/(2 E_inf) (error: the first-order
+    sum of both), Z(phi0) and the dense model's terminal values."""
+    term = terminals(rows)
+    out = []
+    for r in rows:
+        c = expwave.coefficients(r["e"], r["beta"], 0.4)
+        E, M = (particle_terminal(r, q, float(c.gamma)) for q in ("KE", "M"))
+        eE, eM = E["stat"] + E["rem_err"], M["stat"] + M["rem_err"]
+        h = M["value"] ** 2 / (2.0 * E["value"])
+        Z = float(expwave.dense_eos(r["phi"], 1.0, r["e"], float(c.gamma)).P) if r["phi"] else 1.0
+        out.append(dict(row=r, E=E, M=M, E_err=eE, M_err=eM, h=h,
+                        h_err=h * (2.0 * eM / M["value"] + eE / E["value"]), Z=Z,
+                        model=term[(r["e"], r["beta"], r["phi"])]))
+    return out
+
+
+def _over(x, dx, y, dy):
+    q = _ratio(x, dx, y, dy)
+    return f"{q[0]:.3f} +- {q[1]:.3f}"
+
+
+def final_now_table(rows, name):
+    """Quantity `name` (KE, M or h) at the last output: the particles, the
+    dense Euler and Navier-Stokes models, their ratios, and the ratios to
+    the dilute row."""
+    _, mod, _, _ = next(q for q in QUANTITIES if q[0] == name)
+    out = ["| e, beta | phi0 | particles | Euler | Navier-Stokes | particles/Euler "
+           "| particles/NS | /dilute, particles | /dilute, Euler | /dilute, NS |",
+           "|---|---:|---|---:|---:|---|---|---|---:|---:|"]
+    dil = {}
+    for r in rows:
+        key = f"{r['e']:g}, {r['beta']:g}"
+        x, dx, xm = r[name][-1], r[name + "_err"][-1], r[mod][-1]
+        xn = r[{"KE": "KE_ns", "M": "M_ns", "h": "h_ns"}[name]][-1] if "KE_ns" in r else math.nan
+        if r["phi"] == 0.0:
+            dil[key] = (x, dx, xm, xn)
+        d = dil[key]
+        ns = (f"{xn:.3f}", f"{x / xn:.3f} +- {dx / xn:.3f}", f"{xn / d[3]:.3f}") \
+            if math.isfinite(xn) else ("-", "-", "-")
+        out.append(f"| {key} | {r['phi']:g} | {_pm(x, dx)} | {xm:.3f} | {ns[0]} "
+                   f"| {x / xm:.3f} +- {dx / xm:.3f} | {ns[1]} "
+                   f"| {_over(x, dx, d[0], d[1]) if r['phi'] else '1.000'} "
+                   f"| {xm / d[2]:.3f} | {ns[2]} |")
+    return "\n".join(out)
+
+
+def _inf(q):
+    return (f"{q['value']:.3f} +- {q['stat']:.3f} +- {q['rem_err']:.3f} "
+            f"(rem {q['rem']:.3f})")
+
+
+def final_terminal_table(fin):
+    """The particles' terminal values beside the dense model's."""
+    out = ["| e, beta | phi0 | E_inf particles +- stat +- rem | p_E (from) "
+           "| M_inf particles +- stat +- rem | p_M (from) | h_m particles "
+           "| E_inf model | M_inf model | h_m model |",
+           "|---|---:|---|---|---|---|---|---:|---:|---:|"]
+    for f in fin:
+        r, m = f["row"], f["model"]
+        out.append(f"| {r['e']:g}, {r['beta']:g} | {r['phi']:g} | {_inf(f['E'])} "
+                   f"| {f['E']['p']:.2f} ({f['E']['source']}) | {_inf(f['M'])} "
+                   f"| {f['M']['p']:.2f} ({f['M']['source']}) | {_pm(f['h'], f['h_err'])} "
+                   f"| {m['E_inf']:.3f} | {m['M_inf']:.3f} | {m['h_m']:.3f} |")
+    return "\n".join(out)
+
+
+def final_bound_table(fin):
+    """The particles' and the model's terminal values over the dilute
+    ones, at equal initial density and temperature and per unit of the
+    initial pressure (over Z(phi0))."""
+    out = ["| e, beta | phi0 | Z | E_inf/dilute particles | model | M_inf/dilute particles "
+           "| model | h_m/dilute particles | model | E_inf/(Z dilute) particles | model "
+           "| M_inf/(Z dilute) particles | model | h_m/(Z dilute) particles | model |",
+           "|---|---:|---:|---|---:|---|---:|---|---:|---|---:|---|---:|---|---:|"]
+    dil = {}
+    for f in fin:
+        r, m = f["row"], f["model"]
+        key = f"{r['e']:g}, {r['beta']:g}"
+        if r["phi"] == 0.0:
+            dil[key] = f
+        d, cells = dil[key], []
+        for z in (1.0, f["Z"]):
+            for q, qe, mq in (("E", "E_err", "E_inf"), ("M", "M_err", "M_inf"),
+                              ("h", "h_err", "h_m")):
+                x = f[q]["value"] if q != "h" else f["h"]
+                x0 = d[q]["value"] if q != "h" else d["h"]
+                cell = _over(x / z, f[qe] / z, x0, d[qe]) if r["phi"] else "1.000"
+                cells += [cell, f"{m[mq] / z / d['model'][mq]:.3f}"]
+        out.append(f"| {key} | {r['phi']:g} | {f['Z']:.3f} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+def final_check_table(rows):
+    """The closing wall and the cost of each row."""
+    out = ["| e, beta | phi0 | replicas | particles | column | u within 5 of the wall / s.e. "
+           "| deepest block (5) with mean u beyond 4 s.e. | KE within 10 of the wall "
+           "| T undisturbed | CPU s |",
+           "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        out.append(f"| {r['e']:g}, {r['beta']:g} | {r['phi']:g} | {len(r['KE_samples'])} "
+                   f"| {r['particles']} | {r['column']:.1f} | {r['u_wall_z']:+.1f} "
+                   f"| {r['moved_depth']:.0f} | {r['KE_deep']:.1e} | {r['T_undisturbed']:.2e} "
+                   f"| {r['cpu']:.0f} |")
+    return "\n".join(out)
+
+
+def final_section(rows):
+    """The section "At tau = 100" of the result file: the particles and
+    the dense Euler and Navier-Stokes models at the last output, the
+    particles' terminal values beside the model's, the ratios to the
+    dilute rows, and the wall check with the cost of each row."""
+    rows = sorted(rows, key=lambda r: (CLOSURES.index((r["e"], r["beta"], 0.4)), r["phi"]))
+    tau, fin = rows[0]["taus"][-1], final_rows(rows)
+    reps = sorted({len(r["KE_samples"]) for r in rows})
+    taus = [rows[0]["taus"][k] for k in last_decade(rows[0]["taus"])[0]]
+    head = (f"{FINAL}: the particles' terminal values\n\n"
+            f"New runs to tau = {tau:g} (expwave.dsmc(..., solid_fraction=phi0), "
+            f"{'-'.join(str(n) for n in reps)} replicas (the last table), seed {SEED} + 1000 "
+            f"phi0, the default column for tau = {tau:g}), outputs at tau = "
+            f"{', '.join(f'{x:.4g}' for x in rows[0]['taus'])}; the dense Euler model "
+            f"(expwave.simulate(..., solid_fraction=phi0, e=0.9)) and, for smooth spheres, "
+            f"the dense Navier-Stokes model (the same with transport=\"navier-stokes\") "
+            f"at the same outputs. Errors are standard errors over replicas; ratios of "
+            f"two rows combine both rows' errors.\n")
+    parts = [head]
+    for name, label in (("KE", "KE"), ("M", "M (escaped momentum)"),
+                        ("h", "h_m = M^2/(2 KE), monolayers")):
+        parts.append(f"{label} at tau = {tau:g}:\n\n" + final_now_table(rows, name) + "\n")
+    parts.append(
+        f"Terminal values: X_inf = X(tau = {tau:g}) + the remainder, "
+        f"expwave.solver.terminal_remainder of the last increment with the exponent p of "
+        f"X = X_inf - A tau^-p fitted (least squares of ln of the increments) over the last "
+        f"decade, tau = {', '.join(f'{x:.4g}' for x in taus)}: the particles' own p "
+        f"(\"particles\") where its jackknife error over replicas is below "
+        f"{RATE_MEASURED:.2g} of it, else the dense Euler model's p over the same outputs "
+        f"(\"model\"). \"stat\" is the standard error of X(tau = {tau:g}); \"rem\" the "
+        f"jackknife error of the remainder, plus, with the model's p, the change of the "
+        f"remainder to the asymptotic p (gamma - 1 for KE, 1 for M, the dense table's). "
+        f"h_m = M_inf^2/(2 E_inf), its error the first-order sum of both. The model's "
+        f"columns: expwave.terminal(gamma, delta, solid_fraction=phi0, e=0.9).\n\n"
+        + final_terminal_table(fin) + "\n")
+    parts.append("Over the dilute values (phi0 = 0, the same closure): at equal initial "
+                 "density and temperature, and per unit of the initial pressure (divided by "
+                 "Z(phi0) = P_0(phi0)/(rho_0 T_0), expwave.dense_eos(phi0, 1, e, gamma).P):\n\n"
+                 + final_bound_table(fin) + "\n")
+    parts.append("The closing wall at the last output, and the cost (all replicas, "
+                 "threads=1):\n\n" + final_check_table(rows) + "\n")
+    return "\n".join(parts)
+
+
+def _put_section(text, heading, section):
+    """`text` with its section starting at `heading` (up to the next "## "
+    heading) replaced by `section`, or `section` appended."""
+    head, sep, tail = text.partition("\n" + heading)
+    rest = ""
+    if sep:
+        nxt = tail.find("\n## ")
+        rest = tail[nxt:] if nxt >= 0 else ""
+    return head.rstrip("\n") + "\n\n" + section.rstrip("\n") + "\n" + rest
+
+
 def gravity_rows(phis=(0.0, 0.1, 0.2), layer=10.0, g=1.0, t_end=8.0, replicas=4):
     """A layer of `layer` monolayers (e = 0.9 smooth), uniform at T_0,
     released on a floor under g: per phi0, the largest height of the top
@@ -283,6 +558,14 @@ def main(argv=None) -> int:
     ap.add_argument("--insert", default=None,
                     help="comma-separated JSON row files: put their rows into the stored "
                          "results file (its dilute rows give the ratios) instead of running")
+    ap.add_argument("--decade", type=int, default=0,
+                    help="also K outputs per decade over the last decade (tau/10 to tau)")
+    ap.add_argument("--ns", action="store_true",
+                    help="also the dense Navier-Stokes model (smooth spheres) at the outputs")
+    ap.add_argument("--final", action="store_true",
+                    help="with --merge (runs with --decade K and --ns): put the section "
+                         "\"At tau = 100\" (the particles' terminal values) at the end of "
+                         "the stored results file, replacing an earlier one")
     ap.add_argument("--later", action="store_true",
                     help="with --merge and --tau > 10: put the rows' section at that tau, "
                          "beside the stored tau = 10 table and the terminal values, "
@@ -313,10 +596,13 @@ def main(argv=None) -> int:
             rows += json.loads(pathlib.Path(name).read_text())
         rows = [{k: np.asarray(v) if isinstance(v, list) and k != "taus" else v
                  for k, v in r.items()} for r in rows]
-    if args.merge and args.later:
+    if args.merge and (args.later or args.final):
         out = HERE / "results" / args.out
-        text = out.read_text().split("\n" + LATER)[0].rstrip("\n") + "\n"
-        text += "\n" + later_section(rows, args.tau, args.replicas, text)
+        text = out.read_text()
+        if args.final:
+            text = _put_section(text, FINAL, final_section(rows))
+        else:
+            text = _put_section(text, LATER, later_section(rows, args.tau, args.replicas, text))
         out.write_text(text)
         print(text)
         return 0
@@ -324,7 +610,8 @@ def main(argv=None) -> int:
                 if name in args.closures.split(",")]
     for e, beta, kappa in closures if not args.merge else ():
         for phi in phis:
-            rows.append(one(e, beta, kappa, phi, args.tau, args.replicas))
+            rows.append(one(e, beta, kappa, phi, args.tau, args.replicas, args.decade,
+                            args.ns))
             r = rows[-1]
             print(f"e = {e:g}, beta = {beta:g}, phi0 = {phi:g}: {r['particles']} particles, "
                   f"column {r['column']:.1f}, {r['cpu']:.1f} s CPU", file=sys.stderr,
