@@ -71,16 +71,27 @@ def output_taus(tau, decade=0):
     return sorted(x for x in taus if x > 1.0)
 
 
-def one(e, beta, kappa, phi, tau, replicas, decade=0, ns=False):
+def default_column(e, beta, kappa, phi, t):
+    """The mass of dsmc's default half-space column for the outputs t (the
+    driver's own rule, 1.2 c(phi0) H(t[-1]) + 10)."""
+    from expwave.dsmc import _column, _dense_speed
+    c = expwave.coefficients(e, beta, kappa)
+    return _column(np.asarray(t, float), c, None, "wall", None, _dense_speed(phi, c))
+
+
+def one(e, beta, kappa, phi, tau, replicas, decade=0, ns=False, column_factor=None):
     """Particles and model at tau = (2, 5, tau) (and the last decade's
     outputs, output_taus): a dict of the table's numbers; with ns and
-    smooth spheres also the dense Navier-Stokes model's KE, M and h_m."""
+    smooth spheres also the dense Navier-Stokes model's KE, M and h_m;
+    with column_factor F a column F times the default one."""
     c = expwave.coefficients(e, beta, kappa)
     taus = output_taus(tau, decade)
     t = [(x - 1.0) / float(c.delta) for x in taus]
+    col = None if column_factor is None else \
+        float(column_factor) * default_column(e, beta, kappa, phi, t)
     t0 = time.process_time()
     s = expwave.dsmc(e, beta, kappa, t=t, seed=SEED + int(1000 * phi), replicas=replicas,
-                     threads=1, solid_fraction=phi or None)
+                     threads=1, solid_fraction=phi or None, column=col)
     cpu = time.process_time() - t0
     m = expwave.simulate(c.gamma, c.delta, t, solid_fraction=phi or None,
                          e=e if phi else None)
@@ -275,9 +286,9 @@ def later_section(rows, tau, replicas, text):
 
 
 FINAL = "## At tau = 100"
-#: The particles' own rate of approach counts as measured when its
+#: The particles' own exponent counts as measured when its
 #: jackknife standard error (over replicas) is below this part of it.
-RATE_MEASURED = 1.0 / 3.0
+RATE_MEASURED = 0.25
 #: The exponent p of the late law X = X_inf - A tau^-p (the dense table's,
 #: docs/solver.md section 10): gamma - 1 for the kinetic energy, 1 for M.
 ASYMPTOTIC = {"KE": lambda gamma: gamma - 1.0, "M": lambda gamma: 1.0}
@@ -560,6 +571,8 @@ def main(argv=None) -> int:
                          "results file (its dilute rows give the ratios) instead of running")
     ap.add_argument("--decade", type=int, default=0,
                     help="also K outputs per decade over the last decade (tau/10 to tau)")
+    ap.add_argument("--column-factor", type=float, default=None,
+                    help="a half-space column this many times dsmc's default one")
     ap.add_argument("--ns", action="store_true",
                     help="also the dense Navier-Stokes model (smooth spheres) at the outputs")
     ap.add_argument("--final", action="store_true",
@@ -611,7 +624,7 @@ def main(argv=None) -> int:
     for e, beta, kappa in closures if not args.merge else ():
         for phi in phis:
             rows.append(one(e, beta, kappa, phi, args.tau, args.replicas, args.decade,
-                            args.ns))
+                            args.ns, args.column_factor))
             r = rows[-1]
             print(f"e = {e:g}, beta = {beta:g}, phi0 = {phi:g}: {r['particles']} particles, "
                   f"column {r['column']:.1f}, {r['cpu']:.1f} s CPU", file=sys.stderr,
