@@ -79,11 +79,13 @@ def default_column(e, beta, kappa, phi, t):
     return _column(np.asarray(t, float), c, None, "wall", None, _dense_speed(phi, c))
 
 
-def one(e, beta, kappa, phi, tau, replicas, decade=0, ns=False, column_factor=None):
+def one(e, beta, kappa, phi, tau, replicas, decade=0, ns=False, column_factor=None,
+        threads=1):
     """Particles and model at tau = (2, 5, tau) (and the last decade's
     outputs, output_taus): a dict of the table's numbers; with ns and
     smooth spheres also the dense Navier-Stokes model's KE, M and h_m;
-    with column_factor F a column F times the default one."""
+    with column_factor F a column F times the default one (the result
+    does not depend on threads)."""
     c = expwave.coefficients(e, beta, kappa)
     taus = output_taus(tau, decade)
     t = [(x - 1.0) / float(c.delta) for x in taus]
@@ -91,7 +93,7 @@ def one(e, beta, kappa, phi, tau, replicas, decade=0, ns=False, column_factor=No
         float(column_factor) * default_column(e, beta, kappa, phi, t)
     t0 = time.process_time()
     s = expwave.dsmc(e, beta, kappa, t=t, seed=SEED + int(1000 * phi), replicas=replicas,
-                     threads=1, solid_fraction=phi or None, column=col)
+                     threads=threads, solid_fraction=phi or None, column=col)
     cpu = time.process_time() - t0
     m = expwave.simulate(c.gamma, c.delta, t, solid_fraction=phi or None,
                          e=e if phi else None)
@@ -459,7 +461,12 @@ def final_section(rows):
     the dense Euler and Navier-Stokes models at the last output, the
     particles' terminal values beside the model's, the ratios to the
     dilute rows, and the wall check with the cost of each row."""
-    rows = sorted(rows, key=lambda r: (CLOSURES.index((r["e"], r["beta"], 0.4)), r["phi"]))
+    rows = sorted(rows, key=lambda r: (CLOSURES.index((r["e"], r["beta"], 0.4)), r["phi"],
+                                       -r["column"]))
+    shorter = [r for i, r in enumerate(rows) if i and _same(r, rows[i - 1])]
+    ids = {id(r) for r in shorter}
+    longer = [r for r in rows if any(_same(r, q) for q in shorter) and id(r) not in ids]
+    rows = [r for r in rows if id(r) not in ids]
     tau, fin = rows[0]["taus"][-1], final_rows(rows)
     reps = sorted({len(r["KE_samples"]) for r in rows})
     taus = [rows[0]["taus"][k] for k in last_decade(rows[0]["taus"])[0]]
@@ -494,8 +501,34 @@ def final_section(rows):
                  "Z(phi0) = P_0(phi0)/(rho_0 T_0), expwave.dense_eos(phi0, 1, e, gamma).P):\n\n"
                  + final_bound_table(fin) + "\n")
     parts.append("The closing wall at the last output, and the cost (all replicas, "
-                 "threads=1):\n\n" + final_check_table(rows) + "\n")
+                 "threads=1):\n\n" + final_check_table(rows + shorter) + "\n")
+    if shorter:
+        parts.append("Rows run in two columns (the same seeds: different particle numbers, "
+                     "so independent replicas); the tables above take the longer one:\n\n"
+                     + column_table(longer, shorter) + "\n")
     return "\n".join(parts)
+
+
+def _same(r, q):
+    return (r["e"], r["beta"], r["phi"]) == (q["e"], q["beta"], q["phi"])
+
+
+def column_table(longer, shorter):
+    """KE and M at the last output in the longer column minus the shorter
+    one's, with the combined standard error."""
+    out = ["| e, beta | phi0 | columns | KE | KE, longer - shorter | M | M, longer - shorter |",
+           "|---|---:|---|---|---|---|---|"]
+    for a in longer:
+        for b in (q for q in shorter if _same(a, q)):
+            cells = []
+            for q in ("KE", "M"):
+                x, dx, y, dy = a[q][-1], a[q + "_err"][-1], b[q][-1], b[q + "_err"][-1]
+                cells += [f"{_pm(x, dx)}, {_pm(y, dy)}",
+                          f"{x - y:+.3f} +- {math.hypot(dx, dy):.3f} "
+                          f"({100 * (x / y - 1):+.1f} %)"]
+            out.append(f"| {a['e']:g}, {a['beta']:g} | {a['phi']:g} | {a['column']:.1f}, "
+                       f"{b['column']:.1f} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
 
 
 def _put_section(text, heading, section):
@@ -571,6 +604,8 @@ def main(argv=None) -> int:
                          "results file (its dilute rows give the ratios) instead of running")
     ap.add_argument("--decade", type=int, default=0,
                     help="also K outputs per decade over the last decade (tau/10 to tau)")
+    ap.add_argument("--threads", type=int, default=1,
+                    help="threads of each particle run (the result does not depend on it)")
     ap.add_argument("--column-factor", type=float, default=None,
                     help="a half-space column this many times dsmc's default one")
     ap.add_argument("--ns", action="store_true",
@@ -624,7 +659,7 @@ def main(argv=None) -> int:
     for e, beta, kappa in closures if not args.merge else ():
         for phi in phis:
             rows.append(one(e, beta, kappa, phi, args.tau, args.replicas, args.decade,
-                            args.ns, args.column_factor))
+                            args.ns, args.column_factor, args.threads))
             r = rows[-1]
             print(f"e = {e:g}, beta = {beta:g}, phi0 = {phi:g}: {r['particles']} particles, "
                   f"column {r['column']:.1f}, {r['cpu']:.1f} s CPU", file=sys.stderr,
