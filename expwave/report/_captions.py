@@ -221,13 +221,18 @@ def dense_caption(facts) -> str:
         kind = "smooth" if f["beta"] == -1.0 else f"beta = {f['beta']:g}"
         parts.append(f"e = {f['e']:g} {kind}: E_inf {100 * f['E_gain']:+.0f} % at phi0 = "
                      f"{f['phi_max']:g}, particles/model {f['ratio_lo']:.3f}-{f['ratio_hi']:.3f} "
-                     f"at phi0 = 0-{f['phi_particles']:g}")
+                     f"at phi0 = 0-{f['phi_particles']:g}"
+                     + (f", particles' E_inf {100 * f['E_gain_particles']:+.0f} +- "
+                        f"{100 * f['E_gain_particles_err']:.0f} % at phi0 = {f['phi_terminal']:g}"
+                        if "E_gain_particles" in f else ""))
     return (
         "The dense gas and the paper's \"upper bound\": (a) the escaped energy E_inf and (b) the "
         "escaped mass h_m = M_inf^2/(2 E_inf) (monolayers) of the dense (Enskog) model against the "
         "initial solid fraction phi0, at the same initial density and temperature (units of (7), "
         "the dilute a_0), with their stated errors (at most 1e-4 relative, smaller than the "
-        "markers); dashed: the dilute value (phi0 = 0). (c) The kinetic energy at tau = 10 of the "
+        "markers); squares: the dense particles' (dsmc(..., solid_fraction=phi0) to tau = 100 "
+        "plus the remainder of the last decade, one error: statistical plus remainder's); "
+        "dashed: the dilute value (phi0 = 0). (c) The kinetic energy at tau = 10 of the "
         "dense particles (dsmc(..., solid_fraction=phi0), squares, one standard error over 8 "
         "replicas) beside the dense model's (line). " + "; ".join(parts) + ". At equal density "
         "and temperature the dilute values are not upper bounds; per unit of the initial "

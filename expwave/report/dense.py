@@ -20,7 +20,9 @@ times it).
 The report draws :func:`report_figure` instead, which runs nothing: it
 reads the shipped numbers :data:`SHIPPED` (``expwave/data/dense_answer.npz``,
 written by ``python -m expwave.report.dense --ship`` from the stored tables
-``benchmarks/results/dense_table.md`` and ``dense_particles.md``; a test
+``benchmarks/results/dense_table.md`` and ``dense_particles.md``: the
+dense particles' KE at tau = 10 and, from the section "At tau = 100", their
+own E_inf, M_inf and h_m, the tau = 100 value plus the remainder; a test
 checks the two agree), and its caption names them.
 """
 from __future__ import annotations
@@ -129,8 +131,9 @@ def upper_bound_figure(path: Optional[str] = None, rows=None, cells: int = CELLS
 
 # ------------------------------------------------- the shipped numbers
 #: The shipped numbers of the report's figure: the dense model's terminal
-#: quantities of benchmarks/results/dense_table.md and the dense particles
-#: against the model at tau = 10 of benchmarks/results/dense_particles.md,
+#: quantities of benchmarks/results/dense_table.md, and the dense particles
+#: against the model at tau = 10 and the particles' terminal values
+#: (section "At tau = 100") of benchmarks/results/dense_particles.md,
 #: written by ``python -m expwave.report.dense --ship`` from those tables.
 SHIPPED = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                        "data", "dense_answer.npz")
@@ -151,11 +154,49 @@ def _md_rows(path, ncols):
     return out
 
 
+#: The header of the particles' terminal table (dense_particles.md, "At tau = 100").
+_TERMINAL_HEADER = "| e, beta | phi0 | E_inf particles +- stat +- rem |"
+
+
+def _terminal_rows(path):
+    """The data rows (lists of cells) of the particles' terminal table in
+    ``path`` (none if it has no such table)."""
+    rows, inside = [], False
+    with open(path) as f:
+        for line in f:
+            if line.startswith(_TERMINAL_HEADER):
+                inside = True
+            elif inside and not line.startswith("|"):
+                break
+            elif inside and re.match(r"\| [\d.]+, [-\d.]+ \|", line):
+                rows.append([x.strip() for x in line.strip().strip("|").split("|")])
+    return rows
+
+
+def _terminal_arrays(rows) -> dict:
+    """The particles' E_inf, M_inf and h_m with their errors (stat + rem;
+    h_m's as printed) from the rows of :func:`_terminal_rows`."""
+    def nums(cell):
+        return [float(x) for x in re.findall(_NUM, cell)]
+    E, M, h = ([nums(c[k]) for c in rows] for k in (2, 4, 6))
+    return {"terminal_e_beta": np.array([[float(v) for v in c[0].split(",")] for c in rows]),
+            "terminal_phi": np.array([float(c[1]) for c in rows]),
+            "E_inf_particles": np.array([x[0] for x in E]),
+            "E_inf_particles_err": np.array([x[1] + x[2] for x in E]),
+            "M_inf_particles": np.array([x[0] for x in M]),
+            "M_inf_particles_err": np.array([x[1] + x[2] for x in M]),
+            "h_m_particles": np.array([x[0] for x in h]),
+            "h_m_particles_err": np.array([x[1] for x in h])}
+
+
 def parse_results(root: str = ".") -> dict:
-    """The arrays of :data:`SHIPPED` from the two stored Markdown tables
-    under ``root``/benchmarks/results (the benchmarks' own output)."""
+    """The arrays of :data:`SHIPPED` from the stored Markdown tables under
+    ``root``/benchmarks/results (the benchmarks' own output): the model's
+    terminal values, the particles at tau = 10 and the particles' terminal
+    values (dense_particles.md, "At tau = 100")."""
     model = _md_rows(os.path.join(root, _BENCH, "dense_table.md"), 6)
     part = _md_rows(os.path.join(root, _BENCH, "dense_particles.md"), 13)
+    term = _terminal_rows(os.path.join(root, _BENCH, "dense_particles.md"))
 
     def closure(c):
         e, b = (float(v) for v in c.split(","))
@@ -176,6 +217,7 @@ def parse_results(root: str = ".") -> dict:
          "KE_particles": np.array([pm(c[3])[0] for c in part]),
          "KE_particles_err": np.array([pm(c[3])[1] for c in part]),
          "KE_model": np.array([float(c[4]) for c in part])}
+    d.update(_terminal_arrays(term))
     return d
 
 
@@ -186,7 +228,10 @@ def ship(root: str = ".", path: str = SHIPPED) -> str:
             "source": "benchmarks/results/dense_table.md (benchmarks/dense_table.py: "
                       "expwave.terminal(..., solid_fraction=phi0, e=), 100/200/400 cells) and "
                       "benchmarks/results/dense_particles.md (benchmarks/dense_particles.py: "
-                      "dsmc(..., solid_fraction=phi0), 8 replicas, KE at tau = 10)"}
+                      "dsmc(..., solid_fraction=phi0), 8 replicas, KE at tau = 10; "
+                      "E_inf, M_inf and h_m of the particles from their runs to tau = 100, 4-12 "
+                      "replicas, section "
+                      "\"At tau = 100\")"}
     np.savez(path, meta=json.dumps(meta), **d)
     return path
 
@@ -201,7 +246,8 @@ def shipped(path: str = SHIPPED) -> dict:
 def report_figure(path: Optional[str] = None, data: Optional[dict] = None):
     """The report's figure from the shipped numbers (no runs: well under
     a second): E_inf and h_m of the dense model against phi0, per closure,
-    with their stated errors and the dilute value dashed, and the kinetic
+    with their stated errors and the dilute value dashed, beside the dense
+    particles' (tau = 100 plus the remainder, squares), and the kinetic
     energy at tau = 10 of the dense particles beside the model's. Returns
     (fig, facts) with the numbers the caption states."""
     d = shipped() if data is None else data
@@ -211,10 +257,15 @@ def report_figure(path: Optional[str] = None, data: Optional[dict] = None):
     for j, key in enumerate(keys):
         col, m = style.series(j), np.all(d["model_e_beta"] == key, axis=1)
         phi = d["model_phi"][m]
+        t = np.all(d["terminal_e_beta"] == key, axis=1) if len(d["terminal_phi"]) else []
         for i, (q, qe) in enumerate((("E_inf", "E_err"), ("h_m", "h_m_err"))):
             y = d[q][m]
             ax[0, i].errorbar(phi, y, yerr=d[qe][m], fmt="o-", ms=3.5, color=col)
             ax[0, i].axhline(y[phi == 0.0][0], color=col, ls="--", lw=1.0)
+            if np.any(t):        # the particles' terminal values (tau = 100 + remainder)
+                ax[0, i].errorbar(d["terminal_phi"][t], d[q + "_particles"][t],
+                                  yerr=d[q + "_particles_err"][t], fmt="s", mfc="none",
+                                  color=col)
         p = np.all(d["particles_e_beta"] == key, axis=1)
         ax[0, 2].plot(d["particles_phi"][p], d["KE_model"][p], "o-", ms=3.5, color=col)
         ax[0, 2].errorbar(d["particles_phi"][p], d["KE_particles"][p],
@@ -237,7 +288,9 @@ def report_figure(path: Optional[str] = None, data: Optional[dict] = None):
 def report_facts(data: Optional[dict] = None) -> dict:
     """The numbers the caption of :func:`report_figure` states, per closure:
     E_inf's gain from phi0 = 0 to the largest phi0, and the range of the
-    particles' KE over the model's at tau = 10."""
+    particles' KE over the model's at tau = 10; and, with the particles'
+    terminal values, their E_inf's gain (with its error, both rows'
+    combined) from phi0 = 0 to their largest phi0."""
     d = shipped() if data is None else data
     facts = {"source": d["source"], "closures": []}
     for key in sorted({tuple(k) for k in d["model_e_beta"]}):
@@ -245,11 +298,26 @@ def report_facts(data: Optional[dict] = None) -> dict:
         p = np.all(d["particles_e_beta"] == key, axis=1)
         E = d["E_inf"][m][np.argsort(d["model_phi"][m])]
         r = d["KE_particles"][p] / d["KE_model"][p]
-        facts["closures"].append(dict(e=key[0], beta=key[1], phi_max=float(d["model_phi"][m].max()),
-                                      E_gain=float(E[-1] / E[0] - 1), ratio_lo=float(r.min()),
-                                      ratio_hi=float(r.max()),
-                                      phi_particles=float(d["particles_phi"][p].max())))
+        f = dict(e=key[0], beta=key[1], phi_max=float(d["model_phi"][m].max()),
+                 E_gain=float(E[-1] / E[0] - 1), ratio_lo=float(r.min()),
+                 ratio_hi=float(r.max()), phi_particles=float(d["particles_phi"][p].max()))
+        f.update(_terminal_gain(d, key))
+        facts["closures"].append(f)
     return facts
+
+
+def _terminal_gain(d, key) -> dict:
+    """The particles' E_inf at their largest phi0 over their dilute one,
+    minus 1, and its error (relative errors of both rows in quadrature);
+    empty without the particles' dilute row of closure `key`."""
+    t = np.all(d["terminal_e_beta"] == key, axis=1) if len(d["terminal_phi"]) else []
+    if not np.any(t) or 0.0 not in d["terminal_phi"][t]:
+        return {}
+    phi, E, dE = (d[k][t] for k in ("terminal_phi", "E_inf_particles", "E_inf_particles_err"))
+    i0, i1 = int(np.argmin(phi)), int(np.argmax(phi))
+    q = E[i1] / E[i0]
+    return dict(phi_terminal=float(phi[i1]), E_gain_particles=float(q - 1.0),
+                E_gain_particles_err=float(q * math.hypot(dE[i1] / E[i1], dE[i0] / E[i0])))
 
 
 def main(argv=None) -> int:
