@@ -551,6 +551,23 @@ image_of_cell_impl(const ew_md_workspace *w, const double s[3], double dr[3])
     }
 }
 
+/* The separation and relative velocity at t of sphere q (on its flight
+   from p->tp, no gravity term) from a sphere at x moving with vi; returns
+   the flight time t - p->tp. */
+static inline double
+relative_impl(const md_particle *pq, double t, const double x[3], const double vi[3],
+              double dr[3], double dv[3])
+{
+    double dt = t - pq->tp;
+    dr[0] = pq->r[0] + pq->v[0] * dt - x[0];
+    dr[1] = pq->r[1] + pq->v[1] * dt - x[1];
+    dr[2] = pq->r[2] + pq->v[2] * dt - x[2];
+    dv[0] = pq->v[0] - vi[0];
+    dv[1] = pq->v[1] - vi[1];
+    dv[2] = pq->v[2] - vi[2];
+    return dt;
+}
+
 /* The earliest collision of i at x (its velocity current at t) with
    the particles of the lists that start at first[0..nu), in that order;
    *j = MD_NONE if there is none.  off = NULL: cells around an interior
@@ -578,15 +595,10 @@ pairs_impl(const ew_md_workspace *w, uint32_t i, const double x[3], double t,
             s3[2] = off[used[u]][2] * w->cy;
         }
         for (; q != MD_NONE; q = p[q].next) {
-            double dt = t - p[q].tp, dr[3], dv[3], s;
+            double dt, dr[3], dv[3], s;
             if (q == i)
                 continue;
-            dr[0] = p[q].r[0] + p[q].v[0] * dt - x[0];
-            dr[1] = p[q].r[1] + p[q].v[1] * dt - x[1];
-            dr[2] = p[q].r[2] + p[q].v[2] * dt - x[2];
-            dv[0] = p[q].v[0] - vi[0];
-            dv[1] = p[q].v[1] - vi[1];
-            dv[2] = p[q].v[2] - vi[2];
+            dt = relative_impl(&p[q], t, x, vi, dr, dv);
             if (off != NULL)
                 image_of_cell_impl(w, s3, dr);
             if (g != 0.0) {     /* q on its parabola, i synced at t */
@@ -616,15 +628,10 @@ pairs_plain_impl(const ew_md_workspace *w, uint32_t i, const double x[3], double
     for (u = 0; u < nu; u++) {
         uint32_t q;
         for (q = first[u]; q != MD_NONE; q = p[q].next) {
-            double dt = t - p[q].tp, dr[3], dv[3], s;
+            double dr[3], dv[3], s;
             if (q == i)
                 continue;
-            dr[0] = p[q].r[0] + p[q].v[0] * dt - x[0];
-            dr[1] = p[q].r[1] + p[q].v[1] * dt - x[1];
-            dr[2] = p[q].r[2] + p[q].v[2] * dt - x[2];
-            dv[0] = p[q].v[0] - vi[0];
-            dv[1] = p[q].v[1] - vi[1];
-            dv[2] = p[q].v[2] - vi[2];
+            (void)relative_impl(&p[q], t, x, vi, dr, dv);
             s = pair_time_impl(dr, dv);
             if (s < best) {
                 best = s;
