@@ -219,6 +219,17 @@ typedef struct {
 /* The state now; resets the interval of the pressure average. */
 ew_status ew_md_get_frame(ew_md_workspace *w, ew_md_frame *f);
 
+/* The spheres now, in the box (EW_MD_BOX): for n = N, row-major n x 3
+   arrays of the positions r, folded into [0, L)^3, the velocities v and
+   the surface velocities W = (sigma/2) w, in the units of the run (sigma =
+   1, velocities in sqrt(T_unit)).  The order is the core's numbering at
+   this time: the spheres in the order of their cells at the last
+   renumbering (md/order.c), not their initial labels; r, v and W of one
+   row belong to one sphere.  Reads only.  EW_EINVAL (NULL, not
+   initialised, a column, n not N). */
+ew_status ew_md_get_state(const ew_md_workspace *w, size_t n, double *r, double *v,
+                          double *W);
+
 /* The smallest centre distance (units of sigma) over pairs in neighbouring
    cells at the current time (at least the cell side if there is none);
    the same over every pair, O(N^2), for tests. */

@@ -484,3 +484,27 @@ ew_md_init(ew_md_workspace *w)
     restart_impl(w);
     return EW_SUCCESS;
 }
+
+ew_status
+ew_md_get_state(const ew_md_workspace *w, size_t n, double *r, double *v, double *W)
+{
+    uint32_t i;
+    int d;
+    if (w == NULL || r == NULL || v == NULL || W == NULL || !w->ready || w->column
+        || n != (size_t)w->n)
+        return EW_EINVAL;
+    for (i = 0; i < w->n; i++) {
+        double x[3];
+        md_position(w, i, w->t, x);
+        md_velocity(w, i, w->t, &v[3 * (size_t)i]);
+        for (d = 0; d < 3; d++) {
+            if (x[d] < 0.0)                /* within round-off of [0, L) */
+                x[d] += w->L;
+            if (x[d] >= w->L)
+                x[d] -= w->L;
+            r[3 * (size_t)i + d] = x[d];
+            W[3 * (size_t)i + d] = w->W[3 * (size_t)i + d];
+        }
+    }
+    return EW_SUCCESS;
+}

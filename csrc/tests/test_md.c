@@ -784,6 +784,79 @@ test_event_tag(ew_test_state *T)
              "counts compared wrong");
 }
 
+/* The exported state: its energy and momentum are the frame's, the
+   positions lie in the box, no two spheres overlap (minimum image), and
+   bad arguments are EW_EINVAL. */
+static double
+state_min_distance_impl(const double *r, size_t n, double L)
+{
+    double best = INFINITY;
+    size_t i, j;
+    int k;
+    for (i = 0; i < n; i++)
+        for (j = i + 1; j < n; j++) {
+            double d2 = 0.0;
+            for (k = 0; k < 3; k++) {
+                double d = r[3 * j + k] - r[3 * i + k];
+                d -= L * nearbyint(d / L);
+                d2 += d * d;
+            }
+            if (d2 < best)
+                best = d2;
+        }
+    return sqrt(best);
+}
+
+static void
+test_state(ew_test_state *T)
+{
+    ew_md_config c;
+    ew_md_frame f;
+    ew_md_workspace *w;
+    double *r, *v, *W, K = 0.0, p[3] = {0, 0, 0}, vmax = 0.0;
+    size_t i, n, outside = 0;
+    int k;
+    ew_md_config_init(&c);
+    w = make(&c, 0.3, 0.9, 0.5);
+    EW_CHECK(T, w != NULL, "state: init");
+    if (w == NULL)
+        return;
+    n = w->n;
+    r = malloc(9 * n * sizeof(double));
+    EW_CHECK(T, r != NULL, "state: malloc");
+    if (r == NULL) {
+        ew_md_free(w);
+        return;
+    }
+    v = r + 3 * n;
+    W = v + 3 * n;
+    EW_CHECK(T, run_until(w, 0.5, 5000, &f) == EW_SUCCESS, "state: run");
+    EW_CHECK(T, ew_md_get_state(w, n, r, v, W) == EW_SUCCESS, "state: get");
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 3; k++) {
+            double x = r[3 * i + k];
+            K += 0.5 * (v[3 * i + k] * v[3 * i + k] + c.kappa * W[3 * i + k] * W[3 * i + k]);
+            p[k] += v[3 * i + k];
+            outside += !(x >= 0.0 && x < f.box);
+            vmax = fmax(vmax, fabs(v[3 * i + k]));
+        }
+    EW_CHECK(T, fabs(K - f.energy) < 1e-13 * f.energy, "state: energy %.17g, frame %.17g",
+             K, f.energy);
+    EW_CHECK(T, fabs(p[0]) + fabs(p[1]) + fabs(p[2]) < 1e-12 * (double)n * vmax,
+             "state: momentum %g %g %g", p[0], p[1], p[2]);
+    EW_CHECK(T, outside == 0, "state: %zu coordinates outside [0, %g)", outside, f.box);
+    EW_CHECK(T, state_min_distance_impl(r, n, f.box) > 1.0 - 1e-10,
+             "state: overlap, min distance %.17g", state_min_distance_impl(r, n, f.box));
+    EW_CHECK(T, ew_md_get_state(NULL, n, r, v, W) == EW_EINVAL
+                && ew_md_get_state(w, n, NULL, v, W) == EW_EINVAL
+                && ew_md_get_state(w, n, r, NULL, W) == EW_EINVAL
+                && ew_md_get_state(w, n, r, v, NULL) == EW_EINVAL
+                && ew_md_get_state(w, n - 1, r, v, W) == EW_EINVAL,
+             "state: bad arguments");
+    free(r);
+    ew_md_free(w);
+}
+
 int
 main(void)
 {
@@ -802,5 +875,6 @@ main(void)
     test_event_tag(&T);
     test_gravity(&T);
     test_plate_still(&T);
+    test_state(&T);
     return ew_test_summary(&T);
 }
