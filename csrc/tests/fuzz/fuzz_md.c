@@ -38,6 +38,8 @@
  * time before the clock or not finite (raw bits) gives EW_EDOM and leaves
  * the state as it was; any other time never does.
  */
+#include <stdlib.h>
+
 #include "expwave.h"
 #include "tests/fuzz/fuzz.h"
 
@@ -117,6 +119,34 @@ box_pairs_impl(const ew_md_frame *f)
               "cluster %g over %zu cells", f->cluster, f->cluster_cells);
 }
 
+/* The box's exported state: its energy is the frame's, its positions lie
+   in the box; a column's, or a wrong count or a NULL array, is EW_EINVAL. */
+static void
+state_impl(const ew_md_workspace *w, const ew_md_config *c, const ew_md_frame *f)
+{
+    size_t n = c->particles, i, k;
+    double *r = malloc(9 * n * sizeof(double) + 1), K = 0.0;
+    if (r == NULL)
+        return;
+    FZ_ASSERT(ew_md_get_state(w, n + 1, r, r + 3 * n, r + 6 * n) == EW_EINVAL
+              && ew_md_get_state(w, n, r, NULL, r + 6 * n) == EW_EINVAL, "state: bad arguments");
+    if (c->geometry != EW_MD_BOX) {
+        FZ_ASSERT(ew_md_get_state(w, n, r, r + 3 * n, r + 6 * n) == EW_EINVAL, "state: column");
+        free(r);
+        return;
+    }
+    FZ_ASSERT(ew_md_get_state(w, n, r, r + 3 * n, r + 6 * n) == EW_SUCCESS, "state");
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 3; k++) {
+            double v = r[3 * n + 3 * i + k], W = r[6 * n + 3 * i + k], x = r[3 * i + k];
+            K += 0.5 * (v * v + c->kappa * W * W);
+            FZ_ASSERT(x >= 0.0 && x < f->box, "state: x = %.17g outside [0, %g)", x, f->box);
+        }
+    FZ_ASSERT(fabs(K - f->energy) <= 1e-12 * f->energy, "state: energy %.17g, frame %.17g",
+              K, f->energy);
+    free(r);
+}
+
 /* Advance to each output (an interrupt resumed once) and check its frame. */
 static void
 drive_impl(ew_md_workspace *w, const ew_md_config *c, const double *t, size_t nt,
@@ -165,6 +195,7 @@ drive_impl(ew_md_workspace *w, const ew_md_config *c, const double *t, size_t nt
             column_frame_impl(w, c, t[k], e0);
         else
             box_pairs_impl(&f);
+        state_impl(w, c, &f);
         prev = f;
     }
 }
