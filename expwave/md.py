@@ -105,6 +105,15 @@ class MDHomogeneous:
         Wall-clock seconds of the run.
     params : dict
         The arguments, with the resolved seed.
+    state : dict or None
+        With ``state=True``: the spheres at the last output time, ``{"r",
+        "v", "W"}``, each an (N, 3) array in the units of the run (sigma = 1,
+        velocities in sqrt(T_tr0)): positions folded into [0, box)^3,
+        velocities and surface velocities W = (sigma/2) w (so that
+        ``energy[-1]`` is sum (1/2)|v|^2 + (1/2) kappa |W|^2 over the rows).
+        The rows are in the core's numbering at that time (the spheres in
+        the order of their cells at its last renumbering, not their initial
+        labels); r, v and W of one row belong to one sphere.  None otherwise.
     """
     t: np.ndarray
     T_tr: np.ndarray
@@ -132,6 +141,7 @@ class MDHomogeneous:
     density: float
     seconds: float
     params: dict = field(default_factory=dict)
+    state: dict | None = None
 
 
 def _weighted_mean_sem(x, w):
@@ -194,7 +204,8 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
                    particles=DEFAULT_PARTICLES, seed=None, t_c=DEFAULT_T_C,
                    theta0=None, equilibrate=_DEFAULTS["equilibrate"],
                    max_collisions=None, check_overlap=False, progress=False,
-                   memory=None, cluster_cell=_DEFAULTS["cluster_cell"]) -> MDHomogeneous:
+                   memory=None, cluster_cell=_DEFAULTS["cluster_cell"],
+                   state=False) -> MDHomogeneous:
     """Molecular dynamics of N hard spheres in a periodic box.
 
     The spheres start at non-overlapping random positions (random
@@ -252,6 +263,10 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
         ``MD_LIMITS['cluster_cell']`` (default ``MD_DEFAULTS['cluster_cell']``,
         4); the box holds floor(L / cluster_cell) of them per side, at most
         its cell list's count.
+    state : bool
+        Also return the positions, velocities and surface velocities of
+        every sphere at the last output time (``MDHomogeneous.state``; 9 N
+        doubles more).  The trajectories are the same either way.
 
     Returns
     -------
@@ -277,6 +292,8 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
     t_c = as_real_scalar(t_c, "t_c")
     check_range(np.asarray(t_c), "t_c", 0.0, _LIMITS["t_c_max"])
     ccell = _cluster_cell(cluster_cell)
+    if not isinstance(state, (bool, np.bool_)):
+        raise TypeError(f"state must be True or False, not {type(state).__name__}")
     if theta0 is None:
         with warnings.catch_warnings():   # the closure's validity is not needed here
             warnings.simplefilter("ignore", ClosureWarning)
@@ -296,7 +313,7 @@ def md_homogeneous(e, beta=-1.0, kappa=KAPPA_SOLID_SPHERE, t=None, *, solid_frac
                                  T_tr0=_DEFAULTS["T_tr0"], theta0=theta0, t_c=t_c,
                                  equilibrate=eq, seed=words, t=tt, max_collisions=maxc,
                                  check=bool(check_overlap), monitor=monitor,
-                                 interval=0.2, cluster_cell=ccell)
+                                 interval=0.2, cluster_cell=ccell, state=bool(state))
     finally:
         if bar is not None:
             bar.close()
@@ -336,7 +353,7 @@ def _assemble(r, n, params) -> MDHomogeneous:
         cluster_cells=int(r["cluster_cells"]),
         pressure_mean=p_mean, pressure_sem=p_sem, Z_mean=z_mean, Z_sem=z_sem,
         box=r["box"], density=n / r["box"] ** 3, seconds=r["seconds"], params=params,
-        **ints)
+        state=r.get("state"), **ints)
 
 
 # ---------------------------------------------------------------- the column

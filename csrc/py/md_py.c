@@ -3,8 +3,10 @@
  *
  *   md_homogeneous(e, beta, kappa, phi, particles, T_tr0, theta0, t_c,
  *                  equilibrate, seed, t, max_collisions, check, monitor,
- *                  interval[, cluster_cell]) -> dict of arrays, one entry per
- *                  output time, and box, cluster_cells, seconds
+ *                  interval[, cluster_cell, state]) -> dict of arrays, one
+ *                  entry per output time, and box, cluster_cells, seconds;
+ *                  with state true also "state": {"r", "v", "W"}, (N, 3)
+ *                  arrays of ew_md_get_state at the last output time
  *   md_bytes(particles, phi) -> bytes of the workspace
  *   md_column(e, beta, kappa, phi, particles, width, geometry, T_tr0,
  *             theta0, t_c, equilibrate, seed, t, bin_particles, brute,
@@ -62,11 +64,12 @@ md_record_impl(const ew_md_frame *f, double dmin, double *row)
     row[MD_CLUSTER] = f->cluster;
 }
 
-/* alloc, init, then advance to each t[k] with a frame; rows[k * MD_NCOL].
-   Runs without the GIL. */
+/* alloc, init, then advance to each t[k] with a frame; rows[k * MD_NCOL];
+   state NULL, or 9 N doubles filled with r, v, W (ew_md_get_state) at the
+   last output.  Runs without the GIL. */
 static ew_status
 md_run_impl(const ew_md_config *c, const double *t, size_t nt, int check,
-            double *rows, double *box, size_t *cells, double *t_stop)
+            double *rows, double *box, size_t *cells, double *t_stop, double *state)
 {
     ew_status st;
     ew_md_workspace *w = ew_md_alloc(c, &st);
@@ -89,6 +92,9 @@ md_run_impl(const ew_md_config *c, const double *t, size_t nt, int check,
         if (st == EW_SUCCESS)
             md_record_impl(&f, dmin, rows + k * MD_NCOL);
     }
+    if (st == EW_SUCCESS && state != NULL)
+        st = ew_md_get_state(w, c->particles, state, state + 3 * c->particles,
+                             state + 6 * c->particles);
     *box = f.box;
     *cells = f.cluster_cells;
     if (st == EW_EMAXITER && ew_md_get_frame(w, &f) == EW_SUCCESS)
@@ -125,29 +131,73 @@ md_result_impl(const double *rows, size_t nt, double box, size_t cells, double s
     return d;
 }
 
+/* {"r", "v", "W"}: (n, 3) copies of the three blocks of state. */
+static PyObject *
+md_state_impl(const double *state, size_t n)
+{
+    static const char *const names[3] = {"r", "v", "W"};
+    PyObject *d = PyDict_New();
+    npy_intp dims[2] = {(npy_intp)n, 3};
+    int j;
+    if (d == NULL)
+        return NULL;
+    for (j = 0; j < 3; j++) {
+        PyObject *a = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+        if (a != NULL)
+            memcpy(PyArray_DATA((PyArrayObject *)a), state + 3 * n * (size_t)j,
+                   3 * n * sizeof(double));
+        if (ew_py_set_item(d, names[j], a) < 0) {
+            Py_DECREF(d);
+            return NULL;
+        }
+    }
+    return d;
+}
+
+/* The exception of a failed box run (st not EW_SUCCESS). */
+static void
+md_raise_impl(ew_status st, Py_ssize_t maxc, double t_stop, double t_end)
+{
+    if (st == EW_EMAXITER) {
+        char msg[200];           /* PyErr_Format has no %g */
+        snprintf(msg, sizeof msg, "md_homogeneous: max_collisions = %zd reached at t = "
+                 "%.6g of %.6g (inelastic collapse? raise t_c)", (size_t)maxc, t_stop,
+                 t_end);
+        PyErr_SetString(PyExc_RuntimeError, msg);
+    }
+    else if (st == EW_EDOM)
+        ew_py_raise_detail(st, "md_homogeneous", "the configuration is out of range "
+                           "(for phi above the random addition limit: the FCC "
+                           "lattice of this many particles does not fit; use "
+                           "more particles or a lower solid_fraction)");
+    else if (!(st == EW_EINTR && PyErr_Occurred()))
+        ew_py_raise(st, "md_homogeneous");
+}
+
 static PyObject *
 py_md_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
 {
     static char *kwlist[] = {"e", "beta", "kappa", "phi", "particles", "T_tr0",
                              "theta0", "t_c", "equilibrate", "seed", "t",
                              "max_collisions", "check", "monitor", "interval",
-                             "cluster_cell", NULL};
+                             "cluster_cell", "state", NULL};
     ew_md_config c;
     Py_ssize_t n, eq, maxc;
     PyObject *seed_obj, *t_obj, *monitor, *res = NULL;
     PyArrayObject *t_arr;
     ew_py_run_ctx ctx;
     ew_status st;
-    int check;
-    double *rows, box = NAN, t0, t_stop = NAN, t_end;
+    int check, want_state = 0;
+    double *rows, *state = NULL, box = NAN, t0, t_stop = NAN, t_end;
     size_t nt, cells = 0;
     (void)self;
 
     ew_md_config_init(&c);
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddddndddnOOnpOd|d", kwlist, &c.e,
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "ddddndddnOOnpOd|dp", kwlist, &c.e,
                                      &c.beta, &c.kappa, &c.phi, &n, &c.T_tr0,
                                      &c.theta0, &c.t_c, &eq, &seed_obj, &t_obj, &maxc,
-                                     &check, &monitor, &ctx.interval, &c.cluster_cell))
+                                     &check, &monitor, &ctx.interval, &c.cluster_cell,
+                                     &want_state))
         return NULL;
     if (n < 0 || eq < 0 || maxc < 0) {
         PyErr_SetString(PyExc_ValueError, "md_homogeneous: negative count");
@@ -168,8 +218,12 @@ py_md_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
     nt = (size_t)PyArray_DIM(t_arr, 0);
     t_end = nt > 0 ? ((const double *)PyArray_DATA(t_arr))[nt - 1] : 0.0;
     rows = PyMem_Calloc(nt * MD_NCOL + 1, sizeof(double));
-    if (rows == NULL) {
+    if (want_state)
+        state = PyMem_Calloc(9 * c.particles + 1, sizeof(double));
+    if (rows == NULL || (want_state && state == NULL)) {
         Py_DECREF(t_arr);
+        PyMem_Free(rows);
+        PyMem_Free(state);
         return PyErr_NoMemory();
     }
     ctx.frames = NULL;
@@ -180,26 +234,19 @@ py_md_homogeneous(PyObject *self, PyObject *args, PyObject *kwds)
     c.monitor_work = 1u << 16;
     Py_BEGIN_ALLOW_THREADS
     st = md_run_impl(&c, (const double *)PyArray_DATA(t_arr), nt, check, rows, &box, &cells,
-                     &t_stop);
+                     &t_stop, state);
     Py_END_ALLOW_THREADS
     Py_DECREF(t_arr);
-    if (st == EW_SUCCESS)
+    if (st == EW_SUCCESS) {
         res = md_result_impl(rows, nt, box, cells, ew_py_monotonic() - t0);
-    else if (st == EW_EMAXITER) {
-        char msg[200];           /* PyErr_Format has no %g */
-        snprintf(msg, sizeof msg, "md_homogeneous: max_collisions = %zd reached at t = "
-                 "%.6g of %.6g (inelastic collapse? raise t_c)", (size_t)maxc, t_stop,
-                 t_end);
-        PyErr_SetString(PyExc_RuntimeError, msg);
+        if (res != NULL && state != NULL
+            && ew_py_set_item(res, "state", md_state_impl(state, c.particles)) < 0)
+            Py_CLEAR(res);
     }
-    else if (st == EW_EDOM)
-        ew_py_raise_detail(st, "md_homogeneous", "the configuration is out of range "
-                           "(for phi above the random addition limit: the FCC "
-                           "lattice of this many particles does not fit; use "
-                           "more particles or a lower solid_fraction)");
-    else if (!(st == EW_EINTR && PyErr_Occurred()))
-        ew_py_raise(st, "md_homogeneous");
+    else
+        md_raise_impl(st, maxc, t_stop, t_end);
     PyMem_Free(rows);
+    PyMem_Free(state);
     return res;
 }
 
