@@ -3,9 +3,7 @@ particles drawn beside the model from the shipped file
 expwave/data/still_floor_particles.npz, which holds the rows of
 benchmarks/results/still_floor_shells.md (benchmarks/still_floor_shells.py;
 a table rewritten without ``--ship`` fails here)."""
-import importlib.util
 import json
-import pathlib
 
 import matplotlib
 import numpy as np
@@ -14,16 +12,11 @@ import pytest
 matplotlib.use("Agg")
 
 from expwave.report import gravity as RG  # noqa: E402
-
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+from helpers import load_script  # noqa: E402
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location(
-        "still_floor_shells", ROOT / "benchmarks" / "still_floor_shells.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("benchmarks/still_floor_shells.py")
 
 
 def test_shipped_file_is_the_results_table():

@@ -2,25 +2,18 @@
 file expwave/data/vibrated_answer.npz without runs, which holds the rows of
 the benchmark tables it came from (benchmarks/vibrated_answer.py; a table
 rewritten without ``--ship`` fails here)."""
-import importlib.util
 import json
 import os
-import pathlib
 
 import numpy as np
 import pytest
 
 from expwave.report import _main, vibrated as RV
-
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+from helpers import load_script
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location(
-        "vibrated_answer", ROOT / "benchmarks" / "vibrated_answer.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("benchmarks/vibrated_answer.py")
 
 
 def test_shipped_file_is_the_results_tables():
