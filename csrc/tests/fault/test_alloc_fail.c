@@ -543,6 +543,21 @@ run_md_alloc(void *ctx, ew_status *st)
     return ok;
 }
 
+/* ew_md_alloc, ew_md_init and ew_md_advance to t = 1 of the column or
+   floor configured in c: the workspace (NULL when the allocation failed,
+   *st then its status), with *st the status of init or the advance. */
+static ew_md_workspace *
+md_column_to_one(const ew_md_config *c, ew_status *st)
+{
+    ew_md_workspace *w = ew_md_alloc(c, st);
+    if (w == NULL)
+        return NULL;
+    *st = ew_md_init(w);
+    if (*st == EW_SUCCESS)
+        *st = ew_md_advance(w, 1.0);
+    return w;
+}
+
 /* The column (ctx: its ew_md_geometry): ew_md_alloc, init and an advance
    long enough for the front to leave the initial grid, whose growth
    allocates; the failure of any allocation is EW_ENOMEM from alloc or
@@ -560,12 +575,9 @@ run_md_column(void *ctx, ew_status *st)
     c.phi = 0.05;
     c.width = 5.0;
     c.particles = 300;
-    w = ew_md_alloc(&c, st);
+    w = md_column_to_one(&c, st);
     if (w == NULL)
         return *st != EW_SUCCESS;
-    *st = ew_md_init(w);
-    if (*st == EW_SUCCESS)
-        *st = ew_md_advance(w, 1.0);
     ok = *st == EW_ENOMEM
          || (*st == EW_SUCCESS && ew_md_get_column_frame(w, &f) == EW_SUCCESS && f.t == 1.0
              && f.grid_low < 0.0 && f.nbins > 0 && ew_md_min_distance_all(w, &d) == EW_SUCCESS
@@ -593,12 +605,9 @@ run_md_floor(void *ctx, ew_status *st)
     c.plate_amplitude = 0.2;
     c.plate_frequency = 1.0;
     c.t_c = 1e-4;
-    w = ew_md_alloc(&c, st);
+    w = md_column_to_one(&c, st);
     if (w == NULL)
         return *st != EW_SUCCESS;
-    *st = ew_md_init(w);
-    if (*st == EW_SUCCESS)
-        *st = ew_md_advance(w, 1.0);
     ok = *st == EW_ENOMEM
          || (*st == EW_SUCCESS && ew_md_get_column_frame(w, &f) == EW_SUCCESS && f.t == 1.0
              && f.potential > 0.0 && f.wall_impulse > 0.0 && f.grid_low < 0.0);
