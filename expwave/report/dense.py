@@ -141,33 +141,27 @@ _BENCH = os.path.join("benchmarks", "results")
 _NUM = r"([-+]?[\d.]+(?:e[-+]?\d+)?)"
 
 
-def _md_rows(path, ncols):
-    """The data rows (lists of cells) of the Markdown tables in ``path``
-    that have ``ncols`` columns and a closure "e, beta" first."""
-    out = []
-    with open(path) as f:
-        for line in f:
-            c = [x.strip() for x in line.strip().strip("|").split("|")]
-            if len(c) == ncols and re.match(r"[\d.]+, [-\d.]+$", c[0]) and \
-                    re.match(r"[\d.]+$", c[1]):
-                out.append(c)
-    return out
-
-
-#: The header of the particles' terminal table (dense_particles.md, "At tau = 100").
+#: The headers of the stored tables the figure reads: the model's terminal
+#: values (dense_table.md), the particles against the model at tau = 10 and
+#: the particles' terminal values (dense_particles.md, "At tau = 100").  A
+#: table is found by its header, so tables added to those files elsewhere
+#: cannot be read in their place.
+_MODEL_HEADER = "| e, beta | phi0 | E_inf (err) | M_inf (err) | h_m (err) |"
+_PARTICLES_HEADER = "| e, beta | phi0 | g_0 | KE particles | KE model |"
 _TERMINAL_HEADER = "| e, beta | phi0 | E_inf particles +- stat +- rem |"
 
 
-def _terminal_rows(path):
-    """The data rows (lists of cells) of the particles' terminal table in
-    ``path`` (none if it has no such table)."""
+def _table_rows(path, header):
+    """The data rows (lists of cells, a closure "e, beta" first) of every
+    Markdown table in ``path`` whose header line starts with ``header``
+    (none if there is no such table)."""
     rows, inside = [], False
     with open(path) as f:
         for line in f:
-            if line.startswith(_TERMINAL_HEADER):
+            if line.startswith(header):
                 inside = True
             elif inside and not line.startswith("|"):
-                break
+                inside = False
             elif inside and re.match(r"\| [\d.]+, [-\d.]+ \|", line):
                 rows.append([x.strip() for x in line.strip().strip("|").split("|")])
     return rows
@@ -175,7 +169,7 @@ def _terminal_rows(path):
 
 def _terminal_arrays(rows) -> dict:
     """The particles' E_inf, M_inf and h_m with their errors (stat + rem;
-    h_m's as printed) from the rows of :func:`_terminal_rows`."""
+    h_m's as printed) from the rows of the terminal table."""
     def nums(cell):
         return [float(x) for x in re.findall(_NUM, cell)]
     E, M, h = ([nums(c[k]) for c in rows] for k in (2, 4, 6))
@@ -194,9 +188,9 @@ def parse_results(root: str = ".") -> dict:
     ``root``/benchmarks/results (the benchmarks' own output): the model's
     terminal values, the particles at tau = 10 and the particles' terminal
     values (dense_particles.md, "At tau = 100")."""
-    model = _md_rows(os.path.join(root, _BENCH, "dense_table.md"), 6)
-    part = _md_rows(os.path.join(root, _BENCH, "dense_particles.md"), 13)
-    term = _terminal_rows(os.path.join(root, _BENCH, "dense_particles.md"))
+    model = _table_rows(os.path.join(root, _BENCH, "dense_table.md"), _MODEL_HEADER)
+    part = _table_rows(os.path.join(root, _BENCH, "dense_particles.md"), _PARTICLES_HEADER)
+    term = _table_rows(os.path.join(root, _BENCH, "dense_particles.md"), _TERMINAL_HEADER)
 
     def closure(c):
         e, b = (float(v) for v in c.split(","))
