@@ -218,11 +218,11 @@ def still_floor_row(phi, form, transport, t_end=12.0) -> dict:
             "cpu": cpu}
 
 
-def dense_transport_main(phi, form, transport, periods=PERIODS) -> int:
+def dense_transport_main(phi, form, transport, periods=PERIODS, out=None) -> int:
     """--dense PHI --transport navier-stokes: the dense rows with the
     transport terms, and the still floor, into their own section of
-    plate_states_dense_navier-stokes.md."""
-    out = HERE / "results" / f"plate_states_dense_{transport}.md"
+    ``out`` (default plate_states_dense_navier-stokes.md)."""
+    out = out or HERE / "results" / f"plate_states_dense_{transport}.md"
     title = f"## phi0 = {phi:g}, {form}, {periods} periods"
     old = out.read_text() if out.exists() else (
         f"# Vibrated layer: the dense solver with transport={transport!r}\n\n"
@@ -477,15 +477,17 @@ def transport_table(transport, gammas=GAMMAS, freqs=FREQS[::-1], periods=PERIODS
     return "\n".join(out)
 
 
-def _transport_main(transport, cells) -> int:
-    out = HERE / "results" / f"plate_states_{transport}.md"
+def _transport_main(transport, cells, out=None) -> int:
+    if out is None:
+        out = HERE / "results" / (f"plate_states_{transport}"
+                                  + ("" if cells == CELLS else f"_{cells}") + ".md")
     text = (f"# Vibrated layer: the solver with transport={transport!r}\n\ne = {E}, smooth, "
             f"layer = {LAYER:g}, g = {G:g}, {PERIODS} periods, {OUTPUTS} outputs a period, "
             f"{cells} cells; the particles' columns are those of plate_states.md. Command: "
             f"`python benchmarks/plate_states.py --transport {transport}"
             f"{'' if cells == CELLS else f' --cells {cells}'}`.\n\n"
             f"{transport_table(transport, cells=cells)}\n")
-    out.with_name(out.stem + ("" if cells == CELLS else f"_{cells}") + ".md").write_text(text)
+    out.write_text(text)
     return 0
 
 
@@ -515,8 +517,11 @@ def main(argv=None) -> int:
     ap.add_argument("--periods", type=int, default=PERIODS,
                     help="drive periods (default 16; with --particles-dense, or --dense PHI\n"
                          "--transport navier-stokes)")
-    ap.add_argument("--out", type=pathlib.Path, default=HERE / "results" / "plate_states.md",
-                    help="with --particles-dense: the file to write its section to")
+    ap.add_argument("--out", type=pathlib.Path, default=None,
+                    help="the file to write to (default: the mode's own file under "
+                         "benchmarks/results/: plate_states.md, plate_states_quick.md, "
+                         "plate_states_navier-stokes[_CELLS].md, "
+                         "plate_states_dense_navier-stokes.md)")
     ap.add_argument("--runs", type=pathlib.Path, default=None, metavar="DIR",
                     help="with --particles-dense: keep each seed's run in DIR and reuse it")
     ap.add_argument("--phase-bins", type=int, default=PHASE_BINS,
@@ -530,15 +535,18 @@ def main(argv=None) -> int:
                     help="with --particles-dense: the frequencies (default 1, 0.5)")
     args = ap.parse_args(argv)
     args.argv = list(sys.argv[1:] if argv is None else argv)
+    main_file = HERE / "results" / "plate_states.md"
     if args.particles_dense is not None:
-        return dense_particles_main(args, args.out)
+        return dense_particles_main(args, args.out or main_file)
     if args.transport != "euler" and args.dense is not None:
-        return dense_transport_main(args.dense, args.g0_form, args.transport, args.periods)
+        return dense_transport_main(args.dense, args.g0_form, args.transport, args.periods,
+                                    out=args.out)
     if args.transport != "euler":
-        return _transport_main(args.transport, args.cells)
-    out = HERE / "results" / ("plate_states_quick.md" if args.quick else "plate_states.md")
+        return _transport_main(args.transport, args.cells, out=args.out)
     if args.dense is not None:
-        return dense_main(args.dense, args.g0_form, HERE / "results" / "plate_states.md")
+        return dense_main(args.dense, args.g0_form, args.out or main_file)
+    out = args.out or HERE / "results" / ("plate_states_quick.md" if args.quick
+                                          else "plate_states.md")
 
     def write(rows):
         text = (f"# Vibrated layer: solver beside particles\n\ne = {E}, smooth, layer = "
