@@ -306,6 +306,9 @@ typedef struct {
     double eta_b_star;  /* eta_b / eta_0, bulk viscosity (0 for smooth)      */
     double zeta_u;      /* zeta_u, dimensionless (0 for smooth)              */
     double theta0;      /* T_rot / T_tr of the HCS (0 for smooth)            */
+    double kappa_rot;   /* X_rot / (X_tr + X_rot): the rotational energy's
+                           part of the kappa heat flux, (R7) (0 for smooth)  */
+    double mu_rot;      /* Y_rot / (Y_tr + Y_rot): its part of mu, (R8)      */
 } ew_transport;
 
 /* Transport coefficients at (e, beta, kappa) with the given variant.

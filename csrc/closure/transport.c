@@ -41,6 +41,7 @@ transport_fill_nan(ew_transport *t)
 {
     t->a2 = t->zeta_star = t->eta_star = t->kappa_star = t->mu_star = NAN;
     t->eta_b_star = t->zeta_u = t->theta0 = NAN;
+    t->kappa_rot = t->mu_rot = NAN;
 }
 
 /* The dilute smooth gas's a_2, zeta* and collision frequencies nu_eta*,
@@ -116,6 +117,7 @@ transport_smooth_impl(double e, ew_transport_variant variant, ew_transport *t)
     t->eta_b_star = 0.0;
     t->zeta_u = 0.0;
     t->theta0 = 0.0;
+    t->kappa_rot = t->mu_rot = 0.0;
 }
 
 /* x = (m - s I)^(-1) r for the 2x2 matrix m, by Cramer's rule */
@@ -185,6 +187,9 @@ transport_rough_impl(double e, double beta, double kappa, ew_transport *t)
     /* (R8) mu* = (4/15) (Y_tr + Y_rot), Y = zeta* (N - (3/2) zeta*)^(-1) X */
     solve2_impl(n, 1.5 * zeta, x, y);
     t->mu_star = (4.0 / 15.0) * zeta * (y[0] + y[1]) + 0.0;
+    /* the rotational parts of the two heat fluxes (docs/transport.md) */
+    t->kappa_rot = x[1] / (x[0] + x[1]);
+    t->mu_rot = y[1] / (y[0] + y[1]);
     t->zeta_star = zeta;
     t->a2 = 0.0;                  /* the HCS is taken as Maxwellian */
     t->theta0 = th;
@@ -316,6 +321,7 @@ transport_dense_impl(double e, double phi, ew_g0_form form, ew_transport *t,
     t->mu_star = mu_k * (1.0 + 1.2 * y * one_p_e) + 0.0;
     t->zeta_u = zeta_u_dense_impl(e, g0, y, Z, &f);
     t->theta0 = 0.0;
+    t->kappa_rot = t->mu_rot = 0.0;
     if (g0_out != NULL)
         *g0_out = g0;
 }

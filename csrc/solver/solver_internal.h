@@ -159,9 +159,10 @@ typedef struct {
        flux ns_fs P T^(1/2), ns_ilim = 1/lambda of the limiter (V6); ns_r
        the factor of the heat and the viscous heating in e (V9: 1 but for
        rough spheres locked); ns_krot > 0 only for the relaxing rotation,
-       whose rotational heat flux goes into e_rot (V10). */
+       whose rotational heat flux goes into e_rot (V10), with the part
+       ns_murot of the mu flux. */
     int ns;
-    double ns_eta, ns_kappa, ns_mu, ns_fs, ns_ilim, ns_r, ns_krot;
+    double ns_eta, ns_kappa, ns_mu, ns_fs, ns_ilim, ns_r, ns_krot, ns_murot;
 } ew_sv_params;
 
 /* The parameters of a run of c to t_last (workspace.c); c must be valid

@@ -33,9 +33,15 @@
  * is booked in run.dissipated.                                        (V9)
  * Relaxing (c the hydro's config, gamma 5/3, T = P/rho of the gas of
  * T_tr): no bulk viscosity, no zeta_u, r = 1; the heat flux -kappa grad
- * T_h, T_h = (T_tr + T_rot)/2, is split into -(kappa/2) grad T_tr (with
- * the mu part) into e_tr and -(kappa/2) grad T_rot into e_rot, a second
- * implicit solve (rotation_impl), with the limiter factor of their sum. (V10)
+ * T_h - mu grad n, T_h = (T_tr + T_rot)/2, is split by its translational
+ * and rotational parts, x = X_rot/(X_tr + X_rot) of kappa and
+ * y = Y_rot/(Y_tr + Y_rot) of mu (ew_transport kappa_rot, mu_rot), each
+ * part driven by the gradient of its own temperature:
+ *     q_tr  = -(1 - x) kappa ((1 + theta_0)/2) grad T_tr - (1 - y) mu grad n,
+ *     q_rot = -x kappa ((1 + theta_0)/(2 theta_0)) grad T_rot - y mu grad n,
+ * into e_tr and e_rot (a second implicit solve, rotation_impl, with the
+ * limiter factor of their sum); at T_rot = theta_0 T_tr the parts are
+ * those of the theory and their sum the locked flux.               (V10)
  *
  * The flux limiter.  At the vacuum edge the local Knudsen number grows
  * without bound (T and rho vanish like powers of h, so |d ln T/dh| ~ 1/h
@@ -164,7 +170,7 @@ ew_sv_viscous_params(ew_sv_params *p, const ew_solver_config *c)
 
     p->ns = 0;
     p->ns_eta = p->ns_kappa = p->ns_mu = p->ns_fs = p->ns_ilim = 0.0;
-    p->ns_krot = 0.0;
+    p->ns_krot = p->ns_murot = 0.0;
     p->ns_r = 1.0;
     if (t->model != EW_SOLVER_NAVIER_STOKES
         || ew_transport_compute(c->restitution, c->roughness, c->inertia,
@@ -174,8 +180,10 @@ ew_sv_viscous_params(ew_sv_params *p, const ew_solver_config *c)
     visc = tr.eta_star;
     kap = tr.kappa_star;
     if (c->roughness != -1.0 && ew_sv_relax_on(c)) {
-        kap = 0.5 * tr.kappa_star;                                 /* (V10) */
-        p->ns_krot = (75.0 / 64.0) * kap / spg;
+        const double h = 0.5 * (1.0 + tr.theta0) * tr.kappa_star;  /* (V10) */
+        kap = (1.0 - tr.kappa_rot) * h;
+        p->ns_krot = (75.0 / 64.0) * (tr.kappa_rot * h / tr.theta0) / spg;
+        p->ns_murot = tr.mu_rot;
     } else if (c->roughness != -1.0) {
         visc = tr.eta_star + 0.75 * tr.eta_b_star;                 /* (V9) */
         kap = 0.5 * (1.0 + tr.theta0) * tr.kappa_star;
@@ -242,13 +250,13 @@ faces_impl(ew_sv_state *s, const ew_sv_params *p, const int wall[2],
            double Dw[2])
 {
     const size_t n = s->n;
-    double *D = s->cL, *K = s->cR, *Q = s->pu, *Kr = s->To;
+    double *D = s->cL, *K = s->cR, *Q = s->pu, *Kr = s->To, *Qr = s->uR;
     size_t i, f;
 
     D[0] = K[0] = Q[0] = 0.0;
     D[n] = K[n] = Q[n] = 0.0;
     if (Tr != NULL)
-        Kr[0] = Kr[n] = 0.0;
+        Kr[0] = Kr[n] = Qr[0] = Qr[n] = 0.0;
     for (f = 1; f < n; f++) {
         const double Tf = 0.5 * (T[f - 1] + T[f]);
         const double rf = 0.5 * (s->rho[f - 1] + s->rho[f]);
@@ -269,8 +277,11 @@ faces_impl(ew_sv_state *s, const ew_sv_params *p, const int wall[2],
         /* per unit of e = T/(gamma(gamma-1)), times r of (V9) */
         K[f] = psi * Kc * p->ggm1 * p->ns_r;
         Q[f] = -psi * Mc * p->ns_r;
-        if (Tr != NULL)
+        if (Tr != NULL) {
             Kr[f] = psi * Kt * (2.0 / 3.0);  /* per unit of e_rot (V10) */
+            Qr[f] = p->ns_murot * Q[f];      /* the mu part of q_rot (V10) */
+            Q[f] -= Qr[f];
+        }
     }
     for (i = 0; i < 2; i++) {
         /* the mirror ghost about the wall's velocity: u_h = (u - uw)/d
@@ -499,14 +510,15 @@ energy_impl(ew_sv_state *s, const ew_sv_params *p, const double *y,
 }
 
 /* (V10): the rotational heat flux of the relaxing rotation, a diffusion
-   of e_rot of its own with the face coefficients Kr (in To), updated
-   from its solution y as the heat of energy_impl (flux scratch Ro).
+   of e_rot of its own with the face coefficients Kr (in To) and the
+   explicit mu flux Qr (in uR), updated from its solution y as the heat
+   of energy_impl (flux scratch Ro).
    Returns the first cell whose e_rot is not positive, or (size_t)-1. */
 static size_t
 rotation_impl(ew_sv_state *s, const double *y, double dt)
 {
     const size_t n = s->n;
-    const double *Kr = s->To;
+    const double *Kr = s->To, *Qr = s->uR;
     const double th = VISCOUS_THETA, ex = 1.0 - VISCOUS_THETA;
     double *q = s->Ro;
     size_t i, bad = (size_t)-1;
@@ -514,7 +526,7 @@ rotation_impl(ew_sv_state *s, const double *y, double dt)
     q[0] = q[n] = 0.0;
     for (i = 1; i < n; i++)
         q[i] = -Kr[i] * ((th * y[i] + ex * s->er[i])
-                         - (th * y[i - 1] + ex * s->er[i - 1]));
+                         - (th * y[i - 1] + ex * s->er[i - 1])) + Qr[i];
     for (i = 0; i < n; i++) {
         s->er[i] -= dt * s->idh[i] * (q[i + 1] - q[i]);
         if (!(s->er[i] > 0.0 && s->er[i] < HUGE_VAL) && bad == (size_t)-1)
@@ -552,8 +564,9 @@ pass_impl(ew_sv_state *s, const ew_sv_params *p, double dt, const int wall[2],
     for (i = 0; i < n; i++) {
         eliminate_impl(&mo, n, i, dt, 0.0, pivot_impl(&mo, n, i, dt));
         (void)pivot_impl(&en, n, i, dt);
-        if (Tr != NULL)
-            eliminate_impl(&ro, n, i, dt, 0.0, pivot_impl(&ro, n, i, dt));
+        if (Tr != NULL)                  /* Qr of faces_impl: the mu part */
+            eliminate_impl(&ro, n, i, dt, -dt * (s->uR[i + 1] - s->uR[i]),
+                           pivot_impl(&ro, n, i, dt));
     }
     for (i = n; i-- > 0;)
         back_impl(&mo, n, i, dt);

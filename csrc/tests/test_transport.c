@@ -253,7 +253,16 @@ test_rough(ew_test_state *t)
                  && r.eta_b_star > 0,
                  "rough point %zu against the closure", i);
     }
+    /* the rotational parts of the heat fluxes, X_rot/(X_tr + X_rot) and
+       Y_rot/(Y_tr + Y_rot) of (R7), (R8), from a NumPy solve of (R6) */
+    ew_transport_compute(0.9, 0.5, 0.4, EW_TRANSPORT_AUTO, &r);
+    EW_CHECK(t, fabs(r.kappa_rot - 0.3560144560435271) < 1e-13
+             && fabs(r.mu_rot - 0.365258155064311) < 1e-13,
+             "rough (0.9, 0.5): kappa_rot %.16g, mu_rot %.16g", r.kappa_rot,
+             r.mu_rot);
     ew_transport_compute(0.9, -1.0, 0.4, EW_TRANSPORT_AUTO, &r);
+    EW_CHECK(t, r.kappa_rot == 0.0 && r.mu_rot == 0.0,
+             "smooth: no rotational heat flux");
     EW_CHECK(t, r.eta_b_star == 0.0 && r.zeta_u == 0.0 && r.theta0 == 0.0,
              "smooth: no bulk viscosity, no div-u term, theta_0 = 0");
 }
