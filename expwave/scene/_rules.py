@@ -72,7 +72,7 @@ DENSE_NS = "dense-navier-stokes"
 MODEL_K = {
     "relaxing": (K_HYDRO, 0.75),
     "navier-stokes": (0.4, 0.25),
-    "navier-stokes-relaxing": (0.4, 0.25),
+    "navier-stokes-relaxing": (0.4, 0.2),
 }
 #: The measured distance of the solver's models from the dilute particles
 #: on a floor in gravity (a layer of 10 monolayers at g = 1 and 0.1 in the
