@@ -86,6 +86,14 @@ typedef struct {
        unit mass, and the frame's u, T_tr, T_rot in the caller's units */
     int rot_on;
     double *er, *uo, *To, *Ro;
+    /* the locked dilute gas off the plate (solver/viscous.c, (V14); 0,
+       NULL otherwise): the rates (u' - u)/dt, (e' - e)/dt of its last
+       transport step, of dt = ns_hist_dt (0 before the first) and of
+       cells [0, ns_hist_n) */
+    int ns_hist_on;
+    size_t ns_hist_n;
+    double ns_hist_dt;
+    double *nsu, *nse;
     ew_sv_plate pl;    /* the vibrating floor (solver/plate.c)              */
 } ew_sv_state;
 
@@ -215,6 +223,9 @@ void ew_sv_relax_undisturbed_cells(ew_sv_state *s, const ew_sv_params *p);
 /* The name of the config field that the transport options make invalid,
    or NULL. */
 const char *ew_sv_viscous_check(const ew_solver_config *c);
+/* The arrays of the transport step's rates ((V14), viscous.c). */
+ew_status ew_sv_viscous_reserve(ew_sv_state *s, size_t len);
+void ew_sv_viscous_release(ew_sv_state *s);
 /* The transport members of p (ns = 0 for Euler). */
 void ew_sv_viscous_params(ew_sv_params *p, const ew_solver_config *c);
 

@@ -106,6 +106,7 @@
  * them and allocates nothing.
  */
 #include <math.h>
+#include <stdlib.h>
 
 #include "solver/solver_internal.h"
 
@@ -614,6 +615,89 @@ transport_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
     return pass_impl(s, p, dt, wall, uw, um, Tm, Tr, sig_end, gain);
 }
 
+/* (V14) The rates of the step just taken over dt from the state (u0, e0)
+   into nsu, nse. */
+static void
+rates_impl(ew_sv_state *s, const double *u0, const double *e0, double dt)
+{
+    const double idt = 1.0 / dt;
+    size_t i;
+
+    for (i = 0; i < s->n; i++) {
+        s->nsu[i] = (s->u[i] - u0[i]) * idt;
+        s->nse[i] = (s->e[i] - e0[i]) * idt;
+    }
+    s->ns_hist_n = s->n;
+    s->ns_hist_dt = dt;
+}
+
+/* (V14) The transport step of the locked gas in one pass: the
+   coefficients and the limiter (V6) at the state extrapolated toward the
+   middle of the step with the rates r of the last transport step (over
+   dt_l),
+       u_m = u + (tau/2) r_u,  e_m = e + (tau/2) r_e,  tau = min(dt, dt_l),
+   e_m kept within [e/2, 2 e]; a cell the active region has taken in since
+   has r = 0 (undisturbed gas).  r differs from the rate at the middle of
+   this step by O(dt) (the hyperbolic step between, the time offset), so
+   the coefficients are off by O(dt^2) where dt_l = dt, and the step is
+   second order in time like the two passes of transport_impl, at the
+   cost of one.  tau = min(dt, dt_l): a stiff mode of the diffusion, which
+   Crank-Nicolson carries with the factor -1 a step, changes by the same
+   amount in a step of any length, so its rate is that amount over dt_l;
+   the minimum keeps the extrapolation within half the last step's own
+   change (after the short steps that land the head on a face, dt_l <<
+   dt, dt r would multiply it by dt/dt_l).  Scratch and result as
+   transport_impl. */
+static size_t
+transport_extrap_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
+                      const int wall[2], double uw, double sig_end[2],
+                      double *gain)
+{
+    const size_t n = s->n, nh = (s->ns_hist_n < n) ? s->ns_hist_n : n;
+    const double hw = 0.5 * fmin(dt, s->ns_hist_dt);
+    double *u0 = s->Vn, *e0 = s->en, *um = s->fix, *Tm = s->work;
+    size_t i, bad;
+
+    for (i = 0; i < n; i++) {
+        const double ru = (i < nh) ? s->nsu[i] : 0.0;
+        const double re = (i < nh) ? s->nse[i] : 0.0;
+        u0[i] = s->u[i];
+        e0[i] = s->e[i];
+        um[i] = s->u[i] + hw * ru;
+        Tm[i] = p->ggm1 * fmin(fmax(s->e[i] + hw * re, 0.5 * s->e[i]),
+                               2.0 * s->e[i]);
+    }
+    bad = pass_impl(s, p, dt, wall, uw, um, Tm, NULL, sig_end, gain);
+    if (bad == (size_t)-1)
+        rates_impl(s, u0, e0, dt);
+    return bad;
+}
+
+ew_status
+ew_sv_viscous_reserve(ew_sv_state *s, size_t len)
+{
+    double **a[2] = {&s->nsu, &s->nse};
+    size_t k;
+
+    for (k = 0; k < 2; k++) {
+        double *q = realloc(*a[k], len * sizeof(double));
+        if (q == NULL)
+            return EW_ENOMEM;
+        *a[k] = q;
+    }
+    return EW_SUCCESS;
+}
+
+void
+ew_sv_viscous_release(ew_sv_state *s)
+{
+    free(s->nsu);
+    free(s->nse);
+    s->nsu = s->nse = NULL;
+    s->ns_hist_n = 0;
+    s->ns_hist_dt = 0.0;
+}
+
 /* (V13) The first-order cooling zeta_U div u of the dense gas over the
    hydrodynamic step just taken: de/dt = -zeta_U e div u with div u =
    d ln V/dt, integrated exactly at fixed zeta_U, e' = e (Vn/V)^zeta_U (Vn
@@ -687,7 +771,15 @@ ew_sv_viscous_step(ew_solver_workspace *w, double dt)
 
     if (!p->ns || s->n == 0 || dt == 0.0)
         return EW_SUCCESS;
-    bad = transport_impl(s, p, dt, wall, uw, sig_end, &gain);
+    /* (V14): one pass once a step's rates are known (the locked dilute
+       gas off the plate), else the two of transport_impl */
+    if (s->ns_hist_on && s->ns_hist_dt > 0.0) {
+        bad = transport_extrap_impl(s, p, dt, wall, uw, sig_end, &gain);
+    } else {
+        bad = transport_impl(s, p, dt, wall, uw, sig_end, &gain);
+        if (bad == (size_t)-1 && s->ns_hist_on)
+            rates_impl(s, s->Vn, s->en, dt);    /* Vn, en: the state before */
+    }
     w->run.wall_impulse -= dt * sig_end[1];
     if (plate)
         s->pl.injected += dt * sig_end[1] * uw;     /* its work (V11) */

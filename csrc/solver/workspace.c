@@ -300,6 +300,8 @@ reserve_impl(ew_sv_state *s, size_t cap)
     }
     if (s->rot_on && ew_sv_relax_reserve(s, len) != EW_SUCCESS)
         return EW_ENOMEM;
+    if (s->ns_hist_on && ew_sv_viscous_reserve(s, len) != EW_SUCCESS)
+        return EW_ENOMEM;
     s->cap = cap;
     return EW_SUCCESS;
 }
@@ -316,6 +318,7 @@ release_impl(ew_sv_state *s)
         *a[k] = NULL;
     }
     ew_sv_relax_release(s);
+    ew_sv_viscous_release(s);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -484,6 +487,8 @@ ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
     if (st == EW_SUCCESS)
         st = ew_sv_eos_init(&w->par, &w->fan);
     w->st.rot_on = w->par.relax;
+    w->st.ns_hist_on = w->par.ns && !w->par.dense && !w->par.relax
+                       && w->par.bottom != EW_BOTTOM_PLATE;
     if (st != EW_SUCCESS)
         return alloc_fail_impl(w, st, status);
     w->reconstruct = w->par.dense
