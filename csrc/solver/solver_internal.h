@@ -86,7 +86,7 @@ typedef struct {
        unit mass, and the frame's u, T_tr, T_rot in the caller's units */
     int rot_on;
     double *er, *uo, *To, *Ro;
-    /* the locked dilute gas off the plate (solver/viscous.c, (V14); 0,
+    /* the locked gas off the plate (solver/viscous.c, (V14); 0,
        NULL otherwise): the rates (u' - u)/dt, (e' - e)/dt of its last
        transport step, of dt = ns_hist_dt (0 before the first) and of
        cells [0, ns_hist_n) */

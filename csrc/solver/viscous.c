@@ -771,8 +771,8 @@ ew_sv_viscous_step(ew_solver_workspace *w, double dt)
 
     if (!p->ns || s->n == 0 || dt == 0.0)
         return EW_SUCCESS;
-    /* (V14): one pass once a step's rates are known (the locked dilute
-       gas off the plate), else the two of transport_impl */
+    /* (V14): one pass once a step's rates are known (the locked gas off
+       the plate), else the two of transport_impl */
     if (s->ns_hist_on && s->ns_hist_dt > 0.0) {
         bad = transport_extrap_impl(s, p, dt, wall, uw, sig_end, &gain);
     } else {

@@ -487,7 +487,7 @@ ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
     if (st == EW_SUCCESS)
         st = ew_sv_eos_init(&w->par, &w->fan);
     w->st.rot_on = w->par.relax;
-    w->st.ns_hist_on = w->par.ns && !w->par.dense && !w->par.relax
+    w->st.ns_hist_on = w->par.ns && !w->par.relax
                        && w->par.bottom != EW_BOTTOM_PLATE;
     if (st != EW_SUCCESS)
         return alloc_fail_impl(w, st, status);
