@@ -195,3 +195,16 @@ def test_observed_order_of_the_kinetic_energy(c09):
                    for n in (100, 200, 400)])
     d = np.abs(np.diff(ke))
     assert math.log2(d[0] / d[1]) >= 1.8
+
+
+def test_observed_order_of_the_one_pass_step_for_rough_spheres():
+    """The locked gas's one-pass transport step (viscous.c, (V14): the
+    coefficients extrapolated with the last step's rates) keeps second
+    order for rough spheres too (beta = 1, tau = 100; measured 1.99, 2.00
+    from 100 to 400 cells, 2.00 to 1600; docs/solver.md, section 12.8)."""
+    c = expwave.coefficients(0.9, 1.0, 0.4)
+    ke = np.array([expwave.simulate(c, [99.0 / c.delta], cells=n,
+                                    transport=NS).kinetic[0]
+                   for n in (100, 200, 400)])
+    d = np.abs(np.diff(ke))
+    assert math.log2(d[0] / d[1]) >= 1.8

@@ -57,7 +57,10 @@
  * lambda F_max where it is large.  The factor is formed from the state at
  * the start of the transport step (lagged), which keeps the step linear,
  * and formed again from the mean of the state before and after it for a
- * second pass (transport_impl).
+ * second pass (transport_impl).  The locked gas off the plate takes one
+ * pass after its first step, at the state extrapolated toward the middle
+ * of the step with the rates of the step before (transport_extrap_impl,
+ * (V14)); the relaxing rotation, the plate and the box keep the two.
  *
  * The step (operator splitting, symmetric about the hyperbolic step of
  * driver.c: a transport step over the mean of two successive steps between
