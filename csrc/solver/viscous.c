@@ -664,11 +664,13 @@ transport_extrap_impl(ew_sv_state *s, const ew_sv_params *p, double dt,
     for (i = 0; i < n; i++) {
         const double ru = (i < nh) ? s->nsu[i] : 0.0;
         const double re = (i < nh) ? s->nse[i] : 0.0;
+        const double em = s->e[i] + hw * re;
+        const double lo = 0.5 * s->e[i], hi = 2.0 * s->e[i];
         u0[i] = s->u[i];
         e0[i] = s->e[i];
         um[i] = s->u[i] + hw * ru;
-        Tm[i] = p->ggm1 * fmin(fmax(s->e[i] + hw * re, 0.5 * s->e[i]),
-                               2.0 * s->e[i]);
+        /* the clamp as selections (fmin and fmax are calls of libm) */
+        Tm[i] = p->ggm1 * ((em < lo) ? lo : ((em > hi) ? hi : em));
     }
     bad = pass_impl(s, p, dt, wall, uw, um, Tm, NULL, sig_end, gain);
     if (bad == (size_t)-1)
