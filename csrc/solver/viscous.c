@@ -106,7 +106,8 @@
  *
  * Scratch: between two hyperbolic steps the face arrays and Vn, un, en
  * are free (the next step's sink forms Pf after this step); this file uses
- * them and allocates nothing.
+ * them and allocates nothing in the step; the rates of (V14) have two
+ * arrays of their own (ew_sv_viscous_reserve, with the workspace).
  */
 #include <math.h>
 #include <stdlib.h>
