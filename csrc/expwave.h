@@ -1008,8 +1008,10 @@ double ew_solver_head_cells(const ew_solver_geometry *g, double t);
 double ew_solver_cell_updates(const ew_solver_geometry *g, double t);
 
 /* Bytes the workspace for c allocates at first (EW_SOLVER_WORKSPACE_ARRAYS
-   arrays; it may grow by doubling if the disturbance spreads further than
-   expected), and in *cells (if not NULL) the cells it has room for. */
+   arrays, and those c's rotation and transport add: four for the relaxing
+   rotation, two for the locked Navier-Stokes step off the plate; it may grow
+   by doubling if the disturbance spreads further than expected), and in
+   *cells (if not NULL) the cells it has room for. */
 double ew_solver_workspace_bytes(const ew_solver_config *c, size_t *cells);
 
 typedef struct ew_solver_workspace ew_solver_workspace;

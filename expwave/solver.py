@@ -634,7 +634,10 @@ def _check_resources(o: _Options) -> None:
     else:
         _check_mesh(o)
         n_eff = int(min(_head_cells(_geometry(o), float(o.t[-1])), 2.0 ** 62)) + 1
-    work, cap = _core.workspace_bytes(cells=max(o.cells, n_eff), buffer=o.buffer)
+    work, cap = _core.workspace_bytes(cells=max(o.cells, n_eff), buffer=o.buffer,
+                                      relaxing=o.rotation == "relaxing",
+                                      navier_stokes=o.transport == "navier-stokes",
+                                      plate=o.bottom == "plate")
     need = work + 8.0 * len(_FRAME_ARRAYS) * cap * o.t.size
     try:
         avail = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")

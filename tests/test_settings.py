@@ -56,6 +56,20 @@ def test_workspace_bytes_grows_with_cells():
     assert b2 / c2 == pytest.approx(b1 / c1, rel=0.05)   # bytes per cell
 
 
+@pytest.mark.parametrize("opts, extra", [
+    ({"relaxing": True}, 4), ({"navier_stokes": True}, 2),
+    ({"navier_stokes": True, "relaxing": True}, 4),
+    ({"navier_stokes": True, "plate": True}, 0), ({"plate": True}, 0)])
+def test_workspace_bytes_count_the_models_arrays(opts, extra):
+    """The relaxing rotation allocates four arrays of cells beside the
+    workspace's, the locked Navier-Stokes step off the plate two (its
+    rates, (V14)); the estimate the memory check uses counts them."""
+    base, cap = _core.workspace_bytes(cells=1000, buffer=8)
+    more, cap2 = _core.workspace_bytes(cells=1000, buffer=8, **opts)
+    assert cap2 == cap
+    assert more - base == extra * 8 * (cap + 4)
+
+
 @pytest.mark.parametrize("code, exc", [(1, ValueError), (2, ValueError), (3, MemoryError),
                                        (4, RuntimeError), (5, RuntimeError),
                                        (6, FloatingPointError), (8, RuntimeError)])

@@ -385,18 +385,22 @@ done:
     return res;
 }
 
-/* workspace_bytes(cells, buffer) -> (bytes, cells allocated) */
+/* workspace_bytes(cells, buffer, relaxing=False, navier_stokes=False,
+   plate=False) -> (bytes, cells allocated) */
 static PyObject *
 py_workspace_bytes(PyObject *self, PyObject *args, PyObject *kwds)
 {
-    static char *kwlist[] = {"cells", "buffer", NULL};
+    static char *kwlist[] = {"cells", "buffer", "relaxing", "navier_stokes", "plate",
+                             NULL};
     Py_ssize_t cells, buffer;
+    int relaxing = 0, navier_stokes = 0, plate = 0;
     ew_solver_config c;
     size_t cap = 0;
     double bytes;
     (void)self;
 
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "nn", kwlist, &cells, &buffer))
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "nn|ppp", kwlist, &cells, &buffer,
+                                     &relaxing, &navier_stokes, &plate))
         return NULL;
     if (cells < 0 || buffer < 0) {
         PyErr_SetString(PyExc_ValueError, "workspace_bytes: negative count");
@@ -405,6 +409,9 @@ py_workspace_bytes(PyObject *self, PyObject *args, PyObject *kwds)
     ew_solver_config_init(&c, NAN, NAN);
     c.cells = (size_t)cells;
     c.buffer = (size_t)buffer;
+    c.rotation = relaxing ? EW_ROTATION_RELAXING : EW_ROTATION_LOCKED;
+    c.transport.model = navier_stokes ? EW_SOLVER_NAVIER_STOKES : EW_SOLVER_EULER;
+    c.bottom = plate ? EW_BOTTOM_PLATE : EW_BOTTOM_WALL;
     bytes = ew_solver_workspace_bytes(&c, &cap);
     return Py_BuildValue("(dn)", bytes, (Py_ssize_t)cap);
 }
@@ -550,8 +557,10 @@ static PyMethodDef solver_methods[] = {
      "mass dh between two reflecting walls, advanced to t[-1] without sink."},
     {"workspace_bytes", (PyCFunction)(void (*)(void))py_workspace_bytes,
      METH_VARARGS | METH_KEYWORDS,
-     "workspace_bytes(cells, buffer) -> (bytes, cells allocated)\n\n"
-     "Memory the solver's workspace allocates at first."},
+     "workspace_bytes(cells, buffer, relaxing=False, navier_stokes=False,\n"
+     "plate=False) -> (bytes, cells allocated)\n\n"
+     "Memory the solver's workspace allocates at first, with the arrays the\n"
+     "relaxing rotation and the Navier-Stokes transport add."},
     {"solver_check", (PyCFunction)(void (*)(void))py_solver_check,
      METH_VARARGS | METH_KEYWORDS,
      "solver_check(gamma, delta, t, **options of solve) -> None or str\n\n"

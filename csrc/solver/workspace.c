@@ -269,6 +269,20 @@ initial_cap_impl(const ew_solver_config *c)
     return c->cells + c->buffer + extra;
 }
 
+/* The arrays a run of c allocates beside the EW_SOLVER_WORKSPACE_ARRAYS:
+   the relaxing rotation's four (ew_sv_relax_reserve) and the two rates of
+   the locked gas's one-pass transport step off the plate ((V14),
+   ew_sv_viscous_reserve); the conditions of ew_solver_alloc. */
+static size_t
+extra_arrays_impl(const ew_solver_config *c)
+{
+    int relax = c->rotation == EW_ROTATION_RELAXING;
+    int ns = c->transport.model == EW_SOLVER_NAVIER_STOKES;
+
+    return (relax ? 4u : 0u)
+           + ((ns && !relax && c->bottom != EW_BOTTOM_PLATE) ? 2u : 0u);
+}
+
 double
 ew_solver_workspace_bytes(const ew_solver_config *c, size_t *cells)
 {
@@ -278,8 +292,8 @@ ew_solver_workspace_bytes(const ew_solver_config *c, size_t *cells)
     cap = initial_cap_impl(c);
     if (cells != NULL)
         *cells = cap;
-    return (double)EW_SOLVER_WORKSPACE_ARRAYS * ((double)cap + 4.0)
-           * sizeof(double);
+    return (double)(EW_SOLVER_WORKSPACE_ARRAYS + extra_arrays_impl(c))
+           * ((double)cap + 4.0) * sizeof(double);
 }
 
 /* (Re)allocate every array for cap cells, keeping the contents. */
