@@ -22,11 +22,15 @@ Z = 1 + 2 (1 + e) phi g_0 at the bulk's phi).  Cases: "default", "cells"
 particles per unit of h), "deep" (a column 40 units of h deeper),
 "free" (a free layer of twice the column, vacuum on both sides: no wall).
 
+``--regions [replicas]``: the default column cut into fixed ranges of h
+up to the wall, each against both laws at tau = 5 and 10.
+
 Runs are cached, one .npz per replica, in $EXPWAVE_ENSKOG_BULK (default
 /tmp/expwave_enskog_bulk).  Usage:
 
     PYTHONPATH=. nice python benchmarks/enskog_bulk.py --box 4
     PYTHONPATH=. nice python benchmarks/enskog_bulk.py --column 4 default deep free
+    PYTHONPATH=. nice python benchmarks/enskog_bulk.py --regions 16
 
 benchmarks/results/enskog_bulk.md collects the tables.
 """
@@ -157,13 +161,13 @@ def _edges(case, run, t):
     return (lo, float(run["mass"]) - lo) if case == "free" else (lo, hi)
 
 
-def _bulk(case, run, k):
-    """Over the bulk at output k: its specific volume (the bins' lengths
-    over their mass: 1 at rest and density 1; a bin of n_b particles has
-    rho = (n_b - 1) w / L_b, docs/dsmc.md, The estimators), mass mean u and
-    mass mean T_tr."""
+def _bulk(case, run, k, region=None):
+    """Over the bulk at output k (or over ``region`` = (lo, hi) in h): its
+    specific volume (the bins' lengths over their mass: 1 at rest and
+    density 1; a bin of n_b particles has rho = (n_b - 1) w / L_b,
+    docs/dsmc.md, The estimators), mass mean u and mass mean T_tr."""
     h, dh = run["h"], run["dh"]
-    lo, hi = _edges(case, run, float(run["t"][k]))
+    lo, hi = region or _edges(case, run, float(run["t"][k]))
     sel = (h > lo) & (h < hi)
     w = dh[sel]
     nb = w * float(run["particles"]) / float(run["mass"])
@@ -240,11 +244,36 @@ def column(replicas=4, cases=("default",)):
     return lines
 
 
+REGIONS = ((34.0, 44.0), (44.0, 54.0), (54.0, 62.4), (62.4, 63.4), (63.4, 64.4))
+
+
+def regions(replicas=16, case="default"):
+    """The default column's bulk at tau = 10 cut into fixed mass ranges up
+    to the wall: each range's V, T over Haff's at density 1 and along its
+    own V(t), at tau = 5 and 10."""
+    runs = [_column_run(case, r) for r in range(replicas)]
+    t = runs[0]["t"]
+    T0 = 1.0 / float(expwave.coefficients(E).gamma)
+    a2 = a2_sonine(E)
+    lines = ["| h | tau | V | T/T_Haff (rho = 1) | T/T_Haff (own V(t)) |", "|---" * 5 + "|"]
+    for reg in REGIONS:
+        m = np.array([[_bulk(case, x, k, reg) for k in range(len(t))] for x in runs])
+        own = _haff_volume(t, np.mean(m[:, :, 0], axis=0), a2)
+        for tau in (5.0, 10.0):
+            k = int(np.argmin(np.abs(COLUMN_TAUS - tau)))
+            T = m[:, k, 2] / T0
+            lines.append(f"| {reg[0]:g}-{reg[1]:g} | {tau:g} | {_fmt(m[:, k, 0])} "
+                         f"| {_fmt(T / _haff(PHI0, t[k], a2))} | {_fmt(T / own[k])} |")
+    return lines
+
+
 if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "--box":
         print("\n".join(box(int(sys.argv[2]) if len(sys.argv) > 2 else 4)))
     elif len(sys.argv) > 1 and sys.argv[1] == "--column":
         reps = int(sys.argv[2]) if len(sys.argv) > 2 else 4
         print("\n".join(column(reps, tuple(sys.argv[3:]) or ("default",))))
+    elif len(sys.argv) > 1 and sys.argv[1] == "--regions":
+        print("\n".join(regions(int(sys.argv[2]) if len(sys.argv) > 2 else 16)))
     else:
         print(__doc__)
