@@ -20,10 +20,16 @@ adiabatic work of the Enskog gas (dT/dt = -(2/3) Z T dln V/dt - cooling,
 Z = 1 + 2 (1 + e) phi g_0 at the bulk's phi).  Cases: "default", "cells"
 (cell_particles 20), "dt" (dt_factor 0.05), "dense" (twice the
 particles per unit of h), "deep" (a column 40 units of h deeper),
-"free" (a free layer of twice the column, vacuum on both sides: no wall).
+"free" (a free layer of twice the column, vacuum on both sides: no wall),
+"relaxed" (the relaxed start, equilibrate=10: the contact layers built
+before t = 0).
 
 ``--regions [replicas]``: the default column cut into fixed ranges of h
 up to the wall, each against both laws at tau = 5 and 10.
+
+``--elastic [replicas]``: the same column at e = 1 (case "elastic"),
+output after as many collisions per particle as the default at each tau;
+the specific volume of ranges of h next to the wall in both.
 
 Runs are cached, one .npz per replica, in $EXPWAVE_ENSKOG_BULK (default
 /tmp/expwave_enskog_bulk).  Usage:
@@ -31,6 +37,7 @@ Runs are cached, one .npz per replica, in $EXPWAVE_ENSKOG_BULK (default
     PYTHONPATH=. nice python benchmarks/enskog_bulk.py --box 4
     PYTHONPATH=. nice python benchmarks/enskog_bulk.py --column 4 default deep free
     PYTHONPATH=. nice python benchmarks/enskog_bulk.py --regions 16
+    PYTHONPATH=. nice python benchmarks/enskog_bulk.py --elastic 4
 
 benchmarks/results/enskog_bulk.md collects the tables.
 """
@@ -116,7 +123,16 @@ CASES = {
     "dense": {"density": 2},
     "deep": {"deeper": 40.0},
     "free": {"free": True},
+    "elastic": {"e": 1.0},
+    "relaxed": {"equilibrate": 10},
 }
+
+
+def _same_collisions(t):
+    """The times of an elastic run with as many collisions per particle
+    as the inelastic one at t: int sqrt(T/T_0) dt = ln(1 + g_0 delta t)/(g_0 delta)."""
+    a = float(expwave.g0(PHI0)) * float(expwave.coefficients(E).delta)
+    return np.log1p(a * np.asarray(t, float)) / a
 
 
 def _column_run(case, r):
@@ -132,6 +148,9 @@ def _column_run(case, r):
     t = _times(COLUMN_TAUS)
     c = expwave.coefficients(E)
     col = _column(t, c, None, "wall", None, _dense_speed(PHI0, c))   # the default, 64.4
+    e = opt.pop("e", E)
+    if e != E:
+        t = _same_collisions(t)
     kw = dict(seed=[int(x) for x in child_state(SEED, r, 4)], threads=1,
               solid_fraction=PHI0)
     density = DEFAULT_DENSITY * opt.pop("density", 1)
@@ -144,7 +163,7 @@ def _column_run(case, r):
     kw.update(opt)
     t0 = time.process_time()
     n = int(round(density * mass))
-    s = expwave.dsmc(E, t=t, particles=n, **kw)
+    s = expwave.dsmc(e, t=t, particles=n, **kw)
     out = {k: np.asarray(getattr(s, k), float) for k in ("h", "dh", "rho", "u", "T_tr")}
     out.update(t=t, mass=mass, particles=n, seconds=time.process_time() - t0)
     np.savez(path + ".tmp.npz", **out)
@@ -267,6 +286,21 @@ def regions(replicas=16, case="default"):
     return lines
 
 
+def elastic(replicas=4):
+    """The wall's contact layer with and without cooling: V of fixed ranges
+    of h near the wall in the default column at e = 0.9 (tau) and at e = 1
+    after as many collisions per particle."""
+    runs = {c: [_column_run(c, r) for r in range(replicas)] for c in ("default", "elastic")}
+    lines = ["| tau (e = 0.9) | t at e = 1 | h | V, e = 0.9 | V, e = 1 |", "|---" * 5 + "|"]
+    for tau in (1.1, 2.0, 5.0, 10.0):
+        k = int(np.argmin(np.abs(COLUMN_TAUS - tau)))
+        for reg in ((44.0, 54.0), (54.0, 62.4), (63.4, 64.4)):
+            v = {c: [_bulk(c, x, k, reg)[0] for x in runs[c]] for c in runs}
+            lines.append(f"| {tau:g} | {float(runs['elastic'][0]['t'][k]):.3f} | "
+                         f"{reg[0]:g}-{reg[1]:g} | {_fmt(v['default'])} | {_fmt(v['elastic'])} |")
+    return lines
+
+
 if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "--box":
         print("\n".join(box(int(sys.argv[2]) if len(sys.argv) > 2 else 4)))
@@ -275,5 +309,7 @@ if __name__ == "__main__":
         print("\n".join(column(reps, tuple(sys.argv[3:]) or ("default",))))
     elif len(sys.argv) > 1 and sys.argv[1] == "--regions":
         print("\n".join(regions(int(sys.argv[2]) if len(sys.argv) > 2 else 16)))
+    elif len(sys.argv) > 1 and sys.argv[1] == "--elastic":
+        print("\n".join(elastic(int(sys.argv[2]) if len(sys.argv) > 2 else 4)))
     else:
         print(__doc__)
