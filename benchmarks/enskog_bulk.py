@@ -12,7 +12,7 @@ against Enskog's Haff law with the a_2 correction (a_2 measured, and the
 first-Sonine value), with the particle number and the step varied.
 
 ``--column [replicas [case ...]]``: the column (``dsmc(..., solid_fraction=0.3)``)
-with outputs at 19 values of tau; per output the bulk's (the region
+with outputs at 21 values of tau; per output the bulk's (the region
 ``md_gap._bulk_edges``) specific volume, mean velocity and mass mean of
 T_tr, and the bulk's T against two laws: Haff's at density 1, and Haff's
 integrated along the bulk's own measured volume history, with the

@@ -4,7 +4,7 @@ benchmarks/enskog_bulk.py).
 
 The homogeneous Enskog box follows Haff's law with g_0 and the a_2
 correction to the column's tau = 10; in the column the bulk is hotter
-than that law because the wall's contact layer draws mass out of it, and
+than that law because the gas near the wall expands as it cools, and
 Haff's law along the bulk's own measured volume history accounts for it.
 """
 import numpy as np
