@@ -15,7 +15,10 @@ The particles are dsmc(e, beta, t, replicas=R, seed=SEED + i) runs made
 here (R of ROWS, the default density); every particle number has its
 standard error (over replicas), and the L1 distances the error that the
 particles' bin errors give them (bins taken as independent). The models run
-at CELLS cells (their own error in KE is below 1e-3).
+at CELLS cells. Their own error in KE at tau = 10 and 100 (400 against 3200
+cells) is below 1.2e-4 in every row but the Navier-Stokes columns at
+e = 0.5, where it is 2.9e-3 (0.3 points of KE/particles, within that row's
+2 % error; docs/solver.md, section 13).
 
 Usage: python benchmarks/model_table.py [--quick] [--out PATH]
   (default out: benchmarks/results/model_table.md; --quick: 2 replicas,
