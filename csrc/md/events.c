@@ -286,6 +286,15 @@ spread_impl(uint32_t k, int d)
     return s;
 }
 
+/* The inverse: axis d's low bits of the Morton index m (bits d, d + 3,
+   d + 6 for MD_BRICK_BITS = 3). */
+static inline uint32_t
+gather_bits_impl(uint32_t m, int d)
+{
+    m >>= d;
+    return (m & 1u) | ((m >> 2) & 2u) | ((m >> 4) & 4u);
+}
+
 /* The tables tx, ty, tz within tab (which holds nx + 2 ny + 6 entries at
    least) and the slot count, for the current grid. */
 void
@@ -317,6 +326,25 @@ md_slot_tables(ew_md_workspace *w)
        holds for every brick b of a grid below 2^31 cells */
     w->nbinv = nbx == 0 ? 0 : (((uint64_t)1 << 32) + nbx - 1) / nbx;
     w->nslot = md_slot_count(w->nx, w->ny, nbx);
+}
+
+void
+md_cell_coords(const ew_md_workspace *w, uint32_t cell, uint32_t k[3])
+{
+    uint32_t b, m, q1, q2, nb = w->nbx;
+    if (nb == 0) {
+        k[0] = cell % w->nx;
+        k[1] = (cell / w->nx) % w->ny;
+        k[2] = cell / (w->nx * w->ny);
+        return;
+    }
+    b = cell >> (3 * MD_BRICK_BITS);
+    m = cell & (MD_BRICK * MD_BRICK * MD_BRICK - 1);
+    q1 = (uint32_t)((b * w->nbinv) >> 32);         /* b / nb, no division */
+    q2 = (uint32_t)((q1 * w->nbinv) >> 32);
+    k[0] = ((b - q1 * nb) << MD_BRICK_BITS) | gather_bits_impl(m, 0);
+    k[1] = ((q1 - q2 * nb) << MD_BRICK_BITS) | gather_bits_impl(m, 1);
+    k[2] = (q2 << MD_BRICK_BITS) | gather_bits_impl(m, 2);
 }
 
 uint32_t

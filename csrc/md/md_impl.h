@@ -174,35 +174,6 @@ struct ew_md_workspace {
 #define MD_BIN_ARRAYS 9           /* h dh X rho u T_xx T_tr T_rot cluster */
 
 /* events.c */
-/* The inverse: axis d's low bits of the Morton index m (bits d, d + 3,
-   d + 6 for MD_BRICK_BITS = 3). */
-static inline uint32_t
-md_gather_bits(uint32_t m, int d)
-{
-    m >>= d;
-    return (m & 1u) | ((m >> 2) & 2u) | ((m >> 4) & 4u);
-}
-
-/* The coordinates k of the cell in slot cell (events.c, "cells"). */
-static inline void
-md_cell_coords(const ew_md_workspace *w, uint32_t cell, uint32_t k[3])
-{
-    uint32_t b, m, q1, q2, nb = w->nbx;
-    if (nb == 0) {
-        k[0] = cell % w->nx;
-        k[1] = (cell / w->nx) % w->ny;
-        k[2] = cell / (w->nx * w->ny);
-        return;
-    }
-    b = cell >> (3 * MD_BRICK_BITS);
-    m = cell & (MD_BRICK * MD_BRICK * MD_BRICK - 1);
-    q1 = (uint32_t)((b * w->nbinv) >> 32);         /* b / nb, no division */
-    q2 = (uint32_t)((q1 * w->nbinv) >> 32);
-    k[0] = ((b - q1 * nb) << MD_BRICK_BITS) | md_gather_bits(m, 0);
-    k[1] = ((q1 - q2 * nb) << MD_BRICK_BITS) | md_gather_bits(m, 1);
-    k[2] = (q2 << MD_BRICK_BITS) | md_gather_bits(m, 2);
-}
-
 size_t md_queue_slots(size_t n);
 void md_queue_reset(ew_md_workspace *w);
 void md_queue_update(ew_md_workspace *w, uint32_t i, double t);
@@ -243,6 +214,7 @@ md_state_hash(const ew_md_workspace *w)
 }
 void md_image(const ew_md_workspace *w, double d[3]);
 int md_neighbours(const ew_md_workspace *w, uint32_t cell, uint32_t out[27]);
+void md_cell_coords(const ew_md_workspace *w, uint32_t cell, uint32_t k[3]);
 double md_pair_time(const double dr[3], const double dv[3]);
 void md_predict(ew_md_workspace *w, uint32_t i, double t);
 void md_predict_crossed(ew_md_workspace *w, uint32_t i, int face, double t,
