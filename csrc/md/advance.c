@@ -181,7 +181,7 @@ cross_impl(ew_md_workspace *w, uint32_t i, int f, double t)
         w->p[i].r[d] += w->Ly;
     }
     md_cell_remove(w, i);
-    md_cell_insert(w, i, w->tx[k[0]] + w->ty[k[1]] + w->tz[k[2]]);
+    md_cell_insert(w, i, (k[2] * w->ny + k[1]) * w->nx + k[0]);
     md_predict_crossed(w, i, f, t, k);
     return EW_SUCCESS;
 }

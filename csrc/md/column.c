@@ -72,8 +72,7 @@ md_column_extra_bytes(const ew_md_config *c)
     if (!(layers < 1e15))
         layers = 1e15;
     return c->particles * sizeof(md_key) + MD_BIN_ARRAYS * nbins_impl(c->particles, nb) * sizeof(double)
-           + (size_t)((layers + (double)nx) * ((double)ny * (double)ny + 1.0) * sizeof(uint32_t))
-           + (2 * (size_t)ny + 6) * sizeof(uint32_t);
+           + (size_t)((layers + (double)nx) * (double)ny * (double)ny * sizeof(uint32_t));
 }
 
 ew_status
@@ -90,19 +89,12 @@ ew_status
 md_grow(ew_md_workspace *w, int high)
 {
     uint32_t add = w->nx / 2 > MD_GROW_MIN ? w->nx / 2 : MD_GROW_MIN, off = high ? 0 : add;
-    uint32_t nx = w->nx, ny = w->ny, mx = nx + add, row, kx, i, *head, *tab = w->tab;
+    uint32_t nx = w->nx, ny = w->ny, mx = nx + add, row, kx, i, *head;
     if ((uint64_t)mx * ny * ny >= (uint64_t)UINT32_MAX)
         return EW_ENOMEM;
-    if (mx + 2 * ny + 6 > w->ntab) {
-        if ((tab = malloc(((size_t)mx + 2 * ny + 6) * sizeof(uint32_t))) == NULL)
-            return EW_ENOMEM;
-    }
     head = malloc((size_t)mx * ny * ny * sizeof(uint32_t));
-    if (head == NULL) {
-        if (tab != w->tab)
-            free(tab);
+    if (head == NULL)
         return EW_ENOMEM;
-    }
     md_huge(head, (size_t)mx * ny * ny * sizeof(uint32_t));
     for (row = 0; row < ny * ny; row++) {
         for (kx = 0; kx < mx; kx++)
@@ -110,19 +102,13 @@ md_grow(ew_md_workspace *w, int high)
         for (kx = 0; kx < nx; kx++)
             head[row * mx + kx + off] = w->head[row * nx + kx];
     }
-    for (i = 0; i < w->n; i++) {        /* the column's slots are raster */
+    for (i = 0; i < w->n; i++) {
         uint32_t c = w->p[i].cell;
         w->p[i].cell = (c / nx) * mx + c % nx + off;
     }
     free(w->head);
     w->head = head;
-    if (tab != w->tab) {
-        free(w->tab);
-        w->tab = tab;
-        w->ntab = mx + 2 * ny + 6;
-    }
     w->nx = mx;
-    md_slot_tables(w);
     w->xlo -= (double)off * w->cx;
     return EW_SUCCESS;
 }

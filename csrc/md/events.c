@@ -247,104 +247,13 @@ md_queue_check(const ew_md_workspace *w)
     return bad + (seen != w->n);
 }
 
-/* ---- cells ----------------------------------------------------------------
-   The slot of cell (kx, ky, kz) is tx[kx] + ty[ky] + tz[kz] (md_impl.h).
-   In the box, with nbx bricks of MD_BRICK^3 cells per side, the brick of
-   the cell is (kx >> 3, ky >> 3, kz >> 3) for MD_BRICK = 8 and its
-   raster index times MD_BRICK^3 plus the Morton index within the brick
-   (the bits of kx & 7 at positions 0, 3, 6, of ky & 7 at 1, 4, 7, of
-   kz & 7 at 2, 5, 8) is a sum of one term per axis, since the two parts
-   occupy separate bits.  That order is the one in which order.c numbers
-   the spheres.  The column keeps raster tables (its grid grows along x). */
-
-/* The bricks per side of the box's slot order, 0 for the column's
-   raster order. */
-uint32_t
-md_slot_bricks(const ew_md_workspace *w)
-{
-    return w->column ? 0u : (w->nx + MD_BRICK - 1) / MD_BRICK;
-}
-
-/* The slots of a grid of nx by ny by ny cells in bricks of nbx per side
-   (nbx = 0: raster). */
-uint32_t
-md_slot_count(uint32_t nx, uint32_t ny, uint32_t nbx)
-{
-    if (nbx == 0)
-        return nx * ny * ny;
-    return nbx * nbx * nbx * MD_BRICK * MD_BRICK * MD_BRICK;
-}
-
-/* The Morton bits of axis d for the low MD_BRICK_BITS bits of k. */
-static inline uint32_t
-spread_impl(uint32_t k, int d)
-{
-    uint32_t s = 0;
-    int b;
-    for (b = 0; b < MD_BRICK_BITS; b++)
-        s |= ((k >> b) & 1u) << (3 * b + d);
-    return s;
-}
-
-/* The inverse: axis d's low bits of the Morton index m (bits d, d + 3,
-   d + 6 for MD_BRICK_BITS = 3). */
-static inline uint32_t
-gather_bits_impl(uint32_t m, int d)
-{
-    m >>= d;
-    return (m & 1u) | ((m >> 2) & 2u) | ((m >> 4) & 4u);
-}
-
-/* The tables tx, ty, tz within tab (which holds nx + 2 ny + 6 entries at
-   least) and the slot count, for the current grid. */
-void
-md_slot_tables(ew_md_workspace *w)
-{
-    uint32_t n[3] = {w->nx, w->ny, w->ny}, *t[3], k;
-    uint32_t nbx = md_slot_bricks(w), brick = MD_BRICK * MD_BRICK * MD_BRICK;
-    uint32_t scale[3] = {brick, brick * nbx, brick * nbx * nbx}, raster[3];
-    int d;
-    raster[0] = 1;
-    raster[1] = w->nx;
-    raster[2] = w->nx * w->ny;
-    w->tx = w->tab + 1;
-    w->ty = w->tx + w->nx + 2;
-    w->tz = w->ty + w->ny + 2;
-    t[0] = w->tx;
-    t[1] = w->ty;
-    t[2] = w->tz;
-    for (d = 0; d < 3; d++) {
-        for (k = 0; k < n[d]; k++)
-            t[d][k] = nbx == 0 ? k * raster[d]
-                               : (k >> MD_BRICK_BITS) * scale[d] + spread_impl(k & (MD_BRICK - 1), d);
-        t[d][-1] = t[d][n[d] - 1];
-        t[d][n[d]] = t[d][0];
-    }
-    w->nbx = nbx;
-    /* ceil(2^32 / nbx): (b nbinv) >> 32 is b / nbx for b nbx < 2^32 (the
-       error b (nbinv nbx - 2^32) / 2^32 stays below 1 / nbx), which
-       holds for every brick b of a grid below 2^31 cells */
-    w->nbinv = nbx == 0 ? 0 : (((uint64_t)1 << 32) + nbx - 1) / nbx;
-    w->nslot = md_slot_count(w->nx, w->ny, nbx);
-}
-
+/* ---- cells ---------------------------------------------------------------- */
 void
 md_cell_coords(const ew_md_workspace *w, uint32_t cell, uint32_t k[3])
 {
-    uint32_t b, m, q1, q2, nb = w->nbx;
-    if (nb == 0) {
-        k[0] = cell % w->nx;
-        k[1] = (cell / w->nx) % w->ny;
-        k[2] = cell / (w->nx * w->ny);
-        return;
-    }
-    b = cell >> (3 * MD_BRICK_BITS);
-    m = cell & (MD_BRICK * MD_BRICK * MD_BRICK - 1);
-    q1 = (uint32_t)((b * w->nbinv) >> 32);         /* b / nb, no division */
-    q2 = (uint32_t)((q1 * w->nbinv) >> 32);
-    k[0] = ((b - q1 * nb) << MD_BRICK_BITS) | gather_bits_impl(m, 0);
-    k[1] = ((q1 - q2 * nb) << MD_BRICK_BITS) | gather_bits_impl(m, 1);
-    k[2] = (q2 << MD_BRICK_BITS) | gather_bits_impl(m, 2);
+    k[0] = cell % w->nx;
+    k[1] = (cell / w->nx) % w->ny;
+    k[2] = cell / (w->nx * w->ny);
 }
 
 uint32_t
@@ -354,7 +263,7 @@ md_cell_of(const ew_md_workspace *w, const double x[3])
     uint32_t k[3], d, n[3] = {w->nx, w->ny, w->ny};
     for (d = 0; d < 3; d++)
         k[d] = q[d] < 0.0 ? 0u : (q[d] >= (double)n[d] ? n[d] - 1 : (uint32_t)q[d]);
-    return w->tx[k[0]] + w->ty[k[1]] + w->tz[k[2]];
+    return (k[2] * w->ny + k[1]) * w->nx + k[0];
 }
 
 void
@@ -447,7 +356,7 @@ static int
 neighbours_impl(const ew_md_workspace *w, const uint32_t k[3], uint32_t out[27],
                 signed char off[27][3])
 {
-    uint32_t c[3][3];
+    uint32_t nx = w->nx, n2 = nx * w->ny, c[3][3];
     signed char o[3][3];
     int a, b, d, na, nb, nd, m = 0;
     na = axis_impl(w, 0, k[0], c[0], o[0]);
@@ -455,21 +364,21 @@ neighbours_impl(const ew_md_workspace *w, const uint32_t k[3], uint32_t out[27],
     nd = axis_impl(w, 2, k[2], c[2], o[2]);
     for (d = 0; d < nd; d++)
         for (b = 0; b < nb; b++) {
-            uint32_t row = w->tz[c[2][d]] + w->ty[c[1][b]];
+            uint32_t row = c[2][d] * n2 + c[1][b] * nx;
             for (a = 0; a < na; a++) {
                 if (off != NULL) {
                     off[m][0] = o[0][a];
                     off[m][1] = o[1][b];
                     off[m][2] = o[2][d];
                 }
-                out[m++] = row + w->tx[c[0][a]];
+                out[m++] = row + c[0][a];
             }
         }
     return m;
 }
 
 /* A cell (coordinates k) none of whose neighbours wraps a period or
-   falls off the column's grid: their pairs need no image and no end test. */
+   falls off the column's grid: they are the cell plus fixed strides. */
 static inline int
 interior_impl(const ew_md_workspace *w, const uint32_t k[3])
 {
@@ -765,23 +674,21 @@ gather_impl(const ew_md_workspace *w, const uint32_t *cells, int ncell, uint32_t
     } while (0)
 
 /* The earliest collision of i at x with the particles of the 27 cells
-   around its interior cell (coordinates k): the cells in the order of
-   neighbours_impl (z slowest, then y, then x), their slots the sums of
-   the tables' entries, no list of cells built. */
+   around its interior cell (index cell): the cells in the order of
+   neighbours_impl (z slowest, then y, then x), nine runs of three heads
+   read from the head array at fixed strides, no list of cells built. */
 static double
 interior_time_impl(const ew_md_workspace *w, uint32_t i, const double x[3], double t,
-                   const uint32_t k[3], uint32_t *j)
+                   uint32_t cell, uint32_t *j)
 {
-    const uint32_t *tx = w->tx + k[0], *ty = w->ty + k[1], *tz = w->tz + k[2];
-    const uint32_t *h = w->head;
-    uint32_t first[27];
+    uint32_t nx = w->nx, n2 = nx * w->ny, first[27];
+    const uint32_t *h = w->head + (cell - n2 - nx - 1);
     int a, b, nu = 0;
-    for (b = -1; b <= 1; b++)
-        for (a = -1; a <= 1; a++) {
-            const uint32_t *row = h + tz[b] + ty[a];
-            MD_TAKE(row[tx[-1]]);
-            MD_TAKE(row[tx[0]]);
-            MD_TAKE(row[tx[1]]);
+    for (b = 0; b < 3; b++, h += n2 - 3 * nx)
+        for (a = 0; a < 3; a++, h += nx) {
+            MD_TAKE(h[0]);
+            MD_TAKE(h[1]);
+            MD_TAKE(h[2]);
         }
     if (w->grav != 0.0)
         return pairs_impl(w, i, x, t, first, nu, NULL, NULL, j);
@@ -883,7 +790,7 @@ predict_impl(ew_md_workspace *w, uint32_t i, double t, const uint32_t k[3])
     if (w->c.brute) {
         tc = brute_time_impl(w, i, x, t, &j);
     } else if (interior_impl(w, k)) {
-        tc = interior_time_impl(w, i, x, t, k, &j);
+        tc = interior_time_impl(w, i, x, t, (k[2] * w->ny + k[1]) * w->nx + k[0], &j);
     } else {
         nn = neighbours_impl(w, k, cells, off);
         tc = collision_time_impl(w, i, x, t, cells, (const signed char (*)[3])off, nn, &j);
@@ -908,17 +815,19 @@ static int
 crossed_cells_impl(const ew_md_workspace *w, int f, const uint32_t k[3], uint32_t cells[9],
                    signed char off[9][3])
 {
-    const uint32_t *T[3] = {w->tx, w->ty, w->tz};
-    uint32_t c[3][3], layer;
+    uint32_t c[3][3], stride[3], layer;
     int d = f / 2, e1 = (d + 1) % 3, e2 = (d + 2) % 3, a, b, na, nb, m = 0, s;
     signed char o[3][3];
+    stride[0] = 1;
+    stride[1] = w->nx;
+    stride[2] = w->nx * w->ny;
     /* the layer beyond the new cell along d: the last of axis_impl's list
        for +d, the first for -d (none at the ends of the column's grid) */
     na = axis_impl(w, d, k[d], c[d], o[d]);
     if ((f & 1) ? o[d][na - 1] != 1 : o[d][0] != -1)
         return 0;
     s = (f & 1) ? na - 1 : 0;
-    layer = T[d][c[d][s]];
+    layer = c[d][s] * stride[d];
     na = axis_impl(w, e1, k[e1], c[e1], o[e1]);
     nb = axis_impl(w, e2, k[e2], c[e2], o[e2]);
     for (b = 0; b < nb; b++)
@@ -926,7 +835,7 @@ crossed_cells_impl(const ew_md_workspace *w, int f, const uint32_t k[3], uint32_
             off[m][d] = o[d][s];
             off[m][e1] = o[e1][a];
             off[m][e2] = o[e2][b];
-            cells[m++] = layer + T[e1][c[e1][a]] + T[e2][c[e2][b]];
+            cells[m++] = layer + c[e1][a] * stride[e1] + c[e2][b] * stride[e2];
         }
     return m;
 }
@@ -935,20 +844,22 @@ crossed_cells_impl(const ew_md_workspace *w, int f, const uint32_t k[3], uint32_
    that have just become adjacent to its new interior cell (coordinates
    k) after it crossed face f: the layer beyond the cell along the face's
    axis d, in the order of crossed_cells_impl (the axis after d fastest),
-   their slots sums of the tables' entries. */
+   read at fixed strides. */
 static double
 crossed_time_impl(const ew_md_workspace *w, uint32_t i, int f, const double x[3], double t,
                   const uint32_t k[3], uint32_t *j)
 {
-    const uint32_t *T[3] = {w->tx, w->ty, w->tz}, *t1, *t2;
-    uint32_t first[9];
-    int d = f / 2, e1 = (d + 1) % 3, e2 = (d + 2) % 3, a, b, nu = 0;
-    const uint32_t *h = w->head + (T[d] + k[d])[(f & 1) ? 1 : -1];
-    t1 = T[e1] + k[e1];
-    t2 = T[e2] + k[e2];
-    for (b = -1; b <= 1; b++)
-        for (a = -1; a <= 1; a++)
-            MD_TAKE(h[t1[a] + t2[b]]);
+    uint32_t stride[3], first[9];
+    int d = f / 2, a, b, nu = 0;
+    const uint32_t *h;
+    stride[0] = 1;
+    stride[1] = w->nx;
+    stride[2] = w->nx * w->ny;
+    h = w->head + ((k[2] * w->ny + k[1]) * w->nx + k[0] + ((f & 1) ? stride[d] : -stride[d])
+                   - stride[(d + 1) % 3] - stride[(d + 2) % 3]);
+    for (b = 0; b < 3; b++, h += stride[(d + 2) % 3])
+        for (a = 0; a < 3; a++)
+            MD_TAKE(h[a * stride[(d + 1) % 3]]);
     if (w->grav != 0.0)
         return pairs_impl(w, i, x, t, first, nu, NULL, NULL, j);
     return pairs_plain_impl(w, i, x, t, first, nu, j);

@@ -24,13 +24,7 @@
  * MD_WALL_HIGH) or, while equilibrating, x = 0 (MD_WALL_LOW).
  *
  * Cells: nx along x (the box: periodic; the column: from x = xlo, grown
- * at either end), ny along y and z (periodic).  A cell (kx, ky, kz) is
- * named by its slot in the head array, tx[kx] + ty[ky] + tz[kz] (events.c,
- * "cells"): in the box the slots run in the order of bricks of MD_BRICK^3
- * cells, x fastest, Morton (Z) order within a brick, so that the 27 heads
- * around a cell lie in a few lines; in the column, whose grid grows, in
- * raster order, (kz ny + ky) nx + kx.  The tables have one entry more at
- * each end, the periodic wrap: tx[-1] = tx[nx - 1], tx[nx] = tx[0].
+ * at either end), ny along y and z (periodic), index (kz ny + ky) nx + kx.
  *
  * The earliest collision found (q[i].ctime, cpart or -1, its count) is
  * kept while a crossing comes first, so that a crossing searches only the
@@ -57,8 +51,7 @@
 #define MD_WALL_LOW 7
 #define MD_PLATE_FACE 8           /* the event face of the vibrating floor */
 #define MD_GROW_MIN 16            /* layers added to the grid at least    */
-#define MD_BRICK_BITS 3           /* log2 of MD_BRICK (events.c takes 3)  */
-#define MD_BRICK (1u << MD_BRICK_BITS)  /* cells per side of the bricks */
+#define MD_BRICK 8                /* cells per side of the order's bricks */
 #define MD_ORDER_EVENTS 16        /* events per particle between renumberings */
 
 /* What a prediction reads of a neighbour, in one 64-byte line (the
@@ -136,11 +129,7 @@ struct ew_md_workspace {
     double qmark;                 /* time of the top when qpops was reset */
     size_t qpops, qrebuilds;      /* tops since qmark; width changes      */
     uint64_t *ncoll;
-    uint32_t *head;               /* nslot list heads, by slot            */
-    uint32_t *tab, *tx, *ty, *tz; /* the slot tables (above), within tab  */
-    uint32_t nslot, ntab;         /* slots; entries tab holds             */
-    uint32_t nbx;                 /* the box: bricks per side (0: raster) */
-    uint64_t nbinv;               /* ceil(2^32 / nbx), for md_cell_coords */
+    uint32_t *head;
     size_t order_every;           /* events between renumberings (0: none) */
     size_t since_order, orders;   /* events since the last; renumberings  */
     size_t order_wait;            /* order_every, longer on a sparse grid */
@@ -180,9 +169,6 @@ void md_queue_update(ew_md_workspace *w, uint32_t i, double t);
 uint32_t md_queue_top(ew_md_workspace *w);
 uint32_t md_queue_check(const ew_md_workspace *w);
 uint32_t md_cell_of(const ew_md_workspace *w, const double x[3]);
-uint32_t md_slot_bricks(const ew_md_workspace *w);
-uint32_t md_slot_count(uint32_t nx, uint32_t ny, uint32_t nbx);
-void md_slot_tables(ew_md_workspace *w);
 void md_cell_insert(ew_md_workspace *w, uint32_t i, uint32_t cell);
 void md_cell_remove(ew_md_workspace *w, uint32_t i);
 void md_position(const ew_md_workspace *w, uint32_t i, double t, double x[3]);

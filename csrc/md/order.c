@@ -5,8 +5,7 @@
  * The order of the cells is that of bricks of MD_BRICK^3 cells, the
  * bricks along x fastest, then y, then z, the cells within a brick in
  * Morton (Z) order; the spheres of a cell are numbered in the order of
- * its list.  In the box that is the order of the cells' slots (events.c,
- * "cells").  Every index that names a sphere is renumbered with it: the
+ * its list.  Every index that names a sphere is renumbered with it: the
  * cell lists, the queue's links and its top, the partners of the events
  * and of the stored collisions.  The lists keep their order, so the pair
  * searches and the queue's ties see the spheres in the same order as
@@ -53,7 +52,7 @@ new_index_impl(const ew_md_workspace *w, uint32_t *to)
                         kk[d] = cube[m][d] + b[d] * MD_BRICK;
                     if (kk[0] >= n[0] || kk[1] >= n[1] || kk[2] >= n[2])
                         continue;
-                    c = w->tx[kk[0]] + w->ty[kk[1]] + w->tz[kk[2]];
+                    c = (kk[2] * w->ny + kk[1]) * w->nx + kk[0];
                     for (q = w->head[c]; q != MD_NONE; q = w->p[q].next)
                         to[q] = k++;
                 }
@@ -63,8 +62,8 @@ new_index_impl(const ew_md_workspace *w, uint32_t *to)
 static void
 rename_impl(ew_md_workspace *w, const uint32_t *to)
 {
-    uint32_t i, c, n = w->n;
-    for (c = 0; c < w->nslot; c++)
+    uint32_t i, c, ncells = w->nx * w->ny * w->ny, n = w->n;
+    for (c = 0; c < ncells; c++)
         if (w->head[c] != MD_NONE)
             w->head[c] = to[w->head[c]];
     for (i = 0; i < n; i++) {

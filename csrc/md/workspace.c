@@ -213,9 +213,7 @@ ew_md_bytes(const ew_md_config *c)
     geometry_impl(&k, &L, &nc);
     {
         uint32_t m = md_cluster_side(&k, L, nc);
-        uint32_t nbx = (nc + MD_BRICK - 1) / MD_BRICK;
-        return base + ((size_t)md_slot_count(nc, nc, nbx) + (size_t)m * m * m + 3 * nc + 6)
-                          * sizeof(uint32_t);
+        return base + ((size_t)nc * nc * nc + (size_t)m * m * m) * sizeof(uint32_t);
     }
 }
 
@@ -231,7 +229,6 @@ ew_md_free(ew_md_workspace *w)
     free(w->qmem);
     free(w->bucket);
     free(w->head);
-    free(w->tab);
     free(w->key);
     free(w->bins);
     free(w->ccount);
@@ -265,14 +262,11 @@ ew_md_alloc(const ew_md_config *c, ew_status *status)
     w->nb = (uint32_t)md_queue_slots(n);
     w->qmem = malloc(n * sizeof(md_qnode) + MD_LINE);
     w->bucket = malloc(((size_t)w->nb + 1) * sizeof(uint32_t));
-    w->ntab = w->nx + 2 * w->ny + 6;
-    w->tab = malloc((size_t)w->ntab * sizeof(uint32_t));
-    w->nslot = md_slot_count(w->nx, w->ny, md_slot_bricks(w));
-    w->head = malloc((size_t)w->nslot * sizeof(uint32_t));
+    w->head = malloc((size_t)w->nx * w->ny * w->ny * sizeof(uint32_t));
     w->ccount = malloc((size_t)w->cm * w->cm * (w->column ? 1 : w->cm) * sizeof(uint32_t));
     if ((w->column && md_column_alloc(w) != EW_SUCCESS) || w->pmem == NULL || w->W == NULL
         || w->tlast == NULL || w->ncoll == NULL || w->qmem == NULL
-        || w->bucket == NULL || w->head == NULL || w->tab == NULL || w->ccount == NULL) {
+        || w->bucket == NULL || w->head == NULL || w->ccount == NULL) {
         ew_md_free(w);
         if (status != NULL)
             *status = EW_ENOMEM;
@@ -284,8 +278,7 @@ ew_md_alloc(const ew_md_config *c, ew_status *status)
     md_huge(w->ncoll, n * sizeof(uint64_t));
     md_huge(w->qmem, n * sizeof(md_qnode) + MD_LINE);
     md_huge(w->bucket, ((size_t)w->nb + 1) * sizeof(uint32_t));
-    md_huge(w->head, (size_t)w->nslot * sizeof(uint32_t));
-    md_slot_tables(w);
+    md_huge(w->head, (size_t)w->nx * w->ny * w->ny * sizeof(uint32_t));
     w->p = (md_particle *)((char *)w->pmem
                            + (MD_LINE - (uintptr_t)w->pmem % MD_LINE) % MD_LINE);
     w->q = (md_qnode *)((char *)w->qmem + (MD_LINE - (uintptr_t)w->qmem % MD_LINE) % MD_LINE);
@@ -367,25 +360,18 @@ place_lattice_impl(ew_md_workspace *w)
     return EW_SUCCESS;
 }
 
-/* Number the particles cell by cell, the cells in raster order (x
-   fastest, whatever the order of their slots: the velocities, drawn next
-   in the order of the numbers, do not depend on it), so that neighbours
-   in space are near in memory (W, not yet drawn, holds the positions
-   meanwhile). */
+/* Number the particles cell by cell, so that neighbours in space are
+   near in memory (W, not yet drawn, holds the positions meanwhile). */
 static void
 renumber_impl(ew_md_workspace *w)
 {
-    uint32_t c, i, k = 0, kx, ky, kz;
+    uint32_t ncells = w->nx * w->ny * w->ny, c, i, k = 0;
     int d;
-    for (kz = 0; kz < w->ny; kz++)
-        for (ky = 0; ky < w->ny; ky++)
-            for (kx = 0; kx < w->nx; kx++) {
-                c = w->tx[kx] + w->ty[ky] + w->tz[kz];
-                for (i = w->head[c]; i != MD_NONE; i = w->p[i].next, k++)
-                    for (d = 0; d < 3; d++)
-                        w->W[3 * k + d] = w->p[i].r[d];
-            }
-    for (c = 0; c < w->nslot; c++)
+    for (c = 0; c < ncells; c++)
+        for (i = w->head[c]; i != MD_NONE; i = w->p[i].next, k++)
+            for (d = 0; d < 3; d++)
+                w->W[3 * k + d] = w->p[i].r[d];
+    for (c = 0; c < ncells; c++)
         w->head[c] = MD_NONE;
     for (i = 0; i < w->n; i++) {
         for (d = 0; d < 3; d++)
@@ -437,7 +423,7 @@ ew_status
 ew_md_init(ew_md_workspace *w)
 {
     ew_status st;
-    uint32_t i;
+    uint32_t i, ncells;
     if (w == NULL)
         return EW_EINVAL;
     w->grav = 0.0;               /* gravity and the plate from t = 0 on */
@@ -447,9 +433,9 @@ ew_md_init(ew_md_workspace *w)
         double L;
         md_column_geometry(&w->c, &L, &w->nx, &w->ny);
         w->xlo = 0.0;
-        md_slot_tables(w);
     }
-    for (i = 0; i < w->nslot; i++)
+    ncells = w->nx * w->ny * w->ny;
+    for (i = 0; i < ncells; i++)
         w->head[i] = MD_NONE;
     w->t = 0.0;
     st = w->c.phi <= EW_MD_RSA_MAX ? place_random_impl(w) : place_lattice_impl(w);

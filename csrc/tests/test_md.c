@@ -266,7 +266,7 @@ test_layout_and_heap(ew_test_state *T)
     md_queue_top(w);
     bad = md_queue_check(w);
     EW_CHECK(T, bad == 0 && w->q[w->top].t >= w->t, "queue: %u bad entries", bad);
-    ncells = w->nslot;
+    ncells = w->nc * w->nc * w->nc;
     for (k = 0, bad = 0; k < ncells; k++)
         for (q = w->head[k]; q != MD_NONE && seen <= w->n; q = w->p[q].next, seen++)
             bad += w->p[q].cell != k;
@@ -525,7 +525,7 @@ test_pair_diagnostics(ew_test_state *T)
 static uint32_t
 order_faults(const ew_md_workspace *w, int runs)
 {
-    uint32_t c, q, bad = 0, seen = 0, ncells = w->nslot;
+    uint32_t c, q, bad = 0, seen = 0, ncells = w->nx * w->ny * w->ny;
     for (c = 0; c < ncells; c++)
         for (q = w->head[c]; q != MD_NONE && seen <= w->n; q = w->p[q].next, seen++) {
             double x[3];
@@ -857,97 +857,6 @@ test_state(ew_test_state *T)
     ew_md_free(w);
 }
 
-/* The slots of the cells (events.c, "cells"): distinct, below nslot,
-   decoded back to their coordinates by md_cell_coords, the tables' end
-   entries the periodic wrap; in the box the slots of a brick's cells are
-   one run of MD_BRICK^3, so a 3 x 3 x 3 block of an interior cell's
-   heads lies in at most 8 such runs.  Box with cells per side not a
-   multiple of the brick, and the column before and after its grid grew. */
-static uint32_t
-slot_faults(const ew_md_workspace *w)
-{
-    uint32_t k[3], back[3], s, bad = 0, n = w->nx * w->ny * w->ny;
-    unsigned char *seen = calloc(w->nslot, 1);
-    if (seen == NULL)
-        return 1;
-    for (k[2] = 0; k[2] < w->ny; k[2]++)
-        for (k[1] = 0; k[1] < w->ny; k[1]++)
-            for (k[0] = 0; k[0] < w->nx; k[0]++) {
-                s = w->tx[k[0]] + w->ty[k[1]] + w->tz[k[2]];
-                if (s >= w->nslot) {
-                    bad++;
-                    continue;
-                }
-                bad += seen[s]++ != 0;
-                md_cell_coords(w, s, back);
-                bad += back[0] != k[0] || back[1] != k[1] || back[2] != k[2];
-                n--;
-            }
-    bad += w->tx[-1] != w->tx[w->nx - 1] || w->tx[w->nx] != w->tx[0];
-    bad += w->ty[-1] != w->ty[w->ny - 1] || w->ty[w->ny] != w->ty[0];
-    bad += w->tz[-1] != w->tz[w->ny - 1] || w->tz[w->ny] != w->tz[0];
-    free(seen);
-    return bad + n;
-}
-
-static void
-test_slots(ew_test_state *T)
-{
-    ew_md_config c;
-    ew_md_workspace *w;
-    ew_status st;
-    uint32_t bad, nx;
-    ew_md_config_init(&c);
-    c.particles = 3000;
-    c.phi = 0.1;
-    w = ew_md_alloc(&c, &st);
-    EW_CHECK(T, w != NULL && ew_md_init(w) == EW_SUCCESS, "slots: box init");
-    if (w == NULL)
-        return;
-    bad = slot_faults(w);
-    EW_CHECK(T, w->nbx > 0 && w->nx % MD_BRICK != 0 && bad == 0,
-             "slots: box of %u cells per side, %u faults", w->nx, bad);
-    {   /* the neighbourhood of cell (9, 9, 9) in the brick order */
-        uint32_t runs[27], nr = 0, a, b, d, m, s;
-        for (d = 8; d <= 10; d++)
-            for (b = 8; b <= 10; b++)
-                for (a = 8; a <= 10; a++) {
-                    s = (w->tx[a] + w->ty[b] + w->tz[d]) / (MD_BRICK * MD_BRICK * MD_BRICK);
-                    for (m = 0; m < nr && runs[m] != s; m++)
-                        ;
-                    if (m == nr)
-                        runs[nr++] = s;
-                }
-        EW_CHECK(T, nr == 1, "slots: cells 8..10 in %u bricks", nr);
-    }
-    ew_md_free(w);
-    c.particles = 200000;           /* more bricks: the decoding's division */
-    w = ew_md_alloc(&c, &st);
-    EW_CHECK(T, w != NULL, "slots: large box alloc");
-    if (w == NULL)
-        return;
-    bad = slot_faults(w);
-    EW_CHECK(T, w->nbx > 8 && bad == 0, "slots: box of %u bricks per side, %u faults", w->nbx, bad);
-    ew_md_free(w);
-    c.geometry = EW_MD_VACUUM;
-    c.particles = 800;
-    c.T_tr0 = 0.6;
-    c.t_end = 20.0;
-    c.width = 6.0;
-    c.equilibrate = 0;
-    w = ew_md_alloc(&c, &st);
-    EW_CHECK(T, w != NULL && ew_md_init(w) == EW_SUCCESS, "slots: column init");
-    if (w == NULL)
-        return;
-    nx = w->nx;
-    bad = slot_faults(w);
-    EW_CHECK(T, ew_md_advance(w, 20.0) == EW_SUCCESS, "slots: column run");
-    bad += slot_faults(w);
-    EW_CHECK(T, w->nbx == 0 && w->nx > nx && w->nslot == w->nx * w->ny * w->ny && bad == 0,
-             "slots: column grown from %u to %u layers, %u faults", nx, w->nx, bad);
-    ew_md_free(w);
-}
-
 int
 main(void)
 {
@@ -967,6 +876,5 @@ main(void)
     test_gravity(&T);
     test_plate_still(&T);
     test_state(&T);
-    test_slots(&T);
     return ew_test_summary(&T);
 }
