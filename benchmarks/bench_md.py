@@ -32,7 +32,8 @@ them run by run so that both see the same load: the box (e = 1 and 0.9)
 and the column (the wall, width 20 sigma, e = 0.9 and 1) at phi = 0.1 and
 0.3, and the dilute column (phi0 = 0.01), each at N = 1e4 (3 collisions
 per sphere) and 1e5 (1 per sphere); ``--million`` adds N = 1e6 (the box
-at phi = 0.1, e = 1, and the column at phi0 = 0.1, e = 0.9; 1 per sphere).
+at phi = 0.1 and 0.3, e = 1, and the column at phi0 = 0.1 and 0.01,
+e = 0.9; 1 per sphere).
 Collisions per CPU second of ew_md_advance alone, median of reps runs
 (default 3) each, the ratio new/old, the cost per collision against
 N = 1e4 of the same row (new) and bytes per particle (new); the table
@@ -190,7 +191,8 @@ def speed(old, new, reps=3, million=False, only=None, out="benchmarks/results/md
     rows = [(g, e, phi, n, 3 if n == 10000 else 1) for g, e, phi in SPEED_ROWS
             for n in (10000, 100000)]
     if million or only == "million":
-        rows += [("box", 1.0, 0.1, 1000000, 1), ("column", 0.9, 0.1, 1000000, 1)]
+        rows += [("box", 1.0, 0.1, 1000000, 1), ("box", 1.0, 0.3, 1000000, 1),
+                 ("column", 0.9, 0.1, 1000000, 1), ("column", 0.9, 0.01, 1000000, 1)]
     if only is not None:
         rows = [r for r in rows if (r[3] == 1000000) == (only == "million")
                 and (only == "million" or r[0] == only)]
