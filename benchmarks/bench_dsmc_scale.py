@@ -76,7 +76,7 @@ def child(n, t, mass, threads=1, dt_factor=None):
     wall = time.perf_counter() - w0
     # the calling thread's CPU time: the phases it timed (the critical
     # path when the other threads keep pace), or all of it on one thread
-    caller = (sum(float(np.sum(v)) for k, v in s.profile.items() if k != "total")
+    caller = (sum(float(np.sum(s.profile[k])) for k in ("move", "sort", "gather", "cells", "collide"))
               if threads > 1 else float(np.sum(s.seconds)))
     bits = hashlib.sha1(b"".join(np.ascontiguousarray(getattr(s, q)).tobytes()
                                  for q in ("rho", "u", "T_tr", "kinetic", "momentum")))

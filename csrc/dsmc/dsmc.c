@@ -96,88 +96,129 @@ ew_dsmc_fall_(double *x, double *v, double g, double dt, double L, int wall)
     return 2.0 * vL * (k + 1.0);
 }
 
-/* The flight of particles [i0, i1) under gravity (docs/dsmc.md,
-   "Gravity"); returns the wall's impulse per unit mass. */
-static double
-move_gravity_impl(ew_dsmc_workspace *s, size_t i0, size_t i1, double dt)
+/* One particle's flight of dt under gravity (docs/dsmc.md, "Gravity"),
+   the wall's impulse per unit mass added to *imp. */
+static inline void
+gravity_flight_impl(double *x, double *v, double g, double dt, double L, int wall,
+                    double *imp)
 {
-    size_t i;
-    double *x = s->x, *vx = s->vx, g = s->c.gravity, L = s->L, imp = 0.0;
-    const int wall = s->wall;
-    for (i = i0; i < i1; i++) {
-        double x1 = x[i] + dt * (vx[i] + 0.5 * g * dt);   /* ew_dsmc_fall_'s */
-        if (wall && x1 > L) {
-            imp += ew_dsmc_fall_(&x[i], &vx[i], g, dt, L, 1);
-        } else {
-            x[i] = x1;
-            vx[i] += g * dt;
-        }
+    double x1 = *x + dt * (*v + 0.5 * g * dt);    /* ew_dsmc_fall_'s */
+    if (wall && x1 > L) {
+        *imp += ew_dsmc_fall_(x, v, g, dt, L, 1);
+    } else {
+        *x = x1;
+        *v += g * dt;
     }
-    return imp;
 }
 
-/* Stream particles [i0, i1) by dt; specular walls at x = L (and x = 0 for
-   the box); under gravity the parabola of move_gravity_impl.  Returns the
-   walls' impulse per unit mass. */
-static double
-move_range_impl(ew_dsmc_workspace *s, size_t i0, size_t i1, double dt)
+/* One particle's straight flight of dt, reflected specularly at x = L
+   (and at x = 0 in the box), the walls' impulse added to *imp. */
+static inline void
+wall_flight_impl(double *x, double *v, double dt, double L, int box, double *imp)
+{
+    double xi = *x + *v * dt;
+    if (xi > L) {
+        xi = 2.0 * L - xi;
+        *imp += 2.0 * *v;
+        *v = -*v;
+    } else if (xi < 0.0 && box) {
+        xi = -xi;
+        *imp += 2.0 * *v;
+        *v = -*v;
+    }
+    *x = xi;
+}
+
+/* Stream particles [i0, i1) by h[0], then by h[1] (h[0] = 0: by h[1]
+   alone), in one pass: each flight is the arithmetic of a pass of its
+   own, so the two give the bits of two passes.  Specular walls at x = L
+   (and x = 0 for the box); under gravity parabolas.  The walls' impulse
+   per unit mass of each flight goes to imp[0] and imp[1]. */
+static void
+move_range_impl(ew_dsmc_workspace *s, size_t i0, size_t i1, const double h[2],
+                double imp[2])
 {
     size_t i;
-    double *x = s->x, *vx = s->vx, L = s->L, imp = 0.0;
-    const int box = s->box;        /* held, not reloaded after each store */
-    if (s->c.gravity > 0.0)
-        return move_gravity_impl(s, i0, i1, dt);
-    if (!s->wall) {
+    double *x = s->x, *vx = s->vx, g = s->c.gravity, L = s->L, a = 0.0, b = 0.0;
+    const double h0 = h[0], h1 = h[1];
+    const int box = s->box, wall = s->wall;   /* held, not reloaded after stores */
+    const int two = h0 > 0.0;
+    if (g > 0.0) {
+        for (i = i0; i < i1; i++) {
+            if (two)
+                gravity_flight_impl(&x[i], &vx[i], g, h0, L, wall, &a);
+            gravity_flight_impl(&x[i], &vx[i], g, h1, L, wall, &b);
+        }
+    } else if (!wall && two) {
+        for (i = i0; i < i1; i++) {
+            double xi = x[i] + vx[i] * h0;
+            x[i] = xi + vx[i] * h1;
+        }
+    } else if (!wall) {
         for (i = i0; i < i1; i++)
-            x[i] += vx[i] * dt;
-        return 0.0;
-    }
-    for (i = i0; i < i1; i++) {
-        double xi = x[i] + vx[i] * dt;
-        if (xi > L) {
-            xi = 2.0 * L - xi;
-            imp += 2.0 * vx[i];
-            vx[i] = -vx[i];
-        } else if (xi < 0.0 && box) {
-            xi = -xi;
-            imp += 2.0 * vx[i];
-            vx[i] = -vx[i];
+            x[i] += vx[i] * h1;
+    } else if (two) {
+        for (i = i0; i < i1; i++) {
+            wall_flight_impl(&x[i], &vx[i], h0, L, box, &a);
+            wall_flight_impl(&x[i], &vx[i], h1, L, box, &b);
         }
-        x[i] = xi;
+    } else {
+        for (i = i0; i < i1; i++)
+            wall_flight_impl(&x[i], &vx[i], h1, L, box, &b);
     }
-    return imp;
+    imp[0] = a;
+    imp[1] = b;
 }
 
-/* Part p of the move: its blocks of DSMC_CHUNK particles, the impulse of
-   each kept apart. */
+/* Part p of the move: its blocks of DSMC_CHUNK particles, the impulses of
+   each block's two flights kept apart (chunk[2 c], chunk[2 c + 1]). */
 static void
 move_task(ew_dsmc_workspace *s, size_t p, size_t parts)
 {
     size_t nch = (s->n + DSMC_CHUNK - 1) / DSMC_CHUNK, c;
+    const double h[2] = {s->task_dt0, s->task_dt};
     for (c = dsmc_split(nch, p, parts); c < dsmc_split(nch, p + 1, parts); c++) {
         size_t i0 = c * DSMC_CHUNK, i1 = i0 + DSMC_CHUNK < s->n ? i0 + DSMC_CHUNK : s->n;
-        s->chunk[c] = move_range_impl(s, i0, i1, s->task_dt);
+        move_range_impl(s, i0, i1, h, &s->chunk[2 * c]);
     }
 }
 
-/* Every particle's flight of dt, on the threads; the impulses of the
-   blocks added in block order (the vibrating floor's in plate.c). */
+/* Every particle's flight of the deferred half-move s->pending (if any)
+   and then of dt (dt = 0: the deferred one alone), in one pass on the
+   threads; the impulses of the blocks added in block order, the deferred
+   flight's first, as two passes would add them (the vibrating floor's
+   moves are never deferred: plate.c). */
 static void
 move_impl(ew_dsmc_workspace *s, double dt)
 {
     size_t nch = (s->n + DSMC_CHUNK - 1) / DSMC_CHUNK, c;
-    double imp = 0.0;
+    double imp0 = 0.0, imp1 = 0.0;
     if (s->plate) {
         ew_dsmc_plate_move_(s, dt);
         return;
     }
-    s->task_dt = dt;
+    s->task_dt0 = dt > 0.0 ? s->pending : 0.0;
+    s->task_dt = dt > 0.0 ? dt : s->pending;
+    s->pending = 0.0;
+    if (!(s->task_dt > 0.0))
+        return;
     ew_dsmc_parallel_(s, move_task);
     if (!s->wall)
         return;
+    if (s->task_dt0 > 0.0) {
+        for (c = 0; c < nch; c++)
+            imp0 += s->chunk[2 * c];
+        s->wall_impulse += s->w * imp0;
+    }
     for (c = 0; c < nch; c++)
-        imp += s->chunk[c];
-    s->wall_impulse += s->w * imp;
+        imp1 += s->chunk[2 * c + 1];
+    s->wall_impulse += s->w * imp1;
+}
+
+void
+ew_dsmc_expansion_flush_(ew_dsmc_workspace *s)
+{
+    move_impl(s, 0.0);
 }
 
 /* The order of the positions (ew_dsmc_sort_): the word buffer that holds
@@ -460,7 +501,10 @@ ew_dsmc_expansion_init_(ew_dsmc_workspace *s)
 }
 
 /* One step: move dt/2, sort and gather, collide in cells, move dt/2
-   (symmetric split), with the CPU time of each phase if asked. */
+   (symmetric split), with the CPU time of each phase if asked.  The last
+   half-move is deferred (s->pending) and made in one pass with the next
+   step's first, or by ew_dsmc_expansion_flush_ before the particles are
+   read; on the vibrating floor it is made at once. */
 void
 ew_dsmc_expansion_step_(ew_dsmc_workspace *s, double dt)
 {
@@ -476,8 +520,12 @@ ew_dsmc_expansion_step_(ew_dsmc_workspace *s, double dt)
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_gather += t1 - t0; t0 = t1; }
     cells_impl(s, dt);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_collide += t1 - t0; t0 = t1; }
-    move_impl(s, 0.5 * dt);
-    if (timers) { t1 = dsmc_cpu_seconds(); s->t_move += t1 - t0; }
+    if (s->plate) {
+        move_impl(s, 0.5 * dt);
+        if (timers) { t1 = dsmc_cpu_seconds(); s->t_move += t1 - t0; }
+    } else {
+        s->pending = 0.5 * dt;     /* made with the next step's first half */
+    }
 }
 
 /* Bin b of the sorted particles into the arrays of the

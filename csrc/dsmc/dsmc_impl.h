@@ -364,9 +364,13 @@ struct ew_dsmc_workspace {
     size_t parts;                  /* threads of the replica              */
     dsmc_pool *pool;               /* NULL for one                        */
     dsmc_part *part;               /* parts of them                       */
-    double *chunk;                 /* wall impulse per DSMC_CHUNK block
-                                      (and the plate's energy: 2 each)    */
+    double *chunk;                 /* 2 per DSMC_CHUNK block: the wall
+                                      impulses of the move's two flights
+                                      (the plate's impulse and energy)    */
     double task_dt, task_t0;       /* the arguments of a parallel pass    */
+    double task_dt0;               /* the move's deferred flight (0: none) */
+    double pending;                /* the last step's second half-move,
+                                      not made yet (0: none)              */
     const double *task_src;
     double *task_dst;
     size_t task_ncell;
@@ -460,11 +464,16 @@ double ew_dsmc_plate_x_(const ew_dsmc_workspace *s, double t);
 /* The expansion: initial positions, then (after the velocities) the
    initial momentum and cell pass; one step of dt; the particles sorted by
    position, every array in that order (returns the ranks they moved by,
-   sum |rank - old index|); the frame (of sorted particles). */
+   sum |rank - old index|); the frame (of sorted particles, the deferred
+   half-move made). */
 ew_status ew_dsmc_positions_(ew_dsmc_workspace *w);
 size_t ew_dsmc_order_(ew_dsmc_workspace *w);
 void ew_dsmc_expansion_init_(ew_dsmc_workspace *w);
 void ew_dsmc_expansion_step_(ew_dsmc_workspace *w, double dt);
+/* The step's second half-move, deferred to the next step's first
+   (dsmc.c), made now: before the particles are sorted for a frame or read
+   in any other way. */
+void ew_dsmc_expansion_flush_(ew_dsmc_workspace *w);
 void ew_dsmc_expansion_frame_(ew_dsmc_workspace *w, ew_dsmc_frame *f);
 size_t ew_dsmc_nbins_(size_t n, size_t bin_particles);
 

@@ -134,12 +134,13 @@ parts_impl(const ew_dsmc_config *c, int homogeneous)
     return t < most ? t : most;
 }
 
-/* The words of the move's blocks: an impulse each, and on the vibrating
-   floor the energy it gave too. */
+/* The words of the move's blocks: the impulses of its two flights (the
+   deferred half-move and the next), or on the vibrating floor the impulse
+   and the energy it gave. */
 static size_t
 chunks_impl(const ew_dsmc_config *c)
 {
-    return (c->bottom == EW_DSMC_PLATE ? 2 : 1) * (c->particles / DSMC_CHUNK + 1);
+    return 2 * (c->particles / DSMC_CHUNK + 1);
 }
 
 static size_t
@@ -339,6 +340,7 @@ equilibrate_impl(ew_dsmc_workspace *w)
         else if ((w->steps % DSMC_EQ_POLL) == 0 && ew_dsmc_poll_(w))
             st = EW_EINTR;
     }
+    ew_dsmc_expansion_flush_(w);
     ew_dsmc_order_(w);
     w->rule = rule;
     w->wall = wall;
@@ -468,8 +470,10 @@ ew_dsmc_advance(ew_dsmc_workspace *w, double t1)
         w->steps++;
         st = checks_impl(w);
     }
-    if (!w->homogeneous)
+    if (!w->homogeneous) {
+        ew_dsmc_expansion_flush_(w);       /* the step's last half-move */
         ew_dsmc_order_(w);                 /* the frame's order */
+    }
     if (st != EW_SUCCESS && st != EW_EINTR)
         w->failed = st;
     return st;
