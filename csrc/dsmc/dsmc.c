@@ -193,8 +193,9 @@ move_impl(ew_dsmc_workspace *s, double dt)
 {
     size_t nch = (s->n + DSMC_CHUNK - 1) / DSMC_CHUNK, c;
     double imp0 = 0.0, imp1 = 0.0;
-    if (s->plate) {
-        ew_dsmc_plate_move_(s, dt);
+    if (s->plate) {                /* nothing deferred: dt > 0 */
+        if (dt > 0.0)
+            ew_dsmc_plate_move_(s, dt);
         return;
     }
     s->task_dt0 = dt > 0.0 ? s->pending : 0.0;
@@ -219,6 +220,11 @@ void
 ew_dsmc_expansion_flush_(ew_dsmc_workspace *s)
 {
     move_impl(s, 0.0);
+    if (s->w_dirty) {              /* smooth: wx, wy served the gathers */
+        memset(s->wx, 0, s->n * sizeof(double));
+        memset(s->wy, 0, s->n * sizeof(double));
+        s->w_dirty = 0;
+    }
 }
 
 /* The order of the positions (ew_dsmc_sort_): the word buffer that holds
@@ -290,6 +296,58 @@ gather_all_impl(ew_dsmc_workspace *s)
     for (a = 1; a < na; a++)
         gather_impl(s, arr[a], gather_task);
     return moved;
+}
+
+/* Smooth spheres gather their velocities in the cell pass instead, each
+   cell's just before it is used (cells_task): x alone here, then vx, vy,
+   vz take the spare buffer and the zero surface velocities wx, wy as their
+   new arrays (task_old the old ones).  The same values in the same places
+   as gather_all_impl, with one read of the order and no second pass over
+   the velocities; wx and wy are zeroed again by ew_dsmc_expansion_flush_.
+   Not for rough spheres (no spare arrays), the Enskog pass (enskog.c) or a
+   rough run's relaxation with smooth collisions (s->w_zero = 0). */
+static size_t
+gather_x_impl(ew_dsmc_workspace *s)
+{
+    size_t moved = 0, p;
+    gather_impl(s, &s->x, gather_x_task);
+    for (p = 0; p < s->parts; p++)
+        moved += s->part[p].moved;
+    s->task_old[0] = s->vx;
+    s->task_old[1] = s->vy;
+    s->task_old[2] = s->vz;
+    s->vx = (double *)(void *)s->spare;
+    s->vy = s->wx;
+    s->vz = s->wy;
+    return moved;
+}
+
+/* After the cell pass of gather_x_impl: the old velocity arrays become the
+   spare buffer and the (dirty) wx, wy. */
+static void
+gather_done_impl(ew_dsmc_workspace *s)
+{
+    s->spare = (uint64_t *)(void *)s->task_old[0];
+    s->wx = s->task_old[1];
+    s->wy = s->task_old[2];
+    s->task_old[0] = s->task_old[1] = s->task_old[2] = NULL;
+    s->w_dirty = 1;
+}
+
+/* Ranks [i0, i1) of the velocities from the old arrays (gather_x_impl). */
+static void
+gather_cell_impl(ew_dsmc_workspace *s, size_t i0, size_t i1)
+{
+    const uint64_t *r = s->perm;
+    const double *ox = s->task_old[0], *oy = s->task_old[1], *oz = s->task_old[2];
+    double *vx = s->vx, *vy = s->vy, *vz = s->vz;
+    size_t i;
+    for (i = i0; i < i1; i++) {
+        uint32_t q = (uint32_t)r[i];
+        vx[i] = ox[q];
+        vy[i] = oy[q];
+        vz[i] = oz[q];
+    }
 }
 
 size_t
@@ -420,6 +478,8 @@ cells_task(ew_dsmc_workspace *s, size_t p, size_t parts)
         size_t mc;
         cl->len = 0.0;
         cl->lost = 0.0;
+        if (s->task_old[0] != NULL)
+            gather_cell_impl(s, i0, i0 + k);
         if (k < 3)
             continue;
         ew_dsmc_edges_(s, i0, i0 + k, &lo, &hi);
@@ -504,21 +564,26 @@ ew_dsmc_expansion_init_(ew_dsmc_workspace *s)
    (symmetric split), with the CPU time of each phase if asked.  The last
    half-move is deferred (s->pending) and made in one pass with the next
    step's first, or by ew_dsmc_expansion_flush_ before the particles are
-   read; on the vibrating floor it is made at once. */
+   read; on the vibrating floor it is made at once.  Smooth spheres gather
+   their velocities in the cell pass (gather_x_impl). */
 void
 ew_dsmc_expansion_step_(ew_dsmc_workspace *s, double dt)
 {
     const int timers = s->c.timers;
     double t0 = 0.0, t1 = 0.0;
+    int fused;
 
     if (timers) t0 = dsmc_cpu_seconds();
     move_impl(s, 0.5 * dt);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_move += t1 - t0; t0 = t1; }
     sort_impl(s);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_sort += t1 - t0; t0 = t1; }
-    s->moves += gather_all_impl(s);
+    fused = s->w_zero && s->rule.smooth && s->ens == NULL;
+    s->moves += fused ? gather_x_impl(s) : gather_all_impl(s);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_gather += t1 - t0; t0 = t1; }
     cells_impl(s, dt);
+    if (fused)
+        gather_done_impl(s);
     if (timers) { t1 = dsmc_cpu_seconds(); s->t_collide += t1 - t0; t0 = t1; }
     if (s->plate) {
         move_impl(s, 0.5 * dt);

@@ -372,6 +372,11 @@ struct ew_dsmc_workspace {
     double pending;                /* the last step's second half-move,
                                       not made yet (0: none)              */
     const double *task_src;
+    double *task_old[3];           /* the velocities before the sort, while
+                                      the cell pass gathers them (dsmc.c) */
+    int w_zero;                    /* smooth: wx, wy, wz are zero outside
+                                      a step, and wx, wy may serve in it  */
+    int w_dirty;                   /* wx, wy hold a step's old velocities */
     double *task_dst;
     size_t task_ncell;
     dsmc_sort *sort;               /* the sort in progress (sort.c)       */
@@ -473,7 +478,7 @@ void ew_dsmc_expansion_step_(ew_dsmc_workspace *w, double dt);
 /* The step's second half-move, deferred to the next step's first
    (dsmc.c), made now: before the particles are sorted for a frame or read
    in any other way. */
-void ew_dsmc_expansion_flush_(ew_dsmc_workspace *w);
+void ew_dsmc_expansion_flush_(ew_dsmc_workspace *w);  /* and wx, wy zero */
 void ew_dsmc_expansion_frame_(ew_dsmc_workspace *w, ew_dsmc_frame *f);
 size_t ew_dsmc_nbins_(size_t n, size_t bin_particles);
 

@@ -239,6 +239,7 @@ alloc_impl(const ew_dsmc_config *c, int homogeneous, ew_status *status)
     w->c = *c;
     w->homogeneous = homogeneous;
     w->rule = rule;
+    w->w_zero = rule.smooth;       /* the run's rule, not the relaxation's */
     w->rng = rng;
     /* the steps' streams: key of seed words 0 and 1, the fourth counter
        word 2 ^ 3 */

@@ -1103,6 +1103,62 @@ test_gather(ew_test_state *T)
     }
 }
 
+/* Smooth spheres gather their velocities inside the cell pass (dsmc.c,
+   gather_x_impl) and defer each step's second half-move: against the same
+   run with the separate gathers (w_zero cleared), every array and sum is
+   the same to the bit after each advance, on 1 and 3 threads, and the
+   surface velocities are zero again. */
+static int
+cell_gather_case_impl(ew_dsmc_workspace *a, ew_dsmc_workspace *b)
+{
+    const size_t n = a->n;
+    size_t i;
+    int bad = 0;
+    bad += memcmp(a->x, b->x, n * sizeof(double)) != 0;
+    bad += memcmp(a->vx, b->vx, n * sizeof(double)) != 0;
+    bad += memcmp(a->vy, b->vy, n * sizeof(double)) != 0;
+    bad += memcmp(a->vz, b->vz, n * sizeof(double)) != 0;
+    bad += a->collisions != b->collisions || a->steps != b->steps;
+    bad += memcmp(&a->wall_impulse, &b->wall_impulse, sizeof(double)) != 0;
+    bad += memcmp(&a->dissipated, &b->dissipated, sizeof(double)) != 0;
+    for (i = 0; i < n; i++)
+        bad += a->wx[i] != 0.0 || a->wy[i] != 0.0 || a->wz[i] != 0.0;
+    return bad;
+}
+
+static void
+test_cell_gather(ew_test_state *T)
+{
+    const double t[3] = {0.5, 1.0, 2.5};
+    for (int v = 0; v < 4; v++) {
+        ew_dsmc_config c;
+        ew_dsmc_workspace *a, *b;
+        ew_status st;
+        ew_dsmc_config_init(&c);
+        c.threads = v % 2 == 0 ? 1 : 3;
+        c.bottom = v < 2 ? EW_DSMC_WALL : EW_DSMC_VACUUM;
+        c.particles = 20000;
+        c.mass = 25.0;
+        a = ew_dsmc_alloc(&c, &st);
+        b = ew_dsmc_alloc(&c, &st);
+        EW_CHECK(T, a != NULL && b != NULL, "the cell gather's workspaces");
+        if (a != NULL && b != NULL) {
+            EW_CHECK(T, a->w_zero == 1, "a smooth run may gather in the cell pass");
+            b->w_zero = 0;                  /* the separate gathers */
+            for (int k = 0; k < 3; k++) {
+                int bad;
+                ew_dsmc_advance(a, t[k]);
+                ew_dsmc_advance(b, t[k]);
+                bad = cell_gather_case_impl(a, b);
+                EW_CHECK(T, bad == 0 && a->collisions > 1000,
+                         "variant %d, t = %g: %d differences", v, t[k], bad);
+            }
+        }
+        ew_dsmc_free(a);
+        ew_dsmc_free(b);
+    }
+}
+
 int
 main(void)
 {
@@ -1113,6 +1169,7 @@ main(void)
     test_sort(&T);
     test_sort_large(&T);
     test_gather(&T);
+    test_cell_gather(&T);
     test_run(&T);
     test_threads(&T);
     test_small_bins(&T);
