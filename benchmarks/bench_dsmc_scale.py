@@ -25,6 +25,11 @@ left out, since the insertion sort it may have costs O(n^2) per step.
 ``--repeats`` times in each build, alternating the builds, and prints the
 median CPU seconds, after/before and whether the bits agree.
 
+``--numpy N`` instead runs the core and ``numpy_dsmc.py`` (the same
+algorithm in whole-array NumPy) at N particles to t = 51.75, interleaved
+``--repeats`` times: collisions per CPU second and their ratio
+(``results/dsmc_numpy.txt``).
+
 ``--dt-factors F ...`` adds runs of this build at these ``dt_factor``
 (the step in mean collision times; the default is 0.2): a larger step
 changes the bits and, within the errors that ``make verify`` checks, not
@@ -43,7 +48,8 @@ be this checkout: the same build at two steps).
 
 Goals (docs/dsmc.md, "Cost per collision against N"): the rate at 4e5 and
 2e6 at least 0.8 of that at 1e4, at least 5e6 collisions per second per
-core, at most 80 bytes per particle.  Not a test.  Writes
+core and 15 times the NumPy version at 1e5, one replica of 2e6 on 2
+threads 1.7 times faster than on 1, at most 80 bytes per particle.  Not a test.  Writes
 ``results/dsmc_scale.txt``.
 """
 from __future__ import annotations
@@ -76,7 +82,8 @@ def child(n, t, mass, threads=1, dt_factor=None):
     wall = time.perf_counter() - w0
     # the calling thread's CPU time: the phases it timed (the critical
     # path when the other threads keep pace), or all of it on one thread
-    caller = (sum(float(np.sum(s.profile[k])) for k in ("move", "sort", "gather", "cells", "collide"))
+    caller = (sum(float(np.sum(s.profile[k]))
+                  for k in ("move", "sort", "gather", "cells", "collide"))
               if threads > 1 else float(np.sum(s.seconds)))
     bits = hashlib.sha1(b"".join(np.ascontiguousarray(getattr(s, q)).tobytes()
                                  for q in ("rho", "u", "T_tr", "kinetic", "momentum")))
@@ -190,6 +197,43 @@ def threads_table(n, t, repeats):
     return lines
 
 
+def numpy_child(n, t, mass):
+    """``numpy_dsmc.run`` of the same case in this process: collisions and
+    CPU seconds."""
+    import time
+    sys.path.insert(0, str(HERE))
+    import numpy_dsmc as nd
+    import expwave as ew
+    t0 = time.process_time()
+    coll, _ = nd.run(0.9, 1.0 / ew.coefficients(0.9, -1.0).gamma, n, mass, t, seed=100)
+    print(json.dumps({"collisions": int(coll), "seconds": time.process_time() - t0}))
+
+
+def numpy_table(n, t, repeats):
+    """The core (one replica, one thread) against the NumPy version of the
+    same algorithm at n particles, interleaved repeats: collisions per CPU
+    second, the ratio per repeat and of the medians."""
+    env = dict(os.environ, PYTHONPATH=str(HERE.parent))
+    core, nump = [], []
+    for rep in range(repeats):
+        core.append(run(HERE.parent, n, t, MASS))
+        out = subprocess.run([sys.executable, __file__, "--numpy-child", str(n), str(t),
+                              str(MASS)], env=env, capture_output=True, text=True, check=True)
+        nump.append(json.loads(out.stdout.strip().splitlines()[-1]))
+        print(f"# repeat {rep}: core {core[-1]}, numpy {nump[-1]}", flush=True)
+    rc = [r["collisions"] / r["seconds"] for r in core]
+    rn = [r["collisions"] / r["seconds"] for r in nump]
+    return ["", f"The core against numpy_dsmc.py at {n:.0e} particles to t = {t:g}, "
+            f"{repeats} interleaved repeats, load {os.getloadavg()[0]:.1f} at the end",
+            "| version | collisions | median CPU s | collisions per CPU s |", "|---|---|---|---|",
+            f"| core | {core[0]['collisions']} | {np.median([r['seconds'] for r in core]):.3f} "
+            f"| {np.median(rc):.3g} |",
+            f"| NumPy | {nump[0]['collisions']} | {np.median([r['seconds'] for r in nump]):.3f} "
+            f"| {np.median(rn):.3g} |",
+            f"core over NumPy: {np.median(rc) / np.median(rn):.1f} (per repeat "
+            + ", ".join(f"{a / b:.1f}" for a, b in zip(rc, rn)) + ")"]
+
+
 def alternate(before, cases, repeats):
     """Each case "n:t" run `repeats` times by this build and by `before`,
     alternating (after, before, before, after, ...): the median CPU seconds
@@ -235,12 +279,24 @@ def main(argv=None):
                     help="only alternating runs of this build and --before at these cases")
     ap.add_argument("--dt-factors", type=float, nargs="+", default=[],
                     help="also run this build at these dt_factor (bit-changing)")
+    ap.add_argument("--numpy", type=int, default=0, metavar="N",
+                    help="only the core against numpy_dsmc.py at N particles to t = 51.75")
     ap.add_argument("--child", nargs="+", help=argparse.SUPPRESS)
+    ap.add_argument("--numpy-child", nargs=3, help=argparse.SUPPRESS)
     ap.add_argument("--stat-child", nargs="+", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
         return child(int(a.child[0]), float(a.child[1]), float(a.child[2]), int(a.child[3]),
                      float(a.child[4]) if len(a.child) > 4 else None)
+    if a.numpy_child:
+        return numpy_child(int(a.numpy_child[0]), float(a.numpy_child[1]),
+                           float(a.numpy_child[2]))
+    if a.numpy:
+        lines = numpy_table(a.numpy, T_LONG, a.repeats)
+        print("\n".join(lines))
+        (HERE / "results").mkdir(exist_ok=True)
+        (HERE / "results" / "dsmc_numpy.txt").write_text("\n".join(lines) + "\n")
+        return 0
     if a.stat_child:
         return stat_child(int(a.stat_child[0]), int(a.stat_child[1]),
                           float(a.stat_child[2]) if len(a.stat_child) > 2 else None)
