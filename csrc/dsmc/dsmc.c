@@ -10,7 +10,9 @@
  *   - each step: move dt/2, sort, collide in cells of Nc consecutive
  *     particles (a random first-cell size so that cell edges do not stay
  *     with particles), move dt/2 (the symmetric split removes the
- *     first-order bias of collide-then-move);
+ *     first-order bias of collide-then-move); the last half-move is made
+ *     in one pass with the next step's first (the same arithmetic), and
+ *     smooth spheres gather their velocities in the cell pass;
  *   - the density of a cell of k particles is (k - 2) w / span, span the
  *     distance from its first to its last particle: for Poisson-distributed
  *     positions span is a sum of k - 1 exponential spacings and the
