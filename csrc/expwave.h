@@ -822,6 +822,30 @@ typedef struct {
 typedef int (*ew_solver_monitor_fn)(double t, size_t steps, void *ctx);
 typedef int (*ew_solver_output_fn)(const ew_solver_frame *frame, void *ctx);
 
+/* An imposed top face (ew_solver_config.top): face 0 is then not the
+   vacuum of solver/boundary.c but a material surface whose fluxes a
+   coupled model supplies, the particle-continuum hybrid of csrc/hybrid/.
+   Called once per hydro step [t, t + dt] (after the first sink half step)
+   with the right state of face 0 at t + dt/2 and the average of cell 0,
+   it returns in *us the velocity of face 0 over the step and in *impulse
+   and *energy the momentum and the total energy per unit area that cross
+   face 0 into cell 0 over the step (dt p* and dt p* u* of an ordinary
+   face, solver/update.c); nonzero stops the run with EW_EFAILED (final).  Cell 0
+   then has no isentropic vacuum cell and no vacuum-edge profile, face 0
+   no viscous stress and no heat flux of its own (solver/viscous.c: what
+   crosses it is what the callback returns), and the frame's front is the
+   position of face 0. */
+typedef struct {
+    double t, dt;
+    double rho, u, P, C;   /* face 0's right state at t + dt/2 (P = gamma p,
+                              C = sqrt(rho P))                              */
+    double rho0, u0, P0;   /* cell 0's average                              */
+    double dh0;            /* cell 0's mass                                 */
+    double X;              /* the position of face 0 at t                   */
+} ew_solver_top_state;
+typedef int (*ew_solver_top_fn)(const ew_solver_top_state *state, double *us,
+                                double *impulse, double *energy, void *ctx);
+
 typedef struct {
     double gamma;          /* (1, 5/3]                                       */
     double delta;          /* [0, inf)                                       */
@@ -908,6 +932,10 @@ typedef struct {
        needs gravity > 0, a layer, the dilute gas, the locked rotation and
        the Euler model.  Both 0 (the defaults) for every other bottom. */
     ew_solver_plate_config plate;
+    /* The imposed top face (ew_solver_top_fn above): NULL, the default, is
+       the vacuum.  Only the dilute half space (layer 0, no gravity) with
+       the locked rotation (or smooth spheres); either transport. */
+    ew_solver_top_fn top;  void *top_ctx;
 } ew_solver_config;
 
 /* Where and why a run failed (EW_ENONPHYS) and what it cost. */
@@ -944,7 +972,7 @@ ew_status ew_solver_validate(const ew_solver_config *c, const double *t,
    "mesh", "limiter", "riemann", "grading", "cfl", "dual_energy", "buffer",
    "monitor_work", "layer", "bottom", "t0", "gravity", "initial",
    "rotation", "rotation_relax", "transport", "transport_limiter",
-   "plate") or "t"
+   "plate", "top") or "t"
    for the output times
    ("t0" also when the classical fan of the start does not fit in
    EW_SOLVER_MAX_CELLS cells; "t" when t[nt-1] is so small that the first

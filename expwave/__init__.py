@@ -65,6 +65,7 @@ from .solver import Solution, simulate
 from .errors import AccuracyWarning, ClosureWarning, errstate, geterr
 from .errors import DensityWarning, GravityWarning, KnudsenWarning
 from .dsmc import HomogeneousCooling, ParticleSolution, dsmc, dsmc_homogeneous
+from .hybrid import HybridSolution, hybrid
 from .md import MDHomogeneous, MDSolution, md, md_homogeneous
 from . import analytic
 from .analytic import (ENERGY_FACTOR_SMOOTH, Escape, approx_energy, classical,
@@ -89,6 +90,7 @@ __all__ += ["DenseCoefficients", "dense"] + list(dense.__all__)
 __all__ += ["simulate", "Solution", "load"]
 __all__ += ["errstate", "geterr", "ClosureWarning", "AccuracyWarning"]
 __all__ += ["dsmc", "dsmc_homogeneous", "ParticleSolution", "HomogeneousCooling"]
+__all__ += ["hybrid", "HybridSolution"]
 __all__ += ["analytic"] + list(analytic.__all__)
 from .scene import Scene, SceneResult
 __all__ += ["Scene", "SceneResult", "GravityWarning", "KnudsenWarning", "DensityWarning"]

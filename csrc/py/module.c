@@ -5,6 +5,7 @@
 #include "py/ew_py.h"
 #include "py/dsmc_py.h"
 int ew_py_add_md(PyObject *m);   /* md_py.c */
+int ew_py_add_hybrid(PyObject *m);   /* hybrid_py.c */
 int ew_py_add_rotation(PyObject *m);   /* rotation_py.c */
 
 #include <gsl/gsl_errno.h>
@@ -260,7 +261,8 @@ PyInit__core(void)
         || ew_py_add_analytic(m) < 0
         || ew_py_add_solver(m) < 0
         || ew_py_add_dsmc(m) < 0
-        || ew_py_add_md(m) < 0) {
+        || ew_py_add_md(m) < 0
+        || ew_py_add_hybrid(m) < 0) {
         Py_DECREF(m);
         return NULL;
     }

@@ -129,7 +129,12 @@ ew_sv_boundary_fluxes(ew_sv_state *s, const ew_sv_params *p, double Pinf)
        face is the particle h = 0, which keeps the escape velocity it took
        at t = 0+ (see the top); before that, the vacuum Riemann solution of
        the cell's state. */
-    {
+    if (s->top) {
+        /* the imposed top face (ew_solver_config.top, driver.c) */
+        s->us[0] = s->top_us;
+        s->ps[0] = s->top_ps;
+        s->pu[0] = s->top_pu;
+    } else {
         if (s->edge && p->order == 2) {
             s->us[0] = s->uf_mid;      /* -U, -U + g t with gravity */
         } else if (p->dense) {

@@ -203,6 +203,36 @@ repair_impl(ew_solver_workspace *w, double dt, double Pinf, double t1)
     return EW_ENONPHYS;
 }
 
+/* The imposed top face (ew_solver_config.top): the fluxes of face 0 over
+   the step from the callback, kept in the state for boundary.c (and its
+   repair, which must not change them).  Nonzero if the callback asked to
+   stop. */
+static int
+top_face_impl(ew_solver_workspace *w, double dt)
+{
+    ew_sv_state *s = &w->st;
+    ew_solver_top_state q;
+    double us = 0.0, J = 0.0, E = 0.0;
+    int rc;
+
+    q.t = w->run.t;
+    q.dt = dt;
+    q.rho = s->rR[0];
+    q.u = s->uR[0];
+    q.P = s->PR[0];
+    q.C = s->cR[0];
+    q.rho0 = s->rho[0];
+    q.u0 = s->u[0];
+    q.P0 = s->P[0];
+    q.dh0 = s->dh[0];
+    q.X = w->run.front;
+    rc = w->cfg.top(&q, &us, &J, &E, w->cfg.top_ctx);
+    s->top_us = us;
+    s->top_ps = J / dt;
+    s->top_pu = E / dt;
+    return rc;
+}
+
 /* The hydro step over dt = t1 - t from the state after the first sink
    half step and its flux pressure Pf. */
 static ew_status
@@ -230,11 +260,14 @@ hydro_step_impl(ew_solver_workspace *w, double dt, double t1)
     }
     w->info.fallbacks += count.fallbacks;
     w->info.vacuum_faces += count.vacuum;
+    if (s->top && top_face_impl(w, dt) != 0)
+        return EW_EFAILED;
     ew_sv_boundary_fluxes(s, p, Pinf);
     r->front += dt * s->us[0];
     K0 = ew_sv_boundary_vacuum_entropy(s, p);
     update_bad = ew_sv_update(s, p, dt, &fix_sum, &cells);
-    r->vacuum_fix += ew_sv_boundary_vacuum_cell(s, p, K0);
+    if (!s->top)
+        r->vacuum_fix += ew_sv_boundary_vacuum_cell(s, p, K0);
     if (update_bad) {
         /* the repair updates cells again: their fix[] is summed anew */
         if (repair_impl(w, dt, Pinf, t1) != EW_SUCCESS)
@@ -273,7 +306,7 @@ strang_step_impl(ew_solver_workspace *w, double t1, int synced)
        nor with the Navier-Stokes terms: the front law needs the Euler
        edge profile, viscous.c) */
     w->st.edge = w->cfg.order == 2 && w->cfg.limiter == EW_LIMITER_MC
-                 && !w->par.relax && !w->par.ns
+                 && !w->par.relax && !w->par.ns && !w->st.top
                  && ew_sv_head(&w->par, r->t) + r->kink_offset
                     >= w->st.hf[1] * (1.0 - 1e-9);
     /* Navier-Stokes (viscous.c): the transport step over the second half

@@ -87,6 +87,9 @@ typedef struct {
     int rot_on;
     double *er, *uo, *To, *Ro;
     ew_sv_plate pl;    /* the vibrating floor (solver/plate.c)              */
+    /* the imposed top face (ew_solver_config.top): its fluxes of the step */
+    int top;
+    double top_us, top_ps, top_pu;
 } ew_sv_state;
 
 /* The shape of the dense gas's centred rarefaction at delta = 0 near its

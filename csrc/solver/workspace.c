@@ -174,6 +174,11 @@ validate_physics_impl(const ew_solver_config *c, const char **field)
         *field = ew_sv_relax_check(c);     /* solver/relax.c */
     if (*field == NULL)
         *field = ew_sv_viscous_check(c);   /* solver/viscous.c */
+    /* the imposed top face: the dilute half space, locked rotation */
+    if (*field == NULL && c->top != NULL
+        && (c->layer != 0.0 || c->gravity != 0.0 || c->solid_fraction != 0.0
+            || ew_sv_relax_on(c) || c->t0 != 0.0))
+        *field = "top";
     return (*field == NULL) ? EW_SUCCESS : EW_EDOM;
 }
 
@@ -484,6 +489,7 @@ ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
     if (st == EW_SUCCESS)
         st = ew_sv_eos_init(&w->par, &w->fan);
     w->st.rot_on = w->par.relax;
+    w->st.top = c->top != NULL;        /* the imposed top face (driver.c) */
     if (st != EW_SUCCESS)
         return alloc_fail_impl(w, st, status);
     w->reconstruct = w->par.dense

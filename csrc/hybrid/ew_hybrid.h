@@ -1,0 +1,123 @@
+/*
+ * ew_hybrid.h -- the particle-continuum hybrid of the expansion: particles
+ * (the DSMC's collision rule) at the free-molecular front, the Lagrangian
+ * solver below, coupled at a material mass shell (csrc/hybrid/hybrid.c
+ * derives the coupling; docs/hybrid.md).
+ *
+ * Units are those of the solver and the DSMC, (7).  The mass coordinate h
+ * counts from the vacuum; the particles hold 0 < h < h_I, the solver
+ * h > h_I, and h_I = lambda_h / knudsen with lambda_h = 1/(sqrt(2) pi),
+ * the mean free path in h: the shell above which lie 1/knudsen mean free
+ * paths of gas.  Nothing here has global state.
+ */
+#ifndef EW_HYBRID_H
+#define EW_HYBRID_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "expwave.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The mean free path in the mass coordinate, 1/(sqrt(2) pi). */
+#define EW_HYBRID_LAMBDA_H 0.22507907903927651
+/* knudsen in [MIN, MAX]: h_I from 225 (MIN) down to 0.045 (MAX) */
+#define EW_HYBRID_KNUDSEN_MIN 1e-3
+#define EW_HYBRID_KNUDSEN_MAX 5.0
+/* the default threshold: particles where Kn > 0.1 (h_I = 2.25) */
+#define EW_HYBRID_KNUDSEN 0.1
+/* the fewest and most simulation particles of the front */
+#define EW_HYBRID_PARTICLES_MIN 20
+#define EW_HYBRID_PARTICLES_MAX 10000000
+/* the default continuum cells (uniform, over H(t_last) of (12)) */
+#define EW_HYBRID_CELLS 400
+
+typedef struct {
+    double e, beta, kappa;     /* the collision rule (ew_dsmc_rule_init)     */
+    double knudsen;            /* the threshold Kn_I: h_I = lambda_h / Kn_I  */
+    double density;            /* simulation particles per unit of h (> 0)   */
+    size_t cell_particles;     /* Nc of the collision cells (>= 3)           */
+    size_t bin_particles;      /* particles per output bin (>= 2)            */
+    double dt_factor;          /* particle step / shortest collision time    */
+    size_t cells;              /* continuum cells over H(t_last), uniform    */
+    int order;                 /* of the solver: 1 or 2                      */
+    ew_solver_transport transport; /* the continuum's transport model       */
+    uint64_t seed[4];          /* not all zero                               */
+    size_t max_collisions;     /* 0: no limit; else EW_EMAXITER beyond it    */
+} ew_hybrid_config;
+
+/* Defaults: smooth spheres e = 1 (kappa 0.4), knudsen EW_HYBRID_KNUDSEN,
+   EW_DSMC_DENSITY particles per unit of h, EW_DSMC_CELL, EW_DSMC_BIN,
+   EW_DSMC_DT_FACTOR, EW_HYBRID_CELLS cells, order 2, Navier-Stokes, seed
+   {1, 0, 0, 0}, no collision limit. */
+void ew_hybrid_config_init(ew_hybrid_config *c);
+
+/* EW_SUCCESS, or EW_EDOM/EW_EINVAL with *field (may be NULL) naming the
+   member that fails ("e", "beta", "kappa", "knudsen", "density",
+   "particles" (density h_I outside the particle limits),
+   "cell_particles", "bin_particles", "dt_factor", "cells", "order",
+   "transport", "seed", "t_last", "closure" (no valid closure, or no
+   transport coefficients, at (e, beta, kappa))) for a run to t_last. */
+ew_status ew_hybrid_check(const ew_hybrid_config *c, double t_last,
+                          const char **field);
+
+/* The state at the current time.  Arrays point into the workspace (valid
+   until its next advance or free): nbins particle bins (bins of
+   bin_particles consecutive particles from the vacuum side, as the DSMC's
+   frames), then ncells continuum cells. */
+typedef struct {
+    double t;
+    size_t nbins, ncells;
+    const double *h, *dh, *X;      /* nbins + ncells: centre, mass, position */
+    const double *rho, *u, *T_tr, *T_rot;
+    double h_I;                    /* the interface's mass coordinate       */
+    double X_I, u_I;               /* its position, its last velocity       */
+    /* integrals (the DSMC's and the solver's definitions) */
+    double kinetic;                /* bulk KE: particles (bias-free, per bin)
+                                      plus (1/2) sum u^2 dh of the cells    */
+    double kinetic_particles, kinetic_continuum;
+    double momentum;               /* -(sum w v_x - initial) - sum u dh     */
+    double momentum_particles, momentum_continuum;
+    /* the interface ledger: momentum and energy the particles gave up at
+       the piston, all of it booked into cell 0 in the same coupling step */
+    double booked_impulse, booked_energy;
+    /* particle budget: sum w ((1/2)|v|^2 + (1/2) kappa |W|^2) now, at
+       t = 0, and lost in collisions: energy_particles + dissipated_particles
+       + booked_energy = energy_particles0 to rounding (H6) */
+    double energy_particles, energy_particles0, dissipated_particles;
+    double momentum_particles_raw; /* sum w v_x                             */
+    double momentum_particles0;    /* its initial value                     */
+    /* the continuum's own budget (the solver's frame): residual + booked
+       energy - entropy_fix is rounding; wall_impulse - booked impulse
+       equals -sum u dh to rounding (H7) */
+    double continuum_residual, continuum_entropy_fix, wall_impulse;
+    size_t particles, collisions, particle_steps, coupling_steps;
+    size_t emitted;                /* particles re-emitted at the piston     */
+    double seconds;                /* CPU seconds so far                     */
+} ew_hybrid_frame;
+
+typedef struct ew_hybrid_workspace ew_hybrid_workspace;
+
+/* A workspace for c and a run to t_last (the solver's mesh is designed for
+   it), at t = 0: particles uniform on [0, h_I] with Maxwellian velocities
+   (T_tr = 1/gamma, T_rot = theta_0 T_tr), the solver's undisturbed gas
+   beyond.  *status: EW_SUCCESS, EW_EDOM/EW_EINVAL, EW_ENOMEM. */
+ew_hybrid_workspace *ew_hybrid_alloc(const ew_hybrid_config *c, double t_last,
+                                     ew_status *status);
+void ew_hybrid_free(ew_hybrid_workspace *w);
+
+/* Advance to t1 (>= the current time, finite).  EW_SUCCESS, EW_EDOM,
+   EW_ENOMEM, EW_EMAXITER (max_collisions), EW_ENONPHYS (the solver's);
+   a failure is final. */
+ew_status ew_hybrid_advance(ew_hybrid_workspace *w, double t1);
+double ew_hybrid_time(const ew_hybrid_workspace *w);
+ew_status ew_hybrid_get_frame(ew_hybrid_workspace *w, ew_hybrid_frame *f);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* EW_HYBRID_H */
