@@ -99,7 +99,7 @@ def _validate(e, beta, kappa, knudsen, particles, cells, transport, replicas):
     cells = as_count(SETTINGS["cells"] if cells is None else cells, "cells", 1, 10_000_000)
     transport = as_choice(transport, "transport", _TRANSPORTS)
     replicas = as_count(replicas, "replicas", 1, _REPLICAS_MAX)
-    return e, beta, kappa, knudsen, density, cells, transport, replicas
+    return e, beta, kappa, knudsen, density, cells, transport, replicas, n
 
 
 def hybrid(e, beta=-1.0, kappa=0.4, t=None, *, knudsen=None, particles=None, cells=None,
@@ -120,7 +120,9 @@ def hybrid(e, beta=-1.0, kappa=0.4, t=None, *, knudsen=None, particles=None, cel
         1/(sqrt(2) pi) the mean free path in h, so that Kn(h) = lambda_h/h
         > Kn_I there; the solver holds h > h_I.  h_I is fixed in mass.
     particles : float, keyword-only
-        Simulation particles per unit of h (default that of ``dsmc``, 400).
+        Simulation particles per unit of h, in [1, 1e7] (default 2000, 5
+        times ``dsmc``'s: the continuum's first cell must hold the mass of
+        many particles, ``docs/hybrid.md``).
     cells : int, keyword-only
         Continuum cells, uniform over the head's mass H(t_last) (default 400).
     transport : {"navier-stokes", "euler"}, keyword-only
@@ -142,7 +144,7 @@ def hybrid(e, beta=-1.0, kappa=0.4, t=None, *, knudsen=None, particles=None, cel
     see ``docs/hybrid.md`` for the method, its measured agreement with the
     particles and its cost.
     """
-    e, beta, kappa, knudsen, density, cells, transport, replicas = _validate(
+    e, beta, kappa, knudsen, density, cells, transport, replicas, n = _validate(
         e, beta, kappa, knudsen, particles, cells, transport, replicas)
     tt = output_times(t, positive=True)
     s = resolve_seed(seed)
@@ -154,7 +156,7 @@ def hybrid(e, beta=-1.0, kappa=0.4, t=None, *, knudsen=None, particles=None, cel
     for r in it:
         runs.append(_core.hybrid_run(
             e, beta, kappa, knudsen, density, SETTINGS["cell_particles"],
-            SETTINGS["bin_particles"], SETTINGS["dt_factor"], cells, 2,
+            min(SETTINGS["bin_particles"], n), SETTINGS["dt_factor"], cells, 2,
             _TRANSPORTS[transport], child_state(s, r, 4).tolist(), tt))
     return _reduce(runs, tt, knudsen, replicas)
 

@@ -30,8 +30,16 @@ extern "C" {
 /* the default threshold: particles where Kn > 0.1 (h_I = 2.25) */
 #define EW_HYBRID_KNUDSEN 0.1
 /* the fewest and most simulation particles of the front */
-#define EW_HYBRID_PARTICLES_MIN 20
+#define EW_HYBRID_PARTICLES_MIN 10
 #define EW_HYBRID_PARTICLES_MAX 10000000
+/* The default simulation particles per unit of h, 5 times the DSMC's:
+   cell 0 of the continuum then holds the mass of 60-120 particles at the
+   default cells, and the noise of the impulse booked into it stays well
+   below its momentum.  At the DSMC's 400 (12-24 particles' mass) cell 0
+   folded (V or P <= 0) in 1 of 12 short Euler runs at (e, beta) =
+   (0.9, 0.5) and in 3 of 6 runs to tau = 100 with Navier-Stokes
+   (docs/hybrid.md). */
+#define EW_HYBRID_DENSITY 2000
 /* the default continuum cells (uniform, over H(t_last) of (12)) */
 #define EW_HYBRID_CELLS 400
 
@@ -50,7 +58,7 @@ typedef struct {
 } ew_hybrid_config;
 
 /* Defaults: smooth spheres e = 1 (kappa 0.4), knudsen EW_HYBRID_KNUDSEN,
-   EW_DSMC_DENSITY particles per unit of h, EW_DSMC_CELL, EW_DSMC_BIN,
+   EW_HYBRID_DENSITY particles per unit of h, EW_DSMC_CELL, EW_DSMC_BIN,
    EW_DSMC_DT_FACTOR, EW_HYBRID_CELLS cells, order 2, Navier-Stokes, seed
    {1, 0, 0, 0}, no collision limit. */
 void ew_hybrid_config_init(ew_hybrid_config *c);

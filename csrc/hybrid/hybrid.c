@@ -107,7 +107,7 @@ ew_hybrid_config_init(ew_hybrid_config *c)
     c->beta = -1.0;
     c->kappa = EW_KAPPA_SOLID_SPHERE;
     c->knudsen = EW_HYBRID_KNUDSEN;
-    c->density = EW_DSMC_DENSITY;
+    c->density = EW_HYBRID_DENSITY;
     c->cell_particles = EW_DSMC_CELL;
     c->bin_particles = EW_DSMC_BIN;
     c->dt_factor = EW_DSMC_DT_FACTOR;

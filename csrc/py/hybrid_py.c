@@ -167,7 +167,7 @@ ew_py_add_hybrid(PyObject *m)
                       "knudsen", EW_HYBRID_KNUDSEN,
                       "knudsen_min", EW_HYBRID_KNUDSEN_MIN,
                       "knudsen_max", EW_HYBRID_KNUDSEN_MAX,
-                      "density", (double)EW_DSMC_DENSITY,
+                      "density", (double)EW_HYBRID_DENSITY,
                       "particles_min", (Py_ssize_t)EW_HYBRID_PARTICLES_MIN,
                       "particles_max", (Py_ssize_t)EW_HYBRID_PARTICLES_MAX,
                       "cells", (Py_ssize_t)EW_HYBRID_CELLS,

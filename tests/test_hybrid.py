@@ -1,0 +1,97 @@
+"""The particle-continuum hybrid (expwave.hybrid, csrc/hybrid/): conservation
+across the interface, the limit of a vanishing particle layer, seeds, and bad
+input.  The measurement against the particles is benchmarks/hybrid_table.py
+(docs/hybrid.md)."""
+import numpy as np
+import pytest
+
+import expwave
+from expwave.dsmc import MEAN_FREE_PATH
+from expwave.hybrid import SETTINGS
+
+T = [2.0, 6.0]
+FAST = dict(t=T, cells=100, replicas=2, seed=5)
+
+
+@pytest.mark.parametrize("beta, transport", [(-1.0, "navier-stokes"), (0.5, "navier-stokes"),
+                                             (-1.0, "euler"), (0.5, "euler")])
+def test_interface_conserves_to_rounding(beta, transport):
+    """(H6), (H7): the particles' energy and momentum change at the piston by
+    exactly what the continuum's face 0 carries into cell 0."""
+    h = expwave.hybrid(0.9, beta, transport=transport, knudsen=0.2, **FAST)
+    assert h.budget < 1e-11
+    assert h.particles == round(0.2 ** -1 * SETTINGS["lambda_h"] * SETTINGS["density"])
+    assert h.collisions > 0
+
+
+@pytest.mark.parametrize("beta", [-1.0, 0.5])
+def test_total_momentum_is_the_solvers(beta):
+    """The total momentum (particles + continuum) is the impulse of the
+    undisturbed gas, as in the plain solver: exact across the interface."""
+    c = expwave.coefficients(0.9, beta)
+    s = expwave.simulate(c, t=T, transport="navier-stokes")
+    h = expwave.hybrid(0.9, beta, knudsen=0.2, **FAST)
+    np.testing.assert_allclose(h.momentum, s.momentum, rtol=1e-12)
+    # (the replicas agree: their spread is rounding)
+    assert np.all(h.momentum_err < 1e-12 * h.momentum)
+
+
+@pytest.mark.parametrize("beta", [-1.0, 0.5])
+def test_thin_particle_layer_is_the_solver(beta):
+    """The largest threshold (h_I = 0.045, 90 particles) gives the plain
+    Navier-Stokes solver's kinetic energy (graded mesh, default cells):
+    measured 0.3 % (smooth) and 2.5 % (rough) apart at t = 2, 0.2 % and
+    0.8 % at t = 6 (seed 5), the particles' front against the solver's flux-limited
+    edge (docs/hybrid.md); the continuum's own uniform 100-cell mesh alone
+    is 7 % and 5 % off."""
+    c = expwave.coefficients(0.9, beta)
+    s = expwave.simulate(c, t=T, transport="navier-stokes")
+    h = expwave.hybrid(0.9, beta, knudsen=SETTINGS["knudsen_max"], **FAST)
+    assert h.particles == 90
+    assert np.all(np.abs(h.kinetic / s.kinetic - 1) < [0.035, 0.015])
+
+
+def test_seed_reproducible():
+    a = expwave.hybrid(0.9, 0.5, knudsen=0.5, **FAST)
+    b = expwave.hybrid(0.9, 0.5, knudsen=0.5, **FAST)
+    c = expwave.hybrid(0.9, 0.5, knudsen=0.5, **dict(FAST, seed=6))
+    np.testing.assert_array_equal(a.kinetic, b.kinetic)
+    np.testing.assert_array_equal(a.u[-1], b.u[-1])
+    assert not np.array_equal(a.kinetic, c.kinetic)
+
+
+def test_profiles_and_units():
+    h = expwave.hybrid(0.9, 0.5, knudsen=0.5, **FAST)
+    assert SETTINGS["lambda_h"] == pytest.approx(MEAN_FREE_PATH, rel=1e-15)
+    assert h.h_I == pytest.approx(SETTINGS["lambda_h"] / 0.5, rel=1e-15)
+    for k in range(len(T)):
+        hh = h.h[k]
+        assert np.all(np.diff(hh) > 0)
+        assert hh[h.nbins - 1] < h.h_I < hh[h.nbins]
+        assert np.all(h.rho[k] > 0) and np.all(h.T_tr[k] > 0)
+    np.testing.assert_allclose(h.h_m, h.momentum ** 2 / (2 * h.kinetic), rtol=0.05)
+
+
+@pytest.mark.parametrize("kw, exc, word", [
+    (dict(e=0.0), ValueError, "e"),
+    (dict(e="a"), TypeError, "e"),
+    (dict(beta=1.5), ValueError, "beta"),
+    (dict(kappa=0.0), ValueError, "kappa"),
+    (dict(knudsen=0.0), ValueError, "knudsen"),
+    (dict(knudsen=[0.1, 0.2]), TypeError, "knudsen"),
+    (dict(particles=-1.0), ValueError, "particles"),
+    (dict(particles=1e6, knudsen=1e-3), ValueError, "particles"),
+    (dict(cells=0), ValueError, "cells"),
+    (dict(cells=2.5), TypeError, "cells"),
+    (dict(transport="stokes"), ValueError, "transport"),
+    (dict(replicas=0), ValueError, "replicas"),
+    (dict(t=None), TypeError, "t"),
+    (dict(t=[2.0, 1.0]), ValueError, "t"),
+    (dict(t=0.0), ValueError, "t"),
+    (dict(e=0.5, beta=-0.9), ValueError, "closure"),
+])
+def test_bad_input(kw, exc, word):
+    args = dict(e=0.9, beta=-1.0, t=1.0, replicas=1)
+    args.update(kw)
+    with pytest.raises(exc, match=word):
+        expwave.hybrid(**args)
