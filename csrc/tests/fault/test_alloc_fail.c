@@ -17,6 +17,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "expwave.h"
+#include "hybrid/ew_hybrid.h"
 #include "tests/ew_test.h"
 #include "tests/fault/ew_fault.h"
 
@@ -633,6 +634,52 @@ md_sweep_impl(ew_test_state *t)
     }
 }
 
+/* ---- the particle-continuum hybrid (csrc/hybrid/) ---------------------- */
+
+/* alloc (particles, solver), advance (the solver may grow, the particles
+   allocate nothing), frame (its arrays): NULL exactly on failure, EW_ENOMEM
+   from any step, or a run with a positive kinetic energy and emissions. */
+static int
+run_hybrid(void *ctx, ew_status *st)
+{
+    ew_hybrid_config c;
+    ew_hybrid_workspace *w;
+    ew_hybrid_frame f;
+    int ok;
+
+    ew_hybrid_config_init(&c);
+    c.e = 0.9;
+    c.beta = *(const double *)ctx;
+    c.knudsen = 0.5;
+    c.density = 400.0;
+    c.cells = 20;
+    w = ew_hybrid_alloc(&c, 1.0, st);
+    if (w == NULL)
+        return *st != EW_SUCCESS;
+    *st = ew_hybrid_advance(w, 1.0);
+    if (*st == EW_SUCCESS)
+        *st = ew_hybrid_get_frame(w, &f);
+    ok = *st == EW_ENOMEM
+         || (*st == EW_SUCCESS && f.kinetic > 0.0 && f.emitted > 0 && f.t == 1.0);
+    ew_hybrid_free(w);
+    return ok;
+}
+
+static void
+hybrid_sweep_impl(ew_test_state *t)
+{
+    static const double smooth = -1.0, rough = 0.5;
+    const entry es[] = {
+        {"ew_hybrid (smooth)", run_hybrid, (void *)&smooth, NULL, NULL},
+        {"ew_hybrid (rough)", run_hybrid, (void *)&rough, NULL, NULL},
+    };
+    size_t k;
+    for (k = 0; k < sizeof es / sizeof es[0]; k++) {
+        long calls = sweep(t, &es[k]);
+        printf("  %-24s %4ld allocations, each failed in turn\n", es[k].name, calls);
+    }
+}
+
 /* With an argument, only the entries whose name contains it. */
 int
 main(int argc, char **argv)
@@ -783,6 +830,7 @@ main(int argc, char **argv)
                entries[k].name, calls);
     }
     md_sweep_impl(&t);
+    hybrid_sweep_impl(&t);
     EW_CHECK(&t, ew_fault_live() == 0, "%ld blocks live at exit", ew_fault_live());
     return ew_test_summary(&t);
 }
