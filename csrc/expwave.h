@@ -827,12 +827,16 @@ typedef int (*ew_solver_output_fn)(const ew_solver_frame *frame, void *ctx);
    coupled model supplies, the particle-continuum hybrid of csrc/hybrid/.
    Called once per hydro step [t, t + dt] (after the first sink half step)
    with the right state of face 0 at t + dt/2 and the average of cell 0,
-   it returns in *us the velocity of face 0 over the step and in *impulse
-   and *energy the momentum and the total energy per unit area that cross
-   face 0 into cell 0 over the step (dt p* and dt p* u* of an ordinary
-   face, solver/update.c); nonzero stops the run with EW_EFAILED (final).  Cell 0
-   then has no isentropic vacuum cell and no vacuum-edge profile, face 0
-   no viscous stress and no heat flux of its own (solver/viscous.c: what
+   in the caller's units (those of frames, also with the relaxing
+   rotation), it returns in *us the velocity of face 0 over the step, in
+   *impulse and *energy the momentum and the total energy per unit area
+   that cross face 0 into cell 0 over the step (dt p* and dt p* u* of an
+   ordinary face, solver/update.c), and in *energy_rot the rotational part
+   of *energy (with the relaxing rotation it goes into cell 0's e_rot, the
+   rest into its translational energy; with the locked rotation all of it
+   into e); nonzero stops the run with EW_EFAILED (final).  Cell 0 then
+   has no isentropic vacuum cell and no vacuum-edge profile, face 0 no
+   viscous stress and no heat flux of its own (solver/viscous.c: what
    crosses it is what the callback returns), and the frame's front is the
    position of face 0. */
 typedef struct {
@@ -840,11 +844,13 @@ typedef struct {
     double rho, u, P, C;   /* face 0's right state at t + dt/2 (P = gamma p,
                               C = sqrt(rho P))                              */
     double rho0, u0, P0;   /* cell 0's average                              */
+    double T_rot0;         /* cell 0's T_rot (relaxing rotation; else 0)    */
     double dh0;            /* cell 0's mass                                 */
     double X;              /* the position of face 0 at t                   */
 } ew_solver_top_state;
 typedef int (*ew_solver_top_fn)(const ew_solver_top_state *state, double *us,
-                                double *impulse, double *energy, void *ctx);
+                                double *impulse, double *energy,
+                                double *energy_rot, void *ctx);
 
 typedef struct {
     double gamma;          /* (1, 5/3]                                       */
@@ -933,8 +939,8 @@ typedef struct {
        the Euler model.  Both 0 (the defaults) for every other bottom. */
     ew_solver_plate_config plate;
     /* The imposed top face (ew_solver_top_fn above): NULL, the default, is
-       the vacuum.  Only the dilute half space (layer 0, no gravity) with
-       the locked rotation (or smooth spheres); either transport. */
+       the vacuum.  Only the dilute half space (layer 0, no gravity, t0 0);
+       either rotation, either transport. */
     ew_solver_top_fn top;  void *top_ctx;
 } ew_solver_config;
 

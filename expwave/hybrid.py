@@ -21,6 +21,7 @@ __all__ = ["hybrid", "HybridSolution"]
 #: defaults and limits of the core (ew_hybrid.h)
 SETTINGS = dict(_core.HYBRID_SETTINGS)
 _TRANSPORTS = {"euler": 0, "navier-stokes": 1}
+_ROTATIONS = {"locked": 0, "relaxing": 1}
 _REPLICAS_MAX = 10000
 
 
@@ -83,7 +84,7 @@ def _profiles(runs, key, k):
     return np.mean([r[k][key][:n] for r in runs], axis=0)
 
 
-def _validate(e, beta, kappa, knudsen, particles, cells, transport, replicas):
+def _validate(e, beta, kappa, knudsen, particles, cells, transport, rotation, replicas):
     e = as_real(e, "e", 0.0, 1.0, lo_open=True)
     beta = as_real(beta, "beta", -1.0, 1.0)
     kappa = as_real(kappa, "kappa", 0.0, 2.0 / 3.0, lo_open=True)
@@ -98,12 +99,14 @@ def _validate(e, beta, kappa, knudsen, particles, cells, transport, replicas):
                          f"[{SETTINGS['particles_min']}, {SETTINGS['particles_max']}]")
     cells = as_count(SETTINGS["cells"] if cells is None else cells, "cells", 1, 10_000_000)
     transport = as_choice(transport, "transport", _TRANSPORTS)
+    as_choice(rotation, "rotation", _ROTATIONS)
     replicas = as_count(replicas, "replicas", 1, _REPLICAS_MAX)
     return e, beta, kappa, knudsen, density, cells, transport, replicas, n
 
 
 def hybrid(e, beta=-1.0, kappa=0.4, t=None, *, knudsen=None, particles=None, cells=None,
-           transport="navier-stokes", seed=None, replicas=4, progress=False) -> HybridSolution:
+           transport="navier-stokes", rotation="relaxing", seed=None, replicas=4,
+           progress=False) -> HybridSolution:
     """The expansion with particles where the local Knudsen number exceeds
     ``knudsen`` and the continuum below.
 
@@ -126,8 +129,11 @@ def hybrid(e, beta=-1.0, kappa=0.4, t=None, *, knudsen=None, particles=None, cel
     cells : int, keyword-only
         Continuum cells, uniform over the head's mass H(t_last) (default 400).
     transport : {"navier-stokes", "euler"}, keyword-only
-        The continuum's model (locked rotation; the relaxing rotation is not
-        coupled yet).
+        The continuum's transport model (``simulate``'s).
+    rotation : {"relaxing", "locked"}, keyword-only
+        The continuum's rotation (``simulate``'s): "relaxing" (default)
+        carries T_rot as a field of its own, which the interface exchanges
+        with the particles' spins; "locked" holds T_rot = theta_0 T_tr.
     seed : int, None
         Replica r runs from child r of ``SeedSequence(seed)``.
     replicas : int
@@ -145,7 +151,7 @@ def hybrid(e, beta=-1.0, kappa=0.4, t=None, *, knudsen=None, particles=None, cel
     particles and its cost.
     """
     e, beta, kappa, knudsen, density, cells, transport, replicas, n = _validate(
-        e, beta, kappa, knudsen, particles, cells, transport, replicas)
+        e, beta, kappa, knudsen, particles, cells, transport, rotation, replicas)
     tt = output_times(t, positive=True)
     s = resolve_seed(seed)
     it = range(replicas)
@@ -157,7 +163,7 @@ def hybrid(e, beta=-1.0, kappa=0.4, t=None, *, knudsen=None, particles=None, cel
         runs.append(_core.hybrid_run(
             e, beta, kappa, knudsen, density, SETTINGS["cell_particles"],
             min(SETTINGS["bin_particles"], n), SETTINGS["dt_factor"], cells, 2,
-            _TRANSPORTS[transport], child_state(s, r, 4).tolist(), tt))
+            _TRANSPORTS[transport], _ROTATIONS[rotation], child_state(s, r, 4).tolist(), tt))
     return _reduce(runs, tt, knudsen, replicas)
 
 

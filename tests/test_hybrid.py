@@ -13,12 +13,15 @@ T = [2.0, 6.0]
 FAST = dict(t=T, cells=100, replicas=2, seed=5)
 
 
-@pytest.mark.parametrize("beta, transport", [(-1.0, "navier-stokes"), (0.5, "navier-stokes"),
-                                             (-1.0, "euler"), (0.5, "euler")])
-def test_interface_conserves_to_rounding(beta, transport):
+@pytest.mark.parametrize("beta, transport, rotation", [
+    (-1.0, "navier-stokes", "relaxing"), (0.5, "navier-stokes", "relaxing"),
+    (0.5, "navier-stokes", "locked"), (-1.0, "euler", "locked"), (0.5, "euler", "relaxing")])
+def test_interface_conserves_to_rounding(beta, transport, rotation):
     """(H6), (H7): the particles' energy and momentum change at the piston by
-    exactly what the continuum's face 0 carries into cell 0."""
-    h = expwave.hybrid(0.9, beta, transport=transport, knudsen=0.2, **FAST)
+    exactly what the continuum's face 0 carries into cell 0 (with the
+    relaxing rotation, the spins' energy into its e_rot)."""
+    h = expwave.hybrid(0.9, beta, transport=transport, rotation=rotation, knudsen=0.2,
+                       **FAST)
     assert h.budget < 1e-11
     assert h.particles == round(0.2 ** -1 * SETTINGS["lambda_h"] * SETTINGS["density"])
     assert h.collisions > 0
@@ -39,16 +42,16 @@ def test_total_momentum_is_the_solvers(beta):
 @pytest.mark.parametrize("beta", [-1.0, 0.5])
 def test_thin_particle_layer_is_the_solver(beta):
     """The largest threshold (h_I = 0.045, 90 particles) gives the plain
-    Navier-Stokes solver's kinetic energy (graded mesh, default cells):
-    measured 0.3 % (smooth) and 2.5 % (rough) apart at t = 2, 0.2 % and
-    0.8 % at t = 6 (seed 5), the particles' front against the solver's flux-limited
-    edge (docs/hybrid.md); the continuum's own uniform 100-cell mesh alone
-    is 7 % and 5 % off."""
+    Navier-Stokes solver's kinetic energy (relaxing rotation, graded mesh,
+    default cells): measured 0.3 % (smooth) and 3.1 % (rough) apart at
+    t = 2, 0.2 % and 1.6 % at t = 6 (seed 5), the particles' front against
+    the solver's flux-limited edge (docs/hybrid.md); the continuum's own
+    uniform 100-cell mesh alone is 5-7 % off."""
     c = expwave.coefficients(0.9, beta)
-    s = expwave.simulate(c, t=T, transport="navier-stokes")
+    s = expwave.simulate(c, t=T, transport="navier-stokes", rotation="relaxing")
     h = expwave.hybrid(0.9, beta, knudsen=SETTINGS["knudsen_max"], **FAST)
     assert h.particles == 90
-    assert np.all(np.abs(h.kinetic / s.kinetic - 1) < [0.035, 0.015])
+    assert np.all(np.abs(h.kinetic / s.kinetic - 1) < [0.04, 0.02])
 
 
 def test_seed_reproducible():
@@ -84,6 +87,7 @@ def test_profiles_and_units():
     (dict(cells=0), ValueError, "cells"),
     (dict(cells=2.5), TypeError, "cells"),
     (dict(transport="stokes"), ValueError, "transport"),
+    (dict(rotation="free"), ValueError, "rotation"),
     (dict(replicas=0), ValueError, "replicas"),
     (dict(t=None), TypeError, "t"),
     (dict(t=[2.0, 1.0]), ValueError, "t"),

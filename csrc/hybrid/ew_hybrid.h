@@ -53,13 +53,16 @@ typedef struct {
     size_t cells;              /* continuum cells over H(t_last), uniform    */
     int order;                 /* of the solver: 1 or 2                      */
     ew_solver_transport transport; /* the continuum's transport model       */
+    ew_solver_rotation rotation;   /* the continuum's rotation (locked, or
+                                      relaxing: T_rot a field of its own)   */
     uint64_t seed[4];          /* not all zero                               */
     size_t max_collisions;     /* 0: no limit; else EW_EMAXITER beyond it    */
 } ew_hybrid_config;
 
 /* Defaults: smooth spheres e = 1 (kappa 0.4), knudsen EW_HYBRID_KNUDSEN,
    EW_HYBRID_DENSITY particles per unit of h, EW_DSMC_CELL, EW_DSMC_BIN,
-   EW_DSMC_DT_FACTOR, EW_HYBRID_CELLS cells, order 2, Navier-Stokes, seed
+   EW_DSMC_DT_FACTOR, EW_HYBRID_CELLS cells, order 2, Navier-Stokes with
+   the relaxing rotation, seed
    {1, 0, 0, 0}, no collision limit. */
 void ew_hybrid_config_init(ew_hybrid_config *c);
 
@@ -67,7 +70,7 @@ void ew_hybrid_config_init(ew_hybrid_config *c);
    member that fails ("e", "beta", "kappa", "knudsen", "density",
    "particles" (density h_I outside the particle limits),
    "cell_particles", "bin_particles", "dt_factor", "cells", "order",
-   "transport", "seed", "t_last", "closure" (no valid closure, or no
+   "transport", "rotation", "seed", "t_last", "closure" (no valid closure, or no
    transport coefficients, at (e, beta, kappa))) for a run to t_last. */
 ew_status ew_hybrid_check(const ew_hybrid_config *c, double t_last,
                           const char **field);

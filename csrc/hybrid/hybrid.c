@@ -8,7 +8,8 @@
  * the local Knudsen number of the layer above the shell (the issue's Kn of
  * a row, 0.225/h_m, is (H1) at h_m).  The particles hold the shells with
  * Kn > Kn_I, 0 < h < h_I = lambda_h / Kn_I; the Lagrangian solver (the
- * model (8), Euler or flux-limited Navier-Stokes, locked rotation) holds
+ * model (8), Euler or flux-limited Navier-Stokes, locked or relaxing
+ * rotation) holds
  * h > h_I in its own coordinate h' = h - h_I (the solver is invariant
  * under that shift: the undisturbed gas (11) depends on t only).
  *
@@ -21,7 +22,8 @@
  * moving face,
  *     f(v) ~ (u* - v_x) exp(-|v - u* e_x|^2 / (2 T)),  v_x < u*,      (H2)
  * T = T_tr = P_0/(gamma rho_0) of cell 0, its rotational surface velocities
- * W Maxwellian at T_rot = theta_0 T (the locked model's partition):
+ * W Maxwellian at cell 0's T_rot (the relaxing rotation's field; theta_0 T,
+ * the partition of the locked model (8)):
  *     v_x = u* - (-2 T ln U)^(1/2),  v_y, v_z ~ N(0, T),
  *     W_i ~ N(0, T_rot/kappa)  (smooth spheres keep W = 0).         (H3)
  * The number emitted equals the number absorbed, so h_I is exactly
@@ -37,7 +39,9 @@
  *     dt p*_0 = -dp,   dt (p* u*)_0 = -dE                             (H5)
  * (the AMAR-style flux coupling of Garcia, Bell, Crutchfield & Alder,
  * J. Comput. Phys. 154 (1999) 134: the continuum's interface fluxes are
- * the booked particle fluxes), so the totals are conserved to rounding;
+ * the booked particle fluxes; with the relaxing rotation the rotational
+ * part of dE goes into cell 0's e_rot, the rest into its translational
+ * energy), so the totals are conserved to rounding;
  * a specular piston would give dE = u* dp, the ordinary face flux, and no
  * heat across the interface; (H3) carries the heat both ways.
  *
@@ -64,8 +68,8 @@
  * steps of the DSMC's split (move dt/2, sort, collide, move dt/2,
  * particles.c), nu_max the largest collision frequency of their blocks.
  *
- * Not here (docs/hybrid.md): h_I moving deeper as the layer rarefies, the
- * relaxing rotation in the continuum, threads.
+ * Not here (docs/hybrid.md): h_I moving deeper as the layer rarefies,
+ * threads.
  */
 #define _POSIX_C_SOURCE 200809L   /* clock_gettime */
 #include <math.h>
@@ -78,6 +82,7 @@
 struct ew_hybrid_workspace {
     ew_hybrid_config c;
     ew_coefficients cf;
+    int relaxing;                  /* the continuum's T_rot is a field      */
     double h_I, t;
     ew_solver_workspace *sv;
     ew_hy_particles q;
@@ -114,6 +119,7 @@ ew_hybrid_config_init(ew_hybrid_config *c)
     c->cells = EW_HYBRID_CELLS;
     c->order = 2;
     c->transport = EW_SOLVER_NAVIER_STOKES;
+    c->rotation = EW_ROTATION_RELAXING;
     c->seed[0] = 1;
 }
 
@@ -130,11 +136,12 @@ solver_config_impl(const ew_hybrid_config *c, const ew_coefficients *cf,
     s->roughness = c->beta;
     s->inertia = c->kappa;
     s->transport.model = c->transport;
+    s->rotation = c->rotation;
 }
 
 static int
 top_stub_impl(const ew_solver_top_state *s, double *us, double *J, double *E,
-              void *ctx)
+              double *Er, void *ctx)
 {
     return 0;
 }
@@ -175,6 +182,8 @@ check_fields_impl(const ew_hybrid_config *c, double t_last)
         return "order";
     if ((unsigned)c->transport >= EW_SOLVER_TRANSPORT_COUNT)
         return "transport";
+    if ((unsigned)c->rotation >= EW_ROTATION_COUNT)
+        return "rotation";
     if ((c->seed[0] | c->seed[1] | c->seed[2] | c->seed[3]) == 0)
         return "seed";
     if (!(t_last > 0.0 && t_last < HUGE_VAL))
@@ -217,7 +226,7 @@ ew_hybrid_check(const ew_hybrid_config *c, double t_last, const char **field)
 /* The coupling step (H3)-(H5): the solver's top-face callback. */
 static int
 top_impl(const ew_solver_top_state *s, double *us, double *J, double *E,
-         void *ctx)
+         double *Er, void *ctx)
 {
     ew_hybrid_workspace *w = ctx;
     const double g = w->cf.gamma;
@@ -228,9 +237,9 @@ top_impl(const ew_solver_top_state *s, double *us, double *J, double *E,
     pi.u = s->u;                                                    /* (H4) */
     pi.X0 = w->h_I + s->X;
     pi.T = s->P0 / (g * s->rho0);
-    pi.T_rot = w->cf.theta * pi.T;
+    pi.T_rot = w->relaxing ? s->T_rot0 : w->cf.theta * pi.T;
     if (!(pi.u == pi.u && fabs(pi.u) < HUGE_VAL && pi.T > 0.0
-          && pi.T < HUGE_VAL)) {
+          && pi.T < HUGE_VAL && pi.T_rot >= 0.0 && pi.T_rot < HUGE_VAL)) {
         w->failed = EW_ENONPHYS;
         return 1;
     }
@@ -238,6 +247,7 @@ top_impl(const ew_solver_top_state *s, double *us, double *J, double *E,
     *us = pi.u;
     *J = -lg.dp;                                                    /* (H5) */
     *E = -lg.dE;
+    *Er = -lg.dE_rot;
     w->u_I = pi.u;
     w->booked_J += *J;
     w->booked_E += *E;
@@ -301,6 +311,7 @@ ew_hybrid_alloc(const ew_hybrid_config *c, double t_last, ew_status *status)
     w->c = *c;
     (void)ew_coefficients_compute(c->e, c->beta, c->kappa, 1.0, &w->cf);
     w->h_I = EW_HYBRID_LAMBDA_H / c->knudsen;
+    w->relaxing = c->rotation == EW_ROTATION_RELAXING && c->beta != -1.0;
     w->seconds = -cpu_seconds_impl();
     st = alloc_parts_impl(w, t_last);
     w->seconds += cpu_seconds_impl();
@@ -368,8 +379,8 @@ frame_cells_impl(ew_hybrid_workspace *w, const ew_solver_frame *s,
         a[2][j] = w->h_I + s->X[i];
         a[3][j] = s->rho[i];
         a[4][j] = s->u[i];
-        a[5][j] = s->P[i] / (g * s->rho[i]);
-        a[6][j] = w->cf.theta * a[5][j];
+        a[5][j] = s->T_tr != NULL ? s->T_tr[i] : s->P[i] / (g * s->rho[i]);
+        a[6][j] = s->T_rot != NULL ? s->T_rot[i] : w->cf.theta * a[5][j];
     }
 }
 

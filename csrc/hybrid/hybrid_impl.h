@@ -32,6 +32,7 @@ typedef struct {
 typedef struct {
     double dp;           /* sum w dv_x at the piston (particles' gain)      */
     double dE;           /* sum w d((1/2)|v|^2 + (1/2) kappa |W|^2) there    */
+    double dE_rot;       /* its rotational part, sum w d((1/2) kappa |W|^2)  */
     double lost;         /* energy lost in collisions                       */
     size_t collisions, steps, emitted;
 } ew_hy_ledger;

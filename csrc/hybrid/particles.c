@@ -141,11 +141,15 @@ emit_impl(ew_hy_particles *q, const ew_hy_piston *pi, ew_hy_particle *a,
     a->v[1] = sv * ew_hy_normal(st);
     a->v[2] = sv * ew_hy_normal(st);
     if (!q->smooth) {
+        double R0 = 0.0, R1 = 0.0;
         for (k = 0; k < 3; k++) {
-            E0 += 0.5 * q->kappa * a->W[k] * a->W[k];
+            R0 += 0.5 * q->kappa * a->W[k] * a->W[k];
             a->W[k] = sw * ew_hy_normal(st);
-            E1 += 0.5 * q->kappa * a->W[k] * a->W[k];
+            R1 += 0.5 * q->kappa * a->W[k] * a->W[k];
         }
+        E0 += R0;
+        E1 += R1;
+        lg->dE_rot += q->w * (R1 - R0);
     }
     E1 += 0.5 * (a->v[0] * a->v[0] + a->v[1] * a->v[1] + a->v[2] * a->v[2]);
     lg->dp += q->w * (a->v[0] - v0[0]);

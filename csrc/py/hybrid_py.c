@@ -2,7 +2,8 @@
  * hybrid_py.c -- the binding of the particle-continuum hybrid
  * (csrc/hybrid/):
  *   hybrid_run(e, beta, kappa, knudsen, density, cell_particles,
- *              bin_particles, dt_factor, cells, order, transport, seed, t)
+ *              bin_particles, dt_factor, cells, order, transport, rotation,
+ *              seed, t)
  *       -> list of dicts, one per output time (increasing t > 0): the
  *          integrals and ledgers of ew_hybrid_frame and the profiles
  *          (h, dh, X, rho, u, T_tr, T_rot; nbins particle bins first).
@@ -91,10 +92,11 @@ py_hybrid_run(PyObject *self, PyObject *args, PyObject *kw)
 {
     static char *kwlist[] = {"e", "beta", "kappa", "knudsen", "density",
                              "cell_particles", "bin_particles", "dt_factor",
-                             "cells", "order", "transport", "seed", "t", NULL};
+                             "cells", "order", "transport", "rotation", "seed",
+                             "t", NULL};
     ew_hybrid_config c;
     Py_ssize_t nc, nb, cells;
-    int order, transport;
+    int order, transport, rotation;
     PyObject *seed_obj, *t_obj, *t_arr, *out;
     ew_hybrid_workspace *w;
     const char *field = NULL;
@@ -102,10 +104,10 @@ py_hybrid_run(PyObject *self, PyObject *args, PyObject *kw)
     Py_ssize_t nt;
 
     ew_hybrid_config_init(&c);
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "dddddnndniiOO", kwlist, &c.e,
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "dddddnndniiiOO", kwlist, &c.e,
                                      &c.beta, &c.kappa, &c.knudsen, &c.density,
                                      &nc, &nb, &c.dt_factor, &cells, &order,
-                                     &transport, &seed_obj, &t_obj))
+                                     &transport, &rotation, &seed_obj, &t_obj))
         return NULL;
     if (nc < 0 || nb < 0 || cells < 0) {
         PyErr_SetString(PyExc_ValueError, "hybrid: negative count");
@@ -116,6 +118,7 @@ py_hybrid_run(PyObject *self, PyObject *args, PyObject *kw)
     c.cells = (size_t)cells;
     c.order = order;
     c.transport = (ew_solver_transport)transport;
+    c.rotation = (ew_solver_rotation)rotation;
     if (ew_py_seed_words(seed_obj, c.seed, "hybrid") < 0)
         return NULL;
     t_arr = PyArray_FROM_OTF(t_obj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
@@ -150,7 +153,8 @@ static PyMethodDef hybrid_methods[] = {
     {"hybrid_run", (PyCFunction)(void (*)(void))py_hybrid_run,
      METH_VARARGS | METH_KEYWORDS,
      "hybrid_run(e, beta, kappa, knudsen, density, cell_particles, "
-     "bin_particles, dt_factor, cells, order, transport, seed, t) -> list of "
+     "bin_particles, dt_factor, cells, order, transport, rotation, seed, t) "
+     "-> list of "
      "dict\n\nOne replica of the particle-continuum hybrid (csrc/hybrid/), a "
      "frame dict per output time. No validation."},
     {NULL, NULL, 0, NULL}

@@ -205,31 +205,39 @@ repair_impl(ew_solver_workspace *w, double dt, double Pinf, double t1)
 
 /* The imposed top face (ew_solver_config.top): the fluxes of face 0 over
    the step from the callback, kept in the state for boundary.c (and its
-   repair, which must not change them).  Nonzero if the callback asked to
-   stop. */
+   repair, which must not change them), converted from and to the hydro
+   step's units (ts = c0 of relax.c, (R2); 1 for the locked rotation); the
+   relaxing rotation's share goes into e_rot of cell 0.  Nonzero if the
+   callback asked to stop. */
 static int
 top_face_impl(ew_solver_workspace *w, double dt)
 {
     ew_sv_state *s = &w->st;
+    const double ts = w->par.ts, t2 = ts * ts;
     ew_solver_top_state q;
-    double us = 0.0, J = 0.0, E = 0.0;
+    double us = 0.0, J = 0.0, E = 0.0, Er = 0.0;
     int rc;
 
-    q.t = w->run.t;
-    q.dt = dt;
+    q.t = w->run.t / ts;
+    q.dt = dt / ts;
     q.rho = s->rR[0];
-    q.u = s->uR[0];
+    q.u = ts * s->uR[0];
     q.P = s->PR[0];
-    q.C = s->cR[0];
+    q.C = ts * s->cR[0];
     q.rho0 = s->rho[0];
-    q.u0 = s->u[0];
+    q.u0 = ts * s->u[0];
     q.P0 = s->P[0];
+    q.T_rot0 = s->rot_on ? t2 * s->er[0] / 1.5 : 0.0;
     q.dh0 = s->dh[0];
     q.X = w->run.front;
-    rc = w->cfg.top(&q, &us, &J, &E, w->cfg.top_ctx);
-    s->top_us = us;
-    s->top_ps = J / dt;
-    s->top_pu = E / dt;
+    rc = w->cfg.top(&q, &us, &J, &E, &Er, w->cfg.top_ctx);
+    if (s->rot_on) {
+        s->er[0] += Er / (t2 * s->dh[0]);
+        E -= Er;
+    }
+    s->top_us = us / ts;
+    s->top_ps = J / (ts * dt);
+    s->top_pu = E / (t2 * dt);
     return rc;
 }
 

@@ -174,10 +174,10 @@ validate_physics_impl(const ew_solver_config *c, const char **field)
         *field = ew_sv_relax_check(c);     /* solver/relax.c */
     if (*field == NULL)
         *field = ew_sv_viscous_check(c);   /* solver/viscous.c */
-    /* the imposed top face: the dilute half space, locked rotation */
+    /* the imposed top face: the dilute half space from t = 0 */
     if (*field == NULL && c->top != NULL
         && (c->layer != 0.0 || c->gravity != 0.0 || c->solid_fraction != 0.0
-            || ew_sv_relax_on(c) || c->t0 != 0.0))
+            || c->t0 != 0.0))
         *field = "top";
     return (*field == NULL) ? EW_SUCCESS : EW_EDOM;
 }

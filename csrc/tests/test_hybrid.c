@@ -34,7 +34,8 @@ test_check(ew_test_state *T)
 
 /* One run: the budgets of (H6) and (H7) at two times. */
 static void
-test_budgets(ew_test_state *T, double e, double beta, ew_solver_transport tr)
+test_budgets(ew_test_state *T, double e, double beta, ew_solver_transport tr,
+             ew_solver_rotation rot)
 {
     ew_hybrid_config c;
     ew_hybrid_workspace *w;
@@ -49,6 +50,7 @@ test_budgets(ew_test_state *T, double e, double beta, ew_solver_transport tr)
     c.knudsen = 0.2;
     c.cells = 100;
     c.transport = tr;
+    c.rotation = rot;
     c.seed[1] = 7;
     w = ew_hybrid_alloc(&c, times[1], &st);
     EW_CHECK(T, w != NULL && st == EW_SUCCESS, "alloc: %s", ew_strerror(st));
@@ -83,8 +85,8 @@ test_budgets(ew_test_state *T, double e, double beta, ew_solver_transport tr)
                  "activity: %zu collisions, %zu emitted", f.collisions, f.emitted);
         EW_CHECK(T, f.kinetic > 0.0 && f.momentum > 0.0, "KE %g M %g", f.kinetic,
                  f.momentum);
-        printf("  e=%g beta=%g tr=%d t=%g: KE %.5f (p %.5f) M %.5f X_I %.4f coll %zu "
-               "steps %zu/%zu res %.3g\n", e, beta, (int)tr, f.t, f.kinetic,
+        printf("  e=%g beta=%g tr=%d rot=%d t=%g: KE %.5f (p %.5f) M %.5f X_I %.4f coll %zu "
+               "steps %zu/%zu res %.3g\n", e, beta, (int)tr, (int)rot, f.t, f.kinetic,
                f.kinetic_particles, f.momentum, f.X_I, f.collisions, f.particle_steps,
                f.coupling_steps, f.continuum_residual + Ec - f.continuum_entropy_fix);
     }
@@ -96,8 +98,10 @@ main(void)
 {
     ew_test_state T = {"hybrid", 0, 0};
     test_check(&T);
-    test_budgets(&T, 0.9, -1.0, EW_SOLVER_NAVIER_STOKES);
-    test_budgets(&T, 0.9, 0.5, EW_SOLVER_NAVIER_STOKES);
-    test_budgets(&T, 0.9, -1.0, EW_SOLVER_EULER);
+    test_budgets(&T, 0.9, -1.0, EW_SOLVER_NAVIER_STOKES, EW_ROTATION_RELAXING);
+    test_budgets(&T, 0.9, 0.5, EW_SOLVER_NAVIER_STOKES, EW_ROTATION_RELAXING);
+    test_budgets(&T, 0.9, 0.5, EW_SOLVER_NAVIER_STOKES, EW_ROTATION_LOCKED);
+    test_budgets(&T, 0.9, 0.5, EW_SOLVER_EULER, EW_ROTATION_RELAXING);
+    test_budgets(&T, 0.9, -1.0, EW_SOLVER_EULER, EW_ROTATION_LOCKED);
     return ew_test_summary(&T);
 }

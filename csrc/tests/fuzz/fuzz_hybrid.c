@@ -33,6 +33,7 @@ config_impl(fz_input *in, ew_hybrid_config *c)
     c->cells = (fz_u8(in) % 8 == 0) ? fz_u16(in) % 60 : 1 + fz_u8(in) % 50;
     c->order = 1 + (int)(fz_u8(in) % 2);
     c->transport = (ew_solver_transport)(fz_u8(in) % 8 == 0 ? fz_u8(in) : fz_u8(in) % 2);
+    c->rotation = (ew_solver_rotation)(fz_u8(in) % 8 == 0 ? fz_u8(in) : fz_u8(in) % 2);
     c->seed[0] = fz_bits(in, 8);
     c->seed[1] = fz_bits(in, 8);
     c->max_collisions = 20000;
