@@ -128,13 +128,13 @@ def markdown(rows, replicas, seconds):
                      f"{hmp} | - | - | - | {r['dsmc_cpu']:.3f} |")
         for key in (("navier-stokes", "locked"), ("navier-stokes", "relaxing")):
             m = r["models"][key]
+            cpu = f"{r['ns_cpu']:.3f}" if key[1] == "locked" else "-"
             th = (f"{m['l1theta'][0]:.3f}", f"{m['l1theta_in'][0]:.3f}") if "l1theta" in m \
                 else ("-", "-")
             lines.append(f"| {e:g} | {b:g} | {key[0]}/{key[1]} | "
                          f"{_pm(m['ratio'][0], m['ratio_err'][0])} | "
                          f"{_pm(m['ratio'][1], m['ratio_err'][1])} | {m['hm']:.2f} | "
-                         f"{m['l1u'][0]:.3f} | {th[0]} | {th[1]} | "
-                         f"{r['ns_cpu'] if key[1] == 'locked' else float('nan'):.3f} |")
+                         f"{m['l1u'][0]:.3f} | {th[0]} | {th[1]} | {cpu} |")
         for (rot, kn), col in r["hybrid"].items():
             th = (_pm(*col["l1theta"]), _pm(*col["l1theta_in"])) if "l1theta" in col \
                 else ("-", "-")
