@@ -1223,6 +1223,28 @@ def _md_cases():
 
 _md_cases()
 
+HYBRID_BASE = dict(e=0.9, beta=0.5, kappa=0.4, t=[0.1], knudsen=1.0, cells=16, replicas=1,
+                   seed=1)
+
+
+def _hybrid_cases():
+    f, fn, B = "hybrid", ew.hybrid, HYBRID_BASE
+    _kw_case(f, fn, B, "valid", "value", name="*")
+    _kw_bad(f, fn, B, ("e", "beta", "kappa", "knudsen", "particles"),
+            skip={("knudsen", "none"), ("particles", "none")})
+    for p, bad in (("e", (0.0, 1.5)), ("beta", (-1.5, 1.5)), ("kappa", (0.0, 0.7)),
+                   ("knudsen", (0.0, 6.0)), ("cells", (0, -3)), ("replicas", (0, -1))):
+        for k, v in zip(("below", "above"), bad):
+            _kw_case(f, fn, B, k, "ValueError", **{p: v})
+    for p in ("transport", "rotation"):
+        _kw_case(f, fn, B, "unknown", "ValueError", **{p: "none"})
+    for k, v in dict(nan=[math.nan], negative=[-1.0], zero=[0.0], decreasing=[0.2, 0.1]).items():
+        _kw_case(f, fn, B, k, "ValueError", t=v)
+    _kw_case(f, fn, B, "float", "TypeError", cells=16.5)
+
+
+_hybrid_cases()
+
 
 def _two_temperature_cases():
     f, fn, B = "two_temperature_cooling", ew.two_temperature_cooling, dict(
