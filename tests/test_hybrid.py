@@ -99,3 +99,33 @@ def test_bad_input(kw, exc, word):
     args.update(kw)
     with pytest.raises(exc, match=word):
         expwave.hybrid(**args)
+
+
+def _particles_row(e, beta):
+    """(KE at tau = 10 and 100, h_m) of the particles in
+    benchmarks/results/model_table.md (its own dsmc runs)."""
+    import pathlib
+    path = pathlib.Path(__file__).resolve().parents[1] / "benchmarks/results/model_table.md"
+    for line in path.read_text().splitlines():
+        f = [x.strip() for x in line.strip().strip("|").split("|")]
+        if len(f) > 5 and f[0] == f"{e:g}" and f[1] == f"{beta:g}":
+            ke = [float(x.split("±")[0]) for x in f[2].split(" / ")]
+            return np.array(ke), float(f[3].split("±")[0])
+    raise LookupError((e, beta))
+
+
+@pytest.mark.verify
+@pytest.mark.parametrize("e, beta", [(0.9, 0.5), (0.8, -1.0)])
+def test_against_the_particles(e, beta):
+    """Issue 23's goals where Navier-Stokes alone misses them: KE at tau = 10
+    and 100 within 5 % (rough) or 2 % (smooth, Kn <= 0.1) of the particles
+    and h_m within 5 %, at Kn_I = 0.05 (docs/hybrid.md, section 5: measured
+    1.002 and 2.4 % at (0.9, 0.5), 1.017 and 1.9 % at e = 0.8, 8 replicas;
+    about 13 and 12 s of CPU here)."""
+    c = expwave.coefficients(e, beta)
+    t = [9.0 / c.delta, 99.0 / c.delta]
+    ke_p, hm_p = _particles_row(e, beta)
+    h = expwave.hybrid(e, beta, t=t, knudsen=0.05, replicas=8, seed=20261222)
+    tol = 0.05 if beta > -1 else 0.02
+    assert np.all(np.abs(h.kinetic / ke_p - 1) < tol + 2 * h.kinetic_err / ke_p)
+    assert abs(h.h_m[-1] / hm_p - 1) < 0.05
