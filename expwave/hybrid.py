@@ -97,7 +97,7 @@ def _validate(e, beta, kappa, knudsen, particles, cells, transport, rotation, re
         raise ValueError(f"particles: {density:g} per unit of h gives {n} particles above "
                          f"h_I = {SETTINGS['lambda_h'] / knudsen:g}; the front needs "
                          f"[{SETTINGS['particles_min']}, {SETTINGS['particles_max']}]")
-    cells = as_count(SETTINGS["cells"] if cells is None else cells, "cells", 1, 10_000_000)
+    cells = 0 if cells is None else as_count(cells, "cells", 1, 10_000_000)
     transport = as_choice(transport, "transport", _TRANSPORTS)
     as_choice(rotation, "rotation", _ROTATIONS)
     replicas = as_count(replicas, "replicas", 1, _REPLICAS_MAX)
@@ -126,8 +126,12 @@ def hybrid(e, beta=-1.0, kappa=0.4, t=None, *, knudsen=None, particles=None, cel
         Simulation particles per unit of h, in [1, 1e7] (default 2000, 5
         times ``dsmc``'s: the continuum's first cell must hold the mass of
         many particles, ``docs/hybrid.md``).
-    cells : int, keyword-only
-        Continuum cells, uniform over the head's mass H(t_last) (default 400).
+    cells : int or None, keyword-only
+        Continuum cells, uniform over the head's mass H(min(t_last, t_10)),
+        t_10 the time of tau = 10 (the solver's designed span).  None
+        (default): 400, or fewer so that the first cell holds the mass of
+        at least 20 particles (fewer fold it: ``docs/hybrid.md``); a number
+        that gives less is a ValueError.
     transport : {"navier-stokes", "euler"}, keyword-only
         The continuum's transport model (``simulate``'s).
     rotation : {"relaxing", "locked"}, keyword-only

@@ -85,6 +85,8 @@ def test_profiles_and_units():
     (dict(particles=-1.0), ValueError, "particles"),
     (dict(particles=1e6, knudsen=1e-3), ValueError, "particles"),
     (dict(cells=0), ValueError, "cells"),
+    (dict(cells=400, t=1.0), ValueError, "first cell"),
+    (dict(t=1e-4), ValueError, "cells"),
     (dict(cells=2.5), TypeError, "cells"),
     (dict(transport="stokes"), ValueError, "transport"),
     (dict(rotation="free"), ValueError, "rotation"),

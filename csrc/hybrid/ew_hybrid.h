@@ -40,6 +40,13 @@ extern "C" {
    (0.9, 0.5) and in 3 of 6 runs to tau = 100 with Navier-Stokes
    (docs/hybrid.md). */
 #define EW_HYBRID_DENSITY 2000
+/* The fewest particles whose mass the continuum's first cell must hold
+   (density times its mass, ew_hybrid_cell_particles): below it the noise
+   of the impulse booked into cell 0 folds it.  Measured: no failure in 160
+   replicas to tau = 100 at 24.7-141 (e = 0.7, 0.8, 0.9, 0.95
+   smooth, (0.9, 0.5), (0.9, 1)), failures at 16.8 (e = 0.5 at 400 cells
+   with knudsen 0.1 and 0.05; docs/hybrid.md). */
+#define EW_HYBRID_CELL_PARTICLES_MIN 20.0
 /* the default continuum cells (uniform, over H(t_last) of (12)) */
 #define EW_HYBRID_CELLS 400
 
@@ -50,7 +57,10 @@ typedef struct {
     size_t cell_particles;     /* Nc of the collision cells (>= 3)           */
     size_t bin_particles;      /* particles per output bin (>= 2)            */
     double dt_factor;          /* particle step / shortest collision time    */
-    size_t cells;              /* continuum cells over H(t_last), uniform    */
+    size_t cells;              /* continuum cells over H(t_last), uniform; 0:
+                                  EW_HYBRID_CELLS, or fewer so that the first
+                                  holds EW_HYBRID_CELL_PARTICLES_MIN
+                                  particles' mass                          */
     int order;                 /* of the solver: 1 or 2                      */
     ew_solver_transport transport; /* the continuum's transport model       */
     ew_solver_rotation rotation;   /* the continuum's rotation (locked, or
@@ -61,7 +71,7 @@ typedef struct {
 
 /* Defaults: smooth spheres e = 1 (kappa 0.4), knudsen EW_HYBRID_KNUDSEN,
    EW_HYBRID_DENSITY particles per unit of h, EW_DSMC_CELL, EW_DSMC_BIN,
-   EW_DSMC_DT_FACTOR, EW_HYBRID_CELLS cells, order 2, Navier-Stokes with
+   EW_DSMC_DT_FACTOR, cells 0 (automatic), order 2, Navier-Stokes with
    the relaxing rotation, seed
    {1, 0, 0, 0}, no collision limit. */
 void ew_hybrid_config_init(ew_hybrid_config *c);
@@ -69,11 +79,20 @@ void ew_hybrid_config_init(ew_hybrid_config *c);
 /* EW_SUCCESS, or EW_EDOM/EW_EINVAL with *field (may be NULL) naming the
    member that fails ("e", "beta", "kappa", "knudsen", "density",
    "particles" (density h_I outside the particle limits),
-   "cell_particles", "bin_particles", "dt_factor", "cells", "order",
+   "cell_particles", "bin_particles", "dt_factor", "cells" (also when the
+   first continuum cell would hold the mass of fewer than
+   EW_HYBRID_CELL_PARTICLES_MIN particles), "order",
    "transport", "rotation", "seed", "t_last", "closure" (no valid closure, or no
    transport coefficients, at (e, beta, kappa))) for a run to t_last. */
 ew_status ew_hybrid_check(const ew_hybrid_config *c, double t_last,
                           const char **field);
+
+/* The particles' mass that the continuum's first cell holds in a run of c
+   to t_last: density times the mass of the solver's first cell (its
+   uniform mesh over H(min(t_last, t_g)), ew_solver_geometry); NaN for a
+   configuration that ew_hybrid_check refuses for another reason.  Below
+   EW_HYBRID_CELL_PARTICLES_MIN ew_hybrid_check refuses "cells". */
+double ew_hybrid_cell_particles(const ew_hybrid_config *c, double t_last);
 
 /* The state at the current time.  Arrays point into the workspace (valid
    until its next advance or free): nbins particle bins (bins of

@@ -116,20 +116,21 @@ ew_hybrid_config_init(ew_hybrid_config *c)
     c->cell_particles = EW_DSMC_CELL;
     c->bin_particles = EW_DSMC_BIN;
     c->dt_factor = EW_DSMC_DT_FACTOR;
-    c->cells = EW_HYBRID_CELLS;
+    c->cells = 0;
     c->order = 2;
     c->transport = EW_SOLVER_NAVIER_STOKES;
     c->rotation = EW_ROTATION_RELAXING;
     c->seed[0] = 1;
 }
 
-/* The solver's config of the continuum part. */
+/* The solver's config of the continuum part (cells as configured, or 1 for
+   the automatic choice until auto_cells_impl). */
 static void
 solver_config_impl(const ew_hybrid_config *c, const ew_coefficients *cf,
                    ew_solver_config *s)
 {
     ew_solver_config_init(s, cf->gamma, cf->delta);
-    s->cells = c->cells;
+    s->cells = c->cells > 0 ? c->cells : 1;
     s->order = c->order;
     s->mesh = EW_MESH_UNIFORM;
     s->restitution = c->e;
@@ -151,6 +152,32 @@ static double
 particle_count_impl(const ew_hybrid_config *c)
 {
     return floor(c->density * EW_HYBRID_LAMBDA_H / c->knudsen + 0.5);
+}
+
+/* density times the mass of the solver's first cell (NaN if its geometry
+   fails). */
+static double
+cell_particles_impl(const ew_solver_config *s, const ew_hybrid_config *c,
+                    double t_last)
+{
+    ew_solver_geometry g;
+    if (ew_solver_geometry_init(s, t_last, &g, NULL) != EW_SUCCESS)
+        return NAN;
+    return c->density * g.first;
+}
+
+/* cells = 0: EW_HYBRID_CELLS, or fewer where the first cell would hold
+   less than EW_HYBRID_CELL_PARTICLES_MIN particles' mass (s->cells is 1
+   on entry: its first cell is the whole designed span). */
+static void
+auto_cells_impl(ew_solver_config *s, const ew_hybrid_config *c, double t_last)
+{
+    double m, n;
+    if (c->cells > 0)
+        return;
+    m = cell_particles_impl(s, c, t_last);
+    n = floor(m / EW_HYBRID_CELL_PARTICLES_MIN);
+    s->cells = !(n >= 1.0) ? 1 : (n >= EW_HYBRID_CELLS ? EW_HYBRID_CELLS : (size_t)n);
 }
 
 static const char *
@@ -176,7 +203,7 @@ check_fields_impl(const ew_hybrid_config *c, double t_last)
         return "bin_particles";
     if (!(c->dt_factor > 0.0 && c->dt_factor <= 1.0))
         return "dt_factor";
-    if (c->cells < 1 || c->cells > EW_SOLVER_MAX_CELLS)
+    if (c->cells > EW_SOLVER_MAX_CELLS)
         return "cells";
     if (c->order != 1 && c->order != 2)
         return "order";
@@ -216,11 +243,32 @@ ew_hybrid_check(const ew_hybrid_config *c, double t_last, const char **field)
     }
     solver_config_impl(c, &cf, &s);
     s.top = top_stub_impl;
+    if (ew_solver_check(&s, &t_last, 1, &f) == EW_SUCCESS)
+        auto_cells_impl(&s, c, t_last);
     if (ew_solver_check(&s, &t_last, 1, &f) != EW_SUCCESS) {
         *field = (f != NULL && strcmp(f, "transport") == 0) ? "closure" : "cells";
         return EW_EDOM;
     }
+    if (!(cell_particles_impl(&s, c, t_last) >= EW_HYBRID_CELL_PARTICLES_MIN)) {
+        *field = "cells";
+        return EW_EDOM;
+    }
     return EW_SUCCESS;
+}
+
+double
+ew_hybrid_cell_particles(const ew_hybrid_config *c, double t_last)
+{
+    ew_coefficients cf;
+    ew_solver_config s;
+    if (c == NULL || check_fields_impl(c, t_last) != NULL
+        || ew_coefficients_compute(c->e, c->beta, c->kappa, 1.0, &cf) != EW_SUCCESS
+        || !cf.valid)
+        return NAN;
+    solver_config_impl(c, &cf, &s);
+    s.top = top_stub_impl;
+    auto_cells_impl(&s, c, t_last);
+    return cell_particles_impl(&s, c, t_last);
 }
 
 /* The coupling step (H3)-(H5): the solver's top-face callback. */
@@ -286,6 +334,7 @@ alloc_parts_impl(ew_hybrid_workspace *w, double t_last)
         return st;
     ew_hy_particles_totals(&w->q, &w->P0, &w->E0);
     solver_config_impl(c, &w->cf, &s);
+    auto_cells_impl(&s, c, t_last);
     s.top = top_impl;
     s.top_ctx = w;
     w->sv = ew_solver_alloc(&s, &t_last, 1, &st);

@@ -15,6 +15,9 @@
 #include "py/ew_py.h"
 #include "hybrid/ew_hybrid.h"
 
+#include <stdio.h>
+#include <string.h>
+
 static int
 frame_dict_impl(PyObject *d, const ew_hybrid_frame *f)
 {
@@ -133,6 +136,21 @@ py_hybrid_run(PyObject *self, PyObject *args, PyObject *kw)
     {
         const double *t = (const double *)PyArray_DATA((PyArrayObject *)t_arr);
         st = ew_hybrid_check(&c, t[nt - 1], &field);
+        if (st == EW_EDOM && field != NULL && strcmp(field, "cells") == 0) {
+            const double m = ew_hybrid_cell_particles(&c, t[nt - 1]);
+            Py_DECREF(t_arr);
+            if (m == m) {
+                char msg[256];
+                snprintf(msg, sizeof msg, "cells: the continuum's first cell would hold "
+                         "the mass of %.1f particles, fewer than %.0f (the noise of the "
+                         "impulse booked into it folds it): give fewer cells (or None, "
+                         "the automatic choice) or more particles", m,
+                         EW_HYBRID_CELL_PARTICLES_MIN);
+                PyErr_SetString(PyExc_ValueError, msg);
+                return NULL;
+            }
+            return ew_py_raise_detail(st, "hybrid", field);
+        }
         if (st != EW_SUCCESS) {
             Py_DECREF(t_arr);
             return ew_py_raise_detail(st, "hybrid", field);

@@ -28,6 +28,18 @@ test_check(ew_test_state *T)
     EW_CHECK(T, ew_hybrid_check(&c, 1.0, &field) == EW_EDOM, "seed 0");
     ew_hybrid_config_init(&c);
     EW_CHECK(T, ew_hybrid_check(&c, NAN, &field) == EW_EDOM, "t NaN");
+    /* the first continuum cell must hold EW_HYBRID_CELL_PARTICLES_MIN
+       particles' mass: 400 cells over H(1) do not, the automatic choice
+       does */
+    ew_hybrid_config_init(&c);
+    c.cells = 400;
+    EW_CHECK(T, ew_hybrid_check(&c, 1.0, &field) == EW_EDOM && field != NULL
+             && field[0] == 'c' && ew_hybrid_cell_particles(&c, 1.0) < 20.0,
+             "400 cells at t = 1");
+    c.cells = 0;
+    EW_CHECK(T, ew_hybrid_cell_particles(&c, 1.0) >= EW_HYBRID_CELL_PARTICLES_MIN,
+             "automatic cells: %g", ew_hybrid_cell_particles(&c, 1.0));
+    EW_CHECK(T, isnan(ew_hybrid_cell_particles(NULL, 1.0)), "NULL");
     EW_CHECK(T, ew_hybrid_alloc(NULL, 1.0, NULL) == NULL, "NULL config");
     EW_CHECK(T, ew_hybrid_advance(NULL, 1.0) == EW_EINVAL, "NULL advance");
 }
