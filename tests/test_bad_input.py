@@ -1223,7 +1223,7 @@ def _md_cases():
 
 _md_cases()
 
-HYBRID_BASE = dict(e=0.9, beta=0.5, kappa=0.4, t=[0.1], knudsen=1.0, cells=16, replicas=1,
+HYBRID_BASE = dict(e=0.9, beta=0.5, kappa=0.4, t=[0.1], knudsen=1.0, cells=8, replicas=1,
                    seed=1)
 
 

@@ -651,7 +651,7 @@ run_hybrid(void *ctx, ew_status *st)
     c.e = 0.9;
     c.beta = *(const double *)ctx;
     c.knudsen = 0.5;
-    c.density = 400.0;
+    c.density = 1000.0;     /* cell 0 holds the mass of 46 particles */
     c.cells = 20;
     w = ew_hybrid_alloc(&c, 1.0, st);
     if (w == NULL)
