@@ -3,8 +3,8 @@
  *
  * The input sets every field of ew_hybrid_config (the counts and the
  * transport one time in eight out of range, the reals one time in eight as
- * raw bits) and one or two output times.  The work is bounded: at most 50
- * continuum cells, density at most 400 with knudsen at least 0.2 (at most
+ * raw bits; the cells one time in two 0, the automatic choice) and one or
+ * two output times.  The work is bounded: at most 50 given continuum cells, density at most 400 with knudsen at least 0.2 (at most
  * 450 particles), t at most 2 per output and max_collisions 20000.
  *
  * Properties: ew_hybrid_check and ew_hybrid_alloc agree; an invalid
@@ -21,6 +21,7 @@
 static void
 config_impl(fz_input *in, ew_hybrid_config *c)
 {
+    unsigned k;
     ew_hybrid_config_init(c);
     c->e = fz_param(in, 0.3, 1.0);
     c->beta = (fz_u8(in) % 2) ? -1.0 : fz_param(in, -1.0, 1.0);
@@ -30,7 +31,8 @@ config_impl(fz_input *in, ew_hybrid_config *c)
     c->cell_particles = (fz_u8(in) % 8 == 0) ? fz_u16(in) : 3 + fz_u8(in) % 20;
     c->bin_particles = (fz_u8(in) % 8 == 0) ? fz_u16(in) : 2 + fz_u8(in) % 30;
     c->dt_factor = fz_param(in, 0.05, 1.0);
-    c->cells = (fz_u8(in) % 8 == 0) ? fz_u16(in) % 60 : 1 + fz_u8(in) % 50;
+    k = fz_u8(in);          /* one in two the automatic choice (0) */
+    c->cells = (k % 8 == 0) ? fz_u16(in) % 60 : (k % 2 ? 0 : 1 + fz_u8(in) % 50);
     c->order = 1 + (int)(fz_u8(in) % 2);
     c->transport = (ew_solver_transport)(fz_u8(in) % 8 == 0 ? fz_u8(in) : fz_u8(in) % 2);
     c->rotation = (ew_solver_rotation)(fz_u8(in) % 8 == 0 ? fz_u8(in) : fz_u8(in) % 2);
