@@ -86,7 +86,7 @@ FLOOR_K = {
     "solver": (0.8, 1.3),
     "relaxing": (0.8, 0.75),
     "navier-stokes": (0.2, 0.35),
-    "navier-stokes-relaxing": (0.2, 0.3),
+    "navier-stokes-relaxing": (0.2, 0.25),
 }
 #: The dense (Enskog) solver on a floor in gravity against the Enskog
 #: particles on the same floor (dsmc(solid_fraction=)), measured like
