@@ -208,3 +208,17 @@ def test_observed_order_of_the_one_pass_step_for_rough_spheres():
                    for n in (100, 200, 400)])
     d = np.abs(np.diff(ke))
     assert math.log2(d[0] / d[1]) >= 1.8
+
+
+def test_observed_order_of_the_relaxing_rotation():
+    """navier-stokes/relaxing converges at second order for rough spheres
+    at beta = 0.5 with the heat flux split by the theory's components
+    ((V10), docs/solver.md section 13.3; measured 2.40 and 2.42 from 100 to
+    400 cells at tau = 10 and 100).  With the equal halves of kappa before
+    it was 0.5-0.7 (section 12.8, "Why not the relaxing rotation")."""
+    c = expwave.coefficients(0.9, 0.5)
+    ke = np.array([expwave.simulate(c, _times(c), cells=n, transport=NS,
+                                    rotation="relaxing").kinetic
+                   for n in (100, 200, 400)])
+    d = np.abs(np.diff(ke, axis=0))
+    assert np.all(np.log2(d[0] / d[1]) >= 1.8)
