@@ -306,15 +306,15 @@ def table(records, seed: int, wall_seconds: float, jobs: int) -> str:
 # violations (0 when met); EXACT_NEW lists those that hold to rounding.
 
 FAMILIES = ("gravity", "dense", "transport", "md", "enskog", "dense_solver", "plate",
-            "dense_gravity", "ns_gravity", "dense_ns", "md_gravity", "dense_plate")
+            "dense_gravity", "ns_gravity", "dense_ns", "md_gravity", "dense_plate", "hybrid")
 #: runs of each family in a full soak
 NEW_RUNS = dict(gravity=1000, dense=5000, transport=10000, md=500, enskog=500,
                 dense_solver=1000, plate=1000, dense_gravity=1000, ns_gravity=500,
-                dense_ns=500, md_gravity=300, dense_plate=300)
+                dense_ns=500, md_gravity=300, dense_plate=300, hybrid=300)
 #: repeated calls of the memory check of each family (after 20 to warm up)
 MEMORY_CALLS = dict(gravity=100, dense=500, transport=2000, md=100, enskog=100,
                     dense_solver=100, plate=100, dense_gravity=100, ns_gravity=100,
-                    dense_ns=100, md_gravity=100, dense_plate=30)
+                    dense_ns=100, md_gravity=100, dense_plate=30, hybrid=30)
 
 #: family -> [(invariant, description)]
 NEW_INVARIANTS = {
@@ -409,6 +409,14 @@ NEW_INVARIANTS = {
         ("still_wall", "amplitude 0, elastic plate: the wall's run bit for bit (largest "
                        "relative difference of every energy and profile)"),
     ],
+    "hybrid": [
+        ("budget", "the interface budgets (H6), (H7) of docs/hybrid.md: particles' energy + "
+                   "losses + booked energy, the solver's residual with the booked fluxes, "
+                   "its momentum against the impulses (largest relative error; rounding "
+                   "accumulated over the run's steps, not exact)"),
+        ("positive", "density, T_tr and T_rot of every bin and the kinetic energy >= 0 "
+                     "(the most negative value; 0 when met)"),
+    ],
 }
 #: the invariants that hold to rounding (tests/test_soak.py: ROUND_OFF)
 EXACT_NEW = {
@@ -424,6 +432,7 @@ EXACT_NEW = {
     "dense_ns": ("energy", "momentum", "rest"),
     "md_gravity": ("energy", "momentum"),
     "dense_plate": ("energy", "momentum", "still_wall"),
+    "hybrid": ("positive",),
 }
 
 
@@ -568,6 +577,15 @@ def draw_new(family, seed, index):
                  else float(rng.uniform(0.0, 1.0)),
                  particles=int(round(_loguniform(rng, 100, 400))),
                  t_end=min(3.0, float(rng.uniform(0.3, 3.0)) / f), seed=int(rng.integers(2**32)))
+    elif family == "hybrid":
+        # e from 0.5; below about 0.7 the continuum's first cell may fold
+        # (docs/hybrid.md, section 3: KNOWN_NEW).  The Euler continuum is
+        # refused: it failed 15 of 112 draws of this family.
+        e, beta, kappa, _ = _valid_rule(rng, 0.5, 0.1, 0.3)
+        p.update(e=e, beta=beta, kappa=kappa, knudsen=_loguniform(rng, 0.05, 1.0),
+                 transport="navier-stokes",
+                 rotation=("locked", "relaxing")[int(rng.integers(2))],
+                 t_end=float(rng.uniform(0.5, 5.0)), seed=int(rng.integers(2**32)))
     else:
         raise ValueError(f"family must be one of {FAMILIES}, got {family!r}")
     return p
@@ -935,11 +953,25 @@ def _check_dense_plate(p, out):
     return None
 
 
+def _check_hybrid(p, out):
+    r = ew.hybrid(p["e"], p["beta"], p["kappa"], t=[p["t_end"] / 3, p["t_end"]],
+                  knudsen=p["knudsen"], transport=p["transport"], rotation=p["rotation"],
+                  replicas=1, seed=p["seed"])
+    fields = [np.concatenate([np.ravel(a) for a in getattr(r, n)])
+              for n in ("rho", "T_tr", "T_rot")]
+    if not _finite(r.kinetic, r.momentum, r.budget, *fields):
+        return "non-finite output"
+    out["budget"] = float(r.budget)
+    out["positive"] = max(0.0, -min(float(np.min(a)) for a in fields + [r.kinetic]))
+    return None
+
+
 _CHECKS = dict(gravity=_check_gravity, dense=_check_dense, transport=_check_transport,
                md=_check_md, enskog=_check_enskog, dense_solver=_check_dense_solver,
                plate=_check_plate, dense_gravity=_check_dense_gravity,
                ns_gravity=_check_ns_gravity, dense_ns=_check_dense_ns,
-               md_gravity=_check_md_gravity, dense_plate=_check_dense_plate)
+               md_gravity=_check_md_gravity, dense_plate=_check_dense_plate,
+               hybrid=_check_hybrid)
 
 #: Findings of this soak that are not fixed yet: a failure matching one is
 #: listed as known (with the rule) instead of counting as a failure.
@@ -950,6 +982,11 @@ KNOWN_NEW: list = [
     # (nor the dense plate's face state predicted beyond close packing
     # next to a packing bed, draw 144 of dense_gravity: the dense
     # reconstruction takes order 1 in such a cell; docs/solver.md 14.2)
+    # (the hybrid below e = 0.7: 2 of 300 draws, at e = 0.60 and 0.65, both
+    # with the relaxing rotation; none above)
+    ("hybrid", lambda p, failure: p["e"] < 0.7 and "non-physical" in failure,
+     "the hybrid below e = 0.7: the noise of the impulse booked into the "
+     "continuum's first cell can fold it (docs/hybrid.md, section 3)"),
 ]
 
 
@@ -1101,6 +1138,12 @@ def _memory_call(family):
               bottom="plate", plate=(0.1, 1.0), t_c=1e-4, equilibrate=1)
         try:
             ew.md(0.9, t=[0.2], solid_fraction=0.1, width=4, layer=7, gravity=-1.0)
+        except ValueError:
+            pass
+    elif family == "hybrid":
+        ew.hybrid(0.9, 0.5, 0.4, t=[0.2, 0.5], knudsen=0.5, replicas=1, seed=1)
+        try:
+            ew.hybrid(0.9, t=[0.5], knudsen=10.0)
         except ValueError:
             pass
     elif family == "enskog":

@@ -132,8 +132,11 @@ def hybrid(e, beta=-1.0, kappa=0.4, t=None, *, knudsen=None, particles=None, cel
         (default): 400, or fewer so that the first cell holds the mass of
         at least 20 particles (fewer fold it: ``docs/hybrid.md``); a number
         that gives less is a ValueError.
-    transport : {"navier-stokes", "euler"}, keyword-only
-        The continuum's transport model (``simulate``'s).
+    transport : {"navier-stokes"}, keyword-only
+        The continuum's transport model (``simulate``'s). "euler" is refused
+        (a ValueError): over the Euler continuum the first cell became
+        non-physical in 15 of 112 short random runs (``benchmarks/soak.py``,
+        ``docs/hybrid.md``).
     rotation : {"relaxing", "locked"}, keyword-only
         The continuum's rotation (``simulate``'s): "relaxing" (default)
         carries T_rot as a field of its own, which the interface exchanges

@@ -1238,6 +1238,10 @@ def _hybrid_cases():
             _kw_case(f, fn, B, k, "ValueError", **{p: v})
     for p in ("transport", "rotation"):
         _kw_case(f, fn, B, "unknown", "ValueError", **{p: "none"})
+    # the Euler continuum is refused (docs/hybrid.md, section 3)
+    for rot in ("relaxing", "locked"):
+        _kw_case(f, fn, B, f"euler, {rot}", "ValueError", name="transport",
+                 transport="euler", rotation=rot)
     for k, v in dict(nan=[math.nan], negative=[-1.0], zero=[0.0], decreasing=[0.2, 0.1]).items():
         _kw_case(f, fn, B, k, "ValueError", t=v)
     _kw_case(f, fn, B, "float", "TypeError", cells=16.5)

@@ -15,7 +15,7 @@ FAST = dict(t=T, cells=100, replicas=2, seed=5)
 
 @pytest.mark.parametrize("beta, transport, rotation", [
     (-1.0, "navier-stokes", "relaxing"), (0.5, "navier-stokes", "relaxing"),
-    (0.5, "navier-stokes", "locked"), (-1.0, "euler", "locked"), (0.5, "euler", "relaxing")])
+    (0.5, "navier-stokes", "locked"), (-1.0, "navier-stokes", "locked")])
 def test_interface_conserves_to_rounding(beta, transport, rotation):
     """(H6), (H7): the particles' energy and momentum change at the piston by
     exactly what the continuum's face 0 carries into cell 0 (with the

@@ -90,10 +90,10 @@ def test_momentum_of_the_coarse_run_with_the_ripple():
 # dynamics and the Enskog box; a few runs of each (the full soak: make soak).
 NEW_RUNS = dict(gravity=40, dense=100, transport=200, md=30, enskog=30, dense_solver=30,
                 plate=20, dense_gravity=20, ns_gravity=20, dense_ns=20, md_gravity=20,
-                dense_plate=20)
+                dense_plate=20, hybrid=20)
 MEMORY_CALLS = dict(gravity=100, dense=300, transport=500, md=100, enskog=100,
                     dense_solver=50, plate=50, dense_gravity=30, ns_gravity=50,
-                    dense_ns=20, md_gravity=30, dense_plate=20)
+                    dense_ns=20, md_gravity=30, dense_plate=20, hybrid=20)
 NEW_TOL = {
     ("dense", "escape_excess"): 1e-3,   # documented: at most 3.3e-4 (docs/closure.md)
     ("md", "overlap"): 1e-9,            # the event-driven spheres touch, to rounding
@@ -104,6 +104,9 @@ NEW_TOL = {
     # raise a later candidate's acceptance above its bound (at most 8.3e-5
     # of the candidates in 300 draws)
     ("dense_plate", "majorant"): 1e-3,
+    # the hybrid's interface budgets: rounding accumulated over the run's
+    # coupling steps (1e-11 to 5e-11 measured, docs/hybrid.md)
+    ("hybrid", "budget"): 1e-9,
 }
 
 

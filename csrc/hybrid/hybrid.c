@@ -211,6 +211,12 @@ check_fields_impl(const ew_hybrid_config *c, double t_last)
         return "transport";
     if ((unsigned)c->rotation >= EW_ROTATION_COUNT)
         return "rotation";
+    /* the Euler continuum is refused: its first cell became non-physical
+       in 15 of 112 short random runs (3 of 53 locked, 12 of 59 relaxing),
+       where the Navier-Stokes continuum failed 1 of 97, at e = 0.59
+       (benchmarks/soak.py, family hybrid; docs/hybrid.md, section 3) */
+    if (c->transport == EW_SOLVER_EULER)
+        return "transport";
     if ((c->seed[0] | c->seed[1] | c->seed[2] | c->seed[3]) == 0)
         return "seed";
     if (!(t_last > 0.0 && t_last < HUGE_VAL))

@@ -151,6 +151,14 @@ py_hybrid_run(PyObject *self, PyObject *args, PyObject *kw)
             }
             return ew_py_raise_detail(st, "hybrid", field);
         }
+        if (st == EW_EDOM && field != NULL && strcmp(field, "transport") == 0
+            && c.transport == EW_SOLVER_EULER) {
+            Py_DECREF(t_arr);
+            PyErr_SetString(PyExc_ValueError, "transport: the hybrid needs "
+                            "transport='navier-stokes' (over the Euler continuum its first "
+                            "cell can become non-physical, docs/hybrid.md)");
+            return NULL;
+        }
         if (st != EW_SUCCESS) {
             Py_DECREF(t_arr);
             return ew_py_raise_detail(st, "hybrid", field);

@@ -28,6 +28,12 @@ test_check(ew_test_state *T)
     EW_CHECK(T, ew_hybrid_check(&c, 1.0, &field) == EW_EDOM, "seed 0");
     ew_hybrid_config_init(&c);
     EW_CHECK(T, ew_hybrid_check(&c, NAN, &field) == EW_EDOM, "t NaN");
+    ew_hybrid_config_init(&c);
+    c.transport = EW_SOLVER_EULER;
+    EW_CHECK(T, ew_hybrid_check(&c, 1.0, &field) == EW_EDOM && field != NULL
+             && field[0] == 't', "Euler continuum refused");
+    c.rotation = EW_ROTATION_LOCKED;
+    EW_CHECK(T, ew_hybrid_check(&c, 1.0, &field) == EW_EDOM, "Euler, locked, refused");
     /* the first continuum cell must hold EW_HYBRID_CELL_PARTICLES_MIN
        particles' mass: 400 cells over H(1) do not, the automatic choice
        does */
@@ -113,7 +119,6 @@ main(void)
     test_budgets(&T, 0.9, -1.0, EW_SOLVER_NAVIER_STOKES, EW_ROTATION_RELAXING);
     test_budgets(&T, 0.9, 0.5, EW_SOLVER_NAVIER_STOKES, EW_ROTATION_RELAXING);
     test_budgets(&T, 0.9, 0.5, EW_SOLVER_NAVIER_STOKES, EW_ROTATION_LOCKED);
-    test_budgets(&T, 0.9, 0.5, EW_SOLVER_EULER, EW_ROTATION_RELAXING);
-    test_budgets(&T, 0.9, -1.0, EW_SOLVER_EULER, EW_ROTATION_LOCKED);
+    test_budgets(&T, 0.9, -1.0, EW_SOLVER_NAVIER_STOKES, EW_ROTATION_LOCKED);
     return ew_test_summary(&T);
 }
