@@ -274,18 +274,25 @@ initial_cap_impl(const ew_solver_config *c)
     return c->cells + c->buffer + extra;
 }
 
+/* Whether a run keeps the rates of its last transport step: the locked
+   gas with Navier-Stokes transport off the plate, whose transport step is
+   the one pass of (V14) (viscous.c). */
+static int
+one_pass_impl(int ns, int relax, int bottom)
+{
+    return ns && !relax && bottom != EW_BOTTOM_PLATE;
+}
+
 /* The arrays a run of c allocates beside the EW_SOLVER_WORKSPACE_ARRAYS:
    the relaxing rotation's four (ew_sv_relax_reserve) and the two rates of
-   the locked gas's one-pass transport step off the plate ((V14),
-   ew_sv_viscous_reserve); the conditions of ew_solver_alloc. */
+   the one-pass transport step (ew_sv_viscous_reserve). */
 static size_t
 extra_arrays_impl(const ew_solver_config *c)
 {
     int relax = c->rotation == EW_ROTATION_RELAXING;
     int ns = c->transport.model == EW_SOLVER_NAVIER_STOKES;
 
-    return (relax ? 4u : 0u)
-           + ((ns && !relax && c->bottom != EW_BOTTOM_PLATE) ? 2u : 0u);
+    return (relax ? 4u : 0u) + (one_pass_impl(ns, relax, (int)c->bottom) ? 2u : 0u);
 }
 
 double
@@ -506,8 +513,7 @@ ew_solver_alloc(const ew_solver_config *c, const double *t, size_t nt,
     if (st == EW_SUCCESS)
         st = ew_sv_eos_init(&w->par, &w->fan);
     w->st.rot_on = w->par.relax;
-    w->st.ns_hist_on = w->par.ns && !w->par.relax
-                       && w->par.bottom != EW_BOTTOM_PLATE;
+    w->st.ns_hist_on = one_pass_impl(w->par.ns, w->par.relax, (int)w->par.bottom);
     w->st.top = c->top != NULL;        /* the imposed top face (driver.c) */
     if (st != EW_SUCCESS)
         return alloc_fail_impl(w, st, status);
